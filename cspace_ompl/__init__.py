@@ -1,0 +1,77 @@
+"""cspace_ompl: configuration spaces with the right topology, planned with OMPL.
+
+Quick tour::
+
+    import numpy as np
+    import cspace_ompl as co
+
+    spec = co.torus(2)                       # T², two continuous joints
+    res = co.plan(spec, [0.1, 0.0], [2 * np.pi - 0.1, 0.0], seed=1)
+    res.solved, res.length                   # True, ≈ 0.2 (across the ±π seam)
+
+Subpackages: :mod:`~cspace_ompl.topology` (numpy reference maths per manifold),
+:mod:`~cspace_ompl.spaces` (specs and OMPL spaces), :mod:`~cspace_ompl.planning`.
+Heavy modules (OMPL, FCL, yourdfpy, matplotlib) are imported on first use.
+"""
+
+from __future__ import annotations
+
+from .errors import (
+    CliError,
+    CspaceError,
+    GeometryError,
+    InputError,
+    ModelError,
+    PlanningError,
+    SceneError,
+)
+from .spaces import SE2, SE3, Box, Circle, Interval, Spec, box, circle, interval, se2, se3, torus
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "SE2",
+    "SE3",
+    "Box",
+    "Circle",
+    "CliError",
+    "CspaceError",
+    "GeometryError",
+    "InputError",
+    "Interval",
+    "ModelError",
+    "OmplSpace",
+    "PlanResult",
+    "PlanningError",
+    "SceneError",
+    "Spec",
+    "__version__",
+    "box",
+    "circle",
+    "interval",
+    "plan",
+    "planner_names",
+    "se2",
+    "se3",
+    "set_ompl_log",
+    "torus",
+]
+
+_LAZY = {
+    "plan": ("planning", "plan"),
+    "PlanResult": ("planning", "PlanResult"),
+    "planner_names": ("planning", "planner_names"),
+    "OmplSpace": ("spaces._ompl_space", "OmplSpace"),
+    "set_ompl_log": ("_ompl", "set_ompl_log"),
+}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        mod, attr = _LAZY[name]
+        value = getattr(importlib.import_module(f".{mod}", __name__), attr)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'cspace_ompl' has no attribute {name!r}")

@@ -1,0 +1,107 @@
+"""The error hierarchy of cspace_ompl.
+
+Every error the library raises on purpose is a :class:`CspaceError`. Each one
+carries three things a user needs to act on it:
+
+* ``file`` -- the file the problem is in (a URDF, a scene, a polygon), if any;
+* ``element`` -- the element or key path inside it (``joint 'wrist'``,
+  ``queries[0].goal``), if any;
+* ``hint`` -- what to do about it.
+
+``str(err)`` renders all three on one line, e.g.::
+
+    robots/arm.urdf: joint 'wrist': type 'screw' is not supported
+    (fix: use one of revolute, continuous, prismatic, planar, floating, fixed)
+
+The CLI maps any ``CspaceError`` to exit status 2 and prints that line.
+"""
+
+from __future__ import annotations
+
+import os
+
+__all__ = [
+    "CliError",
+    "CspaceError",
+    "GeometryError",
+    "InputError",
+    "ModelError",
+    "PlanningError",
+    "SceneError",
+]
+
+
+class CspaceError(Exception):
+    """Base class of every error cspace_ompl raises on purpose.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong.
+    file : str or os.PathLike, optional
+        The file the problem was found in.
+    element : str, optional
+        The element, joint, link or key path inside ``file``.
+    hint : str, optional
+        How to fix it.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        file: str | os.PathLike[str] | None = None,
+        element: str | None = None,
+        hint: str | None = None,
+    ) -> None:
+        self.message = message
+        self.file = os.fspath(file) if file is not None else None
+        self.element = element
+        self.hint = hint
+        super().__init__(self._render())
+
+    def _render(self) -> str:
+        parts = []
+        if self.file:
+            parts.append(f"{self.file}:")
+        if self.element:
+            parts.append(f"{self.element}:")
+        parts.append(self.message)
+        text = " ".join(parts)
+        if self.hint:
+            text += f" (fix: {self.hint})"
+        return text
+
+    def __reduce__(self):  # keep errors picklable across process pools
+        return (
+            _rebuild,
+            (type(self), self.message, self.file, self.element, self.hint),
+        )
+
+
+def _rebuild(cls, message, file, element, hint):
+    return cls(message, file=file, element=element, hint=hint)
+
+
+class InputError(CspaceError, ValueError):
+    """A numeric input is malformed: wrong shape, NaN, out of bounds."""
+
+
+class ModelError(CspaceError):
+    """A robot model (URDF, SRDF, mesh) cannot be loaded or is inconsistent."""
+
+
+class SceneError(CspaceError):
+    """A scene or MoveIt problem file cannot be loaded or is inconsistent."""
+
+
+class PlanningError(CspaceError):
+    """A planning request cannot be run (bad start or goal, unknown planner...)."""
+
+
+class GeometryError(CspaceError, ValueError):
+    """A polygon or grid request is degenerate or too large."""
+
+
+class CliError(CspaceError):
+    """Command-line usage that cannot be honoured (bad flag values, unwritable output)."""

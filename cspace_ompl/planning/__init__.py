@@ -1,0 +1,17 @@
+"""Planning: the planner registry, :func:`plan` and :class:`PlanResult`."""
+
+from ._plan import DEFAULT_GOAL_TOLERANCE, plan
+from ._registry import PLANNERS, PlannerInfo, get_planner, planner_names, register_planner
+from ._result import TIMING_KEYS, PlanResult
+
+__all__ = [
+    "DEFAULT_GOAL_TOLERANCE",
+    "PLANNERS",
+    "TIMING_KEYS",
+    "PlanResult",
+    "PlannerInfo",
+    "get_planner",
+    "plan",
+    "planner_names",
+    "register_planner",
+]

@@ -1,0 +1,207 @@
+"""Python objects that OMPL's C++ planners call back into.
+
+* :class:`StateChecker` -- the state validity callable handed to
+  ``si.setStateValidityChecker``; converts the OMPL state to numpy and counts.
+* :class:`EdgeValidator` -- an ``ob.MotionValidator`` subclass that checks a
+  whole edge in **one** Python call to the user's ``check_motion``.
+* :class:`PathLengthObjective` -- path length as a Python objective, so the
+  informed planners fall back to rejection sampling on compound spaces.
+* :class:`CoordinateProjection` -- a projection evaluator for the KPIECE family.
+
+All of them honour a *deadline*: once it passes, every check answers "invalid"
+without calling the user's code. Planners stop on their own termination
+condition; the deadline bounds the work OMPL does between two of its checks of
+that condition (simplification steps, for instance), so a slow checker cannot
+push a plan far past its time limit. "Invalid" is the safe answer: no planner or
+simplifier accepts a state or edge on it.
+
+Thread-safety: OMPL's PRM calls the checkers from a second thread; the GIL
+serialises the calls, and the counters are only incremented under it.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from .._ompl import ob
+from ..spaces._ompl_space import OmplSpace
+
+__all__ = ["CoordinateProjection", "EdgeValidator", "PathLengthObjective", "StateChecker"]
+
+
+class StateChecker:
+    """Validity callable for OMPL: ``state -> bool`` via ``is_valid(q)``.
+
+    Parameters
+    ----------
+    ospace : OmplSpace
+    is_valid : callable
+        ``is_valid(q) -> bool`` for a configuration ``q`` of shape (d,).
+    deadline : float
+        ``time.perf_counter()`` value after which every check returns False.
+    """
+
+    def __init__(self, ospace: OmplSpace, is_valid: Callable[[np.ndarray], bool], deadline: float):
+        self.ospace = ospace
+        self.is_valid = is_valid
+        self.deadline = deadline
+        self.count = 0
+        self.error: BaseException | None = None
+        self.on_error: Callable[[], None] | None = None
+
+    def __call__(self, state) -> bool:
+        if self.error is not None or time.perf_counter() > self.deadline:
+            return False
+        self.count += 1
+        try:
+            return bool(self.is_valid(self.ospace.config_from_state(state)))
+        except BaseException as exc:  # noqa: BLE001 - must not unwind through C++
+            # An exception must not unwind through OMPL's C++ frames. Record it,
+            # stop the planner, answer "invalid" from now on; plan() re-raises it.
+            _record(self, exc)
+            return False
+
+
+def _record(owner, exc: BaseException) -> None:
+    owner.error = exc
+    if owner.on_error is not None:
+        owner.on_error()
+
+
+class EdgeValidator(ob.MotionValidator):
+    """A motion validator that checks a whole edge in one Python call.
+
+    ``check_motion(q1, q2) -> bool`` must check the motion that the planning
+    metric's interpolation traces from ``q1`` to ``q2`` (the long way round for
+    the naive twin). Planners that ask for the last valid state (the KPIECE
+    family) get the fraction 0 on failure from the binding, which makes them
+    discard the partial motion: conservative, never unsafe.
+    """
+
+    def __init__(
+        self,
+        si: ob.SpaceInformation,
+        ospace: OmplSpace,
+        check_motion: Callable[[np.ndarray, np.ndarray], bool],
+        deadline: float,
+    ) -> None:
+        super().__init__(si)
+        self.ospace = ospace
+        self.check_motion = check_motion
+        self.deadline = deadline
+        self.count = 0
+        self.error: BaseException | None = None
+        self.on_error: Callable[[], None] | None = None
+
+    def checkMotion(self, s1, s2) -> bool:  # noqa: N802 - OMPL's name
+        if self.error is not None or time.perf_counter() > self.deadline:
+            return False
+        self.count += 1
+        try:
+            q1 = self.ospace.config_from_state(s1)
+            q2 = self.ospace.config_from_state(s2)
+            return bool(self.check_motion(q1, q2))
+        except BaseException as exc:  # noqa: BLE001 - must not unwind through C++
+            _record(self, exc)
+            return False
+
+
+class PathLengthObjective(ob.OptimizationObjective):
+    """Path length under the space's own distance, as a Python objective.
+
+    ``motionCost = si.distance``, ``stateCost = 0``. OMPL's built-in
+    ``PathLengthOptimizationObjective`` asks for an informed sampler that
+    supports only plain RealVector, SE2 and SE3 spaces; this one makes BIT*,
+    AORRTC, Informed RRT* and SORRT* fall back to rejection sampling, at the
+    price of one Python call per cost evaluation.
+    """
+
+    def __init__(self, si: ob.SpaceInformation) -> None:
+        super().__init__(si)
+        self._distance = si.distance
+
+    def stateCost(self, s):  # noqa: N802
+        return ob.Cost(0.0)
+
+    def motionCost(self, s1, s2):  # noqa: N802
+        return ob.Cost(self._distance(s1, s2))
+
+    def motionCostHeuristic(self, s1, s2):  # noqa: N802
+        return ob.Cost(self._distance(s1, s2))
+
+
+class CoordinateProjection(ob.ProjectionEvaluator):
+    """Project a state onto (up to) three of its coordinates, for KPIECE.
+
+    Translation coordinates come first, then angles, then the rest; quaternion
+    components are used only if nothing else exists. Cell sizes are 1/20 of each
+    coordinate's extent (2π for an angle).
+
+    The state is read through sub-state accessors that close over integers
+    only: OMPL's space owns this evaluator, so a reference back to the space
+    would be a cycle through C++ that Python can never collect.
+    """
+
+    def __init__(self, ospace: OmplSpace, max_dim: int = 3) -> None:
+        super().__init__(ospace.space)
+        chosen = _projection_coordinates(ospace)[:max_dim]
+        self._getters = tuple(g for g, _ in chosen)
+        self._dim = len(chosen)
+        for i, (_, ext) in enumerate(chosen):
+            self.setCellSizes(i, max(ext, 1e-6) / 20.0)
+
+    def getDimension(self) -> int:  # noqa: N802
+        return self._dim
+
+    def defaultCellSizes(self) -> None:  # noqa: N802 - sizes set in __init__
+        pass
+
+    def project(self, state, projection) -> None:
+        for k, get in enumerate(self._getters):
+            projection[k] = get(state)
+
+
+def _projection_coordinates(ospace: OmplSpace) -> list[tuple[Callable, float]]:
+    """(getter, extent) pairs for :class:`CoordinateProjection`, in preference order."""
+    from ..spaces._components import SE2, SE3, Box, Circle, Interval
+
+    naive = ospace.metric == "naive"
+    translation, angles, other, quats = [], [], [], []
+    two_pi = 2 * np.pi
+    for k, comp in enumerate(ospace.spec.components):
+        if isinstance(comp, Circle):
+            get = (lambda st, k=k: st[k][0]) if naive else (lambda st, k=k: st[k].value)
+            angles.append((get, two_pi))
+        elif isinstance(comp, Interval):
+            other.append((lambda st, k=k: st[k][0], comp.upper - comp.lower))
+        elif isinstance(comp, Box):
+            for j in range(comp.dim):
+                translation.append((lambda st, k=k, j=j: st[k][j], comp.upper[j] - comp.lower[j]))
+        elif isinstance(comp, SE2):
+            ext = [comp.upper[j] - comp.lower[j] for j in range(2)]
+            if naive:
+                translation.append((lambda st, k=k: st[k][0][0], ext[0]))
+                translation.append((lambda st, k=k: st[k][0][1], ext[1]))
+                angles.append((lambda st, k=k: st[k][1][0], two_pi))
+            else:
+                translation.append((lambda st, k=k: st[k].getX(), ext[0]))
+                translation.append((lambda st, k=k: st[k].getY(), ext[1]))
+                angles.append((lambda st, k=k: st[k].getYaw(), two_pi))
+        elif isinstance(comp, SE3):
+            for j in range(3):
+                ext = comp.upper[j] - comp.lower[j]
+                if naive:
+                    translation.append((lambda st, k=k, j=j: st[k][0][j], ext))
+                else:
+                    getter = ("getX", "getY", "getZ")[j]
+                    translation.append((lambda st, k=k, g=getter: getattr(st[k], g)(), ext))
+            if naive:
+                quats.extend((lambda st, k=k, j=j: st[k][1][j], two_pi) for j in range(3))
+            else:
+                quats.extend(
+                    (lambda st, k=k, a=a: getattr(st[k].rotation(), a), 2.0) for a in "xyz"
+                )
+    return translation + angles + other + quats

@@ -1,0 +1,323 @@
+"""``plan()``: one query, from numpy in to numpy out, through a real OMPL planner."""
+
+from __future__ import annotations
+
+import inspect
+import math
+import time as _time
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+
+from ..errors import CspaceError, InputError, PlanningError
+from ..spaces._spec import Spec, _check_metric
+from ._registry import get_planner
+from ._result import PlanResult
+
+__all__ = ["DEFAULT_GOAL_TOLERANCE", "plan"]
+
+#: Radius of the goal ball, in the planning metric, when none is given.
+DEFAULT_GOAL_TOLERANCE = 1e-6
+
+#: Smallest planning budget given to planners with a second thread (PRM): their
+#: helper thread needs the main thread to pass through Python once to get the GIL.
+MIN_THREADED_TIME = 0.02
+
+#: Rounds of (reduce vertices, collapse close vertices, partial shortcut).
+SIMPLIFY_ROUNDS = 5
+
+
+def _resolve_checker(space, is_valid, check_motion):
+    """Find the spec, the state check and the edge check from plan()'s arguments."""
+    if isinstance(space, Spec):
+        spec = space
+    elif isinstance(getattr(space, "spec", None), Spec):
+        spec = space.spec
+        if is_valid is None and callable(getattr(space, "is_valid", None)):
+            is_valid = space
+    else:
+        raise PlanningError(
+            f"cannot plan on {type(space).__name__}",
+            hint="pass a Spec, or an object with a .spec (a robot checker, a problem)",
+        )
+    checker = is_valid
+    if checker is None:
+        state_fn: Callable[[np.ndarray], bool] = lambda q: True  # noqa: E731
+    elif callable(getattr(checker, "is_valid", None)):
+        state_fn = checker.is_valid
+        if check_motion is None and callable(getattr(checker, "check_motion", None)):
+            check_motion = checker.check_motion
+    elif callable(checker):
+        state_fn = checker
+    else:
+        raise PlanningError(
+            f"is_valid must be callable, got {type(checker).__name__}",
+            hint="pass a function q -> bool or an object with is_valid(q)",
+        )
+    return spec, checker, state_fn, check_motion
+
+
+def _edge_function(check_motion, metric: str):
+    """Bind the planning metric to ``check_motion`` when it accepts ``metric=``."""
+    if check_motion is None:
+        return None
+    try:
+        params = inspect.signature(check_motion).parameters
+    except (TypeError, ValueError):
+        params = {}
+    if "metric" in params:
+        return lambda q1, q2: check_motion(q1, q2, metric=metric)
+    return check_motion
+
+
+def _check_endpoint(spec: Spec, q, what: str, state_fn, checker) -> np.ndarray:
+    try:
+        qn = spec.check_config(q, what)
+    except InputError as exc:
+        raise PlanningError(exc.message, element=what, hint=exc.hint) from None
+    ok = state_fn(qn)
+    if not ok:
+        explain = getattr(checker, "explain", None)
+        detail = explain(qn) if callable(explain) else None
+        raise PlanningError(
+            f"{what} configuration is invalid" + (f": {detail}" if detail else ""),
+            element=what,
+            hint=f"choose a collision-free {what} inside the bounds",
+        )
+    return qn
+
+
+def _apply_params(planner, name: str, params: Mapping[str, Any]) -> None:
+    """Set planner parameters through OMPL's setters: ``goal_bias`` → ``setGoalBias``."""
+    for key, value in params.items():
+        setter = "set" + "".join(part[:1].upper() + part[1:] for part in str(key).split("_"))
+        fn = getattr(planner, setter, None)
+        if fn is None:
+            valid = sorted(
+                "_".join(_split_camel(m[3:]))
+                for m in dir(planner)
+                if m.startswith("set") and m not in ("setName", "setProblemDefinition", "setup")
+                and m != "set"
+            )
+            raise PlanningError(
+                f"planner {name} has no parameter {key!r}", hint=f"use one of {', '.join(valid)}"
+            )
+        try:
+            fn(value)
+        except (TypeError, ValueError) as exc:
+            raise PlanningError(f"planner {name}: bad value {value!r} for {key!r} ({exc})") from None
+
+
+def _split_camel(s: str) -> list[str]:
+    out, cur = [], ""
+    for ch in s:
+        if ch.isupper() and cur:
+            out.append(cur.lower())
+            cur = ch
+        else:
+            cur += ch
+    if cur:
+        out.append(cur.lower())
+    return out
+
+
+def _simplify(ps, path, deadline: float) -> None:
+    """Deterministic, time-bounded shortening: fixed rounds of OMPL's primitives.
+
+    OMPL's ``simplify`` adds B-spline smoothing and a check-and-repair pass that
+    resamples states near invalid ones; the primitives used here only accept
+    changes whose edges the motion validator approved, so the path stays valid.
+    Every primitive is seeded from OMPL's RNG, so the result does not depend on
+    wall time unless the deadline cuts it short.
+    """
+    for _ in range(SIMPLIFY_ROUNDS):
+        changed = False
+        for step in (ps.reduceVertices, ps.collapseCloseVertices, ps.partialShortcutPath):
+            if _time.perf_counter() >= deadline or path.getStateCount() < 3:
+                return
+            changed |= bool(step(path))
+        if not changed:
+            return
+
+
+def plan(
+    space,
+    start,
+    goal,
+    is_valid=None,
+    *,
+    planner: str = "RRTConnect",
+    time: float = 1.0,
+    seed: int | None = None,
+    simplify: bool = True,
+    goal_tolerance: float | None = None,
+    metric: str = "wrapped",
+    resolution: float | None = None,
+    check_motion: Callable | None = None,
+    params: Mapping[str, Any] | None = None,
+) -> PlanResult:
+    """Plan one query with an OMPL planner.
+
+    Parameters
+    ----------
+    space : Spec or object with ``.spec``
+        The configuration space. An object that also has ``is_valid(q)`` (and
+        optionally ``check_motion(q1, q2, metric=...)`` and ``explain(q)``), such
+        as a robot collision checker, is used as the checker when ``is_valid``
+        is not given.
+    start, goal : array_like, shape (d,)
+        Configurations in the spec's column order. Angles may be any real
+        value; they are wrapped. Bounded coordinates must be inside bounds.
+    is_valid : callable or checker object, optional
+        ``is_valid(q) -> bool``. Default: everything is valid.
+    planner : str
+        A registered planner name (see :func:`planner_names`).
+    time : float
+        Seconds for planning **plus** simplification.
+    seed : int, optional
+        Seeds OMPL's RNG before anything is created; deterministic planners
+        then return the same path for the same seed.
+    simplify : bool
+        Shorten the path after planning (deterministic rounds of vertex
+        reduction and shortcutting, within the time left).
+    goal_tolerance : float, optional
+        Radius of the goal ball in the planning metric (default 1e-6).
+    metric : {"wrapped", "naive"}
+        Plan in the true topology or in its naive twin (angles as reals).
+    resolution : float, optional
+        When OMPL's discrete motion validator is used (no ``check_motion``):
+        the longest edge piece between checked states, in the planning
+        metric's distance. Default: OMPL's 1% of the space's extent.
+    check_motion : callable, optional
+        ``check_motion(q1, q2) -> bool`` for a whole edge, called once per edge
+        by an ``ob.MotionValidator`` subclass.
+    params : mapping, optional
+        Planner parameters by OMPL setter name in snake case, e.g.
+        ``{"range": 0.5, "goal_bias": 0.1}`` or ``{"max_nearest_neighbors": 10}``.
+
+    Returns
+    -------
+    PlanResult
+
+    Raises
+    ------
+    PlanningError
+        Unknown planner or parameter; start or goal invalid, out of bounds or NaN;
+        a bad time limit.
+    """
+    t_begin = _time.perf_counter()
+    _check_metric(metric)
+    info = get_planner(planner)
+    if not (isinstance(time, (int, float)) and math.isfinite(time) and time > 0):
+        raise PlanningError(f"time limit {time!r} must be a positive number of seconds")
+    spec, checker, state_fn, check_motion = _resolve_checker(space, is_valid, check_motion)
+    edge_fn = _edge_function(check_motion, metric)
+    q_start = _check_endpoint(spec, start, "start", state_fn, checker)
+    q_goal = _check_endpoint(spec, goal, "goal", state_fn, checker)
+    tol = DEFAULT_GOAL_TOLERANCE if goal_tolerance is None else float(goal_tolerance)
+    if not (math.isfinite(tol) and tol >= 0):
+        raise PlanningError(f"goal tolerance {goal_tolerance!r} must be >= 0")
+
+    from .._ompl import ob, og, seed_ompl
+    from ..spaces._ompl_space import OmplSpace
+    from ._callbacks import CoordinateProjection, EdgeValidator, PathLengthObjective, StateChecker
+
+    if seed is not None:
+        seed_ompl(seed)
+    deadline = t_begin + time
+    ospace = OmplSpace(spec, metric)
+    if info.projection:
+        ospace.space.registerDefaultProjection(CoordinateProjection(ospace))
+    ss = og.SimpleSetup(ospace.space)
+    si = ss.getSpaceInformation()
+    state_checker = StateChecker(ospace, state_fn, deadline)
+    si.setStateValidityChecker(state_checker)
+    edge_validator = None
+    if edge_fn is not None:
+        edge_validator = EdgeValidator(si, ospace, edge_fn, deadline)
+        si.setMotionValidator(edge_validator)
+    elif resolution is not None:
+        if not (math.isfinite(resolution) and resolution > 0):
+            raise PlanningError(f"resolution {resolution!r} must be > 0")
+        si.setStateValidityCheckingResolution(min(1.0, resolution / spec.max_extent(metric)))
+
+    s_state = ospace.state_from_config(q_start)
+    g_state = ospace.state_from_config(q_goal)
+    ss.getProblemDefinition().addStartState(s_state)
+    goal_obj = ob.GoalState(si)
+    goal_obj.setState(g_state)
+    goal_obj.setThreshold(tol)
+    ss.setGoal(goal_obj)
+    if info.informed:
+        ss.setOptimizationObjective(PathLengthObjective(si))
+    ompl_planner = info.factory(si)
+    if params:
+        _apply_params(ompl_planner, info.name, params)
+    ss.setPlanner(ompl_planner)
+
+    # The termination condition must be pure C++: PRM evaluates it from a second
+    # thread while the main thread holds the GIL inside solve(), so a Python
+    # condition can deadlock. Errors and Ctrl-C inside a callback terminate it.
+    remaining = max(deadline - _time.perf_counter(), 1e-6)
+    if info.multithreaded:
+        remaining = max(remaining, MIN_THREADED_TIME)
+    ptc = ob.timedPlannerTerminationCondition(remaining)
+    state_checker.on_error = ptc.terminate
+    if edge_validator is not None:
+        edge_validator.on_error = ptc.terminate
+    t0 = _time.perf_counter()
+    try:
+        status = ss.solve(ptc)
+    except RuntimeError as exc:
+        raise PlanningError(f"OMPL planner {info.name} failed: {exc}") from None
+    plan_time = _time.perf_counter() - t0
+    for err in (state_checker.error, edge_validator and edge_validator.error):
+        if err is not None:
+            if isinstance(err, (CspaceError, KeyboardInterrupt)):
+                raise err
+            raise PlanningError(
+                f"the validity checker raised {type(err).__name__}: {err}",
+                hint="fix the checker; it must return True or False",
+            ) from err
+
+    status_str = status.asString()
+    exact = bool(ss.haveExactSolutionPath())
+    approximate = (not exact) and "Approximate" in status_str
+    path = np.empty((0, spec.n_coords))
+    if exact or approximate:
+        path = ospace.configs_from_path(ss.getSolutionPath())
+
+    simplify_time = 0.0
+    if exact and simplify and len(path) > 2 and _time.perf_counter() < deadline:
+        t1 = _time.perf_counter()
+        opath = ospace.path_from_configs(si, path)
+        _simplify(og.PathSimplifier(si), opath, deadline)
+        path = ospace.configs_from_path(opath)
+        simplify_time = _time.perf_counter() - t1
+        for err in (state_checker.error, edge_validator and edge_validator.error):
+            if isinstance(err, KeyboardInterrupt):
+                raise err
+
+    motion_checks = (
+        edge_validator.count if edge_validator is not None
+        else si.getMotionValidator().getCheckedMotionCount()
+    )
+    length = spec.length(path, metric) if len(path) else math.inf
+    return PlanResult(
+        solved=exact,
+        approximate=approximate,
+        status=status_str,
+        path=path,
+        columns=spec.columns,
+        length=length,
+        plan_time_s=plan_time,
+        simplify_time_s=simplify_time,
+        total_time_s=_time.perf_counter() - t_begin,
+        validity_checks=state_checker.count,
+        motion_checks=int(motion_checks),
+        planner=info.name,
+        metric=metric,
+        seed=seed,
+        spec=spec,
+    )

@@ -1,0 +1,92 @@
+"""The planner registry: name → how to build it and what it needs.
+
+Adding a planner is one line in :data:`PLANNERS` (or one call to
+:func:`register_planner`). The flags say what :func:`~cspace_ompl.plan` must
+provide and promise:
+
+* ``deterministic`` -- single-threaded and stops at its first solution, so a
+  fixed seed gives the same path (RRT, RRTConnect, the KPIECE family, FMT,
+  BFMT). PRM/PRMstar grow their roadmap in a second thread, and the anytime
+  optimisers (RRT*, BIT*, ...) keep improving until the time limit, so their
+  result depends on wall time: they are *not* deterministic.
+* ``anytime`` -- an optimising planner that uses the whole time budget.
+* ``projection`` -- needs a projection evaluator (KPIECE family).
+* ``multithreaded`` -- calls back from a second thread (PRM family).
+* ``informed`` -- uses informed sampling, which OMPL supports only on plain
+  RealVector/SE2/SE3 spaces; on our compound spaces it gets a Python
+  path-length objective so that OMPL falls back to rejection sampling.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ..errors import PlanningError
+
+__all__ = ["PLANNERS", "PlannerInfo", "get_planner", "planner_names", "register_planner"]
+
+
+@dataclass(frozen=True)
+class PlannerInfo:
+    """How to build one planner and what it needs."""
+
+    name: str
+    factory: Callable  # (SpaceInformation) -> ompl Planner
+    deterministic: bool = False
+    anytime: bool = False
+    projection: bool = False
+    informed: bool = False
+    multithreaded: bool = False
+
+
+def _og(cls_name: str) -> Callable:
+    def factory(si):
+        from .._ompl import og
+
+        return getattr(og, cls_name)(si)
+
+    return factory
+
+
+PLANNERS: dict[str, PlannerInfo] = {
+    "RRT": PlannerInfo("RRT", _og("RRT"), deterministic=True),
+    "RRTConnect": PlannerInfo("RRTConnect", _og("RRTConnect"), deterministic=True),
+    "KPIECE1": PlannerInfo("KPIECE1", _og("KPIECE1"), deterministic=True, projection=True),
+    "BKPIECE1": PlannerInfo("BKPIECE1", _og("BKPIECE1"), deterministic=True, projection=True),
+    "LBKPIECE1": PlannerInfo("LBKPIECE1", _og("LBKPIECE1"), deterministic=True, projection=True),
+    "FMT": PlannerInfo("FMT", _og("FMT"), deterministic=True),
+    "BFMT": PlannerInfo("BFMT", _og("BFMT"), deterministic=True),
+    "PRM": PlannerInfo("PRM", _og("PRM"), multithreaded=True),
+    "PRMstar": PlannerInfo("PRMstar", _og("PRMstar"), anytime=True, multithreaded=True),
+    "RRTstar": PlannerInfo("RRTstar", _og("RRTstar"), anytime=True),
+    "InformedRRTstar": PlannerInfo("InformedRRTstar", _og("InformedRRTstar"), anytime=True, informed=True),
+    "SORRTstar": PlannerInfo("SORRTstar", _og("SORRTstar"), anytime=True, informed=True),
+    "BITstar": PlannerInfo("BITstar", _og("BITstar"), anytime=True, informed=True),
+    "AORRTC": PlannerInfo("AORRTC", _og("AORRTC"), anytime=True, informed=True),
+}
+
+
+def register_planner(name: str, factory: Callable, **flags) -> PlannerInfo:
+    """Register (or replace) a planner: ``factory(si)`` returns an OMPL planner."""
+    info = PlannerInfo(name, factory, **flags)
+    PLANNERS[name] = info
+    return info
+
+
+def planner_names() -> list[str]:
+    """Registered planner names, sorted."""
+    return sorted(PLANNERS)
+
+
+def get_planner(name: str) -> PlannerInfo:
+    """Look a planner up by name (case-insensitive); unknown names list the valid ones."""
+    if name in PLANNERS:
+        return PLANNERS[name]
+    by_lower = {k.lower(): v for k, v in PLANNERS.items()}
+    if isinstance(name, str) and name.lower() in by_lower:
+        return by_lower[name.lower()]
+    raise PlanningError(
+        f"unknown planner {name!r}",
+        hint=f"use one of {', '.join(planner_names())}",
+    )

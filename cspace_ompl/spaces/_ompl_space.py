@@ -1,0 +1,180 @@
+"""Topology spec → OMPL state space, and numpy ↔ OMPL state conversion.
+
+OMPL's Python bindings cannot override ``StateSpace.distance`` (there is no
+trampoline: a Python override is never called by the C++ planners), so every
+metric is built by composing OMPL's *native* spaces. The exact metric of each:
+
+============ ============================================ ==================================
+component    wrapped (true) OMPL space                    naive twin OMPL space
+============ ============================================ ==================================
+Circle       ``SO2StateSpace``: ``min(|Δ|, 2π−|Δ|)``     ``RealVectorStateSpace(1)`` on
+                                                          ``[0, 2π]``: ``|Δ|``
+Interval     ``RealVectorStateSpace(1)``: ``|Δ|``         the same
+Box          ``RealVectorStateSpace(n)``: ``||Δ||₂``      the same
+SE2          ``SE2StateSpace``, weights ``[1, w]``        compound ``R²`` (1) + ``R`` on
+                                                          ``[0, 2π]`` (weight ``w``)
+SE3          ``SE3StateSpace``, weights ``[1, 2w]``       compound ``R³`` (1) + ``R³`` of
+             (OMPL's SO(3) distance is the half angle)    roll-pitch-yaw (weight ``w``)
+============ ============================================ ==================================
+
+The components sit in one ``CompoundStateSpace`` with the spec's component
+weights, so the OMPL distance is ``Σ w_c d_c``, exactly
+:meth:`Spec.distance <cspace_ompl.spaces.Spec.distance>`. Interpolation is
+OMPL's: shorter arc on SO2, component-wise on SE2, linear + SLERP on SE3.
+
+A state's reals (``copyFromReals`` order) are the configuration columns for the
+wrapped space, and the naive coordinates for the twin.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._ompl import ob, og
+from ..topology._common import TWO_PI
+from ._components import SE2, SE3, Box, Circle, Component, Interval, _RPY_LOWER, _RPY_UPPER
+from ._spec import Spec, _check_metric
+
+__all__ = ["OmplSpace"]
+
+
+def _real_vector(lower, upper) -> ob.RealVectorStateSpace:
+    lower = np.atleast_1d(lower)
+    upper = np.atleast_1d(upper)
+    space = ob.RealVectorStateSpace(len(lower))
+    bounds = ob.RealVectorBounds(len(lower))
+    for i, (lo, hi) in enumerate(zip(lower, upper)):
+        bounds.setLow(i, float(lo))
+        bounds.setHigh(i, float(hi))
+    space.setBounds(bounds)
+    return space
+
+
+def _build(comp: Component, metric: str) -> ob.StateSpace:
+    if isinstance(comp, Circle):
+        if metric == "wrapped":
+            return ob.SO2StateSpace()
+        return _real_vector([0.0], [TWO_PI])
+    if isinstance(comp, Interval):
+        return _real_vector([comp.lower], [comp.upper])
+    if isinstance(comp, Box):
+        return _real_vector(comp.lower, comp.upper)
+    if isinstance(comp, SE2):
+        if metric == "wrapped":
+            space = ob.SE2StateSpace()
+            bounds = ob.RealVectorBounds(2)
+            for i in range(2):
+                bounds.setLow(i, comp.lower[i])
+                bounds.setHigh(i, comp.upper[i])
+            space.setBounds(bounds)
+            space.setSubspaceWeight(1, comp.rot_weight)
+            return space
+        space = ob.CompoundStateSpace()
+        space.addSubspace(_real_vector(comp.lower, comp.upper), 1.0)
+        space.addSubspace(_real_vector([0.0], [TWO_PI]), comp.rot_weight)
+        return space
+    if isinstance(comp, SE3):
+        if metric == "wrapped":
+            space = ob.SE3StateSpace()
+            bounds = ob.RealVectorBounds(3)
+            for i in range(3):
+                bounds.setLow(i, comp.lower[i])
+                bounds.setHigh(i, comp.upper[i])
+            space.setBounds(bounds)
+            # OMPL's SO(3) distance is the half angle: weight 2w gives w × full angle.
+            space.setSubspaceWeight(1, 2.0 * comp.rot_weight)
+            return space
+        space = ob.CompoundStateSpace()
+        space.addSubspace(_real_vector(comp.lower, comp.upper), 1.0)
+        space.addSubspace(_real_vector(_RPY_LOWER, _RPY_UPPER), comp.rot_weight)
+        return space
+    raise TypeError(f"no OMPL space for component {comp!r}")  # pragma: no cover
+
+
+class OmplSpace:
+    """An OMPL ``CompoundStateSpace`` built from a :class:`Spec`, for one metric.
+
+    Parameters
+    ----------
+    spec : Spec
+    metric : {"wrapped", "naive"}
+        ``"wrapped"`` builds the true topology, ``"naive"`` its twin with angles
+        as reals in ``[0, 2π)``.
+
+    Notes
+    -----
+    The OMPL objects live as long as this Python object. Do not keep instances
+    in module globals: nanobind reports still-alive objects as leaks at exit.
+    Conversions are not thread-safe per state object, but distinct states may
+    be converted concurrently.
+    """
+
+    def __init__(self, spec: Spec, metric: str = "wrapped") -> None:
+        _check_metric(metric)
+        self.spec = spec
+        self.metric = metric
+        self.space = ob.CompoundStateSpace()
+        self.space.setName(f"{spec.ascii_notation} ({metric})")
+        for comp, w in zip(spec.components, spec.weights):
+            self.space.addSubspace(_build(comp, metric), w)
+        self.space.setup()
+        self.n_reals = spec.n_coords if metric == "wrapped" else spec.n_naive
+        self._get = self.space.getValueAddressAtIndex
+
+    # -- conversions -------------------------------------------------------------
+    def reals_from_config(self, q) -> np.ndarray:
+        """The state's reals for configuration(s) ``q``: (d,) → (n_reals,), (N, d) → (N, n_reals)."""
+        if self.metric == "wrapped":
+            return self.spec.wrap(q)
+        return self.spec.naive_from_config(q)
+
+    def config_from_reals(self, reals) -> np.ndarray:
+        """Inverse of :meth:`reals_from_config`."""
+        if self.metric == "wrapped":
+            return self.spec.wrap(reals)
+        return self.spec.config_from_naive(reals)
+
+    def state_from_config(self, q, state: ob.State | None = None) -> ob.State:
+        """Write configuration ``q`` (shape (d,)) into ``state`` (allocated if None)."""
+        if state is None:
+            state = self.space.allocState()
+        self.space.copyFromReals(state, self.reals_from_config(q).tolist())
+        return state
+
+    def reals_from_state(self, state: ob.State) -> np.ndarray:
+        """The raw reals of an OMPL state, shape (n_reals,)."""
+        get = self._get
+        return np.fromiter((get(state, i) for i in range(self.n_reals)), float, self.n_reals)
+
+    def config_from_state(self, state: ob.State) -> np.ndarray:
+        """Configuration of an OMPL state, shape (d,), angles in ``[-π, π)``."""
+        return self.config_from_reals(self.reals_from_state(state))
+
+    def configs_from_path(self, path: og.PathGeometric) -> np.ndarray:
+        """All states of an OMPL geometric path, shape (N, d)."""
+        states = path.getStates()
+        if not states:
+            return np.empty((0, self.spec.n_coords))
+        raw = np.array([self.reals_from_state(s) for s in states])
+        return self.config_from_reals(raw)
+
+    def path_from_configs(self, si: ob.SpaceInformation, configs) -> og.PathGeometric:
+        """An OMPL ``PathGeometric`` through the configurations ``configs`` (N, d)."""
+        path = og.PathGeometric(si)
+        state = self.space.allocState()
+        for q in np.atleast_2d(configs):
+            self.state_from_config(q, state)
+            path.append(state)  # PathGeometric copies the state
+        return path
+
+    # -- checks ------------------------------------------------------------------------
+    def sanity_checks(self) -> None:
+        """Run OMPL's ``StateSpace::sanityChecks`` (raises RuntimeError on failure).
+
+        The no-argument form is not bound; OMPL's own tolerance of
+        ``eps = DBL_EPSILON`` fails on T², SE(2) and SE(3) through rounding, so
+        this uses ``zero = DBL_EPSILON``, ``eps = FLT_EPSILON`` and all flags.
+        """
+        import sys
+
+        self.space.sanityChecks(sys.float_info.epsilon, float(np.finfo(np.float32).eps), 0xFFFFFFFF)

@@ -1,0 +1,364 @@
+"""A topology spec: the product of components that makes a configuration space.
+
+A :class:`Spec` is pure description plus the numpy reference maths of the whole
+product. :class:`~cspace_ompl.spaces.OmplSpace` turns it into an OMPL state
+space. The metric of the product is OMPL's compound convention, the weighted sum
+of the component distances,
+
+.. math:: d(a, b) = \\sum_c w_c\\, d_c(a_c, b_c),
+
+so on Tⁿ it is the L1 combination of the joint arcs.
+
+Topology notation
+-----------------
+Factors are written in a canonical order -- ``SE(3)``, ``SE(2)``, the circle
+factors, the interval factors -- with powers for repeats: one circle is ``S¹``,
+n ≥ 2 circles are ``Tⁿ``, bounded intervals are ``Iᵏ`` (a bounded box in Rⁿ
+counts as ``Iⁿ``). For example a floating base, two continuous joints and five
+limited joints is ``SE(3) × T² × I⁵``. The product is commutative up to
+homeomorphism, so the order of the columns of a configuration is a separate
+matter: it is the order of the components, see :attr:`Spec.columns`.
+:attr:`Spec.ascii_notation` gives the same string as ``SE(3) x T^2 x I^5``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+
+from ..errors import InputError
+from ._components import METRICS, SE2, SE3, Box, Circle, Component, Interval
+
+__all__ = ["Spec", "box", "circle", "interval", "se2", "se3", "torus"]
+
+_SUP = str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def _power(symbol: str, n: int, ascii_: bool) -> str:
+    if n == 1:
+        return symbol
+    return f"{symbol}^{n}" if ascii_ else symbol + str(n).translate(_SUP)
+
+
+def _check_metric(metric: str) -> None:
+    if metric not in METRICS:
+        raise InputError(f"unknown metric {metric!r}", hint="use 'wrapped' or 'naive'")
+
+
+class Spec:
+    """A product configuration space.
+
+    Parameters
+    ----------
+    components : sequence of Component
+        The factors, in column order.
+    weights : sequence of float, optional
+        One weight per component in the compound distance (default all 1).
+
+    Examples
+    --------
+    >>> from cspace_ompl.spaces import torus, interval
+    >>> spec = torus(2) * interval("slide", 0.0, 0.5)
+    >>> spec.notation
+    'T² × I'
+    >>> spec.columns
+    ('q0', 'q1', 'slide')
+    """
+
+    def __init__(self, components: Sequence[Component], weights: Sequence[float] | None = None):
+        comps = tuple(components)
+        if not comps:
+            raise InputError(
+                "a configuration space needs at least one component",
+                hint="plan for at least one joint (empty group?)",
+            )
+        for c in comps:
+            if not isinstance(c, Component):
+                raise InputError(f"{c!r} is not a Component", hint="use Circle, Interval, ...")
+        if weights is None:
+            weights = (1.0,) * len(comps)
+        w = tuple(float(x) for x in weights)
+        if len(w) != len(comps) or not all(np.isfinite(x) and x >= 0 for x in w):
+            raise InputError(
+                f"weights {list(weights)} do not fit {len(comps)} components",
+                hint="give one finite non-negative weight per component",
+            )
+        cols = [col for c in comps for col in c.columns]
+        dup = sorted({c for c in cols if cols.count(c) > 1})
+        if dup:
+            raise InputError(f"duplicate coordinate names {dup}", hint="give components unique names")
+        self.components: tuple[Component, ...] = comps
+        self.weights: tuple[float, ...] = w
+        self.columns: tuple[str, ...] = tuple(cols)
+        self.n_coords: int = len(cols)
+        self.dim: int = sum(c.dim for c in comps)
+        self.wrapped_mask: np.ndarray = np.array([m for c in comps for m in c.wrapped_mask])
+        self.slices: tuple[slice, ...] = self._slices(c.n_coords for c in comps)
+        self.naive_slices: tuple[slice, ...] = self._slices(c.n_naive for c in comps)
+        self.n_naive: int = sum(c.n_naive for c in comps)
+
+    @staticmethod
+    def _slices(sizes: Iterable[int]) -> tuple[slice, ...]:
+        out, start = [], 0
+        for n in sizes:
+            out.append(slice(start, start + n))
+            start += n
+        return tuple(out)
+
+    # -- description -----------------------------------------------------------
+    def _notation(self, ascii_: bool) -> str:
+        counts = {"SE(3)": 0, "SE(2)": 0, "S¹": 0, "I": 0}
+        for c in self.components:
+            counts[c.symbol] += c.dim if c.symbol == "I" else 1
+        parts = []
+        for sym in ("SE(3)", "SE(2)"):
+            if counts[sym]:
+                parts.append(_power(sym, counts[sym], ascii_))
+        if counts["S¹"] == 1:
+            parts.append("S^1" if ascii_ else "S¹")
+        elif counts["S¹"] > 1:
+            parts.append(_power("T", counts["S¹"], ascii_))
+        if counts["I"]:
+            parts.append(_power("I", counts["I"], ascii_))
+        return (" x " if ascii_ else " × ").join(parts)
+
+    @property
+    def notation(self) -> str:
+        """The topology in the project's notation, e.g. ``'SE(3) × T² × I⁵'``."""
+        return self._notation(False)
+
+    @property
+    def ascii_notation(self) -> str:
+        """The same in ASCII, e.g. ``'SE(3) x T^2 x I^5'``."""
+        return self._notation(True)
+
+    def __mul__(self, other: Spec) -> Spec:
+        if not isinstance(other, Spec):
+            return NotImplemented
+        return Spec(self.components + other.components, self.weights + other.weights)
+
+    def __eq__(self, other: object) -> bool:
+        return (
+            isinstance(other, Spec)
+            and self.components == other.components
+            and self.weights == other.weights
+        )
+
+    def __hash__(self) -> int:
+        return hash((self.components, self.weights))
+
+    def __repr__(self) -> str:
+        return f"Spec({self.notation!s}, columns={list(self.columns)})"
+
+    # -- input handling ----------------------------------------------------------
+    def _batch(self, q, name: str = "configuration") -> tuple[np.ndarray, bool]:
+        try:
+            arr = np.asarray(q, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"cannot read {name} as numbers ({exc})") from None
+        single = arr.ndim == 1
+        arr = np.atleast_2d(arr)
+        if arr.ndim != 2 or arr.shape[1] != self.n_coords:
+            raise InputError(
+                f"{name} has shape {np.shape(q)}, expected ({self.n_coords},) or "
+                f"(N, {self.n_coords}) for columns {list(self.columns)}",
+                hint=f"give {self.n_coords} values per configuration",
+            )
+        return arr, single
+
+    def check_config(self, q, what: str = "configuration") -> np.ndarray:
+        """Validate one configuration and return it normalised.
+
+        Raises :class:`InputError` naming the offending column on a wrong length,
+        NaN or infinity, a zero quaternion, or a bounded coordinate outside its
+        bounds. Angles of continuous coordinates are wrapped, never refused.
+        """
+        arr, single = self._batch(q, what)
+        if not single:
+            raise InputError(f"{what} must be one configuration, got shape {arr.shape}")
+        bad = np.nonzero(~np.isfinite(arr[0]))[0]
+        if bad.size:
+            col = self.columns[int(bad[0])]
+            raise InputError(
+                f"{what} has {arr[0, bad[0]]} in column '{col}'", hint="give finite values"
+            )
+        for comp, sl in zip(self.components, self.slices):
+            if isinstance(comp, SE3) and not np.any(arr[0, sl][3:]):
+                raise InputError(
+                    f"{what} has a zero quaternion for '{comp.name}'",
+                    hint="give a unit quaternion (x, y, z, w)",
+                )
+            msg = comp.bounds_violation(arr[0, sl])
+            if msg:
+                raise InputError(f"{what} is out of bounds: {msg}", hint="move it inside the bounds")
+        return self.wrap(arr[0])
+
+    # -- reference maths -----------------------------------------------------------
+    def wrap(self, q) -> np.ndarray:
+        """Normalise: angles to ``[-π, π)``, quaternions to unit norm with canonical sign."""
+        arr, single = self._batch(q)
+        out = np.concatenate([c.wrap(arr[:, sl]) for c, sl in zip(self.components, self.slices)], 1)
+        return out[0] if single else out
+
+    def distance(self, a, b, metric: str = "wrapped"):
+        """Compound distance ``Σ w_c d_c`` (OMPL's convention); broadcasts a batch.
+
+        Returns a float for two single configurations, else shape (N,).
+        """
+        _check_metric(metric)
+        A, sa = self._batch(a, "a")
+        B, sb = self._batch(b, "b")
+        A, B = np.broadcast_arrays(A, B)
+        d = sum(
+            w * c.distance(A[:, sl], B[:, sl], metric)
+            for c, w, sl in zip(self.components, self.weights, self.slices)
+        )
+        return float(d[0]) if (sa and sb) else d
+
+    def interpolate(self, a, b, t, metric: str = "wrapped") -> np.ndarray:
+        """Interpolate with ``metric``'s rule: geodesic (wrapped) or component lerp (naive).
+
+        ``a`` and ``b`` are (d,) or (N, d); ``t`` is a scalar or (N,). Returns (d,)
+        for a single pair and scalar ``t``, else (N, d).
+        """
+        _check_metric(metric)
+        A, sa = self._batch(a, "a")
+        B, sb = self._batch(b, "b")
+        T = np.atleast_1d(np.asarray(t, dtype=float))
+        n = max(len(A), len(B), len(T))
+        A = np.broadcast_to(A, (n, self.n_coords))
+        B = np.broadcast_to(B, (n, self.n_coords))
+        T = np.broadcast_to(T, (n,))
+        out = np.concatenate(
+            [c.interpolate(A[:, sl], B[:, sl], T, metric) for c, sl in zip(self.components, self.slices)],
+            axis=1,
+        )
+        return out[0] if (sa and sb and np.ndim(t) == 0) else out
+
+    def sample(self, rng: np.random.Generator, n: int | None = None) -> np.ndarray:
+        """Uniform samples (Shoemake for SE(3) rotations); (d,) or (n, d)."""
+        m = 1 if n is None else int(n)
+        out = np.concatenate([c.sample(rng, m) for c in self.components], axis=1)
+        return out[0] if n is None else out
+
+    def in_bounds(self, q, tol: float = 0.0):
+        """Per configuration: do all bounded coordinates lie within their bounds?"""
+        arr, single = self._batch(q)
+        ok = np.ones(len(arr), dtype=bool)
+        for c, sl in zip(self.components, self.slices):
+            ok &= c.in_bounds(arr[:, sl], tol)
+        return bool(ok[0]) if single else ok
+
+    def max_extent(self, metric: str = "wrapped") -> float:
+        """The largest distance in the space, ``Σ w_c extent_c`` (OMPL's getMaximumExtent)."""
+        _check_metric(metric)
+        return float(sum(w * c.max_extent(metric) for c, w in zip(self.components, self.weights)))
+
+    def naive_from_config(self, q) -> np.ndarray:
+        """Coordinates of the naive twin (angles in ``[0, 2π)``, SE(3) as roll-pitch-yaw)."""
+        arr, single = self._batch(q)
+        out = np.concatenate(
+            [c.naive_from_config(arr[:, sl]) for c, sl in zip(self.components, self.slices)], 1
+        )
+        return out[0] if single else out
+
+    def config_from_naive(self, qn) -> np.ndarray:
+        """Inverse of :meth:`naive_from_config` (angles back in ``[-π, π)``)."""
+        arr = np.atleast_2d(np.asarray(qn, dtype=float))
+        single = np.ndim(qn) == 1
+        out = np.concatenate(
+            [c.config_from_naive(arr[:, sl]) for c, sl in zip(self.components, self.naive_slices)], 1
+        )
+        return out[0] if single else out
+
+    # -- paths -------------------------------------------------------------------
+    def length(self, path, metric: str = "wrapped") -> float:
+        """True-metric length of the motion through ``path`` (shape (N, d)).
+
+        With ``metric="wrapped"`` the waypoints are joined by geodesics and this
+        is ``Σ d(p_i, p_{i+1})``. With ``metric="naive"`` they are joined the way
+        the naive twin interpolates (angles linearly through ``[0, 2π)``), and this
+        is the true length of *that* motion: a naive step from 0.1 to 2π−0.1
+        counts 2π−0.2, the arc it actually sweeps.
+        """
+        _check_metric(metric)
+        P, _ = self._batch(path, "path")
+        if len(P) < 2:
+            return 0.0
+        A, B = P[:-1], P[1:]
+        total = sum(
+            w * c.motion_length(A[:, sl], B[:, sl], metric)
+            for c, w, sl in zip(self.components, self.weights, self.slices)
+        )
+        return float(np.sum(total))
+
+    def densify(self, path, resolution: float, metric: str = "wrapped") -> np.ndarray:
+        """Insert interpolated states so consecutive states are at most ``resolution`` apart.
+
+        Distance and interpolation are ``metric``'s own, so a densified naive
+        path traces the same motion as the original.
+        """
+        _check_metric(metric)
+        if not (np.isfinite(resolution) and resolution > 0):
+            raise InputError(f"resolution {resolution} must be > 0", hint="pass e.g. 0.01")
+        P, _ = self._batch(path, "path")
+        if len(P) < 2:
+            return P.copy()
+        seg = np.atleast_1d(self.distance(P[:-1], P[1:], metric))
+        counts = np.maximum(1, np.ceil(seg / resolution - 1e-12).astype(int))
+        pieces = []
+        for i, n in enumerate(counts):
+            t = np.arange(n) / n
+            pieces.append(self.interpolate(P[i], P[i + 1], t, metric).reshape(n, -1))
+        pieces.append(P[-1:])
+        return np.concatenate(pieces, axis=0)
+
+    def unwrap(self, path) -> np.ndarray:
+        """The path with every wrapped column unwrapped (no ±π jumps between samples)."""
+        from ..topology import unwrap_angles
+
+        P, _ = self._batch(path, "path")
+        out = P.copy()
+        if self.wrapped_mask.any():
+            out[:, self.wrapped_mask] = unwrap_angles(P[:, self.wrapped_mask], axis=0)
+        return out
+
+
+# -- convenience constructors --------------------------------------------------------
+
+
+def torus(n: int, names: Sequence[str] | None = None) -> Spec:
+    """Tⁿ: ``n`` continuous joints named ``q0 ... q{n-1}`` unless ``names`` are given."""
+    if names is None:
+        names = [f"q{i}" for i in range(n)]
+    if len(names) != n or n < 1:
+        raise InputError(f"torus({n}) needs {n} >= 1 names, got {list(names)}")
+    return Spec([Circle(str(nm)) for nm in names])
+
+
+def circle(name: str = "theta") -> Spec:
+    """S¹, one continuous joint."""
+    return Spec([Circle(name)])
+
+
+def interval(name: str, lower: float, upper: float) -> Spec:
+    """One bounded coordinate ``[lower, upper]``."""
+    return Spec([Interval(name, lower, upper)])
+
+
+def box(lower, upper, name: str = "p") -> Spec:
+    """A bounded box of Rⁿ with the Euclidean metric."""
+    return Spec([Box(name, tuple(np.ravel(lower)), tuple(np.ravel(upper)))])
+
+
+def se2(lower=(-1.0, -1.0), upper=(1.0, 1.0), rot_weight: float = 0.5, name: str = "base") -> Spec:
+    """SE(2) with ``(x, y)`` bounds and rotation weight ``w`` (OMPL default 0.5)."""
+    return Spec([SE2(name, tuple(lower), tuple(upper), rot_weight)])
+
+
+def se3(
+    lower=(-1.0, -1.0, -1.0), upper=(1.0, 1.0, 1.0), rot_weight: float = 0.5, name: str = "base"
+) -> Spec:
+    """SE(3) with ``(x, y, z)`` bounds and rotation weight ``w`` on the full angle."""
+    return Spec([SE3(name, tuple(lower), tuple(upper), rot_weight)])
