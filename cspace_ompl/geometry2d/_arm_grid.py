@@ -49,7 +49,7 @@ __all__ = [
 ]
 
 _TWO_PI = 2.0 * np.pi
-# Segments per vectorised batch; temporaries are (batch, obstacle edges).
+# Cells (prefix rows x R directions) per vectorised batch.
 _BATCH_ELEMENTS = 1 << 18
 
 
@@ -152,13 +152,13 @@ def base_blocking_obstacles(
     """Indices of obstacles within ``link_radius`` of the base (the origin)."""
     circles, polygons = _obstacles_from_spec(obstacles)
     rho = _check_radius(link_radius)
-    origin = np.zeros((1, 2))
+    origin = np.zeros((1, 1))
     out = []
     for idx, cx, cy, r in circles:
         if np.hypot(cx, cy) <= r + rho:
             out.append(idx)
     for idx, poly in polygons:
-        if _segments_hit_polygon(origin, origin, poly, rho)[0]:
+        if _polygon_hits(origin, origin, origin, origin, poly, rho)[0, 0]:
             out.append(idx)
     return tuple(sorted(out))
 
@@ -256,12 +256,15 @@ def arm_cspace_grid(
 
     Notes
     -----
-    Link k only depends on :math:`\\theta_1..\\theta_k`, so its collisions are
-    computed once on the k-D prefix grid and OR-ed into the n-D map by
-    broadcasting. On the grid every absolute angle :math:`\\varphi_k` is again
-    a grid angle, index :math:`(i_1 + \\dots + i_k) \\bmod R`, so all cosines
-    and sines are table look-ups. The cost is :math:`O(R^n)` segment tests,
-    dominated by the last link, in batches of bounded memory.
+    Link k only depends on :math:`\\theta_1..\\theta_k`, so the map is built
+    link by link on the prefix grids :math:`R^k`: for every prefix cell whose
+    earlier links are free, link k is tested from its start joint along all R
+    grid directions at once (one dot product per cell and disc), then rotated
+    from absolute to relative angle. A prefix already in collision stays in
+    collision for every continuation and is skipped. On the grid every
+    absolute angle :math:`\\varphi_k` is again a grid angle, index
+    :math:`(i_1 + \\dots + i_k) \\bmod R`, so cosines and sines are table
+    look-ups. The cost is :math:`O(R^n)`, in batches of bounded memory.
     """
     lengths = _check_lengths(lengths)
     n = len(lengths)
@@ -343,7 +346,7 @@ def _link_hits(
         \\end{cases}
 
     and every direction hits when :math:`d \\le r'`. So one threshold per
-    row and one dot product per cell: no square roots, no gather.
+    row (the square roots are per row) and one dot product per cell.
     """
     cos_m, sin_m = cos_sin
     ax, ay = start[:, :1], start[:, 1:]  # (P, 1)
@@ -375,20 +378,28 @@ def _link_hits(
             # Only rows from which the disc is within reach need the dot products.
             sel = np.flatnonzero(partial)
             hit[sel] |= wx[sel] * cos_m + wy[sel] * sin_m >= threshold[sel]
-    if polygons:
-        bx, by = ax + length * cos_m, ay + length * sin_m  # (P, R)
-        for _, poly in polygons:
-            hit |= _broadcast_segments_hit_polygon(ax, ay, bx, by, poly, rho)
+    for _, poly in polygons:
+        # Rows whose link cannot reach the polygon's bounding disc are skipped.
+        centre = 0.5 * (poly.min(axis=0) + poly.max(axis=0))
+        radius = float(np.max(np.hypot(*(poly - centre).T)))
+        near = np.hypot(ax[:, 0] - centre[0], ay[:, 0] - centre[1]) <= length + rho + radius
+        sel = np.flatnonzero(near & ~hit.all(axis=1))
+        if sel.size:
+            sx, sy = ax[sel], ay[sel]
+            hit[sel] |= _polygon_hits(sx, sy, sx + length * cos_m, sy + length * sin_m, poly, rho)
     return hit
 
 
-def _broadcast_segments_hit_polygon(
+def _polygon_hits(
     ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray, poly: np.ndarray, rho: float
 ) -> np.ndarray:
-    """Segments from ``a`` (P, 1) to ``b`` (P, R) within ``rho`` of a polygon, (P, R).
+    """Segments from ``a`` (P, 1) to ``b`` (P, R) within ``rho`` of a closed polygon, (P, R).
 
-    Same tests as :func:`_segments_hit_polygon`, one polygon edge at a time,
-    so that terms depending on ``a`` alone stay (P, 1).
+    The distance is 0 when ``a`` is inside (crossing number of the ray
+    towards +x) or the segment properly crosses an edge; otherwise it is the
+    least of the four endpoint-to-segment distances over all edges. One
+    polygon edge at a time, so that terms depending on ``a`` alone stay
+    (P, 1).
     """
     nxt = np.roll(poly, -1, axis=0)
     inside = np.zeros(ax.shape, dtype=bool)
@@ -476,10 +487,6 @@ def _obstacles_from_spec(
     return circles, polygons
 
 
-def _obstacle_width(circles: list, polygons: list) -> int:
-    return max([len(circles)] + [len(p) for _, p in polygons])
-
-
 def _segments_hit(
     p0: np.ndarray,
     p1: np.ndarray,
@@ -499,7 +506,8 @@ def _segments_hit(
     for _, poly in polygons:
         todo = np.flatnonzero(~hit)
         if todo.size:
-            hit[todo] = _segments_hit_polygon(p0[todo], p1[todo], poly, rho)
+            a, b = p0[todo], p1[todo]
+            hit[todo] = _polygon_hits(a[:, :1], a[:, 1:], b[:, :1], b[:, 1:], poly, rho)[:, 0]
     return hit
 
 
@@ -517,44 +525,3 @@ def _point_segment_dist2(
     t = np.clip((wx * dx + wy * dy) / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
     ex, ey = wx - t * dx, wy - t * dy
     return ex * ex + ey * ey
-
-
-def _segments_hit_polygon(
-    p0: np.ndarray, p1: np.ndarray, poly: np.ndarray, rho: float
-) -> np.ndarray:
-    """Whether segments (N, 2) are within ``rho`` of a closed simple polygon, (N,).
-
-    Distance 0 when an endpoint is inside (crossing-number test) or the
-    segment properly crosses an edge; otherwise the segment-segment distance
-    is the least of the four endpoint-to-segment distances. Arrays are
-    (N, E), one column per polygon edge.
-    """
-    ux, uy = poly[:, 0], poly[:, 1]  # edge starts, (E,)
-    nxt = np.roll(poly, -1, axis=0)
-    vx, vy = nxt[:, 0], nxt[:, 1]  # edge ends
-    ax, ay = p0[:, :1], p0[:, 1:]  # (N, 1)
-    bx, by = p1[:, :1], p1[:, 1:]
-    # Crossing number of p0 with the ray towards +x.
-    straddle = (uy > ay) != (vy > ay)
-    slope = (vx - ux) / np.where(vy != uy, vy - uy, 1.0)
-    x_at = ux + (ay - uy) * slope
-    inside = np.count_nonzero(straddle & (x_at > ax), axis=1) % 2 == 1
-    # Proper crossings of the segment with an edge (orientation signs).
-    dx, dy = bx - ax, by - ay
-    fx, fy = vx - ux, vy - uy
-    s1 = dx * (uy - ay) - dy * (ux - ax)
-    s2 = dx * (vy - ay) - dy * (vx - ax)
-    s3 = fx * (ay - uy) - fy * (ax - ux)
-    s4 = fx * (by - uy) - fy * (bx - ux)
-    crossing = np.any((s1 * s2 < 0) & (s3 * s4 < 0), axis=1)
-    d2 = np.minimum(
-        np.minimum(
-            _point_segment_dist2(ax, ay, ux, uy, vx, vy),
-            _point_segment_dist2(bx, by, ux, uy, vx, vy),
-        ),
-        np.minimum(
-            _point_segment_dist2(ux, uy, ax, ay, bx, by),
-            _point_segment_dist2(vx, vy, ax, ay, bx, by),
-        ),
-    ).min(axis=1)
-    return inside | crossing | (d2 <= rho * rho)

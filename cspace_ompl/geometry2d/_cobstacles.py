@@ -246,7 +246,8 @@ class SE2SliceGrid:
         -------
         hit : ndarray of bool, shape (N,)
             Exact answer for the slice; differs from the true one only for
-            positions within :attr:`band` of the C-obstacle boundary.
+            positions within :attr:`band` of the C-obstacle boundary. Reads
+            the grid only, so it is thread-safe.
         """
         q = _as_poses(poses)
         slices = slice_index_from_theta(q[:, 2], self.k)

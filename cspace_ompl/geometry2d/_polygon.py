@@ -82,7 +82,8 @@ def signed_area(vertices: ArrayLike) -> float:
     # Shift to the first vertex so the products stay small (less cancellation).
     d = v - v[0]
     x, y = d[:, 0], d[:, 1]
-    return 0.5 * float(np.dot(x[:-1], y[1:]) - np.dot(x[1:], y[:-1]))
+    # Elementwise, not np.dot: BLAS on strided views is slow and threads badly.
+    return 0.5 * float(np.sum(x[:-1] * y[1:] - x[1:] * y[:-1]))
 
 
 def rolled_to_lowest_vertex(vertices: ArrayLike) -> np.ndarray:
@@ -157,6 +158,13 @@ def polygon_from_vertices(
     GeometryError
         Wrong shape, non-finite coordinates, fewer than 3 vertices, zero
         area, or a self-intersection.
+
+    Notes
+    -----
+    A convex polygon is recognised, and thereby proven simple, in O(n): all
+    turns left and a total turning of exactly :math:`2\\pi`. Any other
+    polygon gets the O(n^2) edge-pair intersection test (vectorised; about
+    1 s at 2,000 vertices).
     """
     try:
         v = np.asarray(vertices, dtype=np.float64)

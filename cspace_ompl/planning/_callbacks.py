@@ -8,12 +8,13 @@
   informed planners fall back to rejection sampling on compound spaces.
 * :class:`CoordinateProjection` -- a projection evaluator for the KPIECE family.
 
-All of them honour a *deadline*: once it passes, every check answers "invalid"
-without calling the user's code. Planners stop on their own termination
-condition; the deadline bounds the work OMPL does between two of its checks of
-that condition (simplification steps, for instance), so a slow checker cannot
-push a plan far past its time limit. "Invalid" is the safe answer: no planner or
-simplifier accepts a state or edge on it.
+The checkers honour a *deadline* (``inf`` while a planner runs): once it
+passes, every check answers "invalid" without calling the user's code.
+:func:`~cspace_ompl.plan` sets it for simplification only, whose primitives
+accept a change only on a "valid" answer, so a slow checker cannot push the
+shortening past the time limit. It is *not* armed while a planner runs:
+AORRTC was seen to return paths through obstacles when the answers for the
+same states change mid-run (tests/test_plan.py keeps that case covered).
 
 Thread-safety: OMPL's PRM calls the checkers from a second thread; the GIL
 serialises the calls, and the counters are only incremented under it.

@@ -76,7 +76,16 @@ def _check_endpoint(spec: Spec, q, what: str, state_fn, checker) -> np.ndarray:
         qn = spec.check_config(q, what)
     except InputError as exc:
         raise PlanningError(exc.message, element=what, hint=exc.hint) from None
-    ok = state_fn(qn)
+    try:
+        ok = state_fn(qn)
+    except CspaceError:
+        raise
+    except Exception as exc:
+        raise PlanningError(
+            f"the validity checker raised {type(exc).__name__}: {exc} on the {what}",
+            element=what,
+            hint="fix the checker; it must return True or False",
+        ) from exc
     if not ok:
         explain = getattr(checker, "explain", None)
         detail = explain(qn) if callable(explain) else None
@@ -139,6 +148,26 @@ def _simplify(ps, path, deadline: float) -> None:
             changed |= bool(step(path))
         if not changed:
             return
+
+
+def _raise_callback_error(*callbacks) -> None:
+    """Re-raise the first exception a callback caught inside OMPL.
+
+    The stored exception's traceback reaches this function's caller frame, which
+    owns the OMPL objects, which own the callback: a cycle through C++ that the
+    garbage collector cannot see. Clearing the attribute first breaks it.
+    """
+    for cb in callbacks:
+        err = getattr(cb, "error", None)
+        if err is None:
+            continue
+        cb.error = None
+        if isinstance(err, (CspaceError, KeyboardInterrupt, SystemExit)):
+            raise err
+        raise PlanningError(
+            f"the validity checker raised {type(err).__name__}: {err}",
+            hint="fix the checker; it must return True or False",
+        ) from err
 
 
 def plan(
@@ -231,11 +260,11 @@ def plan(
         ospace.space.registerDefaultProjection(CoordinateProjection(ospace))
     ss = og.SimpleSetup(ospace.space)
     si = ss.getSpaceInformation()
-    state_checker = StateChecker(ospace, state_fn, deadline)
+    state_checker = StateChecker(ospace, state_fn, math.inf)
     si.setStateValidityChecker(state_checker)
     edge_validator = None
     if edge_fn is not None:
-        edge_validator = EdgeValidator(si, ospace, edge_fn, deadline)
+        edge_validator = EdgeValidator(si, ospace, edge_fn, math.inf)
         si.setMotionValidator(edge_validator)
     elif resolution is not None:
         if not (math.isfinite(resolution) and resolution > 0):
@@ -272,14 +301,7 @@ def plan(
     except RuntimeError as exc:
         raise PlanningError(f"OMPL planner {info.name} failed: {exc}") from None
     plan_time = _time.perf_counter() - t0
-    for err in (state_checker.error, edge_validator and edge_validator.error):
-        if err is not None:
-            if isinstance(err, (CspaceError, KeyboardInterrupt)):
-                raise err
-            raise PlanningError(
-                f"the validity checker raised {type(err).__name__}: {err}",
-                hint="fix the checker; it must return True or False",
-            ) from err
+    _raise_callback_error(state_checker, edge_validator)
 
     status_str = status.asString()
     exact = bool(ss.haveExactSolutionPath())
@@ -291,13 +313,14 @@ def plan(
     simplify_time = 0.0
     if exact and simplify and len(path) > 2 and _time.perf_counter() < deadline:
         t1 = _time.perf_counter()
+        state_checker.deadline = deadline
+        if edge_validator is not None:
+            edge_validator.deadline = deadline
         opath = ospace.path_from_configs(si, path)
         _simplify(og.PathSimplifier(si), opath, deadline)
         path = ospace.configs_from_path(opath)
         simplify_time = _time.perf_counter() - t1
-        for err in (state_checker.error, edge_validator and edge_validator.error):
-            if isinstance(err, KeyboardInterrupt):
-                raise err
+        _raise_callback_error(state_checker, edge_validator)
 
     motion_checks = (
         edge_validator.count if edge_validator is not None

@@ -28,6 +28,8 @@ wrapped space, and the naive coordinates for the twin.
 
 from __future__ import annotations
 
+from itertools import repeat
+
 import numpy as np
 
 from .._ompl import ob, og
@@ -120,6 +122,11 @@ class OmplSpace:
         self.space.setup()
         self.n_reals = spec.n_coords if metric == "wrapped" else spec.n_naive
         self._get = self.space.getValueAddressAtIndex
+        # Hot-path conversion for the naive twin without SE(3): the reals are
+        # the configuration except that angles live in [0, 2π).
+        self._naive_angles = None
+        if metric == "naive" and not any(isinstance(c, SE3) for c in spec.components):
+            self._naive_angles = np.nonzero(spec.wrapped_mask)[0]
 
     # -- conversions -------------------------------------------------------------
     def reals_from_config(self, q) -> np.ndarray:
@@ -143,12 +150,28 @@ class OmplSpace:
 
     def reals_from_state(self, state: ob.State) -> np.ndarray:
         """The raw reals of an OMPL state, shape (n_reals,)."""
-        get = self._get
-        return np.fromiter((get(state, i) for i in range(self.n_reals)), float, self.n_reals)
+        n = self.n_reals
+        return np.fromiter(map(self._get, repeat(state, n), range(n)), float, n)
 
     def config_from_state(self, state: ob.State) -> np.ndarray:
-        """Configuration of an OMPL state, shape (d,), angles in ``[-π, π)``."""
-        return self.config_from_reals(self.reals_from_state(state))
+        """Configuration of an OMPL state, shape (d,). This is the hot path of
+        every validity callback, so it does the least work that is correct:
+
+        * wrapped space: the reals as OMPL holds them (SO2 values in ``[-π, π]``,
+          unit quaternions of either sign: the same points of the manifold);
+        * naive twin: angles mapped from ``[0, 2π)`` back to ``[-π, π)``.
+
+        :meth:`configs_from_path` returns fully normalised configurations.
+        """
+        r = self.reals_from_state(state)
+        if self.metric == "wrapped":
+            return r
+        idx = self._naive_angles
+        if idx is not None:
+            v = r[idx]
+            r[idx] = v - TWO_PI * (v >= np.pi)
+            return r
+        return self.config_from_reals(r)
 
     def configs_from_path(self, path: og.PathGeometric) -> np.ndarray:
         """All states of an OMPL geometric path, shape (N, d)."""
