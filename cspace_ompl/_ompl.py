@@ -12,8 +12,8 @@ import atexit
 import os
 import sys
 
-from ompl import base as ob  # noqa: F401  (re-exported)
-from ompl import geometric as og  # noqa: F401
+from ompl import base as ob
+from ompl import geometric as og
 from ompl import util as ou
 
 __all__ = ["ob", "og", "ou", "seed_ompl", "set_ompl_log"]

@@ -30,8 +30,9 @@ print("DONE")
 
 
 def test_no_ompl_log_and_no_leak_lines():
-    proc = subprocess.run([sys.executable, "-c", PLAN_ALL], capture_output=True, text=True,
-                          timeout=300)
+    proc = subprocess.run(
+        [sys.executable, "-c", PLAN_ALL], capture_output=True, text=True, timeout=300
+    )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == "DONE\n"  # OMPL writes its log to stdout by default: nothing leaked in
     assert "leaked" not in proc.stderr
@@ -54,8 +55,12 @@ def test_ompl_log_can_be_turned_on_to_stderr():
 
 
 def test_torus_seam_example_prints_both_lengths():
-    proc = subprocess.run([sys.executable, str(ROOT / "examples" / "torus_seam.py")],
-                          capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "torus_seam.py")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     lines = {ln.split(":")[0].strip(): ln for ln in proc.stdout.splitlines() if "length=" in ln}
     wrapped = float(lines["wrapped"].split("length=")[1].split()[0])

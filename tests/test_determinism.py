@@ -21,8 +21,16 @@ def obstacle(q):
 
 def run(planner: str, seed: int) -> np.ndarray:
     params = {"num_samples": 200} if planner in ("FMT", "BFMT") else None
-    res = co.plan(co.torus(2), [1.0, 0.0], [3.0, 0.3], obstacle, planner=planner, seed=seed,
-                  time=5.0, params=params)
+    res = co.plan(
+        co.torus(2),
+        [1.0, 0.0],
+        [3.0, 0.3],
+        obstacle,
+        planner=planner,
+        seed=seed,
+        time=5.0,
+        params=params,
+    )
     assert res.solved
     return res.path
 
@@ -54,13 +62,15 @@ print(json.dumps(res.to_dict(timing=False), sort_keys=True))
 @pytest.mark.parametrize("planner", ["RRTConnect", "RRT", "KPIECE1"])
 def test_separate_processes_give_byte_identical_json(planner):
     outs = [
-        subprocess.run([sys.executable, "-c", SCRIPT, planner], capture_output=True, text=True,
-                       check=True).stdout
+        subprocess.run(
+            [sys.executable, "-c", SCRIPT, planner], capture_output=True, text=True, check=True
+        ).stdout
         for _ in range(2)
     ]
     assert outs[0] == outs[1]
     d = json.loads(outs[0])
     assert d["solved"] and "plan_time_s" not in d
-    in_process = co.plan(co.torus(2), [1.0, 0.0], [3.0, 0.3], obstacle, planner=planner,
-                         seed=11, time=5.0)
+    in_process = co.plan(
+        co.torus(2), [1.0, 0.0], [3.0, 0.3], obstacle, planner=planner, seed=11, time=5.0
+    )
     assert json.dumps(in_process.to_dict(timing=False), sort_keys=True) + "\n" == outs[0]

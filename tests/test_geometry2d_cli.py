@@ -200,16 +200,16 @@ def test_unwritable_outputs_are_refused_before_computing(tmp_path, polys):
         run(["slices", polys["square"], polys["l"], "--npy", str(missing)])
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root can write to read-only directories")
-def test_read_only_directory_is_refused(tmp_path):
-    ro = tmp_path / "ro"
-    ro.mkdir()
-    ro.chmod(0o500)
-    try:
-        with pytest.raises(GeometryError, match="not writable"):
-            run(["cobs", "--png", str(ro / "x.png")])
-    finally:
-        ro.chmod(0o700)
+def test_paths_nobody_can_write_are_refused(tmp_path):
+    """Root-proof unwritable outputs: a parent that is a file, and /proc."""
+    afile = tmp_path / "plain.txt"
+    afile.write_text("x")
+    with pytest.raises(GeometryError, match="does not exist") as err:
+        run(["cobs", "--resolution", "8", "--png", str(afile / "x.png")])
+    assert err.value.file == str(afile / "x.png")
+    with pytest.raises(GeometryError) as err:
+        run(["cobs", "--resolution", "8", "--npy", "/proc/cspace_ompl_test.npy"])
+    assert err.value.file == "/proc/cspace_ompl_test.npy"
 
 
 def test_bad_png_suffix_is_a_geometry_error(tmp_path):

@@ -34,7 +34,9 @@ def grow_roadmap(metric: str, seconds: float = 0.15):
     prm.growRoadmap(seconds)
     pd = ob.PlannerData(si)
     prm.getPlannerData(pd)
-    verts = np.array([osp.config_from_state(pd.getVertex(i).getState()) for i in range(pd.numVertices())])
+    verts = np.array(
+        [osp.config_from_state(pd.getVertex(i).getState()) for i in range(pd.numVertices())]
+    )
     edges = [pd.getEdges(i) for i in range(pd.numVertices())]
     return spec, verts, edges
 
@@ -65,7 +67,7 @@ def wrapped_roadmap():
 
 
 def test_every_edge_is_a_wrapped_k_nearest_edge(wrapped_roadmap):
-    spec, verts, edges = wrapped_roadmap
+    _, verts, edges = wrapped_roadmap
     assert len(verts) > 300
     bad, checked = mismatches(verts, edges)
     assert checked > 2000

@@ -44,8 +44,15 @@ def test_every_registered_planner_solves_on_the_torus(planner):
     # FMT and BFMT do all their sampling up front: fewer samples fit the budget.
     fmt = planner in ("FMT", "BFMT")
     res = co.plan(
-        spec, [1.0, 0.0], [3.0, 0.0], block, planner=planner, seed=2, time=2.0 if fmt else 0.5,
-        resolution=0.002, params={"num_samples": 300} if fmt else None,
+        spec,
+        [1.0, 0.0],
+        [3.0, 0.0],
+        block,
+        planner=planner,
+        seed=2,
+        time=2.0 if fmt else 0.5,
+        resolution=0.002,
+        params={"num_samples": 300} if fmt else None,
     )
     assert res.solved, res.status
     assert not res.approximate
@@ -63,8 +70,9 @@ def test_aorrtc_paths_stay_valid(seed):
     """AORRTC returned paths through the box when validity answers changed mid-run
     (an early design that answered "invalid" after the deadline); keep it covered."""
     spec = co.torus(2)
-    res = co.plan(spec, [1.0, 0.0], [3.0, 0.0], block, planner="AORRTC", seed=seed, time=0.2,
-                  resolution=0.002)
+    res = co.plan(
+        spec, [1.0, 0.0], [3.0, 0.0], block, planner="AORRTC", seed=seed, time=0.2, resolution=0.002
+    )
     assert res.solved
     assert all(shrunk_block(q) for q in spec.densify(res.path, 0.0005))
 
@@ -133,9 +141,13 @@ def test_naive_paths_follow_their_own_interpolation():
 
 def test_planner_params_pass_through_and_errors():
     spec = co.torus(2)
-    res = co.plan(spec, START, [2.0, 2.0], planner="RRT", params={"range": 0.05, "goal_bias": 0.2}, seed=1)
+    res = co.plan(
+        spec, START, [2.0, 2.0], planner="RRT", params={"range": 0.05, "goal_bias": 0.2}, seed=1
+    )
     assert res.solved
-    raw = co.plan(spec, START, [2.0, 2.0], planner="RRT", params={"range": 0.05}, seed=1, simplify=False)
+    raw = co.plan(
+        spec, START, [2.0, 2.0], planner="RRT", params={"range": 0.05}, seed=1, simplify=False
+    )
     steps = spec.distance(raw.path[:-1], raw.path[1:])
     assert np.max(steps) <= 0.05 + 1e-9  # the range reached OMPL
     with pytest.raises(co.PlanningError, match="goal_bias"):
@@ -146,9 +158,9 @@ def test_planner_params_pass_through_and_errors():
 
 def test_bad_queries_raise_clear_errors():
     spec = co.torus(2) * co.interval("slide", 0.0, 1.0)
-    with pytest.raises(co.PlanningError, match="start.*NaN|start.*nan"):
+    with pytest.raises(co.PlanningError, match=r"start.*(NaN|nan)"):
         co.plan(spec, [np.nan, 0, 0.5], [0, 0, 0.5])
-    with pytest.raises(co.PlanningError, match="goal.*'slide' = 2 is outside"):
+    with pytest.raises(co.PlanningError, match=r"goal.*'slide' = 2 is outside"):
         co.plan(spec, [0, 0, 0.5], [0, 0, 2.0])
     with pytest.raises(co.PlanningError, match="start configuration is invalid"):
         co.plan(spec, [0, 0, 0.5], [1, 0, 0.5], lambda q: q[0] > 0.5)

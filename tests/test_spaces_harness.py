@@ -157,7 +157,9 @@ def test_documented_conventions_exactly():
 
     spec3 = co.Spec([co.Circle("a"), co.Interval("b", -1, 1)], weights=[2.0, 3.0])
     osp3 = OmplSpace(spec3)
-    d3 = osp3.space.distance(osp3.state_from_config([3.0, 0.0]), osp3.state_from_config([-3.0, 0.5]))
+    d3 = osp3.space.distance(
+        osp3.state_from_config([3.0, 0.0]), osp3.state_from_config([-3.0, 0.5])
+    )
     assert d3 == pytest.approx(2.0 * (2 * np.pi - 6.0) + 3.0 * 0.5, abs=1e-12)
 
 
@@ -194,7 +196,15 @@ def test_labelled_columns_and_notation():
     spec = SPECS["SE3xT2xI4"]
     assert spec.notation == "SE(3) × T² × I⁴"
     assert spec.ascii_notation == "SE(3) x T^2 x I^4"
-    assert spec.columns[:7] == ("base.x", "base.y", "base.z", "base.qx", "base.qy", "base.qz", "base.qw")
+    assert spec.columns[:7] == (
+        "base.x",
+        "base.y",
+        "base.z",
+        "base.qx",
+        "base.qy",
+        "base.qz",
+        "base.qw",
+    )
     assert spec.columns[7:9] == ("q0", "q1")
     assert spec.dim == 12 and spec.n_coords == 13
     assert SPECS["SE2xS1xI3"].notation == "SE(2) × S¹ × I³"

@@ -84,7 +84,9 @@ def test_normalize_denormal_and_zero():
 def test_matrix_round_trip(seed):
     q = random_quaternions(np.random.default_rng(seed), 8)
     m = matrix_from_quaternion(q)
-    np.testing.assert_allclose(m @ np.swapaxes(m, 1, 2), np.broadcast_to(np.eye(3), m.shape), atol=1e-12)
+    np.testing.assert_allclose(
+        m @ np.swapaxes(m, 1, 2), np.broadcast_to(np.eye(3), m.shape), atol=1e-12
+    )
     assert_quaternion_equal(quaternion_from_matrix(m), q, atol=1e-12)
 
 
@@ -134,7 +136,9 @@ def test_euler_lerp_is_not_constant_speed_but_slerp_is():
     q2 = quaternion_from_euler([2.5, -1.2, 1.5])
     ts = np.linspace(0, 1, 21)
     euler_steps = rotation_angle(euler_lerp(q1, q2, ts[:-1]), euler_lerp(q1, q2, ts[1:]))
-    slerp_steps = rotation_angle(quaternion_slerp(q1, q2, ts[:-1]), quaternion_slerp(q1, q2, ts[1:]))
+    slerp_steps = rotation_angle(
+        quaternion_slerp(q1, q2, ts[:-1]), quaternion_slerp(q1, q2, ts[1:])
+    )
     assert np.ptp(slerp_steps) < 1e-9
     assert np.ptp(euler_steps) > 0.05  # speed varies by more than 0.05 rad per step
     assert euler_steps.sum() > slerp_steps.sum() * 1.05  # and the route is longer

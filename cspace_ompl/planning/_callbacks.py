@@ -59,7 +59,7 @@ class StateChecker:
         self.count += 1
         try:
             return bool(self.is_valid(self.ospace.config_from_state(state)))
-        except BaseException as exc:  # noqa: BLE001 - must not unwind through C++
+        except BaseException as exc:
             # An exception must not unwind through OMPL's C++ frames. Record it,
             # stop the planner, answer "invalid" from now on; plan() re-raises it.
             _record(self, exc)
@@ -97,7 +97,7 @@ class EdgeValidator(ob.MotionValidator):
         self.error: BaseException | None = None
         self.on_error: Callable[[], None] | None = None
 
-    def checkMotion(self, s1, s2) -> bool:  # noqa: N802 - OMPL's name
+    def checkMotion(self, s1, s2) -> bool:
         if self.error is not None or time.perf_counter() > self.deadline:
             return False
         self.count += 1
@@ -105,7 +105,7 @@ class EdgeValidator(ob.MotionValidator):
             q1 = self.ospace.config_from_state(s1)
             q2 = self.ospace.config_from_state(s2)
             return bool(self.check_motion(q1, q2))
-        except BaseException as exc:  # noqa: BLE001 - must not unwind through C++
+        except BaseException as exc:
             _record(self, exc)
             return False
 
@@ -124,13 +124,13 @@ class PathLengthObjective(ob.OptimizationObjective):
         super().__init__(si)
         self._distance = si.distance
 
-    def stateCost(self, s):  # noqa: N802
+    def stateCost(self, s):
         return ob.Cost(0.0)
 
-    def motionCost(self, s1, s2):  # noqa: N802
+    def motionCost(self, s1, s2):
         return ob.Cost(self._distance(s1, s2))
 
-    def motionCostHeuristic(self, s1, s2):  # noqa: N802
+    def motionCostHeuristic(self, s1, s2):
         return ob.Cost(self._distance(s1, s2))
 
 
@@ -154,10 +154,10 @@ class CoordinateProjection(ob.ProjectionEvaluator):
         for i, (_, ext) in enumerate(chosen):
             self.setCellSizes(i, max(ext, 1e-6) / 20.0)
 
-    def getDimension(self) -> int:  # noqa: N802
+    def getDimension(self) -> int:
         return self._dim
 
-    def defaultCellSizes(self) -> None:  # noqa: N802 - sizes set in __init__
+    def defaultCellSizes(self) -> None:
         pass
 
     def project(self, state, projection) -> None:

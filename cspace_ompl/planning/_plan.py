@@ -106,7 +106,8 @@ def _apply_params(planner, name: str, params: Mapping[str, Any]) -> None:
             valid = sorted(
                 "_".join(_split_camel(m[3:]))
                 for m in dir(planner)
-                if m.startswith("set") and m not in ("setName", "setProblemDefinition", "setup")
+                if m.startswith("set")
+                and m not in ("setName", "setProblemDefinition", "setup")
                 and m != "set"
             )
             raise PlanningError(
@@ -115,7 +116,9 @@ def _apply_params(planner, name: str, params: Mapping[str, Any]) -> None:
         try:
             fn(value)
         except (TypeError, ValueError) as exc:
-            raise PlanningError(f"planner {name}: bad value {value!r} for {key!r} ({exc})") from None
+            raise PlanningError(
+                f"planner {name}: bad value {value!r} for {key!r} ({exc})"
+            ) from None
 
 
 def _split_camel(s: str) -> list[str]:
@@ -323,7 +326,8 @@ def plan(
         _raise_callback_error(state_checker, edge_validator)
 
     motion_checks = (
-        edge_validator.count if edge_validator is not None
+        edge_validator.count
+        if edge_validator is not None
         else si.getMotionValidator().getCheckedMotionCount()
     )
     length = spec.length(path, metric) if len(path) else math.inf

@@ -60,7 +60,9 @@ PLANNERS: dict[str, PlannerInfo] = {
     "PRM": PlannerInfo("PRM", _og("PRM"), multithreaded=True),
     "PRMstar": PlannerInfo("PRMstar", _og("PRMstar"), anytime=True, multithreaded=True),
     "RRTstar": PlannerInfo("RRTstar", _og("RRTstar"), anytime=True),
-    "InformedRRTstar": PlannerInfo("InformedRRTstar", _og("InformedRRTstar"), anytime=True, informed=True),
+    "InformedRRTstar": PlannerInfo(
+        "InformedRRTstar", _og("InformedRRTstar"), anytime=True, informed=True
+    ),
     "SORRTstar": PlannerInfo("SORRTstar", _og("SORRTstar"), anytime=True, informed=True),
     "BITstar": PlannerInfo("BITstar", _og("BITstar"), anytime=True, informed=True),
     "AORRTC": PlannerInfo("AORRTC", _og("AORRTC"), anytime=True, informed=True),

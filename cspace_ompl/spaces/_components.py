@@ -280,8 +280,7 @@ class Box(Component):
         for i, v in enumerate(q):
             if v < self.lower[i] or v > self.upper[i]:
                 return (
-                    f"'{self.columns[i]}' = {v:g} is outside "
-                    f"[{self.lower[i]:g}, {self.upper[i]:g}]"
+                    f"'{self.columns[i]}' = {v:g} is outside [{self.lower[i]:g}, {self.upper[i]:g}]"
                 )
         return None
 
@@ -468,9 +467,7 @@ class SE3(Component):
         ext = float(np.linalg.norm(np.subtract(self.upper, self.lower)))
         if metric == "wrapped":
             return ext + self.rot_weight * np.pi
-        return ext + self.rot_weight * float(
-            np.linalg.norm(np.subtract(_RPY_UPPER, _RPY_LOWER))
-        )
+        return ext + self.rot_weight * float(np.linalg.norm(np.subtract(_RPY_UPPER, _RPY_LOWER)))
 
     def naive_from_config(self, q):
         return np.concatenate([q[:, :3], self._rpy(q)], axis=1)

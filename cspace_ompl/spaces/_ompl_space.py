@@ -34,7 +34,7 @@ import numpy as np
 
 from .._ompl import ob, og
 from ..topology._common import TWO_PI
-from ._components import SE2, SE3, Box, Circle, Component, Interval, _RPY_LOWER, _RPY_UPPER
+from ._components import _RPY_LOWER, _RPY_UPPER, SE2, SE3, Box, Circle, Component, Interval
 from ._spec import Spec, _check_metric
 
 __all__ = ["OmplSpace"]
@@ -130,7 +130,7 @@ class OmplSpace:
 
     # -- conversions -------------------------------------------------------------
     def reals_from_config(self, q) -> np.ndarray:
-        """The state's reals for configuration(s) ``q``: (d,) → (n_reals,), (N, d) → (N, n_reals)."""
+        """The reals of configuration(s) ``q``: (d,) → (n_reals,), (N, d) → (N, n_reals)."""
         if self.metric == "wrapped":
             return self.spec.wrap(q)
         return self.spec.naive_from_config(q)

@@ -87,7 +87,9 @@ class Spec:
         cols = [col for c in comps for col in c.columns]
         dup = sorted({c for c in cols if cols.count(c) > 1})
         if dup:
-            raise InputError(f"duplicate coordinate names {dup}", hint="give components unique names")
+            raise InputError(
+                f"duplicate coordinate names {dup}", hint="give components unique names"
+            )
         self.components: tuple[Component, ...] = comps
         self.weights: tuple[float, ...] = w
         self.columns: tuple[str, ...] = tuple(cols)
@@ -191,7 +193,9 @@ class Spec:
                 )
             msg = comp.bounds_violation(arr[0, sl])
             if msg:
-                raise InputError(f"{what} is out of bounds: {msg}", hint="move it inside the bounds")
+                raise InputError(
+                    f"{what} is out of bounds: {msg}", hint="move it inside the bounds"
+                )
         return self.wrap(arr[0])
 
     # -- reference maths -----------------------------------------------------------
@@ -231,7 +235,10 @@ class Spec:
         B = np.broadcast_to(B, (n, self.n_coords))
         T = np.broadcast_to(T, (n,))
         out = np.concatenate(
-            [c.interpolate(A[:, sl], B[:, sl], T, metric) for c, sl in zip(self.components, self.slices)],
+            [
+                c.interpolate(A[:, sl], B[:, sl], T, metric)
+                for c, sl in zip(self.components, self.slices)
+            ],
             axis=1,
         )
         return out[0] if (sa and sb and np.ndim(t) == 0) else out
@@ -268,7 +275,8 @@ class Spec:
         arr = np.atleast_2d(np.asarray(qn, dtype=float))
         single = np.ndim(qn) == 1
         out = np.concatenate(
-            [c.config_from_naive(arr[:, sl]) for c, sl in zip(self.components, self.naive_slices)], 1
+            [c.config_from_naive(arr[:, sl]) for c, sl in zip(self.components, self.naive_slices)],
+            1,
         )
         return out[0] if single else out
 

@@ -24,9 +24,7 @@ def as_float_array(x, name: str = "value") -> np.ndarray:
             f"cannot read {name} as numbers ({exc})", hint="pass a real number or array"
         ) from None
     if not np.all(np.isfinite(arr)):
-        raise InputError(
-            f"{name} contains NaN or infinity", hint="pass finite real numbers only"
-        )
+        raise InputError(f"{name} contains NaN or infinity", hint="pass finite real numbers only")
     return arr
 
 

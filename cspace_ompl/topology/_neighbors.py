@@ -106,7 +106,9 @@ class TorusKDTree:
         """The k nearest stored angles to ``q`` (shape (n,) or (Q, n))."""
         q = as_float_array(q, "query")
         k = _check_k(k, self._tree.n)
-        d, i = self._tree.query(self._embed(q), k=[*range(1, k + 1)], p=1 if self.norm == "l1" else 2)
+        d, i = self._tree.query(
+            self._embed(q), k=[*range(1, k + 1)], p=1 if self.norm == "l1" else 2
+        )
         return d, i
 
 

@@ -141,4 +141,3 @@ def random_se2(rng: np.random.Generator, x_bounds, y_bounds, n: int | None = Non
     y = rng.uniform(y_bounds[0], y_bounds[1], size=size)
     th = rng.uniform(-np.pi, np.pi, size=size)
     return np.stack([x, y, th], axis=-1)
-

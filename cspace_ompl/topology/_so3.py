@@ -173,8 +173,12 @@ def random_quaternions(rng: np.random.Generator, n: int | None = None) -> np.nda
     u1, u2, u3 = rng.random(size), rng.random(size), rng.random(size)
     a, b = np.sqrt(1.0 - u1), np.sqrt(u1)
     q = np.stack(
-        [a * np.sin(2 * np.pi * u2), a * np.cos(2 * np.pi * u2), b * np.sin(2 * np.pi * u3),
-         b * np.cos(2 * np.pi * u3)],
+        [
+            a * np.sin(2 * np.pi * u2),
+            a * np.cos(2 * np.pi * u2),
+            b * np.sin(2 * np.pi * u3),
+            b * np.cos(2 * np.pi * u3),
+        ],
         axis=-1,
     )
     return quaternion_canonical(q)
@@ -212,26 +216,42 @@ def quaternion_from_matrix(m) -> np.ndarray:
     # Case w largest.
     s = np.sqrt(np.maximum(1.0 + tr, 1e-300)) * 2
     qw = np.stack(
-        [(m[..., 2, 1] - m[..., 1, 2]) / s, (m[..., 0, 2] - m[..., 2, 0]) / s,
-         (m[..., 1, 0] - m[..., 0, 1]) / s, 0.25 * s],
+        [
+            (m[..., 2, 1] - m[..., 1, 2]) / s,
+            (m[..., 0, 2] - m[..., 2, 0]) / s,
+            (m[..., 1, 0] - m[..., 0, 1]) / s,
+            0.25 * s,
+        ],
         axis=-1,
     )
     s0 = np.sqrt(np.maximum(1.0 + m[..., 0, 0] - m[..., 1, 1] - m[..., 2, 2], 1e-300)) * 2
     qx = np.stack(
-        [0.25 * s0, (m[..., 0, 1] + m[..., 1, 0]) / s0, (m[..., 0, 2] + m[..., 2, 0]) / s0,
-         (m[..., 2, 1] - m[..., 1, 2]) / s0],
+        [
+            0.25 * s0,
+            (m[..., 0, 1] + m[..., 1, 0]) / s0,
+            (m[..., 0, 2] + m[..., 2, 0]) / s0,
+            (m[..., 2, 1] - m[..., 1, 2]) / s0,
+        ],
         axis=-1,
     )
     s1 = np.sqrt(np.maximum(1.0 + m[..., 1, 1] - m[..., 0, 0] - m[..., 2, 2], 1e-300)) * 2
     qy = np.stack(
-        [(m[..., 0, 1] + m[..., 1, 0]) / s1, 0.25 * s1, (m[..., 1, 2] + m[..., 2, 1]) / s1,
-         (m[..., 0, 2] - m[..., 2, 0]) / s1],
+        [
+            (m[..., 0, 1] + m[..., 1, 0]) / s1,
+            0.25 * s1,
+            (m[..., 1, 2] + m[..., 2, 1]) / s1,
+            (m[..., 0, 2] - m[..., 2, 0]) / s1,
+        ],
         axis=-1,
     )
     s2 = np.sqrt(np.maximum(1.0 + m[..., 2, 2] - m[..., 0, 0] - m[..., 1, 1], 1e-300)) * 2
     qz = np.stack(
-        [(m[..., 0, 2] + m[..., 2, 0]) / s2, (m[..., 1, 2] + m[..., 2, 1]) / s2, 0.25 * s2,
-         (m[..., 1, 0] - m[..., 0, 1]) / s2],
+        [
+            (m[..., 0, 2] + m[..., 2, 0]) / s2,
+            (m[..., 1, 2] + m[..., 2, 1]) / s2,
+            0.25 * s2,
+            (m[..., 1, 0] - m[..., 0, 1]) / s2,
+        ],
         axis=-1,
     )
     q = np.where((k == 3)[..., None], qw, q)
