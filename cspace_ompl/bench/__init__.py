@@ -1,0 +1,1 @@
+"""Benchmarks and comparisons: the naive baseline, wrapped-vs-naive sweeps, OMPL logs."""

@@ -1,0 +1,126 @@
+"""The ``cspace-ompl`` command.
+
+Every subcommand lives in a function ``run_<name>(args) -> int``. Errors the
+library raises on purpose (:class:`~cspace_ompl.errors.CspaceError`) become a
+one-line message on stderr and exit status 2; the traceback is shown only
+with ``--debug``. Ctrl-C exits with status 130. Heavy modules (OMPL, FCL,
+yourdfpy, matplotlib) are imported inside the commands that need them, so
+``cspace-ompl info`` starts fast.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+from .errors import CspaceError
+
+__all__ = ["build_parser", "main"]
+
+
+def _add_robot_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--base", choices=("se2", "se3"), help="add a virtual planar/floating base")
+    p.add_argument(
+        "--package-root",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="folder in which package://NAME/... is looked up; repeatable",
+    )
+    p.add_argument(
+        "--allow-absolute", action="store_true", help="accept absolute mesh paths in the URDF"
+    )
+
+
+def run_info(args: argparse.Namespace) -> int:
+    from .robot import load_robot
+
+    model = load_robot(
+        args.urdf,
+        package_roots=args.package_root,
+        base=args.base,
+        allow_absolute=args.allow_absolute,
+    )
+    info = model.info()
+    if args.json:
+        print(json.dumps(info, ensure_ascii=False))
+        return 0
+    rows = model.joint_table()
+
+    def fmt(v):
+        if v is None:
+            return "-"
+        if isinstance(v, list):
+            return "[" + ", ".join(f"{x:g}" for x in v) + "]"
+        return f"{v:.4g}"
+
+    table = [("joint", "type", "subspace", "lower", "upper", "wraps")]
+    for r in rows:
+        table.append(
+            (r.name, r.type, r.subspace, fmt(r.lower), fmt(r.upper), "yes" if r.wraps else "no")
+        )
+    widths = [max(len(row[i]) for row in table) for i in range(6)]
+    print(f"{model.file}: robot '{model.name}'")
+    print(f"DoF {model.dof}, topology {model.topology}, C-space dimension {model.cspace_dim}")
+    for row in table:
+        print("  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip())
+    if model.unbounded:
+        print(
+            f"note: {', '.join(model.unbounded)} need translation bounds to plan "
+            "(a scene workspace or bounds=...)"
+        )
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="cspace-ompl",
+        description="Configuration spaces with the right topology, planned with OMPL.",
+    )
+    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    p = sub.add_parser("info", help="joint table, DoF and topology of a URDF")
+    p.add_argument("urdf", help="the URDF file")
+    _add_robot_args(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run_info)
+
+    from .geometry2d.commands import add_geometry_commands
+
+    add_geometry_commands(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point: parse ``argv`` and run the command; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except KeyboardInterrupt:
+        print("cspace-ompl: interrupted", file=sys.stderr)
+        return 130
+    except CspaceError as exc:
+        if args.debug:
+            raise
+        print(f"cspace-ompl: error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # e.g. piped into head
+        return 0
+    except Exception as exc:  # a bug: say so plainly, one line unless --debug
+        if args.debug:
+            raise
+        print(
+            f"cspace-ompl: internal error: {type(exc).__name__}: {exc} "
+            "(run with --debug for the traceback and report it)",
+            file=sys.stderr,
+        )
+        return 3
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,17 @@
+"""Collision checking with FCL: shapes, the static world, and the robot checker."""
+
+from ._checker import DEFAULT_RESOLUTION, RobotChecker, bisection_order
+from ._shapes import Shape, load_mesh, shape_from_geometry, shape_from_primitive
+from ._world import Obstacle, World
+
+__all__ = [
+    "DEFAULT_RESOLUTION",
+    "Obstacle",
+    "RobotChecker",
+    "Shape",
+    "World",
+    "bisection_order",
+    "load_mesh",
+    "shape_from_geometry",
+    "shape_from_primitive",
+]

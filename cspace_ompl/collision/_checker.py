@@ -1,0 +1,587 @@
+"""The FCL collision oracle for a robot in a world, as OMPL-ready checks.
+
+:class:`RobotChecker` answers, for configurations of a planning group:
+
+* :meth:`~RobotChecker.is_valid` / :meth:`~RobotChecker.is_valid_batch` -- in
+  bounds, no robot geometry touching an obstacle, no self-collision between
+  the checked link pairs;
+* :meth:`~RobotChecker.check_motion` -- a whole edge, in one call;
+* :meth:`~RobotChecker.clearance` -- distance to the obstacles (negative:
+  penetration depth, where FCL can tell);
+* :meth:`~RobotChecker.explain` -- which link hits what.
+
+**Exactness.** Verdicts are FCL's. A conservative bounding-sphere prefilter
+skips only (geometry, obstacle) and (geometry, geometry) pairs that provably
+cannot touch: the geometry lies inside its bounding sphere and the obstacle
+inside its axis-aligned box, so a sphere that misses the box misses the
+obstacle. Every remaining pair goes to FCL's narrow phase.
+
+**Edge resolution.** An edge is checked at states spaced so that no point of
+the robot moves more than ``resolution`` metres (default 1 cm) between them,
+bounded per segment by ``Σ r_i |Δq_i|``, where ``r_i`` bounds the distance
+from joint i's axis to any point of the links it moves (``|Δq_i|`` itself for
+prismatic joints and base translations). States are visited in bisection
+order, which finds a collision soonest, and the check stops at the first one.
+OMPL's default -- 1% of the space's extent -- is a C-space fraction blind to
+link lengths; on a 7-DoF arm it lets paths clip obstacles.
+
+**Threads.** Not thread-safe: the FCL objects hold the last transforms. Use one
+checker per thread. (OMPL's PRM calls back from a second thread, but the GIL
+serialises those calls.)
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from ..errors import InputError, ModelError
+from ..robot._group import JointGroup
+from ..robot._kinematics import Kinematics
+from ..robot._model import RobotModel
+from ..spaces._components import SE2, SE3, Circle, Interval
+from ._shapes import Shape, fcl_transform, shape_from_geometry
+from ._world import World
+
+__all__ = ["DEFAULT_RESOLUTION", "RobotChecker", "bisection_order"]
+
+#: Largest robot-point displacement between checked states, in metres.
+DEFAULT_RESOLUTION = 0.01
+
+#: Above this many obstacles the numpy prefilter is replaced by FCL's broad phase.
+_DENSE_PREFILTER_MAX = 256
+
+
+def bisection_order(n: int) -> np.ndarray:
+    """Indices 1..n in the order an edge is checked: the end, then halves.
+
+    ``bisection_order(8)`` is ``[8, 4, 2, 6, 1, 3, 5, 7]``: every new state is
+    as far as possible from those already checked.
+    """
+    if n < 1:
+        return np.zeros(0, dtype=int)
+    order = [n]
+    seen = {0, n}
+    intervals = [(0, n)]
+    while intervals:
+        nxt = []
+        for a, b in intervals:
+            if b - a < 2:
+                continue
+            m = (a + b) // 2
+            if m not in seen:
+                seen.add(m)
+                order.append(m)
+            nxt.extend([(a, m), (m, b)])
+        intervals = nxt
+    return np.array(order, dtype=int)
+
+
+def _acm_pairs(acm) -> set[frozenset]:
+    """Allowed pairs from a MoveIt ACM ``{entry_names, entry_values}`` or a pair list."""
+    if acm is None:
+        return set()
+    if isinstance(acm, Mapping):
+        names = list(acm.get("entry_names", []))
+        values = acm.get("entry_values", [])
+        if len(values) != len(names):
+            raise ModelError(
+                f"allowed collision matrix has {len(names)} names but {len(values)} rows",
+                element="allowed_collision_matrix",
+                hint="give one row of entry_values per entry name",
+            )
+        out = set()
+        for i, row in enumerate(values):
+            row = row.get("enabled", row) if isinstance(row, Mapping) else row
+            if len(row) != len(names):
+                raise ModelError(
+                    f"row {i} of the allowed collision matrix has {len(row)} "
+                    f"values, expected {len(names)}",
+                    element="allowed_collision_matrix",
+                )
+            for j, allowed in enumerate(row):
+                if bool(allowed) and i != j:
+                    out.add(frozenset((names[i], names[j])))
+        return out
+    return {frozenset(p) for p in acm}
+
+
+class RobotChecker:
+    """Validity and motion checks of a robot among obstacles, backed by FCL.
+
+    Parameters
+    ----------
+    model : RobotModel
+    world : World, optional
+        The obstacles (default: none).
+    joints : sequence of str, optional
+        The planning group (default: every independent joint).
+    fixed : mapping, optional
+        Values of the joints outside the group.
+    padding : float
+        Safety margin (m) added to the robot's geometry.
+    self_collision : bool
+        Check self-collision (default True).
+    srdf : Srdf or path, optional
+        Its ``<disable_collisions>`` pairs are never checked.
+    acm : mapping or iterable of pairs, optional
+        Allowed collisions: a MoveIt matrix ``{entry_names, entry_values}`` or
+        ``[(name, name), ...]``. Link–link entries skip self-collision pairs;
+        link–obstacle entries skip that obstacle for that link.
+    resolution : float
+        Largest robot-point displacement (m) between checked states of an edge.
+
+    Attributes
+    ----------
+    spec : Spec
+        The planning group's configuration space (pass the checker to ``plan``).
+    self_pairs : list of (str, str)
+        The link pairs checked for self-collision.
+    state_checks, motion_checks : int
+        Counters of :meth:`is_valid` states and :meth:`check_motion` calls.
+    """
+
+    def __init__(
+        self,
+        model: RobotModel,
+        world: World | None = None,
+        *,
+        joints: Sequence[str] | None = None,
+        fixed: Mapping | None = None,
+        padding: float = 0.0,
+        self_collision: bool = True,
+        srdf=None,
+        acm=None,
+        resolution: float = DEFAULT_RESOLUTION,
+    ) -> None:
+        import fcl
+
+        if not (math.isfinite(padding) and padding >= 0):
+            raise ModelError(f"padding {padding} must be >= 0", hint="give a margin in metres")
+        if not (math.isfinite(resolution) and resolution > 0):
+            raise ModelError(f"resolution {resolution} must be > 0", hint="e.g. 0.01 (1 cm)")
+        self.model = model
+        self.group = joints if isinstance(joints, JointGroup) else JointGroup(model, joints, fixed)
+        self.spec = self.group.spec
+        self.kin = Kinematics(model)
+        self.world = world if world is not None else World()
+        self.resolution = float(resolution)
+        self.padding = float(padding)
+        # Robot geometry: one FCL object per URDF collision element.
+        self.shapes: list[Shape] = []
+        self.shape_link: list[int] = []
+        for lname in self.kin.link_names:
+            link = model.links[lname]
+            for i, geom in enumerate(link.collisions):
+                self.shapes.append(
+                    shape_from_geometry(geom, padding, model.file, f"link '{lname}' collision {i}")
+                )
+                self.shape_link.append(self.kin.link_index[lname])
+        self.objects = [fcl.CollisionObject(s.geometry, fcl.Transform()) for s in self.shapes]
+        self._link_idx = np.array(self.shape_link, dtype=int)
+        self._local = np.array([s.local for s in self.shapes]).reshape(-1, 4, 4)
+        self._center = np.array([s.center for s in self.shapes]).reshape(-1, 3)
+        self._radius = np.array([s.radius for s in self.shapes])
+        self._request = fcl.CollisionRequest()
+        self._fcl = fcl
+        # Allowed collisions.
+        srdf_obj = srdf
+        if srdf is not None and not hasattr(srdf, "disabled"):
+            from ..robot._srdf import parse_srdf
+
+            srdf_obj = parse_srdf(srdf)
+        allowed = _acm_pairs(acm)
+        if srdf_obj is not None:
+            allowed |= {frozenset((a, b)) for a, b, _ in srdf_obj.disabled}
+        self.allowed = allowed
+        self._world_skip = self._world_skip_mask()
+        self.self_pairs, self._pair_shapes = self._self_collision_pairs(self_collision)
+        self._radii = self._motion_radii()
+        self.state_checks = 0
+        self.motion_checks = 0
+
+    # -- setup ------------------------------------------------------------------------
+    def _world_skip_mask(self) -> np.ndarray:
+        """(G, M) True where the ACM allows robot shape g to touch obstacle m."""
+        mask = np.zeros((len(self.shapes), len(self.world)), dtype=bool)
+        for g, li in enumerate(self.shape_link):
+            lname = self.kin.link_names[li]
+            for m, oname in enumerate(self.world.names):
+                if frozenset((lname, oname)) in self.allowed:
+                    mask[g, m] = True
+        return mask
+
+    def _self_collision_pairs(self, enabled: bool):
+        if not enabled:
+            return [], np.zeros((0, 2), dtype=int)
+        model, kin = self.model, self.kin
+        adjacent = {frozenset((j.parent, j.child)) for j in model.joints}
+        moving = set(self.group.joints) | {
+            m for m in model.mimic_joints if model.mimic_resolution(m)[0] in self.group.joints
+        }
+        parent_joint = {j.child: j for j in model.joints}
+
+        def chain(link):
+            out = []
+            while link in parent_joint:
+                out.append(parent_joint[link].name)
+                link = parent_joint[link].parent
+            return out
+
+        links_with_geom = sorted({self.shape_link[g] for g in range(len(self.shapes))})
+        pairs, shape_pairs = [], []
+        for a_i, la in enumerate(links_with_geom):
+            for lb in links_with_geom[a_i + 1 :]:
+                na, nb = kin.link_names[la], kin.link_names[lb]
+                key = frozenset((na, nb))
+                if key in adjacent or key in self.allowed:
+                    continue
+                ca, cb = chain(na), chain(nb)
+                between = set(ca) ^ set(cb)  # joints on the path between the two links
+                if not (between & moving):
+                    continue  # their relative pose can never change
+                pairs.append((na, nb))
+                ga = [g for g in range(len(self.shapes)) if self.shape_link[g] == la]
+                gb = [g for g in range(len(self.shapes)) if self.shape_link[g] == lb]
+                shape_pairs.extend((x, y) for x in ga for y in gb)
+        return pairs, np.array(shape_pairs, dtype=int).reshape(-1, 2)
+
+    def _motion_radii(self) -> np.ndarray:
+        """Per group coordinate, the bound on robot-point motion per unit of it.
+
+        For a rotational coordinate: the largest distance from the joint's origin
+        to any point of the links it moves, bounded along the tree by the sum of
+        the joint offsets on the way plus the shape's bounding sphere (prismatic
+        joints on the way add their stroke). Translational coordinates move
+        points by exactly their own change: 1. Quaternion coordinates get 0 and
+        the SE(3) rotation is handled by the rotation angle (see
+        :meth:`motion_bound`).
+        """
+        model, kin = self.model, self.kin
+        children: dict[str, list] = {}
+        for j in model.joints:
+            children.setdefault(j.parent, []).append(j)
+        shapes_of: dict[int, list[int]] = {}
+        for g, li in enumerate(self.shape_link):
+            shapes_of.setdefault(li, []).append(g)
+
+        def reach(link: str) -> float:
+            """Max distance from ``link``'s frame origin to any robot point below it."""
+            best = 0.0
+            for g in shapes_of.get(kin.link_index[link], []):
+                s = self.shapes[g]
+                c = s.local[:3, :3] @ s.center + s.local[:3, 3]
+                best = max(best, float(np.linalg.norm(c)) + s.radius)
+            for j in children.get(link, []):
+                stroke = 0.0
+                if j.type == "prismatic":
+                    stroke = max(abs(j.lower), abs(j.upper))
+                elif j.type in ("planar", "floating"):
+                    stroke = math.inf  # an unbounded joint below: no finite bound
+                best = max(best, float(np.linalg.norm(j.origin[:3, 3])) + stroke + reach(j.child))
+            return best
+
+        radii = np.zeros(self.spec.n_coords)
+        for comp, sl in zip(self.spec.components, self.spec.slices):
+            j = model.joint_by_name[comp.name]
+            r = reach(j.child)
+            # mimic joints driven by this one move their subtrees too
+            for m in model.mimic_joints:
+                leader, mult, _ = model.mimic_resolution(m)
+                if leader == j.name:
+                    mj = model.joint_by_name[m]
+                    r_m = reach(mj.child) if mj.type != "prismatic" else 1.0
+                    r += abs(mult) * r_m
+            if isinstance(comp, (Circle, Interval)):
+                radii[sl] = 1.0 if j.type == "prismatic" else r
+            elif isinstance(comp, SE2):
+                radii[sl] = [1.0, 1.0, r]
+            elif isinstance(comp, SE3):
+                radii[sl] = [1.0, 1.0, 1.0, r, 0.0, 0.0, 0.0]
+        return radii
+
+    # -- geometry of states -------------------------------------------------------------
+    def _full(self, Q: np.ndarray) -> np.ndarray:
+        return self.group.full_from_group(Q)
+
+    def shape_poses(self, Q: np.ndarray) -> np.ndarray:
+        """World poses of every robot shape, (N, G, 4, 4), for group configurations (N, d)."""
+        links = self.kin.link_poses(self._full(Q))
+        return links[:, self._link_idx] @ self._local
+
+    def _candidates(self, poses: np.ndarray):
+        """Prefilter: which (state, shape, obstacle) and (state, pair) may touch."""
+        centers = np.einsum("ngij,gj->ngi", poses[..., :3, :3], self._center) + poses[..., :3, 3]
+        world_mask = None
+        if len(self.world) and len(self.world) <= _DENSE_PREFILTER_MAX:
+            lo, hi = self.world.aabb_lo, self.world.aabb_hi
+            c = centers[:, :, None, :]
+            gap = np.maximum(np.maximum(lo - c, c - hi), 0.0)
+            d2 = np.einsum("ngmk,ngmk->ngm", gap, gap)
+            world_mask = d2 <= (self._radius[None, :, None] ** 2) * (1 + 1e-9) + 1e-12
+            world_mask &= ~self._world_skip[None]
+        pair_mask = None
+        if len(self._pair_shapes):
+            a, b = self._pair_shapes[:, 0], self._pair_shapes[:, 1]
+            d = np.linalg.norm(centers[:, a] - centers[:, b], axis=-1)
+            pair_mask = d <= (self._radius[a] + self._radius[b]) * (1 + 1e-9) + 1e-12
+        return world_mask, pair_mask
+
+    def _state_free(self, poses_n: np.ndarray, world_row, pair_row) -> bool:
+        """FCL narrow phase for one state, only on the prefilter's candidates."""
+        fcl = self._fcl
+        placed = set()
+
+        def place(g):
+            if g not in placed:
+                self.objects[g].setTransform(fcl_transform(poses_n[g]))
+                placed.add(g)
+
+        if len(self.world):
+            if world_row is not None:
+                gs, ms = np.nonzero(world_row)
+                for g, m in zip(gs.tolist(), ms.tolist()):
+                    place(g)
+                    if fcl.collide(
+                        self.objects[g], self.world.objects[m], self._request, fcl.CollisionResult()
+                    ):
+                        return False
+            else:  # many obstacles: FCL's broad phase over the cached world tree
+                for g in range(len(self.objects)):
+                    place(g)
+                    cdata = fcl.CollisionData(self._request, fcl.CollisionResult())
+                    self.world.manager.collide(self.objects[g], cdata, fcl.defaultCollisionCallback)
+                    if cdata.result.is_collision and not self._skip_all_hits(g):
+                        return False
+        if pair_row is not None:
+            for k in np.nonzero(pair_row)[0].tolist():
+                a, b = self._pair_shapes[k]
+                place(a)
+                place(b)
+                if fcl.collide(
+                    self.objects[a], self.objects[b], self._request, fcl.CollisionResult()
+                ):
+                    return False
+        return True
+
+    def _skip_all_hits(self, g: int) -> bool:
+        """With the broad phase: re-check a hit pairwise if the ACM allows some obstacles."""
+        if not self._world_skip[g].any():
+            return False
+        fcl = self._fcl
+        for m in np.nonzero(~self._world_skip[g])[0].tolist():
+            if fcl.collide(
+                self.objects[g], self.world.objects[m], self._request, fcl.CollisionResult()
+            ):
+                return False
+        return True
+
+    # -- public checks -----------------------------------------------------------------------
+    def _as_batch(self, q) -> np.ndarray:
+        Q = np.asarray(q, dtype=float)
+        Q = np.atleast_2d(Q)
+        if Q.ndim != 2 or Q.shape[1] != self.spec.n_coords:
+            raise InputError(
+                f"configuration has shape {np.shape(q)}, expected ({self.spec.n_coords},) for "
+                f"joints {list(self.spec.columns)}",
+                hint="give one value per planning coordinate",
+            )
+        return Q
+
+    def is_valid(self, q) -> bool:
+        """Is configuration ``q`` (shape (d,)) in bounds and collision-free?"""
+        return bool(self.is_valid_batch(q)[0])
+
+    def is_valid_batch(self, Q) -> np.ndarray:
+        """Validity of many configurations at once, (N, d) → (N,) bool.
+
+        FK and the prefilter run on the whole batch; FCL sees only candidate pairs.
+        """
+        Q = self._as_batch(Q)
+        self.state_checks += len(Q)
+        ok = np.all(np.isfinite(Q), axis=1)
+        ok &= np.asarray(self.spec.in_bounds(np.where(np.isfinite(Q), Q, 0.0), tol=1e-9))
+        idx = np.nonzero(ok)[0]
+        if len(idx) == 0 or not self.shapes:
+            return ok
+        poses = self.shape_poses(Q[idx])
+        wmask, pmask = self._candidates(poses)
+        for k, n in enumerate(idx.tolist()):
+            ok[n] = self._state_free(
+                poses[k], None if wmask is None else wmask[k], None if pmask is None else pmask[k]
+            )
+        return ok
+
+    def motion_bound(self, q1, q2, metric: str = "wrapped") -> float:
+        """Upper bound (m) on how far any robot point moves along the edge q1 → q2.
+
+        ``Σ r_i |Δq_i|`` over the group's coordinates, where ``Δq_i`` follows the
+        planning metric's interpolation (the long way round for the naive twin)
+        and SE(3) rotations count their rotation angle.
+        """
+        q1 = np.asarray(q1, dtype=float)
+        q2 = np.asarray(q2, dtype=float)
+        total = 0.0
+        for comp, sl in zip(self.spec.components, self.spec.slices):
+            a, b, r = q1[sl], q2[sl], self._radii[sl]
+            if isinstance(comp, SE3):
+                total += float(np.linalg.norm(b[:3] - a[:3])) + r[3] * _rotation_motion(
+                    a, b, metric
+                )
+            elif isinstance(comp, SE2):
+                total += float(np.hypot(*(b[:2] - a[:2]))) + r[2] * _angle_motion(
+                    a[2], b[2], metric
+                )
+            elif isinstance(comp, Circle):
+                total += r[0] * _angle_motion(a[0], b[0], metric)
+            else:
+                total += r[0] * abs(float(b[0] - a[0]))
+        return total
+
+    def motion_states(self, q1, q2, metric: str = "wrapped") -> np.ndarray:
+        """The states checked on the edge q1 → q2 (excluding q1), in checking order."""
+        bound = self.motion_bound(q1, q2, metric)
+        n = max(1, math.ceil(bound / self.resolution - 1e-9))
+        order = bisection_order(n)
+        return self.spec.interpolate(q1, q2, order / n, metric).reshape(len(order), -1)
+
+    def check_motion(self, q1, q2, metric: str = "wrapped") -> bool:
+        """Is the edge from ``q1`` to ``q2`` collision-free at the checker's resolution?
+
+        The start ``q1`` is assumed valid (OMPL's convention); the end and the
+        intermediate states are checked, in bisection order, stopping at the
+        first invalid one.
+        """
+        self.motion_checks += 1
+        states = self.motion_states(q1, q2, metric)
+        if not np.all(self.spec.in_bounds(states, tol=1e-9)):
+            return False
+        self.state_checks += len(states)
+        if not self.shapes:
+            return True
+        # FK and the prefilter in chunks: small first, so early exits stay cheap.
+        start, chunk = 0, 8
+        while start < len(states):
+            block = states[start : start + chunk]
+            poses = self.shape_poses(block)
+            wmask, pmask = self._candidates(poses)
+            for k in range(len(block)):
+                if not self._state_free(
+                    poses[k],
+                    None if wmask is None else wmask[k],
+                    None if pmask is None else pmask[k],
+                ):
+                    return False
+            start += chunk
+            chunk *= 4
+        return True
+
+    def explain(self, q) -> str | None:
+        """Why ``q`` is invalid, in words (None if it is valid)."""
+        hits = self.collisions(q)
+        return "; ".join(hits) if hits else None
+
+    def collisions(self, q) -> list[str]:
+        """Every reason ``q`` is invalid: bounds, link–obstacle and link–link contacts."""
+        Q = self._as_batch(q)
+        if len(Q) != 1:
+            raise InputError("collisions() takes one configuration")
+        out = []
+        if not np.all(np.isfinite(Q)):
+            return ["configuration contains NaN or infinity"]
+        for comp, sl in zip(self.spec.components, self.spec.slices):
+            msg = comp.bounds_violation(Q[0, sl])
+            if msg:
+                out.append(f"out of bounds: {msg}")
+        if not self.shapes:
+            return out
+        fcl = self._fcl
+        poses = self.shape_poses(Q)[0]
+        for g, obj in enumerate(self.objects):
+            obj.setTransform(fcl_transform(poses[g]))
+        seen = set()
+        for g, obj in enumerate(self.objects):
+            lname = self.kin.link_names[self.shape_link[g]]
+            for m, wobj in enumerate(self.world.objects):
+                if self._world_skip[g, m]:
+                    continue
+                if fcl.collide(obj, wobj, self._request, fcl.CollisionResult()):
+                    key = (lname, self.world.names[m])
+                    if key not in seen:
+                        seen.add(key)
+                        out.append(f"link '{lname}' hits obstacle '{self.world.names[m]}'")
+        for a, b in self._pair_shapes.tolist():
+            if fcl.collide(self.objects[a], self.objects[b], self._request, fcl.CollisionResult()):
+                la = self.kin.link_names[self.shape_link[a]]
+                lb = self.kin.link_names[self.shape_link[b]]
+                if (la, lb) not in seen:
+                    seen.add((la, lb))
+                    out.append(f"link '{la}' hits link '{lb}' (self-collision)")
+        return out
+
+    def clearance(self, q) -> float:
+        """Smallest distance (m) from the robot to any obstacle at ``q``.
+
+        Negative when in collision: minus the largest penetration depth FCL's
+        contact query reports (exact for primitive pairs; per-triangle for
+        meshes). FCL's signed-distance query is not used: it never returns on
+        some touching pairs (concentric spheres). ``inf`` in an empty world.
+        Self-collision is not included.
+        """
+        Q = self._as_batch(q)
+        if not len(self.world) or not self.shapes:
+            return math.inf
+        fcl = self._fcl
+        poses = self.shape_poses(Q[:1])[0]
+        best = math.inf
+        dreq = fcl.DistanceRequest()
+        creq = fcl.CollisionRequest(enable_contact=True, num_max_contacts=16)
+        for g, obj in enumerate(self.objects):
+            obj.setTransform(fcl_transform(poses[g]))
+            for m, wobj in enumerate(self.world.objects):
+                if self._world_skip[g, m]:
+                    continue
+                d = float(fcl.distance(obj, wobj, dreq, fcl.DistanceResult()))
+                if d > 0:
+                    best = min(best, d)
+                    continue
+                res = fcl.CollisionResult()
+                if fcl.collide(obj, wobj, creq, res):
+                    depth = max((c.penetration_depth for c in res.contacts), default=0.0)
+                    best = min(best, -float(depth))
+                else:
+                    best = min(best, 0.0)
+        return best
+
+    def reset_counters(self) -> None:
+        self.state_checks = 0
+        self.motion_checks = 0
+
+
+def _angle_motion(a: float, b: float, metric: str) -> float:
+    """How far an angle turns from a to b under the metric's interpolation."""
+    from ..topology._naive import naive_angle
+
+    if metric == "wrapped":
+        d = abs(((b - a) + math.pi) % (2 * math.pi) - math.pi)
+        return min(d, 2 * math.pi - d)
+    return abs(float(naive_angle(b)) - float(naive_angle(a)))
+
+
+def _rotation_motion(a: np.ndarray, b: np.ndarray, metric: str) -> float:
+    """Bound on the rotation angle swept from pose a to pose b (SE(3) layouts).
+
+    Wrapped: SLERP sweeps exactly the rotation angle. Naive: the roll-pitch-yaw
+    lerp turns at ``|ω| ≤ |ṙ| + |ṗ| + |ẏ|``, so the sum of the three naive angle
+    changes bounds the sweep.
+    """
+    from ..spaces._components import SE3 as _SE3
+    from ..topology import rotation_angle
+
+    if metric == "wrapped":
+        return float(rotation_angle(a[3:], b[3:]))
+    ea = _SE3._rpy(a[None])[0]
+    eb = _SE3._rpy(b[None])[0]
+    return float(np.sum(np.abs(eb - ea)))

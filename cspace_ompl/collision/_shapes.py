@@ -1,0 +1,178 @@
+"""FCL geometry from URDF and scene shapes, with optional padding.
+
+Padding ``p`` (metres) inflates a shape for the validity check:
+
+========= ===========================================================
+shape     padded shape
+========= ===========================================================
+sphere    radius ``r + p`` (the exact offset)
+capsule   radius ``r + p`` (the exact offset)
+cylinder  radius ``r + p`` and length ``l + 2p`` (contains the exact
+          offset, which has rounded rims)
+box       every edge ``+ 2p`` (contains the exact offset, which has
+          rounded edges and corners)
+mesh      every vertex moved ``p`` along its vertex normal (close to the
+          offset surface for smooth, convex-ish meshes; not a guarantee
+          near sharp concave features)
+========= ===========================================================
+
+Every shape also reports a bounding sphere ``(centre, radius)`` in its own
+frame, used to bound how far a shape can move along an edge.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+
+__all__ = ["Shape", "fcl_transform", "shape_from_geometry", "shape_from_primitive"]
+
+
+@dataclass
+class Shape:
+    """An FCL geometry with its pose in the owning frame (a link, or the world).
+
+    Attributes
+    ----------
+    kind : str
+    geometry : fcl.CollisionGeometry
+    local : ndarray (4, 4)
+        Pose of the geometry in the link (or world) frame.
+    center, radius : ndarray (3,), float
+        Bounding sphere in the geometry's own frame.
+    vertices, faces : ndarray or None
+        The (padded, scaled) triangle mesh, for meshes.
+    """
+
+    kind: str
+    geometry: object
+    local: np.ndarray
+    center: np.ndarray
+    radius: float
+    vertices: np.ndarray | None = None
+    faces: np.ndarray | None = None
+
+
+def fcl_transform(m: np.ndarray):
+    """An ``fcl.Transform`` from a 4×4 matrix."""
+    import fcl
+
+    return fcl.Transform(np.ascontiguousarray(m[:3, :3]), np.ascontiguousarray(m[:3, 3]))
+
+
+def shape_from_primitive(
+    kind: str,
+    size,
+    local: np.ndarray,
+    padding: float = 0.0,
+    mesh: tuple[np.ndarray, np.ndarray] | None = None,
+) -> Shape:
+    """Build a padded FCL shape.
+
+    Parameters
+    ----------
+    kind : {"box", "sphere", "cylinder", "capsule", "mesh"}
+    size : tuple
+        box (x, y, z); sphere (r,); cylinder and capsule (radius, length) with the
+        length along the local z axis (URDF's and FCL's convention); for a mesh,
+        ignored (pass ``mesh=(vertices, faces)`` already scaled).
+    local : (4, 4)
+    padding : float
+    """
+    import fcl
+
+    p = float(padding)
+    zero = np.zeros(3)
+    if kind == "box":
+        dims = np.asarray(size, dtype=float) + 2 * p
+        return Shape(kind, fcl.Box(*dims), local, zero, float(np.linalg.norm(dims) / 2))
+    if kind == "sphere":
+        r = float(size[0]) + p
+        return Shape(kind, fcl.Sphere(r), local, zero, r)
+    if kind == "cylinder":
+        r, length = float(size[0]) + p, float(size[1]) + 2 * p
+        return Shape(kind, fcl.Cylinder(r, length), local, zero, float(np.hypot(r, length / 2)))
+    if kind == "capsule":
+        r, length = float(size[0]) + p, float(size[1])
+        return Shape(kind, fcl.Capsule(r, length), local, zero, length / 2 + r)
+    if kind == "mesh":
+        verts, faces = mesh
+        if p:
+            verts = verts + p * _vertex_normals(verts, faces)
+        model = fcl.BVHModel()
+        model.beginModel(len(verts), len(faces))
+        model.addSubModel(
+            np.ascontiguousarray(verts, dtype=float), np.ascontiguousarray(faces, dtype=np.int32)
+        )
+        model.endModel()
+        lo, hi = verts.min(axis=0), verts.max(axis=0)
+        center = 0.5 * (lo + hi)
+        radius = float(np.max(np.linalg.norm(verts - center, axis=1)))
+        return Shape(kind, model, local, center, radius, verts, faces)
+    raise ModelError(
+        f"shape kind {kind!r} is not supported", hint="use box, sphere, cylinder, capsule or mesh"
+    )
+
+
+def _vertex_normals(verts: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Area-weighted unit vertex normals."""
+    tri = verts[faces]
+    fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    vn = np.zeros_like(verts)
+    for k in range(3):
+        np.add.at(vn, faces[:, k], fn)
+    norm = np.linalg.norm(vn, axis=1, keepdims=True)
+    return vn / np.where(norm > 0, norm, 1.0)
+
+
+_MESH_CACHE: dict[tuple[str, tuple[float, ...]], tuple[np.ndarray, np.ndarray]] = {}
+
+
+def load_mesh(path: str, scale=(1.0, 1.0, 1.0), file=None, element=None):
+    """Vertices and faces of a mesh file (STL, OBJ, DAE, ... via trimesh), scaled.
+
+    Results are cached per (path, scale): numpy arrays, not FCL objects.
+    """
+    key = (str(path), tuple(float(s) for s in scale))
+    if key in _MESH_CACHE:
+        return _MESH_CACHE[key]
+    try:
+        import trimesh
+
+        loaded = trimesh.load(path, force="mesh", process=False)
+        verts = np.asarray(loaded.vertices, dtype=float)
+        faces = np.asarray(loaded.faces, dtype=np.int64)
+    except Exception as exc:  # trimesh raises many kinds of errors on bad files
+        raise ModelError(
+            f"cannot read mesh {path}: {type(exc).__name__}: {exc}",
+            file=file,
+            element=element,
+            hint="use a valid STL, OBJ or DAE file",
+        ) from None
+    if len(faces) == 0 or len(verts) < 3:
+        raise ModelError(
+            f"mesh {path} has no triangles",
+            file=file,
+            element=element,
+            hint="export the mesh with its faces",
+        )
+    if not np.all(np.isfinite(verts)):
+        raise ModelError(f"mesh {path} has non-finite vertices", file=file, element=element)
+    verts = verts * np.asarray(scale, dtype=float)
+    if np.linalg.det(np.diag(scale)) < 0:  # a mirroring scale flips the winding
+        faces = faces[:, ::-1]
+    _MESH_CACHE[key] = (verts, faces)
+    return verts, faces
+
+
+def shape_from_geometry(geom, padding: float = 0.0, file=None, element=None) -> Shape:
+    """A padded :class:`Shape` from a URDF :class:`~cspace_ompl.robot.Geometry`."""
+    if geom.kind == "mesh":
+        mesh = load_mesh(geom.filename, geom.size, file, element)
+        return shape_from_primitive("mesh", None, geom.origin, padding, mesh)
+    if geom.kind == "cylinder":
+        return shape_from_primitive("cylinder", geom.size, geom.origin, padding)
+    return shape_from_primitive(geom.kind, geom.size, geom.origin, padding)

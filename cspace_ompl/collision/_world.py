@@ -1,0 +1,146 @@
+"""The static environment: obstacles as FCL objects with poses.
+
+The broad-phase structure (FCL's dynamic AABB tree) is built once when the
+world is created and reused by every check, since the obstacles never move.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import SceneError
+from ._shapes import Shape, fcl_transform, load_mesh, shape_from_primitive
+
+__all__ = ["Obstacle", "World"]
+
+_SIZES = {"box": 3, "sphere": 1, "cylinder": 2, "capsule": 2}
+
+
+@dataclass
+class Obstacle:
+    """One obstacle.
+
+    Attributes
+    ----------
+    name : str
+    kind : {"box", "sphere", "cylinder", "capsule", "mesh"}
+    size : tuple
+        box (x, y, z); sphere (r,); cylinder and capsule (radius, length),
+        length along the local z axis; mesh: scale (sx, sy, sz).
+    pose : ndarray (4, 4)
+        Pose in the world (the robot's root frame).
+    filename : str, optional
+        Mesh file, for meshes.
+    """
+
+    name: str
+    kind: str
+    size: tuple
+    pose: np.ndarray = field(default_factory=lambda: np.eye(4))
+    filename: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.kind not in (*_SIZES, "mesh"):
+            raise SceneError(
+                f"obstacle kind {self.kind!r} is not supported",
+                element=f"obstacle '{self.name}'",
+                hint="use box, sphere, cylinder, capsule or mesh",
+            )
+        size = tuple(float(s) for s in np.atleast_1d(np.asarray(self.size, dtype=float)))
+        want = _SIZES.get(self.kind, 3)
+        if len(size) != want:
+            raise SceneError(
+                f"{self.kind} needs {want} size values, got {len(size)}",
+                element=f"obstacle '{self.name}'",
+                hint={
+                    "box": "size: [x, y, z]",
+                    "sphere": "size: [radius]",
+                    "cylinder": "size: [radius, length]",
+                    "capsule": "size: [radius, length]",
+                    "mesh": "scale: [sx, sy, sz]",
+                }[self.kind],
+            )
+        if (
+            not all(np.isfinite(size))
+            or (self.kind != "mesh" and min(size) <= 0)
+            or (self.kind == "mesh" and min(abs(s) for s in size) == 0)
+        ):
+            raise SceneError(
+                f"{self.kind} size {list(size)} must be finite and positive",
+                element=f"obstacle '{self.name}'",
+                hint="give positive sizes",
+            )
+        self.size = size
+        self.pose = np.asarray(self.pose, dtype=float)
+        if self.pose.shape != (4, 4) or not np.all(np.isfinite(self.pose)):
+            raise SceneError("pose must be a finite 4×4 matrix", element=f"obstacle '{self.name}'")
+
+    def shape(self, padding: float = 0.0) -> Shape:
+        mesh = (
+            load_mesh(self.filename, self.size, element=f"obstacle '{self.name}'")
+            if self.kind == "mesh"
+            else None
+        )
+        return shape_from_primitive(self.kind, self.size, self.pose, padding, mesh)
+
+
+class World:
+    """A set of static obstacles with a cached FCL broad phase.
+
+    Parameters
+    ----------
+    obstacles : sequence of Obstacle
+        May be empty: an empty world collides with nothing.
+    padding : float
+        Inflates every obstacle (see :mod:`cspace_ompl.collision._shapes`).
+
+    Attributes
+    ----------
+    shapes : list of Shape
+    objects : list of fcl.CollisionObject
+    aabb_lo, aabb_hi : ndarray (M, 3)
+        World-frame axis-aligned bounds of every obstacle (from its bounding sphere).
+    """
+
+    def __init__(self, obstacles: Sequence[Obstacle] = (), padding: float = 0.0) -> None:
+        import fcl
+
+        if not np.isfinite(padding) or padding < 0:
+            raise SceneError(f"obstacle padding {padding} must be >= 0")
+        self.obstacles = list(obstacles)
+        names = [o.name for o in self.obstacles]
+        if len(set(names)) != len(names):
+            dup = sorted({n for n in names if names.count(n) > 1})
+            raise SceneError(
+                f"obstacle names {dup} are used twice", hint="give every obstacle a unique name"
+            )
+        self.padding = float(padding)
+        self.shapes = [o.shape(padding) for o in self.obstacles]
+        self.objects = [
+            fcl.CollisionObject(s.geometry, fcl_transform(s.local)) for s in self.shapes
+        ]
+        self.names = names
+        self._index = {id(o): i for i, o in enumerate(self.objects)}
+        self.manager = fcl.DynamicAABBTreeCollisionManager()
+        if self.objects:
+            self.manager.registerObjects(self.objects)
+        self.manager.setup()
+        centers = (
+            np.array([s.local[:3, :3] @ s.center + s.local[:3, 3] for s in self.shapes])
+            if self.shapes
+            else np.zeros((0, 3))
+        )
+        radii = np.array([s.radius for s in self.shapes])
+        self.aabb_lo = centers - radii[:, None] if len(radii) else np.zeros((0, 3))
+        self.aabb_hi = centers + radii[:, None] if len(radii) else np.zeros((0, 3))
+
+    def __len__(self) -> int:
+        return len(self.objects)
+
+    def name_of(self, obj) -> str:
+        """The obstacle name of an FCL object of this world."""
+        i = self._index.get(id(obj))
+        return self.names[i] if i is not None else "?"

@@ -1,0 +1,32 @@
+"""Robots from URDF: strict loading, joint → subspace mapping, groups, batched FK, SRDF.
+
+>>> import cspace_ompl.robot as cr
+>>> model = cr.load_robot("robots/planar_2r.urdf")
+>>> model.topology, model.dof
+('T²', 2)
+"""
+
+from ._group import JointGroup
+from ._kinematics import Kinematics, rotation_about_axis
+from ._model import JointRow, RobotModel, load_robot
+from ._resources import resolve_resource
+from ._srdf import Srdf, parse_srdf
+from ._urdf import JOINT_TYPES, Geometry, JointData, LinkData, UrdfData, parse_urdf
+
+__all__ = [
+    "JOINT_TYPES",
+    "Geometry",
+    "JointData",
+    "JointGroup",
+    "JointRow",
+    "Kinematics",
+    "LinkData",
+    "RobotModel",
+    "Srdf",
+    "UrdfData",
+    "load_robot",
+    "parse_srdf",
+    "parse_urdf",
+    "resolve_resource",
+    "rotation_about_axis",
+]

@@ -1,0 +1,145 @@
+"""Planning groups: a subset of a robot's joints, the rest held at given values."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from ..errors import ModelError
+from ..spaces._spec import Spec
+from ._model import RobotModel
+
+__all__ = ["JointGroup"]
+
+
+class JointGroup:
+    """The joints a planner moves, and where the others are held.
+
+    Parameters
+    ----------
+    model : RobotModel
+    joints : sequence of str, optional
+        Independent joints to plan for (default: all of them). They are kept in
+        the robot's joint order, whatever order they are given in.
+    fixed : mapping, optional
+        Values of joints outside the group (a float, or a list for planar and
+        floating joints). Unlisted joints sit at :meth:`RobotModel.default_config`.
+
+    Attributes
+    ----------
+    spec : Spec
+        The group's configuration space; its columns are the planning layout.
+    """
+
+    def __init__(
+        self,
+        model: RobotModel,
+        joints: Sequence[str] | None = None,
+        fixed: Mapping[str, float | Sequence[float]] | None = None,
+    ) -> None:
+        self.model = model
+        full = model.spec
+        if full is None:
+            raise ModelError(
+                "the robot has no movable joints",
+                file=model.file,
+                hint="there is nothing to plan for",
+            )
+        names = list(model.dof_joints) if joints is None else list(joints)
+        for n in names:
+            if n in model.mimic_joints:
+                leader = model.mimic_resolution(n)[0]
+                raise ModelError(
+                    f"joint '{n}' is a mimic of '{leader}' and is not a DoF",
+                    file=model.file,
+                    element="group",
+                    hint=f"plan for '{leader}' instead",
+                )
+            if n not in model.dof_joints:
+                known = ", ".join(model.dof_joints)
+                raise ModelError(
+                    f"joint '{n}' does not exist or is fixed",
+                    file=model.file,
+                    element="group",
+                    hint=f"choose from: {known}",
+                )
+        if len(set(names)) != len(names):
+            raise ModelError(
+                "a joint is listed twice",
+                file=model.file,
+                element="group",
+                hint="list each joint once",
+            )
+        if not names:
+            raise ModelError(
+                "the group is empty",
+                file=model.file,
+                element="group",
+                hint="list at least one joint",
+            )
+        chosen = set(names)
+        comps, slices = [], []
+        for comp, sl in zip(full.components, full.slices):
+            if comp.name in chosen:
+                comps.append(comp)
+                slices.append(sl)
+        self.joints = [c.name for c in comps]
+        self.spec = Spec(comps)
+        self.index = np.concatenate([np.arange(sl.start, sl.stop) for sl in slices])
+        self.base = model.default_config()
+        for name, value in (fixed or {}).items():
+            self.set_fixed(name, value)
+
+    def set_fixed(self, name: str, value) -> None:
+        """Hold joint ``name`` (outside the group) at ``value``."""
+        full = self.model.spec
+        comp_index = {c.name: i for i, c in enumerate(full.components)}
+        if name in self.model.mimic_joints:
+            return  # mimic joints follow their leader; a value given for them is ignored
+        if name not in comp_index:
+            raise ModelError(
+                f"fixed value for unknown joint '{name}'",
+                file=self.model.file,
+                element="fixed",
+                hint=f"choose from: {', '.join(comp_index)}",
+            )
+        if name in self.joints:
+            raise ModelError(
+                f"joint '{name}' is in the group and cannot be fixed",
+                file=self.model.file,
+                element="fixed",
+                hint="remove it from the fixed values or from the group",
+            )
+        sl = full.slices[comp_index[name]]
+        v = np.atleast_1d(np.asarray(value, dtype=float))
+        if v.shape != (sl.stop - sl.start,) or not np.all(np.isfinite(v)):
+            raise ModelError(
+                f"fixed value {value!r} for '{name}' needs {sl.stop - sl.start} finite numbers",
+                file=self.model.file,
+                element="fixed",
+            )
+        comp = full.components[comp_index[name]]
+        msg = comp.bounds_violation(v)
+        if msg:
+            raise ModelError(
+                f"fixed value out of bounds: {msg}",
+                file=self.model.file,
+                element="fixed",
+                hint="give a value inside the joint limits",
+            )
+        self.base[sl] = comp.wrap(v[None])[0]
+
+    def full_from_group(self, q) -> np.ndarray:
+        """Full configurations from group configurations: (d,) → (D,), (N, d) → (N, D)."""
+        Q = np.asarray(q, dtype=float)
+        single = Q.ndim == 1
+        Q = np.atleast_2d(Q)
+        out = np.broadcast_to(self.base, (len(Q), len(self.base))).copy()
+        out[:, self.index] = Q
+        return out[0] if single else out
+
+    def group_from_full(self, q_full) -> np.ndarray:
+        """The group's coordinates of full configurations."""
+        Q = np.asarray(q_full, dtype=float)
+        return Q[..., self.index]

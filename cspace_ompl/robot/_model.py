@@ -1,0 +1,351 @@
+"""The robot model: joints mapped to configuration-space components.
+
+============ ============================= =========================================
+URDF joint   subspace                      notes
+============ ============================= =========================================
+continuous   S¹ (``Circle``)               wraps at ±π
+revolute     bounded interval (``I``)      even when the range is 2π or more (UR
+                                           arms): the limits are physical stops and
+                                           the planner must respect them, so the
+                                           joint is an interval, not a circle
+prismatic    bounded interval (``I``)
+planar       SE(2)                         x, y bounds from the scene's workspace or
+                                           the user; never invented
+floating     SE(3)                         x, y, z bounds likewise
+fixed        nothing
+mimic        nothing (follows its leader)  ``q = multiplier · q_leader + offset``
+============ ============================= =========================================
+
+DoF by Grübler's formula for spatial mechanisms,
+``M = 6 (N − 1 − J) + Σ f_i`` over the N links and J joints, with each mimic joint
+counted as a constraint removing its freedom. A URDF is a tree, so N − 1 = J and M
+is the sum of the freedoms of the independent joints; the C-space dimension must
+equal it, and a mismatch is reported as an error.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from ..spaces._components import SE2, SE3, Circle, Component, Interval
+from ..spaces._spec import Spec
+from ._urdf import JOINT_TYPES, JointData, LinkData, UrdfData, parse_urdf
+
+__all__ = ["RobotModel", "load_robot"]
+
+_SUBSPACE = {
+    "continuous": "S¹",
+    "revolute": "I",
+    "prismatic": "I",
+    "planar": "SE(2)",
+    "floating": "SE(3)",
+    "fixed": "-",
+}
+
+
+def _bounds_for(joint: JointData, n: int, bounds, workspace, file) -> tuple[tuple, tuple]:
+    """Translation bounds of a planar (n=2) or floating (n=3) joint."""
+    if bounds is not None and joint.name in bounds:
+        b = np.asarray(bounds[joint.name], dtype=float)
+    elif workspace is not None:
+        w = np.asarray(workspace, dtype=float)
+        if w.shape != (2, 3):
+            raise ModelError(
+                f"workspace has shape {w.shape}",
+                file=file,
+                hint="give workspace as [[xmin, ymin, zmin], [xmax, ymax, zmax]]",
+            )
+        b = w[:, :n].T
+    else:
+        raise ModelError(
+            f"{joint.type} joint has unbounded translation and no bounds were given",
+            file=file,
+            element=f"joint '{joint.name}'",
+            hint=f"pass bounds={{'{joint.name}': [[xmin, xmax], [ymin, ymax]"
+            + (", [zmin, zmax]" if n == 3 else "")
+            + "]} or a workspace",
+        )
+    if b.shape != (n, 2) or not np.all(np.isfinite(b)) or np.any(b[:, 0] > b[:, 1]):
+        raise ModelError(
+            f"bounds {b.tolist()} are not {n} finite [min, max] pairs",
+            file=file,
+            element=f"joint '{joint.name}'",
+            hint="give [[xmin, xmax], [ymin, ymax], ...]",
+        )
+    return tuple(b[:, 0].tolist()), tuple(b[:, 1].tolist())
+
+
+@dataclass(frozen=True)
+class JointRow:
+    """One row of the joint table (planar/floating: translation bounds as lists, or None)."""
+
+    name: str
+    type: str
+    subspace: str
+    lower: float | list | None
+    upper: float | list | None
+    wraps: bool
+    mimic: str | None = None
+
+    def as_dict(self) -> dict:
+        return {
+            "name": self.name,
+            "type": self.type,
+            "subspace": self.subspace,
+            "lower": self.lower,
+            "upper": self.upper,
+            "wraps": self.wraps,
+        }
+
+
+class RobotModel:
+    """A URDF robot as a configuration space.
+
+    Use :func:`load_robot`. The *full* configuration has one block of
+    coordinates per independent joint (not fixed, not mimic), in tree order:
+    1 for continuous, revolute and prismatic joints, 3 for planar (x, y, yaw),
+    7 for floating (x, y, z, qx, qy, qz, qw). :attr:`spec` describes it.
+
+    Attributes
+    ----------
+    file, name : str
+    links : dict of LinkData
+    joints : list of JointData
+        In tree order (every joint after its parent link's joint), including
+        the virtual base joint if one was added.
+    dof_joints : list of str
+        The independent joints, in configuration order.
+    spec : Spec
+        The full configuration space.
+    """
+
+    def __init__(
+        self,
+        data: UrdfData,
+        base: str | None = None,
+        bounds: Mapping[str, Sequence] | None = None,
+        workspace: Sequence | None = None,
+        package_roots: Sequence[str | os.PathLike[str]] = (),
+        rot_weight: float | None = None,
+    ) -> None:
+        self.file = data.file
+        self.name = data.name
+        self.links: dict[str, LinkData] = dict(data.links)
+        self.joints: list[JointData] = list(data.joints)
+        self.root = data.root
+        self.package_roots = tuple(str(p) for p in package_roots)
+        self._data = data
+        if base is not None:
+            self._add_virtual_base(base)
+        self.joint_by_name = {j.name: j for j in self.joints}
+        self.dof_joints = [j.name for j in self.joints if j.type != "fixed" and j.mimic is None]
+        self.mimic_joints = [j.name for j in self.joints if j.mimic is not None]
+        components: list[Component] = []
+        self.unbounded: list[str] = []  # planar/floating joints still lacking bounds
+        self._bounds_error: ModelError | None = None
+        for name in self.dof_joints:
+            try:
+                comp = self._component(self.joint_by_name[name], bounds, workspace, rot_weight)
+            except ModelError as exc:
+                if "no bounds were given" not in exc.message:
+                    raise
+                # Keep loading: the joint table and topology do not need bounds,
+                # only planning does (see the ``spec`` property).
+                self.unbounded.append(name)
+                self._bounds_error = self._bounds_error or exc
+                j = self.joint_by_name[name]
+                n = 2 if j.type == "planar" else 3
+                comp = self._component(j, {name: [[-1.0, 1.0]] * n}, None, rot_weight)
+            components.append(comp)
+        self._spec = Spec(components) if components else None
+        self._check_dof()
+
+    # -- construction ----------------------------------------------------------------
+    def _add_virtual_base(self, base: str) -> None:
+        kinds = {"se2": "planar", "se3": "floating"}
+        if base not in kinds:
+            raise ModelError(
+                f"unknown base {base!r}",
+                file=self.file,
+                hint="use base='se2' (planar) or base='se3' (floating)",
+            )
+        name = "base" if not any(j.name == "base" for j in self.joints) else "virtual_base"
+        world = "world" if "world" not in self.links else "virtual_world"
+        self.links[world] = LinkData(world)
+        joint = JointData(
+            name, kinds[base], world, self.root, np.eye(4), np.array([0.0, 0.0, 1.0]), virtual=True
+        )
+        self.joints.insert(0, joint)
+        self.root = world
+
+    def _component(self, j: JointData, bounds, workspace, rot_weight) -> Component:
+        if j.type == "continuous":
+            return Circle(j.name)
+        if j.type in ("revolute", "prismatic"):
+            return Interval(j.name, float(j.lower), float(j.upper))
+        if j.type == "planar":
+            lo, hi = _bounds_for(j, 2, bounds, workspace, self.file)
+            kw = {} if rot_weight is None else {"rot_weight": rot_weight}
+            return SE2(j.name, lo, hi, **kw)
+        if j.type == "floating":
+            lo, hi = _bounds_for(j, 3, bounds, workspace, self.file)
+            kw = {} if rot_weight is None else {"rot_weight": rot_weight}
+            return SE3(j.name, lo, hi, **kw)
+        raise AssertionError(j.type)  # pragma: no cover
+
+    def _check_dof(self) -> None:
+        n_links = len(self.links)
+        n_joints = len(self.joints)
+        freedoms = sum(JOINT_TYPES[j.type] for j in self.joints)
+        constraints = sum(JOINT_TYPES[j.type] for j in self.joints if j.mimic is not None)
+        self.dof = 6 * (n_links - 1 - n_joints) + freedoms - constraints
+        self.cspace_dim = self._spec.dim if self._spec is not None else 0
+        if self.dof != self.cspace_dim:
+            raise ModelError(
+                f"Grübler's formula gives {self.dof} DoF but the configuration space has "
+                f"dimension {self.cspace_dim}",
+                file=self.file,
+                hint="the joints must form a tree; check for disconnected links",
+            )
+
+    # -- reporting ---------------------------------------------------------------------
+    @property
+    def spec(self) -> Spec | None:
+        """The full configuration space (None for a robot without movable joints).
+
+        Raises :class:`ModelError` when a planar or floating joint has no bounds.
+        """
+        if self._bounds_error is not None:
+            raise self._bounds_error
+        return self._spec
+
+    @property
+    def topology(self) -> str:
+        """The full configuration space in the project's notation, e.g. ``SE(2) × S¹ × I³``."""
+        return self._spec.notation if self._spec is not None else "{pt}"
+
+    def joint_table(self) -> list[JointRow]:
+        """One row per non-fixed joint (mimic joints included, marked), in tree order."""
+        rows = []
+        for j in self.joints:
+            if j.type == "fixed":
+                continue
+            if j.mimic is not None:
+                rows.append(
+                    JointRow(
+                        j.name, j.type, f"mimic({j.mimic[0]})", j.lower, j.upper, False, j.mimic[0]
+                    )
+                )
+                continue
+            lower, upper = j.lower, j.upper
+            if j.type == "continuous":
+                lower, upper = -np.pi, np.pi
+            elif j.type in ("planar", "floating") and j.name not in self.unbounded:
+                comp = next(c for c in self._spec.components if c.name == j.name)
+                lower, upper = list(comp.lower), list(comp.upper)
+            rows.append(
+                JointRow(
+                    j.name,
+                    j.type,
+                    _SUBSPACE[j.type],
+                    lower,
+                    upper,
+                    j.type in ("continuous", "planar", "floating"),
+                )
+            )
+        return rows
+
+    def info(self) -> dict:
+        """``{dof, topology, joints: [...]}`` as the ``info`` command prints it."""
+        return {
+            "name": self.name,
+            "file": self.file,
+            "dof": self.dof,
+            "topology": self.topology,
+            "cspace_dim": self.cspace_dim,
+            "joints": [r.as_dict() for r in self.joint_table()],
+        }
+
+    # -- configurations ----------------------------------------------------------------
+    def mimic_resolution(self, name: str) -> tuple[str, float, float]:
+        """``(root leader, multiplier, offset)`` of a mimic joint, chains folded."""
+        j = self.joint_by_name[name]
+        mult, off = 1.0, 0.0
+        while j.mimic is not None:
+            leader, m, o = j.mimic
+            # q_self = mult·q_j + off and q_j = m·q_leader + o
+            mult, off = mult * m, mult * o + off
+            j = self.joint_by_name[leader]
+        return j.name, mult, off
+
+    def default_config(self) -> np.ndarray:
+        """A full configuration of zeros, clipped into every joint's limits.
+
+        Planar and floating joints sit at the middle of their bounds with no rotation.
+        """
+        q = []
+        for comp in self.spec.components:
+            if isinstance(comp, Interval):
+                q.append(float(np.clip(0.0, comp.lower, comp.upper)))
+            elif isinstance(comp, Circle):
+                q.append(0.0)
+            elif isinstance(comp, SE2):
+                q.extend([*(0.5 * (np.add(comp.lower, comp.upper))).tolist(), 0.0])
+            elif isinstance(comp, SE3):
+                q.extend([*(0.5 * (np.add(comp.lower, comp.upper))).tolist(), 0, 0, 0, 1.0])
+        return np.array(q, dtype=float)
+
+
+def load_robot(
+    path: str | os.PathLike[str],
+    *,
+    package_roots: Sequence[str | os.PathLike[str]] = (),
+    base: str | None = None,
+    bounds: Mapping[str, Sequence] | None = None,
+    workspace: Sequence | None = None,
+    allow_absolute: bool = False,
+    rot_weight: float | None = None,
+) -> RobotModel:
+    """Load a URDF as a :class:`RobotModel`.
+
+    Parameters
+    ----------
+    path : path
+        The URDF file.
+    package_roots : sequence of paths
+        Folders in which ``package://NAME/...`` is looked up (ROS_PACKAGE_PATH
+        style), or package folders named NAME themselves.
+    base : {"se2", "se3"}, optional
+        Add a virtual planar or floating joint above the root link (for
+        fixed-base URDFs of mobile robots, quadrupeds, humanoids).
+    bounds : mapping, optional
+        Translation bounds per planar/floating joint,
+        ``{"base": [[xmin, xmax], [ymin, ymax]]}``.
+    workspace : array_like, shape (2, 3), optional
+        ``[[xmin, ymin, zmin], [xmax, ymax, zmax]]``: translation bounds for any
+        planar/floating joint not given in ``bounds``.
+    allow_absolute : bool
+        Accept absolute mesh paths.
+    rot_weight : float, optional
+        Rotation weight ``w`` of planar/floating joints (default 0.5).
+
+    Raises
+    ------
+    ModelError
+        For anything wrong with the file (see :func:`parse_urdf`), an unknown
+        base, or a planar/floating joint without bounds.
+    """
+    data = parse_urdf(path, package_roots, allow_absolute)
+    return RobotModel(
+        data,
+        base=base,
+        bounds=bounds,
+        workspace=workspace,
+        package_roots=package_roots,
+        rot_weight=rot_weight,
+    )

@@ -1,0 +1,452 @@
+"""Reading a URDF into plain data, with an error for everything that is wrong.
+
+This is the strict front end of robot loading: it checks the whole file
+(names, types, numbers, references, the tree structure, mimic chains, mesh
+files) and produces :class:`UrdfData`, so that nothing downstream -- yourdfpy
+included -- ever meets a file it could crash on. Every error names the file,
+the element and a fix.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ModelError
+from ._resources import resolve_resource
+from ._xml import read_xml
+
+__all__ = ["JOINT_TYPES", "Geometry", "JointData", "LinkData", "UrdfData", "parse_urdf"]
+
+#: Joint types and the number of freedoms each contributes.
+JOINT_TYPES = {
+    "revolute": 1,
+    "continuous": 1,
+    "prismatic": 1,
+    "planar": 3,
+    "floating": 6,
+    "fixed": 0,
+}
+GEOMETRY_TYPES = ("box", "cylinder", "sphere", "mesh")
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """One ``<collision>`` element.
+
+    ``kind`` is box, cylinder, sphere or mesh; ``size`` is (x, y, z) for a box,
+    (radius, length) for a cylinder, (radius,) for a sphere and the scale
+    (sx, sy, sz) for a mesh. ``origin`` is the 4×4 pose in the link frame.
+    """
+
+    kind: str
+    size: tuple[float, ...]
+    origin: np.ndarray = field(repr=False)
+    filename: str | None = None  # resolved mesh path
+    uri: str | None = None  # mesh URI as written
+
+
+@dataclass
+class LinkData:
+    name: str
+    collisions: list[Geometry] = field(default_factory=list)
+
+
+@dataclass
+class JointData:
+    """One joint. ``origin`` is parent-link → joint frame; ``axis`` is a unit vector."""
+
+    name: str
+    type: str
+    parent: str
+    child: str
+    origin: np.ndarray = field(repr=False)
+    axis: np.ndarray = field(repr=False)
+    lower: float | None = None
+    upper: float | None = None
+    velocity: float | None = None
+    mimic: tuple[str, float, float] | None = None  # (leader, multiplier, offset)
+    virtual: bool = False
+
+
+@dataclass
+class UrdfData:
+    """A validated URDF: links, joints in tree (parent-first) order, the root link."""
+
+    file: str
+    name: str
+    links: dict[str, LinkData]
+    joints: list[JointData]
+    root: str
+    data: bytes = field(repr=False, default=b"")
+
+
+def _floats(text: str | None, n: int, what: str, file, element, default=None) -> tuple:
+    if text is None:
+        if default is None:
+            raise ModelError(
+                f"{what} is missing", file=file, element=element, hint=f"give {n} numbers"
+            )
+        return default
+    parts = text.split()
+    try:
+        vals = tuple(float(p) for p in parts)
+    except ValueError:
+        raise ModelError(
+            f"{what} {text!r} is not {n} numbers",
+            file=file,
+            element=element,
+            hint=f"write {n} space-separated numbers",
+        ) from None
+    if len(vals) != n:
+        raise ModelError(
+            f"{what} {text!r} has {len(vals)} values, expected {n}",
+            file=file,
+            element=element,
+            hint=f"write {n} space-separated numbers",
+        )
+    if not all(math.isfinite(v) for v in vals):
+        raise ModelError(
+            f"{what} {text!r} is not finite",
+            file=file,
+            element=element,
+            hint="use finite numbers (no nan or inf)",
+        )
+    return vals
+
+
+def _float_attr(el, attr: str, what: str, file, element, default=None):
+    text = el.get(attr)
+    if text is None:
+        if default is None:
+            raise ModelError(
+                f"{what} is missing", file=file, element=element, hint=f"add the '{attr}' attribute"
+            )
+        return default
+    return _floats(text, 1, what, file, element)[0]
+
+
+def _origin(el, file, element) -> np.ndarray:
+    """4×4 transform of an ``<origin xyz rpy>`` element (identity if absent)."""
+    from ..topology import matrix_from_quaternion, quaternion_from_euler
+
+    m = np.eye(4)
+    if el is None:
+        return m
+    xyz = _floats(el.get("xyz"), 3, "origin xyz", file, element, default=(0.0, 0.0, 0.0))
+    rpy = _floats(el.get("rpy"), 3, "origin rpy", file, element, default=(0.0, 0.0, 0.0))
+    m[:3, :3] = matrix_from_quaternion(quaternion_from_euler(np.array(rpy)))
+    m[:3, 3] = xyz
+    return m
+
+
+def _geometry(col, link: str, idx: int, file, package_roots, allow_absolute) -> Geometry:
+    element = f"link '{link}' collision {idx}"
+    origin = _origin(col.find("origin"), file, element)
+    geo = col.find("geometry")
+    children = [c for c in geo] if geo is not None else []
+    if geo is None or not children:
+        raise ModelError(
+            "collision has no geometry",
+            file=file,
+            element=element,
+            hint="add <geometry> with a box, cylinder, sphere or mesh",
+        )
+    shape = children[0]
+    kind = shape.tag
+    if kind not in GEOMETRY_TYPES:
+        raise ModelError(
+            f"geometry '{kind}' is not supported",
+            file=file,
+            element=element,
+            hint=f"use one of {', '.join(GEOMETRY_TYPES)}",
+        )
+    if kind == "box":
+        size = _floats(shape.get("size"), 3, "box size", file, element)
+        if min(size) <= 0:
+            raise ModelError(
+                f"box size {size} must be positive",
+                file=file,
+                element=element,
+                hint="give three positive edge lengths",
+            )
+        return Geometry("box", size, origin)
+    if kind == "cylinder":
+        r = _float_attr(shape, "radius", "cylinder radius", file, element)
+        length = _float_attr(shape, "length", "cylinder length", file, element)
+        if r <= 0 or length <= 0:
+            raise ModelError(
+                f"cylinder radius {r} and length {length} must be positive",
+                file=file,
+                element=element,
+                hint="give positive sizes",
+            )
+        return Geometry("cylinder", (r, length), origin)
+    if kind == "sphere":
+        r = _float_attr(shape, "radius", "sphere radius", file, element)
+        if r <= 0:
+            raise ModelError(
+                f"sphere radius {r} must be positive",
+                file=file,
+                element=element,
+                hint="give a positive radius",
+            )
+        return Geometry("sphere", (r,), origin)
+    uri = shape.get("filename")
+    if not uri:
+        raise ModelError(
+            "mesh has no filename", file=file, element=element, hint='add filename="package://..."'
+        )
+    scale = _floats(shape.get("scale"), 3, "mesh scale", file, element, default=(1.0, 1.0, 1.0))
+    if min(abs(s) for s in scale) == 0:
+        raise ModelError(
+            f"mesh scale {scale} has a zero",
+            file=file,
+            element=element,
+            hint="use non-zero scale factors",
+        )
+    path = resolve_resource(uri, file, package_roots, allow_absolute, element)
+    return Geometry("mesh", scale, origin, filename=str(path), uri=uri)
+
+
+def _joint(el, file, names: set[str]) -> JointData:
+    name = el.get("name")
+    if not name:
+        raise ModelError(
+            "a <joint> has no name",
+            file=file,
+            element=f"line {el.sourceline}",
+            hint="give every joint a unique name",
+        )
+    element = f"joint '{name}'"
+    if name in names:
+        raise ModelError(
+            "joint name is used twice",
+            file=file,
+            element=element,
+            hint="give every joint a unique name",
+        )
+    jtype = el.get("type")
+    if jtype not in JOINT_TYPES:
+        raise ModelError(
+            f"type {jtype!r} is not supported",
+            file=file,
+            element=element,
+            hint=f"use one of {', '.join(JOINT_TYPES)}",
+        )
+    ends = {}
+    for tag in ("parent", "child"):
+        sub = el.find(tag)
+        if sub is None or not sub.get("link"):
+            raise ModelError(
+                f"<{tag} link=...> is missing",
+                file=file,
+                element=element,
+                hint=f'add <{tag} link="..."/>',
+            )
+        ends[tag] = sub.get("link")
+    origin = _origin(el.find("origin"), file, element)
+    axis_el = el.find("axis")
+    axis = np.array(
+        _floats(
+            axis_el.get("xyz") if axis_el is not None else None,
+            3,
+            "axis",
+            file,
+            element,
+            default=(1.0, 0.0, 0.0),
+        )
+    )
+    norm = np.linalg.norm(axis)
+    if jtype in ("revolute", "continuous", "prismatic", "planar") and norm < 1e-12:
+        raise ModelError(
+            "axis is the zero vector",
+            file=file,
+            element=element,
+            hint='give a non-zero axis, e.g. xyz="0 0 1"',
+        )
+    axis = axis / norm if norm > 0 else axis
+    lower = upper = velocity = None
+    lim = el.find("limit")
+    if jtype in ("revolute", "prismatic"):
+        if lim is None:
+            raise ModelError(
+                f"a {jtype} joint needs a <limit>",
+                file=file,
+                element=element,
+                hint="add <limit lower=... upper=... effort=... velocity=.../>",
+            )
+        lower = _float_attr(lim, "lower", "limit lower", file, element, default=0.0)
+        upper = _float_attr(lim, "upper", "limit upper", file, element, default=0.0)
+        if lower > upper:
+            raise ModelError(
+                f"limit lower {lower} > upper {upper}",
+                file=file,
+                element=element,
+                hint="swap the limits",
+            )
+    if lim is not None and lim.get("velocity") is not None:
+        velocity = _float_attr(lim, "velocity", "limit velocity", file, element)
+    mimic = None
+    mim = el.find("mimic")
+    if mim is not None:
+        leader = mim.get("joint")
+        if not leader:
+            raise ModelError(
+                "<mimic> names no joint", file=file, element=element, hint='add joint="LEADER"'
+            )
+        mult = _float_attr(mim, "multiplier", "mimic multiplier", file, element, default=1.0)
+        off = _float_attr(mim, "offset", "mimic offset", file, element, default=0.0)
+        if jtype not in ("revolute", "continuous", "prismatic"):
+            raise ModelError(
+                f"a {jtype} joint cannot mimic",
+                file=file,
+                element=element,
+                hint="only revolute, continuous and prismatic joints can mimic",
+            )
+        mimic = (leader, mult, off)
+    return JointData(
+        name, jtype, ends["parent"], ends["child"], origin, axis, lower, upper, velocity, mimic
+    )
+
+
+def parse_urdf(
+    path: str | os.PathLike[str],
+    package_roots: Sequence[str | os.PathLike[str]] = (),
+    allow_absolute: bool = False,
+) -> UrdfData:
+    """Parse and validate a URDF file.
+
+    Raises
+    ------
+    ModelError
+        For malformed XML, entity declarations, unknown joint or geometry types,
+        bad numbers, dangling or duplicate names, a link with two parents, a
+        kinematic loop, several roots, mimic problems and missing meshes.
+    """
+    file = str(path)
+    root_el, data = read_xml(path, "URDF")
+    if root_el.tag != "robot":
+        raise ModelError(
+            f"the root element is <{root_el.tag}>, not <robot>",
+            file=file,
+            hint="is this a URDF? (xacro files must be expanded first)",
+        )
+    links: dict[str, LinkData] = {}
+    for el in root_el.findall("link"):
+        name = el.get("name")
+        if not name:
+            raise ModelError(
+                "a <link> has no name",
+                file=file,
+                element=f"line {el.sourceline}",
+                hint="give every link a unique name",
+            )
+        if name in links:
+            raise ModelError(
+                "link name is used twice",
+                file=file,
+                element=f"link '{name}'",
+                hint="give every link a unique name",
+            )
+        link = LinkData(name)
+        for i, col in enumerate(el.findall("collision")):
+            link.collisions.append(_geometry(col, name, i, file, package_roots, allow_absolute))
+        links[name] = link
+    if not links:
+        raise ModelError("the robot has no links", file=file, hint="add at least one <link>")
+    joints: dict[str, JointData] = {}
+    parent_of: dict[str, str] = {}
+    for el in root_el.findall("joint"):
+        j = _joint(el, file, set(joints))
+        for end in (j.parent, j.child):
+            if end not in links:
+                raise ModelError(
+                    f"link '{end}' does not exist",
+                    file=file,
+                    element=f"joint '{j.name}'",
+                    hint="fix the link name",
+                )
+        if j.child in parent_of:
+            raise ModelError(
+                f"link '{j.child}' has two parent joints ('{parent_of[j.child]}' and '{j.name}')",
+                file=file,
+                element=f"joint '{j.name}'",
+                hint="URDF describes trees: every link has at most one parent joint",
+            )
+        parent_of[j.child] = j.name
+        joints[j.name] = j
+    roots = [n for n in links if n not in parent_of]
+    if len(roots) != 1:
+        raise ModelError(
+            "the joints form a kinematic loop"
+            if not roots
+            else f"the robot has {len(roots)} root links ({', '.join(sorted(roots)[:5])})",
+            file=file,
+            hint="connect all links into one tree with a single root",
+        )
+    ordered = _tree_order(roots[0], joints, file)
+    if len(ordered) != len(joints):
+        raise ModelError(
+            "the joints form a kinematic loop",
+            file=file,
+            hint="URDF describes trees; remove the joint closing the loop",
+        )
+    _check_mimic(joints, file)
+    name = root_el.get("name") or Path(file).stem
+    return UrdfData(file, name, links, ordered, roots[0], data)
+
+
+def _tree_order(root: str, joints: dict[str, JointData], file) -> list[JointData]:
+    """Joints in depth-first pre-order from the root, siblings in document order."""
+    children: dict[str, list[JointData]] = {}
+    for j in joints.values():
+        children.setdefault(j.parent, []).append(j)
+    order, seen = [], {root}
+    stack = list(reversed(children.get(root, [])))
+    while stack:
+        j = stack.pop()
+        if j.child in seen:  # pragma: no cover - excluded by the one-parent rule
+            raise ModelError("the joints form a kinematic loop", file=file)
+        seen.add(j.child)
+        order.append(j)
+        stack.extend(reversed(children.get(j.child, [])))
+    return order
+
+
+def _check_mimic(joints: dict[str, JointData], file) -> None:
+    for j in joints.values():
+        if j.mimic is None:
+            continue
+        seen = [j.name]
+        cur = j
+        while cur.mimic is not None:
+            leader = cur.mimic[0]
+            if leader not in joints:
+                raise ModelError(
+                    f"mimics joint '{leader}', which does not exist",
+                    file=file,
+                    element=f"joint '{cur.name}'",
+                    hint="fix the mimic joint name",
+                )
+            if leader in seen:
+                raise ModelError(
+                    f"mimic cycle: {' -> '.join([*seen, leader])}",
+                    file=file,
+                    element=f"joint '{j.name}'",
+                    hint="one joint of the cycle must not mimic",
+                )
+            seen.append(leader)
+            cur = joints[leader]
+        if cur.type not in ("revolute", "continuous", "prismatic"):
+            raise ModelError(
+                f"mimics '{cur.name}', a {cur.type} joint",
+                file=file,
+                element=f"joint '{j.name}'",
+                hint="mimic a revolute, continuous or prismatic joint",
+            )
