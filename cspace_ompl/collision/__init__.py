@@ -1,5 +1,6 @@
 """Collision checking with FCL: shapes, the static world, and the robot checker."""
 
+from ._acm_tool import PairStatistics, sample_collision_pairs
 from ._checker import DEFAULT_RESOLUTION, RobotChecker, bisection_order
 from ._shapes import Shape, load_mesh, shape_from_geometry, shape_from_primitive
 from ._world import Obstacle, World
@@ -7,11 +8,13 @@ from ._world import Obstacle, World
 __all__ = [
     "DEFAULT_RESOLUTION",
     "Obstacle",
+    "PairStatistics",
     "RobotChecker",
     "Shape",
     "World",
     "bisection_order",
     "load_mesh",
+    "sample_collision_pairs",
     "shape_from_geometry",
     "shape_from_primitive",
 ]

@@ -295,6 +295,9 @@ def plan(
     if info.multithreaded:
         remaining = max(remaining, MIN_THREADED_TIME)
     ptc = ob.timedPlannerTerminationCondition(remaining)
+    # A checker that counts its own states (edge states included) reports those.
+    counted = checker if isinstance(getattr(checker, "state_checks", None), int) else None
+    states_before = counted.state_checks if counted is not None else 0
     state_checker.on_error = ptc.terminate
     if edge_validator is not None:
         edge_validator.on_error = ptc.terminate
@@ -330,6 +333,9 @@ def plan(
         if edge_validator is not None
         else si.getMotionValidator().getCheckedMotionCount()
     )
+    validity_checks = (
+        counted.state_checks - states_before if counted is not None else state_checker.count
+    )
     length = spec.length(path, metric) if len(path) else math.inf
     return PlanResult(
         solved=exact,
@@ -341,7 +347,7 @@ def plan(
         plan_time_s=plan_time,
         simplify_time_s=simplify_time,
         total_time_s=_time.perf_counter() - t_begin,
-        validity_checks=state_checker.count,
+        validity_checks=validity_checks,
         motion_checks=int(motion_checks),
         planner=info.name,
         metric=metric,
