@@ -90,7 +90,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=run_info)
 
     from .geometry2d.commands import add_geometry_commands
+    from .scene.commands import add_scene_commands
 
+    add_scene_commands(sub)
     add_geometry_commands(sub)
     return parser
 

@@ -49,11 +49,13 @@ def test_2r_arm_across_the_seam_beats_its_naive_twin():
 
 def test_arm_paths_pass_an_independent_dense_recheck():
     model = load_robot(ROBOTS / "arm7.urdf")
-    world = World([
-        Obstacle("table", "box", (0.8, 1.2, 0.04), pose(0.6, 0.0, 0.2)),
-        Obstacle("pillar", "cylinder", (0.06, 0.6), pose(0.45, 0.25, 0.5)),
-        Obstacle("ball", "sphere", (0.1,), pose(0.4, -0.3, 0.55)),
-    ])
+    world = World(
+        [
+            Obstacle("table", "box", (0.8, 1.2, 0.04), pose(0.6, 0.0, 0.2)),
+            Obstacle("pillar", "cylinder", (0.06, 0.6), pose(0.45, 0.25, 0.5)),
+            Obstacle("ball", "sphere", (0.1,), pose(0.4, -0.3, 0.55)),
+        ]
+    )
     chk = RobotChecker(model, world, srdf=ROBOTS / "arm7.srdf")
     rng = np.random.default_rng(4)
     solved = 0
@@ -90,8 +92,12 @@ def test_mobile_manipulator_wraps_wrist_and_base_yaw():
 
 def test_group_planning_holds_other_joints():
     model = load_robot(ROBOTS / "arm7.urdf")
-    chk = RobotChecker(model, joints=["joint1", "joint2"], fixed={"joint4": -1.5, "joint6": 1.5},
-                       srdf=ROBOTS / "arm7.srdf")
+    chk = RobotChecker(
+        model,
+        joints=["joint1", "joint2"],
+        fixed={"joint4": -1.5, "joint6": 1.5},
+        srdf=ROBOTS / "arm7.srdf",
+    )
     assert chk.spec.columns == ("joint1", "joint2")
     res = co.plan(chk, [-1.0, 0.0], [1.0, 0.2], seed=2)
     assert res.solved and res.path.shape[1] == 2

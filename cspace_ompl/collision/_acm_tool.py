@@ -49,7 +49,8 @@ class PairStatistics:
     def srdf(self) -> str:
         """The verdicts as SRDF ``<disable_collisions>`` elements."""
         return "\n".join(
-            f'<disable_collisions link1="{a}" link2="{b}" reason="{r}"/>' for a, b, r in self.verdicts()
+            f'<disable_collisions link1="{a}" link2="{b}" reason="{r}"/>'
+            for a, b, r in self.verdicts()
         )
 
 

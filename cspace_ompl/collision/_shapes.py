@@ -9,6 +9,8 @@ sphere    radius ``r + p`` (the exact offset)
 capsule   radius ``r + p`` (the exact offset)
 cylinder  radius ``r + p`` and length ``l + 2p`` (contains the exact
           offset, which has rounded rims)
+cone      radius ``r + p`` and length ``l + 2p`` (a larger cone; close to,
+          not exactly, the offset)
 box       every edge ``+ 2p`` (contains the exact offset, which has
           rounded edges and corners)
 mesh      every vertex moved ``p`` along its vertex normal (close to the
@@ -74,10 +76,10 @@ def shape_from_primitive(
 
     Parameters
     ----------
-    kind : {"box", "sphere", "cylinder", "capsule", "mesh"}
+    kind : {"box", "sphere", "cylinder", "capsule", "cone", "mesh"}
     size : tuple
-        box (x, y, z); sphere (r,); cylinder and capsule (radius, length) with the
-        length along the local z axis (URDF's and FCL's convention); for a mesh,
+        box (x, y, z); sphere (r,); cylinder, capsule and cone (radius, length)
+        with the length along the local z axis (URDF's and FCL's convention); for a mesh,
         ignored (pass ``mesh=(vertices, faces)`` already scaled).
     local : (4, 4)
     padding : float
@@ -98,6 +100,9 @@ def shape_from_primitive(
     if kind == "capsule":
         r, length = float(size[0]) + p, float(size[1])
         return Shape(kind, fcl.Capsule(r, length), local, zero, length / 2 + r)
+    if kind == "cone":
+        r, length = float(size[0]) + p, float(size[1]) + 2 * p
+        return Shape(kind, fcl.Cone(r, length), local, zero, float(np.hypot(r, length / 2)))
     if kind == "mesh":
         verts, faces = mesh
         if p:

@@ -175,48 +175,51 @@ def _raise_callback_error(*callbacks) -> None:
 
 def plan(
     space,
-    start,
-    goal,
+    start=None,
+    goal=None,
     is_valid=None,
     *,
-    planner: str = "RRTConnect",
-    time: float = 1.0,
+    planner: str | None = None,
+    time: float | None = None,
     seed: int | None = None,
-    simplify: bool = True,
+    simplify: bool | None = None,
     goal_tolerance: float | None = None,
-    metric: str = "wrapped",
+    metric: str | None = None,
     resolution: float | None = None,
     check_motion: Callable | None = None,
     params: Mapping[str, Any] | None = None,
-) -> PlanResult:
+):
     """Plan one query with an OMPL planner.
 
     Parameters
     ----------
-    space : Spec or object with ``.spec``
+    space : Spec, object with ``.spec``, Scene or Query
         The configuration space. An object that also has ``is_valid(q)`` (and
         optionally ``check_motion(q1, q2, metric=...)`` and ``explain(q)``), such
         as a robot collision checker, is used as the checker when ``is_valid``
-        is not given.
+        is not given. A loaded :class:`~cspace_ompl.scene.Scene` plans all its
+        queries with its own settings (returning a list of results); a
+        :class:`~cspace_ompl.scene.Query` plans that query. Keyword arguments
+        given explicitly override the scene's settings.
     start, goal : array_like, shape (d,)
         Configurations in the spec's column order. Angles may be any real
         value; they are wrapped. Bounded coordinates must be inside bounds.
     is_valid : callable or checker object, optional
         ``is_valid(q) -> bool``. Default: everything is valid.
     planner : str
-        A registered planner name (see :func:`planner_names`).
+        A registered planner name (see :func:`planner_names`); default RRTConnect.
     time : float
-        Seconds for planning **plus** simplification.
+        Seconds for planning **plus** simplification (default 1).
     seed : int, optional
         Seeds OMPL's RNG before anything is created; deterministic planners
         then return the same path for the same seed.
     simplify : bool
-        Shorten the path after planning (deterministic rounds of vertex
-        reduction and shortcutting, within the time left).
+        Shorten the path after planning (default True): deterministic rounds of
+        vertex reduction and shortcutting, within the time left.
     goal_tolerance : float, optional
         Radius of the goal ball in the planning metric (default 1e-6).
     metric : {"wrapped", "naive"}
-        Plan in the true topology or in its naive twin (angles as reals).
+        Plan in the true topology (default) or in its naive twin (angles as reals).
     resolution : float, optional
         When OMPL's discrete motion validator is used (no ``check_motion``):
         the longest edge piece between checked states, in the planning
@@ -230,7 +233,7 @@ def plan(
 
     Returns
     -------
-    PlanResult
+    PlanResult, or a list of them for a Scene
 
     Raises
     ------
@@ -238,6 +241,26 @@ def plan(
         Unknown planner or parameter; start or goal invalid, out of bounds or NaN;
         a bad time limit.
     """
+    if hasattr(space, "queries") or hasattr(space, "scene"):
+        given = dict(
+            planner=planner,
+            time=time,
+            seed=seed,
+            simplify=simplify,
+            goal_tolerance=goal_tolerance,
+            metric=metric,
+            params=params,
+        )
+        overrides = {k: v for k, v in given.items() if v is not None}
+        if hasattr(space, "queries"):
+            return [space.plan(q.name, **overrides) for q in space.queries]
+        return space.scene.plan(space.name, **overrides)
+    planner = "RRTConnect" if planner is None else planner
+    time = 1.0 if time is None else time
+    simplify = True if simplify is None else simplify
+    metric = "wrapped" if metric is None else metric
+    if start is None or goal is None:
+        raise PlanningError("plan() needs a start and a goal", hint="plan(space, start, goal, ...)")
     t_begin = _time.perf_counter()
     _check_metric(metric)
     info = get_planner(planner)

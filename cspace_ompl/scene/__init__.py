@@ -1,0 +1,29 @@
+"""Problems as files: the project's scene format, MoveIt interop, dense path validation.
+
+* :func:`load_scene` -- a scene YAML (or one with a ``moveit:`` block);
+* :func:`load_moveit_problem` -- a MoveIt PlanningScene + MotionPlanRequest pair;
+* :func:`validate_path` -- re-check any path densely against a problem;
+* :func:`check_expect` -- the regression contract of a scene's ``expect`` block.
+"""
+
+from ._moveit_problem import load_moveit_problem
+from ._run import check_expect, effective_expect, error_row, result_row
+from ._scene import ModelCache, PlannerSettings, Query, Scene, load_scene, pose_matrix
+from ._validate import PathReport, path_from_json, validate_path
+
+__all__ = [
+    "ModelCache",
+    "PathReport",
+    "PlannerSettings",
+    "Query",
+    "Scene",
+    "check_expect",
+    "effective_expect",
+    "error_row",
+    "load_moveit_problem",
+    "load_scene",
+    "path_from_json",
+    "pose_matrix",
+    "result_row",
+    "validate_path",
+]

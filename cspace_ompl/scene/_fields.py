@@ -1,0 +1,177 @@
+"""Reading YAML safely and checking its fields, with errors that give the key path.
+
+Every check takes the ``file`` and the key ``path`` (``queries[0].goal``) so
+that a :class:`~cspace_ompl.errors.SceneError` says exactly where the problem
+is and what was expected.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from ..errors import SceneError
+
+__all__ = [
+    "as_bool",
+    "as_list",
+    "as_mapping",
+    "as_number",
+    "as_str",
+    "as_vector",
+    "check_keys",
+    "read_yaml",
+]
+
+#: Largest scene file accepted.
+MAX_YAML_BYTES = 64 * 1024 * 1024
+
+
+def read_yaml(path: str | os.PathLike[str], what: str = "scene") -> Any:
+    """``yaml.safe_load`` a file; syntax errors and unsafe tags become SceneError.
+
+    Only plain YAML data is accepted: ``safe_load`` refuses every
+    language-specific tag (``!!python/object`` and the like).
+    """
+    import yaml
+
+    p = Path(path)
+    if not p.is_file():
+        raise SceneError(f"{what} file does not exist", file=p, hint="check the path")
+    if p.stat().st_size > MAX_YAML_BYTES:
+        raise SceneError(f"{what} file is larger than {MAX_YAML_BYTES // 2**20} MiB", file=p)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SceneError(f"cannot read the {what}: {exc}", file=p) from None
+    try:
+        return yaml.safe_load(text)
+    except yaml.constructor.ConstructorError as exc:
+        mark = exc.problem_mark
+        raise SceneError(
+            f"refused YAML tag: {exc.problem}",
+            file=p,
+            element=f"line {mark.line + 1}" if mark else None,
+            hint="scene files hold plain data only (no !!python/... tags)",
+        ) from None
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark
+        raise SceneError(
+            f"YAML syntax error: {exc.problem}",
+            file=p,
+            element=f"line {mark.line + 1}, column {mark.column + 1}" if mark else None,
+            hint="fix the YAML syntax",
+        ) from None
+    except yaml.YAMLError as exc:
+        raise SceneError(f"YAML error: {exc}", file=p, hint="fix the YAML") from None
+
+
+def _join(path: str, key: str | int) -> str:
+    if isinstance(key, int):
+        return f"{path}[{key}]"
+    return f"{path}.{key}" if path else str(key)
+
+
+def check_keys(
+    d: Mapping, allowed: Iterable[str], path: str, file, required: Iterable[str] = ()
+) -> None:
+    """Refuse unknown keys (with a "did you mean") and missing required ones."""
+    allowed = list(allowed)
+    for key in d:
+        if key not in allowed:
+            close = difflib.get_close_matches(str(key), allowed, n=1, cutoff=0.6)
+            hint = f"did you mean '{close[0]}'?" if close else f"known keys: {', '.join(allowed)}"
+            raise SceneError(
+                f"unknown key '{key}'", file=file, element=_join(path, str(key)), hint=hint
+            )
+    for key in required:
+        if key not in d:
+            raise SceneError(
+                f"missing key '{key}'",
+                file=file,
+                element=path or "(top level)",
+                hint=f"add '{key}:'",
+            )
+
+
+def as_mapping(v, path: str, file) -> dict:
+    if not isinstance(v, Mapping):
+        raise SceneError(
+            f"expected a mapping, got {_kind(v)}",
+            file=file,
+            element=path or "(top)",
+            hint="write key: value pairs",
+        )
+    return dict(v)
+
+
+def as_list(v, path: str, file) -> list:
+    if not isinstance(v, (list, tuple)):
+        raise SceneError(
+            f"expected a list, got {_kind(v)}",
+            file=file,
+            element=path,
+            hint="write [a, b, ...] or a '- item' list",
+        )
+    return list(v)
+
+
+def as_str(v, path: str, file, choices: Iterable[str] | None = None) -> str:
+    if not isinstance(v, str):
+        raise SceneError(f"expected a string, got {_kind(v)}", file=file, element=path)
+    if choices is not None:
+        choices = list(choices)
+        if v not in choices:
+            close = difflib.get_close_matches(v, choices, n=1, cutoff=0.5)
+            hint = f"did you mean '{close[0]}'?" if close else f"use one of {', '.join(choices)}"
+            raise SceneError(
+                f"'{v}' is not one of {', '.join(choices)}", file=file, element=path, hint=hint
+            )
+    return v
+
+
+def as_bool(v, path: str, file) -> bool:
+    if not isinstance(v, bool):
+        raise SceneError(f"expected true or false, got {_kind(v)}", file=file, element=path)
+    return v
+
+
+def as_number(v, path: str, file, *, positive: bool = False, nonnegative: bool = False) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise SceneError(f"expected a number, got {_kind(v)}", file=file, element=path)
+    x = float(v)
+    if not math.isfinite(x):
+        raise SceneError(f"{x} is not finite", file=file, element=path, hint="give a finite number")
+    if positive and x <= 0:
+        raise SceneError(f"{x} must be > 0", file=file, element=path, hint="give a positive number")
+    if nonnegative and x < 0:
+        raise SceneError(f"{x} must be >= 0", file=file, element=path)
+    return x
+
+
+def as_vector(v, n: int | None, path: str, file, what: str = "numbers") -> list[float]:
+    """A list of ``n`` finite numbers (any length if ``n`` is None)."""
+    items = as_list(v, path, file)
+    if n is not None and len(items) != n:
+        raise SceneError(
+            f"expected {n} {what}, got {len(items)}",
+            file=file,
+            element=path,
+            hint=f"give exactly {n} values",
+        )
+    return [as_number(x, _join(path, i), file) for i, x in enumerate(items)]
+
+
+def _kind(v) -> str:
+    if v is None:
+        return "nothing (null)"
+    return {dict: "a mapping", list: "a list", str: f"the string {v!r}", bool: f"{v}"}.get(
+        type(v), f"{type(v).__name__} {v!r}"
+    )
+
+
+join = _join

@@ -1,0 +1,788 @@
+"""MoveIt planning problems from YAML: ``PlanningScene`` and ``MotionPlanRequest``.
+
+Reads the YAML that MoveIt's tools (and MotionBenchMaker, through robowflex)
+write for the ``moveit_msgs/PlanningScene`` and ``moveit_msgs/MotionPlanRequest``
+messages, and turns it into this project's terms: :class:`Obstacle` objects
+posed in the robot's root frame, allowed-collision pairs, joint values and
+joint-space goals.
+
+================================ ==============================================
+message part                     becomes
+================================ ==============================================
+``world.collision_objects[]``    one :class:`Obstacle` per primitive and mesh;
+                                 an object with one shape is named ``id``, one
+                                 with several ``id/0``, ``id/1``, ... (primitives
+                                 first, then meshes, in file order)
+``allowed_collision_matrix``     the pairs whose entry is true; an object id is
+                                 expanded to the names of all its obstacles
+``robot_state.joint_state``      ``{name: position}``
+``goal_constraints[]``           one :class:`JointGoal` each
+================================ ==============================================
+
+Poses compose as in MoveIt ≥ 1.1.6, which added the object ``pose`` (older
+files lack it; it defaults to the identity):
+
+.. math:: T_{root,shape} = T_{root,frame} \\, T_{frame,object} \\, T_{object,shape}
+
+:math:`T_{root,frame}` is the identity for the frames ``""``, ``world``,
+``/world`` and the robot's root link; for another link it is that link's pose
+at the scene's robot state (joints it does not list at
+:meth:`~cspace_ompl.robot.RobotModel.default_config`). Points and quaternions
+may be mappings (``{x, y, z[, w]}``) or flow lists (``[x, y, z[, w]]``, as
+robowflex writes them); quaternions are ``(x, y, z, w)``.
+
+MoveIt's cylinder and cone ``dimensions`` put the **height first**
+(``[height, radius]``); obstacles take ``(radius, length)``. Both have their
+axis along the local z axis, a cone's tip at ``+height/2``.
+
+Choices
+-------
+* A quaternion whose norm differs from 1 by more than ``1e-6`` is normalised
+  with a :class:`UserWarning`: rounded YAML dumps are common and the intent is
+  clear. A zero quaternion is an error.
+* A joint constraint without ``tolerance_above`` or ``tolerance_below`` gets
+  :data:`DEFAULT_JOINT_TOLERANCE` on that side.
+* ``allowed_planning_time`` of 0 (the message default) means "not given".
+
+Refused
+-------
+What would change the geometry or the problem and is not modelled raises a
+:class:`~cspace_ompl.errors.SceneError` naming its key path; nothing is
+dropped silently. In scenes: collision-object operations other than ADD,
+planes, mesh ``resource`` files, unknown primitive types, non-zero
+``link_padding``, ``link_scale`` other than 1, an octomap with data,
+non-identity ``fixed_frame_transforms``, attached objects, multi-DoF joint
+states, true default ACM entries. In requests: position, orientation and
+visibility goals, path and trajectory constraints, reference trajectories.
+Unknown keys are refused with a "did you mean". Metadata (names, colours,
+headers, velocities, scaling factors, workspace parameters...) is accepted and
+ignored.
+
+Files are read with ``yaml.safe_load`` only: tags such as ``!!python/object``
+are refused, and YAML syntax errors are reported with their line.
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+import re
+import warnings
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..collision._world import Obstacle
+from ..errors import SceneError
+from ..topology import matrix_from_quaternion
+from ._fields import as_list, as_mapping, as_number, as_str, check_keys, read_yaml
+
+__all__ = [
+    "DEFAULT_JOINT_TOLERANCE",
+    "JointGoal",
+    "MoveItRequest",
+    "MoveItScene",
+    "load_motion_plan_request",
+    "load_planning_scene",
+]
+
+#: Tolerance (radians or metres) of a joint-constraint side that is not given.
+DEFAULT_JOINT_TOLERANCE = 1e-3
+
+_QUAT_NORM_TOL = 1e-6  # norm deviation reported as "not a unit quaternion"
+_IDENTITY_TOL = 1e-9  # slack of an "identity" fixed frame transform
+_ROOT_FRAMES = ("", "world", "/world")
+
+_SCENE_KEYS = tuple(
+    "name robot_state robot_model_name fixed_frame_transforms allowed_collision_matrix "
+    "link_padding link_scale object_colors world is_diff header".split()
+)
+_STATE_KEYS = ("joint_state", "multi_dof_joint_state", "attached_collision_objects", "is_diff")
+_JOINT_STATE_KEYS = ("header", "name", "position", "velocity", "effort")
+_OBJECT_KEYS = tuple(
+    "header pose id type primitives primitive_poses meshes mesh_poses planes plane_poses "
+    "subframe_names subframe_poses operation".split()
+)
+_ACM_KEYS = ("entry_names", "entry_values", "default_entry_names", "default_entry_values")
+_REQUEST_KEYS = tuple(
+    "workspace_parameters start_state goal_constraints path_constraints trajectory_constraints "
+    "reference_trajectories pipeline_id planner_id group_name num_planning_attempts "
+    "allowed_planning_time max_velocity_scaling_factor max_acceleration_scaling_factor "
+    "cartesian_speed_limited_link cartesian_speed_end_effector_link max_cartesian_speed".split()
+)
+_CONSTRAINT_LISTS = tuple(
+    "joint_constraints position_constraints orientation_constraints visibility_constraints".split()
+)
+_JOINT_CONSTRAINT_KEYS = ("joint_name", "position", "tolerance_above", "tolerance_below", "weight")
+
+_PRIMITIVE_CODES = {1: "box", 2: "sphere", 3: "cylinder", 4: "cone", 5: "prism"}
+_DIMENSION_HINTS = {
+    "box": "box dimensions are [x, y, z]",
+    "sphere": "sphere dimensions are [radius]",
+    "cylinder": "cylinder dimensions are [height, radius] (MoveIt puts the height first)",
+    "cone": "cone dimensions are [height, radius] (MoveIt puts the height first)",
+}
+_DIMENSIONS = {"box": 3, "sphere": 1, "cylinder": 2, "cone": 2}
+_OPERATIONS = {0: "ADD", 1: "REMOVE", 2: "APPEND", 3: "MOVE"}
+
+
+@dataclass
+class MoveItScene:
+    """A planning scene, in the robot's root frame.
+
+    Attributes
+    ----------
+    file : str
+    name : str
+        The scene's ``name`` ("" when missing).
+    obstacles : list of Obstacle
+        Poses in the robot's root frame; names as in the module docstring.
+    allowed : list of (str, str)
+        Allowed-collision pairs of link or obstacle names, ready for
+        :class:`~cspace_ompl.collision.RobotChecker`'s ``acm``.
+    joint_state : dict of str to float
+        ``robot_state.joint_state``: joint name → position.
+    """
+
+    file: str
+    name: str
+    obstacles: list[Obstacle] = field(default_factory=list)
+    allowed: list[tuple[str, str]] = field(default_factory=list)
+    joint_state: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class JointGoal:
+    """One goal of joint constraints, met when ``position − below ≤ q ≤ position + above``.
+
+    Attributes
+    ----------
+    values : dict of str to float
+        Joint name → target position.
+    tolerances : dict of str to (float, float)
+        Joint name → ``(below, above)``, both ≥ 0.
+    """
+
+    values: dict[str, float]
+    tolerances: dict[str, tuple[float, float]]
+
+
+@dataclass
+class MoveItRequest:
+    """A motion plan request with joint-space goals.
+
+    Attributes
+    ----------
+    file : str
+    group : str or None
+        ``group_name`` (None when missing or empty).
+    start : dict of str to float
+        ``start_state.joint_state``; may list joints outside the group.
+    goals : list of JointGoal
+        One per ``goal_constraints`` entry; meeting any one solves the request.
+    planner_id : str or None
+    allowed_planning_time : float or None
+        Seconds; None when missing or 0.
+    """
+
+    file: str
+    group: str | None
+    start: dict[str, float]
+    goals: list[JointGoal]
+    planner_id: str | None = None
+    allowed_planning_time: float | None = None
+
+
+def _at(where: str, key: str | int) -> str:
+    """The key path ``where`` extended by a key or a list index."""
+    if isinstance(key, int):
+        return f"{where}[{key}]"
+    return f"{where}.{key}" if where else key
+
+
+class _Doc:
+    """Checked access to one YAML document; every error names the file and key path."""
+
+    def __init__(self, file: str) -> None:
+        self.file = file
+
+    def fail(self, where: str, message: str, hint: str | None = None) -> SceneError:
+        return SceneError(message, file=self.file, element=where or "(top level)", hint=hint)
+
+    def mapping(self, v: Any, where: str, keys=None) -> dict:
+        """``v`` as a mapping (null is empty), its keys checked against ``keys``."""
+        d = {} if v is None else as_mapping(v, where, self.file)
+        if keys is not None:
+            check_keys(d, keys, where, self.file)
+        return d
+
+    def sub(self, d: Mapping, key: str, where: str, keys=None) -> dict:
+        return self.mapping(d.get(key), _at(where, key), keys)
+
+    def items(self, d: Mapping, key: str, where: str) -> list:
+        """``d[key]`` as a list; missing or null is empty."""
+        v = d.get(key)
+        return [] if v is None else as_list(v, _at(where, key), self.file)
+
+    def number(self, v: Any, where: str, **kw) -> float:
+        return as_number(v, where, self.file, **kw)
+
+    def text(self, v: Any, where: str) -> str:
+        return as_str(v, where, self.file)
+
+    def flag(self, v: Any, where: str) -> bool:
+        """A boolean as MoveIt dumps write it: true/false, or 0/1."""
+        if isinstance(v, bool) or (isinstance(v, int) and v in (0, 1)):
+            return bool(v)
+        raise self.fail(where, f"expected true or false, got {v!r}", "write true or false")
+
+    def vector(self, v: Any, names: str, where: str, required: str = "") -> list[float]:
+        """A point ``{x, y, z}`` or ``[x, y, z]``; with ``names="xyzw"``, a quaternion.
+
+        Mapping components default to 0 (the message default), except ``required`` ones.
+        """
+        if isinstance(v, Mapping):
+            check_keys(v, list(names), where, self.file)
+            for k in required:
+                if k not in v:
+                    raise self.fail(where, f"'{k}' is missing", f"give {', '.join(names)}")
+            return [self.number(v.get(k, 0.0), _at(where, k)) for k in names]
+        if not isinstance(v, (list, tuple)) or len(v) != len(names):
+            raise self.fail(where, f"expected {len(names)} numbers ({', '.join(names)}), got {v!r}")
+        return [self.number(x, _at(where, i)) for i, x in enumerate(v)]
+
+    def rotation(self, v: Any, where: str) -> np.ndarray:
+        """The (3, 3) rotation of a quaternion (x, y, z, w), normalised with a warning."""
+        q = np.array(self.vector(v, "xyzw", where, required="w"))
+        norm = float(np.linalg.norm(q))
+        if norm == 0.0:
+            raise self.fail(
+                where,
+                "the zero quaternion is not a rotation",
+                "give a unit quaternion (x, y, z, w), e.g. [0, 0, 0, 1]",
+            )
+        if abs(norm - 1.0) > _QUAT_NORM_TOL:
+            warnings.warn(
+                f"{self.file}: {where}: quaternion {q.tolist()} has norm {norm:.6g}; normalised",
+                UserWarning,
+                stacklevel=2,
+            )
+        return matrix_from_quaternion(q / norm)
+
+    def pose(self, v: Any, where: str, keys=("position", "orientation")) -> np.ndarray:
+        """A ``Pose`` (or, with ``keys=("translation", "rotation")``, a ``Transform``), 4×4."""
+        d = self.mapping(v, where, keys)
+        t = np.eye(4)
+        if d.get(keys[0]) is not None:
+            t[:3, 3] = self.vector(d[keys[0]], "xyz", _at(where, keys[0]))
+        if d.get(keys[1]) is not None:
+            t[:3, :3] = self.rotation(d[keys[1]], _at(where, keys[1]))
+        return t
+
+    def robot_state(self, v: Any, where: str) -> dict[str, float]:
+        """``{name: position}`` of a ``RobotState``; refuses what is not modelled."""
+        state = self.mapping(v, where, _STATE_KEYS)
+        attached = self.items(state, "attached_collision_objects", where)
+        if attached:
+            raise self.fail(
+                _at(where, "attached_collision_objects"),
+                f"{len(attached)} attached collision object(s): attached objects are not supported",
+                "remove them, or add them to the world at their current pose",
+            )
+        multi = self.sub(state, "multi_dof_joint_state", where)
+        for key in ("joint_names", "transforms"):
+            if self.items(multi, key, _at(where, "multi_dof_joint_state")):
+                raise self.fail(
+                    f"{where}.multi_dof_joint_state.{key}",
+                    "multi-DoF joint states (planar, floating joints) are not supported",
+                    "remove multi_dof_joint_state",
+                )
+        js = self.sub(state, "joint_state", where, _JOINT_STATE_KEYS)
+        where = _at(where, "joint_state")
+        names = self.items(js, "name", where)
+        positions = self.items(js, "position", where)
+        if len(names) != len(positions):
+            raise self.fail(
+                _at(where, "position"),
+                f"{len(names)} joint names but {len(positions)} positions",
+                "give one position per name",
+            )
+        out: dict[str, float] = {}
+        for i, (n, p) in enumerate(zip(names, positions)):
+            n = self.text(n, f"{where}.name[{i}]")
+            if n in out:
+                raise self.fail(f"{where}.name[{i}]", f"joint '{n}' is listed twice")
+            out[n] = self.number(p, f"{where}.position[{i}]")
+        return out
+
+
+# -- planning scene ----------------------------------------------------------------------
+class _Frames:
+    """Poses, in the robot's root frame, of the frames that objects are given in."""
+
+    def __init__(self, doc: _Doc, model, joint_state: Mapping[str, float]) -> None:
+        self.doc, self.model, self.joint_state = doc, model, dict(joint_state)
+        self._links: dict[str, np.ndarray] | None = None
+
+    def pose(self, frame: str, where: str) -> np.ndarray:
+        if frame in _ROOT_FRAMES:
+            return np.eye(4)
+        link = frame.lstrip("/")  # tf's old leading slash
+        if self.model is None:
+            raise self.doc.fail(
+                where,
+                f"frame '{frame}' cannot be resolved without the robot model",
+                "pass model= (the robot) to resolve link frames, or give poses in 'world'",
+            )
+        if link == self.model.root:
+            return np.eye(4)
+        if link not in self.model.links:
+            close = difflib.get_close_matches(link, list(self.model.links), n=1)
+            raise self.doc.fail(
+                where,
+                f"frame '{frame}' is neither the root '{self.model.root}' nor a link of "
+                f"robot '{self.model.name}'",
+                f"did you mean '{close[0]}'?" if close else "use 'world' or a link name",
+            )
+        if self._links is None:
+            from ..robot import Kinematics
+
+            q = self.model.default_config()
+            columns = list(self.model.spec.columns)
+            for name, value in self.joint_state.items():
+                if name in columns:
+                    q[columns.index(name)] = value
+            kin = Kinematics(self.model)
+            self._links = dict(zip(kin.link_names, kin.link_poses(q)))
+        return self._links[link]
+
+
+def _check_operation(doc: _Doc, v: Any, where: str) -> None:
+    """Accept ADD only: 0, "ADD" in any case, or ROS 2's byte rendering ``b'\\x00'``."""
+    code = v
+    if isinstance(v, str):
+        m = re.fullmatch(r"b'\\x([0-9a-fA-F]{2})'", v.strip())
+        names = {s: k for k, s in _OPERATIONS.items()}
+        code = int(m.group(1), 16) if m else names.get(v.strip().upper(), v)
+    if isinstance(code, bool) or code not in _OPERATIONS:
+        raise doc.fail(where, f"unknown operation {v!r}", "use ADD (0)")
+    if code != 0:
+        raise doc.fail(
+            where,
+            f"operation {_OPERATIONS[code]} ({code}) is not supported, only ADD is",
+            "give the final scene, every object added (operation: 0)",
+        )
+
+
+def _primitive(doc: _Doc, v: Any, where: str) -> tuple[str, tuple[float, ...]]:
+    """A ``SolidPrimitive`` as ``(kind, obstacle size)``."""
+    p = doc.mapping(v, where, ("type", "dimensions", "polygon"))
+    t = p.get("type")
+    kind = t.strip().lower() if isinstance(t, str) else None
+    if isinstance(t, int) and not isinstance(t, bool):
+        kind = _PRIMITIVE_CODES.get(t)
+    if kind not in _DIMENSIONS:
+        raise doc.fail(
+            _at(where, "type"),
+            f"primitive type {t!r} is not supported",
+            "use BOX (1), SPHERE (2), CYLINDER (3) or CONE (4), or their names",
+        )
+    dims = doc.items(p, "dimensions", where)
+    if len(dims) != _DIMENSIONS[kind]:
+        raise doc.fail(
+            _at(where, "dimensions"),
+            f"a {kind} needs {_DIMENSIONS[kind]} dimension(s), got {len(dims)}",
+            _DIMENSION_HINTS[kind],
+        )
+    d = [doc.number(x, f"{where}.dimensions[{i}]", positive=True) for i, x in enumerate(dims)]
+    if kind in ("cylinder", "cone"):
+        return kind, (d[1], d[0])  # MoveIt's [height, radius] → (radius, length)
+    return kind, tuple(d)
+
+
+def _mesh(doc: _Doc, v: Any, where: str) -> tuple[np.ndarray, np.ndarray]:
+    """A ``shape_msgs/Mesh`` as ``(vertices (V, 3), faces (F, 3))``."""
+    m = doc.mapping(v, where)
+    if "resource" in m:
+        raise doc.fail(
+            _at(where, "resource"),
+            "mesh resources (file references) are not supported",
+            "inline the mesh as vertices and triangles",
+        )
+    check_keys(m, ("vertices", "triangles"), where, doc.file)
+    verts = [
+        doc.vector(p, "xyz", f"{where}.vertices[{i}]")
+        for i, p in enumerate(doc.items(m, "vertices", where))
+    ]
+    tris = []
+    for i, t in enumerate(doc.items(m, "triangles", where)):
+        tw = f"{where}.triangles[{i}]"
+        if isinstance(t, Mapping):  # {vertex_indices: [i, j, k]}, or robowflex's [i, j, k]
+            t = doc.mapping(t, tw, ("vertex_indices",)).get("vertex_indices")
+            tw = _at(tw, "vertex_indices")
+        idx = as_list(t, tw, doc.file)
+        ints = all(isinstance(k, int) and not isinstance(k, bool) for k in idx)
+        if len(idx) != 3 or not ints or not all(0 <= k < len(verts) for k in idx):
+            raise doc.fail(
+                tw,
+                f"{idx!r} is not 3 indices into the {len(verts)} vertices",
+                f"give three integers in 0..{max(len(verts) - 1, 0)}",
+            )
+        tris.append(idx)
+    if not verts or not tris:
+        raise doc.fail(
+            where,
+            "a mesh needs vertices and triangles",
+            "give vertices: [[x, y, z], ...] and triangles: [[i, j, k], ...]",
+        )
+    return np.array(verts, dtype=float), np.array(tris, dtype=np.int64)
+
+
+def _collision_object(doc: _Doc, v: Any, where: str, frames: _Frames):
+    """``(id, obstacles)`` of one ``CollisionObject``."""
+    obj = doc.mapping(v, where, _OBJECT_KEYS)
+    if obj.get("id") in (None, ""):
+        raise doc.fail(_at(where, "id"), "the collision object has no id", "give it an id")
+    oid = doc.text(obj["id"], _at(where, "id"))
+    if obj.get("operation") is not None:
+        _check_operation(doc, obj["operation"], _at(where, "operation"))
+    if doc.items(obj, "planes", where):
+        raise doc.fail(
+            _at(where, "planes"),
+            "planes (half-spaces) are not supported",
+            "replace each plane by a large thin box",
+        )
+    frame = doc.sub(obj, "header", where).get("frame_id") or ""
+    frame = doc.text(frame, _at(where, "header.frame_id"))
+    base = frames.pose(frame, _at(where, "header.frame_id"))
+    base = base @ doc.pose(obj.get("pose"), _at(where, "pose"))
+    shapes = []  # (key path, Obstacle keyword arguments)
+    for kind, poses in (("primitives", "primitive_poses"), ("meshes", "mesh_poses")):
+        items, item_poses = doc.items(obj, kind, where), doc.items(obj, poses, where)
+        if len(item_poses) != len(items):
+            raise doc.fail(
+                _at(where, poses),
+                f"{len(items)} {kind} but {len(item_poses)} {poses}",
+                f"give one pose per entry of {kind}",
+            )
+        for i, (item, item_pose) in enumerate(zip(items, item_poses)):
+            iw = f"{where}.{kind}[{i}]"
+            pose = base @ doc.pose(item_pose, f"{where}.{poses}[{i}]")
+            if kind == "primitives":
+                k, size = _primitive(doc, item, iw)
+                shapes.append((iw, {"kind": k, "size": size, "pose": pose}))
+            else:
+                vs, fs = _mesh(doc, item, iw)
+                kw = {"kind": "mesh", "size": (1.0, 1.0, 1.0), "vertices": vs, "faces": fs}
+                shapes.append((iw, {**kw, "pose": pose}))
+    if not shapes:
+        raise doc.fail(
+            where,
+            f"collision object '{oid}' has no primitives or meshes",
+            "give its shapes, or remove the object",
+        )
+    out = []
+    for k, (shape_where, kw) in enumerate(shapes):
+        try:
+            out.append(Obstacle(oid if len(shapes) == 1 else f"{oid}/{k}", **kw))
+        except SceneError as exc:
+            raise doc.fail(shape_where, exc.message, exc.hint) from None
+    return oid, out
+
+
+def _world(doc: _Doc, world: Mapping, frames: _Frames):
+    """``(obstacles, {object id: obstacle names})`` of a ``PlanningSceneWorld``."""
+    octomap = doc.sub(doc.sub(world, "octomap", "world"), "octomap", "world.octomap")
+    if octomap.get("data"):
+        raise doc.fail(
+            "world.octomap.octomap.data",
+            "octomaps are not supported",
+            "remove the octomap, or replace its occupied cells by boxes",
+        )
+    obstacles: list[Obstacle] = []
+    names_of: dict[str, list[str]] = {}
+    taken: dict[str, str] = {}
+    for i, v in enumerate(doc.items(world, "collision_objects", "world")):
+        where = f"world.collision_objects[{i}]"
+        oid, obs = _collision_object(doc, v, where, frames)
+        if oid in names_of:
+            raise doc.fail(
+                _at(where, "id"),
+                f"object id '{oid}' is used twice",
+                "give every collision object its own id",
+            )
+        for o in obs:
+            if o.name in taken:
+                raise doc.fail(
+                    _at(where, "id"),
+                    f"obstacle name '{o.name}' is also that of {taken[o.name]}",
+                    "rename one of the objects",
+                )
+            taken[o.name] = where
+        names_of[oid] = [o.name for o in obs]
+        obstacles.extend(obs)
+    return obstacles, names_of
+
+
+def _allowed_pairs(doc: _Doc, acm: Mapping, names_of: Mapping[str, list[str]]):
+    """The allowed pairs of an ``AllowedCollisionMatrix``, object ids expanded."""
+    where = "allowed_collision_matrix"
+    names = [
+        doc.text(n, f"{where}.entry_names[{i}]")
+        for i, n in enumerate(doc.items(acm, "entry_names", where))
+    ]
+    if len(set(names)) != len(names):
+        dup = sorted({n for n in names if names.count(n) > 1})
+        raise doc.fail(f"{where}.entry_names", f"{dup} listed twice", "list each name once")
+    rows = doc.items(acm, "entry_values", where)
+    if len(rows) != len(names):
+        raise doc.fail(
+            f"{where}.entry_values",
+            f"{len(names)} entry names but {len(rows)} rows: the matrix must be square",
+            "give one row per entry name",
+        )
+    matrix = []
+    for i, row in enumerate(rows):
+        rw = f"{where}.entry_values[{i}]"
+        if isinstance(row, Mapping):  # {enabled: [...]}, or robowflex's plain list
+            row = doc.mapping(row, rw, ("enabled",)).get("enabled")
+            rw = _at(rw, "enabled")
+        row = as_list(row, rw, doc.file)
+        if len(row) != len(names):
+            raise doc.fail(
+                rw,
+                f"{len(row)} values, expected {len(names)}",
+                "the matrix must be square: one value per entry name",
+            )
+        matrix.append([doc.flag(x, f"{rw}[{j}]") for j, x in enumerate(row)])
+    pairs = []
+    for i, j in zip(*np.triu_indices(len(names), 1)):
+        if matrix[i][j] != matrix[j][i]:
+            raise doc.fail(
+                f"{where}.entry_values[{i}]",
+                f"not symmetric: ({names[i]}, "
+                f"{names[j]}) is {matrix[i][j]} but ({names[j]}, {names[i]}) is "
+                f"{matrix[j][i]}",
+                "make both entries equal",
+            )
+        if matrix[i][j]:
+            pairs += [
+                (a, b)
+                for a in names_of.get(names[i], [names[i]])
+                for b in names_of.get(names[j], [names[j]])
+            ]
+    dnames = doc.items(acm, "default_entry_names", where)
+    for i, v in enumerate(doc.items(acm, "default_entry_values", where)):
+        if doc.flag(v, f"{where}.default_entry_values[{i}]"):
+            name = dnames[i] if i < len(dnames) else f"#{i}"
+            raise doc.fail(
+                f"{where}.default_entry_values[{i}]",
+                f"default entry '{name}' allows collisions with everything, which is not supported",
+                "list its allowed pairs in entry_names/entry_values instead",
+            )
+    return pairs
+
+
+def _check_robot_geometry(doc: _Doc, scene: Mapping) -> None:
+    """Refuse link padding, link scaling and fixed frame transforms that change geometry."""
+    for key, field_, neutral in (("link_padding", "padding", 0.0), ("link_scale", "scale", 1.0)):
+        for i, v in enumerate(doc.items(scene, key, "")):
+            e = doc.mapping(v, f"{key}[{i}]", ("link_name", field_))
+            x = doc.number(e.get(field_, neutral), f"{key}[{i}].{field_}")
+            if x != neutral:
+                raise doc.fail(
+                    f"{key}[{i}].{field_}",
+                    f"{field_} {x} of link '{e.get('link_name')}' is not supported",
+                    f"set it to "
+                    f"{neutral:g}"
+                    + (" and pad with the checker's padding=" if key == "link_padding" else ""),
+                )
+    for i, v in enumerate(doc.items(scene, "fixed_frame_transforms", "")):
+        w = f"fixed_frame_transforms[{i}]"
+        e = doc.mapping(v, w, ("header", "child_frame_id", "transform"))
+        t = doc.pose(e.get("transform"), f"{w}.transform", ("translation", "rotation"))
+        if not np.allclose(t, np.eye(4), rtol=0.0, atol=_IDENTITY_TOL):
+            raise doc.fail(
+                f"{w}.transform",
+                f"the fixed frame transform to "
+                f"'{e.get('child_frame_id')}' is not the identity, which is not "
+                "supported",
+                "give object poses in the robot's root frame or a link",
+            )
+
+
+def load_planning_scene(path: str | os.PathLike[str], *, model=None) -> MoveItScene:
+    """Read a ``moveit_msgs/PlanningScene`` YAML file.
+
+    Parameters
+    ----------
+    path : path
+        The YAML file.
+    model : RobotModel, optional
+        The robot: resolves objects whose ``header.frame_id`` is a link other
+        than the root, and checks that every ``robot_state`` joint exists.
+
+    Returns
+    -------
+    MoveItScene
+
+    Raises
+    ------
+    SceneError
+        YAML syntax errors and refused tags, unknown keys, malformed values,
+        unknown frames or joints, and every unsupported feature (see the module
+        docstring). The error's ``element`` is the key path.
+
+    Warns
+    -----
+    UserWarning
+        For a quaternion that is not of unit norm (it is normalised).
+    """
+    doc = _Doc(os.fspath(path))
+    data = read_yaml(path, "planning scene")
+    if data is None:
+        raise doc.fail("", "the planning scene file is empty", "write a PlanningScene message")
+    scene = doc.mapping(data, "", _SCENE_KEYS)
+    joint_state = doc.robot_state(scene.get("robot_state"), "robot_state")
+    if model is not None:
+        unknown = [n for n in joint_state if n not in model.joint_by_name]
+        if unknown:
+            raise doc.fail(
+                "robot_state.joint_state.name",
+                f"robot '{model.name}' has no joint(s) {', '.join(unknown)}",
+                f"use joints of {model.file}: {', '.join(model.dof_joints)}",
+            )
+    _check_robot_geometry(doc, scene)
+    frames = _Frames(doc, model, joint_state)
+    obstacles, names_of = _world(
+        doc, doc.sub(scene, "world", "", ("collision_objects", "octomap")), frames
+    )
+    acm = doc.sub(scene, "allowed_collision_matrix", "", _ACM_KEYS)
+    name = scene.get("name")
+    return MoveItScene(
+        doc.file,
+        "" if name is None else str(name),
+        obstacles,
+        _allowed_pairs(doc, acm, names_of),
+        joint_state,
+    )
+
+
+# -- motion plan request -----------------------------------------------------------------
+def _refuse(doc: _Doc, c: Mapping, where: str, keys, what: str) -> None:
+    for key in keys:
+        if doc.items(c, key, where):
+            raise doc.fail(
+                _at(where, key),
+                f"{what} are refused until pose goals exist: only joint-space goals are supported",
+                "give the goal as joint_constraints (solve pose goals by IK first)",
+            )
+
+
+def _joint_goal(doc: _Doc, v: Any, where: str) -> JointGoal:
+    c = doc.mapping(v, where, ("name", *_CONSTRAINT_LISTS))
+    _refuse(doc, c, where, _CONSTRAINT_LISTS[1:], "position, orientation and visibility goals")
+    constraints = doc.items(c, "joint_constraints", where)
+    if not constraints:
+        raise doc.fail(
+            _at(where, "joint_constraints"),
+            "the goal has no joint constraints",
+            "give joint_constraints: [{joint_name: ..., position: ...}, ...]",
+        )
+    values: dict[str, float] = {}
+    tolerances: dict[str, tuple[float, float]] = {}
+    for i, jv in enumerate(constraints):
+        w = f"{where}.joint_constraints[{i}]"
+        jc = doc.mapping(jv, w, _JOINT_CONSTRAINT_KEYS)
+        for key in ("joint_name", "position"):
+            if jc.get(key) is None:
+                raise doc.fail(w, f"'{key}' is missing", f"add '{key}:'")
+        name = doc.text(jc["joint_name"], f"{w}.joint_name")
+        if name in values:
+            raise doc.fail(
+                f"{w}.joint_name",
+                f"joint '{name}' is constrained twice",
+                "give one constraint per joint",
+            )
+        values[name] = doc.number(jc["position"], f"{w}.position")
+        below, above = (
+            DEFAULT_JOINT_TOLERANCE
+            if jc.get(k) is None
+            else doc.number(jc[k], f"{w}.{k}", nonnegative=True)
+            for k in ("tolerance_below", "tolerance_above")
+        )
+        tolerances[name] = (below, above)
+        if jc.get("weight") is not None:
+            doc.number(jc["weight"], f"{w}.weight")
+    return JointGoal(values, tolerances)
+
+
+def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
+    """Read a ``moveit_msgs/MotionPlanRequest`` YAML file with joint-space goals.
+
+    Parameters
+    ----------
+    path : path
+        The YAML file.
+
+    Returns
+    -------
+    MoveItRequest
+
+    Raises
+    ------
+    SceneError
+        YAML problems and unknown keys; no goal, or a goal without joint
+        constraints; position, orientation or visibility goals, path or
+        trajectory constraints, reference trajectories (refused until pose
+        goals exist); attached objects or multi-DoF joints in the start state.
+        The error's ``element`` is the key path.
+    """
+    doc = _Doc(os.fspath(path))
+    data = read_yaml(path, "motion plan request")
+    if data is None:
+        raise doc.fail("", "the request file is empty", "write a MotionPlanRequest message")
+    req = doc.mapping(data, "", _REQUEST_KEYS)
+    start = doc.robot_state(req.get("start_state"), "start_state")
+    path_c = doc.sub(req, "path_constraints", "", ("name", *_CONSTRAINT_LISTS))
+    _refuse(doc, path_c, "path_constraints", _CONSTRAINT_LISTS, "path constraints")
+    traj = req.get("trajectory_constraints")
+    if isinstance(traj, Mapping):
+        traj = doc.mapping(traj, "trajectory_constraints", ("constraints",)).get("constraints")
+    if traj:
+        _refuse(
+            doc,
+            {"trajectory_constraints": traj},
+            "",
+            ["trajectory_constraints"],
+            "trajectory constraints",
+        )
+    if req.get("reference_trajectories"):
+        raise doc.fail(
+            "reference_trajectories",
+            "reference trajectories are not supported",
+            "remove reference_trajectories",
+        )
+    goals = doc.items(req, "goal_constraints", "")
+    if not goals:
+        raise doc.fail(
+            "goal_constraints",
+            "the request has no goal",
+            "give goal_constraints: [{joint_constraints: [...]}]",
+        )
+    t = req.get("allowed_planning_time")
+    time = None if t is None else doc.number(t, "allowed_planning_time", nonnegative=True)
+    group, planner = (
+        None if req.get(k) in (None, "") else doc.text(req[k], k)
+        for k in ("group_name", "planner_id")
+    )
+    return MoveItRequest(
+        file=doc.file,
+        group=group,
+        start=start,
+        goals=[_joint_goal(doc, g, f"goal_constraints[{i}]") for i, g in enumerate(goals)],
+        planner_id=planner,
+        allowed_planning_time=time or None,
+    )

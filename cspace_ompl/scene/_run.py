@@ -1,0 +1,105 @@
+"""Running problems: result rows, error rows and the ``expect`` contract.
+
+Shared by the ``plan`` command and the regression tests, so both judge a
+scene the same way.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from ..errors import CspaceError
+
+__all__ = ["check_expect", "effective_expect", "error_row", "result_row"]
+
+
+def result_row(problem: str, query: str, res) -> dict[str, Any]:
+    """The JSON row of one planned query (keys of the ``plan --json`` contract)."""
+    d = res.to_dict()
+    return {
+        "problem": problem,
+        "query": query,
+        "solved": d["solved"],
+        "exact": d["exact"],
+        "approximate": d["approximate"],
+        "status": d["status"],
+        "planner": d["planner"],
+        "metric": d["metric"],
+        "seed": d["seed"],
+        "plan_time_s": d["plan_time_s"],
+        "simplify_time_s": d["simplify_time_s"],
+        "total_time_s": d["total_time_s"],
+        "joint_names": d["joint_names"],
+        "path": d["path"],
+        "length": d["length"],
+        "validity_checks": d["validity_checks"],
+        "motion_checks": d["motion_checks"],
+    }
+
+
+def error_row(problem: str, query: str | None, err: BaseException) -> dict[str, Any]:
+    """The JSON row of a problem that could not be run."""
+    return {
+        "problem": problem,
+        "query": query,
+        "error": str(err),
+        "error_type": type(err).__name__,
+    }
+
+
+def effective_expect(scene, query) -> dict:
+    """Scene-level expectations overridden by the query's own."""
+    out = dict(scene.expect) if scene is not None else {}
+    if query is not None:
+        out.update(query.expect)
+    return out
+
+
+def check_expect(expect: dict, outcome) -> list[str]:
+    """Failures of ``outcome`` (a PlanResult or a raised error) against ``expect``.
+
+    * ``error: NAME`` -- an error whose class name (or any base class name) is
+      NAME, or whose message contains NAME, must have been raised;
+    * ``solvable: true|false`` -- the query must (not) be solved exactly;
+    * ``max_length: L`` -- a solved path must be at most L long under the true metric.
+    """
+    failures = []
+    want_error = expect.get("error")
+    if isinstance(outcome, BaseException):
+        if want_error is None:
+            failures.append(f"unexpected error: {outcome}")
+        elif not _error_matches(outcome, want_error):
+            failures.append(
+                f"expected error {want_error!r}, got {type(outcome).__name__}: {outcome}"
+            )
+        return failures
+    if want_error is not None:
+        failures.append(
+            f"expected error {want_error!r}, but planning ran (solved={outcome.solved})"
+        )
+        return failures
+    if "solvable" in expect and outcome.solved != expect["solvable"]:
+        failures.append(
+            f"expected solvable={expect['solvable']}, got solved={outcome.solved} "
+            f"({outcome.status})"
+        )
+    if "max_length" in expect and outcome.solved:
+        if not (outcome.length <= expect["max_length"] + 1e-9):
+            failures.append(
+                f"path length {outcome.length:.4f} exceeds max_length {expect['max_length']}"
+            )
+    return failures
+
+
+def _error_matches(err: BaseException, want: str) -> bool:
+    names = {cls.__name__ for cls in type(err).__mro__}
+    return (
+        want in names
+        or want in str(err)
+        or (isinstance(err, CspaceError) and want in (err.message or ""))
+    )
+
+
+def finite_or_none(x: float):
+    return x if math.isfinite(x) else None

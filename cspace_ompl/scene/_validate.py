@@ -1,0 +1,173 @@
+"""Dense re-checking of a path: is it really collision-free?
+
+Every waypoint is checked, then every segment at states no farther apart than
+``joint_step`` in every coordinate (0.005 rad or m by default) *and* no farther
+apart than the checker's workspace resolution, following the planning metric's
+interpolation. The first invalid waypoint or segment is reported with the
+reason (which link hits what).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SceneError
+
+__all__ = ["PathReport", "path_from_json", "validate_path"]
+
+
+@dataclass
+class PathReport:
+    """The verdict of :func:`validate_path`."""
+
+    valid: bool
+    waypoints: int
+    states_checked: int
+    bad_waypoint: int | None = None
+    bad_segment: int | None = None
+    t: float | None = None
+    reason: str | None = None
+
+    def message(self) -> str:
+        if self.valid:
+            return f"valid: {self.waypoints} waypoints, {self.states_checked} states checked"
+        if self.bad_waypoint is not None:
+            return f"invalid: waypoint {self.bad_waypoint}: {self.reason}"
+        return (
+            f"invalid: segment {self.bad_segment} (waypoints {self.bad_segment} -> "
+            f"{self.bad_segment + 1}) at t = {self.t:.4f}: {self.reason}"
+        )
+
+    def as_dict(self) -> dict:
+        return {
+            "valid": self.valid,
+            "waypoints": self.waypoints,
+            "states_checked": self.states_checked,
+            "bad_waypoint": self.bad_waypoint,
+            "bad_segment": self.bad_segment,
+            "t": self.t,
+            "reason": self.reason,
+            "message": self.message(),
+        }
+
+
+def validate_path(checker, path, metric: str = "wrapped", joint_step: float = 0.005) -> PathReport:
+    """Re-check ``path`` (N, d) densely with ``checker`` (a RobotChecker)."""
+    spec = checker.spec
+    P = np.asarray(path, dtype=float)
+    if P.ndim != 2 or P.shape[1] != spec.n_coords:
+        raise SceneError(
+            f"path has shape {P.shape}, expected (N, {spec.n_coords}) for {list(spec.columns)}",
+            hint="give one value per planning coordinate",
+        )
+    if len(P) == 0:
+        raise SceneError("the path has no waypoints")
+    if not np.all(np.isfinite(P)):
+        bad = int(np.nonzero(~np.all(np.isfinite(P), axis=1))[0][0])
+        return PathReport(False, len(P), 0, bad_waypoint=bad, reason="NaN or infinity")
+    ok = checker.is_valid_batch(P)
+    states = len(P)
+    if not ok.all():
+        i = int(np.nonzero(~ok)[0][0])
+        return PathReport(
+            False, len(P), states, bad_waypoint=i, reason=checker.explain(P[i]) or "invalid"
+        )
+    for i in range(len(P) - 1):
+        a, b = P[i], P[i + 1]
+        coord = float(np.max(np.abs(_steps(spec, a, b, metric))))
+        work = checker.motion_bound(a, b, metric) / checker.resolution
+        n = max(1, math.ceil(max(coord / joint_step, work)))
+        ts = np.arange(1, n + 1) / n
+        dense = spec.interpolate(a, b, ts, metric).reshape(n, -1)
+        states += n
+        good = checker.is_valid_batch(dense)
+        if not good.all():
+            k = int(np.nonzero(~good)[0][0])
+            return PathReport(
+                False,
+                len(P),
+                states,
+                bad_segment=i,
+                t=float(ts[k]),
+                reason=checker.explain(dense[k]) or "invalid",
+            )
+    return PathReport(True, len(P), states)
+
+
+def _steps(spec, a, b, metric):
+    """Per-coordinate change from a to b under the metric (angles the way it interpolates)."""
+    from ..topology._circle import _signed_arc, _wrap
+    from ..topology._naive import naive_angle
+
+    d = b - a
+    mask = spec.wrapped_mask
+    if metric == "wrapped":
+        d[mask] = _signed_arc(_wrap(a[mask]), _wrap(b[mask]))
+    else:
+        d[mask] = np.asarray(naive_angle(b[mask])) - np.asarray(naive_angle(a[mask]))
+    return d
+
+
+def path_from_json(path: str | os.PathLike[str], columns, query: str | None = None) -> np.ndarray:
+    """Read a path file: a ``plan --json`` row (or a list of rows), ``{"path": ...}``
+    with optional ``joint_names``, or a bare list of waypoints.
+
+    With ``joint_names`` the columns are reordered to ``columns``; a missing
+    column is an error.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except OSError as exc:
+        raise SceneError(f"cannot read the path file: {exc.strerror}", file=p) from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        try:  # JSON lines, as `plan --json` prints them
+            data = [json.loads(line) for line in text.splitlines() if line.strip()]
+        except json.JSONDecodeError:
+            raise SceneError(
+                f"not JSON: {exc.msg} (line {exc.lineno})",
+                file=p,
+                hint='give a plan --json row, {"path": [...]}, or a list of waypoints',
+            ) from None
+    if isinstance(data, list) and data and isinstance(data[0], dict):
+        rows = [r for r in data if query is None or r.get("query") == query]
+        rows = [r for r in rows if "path" in r]
+        if not rows:
+            raise SceneError(
+                "no row with a path" + (f" for query '{query}'" if query else ""), file=p
+            )
+        data = rows[0]
+    names = None
+    if isinstance(data, dict):
+        if "path" not in data:
+            raise SceneError("the JSON object has no 'path'", file=p)
+        names = data.get("joint_names")
+        data = data["path"]
+    try:
+        arr = np.asarray(data, dtype=float)
+    except (TypeError, ValueError):
+        raise SceneError("the path is not a list of numeric waypoints", file=p) from None
+    if arr.ndim != 2:
+        raise SceneError(f"the path has shape {arr.shape}, expected (N, d)", file=p)
+    if names is not None:
+        names = list(names)
+        if len(names) != arr.shape[1]:
+            raise SceneError(f"{len(names)} joint_names but {arr.shape[1]} columns", file=p)
+        missing = [c for c in columns if c not in names]
+        if missing:
+            raise SceneError(
+                f"the path has no column for {', '.join(missing)}",
+                file=p,
+                element="joint_names",
+                hint=f"expected columns {list(columns)}",
+            )
+        arr = arr[:, [names.index(c) for c in columns]]
+    return arr

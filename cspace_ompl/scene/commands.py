@@ -1,0 +1,250 @@
+"""The ``plan`` and ``validate`` subcommands of ``cspace-ompl``.
+
+``plan`` loads every problem, sharing robot models between them, plans every
+query and prints one row per query: a table, or with ``--json`` one JSON
+object per line on stdout (progress and logs go to stderr). A problem that
+cannot be run gives an error row and the batch goes on; the exit status is 2
+if any row is an error. Unsolved is not an error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from ..errors import CliError, CspaceError
+
+__all__ = ["add_scene_commands", "load_problem", "run_plan", "run_validate"]
+
+
+def _add_problem_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--urdf", help="URDF for MoveIt pairs SCENE.yaml:REQUEST.yaml")
+    p.add_argument("--srdf", help="SRDF for MoveIt pairs")
+    p.add_argument(
+        "--package-root",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="package root for MoveIt pairs; repeatable",
+    )
+    p.add_argument(
+        "--resolution",
+        type=float,
+        metavar="R",
+        help="largest robot-point motion (m) between checked states (default 0.01)",
+    )
+
+
+def add_scene_commands(sub) -> None:
+    p = sub.add_parser("plan", help="plan the queries of scene files or MoveIt problems")
+    p.add_argument(
+        "problems",
+        nargs="+",
+        metavar="PROBLEM",
+        help="a scene .yaml, or a MoveIt pair SCENE.yaml:REQUEST.yaml",
+    )
+    p.add_argument("--planner", help="planner name (default: the scene's, or RRTConnect)")
+    p.add_argument("--time", type=float, help="seconds for planning plus simplification")
+    p.add_argument("--seed", type=int, help="random seed")
+    p.add_argument("--metric", choices=("wrapped", "naive"), help="wrapped (true) or naive")
+    p.add_argument("--no-simplify", action="store_true", help="skip path simplification")
+    p.add_argument("--json", action="store_true", help="one JSON object per query on stdout")
+    _add_problem_args(p)
+    p.set_defaults(func=run_plan)
+
+    v = sub.add_parser("validate", help="re-check a path densely against a problem")
+    v.add_argument("problem", metavar="PROBLEM", help="a scene .yaml or SCENE.yaml:REQUEST.yaml")
+    v.add_argument(
+        "--path",
+        required=True,
+        metavar="PATH.json",
+        help='a plan --json row, {"joint_names", "path"}, or a list of waypoints',
+    )
+    v.add_argument("--query", help="which query's row to take from a multi-row file")
+    v.add_argument(
+        "--metric",
+        choices=("wrapped", "naive"),
+        default=None,
+        help="how waypoints are joined (default: the row's metric, else wrapped)",
+    )
+    v.add_argument(
+        "--joint-step",
+        type=float,
+        default=0.005,
+        help="largest per-joint step (rad or m) of the re-check (default 0.005)",
+    )
+    v.add_argument("--json", action="store_true", help="print the report as JSON")
+    _add_problem_args(v)
+    v.set_defaults(func=run_validate)
+
+
+def load_problem(problem: str, args, cache):
+    """A Scene from a scene file or a ``SCENE.yaml:REQUEST.yaml`` MoveIt pair."""
+    from ._scene import load_scene
+
+    if ":" in problem and not Path(problem).exists():
+        scene_file, _, request_file = problem.partition(":")
+        if not args.urdf:
+            raise CliError(
+                "a MoveIt pair needs --urdf (and usually --srdf)",
+                element=problem,
+                hint="add --urdf robot.urdf --srdf robot.srdf --package-root DIR",
+            )
+        from ._moveit_problem import load_moveit_problem
+
+        return load_moveit_problem(
+            scene_file,
+            request_file,
+            urdf=args.urdf,
+            srdf=args.srdf,
+            package_roots=args.package_root,
+            cache=cache,
+            resolution=args.resolution,
+        )
+    return load_scene(problem, cache=cache, resolution=args.resolution)
+
+
+class _Progress:
+    """A progress line on stderr for batches of more than a few problems."""
+
+    def __init__(self, total: int) -> None:
+        self.total = total
+        self.on = total > 3
+        self.tty = sys.stderr.isatty()
+
+    def step(self, done: int, label: str) -> None:
+        if not self.on:
+            return
+        width = 24
+        fill = int(width * done / self.total)
+        bar = "#" * fill + "-" * (width - fill)
+        line = f"[{bar}] {done}/{self.total} {label}"
+        if self.tty:
+            sys.stderr.write("\r" + line[:100].ljust(100))
+            if done == self.total:
+                sys.stderr.write("\n")
+        else:
+            sys.stderr.write(line + "\n")
+        sys.stderr.flush()
+
+
+def _emit(row: dict, as_json: bool, table: list) -> None:
+    if as_json:
+        sys.stdout.write(json.dumps(row) + "\n")
+        sys.stdout.flush()
+    else:
+        table.append(row)
+
+
+def _print_table(rows: list) -> None:
+    head = ("problem", "query", "solved", "length", "time_s", "states", "edges")
+    out = [head]
+    for r in rows:
+        if "error" in r:
+            out.append((r["problem"], str(r["query"] or "-"), "ERROR", "-", "-", "-", "-"))
+            continue
+        length = "-" if r["length"] is None else f"{r['length']:.4f}"
+        out.append(
+            (
+                r["problem"],
+                r["query"],
+                "yes" if r["solved"] else "no",
+                length,
+                f"{r['total_time_s']:.3f}",
+                str(r["validity_checks"]),
+                str(r["motion_checks"]),
+            )
+        )
+    widths = [max(len(row[i]) for row in out) for i in range(len(head))]
+    for row in out:
+        print("  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip())
+    for r in rows:
+        if "error" in r:
+            where = "" if r["problem"] in r["error"] else f"{r['problem']}: "
+            print(f"error: {where}{r['error']}")
+
+
+def run_plan(args) -> int:
+    from ._run import error_row, result_row
+    from ._scene import ModelCache
+
+    if args.time is not None and not args.time > 0:
+        raise CliError(f"--time {args.time} must be > 0")
+    if args.resolution is not None and not args.resolution > 0:
+        raise CliError(f"--resolution {args.resolution} must be > 0")
+    if args.planner is not None:
+        from ..planning import get_planner
+
+        get_planner(args.planner)  # an unknown name lists the valid ones before any work
+    overrides = {}
+    if args.planner:
+        overrides["planner"] = args.planner
+    if args.time is not None:
+        overrides["time"] = args.time
+    if args.seed is not None:
+        overrides["seed"] = args.seed
+    if args.metric:
+        overrides["metric"] = args.metric
+    if args.no_simplify:
+        overrides["simplify"] = False
+    cache = ModelCache()
+    status = 0
+    rows: list = []
+    progress = _Progress(len(args.problems))
+    try:
+        for k, problem in enumerate(args.problems):
+            try:
+                scene = load_problem(problem, args, cache)
+            except CspaceError as exc:
+                _emit(error_row(problem, None, exc), args.json, rows)
+                status = 2
+                progress.step(k + 1, problem)
+                continue
+            for q in scene.queries:
+                try:
+                    res = scene.plan(q.name, **overrides)
+                    _emit(result_row(problem, q.name, res), args.json, rows)
+                except CspaceError as exc:
+                    _emit(error_row(problem, q.name, exc), args.json, rows)
+                    status = 2
+            progress.step(k + 1, problem)
+    except KeyboardInterrupt:
+        if not args.json:
+            _print_table(rows)
+        print(
+            f"cspace-ompl: interrupted; {len(rows) if not args.json else 'the'} finished rows "
+            "were written",
+            file=sys.stderr,
+        )
+        return 130
+    if not args.json:
+        _print_table(rows)
+    if cache.loads:
+        print(
+            f"cspace-ompl: {cache.loads} robot model(s) loaded for {len(args.problems)} problem(s)",
+            file=sys.stderr,
+        )
+    return status
+
+
+def run_validate(args) -> int:
+    from ._scene import ModelCache
+    from ._validate import path_from_json, validate_path
+
+    scene = load_problem(args.problem, args, ModelCache())
+    metric = args.metric
+    if metric is None:
+        try:
+            row = json.loads(Path(args.path).read_text().splitlines()[0])
+            metric = row.get("metric", "wrapped") if isinstance(row, dict) else "wrapped"
+        except (OSError, ValueError, IndexError):
+            metric = "wrapped"
+    path = path_from_json(args.path, scene.spec.columns, args.query)
+    report = validate_path(scene.checker, path, metric=metric, joint_step=args.joint_step)
+    if args.json:
+        print(json.dumps(report.as_dict()))
+    else:
+        print(report.message())
+    return 0 if report.valid else 1
