@@ -76,3 +76,14 @@ def test_packaging_files_present():
     text = (ROOT / "pyproject.toml").read_text()
     for dep in ("ompl", "python-fcl", "numpy", "yourdfpy", "hypothesis", "pytest", "[tool.ruff"):
         assert dep in text
+
+
+def test_readme_scene_example_is_the_shipped_file():
+    readme = (ROOT / "README.md").read_text()
+    block = readme.split("<!-- scene-example -->\n```yaml\n", 1)[1].split("```", 1)[0]
+    assert block == (ROOT / "examples" / "scenes" / "arm_table.yaml").read_text()
+    from cspace_ompl.scene import load_scene
+
+    scene = load_scene(ROOT / "examples" / "scenes" / "arm_table.yaml")
+    assert [q.name for q in scene.queries] == ["over_the_crate"]
+    assert len(scene.checker.world) == 5 and scene.planner.time == 5.0

@@ -93,8 +93,8 @@ def test_info_starts_fast():
             sys.executable,
             "-c",
             "import sys; from cspace_ompl.cli import main; main(['info', sys.argv[1]]); "
-            "print(sorted(m for m in ('yourdfpy', 'trimesh', 'fcl', 'ompl', 'matplotlib', 'shapely') "
-            "if m in sys.modules))",
+            "heavy = ('yourdfpy', 'trimesh', 'fcl', 'ompl', 'matplotlib', 'shapely'); "
+            "print(sorted(m for m in heavy if m in sys.modules))",
             str(ROOT / "robots" / "arm7.urdf"),
         ],
         capture_output=True,

@@ -43,11 +43,19 @@ def read_yaml(path: str | os.PathLike[str], what: str = "scene") -> Any:
     if not p.is_file():
         raise SceneError(f"{what} file does not exist", file=p, hint="check the path")
     if p.stat().st_size > MAX_YAML_BYTES:
-        raise SceneError(f"{what} file is larger than {MAX_YAML_BYTES // 2**20} MiB", file=p)
+        raise SceneError(
+            f"{what} file is larger than {MAX_YAML_BYTES // 2**20} MiB",
+            file=p,
+            hint="is this really a scene file?",
+        )
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        raise SceneError(f"cannot read the {what}: {exc}", file=p) from None
+        raise SceneError(
+            f"cannot read the {what}: {exc}",
+            file=p,
+            hint="check the file's permissions and encoding (UTF-8)",
+        ) from None
     try:
         return yaml.safe_load(text)
     except yaml.constructor.ConstructorError as exc:
@@ -122,7 +130,12 @@ def as_list(v, path: str, file) -> list:
 
 def as_str(v, path: str, file, choices: Iterable[str] | None = None) -> str:
     if not isinstance(v, str):
-        raise SceneError(f"expected a string, got {_kind(v)}", file=file, element=path)
+        raise SceneError(
+            f"expected a string, got {_kind(v)}",
+            file=file,
+            element=path,
+            hint="write a plain string",
+        )
     if choices is not None:
         choices = list(choices)
         if v not in choices:
@@ -136,20 +149,32 @@ def as_str(v, path: str, file, choices: Iterable[str] | None = None) -> str:
 
 def as_bool(v, path: str, file) -> bool:
     if not isinstance(v, bool):
-        raise SceneError(f"expected true or false, got {_kind(v)}", file=file, element=path)
+        raise SceneError(
+            f"expected true or false, got {_kind(v)}",
+            file=file,
+            element=path,
+            hint="write true or false",
+        )
     return v
 
 
 def as_number(v, path: str, file, *, positive: bool = False, nonnegative: bool = False) -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise SceneError(f"expected a number, got {_kind(v)}", file=file, element=path)
+        raise SceneError(
+            f"expected a number, got {_kind(v)}",
+            file=file,
+            element=path,
+            hint="write a plain number",
+        )
     x = float(v)
     if not math.isfinite(x):
         raise SceneError(f"{x} is not finite", file=file, element=path, hint="give a finite number")
     if positive and x <= 0:
         raise SceneError(f"{x} must be > 0", file=file, element=path, hint="give a positive number")
     if nonnegative and x < 0:
-        raise SceneError(f"{x} must be >= 0", file=file, element=path)
+        raise SceneError(
+            f"{x} must be >= 0", file=file, element=path, hint="give zero or a positive number"
+        )
     return x
 
 

@@ -188,6 +188,7 @@ def _state(srdf, group, name, file, what):
             f"{what} '{name}' names a group state, but there is no SRDF group",
             file=file,
             element=what,
+            hint="pass the robot's SRDF and a request with group_name",
         )
     try:
         return srdf.state(group, name)
@@ -229,5 +230,6 @@ def load_moveit_block(data: dict, file: str, base: Path, cache: ModelCache, reso
             "self_collision and workspace come from the MoveIt files",
             file=file,
             element="self_collision" if "self_collision" in data else "workspace",
+            hint="remove the key from the scene file",
         )
     return scene

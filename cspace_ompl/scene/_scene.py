@@ -165,7 +165,9 @@ def pose_matrix(pose, path: str, file) -> np.ndarray:
     pose = as_mapping(pose, path, file)
     check_keys(pose, ("xyz", "quat", "rpy"), path, file)
     if "quat" in pose and "rpy" in pose:
-        raise SceneError("give either quat or rpy, not both", file=file, element=path)
+        raise SceneError(
+            "give either quat or rpy, not both", file=file, element=path, hint="keep one of them"
+        )
     m[:3, 3] = as_vector(pose.get("xyz", [0, 0, 0]), 3, join(path, "xyz"), file)
     if "quat" in pose:
         q = np.array(as_vector(pose["quat"], 4, join(path, "quat"), file, "quaternion values"))
@@ -224,6 +226,7 @@ def _obstacle(d, i: int, base: Path, file):
                     f"box size {size} must be positive",
                     file=file,
                     element=join(join(path, "size"), j),
+                    hint="give three positive edge lengths",
                 )
         return Obstacle(name, kind, tuple(size), pose)
     if kind == "mesh":
@@ -305,6 +308,7 @@ def _config(value, spec, what: str, path: str, file, srdf, group: str | None) ->
         f"expected a list of {spec.n_coords} numbers, a mapping or a group state name",
         file=file,
         element=path,
+        hint="write a list in column order, {joint: value}, or a group state name",
     )
 
 
@@ -339,7 +343,10 @@ def _planner(d, file) -> PlannerSettings:
         v = d["seed"]
         if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < 0):
             raise SceneError(
-                "seed must be a non-negative integer or null", file=file, element="planner.seed"
+                "seed must be a non-negative integer or null",
+                file=file,
+                element="planner.seed",
+                hint="write e.g. seed: 1, or seed: null",
             )
         s.seed = v
     if "simplify" in d:
@@ -354,21 +361,31 @@ def _planner(d, file) -> PlannerSettings:
 
 
 class ModelCache:
-    """Robot models and SRDFs shared by scenes: each distinct robot is parsed once."""
+    """Robot models shared by scenes: each distinct URDF is read and parsed once.
+
+    ``loads`` counts the URDF parses. Scenes that differ only in the options
+    applied on top of the parse (workspace bounds, base, rotation weight) share
+    the parse and get their own cheap :class:`RobotModel` view.
+    """
 
     def __init__(self) -> None:
+        self.parsed: dict[tuple, Any] = {}
         self.models: dict[tuple, Any] = {}
         self.srdfs: dict[str, Any] = {}
         self.loads = 0
 
-    def model(self, urdf: Path, **kw):
-        from ..robot import load_robot
+    def model(self, urdf: Path, *, package_roots=(), allow_absolute: bool = False, **kw):
+        from ..robot import RobotModel, parse_urdf
 
-        key = (str(urdf.resolve()), repr(sorted((k, repr(v)) for k, v in kw.items())))
-        if key not in self.models:
-            self.models[key] = load_robot(urdf, **kw)
+        roots = tuple(str(Path(r).resolve()) for r in package_roots)
+        pkey = (str(Path(urdf).resolve()), roots, bool(allow_absolute))
+        if pkey not in self.parsed:
+            self.parsed[pkey] = parse_urdf(urdf, package_roots, allow_absolute)
             self.loads += 1
-        return self.models[key]
+        mkey = (pkey, repr(sorted((k, repr(v)) for k, v in kw.items())))
+        if mkey not in self.models:
+            self.models[mkey] = RobotModel(self.parsed[pkey], package_roots=package_roots, **kw)
+        return self.models[mkey]
 
     def srdf(self, path: Path):
         from ..robot import parse_srdf
@@ -439,12 +456,16 @@ def load_scene(
                 "workspace needs [[xmin, ymin, zmin], [xmax, ymax, zmax]]",
                 file=file,
                 element="workspace",
+                hint="write [[xmin, ymin, zmin], [xmax, ymax, zmax]]",
             )
         lo = as_vector(ws[0], 3, "workspace[0]", file)
         hi = as_vector(ws[1], 3, "workspace[1]", file)
         if any(a > b for a, b in zip(lo, hi)):
             raise SceneError(
-                f"workspace minimum {lo} exceeds maximum {hi}", file=file, element="workspace"
+                f"workspace minimum {lo} exceeds maximum {hi}",
+                file=file,
+                element="workspace",
+                hint="write [[xmin, ymin, zmin], [xmax, ymax, zmax]]",
             )
         kw["workspace"] = [lo, hi]
     if "bounds" in robot:
@@ -467,7 +488,12 @@ def load_scene(
     group_name = None
     joints = None
     if "group" in robot and "joints" in robot:
-        raise SceneError("give either robot.group or robot.joints", file=file, element="robot")
+        raise SceneError(
+            "give either robot.group or robot.joints",
+            file=file,
+            element="robot",
+            hint="keep one of them",
+        )
     if "group" in robot:
         group_name = as_str(robot["group"], "robot.group", file)
         if srdf is None:
@@ -547,7 +573,9 @@ def load_scene(
         )
     names = [q.name for q in queries]
     if len(set(names)) != len(names):
-        raise SceneError("query names must be unique", file=file, element="queries")
+        raise SceneError(
+            "query names must be unique", file=file, element="queries", hint="rename the duplicates"
+        )
     scene = Scene(
         file,
         str(data.get("name", Path(file).stem)),

@@ -67,7 +67,7 @@ def validate_path(checker, path, metric: str = "wrapped", joint_step: float = 0.
             hint="give one value per planning coordinate",
         )
     if len(P) == 0:
-        raise SceneError("the path has no waypoints")
+        raise SceneError("the path has no waypoints", hint="give at least one waypoint")
     if not np.all(np.isfinite(P)):
         bad = int(np.nonzero(~np.all(np.isfinite(P), axis=1))[0][0])
         return PathReport(False, len(P), 0, bad_waypoint=bad, reason="NaN or infinity")
@@ -125,7 +125,9 @@ def path_from_json(path: str | os.PathLike[str], columns, query: str | None = No
     try:
         text = p.read_text()
     except OSError as exc:
-        raise SceneError(f"cannot read the path file: {exc.strerror}", file=p) from None
+        raise SceneError(
+            f"cannot read the path file: {exc.strerror}", file=p, hint="check the path"
+        ) from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
@@ -142,25 +144,43 @@ def path_from_json(path: str | os.PathLike[str], columns, query: str | None = No
         rows = [r for r in rows if "path" in r]
         if not rows:
             raise SceneError(
-                "no row with a path" + (f" for query '{query}'" if query else ""), file=p
+                "no row with a path" + (f" for query '{query}'" if query else ""),
+                file=p,
+                hint="pick the query with --query, or give a file with a path",
             )
         data = rows[0]
     names = None
     if isinstance(data, dict):
         if "path" not in data:
-            raise SceneError("the JSON object has no 'path'", file=p)
+            raise SceneError(
+                "the JSON object has no 'path'",
+                file=p,
+                hint='give {"joint_names": [...], "path": [[...], ...]}',
+            )
         names = data.get("joint_names")
         data = data["path"]
     try:
         arr = np.asarray(data, dtype=float)
     except (TypeError, ValueError):
-        raise SceneError("the path is not a list of numeric waypoints", file=p) from None
+        raise SceneError(
+            "the path is not a list of numeric waypoints",
+            file=p,
+            hint="give a list of waypoints, one list of numbers each",
+        ) from None
     if arr.ndim != 2:
-        raise SceneError(f"the path has shape {arr.shape}, expected (N, d)", file=p)
+        raise SceneError(
+            f"the path has shape {arr.shape}, expected (N, d)",
+            file=p,
+            hint="give a list of waypoints, one list of numbers each",
+        )
     if names is not None:
         names = list(names)
         if len(names) != arr.shape[1]:
-            raise SceneError(f"{len(names)} joint_names but {arr.shape[1]} columns", file=p)
+            raise SceneError(
+                f"{len(names)} joint_names but {arr.shape[1]} columns",
+                file=p,
+                hint="give one joint name per column",
+            )
         missing = [c for c in columns if c not in names]
         if missing:
             raise SceneError(
