@@ -166,3 +166,16 @@ def test_validate_good_and_bad_paths(tmp_path, capsys):
     missing.write_text(json.dumps({"joint_names": ["joint1"], "path": [[0.0]]}))
     assert main(["validate", scene, "--path", str(missing)]) == 2
     assert "no column for joint2" in capsys.readouterr().err
+
+
+def test_moveit_pair_on_the_command_line(capsys):
+    moveit = ROOT / "tests" / "data" / "moveit"
+    pair = f"{moveit / 'table.scene.yaml'}:{moveit / 'table.request.yaml'}"
+    args = ["plan", pair, "--urdf", str(ROOT / "robots" / "arm7.urdf"), "--srdf",
+            str(ROOT / "robots" / "arm7.srdf"), "--json"]
+    assert main(args) == 0
+    row = json.loads(capsys.readouterr().out)
+    assert row["solved"] and row["joint_names"] == [f"joint{i}" for i in range(1, 8)]
+    assert main(["plan", pair, "--json"]) == 2  # no --urdf: a clear error row
+    err_row = json.loads(capsys.readouterr().out)
+    assert "needs --urdf" in err_row["error"]
