@@ -171,8 +171,15 @@ def test_validate_good_and_bad_paths(tmp_path, capsys):
 def test_moveit_pair_on_the_command_line(capsys):
     moveit = ROOT / "tests" / "data" / "moveit"
     pair = f"{moveit / 'table.scene.yaml'}:{moveit / 'table.request.yaml'}"
-    args = ["plan", pair, "--urdf", str(ROOT / "robots" / "arm7.urdf"), "--srdf",
-            str(ROOT / "robots" / "arm7.srdf"), "--json"]
+    args = [
+        "plan",
+        pair,
+        "--urdf",
+        str(ROOT / "robots" / "arm7.urdf"),
+        "--srdf",
+        str(ROOT / "robots" / "arm7.srdf"),
+        "--json",
+    ]
     assert main(args) == 0
     row = json.loads(capsys.readouterr().out)
     assert row["solved"] and row["joint_names"] == [f"joint{i}" for i in range(1, 8)]

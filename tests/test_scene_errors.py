@@ -151,7 +151,7 @@ def test_goal_outside_joint_limits_and_unknown_group_joint(tmp_path):
         "queries:\n  - {start: [0, 0], goal: [0, 2.5]}\n"
     )
     s = load_scene(p)
-    with pytest.raises(co.PlanningError, match="'joint2' = 2.5 is outside"):
+    with pytest.raises(co.PlanningError, match=r"'joint2' = 2\.5 is outside"):
         s.plan()
 
 

@@ -6,6 +6,7 @@
 * :mod:`._cobstacles` -- C-obstacles :math:`B \\oplus (-R_\\theta A)` of
   polygonal robots, translation and θ slices over SE(2);
 * :mod:`._arm_grid` -- analytic C-space maps of planar n-R arms;
+* :mod:`._urdf_grid` -- the same maps of planar URDF arms, checked by FCL;
 * :mod:`._components` -- grids on the torus: cells, size limits, connected
   components with wrap-around, grid paths.
 
@@ -62,6 +63,12 @@ from ._polygon import (
     rolled_to_lowest_vertex,
     signed_area,
 )
+from ._urdf_grid import (
+    link_lengths_from_urdf,
+    link_radius_from_urdf,
+    urdf_arm_grid,
+    urdf_disc_checker,
+)
 
 __all__ = [
     "MAX_GRID_CELLS",
@@ -85,6 +92,8 @@ __all__ = [
     "convex_pieces_from_polygon",
     "is_convex",
     "joint_positions_from_angles",
+    "link_lengths_from_urdf",
+    "link_radius_from_urdf",
     "minkowski_pieces",
     "minkowski_sum",
     "minkowski_sum_convex",
@@ -101,4 +110,6 @@ __all__ = [
     "torus_components",
     "torus_grid_path",
     "triangles_from_polygon",
+    "urdf_arm_grid",
+    "urdf_disc_checker",
 ]

@@ -1,5 +1,8 @@
 """Matplotlib figures of 2-D C-spaces: arm maps on the torus, paths, SE(2) slices.
 
+Also planned paths (wrapped against naive) on the torus square and SLERP
+against Euler-angle interpolation of rotations.
+
 Matplotlib is imported inside the functions that draw, never at module
 import, so importing :mod:`cspace_ompl.geometry2d` stays cheap. Figures are
 built as :class:`matplotlib.figure.Figure` objects without pyplot (no global
@@ -45,7 +48,10 @@ if TYPE_CHECKING:
 __all__ = [
     "figure_arm_cspace",
     "figure_minkowski",
+    "figure_planned_path",
     "figure_se2_slices",
+    "figure_slerp_vs_euler",
+    "naive_motion_from_path",
     "plot_arm",
     "plot_cspace_grid",
     "plot_obstacles",
@@ -407,8 +413,262 @@ def figure_minkowski(
     ax.set_aspect("equal")
     ax.set_xlabel("x")
     ax.set_ylabel("y")
-    ax.legend(loc="upper right")
+    ax.legend(loc="best")  # "best" avoids the polygons' patches
     ax.set_title(f"Minkowski sum {name_a} ⊕ B ({len(result.exterior)} vertices)")
+    return fig
+
+
+def figure_planned_path(
+    grid: ArrayLike | ArmGrid,
+    wrapped_path: ArrayLike | None,
+    naive_path: ArrayLike | None = None,
+    *,
+    start: ArrayLike | None = None,
+    goal: ArrayLike | None = None,
+    wrapped_label: str = "wrapped planner (torus metric)",
+    naive_label: str = "naive planner (angles as reals in [0, 2π))",
+    naive_resolution: float = 0.02,
+    title: str | None = None,
+) -> Figure:
+    """A planned path on the C-space square, beside the naive planner's path.
+
+    Parameters
+    ----------
+    grid : ArmGrid (2 joints) or array-like of bool, shape (R1, R2)
+        The C-obstacle bands (see :func:`plot_cspace_grid`).
+    wrapped_path : array-like, shape (N, 2), or None
+        Waypoints of a plan on the torus; consecutive waypoints are joined by
+        the shortest motion, drawn with :func:`plot_torus_path` (a segment
+        that leaves one edge re-enters on the opposite one).
+    naive_path : array-like, shape (M, 2), optional
+        Waypoints of a plan with the naive metric (any angle range; they are
+        mapped to :math:`[0, 2\\pi)`). Its true motion is the straight line in
+        :math:`[0, 2\\pi)^2` between waypoints,
+        :math:`q(t) = \\tilde q_k + t (\\tilde q_{k+1} - \\tilde q_k)` with
+        :math:`\\tilde q = q \\bmod 2\\pi`, which never crosses a seam (it goes
+        the long way round instead); it is densified to steps of at most
+        ``naive_resolution`` and drawn as is.
+    start, goal : array-like, shape (2,), optional
+        Marked on the square (default: the first and last waypoint of
+        ``wrapped_path``, else of ``naive_path``).
+    wrapped_label, naive_label : str
+        Legend entries.
+    naive_resolution : float, default 0.02
+        Largest step (rad, per coordinate) of the drawn naive motion.
+    title : str, optional
+
+    Returns
+    -------
+    fig : matplotlib Figure
+        One axes; the legend sits to the right of the square, off the data.
+    """
+    fig = _new_figure(figsize=(9.0, 6.0))
+    ax = fig.subplots()
+    plot_cspace_grid(ax, grid, legend=False)
+    endpoints = next((p for p in (wrapped_path, naive_path) if p is not None), None)
+    if wrapped_path is not None:
+        plot_torus_path(ax, wrapped_path, label=wrapped_label, color="#1f4e79", zorder=3)
+    if naive_path is not None:
+        motion = naive_motion_from_path(naive_path, naive_resolution)
+        ax.plot(
+            motion[:, 0],
+            motion[:, 1],
+            color="#d35400",
+            linewidth=2.0,
+            linestyle="--",
+            label=naive_label,
+            zorder=3,
+        )
+    if endpoints is not None:
+        ends = np.asarray(endpoints, dtype=np.float64)
+        start = ends[0] if start is None else start
+        goal = ends[-1] if goal is None else goal
+    for q, marker, name in ((start, "o", "start"), (goal, "*", "goal")):
+        if q is not None:
+            q = np.mod(np.asarray(q, dtype=np.float64), _TWO_PI)
+            ax.plot(
+                q[0],
+                q[1],
+                marker,
+                markersize=12 if marker == "*" else 9,
+                color="#f1c40f",
+                markeredgecolor="k",
+                linestyle="none",
+                label=f"{name} ({q[0]:.2f}, {q[1]:.2f})",
+                zorder=4,
+            )
+    from matplotlib.patches import Patch
+
+    handles = [
+        Patch(facecolor=_OBSTACLE_COLOR, label="C-obstacle (in collision)"),
+        Patch(facecolor=_FREE_COLOR, edgecolor="0.6", label="free"),
+        *ax.get_legend_handles_labels()[0],
+    ]
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.03, 1.0), fontsize="small")
+    ax.set_title(title or "Planned paths on the C-space torus")
+    return fig
+
+
+def naive_motion_from_path(path: ArrayLike, resolution: float = 0.02) -> np.ndarray:
+    """The motion a naive-metric path traces, densified in :math:`[0, 2\\pi)^n`.
+
+    Parameters
+    ----------
+    path : array-like, shape (N, n)
+        Waypoints; angles of any range are mapped to
+        :math:`\\tilde q = q \\bmod 2\\pi \\in [0, 2\\pi)`.
+    resolution : float, default 0.02
+        Largest step per coordinate.
+
+    Returns
+    -------
+    motion : ndarray, shape (M, n)
+        :math:`\\tilde q_k + t (\\tilde q_{k+1} - \\tilde q_k)` for
+        :math:`t = 0, 1/m_k, \\dots` with
+        :math:`m_k = \\lceil \\lVert \\tilde q_{k+1} - \\tilde q_k
+        \\rVert_\\infty / \\text{resolution} \\rceil`, then the last waypoint;
+        inside :math:`[0, 2\\pi)^n`, with no jump at a seam.
+    """
+    from cspace_ompl.topology import naive_angle
+
+    p = np.asarray(path, dtype=np.float64)
+    if p.ndim != 2 or len(p) == 0 or not np.all(np.isfinite(p)):
+        raise GeometryError(
+            f"has shape {p.shape} or non-finite values, expected finite (N, n)",
+            element="naive_path",
+            hint="give the path as rows of joint angles",
+        )
+    if not (np.isfinite(resolution) and resolution > 0):
+        raise GeometryError(
+            f"is {resolution!r}", element="naive_resolution", hint="use a step > 0, e.g. 0.02"
+        )
+    p = np.asarray(naive_angle(p)).reshape(p.shape)
+    pieces = []
+    for a, b in itertools.pairwise(p):
+        m = max(1, int(np.ceil(np.max(np.abs(b - a)) / resolution - 1e-12)))
+        t = np.arange(m)[:, None] / m
+        pieces.append(a + t * (b - a))
+    pieces.append(p[-1:])
+    return np.concatenate(pieces)
+
+
+def figure_slerp_vs_euler(
+    q1: ArrayLike,
+    q2: ArrayLike,
+    *,
+    samples: int = 201,
+    body_axis: ArrayLike = (1.0, 0.0, 0.0),
+    title: str | None = None,
+) -> Figure:
+    """SLERP against linear interpolation of Euler angles, between two rotations.
+
+    Parameters
+    ----------
+    q1, q2 : array-like, shape (4,)
+        Unit quaternions (x, y, z, w) of the end rotations.
+    samples : int, default 201
+        Equal steps in t over [0, 1].
+    body_axis : array-like, shape (3,), default (1, 0, 0)
+        The body-frame axis whose world direction :math:`R(t)\\,a` is traced
+        on the unit sphere.
+    title : str, optional
+
+    Returns
+    -------
+    fig : matplotlib Figure
+        Left: the angular speed of both interpolations over t, estimated per
+        step as
+
+        .. math:: \\omega_k = \\frac{\\angle(q(t_k), q(t_{k+1}))}{t_{k+1} - t_k},
+
+        with :math:`\\angle` the rotation angle of :math:`q(t_k)^{-1}
+        q(t_{k+1})`. SLERP's is the constant total angle :math:`\\angle(q_1,
+        q_2)`: equal steps in t turn equal angles. The Euler-angle lerp of
+        :func:`~cspace_ompl.topology.euler_lerp` has varying speed and turns
+        further in total. Right: the paths of the body axis on the unit sphere
+        (3-D axes).
+    """
+    from cspace_ompl.topology import (
+        euler_lerp,
+        matrix_from_quaternion,
+        quaternion_slerp,
+        rotation_angle,
+    )
+
+    ends = []
+    for name, q in (("q1", q1), ("q2", q2)):
+        arr = np.asarray(q, dtype=np.float64)
+        if arr.shape != (4,) or not np.all(np.isfinite(arr)) or np.linalg.norm(arr) < 1e-12:
+            raise GeometryError(
+                f"is {q!r}, expected a finite non-zero quaternion (x, y, z, w)",
+                element=name,
+                hint="use cspace_ompl.topology.quaternion_from_euler([roll, pitch, yaw])",
+            )
+        ends.append(arr / np.linalg.norm(arr))
+    axis = np.asarray(body_axis, dtype=np.float64)
+    if axis.shape != (3,) or not np.all(np.isfinite(axis)) or np.linalg.norm(axis) < 1e-12:
+        raise GeometryError(
+            f"is {body_axis!r}", element="body_axis", hint="give a non-zero 3-vector"
+        )
+    if not isinstance(samples, int | np.integer) or samples < 3:
+        raise GeometryError(f"is {samples!r}", element="samples", hint="use at least 3")
+    axis = axis / np.linalg.norm(axis)
+    t = np.linspace(0.0, 1.0, int(samples))
+    curves = {
+        "SLERP": (quaternion_slerp(ends[0], ends[1], t), "#1f4e79", "-"),
+        "Euler-angle lerp": (euler_lerp(ends[0], ends[1], t), "#d35400", "--"),
+    }
+    fig = _new_figure(figsize=(12.0, 5.4))
+    ax_s = fig.add_subplot(1, 2, 1)
+    ax_b = fig.add_subplot(1, 2, 2, projection="3d")
+    mid = 0.5 * (t[1:] + t[:-1])
+    for name, (quats, color, style) in curves.items():
+        steps = np.asarray(rotation_angle(quats[:-1], quats[1:]))
+        speed = steps / np.diff(t)
+        turned = float(np.sum(steps))
+        ax_s.plot(
+            mid,
+            speed,
+            color=color,
+            linestyle=style,
+            linewidth=2.0,
+            label=f"{name}: turns {np.degrees(turned):.0f}° in total",
+        )
+        tip = matrix_from_quaternion(quats) @ axis
+        ax_b.plot(*tip.T, color=color, linestyle=style, linewidth=2.0, label=name)
+    direct = float(rotation_angle(ends[0], ends[1]))
+    ax_s.set_xlabel("interpolation parameter t")
+    ax_s.set_ylabel("angular speed |ω| (rad per unit t)")
+    ax_s.set_xlim(0.0, 1.0)
+    ax_s.set_ylim(bottom=0.0)
+    ax_s.set_title(f"angular speed (rotation angle q1 → q2 = {np.degrees(direct):.0f}°)")
+    ax_s.legend(loc="best", fontsize="small")
+    u, v = np.meshgrid(np.linspace(0, _TWO_PI, 37), np.linspace(0, np.pi, 19))
+    ax_b.plot_wireframe(
+        np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v), color="0.8", linewidth=0.5
+    )
+    first = matrix_from_quaternion(ends[0]) @ axis
+    last = matrix_from_quaternion(ends[1]) @ axis
+    ax_b.scatter(*first, color="#f1c40f", edgecolor="k", s=60, label="start", depthshade=False)
+    ax_b.scatter(*last, color="k", marker="*", s=110, label="end", depthshade=False)
+    ax_b.set_xlabel("x")
+    ax_b.set_ylabel("y")
+    ax_b.set_zlabel("z")
+    ax_b.set_xlim(-1, 1)
+    ax_b.set_ylim(-1, 1)
+    ax_b.set_zlim(-1, 1)
+    ax_b.set_box_aspect((1, 1, 1))
+    for setter in (ax_b.set_xticks, ax_b.set_yticks, ax_b.set_zticks):
+        setter([-1.0, 0.0, 1.0])
+    names = ("x", "y", "z")
+    label = (
+        f"body {names[int(np.argmax(np.abs(axis)))]} axis"
+        if np.count_nonzero(axis) == 1
+        else "body axis " + np.array2string(axis, precision=2)
+    )
+    ax_b.set_title(f"{label} on the unit sphere")
+    ax_b.legend(loc="upper left", bbox_to_anchor=(-0.02, 1.0), fontsize="small")
+    fig.suptitle(title or "SLERP turns at constant speed; Euler-angle interpolation does not")
     return fig
 
 
