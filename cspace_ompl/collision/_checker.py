@@ -32,6 +32,7 @@ serialises those calls.)
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping, Sequence
 
@@ -50,6 +51,11 @@ __all__ = ["DEFAULT_RESOLUTION", "RobotChecker", "bisection_order"]
 #: Largest robot-point displacement between checked states, in metres.
 DEFAULT_RESOLUTION = 0.01
 
+#: How states are decided: ``fast`` (compiled sphere tests, then FCL for the
+#: undecided pairs), ``numpy`` (bounding-sphere prefilter in numpy, then FCL),
+#: ``fcl`` (every pair to FCL: the exactness reference).
+MODES = ("fast", "numpy", "fcl")
+
 #: Above this many obstacles the numpy prefilter is replaced by FCL's broad phase.
 _DENSE_PREFILTER_MAX = 256
 
@@ -58,10 +64,16 @@ def bisection_order(n: int) -> np.ndarray:
     """Indices 1..n in the order an edge is checked: the end, then halves.
 
     ``bisection_order(8)`` is ``[8, 4, 2, 6, 1, 3, 5, 7]``: every new state is
-    as far as possible from those already checked.
+    as far as possible from those already checked. Results are cached (edges
+    of the same length share them); treat them as read-only.
     """
     if n < 1:
         return np.zeros(0, dtype=int)
+    return _bisection_order(int(n))
+
+
+@functools.lru_cache(maxsize=8192)
+def _bisection_order(n: int) -> np.ndarray:
     order = [n]
     seen = {0, n}
     intervals = [(0, n)]
@@ -76,7 +88,9 @@ def bisection_order(n: int) -> np.ndarray:
                 order.append(m)
             nxt.extend([(a, m), (m, b)])
         intervals = nxt
-    return np.array(order, dtype=int)
+    out = np.array(order, dtype=int)
+    out.setflags(write=False)
+    return out
 
 
 def _acm_pairs(acm) -> set[frozenset]:
@@ -155,8 +169,17 @@ class RobotChecker:
         srdf=None,
         acm=None,
         resolution: float = DEFAULT_RESOLUTION,
+        mode: str = "fast",
+        motion: str = "discrete",
     ) -> None:
         import fcl
+
+        if motion not in ("discrete", "exact"):
+            raise ModelError(f"unknown motion check {motion!r}", hint="use 'discrete' or 'exact'")
+        self.motion = motion
+
+        if mode not in MODES:
+            raise ModelError(f"unknown checker mode {mode!r}", hint=f"use one of {', '.join(MODES)}")
 
         if not (math.isfinite(padding) and padding >= 0):
             raise ModelError(f"padding {padding} must be >= 0", hint="give a margin in metres")
@@ -199,6 +222,17 @@ class RobotChecker:
         self._world_skip = self._world_skip_mask()
         self.self_pairs, self._pair_shapes = self._self_collision_pairs(self_collision)
         self._radii = self._motion_radii()
+        self._lo, self._hi = self._coordinate_bounds()
+        self._has_se3 = any(isinstance(c, SE3) for c in self.spec.components)
+        self.mode = mode
+        self._fast = None
+        if mode == "fast":
+            from ._fast import FastPath, fast_path_available
+
+            if fast_path_available():
+                self._fast = FastPath(self)
+            else:  # pragma: no cover - numba is a dependency
+                self.mode = "numpy"
         self.state_checks = 0
         self.motion_checks = 0
 
@@ -302,6 +336,24 @@ class RobotChecker:
                 radii[sl] = [1.0, 1.0, 1.0, r, 0.0, 0.0, 0.0]
         return radii
 
+    def _coordinate_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per-column bounds of the group (±inf for angles and quaternion parts)."""
+        lo = np.full(self.spec.n_coords, -np.inf)
+        hi = np.full(self.spec.n_coords, np.inf)
+        for comp, sl in zip(self.spec.components, self.spec.slices):
+            if isinstance(comp, Interval):
+                lo[sl], hi[sl] = comp.lower, comp.upper
+            elif isinstance(comp, (SE2, SE3)):
+                k = 2 if isinstance(comp, SE2) else 3
+                lo[sl.start : sl.start + k] = comp.lower
+                hi[sl.start : sl.start + k] = comp.upper
+            elif not isinstance(comp, Circle):  # Box
+                lo[sl], hi[sl] = comp.lower, comp.upper
+        return lo - 1e-9, hi + 1e-9
+
+    def _in_bounds(self, Q: np.ndarray) -> np.ndarray:
+        return np.all((Q >= self._lo) & (Q <= self._hi), axis=1)
+
     # -- geometry of states -------------------------------------------------------------
     def _full(self, Q: np.ndarray) -> np.ndarray:
         return self.group.full_from_group(Q)
@@ -397,22 +449,57 @@ class RobotChecker:
     def is_valid_batch(self, Q) -> np.ndarray:
         """Validity of many configurations at once, (N, d) → (N,) bool.
 
-        FK and the prefilter run on the whole batch; FCL sees only candidate pairs.
+        Kinematics and the sphere tests run on the whole batch in one compiled
+        call; FCL sees only the pairs they leave undecided.
         """
         Q = self._as_batch(Q)
         self.state_checks += len(Q)
-        ok = np.all(np.isfinite(Q), axis=1)
-        ok &= np.asarray(self.spec.in_bounds(np.where(np.isfinite(Q), Q, 0.0), tol=1e-9))
+        finite = np.all(np.isfinite(Q), axis=1)
+        ok = finite & self._in_bounds(np.where(np.isfinite(Q), Q, 0.0))
         idx = np.nonzero(ok)[0]
         if len(idx) == 0 or not self.shapes:
             return ok
-        poses = self.shape_poses(Q[idx])
-        wmask, pmask = self._candidates(poses)
-        for k, n in enumerate(idx.tolist()):
-            ok[n] = self._state_free(
-                poses[k], None if wmask is None else wmask[k], None if pmask is None else pmask[k]
-            )
+        verdicts = self._decide(Q[idx], stop_at_hit=False)
+        ok[idx] = verdicts
         return ok
+
+    def _decide(self, Q: np.ndarray, stop_at_hit: bool) -> np.ndarray:
+        """Verdicts for in-bounds states; with ``stop_at_hit`` stop at the first invalid.
+
+        Returns a bool array; with ``stop_at_hit`` only its ``.all()`` is meaningful.
+        """
+        out = np.ones(len(Q), dtype=bool)
+        if self.mode == "fast":
+            from ._kernels import HIT, UNSURE
+
+            count, status, wc, pc, poses = self._fast.classify(Q, stop_at_hit)
+            if stop_at_hit and count and status[count - 1] == HIT:
+                out[:] = False
+                return out
+            for k in range(count):
+                st = status[k]
+                if st == HIT:
+                    out[k] = False
+                elif st == UNSURE and not self._state_free(poses[k].reshape(-1, 4, 4), wc[k],
+                                                           pc[k]):
+                    out[k] = False
+                    if stop_at_hit:
+                        return out
+            return out
+        poses = self.shape_poses(Q)
+        if self.mode == "fcl":
+            wmask = np.ones((len(Q), len(self.shapes), len(self.world)), dtype=bool) \
+                & ~self._world_skip[None]
+            pmask = np.ones((len(Q), len(self._pair_shapes)), dtype=bool)
+        else:
+            wmask, pmask = self._candidates(poses)
+        for k in range(len(Q)):
+            if not self._state_free(poses[k], None if wmask is None else wmask[k],
+                                    None if pmask is None else pmask[k]):
+                out[k] = False
+                if stop_at_hit:
+                    return out
+        return out
 
     def motion_bound(self, q1, q2, metric: str = "wrapped") -> float:
         """Upper bound (m) on how far any robot point moves along the edge q1 → q2.
@@ -444,8 +531,12 @@ class RobotChecker:
         """The states checked on the edge q1 → q2 (excluding q1), in checking order."""
         bound = self.motion_bound(q1, q2, metric)
         n = max(1, math.ceil(bound / self.resolution - 1e-9))
-        order = bisection_order(n)
-        return self.spec.interpolate(q1, q2, order / n, metric).reshape(len(order), -1)
+        ts = bisection_order(n) / n
+        if self._fast is not None and not self._has_se3:
+            return self._fast.interpolate_edge(np.asarray(q1, dtype=float),
+                                               np.asarray(q2, dtype=float), ts,
+                                               self._fast.angle_mask, metric == "naive")
+        return self.spec.interpolate(q1, q2, ts, metric).reshape(len(ts), -1)
 
     def check_motion(self, q1, q2, metric: str = "wrapped") -> bool:
         """Is the edge from ``q1`` to ``q2`` collision-free at the checker's resolution?
@@ -454,29 +545,130 @@ class RobotChecker:
         intermediate states are checked, in bisection order, stopping at the
         first invalid one.
         """
+        if self.motion == "exact":
+            return self.check_motion_exact(q1, q2, metric)
         self.motion_checks += 1
         states = self.motion_states(q1, q2, metric)
-        if not np.all(self.spec.in_bounds(states, tol=1e-9)):
+        if not np.all(self._in_bounds(states)):
             return False
         self.state_checks += len(states)
         if not self.shapes:
             return True
+        if self.mode == "fast":
+            return bool(self._decide(states, stop_at_hit=True).all())
         # FK and the prefilter in chunks: small first, so early exits stay cheap.
         start, chunk = 0, 8
         while start < len(states):
             block = states[start : start + chunk]
-            poses = self.shape_poses(block)
-            wmask, pmask = self._candidates(poses)
-            for k in range(len(block)):
-                if not self._state_free(
-                    poses[k],
-                    None if wmask is None else wmask[k],
-                    None if pmask is None else pmask[k],
-                ):
-                    return False
+            if not self._decide(block, stop_at_hit=True).all():
+                return False
             start += chunk
             chunk *= 4
         return True
+
+    def check_motion_exact(self, q1, q2, metric: str = "wrapped", floor: float = 1e-4) -> bool:
+        """Certified edge check with no resolution: adaptive bisection on clearance.
+
+        Schwarzer, Saha and Latombe (IEEE T-RO 2005): a segment [a, b] is free
+        when the bound on how far any robot point moves along it is smaller
+        than ``c(a) + c(b)``, the clearances at its ends; otherwise its
+        midpoint is checked exactly and both halves are tried. A point moving
+        less than ``c(a) + c(b)`` cannot reach an obstacle from both ends.
+        Two links move towards each other at up to twice the bound, so their
+        gaps count half. Clearances come from the sphere covers (a lower bound),
+        and from FCL distances when those are not positive. An edge that needs
+        segments below ``floor`` metres of motion (a near-touching pass) is
+        refused: it cannot be certified.
+
+        The start ``q1`` is assumed valid, as OMPL does.
+        """
+        self.motion_checks += 1
+        q1 = np.asarray(q1, dtype=float)
+        q2 = np.asarray(q2, dtype=float)
+        if not self.is_valid(q2):
+            return False
+        total = self.motion_bound(q1, q2, metric)
+        if total == 0.0:
+            return True
+
+        def at(t: float) -> np.ndarray:
+            return np.asarray(self.spec.interpolate(q1, q2, t, metric), dtype=float)
+
+        stack = [(0.0, 1.0, self._clearance_lb(q1), self._clearance_lb(q2))]
+        while stack:
+            ta, tb, ca, cb = stack.pop()
+            bound = total * (tb - ta)
+            if bound < ca + cb:
+                continue
+            if bound < floor:
+                return False
+            tm = 0.5 * (ta + tb)
+            qm = at(tm)
+            if not self.is_valid(qm):
+                return False
+            cm = self._clearance_lb(qm)
+            stack.append((ta, tm, ca, cm))
+            stack.append((tm, tb, cm, cb))
+        return True
+
+    def _clearance_lb(self, q: np.ndarray, margin: float = 1e-3) -> float:
+        """A lower bound on the clearance of a valid state (self gaps count half).
+
+        Per pair: the sphere-cover bound; where it is below ``margin``, FCL's
+        exact distance for that pair only.
+        """
+        if not self.shapes:
+            return math.inf
+        if self._fast is None:
+            return self._fcl_clearance(q)
+        _, wb, pb = self._fast.clearance_bound(q[None])
+        wb, pb = wb[0], pb[0]
+        near_w = np.argwhere(wb < margin)
+        near_p = np.nonzero(pb < margin)[0]
+        best = min(float(wb.min()) if wb.size else math.inf,
+                   float(pb.min()) / 2 if pb.size else math.inf)
+        if not len(near_w) and not len(near_p):
+            return best
+        fcl = self._fcl
+        poses = self.shape_poses(q[None])[0]
+        req = fcl.DistanceRequest()
+        wb = wb.copy()
+        pb = pb.copy()
+        placed = set()
+        for g, m in near_w.tolist():
+            if g not in placed:
+                self.objects[g].setTransform(fcl_transform(poses[g]))
+                placed.add(g)
+            d = float(fcl.distance(self.objects[g], self.world.objects[m], req,
+                                   fcl.DistanceResult()))
+            wb[g, m] = max(d, 0.0)
+        for k in near_p.tolist():
+            a, b = self._pair_shapes[k]
+            for g in (a, b):
+                if g not in placed:
+                    self.objects[g].setTransform(fcl_transform(poses[g]))
+                    placed.add(g)
+            d = float(fcl.distance(self.objects[a], self.objects[b], req, fcl.DistanceResult()))
+            pb[k] = max(d, 0.0)
+        return max(0.0, min(float(wb.min()) if wb.size else math.inf,
+                            float(pb.min()) / 2 if pb.size else math.inf))
+
+    def _fcl_clearance(self, q: np.ndarray) -> float:
+        """Exact clearance by FCL distances: obstacles, and checked link pairs halved."""
+        fcl = self._fcl
+        poses = self.shape_poses(q[None])[0]
+        for g, obj in enumerate(self.objects):
+            obj.setTransform(fcl_transform(poses[g]))
+        best = math.inf
+        req = fcl.DistanceRequest()
+        for g, obj in enumerate(self.objects):
+            for m, wobj in enumerate(self.world.objects):
+                if not self._world_skip[g, m]:
+                    best = min(best, float(fcl.distance(obj, wobj, req, fcl.DistanceResult())))
+        for a, b in self._pair_shapes.tolist():
+            d = float(fcl.distance(self.objects[a], self.objects[b], req, fcl.DistanceResult()))
+            best = min(best, d / 2)
+        return max(best, 0.0)
 
     def explain(self, q) -> str | None:
         """Why ``q`` is invalid, in words (None if it is valid)."""

@@ -47,6 +47,9 @@ class Shape:
         Bounding sphere in the geometry's own frame.
     vertices, faces : ndarray or None
         The (padded, scaled) triangle mesh, for meshes.
+    size : tuple
+        The padded dimensions: box (x, y, z); sphere (r,); cylinder, capsule,
+        cone (radius, length); () for meshes.
     """
 
     kind: str
@@ -56,6 +59,26 @@ class Shape:
     radius: float
     vertices: np.ndarray | None = None
     faces: np.ndarray | None = None
+    size: tuple = ()
+
+    def world_aabb(self) -> tuple[np.ndarray, np.ndarray]:
+        """Axis-aligned bounds (lo, hi) of the shape placed at ``local``."""
+        rot, t = self.local[:3, :3], self.local[:3, 3]
+        if self.kind == "box":
+            h = np.asarray(self.size) / 2
+            ext = np.abs(rot) @ h
+            return t - ext, t + ext
+        if self.kind == "sphere":
+            r = self.size[0]
+            return t - r, t + r
+        if self.kind in ("cylinder", "capsule", "cone"):
+            r, hl = self.size[0], self.size[1] / 2
+            axis = rot[:, 2] * hl
+            ends = np.stack([t - axis, t + axis])
+            pad = r  # the disc (or cap) of radius r around each end
+            return ends.min(axis=0) - pad, ends.max(axis=0) + pad
+        pts = self.vertices @ rot.T + t
+        return pts.min(axis=0), pts.max(axis=0)
 
 
 def fcl_transform(m: np.ndarray):
@@ -90,19 +113,23 @@ def shape_from_primitive(
     zero = np.zeros(3)
     if kind == "box":
         dims = np.asarray(size, dtype=float) + 2 * p
-        return Shape(kind, fcl.Box(*dims), local, zero, float(np.linalg.norm(dims) / 2))
+        return Shape(kind, fcl.Box(*dims), local, zero, float(np.linalg.norm(dims) / 2),
+                     size=tuple(dims.tolist()))
     if kind == "sphere":
         r = float(size[0]) + p
-        return Shape(kind, fcl.Sphere(r), local, zero, r)
+        return Shape(kind, fcl.Sphere(r), local, zero, r, size=(r,))
     if kind == "cylinder":
         r, length = float(size[0]) + p, float(size[1]) + 2 * p
-        return Shape(kind, fcl.Cylinder(r, length), local, zero, float(np.hypot(r, length / 2)))
+        return Shape(kind, fcl.Cylinder(r, length), local, zero, float(np.hypot(r, length / 2)),
+                     size=(r, length))
     if kind == "capsule":
         r, length = float(size[0]) + p, float(size[1])
-        return Shape(kind, fcl.Capsule(r, length), local, zero, length / 2 + r)
+        return Shape(kind, fcl.Capsule(r, length), local, zero, length / 2 + r,
+                     size=(r, length))
     if kind == "cone":
         r, length = float(size[0]) + p, float(size[1]) + 2 * p
-        return Shape(kind, fcl.Cone(r, length), local, zero, float(np.hypot(r, length / 2)))
+        return Shape(kind, fcl.Cone(r, length), local, zero, float(np.hypot(r, length / 2)),
+                     size=(r, length))
     if kind == "mesh":
         verts, faces = mesh
         if p:

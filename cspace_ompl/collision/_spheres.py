@@ -22,8 +22,9 @@ cylinder  spheres of radius ``√(r² + (l/2n)²)`` on the     spheres of radius
 capsule   spheres of radius ``r + s/2`` at the midpoints   spheres of radius ``r``
           of ``n`` axis pieces of length ``s``             on the axis
 cone      one sphere per axial slice                       none
-mesh      one sphere per cluster of triangles (k-means on  none
-          centroids), radius = its farthest vertex
+mesh      one sphere per cluster of triangles (k-means on  spread surface vertices
+          centroids), radius = its farthest vertex         (radius 0), against
+                                                           obstacles only
 ========= ================================================ =====================
 """
 
@@ -33,7 +34,7 @@ import math
 
 import numpy as np
 
-__all__ = ["inner_spheres", "outer_spheres"]
+__all__ = ["inner_spheres", "outer_spheres", "surface_probes"]
 
 
 def _box_grid(h: np.ndarray, cell: float) -> tuple[np.ndarray, np.ndarray]:
@@ -134,3 +135,20 @@ def _kmeans(x: np.ndarray, k: int, iters: int = 20) -> np.ndarray:
             break
         c = new
     return labels
+
+
+def surface_probes(vertices, k: int = 24) -> np.ndarray:
+    """``k`` mesh vertices spread over the mesh (farthest-point sampling).
+
+    A vertex lies on the mesh surface, so one found inside an obstacle proves
+    that a triangle touches it -- which is exactly what FCL tests for meshes.
+    """
+    v = np.asarray(vertices, dtype=float)
+    k = min(k, len(v))
+    chosen = [0]
+    d = np.linalg.norm(v - v[0], axis=1)
+    for _ in range(1, k):
+        i = int(np.argmax(d))
+        chosen.append(i)
+        d = np.minimum(d, np.linalg.norm(v - v[i], axis=1))
+    return v[chosen]

@@ -144,7 +144,7 @@ class World:
     shapes : list of Shape
     objects : list of fcl.CollisionObject
     aabb_lo, aabb_hi : ndarray (M, 3)
-        World-frame axis-aligned bounds of every obstacle (from its bounding sphere).
+        World-frame axis-aligned bounds of every obstacle.
     """
 
     def __init__(self, obstacles: Sequence[Obstacle] = (), padding: float = 0.0) -> None:
@@ -170,14 +170,9 @@ class World:
         if self.objects:
             self.manager.registerObjects(self.objects)
         self.manager.setup()
-        centers = (
-            np.array([s.local[:3, :3] @ s.center + s.local[:3, 3] for s in self.shapes])
-            if self.shapes
-            else np.zeros((0, 3))
-        )
-        radii = np.array([s.radius for s in self.shapes])
-        self.aabb_lo = centers - radii[:, None] if len(radii) else np.zeros((0, 3))
-        self.aabb_hi = centers + radii[:, None] if len(radii) else np.zeros((0, 3))
+        boxes = [s.world_aabb() for s in self.shapes]
+        self.aabb_lo = np.array([b[0] for b in boxes]).reshape(-1, 3)
+        self.aabb_hi = np.array([b[1] for b in boxes]).reshape(-1, 3)
 
     def __len__(self) -> int:
         return len(self.objects)

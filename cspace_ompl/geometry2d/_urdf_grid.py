@@ -197,9 +197,10 @@ def urdf_arm_grid(
     grid : ArmGrid
         ``occupancy[i_1, ..., i_n]`` is ``not is_valid((2π i_1/R, ...))``;
         ``lengths`` from :func:`link_lengths_from_urdf`; ``link_radius`` from
-        :func:`link_radius_from_urdf` plus the checker's padding (NaN when the
-        links are not capsules); ``base_blocked_by`` lists the discs that
-        cover joint 1's axis within that radius (empty if it is NaN).
+        :func:`link_radius_from_urdf` plus the checker's and its world's
+        padding (NaN when the links are not capsules); ``base_blocked_by``
+        lists the discs that cover joint 1's axis within that radius (empty
+        if it is NaN).
 
     Raises
     ------
@@ -229,7 +230,8 @@ def urdf_arm_grid(
     check_grid_shape((r,) * n, max_cells=max_cells)
     circles = _discs_from_spec(obstacles)
     checker = urdf_disc_checker(model_or_checker, obstacles)
-    padding = checker.padding
+    # Padding the discs by p is, for a capsule against a disc, padding the links by p.
+    padding = checker.padding + checker.world.padding
     occupancy = np.empty(r**n, dtype=bool)
     axis = _TWO_PI * np.arange(r) / r
     for lo in range(0, r**n, int(chunk)):
@@ -263,8 +265,8 @@ def urdf_disc_checker(
     ----------
     model_or_checker : RobotModel or RobotChecker
         A model gets a checker without self-collision and without padding. A
-        checker's world, padding, allowed collisions, self-collision pairs and
-        edge resolution are kept; its group must be all of the arm's joints.
+        checker's world, padding, allowed collisions, self-collision pairs,
+        edge resolution and checking mode are kept; its group must be all of the arm's joints.
     obstacles : sequence of CircleObstacle or (cx, cy, r), default ()
         Each disc becomes an upright cylinder ``disc_<index>`` covering the
         arm's height range :math:`[z_{min}, z_{max}]` with a margin of half
@@ -308,6 +310,8 @@ def urdf_disc_checker(
     )
     if given is None:
         return RobotChecker(model, world, self_collision=False)
+    # Keep how the given checker decides states (e.g. an exact FCL-only mode).
+    mode = {"mode": given.mode} if hasattr(given, "mode") else {}
     return RobotChecker(
         model,
         world,
@@ -315,6 +319,7 @@ def urdf_disc_checker(
         self_collision=bool(len(given.self_pairs)),
         acm=sorted(tuple(sorted(p)) for p in given.allowed),
         resolution=given.resolution,
+        **mode,
     )
 
 

@@ -462,6 +462,8 @@ def figure_planned_path(
     fig : matplotlib Figure
         One axes; the legend sits to the right of the square, off the data.
     """
+    from matplotlib.patches import Patch
+
     fig = _new_figure(figsize=(9.0, 6.0))
     ax = fig.subplots()
     plot_cspace_grid(ax, grid, legend=False)
@@ -497,8 +499,6 @@ def figure_planned_path(
                 label=f"{name} ({q[0]:.2f}, {q[1]:.2f})",
                 zorder=4,
             )
-    from matplotlib.patches import Patch
-
     handles = [
         Patch(facecolor=_OBSTACLE_COLOR, label="C-obstacle (in collision)"),
         Patch(facecolor=_FREE_COLOR, edgecolor="0.6", label="free"),

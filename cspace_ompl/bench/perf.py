@@ -1,0 +1,289 @@
+"""``cspace-ompl perf``: the fast path against the naive OMPL + FCL baseline.
+
+Run side by side in one invocation, on the same scenes, states and edges:
+
+* **the naive baseline** (:class:`~cspace_ompl.bench.naive.NaiveChecker`): a
+  per-state Python callback, yourdfpy ``update_cfg``/``get_transform``,
+  per-link ``setTransform`` and an FCL broad-phase collide; edges checked the
+  way OMPL's discrete motion validator does -- the end state, then midpoints --
+  at **the same interpolated states** as the fast path (the same 1 cm
+  workspace resolution), so the comparison is fair;
+* **the fast path** (:class:`~cspace_ompl.collision.RobotChecker`, mode
+  ``fast``): batched compiled kinematics and sphere tests, FCL for the pairs
+  they leave undecided, one Python call per edge.
+
+Exactness is measured on many random states and edges against two FCL
+references: the checker in ``numpy`` mode (our FK, a bounding-sphere prefilter
+in numpy, FCL for everything else) on the full sample, and the naive baseline
+on a subsample. Speed: states/s, edges/s, and RRTConnect + simplification
+planning (1 s limit, the same seeds) per problem, as medians. Also the wall
+time of ``cspace-ompl info`` and the peak RSS of one ``plan`` invocation over
+100 problems.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["DEFAULT_SCENES", "run_perf"]
+
+ROOT = Path(__file__).resolve().parents[2]
+DEFAULT_SCENES = sorted(str(p) for p in (ROOT / "tests" / "data" / "perf").glob("*_[0-9].yaml"))
+
+
+def _log(msg: str) -> None:
+    sys.stderr.write(msg + "\n")
+    sys.stderr.flush()
+
+
+def _median_time(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def _random_edges(chk, rng, n: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Edges from valid states towards random states, up to 1.5 rad long (L2)."""
+    edges = []
+    while len(edges) < n:
+        Q = chk.spec.sample(rng, 4 * n)
+        valid = Q[chk.is_valid_batch(Q)]
+        targets = chk.spec.sample(rng, len(valid))
+        for a, b in zip(valid, targets):
+            step = b - a
+            norm = np.linalg.norm(step)
+            if norm > 1.5:
+                b = a + step * (rng.uniform(0.05, 1.5) / norm)
+            edges.append((a, b))
+            if len(edges) == n:
+                break
+    return edges
+
+
+class _Problem:
+    """One scene with its fast checker, FCL reference and naive baseline."""
+
+    def __init__(self, path: str, cache) -> None:
+        from ..collision import RobotChecker
+        from ..scene import load_scene
+        from .naive import NaiveChecker
+
+        self.path = path
+        self.scene = load_scene(path, cache=cache)
+        fast = self.scene.checker
+        self.fast = fast
+        self.ref = RobotChecker(fast.model, fast.world, joints=fast.group, srdf=self.scene.srdf,
+                                acm=list(fast.allowed), mode="numpy")
+        self.naive = NaiveChecker(fast.model, fast.world, fast.self_pairs, fast.group)
+
+    def naive_edge(self, q1, q2, metric: str = "wrapped") -> bool:
+        """OMPL's discrete validation order (end state, then midpoints) at the fast
+        path's states, each state checked by the naive baseline."""
+        for q in self.fast.motion_states(q1, q2, metric):
+            if not self.naive.is_valid(q):
+                return False
+        return True
+
+    def states_valid(self, checker, states) -> bool:
+        ok = checker._in_bounds(states)
+        if not ok.all():
+            return False
+        return bool(checker._decide(states, stop_at_hit=True).all())
+
+
+def run_perf(
+    scenes: list[str] | None = None,
+    states: int = 100_000,
+    edges: int = 10_000,
+    naive_states: int = 2_000,
+    naive_edges: int = 200,
+    plan_time: float = 1.0,
+    plan_seeds: int = 3,
+    seed: int = 0,
+    measure_startup: bool = True,
+    measure_memory: bool = True,
+    repeats: int = 3,
+) -> dict:
+    """Run the whole comparison and return the figures (see the module docstring)."""
+    from .. import plan
+    from ..scene import ModelCache
+
+    scenes = scenes or DEFAULT_SCENES
+    cache = ModelCache()
+    _log(f"perf: loading {len(scenes)} scenes")
+    problems = [_Problem(p, cache) for p in scenes]
+    rng = np.random.default_rng(seed)
+    for p in problems:  # compile the kernels outside the timings
+        p.fast.is_valid_batch(p.fast.spec.sample(rng, 4))
+
+    # -- exactness ------------------------------------------------------------------
+    per = max(1, states // len(problems))
+    per_edge = max(1, edges // len(problems))
+    n_states = n_edges = dis_states = dis_edges = 0
+    naive_checked_states = naive_checked_edges = naive_dis_states = naive_dis_edges = 0
+    nper = max(1, naive_states // len(problems))
+    neper = max(1, naive_edges // len(problems))
+    all_edges = {}
+    for k, p in enumerate(problems):
+        _log(f"perf: exactness {k + 1}/{len(problems)} {Path(p.path).stem}")
+        Q = p.fast.spec.sample(rng, per)
+        fv = p.fast.is_valid_batch(Q)
+        rv = p.ref.is_valid_batch(Q)
+        n_states += len(Q)
+        dis_states += int(np.sum(fv != rv))
+        nv = np.array([p.naive.is_valid(q) for q in Q[:nper]])
+        naive_checked_states += len(nv)
+        naive_dis_states += int(np.sum(nv != fv[:nper]))
+        E = _random_edges(p.fast, rng, per_edge)
+        all_edges[p.path] = E
+        for i, (a, b) in enumerate(E):
+            states_ab = p.fast.motion_states(a, b)
+            f_ok = p.fast.check_motion(a, b)
+            r_ok = p.states_valid(p.ref, states_ab)
+            n_edges += 1
+            dis_edges += int(f_ok != r_ok)
+            if i < neper:
+                naive_checked_edges += 1
+                naive_dis_edges += int(p.naive_edge(a, b) != f_ok)
+
+    # -- throughput -------------------------------------------------------------------
+    _log("perf: throughput")
+    t_naive, t_single, t_batch, t_edge_fast, t_edge_naive = [], [], [], [], []
+    for p in problems:
+        Q = p.fast.spec.sample(rng, 400)
+        t_naive.append(_median_time(lambda: [p.naive.is_valid(q) for q in Q[:60]], 1) / 60)
+        t_single.append(_median_time(lambda: [p.fast.is_valid(q) for q in Q], repeats) / len(Q))
+        t_batch.append(_median_time(lambda: p.fast.is_valid_batch(Q), repeats) / len(Q))
+        E = all_edges[p.path][:60]
+        t_edge_fast.append(_median_time(lambda: [p.fast.check_motion(a, b) for a, b in E],
+                                        repeats) / len(E))
+        En = E[:8]
+        t_edge_naive.append(_median_time(lambda: [p.naive_edge(a, b) for a, b in En], 1) / len(En))
+    naive_state_s = statistics.median(t_naive)
+    single_s = statistics.median(t_single)
+    batch_s = statistics.median(t_batch)
+    edge_fast_s = statistics.median(t_edge_fast)
+    edge_naive_s = statistics.median(t_edge_naive)
+
+    # -- planning -----------------------------------------------------------------------
+    fast_times, naive_times, fast_ok, naive_ok, per_problem = [], [], [], [], []
+    for k, p in enumerate(problems):
+        _log(f"perf: planning {k + 1}/{len(problems)} {Path(p.path).stem}")
+        q = p.scene.queries[0]
+        for s in range(plan_seeds):
+            r = plan(p.fast, q.start, q.goal, planner="RRTConnect", time=plan_time, seed=s + 1,
+                     goal_tolerance=q.tolerance)
+            rn = plan(p.fast.spec, q.start, q.goal, p.naive.is_valid, check_motion=p.naive_edge,
+                      planner="RRTConnect", time=plan_time, seed=s + 1,
+                      goal_tolerance=q.tolerance)
+            fast_times.append(r.total_time_s)
+            naive_times.append(rn.total_time_s)
+            fast_ok.append(r.solved)
+            naive_ok.append(rn.solved)
+            per_problem.append({
+                "problem": Path(p.path).stem, "seed": s + 1,
+                "fast_ms": r.total_time_s * 1e3, "fast_solved": r.solved,
+                "baseline_ms": rn.total_time_s * 1e3, "baseline_solved": rn.solved,
+            })
+    plan_median = statistics.median(fast_times)
+    base_median = statistics.median(naive_times)
+
+    out = {
+        "scenes": [Path(s).stem for s in scenes],
+        "exactness": {
+            "states": n_states,
+            "edges": n_edges,
+            "disagreements": dis_states + dis_edges,
+            "reference": "RobotChecker(mode='numpy'): our FK, numpy bounding-sphere prefilter, FCL",
+            "naive_states": naive_checked_states,
+            "naive_edges": naive_checked_edges,
+            "naive_disagreements": naive_dis_states + naive_dis_edges,
+        },
+        "naive_state_us": naive_state_s * 1e6,
+        "single_state_us": single_s * 1e6,
+        "batch_state_us": batch_s * 1e6,
+        "state_speedup": naive_state_s / batch_s,
+        "state_speedup_single": naive_state_s / single_s,
+        "naive_edge_ms": edge_naive_s * 1e3,
+        "edge_ms": edge_fast_s * 1e3,
+        "edge_speedup": edge_naive_s / edge_fast_s,
+        "plan_median_ms": plan_median * 1e3,
+        "baseline_plan_median_ms": base_median * 1e3,
+        "plan_speedup": base_median / plan_median,
+        "success_rate": float(np.mean(fast_ok)),
+        "baseline_success_rate": float(np.mean(naive_ok)),
+        "plans": per_problem,
+    }
+    if measure_startup:
+        out["startup_s"] = _startup_time()
+    if measure_memory:
+        out["peak_rss_mb_100_problems"] = _peak_rss(scenes)
+    return out
+
+
+def _startup_time(repeats: int = 3) -> float:
+    urdf = str(ROOT / "robots" / "arm7_mesh.urdf")
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "cspace_ompl.cli", "info", urdf], check=True,
+                       capture_output=True)
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def _peak_rss(scenes: list[str], n: int = 100) -> float:
+    """Peak RSS (MB) of one ``plan`` process over ``n`` problems (the set repeated)."""
+    probe = (
+        "import resource, subprocess, sys\n"
+        "subprocess.run([sys.executable, '-m', 'cspace_ompl.cli', 'plan', *sys.argv[1:], "
+        "'--json', '--time', '0.5'], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)\n"
+        "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024)\n"
+    )
+    args = [scenes[i % len(scenes)] for i in range(n)]
+    res = subprocess.run([sys.executable, "-c", probe, *args], capture_output=True, text=True,
+                         check=True)
+    return float(res.stdout.strip())
+
+
+def format_report(r: dict) -> str:
+    """The printed table of :func:`run_perf`'s figures."""
+    e = r["exactness"]
+    lines = [
+        f"scenes: {', '.join(r['scenes'])}",
+        f"exactness: {e['states']} states, {e['edges']} edges, {e['disagreements']} "
+        f"disagreements (vs {e['reference']}); naive baseline subsample: "
+        f"{e['naive_states']} states, {e['naive_edges']} edges, {e['naive_disagreements']} "
+        "disagreements",
+        "",
+        f"{'measure':34s} {'naive':>12s} {'fast':>12s} {'speed-up':>9s}",
+        f"{'state check, batch (us/state)':34s} {r['naive_state_us']:12.1f} "
+        f"{r['batch_state_us']:12.1f} {r['state_speedup']:9.1f}",
+        f"{'state check, one call (us/state)':34s} {r['naive_state_us']:12.1f} "
+        f"{r['single_state_us']:12.1f} {r['state_speedup_single']:9.1f}",
+        f"{'edge check (ms/edge)':34s} {r['naive_edge_ms']:12.2f} {r['edge_ms']:12.3f} "
+        f"{r['edge_speedup']:9.1f}",
+        f"{'RRTConnect+simplify, median (ms)':34s} {r['baseline_plan_median_ms']:12.1f} "
+        f"{r['plan_median_ms']:12.1f} {r['plan_speedup']:9.1f}",
+        f"{'success rate':34s} {r['baseline_success_rate']:12.2f} {r['success_rate']:12.2f}",
+    ]
+    if "startup_s" in r:
+        lines.append(f"cspace-ompl info start-up: {r['startup_s']:.2f} s")
+    if "peak_rss_mb_100_problems" in r:
+        lines.append(f"peak RSS, one plan invocation over 100 problems: "
+                     f"{r['peak_rss_mb_100_problems']:.0f} MB")
+    return "\n".join(lines)
+
+
+def dumps(r: dict) -> str:
+    return json.dumps(r)

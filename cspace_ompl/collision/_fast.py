@@ -1,0 +1,163 @@
+"""Packing a robot checker into flat arrays for the compiled kernels.
+
+:class:`FastPath` holds everything :func:`._kernels.classify` needs -- the
+kinematic tree, the shapes with their sphere covers, the obstacles with their
+exact parameters and bounds, the ACM and the self-collision pairs -- and calls
+it. Building it costs milliseconds; the first call compiles the kernels
+(cached on disk by numba afterwards).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._spheres import inner_spheres, outer_spheres, surface_probes
+
+__all__ = ["FastPath", "fast_path_available"]
+
+_JTYPE = {"fixed": 0, "revolute": 1, "continuous": 1, "prismatic": 2, "planar": 3, "floating": 4}
+_OKIND = {"sphere": 0, "box": 1, "cylinder": 2, "capsule": 3}
+_EXACT_ROBOT = ("sphere", "box", "cylinder", "capsule")
+
+
+def fast_path_available() -> bool:
+    """Whether numba imports (the compiled fast path is used only then)."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:  # pragma: no cover - numba is a dependency
+        return False
+    return True
+
+
+def _obstacle_params(shape) -> tuple[np.ndarray, np.ndarray]:
+    """(inverse pose (4, 4), params (4,): p0, p1, p2, kind code)."""
+    inv = np.linalg.inv(shape.local)
+    par = np.zeros(4)
+    kind = _OKIND.get(shape.kind, 10)
+    par[3] = kind
+    if shape.kind == "sphere":
+        par[0] = shape.size[0]
+    elif shape.kind == "box":
+        par[:3] = np.asarray(shape.size) / 2
+    elif shape.kind in ("cylinder", "capsule"):
+        par[0], par[1] = shape.size[0], shape.size[1] / 2
+    return inv, par
+
+
+class FastPath:
+    """The compiled classification of states for one :class:`RobotChecker`.
+
+    Output buffers are owned here and reused between calls (so a FastPath is
+    not thread-safe, like its checker).
+    """
+
+    def __init__(self, checker) -> None:
+        from . import _kernels as K
+
+        kin = checker.kin
+        group = checker.group
+        steps = kin._steps
+        n = len(steps)
+        self.ji = np.zeros((n, 4), dtype=np.int64)
+        self.jf = np.zeros((n, K.JF_WIDTH))
+        for j, (parent, child, origin, jtype, axis, source, pframe) in enumerate(steps):
+            col, mult, off = 0, 1.0, 0.0
+            if isinstance(source, tuple):  # mimic: (leader column, multiplier, offset)
+                col, mult, off = source
+            elif isinstance(source, slice):
+                col = source.start
+            self.ji[j] = (parent, child, _JTYPE[jtype], col)
+            self.jf[j, K.JF_ORIG : K.JF_ORIG + 16] = np.asarray(origin).ravel()
+            self.jf[j, K.JF_AXIS : K.JF_AXIS + 3] = axis
+            self.jf[j, K.JF_MULT] = mult
+            self.jf[j, K.JF_OFF] = off
+            self.jf[j, K.JF_FRAME : K.JF_FRAME + 9] = (np.eye(3) if pframe is None
+                                                       else np.asarray(pframe)).ravel()
+        self.n_links = len(kin.link_names)
+        self.base = np.ascontiguousarray(group.base, dtype=float)
+        self.gidx = np.ascontiguousarray(group.index, dtype=np.int64)
+        shapes = checker.shapes
+        G = len(shapes)
+        self.G = G
+        self.gi = np.zeros((G, 4), dtype=np.int64)
+        self.gf = np.zeros((G, K.GF_WIDTH))
+        so, si = [], []
+        self.starts = np.zeros((4, G + 1), dtype=np.int64)
+        for g, (shape, link) in enumerate(zip(shapes, checker.shape_link)):
+            # inner spheres prove hits against obstacles for primitives and
+            # meshes (a mesh's surface points), against other shapes for
+            # primitives only
+            exact = shape.kind in _EXACT_ROBOT
+            self.gi[g] = (link, 1, int(exact), 0)
+            self.gf[g, K.GF_LOCAL : K.GF_LOCAL + 16] = shape.local.ravel()
+            self.gf[g, K.GF_BC : K.GF_BC + 3] = shape.center
+            self.gf[g, K.GF_BR] = shape.radius * (1 + 1e-12) + 1e-12
+            size = shape.size if shape.kind != "mesh" else ()
+            c, r = outer_spheres(shape.kind, size, shape.vertices, shape.faces)
+            so.append(np.column_stack([c, r]))
+            if exact:
+                c, r = inner_spheres(shape.kind, size)
+            elif shape.kind == "mesh":
+                c = surface_probes(shape.vertices)
+                r = np.zeros(len(c))
+            else:
+                c, r = np.zeros((0, 3)), np.zeros(0)
+            si.append(np.column_stack([c, r]))
+            self.starts[0, g + 1] = self.starts[0, g] + len(so[-1])
+            self.starts[1, g + 1] = self.starts[1, g] + len(si[-1])
+        self.so = np.ascontiguousarray(np.concatenate(so) if so else np.zeros((0, 4)))
+        self.si = np.ascontiguousarray(np.concatenate(si) if si else np.zeros((0, 4)))
+        world = checker.world
+        M = len(world)
+        self.M = M
+        self.of = np.zeros((M, K.OF_WIDTH))
+        for k, shape in enumerate(world.shapes):
+            inv, par = _obstacle_params(shape)
+            self.of[k, K.OF_INV : K.OF_INV + 16] = inv.ravel()
+            self.of[k, K.OF_PAR : K.OF_PAR + 3] = par[:3]
+            self.of[k, K.OF_KIND] = par[3]
+            self.of[k, K.OF_LO : K.OF_LO + 3] = world.aabb_lo[k]
+            self.of[k, K.OF_HI : K.OF_HI + 3] = world.aabb_hi[k]
+        self.skip = np.ascontiguousarray(checker._world_skip.reshape(G, M))
+        self.pairs = np.ascontiguousarray(checker._pair_shapes.reshape(-1, 2), dtype=np.int64)
+        self.P = len(self.pairs)
+        self.angle_mask = np.ascontiguousarray(checker.spec.wrapped_mask, dtype=np.bool_)
+        self.interpolate_edge = K.interpolate_edge
+        self._classify = K.classify
+        self._reserve(64)
+
+    def _reserve(self, n: int) -> None:
+        self.cap = n
+        self.status = np.zeros(n, dtype=np.int8)
+        self.wc = np.zeros((n, self.G, self.M), dtype=np.bool_)
+        self.pc = np.zeros((n, self.P), dtype=np.bool_)
+        self.poses = np.zeros((n, self.G, 16))
+
+    def classify(self, Q: np.ndarray, stop_at_hit: bool = False):
+        """Classify states; returns ``(count, status, wc, pc, poses)`` views of the buffers.
+
+        ``count`` states were classified (fewer than ``len(Q)`` only after a HIT
+        with ``stop_at_hit``); the arrays hold them in their first ``count`` rows.
+        """
+        Q = np.ascontiguousarray(Q, dtype=float)
+        if len(Q) > self.cap:
+            self._reserve(max(len(Q), 2 * self.cap))
+        count = self._classify(Q, self.base, self.gidx, self.ji, self.jf, self.n_links,
+                               self.gi, self.gf, self.starts, self.so, self.si, self.of,
+                               self.skip, self.pairs, stop_at_hit, self.status, self.wc,
+                               self.pc, self.poses)
+        return count, self.status, self.wc, self.pc, self.poses
+
+    def clearance_bound(self, Q: np.ndarray):
+        """Lower bounds on the clearance of each state: ``(overall (N,), per obstacle
+        pair (N, G, M), per self pair (N, P))`` (see the kernel)."""
+        from . import _kernels as K
+
+        Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=float)
+        out = np.empty(len(Q))
+        wb = np.empty((len(Q), self.G, self.M))
+        pb = np.empty((len(Q), self.P))
+        K.clearance_bound(Q, self.base, self.gidx, self.ji, self.jf, self.n_links, self.gi,
+                          self.gf, self.starts, self.so, self.si, self.of, self.skip, self.pairs,
+                          out, wb, pb)
+        return out, wb, pb

@@ -1,0 +1,371 @@
+"""Compiled kernels of the fast checker (numba): FK, sphere tests, classification.
+
+One call classifies a whole batch of configurations (all the states of an
+edge, say). For each state it computes the robot's link poses, places the
+outer and inner spheres of every shape (see :mod:`._spheres`) and decides:
+
+* ``FREE`` -- every (shape, obstacle) and checked (shape, shape) pair is
+  provably apart: no outer sphere of the shape reaches the obstacle;
+* ``HIT`` -- some pair provably collides: an inner sphere of a primitive, or
+  a surface point (a zero-radius inner sphere) of a mesh, reaches more than
+  :data:`HIT_MARGIN` into an exactly known obstacle; or the inner spheres of
+  two primitives overlap by more than that;
+* ``UNSURE`` -- neither: the flagged candidate pairs go to FCL, whose verdict
+  is final.
+
+Pairs closer than :data:`FREE_MARGIN` are never declared free, and
+penetrations shallower than :data:`HIT_MARGIN` never declared hits, so that
+rounding (ours or FCL's contact tolerance) cannot make the two disagree.
+
+The data come packed in a few flat arrays (see :class:`._fast.FastPath`), and
+the outputs are written into buffers the caller owns: the per-call cost is
+then one dispatch, not dozens of array conversions.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = ["FREE", "FREE_MARGIN", "HIT", "HIT_MARGIN", "UNSURE", "classify", "interpolate_edge"]
+
+FREE, HIT, UNSURE = 0, 1, 2
+FREE_MARGIN = 1e-5  # metres
+HIT_MARGIN = 1e-4  # metres
+
+# joint type codes
+J_FIXED, J_ROT, J_PRISM, J_PLANAR, J_FLOAT = 0, 1, 2, 3, 4
+# obstacle kind codes; >= 10: no exact distance, bounded by the AABB only
+O_SPHERE, O_BOX, O_CYLINDER, O_CAPSULE, O_AABB = 0, 1, 2, 3, 10
+
+# column layout of the packed float arrays
+JF_ORIG, JF_AXIS, JF_MULT, JF_OFF, JF_FRAME, JF_WIDTH = 0, 16, 19, 20, 21, 30
+GF_LOCAL, GF_BC, GF_BR, GF_WIDTH = 0, 16, 19, 20
+OF_INV, OF_PAR, OF_KIND, OF_LO, OF_HI, OF_WIDTH = 0, 16, 19, 20, 23, 26
+
+
+@njit(cache=True)
+def _mat_mul(a, b, out):
+    """out = a @ b for flat row-major 4x4 matrices (length-16 arrays)."""
+    for i in range(4):
+        a0, a1, a2, a3 = a[4 * i], a[4 * i + 1], a[4 * i + 2], a[4 * i + 3]
+        for j in range(4):
+            out[4 * i + j] = a0 * b[j] + a1 * b[4 + j] + a2 * b[8 + j] + a3 * b[12 + j]
+
+
+@njit(cache=True)
+def _motion(jf, kind, full, col, m):
+    """The joint's motion M(q) as a flat 4x4 into ``m``."""
+    for a in range(16):
+        m[a] = 0.0
+    m[0] = m[5] = m[10] = m[15] = 1.0
+    if kind == J_ROT:
+        x, y, z = jf[JF_AXIS], jf[JF_AXIS + 1], jf[JF_AXIS + 2]
+        ang = jf[JF_MULT] * full[col] + jf[JF_OFF]
+        s, c = np.sin(ang), np.cos(ang)
+        t = 1.0 - c
+        m[0], m[1], m[2] = c + t * x * x, t * x * y - s * z, t * x * z + s * y
+        m[4], m[5], m[6] = t * x * y + s * z, c + t * y * y, t * y * z - s * x
+        m[8], m[9], m[10] = t * x * z - s * y, t * y * z + s * x, c + t * z * z
+    elif kind == J_PRISM:
+        v = jf[JF_MULT] * full[col] + jf[JF_OFF]
+        m[3], m[7], m[11] = v * jf[JF_AXIS], v * jf[JF_AXIS + 1], v * jf[JF_AXIS + 2]
+    elif kind == J_PLANAR:
+        c, s = np.cos(full[col + 2]), np.sin(full[col + 2])
+        f = jf[JF_FRAME : JF_FRAME + 9]
+        # F · Rz(yaw) · Fᵀ and F · (x, y, 0)
+        for a in range(3):
+            for b in range(3):
+                m[4 * a + b] = (f[3 * a] * (c * f[3 * b] - s * f[3 * b + 1])
+                                + f[3 * a + 1] * (s * f[3 * b] + c * f[3 * b + 1])
+                                + f[3 * a + 2] * f[3 * b + 2])
+            m[4 * a + 3] = f[3 * a] * full[col] + f[3 * a + 1] * full[col + 1]
+    elif kind == J_FLOAT:
+        qx, qy, qz, qw = full[col + 3], full[col + 4], full[col + 5], full[col + 6]
+        n = np.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+        qx, qy, qz, qw = qx / n, qy / n, qz / n, qw / n
+        m[0] = 1 - 2 * (qy * qy + qz * qz)
+        m[1] = 2 * (qx * qy - qz * qw)
+        m[2] = 2 * (qx * qz + qy * qw)
+        m[4] = 2 * (qx * qy + qz * qw)
+        m[5] = 1 - 2 * (qx * qx + qz * qz)
+        m[6] = 2 * (qy * qz - qx * qw)
+        m[8] = 2 * (qx * qz - qy * qw)
+        m[9] = 2 * (qy * qz + qx * qw)
+        m[10] = 1 - 2 * (qx * qx + qy * qy)
+        m[3], m[7], m[11] = full[col], full[col + 1], full[col + 2]
+
+
+@njit(cache=True)
+def forward_kinematics(full, ji, jf, links, t, m):
+    """Flat link poses ``links`` (L, 16) of one full configuration (root = identity)."""
+    for a in range(16):
+        links[0, a] = 0.0
+    links[0, 0] = links[0, 5] = links[0, 10] = links[0, 15] = 1.0
+    for j in range(ji.shape[0]):
+        parent, child, kind, col = ji[j, 0], ji[j, 1], ji[j, 2], ji[j, 3]
+        _mat_mul(links[parent], jf[j, JF_ORIG : JF_ORIG + 16], t)
+        if kind == J_FIXED:
+            links[child, :] = t
+        else:
+            _motion(jf[j], kind, full, col, m)
+            _mat_mul(t, m, links[child])
+
+
+@njit(cache=True)
+def _place(p, c, out):
+    """out = p · c for a flat 4x4 pose and a point."""
+    for i in range(3):
+        out[i] = p[4 * i] * c[0] + p[4 * i + 1] * c[1] + p[4 * i + 2] * c[2] + p[4 * i + 3]
+
+
+@njit(cache=True)
+def _place_spheres(pose, g, starts, so, si, oc, ic):
+    """World centres of shape g's outer and inner spheres (only when needed)."""
+    for q in range(starts[0, g], starts[0, g + 1]):
+        _place(pose, so[q], oc[q])
+    for q in range(starts[1, g], starts[1, g + 1]):
+        _place(pose, si[q], ic[q])
+
+
+@njit(cache=True)
+def _sd(x0, x1, x2, of):
+    """Signed distance from a world point to an obstacle (AABB kinds: a lower bound)."""
+    kind = int(of[OF_KIND])
+    if kind >= O_AABB:
+        qx = max(of[OF_LO] - x0, x0 - of[OF_HI])
+        qy = max(of[OF_LO + 1] - x1, x1 - of[OF_HI + 1])
+        qz = max(of[OF_LO + 2] - x2, x2 - of[OF_HI + 2])
+        ox, oy, oz = max(qx, 0.0), max(qy, 0.0), max(qz, 0.0)
+        return np.sqrt(ox * ox + oy * oy + oz * oz) + min(max(qx, max(qy, qz)), 0.0)
+    x = of[0] * x0 + of[1] * x1 + of[2] * x2 + of[3]
+    y = of[4] * x0 + of[5] * x1 + of[6] * x2 + of[7]
+    z = of[8] * x0 + of[9] * x1 + of[10] * x2 + of[11]
+    if kind == O_SPHERE:
+        return np.sqrt(x * x + y * y + z * z) - of[OF_PAR]
+    if kind == O_BOX:
+        qx, qy, qz = abs(x) - of[OF_PAR], abs(y) - of[OF_PAR + 1], abs(z) - of[OF_PAR + 2]
+        ox, oy, oz = max(qx, 0.0), max(qy, 0.0), max(qz, 0.0)
+        return np.sqrt(ox * ox + oy * oy + oz * oz) + min(max(qx, max(qy, qz)), 0.0)
+    if kind == O_CYLINDER:
+        dr = np.sqrt(x * x + y * y) - of[OF_PAR]
+        dz = abs(z) - of[OF_PAR + 1]
+        odr, odz = max(dr, 0.0), max(dz, 0.0)
+        return np.sqrt(odr * odr + odz * odz) + min(max(dr, dz), 0.0)
+    zc = min(max(z, -of[OF_PAR + 1]), of[OF_PAR + 1])  # capsule
+    return np.sqrt(x * x + y * y + (z - zc) * (z - zc)) - of[OF_PAR]
+
+
+@njit(cache=True)
+def _dist(a, b):
+    dx, dy, dz = a[0] - b[0], a[1] - b[1], a[2] - b[2]
+    return np.sqrt(dx * dx + dy * dy + dz * dz)
+
+
+@njit(cache=True)
+def classify(Q, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs,
+             stop_at_hit, status, wc, pc, poses):
+    """Classify the N group configurations ``Q`` (N, d) into the caller's buffers.
+
+    Parameters (packed by :class:`._fast.FastPath`)
+    ----------
+    base, gidx : the full configuration and where the group's columns go
+    ji (J, 4) int, jf (J, 30) : joints -- parent, child, type, column; origin,
+        axis, mimic multiplier and offset, planar frame
+    gi (G, 4) int, gf (G, 20) : shapes -- link, proves hits vs obstacles, vs
+        shapes; local pose, bounding sphere
+    starts (4, G + 1) int : outer and inner sphere ranges per shape
+    so (S, 4), si (T, 4) : outer and inner spheres (centre, radius), shape frame
+    of (M, 26) : obstacles -- inverse pose, parameters, kind, AABB
+    skip (G, M) bool : ACM-allowed (shape, obstacle) pairs
+    pairs (P, 2) int : checked self-collision shape pairs
+    status (>= N,) int8, wc (>= N, G, M) bool, pc (>= N, P) bool,
+    poses (>= N, G, 16) : outputs
+
+    Returns
+    -------
+    int
+        The number of states classified (less than N only when ``stop_at_hit``
+        stopped at a HIT, which is then the last classified state).
+    """
+    n = Q.shape[0]
+    G = gi.shape[0]
+    M = of.shape[0]
+    P = pairs.shape[0]
+    full = base.copy()
+    links = np.empty((n_links, 16))
+    t = np.empty(16)
+    m = np.empty(16)
+    gc = np.empty((G, 3))
+    oc = np.empty((so.shape[0], 3))
+    ic = np.empty((si.shape[0], 3))
+    placed = np.zeros(G, dtype=np.bool_)
+    for s in range(n):
+        for k in range(gidx.shape[0]):
+            full[gidx[k]] = Q[s, k]
+        forward_kinematics(full, ji, jf, links, t, m)
+        for g in range(G):
+            pose = poses[s, g]
+            _mat_mul(links[gi[g, 0]], gf[g, GF_LOCAL : GF_LOCAL + 16], pose)
+            _place(pose, gf[g, GF_BC : GF_BC + 3], gc[g])
+            placed[g] = False
+        st = FREE
+        for g in range(G):
+            for k in range(M):
+                wc[s, g, k] = False
+            if st == HIT:
+                continue
+            for k in range(M):
+                if skip[g, k]:
+                    continue
+                ofk = of[k]
+                if _sd(gc[g, 0], gc[g, 1], gc[g, 2], ofk) > gf[g, GF_BR] + FREE_MARGIN:
+                    continue
+                if not placed[g]:
+                    _place_spheres(poses[s, g], g, starts, so, si, oc, ic)
+                    placed[g] = True
+                if gi[g, 1] and ofk[OF_KIND] < O_AABB:
+                    for q in range(starts[1, g], starts[1, g + 1]):
+                        if _sd(ic[q, 0], ic[q, 1], ic[q, 2], ofk) < si[q, 3] - HIT_MARGIN:
+                            st = HIT
+                            break
+                    if st == HIT:
+                        break
+                for q in range(starts[0, g], starts[0, g + 1]):
+                    if _sd(oc[q, 0], oc[q, 1], oc[q, 2], ofk) <= so[q, 3] + FREE_MARGIN:
+                        wc[s, g, k] = True
+                        st = UNSURE
+                        break
+        for p in range(P):
+            pc[s, p] = False
+            if st == HIT:
+                continue
+            a, b = pairs[p, 0], pairs[p, 1]
+            if _dist(gc[a], gc[b]) > gf[a, GF_BR] + gf[b, GF_BR] + FREE_MARGIN:
+                continue
+            for g in (a, b):
+                if not placed[g]:
+                    _place_spheres(poses[s, g], g, starts, so, si, oc, ic)
+                    placed[g] = True
+            if gi[a, 2] and gi[b, 2]:
+                for qa in range(starts[1, a], starts[1, a + 1]):
+                    for qb in range(starts[1, b], starts[1, b + 1]):
+                        if _dist(ic[qa], ic[qb]) < si[qa, 3] + si[qb, 3] - HIT_MARGIN:
+                            st = HIT
+                            break
+                    if st == HIT:
+                        break
+                if st == HIT:
+                    continue
+            near = False
+            for qa in range(starts[0, a], starts[0, a + 1]):
+                if _dist(oc[qa], gc[b]) > so[qa, 3] + gf[b, GF_BR] + FREE_MARGIN:
+                    continue
+                for qb in range(starts[0, b], starts[0, b + 1]):
+                    if _dist(oc[qa], oc[qb]) <= so[qa, 3] + so[qb, 3] + FREE_MARGIN:
+                        near = True
+                        break
+                if near:
+                    break
+            if near:
+                pc[s, p] = True
+                st = UNSURE
+        status[s] = st
+        if st == HIT and stop_at_hit:
+            return s + 1
+    return n
+
+
+@njit(cache=True)
+def interpolate_edge(a, b, ts, angle_mask, naive):
+    """States ``a + t·δ`` for every t: δ the metric's step (OMPL's shorter-arc rule,
+    or the naive difference in [0, 2π)), angles wrapped to [-π, π). No SE(3)."""
+    two_pi = 2.0 * np.pi
+    d = b - a
+    for i in range(a.shape[0]):
+        if angle_mask[i]:
+            if naive:
+                d[i] = (b[i] % two_pi) - (a[i] % two_pi)
+            else:
+                wa = (a[i] + np.pi) % two_pi - np.pi
+                wb = (b[i] + np.pi) % two_pi - np.pi
+                x = wb - wa
+                if abs(x) > np.pi:
+                    x = x - two_pi if x > 0 else x + two_pi
+                d[i] = x
+    out = np.empty((ts.shape[0], a.shape[0]))
+    for k in range(ts.shape[0]):
+        for i in range(a.shape[0]):
+            v = a[i] + ts[k] * d[i]
+            if angle_mask[i]:
+                v = (v + np.pi) % two_pi - np.pi
+            out[k, i] = v
+    return out
+
+
+@njit(cache=True)
+def clearance_bound(Q, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs,
+                    out, wb, pb):
+    """Lower bounds on every state's clearance (m), into ``out`` (>= N,).
+
+    The smallest gap between any outer sphere and any obstacle (exact signed
+    distances; AABB distances for meshes and cones, which are smaller) or
+    between the outer spheres of a checked self-collision pair. The shapes lie
+    inside their outer spheres, so the true clearance -- to obstacles and
+    between checked links -- is at least this. It is negative or zero whenever
+    something may touch.
+    """
+    n = Q.shape[0]
+    G = gi.shape[0]
+    M = of.shape[0]
+    P = pairs.shape[0]
+    full = base.copy()
+    links = np.empty((n_links, 16))
+    t = np.empty(16)
+    m = np.empty(16)
+    pose = np.empty((G, 16))
+    gc = np.empty((G, 3))
+    oc = np.empty((so.shape[0], 3))
+    ic = np.empty((si.shape[0], 3))
+    for s in range(n):
+        for k in range(gidx.shape[0]):
+            full[gidx[k]] = Q[s, k]
+        forward_kinematics(full, ji, jf, links, t, m)
+        for g in range(G):
+            _mat_mul(links[gi[g, 0]], gf[g, GF_LOCAL : GF_LOCAL + 16], pose[g])
+            _place(pose[g], gf[g, GF_BC : GF_BC + 3], gc[g])
+            _place_spheres(pose[g], g, starts, so, si, oc, ic)
+        best = np.inf
+        for g in range(G):
+            for k in range(M):
+                wb[s, g, k] = np.inf
+                if skip[g, k]:
+                    continue
+                coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], of[k]) - gf[g, GF_BR]
+                if coarse > 0.25:  # far: the coarse bound is good enough
+                    wb[s, g, k] = coarse
+                else:
+                    fine = np.inf
+                    for q in range(starts[0, g], starts[0, g + 1]):
+                        d = _sd(oc[q, 0], oc[q, 1], oc[q, 2], of[k]) - so[q, 3]
+                        if d < fine:
+                            fine = d
+                    wb[s, g, k] = fine
+                if wb[s, g, k] < best:
+                    best = wb[s, g, k]
+        for p in range(P):
+            a, b = pairs[p, 0], pairs[p, 1]
+            coarse = _dist(gc[a], gc[b]) - gf[a, GF_BR] - gf[b, GF_BR]
+            if coarse > 0.25:
+                pb[s, p] = coarse
+            else:
+                fine = np.inf
+                for qa in range(starts[0, a], starts[0, a + 1]):
+                    for qb in range(starts[0, b], starts[0, b + 1]):
+                        d = _dist(oc[qa], oc[qb]) - so[qa, 3] - so[qb, 3]
+                        if d < fine:
+                            fine = d
+                pb[s, p] = fine
+            if pb[s, p] < best:
+                best = pb[s, p]
+        out[s] = best

@@ -1,0 +1,26 @@
+# Performance scene 'under_table' for the mesh-link 7-DoF arm (robots/arm7_mesh.urdf).
+# Written by examples/perf/generate_perf_scenes.py; MoveIt PlanningScene layout.
+name: under_table
+robot_model_name: arm7
+world:
+  collision_objects:
+    - id: top
+      header: {frame_id: link0}
+      primitives: [{type: box, dimensions: [0.5, 0.9, 0.04]}]
+      primitive_poses: [{position: [0.55, 0, 0.48], orientation: [0, 0, 0, 1]}]
+    - id: leg0
+      header: {frame_id: link0}
+      primitives: [{type: cylinder, dimensions: [0.46, 0.02]}]
+      primitive_poses: [{position: [0.33, -0.42, 0.23], orientation: [0, 0, 0, 1]}]
+    - id: leg1
+      header: {frame_id: link0}
+      primitives: [{type: cylinder, dimensions: [0.46, 0.02]}]
+      primitive_poses: [{position: [0.33, 0.42, 0.23], orientation: [0, 0, 0, 1]}]
+    - id: leg2
+      header: {frame_id: link0}
+      primitives: [{type: cylinder, dimensions: [0.46, 0.02]}]
+      primitive_poses: [{position: [0.77, -0.42, 0.23], orientation: [0, 0, 0, 1]}]
+    - id: leg3
+      header: {frame_id: link0}
+      primitives: [{type: cylinder, dimensions: [0.46, 0.02]}]
+      primitive_poses: [{position: [0.77, 0.42, 0.23], orientation: [0, 0, 0, 1]}]
