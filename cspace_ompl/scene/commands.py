@@ -51,6 +51,8 @@ def add_scene_commands(sub) -> None:
     p.add_argument("--metric", choices=("wrapped", "naive"), help="wrapped (true) or naive")
     p.add_argument("--no-simplify", action="store_true", help="skip path simplification")
     p.add_argument("--json", action="store_true", help="one JSON object per query on stdout")
+    p.add_argument("--motion", choices=("discrete", "exact"), default="discrete",
+                   help="edge checks at the resolution (default), or certified by clearance")
     _add_problem_args(p)
     p.set_defaults(func=run_plan)
 
@@ -94,7 +96,7 @@ def load_problem(problem: str, args, cache):
             )
         from ._moveit_problem import load_moveit_problem
 
-        return load_moveit_problem(
+        scene = load_moveit_problem(
             scene_file,
             request_file,
             urdf=args.urdf,
@@ -103,7 +105,11 @@ def load_problem(problem: str, args, cache):
             cache=cache,
             resolution=args.resolution,
         )
-    return load_scene(problem, cache=cache, resolution=args.resolution)
+    else:
+        scene = load_scene(problem, cache=cache, resolution=args.resolution)
+    if getattr(args, "motion", "discrete") == "exact":
+        scene.checker.motion = "exact"
+    return scene
 
 
 class _Progress:
