@@ -179,7 +179,9 @@ class RobotChecker:
         self.motion = motion
 
         if mode not in MODES:
-            raise ModelError(f"unknown checker mode {mode!r}", hint=f"use one of {', '.join(MODES)}")
+            raise ModelError(
+                f"unknown checker mode {mode!r}", hint=f"use one of {', '.join(MODES)}"
+            )
 
         if not (math.isfinite(padding) and padding >= 0):
             raise ModelError(f"padding {padding} must be >= 0", hint="give a margin in metres")
