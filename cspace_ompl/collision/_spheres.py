@@ -34,7 +34,7 @@ import math
 
 import numpy as np
 
-__all__ = ["inner_spheres", "outer_spheres", "surface_probes"]
+__all__ = ["inner_spheres", "mesh_clusters", "outer_spheres", "surface_probes"]
 
 
 def _box_grid(h: np.ndarray, cell: float) -> tuple[np.ndarray, np.ndarray]:
@@ -76,22 +76,33 @@ def outer_spheres(kind: str, params, vertices=None, faces=None, max_spheres: int
         r_bottom = r * (hl - (z - s / 2)) / (2 * hl)
         return centres, np.hypot(r_bottom, s / 2)
     if kind == "mesh":
-        v = np.asarray(vertices, dtype=float)
-        f = np.asarray(faces, dtype=np.int64)
-        tri = v[f]  # (F, 3, 3)
-        cent = tri.mean(axis=1)
-        k = min(max_spheres, len(f))
-        labels = _kmeans(cent, k)
-        centres, radii = [], []
-        for j in range(k):
-            sel = tri[labels == j].reshape(-1, 3)
-            if len(sel) == 0:
-                continue
-            c = 0.5 * (sel.min(axis=0) + sel.max(axis=0))
-            centres.append(c)
-            radii.append(float(np.max(np.linalg.norm(sel - c, axis=1))))
-        return np.array(centres), np.array(radii) * (1 + 1e-9) + 1e-12
+        centres, radii, _ = mesh_clusters(vertices, faces, max_spheres)
+        return centres, radii
     raise ValueError(kind)
+
+
+def mesh_clusters(vertices, faces, max_spheres: int = 16):
+    """Outer spheres of a mesh and the cluster of every triangle.
+
+    Returns ``(centres (k, 3), radii (k,), labels (F,))``: triangle ``f`` lies in
+    sphere ``labels[f]`` (every point of a triangle is a convex combination of its
+    vertices, so a ball holding the vertices holds the triangle).
+    """
+    v = np.asarray(vertices, dtype=float)
+    f = np.asarray(faces, dtype=np.int64)
+    tri = v[f]  # (F, 3, 3)
+    k = min(max_spheres, len(f))
+    labels = _kmeans(tri.mean(axis=1), k)
+    keep = [j for j in range(k) if np.any(labels == j)]
+    remap = {j: i for i, j in enumerate(keep)}
+    labels = np.array([remap[j] for j in labels], dtype=np.int64)
+    centres, radii = [], []
+    for j in range(len(keep)):
+        sel = tri[labels == j].reshape(-1, 3)
+        c = 0.5 * (sel.min(axis=0) + sel.max(axis=0))
+        centres.append(c)
+        radii.append(float(np.max(np.linalg.norm(sel - c, axis=1))))
+    return np.array(centres), np.array(radii) * (1 + 1e-9) + 1e-12, labels
 
 
 def inner_spheres(kind: str, params, max_spheres: int = 16):
