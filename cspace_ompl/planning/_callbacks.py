@@ -8,13 +8,16 @@
   informed planners fall back to rejection sampling on compound spaces.
 * :class:`CoordinateProjection` -- a projection evaluator for the KPIECE family.
 
-The checkers honour a *deadline* (``inf`` while a planner runs): once it
-passes, every check answers "invalid" without calling the user's code.
-:func:`~cspace_ompl.plan` sets it for simplification only, whose primitives
-accept a change only on a "valid" answer, so a slow checker cannot push the
-shortening past the time limit. It is *not* armed while a planner runs:
-AORRTC was seen to return paths through obstacles when the answers for the
-same states change mid-run (tests/test_plan.py keeps that case covered).
+The checkers honour a *deadline*: once it passes, every check answers
+"invalid" without calling the user's code, and ``cutoff`` records that it did.
+:func:`~cspace_ompl.plan` arms it a little after the time limit while a planner
+runs -- so a slow checker cannot keep a planner iteration going long past the
+limit -- and at the limit for simplification, whose primitives accept a change
+only on a "valid" answer. "Invalid" is safe for planners that only build on
+"valid" answers (the first-solution planners); AORRTC was once seen returning
+paths through obstacles when the answers for the same states changed mid-run,
+so a solution of an optimising planner found after a cut-off is not trusted
+(see ``PlannerInfo.cutoff_safe``).
 
 Thread-safety: OMPL's PRM calls the checkers from a second thread; the GIL
 serialises the calls, and the counters are only incremented under it.
@@ -50,11 +53,15 @@ class StateChecker:
         self.is_valid = is_valid
         self.deadline = deadline
         self.count = 0
+        self.cutoff = False
         self.error: BaseException | None = None
         self.on_error: Callable[[], None] | None = None
 
     def __call__(self, state) -> bool:
-        if self.error is not None or time.perf_counter() > self.deadline:
+        if self.error is not None:
+            return False
+        if time.perf_counter() > self.deadline:
+            self.cutoff = True
             return False
         self.count += 1
         try:
@@ -94,11 +101,15 @@ class EdgeValidator(ob.MotionValidator):
         self.check_motion = check_motion
         self.deadline = deadline
         self.count = 0
+        self.cutoff = False
         self.error: BaseException | None = None
         self.on_error: Callable[[], None] | None = None
 
     def checkMotion(self, s1, s2) -> bool:
-        if self.error is not None or time.perf_counter() > self.deadline:
+        if self.error is not None:
+            return False
+        if time.perf_counter() > self.deadline:
+            self.cutoff = True
             return False
         self.count += 1
         try:

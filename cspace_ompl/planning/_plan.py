@@ -153,6 +153,14 @@ def _simplify(ps, path, deadline: float) -> None:
             return
 
 
+def _verify(si, path) -> bool:
+    """Every state and edge of an OMPL path passes the space's checkers."""
+    states = path.getStates()
+    if not all(si.isValid(st) for st in states):
+        return False
+    return all(si.checkMotion(a, b) for a, b in zip(states[:-1], states[1:]))
+
+
 def _raise_callback_error(*callbacks) -> None:
     """Re-raise the first exception a callback caught inside OMPL.
 
@@ -286,11 +294,15 @@ def plan(
         ospace.space.registerDefaultProjection(CoordinateProjection(ospace))
     ss = og.SimpleSetup(ospace.space)
     si = ss.getSpaceInformation()
-    state_checker = StateChecker(ospace, state_fn, math.inf)
+    # Checks made this long after the limit are answered "invalid" unseen, so a
+    # slow checker cannot hold a planner iteration far past the limit. Planners
+    # that may misuse such answers get them only at the very end of the allowance.
+    cutoff = deadline + (0.05 * time + 0.02 if info.cutoff_safe else 0.09 * time + 0.035)
+    state_checker = StateChecker(ospace, state_fn, cutoff)
     si.setStateValidityChecker(state_checker)
     edge_validator = None
     if edge_fn is not None:
-        edge_validator = EdgeValidator(si, ospace, edge_fn, math.inf)
+        edge_validator = EdgeValidator(si, ospace, edge_fn, cutoff)
         si.setMotionValidator(edge_validator)
     elif resolution is not None:
         if not (math.isfinite(resolution) and resolution > 0):
@@ -334,6 +346,25 @@ def plan(
 
     status_str = status.asString()
     exact = bool(ss.haveExactSolutionPath())
+    cut = state_checker.cutoff or (edge_validator is not None and edge_validator.cutoff)
+    if exact and cut and not info.cutoff_safe:
+        # An optimiser saw "invalid" answers it did not earn: re-check its path for
+        # real. Some (AORRTC) overrun their own termination condition, so the
+        # re-check gets its own short budget rather than what is left.
+        verify_by = max(t_begin + 1.1 * time + 0.045, _time.perf_counter() + 0.1 * time + 0.05)
+        state_checker.deadline = verify_by
+        if edge_validator is not None:
+            edge_validator.deadline = verify_by
+        state_checker.cutoff = False
+        if edge_validator is not None:
+            edge_validator.cutoff = False
+        if (
+            not _verify(si, ss.getSolutionPath())
+            or state_checker.cutoff
+            or (edge_validator is not None and edge_validator.cutoff)
+        ):
+            exact = False
+            status_str += " (cut off at the time limit: path not verified)"
     approximate = (not exact) and "Approximate" in status_str
     path = np.empty((0, spec.n_coords))
     if exact or approximate:

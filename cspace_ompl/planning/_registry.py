@@ -12,6 +12,8 @@ provide and promise:
 * ``anytime`` -- an optimising planner that uses the whole time budget.
 * ``projection`` -- needs a projection evaluator (KPIECE family).
 * ``multithreaded`` -- calls back from a second thread (PRM family).
+* ``cutoff_safe`` -- builds only on "valid" answers, so answering "invalid"
+  to checks made after the time limit cannot make it return a bad path.
 * ``informed`` -- uses informed sampling, which OMPL supports only on plain
   RealVector/SE2/SE3 spaces; on our compound spaces it gets a Python
   path-length objective so that OMPL falls back to rejection sampling.
@@ -38,6 +40,7 @@ class PlannerInfo:
     projection: bool = False
     informed: bool = False
     multithreaded: bool = False
+    cutoff_safe: bool = False
 
 
 def _og(cls_name: str) -> Callable:
@@ -50,14 +53,22 @@ def _og(cls_name: str) -> Callable:
 
 
 PLANNERS: dict[str, PlannerInfo] = {
-    "RRT": PlannerInfo("RRT", _og("RRT"), deterministic=True),
-    "RRTConnect": PlannerInfo("RRTConnect", _og("RRTConnect"), deterministic=True),
-    "KPIECE1": PlannerInfo("KPIECE1", _og("KPIECE1"), deterministic=True, projection=True),
-    "BKPIECE1": PlannerInfo("BKPIECE1", _og("BKPIECE1"), deterministic=True, projection=True),
-    "LBKPIECE1": PlannerInfo("LBKPIECE1", _og("LBKPIECE1"), deterministic=True, projection=True),
+    "RRT": PlannerInfo("RRT", _og("RRT"), deterministic=True, cutoff_safe=True),
+    "RRTConnect": PlannerInfo(
+        "RRTConnect", _og("RRTConnect"), deterministic=True, cutoff_safe=True
+    ),
+    "KPIECE1": PlannerInfo(
+        "KPIECE1", _og("KPIECE1"), deterministic=True, projection=True, cutoff_safe=True
+    ),
+    "BKPIECE1": PlannerInfo(
+        "BKPIECE1", _og("BKPIECE1"), deterministic=True, projection=True, cutoff_safe=True
+    ),
+    "LBKPIECE1": PlannerInfo(
+        "LBKPIECE1", _og("LBKPIECE1"), deterministic=True, projection=True, cutoff_safe=True
+    ),
     "FMT": PlannerInfo("FMT", _og("FMT"), deterministic=True),
     "BFMT": PlannerInfo("BFMT", _og("BFMT"), deterministic=True),
-    "PRM": PlannerInfo("PRM", _og("PRM"), multithreaded=True),
+    "PRM": PlannerInfo("PRM", _og("PRM"), multithreaded=True, cutoff_safe=True),
     "PRMstar": PlannerInfo("PRMstar", _og("PRMstar"), anytime=True, multithreaded=True),
     "RRTstar": PlannerInfo("RRTstar", _og("RRTstar"), anytime=True),
     "InformedRRTstar": PlannerInfo(
