@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import inspect
+import itertools
 import math
 import time as _time
 from collections.abc import Callable, Mapping
@@ -158,7 +159,7 @@ def _verify(si, path) -> bool:
     states = path.getStates()
     if not all(si.isValid(st) for st in states):
         return False
-    return all(si.checkMotion(a, b) for a, b in zip(states[:-1], states[1:]))
+    return all(si.checkMotion(a, b) for a, b in itertools.pairwise(states))
 
 
 def _raise_callback_error(*callbacks) -> None:
