@@ -38,7 +38,7 @@ __all__ = ["inner_spheres", "mesh_clusters", "outer_spheres", "surface_probes"]
 
 
 def _box_grid(h: np.ndarray, cell: float) -> tuple[np.ndarray, np.ndarray]:
-    n = np.maximum(1, np.ceil(2 * h / cell - 1e-9).astype(int))
+    n = np.clip(np.ceil(np.minimum(2 * h / cell, 64) - 1e-9), 1, 64).astype(int)
     axes = [np.linspace(-hi + hi / ni, hi - hi / ni, ni) for hi, ni in zip(h, n)]
     centres = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, 3)
     half_cell = h / n
@@ -63,7 +63,8 @@ def outer_spheres(kind: str, params, vertices=None, faces=None, max_spheres: int
         return _box_grid(h, cell=max(2 * float(h.min()), float(np.max(h)) * 2 / 3))
     if kind in ("cylinder", "capsule", "cone"):
         r, hl = float(params[0]), float(params[1]) / 2
-        n = max(1, min(max_spheres, math.ceil(hl / max(r, 1e-9))))
+        ratio = hl / max(r, 1e-9)
+        n = max(1, min(max_spheres, math.ceil(ratio) if math.isfinite(ratio) else max_spheres))
         s = 2 * hl / n
         z = -hl + s * (np.arange(n) + 0.5)
         centres = np.stack([np.zeros(n), np.zeros(n), z], -1)
@@ -112,7 +113,7 @@ def inner_spheres(kind: str, params, max_spheres: int = 16):
     if kind == "box":
         h = np.asarray(params, dtype=float) / 2
         r = float(h.min())
-        n = np.minimum(max_spheres, np.maximum(1, np.ceil(h / r - 1e-9).astype(int)))
+        n = np.clip(np.ceil(np.minimum(h / r, max_spheres) - 1e-9), 1, max_spheres).astype(int)
         axes = [
             np.linspace(-(hi - r), hi - r, ni) if ni > 1 else np.zeros(1) for hi, ni in zip(h, n)
         ]
@@ -122,7 +123,10 @@ def inner_spheres(kind: str, params, max_spheres: int = 16):
         r, hl = float(params[0]), float(params[1]) / 2
         rad = r if kind == "capsule" else min(r, hl)
         reach = hl if kind == "capsule" else hl - rad
-        n = max(1, min(max_spheres, math.ceil(reach / max(rad, 1e-9)) + 1))
+        ratio = reach / max(rad, 1e-9)
+        n = max(
+            1, min(max_spheres, (math.ceil(ratio) + 1) if math.isfinite(ratio) else max_spheres)
+        )
         z = np.linspace(-reach, reach, n) if n > 1 else np.zeros(1)
         return np.stack([np.zeros(n), np.zeros(n), z], -1), np.full(n, rad)
     return np.zeros((0, 3)), np.zeros(0)

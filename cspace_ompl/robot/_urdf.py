@@ -34,6 +34,10 @@ JOINT_TYPES = {
 }
 GEOMETRY_TYPES = ("box", "cylinder", "sphere", "mesh")
 
+#: Largest geometry dimension, origin offset and joint limit accepted (metres or
+#: radians): anything larger is a typo, and would overflow later arithmetic.
+MAX_MAGNITUDE = 1e4
+
 
 @dataclass(frozen=True)
 class Geometry:

@@ -42,3 +42,43 @@ def scalar_or_array(x: np.ndarray):
     if np.ndim(x) == 0:
         return float(x)
     return x
+
+
+#: Largest translation coordinate accepted (metres). Far beyond any workspace,
+#: and small enough that squares and sums cannot overflow.
+MAX_TRANSLATION = 1e100
+
+
+def check_translation(x: np.ndarray, name: str) -> None:
+    """Refuse translation coordinates beyond :data:`MAX_TRANSLATION`."""
+    if x.size and np.max(np.abs(x)) > MAX_TRANSLATION:
+        raise InputError(
+            f"{name} has a coordinate beyond {MAX_TRANSLATION:g}",
+            hint="use coordinates of a sensible magnitude (metres)",
+        )
+
+
+def difference(b: np.ndarray, a: np.ndarray, name: str = "coordinates") -> np.ndarray:
+    """``b - a``, refusing an overflow (finite inputs too large to subtract)."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        d = b - a
+    if not np.all(np.isfinite(d)):
+        raise InputError(
+            f"{name} are too large: their difference overflows",
+            hint="use coordinates of a sensible magnitude (metres)",
+        )
+    return d
+
+
+def stable_norm(d: np.ndarray) -> np.ndarray:
+    """Euclidean norm over the last axis (a ``hypot`` reduction); an overflow is refused."""
+    if not d.shape[-1]:
+        return np.zeros(d.shape[:-1])
+    with np.errstate(over="ignore"):
+        out = np.hypot.reduce(d, axis=-1)
+    if not np.all(np.isfinite(out)):
+        raise InputError(
+            "coordinates are too large: their distance overflows",
+            hint="use coordinates of a sensible magnitude (metres)",
+        )
+    return out

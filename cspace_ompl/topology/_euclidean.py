@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ._common import as_float_array, scalar_or_array
+from ._common import as_float_array, difference, scalar_or_array, stable_norm
 
 __all__ = [
     "check_box_bounds",
@@ -81,7 +81,7 @@ def euclidean_distance(a, b):
     """Euclidean distance ``||b - a||`` over the last axis; broadcasts."""
     a = as_float_array(a, "a")
     b = as_float_array(b, "b")
-    return scalar_or_array(np.linalg.norm(b - a, axis=-1))
+    return scalar_or_array(stable_norm(difference(b, a)))
 
 
 def euclidean_interpolate(a, b, t) -> np.ndarray:

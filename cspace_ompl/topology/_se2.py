@@ -26,7 +26,14 @@ import numpy as np
 
 from ..errors import InputError
 from ._circle import _signed_arc, _wrap
-from ._common import as_float_array, check_last_dim, scalar_or_array
+from ._common import (
+    as_float_array,
+    check_last_dim,
+    check_translation,
+    difference,
+    scalar_or_array,
+    stable_norm,
+)
 
 __all__ = [
     "matrix_from_se2",
@@ -45,6 +52,7 @@ DEFAULT_SE2_WEIGHT = 0.5
 def _se2(q, name: str) -> np.ndarray:
     arr = as_float_array(q, name)
     check_last_dim(arr, 3, name)
+    check_translation(arr[..., :2], name)
     return arr
 
 
@@ -87,7 +95,7 @@ def se2_distance(a, b, w: float = DEFAULT_SE2_WEIGHT, form: str = "ompl"):
     b = _se2(b, "b")
     if not np.isfinite(w) or w < 0:
         raise InputError(f"SE(2) rotation weight {w} is invalid", hint="use a weight >= 0")
-    dxy = np.hypot(b[..., 0] - a[..., 0], b[..., 1] - a[..., 1])
+    dxy = stable_norm(difference(b[..., :2], a[..., :2], "translations"))
     dth = np.abs(_wrap(b[..., 2]) - _wrap(a[..., 2]))
     dth = np.where(dth > np.pi, 2 * np.pi - dth, dth)
     if form == "ompl":

@@ -18,7 +18,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ._common import as_float_array, check_last_dim, scalar_or_array
+from ._common import (
+    as_float_array,
+    check_last_dim,
+    check_translation,
+    difference,
+    scalar_or_array,
+    stable_norm,
+)
 from ._so3 import (
     _mul,
     matrix_from_quaternion,
@@ -47,6 +54,7 @@ DEFAULT_SE3_WEIGHT = 0.5
 def _se3(q, name: str) -> np.ndarray:
     arr = as_float_array(q, name)
     check_last_dim(arr, 7, name)
+    check_translation(arr[..., :3], name)
     return arr
 
 
@@ -65,7 +73,7 @@ def se3_distance(a, b, w: float = DEFAULT_SE3_WEIGHT, form: str = "ompl"):
     b = _se3(b, "b")
     if not np.isfinite(w) or w < 0:
         raise InputError(f"SE(3) rotation weight {w} is invalid", hint="use a weight >= 0")
-    dt = np.linalg.norm(b[..., :3] - a[..., :3], axis=-1)
+    dt = stable_norm(difference(b[..., :3], a[..., :3], "translations"))
     th = np.asarray(rotation_angle(a[..., 3:], b[..., 3:]))
     if form == "ompl":
         out = dt + w * th
