@@ -242,3 +242,8 @@ def test_srdf_errors(tmp_path):
     ready = s.state("arm", "ready")
     assert set(ready) == {f"joint{i}" for i in range(1, 8)}
     assert np.all(np.isfinite(list(ready.values())))
+
+
+def test_absurd_magnitudes_are_refused(tmp_path):
+    body = GOOD_JOINT.replace('xyz="0 0 0.1"', 'xyz="0 0 1e308"')
+    expect(write(tmp_path, body), "larger than 10000")

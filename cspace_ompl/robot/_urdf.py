@@ -121,6 +121,13 @@ def _floats(text: str | None, n: int, what: str, file, element, default=None) ->
             element=element,
             hint="use finite numbers (no nan or inf)",
         )
+    if any(abs(v) > MAX_MAGNITUDE for v in vals):
+        raise ModelError(
+            f"{what} {text!r} is larger than {MAX_MAGNITUDE:g}",
+            file=file,
+            element=element,
+            hint="use metres and radians of a real robot",
+        )
     return vals
 
 
