@@ -99,7 +99,7 @@ def soak(
             solved += res.solved
         except CspaceError as exc:  # a start or goal in collision: expected, counted
             errors[type(exc).__name__] += 1
-        except Exception as exc:  # noqa: BLE001 - exactly what the soak test counts
+        except Exception as exc:
             errors["UNEXPECTED " + type(exc).__name__] += 1
         if i + 1 == warm:
             rss.append(rss_mb())
@@ -123,7 +123,7 @@ def main() -> None:
     mid = rss_mb()
     r7 = soak(seven, args.n7, rng, 0.5, errors, rss, "7-DoF", not args.json)
     end = rss_mb()
-    warm2, warm7 = (rss + [start, start])[:2]
+    warm2, warm7 = [*rss, start, start][:2]
     growth2 = 100.0 * (mid - warm2) / warm2
     growth7 = 100.0 * (end - warm7) / warm7
     out = {
