@@ -486,3 +486,30 @@ def test_fixture_problems_need_planning_and_are_solved(name, model, srdf):
     for c, v in zip(chk.spec.columns, res.path[-1]):
         below, above = req.goals[0].tolerances[c]
         assert req.goals[0].values[c] - below <= v <= req.goals[0].values[c] + above
+
+
+def test_request_naming_joints_the_robot_lacks(tmp_path):
+    """The loader refuses a request whose start or goal names a joint the URDF lacks."""
+    import yaml
+
+    from cspace_ompl.errors import SceneError
+    from cspace_ompl.scene import load_moveit_problem
+
+    moveit = Path(__file__).parent / "data" / "moveit"
+    robots = Path(__file__).resolve().parents[1] / "robots"
+    req = yaml.safe_load((moveit / "table.request.yaml").read_text())
+    req["start_state"]["joint_state"]["name"][0] = "elbow_of_another_robot"
+    bad = tmp_path / "bad.request.yaml"
+    bad.write_text(yaml.safe_dump(req))
+    with pytest.raises(SceneError, match="elbow_of_another_robot") as err:
+        load_moveit_problem(
+            moveit / "table.scene.yaml", bad, urdf=robots / "arm7.urdf", srdf=robots / "arm7.srdf"
+        )
+    assert err.value.file == str(bad)
+    req = yaml.safe_load((moveit / "table.request.yaml").read_text())
+    req["goal_constraints"][0]["joint_constraints"][0]["joint_name"] = "ghost"
+    bad.write_text(yaml.safe_dump(req))
+    with pytest.raises(SceneError, match="ghost"):
+        load_moveit_problem(
+            moveit / "table.scene.yaml", bad, urdf=robots / "arm7.urdf", srdf=robots / "arm7.srdf"
+        )

@@ -134,3 +134,29 @@ def test_never_collide_sampling():
     assert never and all(verdicts[frozenset(p)] == "Never" for p in never)
     assert all(tuple(p) in stats.counts for p in chk.self_pairs)
     assert "<disable_collisions" in stats.srdf()
+
+
+def test_ompl_checkers_in_a_hand_built_simple_setup():
+    """The robot checker as an ob.StateValidityChecker and an ob.MotionValidator."""
+    from cspace_ompl._ompl import og
+    from cspace_ompl.planning._callbacks import EdgeValidator, RobotValidityChecker
+    from cspace_ompl.spaces import OmplSpace
+
+    model = load_robot(ROBOTS / "planar_2r.urdf")
+    chk = RobotChecker(model, World([Obstacle("post", "cylinder", (0.2, 1.0), pose(1.5, 0.0))]))
+    osp = OmplSpace(chk.spec)
+    ss = og.SimpleSetup(osp.space)
+    si = ss.getSpaceInformation()
+    vc = RobotValidityChecker(si, osp, chk)
+    si.setStateValidityChecker(vc)
+    si.setMotionValidator(EdgeValidator(si, osp, chk.check_motion, float("inf")))
+    bad = osp.state_from_config([0.0, 0.0])
+    good = osp.state_from_config([np.pi / 2, 0.0])
+    assert not si.isValid(bad) and si.isValid(good)
+    assert vc.clearance(good) == pytest.approx(chk.clearance([np.pi / 2, 0.0]))
+    assert vc.clearance(bad) < 0
+    ss.setStartAndGoalStates(good, osp.state_from_config([-np.pi / 2, 0.5]), 1e-6)
+    ss.setPlanner(og.RRTConnect(si))
+    assert ss.solve(2.0) and ss.haveExactSolutionPath()
+    path = osp.configs_from_path(ss.getSolutionPath())
+    assert chk.is_valid_batch(chk.spec.densify(path, 0.005)).all()

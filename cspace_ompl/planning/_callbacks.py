@@ -33,7 +33,13 @@ import numpy as np
 from .._ompl import ob
 from ..spaces._ompl_space import OmplSpace
 
-__all__ = ["CoordinateProjection", "EdgeValidator", "PathLengthObjective", "StateChecker"]
+__all__ = [
+    "CoordinateProjection",
+    "EdgeValidator",
+    "PathLengthObjective",
+    "RobotValidityChecker",
+    "StateChecker",
+]
 
 
 class StateChecker:
@@ -217,3 +223,26 @@ def _projection_coordinates(ospace: OmplSpace) -> list[tuple[Callable, float]]:
                     (lambda st, k=k, a=a: getattr(st[k].rotation(), a), 2.0) for a in "xyz"
                 )
     return translation + angles + other + quats
+
+
+class RobotValidityChecker(ob.StateValidityChecker):
+    """An ``ob.StateValidityChecker`` around a robot checker, for hand-built OMPL setups.
+
+    ``isValid`` converts the state and calls ``checker.is_valid``; ``clearance``
+    calls ``checker.clearance`` (negative in collision). :func:`~cspace_ompl.plan`
+    does the same through a plain callable; use this class when you build an
+    ``og.SimpleSetup`` yourself and want OMPL's clearance queries answered too.
+    Pair it with :class:`EdgeValidator` (``si.setMotionValidator``) for one Python
+    call per edge.
+    """
+
+    def __init__(self, si: ob.SpaceInformation, ospace: OmplSpace, checker) -> None:
+        super().__init__(si)
+        self.ospace = ospace
+        self.checker = checker
+
+    def isValid(self, state) -> bool:
+        return bool(self.checker.is_valid(self.ospace.config_from_state(state)))
+
+    def clearance(self, state) -> float:
+        return float(self.checker.clearance(self.ospace.config_from_state(state)))
