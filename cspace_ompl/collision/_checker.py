@@ -226,6 +226,13 @@ class RobotChecker:
         self._radii = self._motion_radii()
         self._lo, self._hi = self._coordinate_bounds()
         self._has_se3 = any(isinstance(c, SE3) for c in self.spec.components)
+        # per column: the motion bound's weight; SE(2) x, y pairs count as one
+        # Euclidean step (flagged in _se2_yaw at the yaw column's x index)
+        self._bound_radii = np.ascontiguousarray(self._radii, dtype=float)
+        self._se2_yaw = np.full(self.spec.n_coords, -1, dtype=np.int64)
+        for comp, sl in zip(self.spec.components, self.spec.slices):
+            if isinstance(comp, SE2):
+                self._se2_yaw[sl.start] = sl.start + 1  # x column points at its y
         self.mode = mode
         self._fast = None
         if mode == "fast":
@@ -383,14 +390,23 @@ class RobotChecker:
             pair_mask = d <= (self._radius[a] + self._radius[b]) * (1 + 1e-9) + 1e-12
         return world_mask, pair_mask
 
-    def _state_free(self, poses_n: np.ndarray, world_row, pair_row) -> bool:
-        """FCL narrow phase for one state, only on the prefilter's candidates."""
+    def _state_free(self, poses_n, world_row, pair_row, qt=None) -> bool:
+        """FCL narrow phase for one state, only on the prefilter's candidates.
+
+        Shapes are placed from 4x4 ``poses_n`` (G, 4, 4), or from ``qt`` (G, 7):
+        quaternion (w, x, y, z) and translation, which FCL takes three times faster.
+        """
         fcl = self._fcl
         placed = set()
 
         def place(g):
             if g not in placed:
-                self.objects[g].setTransform(fcl_transform(poses_n[g]))
+                obj = self.objects[g]
+                if qt is not None:
+                    obj.setQuatRotation(qt[g, :4])
+                    obj.setTranslation(qt[g, 4:])
+                else:
+                    obj.setTransform(fcl_transform(poses_n[g]))
                 placed.add(g)
 
         if len(self.world):
@@ -478,26 +494,28 @@ class RobotChecker:
             if stop_at_hit and count and status[count - 1] == HIT:
                 out[:] = False
                 return out
-            for k in range(count):
-                st = status[k]
-                if st == HIT:
-                    out[k] = False
-                elif st == UNSURE and not self._state_free(poses[k].reshape(-1, 4, 4), wc[k],
-                                                           pc[k]):
+            st = status[:count]
+            out[:count][st == HIT] = False
+            qts = self._fast.qts
+            for k in np.flatnonzero(st == UNSURE).tolist():
+                if not self._state_free(None, wc[k], pc[k], qts[k]):
                     out[k] = False
                     if stop_at_hit:
                         return out
             return out
         poses = self.shape_poses(Q)
         if self.mode == "fcl":
-            wmask = np.ones((len(Q), len(self.shapes), len(self.world)), dtype=bool) \
+            wmask = (
+                np.ones((len(Q), len(self.shapes), len(self.world)), dtype=bool)
                 & ~self._world_skip[None]
+            )
             pmask = np.ones((len(Q), len(self._pair_shapes)), dtype=bool)
         else:
             wmask, pmask = self._candidates(poses)
         for k in range(len(Q)):
-            if not self._state_free(poses[k], None if wmask is None else wmask[k],
-                                    None if pmask is None else pmask[k]):
+            if not self._state_free(
+                poses[k], None if wmask is None else wmask[k], None if pmask is None else pmask[k]
+            ):
                 out[k] = False
                 if stop_at_hit:
                     return out
@@ -512,6 +530,10 @@ class RobotChecker:
         """
         q1 = np.asarray(q1, dtype=float)
         q2 = np.asarray(q2, dtype=float)
+        if self._fast is not None and not self._has_se3:
+            return self._fast.edge_bound(
+                q1, q2, self._bound_radii, self._fast.angle_mask, self._se2_yaw, metric == "naive"
+            )
         total = 0.0
         for comp, sl in zip(self.spec.components, self.spec.slices):
             a, b, r = q1[sl], q2[sl], self._radii[sl]
@@ -535,9 +557,13 @@ class RobotChecker:
         n = max(1, math.ceil(bound / self.resolution - 1e-9))
         ts = bisection_order(n) / n
         if self._fast is not None and not self._has_se3:
-            return self._fast.interpolate_edge(np.asarray(q1, dtype=float),
-                                               np.asarray(q2, dtype=float), ts,
-                                               self._fast.angle_mask, metric == "naive")
+            return self._fast.interpolate_edge(
+                np.asarray(q1, dtype=float),
+                np.asarray(q2, dtype=float),
+                ts,
+                self._fast.angle_mask,
+                metric == "naive",
+            )
         return self.spec.interpolate(q1, q2, ts, metric).reshape(len(ts), -1)
 
     def check_motion(self, q1, q2, metric: str = "wrapped") -> bool:
@@ -627,8 +653,9 @@ class RobotChecker:
         wb, pb = wb[0], pb[0]
         near_w = np.argwhere(wb < margin)
         near_p = np.nonzero(pb < margin)[0]
-        best = min(float(wb.min()) if wb.size else math.inf,
-                   float(pb.min()) / 2 if pb.size else math.inf)
+        best = min(
+            float(wb.min()) if wb.size else math.inf, float(pb.min()) / 2 if pb.size else math.inf
+        )
         if not len(near_w) and not len(near_p):
             return best
         fcl = self._fcl
@@ -641,8 +668,9 @@ class RobotChecker:
             if g not in placed:
                 self.objects[g].setTransform(fcl_transform(poses[g]))
                 placed.add(g)
-            d = float(fcl.distance(self.objects[g], self.world.objects[m], req,
-                                   fcl.DistanceResult()))
+            d = float(
+                fcl.distance(self.objects[g], self.world.objects[m], req, fcl.DistanceResult())
+            )
             wb[g, m] = max(d, 0.0)
         for k in near_p.tolist():
             a, b = self._pair_shapes[k]
@@ -652,8 +680,13 @@ class RobotChecker:
                     placed.add(g)
             d = float(fcl.distance(self.objects[a], self.objects[b], req, fcl.DistanceResult()))
             pb[k] = max(d, 0.0)
-        return max(0.0, min(float(wb.min()) if wb.size else math.inf,
-                            float(pb.min()) / 2 if pb.size else math.inf))
+        return max(
+            0.0,
+            min(
+                float(wb.min()) if wb.size else math.inf,
+                float(pb.min()) / 2 if pb.size else math.inf,
+            ),
+        )
 
     def _fcl_clearance(self, q: np.ndarray) -> float:
         """Exact clearance by FCL distances: obstacles, and checked link pairs halved."""

@@ -71,8 +71,9 @@ class FastPath:
             self.jf[j, K.JF_AXIS : K.JF_AXIS + 3] = axis
             self.jf[j, K.JF_MULT] = mult
             self.jf[j, K.JF_OFF] = off
-            self.jf[j, K.JF_FRAME : K.JF_FRAME + 9] = (np.eye(3) if pframe is None
-                                                       else np.asarray(pframe)).ravel()
+            self.jf[j, K.JF_FRAME : K.JF_FRAME + 9] = (
+                np.eye(3) if pframe is None else np.asarray(pframe)
+            ).ravel()
         self.n_links = len(kin.link_names)
         self.base = np.ascontiguousarray(group.base, dtype=float)
         self.gidx = np.ascontiguousarray(group.index, dtype=np.int64)
@@ -123,6 +124,7 @@ class FastPath:
         self.P = len(self.pairs)
         self.angle_mask = np.ascontiguousarray(checker.spec.wrapped_mask, dtype=np.bool_)
         self.interpolate_edge = K.interpolate_edge
+        self.edge_bound = K.edge_bound
         self._classify = K.classify
         self._reserve(64)
 
@@ -132,6 +134,7 @@ class FastPath:
         self.wc = np.zeros((n, self.G, self.M), dtype=np.bool_)
         self.pc = np.zeros((n, self.P), dtype=np.bool_)
         self.poses = np.zeros((n, self.G, 16))
+        self.qts = np.zeros((n, self.G, 7))
 
     def classify(self, Q: np.ndarray, stop_at_hit: bool = False):
         """Classify states; returns ``(count, status, wc, pc, poses)`` views of the buffers.
@@ -142,10 +145,28 @@ class FastPath:
         Q = np.ascontiguousarray(Q, dtype=float)
         if len(Q) > self.cap:
             self._reserve(max(len(Q), 2 * self.cap))
-        count = self._classify(Q, self.base, self.gidx, self.ji, self.jf, self.n_links,
-                               self.gi, self.gf, self.starts, self.so, self.si, self.of,
-                               self.skip, self.pairs, stop_at_hit, self.status, self.wc,
-                               self.pc, self.poses)
+        count = self._classify(
+            Q,
+            self.base,
+            self.gidx,
+            self.ji,
+            self.jf,
+            self.n_links,
+            self.gi,
+            self.gf,
+            self.starts,
+            self.so,
+            self.si,
+            self.of,
+            self.skip,
+            self.pairs,
+            stop_at_hit,
+            self.status,
+            self.wc,
+            self.pc,
+            self.poses,
+            self.qts,
+        )
         return count, self.status, self.wc, self.pc, self.poses
 
     def clearance_bound(self, Q: np.ndarray):
@@ -157,7 +178,23 @@ class FastPath:
         out = np.empty(len(Q))
         wb = np.empty((len(Q), self.G, self.M))
         pb = np.empty((len(Q), self.P))
-        K.clearance_bound(Q, self.base, self.gidx, self.ji, self.jf, self.n_links, self.gi,
-                          self.gf, self.starts, self.so, self.si, self.of, self.skip, self.pairs,
-                          out, wb, pb)
+        K.clearance_bound(
+            Q,
+            self.base,
+            self.gidx,
+            self.ji,
+            self.jf,
+            self.n_links,
+            self.gi,
+            self.gf,
+            self.starts,
+            self.so,
+            self.si,
+            self.of,
+            self.skip,
+            self.pairs,
+            out,
+            wb,
+            pb,
+        )
         return out, wb, pb

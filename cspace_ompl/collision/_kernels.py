@@ -76,9 +76,11 @@ def _motion(jf, kind, full, col, m):
         # F · Rz(yaw) · Fᵀ and F · (x, y, 0)
         for a in range(3):
             for b in range(3):
-                m[4 * a + b] = (f[3 * a] * (c * f[3 * b] - s * f[3 * b + 1])
-                                + f[3 * a + 1] * (s * f[3 * b] + c * f[3 * b + 1])
-                                + f[3 * a + 2] * f[3 * b + 2])
+                m[4 * a + b] = (
+                    f[3 * a] * (c * f[3 * b] - s * f[3 * b + 1])
+                    + f[3 * a + 1] * (s * f[3 * b] + c * f[3 * b + 1])
+                    + f[3 * a + 2] * f[3 * b + 2]
+                )
             m[4 * a + 3] = f[3 * a] * full[col] + f[3 * a + 1] * full[col + 1]
     elif kind == J_FLOAT:
         qx, qy, qz, qw = full[col + 3], full[col + 4], full[col + 5], full[col + 6]
@@ -163,8 +165,51 @@ def _dist(a, b):
 
 
 @njit(cache=True)
-def classify(Q, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs,
-             stop_at_hit, status, wc, pc, poses):
+def _quat_trans(p, qt):
+    """FCL's placement of a flat pose: quaternion (w, x, y, z) then translation."""
+    m00, m01, m02 = p[0], p[1], p[2]
+    m10, m11, m12 = p[4], p[5], p[6]
+    m20, m21, m22 = p[8], p[9], p[10]
+    tr = m00 + m11 + m22
+    if tr > 0:
+        s = np.sqrt(tr + 1.0) * 2
+        w, x, y, z = 0.25 * s, (m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s
+    elif m00 > m11 and m00 > m22:
+        s = np.sqrt(1.0 + m00 - m11 - m22) * 2
+        w, x, y, z = (m21 - m12) / s, 0.25 * s, (m01 + m10) / s, (m02 + m20) / s
+    elif m11 > m22:
+        s = np.sqrt(1.0 + m11 - m00 - m22) * 2
+        w, x, y, z = (m02 - m20) / s, (m01 + m10) / s, 0.25 * s, (m12 + m21) / s
+    else:
+        s = np.sqrt(1.0 + m22 - m00 - m11) * 2
+        w, x, y, z = (m10 - m01) / s, (m02 + m20) / s, (m12 + m21) / s, 0.25 * s
+    qt[0], qt[1], qt[2], qt[3] = w, x, y, z
+    qt[4], qt[5], qt[6] = p[3], p[7], p[11]
+
+
+@njit(cache=True)
+def classify(
+    Q,
+    base,
+    gidx,
+    ji,
+    jf,
+    n_links,
+    gi,
+    gf,
+    starts,
+    so,
+    si,
+    of,
+    skip,
+    pairs,
+    stop_at_hit,
+    status,
+    wc,
+    pc,
+    poses,
+    qts,
+):
     """Classify the N group configurations ``Q`` (N, d) into the caller's buffers.
 
     Parameters (packed by :class:`._fast.FastPath`)
@@ -180,7 +225,8 @@ def classify(Q, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, skip, p
     skip (G, M) bool : ACM-allowed (shape, obstacle) pairs
     pairs (P, 2) int : checked self-collision shape pairs
     status (>= N,) int8, wc (>= N, G, M) bool, pc (>= N, P) bool,
-    poses (>= N, G, 16) : outputs
+    poses (>= N, G, 16), qts (>= N, G, 7) : outputs; ``qts`` holds, for UNSURE
+        states, each shape's quaternion (w, x, y, z) and translation for FCL
 
     Returns
     -------
@@ -271,6 +317,9 @@ def classify(Q, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, skip, p
                 pc[s, p] = True
                 st = UNSURE
         status[s] = st
+        if st == UNSURE:
+            for g in range(G):
+                _quat_trans(poses[s, g], qts[s, g])
         if st == HIT and stop_at_hit:
             return s + 1
     return n
@@ -304,8 +353,9 @@ def interpolate_edge(a, b, ts, angle_mask, naive):
 
 
 @njit(cache=True)
-def clearance_bound(Q, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs,
-                    out, wb, pb):
+def clearance_bound(
+    Q, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs, out, wb, pb
+):
     """Lower bounds on every state's clearance (m), into ``out`` (>= N,).
 
     The smallest gap between any outer sphere and any obstacle (exact signed
@@ -369,3 +419,34 @@ def clearance_bound(Q, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, 
             if pb[s, p] < best:
                 best = pb[s, p]
         out[s] = best
+
+
+@njit(cache=True)
+def edge_bound(a, b, radii, angle_mask, pair_with, naive):
+    """Bound on robot-point motion along the edge a → b: ``Σ r_i |Δq_i|``, with
+    angles stepping the metric's way and SE(2) (x, y) pairs as one Euclidean step
+    (``pair_with[i] = j`` marks x column i paired with y column j). No SE(3)."""
+    two_pi = 2.0 * np.pi
+    total = 0.0
+    skip = np.zeros(a.shape[0], dtype=np.bool_)
+    for i in range(a.shape[0]):
+        if skip[i]:
+            continue
+        j = pair_with[i]
+        if j >= 0:
+            dx, dy = b[i] - a[i], b[j] - a[j]
+            total += np.sqrt(dx * dx + dy * dy)
+            skip[j] = True
+            continue
+        d = b[i] - a[i]
+        if angle_mask[i]:
+            if naive:
+                d = (b[i] % two_pi) - (a[i] % two_pi)
+            else:
+                wa = (a[i] + np.pi) % two_pi - np.pi
+                wb = (b[i] + np.pi) % two_pi - np.pi
+                d = abs(wb - wa)
+                if d > np.pi:
+                    d = two_pi - d
+        total += radii[i] * abs(d)
+    return total

@@ -113,23 +113,35 @@ def shape_from_primitive(
     zero = np.zeros(3)
     if kind == "box":
         dims = np.asarray(size, dtype=float) + 2 * p
-        return Shape(kind, fcl.Box(*dims), local, zero, float(np.linalg.norm(dims) / 2),
-                     size=tuple(dims.tolist()))
+        return Shape(
+            kind,
+            fcl.Box(*dims),
+            local,
+            zero,
+            float(np.linalg.norm(dims) / 2),
+            size=tuple(dims.tolist()),
+        )
     if kind == "sphere":
         r = float(size[0]) + p
         return Shape(kind, fcl.Sphere(r), local, zero, r, size=(r,))
     if kind == "cylinder":
         r, length = float(size[0]) + p, float(size[1]) + 2 * p
-        return Shape(kind, fcl.Cylinder(r, length), local, zero, float(np.hypot(r, length / 2)),
-                     size=(r, length))
+        return Shape(
+            kind,
+            fcl.Cylinder(r, length),
+            local,
+            zero,
+            float(np.hypot(r, length / 2)),
+            size=(r, length),
+        )
     if kind == "capsule":
         r, length = float(size[0]) + p, float(size[1])
-        return Shape(kind, fcl.Capsule(r, length), local, zero, length / 2 + r,
-                     size=(r, length))
+        return Shape(kind, fcl.Capsule(r, length), local, zero, length / 2 + r, size=(r, length))
     if kind == "cone":
         r, length = float(size[0]) + p, float(size[1]) + 2 * p
-        return Shape(kind, fcl.Cone(r, length), local, zero, float(np.hypot(r, length / 2)),
-                     size=(r, length))
+        return Shape(
+            kind, fcl.Cone(r, length), local, zero, float(np.hypot(r, length / 2)), size=(r, length)
+        )
     if kind == "mesh":
         verts, faces = mesh
         if p:
