@@ -117,10 +117,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run_perf)
 
+    from .bench.commands import add_bench_commands
     from .geometry2d.commands import add_geometry_commands
     from .scene.commands import add_scene_commands
 
     add_scene_commands(sub)
+    add_bench_commands(sub)
     add_geometry_commands(sub)
     return parser
 

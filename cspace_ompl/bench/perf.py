@@ -82,8 +82,14 @@ class _Problem:
         self.scene = load_scene(path, cache=cache)
         fast = self.scene.checker
         self.fast = fast
-        self.ref = RobotChecker(fast.model, fast.world, joints=fast.group, srdf=self.scene.srdf,
-                                acm=list(fast.allowed), mode="numpy")
+        self.ref = RobotChecker(
+            fast.model,
+            fast.world,
+            joints=fast.group,
+            srdf=self.scene.srdf,
+            acm=list(fast.allowed),
+            mode="numpy",
+        )
         self.naive = NaiveChecker(fast.model, fast.world, fast.self_pairs, fast.group)
 
     def naive_edge(self, q1, q2, metric: str = "wrapped") -> bool:
@@ -165,8 +171,9 @@ def run_perf(
         t_single.append(_median_time(lambda: [p.fast.is_valid(q) for q in Q], repeats) / len(Q))
         t_batch.append(_median_time(lambda: p.fast.is_valid_batch(Q), repeats) / len(Q))
         E = all_edges[p.path][:60]
-        t_edge_fast.append(_median_time(lambda: [p.fast.check_motion(a, b) for a, b in E],
-                                        repeats) / len(E))
+        t_edge_fast.append(
+            _median_time(lambda: [p.fast.check_motion(a, b) for a, b in E], repeats) / len(E)
+        )
         En = E[:8]
         t_edge_naive.append(_median_time(lambda: [p.naive_edge(a, b) for a, b in En], 1) / len(En))
     naive_state_s = statistics.median(t_naive)
@@ -181,20 +188,40 @@ def run_perf(
         _log(f"perf: planning {k + 1}/{len(problems)} {Path(p.path).stem}")
         q = p.scene.queries[0]
         for s in range(plan_seeds):
-            r = plan(p.fast, q.start, q.goal, planner="RRTConnect", time=plan_time, seed=s + 1,
-                     goal_tolerance=q.tolerance)
-            rn = plan(p.fast.spec, q.start, q.goal, p.naive.is_valid, check_motion=p.naive_edge,
-                      planner="RRTConnect", time=plan_time, seed=s + 1,
-                      goal_tolerance=q.tolerance)
+            r = plan(
+                p.fast,
+                q.start,
+                q.goal,
+                planner="RRTConnect",
+                time=plan_time,
+                seed=s + 1,
+                goal_tolerance=q.tolerance,
+            )
+            rn = plan(
+                p.fast.spec,
+                q.start,
+                q.goal,
+                p.naive.is_valid,
+                check_motion=p.naive_edge,
+                planner="RRTConnect",
+                time=plan_time,
+                seed=s + 1,
+                goal_tolerance=q.tolerance,
+            )
             fast_times.append(r.total_time_s)
             naive_times.append(rn.total_time_s)
             fast_ok.append(r.solved)
             naive_ok.append(rn.solved)
-            per_problem.append({
-                "problem": Path(p.path).stem, "seed": s + 1,
-                "fast_ms": r.total_time_s * 1e3, "fast_solved": r.solved,
-                "baseline_ms": rn.total_time_s * 1e3, "baseline_solved": rn.solved,
-            })
+            per_problem.append(
+                {
+                    "problem": Path(p.path).stem,
+                    "seed": s + 1,
+                    "fast_ms": r.total_time_s * 1e3,
+                    "fast_solved": r.solved,
+                    "baseline_ms": rn.total_time_s * 1e3,
+                    "baseline_solved": rn.solved,
+                }
+            )
     plan_median = statistics.median(fast_times)
     base_median = statistics.median(naive_times)
 
@@ -236,8 +263,9 @@ def _startup_time(repeats: int = 3) -> float:
     times = []
     for _ in range(repeats):
         t = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "cspace_ompl.cli", "info", urdf], check=True,
-                       capture_output=True)
+        subprocess.run(
+            [sys.executable, "-m", "cspace_ompl.cli", "info", urdf], check=True, capture_output=True
+        )
         times.append(time.perf_counter() - t)
     return statistics.median(times)
 
@@ -251,8 +279,9 @@ def _peak_rss(scenes: list[str], n: int = 100) -> float:
         "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024)\n"
     )
     args = [scenes[i % len(scenes)] for i in range(n)]
-    res = subprocess.run([sys.executable, "-c", probe, *args], capture_output=True, text=True,
-                         check=True)
+    res = subprocess.run(
+        [sys.executable, "-c", probe, *args], capture_output=True, text=True, check=True
+    )
     return float(res.stdout.strip())
 
 
@@ -280,8 +309,10 @@ def format_report(r: dict) -> str:
     if "startup_s" in r:
         lines.append(f"cspace-ompl info start-up: {r['startup_s']:.2f} s")
     if "peak_rss_mb_100_problems" in r:
-        lines.append(f"peak RSS, one plan invocation over 100 problems: "
-                     f"{r['peak_rss_mb_100_problems']:.0f} MB")
+        lines.append(
+            f"peak RSS, one plan invocation over 100 problems: "
+            f"{r['peak_rss_mb_100_problems']:.0f} MB"
+        )
     return "\n".join(lines)
 
 

@@ -2,16 +2,16 @@
 start_state:
   joint_state:
     name: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
-    position: [-1.09518, 0.636723, 1.54375, -2.19933, -2.09824, 1.06239, -0.911898]
+    position: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]
 goal_constraints:
   - joint_constraints:
-      - {joint_name: joint1, position: -1.62094, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint2, position: -0.14182, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint3, position: 1.82213, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint4, position: -1.5188, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint5, position: 1.56331, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint6, position: 2.84148, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint7, position: -2.04341, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint1, position: -1.09518, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint2, position: 0.636723, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint3, position: 1.54375, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint4, position: -2.19933, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint5, position: -2.09824, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint6, position: 1.06239, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint7, position: -0.911898, tolerance_above: 0.001, tolerance_below: 0.001}
 group_name: arm
 planner_id: RRTConnect
 allowed_planning_time: 1.0

@@ -2,16 +2,16 @@
 start_state:
   joint_state:
     name: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
-    position: [-1.02854, -0.156559, 0.615169, -1.60715, 1.35643, 1.36328, -0.0230139]
+    position: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]
 goal_constraints:
   - joint_constraints:
-      - {joint_name: joint1, position: 1.56626, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint2, position: 0.0736428, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint3, position: -1.62097, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint4, position: -2.31512, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint5, position: 2.43361, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint6, position: 1.954, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint7, position: -1.8028, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint1, position: -1.62094, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint2, position: -0.14182, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint3, position: 1.82213, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint4, position: -1.5188, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint5, position: 1.56331, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint6, position: 2.84148, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint7, position: -2.04341, tolerance_above: 0.001, tolerance_below: 0.001}
 group_name: arm
 planner_id: RRTConnect
 allowed_planning_time: 1.0

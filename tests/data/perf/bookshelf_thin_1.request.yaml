@@ -2,16 +2,16 @@
 start_state:
   joint_state:
     name: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
-    position: [-1.90241, -1.43916, 1.82504, -2.17453, 2.64236, 1.71521, 1.49422]
+    position: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]
 goal_constraints:
   - joint_constraints:
-      - {joint_name: joint1, position: 2.45387, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint2, position: -0.0532991, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint3, position: -2.40866, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint4, position: -2.05398, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint5, position: 1.24759, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint6, position: 2.6136, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint7, position: -1.77828, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint1, position: -1.90241, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint2, position: -1.43916, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint3, position: 1.82504, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint4, position: -2.17453, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint5, position: 2.64236, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint6, position: 1.71521, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint7, position: 1.49422, tolerance_above: 0.001, tolerance_below: 0.001}
 group_name: arm
 planner_id: RRTConnect
 allowed_planning_time: 1.0

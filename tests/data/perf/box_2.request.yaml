@@ -2,16 +2,16 @@
 start_state:
   joint_state:
     name: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
-    position: [0.709825, 0.0971153, 0.195182, -1.88831, 2.79894, 1.894, 2.35571]
+    position: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]
 goal_constraints:
   - joint_constraints:
-      - {joint_name: joint1, position: 0.831802, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint2, position: 0.533735, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint3, position: -0.737353, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint4, position: -2.16562, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint5, position: 0.170076, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint6, position: 2.39944, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint7, position: -1.55269, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint1, position: 2.18888, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint2, position: 1.69231, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint3, position: -1.96949, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint4, position: -2.19867, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint5, position: -2.58168, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint6, position: 2.57306, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint7, position: -0.251925, tolerance_above: 0.001, tolerance_below: 0.001}
 group_name: arm
 planner_id: RRTConnect
 allowed_planning_time: 1.0

@@ -2,16 +2,16 @@
 start_state:
   joint_state:
     name: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
-    position: [0.360435, 0.181593, 0.311206, -1.97393, -1.62764, 2.11449, -2.33268]
+    position: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]
 goal_constraints:
   - joint_constraints:
-      - {joint_name: joint1, position: -1.54473, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint2, position: 0.396998, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint3, position: 1.10469, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint4, position: -2.00473, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint5, position: 1.42295, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint6, position: 2.57336, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint7, position: -0.986169, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint1, position: -1.98741, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint2, position: -0.797325, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint3, position: 2.31582, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint4, position: -1.33817, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint5, position: -0.433236, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint6, position: 1.684, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint7, position: 1.99749, tolerance_above: 0.001, tolerance_below: 0.001}
 group_name: arm
 planner_id: RRTConnect
 allowed_planning_time: 1.0

@@ -7,20 +7,20 @@ world:
     - id: top
       header: {frame_id: link0}
       primitives: [{type: box, dimensions: [0.5, 0.9, 0.04]}]
-      primitive_poses: [{position: [0.55, 0, 0.48], orientation: [0, 0, 0, 1]}]
+      primitive_poses: [{position: [0.63, 0, 0.4], orientation: [0, 0, 0, 1]}]
     - id: leg0
       header: {frame_id: link0}
-      primitives: [{type: cylinder, dimensions: [0.46, 0.02]}]
-      primitive_poses: [{position: [0.33, -0.42, 0.23], orientation: [0, 0, 0, 1]}]
+      primitives: [{type: cylinder, dimensions: [0.38, 0.02]}]
+      primitive_poses: [{position: [0.41, -0.42, 0.19], orientation: [0, 0, 0, 1]}]
     - id: leg1
       header: {frame_id: link0}
-      primitives: [{type: cylinder, dimensions: [0.46, 0.02]}]
-      primitive_poses: [{position: [0.33, 0.42, 0.23], orientation: [0, 0, 0, 1]}]
+      primitives: [{type: cylinder, dimensions: [0.38, 0.02]}]
+      primitive_poses: [{position: [0.41, 0.42, 0.19], orientation: [0, 0, 0, 1]}]
     - id: leg2
       header: {frame_id: link0}
-      primitives: [{type: cylinder, dimensions: [0.46, 0.02]}]
-      primitive_poses: [{position: [0.77, -0.42, 0.23], orientation: [0, 0, 0, 1]}]
+      primitives: [{type: cylinder, dimensions: [0.38, 0.02]}]
+      primitive_poses: [{position: [0.85, -0.42, 0.19], orientation: [0, 0, 0, 1]}]
     - id: leg3
       header: {frame_id: link0}
-      primitives: [{type: cylinder, dimensions: [0.46, 0.02]}]
-      primitive_poses: [{position: [0.77, 0.42, 0.23], orientation: [0, 0, 0, 1]}]
+      primitives: [{type: cylinder, dimensions: [0.38, 0.02]}]
+      primitive_poses: [{position: [0.85, 0.42, 0.19], orientation: [0, 0, 0, 1]}]

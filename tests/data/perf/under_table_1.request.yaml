@@ -2,16 +2,16 @@
 start_state:
   joint_state:
     name: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
-    position: [-1.99391, -1.59616, 2.0847, -2.30958, 1.98811, 2.99698, 1.72774]
+    position: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]
 goal_constraints:
   - joint_constraints:
-      - {joint_name: joint1, position: 1.4559, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint2, position: 0.0206622, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint3, position: -1.84229, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint4, position: -1.55072, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint5, position: 1.56859, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint6, position: 1.62947, tolerance_above: 0.001, tolerance_below: 0.001}
-      - {joint_name: joint7, position: 1.07862, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint1, position: 1.46328, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint2, position: 1.35869, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint3, position: -1.10012, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint4, position: -2.08864, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint5, position: 0.175353, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint6, position: 1.92407, tolerance_above: 0.001, tolerance_below: 0.001}
+      - {joint_name: joint7, position: 2.56402, tolerance_above: 0.001, tolerance_below: 0.001}
 group_name: arm
 planner_id: RRTConnect
 allowed_planning_time: 1.0

@@ -1,0 +1,447 @@
+"""Wrapped against naive: a paired sweep of planning runs, and its statistics.
+
+A sweep is a list of *tasks*, one per (scene, query, planner, metric, run).
+Every task carries its own seed,
+
+.. math:: s = \\mathrm{sha256}(s_0 \\,|\\, \\text{scene} \\,|\\, \\text{query}
+          \\,|\\, \\text{planner} \\,|\\, \\text{run})[0{:}4] \\text{ as uint32},
+
+which does not depend on the metric, so run ``k`` of the wrapped planner and run
+``k`` of its naive twin start from the same random stream (a *paired* design),
+and which does not depend on the executor either: a deterministic planner
+(RRT, RRTConnect, ...) gives the same row whether the sweep runs serially, in a
+process pool or on a Dask cluster (only the wall-time fields differ).
+
+:func:`run_task` is the unit of work. It takes plain data (a scene path, names
+and numbers), so it can run in another process or on another machine; each
+process keeps the scenes it loaded. :func:`summarize` and :func:`paired_ratios`
+turn rows into the tables of the report.
+
+Row fields (one dict per task)
+------------------------------
+``scene, query, planner, metric, run, seed`` -- what was run;
+``solved`` -- an exact solution was found (approximate ones count as unsolved);
+``length`` -- the **true** (wrapped-metric) length of the motion actually traced
+(a naive plan is measured along the long way it sweeps), ``None`` if unsolved;
+``time_s, plan_time_s, simplify_time_s`` -- wall times (``time_s`` is the total);
+``validity_checks, motion_checks`` -- state and edge checks made;
+``long_way`` -- some angle column's net displacement along the path exceeds π
+(see :func:`long_way`), ``None`` if unsolved;
+``error`` -- ``None``, or the message of an error that stopped the run.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import threading
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "LONG_WAY_RESOLUTION",
+    "ROW_KEYS",
+    "TIMING_KEYS",
+    "derive_seed",
+    "long_way",
+    "make_tasks",
+    "paired_ratios",
+    "run_task",
+    "summarize",
+]
+
+#: Keys of a row, in order.
+ROW_KEYS = (
+    "scene",
+    "query",
+    "planner",
+    "metric",
+    "run",
+    "seed",
+    "solved",
+    "length",
+    "time_s",
+    "plan_time_s",
+    "simplify_time_s",
+    "validity_checks",
+    "motion_checks",
+    "long_way",
+    "error",
+)
+
+#: Row keys that depend on wall time (everything else is reproducible).
+TIMING_KEYS = ("time_s", "plan_time_s", "simplify_time_s")
+
+#: Step (planning-metric distance) of the densified path :func:`long_way` unwraps.
+LONG_WAY_RESOLUTION = 0.05
+
+METRICS = ("wrapped", "naive")
+
+# Per-process cache of loaded scenes, keyed by absolute path. Scenes hold FCL
+# objects and numpy arrays only (no OMPL objects), so keeping them in a module
+# global does not make nanobind report leaks at exit.
+_SCENES: dict[str, Any] = {}
+_MODELS: list = []
+# One task at a time per process: OMPL's RNG seed is process-global, and a Dask
+# worker may run several tasks in threads of one process.
+_TASK_LOCK = threading.Lock()
+
+
+def derive_seed(seed0: int, scene: str, query: str, planner: str, run: int) -> int:
+    """The seed of one paired run: the first 4 bytes of a SHA-256, as uint32.
+
+    The metric is deliberately not part of the key, so a wrapped run and its
+    naive twin share their seed.
+    """
+    key = f"{int(seed0)}|{scene}|{query}|{planner}|{int(run)}".encode()
+    return int.from_bytes(hashlib.sha256(key).digest()[:4], "big")
+
+
+def make_tasks(
+    scenes: Sequence[tuple[str, Any]],
+    planners: Sequence[str],
+    runs: int,
+    time: float,
+    seed0: int,
+    *,
+    simplify: bool = True,
+    metrics: Sequence[str] = METRICS,
+) -> list[dict[str, Any]]:
+    """All tasks of a sweep, as keyword dicts for :func:`run_task`.
+
+    Parameters
+    ----------
+    scenes : sequence of (path, Scene)
+        Scene files and the scenes loaded from them (for names and queries).
+    planners : sequence of str
+        Registered planner names.
+    runs : int
+        Runs per (scene, query, planner, metric).
+    time : float
+        Seconds per run, planning plus simplification.
+    seed0 : int
+        The sweep seed every task seed is derived from (:func:`derive_seed`).
+
+    Returns
+    -------
+    list of dict
+        Ordered by scene, query, planner, metric, run:
+        ``len = Σ_scenes queries × planners × metrics × runs``.
+    """
+    tasks = []
+    for path, scene in scenes:
+        for q in scene.queries:
+            for planner in planners:
+                for metric in metrics:
+                    for run in range(runs):
+                        tasks.append(
+                            dict(
+                                scene_path=os.path.abspath(path),
+                                query=q.name,
+                                planner=planner,
+                                metric=metric,
+                                run=run,
+                                seed=derive_seed(seed0, scene.name, q.name, planner, run),
+                                time=float(time),
+                                simplify=simplify,
+                            )
+                        )
+    return tasks
+
+
+def _scene(path: str):
+    scene = _SCENES.get(path)
+    if scene is None:
+        from ..scene import ModelCache, load_scene
+
+        if not _MODELS:
+            _MODELS.append(ModelCache())
+        scene = load_scene(path, cache=_MODELS[0])
+        _warm_up(scene)
+        _SCENES[path] = scene
+    return scene
+
+
+def _warm_up(scene) -> None:
+    """Pay one-off costs before any run is timed: OMPL's import and the checker's
+    first calls (compiled kernels are loaded on first use, about 0.5 s)."""
+    from .. import _ompl  # noqa: F401
+    from ..planning import _callbacks  # noqa: F401
+
+    if not scene.queries:
+        return
+    q = scene.queries[0]
+    try:
+        scene.checker.is_valid(q.start)
+        for metric in METRICS:
+            scene.checker.check_motion(q.start, q.goal, metric=metric)
+    except Exception:  # a bad query is reported by its own runs
+        pass
+
+
+def long_way(spec, path: np.ndarray, metric: str, resolution: float = LONG_WAY_RESOLUTION) -> bool:
+    """Did the motion turn some angle by more than π, net?
+
+    The path is densified with its own metric's interpolation (the naive twin
+    sweeps through ``[0, 2π)``, the wrapped planner takes geodesics), unwrapped,
+    and for every wrapped column ``j``
+
+    .. math:: \\Delta_j = \\theta_j(\\text{end}) - \\theta_j(\\text{start})
+
+    is the net turn. The answer is ``max_j |Δ_j| > π``: a net turn above π is
+    longer than the short way between the same two angles, i.e. the long way
+    round. SE(3) rotations have no angle column and are not counted.
+
+    Parameters
+    ----------
+    spec : Spec
+    path : ndarray, shape (N, d)
+    metric : {"wrapped", "naive"}
+    resolution : float
+        Densification step in the planning metric's distance.
+    """
+    mask = spec.wrapped_mask
+    if not mask.any() or len(path) < 2:
+        return False
+    dense = spec.unwrap(spec.densify(path, resolution, metric))
+    net = dense[-1, mask] - dense[0, mask]
+    return bool(np.max(np.abs(net)) > np.pi + 1e-9)
+
+
+def _empty_row(scene: str, query: str, planner: str, metric: str, run: int, seed: int) -> dict:
+    row = dict.fromkeys(ROW_KEYS)
+    row.update(scene=scene, query=query, planner=planner, metric=metric, run=run, seed=seed)
+    row["solved"] = False
+    return row
+
+
+def run_task(
+    scene_path: str,
+    query: str,
+    planner: str,
+    metric: str,
+    run: int,
+    seed: int,
+    time: float,
+    simplify: bool = True,
+    keep_path: bool = False,
+) -> dict[str, Any]:
+    """Plan one (scene, query, planner, metric, run) and return its row.
+
+    Safe to call from any process or thread: scenes are cached per process and
+    tasks of one process run one at a time. Errors of the run (a bad query, a
+    scene that fails to load on this machine) come back in ``row["error"]``,
+    never as an exception, so one bad task cannot sink a sweep.
+
+    Parameters
+    ----------
+    scene_path : str
+        Path of the scene file (absolute, or relative to this process's cwd).
+    query, planner, metric : str
+    run, seed : int
+    time : float
+        Seconds for planning plus simplification.
+    simplify : bool
+    keep_path : bool
+        Add ``row["path"]`` (waypoints, list of lists) for figures.
+
+    Returns
+    -------
+    dict
+        The fields listed in the module docstring (:data:`ROW_KEYS`).
+    """
+    from ..errors import CspaceError
+
+    with _TASK_LOCK:
+        name = os.path.splitext(os.path.basename(scene_path))[0]
+        try:
+            scene = _scene(scene_path)
+        except CspaceError as exc:
+            row = _empty_row(name, query, planner, metric, run, seed)
+            row["error"] = str(exc)
+            return row
+        row = _empty_row(scene.name, query, planner, metric, run, seed)
+        try:
+            # The scene's planner params belong to the scene's planner: not applied.
+            res = scene.plan(
+                query,
+                planner=planner,
+                time=time,
+                seed=seed,
+                metric=metric,
+                simplify=simplify,
+                params=None,
+            )
+        except CspaceError as exc:
+            row["error"] = str(exc)
+            return row
+        except Exception as exc:  # keep the sweep going; the row says what happened
+            row["error"] = f"{type(exc).__name__}: {exc}"
+            return row
+        row.update(
+            solved=bool(res.solved),
+            length=float(res.length) if res.solved and math.isfinite(res.length) else None,
+            time_s=float(res.total_time_s),
+            plan_time_s=float(res.plan_time_s),
+            simplify_time_s=float(res.simplify_time_s),
+            validity_checks=int(res.validity_checks),
+            motion_checks=int(res.motion_checks),
+            long_way=long_way(scene.spec, res.path, metric) if res.solved else None,
+        )
+        if keep_path and res.solved:
+            row["path"] = [[float(x) for x in p] for p in res.path]
+        return row
+
+
+# -- statistics ----------------------------------------------------------------------------
+
+
+def _median(values) -> float | None:
+    v = [x for x in values if x is not None]
+    return float(np.median(v)) if v else None
+
+
+def _quantile(values, q: float) -> float | None:
+    v = [x for x in values if x is not None]
+    return float(np.quantile(v, q)) if v else None
+
+
+def _group(rows: Iterable[dict], keys: Sequence[str]) -> dict[tuple, list[dict]]:
+    out: dict[tuple, list[dict]] = {}
+    for r in rows:
+        out.setdefault(tuple(r[k] for k in keys), []).append(r)
+    return out
+
+
+def summarize(rows: Sequence[dict], by: Sequence[str] = ("planner", "metric")) -> list[dict]:
+    """Statistics per group of rows (default: per planner and metric).
+
+    Returns
+    -------
+    list of dict
+        One per group, in first-seen order, with the ``by`` keys and
+        ``runs`` (rows in the group, errors included), ``errors``,
+        ``success_rate`` (solved / runs, in [0, 1]),
+        ``length_median`` and ``length_iqr`` (q75 − q25) over solved runs,
+        ``time_median_s`` and ``time_p95_s`` over all runs that ran,
+        ``long_way_share`` (share of solved runs that went the long way),
+        ``validity_checks_median`` and ``motion_checks_median``.
+        Statistics of an empty set are ``None``.
+    """
+    out = []
+    for key, group in _group(rows, by).items():
+        ran = [r for r in group if r.get("error") is None]
+        solved = [r for r in ran if r["solved"]]
+        lengths = [r["length"] for r in solved]
+        times = [r["time_s"] for r in ran]
+        q25, q75 = _quantile(lengths, 0.25), _quantile(lengths, 0.75)
+        entry = dict(zip(by, key))
+        entry.update(
+            runs=len(group),
+            errors=len(group) - len(ran),
+            success_rate=len(solved) / len(group) if group else None,
+            length_median=_median(lengths),
+            length_iqr=(q75 - q25) if q25 is not None else None,
+            time_median_s=_median(times),
+            time_p95_s=_quantile(times, 0.95),
+            long_way_share=(sum(bool(r["long_way"]) for r in solved) / len(solved))
+            if solved
+            else None,
+            validity_checks_median=_median(r["validity_checks"] for r in ran),
+            motion_checks_median=_median(r["motion_checks"] for r in ran),
+        )
+        out.append(entry)
+    return out
+
+
+def _bootstrap_ratio(
+    naive: np.ndarray, wrapped: np.ndarray, strata: np.ndarray, rng, resamples: int, level: float
+) -> tuple[float | None, list[float] | None]:
+    """Median ratio and its stratified percentile-bootstrap interval."""
+    if len(naive) == 0:
+        return None, None
+    w_med = float(np.median(wrapped))
+    point = float(np.median(naive)) / w_med if w_med > 0 else None
+    cols = []
+    for s in np.unique(strata):
+        members = np.nonzero(strata == s)[0]
+        cols.append(members[rng.integers(0, len(members), size=(resamples, len(members)))])
+    idx = np.concatenate(cols, axis=1)
+    den = np.median(wrapped[idx], axis=1)
+    num = np.median(naive[idx], axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratios = num / den
+    ratios = ratios[np.isfinite(ratios)]
+    if point is None or len(ratios) == 0:
+        return point, None
+    alpha = (1.0 - level) / 2.0
+    lo, hi = np.quantile(ratios, [alpha, 1.0 - alpha])
+    return point, [float(lo), float(hi)]
+
+
+def _pair_arrays(items, field: str, strata: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(naive values, wrapped values, stratum ids) of ``(problem, wrapped, naive)`` pairs."""
+    n = np.array([b[2][field] for b in items], dtype=float)
+    w = np.array([b[1][field] for b in items], dtype=float)
+    s = np.array([strata[b[0]] for b in items], dtype=int)
+    return n, w, s
+
+
+def paired_ratios(
+    rows: Sequence[dict], *, resamples: int = 2000, seed: int = 0, level: float = 0.95
+) -> list[dict]:
+    """Naive over wrapped, per planner: median path length and median time.
+
+    Runs are paired by (scene, query, planner, run): the two metrics of a pair
+    share their seed. For each planner
+
+    .. math:: r_L = \\frac{\\operatorname{median}_i L^{naive}_i}
+                         {\\operatorname{median}_i L^{wrapped}_i}, \\qquad
+              r_T = \\frac{\\operatorname{median}_i T^{naive}_i}
+                         {\\operatorname{median}_i T^{wrapped}_i}
+
+    where the length ratio uses only pairs solved under **both** metrics, and
+    the time ratio every pair that ran under both (an unsolved run counts its
+    full time). The interval is a percentile bootstrap: ``resamples`` times,
+    resample the pairs with replacement *within each (scene, query)*, so every
+    resample keeps the sweep's mix of problems, and recompute the ratio; the
+    interval holds the central ``level`` share of those ratios. The generator
+    is ``numpy.random.default_rng(seed)``, so the interval is reproducible.
+
+    Returns
+    -------
+    list of dict
+        ``{planner, length_ratio, length_ratio_ci: [lo, hi], time_ratio,
+        time_ratio_ci: [lo, hi], length_pairs, time_pairs}``; a ratio without
+        pairs is ``None``.
+    """
+    rng = np.random.default_rng(seed)
+    out = []
+    pairs = _group(
+        (r for r in rows if r.get("error") is None), ("planner", "scene", "query", "run")
+    )
+    for planner in dict.fromkeys(r["planner"] for r in rows):
+        both = []
+        for (p, scene, query, _), group in pairs.items():
+            by_metric = {r["metric"]: r for r in group}
+            if p == planner and "wrapped" in by_metric and "naive" in by_metric:
+                both.append(((scene, query), by_metric["wrapped"], by_metric["naive"]))
+        solved = [b for b in both if b[1]["solved"] and b[2]["solved"]]
+        strata = {k: i for i, k in enumerate(dict.fromkeys(b[0] for b in both))}
+        lr, lci = _bootstrap_ratio(*_pair_arrays(solved, "length", strata), rng, resamples, level)
+        tr, tci = _bootstrap_ratio(*_pair_arrays(both, "time_s", strata), rng, resamples, level)
+        out.append(
+            dict(
+                planner=planner,
+                length_ratio=lr,
+                length_ratio_ci=lci,
+                time_ratio=tr,
+                time_ratio_ci=tci,
+                length_pairs=len(solved),
+                time_pairs=len(both),
+            )
+        )
+    return out
