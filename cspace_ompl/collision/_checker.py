@@ -74,21 +74,23 @@ def bisection_order(n: int) -> np.ndarray:
 
 @functools.lru_cache(maxsize=8192)
 def _bisection_order(n: int) -> np.ndarray:
-    order = [n]
-    seen = {0, n}
-    intervals = [(0, n)]
-    while intervals:
-        nxt = []
-        for a, b in intervals:
-            if b - a < 2:
-                continue
-            m = (a + b) // 2
-            if m not in seen:
-                seen.add(m)
-                order.append(m)
-            nxt.extend([(a, m), (m, b)])
-        intervals = nxt
-    out = np.array(order, dtype=int)
+    try:
+        from ._kernels import bisection_order as compiled
+
+        out = compiled(n)
+    except ImportError:  # pragma: no cover - numba is a dependency
+        order, seen, intervals = [n], {0, n}, [(0, n)]
+        while intervals:
+            nxt = []
+            for a, b in intervals:
+                if b - a >= 2:
+                    m = (a + b) // 2
+                    if m not in seen:
+                        seen.add(m)
+                        order.append(m)
+                    nxt.extend([(a, m), (m, b)])
+            intervals = nxt
+        out = np.array(order, dtype=int)
     out.setflags(write=False)
     return out
 

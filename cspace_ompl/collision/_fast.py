@@ -121,12 +121,83 @@ class FastPath:
             self.of[k, K.OF_HI : K.OF_HI + 3] = world.aabb_hi[k]
         self.skip = np.ascontiguousarray(checker._world_skip.reshape(G, M))
         self.pairs = np.ascontiguousarray(checker._pair_shapes.reshape(-1, 2), dtype=np.int64)
+        self._convex_parts(shapes, world)
         self.P = len(self.pairs)
         self.angle_mask = np.ascontiguousarray(checker.spec.wrapped_mask, dtype=np.bool_)
         self.interpolate_edge = K.interpolate_edge
         self.edge_bound = K.edge_bound
         self._classify = K.classify
         self._reserve(64)
+
+    def _convex_parts(self, shapes, world) -> None:
+        """Convex parts for the separation proofs: a primitive is one part; a mesh
+        is split into its connected components, each standing for its convex hull
+        (which holds its triangles). Obstacles are parts too: exact primitives, or
+        the axis-aligned box around a mesh or a cone."""
+        from . import _kernels as K
+
+        kind_of = {
+            "sphere": K.P_SPHERE,
+            "box": K.P_BOX,
+            "cylinder": K.P_CYLINDER,
+            "capsule": K.P_CAPSULE,
+            "cone": K.P_CYLINDER,
+        }
+        pstart, pk, pv, ppar, pcen, verts = [0], [], [], [], [], []
+        nverts = 0
+        for shape in shapes:
+            if shape.kind == "mesh":
+                for part in _mesh_parts(shape.vertices, shape.faces):
+                    lo, hi = part.min(axis=0), part.max(axis=0)
+                    c = 0.5 * (lo + hi)
+                    pk.append(K.P_VERTS)
+                    pv.append((nverts, nverts + len(part)))
+                    ppar.append((0.0, 0.0, 0.0))
+                    pcen.append((*c, float(np.max(np.linalg.norm(part - c, axis=1))) + 1e-12))
+                    verts.append(part)
+                    nverts += len(part)
+            else:
+                size = shape.size
+                if shape.kind == "box":
+                    par = tuple(np.asarray(size) / 2)
+                elif shape.kind == "sphere":
+                    par = (size[0], 0.0, 0.0)
+                else:  # cylinder, capsule; a cone lies inside its cylinder
+                    par = (size[0], size[1] / 2, 0.0)
+                pk.append(kind_of[shape.kind])
+                pv.append((0, 0))
+                ppar.append(par)
+                pcen.append((*shape.center, shape.radius))
+            pstart.append(len(pk))
+        self.pstart = np.array(pstart, dtype=np.int64)
+        self.pk = np.array(pk, dtype=np.int64)
+        self.pv = np.array(pv, dtype=np.int64).reshape(-1, 2)
+        self.ppar = np.array(ppar, dtype=float).reshape(-1, 3)
+        self.pc_ = np.array(pcen, dtype=float).reshape(-1, 4)
+        self.pverts = np.ascontiguousarray(np.concatenate(verts) if verts else np.zeros((1, 3)))
+        M = len(world)
+        self.opk = np.zeros(M, dtype=np.int64)
+        self.opose = np.zeros((M, 16))
+        self.opar = np.zeros((M, 3))
+        for k, shape in enumerate(world.shapes):
+            if shape.kind in ("sphere", "box", "cylinder", "capsule"):
+                self.opk[k] = kind_of[shape.kind]
+                self.opose[k] = shape.local.ravel()
+                size = shape.size
+                self.opar[k] = (
+                    np.asarray(size) / 2
+                    if shape.kind == "box"
+                    else (size[0], 0.0, 0.0)
+                    if shape.kind == "sphere"
+                    else (size[0], size[1] / 2, 0.0)
+                )
+            else:  # its axis-aligned bounding box
+                lo, hi = world.aabb_lo[k], world.aabb_hi[k]
+                pose = np.eye(4)
+                pose[:3, 3] = 0.5 * (lo + hi)
+                self.opk[k] = K.P_BOX
+                self.opose[k] = pose.ravel()
+                self.opar[k] = 0.5 * (hi - lo)
 
     def _reserve(self, n: int) -> None:
         self.cap = n
@@ -146,27 +217,12 @@ class FastPath:
         if len(Q) > self.cap:
             self._reserve(max(len(Q), 2 * self.cap))
         count = self._classify(
-            Q,
-            self.base,
-            self.gidx,
-            self.ji,
-            self.jf,
-            self.n_links,
-            self.gi,
-            self.gf,
-            self.starts,
-            self.so,
-            self.si,
-            self.of,
-            self.skip,
-            self.pairs,
-            stop_at_hit,
-            self.status,
-            self.wc,
-            self.pc,
-            self.poses,
-            self.qts,
-        )
+            Q, self.base, self.gidx, self.ji, self.jf, self.n_links, self.gi, self.gf,
+            self.starts, self.so, self.si, self.of, self.skip, self.pairs,
+            self.pstart, self.pk, self.pv, self.pverts, self.ppar, self.pc_,
+            self.opk, self.opose, self.opar,
+            stop_at_hit, self.status, self.wc, self.pc, self.poses, self.qts,
+        )  # fmt: skip
         return count, self.status, self.wc, self.pc, self.poses
 
     def clearance_bound(self, Q: np.ndarray):
@@ -198,3 +254,24 @@ class FastPath:
             pb,
         )
         return out, wb, pb
+
+
+def _mesh_parts(vertices: np.ndarray, faces: np.ndarray) -> list[np.ndarray]:
+    """The vertex sets of a mesh's connected components (vertices merged at 1 nm)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    key = np.round(np.asarray(vertices) / 1e-9).astype(np.int64)
+    uniq, inverse = np.unique(key, axis=0, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    f = inverse[np.asarray(faces)]
+    rows = np.concatenate([f[:, 0], f[:, 1], f[:, 2]])
+    cols = np.concatenate([f[:, 1], f[:, 2], f[:, 0]])
+    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(len(uniq), len(uniq)))
+    n, labels = connected_components(graph, directed=False)
+    first = np.zeros(len(uniq), dtype=np.int64)
+    first[inverse[::-1]] = np.arange(len(inverse))[::-1]  # a representative original vertex
+    points = np.asarray(vertices)[first]
+    used = np.zeros(len(uniq), dtype=bool)
+    used[f.ravel()] = True
+    return [points[(labels == c) & used] for c in range(n) if np.any((labels == c) & used)]

@@ -188,6 +188,63 @@ def _quat_trans(p, qt):
 
 
 @njit(cache=True)
+def _parts_clear_obstacle(
+    pose, g, k, pstart, pk, pv, pverts, ppar, pc_, pcw, opk, opose, opar, ofk
+):
+    """Is every convex part of shape g provably more than FREE_MARGIN from obstacle k?"""
+    centre = np.empty(3)
+    for r in range(pstart[g], pstart[g + 1]):
+        if _sd(pcw[r, 0], pcw[r, 1], pcw[r, 2], ofk) > pc_[r, 3] + FREE_MARGIN:
+            continue
+        centre[0], centre[1], centre[2] = opose[k, 3], opose[k, 7], opose[k, 11]
+        gap = separation_gap(
+            pk[r],
+            pverts,
+            pv[r, 0],
+            pv[r, 1],
+            pose,
+            ppar[r],
+            opk[k],
+            0,
+            0,
+            opose[k],
+            opar[k],
+            pcw[r],
+            centre,
+        )
+        if gap <= FREE_MARGIN:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _parts_clear_each_other(pose_a, a, pose_b, b, pstart, pk, pv, pverts, ppar, pc_, pcw):
+    """Is every part of shape a provably more than FREE_MARGIN from every part of b?"""
+    for ra in range(pstart[a], pstart[a + 1]):
+        for rb in range(pstart[b], pstart[b + 1]):
+            if _dist(pcw[ra], pcw[rb]) > pc_[ra, 3] + pc_[rb, 3] + FREE_MARGIN:
+                continue
+            gap = separation_gap(
+                pk[ra],
+                pverts,
+                pv[ra, 0],
+                pv[ra, 1],
+                pose_a,
+                ppar[ra],
+                pk[rb],
+                pv[rb, 0],
+                pv[rb, 1],
+                pose_b,
+                ppar[rb],
+                pcw[ra],
+                pcw[rb],
+            )
+            if gap <= FREE_MARGIN:
+                return False
+    return True
+
+
+@njit(cache=True)
 def classify(
     Q,
     base,
@@ -203,6 +260,15 @@ def classify(
     of,
     skip,
     pairs,
+    pstart,
+    pk,
+    pv,
+    pverts,
+    ppar,
+    pc_,
+    opk,
+    opose,
+    opar,
     stop_at_hit,
     status,
     wc,
@@ -225,6 +291,12 @@ def classify(
     skip (G, M) bool : ACM-allowed (shape, obstacle) pairs
     pairs (P, 2) int : checked self-collision shape pairs
     status (>= N,) int8, wc (>= N, G, M) bool, pc (>= N, P) bool,
+    pstart (G + 1,) int, pk (R,) int, pv (R, 2) int, pverts (V, 3), ppar (R, 3),
+    pc_ (R, 4) : the convex parts of every shape (mesh parts: vertex ranges of
+        ``pverts``; primitives: one part with parameters), with bounding spheres,
+        for the separation proofs of pairs the spheres leave undecided
+    opk (M,) int, opose (M, 16), opar (M, 3) : every obstacle (or its AABB) as a
+        convex part
     poses (>= N, G, 16), qts (>= N, G, 7) : outputs; ``qts`` holds, for UNSURE
         states, each shape's quaternion (w, x, y, z) and translation for FCL
 
@@ -246,6 +318,7 @@ def classify(
     oc = np.empty((so.shape[0], 3))
     ic = np.empty((si.shape[0], 3))
     placed = np.zeros(G, dtype=np.bool_)
+    pcw = np.empty((pk.shape[0], 3))  # world centres of the parts of placed shapes
     for s in range(n):
         for k in range(gidx.shape[0]):
             full[gidx[k]] = Q[s, k]
@@ -269,6 +342,8 @@ def classify(
                     continue
                 if not placed[g]:
                     _place_spheres(poses[s, g], g, starts, so, si, oc, ic)
+                    for r in range(pstart[g], pstart[g + 1]):
+                        _place(poses[s, g], pc_[r], pcw[r])
                     placed[g] = True
                 if gi[g, 1] and ofk[OF_KIND] < O_AABB:
                     for q in range(starts[1, g], starts[1, g + 1]):
@@ -279,8 +354,24 @@ def classify(
                         break
                 for q in range(starts[0, g], starts[0, g + 1]):
                     if _sd(oc[q, 0], oc[q, 1], oc[q, 2], ofk) <= so[q, 3] + FREE_MARGIN:
-                        wc[s, g, k] = True
-                        st = UNSURE
+                        if not _parts_clear_obstacle(
+                            poses[s, g],
+                            g,
+                            k,
+                            pstart,
+                            pk,
+                            pv,
+                            pverts,
+                            ppar,
+                            pc_,
+                            pcw,
+                            opk,
+                            opose,
+                            opar,
+                            ofk,
+                        ):
+                            wc[s, g, k] = True
+                            st = UNSURE
                         break
         for p in range(P):
             pc[s, p] = False
@@ -292,6 +383,8 @@ def classify(
             for g in (a, b):
                 if not placed[g]:
                     _place_spheres(poses[s, g], g, starts, so, si, oc, ic)
+                    for r in range(pstart[g], pstart[g + 1]):
+                        _place(poses[s, g], pc_[r], pcw[r])
                     placed[g] = True
             if gi[a, 2] and gi[b, 2]:
                 for qa in range(starts[1, a], starts[1, a + 1]):
@@ -313,6 +406,10 @@ def classify(
                         break
                 if near:
                     break
+            if near and _parts_clear_each_other(
+                poses[s, a], a, poses[s, b], b, pstart, pk, pv, pverts, ppar, pc_, pcw
+            ):
+                near = False
             if near:
                 pc[s, p] = True
                 st = UNSURE
@@ -450,3 +547,213 @@ def edge_bound(a, b, radii, angle_mask, pair_with, naive):
                     d = two_pi - d
         total += radii[i] * abs(d)
     return total
+
+
+# -- separation proofs for convex parts (GJK) ------------------------------------------
+#
+# A mesh is split into connected parts; every triangle lies in its part's convex hull,
+# so two parts whose hulls are more than FREE_MARGIN apart cannot have touching
+# triangles -- which is all FCL tests for meshes. GJK only chooses the direction v:
+# the proof is the gap min over the Minkowski difference of p·v/|v|, computed from
+# exact support points, so a poor direction can only cost a proof, never make one
+# wrong.
+
+P_VERTS, P_SPHERE, P_BOX, P_CAPSULE, P_CYLINDER = 0, 1, 2, 3, 4
+
+#: GJK steps spent on one pair of parts before it is left to FCL.
+GJK_ITERATIONS = 8
+
+
+@njit(cache=True)
+def _support(kind, verts, v0, v1, pose, par, dx, dy, dz, out):
+    """Support point of a placed convex part in direction d, into out (3,).
+
+    kind P_VERTS: hull of verts[v0:v1] (shape frame) placed by ``pose`` (flat 4x4);
+    P_SPHERE/P_BOX/P_CAPSULE/P_CYLINDER: the primitive with parameters ``par``
+    (radius; half extents; radius, half length) placed by ``pose``.
+    """
+    # direction in the part's frame: Rᵀ d
+    lx = pose[0] * dx + pose[4] * dy + pose[8] * dz
+    ly = pose[1] * dx + pose[5] * dy + pose[9] * dz
+    lz = pose[2] * dx + pose[6] * dy + pose[10] * dz
+    px = py = pz = 0.0
+    if kind == P_VERTS:
+        best = -np.inf
+        for i in range(v0, v1):
+            d = verts[i, 0] * lx + verts[i, 1] * ly + verts[i, 2] * lz
+            if d > best:
+                best = d
+                px, py, pz = verts[i, 0], verts[i, 1], verts[i, 2]
+    elif kind == P_BOX:
+        px = par[0] if lx >= 0 else -par[0]
+        py = par[1] if ly >= 0 else -par[1]
+        pz = par[2] if lz >= 0 else -par[2]
+    else:
+        n = np.sqrt(lx * lx + ly * ly + lz * lz)
+        if kind == P_SPHERE:
+            if n > 0:
+                px, py, pz = par[0] * lx / n, par[0] * ly / n, par[0] * lz / n
+        elif kind == P_CAPSULE:
+            pz = par[1] if lz >= 0 else -par[1]
+            if n > 0:
+                px, py, pz = par[0] * lx / n, par[0] * ly / n, pz + par[0] * lz / n
+        else:  # cylinder: axial end plus the rim in the radial direction
+            pz = par[1] if lz >= 0 else -par[1]
+            r = np.sqrt(lx * lx + ly * ly)
+            if r > 0:
+                px, py = par[0] * lx / r, par[0] * ly / r
+    out[0] = pose[0] * px + pose[1] * py + pose[2] * pz + pose[3]
+    out[1] = pose[4] * px + pose[5] * py + pose[6] * pz + pose[7]
+    out[2] = pose[8] * px + pose[9] * py + pose[10] * pz + pose[11]
+
+
+@njit(cache=True)
+def _tri_closest(ax, ay, az, bx, by, bz, cx, cy, cz):
+    """Projection of the origin on the plane of abc if it falls inside the
+    triangle: (inside, px, py, pz)."""
+    e0x, e0y, e0z = bx - ax, by - ay, bz - az
+    e1x, e1y, e1z = cx - ax, cy - ay, cz - az
+    nx = e0y * e1z - e0z * e1y
+    ny = e0z * e1x - e0x * e1z
+    nz = e0x * e1y - e0y * e1x
+    nn = nx * nx + ny * ny + nz * nz
+    if nn <= 1e-300:
+        return False, 0.0, 0.0, 0.0
+    s = (ax * nx + ay * ny + az * nz) / nn
+    px, py, pz = s * nx, s * ny, s * nz
+    for ux, uy, uz, wx, wy, wz in (
+        (ax, ay, az, bx, by, bz),
+        (bx, by, bz, cx, cy, cz),
+        (cx, cy, cz, ax, ay, az),
+    ):
+        qx = (wy - uy) * (pz - uz) - (wz - uz) * (py - uy)
+        qy = (wz - uz) * (px - ux) - (wx - ux) * (pz - uz)
+        qz = (wx - ux) * (py - uy) - (wy - uy) * (px - ux)
+        if qx * nx + qy * ny + qz * nz < 0:
+            return False, 0.0, 0.0, 0.0
+    return True, px, py, pz
+
+
+@njit(cache=True)
+def _closest_on_simplex(W, k, v):
+    """Closest point to the origin on the hull of W[:k] (k <= 4), by trying every
+    vertex, edge and face; W is reduced to the supporting sub-simplex. Returns the
+    new k, or 0 when the origin is inside the tetrahedron."""
+    best = np.inf
+    mask = 0
+    bx = by = bz = 0.0
+    for i in range(k):
+        d = W[i, 0] ** 2 + W[i, 1] ** 2 + W[i, 2] ** 2
+        if d < best:
+            best, mask, bx, by, bz = d, 1 << i, W[i, 0], W[i, 1], W[i, 2]
+    for i in range(k):
+        for j in range(i + 1, k):
+            ex, ey, ez = W[j, 0] - W[i, 0], W[j, 1] - W[i, 1], W[j, 2] - W[i, 2]
+            den = ex * ex + ey * ey + ez * ez
+            if den <= 0:
+                continue
+            t = -(W[i, 0] * ex + W[i, 1] * ey + W[i, 2] * ez) / den
+            if 0.0 < t < 1.0:
+                px, py, pz = W[i, 0] + t * ex, W[i, 1] + t * ey, W[i, 2] + t * ez
+                d = px * px + py * py + pz * pz
+                if d < best:
+                    best, mask, bx, by, bz = d, (1 << i) | (1 << j), px, py, pz
+    for i in range(k):
+        for j in range(i + 1, k):
+            for m in range(j + 1, k):
+                ok, px, py, pz = _tri_closest(
+                    W[i, 0], W[i, 1], W[i, 2], W[j, 0], W[j, 1], W[j, 2], W[m, 0], W[m, 1], W[m, 2]
+                )
+                if ok:
+                    d = px * px + py * py + pz * pz
+                    if d < best:
+                        best, mask, bx, by, bz = d, (1 << i) | (1 << j) | (1 << m), px, py, pz
+    if k == 4 and mask != 15:
+        # is the origin inside the tetrahedron? (each face separates it from nothing)
+        inside = True
+        for f in range(4):
+            i0, i1, i2 = (f + 1) % 4, (f + 2) % 4, (f + 3) % 4
+            e0x, e0y, e0z = W[i1, 0] - W[i0, 0], W[i1, 1] - W[i0, 1], W[i1, 2] - W[i0, 2]
+            e1x, e1y, e1z = W[i2, 0] - W[i0, 0], W[i2, 1] - W[i0, 1], W[i2, 2] - W[i0, 2]
+            nx = e0y * e1z - e0z * e1y
+            ny = e0z * e1x - e0x * e1z
+            nz = e0x * e1y - e0y * e1x
+            so = -(W[i0, 0] * nx + W[i0, 1] * ny + W[i0, 2] * nz)
+            sv = (W[f, 0] - W[i0, 0]) * nx + (W[f, 1] - W[i0, 1]) * ny + (W[f, 2] - W[i0, 2]) * nz
+            if so * sv < 0:
+                inside = False
+                break
+        if inside:
+            return 0
+    v[0], v[1], v[2] = bx, by, bz
+    n = 0
+    for i in range(k):
+        if mask & (1 << i):
+            W[n, 0], W[n, 1], W[n, 2] = W[i, 0], W[i, 1], W[i, 2]
+            n += 1
+    return n
+
+
+@njit(cache=True)
+def separation_gap(ka, verts, a0, a1, pose_a, par_a, kb, b0, b1, pose_b, par_b, ca, cb):
+    """A lower bound (m) on the distance between two placed convex parts (GJK).
+
+    Positive and at least FREE_MARGIN only when the parts are provably that far
+    apart; otherwise the best bound found (possibly negative). ``ca``, ``cb`` are
+    world points inside the parts (their centres), which seed the direction.
+    """
+    W = np.empty((4, 3))
+    v = np.empty(3)
+    sa = np.empty(3)
+    sb = np.empty(3)
+    v[0], v[1], v[2] = ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]
+    if v[0] == 0 and v[1] == 0 and v[2] == 0:
+        v[0] = 1.0
+    k = 0
+    best = -np.inf
+    for _ in range(GJK_ITERATIONS):
+        nv = np.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
+        if nv < 1e-12:
+            return best
+        # w = support of A − B in direction −v
+        _support(ka, verts, a0, a1, pose_a, par_a, -v[0], -v[1], -v[2], sa)
+        _support(kb, verts, b0, b1, pose_b, par_b, v[0], v[1], v[2], sb)
+        w0, w1, w2 = sa[0] - sb[0], sa[1] - sb[1], sa[2] - sb[2]
+        gap = (w0 * v[0] + w1 * v[1] + w2 * v[2]) / nv
+        if gap > best:
+            best = gap
+        if best > FREE_MARGIN:
+            return best
+        if nv - gap < 1e-9 * max(nv, 1.0):  # converged: this is the distance
+            return best
+        W[k, 0], W[k, 1], W[k, 2] = w0, w1, w2
+        k += 1
+        k = _closest_on_simplex(W, k, v)
+        if k == 0:
+            return -1.0  # overlapping hulls
+    return best
+
+
+@njit(cache=True)
+def bisection_order(n):
+    """Indices 1..n: n first, then the midpoints of [0, n], level by level."""
+    out = np.empty(n, dtype=np.int64)
+    out[0] = n
+    k = 1
+    a = np.empty(2 * n + 2, dtype=np.int64)  # every split adds two intervals
+    b = np.empty(2 * n + 2, dtype=np.int64)
+    a[0], b[0] = 0, n
+    head, tail = 0, 1
+    while head < tail:
+        lo, hi = a[head], b[head]
+        head += 1
+        if hi - lo < 2:
+            continue
+        m = (lo + hi) // 2
+        out[k] = m
+        k += 1
+        a[tail], b[tail] = lo, m
+        tail += 1
+        a[tail], b[tail] = m, hi
+        tail += 1
+    return out
