@@ -345,9 +345,15 @@ def test_zero_and_denormal_quaternions():
     )
 )
 def test_cli_never_crashes(argv):
-    """Random command lines: exit 0, 1 (validate: invalid path), 2 (usage or CspaceError)."""
-    if argv[0] == "perf" or "perf" in argv:
-        return  # minutes long by design; its flags are covered by test_perf
+    """Random command lines for every command: exit 0, 1 (validate: an invalid path),
+    2 (usage or CspaceError); never a traceback."""
+    if "perf" in argv:
+        return  # minutes long by design
+    from cspace_ompl.cli import build_parser
+
+    commands = set(build_parser()._subparsers._group_actions[0].choices)
+    assert commands <= {"info", "plan", "validate", "cobs", "minkowski", "slices", "perf",
+                        "compare", "bench"}, "a new command: add it to this fuzzer"
     from cspace_ompl.cli import main
 
     try:
