@@ -288,8 +288,39 @@ class Box(Component):
         return float(np.linalg.norm(np.subtract(self.upper, self.lower)))
 
 
+class _RigidBody:
+    """Shared by SE2 and SE3: box-bounded translation and a rotation weight."""
+
+    _nt = 0  # translation coordinates
+
+    def _check(self) -> None:
+        lo, hi = _check_bounds(self.name, self.lower, self.upper, self._nt)
+        object.__setattr__(self, "lower", lo)
+        object.__setattr__(self, "upper", hi)
+        if not np.isfinite(self.rot_weight) or self.rot_weight < 0:
+            raise InputError(
+                f"rotation weight {self.rot_weight} is invalid",
+                element=f"component '{self.name}'",
+                hint="use a weight >= 0",
+            )
+
+    def in_bounds(self, q, tol=0.0):
+        lo, hi = np.asarray(self.lower), np.asarray(self.upper)
+        t = q[:, : self._nt]
+        return np.all((t >= lo - tol) & (t <= hi + tol), axis=1)
+
+    def bounds_violation(self, q):
+        for i in range(self._nt):
+            if q[i] < self.lower[i] or q[i] > self.upper[i]:
+                return (
+                    f"'{self.columns[i]}' = {q[i]:g} is outside "
+                    f"[{self.lower[i]:g}, {self.upper[i]:g}]"
+                )
+        return None
+
+
 @dataclass(frozen=True)
-class SE2(Component):
+class SE2(_RigidBody, Component):
     """A planar rigid body ``(x, y, yaw)`` with box bounds on ``(x, y)``.
 
     ``rot_weight`` is ``w`` in ``||Δxy|| + w·d_S¹(yaw)`` (OMPL's default 0.5).
@@ -304,16 +335,10 @@ class SE2(Component):
     n_coords = 3
     n_naive = 3
 
+    _nt = 2
+
     def __post_init__(self) -> None:
-        lo, hi = _check_bounds(self.name, self.lower, self.upper, 2)
-        object.__setattr__(self, "lower", lo)
-        object.__setattr__(self, "upper", hi)
-        if not np.isfinite(self.rot_weight) or self.rot_weight < 0:
-            raise InputError(
-                f"rotation weight {self.rot_weight} is invalid",
-                element=f"component '{self.name}'",
-                hint="use a weight >= 0",
-            )
+        self._check()
 
     @property
     def columns(self):
@@ -348,19 +373,6 @@ class SE2(Component):
         xy = rng.uniform(self.lower, self.upper, size=(n, 2))
         return np.concatenate([xy, rng.uniform(-np.pi, np.pi, size=(n, 1))], axis=1)
 
-    def in_bounds(self, q, tol=0.0):
-        lo, hi = np.asarray(self.lower), np.asarray(self.upper)
-        return np.all((q[:, :2] >= lo - tol) & (q[:, :2] <= hi + tol), axis=1)
-
-    def bounds_violation(self, q):
-        for i in range(2):
-            if q[i] < self.lower[i] or q[i] > self.upper[i]:
-                return (
-                    f"'{self.columns[i]}' = {q[i]:g} is outside "
-                    f"[{self.lower[i]:g}, {self.upper[i]:g}]"
-                )
-        return None
-
     def max_extent(self, metric):
         ext = float(np.linalg.norm(np.subtract(self.upper, self.lower)))
         return ext + self.rot_weight * (np.pi if metric == "wrapped" else TWO_PI)
@@ -378,7 +390,7 @@ _RPY_UPPER = (TWO_PI, np.pi / 2, TWO_PI)
 
 
 @dataclass(frozen=True)
-class SE3(Component):
+class SE3(_RigidBody, Component):
     """A free-flying rigid body ``(x, y, z, qx, qy, qz, qw)`` with box bounds on ``(x, y, z)``.
 
     ``rot_weight`` is ``w`` in ``||Δt|| + w·θ``, θ the full rotation angle. The
@@ -395,16 +407,10 @@ class SE3(Component):
     n_coords = 7
     n_naive = 6
 
+    _nt = 3
+
     def __post_init__(self) -> None:
-        lo, hi = _check_bounds(self.name, self.lower, self.upper, 3)
-        object.__setattr__(self, "lower", lo)
-        object.__setattr__(self, "upper", hi)
-        if not np.isfinite(self.rot_weight) or self.rot_weight < 0:
-            raise InputError(
-                f"rotation weight {self.rot_weight} is invalid",
-                element=f"component '{self.name}'",
-                hint="use a weight >= 0",
-            )
+        self._check()
 
     @property
     def columns(self):
@@ -449,19 +455,6 @@ class SE3(Component):
     def sample(self, rng, n):
         t = rng.uniform(self.lower, self.upper, size=(n, 3))
         return np.concatenate([t, random_quaternions(rng, n)], axis=1)
-
-    def in_bounds(self, q, tol=0.0):
-        lo, hi = np.asarray(self.lower), np.asarray(self.upper)
-        return np.all((q[:, :3] >= lo - tol) & (q[:, :3] <= hi + tol), axis=1)
-
-    def bounds_violation(self, q):
-        for i in range(3):
-            if q[i] < self.lower[i] or q[i] > self.upper[i]:
-                return (
-                    f"'{self.columns[i]}' = {q[i]:g} is outside "
-                    f"[{self.lower[i]:g}, {self.upper[i]:g}]"
-                )
-        return None
 
     def max_extent(self, metric):
         ext = float(np.linalg.norm(np.subtract(self.upper, self.lower)))

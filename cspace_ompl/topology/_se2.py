@@ -63,7 +63,8 @@ def se2_compose(a, b) -> np.ndarray:
     c, s = np.cos(a[..., 2]), np.sin(a[..., 2])
     x = a[..., 0] + c * b[..., 0] - s * b[..., 1]
     y = a[..., 1] + s * b[..., 0] + c * b[..., 1]
-    th = _wrap(a[..., 2] + b[..., 2])
+    # Wrap each angle first: the raw sum of two huge finite angles overflows.
+    th = _wrap(_wrap(a[..., 2]) + _wrap(b[..., 2]))
     return np.stack([x, y, th], axis=-1)
 
 
