@@ -245,6 +245,7 @@ class RobotChecker:
             else:  # pragma: no cover - numba is a dependency
                 self.mode = "numpy"
         self.state_checks = 0
+        self.state_evals = 0
         self.motion_checks = 0
 
     # -- setup ------------------------------------------------------------------------
@@ -346,6 +347,72 @@ class RobotChecker:
             elif isinstance(comp, SE3):
                 radii[sl] = [1.0, 1.0, 1.0, r, 0.0, 0.0, 0.0]
         return radii
+
+    def _shape_motion_radii(self) -> tuple[np.ndarray, np.ndarray]:
+        """The motion bound per robot shape, and per checked self pair.
+
+        ``Rg[g, i]`` bounds how far any point of shape g moves per unit of group
+        coordinate i: the distance from the joint's frame to the shape, bounded
+        up the tree by the joint offsets (and prismatic strokes) on the way, as
+        in :meth:`_motion_radii` but for that one shape. ``Rp[p, i]`` bounds how
+        fast the gap of self pair p can shrink: a joint that moves both shapes
+        moves them rigidly together and counts 0; one that moves one of them
+        counts that shape's radius. Joints driven through mimics add
+        ``|multiplier|`` times theirs. Quaternion columns get 0 (no SE(3) here).
+        """
+        model = self.model
+        parent_joint = {j.child: j for j in model.joints}
+        G = len(self.shapes)
+        # per shape: {joint name: distance from its child frame to the shape}
+        above: list[dict[str, float]] = []
+        for g, li in enumerate(self.shape_link):
+            s = self.shapes[g]
+            d = float(np.linalg.norm(s.local[:3, :3] @ s.center + s.local[:3, 3])) + s.radius
+            link = self.kin.link_names[li]
+            chain: dict[str, float] = {}
+            while link in parent_joint:
+                j = parent_joint[link]
+                chain[j.name] = d
+                stroke = 0.0
+                if j.type == "prismatic":
+                    stroke = max(abs(j.lower), abs(j.upper))
+                elif j.type in ("planar", "floating"):
+                    stroke = math.inf
+                d = d + float(np.linalg.norm(j.origin[:3, 3])) + stroke
+                link = j.parent
+            above.append(chain)
+
+        def weights(jname: str, g: int, comp) -> np.ndarray | None:
+            """The per-column weights of joint ``jname`` for shape g (None: not moved)."""
+            if jname not in above[g]:
+                return None
+            r = above[g][jname]
+            j = model.joint_by_name[jname]
+            if isinstance(comp, SE2):
+                return np.array([1.0, 1.0, r])
+            if isinstance(comp, SE3):
+                return np.array([1.0, 1.0, 1.0, r, 0.0, 0.0, 0.0])
+            return np.array([1.0 if j.type == "prismatic" else r])
+
+        n = self.spec.n_coords
+        P = len(self._pair_shapes)
+        Rg = np.zeros((G, n))
+        Rp = np.zeros((P, n))
+        for comp, sl in zip(self.spec.components, self.spec.slices):
+            driven = [(comp.name, 1.0)]
+            for m in model.mimic_joints:
+                leader, mult, _ = model.mimic_resolution(m)
+                if leader == comp.name:
+                    driven.append((m, abs(mult)))
+            for jname, mult in driven:
+                w = [weights(jname, g, comp) for g in range(G)]
+                for g in range(G):
+                    if w[g] is not None:
+                        Rg[g, sl] += mult * w[g]
+                for p, (a, b) in enumerate(self._pair_shapes.tolist()):
+                    if (w[a] is None) != (w[b] is None):
+                        Rp[p, sl] += mult * (w[a] if w[a] is not None else w[b])
+        return Rg, Rp
 
     def _coordinate_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Per-column bounds of the group (±inf for angles and quaternion parts)."""
@@ -578,6 +645,8 @@ class RobotChecker:
         if self.motion == "exact":
             return self.check_motion_exact(q1, q2, metric)
         self.motion_checks += 1
+        if self._fast is not None and not self._has_se3 and self.shapes:
+            return self._check_motion_fast(q1, q2, metric)
         states = self.motion_states(q1, q2, metric)
         if not np.all(self._in_bounds(states)):
             return False
@@ -594,6 +663,27 @@ class RobotChecker:
                 return False
             start += chunk
             chunk *= 4
+        return True
+
+    def _check_motion_fast(self, q1, q2, metric: str) -> bool:
+        """The compiled edge check: the same states and verdicts as checking
+        :meth:`motion_states` one by one, but states that the clearance of an
+        evaluated neighbour proves free are skipped (see ``_kernels.check_edge``)."""
+        q1 = np.asarray(q1, dtype=float)
+        q2 = np.asarray(q2, dtype=float)
+        bound = self.motion_bound(q1, q2, metric)
+        if not math.isfinite(bound):
+            return False
+        n = max(1, math.ceil(bound / self.resolution - 1e-9))
+        self.state_checks += n
+        fast = self._fast
+        code, unsure, evaluated = fast.check_edge(q1, q2, n, metric == "naive")
+        self.state_evals += evaluated
+        if code:
+            return False
+        for k in range(unsure):
+            if not self._state_free(None, fast.wc[k], fast.pc[k], fast.qts[k]):
+                return False
         return True
 
     def check_motion_exact(self, q1, q2, metric: str = "wrapped", floor: float = 1e-4) -> bool:
@@ -786,6 +876,7 @@ class RobotChecker:
 
     def reset_counters(self) -> None:
         self.state_checks = 0
+        self.state_evals = 0
         self.motion_checks = 0
 
 

@@ -56,27 +56,10 @@ class FastPath:
 
         kin = checker.kin
         group = checker.group
-        steps = kin._steps
-        n = len(steps)
-        self.ji = np.zeros((n, 4), dtype=np.int64)
-        self.jf = np.zeros((n, K.JF_WIDTH))
-        for j, (parent, child, origin, jtype, axis, source, pframe) in enumerate(steps):
-            col, mult, off = 0, 1.0, 0.0
-            if isinstance(source, tuple):  # mimic: (leader column, multiplier, offset)
-                col, mult, off = source
-            elif isinstance(source, slice):
-                col = source.start
-            self.ji[j] = (parent, child, _JTYPE[jtype], col)
-            self.jf[j, K.JF_ORIG : K.JF_ORIG + 16] = np.asarray(origin).ravel()
-            self.jf[j, K.JF_AXIS : K.JF_AXIS + 3] = axis
-            self.jf[j, K.JF_MULT] = mult
-            self.jf[j, K.JF_OFF] = off
-            self.jf[j, K.JF_FRAME : K.JF_FRAME + 9] = (
-                np.eye(3) if pframe is None else np.asarray(pframe)
-            ).ravel()
-        self.n_links = len(kin.link_names)
         self.base = np.ascontiguousarray(group.base, dtype=float)
         self.gidx = np.ascontiguousarray(group.index, dtype=np.int64)
+        self.ji, self.jf, frame_of, rel = _compact_kinematics(kin._steps, self.base, self.gidx)
+        self.n_links = int(self.ji[:, 1].max()) + 1 if len(self.ji) else 1
         shapes = checker.shapes
         G = len(shapes)
         self.G = G
@@ -89,8 +72,8 @@ class FastPath:
             # meshes (a mesh's surface points), against other shapes for
             # primitives only
             exact = shape.kind in _EXACT_ROBOT
-            self.gi[g] = (link, 1, int(exact), 0)
-            self.gf[g, K.GF_LOCAL : K.GF_LOCAL + 16] = shape.local.ravel()
+            self.gi[g] = (frame_of[link], 1, int(exact), 0)
+            self.gf[g, K.GF_LOCAL : K.GF_LOCAL + 16] = (rel[link] @ shape.local).ravel()
             self.gf[g, K.GF_BC : K.GF_BC + 3] = shape.center
             self.gf[g, K.GF_BR] = shape.radius * (1 + 1e-12) + 1e-12
             size = shape.size if shape.kind != "mesh" else ()
@@ -127,6 +110,15 @@ class FastPath:
         self.interpolate_edge = K.interpolate_edge
         self.edge_bound = K.edge_bound
         self._classify = K.classify
+        self._check_edge = K.check_edge
+        # the edge kernel's motion bounds and bounds
+        rg, rp = checker._shape_motion_radii()
+        self.rg = np.ascontiguousarray(rg)
+        self.rp = np.ascontiguousarray(rp, dtype=float).reshape(len(self.pairs), checker.spec.n_coords)
+        self.pair_with = np.ascontiguousarray(checker._se2_yaw, dtype=np.int64)
+        self.lo = np.ascontiguousarray(checker._lo, dtype=float)
+        self.hi = np.ascontiguousarray(checker._hi, dtype=float)
+        self.counts = np.zeros(2, dtype=np.int64)
         self._reserve(64)
 
     def _convex_parts(self, shapes, world) -> None:
@@ -225,6 +217,23 @@ class FastPath:
         )  # fmt: skip
         return count, self.status, self.wc, self.pc, self.poses
 
+    def check_edge(self, a: np.ndarray, b: np.ndarray, n: int, naive: bool):
+        """The n states of the edge a → b, with proven-free ones skipped (see the
+        kernel). Returns ``(code, unsure, evaluated)``: code 0 (no HIT; ``unsure``
+        states wait for FCL in rows 0.. of ``wc``, ``pc``, ``qts``), 1 (a HIT) or
+        2 (out of bounds)."""
+        if n + 1 > self.cap:
+            self._reserve(max(n + 1, 2 * self.cap))
+        code = self._check_edge(
+            np.array(a, dtype=float), np.array(b, dtype=float), n, naive,
+            self.angle_mask, self.pair_with, self.lo, self.hi, self.rg, self.rp,
+            self.base, self.gidx, self.ji, self.jf, self.n_links, self.gi, self.gf,
+            self.starts, self.so, self.si, self.of, self.skip, self.pairs,
+            self.pstart, self.pk, self.pv, self.pverts, self.ppar, self.pc_,
+            self.opk, self.opose, self.opar, self.wc, self.pc, self.qts, self.counts,
+        )  # fmt: skip
+        return code, int(self.counts[1]), int(self.counts[0])
+
     def clearance_bound(self, Q: np.ndarray):
         """Lower bounds on the clearance of each state: ``(overall (N,), per obstacle
         pair (N, G, M), per self pair (N, P))`` (see the kernel)."""
@@ -254,6 +263,66 @@ class FastPath:
             pb,
         )
         return out, wb, pb
+
+
+def _compact_kinematics(steps, base: np.ndarray, gidx: np.ndarray):
+    """The kinematic table of the kernels: only joints that move with the group.
+
+    Every other joint (fixed, or held at its ``base`` value) is folded into a
+    constant transform: a link hangs from the frame of its nearest moving
+    ancestor joint (or the root, frame 0) at a constant offset ``rel``. Revolute
+    and prismatic joints get their axis turned to z: ``Rot(a, θ) = B·Rz(θ)·Bᵀ``
+    with ``B·z = a``, ``B`` folded into the constant before the joint and ``Bᵀ``
+    into the offsets after it. Returns ``(ji, jf, frame_of, rel)``: the table
+    rows (parent frame, frame, kind, column) and floats, and per link its frame
+    index and offset (4x4).
+    """
+    from ..robot._kinematics import _frame_with_z
+    from . import _kernels as K
+
+    group_cols = set(int(c) for c in gidx)
+    frame_of = {0: 0}
+    rel = {0: np.eye(4)}
+    rows_i, rows_f = [], []
+    m = np.empty(16)
+    for parent, child, origin, jtype, axis, source, pframe in steps:
+        kind = _JTYPE[jtype]
+        col, mult, off, cols = 0, 1.0, 0.0, []
+        if isinstance(source, tuple):  # mimic: (leader column, multiplier, offset)
+            col, mult, off = source
+            cols = [col]
+        elif isinstance(source, slice):
+            col = source.start
+            cols = list(range(source.start, source.stop))
+        row = np.zeros(K.JF_WIDTH)
+        row[K.JF_AXIS : K.JF_AXIS + 3] = axis
+        row[K.JF_MULT] = mult
+        row[K.JF_OFF] = off
+        row[K.JF_FRAME : K.JF_FRAME + 9] = (np.eye(3) if pframe is None else pframe).ravel()
+        before = rel[parent] @ np.asarray(origin, dtype=float)
+        if not any(c in group_cols for c in cols):  # constant for the group
+            motion = np.eye(4)
+            if kind != K.J_FIXED:
+                K._motion(row, kind, base, col, m)
+                motion = m.reshape(4, 4).copy()
+            frame_of[child] = frame_of[parent]
+            rel[child] = before @ motion
+            continue
+        after = np.eye(4)
+        if kind in (K.J_ROT, K.J_PRISM):
+            turn = np.eye(4)
+            turn[:3, :3] = _frame_with_z(np.asarray(axis, dtype=float))
+            before = before @ turn
+            after = turn.T
+        row[K.JF_ORIG : K.JF_ORIG + 16] = before.ravel()
+        frame = len(rows_i) + 1
+        rows_i.append((frame_of[parent], frame, kind, col))
+        rows_f.append(row)
+        frame_of[child] = frame
+        rel[child] = after
+    ji = np.array(rows_i, dtype=np.int64).reshape(-1, 4)
+    jf = np.array(rows_f, dtype=float).reshape(-1, K.JF_WIDTH)
+    return np.ascontiguousarray(ji), np.ascontiguousarray(jf), frame_of, rel
 
 
 def _mesh_parts(vertices: np.ndarray, faces: np.ndarray) -> list[np.ndarray]:

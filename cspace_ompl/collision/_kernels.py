@@ -45,15 +45,6 @@ OF_INV, OF_PAR, OF_KIND, OF_LO, OF_HI, OF_WIDTH = 0, 16, 19, 20, 23, 26
 
 
 @njit(cache=True)
-def _mat_mul(a, b, out):
-    """out = a @ b for flat row-major 4x4 matrices (length-16 arrays)."""
-    for i in range(4):
-        a0, a1, a2, a3 = a[4 * i], a[4 * i + 1], a[4 * i + 2], a[4 * i + 3]
-        for j in range(4):
-            out[4 * i + j] = a0 * b[j] + a1 * b[4 + j] + a2 * b[8 + j] + a3 * b[12 + j]
-
-
-@njit(cache=True)
 def _motion(jf, kind, full, col, m):
     """The joint's motion M(q) as a flat 4x4 into ``m``."""
     for a in range(16):
@@ -99,19 +90,60 @@ def _motion(jf, kind, full, col, m):
 
 
 @njit(cache=True)
+def _aff_mul(a, b, out):
+    """out = a @ b for flat 4x4 rigid transforms: rows 0..2 only (the last is 0 0 0 1)."""
+    for i in range(3):
+        a0, a1, a2, a3 = a[4 * i], a[4 * i + 1], a[4 * i + 2], a[4 * i + 3]
+        out[4 * i] = a0 * b[0] + a1 * b[4] + a2 * b[8]
+        out[4 * i + 1] = a0 * b[1] + a1 * b[5] + a2 * b[9]
+        out[4 * i + 2] = a0 * b[2] + a1 * b[6] + a2 * b[10]
+        out[4 * i + 3] = a0 * b[3] + a1 * b[7] + a2 * b[11] + a3
+
+
+@njit(cache=True)
 def forward_kinematics(full, ji, jf, links, t, m):
-    """Flat link poses ``links`` (L, 16) of one full configuration (root = identity)."""
-    for a in range(16):
-        links[0, a] = 0.0
-    links[0, 0] = links[0, 5] = links[0, 10] = links[0, 15] = 1.0
+    """Flat frame poses ``links`` (F, 16) of one full configuration (frame 0 = root).
+
+    The table is the compact one :class:`._fast.FastPath` builds: one row per
+    joint that moves with the group, from its parent frame through a constant
+    transform (the joint origin, the fixed joints above it, and a rotation taking
+    the joint axis to z), so revolute and prismatic joints act about or along z.
+    """
+    for f in range(links.shape[0]):
+        links[f, 12], links[f, 13], links[f, 14], links[f, 15] = 0.0, 0.0, 0.0, 1.0
+    links[0, 0], links[0, 1], links[0, 2], links[0, 3] = 1.0, 0.0, 0.0, 0.0
+    links[0, 4], links[0, 5], links[0, 6], links[0, 7] = 0.0, 1.0, 0.0, 0.0
+    links[0, 8], links[0, 9], links[0, 10], links[0, 11] = 0.0, 0.0, 1.0, 0.0
     for j in range(ji.shape[0]):
         parent, child, kind, col = ji[j, 0], ji[j, 1], ji[j, 2], ji[j, 3]
-        _mat_mul(links[parent], jf[j, JF_ORIG : JF_ORIG + 16], t)
-        if kind == J_FIXED:
-            links[child, :] = t
+        _aff_mul(links[parent], jf[j, JF_ORIG : JF_ORIG + 16], t)
+        out = links[child]
+        if kind == J_ROT:  # about z: T · Rz(angle)
+            ang = jf[j, JF_MULT] * full[col] + jf[j, JF_OFF]
+            sn, cs = np.sin(ang), np.cos(ang)
+            for i in range(3):
+                x, y = t[4 * i], t[4 * i + 1]
+                out[4 * i] = cs * x + sn * y
+                out[4 * i + 1] = cs * y - sn * x
+                out[4 * i + 2] = t[4 * i + 2]
+                out[4 * i + 3] = t[4 * i + 3]
+        elif kind == J_PRISM:  # along z
+            v = jf[j, JF_MULT] * full[col] + jf[j, JF_OFF]
+            for i in range(3):
+                out[4 * i] = t[4 * i]
+                out[4 * i + 1] = t[4 * i + 1]
+                out[4 * i + 2] = t[4 * i + 2]
+                out[4 * i + 3] = t[4 * i + 3] + v * t[4 * i + 2]
         else:
             _motion(jf[j], kind, full, col, m)
-            _mat_mul(t, m, links[child])
+            _aff_mul(t, m, out)
+
+
+@njit(cache=True)
+def _shape_pose(links, gi, gf, g, out):
+    """World pose of robot shape g (flat 4x4) from the frame poses."""
+    _aff_mul(links[gi[g, 0]], gf[g, GF_LOCAL : GF_LOCAL + 16], out)
+    out[12], out[13], out[14], out[15] = 0.0, 0.0, 0.0, 1.0
 
 
 @njit(cache=True)
@@ -325,7 +357,7 @@ def classify(
         forward_kinematics(full, ji, jf, links, t, m)
         for g in range(G):
             pose = poses[s, g]
-            _mat_mul(links[gi[g, 0]], gf[g, GF_LOCAL : GF_LOCAL + 16], pose)
+            _shape_pose(links, gi, gf, g, pose)
             _place(pose, gf[g, GF_BC : GF_BC + 3], gc[g])
             placed[g] = False
         st = FREE
@@ -479,7 +511,7 @@ def clearance_bound(
             full[gidx[k]] = Q[s, k]
         forward_kinematics(full, ji, jf, links, t, m)
         for g in range(G):
-            _mat_mul(links[gi[g, 0]], gf[g, GF_LOCAL : GF_LOCAL + 16], pose[g])
+            _shape_pose(links, gi, gf, g, pose[g])
             _place(pose[g], gf[g, GF_BC : GF_BC + 3], gc[g])
             _place_spheres(pose[g], g, starts, so, si, oc, ic)
         best = np.inf
@@ -562,6 +594,12 @@ P_VERTS, P_SPHERE, P_BOX, P_CAPSULE, P_CYLINDER = 0, 1, 2, 3, 4
 
 #: GJK steps spent on one pair of parts before it is left to FCL.
 GJK_ITERATIONS = 8
+
+#: How far the edge check refines the gap of the pair that limits its skip.
+REFINE_LEVEL = 2
+
+#: At most this many refinements per evaluated state.
+REFINE_BUDGET = 12
 
 
 @njit(cache=True)
@@ -695,12 +733,16 @@ def _closest_on_simplex(W, k, v):
 
 
 @njit(cache=True)
-def separation_gap(ka, verts, a0, a1, pose_a, par_a, kb, b0, b1, pose_b, par_b, ca, cb):
+def separation_gap(
+    ka, verts, a0, a1, pose_a, par_a, kb, b0, b1, pose_b, par_b, ca, cb, target=FREE_MARGIN
+):
     """A lower bound (m) on the distance between two placed convex parts (GJK).
 
-    Positive and at least FREE_MARGIN only when the parts are provably that far
-    apart; otherwise the best bound found (possibly negative). ``ca``, ``cb`` are
-    world points inside the parts (their centres), which seed the direction.
+    It stops as soon as the bound exceeds ``target`` (default FREE_MARGIN: a
+    separation proof), or when GJK converges or runs out of steps; the result
+    is positive and above FREE_MARGIN only when the parts are provably that far
+    apart, otherwise the best bound found (possibly negative). ``ca``, ``cb``
+    are world points inside the parts (their centres), which seed the direction.
     """
     W = np.empty((4, 3))
     v = np.empty(3)
@@ -722,7 +764,7 @@ def separation_gap(ka, verts, a0, a1, pose_a, par_a, kb, b0, b1, pose_b, par_b, 
         gap = (w0 * v[0] + w1 * v[1] + w2 * v[2]) / nv
         if gap > best:
             best = gap
-        if best > FREE_MARGIN:
+        if best > target:
             return best
         if nv - gap < 1e-9 * max(nv, 1.0):  # converged: this is the distance
             return best
@@ -757,3 +799,553 @@ def bisection_order(n):
         a[tail], b[tail] = m, hi
         tail += 1
     return out
+
+
+# -- edges: discrete states, skipped where clearance proves them free ----------------------
+#
+# An edge is checked at states k/n, k = 1..n (n from the global motion bound and the
+# resolution). Each evaluated FREE state also yields lower bounds on its pair gaps (the
+# bounding sphere, the sphere cover, or a GJK gap). Between states j steps apart a
+# point of shape g moves at most j·δ_g (its own motion bound per step), and the gap of
+# a self pair shrinks at most j·δ_p, so every state within (gap - 2·FREE_MARGIN) / δ of
+# an evaluated one is provably free -- the verdict FCL would give it -- and is skipped.
+
+
+@njit(cache=True)
+def _per_step(d, radii, pair_with, n, out):
+    """out[r] = (Σ_i radii[r, i] |d_i|, SE(2) x, y pairs as one Euclidean step) / n."""
+    for r in range(radii.shape[0]):
+        total = 0.0
+        i = 0
+        while i < d.shape[0]:
+            j = pair_with[i]
+            if j >= 0:
+                total += radii[r, i] * np.sqrt(d[i] * d[i] + d[j] * d[j])
+                i += 1
+                while i == j:  # the y column was counted with x
+                    i += 1
+                continue
+            total += radii[r, i] * abs(d[i])
+            i += 1
+        out[r] = total * (1.0 + 1e-9) / n
+
+
+@njit(cache=True)
+def _steps_within(gap, delta, limit):
+    """How many steps of size ``delta`` keep a gap > FREE_MARGIN (at most ``limit``)."""
+    if delta <= 0.0:
+        return limit
+    r = (gap - 2.0 * FREE_MARGIN) / delta
+    if r <= 0.0:
+        return 0
+    if r >= limit:
+        return limit
+    return int(r)
+
+
+@njit(cache=True)
+def _outer_gap_obstacle(g, k, starts, so, oc, ofk):
+    best = np.inf
+    for q in range(starts[0, g], starts[0, g + 1]):
+        d = _sd(oc[q, 0], oc[q, 1], oc[q, 2], ofk) - so[q, 3]
+        if d < best:
+            best = d
+    return best
+
+
+@njit(cache=True)
+def _outer_gap_pair(a, b, starts, so, oc, gc, gf):
+    best = np.inf
+    for qa in range(starts[0, a], starts[0, a + 1]):
+        lb = _dist(oc[qa], gc[b]) - so[qa, 3] - gf[b, GF_BR]
+        if lb >= best:
+            continue
+        for qb in range(starts[0, b], starts[0, b + 1]):
+            d = _dist(oc[qa], oc[qb]) - so[qa, 3] - so[qb, 3]
+            if d < best:
+                best = d
+    return best
+
+
+@njit(cache=True)
+def _parts_gap_obstacle(
+    pose, g, k, pstart, pk, pv, pverts, ppar, pc_, pcw, opk, opose, opar, ofk, target
+):
+    """A lower bound on the gap between shape g's convex parts and obstacle k."""
+    centre = np.empty(3)
+    best = np.inf
+    for r in range(pstart[g], pstart[g + 1]):
+        coarse = _sd(pcw[r, 0], pcw[r, 1], pcw[r, 2], ofk) - pc_[r, 3]
+        if coarse > target:
+            if coarse < best:
+                best = coarse
+            continue
+        centre[0], centre[1], centre[2] = opose[k, 3], opose[k, 7], opose[k, 11]
+        gap = separation_gap(
+            pk[r],
+            pverts,
+            pv[r, 0],
+            pv[r, 1],
+            pose,
+            ppar[r],
+            opk[k],
+            0,
+            0,
+            opose[k],
+            opar[k],
+            pcw[r],
+            centre,
+            target,
+        )
+        gap = max(gap, coarse)
+        if gap < best:
+            best = gap
+        if best <= FREE_MARGIN:
+            return best
+    return best
+
+
+@njit(cache=True)
+def _parts_gap_pair(pose_a, a, pose_b, b, pstart, pk, pv, pverts, ppar, pc_, pcw, target):
+    """A lower bound on the gap between the convex parts of shapes a and b."""
+    best = np.inf
+    for ra in range(pstart[a], pstart[a + 1]):
+        for rb in range(pstart[b], pstart[b + 1]):
+            coarse = _dist(pcw[ra], pcw[rb]) - pc_[ra, 3] - pc_[rb, 3]
+            if coarse > target:
+                if coarse < best:
+                    best = coarse
+                continue
+            gap = separation_gap(
+                pk[ra],
+                pverts,
+                pv[ra, 0],
+                pv[ra, 1],
+                pose_a,
+                ppar[ra],
+                pk[rb],
+                pv[rb, 0],
+                pv[rb, 1],
+                pose_b,
+                ppar[rb],
+                pcw[ra],
+                pcw[rb],
+                target,
+            )
+            gap = max(gap, coarse)
+            if gap < best:
+                best = gap
+            if best <= FREE_MARGIN:
+                return best
+    return best
+
+
+@njit(cache=True)
+def _place_once(g, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed):
+    if not placed[g]:
+        _place_spheres(pose[g], g, starts, so, si, oc, ic)
+        for r in range(pstart[g], pstart[g + 1]):
+            _place(pose[g], pc_[r], pcw[r])
+        placed[g] = True
+
+
+@njit(cache=True)
+def _eval_state(
+    q,
+    full,
+    gidx,
+    ji,
+    jf,
+    gi,
+    gf,
+    starts,
+    so,
+    si,
+    of,
+    skip,
+    pairs,
+    pstart,
+    pk,
+    pv,
+    pverts,
+    ppar,
+    pc_,
+    opk,
+    opose,
+    opar,
+    dg,
+    dp,
+    limit,
+    links,
+    t,
+    m,
+    pose,
+    gc,
+    oc,
+    ic,
+    placed,
+    pcw,
+    wc_row,
+    pc_row,
+    wgap,
+    wlev,
+    pgap,
+    plev,
+):
+    """Classify one state as :func:`classify` does; for a FREE state also return how
+    many steps either side of it are provably free (0..limit). Returns (status, steps).
+
+    Every pair's gap gets a lower bound on the way (level 0: bounding spheres,
+    1: sphere covers, 2: convex parts). For a FREE state the pair allowing the
+    fewest steps is then refined, level by level, until it is fully refined --
+    so no pair is refined unless it limits the skip.
+    """
+    G = gi.shape[0]
+    M = of.shape[0]
+    P = pairs.shape[0]
+    for k in range(gidx.shape[0]):
+        full[gidx[k]] = q[k]
+    forward_kinematics(full, ji, jf, links, t, m)
+    for g in range(G):
+        _shape_pose(links, gi, gf, g, pose[g])
+        _place(pose[g], gf[g, GF_BC : GF_BC + 3], gc[g])
+        placed[g] = False
+    st = FREE
+    for g in range(G):
+        for k in range(M):
+            wc_row[g, k] = False
+            wgap[g, k] = np.inf
+            wlev[g, k] = 2
+        if st == HIT:
+            continue
+        for k in range(M):
+            if skip[g, k]:
+                continue
+            ofk = of[k]
+            coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], ofk) - gf[g, GF_BR]
+            wgap[g, k] = coarse
+            wlev[g, k] = 0
+            if coarse > FREE_MARGIN:
+                continue
+            _place_once(g, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
+            if gi[g, 1] and ofk[OF_KIND] < O_AABB:
+                for qq in range(starts[1, g], starts[1, g + 1]):
+                    if _sd(ic[qq, 0], ic[qq, 1], ic[qq, 2], ofk) < si[qq, 3] - HIT_MARGIN:
+                        st = HIT
+                        break
+                if st == HIT:
+                    break
+            gap = max(coarse, _outer_gap_obstacle(g, k, starts, so, oc, ofk))
+            wgap[g, k] = gap
+            wlev[g, k] = 1
+            if gap > FREE_MARGIN:
+                continue
+            gp = _parts_gap_obstacle(
+                pose[g],
+                g,
+                k,
+                pstart,
+                pk,
+                pv,
+                pverts,
+                ppar,
+                pc_,
+                pcw,
+                opk,
+                opose,
+                opar,
+                ofk,
+                FREE_MARGIN,
+            )
+            wgap[g, k] = max(gap, gp)
+            wlev[g, k] = 2
+            if gp > FREE_MARGIN:
+                continue
+            wc_row[g, k] = True
+            st = UNSURE
+    for p in range(P):
+        pc_row[p] = False
+        pgap[p] = np.inf
+        plev[p] = 2
+        if st == HIT:
+            continue
+        a, b = pairs[p, 0], pairs[p, 1]
+        coarse = _dist(gc[a], gc[b]) - gf[a, GF_BR] - gf[b, GF_BR]
+        pgap[p] = coarse
+        plev[p] = 0
+        if coarse > FREE_MARGIN:
+            continue
+        _place_once(a, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
+        _place_once(b, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
+        if gi[a, 2] and gi[b, 2]:
+            for qa in range(starts[1, a], starts[1, a + 1]):
+                for qb in range(starts[1, b], starts[1, b + 1]):
+                    if _dist(ic[qa], ic[qb]) < si[qa, 3] + si[qb, 3] - HIT_MARGIN:
+                        st = HIT
+                        break
+                if st == HIT:
+                    break
+            if st == HIT:
+                continue
+        gap = max(coarse, _outer_gap_pair(a, b, starts, so, oc, gc, gf))
+        pgap[p] = gap
+        plev[p] = 1
+        if gap > FREE_MARGIN:
+            continue
+        gp = _parts_gap_pair(
+            pose[a], a, pose[b], b, pstart, pk, pv, pverts, ppar, pc_, pcw, FREE_MARGIN
+        )
+        pgap[p] = max(gap, gp)
+        plev[p] = 2
+        if gp > FREE_MARGIN:
+            continue
+        pc_row[p] = True
+        st = UNSURE
+    if st != FREE:
+        return st, 0
+    # the skip: refine the limiting pair until it is refined fully (or the budget ends)
+    for _ in range(REFINE_BUDGET + 1):
+        best, second, bw, bg, bk = limit, limit, -1, -1, -1
+        for g in range(G):
+            if dg[g] <= 0.0:
+                continue
+            for k in range(M):
+                if skip[g, k]:
+                    continue
+                s_ = _steps_within(wgap[g, k], dg[g], limit)
+                if s_ < best:
+                    second = best
+                    best, bw, bg, bk = s_, 1, g, k
+                elif s_ < second:
+                    second = s_
+        for p in range(P):
+            if dp[p] <= 0.0:
+                continue
+            s_ = _steps_within(pgap[p], dp[p], limit)
+            if s_ < best:
+                second = best
+                best, bw, bg, bk = s_, 2, p, 0
+            elif s_ < second:
+                second = s_
+        if bw < 0 or best >= limit:
+            return FREE, limit
+        if _ == REFINE_BUDGET:
+            return FREE, best
+        if bw == 1:
+            g, k = bg, bk
+            if wlev[g, k] >= REFINE_LEVEL:
+                return FREE, best
+            _place_once(g, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
+            if wlev[g, k] == 0:
+                wgap[g, k] = max(wgap[g, k], _outer_gap_obstacle(g, k, starts, so, oc, of[k]))
+                wlev[g, k] = 1
+            else:
+                want = (second + 1) * dg[g] + 2.0 * FREE_MARGIN
+                gp = _parts_gap_obstacle(
+                    pose[g],
+                    g,
+                    k,
+                    pstart,
+                    pk,
+                    pv,
+                    pverts,
+                    ppar,
+                    pc_,
+                    pcw,
+                    opk,
+                    opose,
+                    opar,
+                    of[k],
+                    want,
+                )
+                wgap[g, k] = max(wgap[g, k], gp)
+                wlev[g, k] = 2
+        else:
+            p = bg
+            if plev[p] >= REFINE_LEVEL:
+                return FREE, best
+            a, b = pairs[p, 0], pairs[p, 1]
+            _place_once(a, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
+            _place_once(b, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
+            if plev[p] == 0:
+                pgap[p] = max(pgap[p], _outer_gap_pair(a, b, starts, so, oc, gc, gf))
+                plev[p] = 1
+            else:
+                want = (second + 1) * dp[p] + 2.0 * FREE_MARGIN
+                gp = _parts_gap_pair(
+                    pose[a], a, pose[b], b, pstart, pk, pv, pverts, ppar, pc_, pcw, want
+                )
+                pgap[p] = max(pgap[p], gp)
+                plev[p] = 2
+
+
+@njit(cache=True)
+def check_edge(
+    a,
+    b,
+    n,
+    naive,
+    angle_mask,
+    pair_with,
+    lo,
+    hi,
+    rg,
+    rp,
+    base,
+    gidx,
+    ji,
+    jf,
+    n_links,
+    gi,
+    gf,
+    starts,
+    so,
+    si,
+    of,
+    skip,
+    pairs,
+    pstart,
+    pk,
+    pv,
+    pverts,
+    ppar,
+    pc_,
+    opk,
+    opose,
+    opar,
+    wc,
+    pc,
+    qts,
+    counts,
+):
+    """Check the n states k/n (k = 1..n) of the edge a → b, skipping proven-free ones.
+
+    States are visited end first, then in bisection order; the start state a is
+    evaluated for its clearance only (it is assumed valid). Returns a code:
+    0 -- every state is free or UNSURE; the UNSURE ones (``counts[1]`` of them)
+    have their candidate pairs and FCL placements in rows 0.. of ``wc``, ``pc``,
+    ``qts``, for FCL to decide; 1 -- some state is a HIT; 2 -- some state is out
+    of bounds. ``counts[0]`` is the number of states evaluated.
+    Buffers must hold n + 1 rows.
+    """
+    two_pi = 2.0 * np.pi
+    dim = a.shape[0]
+    d = b - a
+    for i in range(dim):
+        if angle_mask[i]:
+            if naive:
+                d[i] = (b[i] % two_pi) - (a[i] % two_pi)
+            else:
+                wa = (a[i] + np.pi) % two_pi - np.pi
+                wb = (b[i] + np.pi) % two_pi - np.pi
+                x = wb - wa
+                if abs(x) > np.pi:
+                    x = x - two_pi if x > 0 else x + two_pi
+                d[i] = x
+    counts[0] = 0
+    counts[1] = 0
+    # bounds, on every state (as the plain check does)
+    for k in range(1, n + 1):
+        tk = k / n
+        for i in range(dim):
+            v = a[i] + tk * d[i]
+            if angle_mask[i]:
+                if not np.isfinite(v):
+                    return 2
+            elif not (v >= lo[i] and v <= hi[i]):  # NaN fails too
+                return 2
+    G = gi.shape[0]
+    dg = np.empty(G)
+    dp = np.empty(pairs.shape[0])
+    _per_step(d, rg, pair_with, n, dg)
+    _per_step(d, rp, pair_with, n, dp)
+    full = base.copy()
+    links = np.empty((n_links, 16))
+    t = np.empty(16)
+    m = np.empty(16)
+    pose = np.empty((G, 16))
+    gc = np.empty((G, 3))
+    oc = np.empty((so.shape[0], 3))
+    ic = np.empty((si.shape[0], 3))
+    placed = np.zeros(G, dtype=np.bool_)
+    pcw = np.empty((pk.shape[0], 3))
+    q = np.empty(dim)
+    wgap = np.empty((G, of.shape[0]))
+    wlev = np.empty((G, of.shape[0]), dtype=np.int8)
+    pgap = np.empty(pairs.shape[0])
+    plev = np.empty(pairs.shape[0], dtype=np.int8)
+    proven = np.zeros(n + 1, dtype=np.bool_)
+    order = bisection_order(n)
+    u = 0
+    for step in range(n + 1):
+        if step == 0:
+            idx = n
+        elif step == 1:
+            idx = 0
+        else:
+            idx = order[step - 1]
+        if proven[idx]:
+            continue
+        tk = idx / n
+        for i in range(dim):
+            v = a[i] + tk * d[i]
+            if angle_mask[i]:
+                v = (v + np.pi) % two_pi - np.pi
+            q[i] = v
+        st, s_ = _eval_state(
+            q,
+            full,
+            gidx,
+            ji,
+            jf,
+            gi,
+            gf,
+            starts,
+            so,
+            si,
+            of,
+            skip,
+            pairs,
+            pstart,
+            pk,
+            pv,
+            pverts,
+            ppar,
+            pc_,
+            opk,
+            opose,
+            opar,
+            dg,
+            dp,
+            n,
+            links,
+            t,
+            m,
+            pose,
+            gc,
+            oc,
+            ic,
+            placed,
+            pcw,
+            wc[u],
+            pc[u],
+            wgap,
+            wlev,
+            pgap,
+            plev,
+        )
+        counts[0] += 1
+        if idx == 0:  # the start: only its clearance is used
+            st = FREE if st == FREE else UNSURE
+        elif st == HIT:
+            return 1
+        elif st == UNSURE:
+            for g in range(G):
+                _quat_trans(pose[g], qts[u, g])
+            u += 1
+            counts[1] = u
+        lo_k = max(1, idx - s_)
+        hi_k = min(n, idx + s_)
+        for k in range(lo_k, hi_k + 1):
+            proven[k] = True
+    return 0
