@@ -129,8 +129,11 @@ def run_perf(
     _log(f"perf: loading {len(scenes)} scenes")
     problems = [_Problem(p, cache) for p in scenes]
     rng = np.random.default_rng(seed)
-    for p in problems:  # compile the kernels outside the timings
-        p.fast.is_valid_batch(p.fast.spec.sample(rng, 4))
+    for p in problems:  # compile (or load) the kernels outside the timings
+        warm = p.fast.spec.sample(rng, 4)
+        p.fast.is_valid_batch(warm)
+        p.fast.is_valid(warm[0])
+        p.fast.check_motion(warm[0], warm[1])
 
     # -- exactness ------------------------------------------------------------------
     per = max(1, states // len(problems))
@@ -187,6 +190,7 @@ def run_perf(
     for k, p in enumerate(problems):
         _log(f"perf: planning {k + 1}/{len(problems)} {Path(p.path).stem}")
         q = p.scene.queries[0]
+        params = p.scene.planner.params or None  # the scene's planner settings, both sides
         for s in range(plan_seeds):
             r = plan(
                 p.fast,
@@ -196,6 +200,7 @@ def run_perf(
                 time=plan_time,
                 seed=s + 1,
                 goal_tolerance=q.tolerance,
+                params=params,
             )
             rn = plan(
                 p.fast.spec,
@@ -207,6 +212,7 @@ def run_perf(
                 time=plan_time,
                 seed=s + 1,
                 goal_tolerance=q.tolerance,
+                params=params,
             )
             fast_times.append(r.total_time_s)
             naive_times.append(rn.total_time_s)

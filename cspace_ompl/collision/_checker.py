@@ -531,6 +531,15 @@ class RobotChecker:
 
     def is_valid(self, q) -> bool:
         """Is configuration ``q`` (shape (d,)) in bounds and collision-free?"""
+        fast = self._fast
+        if fast is not None and self.shapes:
+            q = np.asarray(q, dtype=float)
+            if q.shape == (self.spec.n_coords,):  # one compiled call
+                self.state_checks += 1
+                code = fast.check_state(np.ascontiguousarray(q))
+                if code == 3:
+                    return self._state_free(None, fast.wc[0], fast.pc[0], fast.qts[0])
+                return code == 0
         return bool(self.is_valid_batch(q)[0])
 
     def is_valid_batch(self, Q) -> np.ndarray:
@@ -677,14 +686,15 @@ class RobotChecker:
         n = max(1, math.ceil(bound / self.resolution - 1e-9))
         self.state_checks += n
         fast = self._fast
-        code, unsure, evaluated = fast.check_edge(q1, q2, n, metric == "naive")
-        self.state_evals += evaluated
-        if code:
-            return False
-        for k in range(unsure):
-            if not self._state_free(None, fast.wc[k], fast.pc[k], fast.qts[k]):
+        naive = metric == "naive"
+        code, evaluated = fast.check_edge(q1, q2, n, naive)
+        while code == 3:  # an UNSURE state: FCL decides, then the check goes on
+            if not self._state_free(None, fast.wc[0], fast.pc[0], fast.qts[0]):
+                self.state_evals += evaluated
                 return False
-        return True
+            code, evaluated = fast.check_edge(q1, q2, n, naive, int(fast.counts[2]))
+        self.state_evals += evaluated
+        return code == 0
 
     def check_motion_exact(self, q1, q2, metric: str = "wrapped", floor: float = 1e-4) -> bool:
         """Certified edge check with no resolution: adaptive bisection on clearance.

@@ -593,10 +593,11 @@ def edge_bound(a, b, radii, angle_mask, pair_with, naive):
 P_VERTS, P_SPHERE, P_BOX, P_CAPSULE, P_CYLINDER = 0, 1, 2, 3, 4
 
 #: GJK steps spent on one pair of parts before it is left to FCL.
-GJK_ITERATIONS = 8
+GJK_ITERATIONS = 24
 
 #: How far the edge check refines the gap of the pair that limits its skip.
 REFINE_LEVEL = 2
+REFINE_LEVEL_SELF = 2
 
 #: At most this many refinements per evaluated state.
 REFINE_BUDGET = 12
@@ -1162,7 +1163,7 @@ def _eval_state(
                 wlev[g, k] = 2
         else:
             p = bg
-            if plev[p] >= REFINE_LEVEL:
+            if plev[p] >= REFINE_LEVEL_SELF:
                 return FREE, best
             a, b = pairs[p, 0], pairs[p, 1]
             _place_once(a, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
@@ -1181,52 +1182,20 @@ def _eval_state(
 
 @njit(cache=True)
 def check_edge(
-    a,
-    b,
-    n,
-    naive,
-    angle_mask,
-    pair_with,
-    lo,
-    hi,
-    rg,
-    rp,
-    base,
-    gidx,
-    ji,
-    jf,
-    n_links,
-    gi,
-    gf,
-    starts,
-    so,
-    si,
-    of,
-    skip,
-    pairs,
-    pstart,
-    pk,
-    pv,
-    pverts,
-    ppar,
-    pc_,
-    opk,
-    opose,
-    opar,
-    wc,
-    pc,
-    qts,
-    counts,
-):
+    a, b, n, naive, angle_mask, pair_with, lo, hi, rg, rp, base, gidx, ji, jf, n_links,
+    gi, gf, starts, so, si, of, skip, pairs, pstart, pk, pv, pverts, ppar, pc_, opk,
+    opose, opar, wc, pc, qts, proven, resume, counts,
+):  # fmt: skip
     """Check the n states k/n (k = 1..n) of the edge a → b, skipping proven-free ones.
 
     States are visited end first, then in bisection order; the start state a is
     evaluated for its clearance only (it is assumed valid). Returns a code:
-    0 -- every state is free or UNSURE; the UNSURE ones (``counts[1]`` of them)
-    have their candidate pairs and FCL placements in rows 0.. of ``wc``, ``pc``,
-    ``qts``, for FCL to decide; 1 -- some state is a HIT; 2 -- some state is out
-    of bounds. ``counts[0]`` is the number of states evaluated.
-    Buffers must hold n + 1 rows.
+    0 -- every state is free; 1 -- some state is a HIT; 2 -- some state is out of
+    bounds; 3 -- a state is UNSURE: its candidate pairs and FCL placements are in
+    row 0 of ``wc``, ``pc``, ``qts``, for FCL to decide. Most UNSURE states of an
+    edge are collisions, so the check stops there; if FCL finds the state free,
+    call again with ``resume = counts[2]`` to go on (``proven`` (>= n + 1) keeps
+    what is known between the calls). ``counts[0]`` counts the states evaluated.
     """
     two_pi = 2.0 * np.pi
     dim = a.shape[0]
@@ -1242,18 +1211,20 @@ def check_edge(
                 if abs(x) > np.pi:
                     x = x - two_pi if x > 0 else x + two_pi
                 d[i] = x
-    counts[0] = 0
-    counts[1] = 0
-    # bounds, on every state (as the plain check does)
-    for k in range(1, n + 1):
-        tk = k / n
-        for i in range(dim):
-            v = a[i] + tk * d[i]
-            if angle_mask[i]:
-                if not np.isfinite(v):
+    if resume == 0:
+        counts[0] = 0
+        # bounds, on every state (as the plain check does)
+        for k in range(1, n + 1):
+            tk = k / n
+            for i in range(dim):
+                v = a[i] + tk * d[i]
+                if angle_mask[i]:
+                    if not np.isfinite(v):
+                        return 2
+                elif not (v >= lo[i] and v <= hi[i]):  # NaN fails too
                     return 2
-            elif not (v >= lo[i] and v <= hi[i]):  # NaN fails too
-                return 2
+        for k in range(n + 1):
+            proven[k] = False
     G = gi.shape[0]
     dg = np.empty(G)
     dp = np.empty(pairs.shape[0])
@@ -1274,10 +1245,8 @@ def check_edge(
     wlev = np.empty((G, of.shape[0]), dtype=np.int8)
     pgap = np.empty(pairs.shape[0])
     plev = np.empty(pairs.shape[0], dtype=np.int8)
-    proven = np.zeros(n + 1, dtype=np.bool_)
     order = bisection_order(n)
-    u = 0
-    for step in range(n + 1):
+    for step in range(resume, n + 1):
         if step == 0:
             idx = n
         elif step == 1:
@@ -1293,59 +1262,65 @@ def check_edge(
                 v = (v + np.pi) % two_pi - np.pi
             q[i] = v
         st, s_ = _eval_state(
-            q,
-            full,
-            gidx,
-            ji,
-            jf,
-            gi,
-            gf,
-            starts,
-            so,
-            si,
-            of,
-            skip,
-            pairs,
-            pstart,
-            pk,
-            pv,
-            pverts,
-            ppar,
-            pc_,
-            opk,
-            opose,
-            opar,
-            dg,
-            dp,
-            n,
-            links,
-            t,
-            m,
-            pose,
-            gc,
-            oc,
-            ic,
-            placed,
-            pcw,
-            wc[u],
-            pc[u],
-            wgap,
-            wlev,
-            pgap,
-            plev,
-        )
+            q, full, gidx, ji, jf, gi, gf, starts, so, si, of, skip, pairs, pstart, pk,
+            pv, pverts, ppar, pc_, opk, opose, opar, dg, dp, n, links, t, m, pose, gc, oc,
+            ic, placed, pcw, wc[0], pc[0], wgap, wlev, pgap, plev,
+        )  # fmt: skip
         counts[0] += 1
-        if idx == 0:  # the start: only its clearance is used
-            st = FREE if st == FREE else UNSURE
-        elif st == HIT:
-            return 1
-        elif st == UNSURE:
-            for g in range(G):
-                _quat_trans(pose[g], qts[u, g])
-            u += 1
-            counts[1] = u
-        lo_k = max(1, idx - s_)
-        hi_k = min(n, idx + s_)
-        for k in range(lo_k, hi_k + 1):
+        proven[idx] = True
+        if idx != 0:  # the start is assumed valid: only its clearance is used
+            if st == HIT:
+                return 1
+            if st == UNSURE:
+                for g in range(G):
+                    _quat_trans(pose[g], qts[0, g])
+                counts[2] = step + 1
+                return 3
+        for k in range(max(1, idx - s_), min(n, idx + s_) + 1):
             proven[k] = True
+    return 0
+
+
+@njit(cache=True)
+def check_state(
+    q, lo, hi, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs,
+    pstart, pk, pv, pverts, ppar, pc_, opk, opose, opar, wc, pc, qts,
+):  # fmt: skip
+    """One state, as :func:`classify` decides it: 0 free, 1 HIT, 2 not finite or
+    out of bounds, 3 UNSURE (candidate pairs and FCL placements in row 0 of
+    ``wc``, ``pc``, ``qts``). One compiled call for the planner's single checks."""
+    for i in range(q.shape[0]):
+        v = q[i]
+        if not (np.isfinite(v) and v >= lo[i] and v <= hi[i]):
+            return 2
+    G = gi.shape[0]
+    M = of.shape[0]
+    P = pairs.shape[0]
+    full = base.copy()
+    links = np.empty((n_links, 16))
+    t = np.empty(16)
+    m = np.empty(16)
+    pose = np.empty((G, 16))
+    gc = np.empty((G, 3))
+    oc = np.empty((so.shape[0], 3))
+    ic = np.empty((si.shape[0], 3))
+    placed = np.zeros(G, dtype=np.bool_)
+    pcw = np.empty((pk.shape[0], 3))
+    wgap = np.empty((G, M))
+    wlev = np.empty((G, M), dtype=np.int8)
+    pgap = np.empty(P)
+    plev = np.empty(P, dtype=np.int8)
+    dg = np.zeros(G)
+    dp = np.zeros(P)
+    st, _ = _eval_state(
+        q, full, gidx, ji, jf, gi, gf, starts, so, si, of, skip, pairs, pstart, pk, pv,
+        pverts, ppar, pc_, opk, opose, opar, dg, dp, 0, links, t, m, pose, gc, oc, ic,
+        placed, pcw, wc[0], pc[0], wgap, wlev, pgap, plev,
+    )  # fmt: skip
+    if st == HIT:
+        return 1
+    if st == UNSURE:
+        for g in range(G):
+            _quat_trans(pose[g], qts[0, g])
+        return 3
     return 0

@@ -51,8 +51,12 @@ def add_scene_commands(sub) -> None:
     p.add_argument("--metric", choices=("wrapped", "naive"), help="wrapped (true) or naive")
     p.add_argument("--no-simplify", action="store_true", help="skip path simplification")
     p.add_argument("--json", action="store_true", help="one JSON object per query on stdout")
-    p.add_argument("--motion", choices=("discrete", "exact"), default="discrete",
-                   help="edge checks at the resolution (default), or certified by clearance")
+    p.add_argument(
+        "--motion",
+        choices=("discrete", "exact"),
+        default="discrete",
+        help="edge checks at the resolution (default), or certified by clearance",
+    )
     _add_problem_args(p)
     p.set_defaults(func=run_plan)
 
