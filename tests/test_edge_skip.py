@@ -132,9 +132,7 @@ def test_per_shape_and_per_pair_bounds_hold(chk):
 def test_skipping_edges_equal_state_by_state_fcl(chk):
     """Random edges, short and long: the same verdicts as FCL at every state."""
     rng = np.random.default_rng(5)
-    ref = RobotChecker(
-        chk.model, chk.world, joints=chk.group, acm=list(chk.allowed), mode="fcl"
-    )
+    ref = RobotChecker(chk.model, chk.world, joints=chk.group, acm=list(chk.allowed), mode="fcl")
     ref._pair_shapes = chk._pair_shapes  # the same checked self pairs
     bad = invalid = edges = 0
     while edges < 150:
