@@ -89,7 +89,7 @@ def _motion(jf, kind, full, col, m):
         m[3], m[7], m[11] = full[col], full[col + 1], full[col + 2]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _aff_mul(a, b, out):
     """out = a @ b for flat 4x4 rigid transforms: rows 0..2 only (the last is 0 0 0 1)."""
     for i in range(3):
@@ -100,7 +100,7 @@ def _aff_mul(a, b, out):
         out[4 * i + 3] = a0 * b[3] + a1 * b[7] + a2 * b[11] + a3
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def forward_kinematics(full, ji, jf, links, t, m):
     """Flat frame poses ``links`` (F, 16) of one full configuration (frame 0 = root).
 
@@ -139,21 +139,21 @@ def forward_kinematics(full, ji, jf, links, t, m):
             _aff_mul(t, m, out)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _shape_pose(links, gi, gf, g, out):
     """World pose of robot shape g (flat 4x4) from the frame poses."""
     _aff_mul(links[gi[g, 0]], gf[g, GF_LOCAL : GF_LOCAL + 16], out)
     out[12], out[13], out[14], out[15] = 0.0, 0.0, 0.0, 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _place(p, c, out):
     """out = p · c for a flat 4x4 pose and a point."""
     for i in range(3):
         out[i] = p[4 * i] * c[0] + p[4 * i + 1] * c[1] + p[4 * i + 2] * c[2] + p[4 * i + 3]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _place_spheres(pose, g, starts, so, si, oc, ic):
     """World centres of shape g's outer and inner spheres (only when needed)."""
     for q in range(starts[0, g], starts[0, g + 1]):
@@ -162,7 +162,7 @@ def _place_spheres(pose, g, starts, so, si, oc, ic):
         _place(pose, si[q], ic[q])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sd(x0, x1, x2, of):
     """Signed distance from a world point to an obstacle (AABB kinds: a lower bound)."""
     kind = int(of[OF_KIND])
@@ -190,7 +190,7 @@ def _sd(x0, x1, x2, of):
     return np.sqrt(x * x + y * y + (z - zc) * (z - zc)) - of[OF_PAR]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dist(a, b):
     dx, dy, dz = a[0] - b[0], a[1] - b[1], a[2] - b[2]
     return np.sqrt(dx * dx + dy * dy + dz * dz)
@@ -595,12 +595,15 @@ P_VERTS, P_SPHERE, P_BOX, P_CAPSULE, P_CYLINDER = 0, 1, 2, 3, 4
 #: GJK steps spent on one pair of parts before it is left to FCL.
 GJK_ITERATIONS = 24
 
-#: How far the edge check refines the gap of the pair that limits its skip.
+#: How far the edge check refines the gap of the pair that limits its skip, for
+#: (shape, obstacle) pairs and for self pairs: 1 -- sphere covers, 2 -- GJK on the
+#: convex parts. (Self pairs rarely limit the skip -- few joints move one shape
+#: against the other -- and their GJK costs more than the states it saves.)
 REFINE_LEVEL = 2
-REFINE_LEVEL_SELF = 2
+REFINE_LEVEL_SELF = 1
 
-#: At most this many refinements per evaluated state.
-REFINE_BUDGET = 12
+#: At most this many refinements per evaluated state (measured: 3-8 cost the same).
+REFINE_BUDGET = 4
 
 
 @njit(cache=True)
@@ -831,7 +834,7 @@ def _per_step(d, radii, pair_with, n, out):
         out[r] = total * (1.0 + 1e-9) / n
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _steps_within(gap, delta, limit):
     """How many steps of size ``delta`` keep a gap > FREE_MARGIN (at most ``limit``)."""
     if delta <= 0.0:
@@ -941,7 +944,7 @@ def _parts_gap_pair(pose_a, a, pose_b, b, pstart, pk, pv, pverts, ppar, pc_, pcw
     return best
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _place_once(g, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed):
     if not placed[g]:
         _place_spheres(pose[g], g, starts, so, si, oc, ic)
