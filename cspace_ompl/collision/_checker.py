@@ -678,21 +678,16 @@ class RobotChecker:
         """The compiled edge check: the same states and verdicts as checking
         :meth:`motion_states` one by one, but states that the clearance of an
         evaluated neighbour proves free are skipped (see ``_kernels.check_edge``)."""
-        q1 = np.asarray(q1, dtype=float)
-        q2 = np.asarray(q2, dtype=float)
-        bound = self.motion_bound(q1, q2, metric)
-        if not math.isfinite(bound):
-            return False
-        n = max(1, math.ceil(bound / self.resolution - 1e-9))
-        self.state_checks += n
         fast = self._fast
         naive = metric == "naive"
-        code, evaluated = fast.check_edge(q1, q2, n, naive)
+        radii, res = self._bound_radii, self.resolution
+        code, evaluated = fast.check_edge(q1, q2, radii, res, naive)
+        self.state_checks += int(fast.counts[3])
         while code == 3:  # an UNSURE state: FCL decides, then the check goes on
             if not self._state_free(None, fast.wc[0], fast.pc[0], fast.qts[0]):
                 self.state_evals += evaluated
                 return False
-            code, evaluated = fast.check_edge(q1, q2, n, naive, int(fast.counts[2]))
+            code, evaluated = fast.check_edge(q1, q2, radii, res, naive, int(fast.counts[2]))
         self.state_evals += evaluated
         return code == 0
 

@@ -121,7 +121,7 @@ class FastPath:
         self.pair_with = np.ascontiguousarray(checker._se2_yaw, dtype=np.int64)
         self.lo = np.ascontiguousarray(checker._lo, dtype=float)
         self.hi = np.ascontiguousarray(checker._hi, dtype=float)
-        self.counts = np.zeros(3, dtype=np.int64)
+        self.counts = np.zeros(4, dtype=np.int64)
         self.proven = np.zeros(256, dtype=np.bool_)
         self._reserve(64)
 
@@ -221,23 +221,27 @@ class FastPath:
         )  # fmt: skip
         return count, self.status, self.wc, self.pc, self.poses
 
-    def check_edge(self, a: np.ndarray, b: np.ndarray, n: int, naive: bool, resume: int = 0):
-        """The n states of the edge a → b, with proven-free ones skipped (see the
-        kernel). Returns ``(code, evaluated)``: code 0 (free), 1 (a HIT), 2 (out of
-        bounds) or 3 (an UNSURE state in row 0 of ``wc``, ``pc``, ``qts``: decide it
-        with FCL, then call again with ``resume=self.counts[2]`` if it is free)."""
-        if n + 1 > self.proven.shape[0]:
-            self.proven = np.zeros(max(n + 1, 2 * self.proven.shape[0]), dtype=np.bool_)
-        code = self._check_edge(
-            np.array(a, dtype=float), np.array(b, dtype=float), n, naive,
-            self.angle_mask, self.pair_with, self.lo, self.hi, self.rg, self.rp,
-            self.base, self.gidx, self.ji, self.jf, self.n_links, self.gi, self.gf,
-            self.starts, self.so, self.si, self.of, self.skip, self.pairs,
-            self.pstart, self.pk, self.pv, self.pverts, self.ppar, self.pc_,
-            self.opk, self.opose, self.opar, self.wc, self.pc, self.qts,
-            self.proven, resume, self.counts,
-        )  # fmt: skip
-        return code, int(self.counts[0])
+    def check_edge(self, a, b, radii, resolution: float, naive: bool, resume: int = 0):
+        """The states of the edge a → b at ``resolution`` (``counts[3]`` of them), with
+        proven-free ones skipped (see the kernel). Returns ``(code, evaluated)``:
+        code 0 (free), 1 (a HIT), 2 (out of bounds) or 3 (an UNSURE state in row 0
+        of ``wc``, ``pc``, ``qts``: decide it with FCL, then call again with
+        ``resume=self.counts[2]`` if it is free)."""
+        a = np.asarray(a, dtype=float)
+        b = np.asarray(b, dtype=float)
+        while True:
+            code = self._check_edge(
+                a, b, radii, resolution, naive,
+                self.angle_mask, self.pair_with, self.lo, self.hi, self.rg, self.rp,
+                self.base, self.gidx, self.ji, self.jf, self.n_links, self.gi, self.gf,
+                self.starts, self.so, self.si, self.of, self.skip, self.pairs,
+                self.pstart, self.pk, self.pv, self.pverts, self.ppar, self.pc_,
+                self.opk, self.opose, self.opar, self.wc, self.pc, self.qts,
+                self.proven, resume, self.counts,
+            )  # fmt: skip
+            if code != 4:
+                return code, int(self.counts[0])
+            self.proven = np.zeros(max(int(self.counts[3]) + 1, 2 * len(self.proven)), bool)
 
     def check_state(self, q: np.ndarray) -> int:
         """One state: 0 free, 1 HIT, 2 not finite or out of bounds, 3 UNSURE (FCL

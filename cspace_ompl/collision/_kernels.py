@@ -1185,21 +1185,32 @@ def _eval_state(
 
 @njit(cache=True)
 def check_edge(
-    a, b, n, naive, angle_mask, pair_with, lo, hi, rg, rp, base, gidx, ji, jf, n_links,
-    gi, gf, starts, so, si, of, skip, pairs, pstart, pk, pv, pverts, ppar, pc_, opk,
-    opose, opar, wc, pc, qts, proven, resume, counts,
+    a, b, radii, resolution, naive, angle_mask, pair_with, lo, hi, rg, rp, base, gidx,
+    ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs, pstart, pk, pv, pverts,
+    ppar, pc_, opk, opose, opar, wc, pc, qts, proven, resume, counts,
 ):  # fmt: skip
     """Check the n states k/n (k = 1..n) of the edge a → b, skipping proven-free ones.
 
-    States are visited end first, then in bisection order; the start state a is
-    evaluated for its clearance only (it is assumed valid). Returns a code:
+    ``n = max(1, ceil(bound / resolution))`` with the global motion bound of
+    :func:`edge_bound` (``radii``), as ``RobotChecker.motion_states`` has it; it
+    goes to ``counts[3]``. States are visited end first, then in bisection order;
+    the start state a is evaluated for its clearance only (it is assumed valid).
+    Returns a code:
     0 -- every state is free; 1 -- some state is a HIT; 2 -- some state is out of
     bounds; 3 -- a state is UNSURE: its candidate pairs and FCL placements are in
     row 0 of ``wc``, ``pc``, ``qts``, for FCL to decide. Most UNSURE states of an
     edge are collisions, so the check stops there; if FCL finds the state free,
     call again with ``resume = counts[2]`` to go on (``proven`` (>= n + 1) keeps
     what is known between the calls). ``counts[0]`` counts the states evaluated.
+    4 -- ``proven`` is too short for n + 1 states: grow it and call again.
     """
+    bound = edge_bound(a, b, radii, angle_mask, pair_with, naive)
+    if not np.isfinite(bound) or bound / resolution > 1e9:
+        return 2
+    n = max(1, int(np.ceil(bound / resolution - 1e-9)))
+    counts[3] = n
+    if n + 1 > proven.shape[0]:
+        return 4
     two_pi = 2.0 * np.pi
     dim = a.shape[0]
     d = b - a
@@ -1253,6 +1264,8 @@ def check_edge(
         if step == 0:
             idx = n
         elif step == 1:
+            if n < 3:
+                continue  # its clearance could prove at most the one state left
             idx = 0
         else:
             idx = order[step - 1]
