@@ -123,6 +123,8 @@ class FastPath:
         self.hi = np.ascontiguousarray(checker._hi, dtype=float)
         self.counts = np.zeros(4, dtype=np.int64)
         self.proven = np.zeros(256, dtype=np.bool_)
+        self.wact = np.ones((self.G, self.M), dtype=np.bool_)
+        self.pact = np.ones(self.P, dtype=np.bool_)
         self._reserve(64)
 
     def _convex_parts(self, shapes, world) -> None:
@@ -237,7 +239,7 @@ class FastPath:
                 self.starts, self.so, self.si, self.of, self.skip, self.pairs,
                 self.pstart, self.pk, self.pv, self.pverts, self.ppar, self.pc_,
                 self.opk, self.opose, self.opar, self.wc, self.pc, self.qts,
-                self.proven, resume, self.counts,
+                self.proven, self.wact, self.pact, resume, self.counts,
             )  # fmt: skip
             if code != 4:
                 return code, int(self.counts[0])

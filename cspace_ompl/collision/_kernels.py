@@ -995,6 +995,8 @@ def _eval_state(
     wlev,
     pgap,
     plev,
+    wact,
+    pact,
 ):
     """Classify one state as :func:`classify` does; for a FREE state also return how
     many steps either side of it are provably free (0..limit). Returns (status, steps).
@@ -1002,7 +1004,8 @@ def _eval_state(
     Every pair's gap gets a lower bound on the way (level 0: bounding spheres,
     1: sphere covers, 2: convex parts). For a FREE state the pair allowing the
     fewest steps is then refined, level by level, until it is fully refined --
-    so no pair is refined unless it limits the skip.
+    so no pair is refined unless it limits the skip. Pairs not marked active
+    (``wact``, ``pact``) are known to be free here and are not looked at.
     """
     G = gi.shape[0]
     M = of.shape[0]
@@ -1023,7 +1026,7 @@ def _eval_state(
         if st == HIT:
             continue
         for k in range(M):
-            if skip[g, k]:
+            if skip[g, k] or not wact[g, k]:
                 continue
             ofk = of[k]
             coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], ofk) - gf[g, GF_BR]
@@ -1071,7 +1074,7 @@ def _eval_state(
         pc_row[p] = False
         pgap[p] = np.inf
         plev[p] = 2
-        if st == HIT:
+        if st == HIT or not pact[p]:
             continue
         a, b = pairs[p, 0], pairs[p, 1]
         coarse = _dist(gc[a], gc[b]) - gf[a, GF_BR] - gf[b, GF_BR]
@@ -1114,7 +1117,7 @@ def _eval_state(
             if dg[g] <= 0.0:
                 continue
             for k in range(M):
-                if skip[g, k]:
+                if skip[g, k] or not wact[g, k]:
                     continue
                 s_ = _steps_within(wgap[g, k], dg[g], limit)
                 if s_ < best:
@@ -1123,7 +1126,7 @@ def _eval_state(
                 elif s_ < second:
                     second = s_
         for p in range(P):
-            if dp[p] <= 0.0:
+            if dp[p] <= 0.0 or not pact[p]:
                 continue
             s_ = _steps_within(pgap[p], dp[p], limit)
             if s_ < best:
@@ -1187,7 +1190,7 @@ def _eval_state(
 def check_edge(
     a, b, radii, resolution, naive, angle_mask, pair_with, lo, hi, rg, rp, base, gidx,
     ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs, pstart, pk, pv, pverts,
-    ppar, pc_, opk, opose, opar, wc, pc, qts, proven, resume, counts,
+    ppar, pc_, opk, opose, opar, wc, pc, qts, proven, wact, pact, resume, counts,
 ):  # fmt: skip
     """Check the n states k/n (k = 1..n) of the edge a → b, skipping proven-free ones.
 
@@ -1203,6 +1206,12 @@ def check_edge(
     call again with ``resume = counts[2]`` to go on (``proven`` (>= n + 1) keeps
     what is known between the calls). ``counts[0]`` counts the states evaluated.
     4 -- ``proven`` is too short for n + 1 states: grow it and call again.
+
+    Edge-level culling: once both ends are evaluated, a pair whose end gaps add
+    up to more than n steps of its motion (``g0 + gn > n·δ``) is free at every
+    state between -- ``gap(k) >= max(g0 - k·δ, gn - (n - k)·δ)`` -- and is
+    marked inactive in ``wact``/``pact`` (which, like ``proven``, persist between
+    resumed calls) for the rest of the edge.
     """
     bound = edge_bound(a, b, radii, angle_mask, pair_with, naive)
     if not np.isfinite(bound) or bound / resolution > 1e9:
@@ -1259,6 +1268,12 @@ def check_edge(
     wlev = np.empty((G, of.shape[0]), dtype=np.int8)
     pgap = np.empty(pairs.shape[0])
     plev = np.empty(pairs.shape[0], dtype=np.int8)
+    wend = np.empty((G, of.shape[0]))
+    pend = np.empty(pairs.shape[0])
+    end_free = False
+    if resume == 0:
+        wact[:, :] = True
+        pact[:] = True
     order = bisection_order(n)
     for step in range(resume, n + 1):
         if step == 0:
@@ -1280,10 +1295,23 @@ def check_edge(
         st, s_ = _eval_state(
             q, full, gidx, ji, jf, gi, gf, starts, so, si, of, skip, pairs, pstart, pk,
             pv, pverts, ppar, pc_, opk, opose, opar, dg, dp, n, links, t, m, pose, gc, oc,
-            ic, placed, pcw, wc[0], pc[0], wgap, wlev, pgap, plev,
+            ic, placed, pcw, wc[0], pc[0], wgap, wlev, pgap, plev, wact, pact,
         )  # fmt: skip
         counts[0] += 1
         proven[idx] = True
+        if step == 0 and st == FREE:
+            wend[:, :] = wgap
+            pend[:] = pgap
+            end_free = True
+        elif step == 1 and st == FREE and end_free:
+            for g in range(G):
+                span = n * dg[g] + 4.0 * FREE_MARGIN
+                for k in range(of.shape[0]):
+                    if wgap[g, k] + wend[g, k] > span:
+                        wact[g, k] = False
+            for p in range(pairs.shape[0]):
+                if pgap[p] + pend[p] > n * dp[p] + 4.0 * FREE_MARGIN:
+                    pact[p] = False
         if idx != 0:  # the start is assumed valid: only its clearance is used
             if st == HIT:
                 return 1
@@ -1331,7 +1359,8 @@ def check_state(
     st, _ = _eval_state(
         q, full, gidx, ji, jf, gi, gf, starts, so, si, of, skip, pairs, pstart, pk, pv,
         pverts, ppar, pc_, opk, opose, opar, dg, dp, 0, links, t, m, pose, gc, oc, ic,
-        placed, pcw, wc[0], pc[0], wgap, wlev, pgap, plev,
+        placed, pcw, wc[0], pc[0], wgap, wlev, pgap, plev, np.ones((G, M), np.bool_),
+        np.ones(P, np.bool_),
     )  # fmt: skip
     if st == HIT:
         return 1
