@@ -27,6 +27,8 @@ MIN_THREADED_TIME = 0.02
 
 #: Rounds of (reduce vertices, collapse close vertices, partial shortcut).
 SIMPLIFY_ROUNDS = 5
+#: A simplification round that shortens the path by less than this fraction ends them.
+SIMPLIFY_MIN_GAIN = 1e-3
 
 
 def _resolve_checker(space, is_valid, check_motion):
@@ -142,15 +144,18 @@ def _simplify(ps, path, deadline: float) -> None:
     resamples states near invalid ones; the primitives used here only accept
     changes whose edges the motion validator approved, so the path stays valid.
     Every primitive is seeded from OMPL's RNG, so the result does not depend on
-    wall time unless the deadline cuts it short.
+    wall time unless the deadline cuts it short. Rounds stop once one shortens
+    the path by less than :data:`SIMPLIFY_MIN_GAIN` of its length.
     """
+    length = path.length()
     for _ in range(SIMPLIFY_ROUNDS):
         changed = False
         for step in (ps.reduceVertices, ps.collapseCloseVertices, ps.partialShortcutPath):
             if _time.perf_counter() >= deadline or path.getStateCount() < 3:
                 return
             changed |= bool(step(path))
-        if not changed:
+        before, length = length, path.length()
+        if not changed or before - length < SIMPLIFY_MIN_GAIN * before:
             return
 
 
