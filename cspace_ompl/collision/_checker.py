@@ -25,6 +25,15 @@ order, which finds a collision soonest, and the check stops at the first one.
 OMPL's default -- 1% of the space's extent -- is a C-space fraction blind to
 link lengths; on a 7-DoF arm it lets paths clip obstacles.
 
+**Skipping proven states.** The compiled edge check (fast mode, no SE(3)) does
+not evaluate every one of those states: a free state's pair gaps (bounding
+sphere, sphere cover or GJK lower bounds) divided by each shape's own motion
+per step (``Σ r_gi |Δq_i|`` for that shape, and for a self pair only the joints
+that move one shape against the other) prove its neighbours free, and they are
+skipped. The verdict is still the one a state-by-state FCL check of the same
+states gives; only the work shrinks (about 10x fewer evaluations on the perf
+scenes' random edges).
+
 **Threads.** Not thread-safe: the FCL objects hold the last transforms. Use one
 checker per thread. (OMPL's PRM calls back from a second thread, but the GIL
 serialises those calls.)
