@@ -997,6 +997,8 @@ def _eval_state(
     plev,
     wact,
     pact,
+    wst,
+    pst,
 ):
     """Classify one state as :func:`classify` does; for a FREE state also return how
     many steps either side of it are provably free (0..limit). Returns (status, steps).
@@ -1108,32 +1110,40 @@ def _eval_state(
             continue
         pc_row[p] = True
         st = UNSURE
-    if st != FREE:
+    if st != FREE or limit == 0:
         return st, 0
-    # the skip: refine the limiting pair until it is refined fully (or the budget ends)
+    # the skip: refine the limiting pair until it is refined fully (or the budget ends);
+    # the steps each pair allows are computed once and updated where refined
+    for g in range(G):
+        for k in range(M):
+            if dg[g] <= 0.0 or skip[g, k] or not wact[g, k]:
+                wst[g, k] = limit
+            else:
+                wst[g, k] = _steps_within(wgap[g, k], dg[g], limit)
+    for p in range(P):
+        if dp[p] <= 0.0 or not pact[p]:
+            pst[p] = limit
+        else:
+            pst[p] = _steps_within(pgap[p], dp[p], limit)
     for _ in range(REFINE_BUDGET + 1):
         best, second, bw, bg, bk = limit, limit, -1, -1, -1
         for g in range(G):
-            if dg[g] <= 0.0:
-                continue
             for k in range(M):
-                if skip[g, k] or not wact[g, k]:
-                    continue
-                s_ = _steps_within(wgap[g, k], dg[g], limit)
+                s_ = wst[g, k]
+                if s_ < second:
+                    if s_ < best:
+                        second = best
+                        best, bw, bg, bk = s_, 1, g, k
+                    else:
+                        second = s_
+        for p in range(P):
+            s_ = pst[p]
+            if s_ < second:
                 if s_ < best:
                     second = best
-                    best, bw, bg, bk = s_, 1, g, k
-                elif s_ < second:
+                    best, bw, bg, bk = s_, 2, p, 0
+                else:
                     second = s_
-        for p in range(P):
-            if dp[p] <= 0.0 or not pact[p]:
-                continue
-            s_ = _steps_within(pgap[p], dp[p], limit)
-            if s_ < best:
-                second = best
-                best, bw, bg, bk = s_, 2, p, 0
-            elif s_ < second:
-                second = s_
         if bw < 0 or best >= limit:
             return FREE, limit
         if _ == REFINE_BUDGET:
@@ -1146,6 +1156,7 @@ def _eval_state(
             if wlev[g, k] == 0:
                 wgap[g, k] = max(wgap[g, k], _outer_gap_obstacle(g, k, starts, so, oc, of[k]))
                 wlev[g, k] = 1
+                wst[g, k] = _steps_within(wgap[g, k], dg[g], limit)
             else:
                 want = (second + 1) * dg[g] + 2.0 * FREE_MARGIN
                 gp = _parts_gap_obstacle(
@@ -1167,6 +1178,7 @@ def _eval_state(
                 )
                 wgap[g, k] = max(wgap[g, k], gp)
                 wlev[g, k] = 2
+                wst[g, k] = _steps_within(wgap[g, k], dg[g], limit)
         else:
             p = bg
             if plev[p] >= REFINE_LEVEL_SELF:
@@ -1177,6 +1189,7 @@ def _eval_state(
             if plev[p] == 0:
                 pgap[p] = max(pgap[p], _outer_gap_pair(a, b, starts, so, oc, gc, gf))
                 plev[p] = 1
+                pst[p] = _steps_within(pgap[p], dp[p], limit)
             else:
                 want = (second + 1) * dp[p] + 2.0 * FREE_MARGIN
                 gp = _parts_gap_pair(
@@ -1184,6 +1197,7 @@ def _eval_state(
                 )
                 pgap[p] = max(pgap[p], gp)
                 plev[p] = 2
+                pst[p] = _steps_within(pgap[p], dp[p], limit)
 
 
 @njit(cache=True)
@@ -1270,6 +1284,8 @@ def check_edge(
     plev = np.empty(pairs.shape[0], dtype=np.int8)
     wend = np.empty((G, of.shape[0]))
     pend = np.empty(pairs.shape[0])
+    wst = np.empty((G, of.shape[0]), dtype=np.int64)
+    pst = np.empty(pairs.shape[0], dtype=np.int64)
     end_free = False
     if resume == 0:
         wact[:, :] = True
@@ -1295,7 +1311,7 @@ def check_edge(
         st, s_ = _eval_state(
             q, full, gidx, ji, jf, gi, gf, starts, so, si, of, skip, pairs, pstart, pk,
             pv, pverts, ppar, pc_, opk, opose, opar, dg, dp, n, links, t, m, pose, gc, oc,
-            ic, placed, pcw, wc[0], pc[0], wgap, wlev, pgap, plev, wact, pact,
+            ic, placed, pcw, wc[0], pc[0], wgap, wlev, pgap, plev, wact, pact, wst, pst,
         )  # fmt: skip
         counts[0] += 1
         proven[idx] = True
@@ -1360,7 +1376,7 @@ def check_state(
         q, full, gidx, ji, jf, gi, gf, starts, so, si, of, skip, pairs, pstart, pk, pv,
         pverts, ppar, pc_, opk, opose, opar, dg, dp, 0, links, t, m, pose, gc, oc, ic,
         placed, pcw, wc[0], pc[0], wgap, wlev, pgap, plev, np.ones((G, M), np.bool_),
-        np.ones(P, np.bool_),
+        np.ones(P, np.bool_), np.empty((G, M), np.int64), np.empty(P, np.int64),
     )  # fmt: skip
     if st == HIT:
         return 1
