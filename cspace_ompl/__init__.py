@@ -16,6 +16,7 @@ Heavy modules (OMPL, FCL, yourdfpy, matplotlib) are imported on first use.
 
 from __future__ import annotations
 
+from ._quirks import QuirkWarning
 from .errors import (
     CliError,
     CspaceError,
@@ -43,6 +44,7 @@ __all__ = [
     "OmplSpace",
     "PlanResult",
     "PlanningError",
+    "QuirkWarning",
     "SceneError",
     "Spec",
     "__version__",

@@ -109,14 +109,6 @@ def test_mimic_cycle(tmp_path):
     expect(write(tmp_path, body), "mimic cycle: a -> b -> a")
 
 
-def test_mimic_of_missing_joint(tmp_path):
-    expect(
-        write(tmp_path, GOOD_JOINT.replace("</joint>", '<mimic joint="ghost"/></joint>')),
-        "mimics joint 'ghost'",
-        element="joint 'j1'",
-    )
-
-
 @pytest.mark.parametrize(
     ("body", "match"),
     [
@@ -124,7 +116,6 @@ def test_mimic_of_missing_joint(tmp_path):
             GOOD_JOINT.replace('<limit lower="-1" upper="1" effort="1" velocity="1"/>', ""),
             "needs a <limit>",
         ),
-        (GOOD_JOINT.replace('lower="-1" upper="1"', 'lower="1" upper="-1"'), "lower 1.0 > upper"),
         (GOOD_JOINT.replace('xyz="0 0 0.1"', 'xyz="0 nan 0.1"'), "not finite"),
         (GOOD_JOINT.replace('xyz="0 0 0.1"', 'xyz="0 0"'), "has 2 values"),
         (GOOD_JOINT.replace('<axis xyz="0 0 1"/>', '<axis xyz="0 0 0"/>'), "zero vector"),
@@ -230,8 +221,8 @@ def test_package_resolution_layouts_and_escapes(tmp_path):
 def test_srdf_errors(tmp_path):
     p = tmp_path / "r.srdf"
     p.write_text('<robot name="r"><group name="arm"><chain base_link="link0"/></group></robot>')
-    with pytest.raises(co.ModelError, match="needs base_link and tip_link"):
-        parse_srdf(p)
+    with pytest.warns(co.QuirkWarning, match="needs base_link and tip_link"):
+        assert parse_srdf(p).groups == {"arm": []}  # skipped, as srdfdom skips it
     s = parse_srdf(ROBOTS / "arm7.srdf")
     m = load_robot(ROBOTS / "arm7.urdf")
     assert s.group_joints("arm", m) == [f"joint{i}" for i in range(1, 8)]

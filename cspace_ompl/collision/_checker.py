@@ -230,6 +230,8 @@ class RobotChecker:
             srdf_obj = parse_srdf(srdf)
         allowed = _acm_pairs(acm)
         if srdf_obj is not None:
+            if hasattr(srdf_obj, "for_model"):
+                srdf_obj = srdf_obj.for_model(model)
             allowed |= {frozenset((a, b)) for a, b, _ in srdf_obj.disabled}
         self.allowed = allowed
         self._world_skip = self._world_skip_mask()
@@ -271,8 +273,10 @@ class RobotChecker:
     def _self_collision_pairs(self, enabled: bool):
         if not enabled:
             return [], np.zeros((0, 2), dtype=int)
+        from ..robot._adjacency import adjacent_link_pairs
+
         model, kin = self.model, self.kin
-        adjacent = {frozenset((j.parent, j.child)) for j in model.joints}
+        adjacent = adjacent_link_pairs(model, {kin.link_names[i] for i in self.shape_link})
         moving = set(self.group.joints) | {
             m for m in model.mimic_joints if model.mimic_resolution(m)[0] in self.group.joints
         }

@@ -80,6 +80,34 @@ def _bounds_for(joint: JointData, n: int, bounds, workspace, file) -> tuple[tupl
     return tuple(b[:, 0].tolist()), tuple(b[:, 1].tolist())
 
 
+def _prismatic_bounds(joint: JointData, bounds, workspace, file) -> tuple[float, float]:
+    """Travel of a prismatic joint without limits: ``bounds[name]``, else from the workspace.
+
+    Inside a workspace box of diagonal ``D`` no point can travel further than
+    ``D``, so the joint is given ``[-D, D]``.
+    """
+    if bounds is not None and joint.name in bounds:
+        b = np.asarray(bounds[joint.name], dtype=float).reshape(-1)
+        if b.shape != (2,) or not np.all(np.isfinite(b)) or b[0] > b[1]:
+            raise ModelError(
+                f"bounds {b.tolist()} are not one finite [min, max] pair",
+                file=file,
+                element=f"joint '{joint.name}'",
+                hint="give [min, max] in metres",
+            )
+        return float(b[0]), float(b[1])
+    if workspace is not None:
+        w = np.asarray(workspace, dtype=float)
+        d = float(np.linalg.norm(w[1] - w[0]))
+        return -d, d
+    raise ModelError(
+        "prismatic joint has no limit and no bounds were given",
+        file=file,
+        element=f"joint '{joint.name}'",
+        hint=f"pass bounds={{'{joint.name}': [min, max]}} or a workspace",
+    )
+
+
 @dataclass(frozen=True)
 class JointRow:
     """One row of the joint table (planar/floating: translation bounds as lists, or None)."""
@@ -132,6 +160,7 @@ class RobotModel:
         workspace: Sequence | None = None,
         package_roots: Sequence[str | os.PathLike[str]] = (),
         rot_weight: float | None = None,
+        virtual_joint: Mapping[str, str] | None = None,
     ) -> None:
         self.file = data.file
         self.name = data.name
@@ -140,8 +169,17 @@ class RobotModel:
         self.root = data.root
         self.package_roots = tuple(str(p) for p in package_roots)
         self._data = data
+        if base is not None and virtual_joint is not None:
+            raise ModelError(
+                "give either base= or virtual_joint=, not both",
+                file=self.file,
+                hint="an SRDF virtual joint already places the robot's root",
+            )
         if base is not None:
             self._add_virtual_base(base)
+        self.virtual_joint: str | None = None
+        if virtual_joint is not None:
+            self._add_virtual_joint(virtual_joint)
         self.joint_by_name = {j.name: j for j in self.joints}
         self.dof_joints = [j.name for j in self.joints if j.type != "fixed" and j.mimic is None]
         self.mimic_joints = [j.name for j in self.joints if j.mimic is not None]
@@ -159,7 +197,7 @@ class RobotModel:
                 self.unbounded.append(name)
                 self._bounds_error = self._bounds_error or exc
                 j = self.joint_by_name[name]
-                n = 2 if j.type == "planar" else 3
+                n = {"planar": 2, "floating": 3}.get(j.type, 1)
                 comp = self._component(j, {name: [[-1.0, 1.0]] * n}, None, rot_weight)
             components.append(comp)
         self._spec = Spec(components) if components else None
@@ -183,9 +221,50 @@ class RobotModel:
         self.joints.insert(0, joint)
         self.root = world
 
+    def _add_virtual_joint(self, vj: Mapping[str, str]) -> None:
+        """An SRDF ``<virtual_joint>`` as the root joint, as MoveIt makes it."""
+        name, jtype = vj.get("name"), vj.get("type")
+        parent, child = vj.get("parent_frame") or "world", vj.get("child_link") or self.root
+        if not name or jtype not in ("fixed", "planar", "floating"):
+            raise ModelError(
+                f"virtual joint {dict(vj)!r} needs a name and a type fixed, planar or floating",
+                file=self.file,
+                hint="give {name: ..., type: fixed|planar|floating}",
+            )
+        if child != self.root:
+            raise ModelError(
+                f"virtual joint '{name}' attaches link '{child}', not the root link '{self.root}'",
+                file=self.file,
+                element=f"virtual joint '{name}'",
+                hint="the virtual joint's child_link must be the URDF's root link",
+            )
+        if name in {j.name for j in self.joints}:
+            raise ModelError(
+                f"virtual joint '{name}' has the name of a URDF joint",
+                file=self.file,
+                hint="rename the virtual joint",
+            )
+        parent = parent.lstrip("/") or "world"
+        if parent in self.links:
+            raise ModelError(
+                f"virtual joint '{name}': parent frame '{parent}' is a link of the robot",
+                file=self.file,
+                hint="use the world frame (e.g. 'world' or 'odom') as parent_frame",
+            )
+        self.links[parent] = LinkData(parent)
+        joint = JointData(
+            name, jtype, parent, self.root, np.eye(4), np.array([0.0, 0.0, 1.0]), virtual=True
+        )
+        self.joints.insert(0, joint)
+        self.root = parent
+        self.virtual_joint = name
+
     def _component(self, j: JointData, bounds, workspace, rot_weight) -> Component:
         if j.type == "continuous":
             return Circle(j.name)
+        if j.type == "prismatic" and j.quirk == "no limit":
+            lo, hi = _prismatic_bounds(j, bounds, workspace, self.file)
+            return Interval(j.name, lo, hi)
         if j.type in ("revolute", "prismatic"):
             return Interval(j.name, float(j.lower), float(j.upper))
         if j.type == "planar":
@@ -248,6 +327,9 @@ class RobotModel:
             elif j.type in ("planar", "floating") and j.name not in self.unbounded:
                 comp = next(c for c in self._spec.components if c.name == j.name)
                 lower, upper = list(comp.lower), list(comp.upper)
+            elif j.quirk == "no limit" and j.name not in self.unbounded:
+                comp = next(c for c in self._spec.components if c.name == j.name)
+                lower, upper = float(comp.lower), float(comp.upper)
             rows.append(
                 JointRow(
                     j.name,
@@ -310,6 +392,7 @@ def load_robot(
     workspace: Sequence | None = None,
     allow_absolute: bool = False,
     rot_weight: float | None = None,
+    virtual_joint: Mapping[str, str] | None = None,
 ) -> RobotModel:
     """Load a URDF as a :class:`RobotModel`.
 
@@ -333,6 +416,11 @@ def load_robot(
         Accept absolute mesh paths.
     rot_weight : float, optional
         Rotation weight ``w`` of planar/floating joints (default 0.5).
+    virtual_joint : mapping, optional
+        An SRDF ``<virtual_joint>`` (``name``, ``type`` fixed/planar/floating,
+        ``parent_frame``, ``child_link``; see :meth:`Srdf.virtual_joint`): it
+        becomes the root joint, as MoveIt makes it. A planar or floating one
+        takes its translation bounds from ``bounds`` or ``workspace``.
 
     Raises
     ------
@@ -348,4 +436,5 @@ def load_robot(
         workspace=workspace,
         package_roots=package_roots,
         rot_weight=rot_weight,
+        virtual_joint=virtual_joint,
     )

@@ -22,6 +22,7 @@ import os
 from collections.abc import Sequence
 from pathlib import Path
 
+from .._quirks import warn_quirk
 from ..errors import ModelError
 
 __all__ = ["resolve_resource"]
@@ -61,6 +62,8 @@ def resolve_resource(
     roots = [Path(r).resolve() for r in package_roots]
     if uri.startswith("package://"):
         rest = uri[len("package://") :]
+        if rest.startswith("/") and rest.strip("/"):
+            return _resolve_empty_package(uri, rest.lstrip("/"), urdf_file, roots, element)
         name, _, rel = rest.partition("/")
         if not name or not rel:
             raise ModelError(
@@ -123,3 +126,37 @@ def resolve_resource(
             hint="check the mesh path",
         )
     return candidate
+
+
+def _resolve_empty_package(uri: str, rel: str, urdf_file, roots: list[Path], element) -> Path:
+    """``package:///REL``: an empty package name, looked up as ``ROOT/REL`` in every root.
+
+    urdfdom passes such URIs on to the resource retriever, which finds them
+    when ``REL`` starts with a package folder's name, so they are looked up
+    in each package root and then in the URDF's folder, with a warning.
+    """
+    tried = []
+    for root in [*roots, Path(urdf_file).resolve().parent]:
+        candidate = (root / rel).resolve()
+        if not _inside(candidate, root):
+            raise ModelError(
+                f"mesh URI {uri!r} climbs out of its package root",
+                file=urdf_file,
+                element=element,
+                hint="keep mesh paths inside the package (no '..' past its root)",
+            )
+        tried.append(str(candidate))
+        if candidate.is_file():
+            warn_quirk(
+                f"mesh URI {uri!r} has an empty package name; resolved as {candidate}",
+                file=urdf_file,
+                element=element,
+                group="empty package name",
+            )
+            return candidate
+    raise ModelError(
+        f"mesh {uri!r} (an empty package name) not found (tried {', '.join(tried)})",
+        file=urdf_file,
+        element=element,
+        hint="write package://PACKAGE/path, or pass the folder holding the path as a package root",
+    )

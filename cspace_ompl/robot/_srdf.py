@@ -12,11 +12,15 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
+from .._quirks import warn_quirk
 from ..errors import ModelError
 from ._model import RobotModel
 from ._xml import read_xml
 
-__all__ = ["Srdf", "parse_srdf"]
+__all__ = ["VIRTUAL_JOINT_TYPES", "Srdf", "parse_srdf"]
+
+#: The virtual joint types srdfdom accepts.
+VIRTUAL_JOINT_TYPES = ("fixed", "planar", "floating")
 
 
 @dataclass
@@ -41,9 +45,77 @@ class Srdf:
     disabled: list[tuple[str, str, str]] = field(default_factory=list)
     virtual_joints: list[dict] = field(default_factory=list)
 
+    _checked: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def for_model(self, model: RobotModel) -> Srdf:
+        """This SRDF without the names ``model`` lacks, as srdfdom loads it against a URDF.
+
+        Group members, group-state joints, disabled pairs and virtual joints that
+        name links or joints the URDF does not have are dropped, with one
+        :class:`QuirkWarning` listing them (once per SRDF and model).
+        """
+        key = (model.file, id(model))
+        if key in self._checked:
+            return self._checked[key]
+        links, joints = set(model.links), set(model.joint_by_name)
+        unknown_links: set[str] = set()
+        unknown_joints: set[str] = set()
+
+        def link_ok(name: str) -> bool:
+            if name in links:
+                return True
+            unknown_links.add(name)
+            return False
+
+        def joint_ok(name: str) -> bool:
+            if name in joints:
+                return True
+            unknown_joints.add(name)
+            return False
+
+        out = Srdf(self.file)
+        for g, members in self.groups.items():
+            kept = []
+            for m in members:
+                if m[0] == "joint" and not joint_ok(m[1]):
+                    continue
+                if m[0] == "link" and not link_ok(m[1]):
+                    continue
+                if m[0] == "chain" and not (link_ok(m[1]) & link_ok(m[2])):
+                    continue
+                kept.append(m)
+            out.groups[g] = kept
+        for key_, values in self.group_states.items():
+            out.group_states[key_] = {j: v for j, v in values.items() if joint_ok(j)}
+        out.disabled = [(a, b, r) for a, b, r in self.disabled if link_ok(a) & link_ok(b)]
+        vnames = {v["name"] for v in self.virtual_joints}
+        out.virtual_joints = [v for v in self.virtual_joints if link_ok(v["child_link"])]
+        unknown_joints -= vnames  # a virtual joint's name is not in the URDF
+        if unknown_links or unknown_joints:
+            what = []
+            if unknown_links:
+                what.append(f"links {', '.join(sorted(unknown_links)[:8])}")
+            if unknown_joints:
+                what.append(f"joints {', '.join(sorted(unknown_joints)[:8])}")
+            n = len(unknown_links) + len(unknown_joints)
+            warn_quirk(
+                f"names {n} link(s)/joint(s) that {model.file} lacks ({'; '.join(what)}"
+                f"{', ...' if n > 16 else ''}); those entries are ignored (as srdfdom does)",
+                file=self.file,
+            )
+        out._checked = {key: out}
+        self._checked[key] = out
+        return out
+
+    def virtual_joint(self, model: RobotModel | None = None) -> dict | None:
+        """The first ``<virtual_joint>`` (``name, type, parent_frame, child_link``), or None."""
+        vjs = (self.for_model(model) if model is not None else self).virtual_joints
+        return dict(vjs[0]) if vjs else None
+
     def group_joints(self, group: str, model: RobotModel) -> list[str]:
         """The independent joints of a group, in the robot's joint order."""
-        names = self._group_joint_set(group, model, set())
+        srdf = self.for_model(model)
+        names = srdf._group_joint_set(group, model, set())
         return [j for j in model.dof_joints if j in names]
 
     def _group_joint_set(self, group: str, model: RobotModel, seen: set) -> set[str]:
@@ -115,8 +187,22 @@ class Srdf:
         return dict(self.group_states[key])
 
 
+def _skip(file, el, what: str) -> None:
+    warn_quirk(
+        f"{what}; the element is skipped (as srdfdom skips it)",
+        file=file,
+        element=f"line {el.sourceline}",
+    )
+
+
 def parse_srdf(path: str | os.PathLike[str]) -> Srdf:
-    """Parse an SRDF file (strict, entity-free XML)."""
+    """Parse an SRDF file (strict, entity-free XML).
+
+    Elements that srdfdom skips (a ``<group_state>`` without ``group=``, a
+    ``<disable_collisions>`` without ``link2``, a virtual joint of an unknown
+    type, ...) are skipped here too, each with a :class:`QuirkWarning`. Names
+    the URDF lacks are dropped by :meth:`Srdf.for_model`.
+    """
     file = str(path)
     root, _ = read_xml(path, "SRDF")
     if root.tag != "robot":
@@ -127,46 +213,58 @@ def parse_srdf(path: str | os.PathLike[str]) -> Srdf:
     for g in root.findall("group"):
         name = g.get("name")
         if not name:
-            raise ModelError("a <group> has no name", file=file, element=f"line {g.sourceline}")
+            _skip(file, g, "a <group> has no name")
+            continue
         members: list[tuple] = []
         for m in g:
             if m.tag in ("joint", "link", "group"):
                 if not m.get("name"):
-                    raise ModelError(f"<{m.tag}> in group '{name}' has no name", file=file)
+                    _skip(file, m, f"<{m.tag}> in group '{name}' has no name")
+                    continue
                 members.append((m.tag, m.get("name")))
             elif m.tag == "chain":
                 if not m.get("base_link") or not m.get("tip_link"):
-                    raise ModelError(
-                        f"<chain> in group '{name}' needs base_link and tip_link", file=file
-                    )
+                    _skip(file, m, f"<chain> in group '{name}' needs base_link and tip_link")
+                    continue
                 members.append(("chain", m.get("base_link"), m.get("tip_link")))
         out.groups[name] = members
-    for s in root.findall("group_state"):
-        name, group = s.get("name"), s.get("group")
+    for st in root.findall("group_state"):
+        name, group = st.get("name"), st.get("group")
         if not name or not group:
-            raise ModelError(
-                "a <group_state> needs name and group", file=file, element=f"line {s.sourceline}"
-            )
+            _skip(file, st, f"<group_state name={name!r}> needs both name and group")
+            continue
         values = {}
-        for j in s.findall("joint"):
+        for j in st.findall("joint"):
             try:
                 values[j.get("name")] = float(j.get("value", "").split()[0])
             except (ValueError, IndexError):
-                raise ModelError(
-                    f"group_state '{name}': joint '{j.get('name')}' has value {j.get('value')!r}",
-                    file=file,
-                    hint="give a number",
-                ) from None
+                _skip(
+                    file,
+                    j,
+                    f"group_state '{name}': joint '{j.get('name')}' has value "
+                    f"{j.get('value')!r}, not a number",
+                )
+                continue
         out.group_states[(group, name)] = values
     for d in root.findall("disable_collisions"):
         a, b = d.get("link1"), d.get("link2")
         if not a or not b:
-            raise ModelError(
-                "<disable_collisions> needs link1 and link2",
-                file=file,
-                element=f"line {d.sourceline}",
-            )
+            _skip(file, d, "<disable_collisions> needs link1 and link2")
+            continue
         out.disabled.append((a, b, d.get("reason", "")))
     for v in root.findall("virtual_joint"):
-        out.virtual_joints.append(dict(v.attrib))
+        attrs = dict(v.attrib)
+        missing = [k for k in ("name", "type", "parent_frame", "child_link") if not attrs.get(k)]
+        if missing:
+            _skip(file, v, f"<virtual_joint> lacks {', '.join(missing)}")
+            continue
+        if attrs["type"] not in VIRTUAL_JOINT_TYPES:
+            _skip(
+                file,
+                v,
+                f"<virtual_joint> type {attrs['type']!r} is not one of "
+                f"{', '.join(VIRTUAL_JOINT_TYPES)}",
+            )
+            continue
+        out.virtual_joints.append(attrs)
     return out

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._quirks import grouped_quirks, warn_quirk
 from ..errors import ModelError
 from ._resources import resolve_resource
 from ._xml import read_xml
@@ -37,6 +38,9 @@ GEOMETRY_TYPES = ("box", "cylinder", "sphere", "mesh")
 #: Largest geometry dimension, origin offset and joint limit accepted (metres or
 #: radians): anything larger is a typo, and would overflow later arithmetic.
 MAX_MAGNITUDE = 1e4
+#: A joint limit (or velocity) of at least this magnitude is a "no limit" sentinel
+#: (files write ±1e16, or ±1.79e308): read as no limit, with a warning.
+NO_LIMIT = 1e6
 
 
 @dataclass(frozen=True)
@@ -76,6 +80,12 @@ class JointData:
     velocity: float | None = None
     mimic: tuple[str, float, float] | None = None  # (leader, multiplier, offset)
     virtual: bool = False
+    #: ``"no limit"`` for a revolute or prismatic joint read as unlimited (a
+    #: revolute one becomes continuous; a prismatic one takes its bounds from
+    #: the workspace), ``"held"`` for one turned into a fixed joint.
+    quirk: str | None = None
+    written_type: str | None = None  # the type in the file, when a quirk changed it
+    held: float | None = None  # the value a "held" joint is fixed at
 
 
 @dataclass
@@ -283,6 +293,7 @@ def _joint(el, file, names: set[str]) -> JointData:
         )
     axis = axis / norm if norm > 0 else axis
     lower = upper = velocity = None
+    quirk = None
     lim = el.find("limit")
     if jtype in ("revolute", "prismatic"):
         if lim is None:
@@ -292,17 +303,30 @@ def _joint(el, file, names: set[str]) -> JointData:
                 element=element,
                 hint="add <limit lower=... upper=... effort=... velocity=.../>",
             )
-        lower = _float_attr(lim, "lower", "limit lower", file, element, default=0.0)
-        upper = _float_attr(lim, "upper", "limit upper", file, element, default=0.0)
-        if lower > upper:
-            raise ModelError(
-                f"limit lower {lower} > upper {upper}",
+        lower = _limit_attr(lim, "lower", file, element)
+        upper = _limit_attr(lim, "upper", file, element)
+        if math.isinf(lower) or math.isinf(upper):
+            quirk = "no limit"
+            warn_quirk(
+                f"limit [{lim.get('lower')}, {lim.get('upper')}] of magnitude >= {NO_LIMIT:g} "
+                "is read as no limit",
                 file=file,
                 element=element,
-                hint="swap the limits",
             )
+        elif lower > upper:
+            quirk = "no limit"
+            warn_quirk(
+                f"limit lower {lower:g} > upper {upper:g} is read as no limit (Bullet's "
+                "convention; urdfdom accepts it)",
+                file=file,
+                element=element,
+            )
+        if quirk is not None:
+            lower = upper = None
     if lim is not None and lim.get("velocity") is not None:
-        velocity = _float_attr(lim, "velocity", "limit velocity", file, element)
+        velocity = _limit_attr(lim, "velocity", file, element)
+        if math.isinf(velocity):
+            velocity = None
     mimic = None
     mim = el.find("mimic")
     if mim is not None:
@@ -313,17 +337,62 @@ def _joint(el, file, names: set[str]) -> JointData:
             )
         mult = _float_attr(mim, "multiplier", "mimic multiplier", file, element, default=1.0)
         off = _float_attr(mim, "offset", "mimic offset", file, element, default=0.0)
-        if jtype not in ("revolute", "continuous", "prismatic"):
+        if jtype == "fixed":
+            warn_quirk(
+                "a fixed joint cannot mimic; the <mimic> tag is ignored (urdfdom ignores it too)",
+                file=file,
+                element=element,
+            )
+        elif jtype not in ("revolute", "continuous", "prismatic"):
             raise ModelError(
                 f"a {jtype} joint cannot mimic",
                 file=file,
                 element=element,
                 hint="only revolute, continuous and prismatic joints can mimic",
             )
-        mimic = (leader, mult, off)
-    return JointData(
+        else:
+            mimic = (leader, mult, off)
+    j = JointData(
         name, jtype, ends["parent"], ends["child"], origin, axis, lower, upper, velocity, mimic
     )
+    if quirk == "no limit":
+        j.quirk = quirk
+        if jtype == "revolute":
+            j.type, j.written_type = "continuous", "revolute"
+    return j
+
+
+def _limit_attr(lim, attr: str, file, element) -> float:
+    """A ``<limit>`` number: missing is 0 (as urdfdom reads it), ±inf past :data:`NO_LIMIT`."""
+    text = lim.get(attr)
+    if text is None:
+        return 0.0
+    try:
+        v = float(text.strip())
+    except ValueError:
+        raise ModelError(
+            f"limit {attr} {text!r} is not a number",
+            file=file,
+            element=element,
+            hint="write a number",
+        ) from None
+    if math.isnan(v):
+        raise ModelError(
+            f"limit {attr} {text!r} is not finite",
+            file=file,
+            element=element,
+            hint="use finite numbers (no nan)",
+        )
+    if abs(v) >= NO_LIMIT:
+        return math.copysign(math.inf, v)
+    if abs(v) > MAX_MAGNITUDE:
+        raise ModelError(
+            f"limit {attr} {text!r} is larger than {MAX_MAGNITUDE:g}",
+            file=file,
+            element=element,
+            hint=f"use metres and radians of a real robot, or >= {NO_LIMIT:g} for no limit",
+        )
+    return v
 
 
 def parse_urdf(
@@ -340,6 +409,11 @@ def parse_urdf(
         bad numbers, dangling or duplicate names, a link with two parents, a
         kinematic loop, several roots, mimic problems and missing meshes.
     """
+    with grouped_quirks():
+        return _parse_urdf(path, package_roots, allow_absolute)
+
+
+def _parse_urdf(path, package_roots, allow_absolute) -> UrdfData:
     file = str(path)
     root_el, data = read_xml(path, "URDF")
     if root_el.tag != "robot":
@@ -431,6 +505,26 @@ def _tree_order(root: str, joints: dict[str, JointData], file) -> list[JointData
 
 
 def _check_mimic(joints: dict[str, JointData], file) -> None:
+    """Resolve mimic tags leniently, then hold zero-width joints (both with warnings).
+
+    * a mimic of a joint that does not exist: the joint becomes independent
+      (MoveIt logs this and keeps loading);
+    * a revolute or prismatic joint whose limits have zero width (lower =
+      upper, written or read as 0): held at its only value, as a fixed joint;
+    * a mimic of a fixed or held joint: held at ``multiplier · value + offset``.
+
+    A mimic cycle, or a mimic of a planar or floating joint, has no meaning and
+    is refused.
+    """
+    for j in joints.values():
+        if j.mimic is not None and j.mimic[0] not in joints:
+            warn_quirk(
+                f"mimics joint '{j.mimic[0]}', which does not exist; the joint is "
+                "independent (as MoveIt makes it)",
+                file=file,
+                element=f"joint '{j.name}'",
+            )
+            j.mimic = None
     for j in joints.values():
         if j.mimic is None:
             continue
@@ -438,13 +532,6 @@ def _check_mimic(joints: dict[str, JointData], file) -> None:
         cur = j
         while cur.mimic is not None:
             leader = cur.mimic[0]
-            if leader not in joints:
-                raise ModelError(
-                    f"mimics joint '{leader}', which does not exist",
-                    file=file,
-                    element=f"joint '{cur.name}'",
-                    hint="fix the mimic joint name",
-                )
             if leader in seen:
                 raise ModelError(
                     f"mimic cycle: {' -> '.join([*seen, leader])}",
@@ -454,10 +541,46 @@ def _check_mimic(joints: dict[str, JointData], file) -> None:
                 )
             seen.append(leader)
             cur = joints[leader]
-        if cur.type not in ("revolute", "continuous", "prismatic"):
+        if cur.type in ("planar", "floating"):
             raise ModelError(
                 f"mimics '{cur.name}', a {cur.type} joint",
                 file=file,
                 element=f"joint '{j.name}'",
                 hint="mimic a revolute, continuous or prismatic joint",
             )
+    for j in joints.values():
+        if (
+            j.mimic is None
+            and j.quirk is None
+            and j.type in ("revolute", "prismatic")
+            and j.lower == j.upper
+        ):
+            _hold(
+                j, float(j.lower), file, f"its limits have zero width ([{j.lower:g}, {j.upper:g}])"
+            )
+    changed = True
+    while changed:  # a follower of a held joint is held too, and so are its followers
+        changed = False
+        for j in joints.values():
+            if j.mimic is not None and joints[j.mimic[0]].type == "fixed":
+                leader = joints[j.mimic[0]]
+                value = j.mimic[1] * (leader.held or 0.0) + j.mimic[2]
+                _hold(j, value, file, f"it mimics '{leader.name}', a fixed joint")
+                changed = True
+
+
+def _hold(j: JointData, value: float, file, why: str) -> None:
+    """Turn ``j`` into a fixed joint at ``value`` (its motion folded into the origin)."""
+    from ..topology import matrix_from_quaternion
+
+    motion = np.eye(4)
+    if j.type in ("revolute", "continuous"):
+        half = 0.5 * value
+        q = np.array([*(np.sin(half) * j.axis), np.cos(half)])
+        motion[:3, :3] = matrix_from_quaternion(q)
+    elif j.type == "prismatic":
+        motion[:3, 3] = value * j.axis
+    warn_quirk(f"{why}; held at {value:g} as a fixed joint", file=file, element=f"joint '{j.name}'")
+    j.origin = j.origin @ motion
+    j.written_type = j.written_type or j.type
+    j.type, j.quirk, j.held, j.mimic = "fixed", "held", value, None

@@ -17,10 +17,12 @@ be well formed and entity-free.
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 from lxml import etree
 
+from .._quirks import warn_quirk
 from ..errors import ModelError
 
 __all__ = ["MAX_XML_BYTES", "read_xml"]
@@ -79,7 +81,34 @@ def read_xml(path: str | os.PathLike[str], kind: str = "URDF") -> tuple[etree._E
         data = p.read_bytes()
     except OSError as exc:
         raise ModelError(f"cannot read the {kind}: {exc.strerror}", file=p) from None
+    data = normalise_declaration(data, p)
     return parse_xml_bytes(data, p, kind), data
+
+
+_DECLARATION = re.compile(rb"""^<\?xml\s+version\s*=\s*(["'])([^"']*)\1""")
+
+
+def normalise_declaration(data: bytes, path) -> bytes:
+    """Accept the XML declaration quirks urdfdom (TinyXML2) accepts, with a warning.
+
+    Blank lines before ``<?xml ...?>`` are dropped, and a version other than
+    1.0 (``<?xml version="0.0"?>`` is common) is read as 1.0.
+    """
+    stripped = data.lstrip(b" \t\r\n")
+    if stripped is not data and stripped.startswith(b"<?xml") and stripped != data:
+        warn_quirk(
+            "blank lines before the XML declaration are ignored", file=path, element="line 1"
+        )
+        data = stripped
+    m = _DECLARATION.match(data)
+    if m and m.group(2) != b"1.0":
+        warn_quirk(
+            f"XML declaration version {m.group(2).decode(errors='replace')!r} is read as '1.0'",
+            file=path,
+            element="line 1",
+        )
+        data = data[: m.start(2)] + b"1.0" + data[m.end(2) :]
+    return data
 
 
 def parse_xml_bytes(data: bytes, path: str | os.PathLike[str], kind: str = "URDF"):

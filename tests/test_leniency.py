@@ -1,0 +1,211 @@
+"""The leniency table of the README: honest quirks are accepted with one warning each.
+
+Every row of the README's table has a test here: the file loads, exactly one
+QuirkWarning names the file, the element and what was assumed, and the
+assumption shows in the model (topology, limits, held values, poses).
+"""
+
+from __future__ import annotations
+
+import textwrap
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import cspace_ompl as co
+from cspace_ompl.robot import Kinematics, load_robot, parse_srdf
+
+ROBOTS = Path(__file__).resolve().parents[1] / "robots"
+
+
+def urdf(tmp_path: Path, joints: str, links: str = "", decl: str = '<?xml version="1.0"?>\n'):
+    body = f'<robot name="t"><link name="base"/><link name="arm"/>{links}{joints}</robot>\n'
+    p = tmp_path / "robot.urdf"
+    p.write_text(decl + textwrap.dedent(body))
+    return p
+
+
+def joint(
+    name="j1", jtype="revolute", limit='lower="-1" upper="1"', extra="", parent="base", child="arm"
+):
+    lim = f"<limit {limit} effort='1' velocity='1'/>" if limit is not None else ""
+    return (
+        f'<joint name="{name}" type="{jtype}"><parent link="{parent}"/><child link="{child}"/>'
+        f'<origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>{lim}{extra}</joint>'
+    )
+
+
+def load_warning(path, **kw):
+    """Load with warnings recorded; returns (model, [quirk messages])."""
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        model = load_robot(path, **kw)
+    quirks = [str(w.message) for w in rec if issubclass(w.category, co.QuirkWarning)]
+    return model, quirks
+
+
+def test_mimic_on_fixed_joint_is_ignored(tmp_path):
+    p = urdf(tmp_path, joint(jtype="fixed", limit=None, extra='<mimic joint="j0"/>'))
+    m, quirks = load_warning(p)
+    assert m.dof == 0 and m.mimic_joints == []
+    assert len(quirks) == 1 and str(p) in quirks[0] and "joint 'j1'" in quirks[0]
+    assert "fixed joint cannot mimic" in quirks[0] and "ignored" in quirks[0]
+
+
+def test_mimic_of_unknown_joint_becomes_independent(tmp_path):
+    p = urdf(tmp_path, joint(extra='<mimic joint="ghost" multiplier="2"/>'))
+    m, quirks = load_warning(p)
+    assert m.dof_joints == ["j1"] and m.topology == "I"
+    assert len(quirks) == 1 and "'ghost', which does not exist" in quirks[0]
+    assert "independent" in quirks[0]
+
+
+@pytest.mark.parametrize("limit", ['lower="-1e16" upper="1e16"', 'lower="-1.79e308" upper="1e6"'])
+def test_huge_revolute_limits_mean_a_circle(tmp_path, limit):
+    p = urdf(tmp_path, joint(limit=limit))
+    m, quirks = load_warning(p)
+    assert m.topology == "S¹"
+    assert len(quirks) == 1 and "no limit" in quirks[0] and "joint 'j1'" in quirks[0]
+    row = m.joint_table()[0]
+    assert row.type == "continuous" and row.wraps
+
+
+def test_lower_above_upper_means_no_limit(tmp_path):
+    p = urdf(tmp_path, joint(limit='lower="1" upper="-1"'))
+    m, quirks = load_warning(p)
+    assert m.topology == "S¹"
+    assert len(quirks) == 1 and "lower 1 > upper -1" in quirks[0] and "Bullet" in quirks[0]
+
+
+def test_unlimited_prismatic_takes_workspace_bounds_or_says_so(tmp_path):
+    p = urdf(tmp_path, joint(jtype="prismatic", limit='lower="-1e16" upper="1e16"'))
+    m, quirks = load_warning(p, workspace=[[-1, -2, 0], [1, 2, 2]])
+    assert len(quirks) == 1
+    d = np.linalg.norm([2, 4, 2])
+    comp = m.spec.components[0]
+    assert comp.lower == pytest.approx(-d) and comp.upper == pytest.approx(d)
+    m2, _ = load_warning(p, bounds={"j1": [-0.5, 0.25]})
+    assert (m2.spec.components[0].lower, m2.spec.components[0].upper) == (-0.5, 0.25)
+    m3, _ = load_warning(p)  # loads; planning needs bounds and says which
+    assert m3.topology == "I" and m3.unbounded == ["j1"]
+    with pytest.raises(co.ModelError, match="prismatic joint has no limit") as err:
+        m3.spec  # noqa: B018
+    assert "bounds=" in err.value.hint
+
+
+def test_the_1e4_cap_stays_below_the_sentinel(tmp_path):
+    p = urdf(tmp_path, joint(limit='lower="-5e4" upper="1"'))
+    with pytest.raises(co.ModelError, match="larger than 10000"):
+        load_robot(p)
+
+
+@pytest.mark.parametrize(
+    ("limit", "value"), [('lower="0.3" upper="0.3"', 0.3), ("", 0.0), ('upper="0"', 0.0)]
+)
+def test_zero_width_joint_is_held(tmp_path, limit, value):
+    two = joint(limit=limit) + joint("j2", parent="arm", child="tip", limit='lower="-1" upper="1"')
+    p = urdf(tmp_path, two, links='<link name="tip"/>')
+    m, quirks = load_warning(p)
+    assert m.dof_joints == ["j2"] and m.topology == "I"
+    assert len(quirks) == 1 and "zero width" in quirks[0] and f"held at {value:g}" in quirks[0]
+    # the held angle is folded into the pose: the tip turns with it
+    kin = Kinematics(m)
+    tip = kin.link_poses(np.array([0.0]))[kin.link_index["tip"]]
+    expected = np.array([[np.cos(value), -np.sin(value)], [np.sin(value), np.cos(value)]])
+    np.testing.assert_allclose(tip[:2, :2], expected, atol=1e-12)
+    # and planning on it is an ordinary 1-DoF problem, not an OMPL internal error
+    res = co.plan(_checker(m), [-0.5], [0.5], seed=1)
+    assert res.solved and res.length == pytest.approx(1.0, abs=1e-6)
+
+
+def _checker(model):
+    from cspace_ompl.collision import RobotChecker
+
+    return RobotChecker(model)
+
+
+def test_mimic_of_a_held_joint_is_held(tmp_path):
+    j = joint(limit='lower="0.5" upper="0.5"') + joint(
+        "j2", parent="arm", child="tip", extra='<mimic joint="j1" multiplier="2" offset="0.1"/>'
+    )
+    p = urdf(tmp_path, j, links='<link name="tip"/>')
+    m, quirks = load_warning(p)
+    assert m.dof == 0 and m.mimic_joints == []
+    j2 = m.joint_by_name["j2"]
+    assert j2.type == "fixed" and j2.held == pytest.approx(1.1)
+    assert any("mimics 'j1', a fixed joint" in q for q in quirks)
+
+
+def test_empty_package_name_is_resolved_against_the_roots(tmp_path):
+    mesh_dir = tmp_path / "share" / "pkg" / "meshes"
+    mesh_dir.mkdir(parents=True)
+    (mesh_dir / "m.stl").write_bytes((ROBOTS / "arm7_description/meshes/hand.stl").read_bytes())
+    geom = (
+        "<collision><geometry><mesh filename='package:///pkg/meshes/m.stl'/></geometry></collision>"
+    )
+    links = f'<link name="a1">{geom}</link><link name="a2">{geom}</link>'
+    j = joint() + joint("j2", parent="arm", child="a1") + joint("j3", parent="arm", child="a2")
+    p = urdf(tmp_path, j, links=links)
+    m, quirks = load_warning(p, package_roots=[tmp_path / "share"])
+    assert m.links["a1"].collisions[0].filename == str((mesh_dir / "m.stl").resolve())
+    assert len(quirks) == 1 and "empty package name" in quirks[0] and "1 more like it" in quirks[0]
+    with pytest.raises(co.ModelError, match="climbs out"):
+        bad = p.read_text().replace("package:///pkg/", "package:///../../")
+        p.write_text(bad)
+        load_robot(p, package_roots=[tmp_path / "share"])
+
+
+@pytest.mark.parametrize("decl", ['\n\n<?xml version="1.0"?>\n', '<?xml version="0.0"?>\n'])
+def test_xml_declaration_quirks(tmp_path, decl):
+    p = urdf(tmp_path, joint(), decl=decl)
+    m, quirks = load_warning(p)
+    assert m.dof == 1 and len(quirks) == 1 and "XML declaration" in quirks[0]
+
+
+def test_huge_velocity_means_no_velocity_limit(tmp_path):
+    p = urdf(tmp_path, joint().replace("velocity='1'", "velocity='1e16'"))
+    m, _ = load_warning(p)
+    assert m.joint_by_name["j1"].velocity is None
+
+
+# -- SRDF ---------------------------------------------------------------------------------
+def srdf(tmp_path, body: str) -> Path:
+    p = tmp_path / "r.srdf"
+    p.write_text(f'<?xml version="1.0"?>\n<robot name="arm7">{body}</robot>\n')
+    return p
+
+
+def test_srdf_group_state_without_group_is_skipped(tmp_path):
+    p = srdf(
+        tmp_path,
+        '<group name="arm"><chain base_link="base_link" tip_link="link7"/></group>'
+        '<group_state name="home"><joint name="joint1" value="0"/></group_state>'
+        '<group_state name="up" group="arm"><joint name="joint1" value="0.5"/></group_state>',
+    )
+    with pytest.warns(co.QuirkWarning, match="group_state name='home'.*skipped") as rec:
+        s = parse_srdf(p)
+    assert len([w for w in rec if issubclass(w.category, co.QuirkWarning)]) == 1
+    assert s.state("arm", "up") == {"joint1": 0.5}
+    assert ("arm", "home") not in s.group_states
+
+
+def test_srdf_names_the_urdf_lacks_are_reported_once(tmp_path):
+    p = srdf(
+        tmp_path,
+        '<group name="arm"><joint name="joint1"/><joint name="elbow_of_another_robot"/></group>'
+        '<disable_collisions link1="link1" link2="gripper_of_another_robot" reason="Never"/>'
+        '<disable_collisions link1="link1" link2="link3" reason="Never"/>',
+    )
+    s = parse_srdf(p)
+    model = load_robot(ROBOTS / "arm7.urdf")
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        assert s.group_joints("arm", model) == ["joint1"]
+        s.group_joints("arm", model)  # the second use does not warn again
+        fixed = s.for_model(model)
+    quirks = [str(w.message) for w in rec if issubclass(w.category, co.QuirkWarning)]
+    assert len(quirks) == 1
+    assert "gripper_of_another_robot" in quirks[0] and "elbow_of_another_robot" in quirks[0]
+    assert fixed.disabled == [("link1", "link3", "Never")]
