@@ -180,7 +180,7 @@ def test_unresolvable_frames_are_errors(tmp_path, model):
     obj = box_at((0, 0, 0), header={"frame_id": "link11"})
     p = write(tmp_path, one_object(obj))
     where = "world.collision_objects[0].header.frame_id"
-    e = scene_error(p, where, "neither the root 'link0' nor a link", model=model)
+    e = scene_error(p, where, "neither the root 'link0', a link", model=model)
     assert "did you mean 'link1'" in e.hint
     obj["header"]["frame_id"] = "link1"
     e = scene_error(write(tmp_path, one_object(obj)), where, "without the robot model")
@@ -317,8 +317,8 @@ BAD_SCENES = {
         f"{OBJ}[0].pose.orientation",
         "zero quaternion",
     ),
-    "link padding": (_set("link_padding[1].padding", 0.01), "link_padding[1].padding", "'hand'"),
-    "link scale": (_set("link_scale[0].scale", 1.1), "link_scale[0].scale", "scale 1.1"),
+    "link padding": (_set("link_padding[1].padding", -0.01), "link_padding[1].padding", ">= 0"),
+    "link scale": (_set("link_scale[0].scale", 0.0), "link_scale[0].scale", "> 0"),
     "octomap": (
         _set("world.octomap.octomap.data", [0, 12, 7]),
         "world.octomap.octomap.data",
@@ -326,18 +326,18 @@ BAD_SCENES = {
     ),
     "attached objects": (
         _set("robot_state.attached_collision_objects", [{"link_name": "hand", "object": {}}]),
-        "robot_state.attached_collision_objects",
-        "attached objects are not supported",
+        "robot_state.attached_collision_objects[0].object.id",
+        "has no id",
     ),
     "multi-DoF joints": (
         _set("robot_state.multi_dof_joint_state.joint_names", ["base"]),
-        "robot_state.multi_dof_joint_state.joint_names",
-        "multi-DoF",
+        "robot_state.multi_dof_joint_state.transforms",
+        "1 joint names but 0 transforms",
     ),
     "fixed frame transform": (
         _set("fixed_frame_transforms[0].transform.translation", {"x": 0.1, "y": 0, "z": 0}),
-        "fixed_frame_transforms[0].transform",
-        "not the identity",
+        "fixed_frame_transforms[0].child_frame_id",
+        "would move 'link0'",
     ),
     "unknown primitive type": (
         _set(f"{OBJ}[0].primitives[0].type", 7),
@@ -443,9 +443,9 @@ BAD_REQUESTS = {
         ">= 0",
     ),
     "attached objects at the start": (
-        _set("start_state.attached_collision_objects", [{"link_name": "hand"}]),
-        "start_state.attached_collision_objects",
-        "attached",
+        _set("start_state.attached_collision_objects", [{"link_name": "hand", "touch": 1}]),
+        "start_state.attached_collision_objects[0].touch",
+        "unknown key",
     ),
     "misspelt key": (_set("planer_id", "RRT"), "planer_id", "unknown key"),
 }

@@ -214,8 +214,11 @@ def load_mesh(path: str, scale=(1.0, 1.0, 1.0), file=None, element=None):
 
 def shape_from_geometry(geom, padding: float = 0.0, file=None, element=None) -> Shape:
     """A padded :class:`Shape` from a URDF :class:`~cspace_ompl.robot.Geometry`."""
+    padding = padding + getattr(geom, "padding", 0.0)
     if geom.kind == "mesh":
-        mesh = load_mesh(geom.filename, geom.size, file, element)
+        mesh = getattr(geom, "mesh", None)
+        if mesh is None:
+            mesh = load_mesh(geom.filename, geom.size, file, element)
         return shape_from_primitive("mesh", None, geom.origin, padding, mesh)
     if geom.kind == "cylinder":
         return shape_from_primitive("cylinder", geom.size, geom.origin, padding)

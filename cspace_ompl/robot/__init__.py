@@ -6,6 +6,8 @@
 ('T²', 2)
 """
 
+from ._adjacency import adjacent_link_pairs, rigid_bodies
+from ._attached import AttachedObject, derived_model
 from ._group import JointGroup
 from ._kinematics import Kinematics, rotation_about_axis
 from ._model import JointRow, RobotModel, load_robot
@@ -15,6 +17,7 @@ from ._urdf import JOINT_TYPES, Geometry, JointData, LinkData, UrdfData, parse_u
 
 __all__ = [
     "JOINT_TYPES",
+    "AttachedObject",
     "Geometry",
     "JointData",
     "JointGroup",
@@ -24,9 +27,12 @@ __all__ = [
     "RobotModel",
     "Srdf",
     "UrdfData",
+    "adjacent_link_pairs",
+    "derived_model",
     "load_robot",
     "parse_srdf",
     "parse_urdf",
     "resolve_resource",
+    "rigid_bodies",
     "rotation_about_axis",
 ]

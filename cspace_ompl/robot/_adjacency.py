@@ -9,7 +9,9 @@ from the kinematic tree alone:
 * two bodies joined by one moving joint are **adjacent** (the parent and
   child of a joint, with whatever is bolted to either);
 * a body without collision geometry is transparent, as in the setup
-  assistant: the bodies around it are adjacent to each other.
+  assistant: the bodies around it are adjacent to each other;
+* an attached object (:mod:`~cspace_ompl.robot._attached`) is exempt only
+  against the link it is attached to and its touch links, as in MoveIt.
 """
 
 from __future__ import annotations
@@ -52,8 +54,17 @@ def adjacent_link_pairs(model, links_with_geometry: Iterable[str]) -> set[frozen
         ``frozenset((link_a, link_b))`` for every such pair of links with
         geometry.
     """
+    attached = getattr(model, "attached", {})
     body = rigid_bodies(model)
     geom = set(links_with_geometry)
+    # an attached object is exempt against its link and touch links only
+    exempt = {
+        frozenset((name, other))
+        for name, obj in attached.items()
+        for other in (obj.link, *obj.touch_links)
+        if other in geom
+    }
+    geom -= set(attached)
     body_has_geom = {body[name] for name in geom}
     neighbours: dict[int, set[int]] = {b: set() for b in set(body.values())}
     for j in model.joints:
@@ -63,7 +74,7 @@ def adjacent_link_pairs(model, links_with_geometry: Iterable[str]) -> set[frozen
                 neighbours[a].add(b)
                 neighbours[b].add(a)
     adjacent_bodies = {frozenset((a, b)) for a in neighbours for b in neighbours[a]}
-    for b, around in neighbours.items():
+    for b in neighbours:
         if b in body_has_geom:
             continue
         # transparent: what touches it touches each other, through chains of such bodies
@@ -89,4 +100,4 @@ def adjacent_link_pairs(model, links_with_geometry: Iterable[str]) -> set[frozen
     for pair in adjacent_bodies:
         a, b = tuple(pair)
         out |= {frozenset((x, y)) for x in members.get(a, []) for y in members.get(b, [])}
-    return out
+    return out | exempt

@@ -6,11 +6,44 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from .._quirks import warn_quirk
 from ..errors import ModelError
 from ..spaces._spec import Spec
 from ._model import RobotModel
 
-__all__ = ["JointGroup"]
+__all__ = ["BOUNDS_MARGIN", "JointGroup", "fix_start_bounds"]
+
+#: Values this far outside a bounded joint's limits are clamped, with a warning (the
+#: default margin of MoveIt's FixStartStateBounds adapter, radians or metres).
+BOUNDS_MARGIN = 0.05
+
+
+def _clamp_within_margin(comp, v: np.ndarray, file, element: str) -> np.ndarray:
+    """``v`` clamped into an interval's limits when it is at most BOUNDS_MARGIN outside."""
+    from ..spaces._components import Interval
+
+    if not isinstance(comp, Interval):
+        return v
+    x = float(v[0])
+    if comp.lower - BOUNDS_MARGIN <= x < comp.lower or comp.upper < x <= comp.upper + BOUNDS_MARGIN:
+        c = min(max(x, comp.lower), comp.upper)
+        warn_quirk(
+            f"joint '{comp.name}' at {x:g} is outside its limits [{comp.lower:g}, "
+            f"{comp.upper:g}] by at most {BOUNDS_MARGIN:g}; clamped to {c:g} (as MoveIt's "
+            "FixStartStateBounds does)",
+            file=file,
+            element=element,
+        )
+        return np.array([c])
+    return v
+
+
+def fix_start_bounds(spec: Spec, q, file, element: str) -> np.ndarray:
+    """A group configuration with joints at most BOUNDS_MARGIN outside clamped in."""
+    q = np.array(q, dtype=float)
+    for comp, sl in zip(spec.components, spec.slices):
+        q[sl] = _clamp_within_margin(comp, q[sl], file, element)
+    return q
 
 
 class JointGroup:
@@ -120,13 +153,15 @@ class JointGroup:
                 element="fixed",
             )
         comp = full.components[comp_index[name]]
+        v = _clamp_within_margin(comp, v, self.model.file, "fixed")
         msg = comp.bounds_violation(v)
         if msg:
             raise ModelError(
                 f"fixed value out of bounds: {msg}",
                 file=self.model.file,
                 element="fixed",
-                hint="give a value inside the joint limits",
+                hint=f"give a value inside the joint limits (values up to {BOUNDS_MARGIN:g} "
+                "outside are clamped)",
             )
         self.base[sl] = comp.wrap(v[None])[0]
 

@@ -47,9 +47,10 @@ NO_LIMIT = 1e6
 class Geometry:
     """One ``<collision>`` element.
 
-    ``kind`` is box, cylinder, sphere or mesh; ``size`` is (x, y, z) for a box,
-    (radius, length) for a cylinder, (radius,) for a sphere and the scale
-    (sx, sy, sz) for a mesh. ``origin`` is the 4×4 pose in the link frame.
+    ``kind`` is box, cylinder, sphere or mesh (attached objects may also be
+    capsules and cones); ``size`` is (x, y, z) for a box, (radius, length) for
+    a cylinder, capsule or cone, (radius,) for a sphere and the scale (sx, sy,
+    sz) for a mesh. ``origin`` is the 4×4 pose in the link frame.
     """
 
     kind: str
@@ -57,6 +58,9 @@ class Geometry:
     origin: np.ndarray = field(repr=False)
     filename: str | None = None  # resolved mesh path
     uri: str | None = None  # mesh URI as written
+    #: an in-memory mesh ``(vertices (V, 3), faces (F, 3))`` instead of a file
+    mesh: tuple | None = field(default=None, repr=False, compare=False)
+    padding: float = 0.0  # extra padding of this shape (MoveIt's link_padding), metres
 
 
 @dataclass

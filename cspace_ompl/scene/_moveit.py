@@ -74,6 +74,7 @@ from typing import Any
 
 import numpy as np
 
+from .._quirks import warn_quirk
 from ..collision._world import Obstacle
 from ..errors import SceneError
 from ..topology import matrix_from_quaternion
@@ -100,6 +101,8 @@ _SCENE_KEYS = tuple(
     "link_padding link_scale object_colors world is_diff header".split()
 )
 _STATE_KEYS = ("joint_state", "multi_dof_joint_state", "attached_collision_objects", "is_diff")
+_MULTI_DOF_KEYS = ("header", "joint_names", "transforms", "twist", "wrench")
+_ATTACHED_KEYS = ("link_name", "object", "touch_links", "detach_posture", "weight")
 _JOINT_STATE_KEYS = ("header", "name", "position", "velocity", "effort")
 _OBJECT_KEYS = tuple(
     "header pose id type primitives primitive_poses meshes mesh_poses planes plane_poses "
@@ -144,6 +147,14 @@ class MoveItScene:
         :class:`~cspace_ompl.collision.RobotChecker`'s ``acm``.
     joint_state : dict of str to float
         ``robot_state.joint_state``: joint name → position.
+    state : RobotState
+        The whole ``robot_state`` (multi-DoF transforms too).
+    frames : dict of str to ndarray (4, 4)
+        Named frames in the root frame: fixed frames, object ids, subframes.
+    attached : list of AttachedObject
+        ``robot_state.attached_collision_objects``, posed in their links' frames.
+    link_padding, link_scale : dict of str to float
+        Per-link padding (m) and scale (non-neutral entries only).
     """
 
     file: str
@@ -151,6 +162,32 @@ class MoveItScene:
     obstacles: list[Obstacle] = field(default_factory=list)
     allowed: list[tuple[str, str]] = field(default_factory=list)
     joint_state: dict[str, float] = field(default_factory=dict)
+    state: RobotState | None = None
+    frames: dict[str, np.ndarray] = field(default_factory=dict)
+    attached: list = field(default_factory=list)
+    link_padding: dict[str, float] = field(default_factory=dict)
+    link_scale: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class RobotState:
+    """A ``moveit_msgs/RobotState`` as read (attached objects resolved later, with frames).
+
+    Attributes
+    ----------
+    joints : dict of str to float
+        ``joint_state``: name → position.
+    multi_dof : dict of str to ndarray (4, 4)
+        ``multi_dof_joint_state``: joint name → transform (planar and floating
+        joints, such as the SRDF's virtual joint).
+    attached : list of (str, dict)
+        ``attached_collision_objects`` entries with their key paths.
+    """
+
+    joints: dict[str, float] = field(default_factory=dict)
+    multi_dof: dict[str, np.ndarray] = field(default_factory=dict)
+    attached: list[tuple[str, Any]] = field(default_factory=list)
+    where: str = ""
 
 
 @dataclass
@@ -185,6 +222,11 @@ class MoveItRequest:
     planner_id : str or None
     allowed_planning_time : float or None
         Seconds; None when missing or 0.
+    start_state : RobotState
+        The whole ``start_state`` (multi-DoF transforms, attached objects).
+    workspace : ndarray (2, 3) or None
+        ``workspace_parameters`` ``[min_corner, max_corner]``; None when
+        missing or all zero (the message default).
     """
 
     file: str
@@ -193,6 +235,8 @@ class MoveItRequest:
     goals: list[JointGoal]
     planner_id: str | None = None
     allowed_planning_time: float | None = None
+    start_state: RobotState | None = None
+    workspace: np.ndarray | None = None
 
 
 def _at(where: str, key: str | int) -> str:
@@ -281,24 +325,28 @@ class _Doc:
             t[:3, :3] = self.rotation(d[keys[1]], _at(where, keys[1]))
         return t
 
-    def robot_state(self, v: Any, where: str) -> dict[str, float]:
-        """``{name: position}`` of a ``RobotState``; refuses what is not modelled."""
+    def robot_state(self, v: Any, where: str) -> RobotState:
+        """A ``RobotState``: joint positions, multi-DoF transforms, attached objects."""
         state = self.mapping(v, where, _STATE_KEYS)
-        attached = self.items(state, "attached_collision_objects", where)
-        if attached:
+        out = RobotState(where=where)
+        for i, a in enumerate(self.items(state, "attached_collision_objects", where)):
+            aw = f"{where}.attached_collision_objects[{i}]"
+            out.attached.append((aw, self.mapping(a, aw, _ATTACHED_KEYS)))
+        mw = _at(where, "multi_dof_joint_state")
+        multi = self.sub(state, "multi_dof_joint_state", where, _MULTI_DOF_KEYS)
+        names = self.items(multi, "joint_names", mw)
+        transforms = self.items(multi, "transforms", mw)
+        if len(names) != len(transforms):
             raise self.fail(
-                _at(where, "attached_collision_objects"),
-                f"{len(attached)} attached collision object(s): attached objects are not supported",
-                "remove them, or add them to the world at their current pose",
+                _at(mw, "transforms"),
+                f"{len(names)} joint names but {len(transforms)} transforms",
+                "give one transform per joint name",
             )
-        multi = self.sub(state, "multi_dof_joint_state", where)
-        for key in ("joint_names", "transforms"):
-            if self.items(multi, key, _at(where, "multi_dof_joint_state")):
-                raise self.fail(
-                    f"{where}.multi_dof_joint_state.{key}",
-                    "multi-DoF joint states (planar, floating joints) are not supported",
-                    "remove multi_dof_joint_state",
-                )
+        for i, (n, t) in enumerate(zip(names, transforms)):
+            n = self.text(n, f"{mw}.joint_names[{i}]")
+            if n in out.multi_dof:
+                raise self.fail(f"{mw}.joint_names[{i}]", f"joint '{n}' is listed twice")
+            out.multi_dof[n] = self.pose(t, f"{mw}.transforms[{i}]", ("translation", "rotation"))
         js = self.sub(state, "joint_state", where, _JOINT_STATE_KEYS)
         where = _at(where, "joint_state")
         names = self.items(js, "name", where)
@@ -309,27 +357,76 @@ class _Doc:
                 f"{len(names)} joint names but {len(positions)} positions",
                 "give one position per name",
             )
-        out: dict[str, float] = {}
         for i, (n, p) in enumerate(zip(names, positions)):
             n = self.text(n, f"{where}.name[{i}]")
-            if n in out:
+            if n in out.joints:
                 raise self.fail(f"{where}.name[{i}]", f"joint '{n}' is listed twice")
-            out[n] = self.number(p, f"{where}.position[{i}]")
+            out.joints[n] = self.number(p, f"{where}.position[{i}]")
         return out
 
 
 # -- planning scene ----------------------------------------------------------------------
-class _Frames:
-    """Poses, in the robot's root frame, of the frames that objects are given in."""
+def config_from_transform(joint_type: str, t: np.ndarray) -> list[float]:
+    """Coordinates of a planar (x, y, yaw) or floating (x, y, z, qx, qy, qz, qw) joint."""
+    from ..topology import quaternion_from_matrix
 
-    def __init__(self, doc: _Doc, model, joint_state: Mapping[str, float]) -> None:
-        self.doc, self.model, self.joint_state = doc, model, dict(joint_state)
+    if joint_type == "planar":
+        yaw = float(np.arctan2(t[1, 0], t[0, 0]))
+        return [float(t[0, 3]), float(t[1, 3]), yaw]
+    q = quaternion_from_matrix(t[:3, :3])
+    return [*map(float, t[:3, 3]), *map(float, q)]
+
+
+def full_config(model, joints: Mapping[str, float], multi_dof: Mapping[str, np.ndarray]):
+    """The model's full configuration at a robot state (unlisted joints at their default)."""
+    q = model.default_config()
+    for comp, sl in zip(model.spec.components, model.spec.slices):
+        if comp.name in joints and sl.stop - sl.start == 1:
+            q[sl] = joints[comp.name]
+        elif comp.name in multi_dof:
+            jt = model.joint_by_name[comp.name].type
+            if jt in ("planar", "floating"):
+                q[sl] = config_from_transform(jt, multi_dof[comp.name])
+    return q
+
+
+class _Frames:
+    """Poses, in the robot's root frame, of the frames that objects are given in.
+
+    Known frames: the root (``""``, ``world``, ``/world``, the root link, the
+    virtual joint's parent frame), every robot link at the scene's robot state,
+    the ``fixed_frame_transforms`` children, and, once read, every collision
+    object (its id) and its subframes (``id/name``).
+    """
+
+    def __init__(self, doc: _Doc, model, state: RobotState | None = None) -> None:
+        self.doc, self.model = doc, model
+        self.state = state if state is not None else RobotState()
+        self.named: dict[str, np.ndarray] = {}
         self._links: dict[str, np.ndarray] | None = None
+
+    def add(self, name: str, pose: np.ndarray, where: str) -> None:
+        if name in self.named or (self.model is not None and name in self.model.links):
+            raise self.doc.fail(where, f"frame '{name}' is defined twice", "rename the frame")
+        self.named[name] = pose
+
+    def link_poses(self) -> dict[str, np.ndarray]:
+        if self._links is None:
+            from ..robot import Kinematics
+
+            q = full_config(self.model, self.state.joints, self.state.multi_dof)
+            kin = Kinematics(self.model)
+            self._links = dict(zip(kin.link_names, kin.link_poses(q)))
+        return self._links
 
     def pose(self, frame: str, where: str) -> np.ndarray:
         if frame in _ROOT_FRAMES:
             return np.eye(4)
+        if frame in self.named:
+            return self.named[frame]
         link = frame.lstrip("/")  # tf's old leading slash
+        if link in self.named:
+            return self.named[link]
         if self.model is None:
             raise self.doc.fail(
                 where,
@@ -339,24 +436,15 @@ class _Frames:
         if link == self.model.root:
             return np.eye(4)
         if link not in self.model.links:
-            close = difflib.get_close_matches(link, list(self.model.links), n=1)
+            known = [*self.model.links, *self.named]
+            close = difflib.get_close_matches(link, known, n=1)
             raise self.doc.fail(
                 where,
-                f"frame '{frame}' is neither the root '{self.model.root}' nor a link of "
-                f"robot '{self.model.name}'",
+                f"frame '{frame}' is neither the root '{self.model.root}', a link of "
+                f"robot '{self.model.name}', a fixed frame nor an object",
                 f"did you mean '{close[0]}'?" if close else "use 'world' or a link name",
             )
-        if self._links is None:
-            from ..robot import Kinematics
-
-            q = self.model.default_config()
-            columns = list(self.model.spec.columns)
-            for name, value in self.joint_state.items():
-                if name in columns:
-                    q[columns.index(name)] = value
-            kin = Kinematics(self.model)
-            self._links = dict(zip(kin.link_names, kin.link_poses(q)))
-        return self._links[link]
+        return self.link_poses()[link]
 
 
 def _check_operation(doc: _Doc, v: Any, where: str) -> None:
@@ -440,8 +528,30 @@ def _mesh(doc: _Doc, v: Any, where: str) -> tuple[np.ndarray, np.ndarray]:
     return np.array(verts, dtype=float), np.array(tris, dtype=np.int64)
 
 
-def _collision_object(doc: _Doc, v: Any, where: str, frames: _Frames):
-    """``(id, obstacles)`` of one ``CollisionObject``."""
+def _subframes(doc: _Doc, obj: Mapping, where: str, frames: _Frames, oid: str, base) -> None:
+    """Register the object's frame (its id) and its subframes (``id/name``)."""
+    names = doc.items(obj, "subframe_names", where)
+    poses = doc.items(obj, "subframe_poses", where)
+    if len(names) != len(poses):
+        raise doc.fail(
+            _at(where, "subframe_poses"),
+            f"{len(names)} subframe names but {len(poses)} subframe poses",
+            "give one pose per subframe name",
+        )
+    if oid in frames.named:
+        raise doc.fail(
+            _at(where, "id"), f"object id '{oid}' is used twice", "give every object its own id"
+        )
+    frames.add(oid, base, _at(where, "id"))
+    for i, (n, p) in enumerate(zip(names, poses)):
+        n = doc.text(n, f"{where}.subframe_names[{i}]")
+        frames.add(f"{oid}/{n}", base @ doc.pose(p, f"{where}.subframe_poses[{i}]"), where)
+
+
+def _collision_object(
+    doc: _Doc, v: Any, where: str, frames: _Frames, default_frame: str = "", register=True
+):
+    """``(id, obstacles)`` of one ``CollisionObject`` (poses in the root frame)."""
     obj = doc.mapping(v, where, _OBJECT_KEYS)
     if obj.get("id") in (None, ""):
         raise doc.fail(_at(where, "id"), "the collision object has no id", "give it an id")
@@ -454,10 +564,12 @@ def _collision_object(doc: _Doc, v: Any, where: str, frames: _Frames):
             "planes (half-spaces) are not supported",
             "replace each plane by a large thin box",
         )
-    frame = doc.sub(obj, "header", where).get("frame_id") or ""
+    frame = doc.sub(obj, "header", where).get("frame_id") or default_frame
     frame = doc.text(frame, _at(where, "header.frame_id"))
     base = frames.pose(frame, _at(where, "header.frame_id"))
     base = base @ doc.pose(obj.get("pose"), _at(where, "pose"))
+    if register:
+        _subframes(doc, obj, where, frames, oid, base)
     shapes = []  # (key path, Obstacle keyword arguments)
     for kind, poses in (("primitives", "primitive_poses"), ("meshes", "mesh_poses")):
         items, item_poses = doc.items(obj, kind, where), doc.items(obj, poses, where)
@@ -585,35 +697,135 @@ def _allowed_pairs(doc: _Doc, acm: Mapping, names_of: Mapping[str, list[str]]):
     return pairs
 
 
-def _check_robot_geometry(doc: _Doc, scene: Mapping) -> None:
-    """Refuse link padding, link scaling and fixed frame transforms that change geometry."""
+def _link_values(doc: _Doc, scene: Mapping, model) -> tuple[dict, dict]:
+    """``link_padding`` and ``link_scale`` as ``{link: value}`` (neutral entries dropped)."""
+    out: list[dict] = []
     for key, field_, neutral in (("link_padding", "padding", 0.0), ("link_scale", "scale", 1.0)):
+        values = {}
         for i, v in enumerate(doc.items(scene, key, "")):
             e = doc.mapping(v, f"{key}[{i}]", ("link_name", field_))
-            x = doc.number(e.get(field_, neutral), f"{key}[{i}].{field_}")
-            if x != neutral:
+            name = doc.text(e.get("link_name", ""), f"{key}[{i}].link_name")
+            x = doc.number(
+                e.get(field_, neutral),
+                f"{key}[{i}].{field_}",
+                **({"nonnegative": True} if key == "link_padding" else {"positive": True}),
+            )
+            if x == neutral:
+                continue
+            if model is not None and name not in model.links:
                 raise doc.fail(
-                    f"{key}[{i}].{field_}",
-                    f"{field_} {x} of link '{e.get('link_name')}' is not supported",
-                    f"set it to "
-                    f"{neutral:g}"
-                    + (" and pad with the checker's padding=" if key == "link_padding" else ""),
+                    f"{key}[{i}].link_name",
+                    f"robot '{model.name}' has no link '{name}'",
+                    "name a link of the robot",
                 )
+            values[name] = x
+        out.append(values)
+    return out[0], out[1]
+
+
+def _fixed_frames(doc: _Doc, scene: Mapping, frames: _Frames) -> None:
+    """``fixed_frame_transforms``: each child frame, posed from its parent frame."""
     for i, v in enumerate(doc.items(scene, "fixed_frame_transforms", "")):
         w = f"fixed_frame_transforms[{i}]"
         e = doc.mapping(v, w, ("header", "child_frame_id", "transform"))
+        parent = doc.text(doc.sub(e, "header", w).get("frame_id") or "", f"{w}.header.frame_id")
+        child = doc.text(e.get("child_frame_id") or "", f"{w}.child_frame_id").lstrip("/")
         t = doc.pose(e.get("transform"), f"{w}.transform", ("translation", "rotation"))
-        if not np.allclose(t, np.eye(4), rtol=0.0, atol=_IDENTITY_TOL):
+        identity = np.allclose(t, np.eye(4), rtol=0.0, atol=_IDENTITY_TOL)
+        robot_frame = child in _ROOT_FRAMES or (
+            frames.model is not None and (child in frames.model.links or child == frames.model.root)
+        )
+        if robot_frame:
+            if not identity:
+                raise doc.fail(
+                    f"{w}.child_frame_id",
+                    f"the fixed frame transform would move '{child}', a frame of the robot",
+                    "fixed frames name new frames; the robot's are set by its state",
+                )
+            continue  # the frame is the robot's own (MoveIt writes the planning frame here)
+        frames.add(child, frames.pose(parent, f"{w}.header.frame_id") @ t, f"{w}.child_frame_id")
+
+
+def check_state_joints(doc: _Doc, state: RobotState, model) -> None:
+    """Every named joint exists; multi-DoF states name planar, floating or fixed joints.
+
+    A state for a fixed joint (a fixed virtual joint has no variable) is
+    ignored, as MoveIt ignores it, with a warning when it is not the identity.
+    """
+    unknown = [n for n in state.joints if n not in model.joint_by_name]
+    if unknown:
+        raise doc.fail(
+            _at(state.where, "joint_state.name"),
+            f"robot '{model.name}' has no joint(s) {', '.join(unknown)}",
+            f"use joints of {model.file}: {', '.join(model.dof_joints)}",
+        )
+    where = _at(state.where, "multi_dof_joint_state.joint_names")
+    for name, t in list(state.multi_dof.items()):
+        j = model.joint_by_name.get(name)
+        if j is None:
             raise doc.fail(
-                f"{w}.transform",
-                f"the fixed frame transform to "
-                f"'{e.get('child_frame_id')}' is not the identity, which is not "
-                "supported",
-                "give object poses in the robot's root frame or a link",
+                where,
+                f"robot '{model.name}' has no joint '{name}' (multi-DoF states set planar and "
+                "floating joints, such as the SRDF's virtual joint)",
+                "give the robot's SRDF (its virtual joint) or remove the entry",
+            )
+        if j.type == "fixed":
+            if not np.allclose(t, np.eye(4), rtol=0.0, atol=_IDENTITY_TOL):
+                warn_quirk(
+                    f"joint '{name}' is fixed, so its non-identity transform is ignored "
+                    "(as MoveIt ignores it)",
+                    file=doc.file,
+                    element=where,
+                )
+            del state.multi_dof[name]
+        elif j.type not in ("planar", "floating"):
+            raise doc.fail(
+                where,
+                f"joint '{name}' is {j.type}, not planar or floating",
+                "give its position in joint_state",
             )
 
 
-def load_planning_scene(path: str | os.PathLike[str], *, model=None) -> MoveItScene:
+def attached_objects(doc: _Doc, state: RobotState, frames: _Frames) -> list:
+    """The state's ``attached_collision_objects`` as :class:`AttachedObject` (link frames)."""
+    from ..robot import AttachedObject, Geometry
+
+    out = []
+    for where, v in state.attached:
+        a = doc.mapping(v, where, _ATTACHED_KEYS)
+        link = doc.text(a.get("link_name") or "", _at(where, "link_name"))
+        if frames.model is None or link not in frames.model.links:
+            raise doc.fail(
+                _at(where, "link_name"),
+                f"'{link}' is not a link of the robot",
+                "attach the object to a robot link",
+            )
+        oid, obs = _collision_object(
+            doc, a.get("object"), _at(where, "object"), frames, default_frame=link, register=False
+        )
+        to_link = np.linalg.inv(frames.pose(link, _at(where, "link_name")))
+        shapes = []
+        for o in obs:
+            mesh = (o.vertices, o.faces) if o.vertices is not None else None
+            shapes.append(
+                Geometry(o.kind, o.size, to_link @ o.pose, filename=o.filename, mesh=mesh)
+            )
+        touch = [
+            doc.text(t, f"{where}.touch_links[{i}]")
+            for i, t in enumerate(doc.items(a, "touch_links", where))
+        ]
+        missing = [t for t in touch if t not in frames.model.links]
+        if missing:
+            raise doc.fail(
+                _at(where, "touch_links"),
+                f"touch links {missing} are not links of the robot",
+                "name links of the robot",
+            )
+        out.append(AttachedObject(oid, link, shapes, tuple(touch)))
+    return out
+
+
+def load_planning_scene(path: str | os.PathLike[str], *, model=None, data=None) -> MoveItScene:
     """Read a ``moveit_msgs/PlanningScene`` YAML file.
 
     Parameters
@@ -623,6 +835,9 @@ def load_planning_scene(path: str | os.PathLike[str], *, model=None) -> MoveItSc
     model : RobotModel, optional
         The robot: resolves objects whose ``header.frame_id`` is a link other
         than the root, and checks that every ``robot_state`` joint exists.
+        Needed for attached objects and multi-DoF states.
+    data : optional
+        The file's YAML, already read.
 
     Returns
     -------
@@ -641,24 +856,27 @@ def load_planning_scene(path: str | os.PathLike[str], *, model=None) -> MoveItSc
         For a quaternion that is not of unit norm (it is normalised).
     """
     doc = _Doc(os.fspath(path))
-    data = read_yaml(path, "planning scene")
+    if data is None:
+        data = read_yaml(path, "planning scene")
     if data is None:
         raise doc.fail("", "the planning scene file is empty", "write a PlanningScene message")
     scene = doc.mapping(data, "", _SCENE_KEYS)
-    joint_state = doc.robot_state(scene.get("robot_state"), "robot_state")
+    state = doc.robot_state(scene.get("robot_state"), "robot_state")
     if model is not None:
-        unknown = [n for n in joint_state if n not in model.joint_by_name]
-        if unknown:
-            raise doc.fail(
-                "robot_state.joint_state.name",
-                f"robot '{model.name}' has no joint(s) {', '.join(unknown)}",
-                f"use joints of {model.file}: {', '.join(model.dof_joints)}",
-            )
-    _check_robot_geometry(doc, scene)
-    frames = _Frames(doc, model, joint_state)
+        check_state_joints(doc, state, model)
+    elif state.multi_dof or state.attached:
+        raise doc.fail(
+            "robot_state",
+            "multi-DoF joint states and attached objects need the robot model",
+            "pass model= (the robot)",
+        )
+    padding, scale = _link_values(doc, scene, model)
+    frames = _Frames(doc, model, state)
+    _fixed_frames(doc, scene, frames)
     obstacles, names_of = _world(
         doc, doc.sub(scene, "world", "", ("collision_objects", "octomap")), frames
     )
+    attached = attached_objects(doc, state, frames)
     acm = doc.sub(scene, "allowed_collision_matrix", "", _ACM_KEYS)
     name = scene.get("name")
     return MoveItScene(
@@ -666,7 +884,12 @@ def load_planning_scene(path: str | os.PathLike[str], *, model=None) -> MoveItSc
         "" if name is None else str(name),
         obstacles,
         _allowed_pairs(doc, acm, names_of),
-        joint_state,
+        state.joints,
+        state=state,
+        frames=frames.named,
+        attached=attached,
+        link_padding=padding,
+        link_scale=scale,
     )
 
 
@@ -737,8 +960,7 @@ def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
         YAML problems and unknown keys; no goal, or a goal without joint
         constraints; position, orientation or visibility goals, path or
         trajectory constraints, reference trajectories (refused until pose
-        goals exist); attached objects or multi-DoF joints in the start state.
-        The error's ``element`` is the key path.
+        goals exist). The error's ``element`` is the key path.
     """
     doc = _Doc(os.fspath(path))
     data = read_yaml(path, "motion plan request")
@@ -746,6 +968,7 @@ def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
         raise doc.fail("", "the request file is empty", "write a MotionPlanRequest message")
     req = doc.mapping(data, "", _REQUEST_KEYS)
     start = doc.robot_state(req.get("start_state"), "start_state")
+    workspace = _workspace(doc, req.get("workspace_parameters"))
     path_c = doc.sub(req, "path_constraints", "", ("name", *_CONSTRAINT_LISTS))
     _refuse(doc, path_c, "path_constraints", _CONSTRAINT_LISTS, "path constraints")
     traj = req.get("trajectory_constraints")
@@ -781,8 +1004,24 @@ def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
     return MoveItRequest(
         file=doc.file,
         group=group,
-        start=start,
+        start=start.joints,
         goals=[_joint_goal(doc, g, f"goal_constraints[{i}]") for i, g in enumerate(goals)],
         planner_id=planner,
         allowed_planning_time=time or None,
+        start_state=start,
+        workspace=workspace,
     )
+
+
+def _workspace(doc: _Doc, v: Any) -> np.ndarray | None:
+    """``workspace_parameters`` as ``[[xmin, ymin, zmin], [xmax, ymax, zmax]]`` (None if unset)."""
+    w = "workspace_parameters"
+    d = doc.mapping(v, w, ("header", "min_corner", "max_corner"))
+    lo = doc.vector(d.get("min_corner") or {}, "xyz", _at(w, "min_corner"))
+    hi = doc.vector(d.get("max_corner") or {}, "xyz", _at(w, "max_corner"))
+    box = np.array([lo, hi], dtype=float)
+    if not box.any():
+        return None
+    if np.any(box[0] > box[1]):
+        raise doc.fail(w, f"min_corner {lo} exceeds max_corner {hi}", "swap the corners")
+    return box

@@ -20,17 +20,68 @@ from pathlib import Path
 
 import numpy as np
 
+from .._quirks import warn_quirk
 from ..errors import CspaceError, SceneError
+from ..robot._attached import derived_model
+from ..robot._group import fix_start_bounds
 from ._fields import as_list, as_mapping, as_str, check_keys, join
 from ._scene import ModelCache, PlannerSettings, Query, Scene, _expect, _make_checker, _planner
 
 __all__ = ["load_moveit_block", "load_moveit_problem"]
 
-MOVEIT_KEYS = ("scene", "request", "urdf", "srdf", "package_roots", "start", "goal")
+MOVEIT_KEYS = (
+    "scene",
+    "request",
+    "urdf",
+    "srdf",
+    "package_roots",
+    "start",
+    "goal",
+    "self_collision",
+    "virtual_joint",
+)
+
+#: Bounds of a planar/floating virtual joint when the request gives no workspace (m).
+DEFAULT_WORKSPACE = ((-1.0, -1.0, -1.0), (1.0, 1.0, 1.0))
 
 
-def _group_config(values: dict, joints: list[str], spec, what: str, file, element) -> np.ndarray:
-    missing = [j for j in joints if j not in values]
+def _held_values(model, state, group: set[str], file) -> dict:
+    """Values of the joints outside the group, from the merged robot state.
+
+    Values for joints that are fixed in the URDF (not mimic followers) are
+    ignored, with one warning naming them; planar and floating joints take
+    their multi-DoF transform.
+    """
+    from ._moveit import config_from_transform
+
+    fixed: dict = {}
+    ignored = []
+    for n, v in state.joints.items():
+        if n in group:
+            continue
+        if n in model.dof_joints:
+            fixed[n] = v
+        elif model.joint_by_name[n].type == "fixed" and model.joint_by_name[n].mimic is None:
+            ignored.append(n)
+    for n, t in state.multi_dof.items():
+        if n not in group and n in model.dof_joints:
+            fixed[n] = config_from_transform(model.joint_by_name[n].type, t)
+    if ignored:
+        warn_quirk(
+            f"values are given for {', '.join(ignored)}, fixed in {model.file}; ignored",
+            file=file,
+            element="joint_state",
+        )
+    return fixed
+
+
+def _group_config(
+    values: dict, joints: list[str], spec, what: str, file, element, multi_dof=None
+) -> np.ndarray:
+    from ._moveit import config_from_transform
+
+    multi_dof = multi_dof or {}
+    missing = [j for j in joints if j not in values and j not in multi_dof]
     if missing:
         raise SceneError(
             f"{what} gives no value for {', '.join(missing)}",
@@ -40,9 +91,51 @@ def _group_config(values: dict, joints: list[str], spec, what: str, file, elemen
         )
     out = []
     for comp in spec.components:
-        v = values[comp.name]
-        out.extend(np.atleast_1d(np.asarray(v, dtype=float)).tolist())
+        if comp.name in values:
+            v = values[comp.name]
+            out.extend(np.atleast_1d(np.asarray(v, dtype=float)).tolist())
+        else:
+            kind = "planar" if comp.n_coords == 3 else "floating"
+            out.extend(config_from_transform(kind, multi_dof[comp.name]))
     return np.array(out)
+
+
+def _virtual_joint(spec_vj, srdf_obj, base_model, file):
+    """The virtual joint to use: the SRDF's (``from_srdf``), an override, or none."""
+    if spec_vj in (None, "none"):
+        return None
+    if spec_vj == "from_srdf":
+        if srdf_obj is None or not srdf_obj.virtual_joints:
+            return None
+        vj = dict(srdf_obj.virtual_joints[0])
+        if vj["child_link"] not in base_model.links:
+            warn_quirk(
+                f"virtual joint '{vj['name']}' attaches link '{vj['child_link']}', which "
+                f"{base_model.file} lacks; it is ignored (as srdfdom ignores it)",
+                file=srdf_obj.file,
+            )
+            return None
+        return vj
+    vj = dict(spec_vj)
+    vj.setdefault("name", "virtual_joint")
+    vj.setdefault("parent_frame", "world")
+    vj.setdefault("child_link", base_model.root)
+    return vj
+
+
+def _base_bounds(vj, workspace, states) -> dict | None:
+    """Translation bounds of a planar/floating virtual joint: the workspace, widened to
+    contain the transforms the states give it (held joints need not be planned)."""
+    if vj is None or vj["type"] == "fixed":
+        return None
+    box = np.array(workspace if workspace is not None else DEFAULT_WORKSPACE, dtype=float)
+    for st in states:
+        t = st.multi_dof.get(vj["name"]) if st is not None else None
+        if t is not None:
+            box[0] = np.minimum(box[0], t[:3, 3])
+            box[1] = np.maximum(box[1], t[:3, 3])
+    n = 2 if vj["type"] == "planar" else 3
+    return {vj["name"]: box[:, :n].T.tolist()}
 
 
 def load_moveit_problem(
@@ -59,6 +152,9 @@ def load_moveit_problem(
     resolution: float | None = None,
     expect: dict | None = None,
     name: str | None = None,
+    self_collision: str | bool = True,
+    virtual_joint="from_srdf",
+    workspace=None,
 ) -> Scene:
     """Load a MoveIt problem.
 
@@ -67,7 +163,8 @@ def load_moveit_problem(
     scene_file, request_file : path
         The PlanningScene and MotionPlanRequest YAML files.
     urdf, srdf : path
-        The robot; the SRDF maps the request's group to joints.
+        The robot; the SRDF maps the request's group to joints, and its
+        ``<virtual_joint>`` becomes the root joint.
     package_roots : sequence of paths
     cache : ModelCache, optional
     planner : PlannerSettings, optional
@@ -75,15 +172,64 @@ def load_moveit_problem(
         they name a registered planner and a positive time.
     start, goal : str, optional
         SRDF group-state names replacing the request's start or goal.
+    self_collision : bool or "auto"
+        ``True``: the SRDF's disabled pairs and the adjacent ones; ``"auto"``:
+        also the sampled Always/Default pairs (:func:`auto_disabled_pairs`);
+        ``False``: no self-collision.
+    virtual_joint : "from_srdf", "none" or mapping
+        The root joint: the SRDF's ``<virtual_joint>``, none, or
+        ``{name, type, parent_frame, child_link}``.
+    workspace : array_like (2, 3), optional
+        Bounds of a planar/floating virtual joint when the request has no
+        ``workspace_parameters`` (default :data:`DEFAULT_WORKSPACE`).
     """
-    from ._moveit import load_motion_plan_request, load_planning_scene
+    from ._fields import read_yaml
+    from ._moveit import (
+        _Doc,
+        _Frames,
+        attached_objects,
+        check_state_joints,
+        load_motion_plan_request,
+        load_planning_scene,
+    )
 
     cache = cache if cache is not None else ModelCache()
-    model = cache.model(Path(urdf), package_roots=[Path(p) for p in package_roots])
+    roots = [Path(p) for p in package_roots]
+    base_model = cache.model(Path(urdf), package_roots=roots)
     srdf_obj = cache.srdf(Path(srdf)) if srdf is not None else None
-    ps = load_planning_scene(scene_file, model=model)
     req = load_motion_plan_request(request_file)
     rfile = str(request_file)
+    scene_data = read_yaml(scene_file, "planning scene")
+    sdoc = _Doc(str(scene_file))
+    scene_state = None
+    if isinstance(scene_data, dict):
+        scene_state = sdoc.robot_state(scene_data.get("robot_state"), "robot_state")
+    vj = _virtual_joint(virtual_joint, srdf_obj, base_model, rfile)
+    kw: dict = {}
+    if vj is not None:
+        kw["virtual_joint"] = vj
+        bounds = _base_bounds(
+            vj,
+            req.workspace if req.workspace is not None else workspace,
+            [scene_state, req.start_state],
+        )
+        if bounds:
+            kw["bounds"] = bounds
+    model = cache.model(Path(urdf), package_roots=roots, **kw) if kw else base_model
+    ps = load_planning_scene(scene_file, model=model, data=scene_data)
+    rdoc = _Doc(rfile)
+    check_state_joints(rdoc, req.start_state, model)
+    state = type(req.start_state)(
+        joints={**ps.state.joints, **req.start_state.joints},
+        multi_dof={**ps.state.multi_dof, **req.start_state.multi_dof},
+        attached=req.start_state.attached,
+        where="start_state",
+    )
+    frames = _Frames(rdoc, model, state)
+    frames.named = dict(ps.frames)
+    attached = {a.name: a for a in ps.attached}
+    attached.update({a.name: a for a in attached_objects(rdoc, state, frames)})
+    full = derived_model(model, list(attached.values()), ps.link_padding, ps.link_scale)
     if req.group:
         if srdf_obj is None:
             raise SceneError(
@@ -93,53 +239,46 @@ def load_moveit_problem(
                 hint="pass the robot's SRDF",
             )
         try:
-            joints = srdf_obj.group_joints(req.group, model)
+            joints = srdf_obj.group_joints(req.group, full)
         except CspaceError as exc:
             raise SceneError(exc.message, file=rfile, element="group_name", hint=exc.hint) from None
     else:
-        joints = list(model.dof_joints)
-    for key, values in (("robot_state.joint_state", ps.joint_state),):
-        unknown = [n for n in values if n not in model.joint_by_name]
-        if unknown:
-            raise SceneError(
-                f"joint(s) {', '.join(unknown)} not in the robot",
-                file=str(scene_file),
-                element=key,
-                hint="check the robot model",
-            )
-    unknown = [n for n in req.start if n not in model.joint_by_name]
-    if unknown:
-        raise SceneError(
-            f"start_state names joint(s) {', '.join(unknown)}, which the robot lacks",
-            file=rfile,
-            element="start_state.joint_state.name",
-            hint="check the request against the URDF",
-        )
-    state = dict(ps.joint_state)
-    state.update(req.start)
+        joints = [j for j in full.dof_joints if not full.joint_by_name[j].virtual]
     group_set = set(joints)
-    fixed = {n: v for n, v in state.items() if n not in group_set and n in model.dof_joints}
+    fixed = _held_values(full, state, group_set, rfile)
+    pairs = None
+    if self_collision == "auto":
+        from ..collision import auto_disabled_pairs
+
+        pairs = [(a, b) for a, b, _ in auto_disabled_pairs(model, progress=True)]
     checker = _make_checker(
-        model,
+        full,
         ps.obstacles,
         str(scene_file),
         joints=joints,
         fixed=fixed,
         srdf=srdf_obj,
-        acm=ps.allowed,
-        self_collision=True,
+        acm=[*ps.allowed, *(pairs or [])],
+        self_collision=bool(self_collision),
         padding=0.0,
         obstacle_padding=0.0,
         resolution=resolution,
     )
     spec = checker.spec
     if start is not None:
-        start_values = _state(srdf_obj, req.group, start, rfile, "start")
+        start_values, start_multi = _state(srdf_obj, req.group, start, rfile, "start"), {}
     else:
-        start_values = state
+        start_values, start_multi = state.joints, state.multi_dof
     q_start = _group_config(
-        start_values, joints, spec, "the start state", rfile, "start_state.joint_state"
+        start_values,
+        joints,
+        spec,
+        "the start state",
+        rfile,
+        "start_state.joint_state",
+        start_multi,
     )
+    q_start = fix_start_bounds(spec, q_start, rfile, "start_state")
     if goal is not None:
         goal_values = _state(srdf_obj, req.group, goal, rfile, "goal")
         tol = None
@@ -176,7 +315,7 @@ def load_moveit_problem(
     label = name or Path(request_file).stem.replace(".request", "")
     query = Query(label, q_start, q_goal, tol, {})
     scene = Scene(
-        str(scene_file), label, model, checker, [query], planner, dict(expect or {}), srdf_obj
+        str(scene_file), label, full, checker, [query], planner, dict(expect or {}), srdf_obj
     )
     query.scene = scene
     return scene
