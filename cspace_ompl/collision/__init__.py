@@ -1,17 +1,19 @@
 """Collision checking with FCL: shapes, the static world, and the robot checker."""
 
-from ._acm_tool import PairStatistics, sample_collision_pairs
+from ._acm_tool import AUTO_SAMPLES, PairStatistics, auto_disabled_pairs, sample_collision_pairs
 from ._checker import DEFAULT_RESOLUTION, RobotChecker, bisection_order
 from ._shapes import Shape, load_mesh, shape_from_geometry, shape_from_primitive
 from ._world import Obstacle, World
 
 __all__ = [
+    "AUTO_SAMPLES",
     "DEFAULT_RESOLUTION",
     "Obstacle",
     "PairStatistics",
     "RobotChecker",
     "Shape",
     "World",
+    "auto_disabled_pairs",
     "bisection_order",
     "load_mesh",
     "sample_collision_pairs",

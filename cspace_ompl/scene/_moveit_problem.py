@@ -37,7 +37,6 @@ MOVEIT_KEYS = (
     "package_roots",
     "start",
     "goal",
-    "self_collision",
     "virtual_joint",
 )
 
@@ -335,8 +334,16 @@ def _state(srdf, group, name, file, what):
         raise SceneError(exc.message, file=file, element=what, hint=exc.hint) from None
 
 
-def load_moveit_block(data: dict, file: str, base: Path, cache: ModelCache, resolution) -> Scene:
-    """A scene file whose ``moveit:`` block names the MoveIt files (paths relative to it)."""
+def load_moveit_block(
+    data: dict, file: str, base: Path, cache: ModelCache, resolution, self_collision=None
+) -> Scene:
+    """A scene file whose ``moveit:`` block names the MoveIt files (paths relative to it).
+
+    The file may also say ``self_collision: auto`` (or true/false), and
+    ``moveit.virtual_joint: from_srdf`` (the default), ``none`` or a mapping.
+    """
+    from ._scene import _virtual_joint_setting
+
     block = as_mapping(data["moveit"], "moveit", file)
     check_keys(block, MOVEIT_KEYS, "moveit", file, required=("scene", "request", "urdf"))
     paths = {
@@ -348,6 +355,26 @@ def load_moveit_block(data: dict, file: str, base: Path, cache: ModelCache, reso
         base / as_str(r, f"moveit.package_roots[{i}]", file)
         for i, r in enumerate(as_list(block.get("package_roots", []), "moveit.package_roots", file))
     ]
+    if "workspace" in data:
+        raise SceneError(
+            "the workspace comes from the MoveIt request (workspace_parameters)",
+            file=file,
+            element="workspace",
+            hint="remove the key from the scene file",
+        )
+    sc = data.get("self_collision", True)
+    if sc not in (True, False, "auto"):
+        raise SceneError(
+            f"self_collision {sc!r}: a MoveIt problem takes true, false or auto",
+            file=file,
+            element="self_collision",
+            hint="the SRDF and the scene's ACM give the pairs; auto adds the sampled ones",
+        )
+    if self_collision is not None:
+        sc = {"auto": "auto", "on": True, "off": False}[self_collision]
+    vj = block.get("virtual_joint", "from_srdf")
+    if vj != "from_srdf":
+        vj = _virtual_joint_setting(vj, None, file)
     planner = _planner(data.get("planner"), file) if "planner" in data else None
     scene = load_moveit_problem(
         paths["scene"],
@@ -362,13 +389,8 @@ def load_moveit_block(data: dict, file: str, base: Path, cache: ModelCache, reso
         resolution=resolution or (planner.resolution if planner else None),
         expect=_expect(data.get("expect", {}), "expect", file),
         name=str(data.get("name", Path(file).stem)),
+        self_collision=sc,
+        virtual_joint=vj if vj is not None else "none",
     )
     scene.file = file
-    if "self_collision" in data or "workspace" in data:
-        raise SceneError(
-            "self_collision and workspace come from the MoveIt files",
-            file=file,
-            element="self_collision" if "self_collision" in data else "workspace",
-            hint="remove the key from the scene file",
-        )
     return scene

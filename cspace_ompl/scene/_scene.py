@@ -47,6 +47,7 @@ TOP_KEYS = (
     "planner",
     "expect",
     "moveit",
+    "attached",
 )
 ROBOT_KEYS = (
     "urdf",
@@ -59,9 +60,12 @@ ROBOT_KEYS = (
     "bounds",
     "rot_weight",
     "allow_absolute",
+    "virtual_joint",
 )
 OBSTACLE_KEYS = ("name", "type", "size", "radius", "length", "file", "scale", "pose")
-SELF_KEYS = ("enabled", "padding", "obstacle_padding", "allowed")
+SELF_KEYS = ("enabled", "padding", "obstacle_padding", "allowed", "pairs")
+SELF_PAIRS = ("auto", "srdf")
+VIRTUAL_JOINT_KEYS = ("name", "type", "parent_frame", "child_link")
 QUERY_KEYS = ("name", "start", "goal", "tolerance", "expect")
 PLANNER_KEYS = ("name", "time", "seed", "simplify", "metric", "resolution", "params")
 EXPECT_KEYS = ("solvable", "max_length", "error")
@@ -191,10 +195,10 @@ def pose_matrix(pose, path: str, file) -> np.ndarray:
     return m
 
 
-def _obstacle(d, i: int, base: Path, file):
+def _obstacle(d, i: int, base: Path, file, path: str | None = None):
     from ..collision import Obstacle
 
-    path = f"obstacles[{i}]"
+    path = path or f"obstacles[{i}]"
     d = as_mapping(d, path, file)
     check_keys(d, OBSTACLE_KEYS, path, file, required=("name", "type"))
     name = as_str(d["name"], join(path, "name"), file)
@@ -396,8 +400,67 @@ class ModelCache:
         return self.srdfs[key]
 
 
+def _virtual_joint_setting(v, srdf, file) -> dict | None:
+    """``robot.virtual_joint``: ``from_srdf``, ``none`` or ``{name, type, ...}``."""
+    if v == "none":
+        return None
+    if v == "from_srdf":
+        if srdf is None:
+            raise SceneError(
+                "virtual_joint: from_srdf needs robot.srdf",
+                file=file,
+                element="robot.virtual_joint",
+                hint="add robot.srdf, or give {name: ..., type: planar|floating|fixed}",
+            )
+        if not srdf.virtual_joints:
+            raise SceneError(
+                f"{srdf.file} has no <virtual_joint>",
+                file=file,
+                element="robot.virtual_joint",
+                hint="give {name: ..., type: planar|floating|fixed} instead",
+            )
+        return dict(srdf.virtual_joints[0])
+    d = as_mapping(v, "robot.virtual_joint", file)
+    check_keys(d, VIRTUAL_JOINT_KEYS, "robot.virtual_joint", file, required=("type",))
+    out = {k: as_str(d[k], f"robot.virtual_joint.{k}", file) for k in d}
+    as_str(out["type"], "robot.virtual_joint.type", file, ("fixed", "planar", "floating"))
+    out.setdefault("name", "virtual_joint")
+    out.setdefault("parent_frame", "world")
+    return out
+
+
+ATTACHED_KEYS = (*OBSTACLE_KEYS, "link", "touch_links")
+
+
+def _attached(items, base: Path, file) -> list:
+    """``attached: [...]``: obstacles fixed to a link, posed in the link's frame."""
+    from ..robot import AttachedObject, Geometry
+
+    out = []
+    for i, d in enumerate(as_list(items, "attached", file)):
+        path = f"attached[{i}]"
+        d = as_mapping(d, path, file)
+        check_keys(d, ATTACHED_KEYS, path, file, required=("name", "type", "link"))
+        link = as_str(d["link"], join(path, "link"), file)
+        touch = tuple(
+            as_str(t, f"{path}.touch_links[{k}]", file)
+            for k, t in enumerate(
+                as_list(d.get("touch_links", []), join(path, "touch_links"), file)
+            )
+        )
+        shape = {k: v for k, v in d.items() if k not in ("link", "touch_links")}
+        o = _obstacle(shape, i, base, file, path)
+        mesh = (o.vertices, o.faces) if o.vertices is not None else None
+        geom = Geometry(o.kind, o.size, o.pose, filename=o.filename, mesh=mesh)
+        out.append(AttachedObject(o.name, link, [geom], touch))
+    return out
+
+
 def load_scene(
-    path: str | os.PathLike[str], cache: ModelCache | None = None, resolution: float | None = None
+    path: str | os.PathLike[str],
+    cache: ModelCache | None = None,
+    resolution: float | None = None,
+    self_collision: str | None = None,
 ) -> Scene:
     """Load a scene file (project format, or one with a ``moveit:`` block).
 
@@ -408,6 +471,9 @@ def load_scene(
         Share robot models between scenes.
     resolution : float, optional
         Edge-check resolution in metres, overriding the scene's ``planner.resolution``.
+    self_collision : {"auto", "on", "off"}, optional
+        Override the scene's self-collision setting (``auto``: also the sampled
+        Always/Default pairs; ``on``: the SRDF's and adjacent pairs only).
 
     Raises
     ------
@@ -437,7 +503,7 @@ def load_scene(
                     element=key,
                     hint="the MoveIt files define it",
                 )
-        return load_moveit_block(data, file, base, cache, resolution)
+        return load_moveit_block(data, file, base, cache, resolution, self_collision)
     check_keys(data, TOP_KEYS, "", file, required=("robot", "queries"))
     robot = as_mapping(data["robot"], "robot", file)
     check_keys(robot, ROBOT_KEYS, "robot", file, required=("urdf",))
@@ -483,8 +549,17 @@ def load_scene(
         )
     if "allow_absolute" in robot:
         kw["allow_absolute"] = as_bool(robot["allow_absolute"], "robot.allow_absolute", file)
-    model = cache.model(urdf, **kw)
     srdf = cache.srdf(base / as_str(robot["srdf"], "robot.srdf", file)) if "srdf" in robot else None
+    if "virtual_joint" in robot:
+        vj = _virtual_joint_setting(robot["virtual_joint"], srdf, file)
+        if vj is not None:
+            kw["virtual_joint"] = vj
+    model = cache.model(urdf, **kw)
+    base_model = model
+    if "attached" in data:
+        from ..robot import derived_model
+
+        model = derived_model(model, _attached(data["attached"], base, file))
     group_name = None
     joints = None
     if "group" in robot and "joints" in robot:
@@ -517,8 +592,20 @@ def load_scene(
         _obstacle(o, i, base, file)
         for i, o in enumerate(as_list(data.get("obstacles", []), "obstacles", file))
     ]
-    sc = as_mapping(data.get("self_collision", {}), "self_collision", file)
+    sc = data.get("self_collision", {})
+    if sc == "auto":
+        sc = {"enabled": True, "pairs": "auto"}
+    sc = as_mapping(sc, "self_collision", file)
     check_keys(sc, SELF_KEYS, "self_collision", file)
+    pairs = as_str(
+        sc.get("pairs", "srdf" if srdf is not None else "auto"),
+        "self_collision.pairs",
+        file,
+        SELF_PAIRS,
+    )
+    if self_collision is not None:  # the command line's --self-collision
+        sc = {**sc, "enabled": self_collision != "off"}
+        pairs = "auto" if self_collision == "auto" else pairs
     allowed = [
         tuple(as_list(p, f"self_collision.allowed[{i}]", file))
         for i, p in enumerate(as_list(sc.get("allowed", []), "self_collision.allowed", file))
@@ -532,6 +619,15 @@ def load_scene(
                 hint="write [link_a, link_b]",
             )
     planner = _planner(data.get("planner"), file)
+    enabled = as_bool(sc.get("enabled", True), "self_collision.enabled", file)
+    padding = as_number(sc.get("padding", 0.0), "self_collision.padding", file, nonnegative=True)
+    if enabled and pairs == "auto":
+        from ..collision import auto_disabled_pairs
+
+        allowed = [
+            *allowed,
+            *((a, b) for a, b, _ in auto_disabled_pairs(base_model, padding=padding)),
+        ]
     checker = _make_checker(
         model,
         obstacles,
@@ -540,8 +636,8 @@ def load_scene(
         fixed=fixed,
         srdf=srdf,
         acm=allowed,
-        self_collision=as_bool(sc.get("enabled", True), "self_collision.enabled", file),
-        padding=as_number(sc.get("padding", 0.0), "self_collision.padding", file, nonnegative=True),
+        self_collision=enabled,
+        padding=padding,
         obstacle_padding=as_number(
             sc.get("obstacle_padding", 0.0),
             "self_collision.obstacle_padding",

@@ -35,6 +35,14 @@ def _add_problem_args(p: argparse.ArgumentParser) -> None:
         metavar="R",
         help="largest robot-point motion (m) between checked states (default 0.01)",
     )
+    p.add_argument(
+        "--self-collision",
+        choices=("auto", "on", "off"),
+        default=None,
+        help="auto: also disable the sampled Always/Default pairs (MoveIt setup assistant "
+        "style, cached); on: SRDF and adjacent pairs only; off: no self-collision "
+        "(default: the scene's setting)",
+    )
 
 
 def add_scene_commands(sub) -> None:
@@ -108,9 +116,17 @@ def load_problem(problem: str, args, cache):
             package_roots=args.package_root,
             cache=cache,
             resolution=args.resolution,
+            self_collision={"auto": "auto", "on": True, "off": False}.get(
+                getattr(args, "self_collision", None), True
+            ),
         )
     else:
-        scene = load_scene(problem, cache=cache, resolution=args.resolution)
+        scene = load_scene(
+            problem,
+            cache=cache,
+            resolution=args.resolution,
+            self_collision=getattr(args, "self_collision", None),
+        )
     if getattr(args, "motion", "discrete") == "exact":
         scene.checker.motion = "exact"
     return scene
