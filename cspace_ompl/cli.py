@@ -15,7 +15,7 @@ import json
 import sys
 from collections.abc import Sequence
 
-from .errors import CspaceError
+from .errors import CliError, CspaceError
 
 __all__ = ["build_parser", "main"]
 
@@ -74,6 +74,41 @@ def run_info(args: argparse.Namespace) -> int:
     return 0
 
 
+def run_srdf(args: argparse.Namespace) -> int:
+    """Write ``<disable_collisions>`` with MoveIt's reasons, found by sampling."""
+    import numpy as np
+
+    from .collision._acm_tool import _ProgressBar, sample_collision_pairs
+    from .robot import load_robot
+
+    if args.samples < 1:
+        raise CliError(f"--samples {args.samples} must be at least 1", hint="e.g. --samples 10000")
+    model = load_robot(
+        args.urdf, package_roots=args.package_root, allow_absolute=args.allow_absolute
+    )
+    bar = _ProgressBar(f"sampling {model.name}")
+    stats = sample_collision_pairs(
+        model, args.samples, np.random.default_rng(args.seed), progress=bar
+    )
+    bar.close()
+    text = stats.srdf(model.name)
+    counts = {r: 0 for r in ("Adjacent", "Default", "Always", "Never")}
+    for *_, r in stats.verdicts():
+        counts[r] += 1
+    summary = ", ".join(f"{n} {r}" for r, n in counts.items())
+    if args.out:
+        try:
+            with open(args.out, "w", encoding="utf-8") as fh:
+                fh.write(text)
+        except OSError as exc:
+            raise CliError(f"cannot write {args.out}: {exc.strerror}") from None
+        print(f"{args.out}: {sum(counts.values())} disabled pairs ({summary})", file=sys.stderr)
+    else:
+        sys.stdout.write(text)
+        print(f"{sum(counts.values())} disabled pairs ({summary})", file=sys.stderr)
+    return 0
+
+
 def run_perf(args: argparse.Namespace) -> int:
     from .bench.perf import dumps, format_report, run_perf
 
@@ -113,6 +148,25 @@ def build_parser() -> argparse.ArgumentParser:
     _add_robot_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run_info)
+
+    p = sub.add_parser(
+        "srdf", help="disabled self-collision pairs by sampling (MoveIt setup assistant)"
+    )
+    p.add_argument("urdf", help="the URDF file")
+    p.add_argument("--samples", type=int, default=10_000, help="random configurations")
+    p.add_argument("--seed", type=int, default=0, help="random seed")
+    p.add_argument("--out", metavar="FILE.srdf", help="write here instead of stdout")
+    p.add_argument(
+        "--package-root",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="folder in which package://NAME/... is looked up; repeatable",
+    )
+    p.add_argument(
+        "--allow-absolute", action="store_true", help="accept absolute mesh paths in the URDF"
+    )
+    p.set_defaults(func=run_srdf)
 
     p = sub.add_parser("perf", help="fast path against the naive OMPL + FCL baseline")
     p.add_argument("--scenes", nargs="+", help="scene files (default: tests/data/perf/*.yaml)")

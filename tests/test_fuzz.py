@@ -318,6 +318,8 @@ def test_zero_and_denormal_quaternions():
                 "minkowski",
                 "slices",
                 "perf",
+                "srdf",
+                "--samples",
                 "--json",
                 "--time",
                 "-1",
@@ -360,6 +362,7 @@ def test_cli_never_crashes(argv):
         "minkowski",
         "slices",
         "perf",
+        "srdf",
         "compare",
         "bench",
     }, "a new command: add it to this fuzzer"
