@@ -28,6 +28,7 @@ __all__ = [
     "ModelError",
     "PlanningError",
     "SceneError",
+    "TrajectoryError",
 ]
 
 
@@ -105,3 +106,7 @@ class GeometryError(CspaceError, ValueError):
 
 class CliError(CspaceError):
     """Command-line usage that cannot be honoured (bad flag values, unwritable output)."""
+
+
+class TrajectoryError(PlanningError):
+    """A path cannot be timed: a missing or bad joint limit, or a timed motion that collides."""
