@@ -2,16 +2,22 @@
 
 from ._plan import DEFAULT_GOAL_TOLERANCE, plan
 from ._registry import PLANNERS, PlannerInfo, get_planner, planner_names, register_planner
+from ._limits import Limits, read_joint_limits
 from ._result import TIMING_KEYS, PlanResult
+from ._trajectory import Trajectory, retime
 
 __all__ = [
     "DEFAULT_GOAL_TOLERANCE",
     "PLANNERS",
+    "Limits",
     "TIMING_KEYS",
     "PlanResult",
     "PlannerInfo",
+    "Trajectory",
     "get_planner",
     "plan",
     "planner_names",
+    "read_joint_limits",
     "register_planner",
+    "retime",
 ]

@@ -39,6 +39,7 @@ from ..errors import TrajectoryError
 
 __all__ = [
     "Limits",
+    "as_limits",
     "limits_from_block",
     "limits_from_pairs",
     "read_joint_limits",
@@ -352,3 +353,22 @@ def resolve_limits(
                 ),
             )
     return np.array(vmax) * vs, np.array(amax) * acc_s
+
+
+def as_limits(value) -> list[Limits]:
+    """A list of Limits from None, a Limits, a joint_limits.yaml path, a mapping or a list."""
+    if value is None:
+        return []
+    if isinstance(value, Limits):
+        return [value]
+    if isinstance(value, (str, os.PathLike)):
+        return [read_joint_limits(value)[0]]
+    if isinstance(value, Mapping):
+        entries = value.get("joint_limits", value)
+        return [limits_from_joint_entries(entries, None, "limits")]
+    if isinstance(value, Iterable):
+        return [lim for item in value for lim in as_limits(item)]
+    raise TrajectoryError(
+        f"cannot read limits from {type(value).__name__}",
+        hint="pass Limits, a joint_limits.yaml path, or {NAME: {max_acceleration: A}}",
+    )

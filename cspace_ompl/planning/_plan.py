@@ -413,4 +413,5 @@ def plan(
         metric=metric,
         seed=seed,
         spec=spec,
+        extra={"checker": checker},  # for res.trajectory(): limits and the re-check
     )

@@ -78,6 +78,45 @@ class PlanResult:
         """
         return self.spec.unwrap(self.densify(resolution))
 
+    def trajectory(
+        self,
+        limits=None,
+        scaling=None,
+        dt: float = 0.01,
+        *,
+        checker=None,
+        blend: bool = True,
+    ):
+        """Time the path: ``t, q, qd, qdd`` sampled every ``dt`` (a :class:`Trajectory`).
+
+        Velocity limits come from the checker's URDF, accelerations (and any
+        overrides) from ``limits``: a :class:`~cspace_ompl.planning.Limits`, a
+        MoveIt ``joint_limits.yaml`` path, a ``{NAME: {max_velocity,
+        max_acceleration}}`` mapping, or a list of these (later ones win).
+        ``scaling`` is a velocity/acceleration factor or pair (0 means 1). The
+        timed motion is re-checked with the planning checker (or ``checker``);
+        see :func:`~cspace_ompl.planning.retime`. An unsolved result raises
+        :class:`~cspace_ompl.errors.TrajectoryError`.
+        """
+        from ..errors import TrajectoryError
+        from ._limits import as_limits
+        from ._trajectory import retime
+
+        if not self.solved:
+            raise TrajectoryError(
+                f"there is no solved path to time ({self.status})", hint="plan until solved"
+            )
+        return retime(
+            self.spec,
+            self.path,
+            checker=checker if checker is not None else self.extra.get("checker"),
+            limits=as_limits(limits),
+            scaling=scaling,
+            dt=dt,
+            metric=self.metric,
+            blend=blend,
+        )
+
     def to_dict(self, timing: bool = True) -> dict[str, Any]:
         """A JSON-ready dict. ``timing=False`` leaves out the wall-time fields."""
         out: dict[str, Any] = {

@@ -98,6 +98,25 @@ class Trajectory:
     states_checked: int = 0
     slowdown: float = 1.0
     retime_s: float = 0.0
+    spec: object = field(default=None, repr=False)
+
+    def write_moveit(self, path, wrap: bool = False) -> None:
+        """Write a MoveIt ``RobotTrajectory`` YAML (see :mod:`._trajectory_io`)."""
+        from ._trajectory_io import write_moveit
+
+        write_moveit(self, path, wrap)
+
+    def write_csv(self, path) -> None:
+        """Write ``t, q…, qd…, qdd…`` as CSV."""
+        from ._trajectory_io import write_csv
+
+        write_csv(self, path)
+
+    def write_figure(self, path, title: str = "") -> None:
+        """Plot position, velocity and acceleration per coordinate, limits dashed (PNG)."""
+        from ._trajectory_io import write_figure
+
+        write_figure(self, path, title)
 
     def to_dict(self) -> dict:
         """The ``trajectory`` value of a ``plan --json`` row."""
@@ -352,7 +371,7 @@ def retime(
         return Trajectory(
             np.zeros(1), P.copy(), z, z.copy(), spec.columns, 0.0, float(dt),
             [c for c, _ in tmap.coords], X, zx, zx.copy(), vmax, amax,
-            retime_s=_time.perf_counter() - t_begin,
+            retime_s=_time.perf_counter() - t_begin, spec=spec,
         )  # fmt: skip
     alpha = np.full(len(X), 1.0 if blend and not tmap.has_se3 else 0.0)
     check = _Checker(checker, tmap, resolution)
@@ -415,6 +434,7 @@ def retime(
         states_checked=check.states,
         slowdown=k,
         retime_s=_time.perf_counter() - t_begin,
+        spec=spec,
     )
 
 

@@ -193,6 +193,7 @@ class MoveItRequest:
     goals: list[JointGoal]
     planner_id: str | None = None
     allowed_planning_time: float | None = None
+    scaling: tuple[float, float] = (1.0, 1.0)  # max velocity/acceleration scaling; 0 means 1
 
 
 def _at(where: str, key: str | int) -> str:
@@ -785,4 +786,8 @@ def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
         goals=[_joint_goal(doc, g, f"goal_constraints[{i}]") for i, g in enumerate(goals)],
         planner_id=planner,
         allowed_planning_time=time or None,
+        scaling=tuple(  # type: ignore[arg-type]
+            doc.number(req.get(k, 0.0), k, nonnegative=True) or 1.0
+            for k in ("max_velocity_scaling_factor", "max_acceleration_scaling_factor")
+        ),
     )

@@ -173,6 +173,7 @@ def load_moveit_problem(
             planner.name = req.planner_id.split("kConfigDefault")[0]
         if req.allowed_planning_time and req.allowed_planning_time > 0:
             planner.time = float(req.allowed_planning_time)
+    planner.scaling = req.scaling
     label = name or Path(request_file).stem.replace(".request", "")
     query = Query(label, q_start, q_goal, tol, {})
     scene = Scene(

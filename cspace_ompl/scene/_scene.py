@@ -63,7 +63,9 @@ ROBOT_KEYS = (
 OBSTACLE_KEYS = ("name", "type", "size", "radius", "length", "file", "scale", "pose")
 SELF_KEYS = ("enabled", "padding", "obstacle_padding", "allowed")
 QUERY_KEYS = ("name", "start", "goal", "tolerance", "expect")
-PLANNER_KEYS = ("name", "time", "seed", "simplify", "metric", "resolution", "params")
+PLANNER_KEYS = (
+    "name", "time", "seed", "simplify", "metric", "resolution", "params", "trajectory"
+)  # fmt: skip
 EXPECT_KEYS = ("solvable", "max_length", "error")
 OBSTACLE_TYPES = ("box", "sphere", "cylinder", "capsule", "cone", "mesh")
 
@@ -79,6 +81,8 @@ class PlannerSettings:
     metric: str = "wrapped"
     resolution: float | None = None  # metres of robot-point motion; None: checker default
     params: dict = field(default_factory=dict)
+    trajectory: Any = None  # Limits from planner.trajectory (see planning._limits)
+    scaling: tuple[float, float] | None = None  # MoveIt velocity/acceleration scaling
 
 
 @dataclass
@@ -357,6 +361,10 @@ def _planner(d, file) -> PlannerSettings:
         s.resolution = as_number(d["resolution"], "planner.resolution", file, positive=True)
     if "params" in d:
         s.params = as_mapping(d["params"], "planner.params", file)
+    if "trajectory" in d:
+        from ..planning._limits import limits_from_block
+
+        s.trajectory = limits_from_block(d["trajectory"], file, "planner.trajectory")
     return s
 
 

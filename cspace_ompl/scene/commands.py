@@ -58,7 +58,11 @@ def add_scene_commands(sub) -> None:
         help="edge checks at the resolution (default), or certified by clearance",
     )
     _add_problem_args(p)
+    from ._retime import add_retime_command, add_trajectory_args
+
+    add_trajectory_args(p)
     p.set_defaults(func=run_plan)
+    add_retime_command(sub)
 
     v = sub.add_parser("validate", help="re-check a path densely against a problem")
     v.add_argument("problem", metavar="PROBLEM", help="a scene .yaml or SCENE.yaml:REQUEST.yaml")
@@ -177,6 +181,7 @@ def _print_table(rows: list) -> None:
 
 
 def run_plan(args) -> int:
+    from ._retime import trajectory_summary, trajectory_value
     from ._run import error_row, result_row
     from ._scene import ModelCache
 
@@ -215,7 +220,10 @@ def run_plan(args) -> int:
             for q in scene.queries:
                 try:
                     res = scene.plan(q.name, **overrides)
-                    _emit(result_row(problem, q.name, res), args.json, rows)
+                    row = result_row(problem, q.name, res)
+                    if args.trajectory:
+                        row["trajectory"] = trajectory_value(args, scene, res)
+                    _emit(row, args.json, rows)
                 except CspaceError as exc:
                     _emit(error_row(problem, q.name, exc), args.json, rows)
                     status = 2
@@ -231,6 +239,7 @@ def run_plan(args) -> int:
         return 130
     if not args.json:
         _print_table(rows)
+        trajectory_summary(rows)
     if cache.loads:
         print(
             f"cspace-ompl: {cache.loads} robot model(s) loaded for {len(args.problems)} problem(s)",

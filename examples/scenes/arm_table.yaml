@@ -34,6 +34,9 @@ planner:
   metric: wrapped                       # or naive
   resolution: 0.01                      # metres of robot-point motion between checks
   params: {range: 0.0}                  # passed to OMPL's setters (setRange, ...)
+  trajectory:                           # limits for --trajectory (velocities: the URDF's)
+    max_acceleration: {joint1: 3.0, joint2: 3.0, joint3: 3.0, joint4: 3.0, joint5: 5.0, joint6: 5.0, joint7: 5.0}
+    # max_velocity: {joint1: 1.0}       # overrides the URDF's <limit velocity>
 queries:
   - name: over_the_crate
     start: ready                        # an SRDF group state...

@@ -1,0 +1,190 @@
+"""Writing trajectories: MoveIt ``RobotTrajectory`` YAML, CSV, and a PNG figure.
+
+MoveIt export
+-------------
+A ``moveit_msgs/RobotTrajectory`` in ROS 2 field names::
+
+    joint_trajectory:
+      header: {frame_id: ''}
+      joint_names: [joint1, ...]
+      points:
+        - positions: [...]
+          velocities: [...]
+          accelerations: [...]
+          effort: []
+          time_from_start: {sec: 0, nanosec: 10000000}
+    multi_dof_joint_trajectory: {header, joint_names, points: [{transforms, velocities,
+      accelerations, time_from_start}]}
+
+One-coordinate joints go to ``joint_trajectory``; planar and floating joints
+to ``multi_dof_joint_trajectory``, as ``transforms`` (translation and
+quaternion) and twists (linear velocity in the world frame; angular velocity
+about z for a planar joint, the body angular velocity for a floating one).
+Continuous joints are unwrapped (continuous in time, as MoveIt's ``unwind()``
+leaves them) unless ``wrap=True``.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from ..errors import CliError
+
+__all__ = ["moveit_trajectory", "write_csv", "write_figure", "write_moveit"]
+
+
+def _stamp(t: float) -> dict:
+    ns = int(round(t * 1e9))
+    return {"sec": ns // 1_000_000_000, "nanosec": ns % 1_000_000_000}
+
+
+def _vec3(v) -> dict:
+    return {"x": float(v[0]), "y": float(v[1]), "z": float(v[2])}
+
+
+def moveit_trajectory(traj, spec, wrap: bool = False) -> dict:
+    """The trajectory as a ``moveit_msgs/RobotTrajectory`` dict (see the module docstring)."""
+    from ..spaces._components import SE2, SE3
+    from ..topology._circle import _wrap
+
+    single, multi = [], []
+    for comp, sl in zip(spec.components, spec.slices):
+        (multi if isinstance(comp, (SE2, SE3)) else single).append((comp, sl))
+    cols = [i for _, sl in single for i in range(sl.start, sl.stop)]
+    q = traj.q[:, cols]
+    if wrap:
+        mask = spec.wrapped_mask[cols]
+        q = q.copy()
+        q[:, mask] = _wrap(q[:, mask])
+    points = [
+        {
+            "positions": [float(x) for x in q[k]],
+            "velocities": [float(x) for x in traj.qd[k, cols]],
+            "accelerations": [float(x) for x in traj.qdd[k, cols]],
+            "effort": [],
+            "time_from_start": _stamp(traj.t[k]),
+        }
+        for k in range(len(traj.t))
+    ]
+    out = {
+        "joint_trajectory": {
+            "header": {"frame_id": ""},
+            "joint_names": [spec.columns[i] for i in cols],
+            "points": points,
+        }
+    }
+    if multi:
+        mpoints = []
+        for k in range(len(traj.t)):
+            tf, vel, acc = [], [], []
+            for comp, sl in multi:
+                q, qd, qdd = traj.q[k, sl], traj.qd[k, sl], traj.qdd[k, sl]
+                if isinstance(comp, SE2):
+                    h = 0.5 * q[2]
+                    tf.append(
+                        {
+                            "translation": _vec3([q[0], q[1], 0.0]),
+                            "rotation": {"x": 0.0, "y": 0.0, "z": float(np.sin(h)), "w": float(np.cos(h))},
+                        }
+                    )
+                    vel.append({"linear": _vec3([qd[0], qd[1], 0]), "angular": _vec3([0, 0, qd[2]])})
+                    acc.append({"linear": _vec3([qdd[0], qdd[1], 0]), "angular": _vec3([0, 0, qdd[2]])})
+                else:
+                    names = [f"{comp.name}.w{a}" for a in "xyz"]
+                    idx = [traj.coords.index(n) for n in names]
+                    tf.append(
+                        {
+                            "translation": _vec3(q[:3]),
+                            "rotation": dict(zip("xyzw", (float(x) for x in q[3:]))),
+                        }
+                    )
+                    vel.append({"linear": _vec3(qd[:3]), "angular": _vec3(traj.xd[k, idx])})
+                    acc.append({"linear": _vec3(qdd[:3]), "angular": _vec3(traj.xdd[k, idx])})
+            mpoints.append(
+                {
+                    "transforms": tf,
+                    "velocities": vel,
+                    "accelerations": acc,
+                    "time_from_start": _stamp(traj.t[k]),
+                }
+            )
+        out["multi_dof_joint_trajectory"] = {
+            "header": {"frame_id": ""},
+            "joint_names": [c.name for c, _ in multi],
+            "points": mpoints,
+        }
+    return out
+
+
+def write_moveit(traj, path: str | os.PathLike[str], wrap: bool = False) -> None:
+    """Write the MoveIt ``RobotTrajectory`` YAML (``yaml.safe_dump``)."""
+    import yaml
+
+    data = moveit_trajectory(traj, traj.spec, wrap)
+    _write(path, yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=120))
+
+
+def write_csv(traj, path: str | os.PathLike[str]) -> None:
+    """Write ``t, q:<col>..., qd:<col>..., qdd:<col>...``, one row per sample."""
+    head = ["t"] + [f"{k}:{c}" for k in ("q", "qd", "qdd") for c in traj.columns]
+    data = np.column_stack([traj.t, traj.q, traj.qd, traj.qdd])
+    lines = [",".join(head)] + [",".join(f"{x:.10g}" for x in row) for row in data]
+    _write(path, "\n".join(lines) + "\n")
+
+
+def _write(path, text: str) -> None:
+    try:
+        with open(path, "w", encoding="utf-8") as fh:
+            fh.write(text)
+    except OSError as exc:
+        raise CliError(f"cannot write {path}: {exc.strerror}", hint="check the folder") from None
+
+
+def write_figure(traj, path: str | os.PathLike[str], title: str = "") -> None:
+    """A PNG of position, velocity and acceleration per timing coordinate against time.
+
+    One row per coordinate, with the velocity and acceleration limits drawn as
+    dashed lines; dots mark where the motion stops at an interior waypoint.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    m = len(traj.coords)
+    fig, axes = plt.subplots(m, 3, figsize=(11, 1.55 * m + 0.8), sharex=True, squeeze=False)
+    for i, name in enumerate(traj.coords):
+        for j, (y, lim, label) in enumerate(
+            (
+                (traj.x[:, i], None, "position"),
+                (traj.xd[:, i], traj.vmax[i], "velocity"),
+                (traj.xdd[:, i], traj.amax[i], "acceleration"),
+            )
+        ):
+            ax = axes[i, j]
+            ax.plot(traj.t, y, lw=1.2, color=f"C{i % 10}")
+            if lim is not None:
+                for sgn in (1, -1):
+                    ax.axhline(sgn * lim, ls="--", lw=0.8, color="0.4")
+                ax.set_ylim(-1.15 * lim, 1.15 * lim)
+            if i == 0:
+                ax.set_title(label)
+            if j == 0:
+                ax.set_ylabel(name, fontsize=8)
+            ax.tick_params(labelsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("t (s)")
+    fig.suptitle(
+        f"{title}  duration {traj.duration:.2f} s, {traj.stops} stops, {traj.blends} blends"
+        " (dashed: limits)",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    try:
+        fig.savefig(path, dpi=110)
+    except OSError as exc:
+        raise CliError(f"cannot write {path}: {exc.strerror}", hint="check the folder") from None
+    finally:
+        plt.close(fig)
