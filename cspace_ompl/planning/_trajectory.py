@@ -48,7 +48,7 @@ __all__ = ["Trajectory", "retime", "spline_retime"]
 BLEND_HALVINGS = 4
 #: Grid points per unit of path parameter on lines, and per blend.
 GRID_PER_UNIT = 40.0
-GRID_PER_BLEND = 6
+GRID_PER_BLEND = 10
 
 
 @dataclass
