@@ -22,6 +22,7 @@ Run:  python benchmarks/bench_retime.py [--repeats 21] [--skip-scenes]
 from __future__ import annotations
 
 import argparse
+import itertools
 import statistics
 import sys
 import time
@@ -42,7 +43,7 @@ def random_walk(checker, n: int, step: float, rng) -> np.ndarray:
     spec = checker.spec
     lo = np.array([c.lower for c in spec.components])
     hi = np.array([c.upper for c in spec.components])
-    q = np.clip(np.zeros(spec.n_coords) + [0, -0.4, 0, -2.0, 0, 1.6, 0.8], lo + 0.05, hi - 0.05)
+    q = np.clip(np.array([0, -0.4, 0, -2.0, 0, 1.6, 0.8]), lo + 0.05, hi - 0.05)
     out = [q]
     while len(out) < n:
         nxt = np.clip(out[-1] + rng.uniform(-step, step, spec.n_coords), lo + 0.05, hi - 0.05)
@@ -88,9 +89,7 @@ def speed(repeats: int) -> None:
 
 def _limits_for(scene) -> list:
     coords = TimingMap(scene.spec, "wrapped").coords
-    default = Limits(
-        {c: 1.0 for c, _ in coords}, {c: 2.0 for c, _ in coords}, "benchmark defaults"
-    )
+    default = Limits({c: 1.0 for c, _ in coords}, {c: 2.0 for c, _ in coords}, "benchmark defaults")
     urdf = Limits(source="urdf")
     for j in scene.model.joints:
         if j.velocity is not None and j.velocity > 0:
@@ -102,7 +101,7 @@ def _collides(scene, q) -> bool:
     Q = scene.spec.wrap(q)
     if not scene.checker.is_valid(Q[0]):
         return True
-    return not all(scene.checker.check_motion(a, b) for a, b in zip(Q[:-1], Q[1:]))
+    return not all(scene.checker.check_motion(a, b) for a, b in itertools.pairwise(Q))
 
 
 def scenes() -> None:

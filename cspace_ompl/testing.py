@@ -64,3 +64,74 @@ def assert_config_equal(spec: Spec, a, b, atol: float = 1e-9) -> None:
             f"{np.atleast_2d(a)[min(i, np.shape(np.atleast_2d(a))[0] - 1)]} vs "
             f"{np.atleast_2d(b)[min(i, np.shape(np.atleast_2d(b))[0] - 1)]}"
         )
+
+
+def trajectory_rates(traj) -> np.ndarray:
+    """Finite-difference rates of a trajectory's samples, per timing coordinate.
+
+    Computed from ``traj.q`` alone: ``Δq/Δt`` for every column, except that an
+    SE(3) quaternion pair gives the body angular velocity
+    ``Log(q_k⁻¹ q_{k+1}) / Δt``. Shape (n − 1, m), in ``traj.coords`` order.
+    """
+    from .planning._timing import _log_quat
+    from .topology._so3 import _relative
+
+    dt = np.diff(traj.t)[:, None]
+    out = []
+    for comp, sl in zip(traj.spec.components, traj.spec.slices):
+        q = traj.q[:, sl]
+        if isinstance(comp, SE3):
+            out.append(np.diff(q[:, :3], axis=0) / dt)
+            rel = _relative(q[:-1, 3:], q[1:, 3:])
+            out.append(_log_quat(rel) / dt)
+        else:
+            out.append(np.diff(q, axis=0) / dt)
+    return np.concatenate(out, axis=1)
+
+
+def trajectory_failures(traj, path, checker=None, vtol: float = 1e-3, atol: float = 1e-2) -> list:
+    """What a timed trajectory gets wrong against the floors (empty when it meets them).
+
+    * samples every ``dt`` from 0, the last exactly at ``duration``;
+    * ``|v| ≤ vmax (1 + vtol)`` and ``|a| ≤ amax (1 + atol)`` by finite differences
+      of the samples (:func:`trajectory_rates`), and for the reported ``qd``;
+    * at rest at both ends, which equal the path's endpoints (on the manifold) to 1e-6;
+    * with ``checker``: the first sample valid and ``checker.check_motion`` true
+      between consecutive samples (so no robot point moves more than its
+      resolution between checked states).
+    """
+    fails = []
+    t = traj.t
+    if t[0] != 0.0 or t[-1] != traj.duration:
+        fails.append(f"time runs {t[0]} .. {t[-1]}, duration {traj.duration}")
+    if len(t) > 1 and not np.allclose(np.diff(t), traj.dt, rtol=0, atol=1e-9):
+        fails.append("samples are not dt apart")
+    if len(t) > 1:
+        v = trajectory_rates(traj)
+        rv = float(np.max(np.abs(v) / traj.vmax))
+        if rv > 1 + vtol:
+            fails.append(f"finite-difference velocity {rv:.5f} x the limit")
+        if len(v) > 1:
+            a = np.diff(v, axis=0) / traj.dt
+            ra = float(np.max(np.abs(a) / traj.amax))
+            if ra > 1 + atol:
+                fails.append(f"finite-difference acceleration {ra:.5f} x the limit")
+        rx = float(np.max(np.abs(traj.xd) / traj.vmax))
+        if rx > 1 + vtol:
+            fails.append(f"reported velocity {rx:.5f} x the limit")
+    if np.any(traj.qd[0] != 0) or np.any(traj.qd[-1] != 0):
+        fails.append("not at rest at the ends")
+    spec = traj.spec
+    for end, k in (("start", 0), ("goal", -1)):
+        err = config_error(spec, traj.q[k], np.asarray(path, dtype=float)[k])
+        if err > 1e-6:
+            fails.append(f"{end} differs from the path's by {err:.2e}")
+    if checker is not None:
+        Q = spec.wrap(traj.q)
+        if not checker.is_valid(Q[0]):
+            fails.append("the first sample is invalid")
+        for k in range(len(Q) - 1):
+            if not checker.check_motion(Q[k], Q[k + 1]):
+                fails.append(f"collides between t = {t[k]:.3f} and {t[k + 1]:.3f}")
+                break
+    return fails

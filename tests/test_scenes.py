@@ -2,7 +2,9 @@
 
 Adding a scene needs no code: drop a YAML file in the folder. Every returned path
 is re-validated by the dense checker (every joint ≤ 0.005 rad or m per step, robot
-points ≤ the edge resolution).
+points ≤ the edge resolution), then timed (``res.trajectory``) and the timed motion
+checked against the floors: limits by finite differences, rest and exact endpoints,
+and ``check_motion`` between consecutive samples.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from cspace_ompl.scene import (
     load_scene,
     validate_path,
 )
+from cspace_ompl.testing import trajectory_failures
 
 SCENES = sorted((Path(__file__).parent / "data" / "scenes").glob("*.yaml"))
 CACHE = ModelCache()
@@ -64,3 +67,23 @@ def test_scene_meets_its_expectations(path):
         if res.solved:
             report = validate_path(scene.checker, res.path, metric=res.metric)
             assert report.valid, (q.name, report.message())
+            traj = res.trajectory(limits=_trajectory_limits(scene))
+            fails = trajectory_failures(traj, res.path, scene.checker)
+            assert not fails, (q.name, "trajectory", fails)
+
+
+def _trajectory_limits(scene) -> list:
+    """The scene's limits over test defaults: 2 (rad or m)/s² everywhere, and 1 /s for
+    coordinates whose URDF joint has no velocity limit (planar and floating bases)."""
+    from cspace_ompl.planning import Limits
+    from cspace_ompl.planning._timing import TimingMap
+
+    coords = TimingMap(scene.spec, scene.planner.metric).coords
+    joints = scene.model.joint_by_name
+    slow = {
+        c: 1.0
+        for c, j in coords
+        if joints[j].velocity is None or joints[j].type in ("planar", "floating")
+    }
+    default = Limits(slow, {c: 2.0 for c, _ in coords}, "test defaults")
+    return [default] + ([scene.planner.trajectory] if scene.planner.trajectory else [])

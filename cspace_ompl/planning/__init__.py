@@ -1,16 +1,16 @@
 """Planning: the planner registry, :func:`plan` and :class:`PlanResult`."""
 
+from ._limits import Limits, read_joint_limits
 from ._plan import DEFAULT_GOAL_TOLERANCE, plan
 from ._registry import PLANNERS, PlannerInfo, get_planner, planner_names, register_planner
-from ._limits import Limits, read_joint_limits
 from ._result import TIMING_KEYS, PlanResult
 from ._trajectory import Trajectory, retime
 
 __all__ = [
     "DEFAULT_GOAL_TOLERANCE",
     "PLANNERS",
-    "Limits",
     "TIMING_KEYS",
+    "Limits",
     "PlanResult",
     "PlannerInfo",
     "Trajectory",

@@ -276,7 +276,8 @@ def _candidates(coord: str, joint: str) -> list[str]:
 
 
 def _normalise(name: str, joints: Sequence[str]) -> str:
-    """``NAME/theta`` → ``NAME.yaw``, ``NAME/trans_x`` → ``NAME.x``, ``NAME/rot_x`` → ``NAME.rot``."""
+    """MoveIt spellings: ``NAME/theta`` → ``NAME.yaw``, ``NAME/trans_x`` → ``NAME.x``,
+    ``NAME/rot_x`` → ``NAME.rot``."""
     for j in joints:
         for sep in ("/", "."):
             if name.startswith(j + sep) and len(name) > len(j) + 1:

@@ -149,7 +149,8 @@ class TimingMap:
                 if self.metric == "wrapped":
                     w = _wrap(ang)
                     steps = _signed_arc(w[:-1], w[1:])
-                    out[:, wrapped] = ang[0] + np.vstack([np.zeros(ang.shape[1]), np.cumsum(steps, 0)])
+                    run = np.vstack([np.zeros(ang.shape[1]), np.cumsum(steps, 0)])
+                    out[:, wrapped] = ang[0] + run
                 else:
                     out[:, wrapped] = np.mod(ang, TWO_PI)
             X[:, tl] = out

@@ -184,7 +184,8 @@ class _Checker:
                 if not self.cache[key]:
                     todo.append((p, key))
                 continue
-            n = max(1, math.ceil(self._rate(path, p, path.c0[p]) * path.lengths[p] / self.resolution))
+            reach = self._rate(path, p, path.c0[p]) * path.lengths[p]
+            n = max(1, math.ceil(reach / self.resolution))
             sig = np.linspace(0.0, path.lengths[p], n + 1)
             states.append(self._configs(path, sig, p))
             owner.append(np.full(n + 1, p))
@@ -473,7 +474,8 @@ def spline_retime(
     T = float(traj.duration)
     t = np.linspace(0.0, T, max(2, math.ceil(T / dt) + 1))
     Xs = traj(t)
-    seg = np.clip(np.searchsorted(ss, np.interp(t, [0, T], [0, 1]), side="right") - 1, 0, len(X) - 2)
+    seg = np.searchsorted(ss, np.interp(t, [0, T], [0, 1]), side="right") - 1
+    seg = np.clip(seg, 0, len(X) - 2)
     z = np.zeros_like(Xs)
     q, _, _ = tmap.configs(Xs, z, z, seg, X)
     return t, q

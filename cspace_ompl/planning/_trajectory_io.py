@@ -36,7 +36,7 @@ __all__ = ["moveit_trajectory", "write_csv", "write_figure", "write_moveit"]
 
 
 def _stamp(t: float) -> dict:
-    ns = int(round(t * 1e9))
+    ns = round(t * 1e9)
     return {"sec": ns // 1_000_000_000, "nanosec": ns % 1_000_000_000}
 
 
@@ -83,14 +83,12 @@ def moveit_trajectory(traj, spec, wrap: bool = False) -> dict:
                 q, qd, qdd = traj.q[k, sl], traj.qd[k, sl], traj.qdd[k, sl]
                 if isinstance(comp, SE2):
                     h = 0.5 * q[2]
-                    tf.append(
-                        {
-                            "translation": _vec3([q[0], q[1], 0.0]),
-                            "rotation": {"x": 0.0, "y": 0.0, "z": float(np.sin(h)), "w": float(np.cos(h))},
-                        }
-                    )
-                    vel.append({"linear": _vec3([qd[0], qd[1], 0]), "angular": _vec3([0, 0, qd[2]])})
-                    acc.append({"linear": _vec3([qdd[0], qdd[1], 0]), "angular": _vec3([0, 0, qdd[2]])})
+                    rot = {"x": 0.0, "y": 0.0, "z": float(np.sin(h)), "w": float(np.cos(h))}
+                    tf.append({"translation": _vec3([q[0], q[1], 0.0]), "rotation": rot})
+                    for out_list, d in ((vel, qd), (acc, qdd)):
+                        out_list.append(
+                            {"linear": _vec3([d[0], d[1], 0]), "angular": _vec3([0, 0, d[2]])}
+                        )
                 else:
                     names = [f"{comp.name}.w{a}" for a in "xyz"]
                     idx = [traj.coords.index(n) for n in names]
