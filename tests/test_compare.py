@@ -42,6 +42,7 @@ SUMMARY_KEYS = {
     "time_median_s",
     "time_p95_s",
     "long_way_share",
+    "duration_median_s",
     "validity_checks_median",
     "motion_checks_median",
 }
@@ -161,6 +162,10 @@ def test_pairs_share_seeds_and_ratios_exceed_one(seam_sweep):
         assert r["length_ratio_ci"][0] <= r["length_ratio"] <= r["length_ratio_ci"][1]
         assert r["length_pairs"] == 6 and r["time_pairs"] == 6
         assert r["time_ratio"] > 0 and len(r["time_ratio_ci"]) == 2
+        # execution time (TOPP-RA, 2 rad/s² here): the naive 2π swing costs seconds
+        assert r["duration_pairs"] == 6 and r["duration_ratio"] > 1.5
+    for row in payload["rows"]:
+        assert row["duration_s"] > 0
     naive_share = {(s["planner"], s["metric"]): s["long_way_share"] for s in payload["summary"]}
     assert naive_share[("RRTConnect", "naive")] == pytest.approx(0.5)  # across_seam only
     assert naive_share[("RRTConnect", "wrapped")] == 0.0

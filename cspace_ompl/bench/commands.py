@@ -335,10 +335,12 @@ def _print_compare(payload: dict) -> None:
             _fmt(s["time_median_s"]),
             _fmt(s["time_p95_s"]),
             _pct(s["long_way_share"]),
+            _fmt(s.get("duration_median_s")),
         )
         for s in payload["summary"]
     ]
     head = ("planner", "metric", "runs", "success", "length", "iqr", "time_s", "p95_s", "long_way")
+    head += ("exec_s",)
     print("\n".join(_table(head, body)))
     print()
     body = [
@@ -348,10 +350,13 @@ def _print_compare(payload: dict) -> None:
             _ci(r["length_ratio_ci"]),
             _fmt(r["time_ratio"], 2),
             _ci(r["time_ratio_ci"]),
+            _fmt(r.get("duration_ratio"), 2),
+            _ci(r.get("duration_ratio_ci")),
         )
         for r in payload["ratios"]
     ]
     head = ("planner", "length naive/wrapped", "95% CI", "time naive/wrapped", "95% CI")
+    head += ("execution naive/wrapped", "95% CI")
     print("\n".join(_table(head, body)))
     errors = [r for r in payload["rows"] if r["error"]]
     if errors:

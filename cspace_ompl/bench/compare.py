@@ -25,6 +25,11 @@ Row fields (one dict per task)
 (a naive plan is measured along the long way it sweeps), ``None`` if unsolved;
 ``time_s, plan_time_s, simplify_time_s`` -- wall times (``time_s`` is the total);
 ``validity_checks, motion_checks`` -- state and edge checks made;
+``duration_s`` -- the execution time of the path, timed by TOPP-RA with the
+blended, re-checked timing of :func:`~cspace_ompl.planning.retime` (a naive plan
+is timed along the long way it sweeps); limits from the URDF and the scene's
+``planner.trajectory``, else :data:`DURATION_DEFAULTS`; ``None`` if unsolved or
+untimeable;
 ``long_way`` -- some angle column's net displacement along the path exceeds π
 (see :func:`long_way`), ``None`` if unsolved;
 ``error`` -- ``None``, or the message of an error that stopped the run.
@@ -45,12 +50,14 @@ __all__ = [
     "LONG_WAY_RESOLUTION",
     "ROW_KEYS",
     "TIMING_KEYS",
+    "DURATION_DEFAULTS",
     "derive_seed",
     "long_way",
     "make_tasks",
     "paired_ratios",
     "run_task",
     "summarize",
+    "trajectory_duration",
 ]
 
 #: Keys of a row, in order.
@@ -63,6 +70,7 @@ ROW_KEYS = (
     "seed",
     "solved",
     "length",
+    "duration_s",
     "time_s",
     "plan_time_s",
     "simplify_time_s",
@@ -79,6 +87,10 @@ TIMING_KEYS = ("time_s", "plan_time_s", "simplify_time_s")
 LONG_WAY_RESOLUTION = 0.05
 
 METRICS = ("wrapped", "naive")
+
+#: (velocity, acceleration) limits for ``duration_s`` where the robot and the scene give
+#: none: rad/s or m/s, rad/s² or m/s².
+DURATION_DEFAULTS = (1.0, 2.0)
 
 # Per-process cache of loaded scenes, keyed by absolute path. Scenes hold FCL
 # objects and numpy arrays only (no OMPL objects), so keeping them in a module
@@ -211,6 +223,23 @@ def long_way(spec, path: np.ndarray, metric: str, resolution: float = LONG_WAY_R
     return bool(np.max(np.abs(net)) > np.pi + 1e-9)
 
 
+def trajectory_duration(scene, res) -> float | None:
+    """Seconds the solved path takes to execute (see ``duration_s``), else None."""
+    from ..errors import CspaceError
+    from ..planning._limits import fallback_limits
+
+    if not res.solved:
+        return None
+    v, a = DURATION_DEFAULTS
+    limits = fallback_limits(scene.spec, scene.model, res.metric, v, a)
+    if getattr(scene.planner, "trajectory", None) is not None:
+        limits.append(scene.planner.trajectory)
+    try:
+        return float(res.trajectory(limits=limits).duration)
+    except CspaceError:
+        return None
+
+
 def _empty_row(scene: str, query: str, planner: str, metric: str, run: int, seed: int) -> dict:
     row = dict.fromkeys(ROW_KEYS)
     row.update(scene=scene, query=query, planner=planner, metric=metric, run=run, seed=seed)
@@ -290,6 +319,7 @@ def run_task(
             validity_checks=int(res.validity_checks),
             motion_checks=int(res.motion_checks),
             long_way=long_way(scene.spec, res.path, metric) if res.solved else None,
+            duration_s=trajectory_duration(scene, res),
         )
         if keep_path and res.solved:
             row["path"] = [[float(x) for x in p] for p in res.path]
@@ -347,6 +377,9 @@ def summarize(rows: Sequence[dict], by: Sequence[str] = ("planner", "metric")) -
             length_iqr=(q75 - q25) if q25 is not None else None,
             time_median_s=_median(times),
             time_p95_s=_quantile(times, 0.95),
+            duration_median_s=_median(
+                r["duration_s"] for r in solved if r.get("duration_s") is not None
+            ),
             long_way_share=(sum(bool(r["long_way"]) for r in solved) / len(solved))
             if solved
             else None,
@@ -433,6 +466,10 @@ def paired_ratios(
         strata = {k: i for i, k in enumerate(dict.fromkeys(b[0] for b in both))}
         lr, lci = _bootstrap_ratio(*_pair_arrays(solved, "length", strata), rng, resamples, level)
         tr, tci = _bootstrap_ratio(*_pair_arrays(both, "time_s", strata), rng, resamples, level)
+        timed = [b for b in solved if b[1].get("duration_s") and b[2].get("duration_s")]
+        dr, dci = _bootstrap_ratio(
+            *_pair_arrays(timed, "duration_s", strata), rng, resamples, level
+        )
         out.append(
             dict(
                 planner=planner,
@@ -442,6 +479,9 @@ def paired_ratios(
                 time_ratio_ci=tci,
                 length_pairs=len(solved),
                 time_pairs=len(both),
+                duration_ratio=dr,
+                duration_ratio_ci=dci,
+                duration_pairs=len(timed),
             )
         )
     return out

@@ -373,3 +373,25 @@ def as_limits(value) -> list[Limits]:
         f"cannot read limits from {type(value).__name__}",
         hint="pass Limits, a joint_limits.yaml path, or {NAME: {max_acceleration: A}}",
     )
+
+
+def fallback_limits(
+    spec, model=None, metric: str = "wrapped", velocity: float = 1.0, acceleration: float = 2.0
+) -> list[Limits]:
+    """Defaults where nothing else gives a limit, for comparisons that must time every path.
+
+    ``acceleration`` for every timing coordinate, and ``velocity`` for those whose
+    joint has no URDF velocity limit (planar and floating bases always). Pass
+    them first, so a scene's own limits override them.
+    """
+    from ._timing import TimingMap
+
+    coords = TimingMap(spec, metric).coords
+    joints = getattr(model, "joint_by_name", {})
+
+    def urdf_velocity(j: str) -> bool:
+        jd = joints.get(j)
+        return jd is not None and jd.velocity is not None and jd.type not in ("planar", "floating")
+
+    slow = {c: velocity for c, j in coords if not urdf_velocity(j)}
+    return [Limits(slow, {c: acceleration for c, _ in coords}, "defaults")]
