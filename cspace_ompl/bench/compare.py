@@ -47,10 +47,10 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "DURATION_DEFAULTS",
     "LONG_WAY_RESOLUTION",
     "ROW_KEYS",
     "TIMING_KEYS",
-    "DURATION_DEFAULTS",
     "derive_seed",
     "long_way",
     "make_tasks",
