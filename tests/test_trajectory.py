@@ -230,3 +230,46 @@ def test_cli_plan_trajectory_and_retime(tmp_path, capsys):
         main(["retime", str(SCENES / "2r_empty.yaml"), "--path", str(tmp_path / "row.json")]) == 2
     )
     assert "no acceleration limit for 'joint1'" in capsys.readouterr().err
+
+
+def test_moveit_request_scaling_factors(tmp_path):
+    import shutil
+
+    src = ROOT / "tests" / "data" / "moveit"
+    for f in ("table.scene.yaml", "table.request.yaml"):
+        shutil.copy(src / f, tmp_path / f)
+    req = tmp_path / "table.request.yaml"
+    text = req.read_text()
+    text = text.replace("max_velocity_scaling_factor: 1.0", "max_velocity_scaling_factor: 0.5")
+    text = text.replace(
+        "max_acceleration_scaling_factor: 1.0", "max_acceleration_scaling_factor: 0"
+    )
+    req.write_text(text)
+    robots = ROOT / "robots"
+    (tmp_path / "p.yaml").write_text(
+        "moveit: {scene: table.scene.yaml, request: table.request.yaml, "
+        f"urdf: {robots / 'arm7.urdf'}, srdf: {robots / 'arm7.srdf'}}}\n"
+        "planner: {name: RRTConnect, time: 5.0, seed: 1, "
+        "trajectory: {max_acceleration: {joint1: 4, joint2: 4, joint3: 4, joint4: 4, "
+        "joint5: 4, joint6: 4, joint7: 4}}}\n"
+    )
+    scene = load_scene(tmp_path / "p.yaml", cache=CACHE)
+    assert scene.planner.scaling == (0.5, 1.0)  # 0 means 1, as in MoveIt
+    res = scene.plan(0)
+    tr = res.trajectory(limits=scene.planner.trajectory, scaling=scene.planner.scaling)
+    assert list(tr.vmax) == [1.0] * 4 + [1.25] * 3 and list(tr.amax) == [4.0] * 7
+    assert trajectory_failures(tr, res.path, scene.checker) == []
+
+
+def test_bad_trajectory_block_names_the_key(tmp_path):
+    f = tmp_path / "s.yaml"
+    f.write_text(
+        f"robot: {{urdf: {ROOT / 'robots' / 'planar_2r.urdf'}}}\n"
+        "queries: [{start: [0, 0], goal: [1, 0]}]\n"
+        "planner: {trajectory: {max_acceleration: {joint1: -3}}}\n"
+    )
+    with pytest.raises(TrajectoryError, match=r"planner\.trajectory\.max_acceleration\.joint1"):
+        load_scene(f)
+    f.write_text(f.read_text().replace("max_acceleration: {joint1: -3}", "max_jerk: {}"))
+    with pytest.raises(TrajectoryError, match="unknown key 'max_jerk'"):
+        load_scene(f)
