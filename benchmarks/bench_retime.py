@@ -112,7 +112,10 @@ def scenes() -> None:
     files += sorted((ROOT / "tests" / "data" / "perf").glob("*_[12].yaml"))
     cache = ModelCache()
     rows = []
-    print(f"\n{'scene':32} {'ours_s':>7} {'spline_s':>8} {'ours':>9} {'spline':>9} {'ms':>6}")
+    print(
+        f"\n{'scene':32} {'ours_s':>7} {'spline_s':>8} {'ours':>9} {'spline':>9} {'ms':>6}"
+        f" {'slowdown':>8}"
+    )
     for f in files:
         try:
             scene = load_scene(f, cache=cache)
@@ -128,11 +131,11 @@ def scenes() -> None:
             tr = retime(scene.spec, res.path, checker=scene.checker, limits=_limits_for(scene))
             t, qs = spline_retime(scene.spec, res.path, tr.vmax, tr.amax)
             ours_bad, spline_bad = _collides(scene, tr.q), _collides(scene, qs)
-            rows.append((tr.duration, t[-1], ours_bad, spline_bad))
+            rows.append((tr.duration, t[-1], ours_bad, spline_bad, tr.slowdown))
             print(
                 f"{f.stem[:32]:32} {tr.duration:7.2f} {t[-1]:8.2f} "
                 f"{'COLLIDES' if ours_bad else 'free':>9} {'COLLIDES' if spline_bad else 'free':>9}"
-                f" {tr.retime_s * 1e3:6.1f}",
+                f" {tr.retime_s * 1e3:6.1f} {tr.slowdown:8.4f}",
                 flush=True,
             )
     n = len(rows)
@@ -141,6 +144,9 @@ def scenes() -> None:
     ratio = statistics.median(r[0] / r[1] for r in rows) if rows else float("nan")
     print(f"\n{n} timed paths: ours collide in {ours}, the cubic spline in {spline}")
     print(f"median duration ratio ours / spline: {ratio:.3f}")
+    if rows:
+        ks = sorted(r[4] for r in rows)
+        print(f"uniform slowdown after TOPP-RA: median {statistics.median(ks):.4f}, max {ks[-1]:.4f}")
 
 
 def main(argv=None) -> int:

@@ -46,8 +46,10 @@ __all__ = ["Trajectory", "retime", "spline_retime"]
 
 #: Halvings of a colliding blend before it becomes a stop.
 BLEND_HALVINGS = 4
-#: Grid points per unit of path parameter on lines, and per blend.
+#: Grid points per unit of path parameter on lines (at most GRID_LINE_MAX on a path's
+#: lines in all), and per blend.
 GRID_PER_UNIT = 40.0
+GRID_LINE_MAX = 1500
 GRID_PER_BLEND = 10
 
 
@@ -136,7 +138,8 @@ class _Checker:
     """Dense re-checking of a blended path with a robot checker or a validity function."""
 
     def __init__(self, checker, tmap: TimingMap, resolution: float | None) -> None:
-        self.robot = checker if callable(getattr(checker, "is_valid_batch", None)) else None
+        robot = all(callable(getattr(checker, m, None)) for m in ("is_valid_batch", "motion_bound"))
+        self.robot = checker if robot else None
         self.fn = None
         if self.robot is None and checker is not None:
             fn = getattr(checker, "is_valid", checker)
@@ -219,7 +222,8 @@ def _topp(part: PartPath, vmax: np.ndarray, amax: np.ndarray):
     import toppra.constraint as constraint
 
     toppra.setup_logging("CRITICAL")
-    grid = part.gridpoints(GRID_PER_UNIT, GRID_PER_BLEND)
+    per_unit = min(GRID_PER_UNIT, GRID_LINE_MAX / max(part.path.length, 1e-12))
+    grid = part.gridpoints(per_unit, GRID_PER_BLEND)
     pc_v = constraint.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1))
     pc_a = constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1))
     inst = algo.TOPPRA([pc_v, pc_a], part, gridpoints=grid, solver_wrapper="seidel")
