@@ -146,7 +146,8 @@ def scenes() -> None:
     print(f"median duration ratio ours / spline: {ratio:.3f}")
     if rows:
         ks = sorted(r[4] for r in rows)
-        print(f"uniform slowdown after TOPP-RA: median {statistics.median(ks):.4f}, max {ks[-1]:.4f}")
+        med = statistics.median(ks)
+        print(f"uniform slowdown after TOPP-RA: median {med:.4f}, max {ks[-1]:.4f}")
 
 
 def main(argv=None) -> int:
