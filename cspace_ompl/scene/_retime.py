@@ -134,6 +134,9 @@ def add_retime_command(sub) -> None:
     )
     add_trajectory_args(p, flag=False)
     p.add_argument("--moveit", metavar="OUT.yaml", help="write a MoveIt RobotTrajectory")
+    p.add_argument(
+        "--wrap", action="store_true", help="wrap continuous joints to [-π, π) in the MoveIt file"
+    )
     p.add_argument("--csv", metavar="OUT.csv", help="write t, q, qd, qdd as CSV")
     p.add_argument("--figure", metavar="OUT.png", help="plot q, qd, qdd per joint with limits")
     p.add_argument("--json", action="store_true", help="print the trajectory as one JSON object")
@@ -144,9 +147,12 @@ def add_retime_command(sub) -> None:
 def _row_metric(path: str, query: str | None) -> str:
     try:
         text = Path(path).read_text()
-        rows = [json.loads(line) for line in text.splitlines() if line.strip()]
-        if len(rows) == 1 and isinstance(rows[0], list):
-            rows = rows[0]
+        try:
+            rows = json.loads(text)
+        except ValueError:  # JSON lines, as plan --json prints them
+            rows = [json.loads(line) for line in text.splitlines() if line.strip()]
+        if not isinstance(rows, list):
+            rows = [rows]
     except (OSError, ValueError):
         return "wrapped"
     for r in rows:
@@ -168,7 +174,7 @@ def run_retime(args) -> int:
     from ..planning._trajectory_io import write_csv, write_figure, write_moveit
 
     if args.moveit:
-        write_moveit(tr, args.moveit)
+        write_moveit(tr, args.moveit, wrap=args.wrap)
     if args.csv:
         write_csv(tr, args.csv)
     if args.figure:
