@@ -318,6 +318,11 @@ def test_zero_and_denormal_quaternions():
                 "minkowski",
                 "slices",
                 "perf",
+                "retime",
+                "--trajectory",
+                "--dt",
+                "--max-acceleration",
+                "joint1=-1",
                 "--json",
                 "--time",
                 "-1",
@@ -353,7 +358,7 @@ def test_cli_never_crashes(argv):
 
     commands = set(build_parser()._subparsers._group_actions[0].choices)
     assert commands <= {"info", "plan", "validate", "cobs", "minkowski", "slices", "perf",
-                        "compare", "bench"}, "a new command: add it to this fuzzer"
+                        "compare", "bench", "retime"}, "a new command: add it to this fuzzer"
     from cspace_ompl.cli import main
 
     try:
