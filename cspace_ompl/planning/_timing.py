@@ -52,6 +52,7 @@ from ..topology._common import TWO_PI
 __all__ = ["BlendedPath", "TimingMap"]
 
 _STRAIGHT = 1e-9  # corners turning less than this (|u_out - u_in|) need no blend
+_MIN_BLEND = 1e-6  # smaller blends (curvature above 1e6) become stops
 
 
 def _exp_quat(rv: np.ndarray) -> np.ndarray:
@@ -230,6 +231,8 @@ class BlendedPath:
             if np.linalg.norm(u[k] - u[k - 1]) < _STRAIGHT:
                 continue
             d[k] = float(alpha[k]) * 0.5 * min(ell[k - 1], ell[k])
+            if d[k] < _MIN_BLEND:
+                d[k] = 0.0
             stop[k] = d[k] <= 0.0
         c0, c1, c2, lens, corner, seg = [], [], [], [], [], []
         zeros = np.zeros(X.shape[1])

@@ -155,15 +155,15 @@ class _Checker:
     def active(self) -> bool:
         return self.robot is not None or self.fn is not None
 
-    def _rate(self, path: BlendedPath, p: int, X: np.ndarray) -> float:
-        """Bound on robot-point speed per unit of ``s`` on piece ``p``."""
-        S = path.speed_bound()[p]
+    def _rate(self, path: BlendedPath, p: int, S: np.ndarray) -> float:
+        """Bound on robot-point speed per unit of ``s`` on piece ``p`` (``S``: its
+        largest coordinate rates, :meth:`BlendedPath.speed_bound`)."""
         if self.robot is None:
             return float(np.max(S))  # C-space step for a plain validity function
         if self.tmap.has_se3:  # lines only: the edge's exact chord bound
             q = self._configs(path, np.array([0.0, path.lengths[p]]), p)
             return self.robot.motion_bound(q[0], q[1]) / max(path.lengths[p], 1e-300)
-        base = X
+        base = path.c0[p]
         return self.robot.motion_bound(base, base + S)
 
     def _configs(self, path: BlendedPath, sig: np.ndarray, p: int) -> np.ndarray:
@@ -179,6 +179,7 @@ class _Checker:
         if not self.active:
             return []
         todo, states, owner = [], [], []
+        rates = path.speed_bound()
         for p in range(len(path.lengths)):
             key = b"".join(
                 a.tobytes() for a in (path.c0[p], path.c1[p], path.c2[p], path.lengths[p : p + 1])
@@ -187,7 +188,7 @@ class _Checker:
                 if not self.cache[key]:
                     todo.append((p, key))
                 continue
-            reach = self._rate(path, p, path.c0[p]) * path.lengths[p]
+            reach = self._rate(path, p, rates[p]) * path.lengths[p]
             n = max(1, math.ceil(reach / self.resolution))
             sig = np.linspace(0.0, path.lengths[p], n + 1)
             states.append(self._configs(path, sig, p))
