@@ -309,6 +309,56 @@ def _clean(tmap: TimingMap, P: np.ndarray) -> np.ndarray:
     return P[keep]
 
 
+def _settle_blends(X: np.ndarray, alpha: np.ndarray, check: _Checker) -> BlendedPath:
+    """The blended path whose dense re-check passes: colliding blends are halved
+    :data:`BLEND_HALVINGS` times, then become stops. A collision on a line is an error."""
+    for _ in range(2 * (BLEND_HALVINGS + 1) + 1):
+        bpath = BlendedPath(X, alpha)
+        bad = check.bad_pieces(bpath)
+        if not bad:
+            return bpath
+        for p, q_bad in bad:
+            k = int(bpath.corner[p])
+            if k < 0:
+                reason = check.robot.explain(q_bad) if check.robot is not None else "invalid"
+                raise TrajectoryError(
+                    f"the path collides on its own edge {int(bpath.seg[p])} "
+                    f"(waypoints {int(bpath.seg[p])} -> {int(bpath.seg[p]) + 1}): {reason}",
+                    hint="re-plan, or validate the path with `cspace-ompl validate`",
+                )
+            alpha[k] = alpha[k] / 2.0 if alpha[k] > 0.5**BLEND_HALVINGS else 0.0
+    raise TrajectoryError(  # pragma: no cover - every round halves or zeroes a blend
+        "blends did not converge", hint="report this path"
+    )
+
+
+def _sample(prof: _Profile, bpath: BlendedPath, X: np.ndarray, dt: float, vmax, amax):
+    """Samples every ``dt`` of the profile slowed by ``k`` (``t → k t``), the smallest
+    ``k`` with a whole number of steps that keeps every sampled and finite-difference
+    rate within its limit. Returns ``t, x, xd, xdd, seg, k``."""
+    T0 = prof.duration
+    mids = prof.t0 + 0.5 * prof.dt
+    _, xd_g, xdd_g, _ = prof.evaluate(bpath, np.concatenate([prof.t0, mids, [T0]]))
+    rv, ra = _ratios(xd_g, xdd_g, vmax, amax)
+    k = max(1.0, rv, math.sqrt(ra))
+    for _ in range(8):
+        n = max(1, math.ceil(k * T0 / dt - 1e-9))
+        t = np.arange(n + 1) * dt
+        k = float(t[-1]) / T0
+        x, xd, xdd, seg = prof.evaluate(bpath, np.minimum(t / k, T0))
+        xd, xdd = xd / k, xdd / k**2
+        x[0], x[-1] = X[0], X[-1]
+        xd[0] = xd[-1] = 0.0
+        seg[0], seg[-1] = 0, len(X) - 2
+        rv, ra = _ratios(xd, xdd, vmax, amax)
+        fv, fa = _fd_ratios(x, dt, vmax, amax)
+        worst = max(rv, fv, math.sqrt(max(ra, fa)))
+        if worst <= 1.0 + 1e-9:
+            break
+        k *= worst * (1.0 + 1e-6)
+    return t, x, xd, xdd, seg, k
+
+
 def retime(
     spec,
     path,
@@ -381,45 +431,9 @@ def retime(
         )  # fmt: skip
     alpha = np.full(len(X), 1.0 if blend and not tmap.has_se3 else 0.0)
     check = _Checker(checker, tmap, resolution)
-    for _ in range(2 * (BLEND_HALVINGS + 1) + 1):
-        bpath = BlendedPath(X, alpha)
-        bad = check.bad_pieces(bpath)
-        if not bad:
-            break
-        for p, q_bad in bad:
-            k = int(bpath.corner[p])
-            if k < 0:
-                reason = check.robot.explain(q_bad) if check.robot is not None else "invalid"
-                raise TrajectoryError(
-                    f"the path collides on its own edge {int(bpath.seg[p])} "
-                    f"(waypoints {int(bpath.seg[p])} -> {int(bpath.seg[p]) + 1}): {reason}",
-                    hint="re-plan, or validate the path with `cspace-ompl validate`",
-                )
-            alpha[k] = alpha[k] / 2.0 if alpha[k] > 0.5**BLEND_HALVINGS else 0.0
-    else:  # pragma: no cover - every loop halves or zeroes a blend
-        raise TrajectoryError("blends did not converge", hint="report this path")
-    prof = _profile(bpath, vmax, amax)
-    T0 = prof.duration
-    mids = prof.t0 + 0.5 * prof.dt
-    _, xd_g, xdd_g, _ = prof.evaluate(bpath, np.concatenate([prof.t0, mids, [T0]]))
-    rv, ra = _ratios(xd_g, xdd_g, vmax, amax)
-    k = max(1.0, rv, math.sqrt(ra))
-    for _ in range(6):
-        n = max(1, math.ceil(k * T0 / dt - 1e-9))
-        t = np.arange(n + 1) * float(dt)
-        duration = float(t[-1])
-        k = duration / T0
-        x, xd, xdd, seg = prof.evaluate(bpath, np.minimum(t / k, T0))
-        xd, xdd = xd / k, xdd / k**2
-        x[0], x[-1] = X[0], X[-1]
-        xd[0] = xd[-1] = 0.0
-        seg[0], seg[-1] = 0, len(X) - 2
-        rv, ra = _ratios(xd, xdd, vmax, amax)
-        fv, fa = _fd_ratios(x, dt, vmax, amax)
-        worst = max(rv, fv, math.sqrt(max(ra, fa)))
-        if worst <= 1.0 + 1e-9:
-            break
-        k *= worst * (1.0 + 1e-6)
+    bpath = _settle_blends(X, alpha, check)
+    t, x, xd, xdd, seg, k = _sample(_profile(bpath, vmax, amax), bpath, X, float(dt), vmax, amax)
+    duration = float(t[-1])
     q, qd, qdd = tmap.configs(x, xd, xdd, seg, X)
     return Trajectory(
         t=t,
