@@ -320,6 +320,11 @@ def test_zero_and_denormal_quaternions():
                 "perf",
                 "srdf",
                 "--samples",
+                "retime",
+                "--trajectory",
+                "--dt",
+                "--max-acceleration",
+                "joint1=-1",
                 "--json",
                 "--time",
                 "-1",
@@ -365,6 +370,7 @@ def test_cli_never_crashes(argv):
         "srdf",
         "compare",
         "bench",
+        "retime",
     }, "a new command: add it to this fuzzer"
     from cspace_ompl.cli import main
 

@@ -237,6 +237,7 @@ class MoveItRequest:
     allowed_planning_time: float | None = None
     start_state: RobotState | None = None
     workspace: np.ndarray | None = None
+    scaling: tuple[float, float] = (1.0, 1.0)  # max velocity/acceleration scaling; 0 means 1
 
 
 def _at(where: str, key: str | int) -> str:
@@ -1010,6 +1011,10 @@ def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
         allowed_planning_time=time or None,
         start_state=start,
         workspace=workspace,
+        scaling=tuple(  # type: ignore[arg-type]
+            doc.number(req.get(k, 0.0), k, nonnegative=True) or 1.0
+            for k in ("max_velocity_scaling_factor", "max_acceleration_scaling_factor")
+        ),
     )
 
 
