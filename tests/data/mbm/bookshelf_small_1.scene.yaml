@@ -1,0 +1,160 @@
+# MotionBenchMaker-style problem bookshelf_small_1 (tests/data/mbm/generate.py).
+name: bookshelf_small
+robot_model_name: arm7
+world:
+  collision_objects:
+  - id: back
+    header:
+      frame_id: world
+    primitives:
+    - type: box
+      dimensions:
+      - 0.02
+      - 0.6
+      - 0.6
+    primitive_poses:
+    - position:
+      - 0.75
+      - 0
+      - 0.3
+      orientation:
+      - 0
+      - 0
+      - 0
+      - 1
+  - id: left
+    header:
+      frame_id: world
+    primitives:
+    - type: box
+      dimensions:
+      - 0.3
+      - 0.02
+      - 0.6
+    primitive_poses:
+    - position:
+      - 0.6
+      - 0.3
+      - 0.3
+      orientation:
+      - 0
+      - 0
+      - 0
+      - 1
+  - id: right
+    header:
+      frame_id: world
+    primitives:
+    - type: box
+      dimensions:
+      - 0.3
+      - 0.02
+      - 0.6
+    primitive_poses:
+    - position:
+      - 0.6
+      - -0.3
+      - 0.3
+      orientation:
+      - 0
+      - 0
+      - 0
+      - 1
+  - id: board0
+    header:
+      frame_id: world
+    primitives:
+    - type: box
+      dimensions:
+      - 0.3
+      - 0.6
+      - 0.02
+    primitive_poses:
+    - position:
+      - 0.6
+      - 0
+      - 0.02
+      orientation:
+      - 0
+      - 0
+      - 0
+      - 1
+  - id: board1
+    header:
+      frame_id: world
+    primitives:
+    - type: box
+      dimensions:
+      - 0.3
+      - 0.6
+      - 0.02
+    primitive_poses:
+    - position:
+      - 0.6
+      - 0
+      - 0.3
+      orientation:
+      - 0
+      - 0
+      - 0
+      - 1
+  - id: board2
+    header:
+      frame_id: world
+    primitives:
+    - type: box
+      dimensions:
+      - 0.3
+      - 0.6
+      - 0.02
+    primitive_poses:
+    - position:
+      - 0.6
+      - 0
+      - 0.58
+      orientation:
+      - 0
+      - 0
+      - 0
+      - 1
+robot_state:
+  joint_state:
+    header:
+      frame_id: world
+    name:
+    - joint1
+    - joint2
+    - joint3
+    - joint4
+    - joint5
+    - joint6
+    - joint7
+    - finger_joint1
+    - finger_joint2
+    position:
+    - 0
+    - -0.785
+    - 0
+    - -2.356
+    - 0
+    - 1.571
+    - 0.785
+    - 0.065
+    - 0.065
+  multi_dof_joint_state:
+    header:
+      frame_id: world
+    joint_names:
+    - virtual_joint
+    transforms:
+    - translation:
+        x: 0.0
+        y: 0.0
+        z: 0.0
+      rotation:
+        x: 0.0
+        y: 0.0
+        z: 0.0
+        w: 1.0
+  attached_collision_objects: []
+  is_diff: false
