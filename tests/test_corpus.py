@@ -189,3 +189,23 @@ def test_loadable_robots_plan_a_small_motion(loaded, tmp_path, monkeypatch):
     for rel, why in failed.items():
         print(f"not planned: {rel}: {why[:300]}")
     assert share >= 0.9, failed
+
+
+def test_no_corpus_file_is_an_internal_error(capsys):
+    """``cspace-ompl info`` on every file (and ``srdf`` on a few): exit 0 or 2, never 3."""
+    from cspace_ompl.cli import main
+
+    codes = {}
+    for f in corpus_files():
+        codes[str(f.relative_to(CORPUS))] = main(["info", str(f), "--package-root", str(SHARE)])
+    for rel in ("talos_data/robots/talos_left_arm.urdf", "iris_description/robots/iris.urdf"):
+        assert (
+            main(["srdf", str(CORPUS / rel), "--samples", "50", "--package-root", str(SHARE)]) == 0
+        )
+    out = capsys.readouterr()
+    assert "internal error" not in out.err
+    assert {r for r, c in codes.items() if c != 0} == set(EXPECTED_REFUSALS)
+    assert set(codes.values()) <= {0, 2}
+    # each quirk is one warning line that names the file and what was assumed
+    assert "joint 'gripper_left_inner_double_joint': a fixed joint cannot mimic" in out.err
+    assert "is read as no limit" in out.err and "empty package name" in out.err

@@ -613,7 +613,7 @@ def load_scene(
     )
     if self_collision is not None:  # the command line's --self-collision
         sc = {**sc, "enabled": self_collision != "off"}
-        pairs = "auto" if self_collision == "auto" else pairs
+        pairs = "auto" if self_collision == "auto" else "srdf"
     allowed = [
         tuple(as_list(p, f"self_collision.allowed[{i}]", file))
         for i, p in enumerate(as_list(sc.get("allowed", []), "self_collision.allowed", file))

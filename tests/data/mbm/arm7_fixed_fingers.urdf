@@ -1,6 +1,7 @@
 <?xml version="1.0"?>
 <!-- arm7 with both finger joints fixed and finger_joint2 still mimicking
-     finger_joint1, as benchmark Panda models ship. Written by tests/data/mbm/generate.py. -->
+     finger_joint1, as benchmark Panda models ship.
+     Written by tests/data/mbm/generate.py. -->
 
 <robot name="arm7">
   <material name="grey"><color rgba="0.7 0.7 0.7 1"/></material>

@@ -65,7 +65,8 @@ def urdf() -> str:
     text = re.sub(r"<!--.*?-->", "", text, count=1, flags=re.S)
     header = (
         "<!-- arm7 with both finger joints fixed and finger_joint2 still mimicking\n"
-        "     finger_joint1, as benchmark Panda models ship. Written by tests/data/mbm/generate.py. -->\n"
+        "     finger_joint1, as benchmark Panda models ship.\n"
+        "     Written by tests/data/mbm/generate.py. -->\n"
     )
     return text.replace('<?xml version="1.0"?>\n', '<?xml version="1.0"?>\n' + header, 1)
 
