@@ -1,3 +1,4 @@
+# ruff: noqa: E501  (the test URDF reads best one element per line)
 """Self-collision set up as MoveIt's setup assistant does, and the scene-file keys for it.
 
 * rigidly connected and adjacent pairs are never checked;
@@ -148,7 +149,7 @@ def test_scene_attached_object_and_virtual_joint(tmp_path, fold):
     assert frozenset(("tool", "b")) not in pairs and frozenset(("tool", "a")) in pairs
     res = co.plan(s.checker, s.queries[0].start, s.queries[0].goal, seed=1, time=5)
     assert res.solved and s.checker.is_valid_batch(s.spec.densify(res.path, 0.005)).all()
-    with pytest.raises(co.SceneError, match="needs robot.srdf"):
+    with pytest.raises(co.SceneError, match=r"needs robot\.srdf"):
         p.write_text(text.replace("{type: planar}", "from_srdf"))
         load_scene(p)
 
