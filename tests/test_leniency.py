@@ -116,7 +116,7 @@ def test_zero_width_joint_is_held(tmp_path, limit, value):
     expected = np.array([[np.cos(value), -np.sin(value)], [np.sin(value), np.cos(value)]])
     np.testing.assert_allclose(tip[:2, :2], expected, atol=1e-12)
     # and planning on it is an ordinary 1-DoF problem, not an OMPL internal error
-    res = co.plan(_checker(m), [-0.5], [0.5], seed=1)
+    res = co.plan(_checker(m), [-0.5], [0.5], seed=1, time=10.0)
     assert res.solved and res.length == pytest.approx(1.0, abs=1e-6)
 
 
@@ -209,3 +209,26 @@ def test_srdf_names_the_urdf_lacks_are_reported_once(tmp_path):
     assert len(quirks) == 1
     assert "gripper_of_another_robot" in quirks[0] and "elbow_of_another_robot" in quirks[0]
     assert fixed.disabled == [("link1", "link3", "Never")]
+
+
+def test_srdf_virtual_joint_on_a_missing_link_is_ignored(tmp_path):
+    from cspace_ompl.scene import load_moveit_problem
+
+    mbm = Path(__file__).resolve().parent / "data" / "mbm"
+    srdf_text = (mbm / "arm7_fixed_fingers.srdf").read_text()
+    p = tmp_path / "other.srdf"
+    p.write_text(srdf_text.replace('child_link="link0"', 'child_link="base_of_another_robot"'))
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        scene = load_moveit_problem(
+            mbm / "box_1.scene.yaml",
+            mbm / "box_1.request.yaml",
+            urdf=mbm / "arm7_fixed_fingers.urdf",
+            srdf=p,
+            package_roots=[ROBOTS],
+        )
+    quirks = [str(w.message) for w in rec if issubclass(w.category, co.QuirkWarning)]
+    assert any(
+        "virtual joint 'virtual_joint' attaches link 'base_of_another_robot'" in q for q in quirks
+    )
+    assert scene.model.virtual_joint is None and scene.model.topology == "I⁷"

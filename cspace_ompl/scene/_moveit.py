@@ -764,12 +764,15 @@ def check_state_joints(doc: _Doc, state: RobotState, model) -> None:
     for name, t in list(state.multi_dof.items()):
         j = model.joint_by_name.get(name)
         if j is None:
-            raise doc.fail(
-                where,
+            warn_quirk(
                 f"robot '{model.name}' has no joint '{name}' (multi-DoF states set planar and "
-                "floating joints, such as the SRDF's virtual joint)",
-                "give the robot's SRDF (its virtual joint) or remove the entry",
+                "floating joints, such as the SRDF's virtual joint); its transform is ignored, "
+                "as MoveIt ignores it",
+                file=doc.file,
+                element=where,
             )
+            del state.multi_dof[name]
+            continue
         if j.type == "fixed":
             if not np.allclose(t, np.eye(4), rtol=0.0, atol=_IDENTITY_TOL):
                 warn_quirk(

@@ -8,6 +8,7 @@ robot:
   group: arm                            # an SRDF group, or: joints: [joint1, ...]
   fixed: {finger_joint1: 0.02}          # joints outside the group are held here
   # base: se2                           # optional virtual base (se2 | se3)
+  # virtual_joint: from_srdf            # or {type: planar|floating|fixed}: the SRDF's root joint
   # bounds: {base: [[-2, 2], [-2, 2]]}  # translation bounds of planar/floating joints
 workspace: [[-1.5, -1.5, 0.0], [1.5, 1.5, 2.0]]   # bounds for planar/floating joints
 obstacles:
@@ -21,8 +22,12 @@ obstacles:
   - {name: ball, type: sphere, radius: 0.06, pose: {xyz: [0.45, -0.3, 0.28]}}
   - {name: rail, type: capsule, radius: 0.02, length: 0.6, pose: {xyz: [0.9, 0, 0.3], rpy: [1.5708, 0, 0]}}
   # - {name: part, type: mesh, file: meshes/part.stl, scale: [1, 1, 1], pose: {...}}
-self_collision:
+# attached:                             # shapes fixed to a link, posed in its frame
+#   - {name: cup, link: hand, type: cylinder, radius: 0.03, length: 0.1, pose: {xyz: [0, 0, 0.12]}, touch_links: [finger_left, finger_right]}
+self_collision:                         # or just: self_collision: auto
   enabled: true
+  pairs: srdf                           # srdf: the SRDF's and adjacent pairs; auto: also the
+                                        # sampled Always/Default ones (the default with no SRDF)
   padding: 0.0                          # metres added to the robot's geometry
   obstacle_padding: 0.0                 # metres added to every obstacle
   allowed: [[hand, rail]]               # pairs never checked (links or obstacles)
