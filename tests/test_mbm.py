@@ -240,3 +240,59 @@ def test_fixed_frames_and_subframes_place_objects(tmp_path):
     # rotated 90° about z, then shifted by (0.1, 0.2)
     np.testing.assert_allclose(obs[first["id"]].pose[:3, 3], [0.1 - py, 0.2 + px, pz], atol=1e-6)
     np.testing.assert_allclose(obs[second["id"]].pose[:3, 3], [0.1, 0.2, 0.5], atol=1e-6)
+
+
+def test_held_joints_beyond_limits_plan_unmodified_from_the_command_line(tmp_path):
+    """The prismatic-finger model: 0.065 m fingers are clamped (one warning), and plan."""
+    args = [
+        "--urdf",
+        ROOT / "robots" / "arm7_mesh.urdf",
+        "--srdf",
+        SRDF,
+        "--package-root",
+        ROOT / "robots",
+    ]
+    proc = cli("plan", pair("table_objects_1"), *args, "--json", "--time", "5")
+    assert proc.returncode == 0, proc.stderr
+    assert "finger_joint1' at 0.065" in proc.stderr and "clamped to 0.04" in proc.stderr
+    row = json.loads(proc.stdout.splitlines()[0])
+    assert row["solved"]
+    path = tmp_path / "row.json"
+    path.write_text(json.dumps(row))
+    v = cli("validate", pair("table_objects_1"), "--path", path, *args, "--json")
+    assert v.returncode == 0 and json.loads(v.stdout)["valid"]
+
+
+def test_link_padding_and_scale(tmp_path):
+    data = yaml.safe_load((MBM / "box_1.scene.yaml").read_text())
+    links = ["link3", "link4", "link5", "link6", "link7", "hand"]
+    data["link_padding"] = [{"link_name": n, "padding": 0.02} for n in links]
+    data["link_scale"] = [{"link_name": "link0", "scale": 1.5}]
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(data))
+
+    def load(scene_file):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", co.QuirkWarning)
+            return load_moveit_problem(
+                scene_file,
+                MBM / "box_1.request.yaml",
+                urdf=URDF,
+                srdf=SRDF,
+                package_roots=[ROOT / "robots"],
+            )
+
+    plain, padded = load(MBM / "box_1.scene.yaml"), load(tmp_path / "s.yaml")
+    q = plain.queries[0].start
+    drop = plain.checker.clearance(q) - padded.checker.clearance(q)
+    # the nearest link grew by at least about its padding (mesh padding moves vertices along
+    # their normals, which overshoots at corners: a superset, as the README says)
+    assert 0.015 <= drop <= 0.05, drop
+    hand = padded.model.links["hand"].collisions[0]
+    assert hand.padding == pytest.approx(0.02)
+    base0, scaled = (
+        plain.model.links["link0"].collisions[0],
+        padded.model.links["link0"].collisions[0],
+    )
+    assert scaled.kind == base0.kind
+    if base0.kind == "mesh":
+        assert scaled.size == tuple(1.5 * s for s in base0.size)
