@@ -142,16 +142,22 @@ def sample_collision_pairs(
     link_of = [chk.kin.link_names[i] for i in chk.shape_link]
     req = fcl.CollisionRequest()
 
+    pair_shapes = chk._pair_shapes.tolist()
+    objects = chk.objects
+
     def colliding_pairs(poses, pmask) -> set[tuple[str, str]]:
-        hit = set()
-        for k in np.nonzero(pmask)[0].tolist():
-            a, b = chk._pair_shapes[k]
+        hit: set[tuple[str, str]] = set()
+        placed: set[int] = set()
+        for k in np.flatnonzero(pmask).tolist():
+            a, b = pair_shapes[k]
             pair = (link_of[a], link_of[b])
             if pair in hit:
                 continue
-            chk.objects[a].setTransform(fcl_transform(poses[a]))
-            chk.objects[b].setTransform(fcl_transform(poses[b]))
-            if fcl.collide(chk.objects[a], chk.objects[b], req, fcl.CollisionResult()):
+            for g in (a, b):
+                if g not in placed:  # each shape is placed once per sample
+                    objects[g].setTransform(fcl_transform(poses[g]))
+                    placed.add(g)
+            if fcl.collide(objects[a], objects[b], req, fcl.CollisionResult()):
                 hit.add(pair)
         return hit
 
