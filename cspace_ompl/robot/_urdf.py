@@ -316,6 +316,7 @@ def _joint(el, file, names: set[str]) -> JointData:
                 "is read as no limit",
                 file=file,
                 element=element,
+                group="huge limits",
             )
         elif lower > upper:
             quirk = "no limit"
@@ -324,6 +325,7 @@ def _joint(el, file, names: set[str]) -> JointData:
                 "convention; urdfdom accepts it)",
                 file=file,
                 element=element,
+                group="lower > upper",
             )
         if quirk is not None:
             lower = upper = None
@@ -346,6 +348,7 @@ def _joint(el, file, names: set[str]) -> JointData:
                 "a fixed joint cannot mimic; the <mimic> tag is ignored (urdfdom ignores it too)",
                 file=file,
                 element=element,
+                group="fixed mimic",
             )
         elif jtype not in ("revolute", "continuous", "prismatic"):
             raise ModelError(
@@ -584,7 +587,12 @@ def _hold(j: JointData, value: float, file, why: str) -> None:
         motion[:3, :3] = matrix_from_quaternion(q)
     elif j.type == "prismatic":
         motion[:3, 3] = value * j.axis
-    warn_quirk(f"{why}; held at {value:g} as a fixed joint", file=file, element=f"joint '{j.name}'")
+    warn_quirk(
+        f"{why}; held at {value:g} as a fixed joint",
+        file=file,
+        element=f"joint '{j.name}'",
+        group="held",
+    )
     j.origin = j.origin @ motion
     j.written_type = j.written_type or j.type
     j.type, j.quirk, j.held, j.mimic = "fixed", "held", value, None
