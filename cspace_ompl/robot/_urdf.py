@@ -591,7 +591,7 @@ def _hold(j: JointData, value: float, file, why: str) -> None:
         f"{why}; held at {value:g} as a fixed joint",
         file=file,
         element=f"joint '{j.name}'",
-        group="held",
+        group="held: " + why.split(",")[0].split("(")[0][:12],
     )
     j.origin = j.origin @ motion
     j.written_type = j.written_type or j.type
