@@ -55,6 +55,7 @@ __all__ = [
     "se3",
     "set_ompl_log",
     "torus",
+    "view",
 ]
 
 _LAZY = {
@@ -63,6 +64,7 @@ _LAZY = {
     "planner_names": ("planning", "planner_names"),
     "OmplSpace": ("spaces._ompl_space", "OmplSpace"),
     "set_ompl_log": ("_ompl", "set_ompl_log"),
+    "view": ("view._viewer", "view"),
 }
 
 

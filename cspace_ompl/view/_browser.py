@@ -1,0 +1,145 @@
+"""Headless Chromium through Playwright, offline: open a viser page, wait, screenshot.
+
+Playwright's own ``playwright install`` downloads a browser; here the system
+Chromium (Debian's ``chromium`` package, ``/usr/bin/chromium``) is used
+through ``executable_path``. WebGL runs in software (SwiftShader), and viser
+then shows a "Software WebGL rendering" notice, which is dismissed before the
+screenshot. The background-networking flags keep Chromium from trying to
+reach Google's hosts on a closed network.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+from ..errors import CliError
+
+__all__ = [
+    "CHROMIUM_ARGS",
+    "VIEWPORT",
+    "browser_page",
+    "dismiss_notices",
+    "find_chromium",
+    "wait_for_scene",
+]
+
+VIEWPORT = (1280, 800)
+SOFTWARE_NOTICE_ID = "webgl-software-rendering"
+CHROMIUM_ARGS = (
+    "--no-sandbox",
+    "--use-gl=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-default-apps",
+)
+
+
+def find_chromium() -> str:
+    """Path of the Chromium binary: ``$CSPACE_CHROMIUM``, else chromium on the PATH.
+
+    Raises
+    ------
+    CliError
+        When none is found (the message says how to install it).
+    """
+    env = os.environ.get("CSPACE_CHROMIUM")
+    candidates = [env] if env else []
+    candidates += [shutil.which(n) for n in ("chromium", "chromium-browser")]
+    candidates += ["/usr/bin/chromium"]
+    for c in candidates:
+        if c and Path(c).is_file() and os.access(c, os.X_OK):
+            return c
+    raise CliError(
+        "no Chromium found for --screenshot",
+        hint="apt-get install chromium, or set CSPACE_CHROMIUM=/path/to/chromium",
+    )
+
+
+@contextlib.contextmanager
+def browser_page(url: str, viewport: tuple[int, int] = VIEWPORT) -> Iterator[object]:
+    """A Playwright page of headless Chromium at ``url`` (a context manager).
+
+    Raises
+    ------
+    CliError
+        No Chromium, no Playwright, or Chromium does not start.
+    """
+    exe = find_chromium()
+    try:
+        from playwright.sync_api import Error as PlaywrightError
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        raise CliError(
+            "--screenshot needs the 'playwright' package", hint="pip install 'cspace_ompl[view]'"
+        ) from None
+    with sync_playwright() as p:
+        try:
+            browser = p.chromium.launch(executable_path=exe, args=list(CHROMIUM_ARGS))
+        except PlaywrightError as exc:
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+            raise CliError(f"Chromium ({exe}) did not start: {first}") from None
+        try:
+            page = browser.new_page(viewport={"width": viewport[0], "height": viewport[1]})
+            page.goto(url)
+            yield page
+        finally:
+            browser.close()
+
+
+def dismiss_notices(page, wait_s: float = 0.0) -> int:
+    """Close viser's notifications (the software-rendering notice); returns how many.
+
+    With ``wait_s > 0``, first wait that long for the software-rendering
+    notice to appear (viser shows it once WebGL has started, which takes a
+    few seconds on a loaded machine; with a GPU it never appears).
+    """
+    if wait_s > 0:
+        with contextlib.suppress(Exception):
+            page.wait_for_selector(f"#{SOFTWARE_NOTICE_ID}", timeout=wait_s * 1000)
+    # A click from page script: the renderer may keep the main thread busy for
+    # seconds, and Playwright's pointer click then times out waiting for it.
+    closed = int(
+        page.evaluate(
+            """() => {
+                const buttons = document.querySelectorAll('.mantine-Notification-closeButton');
+                buttons.forEach((b) => b.click());
+                return buttons.length;
+            }"""
+        )
+    )
+    with contextlib.suppress(Exception):
+        page.wait_for_selector(f"#{SOFTWARE_NOTICE_ID}", state="detached", timeout=3000)
+    return closed
+
+
+def wait_for_scene(
+    page, ready: Callable[[], bool] | None = None, settle_s: float = 1.0, timeout_s: float = 45.0
+) -> None:
+    """Wait until the canvas exists, ``ready()`` holds, and the picture stops changing.
+
+    The software renderer needs a few seconds for the first frames; "stops
+    changing" means two screenshots, ``settle_s`` apart, are byte-identical
+    (or the timeout passes). The software-rendering notice is closed first.
+    """
+    page.wait_for_selector("canvas", timeout=timeout_s * 1000)
+    deadline = time.monotonic() + timeout_s
+    while ready is not None and not ready() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    dismiss_notices(page, wait_s=15.0)
+    previous = None
+    while time.monotonic() < deadline:
+        shot = page.screenshot()
+        if shot == previous:
+            break
+        previous = shot
+        time.sleep(settle_s)
+    dismiss_notices(page)

@@ -1,0 +1,556 @@
+"""The C-space explorer of planar 2R and 3R arms, in the browser (viser).
+
+One 3-D scene seen from above holds three panels:
+
+* **workspace** (left, centred on the arm's base): the arm and its
+  obstacles; drag an obstacle with the mouse and its C-obstacle is
+  recomputed;
+* **C-space** (right): the torus cut open into the square
+  :math:`[0, 2\\pi)^2` (θ₁ along x, θ₂ along y), every C-obstacle in its
+  obstacle's colour; click or drag on it and the arm goes there. For the 3R
+  arm it shows the slice at the arm's θ₃ (a slider), and a voxel view of the
+  whole 3-D grid sits under the workspace;
+* **the true torus** (under the square): the same cells on a torus surface.
+
+A query's wrapped path (the geodesic, which may leave the square on one edge
+and come back on the other) and its naive path (a straight line inside the
+square) are planned with OMPL and drawn in every panel.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+
+import numpy as np
+
+from ._arm_cspace import PALETTE, ArmCspace, MovableObstacle
+from ._meshes import mesh_from_primitive
+from ._planar import top_down_camera
+from ._server import ViewServer
+
+__all__ = ["ArmExplorer"]
+
+_TWO_PI = 2.0 * np.pi
+_ARM = (235, 140, 30)
+_ARM_HIT = (220, 30, 30)
+_WRAPPED = (230, 100, 0)
+_NAIVE = (130, 40, 170)
+_MARK = (220, 20, 60)
+
+
+class ArmExplorer:
+    """Serve the explorer of a planar arm.
+
+    Parameters
+    ----------
+    lengths : sequence of float
+        Link lengths, 2 or 3 of them.
+    obstacles : sequence of MovableObstacle
+    link_radius : float
+    resolution : int, optional
+        Cells per joint (default 128 for 2R, 48 for 3R).
+    start, goal : array-like, optional
+        A query; its wrapped and naive paths are planned and drawn.
+    host, port : str, int
+
+    Attributes
+    ----------
+    cspace : ArmCspace
+        The state the page shows (obstacles, grids, the arm's ``q``).
+    paths : dict
+        ``{"wrapped": (N, n), "naive": (M, n)}`` planned paths (may be empty).
+    layout : dict
+        Panel geometry in world coordinates: ``"cspace"`` is
+        ``(x0, y0, side)`` of the square.
+    """
+
+    def __init__(
+        self,
+        lengths: Sequence[float],
+        obstacles: Sequence[MovableObstacle],
+        *,
+        link_radius: float = 0.0,
+        resolution: int | None = None,
+        start=None,
+        goal=None,
+        host: str = "127.0.0.1",
+        port: int = 0,
+        plan_time: float = 0.5,
+    ) -> None:
+        n = len(lengths)
+        res = resolution or (128 if n == 2 else 48)
+        q0 = start if start is not None else np.full(n, 0.3)
+        self.cspace = ArmCspace(lengths, obstacles, link_radius=link_radius, resolution=res, q=q0)
+        self.n = n
+        self.start = None if start is None else np.asarray(start, dtype=float)
+        self.goal = None if goal is None else np.asarray(goal, dtype=float)
+        self.plan_time = float(plan_time)
+        self.paths: dict[str, np.ndarray] = {}
+        self.updates = 0  # C-space recomputations pushed to the page
+        reach = float(np.sum(self.cspace.lengths)) + link_radius
+        self.W = w = 1.15 * reach
+        gap = 0.3 * w
+        self.layout = {
+            "workspace": (0.0, 0.0, w),
+            "cspace": (w + gap, -w, 2.0 * w),
+            "torus": (2.0 * w + gap, -(2.0 * w + gap), w),
+            "voxels": (0.0, -(2.0 * w + gap), w),
+        }
+        self.view = ViewServer(host, port, "cspace_ompl explore")
+        self.url = self.view.url
+        self.server = self.view.server
+        self.server.gui.main_panel.dock_right()  # the panels stay clear of the controls
+        try:
+            self._build()
+            if self.start is not None and self.goal is not None:
+                self.plan_paths()
+            self._refresh_cspace()
+            self._refresh_arm()
+        except BaseException:
+            self.view.stop()
+            raise
+
+    # -- geometry of the panels ----------------------------------------------------
+    def cspace_point(self, q) -> np.ndarray:
+        """World (x, y) of configuration ``q`` (θ₁, θ₂) in the C-space square.
+
+        Cell i covers the arc ``[2π(i − ½)/R, 2π(i + ½)/R)``, so the square
+        spans θ from ``−π/R`` to ``2π − π/R``.
+        """
+        x0, y0, side = self.layout["cspace"]
+        h = np.pi / self.cspace.resolution
+        t = np.mod(np.asarray(q, dtype=float)[..., :2] + h, _TWO_PI) - h
+        return np.stack(
+            [x0 + (t[..., 0] + h) / _TWO_PI * side, y0 + (t[..., 1] + h) / _TWO_PI * side], -1
+        )
+
+    def config_from_point(self, x: float, y: float) -> np.ndarray:
+        """The (θ₁, θ₂) of world point ``(x, y)`` on the C-space square."""
+        x0, y0, side = self.layout["cspace"]
+        h = np.pi / self.cspace.resolution
+        return np.mod(np.array([(x - x0) / side, (y - y0) / side]) * _TWO_PI - h, _TWO_PI)
+
+    def torus_point(self, q, tube: float = 1.0) -> np.ndarray:
+        """World point of ``q`` (θ₁ around the ring, θ₂ around the tube), (..., 3).
+
+        .. math:: p = ((a + b\\cos θ_2)\\cos θ_1, (a + b\\cos θ_2)\\sin θ_1, b\\sin θ_2)
+
+        with ``a = 0.62 w``, ``b = 0.3 w · tube``, θ₁ turned by −π/2 and the
+        whole tilted 58° about x, so that the camera above looks at the tube
+        around θ₁ = π and sees its side.
+        """
+        cx, cy, w = self.layout["torus"]
+        q = np.asarray(q, dtype=float)
+        big, small = 0.62 * w, 0.3 * w * tube
+        # θ₁ = π (the middle of the square) faces the camera, on the far side of the ring.
+        t1, t2 = q[..., 0] - np.pi / 2, q[..., 1]
+        p = np.stack(
+            [
+                (big + small * np.cos(t2)) * np.cos(t1),
+                (big + small * np.cos(t2)) * np.sin(t1),
+                small * np.sin(t2),
+            ],
+            -1,
+        )
+        tilt = np.radians(58.0)
+        rot = np.array(
+            [[1, 0, 0], [0, np.cos(tilt), -np.sin(tilt)], [0, np.sin(tilt), np.cos(tilt)]]
+        )
+        return p @ rot.T + np.array([cx, cy, 0.0])
+
+    # -- the scene -----------------------------------------------------------------
+    def _build(self) -> None:
+        scene = self.server.scene
+        w = self.W
+        x0, y0, side = self.layout["cspace"]
+        scene.add_mesh_simple(
+            "/workspace/plate",
+            np.array([[-w, -w, -0.02], [w, -w, -0.02], [w, w, -0.02], [-w, w, -0.02]]),
+            np.array([[0, 1, 2], [0, 2, 3]]),
+            color=(236, 238, 242),
+        )
+        reach = float(np.sum(self.cspace.lengths))
+        ring = np.stack(
+            [np.cos(np.linspace(0, _TWO_PI, 97)), np.sin(np.linspace(0, _TWO_PI, 97))], 1
+        )
+        pts = np.concatenate([reach * ring, np.zeros((97, 1))], 1)
+        scene.add_line_segments(
+            "/workspace/reach",
+            np.stack([pts[:-1], pts[1:]], 1),
+            colors=(190, 195, 205),
+            thickness=1.5,
+            thickness_units="screen",
+        )
+        self._obstacle_nodes = []
+        for k, ob in enumerate(self.cspace.obstacles):
+            self._obstacle_nodes.append(self._add_obstacle(k, ob))
+        self._links = []
+        for k, length in enumerate(self.cspace.lengths):
+            thick = max(2.0 * self.cspace.link_radius, 0.03 * reach)
+            v, f = mesh_from_primitive("box", (length, thick, 0.02))
+            v = v + np.array([length / 2, 0.0, 0.02])
+            self._links.append(scene.add_mesh_simple(f"/workspace/arm/link{k}", v, f, color=_ARM))
+        scene.add_icosphere(
+            "/workspace/arm/base",
+            radius=0.05 * reach,
+            color=(60, 60, 70),
+            position=(0.0, 0.0, 0.04),
+        )
+        self._tip = scene.add_icosphere(
+            "/workspace/arm/tip", radius=0.025 * reach, color=(60, 60, 70)
+        )
+        # The C-space square: an image on z = 0, clickable and draggable.
+        self._image = scene.add_image(
+            "/cspace/image",
+            self.cspace.image(),
+            side,
+            side,
+            position=(x0 + side / 2, y0 + side / 2, 0.0),
+        )
+        self._image.on_click(self._on_cspace_click)
+        self._image.on_drag(self._on_cspace_drag)
+        self._marker = scene.add_icosphere("/cspace/marker", radius=0.025 * side, color=_MARK)
+        self._torus_marker = scene.add_icosphere("/torus/marker", radius=0.025 * side, color=_MARK)
+        self._build_torus()
+        if self.n == 3:
+            self._voxels = None
+        self._add_labels()
+        self._build_gui()
+        bottom = self.layout["torus"][1] - w
+        self.camera = top_down_camera(self.view, (-w, bottom), (x0 + side, w * 1.06))
+
+    def _add_obstacle(self, k: int, ob: MovableObstacle):
+        scene = self.server.scene
+        color = PALETTE[k % len(PALETTE)]
+        if ob.polygon is None:
+            node = scene.add_cylinder(
+                f"/workspace/obstacle{k}",
+                radius=ob.r,
+                height=0.02,
+                color=color,
+                position=(ob.cx, ob.cy, 0.0),
+                wxyz=(0.7071068, 0.7071068, 0.0, 0.0),
+            )
+            node.wxyz = (1.0, 0.0, 0.0, 0.0)  # viser's cylinder axis is z already
+        else:
+            poly = np.asarray(ob.polygon, dtype=float)
+            m = len(poly)
+            v = np.concatenate([np.column_stack([poly, np.zeros(m)]), [[0.0, 0.0, 0.0]]])
+            f = np.array([[m, i, (i + 1) % m] for i in range(m)])
+            node = scene.add_mesh_simple(
+                f"/workspace/obstacle{k}",
+                v,
+                f,
+                color=color,
+                side="double",
+                position=(ob.cx, ob.cy, 0.0),
+            )
+
+        @node.on_drag
+        def _(event, k=k) -> None:
+            x, y = event.end_position[0], event.end_position[1]
+            if event.phase == "start":
+                self._grab = (k, x - self.cspace.obstacles[k].cx, y - self.cspace.obstacles[k].cy)
+                return
+            grab = getattr(self, "_grab", None)
+            dx, dy = (grab[1], grab[2]) if grab and grab[0] == k else (0.0, 0.0)
+            self.move_obstacle(k, x - dx, y - dy, replan=event.phase == "end")
+
+        return node
+
+    def _build_torus(self) -> None:
+        scene = self.server.scene
+        r = self.cspace.resolution
+        t = _TWO_PI * np.arange(r) / r
+        t1, t2 = np.meshgrid(t, t, indexing="ij")
+        self._torus_cells = self.torus_point(np.stack([t1, t2], -1)).reshape(-1, 3)
+        # Lambert shading (light from the camera side) so the tube reads as 3-D.
+        outer = self.torus_point(np.stack([t1, t2], -1), tube=1.01).reshape(-1, 3)
+        normal = outer - self._torus_cells
+        normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+        light = np.array([0.3, 0.4, 0.87])
+        self._torus_shade = (0.45 + 0.55 * np.clip(normal @ light, 0.0, 1.0))[:, None]
+        m = 48
+        s = _TWO_PI * np.arange(m) / m
+        a, b = np.meshgrid(s, s, indexing="ij")
+        w = self.layout["torus"][2]
+        # A grey core, a little thinner, hides the cells on the far side of the tube.
+        core = self.torus_point(np.stack([a, b], -1), tube=0.93).reshape(-1, 3)
+        i, j = np.meshgrid(np.arange(m), np.arange(m), indexing="ij")
+        v00 = (i * m + j).reshape(-1)
+        v10 = (((i + 1) % m) * m + j).reshape(-1)
+        v01 = (i * m + (j + 1) % m).reshape(-1)
+        v11 = (((i + 1) % m) * m + (j + 1) % m).reshape(-1)
+        faces = np.concatenate([np.stack([v00, v10, v11], 1), np.stack([v00, v11, v01], 1)])
+        scene.add_mesh_simple("/torus/core", core, faces, color=(200, 200, 205), side="double")
+        # The seams: the square's left/right edges are the circle θ₁ = 0, its
+        # bottom/top edges the circle θ₂ = 0.
+        u = np.linspace(0.0, _TWO_PI, 129)
+        for name, q in (
+            ("seam1", np.stack([np.zeros_like(u), u], -1)),
+            ("seam2", np.stack([u, np.zeros_like(u)], -1)),
+        ):
+            pts = self.torus_point(q, tube=1.08)
+            scene.add_line_segments(
+                f"/torus/{name}",
+                np.stack([pts[:-1], pts[1:]], 1),
+                colors=(90, 90, 100),
+                thickness=1.5,
+                thickness_units="screen",
+            )
+        size = 1.25 * _TWO_PI * 0.92 * w / r
+        self._torus_points = scene.add_point_cloud(
+            "/torus/cells",
+            self._torus_cells.astype(np.float32),
+            colors=np.zeros((r * r, 3), np.uint8),
+            point_size=size,
+            point_shape="square",
+            precision="float32",
+            point_shading="flat",
+        )
+
+    def _add_labels(self) -> None:
+        scene = self.server.scene
+        w = self.W
+        x0, y0, side = self.layout["cspace"]
+        tx, ty, _ = self.layout["torus"]
+        scene.add_label(
+            "/labels/workspace", "workspace: drag an obstacle", position=(-w, w * 1.04, 0)
+        )
+        scene.add_label(
+            "/labels/cspace",
+            "C-space θ₁ → , θ₂ ↑ (click or drag)",
+            position=(x0, y0 + side * 1.02, 0),
+        )
+        scene.add_label("/labels/torus", "the same grid on the torus", position=(tx - w, ty + w, 0))
+        if self.n == 3:
+            scene.add_label(
+                "/labels/voxels",
+                "3R: every θ₃ slice (voxels)",
+                position=(-w, self.layout["voxels"][1] + w, 0),
+            )
+
+    def _build_gui(self) -> None:
+        gui = self.server.gui
+        self.status = gui.add_markdown("")
+        self.sliders = []
+        for k in range(self.n):
+            s = gui.add_slider(
+                f"θ{k + 1} (rad)",
+                min=0.0,
+                max=round(_TWO_PI, 3),
+                step=0.001,
+                initial_value=float(self.cspace.q[k]),
+            )
+            s.on_update(lambda _e, k=k: self._on_slider(k))
+            self.sliders.append(s)
+        self.start_button = gui.add_button("set start here")
+        self.goal_button = gui.add_button("set goal here")
+        self.plan_button = gui.add_button("plan wrapped and naive")
+        self.start_button.on_click(lambda _e: self._set_end("start"))
+        self.goal_button.on_click(lambda _e: self._set_end("goal"))
+        self.plan_button.on_click(lambda _e: self.plan_paths())
+        self.legend = gui.add_markdown(
+            "<span style='color:#e66400'>■</span> wrapped path (geodesic, crosses the seam) · "
+            "<span style='color:#8228aa'>■</span> naive path (straight in the square)"
+        )
+
+    # -- events --------------------------------------------------------------------
+    def _on_cspace_click(self, event) -> None:
+        o, d = np.asarray(event.ray_origin), np.asarray(event.ray_direction)
+        if abs(d[2]) < 1e-12:
+            return
+        p = o - d * (o[2] / d[2])
+        self._move_arm_2d(p[0], p[1])
+
+    def _on_cspace_drag(self, event) -> None:
+        self._move_arm_2d(event.end_position[0], event.end_position[1])
+
+    def _move_arm_2d(self, x: float, y: float) -> None:
+        q = self.cspace.q.copy()
+        q[:2] = self.config_from_point(x, y)
+        self.set_config(q)
+
+    def _on_slider(self, k: int) -> None:
+        if getattr(self, "_syncing", False):
+            return
+        q = self.cspace.q.copy()
+        q[k] = float(self.sliders[k].value)
+        self.set_config(q)
+
+    def _set_end(self, which: str) -> None:
+        setattr(self, which, self.cspace.q.copy())
+        if self.start is not None and self.goal is not None:
+            self.plan_paths()
+
+    # -- actions (also the API the tests drive) --------------------------------------
+    def set_config(self, q) -> None:
+        """Put the arm at ``q``; the page follows (arm, markers, 3R slice)."""
+        with self.view.lock:
+            old_slice = self.cspace.slice_index()
+            self.cspace.set_config(q)
+            self._refresh_arm()
+            if self.n == 3 and self.cspace.slice_index() != old_slice:
+                self._refresh_cspace()
+
+    def move_obstacle(self, k: int, cx: float, cy: float, replan: bool = True) -> None:
+        """Move obstacle ``k`` to ``(cx, cy)``; recompute and redraw its C-obstacle."""
+        with self.view.lock:
+            self.cspace.move_obstacle(k, cx, cy)
+            self._obstacle_nodes[k].position = (float(cx), float(cy), 0.0)
+            self._refresh_cspace()
+            self._refresh_arm()
+            if replan and self.start is not None and self.goal is not None:
+                self.plan_paths()
+
+    def plan_paths(self) -> dict[str, np.ndarray]:
+        """Plan the query with the wrapped and the naive metric (OMPL), and draw both."""
+        from .. import plan, torus
+        from ..geometry2d import arm_is_valid
+
+        if self.start is None or self.goal is None:
+            return self.paths
+        cs = self.cspace
+        spec = torus(self.n)
+        shapes = cs.shapes
+
+        def valid(q) -> bool:
+            return bool(
+                arm_is_valid(np.asarray(q, dtype=float), cs.lengths, shapes, cs.link_radius)
+            )
+
+        out = {}
+        for metric in ("wrapped", "naive"):
+            try:
+                res = plan(
+                    spec, self.start, self.goal, valid, metric=metric, time=self.plan_time, seed=1
+                )
+            except Exception:  # a start or goal in collision: nothing to draw
+                out[metric] = np.zeros((0, self.n))
+                continue
+            out[metric] = res.densify(0.02) if res.solved else np.zeros((0, self.n))
+        self.paths = out
+        self._draw_paths()
+        return out
+
+    # -- drawing -------------------------------------------------------------------
+    def _refresh_cspace(self) -> None:
+        cs = self.cspace
+        img = cs.image()
+        self._image.image = img
+        lab = cs.labels(cs.slice_index() if self.n == 3 else None)
+        small = img[::4, ::4]  # (R, R, 3) rows = i2
+        cells = small.transpose(1, 0, 2).reshape(-1, 3) * self._torus_shade
+        self._torus_points.colors = np.ascontiguousarray(cells.astype(np.uint8))
+        if self.n == 3:
+            self._draw_voxels()
+        self.updates += 1
+        self._blocked_cells = int(np.count_nonzero(lab))
+
+    def _draw_voxels(self) -> None:
+        cs = self.cspace
+        occ = cs.occupancy
+        step = max(1, cs.resolution // 24)
+        sub = occ[::step, ::step, ::step]
+        idx = np.argwhere(sub)
+        m = sub.shape[0]
+        vx, vy, w = self.layout["voxels"]
+        # The cube [0, 2π)³ seen obliquely (turned 35° about z, tipped 55° about x), so
+        # the θ₃ axis shows; colour goes from blue (θ₃ = 0) to pink (θ₃ near 2π).
+        pts = (idx + 0.5) / m * (1.1 * w) - 0.55 * w
+        rz, rx = np.radians(35.0), np.radians(-55.0)
+        turn = np.array([[np.cos(rz), -np.sin(rz), 0], [np.sin(rz), np.cos(rz), 0], [0, 0, 1]])
+        tip = np.array([[1, 0, 0], [0, np.cos(rx), -np.sin(rx)], [0, np.sin(rx), np.cos(rx)]])
+        pts = pts @ (tip @ turn).T + np.array([vx, vy, 0.0])
+        colours = np.tile(np.array([[52, 101, 164]], np.uint8), (len(idx), 1))
+        shade = (60 + 150 * idx[:, 2] / max(m - 1, 1)).astype(np.uint8)
+        colours[:, 0] = shade
+        if self._voxels is not None:
+            self._voxels.remove()
+        self._voxels = self.server.scene.add_point_cloud(
+            "/voxels/cells",
+            pts.astype(np.float32).reshape(-1, 3),
+            colors=colours,
+            point_size=1.1 * w / m * 0.9,
+            point_shape="square",
+            precision="float32",
+        )
+
+    def _refresh_arm(self) -> None:
+        cs = self.cspace
+        joints = cs.joints()
+        phi = np.cumsum(cs.q)
+        hit = cs.hit_by()
+        with self.server.atomic():
+            for k, node in enumerate(self._links):
+                node.position = (float(joints[k, 0]), float(joints[k, 1]), 0.0)
+                node.wxyz = (float(np.cos(phi[k] / 2)), 0.0, 0.0, float(np.sin(phi[k] / 2)))
+                node.color = _ARM_HIT if hit else _ARM
+            self._tip.position = (float(joints[-1, 0]), float(joints[-1, 1]), 0.04)
+            p = self.cspace_point(cs.q)
+            self._marker.position = (float(p[0]), float(p[1]), 0.03)
+            self._torus_marker.position = tuple(float(v) for v in self.torus_point(cs.q[:2], 1.12))
+        self._syncing = True
+        try:
+            for k, s in enumerate(self.sliders):
+                if abs(float(s.value) - float(cs.q[k])) > 1e-3:
+                    s.value = round(float(cs.q[k]), 3)
+        finally:
+            self._syncing = False
+        qs = ", ".join(f"{v:.3f}" for v in cs.q)
+        cell = ", ".join(str(c) for c in cs.cell())
+        if hit:
+            state = "**in collision** with " + ", ".join(f"obstacle {k}" for k in hit)
+        else:
+            state = "free"
+        extra = f" · slice θ₃ cell {cs.slice_index()}" if self.n == 3 else ""
+        self.status.content = f"q = ({qs}) · cell ({cell}){extra}\n\n{state}"
+
+    def _draw_paths(self) -> None:
+        scene = self.server.scene
+        for metric, colour in (("wrapped", _WRAPPED), ("naive", _NAIVE)):
+            path = self.paths.get(metric)
+            for node in ("cspace", "workspace", "torus"):
+                name = f"/{node}/path_{metric}"
+                if path is None or len(path) < 2:
+                    scene.add_line_segments(name, np.zeros((0, 2, 3), np.float32), colors=colour)
+                    continue
+                if node == "cspace":
+                    pts = np.concatenate(
+                        [self.cspace_point(path), np.full((len(path), 1), 0.02)], 1
+                    )
+                    t = np.mod(path[:, :2] + np.pi / self.cspace.resolution, _TWO_PI)
+                    jump = np.any(np.abs(np.diff(t, axis=0)) > np.pi, axis=1)
+                elif node == "workspace":
+                    tip = self.cspace.joints(path)[:, -1]
+                    pts = np.concatenate([tip, np.full((len(path), 1), 0.05)], 1)
+                    jump = np.zeros(len(path) - 1, dtype=bool)
+                else:
+                    pts = self.torus_point(path[:, :2], tube=1.12)
+                    jump = np.zeros(len(path) - 1, dtype=bool)
+                seg = np.stack([pts[:-1], pts[1:]], 1)[~jump].astype(np.float32)
+                scene.add_line_segments(
+                    name, seg, colors=colour, thickness=3.0, thickness_units="screen"
+                )
+
+    # -- lifetime ------------------------------------------------------------------
+    def stop(self) -> None:
+        """Stop the server."""
+        self.view.stop()
+
+    def __enter__(self) -> ArmExplorer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+
+    def serve_forever(self) -> None:
+        """Block until Ctrl-C, then stop."""
+        try:
+            while True:
+                time.sleep(0.5)
+        except KeyboardInterrupt:
+            pass
+        finally:
+            self.stop()

@@ -1,0 +1,340 @@
+"""The 3-D viewer: a URDF robot, its scene and a path, in the browser (viser).
+
+What the page shows:
+
+* the robot from its URDF ``<visual>`` meshes (collision shapes on a toggle);
+* the scene's obstacles, in grey;
+* a path as an animation: a timeline slider over the densified path, a
+  play/pause button, and the end effector's trace drawn as an orange line;
+* at a state in collision, the links in contact turn red and the panel says
+  which link hits what (:meth:`RobotChecker.collisions`).
+
+The state the page shows is also held here (:attr:`PathViewer.index`,
+:attr:`PathViewer.q`, :attr:`PathViewer.colliding`), so tests can compare
+what the browser shows with what the library computes.
+"""
+
+from __future__ import annotations
+
+import re
+import threading
+import time
+
+import numpy as np
+
+from ._meshes import collision_parts, obstacle_parts, visual_parts
+from ._server import ViewServer
+
+__all__ = ["PathViewer", "colliding_links", "view"]
+
+_HIT = (230, 40, 40)
+_TRACE = (240, 130, 20)
+_LINK_RE = re.compile(r"link '([^']+)'")
+
+
+def colliding_links(checker, q) -> dict[str, list[str]]:
+    """Links of ``checker``'s robot in contact at ``q``, with what each one hits.
+
+    Parameters
+    ----------
+    checker : RobotChecker
+    q : array-like, shape (d,)
+        A group configuration.
+
+    Returns
+    -------
+    dict
+        ``{link: [reason, ...]}`` from :meth:`RobotChecker.collisions` (FCL,
+        exact narrow phase); empty when ``q`` is valid. Out-of-bounds reasons
+        are listed under the key ``""``.
+    """
+    out: dict[str, list[str]] = {}
+    for reason in checker.collisions(np.asarray(q, dtype=float)):
+        links = _LINK_RE.findall(reason)
+        for link in links or [""]:
+            out.setdefault(link, []).append(reason)
+    return out
+
+
+def _wxyz(m: np.ndarray) -> tuple[float, float, float, float]:
+    from ..topology import quaternion_from_matrix
+
+    x, y, z, w = (float(v) for v in quaternion_from_matrix(m[:3, :3]))
+    return (w, x, y, z)
+
+
+class PathViewer:
+    """A robot, its scene and an optional path, served to the browser.
+
+    Parameters
+    ----------
+    checker : RobotChecker
+        The robot, its joint group and the world.
+    path : array-like, shape (N, d), optional
+        Waypoints in the group's columns (``res.path``). Without one the
+        robot stands at ``start`` (or its default configuration).
+    metric : {"wrapped", "naive"}
+        How waypoints are joined for the animation (a naive path sweeps the
+        long way round).
+    host, port : str, int
+        Where to listen; port 0 picks a free one.
+    frames : int
+        About how many animation states the densified path gets.
+
+    Attributes
+    ----------
+    url : str
+    states : ndarray, shape (M, d)
+        The animation states (the path densified along ``metric``; its first
+        and last rows are the path's first and last waypoints).
+    index : int
+        The state shown now.
+    colliding : dict
+        :func:`colliding_links` at the shown state.
+    """
+
+    def __init__(
+        self,
+        checker,
+        path=None,
+        *,
+        start=None,
+        metric: str = "wrapped",
+        host: str = "127.0.0.1",
+        port: int = 0,
+        frames: int = 240,
+        title: str = "cspace_ompl view",
+    ) -> None:
+        self.checker = checker
+        self.spec = checker.spec
+        self.metric = metric
+        self.states = self._animation_states(path, start, frames)
+        self.path = None if path is None else np.atleast_2d(np.asarray(path, dtype=float))
+        self.view = ViewServer(host, port, title)
+        self.url = self.view.url
+        self.server = self.view.server
+        self.index = 0
+        self.playing = False
+        self.colliding: dict[str, list[str]] = {}
+        self._stop = threading.Event()
+        try:
+            self._build_scene()
+            self._build_gui()
+            self.show(0)
+        except BaseException:
+            self.view.stop()
+            raise
+        self._player = threading.Thread(target=self._play_loop, name="view-play", daemon=True)
+        self._player.start()
+
+    # -- set-up --------------------------------------------------------------------
+    def _animation_states(self, path, start, frames: int) -> np.ndarray:
+        if path is not None and np.asarray(path, dtype=float).size == 0:
+            path = None
+        if path is None:
+            if start is None:
+                start = self.checker.group.group_from_full(self.checker.model.default_config())
+            return self.spec.wrap(np.atleast_2d(np.asarray(start, dtype=float)))
+        p = np.atleast_2d(np.asarray(path, dtype=float))
+        if len(p) < 2:
+            return self.spec.wrap(p)
+        length = float(self.spec.length(p, self.metric))
+        if not length > 0:
+            return self.spec.wrap(p)
+        return self.spec.densify(p, length / max(frames, 2), self.metric)
+
+    @property
+    def q(self) -> np.ndarray:
+        """The configuration shown now, shape (d,)."""
+        return self.states[self.index].copy()
+
+    def _link_poses(self, states: np.ndarray) -> np.ndarray:
+        full = self.checker.group.full_from_group(np.atleast_2d(states))
+        return self.checker.kin.link_poses(full)
+
+    def _build_scene(self) -> None:
+        scene = self.server.scene
+        kin = self.checker.kin
+        self._frames = {}
+        for link in kin.link_names:
+            self._frames[link] = scene.add_frame(f"/robot/{link}", show_axes=False)
+        self._visuals: dict[str, list] = {}
+        self._colors = {}
+        for part in visual_parts(self.checker.model):
+            h = scene.add_mesh_simple(
+                f"/robot/{part.link}/{part.name}", part.vertices, part.faces, color=part.color
+            )
+            self._visuals.setdefault(part.link, []).append(h)
+            self._colors[id(h)] = part.color
+        self._collision = []
+        for part in collision_parts(self.checker):
+            self._collision.append(
+                scene.add_mesh_simple(
+                    f"/robot/{part.link}/collision/{part.name}",
+                    part.vertices,
+                    part.faces,
+                    color=part.color,
+                    opacity=0.55,
+                    visible=False,
+                )
+            )
+        for part in obstacle_parts(self.checker.world):
+            scene.add_mesh_simple(
+                f"/scene/{part.name}",
+                part.vertices,
+                part.faces,
+                color=part.color,
+                flat_shading=True,
+            )
+        poses = self._link_poses(self.states)  # (M, L, 4, 4)
+        tip = poses[:, -1, :3, 3]
+        self.trace = tip
+        if len(tip) >= 2:
+            seg = np.stack([tip[:-1], tip[1:]], axis=1).astype(np.float32)
+            scene.add_line_segments(
+                "/path/trace", seg, colors=_TRACE, thickness=3.0, thickness_units="screen"
+            )
+            scene.add_icosphere("/path/goal", radius=0.02, color=_TRACE, position=tuple(tip[-1]))
+        scene.add_grid(
+            "/ground",
+            width=4.0,
+            height=4.0,
+            cell_size=0.25,
+            plane="xy",
+            cell_color=(210, 210, 215),
+            section_color=(170, 170, 180),
+        )
+        self._set_camera(poses)
+
+    def _set_camera(self, poses: np.ndarray) -> None:
+        pts = [poses[:, :, :3, 3].reshape(-1, 3)]
+        for ob in self.checker.world.obstacles:
+            pts.append(ob.pose[None, :3, 3])
+        pts = np.concatenate(pts)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        centre = (lo + hi) / 2.0
+        extent = max(float(np.max(hi - lo)), 0.5)
+        eye = centre + extent * np.array([1.1, -1.5, 0.9])
+        self.view.set_camera(eye, centre, up=(0.0, 0.0, 1.0), fov_deg=45.0)
+
+    def _build_gui(self) -> None:
+        gui = self.server.gui
+        n = len(self.states)
+        self.status = gui.add_markdown("")
+        self.slider = gui.add_slider(
+            "state", min=0, max=max(n - 1, 1), step=1, initial_value=0, disabled=n < 2
+        )
+        self.play_button = gui.add_button("Play", disabled=n < 2)
+        self.speed = gui.add_slider("speed (states/s)", min=5, max=120, step=5, initial_value=40)
+        self.show_collision = gui.add_checkbox("collision geometry", initial_value=False)
+        self.show_visual = gui.add_checkbox("visual meshes", initial_value=True)
+
+        @self.slider.on_update
+        def _(_event) -> None:
+            if int(self.slider.value) != self.index:
+                self.show(int(self.slider.value))
+
+        @self.play_button.on_click
+        def _(_event) -> None:
+            self.set_playing(not self.playing)
+
+        @self.show_collision.on_update
+        def _(_event) -> None:
+            for h in self._collision:
+                h.visible = bool(self.show_collision.value)
+
+        @self.show_visual.on_update
+        def _(_event) -> None:
+            for hs in self._visuals.values():
+                for h in hs:
+                    h.visible = bool(self.show_visual.value)
+
+    # -- state ---------------------------------------------------------------------
+    def show(self, index: int) -> None:
+        """Show animation state ``index``: move the links, highlight contacts."""
+        with self.view.lock:
+            i = int(np.clip(index, 0, len(self.states) - 1))
+            self.index = i
+            q = self.states[i]
+            poses = self._link_poses(q[None])[0]
+            with self.server.atomic():
+                for k, link in enumerate(self.checker.kin.link_names):
+                    h = self._frames[link]
+                    h.position = tuple(float(v) for v in poses[k, :3, 3])
+                    h.wxyz = _wxyz(poses[k])
+                self.colliding = colliding_links(self.checker, q)
+                for link, hs in self._visuals.items():
+                    hit = link in self.colliding
+                    for h in hs:
+                        h.color = _HIT if hit else self._colors[id(h)]
+            if int(self.slider.value) != i:
+                self.slider.value = i
+            self.status.content = self._status_text()
+
+    def _status_text(self) -> str:
+        n = len(self.states)
+        head = f"**state {self.index + 1} / {n}**"
+        if not self.colliding:
+            return head + " · valid"
+        reasons = sorted({r for rs in self.colliding.values() for r in rs})
+        lines = "\n".join(f"- {r}" for r in reasons[:6])
+        return f"{head} · **in collision**\n\n{lines}"
+
+    def set_playing(self, playing: bool) -> None:
+        """Start or pause the animation."""
+        self.playing = bool(playing) and len(self.states) > 1
+        self.play_button.label = "Pause" if self.playing else "Play"
+
+    def _play_loop(self) -> None:
+        last = time.monotonic()
+        while not self._stop.wait(1.0 / 30.0):
+            now = time.monotonic()
+            if not self.playing:
+                last = now
+                continue
+            step = int((now - last) * float(self.speed.value))
+            if step < 1:
+                continue
+            last = now
+            nxt = self.index + step
+            if nxt >= len(self.states) - 1:
+                nxt = len(self.states) - 1
+                self.show(nxt)
+                self.set_playing(False)
+            else:
+                self.show(nxt)
+
+    # -- lifetime ------------------------------------------------------------------
+    def stop(self) -> None:
+        """Stop the animation thread and the server."""
+        self._stop.set()
+        self._player.join(timeout=2.0)
+        self.view.stop()
+
+    def __enter__(self) -> PathViewer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+
+
+def view(checker, path=None, *, block: bool = True, **kwargs) -> PathViewer:
+    """Show ``checker``'s robot and world, and ``path`` if given, in the browser.
+
+    ``co.view(checker, path=res.path)`` prints the URL (``http://127.0.0.1:N``)
+    and serves until Ctrl-C when ``block`` is True; with ``block=False`` it
+    returns the running :class:`PathViewer` (call ``.stop()`` when done).
+    Other keyword arguments go to :class:`PathViewer`.
+    """
+    v = PathViewer(checker, path, **kwargs)
+    print(v.url, flush=True)
+    if not block:
+        return v
+    try:
+        while True:
+            time.sleep(0.5)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        v.stop()
+    return v
