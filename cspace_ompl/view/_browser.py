@@ -52,14 +52,17 @@ def find_chromium() -> str:
         When none is found (the message says how to install it).
     """
     env = os.environ.get("CSPACE_CHROMIUM")
-    candidates = [env] if env else []
-    candidates += [shutil.which(n) for n in ("chromium", "chromium-browser")]
-    candidates += ["/usr/bin/chromium"]
+    if env:  # an explicit choice is used alone: a wrong path must not fall back silently
+        candidates = [env]
+    else:
+        candidates = [shutil.which(n) for n in ("chromium", "chromium-browser")]
+        candidates.append("/usr/bin/chromium")
     for c in candidates:
         if c and Path(c).is_file() and os.access(c, os.X_OK):
             return c
+    where = f"CSPACE_CHROMIUM={env} is not an executable file" if env else "none on the PATH"
     raise CliError(
-        "no Chromium found for --screenshot",
+        f"no Chromium found for --screenshot ({where})",
         hint="apt-get install chromium, or set CSPACE_CHROMIUM=/path/to/chromium",
     )
 

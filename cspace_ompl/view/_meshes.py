@@ -13,6 +13,7 @@ axis (a cone's apex at ``+length/2``).
 
 from __future__ import annotations
 
+import itertools
 import sys
 from dataclasses import dataclass, field
 
@@ -69,33 +70,45 @@ def _box(size) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _lathe(profile: np.ndarray, n: int = 24) -> tuple[np.ndarray, np.ndarray]:
-    """Surface of revolution about z of a profile (K, 2) of (radius, z), poles allowed."""
-    rings = []
+    """Closed surface of revolution about z of a profile (K, 2) of (radius, z), bottom first.
+
+    A profile point of radius 0 is a pole (one vertex); an end of radius > 0
+    gets a flat cap. Faces wind outwards.
+    """
+    verts: list[np.ndarray] = []
+    rings: list[np.ndarray] = []  # vertex indices of each profile point (1 for a pole)
     for r, z in profile:
-        xy = _ring(r, n)
-        rings.append(np.column_stack([xy, np.full(n, z)]))
-    v = np.concatenate(rings)
+        start = sum(len(v) for v in verts)
+        if r == 0:
+            verts.append(np.array([[0.0, 0.0, z]]))
+            rings.append(np.array([start]))
+        else:
+            verts.append(np.column_stack([_ring(r, n), np.full(n, z)]))
+            rings.append(start + np.arange(n))
     faces = []
-    for k in range(len(profile) - 1):
-        a = k * n + np.arange(n)
-        b = k * n + (np.arange(n) + 1) % n
-        c, d = a + n, b + n
-        faces.append(np.stack([a, b, d], axis=1))
-        faces.append(np.stack([a, d, c], axis=1))
-    # Caps: fans at the first and last ring when their radius is not zero.
-    extra = []
-    for k, sign in ((0, -1), (len(profile) - 1, 1)):
-        r, z = profile[k]
-        if r > 0:
-            centre = len(v) + len(extra)
-            extra.append([0.0, 0.0, z])
-            a = k * n + np.arange(n)
-            b = k * n + (np.arange(n) + 1) % n
-            cc = np.full(n, centre)
-            faces.append(np.stack([cc, b, a] if sign < 0 else [cc, a, b], axis=1))
-    if extra:
-        v = np.concatenate([v, np.array(extra)])
-    return v, np.concatenate(faces).astype(np.int64)
+    for lo, hi in itertools.pairwise(rings):
+        if len(lo) == 1 and len(hi) == 1:
+            continue
+        if len(lo) == 1:  # fan up from a bottom pole
+            faces.append(np.stack([np.full(n, lo[0]), np.roll(hi, -1), hi], axis=1))
+        elif len(hi) == 1:  # fan to a top pole
+            faces.append(np.stack([lo, np.roll(lo, -1), np.full(n, hi[0])], axis=1))
+        else:
+            a, b = lo, np.roll(lo, -1)
+            c, d = hi, np.roll(hi, -1)
+            faces.append(np.stack([a, b, d], axis=1))
+            faces.append(np.stack([a, d, c], axis=1))
+    total = sum(len(v) for v in verts)
+    for ring, bottom in ((rings[0], True), (rings[-1], False)):
+        if len(ring) == 1:
+            continue
+        z = profile[0, 1] if bottom else profile[-1, 1]
+        verts.append(np.array([[0.0, 0.0, z]]))
+        centre = np.full(n, total)
+        total += 1
+        nxt = np.roll(ring, -1)
+        faces.append(np.stack([centre, nxt, ring] if bottom else [centre, ring, nxt], axis=1))
+    return np.concatenate(verts), np.concatenate(faces).astype(np.int64)
 
 
 def _sphere_profile(r: float, z0: float, z1: float, k: int = 8) -> np.ndarray:

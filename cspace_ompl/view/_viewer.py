@@ -5,7 +5,7 @@ What the page shows:
 * the robot from its URDF ``<visual>`` meshes (collision shapes on a toggle);
 * the scene's obstacles, in grey;
 * a path as an animation: a timeline slider over the densified path, a
-  play/pause button, and the end effector's trace drawn as an orange line;
+  play/pause button, and the end effector's trace drawn as a blue line;
 * at a state in collision, the links in contact turn red and the panel says
   which link hits what (:meth:`RobotChecker.collisions`).
 
@@ -28,7 +28,7 @@ from ._server import ViewServer
 __all__ = ["PathViewer", "colliding_links", "view"]
 
 _HIT = (230, 40, 40)
-_TRACE = (240, 130, 20)
+_TRACE = (30, 150, 230)  # not the orange of the robots' materials
 _LINK_RE = re.compile(r"link '([^']+)'")
 
 
