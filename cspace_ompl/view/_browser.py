@@ -25,6 +25,7 @@ __all__ = [
     "browser_page",
     "dismiss_notices",
     "find_chromium",
+    "settle",
     "wait_for_scene",
 ]
 
@@ -138,11 +139,18 @@ def wait_for_scene(
     while ready is not None and not ready() and time.monotonic() < deadline:
         time.sleep(0.1)
     dismiss_notices(page, wait_s=15.0)
-    previous = None
+    settle(page, settle_s, max(deadline - time.monotonic(), 1.0))
+    dismiss_notices(page)
+
+
+def settle(page, settle_s: float = 1.0, timeout_s: float = 30.0) -> bytes:
+    """Screenshots ``settle_s`` apart until two are byte-identical; returns the last (PNG)."""
+    deadline = time.monotonic() + timeout_s
+    previous = page.screenshot()
     while time.monotonic() < deadline:
+        time.sleep(settle_s)
         shot = page.screenshot()
         if shot == previous:
             break
         previous = shot
-        time.sleep(settle_s)
-    dismiss_notices(page)
+    return previous

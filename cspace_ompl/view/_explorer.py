@@ -101,6 +101,8 @@ class ArmExplorer:
         self.url = self.view.url
         self.server = self.view.server
         self.server.gui.main_panel.dock_right()  # the panels stay clear of the controls
+        # Flat drawings seen from above: shadows add nothing but a render pass.
+        self.server.scene.configure_default_lights(cast_shadow=False)
         try:
             self._build()
             if self.start is not None and self.goal is not None:
@@ -316,19 +318,21 @@ class ArmExplorer:
         x0, y0, side = self.layout["cspace"]
         tx, ty, _ = self.layout["torus"]
         scene.add_label(
-            "/labels/workspace", "workspace: drag an obstacle", position=(-w, w * 1.04, 0)
+            "/labels/workspace", "workspace: drag an obstacle", position=(-w, w * 1.08, 0)
         )
         scene.add_label(
             "/labels/cspace",
             "C-space θ₁ → , θ₂ ↑ (click or drag)",
-            position=(x0, y0 + side * 1.02, 0),
+            position=(x0, y0 + side * 1.06, 0),
         )
-        scene.add_label("/labels/torus", "the same grid on the torus", position=(tx - w, ty + w, 0))
+        scene.add_label(
+            "/labels/torus", "the same grid on the torus", position=(tx - w, ty + w * 1.08, 0)
+        )
         if self.n == 3:
             scene.add_label(
                 "/labels/voxels",
                 "3R: every θ₃ slice (voxels)",
-                position=(-w, self.layout["voxels"][1] + w, 0),
+                position=(-w, self.layout["voxels"][1] + w * 1.08, 0),
             )
 
     def _build_gui(self) -> None:

@@ -51,6 +51,8 @@ class MinkowskiPage:
         self.url = self.view.url
         self.server = self.view.server
         self.server.gui.main_panel.dock_right()
+        # Flat drawings seen from above: shadows add nothing but a render pass.
+        self.server.scene.configure_default_lights(cast_shadow=False)
         self.refused = 0
         try:
             self._build()

@@ -88,6 +88,8 @@ class SE2Explorer:
         self.url = self.view.url
         self.server = self.view.server
         self.server.gui.main_panel.dock_right()
+        # Flat drawings seen from above: shadows add nothing but a render pass.
+        self.server.scene.configure_default_lights(cast_shadow=False)
         try:
             self._build()
         except BaseException:
@@ -161,11 +163,13 @@ class SE2Explorer:
         )
         self._image.on_click(self._on_click)
         self._marker = scene.add_icosphere("/cspace/marker", radius=0.03 * w, color=(220, 20, 60))
-        scene.add_label("/labels/ws", "workspace: drag an obstacle", position=(x0, y1 * 1.05, 0))
+        scene.add_label(
+            "/labels/ws", "workspace: drag an obstacle", position=(x0, y1 + 0.08 * h, 0)
+        )
         scene.add_label(
             "/labels/cs",
             "C-space slice at θ: reference point (x, y); click",
-            position=(self.offset + x0, y1 * 1.05, 0),
+            position=(self.offset + x0, y1 + 0.08 * h, 0),
         )
         self.status = gui.add_markdown("")
         self.theta = gui.add_slider(
@@ -268,7 +272,7 @@ class SE2Explorer:
                 scene.add_label(
                     f"/stack/label{k}",
                     f"θ = {k}·2π/{self.slices}",
-                    position=(cx - tw / 2, cy + th / 2 * 1.08, 0.0),
+                    position=(cx - tw / 2, cy + th / 2 + 0.1 * th, 0.0),
                 )
             else:
                 self._stack[k].image = img

@@ -1,0 +1,396 @@
+"""The pages in a real browser: Debian's Chromium, headless, driven by Playwright.
+
+Every test serves its page on a free 127.0.0.1 port, loads it, acts through
+the browser (mouse drags and clicks, keyboard on the slider) and checks the
+pixels and the server's state against the library. The server is stopped at
+the end of each test and its port must be closed.
+
+Chromium: ``/usr/bin/chromium`` (or ``$CSPACE_CHROMIUM``). ``.ci/run`` installs
+it and sets ``CSPACE_REQUIRE_BROWSER=1``, which turns a missing browser into
+a failure; elsewhere the tests are skipped with the reason.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import socket
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("viser")
+pytest.importorskip("playwright")
+
+from cspace_ompl.errors import CliError
+from cspace_ompl.geometry2d import (
+    CircleObstacle,
+    arm_cspace_grid,
+    config_from_cell,
+    joint_positions_from_angles,
+    minkowski_sum_convex,
+)
+from cspace_ompl.view._arm_cspace import FREE_RGB, PALETTE, MovableObstacle
+from cspace_ompl.view._browser import (
+    CHROMIUM_ARGS,
+    find_chromium,
+    settle,
+    wait_for_scene,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+ARM_TABLE = ROOT / "examples" / "scenes" / "arm_table.yaml"
+
+
+@pytest.fixture(scope="module")
+def browser():
+    try:
+        exe = find_chromium()
+    except CliError as exc:
+        if os.environ.get("CSPACE_REQUIRE_BROWSER"):
+            pytest.fail(f"CSPACE_REQUIRE_BROWSER is set but {exc}")
+        pytest.skip(f"no Chromium on this machine ({exc}); CI installs Debian's chromium")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=exe, args=list(CHROMIUM_ARGS))
+        yield b
+        b.close()
+
+
+class Served:
+    """A served page and one browser tab on it; closes both, and checks the port."""
+
+    def __init__(self, browser, page_obj) -> None:
+        self.obj = page_obj
+        self.tab = browser.new_page(viewport={"width": 1280, "height": 800})
+        self.tab.goto(page_obj.url)
+        wait_for_scene(self.tab)
+
+    def close(self) -> None:
+        self.tab.close()
+        port = self.obj.view.port
+        self.obj.stop()
+        with pytest.raises(OSError), socket.create_connection(("127.0.0.1", port), timeout=1):
+            pass
+
+
+@pytest.fixture
+def serve(browser):
+    opened = []
+
+    def _serve(page_obj):
+        s = Served(browser, page_obj)
+        opened.append(s)
+        return s
+
+    yield _serve
+    for s in opened:
+        s.close()
+
+
+def rgb(png: bytes) -> np.ndarray:
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
+
+
+def screen_points(tab, camera, xyz) -> np.ndarray:
+    """Pixels (N, 2) of world points ``xyz`` (N, 3) for a top-down camera.
+
+    ``camera`` is ``(position, look_at, up, fov_deg)`` looking straight down
+    with up = +y. Pinhole model of three.js' perspective camera: ``f = (H/2) /
+    tan(fov/2)`` with H the canvas height; +x is right and +y is up.
+    """
+    box = tab.locator("canvas").first.bounding_box()
+    pos, _, _, fov = camera
+    p = np.atleast_2d(np.asarray(xyz, dtype=float))
+    f = (box["height"] / 2) / np.tan(np.radians(fov) / 2)
+    depth = pos[2] - p[:, 2]
+    return np.stack(
+        [
+            box["x"] + box["width"] / 2 + f * (p[:, 0] - pos[0]) / depth,
+            box["y"] + box["height"] / 2 - f * (p[:, 1] - pos[1]) / depth,
+        ],
+        axis=1,
+    )
+
+
+def screen_point(tab, camera, xyz) -> tuple[float, float]:
+    """Pixel of one world point (see :func:`screen_points`)."""
+    x, y = screen_points(tab, camera, [xyz])[0]
+    return float(x), float(y)
+
+
+def wait_until(cond, timeout: float = 15.0) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if cond():
+            return True
+        time.sleep(0.05)
+    return bool(cond())
+
+
+def zoom_on_cspace(ex):
+    """A top-down camera whose view is filled by the C-space square (≈ 5 px per cell)."""
+    x0, y0, side = ex.layout["cspace"]
+    fov = 50.0
+    height = side / 2 * 1.05 / np.tan(np.radians(fov / 2))
+    cam = (
+        (x0 + side / 2, y0 + side / 2, height),
+        (x0 + side / 2, y0 + side / 2, 0.0),
+        (0.0, 1.0, 0.0),
+        fov,
+    )
+    ex.view.set_camera(*cam)
+    return cam
+
+
+def shown_cspace(tab, ex, cam) -> tuple[np.ndarray, np.ndarray]:
+    """The C-space grid as the browser shows it, and where it can be seen.
+
+    Returns ``shown`` (True where a cell's centre pixel has the obstacle's
+    colour rather than the free colour) and ``visible`` (False for cells
+    under the red marker of the arm's configuration).
+    """
+    img = rgb(settle(tab, 0.7))
+    r = ex.cspace.resolution
+    cells = np.stack(np.meshgrid(np.arange(r), np.arange(r), indexing="ij"), -1).reshape(-1, 2)
+    xy = ex.cspace_point(config_from_cell(cells, r))
+    px = screen_points(tab, cam, np.column_stack([xy, np.zeros(len(xy))]))
+    col = img[np.floor(px[:, 1]).astype(int), np.floor(px[:, 0]).astype(int)]
+    free = np.linalg.norm(col - np.array(FREE_RGB), axis=1)
+    blocked = np.linalg.norm(col - np.array(PALETTE[0]), axis=1)
+    marker = screen_points(tab, cam, [ex._marker.position])[0]
+    edge = screen_points(
+        tab, cam, [np.add(ex._marker.position, (0.025 * ex.layout["cspace"][2], 0, 0))]
+    )
+    radius = np.linalg.norm(edge[0] - marker) + 4.0
+    visible = np.linalg.norm(px - marker, axis=1) > radius
+    return (blocked < free).reshape(r, r), visible.reshape(r, r)
+
+
+def interior(grid: np.ndarray) -> np.ndarray:
+    """Cells whose 8 neighbours (on the torus) have their value: safe to sample at a pixel."""
+    same = np.ones_like(grid)
+    for di in (-1, 0, 1):
+        for dj in (-1, 0, 1):
+            same &= np.roll(np.roll(grid, di, 0), dj, 1) == grid
+    return same
+
+
+def test_viewer_robot_colours_slider_to_the_end_and_red_links_in_collision(serve):
+    from cspace_ompl.scene._scene import load_scene
+    from cspace_ompl.view import PathViewer
+
+    scene = load_scene(ARM_TABLE)
+    checker = scene.checker
+    rng = np.random.default_rng(5)
+    bad = next(
+        q
+        for q in checker.spec.sample(rng, 2000)
+        if any("hits obstacle" in r for r in checker.collisions(q))
+    )
+    query = scene.queries[0]
+    path = np.stack([query.start, bad, query.goal])
+    s = serve(PathViewer(checker, path))
+    v, tab = s.obj, s.tab
+
+    def orange(img):  # the arm's "orange" material, rgba 0.9 0.5 0.1, lit
+        r, g, b = img[..., 0], img[..., 1], img[..., 2]
+        return int(np.count_nonzero((r > 150) & (r - g > 50) & (g - b > 40) & (b < 90)))
+
+    img = rgb(tab.screenshot())
+    assert img.std() > 10 and len(np.unique(img.reshape(-1, 3), axis=0)) > 200  # not blank
+    with_robot = orange(img)
+    assert with_robot > 150
+    tab.get_by_text("visual meshes").click()
+    assert wait_until(lambda: not v.show_visual.value)
+    assert orange(rgb(settle(tab, 0.7))) < 0.1 * with_robot  # those pixels were the robot
+    tab.get_by_text("visual meshes").click()
+    assert wait_until(lambda: v.show_visual.value)
+
+    # The timeline slider, from the keyboard, reaches the path's last state.
+    slider = tab.get_by_role("slider").first
+    slider.focus()
+    slider.press("End")
+    last = len(v.states) - 1
+    assert wait_until(lambda: v.index == last)
+    np.testing.assert_allclose(v.q, checker.spec.wrap(query.goal), atol=1e-9)
+    assert slider.get_attribute("aria-valuenow") == str(last)
+
+    # Scrub to the invalid waypoint: its links turn red, as the checker says.
+    k_bad = int(np.argmin(np.abs(v.states - checker.spec.wrap(bad)).sum(axis=1)))
+    field = tab.locator(".mantine-NumberInput-input").first  # the slider's number box
+    field.fill(str(k_bad))
+    field.press("Enter")
+    assert wait_until(lambda: v.index == k_bad)
+    np.testing.assert_allclose(v.q, checker.spec.wrap(bad), atol=1e-9)
+    assert v.colliding and all(link in v._visuals or link == "" for link in v.colliding)
+    img = rgb(settle(tab, 0.7))
+    red = (img[..., 0] > 150) & (img[..., 1] < 70) & (img[..., 2] < 70)
+    assert np.count_nonzero(red) > 50
+
+    # Play runs the animation forward.
+    tab.get_by_role("button", name="Play").click()
+    assert wait_until(lambda: v.index > k_bad + 3)
+
+
+def test_dragging_an_obstacle_redraws_the_cspace_as_the_library_grid(serve):
+    from cspace_ompl.view import ArmExplorer
+
+    lengths, rho = (1.0, 1.0), 0.05
+    ex = ArmExplorer(lengths, [MovableObstacle(1.2, 0.6, 0.3)], link_radius=rho, resolution=128)
+    zoom = zoom_on_cspace(ex)
+    s = serve(ex)
+    tab = s.tab
+    old = arm_cspace_grid([CircleObstacle(1.2, 0.6, 0.3)], 128, lengths=lengths, link_radius=rho)
+    shown, visible = shown_cspace(tab, ex, zoom)
+    safe = interior(old.occupancy) & visible
+    np.testing.assert_array_equal(shown[safe], old.occupancy[safe])
+
+    # Back to the overview, and drag the disc with the mouse.
+    ex.view.set_camera(*ex.camera)
+    settle(tab, 0.7)
+    a = screen_point(tab, ex.camera, (1.2, 0.6, 0.01))
+    target = np.array([-0.4, 1.1])
+    b = screen_point(tab, ex.camera, (*target, 0.01))
+    updates = ex.updates
+    tab.mouse.move(*a)
+    tab.mouse.down()
+    tab.mouse.move((a[0] + b[0]) / 2, (a[1] + b[1]) / 2, steps=3)
+    tab.mouse.move(*b, steps=3)
+    tab.mouse.up()
+    ob = ex.cspace.obstacles[0]
+    assert wait_until(lambda: np.hypot(ob.cx - target[0], ob.cy - target[1]) < 0.05)
+    assert ex.updates > updates
+
+    new = arm_cspace_grid(
+        [CircleObstacle(ob.cx, ob.cy, 0.3)], 128, lengths=lengths, link_radius=rho
+    )
+    changed = old.occupancy != new.occupancy
+    assert changed.sum() > 500
+    zoom = zoom_on_cspace(ex)
+    shown, visible = shown_cspace(tab, ex, zoom)
+    safe = interior(new.occupancy) & visible
+    np.testing.assert_array_equal(shown[safe], new.occupancy[safe])
+    assert (shown[changed & safe] != old.occupancy[changed & safe]).all()  # the image changed
+    assert (shown == new.occupancy).mean() > 0.98
+
+
+def test_clicking_and_dragging_in_cspace_moves_the_arm(serve):
+    from cspace_ompl.view import ArmExplorer
+
+    ex = ArmExplorer((1.0, 1.0), [MovableObstacle(1.2, 0.6, 0.3)], resolution=128)
+    zoom = zoom_on_cspace(ex)
+    s = serve(ex)
+    tab = s.tab
+    r = ex.cspace.resolution
+
+    def cell_pixel(cell):
+        x, y = ex.cspace_point(config_from_cell(cell, r))
+        return screen_point(tab, zoom, (x, y, 0.0))
+
+    for cell in [(40, 90), (100, 17)]:
+        tab.mouse.click(*cell_pixel(cell))
+        assert wait_until(lambda c=cell: ex.cspace.cell() == c), (cell, ex.cspace.cell())
+        with ex.view.lock:  # the page's update of the arm runs on viser's thread
+            q = ex.cspace.q
+            positions = [node.position[:2] for node in ex._links]
+        d = np.abs((q - config_from_cell(cell, r) + np.pi) % (2 * np.pi) - np.pi)
+        assert d.max() <= np.pi / r + 1e-9
+        joints = joint_positions_from_angles(q, ex.cspace.lengths)
+        for k, pos in enumerate(positions):
+            np.testing.assert_allclose(pos, joints[k], atol=1e-6)
+    # A drag across the square drags the arm along.
+    a, b = cell_pixel((20, 20)), cell_pixel((64, 70))
+    tab.mouse.move(*a)
+    tab.mouse.down()
+    tab.mouse.move(*b, steps=4)
+    tab.mouse.up()
+    assert wait_until(lambda: np.abs(np.subtract(ex.cspace.cell(), (64, 70))).max() <= 1)
+
+
+def test_se2_theta_slider_shows_the_library_slice(serve):
+    from cspace_ompl.geometry2d import cobstacle_pieces, points_in_pieces
+    from cspace_ompl.view import SE2Explorer
+    from cspace_ompl.view._se2_page import LBODY
+
+    walls = [
+        np.array([[-0.1, 0.35], [0.1, 0.35], [0.1, 2.0], [-0.1, 2.0]]),
+        np.array([[-0.1, -2.0], [0.1, -2.0], [0.1, -0.35], [-0.1, -0.35]]),
+    ]
+    s = serve(SE2Explorer(LBODY, walls, resolution=96))
+    ex, tab = s.obj, s.tab
+    field = tab.locator(".mantine-NumberInput-input").first  # the θ slider's number box
+    field.fill("1.57")
+    field.press("Enter")
+    assert wait_until(lambda: abs(ex.pose[2] - 1.57) < 1e-9)
+    xs, ys = ex.cell_centres()
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    pts = np.stack([gx.ravel(), gy.ravel()], 1)
+    ref = np.zeros(len(pts), dtype=bool)
+    for w in walls:
+        ref |= points_in_pieces(pts, cobstacle_pieces(LBODY, w, 1.57))
+    ref = ref.reshape(gx.shape)
+    np.testing.assert_array_equal(ex.occupancy, ref)
+    # And the browser shows it: sample cell centres of the slice panel.
+    img = rgb(settle(tab, 0.7))
+    sel = np.argwhere(interior_plane(ref))
+    marker = np.array([ex.pose[0], ex.pose[1]])
+    far = np.hypot(xs[sel[:, 0]] - marker[0], ys[sel[:, 1]] - marker[1]) > 1.1  # body outline
+    sel = sel[far]
+    pts = np.column_stack([xs[sel[:, 0]] + ex.offset, ys[sel[:, 1]], np.zeros(len(sel))])
+    px = np.floor(screen_points(tab, ex.camera, pts)).astype(int)
+    c = img[px[:, 1], px[:, 0]]
+    shown = np.linalg.norm(c - np.array(FREE_RGB), axis=1) > 60
+    bad = shown != ref[sel[:, 0], sel[:, 1]]
+    assert not bad.any(), (sel[bad].tolist(), px[bad].tolist(), c[bad].tolist())
+
+
+def interior_plane(grid: np.ndarray) -> np.ndarray:
+    """Like :func:`interior` but without wrap-around (the SE(2) slice is a rectangle)."""
+    g = np.pad(grid, 1, mode="edge")
+    same = np.ones_like(grid)
+    n, m = grid.shape
+    for di in (0, 1, 2):
+        for dj in (0, 1, 2):
+            same &= g[di : di + n, dj : dj + m] == grid
+    return same
+
+
+def test_minkowski_vertex_drag_updates_the_sum_and_the_cobstacle(serve):
+    from cspace_ompl.view import MinkowskiPage
+
+    s = serve(MinkowskiPage())
+    page, tab = s.obj, s.tab
+    a0 = page.a.copy()
+    v = page.b[1].copy()
+    target = v + np.array([0.4, -0.1])
+    p0 = screen_point(tab, page.camera, (*v, 0.05))
+    p1 = screen_point(tab, page.camera, (*target, 0.05))
+    tab.mouse.move(*p0)
+    tab.mouse.down()
+    tab.mouse.move(*p1, steps=4)
+    tab.mouse.up()
+    assert wait_until(lambda: np.linalg.norm(page.b[1] - target) < 0.05)
+    np.testing.assert_allclose(page.sum, minkowski_sum_convex(a0, page.b))
+    np.testing.assert_allclose(page.cobstacle, minkowski_sum_convex(page.b, -a0))
+    img = rgb(settle(tab, 0.7))
+    # The C-obstacle's purple, seen through its 45 % opacity, where neither A nor B covers it.
+    from cspace_ompl.geometry2d import points_in_convex_polygon
+
+    lo, hi = page.cobstacle.min(axis=0), page.cobstacle.max(axis=0)
+    grid = np.stack(np.meshgrid(np.linspace(lo[0], hi[0], 40), np.linspace(lo[1], hi[1], 40)), -1)
+    pts = grid.reshape(-1, 2)
+    inside = points_in_convex_polygon(pts, page.cobstacle)
+    for poly in (page.a, page.b):
+        inside &= ~points_in_convex_polygon(pts, poly)
+    px = np.floor(
+        screen_points(tab, page.camera, np.column_stack([pts[inside], np.zeros(inside.sum())]))
+    )
+    c = img[px[:, 1].astype(int), px[:, 0].astype(int)]
+    purple = (c[:, 2] > c[:, 1] + 20) & (c[:, 0] > c[:, 1])  # blue and red above green
+    assert purple.mean() > 0.9
