@@ -94,7 +94,9 @@ class ArmExplorer:
         self.layout = {
             "workspace": (0.0, 0.0, w),
             "cspace": (w + gap, -w, 2.0 * w),
-            "torus": (2.0 * w + gap, -(2.0 * w + gap), w),
+            # For 2R the torus sits under the middle of both panels; for 3R the
+            # voxel view takes the left and the torus the right.
+            "torus": ((2.0 * w + gap) if n == 3 else (w + gap / 2), -(2.0 * w + gap), w),
             "voxels": (0.0, -(2.0 * w + gap), w),
         }
         self.view = ViewServer(host, port, "cspace_ompl explore")
