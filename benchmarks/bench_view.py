@@ -41,7 +41,7 @@ def _median_ms(fn, repeats: int) -> float:
 def bench_grid(repeats: int) -> None:
     from cspace_ompl.geometry2d import CircleObstacle, arm_cspace_grid, urdf_arm_grid
     from cspace_ompl.robot import load_robot
-    from cspace_ompl.view import ArmExplorer, MovableObstacle
+    from cspace_ompl.webview import ArmExplorer, MovableObstacle
 
     rng = np.random.default_rng(0)
     discs = [(1.2, 0.6, 0.3), (-0.9, -1.0, 0.25), (0.2, 1.5, 0.2)]

@@ -64,7 +64,7 @@ _LAZY = {
     "planner_names": ("planning", "planner_names"),
     "OmplSpace": ("spaces._ompl_space", "OmplSpace"),
     "set_ompl_log": ("_ompl", "set_ompl_log"),
-    "view": ("view._viewer", "view"),
+    "view": ("webview._viewer", "view"),
 }
 
 

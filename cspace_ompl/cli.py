@@ -136,7 +136,7 @@ def build_parser() -> argparse.ArgumentParser:
     from .bench.commands import add_bench_commands
     from .geometry2d.commands import add_geometry_commands
     from .scene.commands import add_scene_commands
-    from .view.commands import add_view_commands
+    from .webview.commands import add_view_commands
 
     add_scene_commands(sub)
     add_bench_commands(sub)

@@ -24,8 +24,8 @@ from cspace_ompl.geometry2d import (
     joint_positions_from_angles,
     minkowski_sum_convex,
 )
-from cspace_ompl.view._arm_cspace import FREE_RGB, PALETTE, ArmCspace, MovableObstacle
-from cspace_ompl.view._meshes import mesh_from_primitive, visual_parts
+from cspace_ompl.webview._arm_cspace import FREE_RGB, PALETTE, ArmCspace, MovableObstacle
+from cspace_ompl.webview._meshes import mesh_from_primitive, visual_parts
 
 ROOT = Path(__file__).resolve().parents[1]
 ARM_TABLE = ROOT / "examples" / "scenes" / "arm_table.yaml"
@@ -131,7 +131,7 @@ def test_3r_picture_is_the_slice_at_the_arm_theta3():
 
 
 def test_explorer_panels_map_configurations_and_back():
-    from cspace_ompl.view import ArmExplorer
+    from cspace_ompl.webview import ArmExplorer
 
     with ArmExplorer([1.0, 1.0], [MovableObstacle(1.2, 0.6, 0.3)], resolution=128) as ex:
         rng = np.random.default_rng(0)
@@ -156,7 +156,7 @@ def test_explorer_panels_map_configurations_and_back():
 
 
 def test_explorer_plans_wrapped_across_the_seam_and_naive_the_long_way():
-    from cspace_ompl.view import ArmExplorer
+    from cspace_ompl.webview import ArmExplorer
 
     ex = ArmExplorer(
         [1.0, 1.0], [MovableObstacle(1.5, 1.5, 0.1)], start=[1.0, 0.2], goal=[1.0, 2 * np.pi - 0.2]
@@ -176,8 +176,8 @@ def test_explorer_plans_wrapped_across_the_seam_and_naive_the_long_way():
 
 def test_se2_slice_is_the_library_cobstacle_at_theta():
     from cspace_ompl.geometry2d import cobstacle_pieces, points_in_pieces
-    from cspace_ompl.view import SE2Explorer
-    from cspace_ompl.view._se2_page import LBODY
+    from cspace_ompl.webview import SE2Explorer
+    from cspace_ompl.webview._se2_page import LBODY
 
     wall = np.array([[-0.1, -0.5], [0.1, -0.5], [0.1, 0.5], [-0.1, 0.5]])
     with SE2Explorer(LBODY, [wall], resolution=48, slices=4) as ex:
@@ -195,7 +195,7 @@ def test_se2_slice_is_the_library_cobstacle_at_theta():
 
 
 def test_minkowski_page_draws_the_library_sums_and_refuses_nonconvex_moves():
-    from cspace_ompl.view import MinkowskiPage
+    from cspace_ompl.webview import MinkowskiPage
 
     with MinkowskiPage() as page:
         a, b = page.a.copy(), page.b.copy()
@@ -211,7 +211,7 @@ def test_minkowski_page_draws_the_library_sums_and_refuses_nonconvex_moves():
 
 def test_viewer_highlights_exactly_the_links_the_checker_names():
     from cspace_ompl.scene._scene import load_scene
-    from cspace_ompl.view import PathViewer, colliding_links
+    from cspace_ompl.webview import PathViewer, colliding_links
 
     scene = load_scene(ARM_TABLE)
     checker = scene.checker
@@ -234,7 +234,7 @@ def test_viewer_highlights_exactly_the_links_the_checker_names():
 
 
 def test_server_binds_localhost_on_a_free_port_and_closes_it():
-    from cspace_ompl.view._server import ViewServer
+    from cspace_ompl.webview._server import ViewServer
 
     v = ViewServer()
     assert v.host == "127.0.0.1" and v.url == f"http://127.0.0.1:{v.port}"
@@ -268,3 +268,25 @@ def test_bad_explore_flags_are_one_line_errors(argv, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("cspace-ompl: error:")
+
+
+def test_co_view_from_python_serves_the_path_and_prints_the_url(capsys):
+    import cspace_ompl as co
+    import cspace_ompl.webview.commands  # a submodule import must not shadow co.view
+    from cspace_ompl.scene._scene import load_scene
+
+    scene = load_scene(ROOT / "tests" / "data" / "scenes" / "2r_seam.yaml")
+    q = scene.queries[0]
+    res = co.plan(scene.checker, q.start, q.goal, seed=1, time=2.0)
+    assert res.solved
+    v = co.view(scene.checker, path=res.path, block=False)
+    try:
+        assert capsys.readouterr().out.strip() == v.url
+        assert v.url.startswith("http://127.0.0.1:")
+        np.testing.assert_allclose(v.states[0], scene.spec.wrap(res.path[0]))
+        np.testing.assert_allclose(v.states[-1], scene.spec.wrap(res.path[-1]))
+        # The animation follows the geodesic: 0.2 rad across the seam, not 2π − 0.2.
+        assert scene.spec.length(v.states) == pytest.approx(res.length, rel=1e-6)
+        assert res.length == pytest.approx(0.2, abs=1e-3)
+    finally:
+        v.stop()

@@ -32,8 +32,8 @@ from cspace_ompl.geometry2d import (
     joint_positions_from_angles,
     minkowski_sum_convex,
 )
-from cspace_ompl.view._arm_cspace import FREE_RGB, PALETTE, MovableObstacle
-from cspace_ompl.view._browser import (
+from cspace_ompl.webview._arm_cspace import FREE_RGB, PALETTE, MovableObstacle
+from cspace_ompl.webview._browser import (
     CHROMIUM_ARGS,
     find_chromium,
     settle,
@@ -183,7 +183,7 @@ def interior(grid: np.ndarray) -> np.ndarray:
 
 def test_viewer_robot_colours_slider_to_the_end_and_red_links_in_collision(serve):
     from cspace_ompl.scene._scene import load_scene
-    from cspace_ompl.view import PathViewer
+    from cspace_ompl.webview import PathViewer
 
     scene = load_scene(ARM_TABLE)
     checker = scene.checker
@@ -239,7 +239,7 @@ def test_viewer_robot_colours_slider_to_the_end_and_red_links_in_collision(serve
 
 
 def test_dragging_an_obstacle_redraws_the_cspace_as_the_library_grid(serve):
-    from cspace_ompl.view import ArmExplorer
+    from cspace_ompl.webview import ArmExplorer
 
     lengths, rho = (1.0, 1.0), 0.05
     ex = ArmExplorer(lengths, [MovableObstacle(1.2, 0.6, 0.3)], link_radius=rho, resolution=128)
@@ -281,7 +281,7 @@ def test_dragging_an_obstacle_redraws_the_cspace_as_the_library_grid(serve):
 
 
 def test_clicking_and_dragging_in_cspace_moves_the_arm(serve):
-    from cspace_ompl.view import ArmExplorer
+    from cspace_ompl.webview import ArmExplorer
 
     ex = ArmExplorer((1.0, 1.0), [MovableObstacle(1.2, 0.6, 0.3)], resolution=128)
     zoom = zoom_on_cspace(ex)
@@ -315,8 +315,8 @@ def test_clicking_and_dragging_in_cspace_moves_the_arm(serve):
 
 def test_se2_theta_slider_shows_the_library_slice(serve):
     from cspace_ompl.geometry2d import cobstacle_pieces, points_in_pieces
-    from cspace_ompl.view import SE2Explorer
-    from cspace_ompl.view._se2_page import LBODY
+    from cspace_ompl.webview import SE2Explorer
+    from cspace_ompl.webview._se2_page import LBODY
 
     walls = [
         np.array([[-0.1, 0.35], [0.1, 0.35], [0.1, 2.0], [-0.1, 2.0]]),
@@ -362,7 +362,7 @@ def interior_plane(grid: np.ndarray) -> np.ndarray:
 
 
 def test_minkowski_vertex_drag_updates_the_sum_and_the_cobstacle(serve):
-    from cspace_ompl.view import MinkowskiPage
+    from cspace_ompl.webview import MinkowskiPage
 
     s = serve(MinkowskiPage())
     page, tab = s.obj, s.tab

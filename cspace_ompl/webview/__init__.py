@@ -9,6 +9,8 @@
   reflected C-obstacle;
 * :func:`screenshot` -- render a served page in headless Chromium to a PNG.
 
+The package is called ``webview`` rather than ``view`` so that the function
+``cspace_ompl.view`` (lazily exported) is never shadowed by a submodule.
 Everything needs the ``view`` extra (``pip install 'cspace_ompl[view]'``:
 viser and playwright); screenshots and the browser tests also need a
 Chromium binary (Debian's ``chromium``).
@@ -48,4 +50,4 @@ def __getattr__(name: str):
         value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
         globals()[name] = value
         return value
-    raise AttributeError(f"module 'cspace_ompl.view' has no attribute {name!r}")
+    raise AttributeError(f"module 'cspace_ompl.webview' has no attribute {name!r}")
