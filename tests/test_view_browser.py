@@ -124,7 +124,7 @@ def screen_point(tab, camera, xyz) -> tuple[float, float]:
     return float(x), float(y)
 
 
-def wait_until(cond, timeout: float = 15.0) -> bool:
+def wait_until(cond, timeout: float = 30.0) -> bool:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if cond():

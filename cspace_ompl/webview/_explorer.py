@@ -25,6 +25,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ._arm_cspace import PALETTE, ArmCspace, MovableObstacle
+from ._grid3d import TorusView, VoxelView
 from ._meshes import mesh_from_primitive
 from ._planar import top_down_camera
 from ._server import ViewServer
@@ -99,6 +100,7 @@ class ArmExplorer:
             "torus": ((2.0 * w + gap) if n == 3 else (w + gap / 2), -(2.0 * w + gap), w),
             "voxels": (0.0, -(2.0 * w + gap), w),
         }
+        self.torus = TorusView(*self.layout["torus"])
         self.view = ViewServer(host, port, "cspace_ompl explore")
         self.url = self.view.url
         self.server = self.view.server
@@ -136,32 +138,8 @@ class ArmExplorer:
         return np.mod(np.array([(x - x0) / side, (y - y0) / side]) * _TWO_PI - h, _TWO_PI)
 
     def torus_point(self, q, tube: float = 1.0) -> np.ndarray:
-        """World point of ``q`` (θ₁ around the ring, θ₂ around the tube), (..., 3).
-
-        .. math:: p = ((a + b\\cos θ_2)\\cos θ_1, (a + b\\cos θ_2)\\sin θ_1, b\\sin θ_2)
-
-        with ``a = 0.62 w``, ``b = 0.3 w · tube``, θ₁ turned by −π/2 and the
-        whole tilted 58° about x, so that the camera above looks at the tube
-        around θ₁ = π and sees its side.
-        """
-        cx, cy, w = self.layout["torus"]
-        q = np.asarray(q, dtype=float)
-        big, small = 0.62 * w, 0.3 * w * tube
-        # θ₁ = π (the middle of the square) faces the camera, on the far side of the ring.
-        t1, t2 = q[..., 0] - np.pi / 2, q[..., 1]
-        p = np.stack(
-            [
-                (big + small * np.cos(t2)) * np.cos(t1),
-                (big + small * np.cos(t2)) * np.sin(t1),
-                small * np.sin(t2),
-            ],
-            -1,
-        )
-        tilt = np.radians(58.0)
-        rot = np.array(
-            [[1, 0, 0], [0, np.cos(tilt), -np.sin(tilt)], [0, np.sin(tilt), np.cos(tilt)]]
-        )
-        return p @ rot.T + np.array([cx, cy, 0.0])
+        """World point of ``q`` on the torus panel (see :meth:`TorusView.point`)."""
+        return self.torus.point(q, tube)
 
     # -- the scene -----------------------------------------------------------------
     def _build(self) -> None:
@@ -216,9 +194,8 @@ class ArmExplorer:
         self._image.on_drag(self._on_cspace_drag)
         self._marker = scene.add_icosphere("/cspace/marker", radius=0.025 * side, color=_MARK)
         self._torus_marker = scene.add_icosphere("/torus/marker", radius=0.025 * side, color=_MARK)
-        self._build_torus()
-        if self.n == 3:
-            self._voxels = None
+        self.torus.build(scene, self.cspace.resolution)
+        self.voxels = VoxelView(*self.layout["voxels"]) if self.n == 3 else None
         self._add_labels()
         self._build_gui()
         bottom = self.layout["torus"][1] - w
@@ -262,57 +239,6 @@ class ArmExplorer:
             self.move_obstacle(k, x - dx, y - dy, replan=event.phase == "end")
 
         return node
-
-    def _build_torus(self) -> None:
-        scene = self.server.scene
-        r = self.cspace.resolution
-        t = _TWO_PI * np.arange(r) / r
-        t1, t2 = np.meshgrid(t, t, indexing="ij")
-        self._torus_cells = self.torus_point(np.stack([t1, t2], -1)).reshape(-1, 3)
-        # Lambert shading (light from the camera side) so the tube reads as 3-D.
-        outer = self.torus_point(np.stack([t1, t2], -1), tube=1.01).reshape(-1, 3)
-        normal = outer - self._torus_cells
-        normal /= np.linalg.norm(normal, axis=1, keepdims=True)
-        light = np.array([0.3, 0.4, 0.87])
-        self._torus_shade = (0.45 + 0.55 * np.clip(normal @ light, 0.0, 1.0))[:, None]
-        m = 48
-        s = _TWO_PI * np.arange(m) / m
-        a, b = np.meshgrid(s, s, indexing="ij")
-        w = self.layout["torus"][2]
-        # A grey core, a little thinner, hides the cells on the far side of the tube.
-        core = self.torus_point(np.stack([a, b], -1), tube=0.93).reshape(-1, 3)
-        i, j = np.meshgrid(np.arange(m), np.arange(m), indexing="ij")
-        v00 = (i * m + j).reshape(-1)
-        v10 = (((i + 1) % m) * m + j).reshape(-1)
-        v01 = (i * m + (j + 1) % m).reshape(-1)
-        v11 = (((i + 1) % m) * m + (j + 1) % m).reshape(-1)
-        faces = np.concatenate([np.stack([v00, v10, v11], 1), np.stack([v00, v11, v01], 1)])
-        scene.add_mesh_simple("/torus/core", core, faces, color=(200, 200, 205), side="double")
-        # The seams: the square's left/right edges are the circle θ₁ = 0, its
-        # bottom/top edges the circle θ₂ = 0.
-        u = np.linspace(0.0, _TWO_PI, 129)
-        for name, q in (
-            ("seam1", np.stack([np.zeros_like(u), u], -1)),
-            ("seam2", np.stack([u, np.zeros_like(u)], -1)),
-        ):
-            pts = self.torus_point(q, tube=1.08)
-            scene.add_line_segments(
-                f"/torus/{name}",
-                np.stack([pts[:-1], pts[1:]], 1),
-                colors=(90, 90, 100),
-                thickness=1.5,
-                thickness_units="screen",
-            )
-        size = 1.25 * _TWO_PI * 0.92 * w / r
-        self._torus_points = scene.add_point_cloud(
-            "/torus/cells",
-            self._torus_cells.astype(np.float32),
-            colors=np.zeros((r * r, 3), np.uint8),
-            point_size=size,
-            point_shape="square",
-            precision="float32",
-            point_shading="flat",
-        )
 
     def _add_labels(self) -> None:
         scene = self.server.scene
@@ -382,7 +308,10 @@ class ArmExplorer:
         if getattr(self, "_syncing", False):
             return
         q = self.cspace.q.copy()
-        q[k] = float(self.sliders[k].value)
+        value = float(self.sliders[k].value)
+        if abs(value - q[k]) <= 1e-3:  # the echo of our own update (rounded to the step)
+            return
+        q[k] = value
         self.set_config(q)
 
     def _set_end(self, which: str) -> None:
@@ -446,42 +375,11 @@ class ArmExplorer:
         img = cs.image()
         self._image.image = img
         lab = cs.labels(cs.slice_index() if self.n == 3 else None)
-        small = img[::4, ::4]  # (R, R, 3) rows = i2
-        cells = small.transpose(1, 0, 2).reshape(-1, 3) * self._torus_shade
-        self._torus_points.colors = np.ascontiguousarray(cells.astype(np.uint8))
-        if self.n == 3:
-            self._draw_voxels()
+        self.torus.set_colors(img[::4, ::4].transpose(1, 0, 2))  # (R, R, 3) by (i1, i2)
+        if self.voxels is not None:
+            self.voxels.draw(self.server.scene, cs.occupancy)
         self.updates += 1
         self._blocked_cells = int(np.count_nonzero(lab))
-
-    def _draw_voxels(self) -> None:
-        cs = self.cspace
-        occ = cs.occupancy
-        step = max(1, cs.resolution // 24)
-        sub = occ[::step, ::step, ::step]
-        idx = np.argwhere(sub)
-        m = sub.shape[0]
-        vx, vy, w = self.layout["voxels"]
-        # The cube [0, 2π)³ seen obliquely (turned 35° about z, tipped 55° about x), so
-        # the θ₃ axis shows; colour goes from blue (θ₃ = 0) to pink (θ₃ near 2π).
-        pts = (idx + 0.5) / m * (1.1 * w) - 0.55 * w
-        rz, rx = np.radians(35.0), np.radians(-55.0)
-        turn = np.array([[np.cos(rz), -np.sin(rz), 0], [np.sin(rz), np.cos(rz), 0], [0, 0, 1]])
-        tip = np.array([[1, 0, 0], [0, np.cos(rx), -np.sin(rx)], [0, np.sin(rx), np.cos(rx)]])
-        pts = pts @ (tip @ turn).T + np.array([vx, vy, 0.0])
-        colours = np.tile(np.array([[52, 101, 164]], np.uint8), (len(idx), 1))
-        shade = (60 + 150 * idx[:, 2] / max(m - 1, 1)).astype(np.uint8)
-        colours[:, 0] = shade
-        if self._voxels is not None:
-            self._voxels.remove()
-        self._voxels = self.server.scene.add_point_cloud(
-            "/voxels/cells",
-            pts.astype(np.float32).reshape(-1, 3),
-            colors=colours,
-            point_size=1.1 * w / m * 0.9,
-            point_shape="square",
-            precision="float32",
-        )
 
     def _refresh_arm(self) -> None:
         cs = self.cspace

@@ -175,7 +175,7 @@ class SE2Explorer:
         self.theta = gui.add_slider(
             "θ (rad)", min=0.0, max=round(_TWO_PI, 3), step=0.01, initial_value=float(self.pose[2])
         )
-        self.theta.on_update(lambda _e: self.set_pose((*self.pose[:2], float(self.theta.value))))
+        self.theta.on_update(lambda _e: self._on_theta())
         self._stack = []
         lo = (x0, self._stack_cell(self.slices - 1)[1] - self._stack_cell(0)[3] / 2)
         hi = (self.offset + x1, y1 * 1.1)
@@ -183,6 +183,12 @@ class SE2Explorer:
         self._refresh_slice()
         self._refresh_stack()
         self._refresh_body()
+
+    def _on_theta(self) -> None:
+        value = float(self.theta.value)
+        if abs(value - self.pose[2]) <= 5e-3:  # the echo of our own update (rounded)
+            return
+        self.set_pose((*self.pose[:2], value))
 
     def _on_drag(self, k: int, event) -> None:
         if event.phase == "start":
