@@ -349,11 +349,13 @@ def test_cli_never_crashes(argv):
     2 (usage or CspaceError); never a traceback."""
     if "perf" in argv:
         return  # minutes long by design
+    if "view" in argv or "explore" in argv:
+        return  # they serve until Ctrl-C; their flag errors are tested in test_view.py
     from cspace_ompl.cli import build_parser
 
     commands = set(build_parser()._subparsers._group_actions[0].choices)
     assert commands <= {"info", "plan", "validate", "cobs", "minkowski", "slices", "perf",
-                        "compare", "bench"}, "a new command: add it to this fuzzer"
+                        "compare", "bench", "view", "explore"}, "a new command: add it here"
     from cspace_ompl.cli import main
 
     try:
