@@ -198,7 +198,11 @@ def test_viewer_robot_colours_slider_to_the_end_and_red_links_in_collision(serve
     s = serve(PathViewer(checker, path))
     v, tab = s.obj, s.tab
 
+    def scene_part(img):  # left of the floating control panel (its icons are coloured)
+        return img[:, :930]
+
     def orange(img):  # the arm's "orange" material, rgba 0.9 0.5 0.1, lit
+        img = scene_part(img)
         r, g, b = img[..., 0], img[..., 1], img[..., 2]
         return int(np.count_nonzero((r > 150) & (r - g > 50) & (g - b > 40) & (b < 90)))
 
@@ -206,11 +210,23 @@ def test_viewer_robot_colours_slider_to_the_end_and_red_links_in_collision(serve
     assert img.std() > 10 and len(np.unique(img.reshape(-1, 3), axis=0)) > 200  # not blank
     with_robot = orange(img)
     assert with_robot > 150
+
+    def green(img):  # the collision shapes' colour (60, 200, 120), translucent and lit
+        img = scene_part(img)
+        r, g, b = img[..., 0], img[..., 1], img[..., 2]
+        return int(np.count_nonzero((g > r + 40) & (g > b + 20)))
+
+    assert green(img) < 20
+    # Visual meshes off, collision geometry on: the orange goes, the green comes.
     tab.get_by_text("visual meshes").click()
-    assert wait_until(lambda: not v.show_visual.value)
-    assert orange(rgb(settle(tab, 0.7))) < 0.1 * with_robot  # those pixels were the robot
+    tab.get_by_text("collision geometry").click()
+    assert wait_until(lambda: not v.show_visual.value and v.show_collision.value)
+    img = rgb(settle(tab, 0.7))
+    assert orange(img) < 0.1 * with_robot  # those pixels were the robot's visuals
+    assert green(img) > 150
     tab.get_by_text("visual meshes").click()
-    assert wait_until(lambda: v.show_visual.value)
+    tab.get_by_text("collision geometry").click()
+    assert wait_until(lambda: v.show_visual.value and not v.show_collision.value)
 
     # The timeline slider, from the keyboard, reaches the path's last state.
     slider = tab.get_by_role("slider").first
@@ -229,7 +245,7 @@ def test_viewer_robot_colours_slider_to_the_end_and_red_links_in_collision(serve
     assert wait_until(lambda: v.index == k_bad)
     np.testing.assert_allclose(v.q, checker.spec.wrap(bad), atol=1e-9)
     assert v.colliding and all(link in v._visuals or link == "" for link in v.colliding)
-    img = rgb(settle(tab, 0.7))
+    img = scene_part(rgb(settle(tab, 0.7)))
     red = (img[..., 0] > 150) & (img[..., 1] < 70) & (img[..., 2] < 70)
     assert np.count_nonzero(red) > 50
 
