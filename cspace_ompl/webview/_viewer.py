@@ -207,14 +207,23 @@ class PathViewer:
         self._set_camera(poses)
 
     def _set_camera(self, poses: np.ndarray) -> None:
-        pts = [poses[:, :, :3, 3].reshape(-1, 3)]
-        for ob in self.checker.world.obstacles:
-            pts.append(ob.pose[None, :3, 3])
-        pts = np.concatenate(pts)
+        """A fixed three-quarter view from behind the robot, towards its obstacles.
+
+        Horizontally the camera looks along the line from the robot's base to
+        the obstacles' centroid, turned 35° (so a shelf open towards the robot
+        is seen from its open side); it is raised by about 30°.
+        """
+        robot = poses[:, :, :3, 3].reshape(-1, 3)
+        obstacles = np.array([ob.pose[:3, 3] for ob in self.checker.world.obstacles]).reshape(-1, 3)
+        pts = np.concatenate([robot, obstacles])
         lo, hi = pts.min(axis=0), pts.max(axis=0)
         centre = (lo + hi) / 2.0
         extent = max(float(np.max(hi - lo)), 0.5)
-        eye = centre + extent * np.array([1.1, -1.5, 0.9])
+        away = poses[0, 0, :2, 3] - (obstacles[:, :2].mean(axis=0) if len(obstacles) else 0.0)
+        if not np.linalg.norm(away) > 1e-6:
+            away = np.array([1.0, -1.4])
+        a = np.arctan2(away[1], away[0]) - np.radians(35.0)
+        eye = centre + extent * np.array([1.7 * np.cos(a), 1.7 * np.sin(a), 1.0])
         self.view.set_camera(eye, centre, up=(0.0, 0.0, 1.0), fov_deg=45.0)
 
     def _build_gui(self) -> None:
