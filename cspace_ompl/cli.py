@@ -135,11 +135,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .bench.commands import add_bench_commands
     from .geometry2d.commands import add_geometry_commands
+    from .ik.commands import add_ik_command
     from .scene.commands import add_scene_commands
 
     add_scene_commands(sub)
     add_bench_commands(sub)
     add_geometry_commands(sub)
+    add_ik_command(sub)
     return parser
 
 

@@ -34,6 +34,11 @@ EXPECTED = {
     "mobile_manipulator.urdf": (["base", "shoulder_yaw", "shoulder_pitch", "elbow", "wrist"], 0),
     "arm7.urdf": ([f"joint{i}" for i in range(1, 8)] + ["finger_joint1"], 1),
     "arm7_mesh.urdf": ([f"joint{i}" for i in range(1, 8)] + ["finger_joint1"], 1),
+    "ur6.urdf": (["shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"], 0),
+    "ur6_continuous.urdf": (
+        ["shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"],
+        0,
+    ),
 }
 
 

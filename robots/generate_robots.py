@@ -484,6 +484,61 @@ def shapes_mesh(shapes) -> trimesh.Trimesh:
     return trimesh.Trimesh(v, np.vstack(faces), process=False)
 
 
+# --------------------------------------------------------------------------- UR-style 6R arm
+# A 6R arm of the UR kind (designed here): shoulder pan about z, then three parallel
+# axes (shoulder lift, elbow, wrist 1) about y, wrist 2 about z, wrist 3 about y. Every
+# joint but the elbow turns +-2 pi (the elbow +-pi), so joint values 2 pi apart are
+# different configurations of an interval joint. The continuous twin replaces those
+# five joints by continuous ones (T^5 x I).
+UR_D1 = 0.15  # base to shoulder height
+UR_SHOULDER = 0.13  # shoulder offset along y
+UR_UPPER = 0.42  # upper arm
+UR_ELBOW = -0.11  # elbow offset back along y
+UR_FORE = 0.39  # forearm
+UR_W1 = 0.10  # wrist 1 to wrist 2 (along y)
+UR_W2 = 0.10  # wrist 2 to wrist 3 (along z)
+UR_TOOL = 0.09  # wrist 3 to the tool flange (along y)
+TWO_PI = 2 * PI
+UR_JOINTS = [  # (name, parent, child, xyz, axis, (lower, upper))
+    ("shoulder_pan", "base_link", "shoulder_link", (0, 0, UR_D1), Z, (-TWO_PI, TWO_PI)),
+    ("shoulder_lift", "shoulder_link", "upper_arm_link", (0, UR_SHOULDER, 0), Y,
+     (-TWO_PI, TWO_PI)),
+    ("elbow", "upper_arm_link", "forearm_link", (0, UR_ELBOW, UR_UPPER), Y, (-PI, PI)),
+    ("wrist_1", "forearm_link", "wrist_1_link", (0, 0, UR_FORE), Y, (-TWO_PI, TWO_PI)),
+    ("wrist_2", "wrist_1_link", "wrist_2_link", (0, UR_W1, 0), Z, (-TWO_PI, TWO_PI)),
+    ("wrist_3", "wrist_2_link", "wrist_3_link", (0, 0, UR_W2), Y, (-TWO_PI, TWO_PI)),
+]  # fmt: skip
+UR_SHAPES = {
+    "base_link": [cyl(0.075, 0.1, (0, 0, 0.05))],
+    "shoulder_link": [cyl(0.06, 0.12, (0, 0, -0.01)), cyl(0.06, 0.13, (0, 0.065, 0), ALONG_Y)],
+    "upper_arm_link": [cyl(0.05, 0.3, (0, 0, 0.21))],
+    "forearm_link": [cyl(0.05, 0.1, (0, 0, 0), ALONG_Y), cyl(0.04, 0.27, (0, 0, 0.195))],
+    "wrist_1_link": [cyl(0.04, 0.1, (0, 0.05, 0), ALONG_Y)],
+    "wrist_2_link": [cyl(0.04, 0.08, (0, 0, 0.05))],
+    "wrist_3_link": [cyl(0.035, 0.06, (0, 0.05, 0), ALONG_Y)],
+}
+
+
+def ur6(continuous=False) -> str:
+    """The UR-style arm; ``continuous``: every +-2 pi joint becomes continuous."""
+    parts = [link_xml("base_link", UR_SHAPES["base_link"], comment="fixed base at the origin")]
+    for name, parent, child, xyz, axis, (lo, hi) in UR_JOINTS:
+        free = continuous and hi > PI
+        jtype = "continuous" if free else "revolute"
+        limit = (None, None, 50, 3.0) if free else (lo, hi, 50, 3.0)
+        parts.append(joint_xml(name, jtype, parent, child, xyz, NO_ROT, axis, limit))
+        parts.append(
+            link_xml(child, UR_SHAPES[child], "orange" if child == "wrist_3_link" else "grey")
+        )
+    # tool0: z along wrist_3's +y (the flange normal), as industrial tool frames are
+    parts.append(joint_xml("tool_joint", "fixed", "wrist_3_link", "tool0", (0, UR_TOOL, 0),
+                           (-HALF_PI, 0, 0)))  # fmt: skip
+    parts.append(link_xml("tool0", comment="tool flange frame, z out of the flange"))
+    kind = "continuous joints except the elbow: T^5 x I" if continuous else "+-2 pi joints: I^6"
+    header = f"UR-style 6R arm (designed here), {kind}."
+    return robot_xml("ur6_continuous" if continuous else "ur6", header, parts)
+
+
 def write(path: Path, content) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     if isinstance(content, bytes):
@@ -502,6 +557,8 @@ def main() -> None:
     write(HERE / "mobile_manipulator.urdf", mobile_manipulator())
     write(HERE / "arm7.urdf", arm7())
     write(HERE / "arm7.srdf", arm7_srdf("arm7"))
+    write(HERE / "ur6.urdf", ur6())
+    write(HERE / "ur6_continuous.urdf", ur6(continuous=True))
 
     mesh_shapes = {}
     for link, shapes in arm7_links():

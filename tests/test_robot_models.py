@@ -24,6 +24,8 @@ EXPECTED = {
     "mobile_manipulator.urdf": (7, "SE(2) × S¹ × I³"),
     "arm7.urdf": (8, "I⁸"),
     "arm7_mesh.urdf": (8, "I⁸"),
+    "ur6.urdf": (6, "I⁶"),
+    "ur6_continuous.urdf": (6, "T⁵ × I"),
 }
 
 
@@ -66,8 +68,10 @@ def yourdfpy_model(path: Path):
 
 
 @pytest.mark.parametrize(
-    "name", ["planar_2r.urdf", "planar_3r.urdf", "arm7.urdf", "arm7_mesh.urdf"]
-)
+    "name",
+    ["planar_2r.urdf", "planar_3r.urdf", "arm7.urdf", "arm7_mesh.urdf", "ur6.urdf",
+     "ur6_continuous.urdf"],
+)  # fmt: skip
 def test_fk_matches_yourdfpy(name, rng):
     model = load_robot(ROBOTS / name)
     kin = Kinematics(model)

@@ -1,0 +1,438 @@
+"""Inverse kinematics on the project's own kinematics: :func:`ik` and :class:`IkSolver`.
+
+Method: Levenberg–Marquardt (damped least squares with an adaptive damping) on
+the compiled chain FK and geometric Jacobian of :mod:`._kernel`, from the seed
+first and then from uniform random configurations of the group (random
+restarts), every step clamped into the joint limits and workspace bounds.
+
+Among equivalent solutions the one nearest the seed is returned:
+
+* continuous joints (and SE(2) yaws) are wrapped to ``[-π, π)``, so a solution
+  never "spins 2π" — on S¹ all its lifts are the same point;
+* revolute joints whose range exceeds 2π (UR arms, ``±2π``) are shifted by the
+  multiple of 2π that stays inside the limits and is nearest the seed (those
+  are *different* configurations of an interval joint). Leaders of mimic joints
+  are not shifted, since their followers would not follow by 2π.
+
+Solutions are sorted by the true (wrapped) distance to the seed, and two count
+as distinct when that distance exceeds ``distinct``.
+"""
+
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..errors import InputError
+from ..robot._group import JointGroup
+from ..robot._kinematics import Kinematics
+from ..robot._model import RobotModel
+from ..spaces._components import Interval
+from ._chain import chain_arrays, layout_for
+from ._kernel import ORI_AXIS, ORI_FULL, ORI_NONE, lm_solve
+from ._target import AXES, PoseTarget, pose_errors
+
+__all__ = ["IkResult", "IkSolution", "IkSolver", "ik"]
+
+#: Weight (m/rad) of orientation rows against position rows in the solve.
+ORIENTATION_WEIGHT = 0.3
+#: Longest step (in tangent coordinates) of one LM iteration.
+MAX_STEP = 0.5
+MAX_ITER = 100
+
+
+@dataclass(frozen=True)
+class IkSolution:
+    """One IK solution.
+
+    Attributes
+    ----------
+    q : ndarray, shape (d,)
+        The group's configuration (columns of the group's spec).
+    q_full : ndarray, shape (D,)
+        The full configuration of the robot.
+    position_error, orientation_error : float
+        Under the project's numpy FK, m and rad (see :mod:`._target`).
+    axis_errors : ndarray, shape (3,) or None
+        Per-axis orientation errors, when the target has a full orientation.
+    collision_free : bool or None
+        None when no checker was used.
+    """
+
+    q: np.ndarray
+    q_full: np.ndarray
+    position_error: float
+    orientation_error: float
+    axis_errors: np.ndarray | None
+    collision_free: bool | None = None
+
+    def to_dict(self) -> dict:
+        return {
+            "q": [float(x) for x in self.q],
+            "position_error": self.position_error,
+            "orientation_error": self.orientation_error,
+            "axis_errors": None if self.axis_errors is None else self.axis_errors.tolist(),
+            "collision_free": self.collision_free,
+        }
+
+
+@dataclass
+class IkResult:
+    """What :func:`ik` returns; an unreachable pose is a result, not an exception.
+
+    Attributes
+    ----------
+    status : str
+        ``"solved"``, ``"unreachable"`` (no restart met the tolerances) or
+        ``"in collision"`` (solutions met the pose, but none was collision-free).
+    solutions : list of IkSolution
+        Nearest the seed first; empty unless solved.
+    best : IkSolution or None
+        The configuration with the smallest error found, when not solved.
+    columns : tuple of str
+        Column names of ``q``.
+    attempts : int
+        Seeds tried.
+    time_s : float
+    """
+
+    status: str
+    solutions: list[IkSolution]
+    columns: tuple[str, ...]
+    attempts: int
+    time_s: float
+    best: IkSolution | None = None
+    target: PoseTarget | None = field(default=None, repr=False)
+
+    @property
+    def success(self) -> bool:
+        return self.status == "solved"
+
+    @property
+    def q(self) -> np.ndarray | None:
+        """The first (nearest) solution, or None."""
+        return self.solutions[0].q if self.solutions else None
+
+    def to_dict(self) -> dict:
+        return {
+            "status": self.status,
+            "success": self.success,
+            "joint_names": list(self.columns),
+            "solutions": [s.to_dict() for s in self.solutions],
+            "best": None if self.best is None else self.best.to_dict(),
+            "attempts": self.attempts,
+            "time_s": self.time_s,
+        }
+
+
+def _group_of(robot, joints, fixed):
+    """(model, group, checker or None, kinematics) of a model, group or checker."""
+    if isinstance(robot, RobotModel):
+        group = JointGroup(robot, joints, fixed)
+        return robot, group, None, Kinematics(robot)
+    if isinstance(robot, JointGroup):
+        return robot.model, robot, None, Kinematics(robot.model)
+    group = getattr(robot, "group", None)
+    if isinstance(group, JointGroup) and callable(getattr(robot, "is_valid", None)):
+        if joints is not None or fixed is not None:
+            raise InputError(
+                "joints/fixed are given by the checker",
+                hint="build the RobotChecker with joints=... and fixed=... instead",
+            )
+        kin = getattr(robot, "kin", None) or Kinematics(group.model)
+        return group.model, group, robot, kin
+    raise InputError(
+        f"cannot solve IK for {type(robot).__name__}",
+        hint="pass a RobotModel (load_robot), a JointGroup or a RobotChecker",
+    )
+
+
+class IkSolver:
+    """A prepared IK problem: one robot group, one target link, frame and tool point.
+
+    Parameters
+    ----------
+    robot : RobotModel, JointGroup or RobotChecker
+        With a checker, its group is solved for and its ``is_valid`` filters
+        solutions (``check_collision``).
+    target : PoseTarget
+    joints, fixed : optional
+        The group for a bare model (see :class:`~cspace_ompl.robot.JointGroup`).
+    """
+
+    def __init__(self, robot, target: PoseTarget, joints=None, fixed=None) -> None:
+        self.model, self.group, self.checker, self.kin = _group_of(robot, joints, fixed)
+        model = self.model
+        for what, name in (("link", target.link), ("frame", target.frame)):
+            if name is not None and name not in model.links:
+                raise InputError(
+                    f"{what} '{name}' is not a link of robot '{model.name}'",
+                    element=what,
+                    hint=f"choose from: {', '.join(sorted(model.links))}",
+                )
+        self.target = target
+        self.spec = self.group.spec
+        self.layout = layout_for(model, self.group.joints)
+        self._link = chain_arrays(model, target.link, self.layout)
+        self._frame = chain_arrays(model, target.frame, self.layout)
+        self._tool = np.ascontiguousarray(target.tool)
+        self._pose = np.ascontiguousarray(target.matrix)
+        if target.orientation is None:
+            self._ori, self._axis = ORI_NONE, 0
+        elif target.free_axis is not None:
+            self._ori, self._axis = ORI_AXIS, AXES[target.free_axis]
+        else:
+            self._ori, self._axis = ORI_FULL, 0
+        self._stop_p = 0.01 * target.position_tolerance
+        self._stop_o = 0.01 * target.angle_tolerance
+        # Per-axis tolerances are checked on the numpy FK; the kernel's angle bounds
+        # every per-axis error only up to the largest tolerance (and then some).
+        tol_o = np.atleast_1d(target.orientation_tolerance)
+        self._angle_gate = 2.0 * float(np.max(tol_o)) if self._ori == ORI_FULL else np.inf
+        if self._ori == ORI_AXIS:
+            self._angle_gate = target.angle_tolerance
+        self._shiftable = self._shiftable_columns()
+        if self.layout.ntan == 0 or not self._moves_target():
+            raise InputError(
+                f"no joint of the group moves link '{target.link}' relative to "
+                f"'{target.frame or model.root}'",
+                hint="include the joints between them in the group",
+            )
+
+    def _moves_target(self) -> bool:
+        return bool(np.any(self._link[6] >= 0) or np.any(self._frame[6] >= 0))
+
+    def _shiftable_columns(self) -> list[tuple[int, float, float]]:
+        """(group column, lower, upper) of revolute joints with a range over 2π."""
+        leaders = {self.model.mimic_resolution(n)[0] for n in self.model.mimic_joints}
+        out = []
+        for comp, sl in zip(self.spec.components, self.spec.slices):
+            joint = self.model.joint_by_name.get(comp.name)
+            if (
+                isinstance(comp, Interval)
+                and joint is not None
+                and joint.type == "revolute"
+                and comp.upper - comp.lower > 2 * np.pi
+                and comp.name not in leaders
+            ):
+                out.append((sl.start, comp.lower, comp.upper))
+        return out
+
+    # -- one solve -------------------------------------------------------------------
+    def _run(self, q_full: np.ndarray) -> tuple[np.ndarray, float, float]:
+        lay = self.layout
+        q, ep, eo, _ = lm_solve(
+            np.ascontiguousarray(q_full, dtype=float),
+            self._link,
+            self._frame,
+            self._tool,
+            self._pose,
+            lay.ntan,
+            lay.ckind,
+            lay.cq,
+            lay.ct,
+            lay.lo,
+            lay.hi,
+            self.target.position is not None,
+            self._ori,
+            self._axis,
+            ORIENTATION_WEIGHT,
+            self._stop_p,
+            self._stop_o,
+            MAX_ITER,
+            MAX_STEP,
+        )
+        return q, ep, eo
+
+    def _nearest(self, qg: np.ndarray, seed: np.ndarray) -> np.ndarray:
+        qg = self.spec.wrap(qg)
+        for col, lo, hi in self._shiftable:
+            k = np.round((seed[col] - qg[col]) / (2 * np.pi))
+            for kk in (k, k - 1, k + 1):
+                v = qg[col] + 2 * np.pi * kk
+                if lo <= v <= hi and abs(v - seed[col]) < abs(qg[col] - seed[col]):
+                    qg[col] = v
+        return qg
+
+    def solution(self, qg: np.ndarray, collision_free: bool | None = None) -> IkSolution:
+        """An :class:`IkSolution` of group configuration ``qg``, errors from numpy FK."""
+        q_full = self.group.full_from_group(qg)
+        ep, eo, per_axis = self.errors(q_full)
+        return IkSolution(np.asarray(qg, float), q_full, ep, eo, per_axis, collision_free)
+
+    def errors(self, q_full: np.ndarray) -> tuple[float, float, np.ndarray | None]:
+        """Pose errors of a full configuration under the numpy FK (:mod:`._target`)."""
+        poses = self.kin.link_poses(q_full)
+        tool = poses[self.kin.link_index[self.target.link]] @ self.target.tool
+        frame = (
+            np.eye(4)
+            if self.target.frame is None
+            else poses[self.kin.link_index[self.target.frame]]
+        )
+        return pose_errors(self.target, tool, frame)
+
+    def satisfied(self, qg) -> bool:
+        """Whether group configuration ``qg`` meets the target within tolerance."""
+        ep, eo, per_axis = self.errors(self.group.full_from_group(qg))
+        return self.target.accepts(ep, eo, per_axis)
+
+    def solve(
+        self,
+        seed=None,
+        *,
+        rng: np.random.Generator | None = None,
+        n_solutions: int = 1,
+        restarts: int = 100,
+        time_limit: float | None = None,
+        check_collision: bool = True,
+        distinct: float = 0.05,
+    ) -> IkResult:
+        """Solve from ``seed`` (group layout; default the group's held values), then
+        from random restarts until ``n_solutions`` distinct solutions are found.
+
+        ``restarts`` counts seeds after the first; ``time_limit`` (s) stops early.
+        """
+        t0 = _time.perf_counter()
+        rng = np.random.default_rng() if rng is None else rng
+        if seed is None:
+            seed_g = self.group.group_from_full(self.group.base)
+        else:
+            seed_g = self.spec.check_config(seed, "seed")
+        base = self.group.full_from_group(seed_g)
+        use_checker = check_collision and self.checker is not None
+        found: list[IkSolution] = []
+        best, best_err = None, np.inf
+        collided = 0
+        attempts = 0
+        for attempt in range(restarts + 1):
+            if time_limit is not None and attempt and _time.perf_counter() - t0 > time_limit:
+                break
+            attempts += 1
+            start = base if attempt == 0 else self.group.full_from_group(self.spec.sample(rng))
+            q, ep, eo = self._run(start)
+            qg = self._nearest(self.group.group_from_full(q), seed_g)
+            score = ep + ORIENTATION_WEIGHT * eo
+            if score < best_err:
+                best, best_err = qg, score
+            if ep > self.target.position_tolerance or eo > self._angle_gate:
+                continue  # the kernel's own errors already rule it out
+            sol = self.solution(qg)
+            if not self.target.accepts(sol.position_error, sol.orientation_error, sol.axis_errors):
+                continue
+            if any(self.spec.distance(s.q, qg) <= distinct for s in found):
+                continue
+            if use_checker:
+                if not self.checker.is_valid(qg):
+                    collided += 1
+                    continue
+                sol = replace(sol, collision_free=True)
+            found.append(sol)
+            if len(found) >= n_solutions:
+                break
+        found.sort(key=lambda s: float(self.spec.distance(s.q, seed_g)))
+        if found:
+            status = "solved"
+        else:
+            status = "in collision" if collided else "unreachable"
+        return IkResult(
+            status=status,
+            solutions=found,
+            columns=self.spec.columns,
+            attempts=attempts,
+            time_s=_time.perf_counter() - t0,
+            best=None if found or best is None else self.solution(best),
+            target=self.target,
+        )
+
+
+def _target_from(link, pose, **kw) -> PoseTarget:
+    if isinstance(pose, PoseTarget):
+        return pose
+    p = np.asarray(pose, dtype=float)
+    if p.shape == (4, 4):
+        from ..topology import quaternion_from_matrix
+
+        return PoseTarget(link, p[:3, 3], quaternion_from_matrix(p[:3, :3]), **kw)
+    if p.shape == (3,):
+        return PoseTarget(link, p, None, **kw)
+    if p.shape == (7,):
+        return PoseTarget(link, p[:3], p[3:], **kw)
+    raise InputError(
+        f"pose has shape {p.shape}",
+        hint="give a 4x4 matrix, a position (3,), [x, y, z, qx, qy, qz, qw] or a PoseTarget",
+    )
+
+
+def ik(
+    robot,
+    link: str,
+    pose,
+    *,
+    seed=None,
+    frame: str | None = None,
+    offset=None,
+    position_tolerance: float = 1e-3,
+    orientation_tolerance=0.01,
+    free_axis: str | None = None,
+    parameterization: str = "rotation_vector",
+    n_solutions: int = 1,
+    restarts: int = 100,
+    time_limit: float | None = None,
+    check_collision: bool = True,
+    rng: np.random.Generator | int | None = None,
+    joints=None,
+    fixed=None,
+) -> IkResult:
+    """Inverse kinematics of one link of a robot.
+
+    Parameters
+    ----------
+    robot : RobotModel, JointGroup or RobotChecker
+        A checker fixes the group and (with ``check_collision``) keeps only
+        collision-free solutions.
+    link : str
+        The link to place (its tool point: the link frame times ``offset``).
+    pose : array_like or PoseTarget
+        A 4×4 pose, a position (3,) (position only), ``[x, y, z, qx, qy, qz, qw]``,
+        or a :class:`PoseTarget` (then the keyword tolerances are ignored).
+    seed : array_like, shape (d,), optional
+        Where to start, in the group's columns; solutions nearest it come first.
+    frame : str, optional
+        The link the pose is expressed in (default: the root / world).
+    position_tolerance, orientation_tolerance, free_axis, parameterization
+        See :class:`PoseTarget`.
+    n_solutions : int
+        How many distinct solutions to look for.
+    restarts : int
+        Random restarts after the seed.
+    rng : Generator or int, optional
+        Randomness of the restarts.
+
+    Returns
+    -------
+    IkResult
+        ``status == "unreachable"`` when no solution was found (never an exception).
+    """
+    if not isinstance(rng, np.random.Generator):
+        rng = np.random.default_rng(rng)
+    target = _target_from(
+        link,
+        pose,
+        position_tolerance=position_tolerance,
+        orientation_tolerance=orientation_tolerance,
+        free_axis=free_axis,
+        frame=frame,
+        offset=offset,
+        parameterization=parameterization,
+    )
+    solver = IkSolver(robot, target, joints=joints, fixed=fixed)
+    return solver.solve(
+        seed,
+        rng=rng,
+        n_solutions=n_solutions,
+        restarts=restarts,
+        time_limit=time_limit,
+        check_collision=check_collision,
+    )
