@@ -8,7 +8,17 @@
 ('solved', True)
 """
 
-from ._solve import IkResult, IkSolution, IkSolver, ik
 from ._target import PoseTarget, pose_errors
 
 __all__ = ["IkResult", "IkSolution", "IkSolver", "PoseTarget", "ik", "pose_errors"]
+
+
+def __getattr__(name: str):
+    # The solver loads numba and its compiled kernel: only on first use.
+    if name in ("IkResult", "IkSolution", "IkSolver", "ik"):
+        from . import _solve
+
+        value = getattr(_solve, name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'cspace_ompl.ik' has no attribute {name!r}")

@@ -288,11 +288,14 @@ class IkSolver:
         time_limit: float | None = None,
         check_collision: bool = True,
         distinct: float = 0.05,
+        is_valid=None,
     ) -> IkResult:
         """Solve from ``seed`` (group layout; default the group's held values), then
         from random restarts until ``n_solutions`` distinct solutions are found.
 
         ``restarts`` counts seeds after the first; ``time_limit`` (s) stops early.
+        ``is_valid(q)`` (group layout), when given, filters solutions instead of
+        the checker's own ``is_valid``.
         """
         t0 = _time.perf_counter()
         rng = np.random.default_rng() if rng is None else rng
@@ -301,7 +304,9 @@ class IkSolver:
         else:
             seed_g = self.spec.check_config(seed, "seed")
         base = self.group.full_from_group(seed_g)
-        use_checker = check_collision and self.checker is not None
+        valid = is_valid
+        if valid is None and check_collision and self.checker is not None:
+            valid = self.checker.is_valid
         found: list[IkSolution] = []
         best, best_err = None, np.inf
         collided = 0
@@ -323,8 +328,8 @@ class IkSolver:
                 continue
             if any(self.spec.distance(s.q, qg) <= distinct for s in found):
                 continue
-            if use_checker:
-                if not self.checker.is_valid(qg):
+            if valid is not None:
+                if not valid(qg):
                     collided += 1
                     continue
                 sol = replace(sol, collision_free=True)

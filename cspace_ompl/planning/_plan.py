@@ -13,6 +13,7 @@ import numpy as np
 
 from ..errors import CspaceError, InputError, PlanningError
 from ..spaces._spec import Spec, _check_metric
+from ._goals import is_goal_object, prepare_goal_for_plan
 from ._registry import get_planner
 from ._result import PlanResult
 
@@ -218,6 +219,10 @@ def plan(
     start, goal : array_like, shape (d,)
         Configurations in the spec's column order. Angles may be any real
         value; they are wrapped. Bounded coordinates must be inside bounds.
+        The goal may also be a :class:`~cspace_ompl.planning.PoseGoal`, a
+        ``JointGoal``, a ``ConstraintGoal`` or a list of alternatives (any one
+        satisfies); see :mod:`cspace_ompl.planning._goals`. The result's
+        ``extra`` then holds ``goal_state`` and ``pose_error``.
     is_valid : callable or checker object, optional
         ``is_valid(q) -> bool``. Default: everything is valid.
     planner : str
@@ -283,10 +288,15 @@ def plan(
     spec, checker, state_fn, check_motion = _resolve_checker(space, is_valid, check_motion)
     edge_fn = _edge_function(check_motion, metric)
     q_start = _check_endpoint(spec, start, "start", state_fn, checker)
-    q_goal = _check_endpoint(spec, goal, "goal", state_fn, checker)
     tol = DEFAULT_GOAL_TOLERANCE if goal_tolerance is None else float(goal_tolerance)
     if not (math.isfinite(tol) and tol >= 0):
         raise PlanningError(f"goal tolerance {goal_tolerance!r} must be >= 0")
+    prepared = None  # a pose goal or alternatives (planning/_goals.py)
+    if is_goal_object(goal):
+        prepared = prepare_goal_for_plan(goal, space, checker, spec, state_fn, q_start,
+                                         tol, time, seed, info)  # fmt: skip
+    else:
+        q_goal = _check_endpoint(spec, goal, "goal", state_fn, checker)
 
     from .._ompl import ob, og, seed_ompl
     from ..spaces._ompl_space import OmplSpace
@@ -316,11 +326,14 @@ def plan(
         si.setStateValidityCheckingResolution(min(1.0, resolution / spec.max_extent(metric)))
 
     s_state = ospace.state_from_config(q_start)
-    g_state = ospace.state_from_config(q_goal)
     ss.getProblemDefinition().addStartState(s_state)
-    goal_obj = ob.GoalState(si)
-    goal_obj.setState(g_state)
-    goal_obj.setThreshold(tol)
+    if prepared is not None:
+        goal_obj = prepared.ompl_goal(si, ospace)
+    else:
+        g_state = ospace.state_from_config(q_goal)
+        goal_obj = ob.GoalState(si)
+        goal_obj.setState(g_state)
+        goal_obj.setThreshold(tol)
     ss.setGoal(goal_obj)
     if info.informed:
         ss.setOptimizationObjective(PathLengthObjective(si))
@@ -348,7 +361,7 @@ def plan(
     except RuntimeError as exc:
         raise PlanningError(f"OMPL planner {info.name} failed: {exc}") from None
     plan_time = _time.perf_counter() - t0
-    _raise_callback_error(state_checker, edge_validator)
+    _raise_callback_error(state_checker, edge_validator, goal_obj)
 
     status_str = status.asString()
     exact = bool(ss.haveExactSolutionPath())
@@ -375,6 +388,9 @@ def plan(
     path = np.empty((0, spec.n_coords))
     if exact or approximate:
         path = ospace.configs_from_path(ss.getSolutionPath())
+    if exact and prepared is not None and not prepared.satisfied(path[-1]):
+        exact, approximate = False, True  # "solved" is our FK's verdict on the last state
+        status_str += " (last state misses the goal under the numpy FK)"
 
     simplify_time = 0.0
     if exact and simplify and len(path) > 2 and _time.perf_counter() < deadline:
@@ -397,6 +413,7 @@ def plan(
         counted.state_checks - states_before if counted is not None else state_checker.count
     )
     length = spec.length(path, metric) if len(path) else math.inf
+    extra = prepared.report(path[-1]) if prepared is not None and len(path) else {}
     return PlanResult(
         solved=exact,
         approximate=approximate,
@@ -413,4 +430,5 @@ def plan(
         metric=metric,
         seed=seed,
         spec=spec,
+        extra=extra,
     )

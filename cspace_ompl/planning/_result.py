@@ -94,6 +94,9 @@ class PlanResult:
             "validity_checks": int(self.validity_checks),
             "motion_checks": int(self.motion_checks),
         }
+        for key in ("goal_state", "pose_error"):  # pose goals (planning/_goals.py)
+            if key in self.extra:
+                out[key] = self.extra[key]
         if timing:
             out.update(
                 plan_time_s=self.plan_time_s,

@@ -1,0 +1,367 @@
+"""Goal regions for :func:`~cspace_ompl.plan`: pose goals fed by IK, joint goals, and
+alternatives of both.
+
+A goal given to ``plan()`` may be
+
+* a configuration (array-like): the classic ε-ball, handled by ``plan()`` itself;
+* a :class:`PoseGoal`: a link pose within tolerances (see
+  :class:`~cspace_ompl.ik.PoseTarget`);
+* a :class:`JointGoal`: a configuration with its own tolerance;
+* a :class:`ConstraintGoal`: a pose region plus joint ranges (MoveIt
+  ``goal_constraints``, see :mod:`cspace_ompl.scene._moveit_goals`);
+* an :class:`AnyGoal`, or a list of the above (not of numbers): any one satisfies.
+
+Each becomes a Python ``ob.GoalSampleableRegion`` (:func:`goal_region_class`).
+Before ``solve()`` starts, collision-free goal configurations are computed —
+distinct IK solutions, nearest the start first — within a share of the time
+limit, and ``sampleGoal`` hands them out in turn, so RRTConnect grows goal
+trees from several of them (PRM and PRM*, which hang on goals of two or more
+states in the ompl 2.0 wheel, get the single sample nearest the start). Nothing
+runs in a second thread (OMPL's
+``GoalLazySamples`` with a Python sampler starves under the GIL).
+
+``distanceGoal(q)`` is 0 exactly when ``q`` meets the goal and positive
+otherwise (the goal's threshold is 1e-10, as OMPL tests ``d < threshold``): position error plus
+0.3 m/rad × orientation error for poses, the true distance beyond the tolerance
+for joint goals, the smallest over alternatives. "Solved" is re-checked on the
+last state of the returned path with the numpy FK.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import PlanningError
+from ..ik._target import PoseTarget
+
+__all__ = [
+    "AnyGoal",
+    "ConstraintGoal",
+    "JointGoal",
+    "PoseGoal",
+    "goal_region_class",
+    "prepare_goal",
+]
+
+#: Share of the time limit spent on IK goal samples before planning starts.
+GOAL_SAMPLE_SHARE = 0.25
+#: Distinct goal samples computed per pose goal (at most).
+GOAL_SAMPLES = 6
+#: Threshold of the OMPL goal region; ``distanceGoal`` is 0 inside, >= 1e-9 outside.
+GOAL_THRESHOLD = 1e-10
+#: m/rad: orientation error against position error in ``distanceGoal`` (as in IK).
+ORIENTATION_WEIGHT = 0.3
+
+
+@dataclass(frozen=True)
+class PoseGoal(PoseTarget):
+    """A goal pose of a link for :func:`~cspace_ompl.plan` (fields of :class:`PoseTarget`).
+
+    >>> PoseGoal("hand", [0.4, 0.0, 0.5], [1, 0, 0, 0], position_tolerance=1e-3)  # doctest: +SKIP
+    """
+
+
+@dataclass(frozen=True)
+class JointGoal:
+    """A goal configuration (group columns) within ``tolerance`` in the true metric."""
+
+    q: Sequence[float]
+    tolerance: float | None = None
+
+
+@dataclass(frozen=True)
+class ConstraintGoal:
+    """Joint ranges and link pose conditions that must all hold (one MoveIt goal).
+
+    Parameters
+    ----------
+    target : PoseTarget, optional
+        What IK aims at (the centre of the region); None for joint-only goals.
+    checks : sequence of callables
+        ``check(q_full, poses) -> float``: 0 when met, else a positive violation;
+        ``poses`` are all link poses (L, 4, 4) from :class:`~cspace_ompl.robot.Kinematics`.
+    joint_ranges : mapping of str to (lower, upper)
+        Group joints held inside a range (IK clamps them there).
+    description : str
+    """
+
+    target: PoseTarget | None = None
+    checks: Sequence = ()
+    joint_ranges: dict = field(default_factory=dict)
+    description: str = "constraints"
+
+
+@dataclass(frozen=True)
+class AnyGoal:
+    """Alternatives: the goal is met when any one of ``goals`` is."""
+
+    goals: Sequence
+
+
+GOAL_TYPES = (PoseGoal, PoseTarget, JointGoal, ConstraintGoal, AnyGoal)
+
+
+def is_goal_object(goal) -> bool:
+    """True for goal objects and lists of them (not for a plain configuration)."""
+    if isinstance(goal, GOAL_TYPES):
+        return True
+    if isinstance(goal, (list, tuple)) and goal:
+        return not all(isinstance(x, (int, float, np.number)) for x in goal)
+    return False
+
+
+# -- bound goals: one per alternative, knowing the robot ------------------------------
+class _Joint:
+    def __init__(self, spec, q, tol, what):
+        try:
+            self.q = spec.check_config(q, what)
+        except Exception as exc:  # InputError: name the alternative
+            raise PlanningError(getattr(exc, "message", str(exc)), element=what) from None
+        self.spec, self.tol = spec, tol
+
+    def distance(self, q) -> float:
+        d = float(self.spec.distance(q, self.q))
+        return 0.0 if d <= self.tol else max(d - self.tol, 1e-9)
+
+    def samples(self, is_valid, rng, seed, budget) -> list:
+        return [self.q] if is_valid(self.q) else []
+
+    def report(self, q) -> dict:
+        return {}
+
+
+class _Pose:
+    def __init__(self, robot, goal, what):
+        self.what = what
+        target = goal.target if isinstance(goal, ConstraintGoal) else goal
+        self.checks = tuple(goal.checks) if isinstance(goal, ConstraintGoal) else ()
+        ranges = goal.joint_ranges if isinstance(goal, ConstraintGoal) else {}
+        if target is None:
+            raise PlanningError("a constraint goal needs a pose target for IK", element=what)
+        from ..ik._solve import IkSolver
+
+        try:
+            self.solver = IkSolver(robot, target)
+        except PlanningError:
+            raise
+        except Exception as exc:
+            raise PlanningError(getattr(exc, "message", str(exc)), element=what) from None
+        self.target = target
+        self._narrow(ranges)
+
+    def _narrow(self, ranges) -> None:
+        """Clamp IK to the joint ranges, and check them on every state."""
+        spec = self.solver.spec
+        self.ranges = []
+        col = {c.name: sl.start for c, sl in zip(spec.components, spec.slices)}
+        full = {c.name: sl.start for c, sl in zip(self.solver.model.spec.components,
+                                                   self.solver.model.spec.slices)}  # fmt: skip
+        for name, (lo, hi) in ranges.items():
+            if name not in col:
+                continue  # a joint outside the group: checked against its held value
+            i = full[name]
+            lay = self.solver.layout
+            lay.lo[i] = max(lay.lo[i], lo)
+            lay.hi[i] = min(lay.hi[i], hi)
+            self.ranges.append((col[name], lo, hi))
+
+    def _violation(self, q) -> float:
+        v = 0.0
+        for c, lo, hi in self.ranges:
+            v += max(0.0, lo - q[c]) + max(0.0, q[c] - hi)
+        if self.checks:
+            q_full = self.solver.group.full_from_group(q)
+            poses = self.solver.kin.link_poses(q_full)
+            v += sum(float(chk(q_full, poses)) for chk in self.checks)
+        return v
+
+    def distance(self, q) -> float:
+        ep, eo, axes = self.solver.errors(self.solver.group.full_from_group(q))
+        extra = self._violation(q)
+        if self.target.accepts(ep, eo, axes) and extra == 0.0:
+            return 0.0
+        return max(ep + ORIENTATION_WEIGHT * eo + extra, 1e-9)
+
+    def samples(self, is_valid, rng, seed, budget) -> list:
+        res = self.solver.solve(
+            seed,
+            rng=rng,
+            n_solutions=GOAL_SAMPLES,
+            restarts=10_000,
+            time_limit=budget,
+            is_valid=is_valid,
+        )
+        return [s.q for s in res.solutions if self._violation(s.q) == 0.0]
+
+    def report(self, q) -> dict:
+        ep, eo, _ = self.solver.errors(self.solver.group.full_from_group(q))
+        return {"pose_error": {"position": ep, "orientation": eo}}
+
+
+def _flatten(goal) -> list:
+    if isinstance(goal, AnyGoal):
+        return [g for x in goal.goals for g in _flatten(x)]
+    if isinstance(goal, (list, tuple)) and is_goal_object(goal):
+        return [g for x in goal for g in _flatten(x)]
+    return [goal]
+
+
+class PreparedGoal:
+    """The alternatives of one goal, bound to a robot, with their goal samples."""
+
+    def __init__(self, alternatives, pool, owners):
+        self.alternatives = alternatives
+        self.pool = pool
+        self.owners = owners
+
+    def distance(self, q) -> float:
+        return min(a.distance(q) for a in self.alternatives)
+
+    def satisfied(self, q) -> bool:
+        return self.distance(q) == 0.0
+
+    def report(self, q) -> dict:
+        """``goal_state`` and, for pose goals, ``pose_error`` of the alternative met
+        (or the nearest one)."""
+        best = min(self.alternatives, key=lambda a: a.distance(q))
+        return {"goal_state": [float(x) for x in q], **best.report(q)}
+
+    def ompl_goal(self, si, ospace):
+        return goal_region_class()(si, ospace, self)
+
+
+def prepare_goal(
+    goal, robot, spec, is_valid, *, tolerance, budget, rng, seed, max_samples=None
+) -> PreparedGoal:
+    """Bind a goal object to the robot and compute its collision-free goal samples.
+
+    Parameters
+    ----------
+    robot : object
+        What IK solves for: a RobotChecker (or a JointGroup/RobotModel); None for a
+        bare spec, which refuses pose goals.
+    is_valid : callable
+        The planner's state validity function (filters the samples).
+    tolerance : float
+        Default radius of joint goals.
+    budget : float
+        Seconds for the samples of all alternatives together.
+    seed : ndarray
+        The start: IK solutions nearest it come first.
+    max_samples : int, optional
+        Keep only this many goal samples (those nearest the start).
+
+    Raises
+    ------
+    PlanningError
+        A pose goal without a robot, a bad alternative, or no valid goal sample.
+    """
+    alts, labels = [], []
+    for i, g in enumerate(_flatten(goal)):
+        what = "goal" if i == 0 and not isinstance(goal, (list, tuple, AnyGoal)) else f"goal[{i}]"
+        if isinstance(g, JointGoal):
+            tol = tolerance if g.tolerance is None else float(g.tolerance)
+            alts.append(_Joint(spec, g.q, tol, what))
+        elif isinstance(g, (PoseTarget, ConstraintGoal)):
+            if robot is None:
+                raise PlanningError(
+                    "a pose goal needs a robot",
+                    element=what,
+                    hint="plan with a RobotChecker (or a scene with a robot)",
+                )
+            alts.append(_Pose(robot, g, what))
+        elif isinstance(g, (list, tuple, np.ndarray)):
+            alts.append(_Joint(spec, g, tolerance, what))
+        else:
+            raise PlanningError(
+                f"cannot use {type(g).__name__} as a goal",
+                element=what,
+                hint="give a configuration, PoseGoal, JointGoal, ConstraintGoal or a list",
+            )
+        labels.append(what)
+    if not alts:
+        raise PlanningError("the list of alternative goals is empty", hint="give at least one")
+    pool, owners = [], []
+    share = budget / len(alts)
+    for k, alt in enumerate(alts):
+        for q in alt.samples(is_valid, rng, seed, share):
+            pool.append(np.asarray(q, dtype=float))
+            owners.append(k)
+    if not pool:
+        raise PlanningError(
+            "no valid goal configuration: "
+            + ("the pose has no collision-free IK solution within the limits"
+               if any(isinstance(a, _Pose) for a in alts) else "every goal is invalid"),
+            element=", ".join(labels),
+            hint="move the goal pose, widen its tolerances or give more time",
+        )  # fmt: skip
+    order = sorted(range(len(pool)), key=lambda i: float(spec.distance(pool[i], seed)))
+    if max_samples is not None:
+        order = order[:max_samples]
+    return PreparedGoal(alts, [pool[i] for i in order], [owners[i] for i in order])
+
+
+_GOAL_REGION = None
+
+
+def goal_region_class():
+    """The ``ob.GoalSampleableRegion`` subclass (defined on first use: OMPL is heavy)."""
+    global _GOAL_REGION
+    if _GOAL_REGION is None:
+        from .._ompl import ob
+
+        class GoalRegion(ob.GoalSampleableRegion):
+            """``ob.GoalSampleableRegion`` over a :class:`PreparedGoal` (threshold 0).
+
+            ``sampleGoal`` cycles through the precomputed samples; ``maxSampleCount``
+            is their number, so planners stop asking once all were handed out.
+            """
+
+            def __init__(self, si, ospace, prepared: PreparedGoal):
+                super().__init__(si)
+                # OMPL's GoalRegion tests ``distance < threshold``, strictly.
+                self.setThreshold(GOAL_THRESHOLD)
+                self.ospace = ospace
+                self.prepared = prepared
+                self.next = 0
+                self.error: BaseException | None = None
+
+            def distanceGoal(self, state) -> float:
+                try:
+                    return self.prepared.distance(self.ospace.config_from_state(state))
+                except BaseException as exc:  # never let an exception unwind through C++
+                    self.error = self.error or exc
+                    return math.inf
+
+            def sampleGoal(self, state) -> None:
+                pool = self.prepared.pool
+                self.ospace.state_from_config(pool[self.next % len(pool)], state)
+                self.next += 1
+
+            def maxSampleCount(self) -> int:
+                return len(self.prepared.pool)
+
+        _GOAL_REGION = GoalRegion
+    return _GOAL_REGION
+
+
+def prepare_goal_for_plan(goal, space, checker, spec, state_fn, q_start, tol, time, seed, info):
+    """``plan()``'s hook: find the robot, refuse unsupported pairings, prepare the goal."""
+    robot = None
+    for obj in (checker, space):
+        if obj is not None and hasattr(obj, "group") and hasattr(obj, "is_valid"):
+            robot = obj
+            break
+    rng = np.random.default_rng(seed)
+    # OMPL's PRM (and PRM*) hang in this wheel on goals of two or more states, even a
+    # plain ob.GoalStates, and were checked to solve with one: they get the one goal
+    # sample nearest the start (tests/test_pose_goals.py runs every pairing).
+    max_samples = 1 if info.multithreaded else None
+    return prepare_goal(
+        goal, robot, spec, state_fn, tolerance=tol, budget=GOAL_SAMPLE_SHARE * time,
+        rng=rng, seed=q_start, max_samples=max_samples,
+    )  # fmt: skip

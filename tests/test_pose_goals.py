@@ -1,0 +1,163 @@
+"""Pose goals and alternative goals in plan(): IK-fed OMPL goal regions."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yourdfpy
+
+import cspace_ompl as co
+from cspace_ompl.collision import Obstacle, RobotChecker, World
+from cspace_ompl.robot import Kinematics, load_robot
+from cspace_ompl.scene._validate import validate_path
+from cspace_ompl.topology import quaternion_from_matrix, rotation_angle
+
+ROBOTS = Path(__file__).resolve().parents[1] / "robots"
+START = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785, 0.0])
+GOAL_Q = np.array([1.2, 0.5, 0.0, -1.5, 0.0, 1.8, 0.5, 0.0])
+
+
+@pytest.fixture(scope="module")
+def setup():
+    model = load_robot(ROBOTS / "arm7.urdf")
+    box = np.eye(4)
+    box[:3, 3] = [0.5, 0.0, 0.25]
+    world = World([Obstacle("box", "box", (0.2, 0.6, 0.5), box)])
+    checker = RobotChecker(model, world, srdf=ROBOTS / "arm7.srdf")
+    ref = yourdfpy.URDF.load(str(ROBOTS / "arm7.urdf"), load_meshes=False)
+    return model, checker, Kinematics(model), ref
+
+
+def _yourdfpy_pose(model, ref, q, link):
+    ref.update_cfg({n: float(q[i]) for i, n in enumerate(model.dof_joints)})
+    return ref.get_transform(link, model.root)
+
+
+def _gap(a, b):
+    ang = rotation_angle(quaternion_from_matrix(a[:3, :3]), quaternion_from_matrix(b[:3, :3]))
+    return float(np.linalg.norm(a[:3, 3] - b[:3, 3])), float(ang)
+
+
+def test_pose_goal_solves_and_meets_the_pose_under_yourdfpy(setup):
+    model, checker, kin, ref = setup
+    target = kin.link_pose(GOAL_Q, "hand")
+    goal = co.PoseGoal("hand", target[:3, 3], quaternion_from_matrix(target[:3, :3]))
+    for planner in ("RRTConnect", "RRT", "PRM"):
+        res = co.plan(checker, START, goal, planner=planner, time=2.0, seed=3)
+        assert res.solved, (planner, res.status)
+        dp, do = _gap(_yourdfpy_pose(model, ref, res.path[-1], "hand"), target)
+        assert dp <= 1e-3 and do <= 0.01
+        np.testing.assert_allclose(res.path[0], START, atol=1e-9)
+        assert validate_path(checker, res.path).valid
+        row = res.to_dict()
+        np.testing.assert_allclose(row["goal_state"], res.path[-1])
+        assert row["pose_error"]["position"] <= 1e-3
+        assert row["pose_error"]["orientation"] <= 0.01
+        assert abs(row["pose_error"]["position"] - dp) < 1e-6
+
+
+def test_position_only_goal_with_a_tool_offset(setup):
+    model, checker, kin, ref = setup
+    tip = kin.link_pose(GOAL_Q, "hand") @ np.array([0.0, 0.0, 0.1, 1.0])
+    goal = co.PoseGoal("hand", tip[:3], offset=[0, 0, 0.1], position_tolerance=2e-3)
+    res = co.plan(checker, START, goal, time=2.0, seed=1)
+    assert res.solved
+    got = _yourdfpy_pose(model, ref, res.path[-1], "hand") @ np.array([0.0, 0.0, 0.1, 1.0])
+    assert np.linalg.norm(got[:3] - tip[:3]) <= 2e-3
+
+
+def test_alternatives_any_one_satisfies(setup):
+    model, checker, kin, ref = setup
+    inside = np.eye(4)
+    inside[:3, 3] = [0.5, 0.0, 0.25]  # the hand inside the box: no valid IK solution
+    blocked = co.PoseGoal("hand", inside[:3, 3], [1, 0, 0, 0])
+    with pytest.raises(co.PlanningError, match="no collision-free IK solution"):
+        co.plan(checker, START, blocked, time=0.5, seed=1)
+    res = co.plan(checker, START, [blocked, GOAL_Q], time=2.0, seed=1)
+    assert res.solved
+    np.testing.assert_allclose(res.path[-1], GOAL_Q, atol=1e-6)
+    # two pose alternatives: the final state meets one of them
+    t1 = kin.link_pose(GOAL_Q, "hand")
+    q2 = np.array([-1.2, 0.5, 0.0, -1.5, 0.0, 1.8, 0.5, 0.0])
+    t2 = kin.link_pose(q2, "hand")
+    goals = co.AnyGoal([co.PoseGoal("hand", t[:3, 3], quaternion_from_matrix(t[:3, :3]))
+                        for t in (t1, t2)])  # fmt: skip
+    res = co.plan(checker, START, goals, time=2.0, seed=2)
+    got = _yourdfpy_pose(model, ref, res.path[-1], "hand")
+    assert res.solved and min(_gap(got, t1)[0], _gap(got, t2)[0]) <= 1e-3
+
+
+def test_goal_frame_that_moves_with_the_group_is_evaluated_per_state(setup):
+    model, checker, kin, ref = setup
+    rel = np.linalg.inv(kin.link_pose(GOAL_Q, "link2")) @ kin.link_pose(GOAL_Q, "hand")
+    goal = co.PoseGoal("hand", rel[:3, 3], quaternion_from_matrix(rel[:3, :3]), frame="link2")
+    res = co.plan(checker, START, goal, time=2.0, seed=4)
+    assert res.solved
+    q = res.path[-1]
+    got = np.linalg.inv(_yourdfpy_pose(model, ref, q, "link2")) @ _yourdfpy_pose(
+        model, ref, q, "hand"
+    )
+    dp, do = _gap(got, rel)
+    assert dp <= 1e-3 and do <= 0.01
+    # frozen at the start it would be a different world pose
+    frozen = kin.link_pose(START, "link2") @ rel
+    assert _gap(_yourdfpy_pose(model, ref, q, "hand"), frozen)[0] > 0.01
+
+
+def test_pose_goal_needs_a_robot():
+    with pytest.raises(co.PlanningError, match="needs a robot"):
+        co.plan(co.torus(2), [0, 0], co.PoseGoal("tool", [1.0, 1.0, 0.0]))
+
+
+PAIRINGS = textwrap.dedent(
+    """
+    import json, sys, time
+    import numpy as np
+    import cspace_ompl as co
+    from cspace_ompl.collision import Obstacle, RobotChecker, World
+    from cspace_ompl.robot import Kinematics, load_robot
+    from cspace_ompl.topology import quaternion_from_matrix
+
+    model = load_robot(sys.argv[1])
+    box = np.eye(4); box[:3, 3] = [0.5, 0.0, 0.25]
+    checker = RobotChecker(model, World([Obstacle("box", "box", (0.2, 0.6, 0.5), box)]))
+    start = np.array({start})
+    gq = np.array({goal})
+    t = Kinematics(model).link_pose(gq, "hand")
+    pose = co.PoseGoal("hand", t[:3, 3], quaternion_from_matrix(t[:3, :3]))
+    other = co.PoseGoal("hand", [0.3, -0.4, 0.5], [1, 0, 0, 0], orientation_tolerance=0.05)
+    co.plan(checker, start, pose, time=0.4, seed=1)  # load the compiled kernels first
+    rows = []
+    for planner in co.planner_names():
+        for name, goal in (("pose", pose), ("alternatives", [other, pose, gq])):
+            t0 = time.perf_counter()
+            res = co.plan(checker, start, goal, planner=planner, time=0.4, seed=1)
+            rows.append([planner, name, time.perf_counter() - t0, res.solved])
+    print(json.dumps(rows))
+    """
+)
+
+
+def test_no_planner_goal_pairing_hangs_past_its_time_limit(tmp_path):
+    script = tmp_path / "pairings.py"
+    script.write_text(PAIRINGS.format(start=START.tolist(), goal=GOAL_Q.tolist()))
+    out = subprocess.run(
+        [sys.executable, str(script), str(ROBOTS / "arm7.urdf")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    rows = json.loads(out.stdout.strip().splitlines()[-1])
+    assert len(rows) == 2 * len(co.planner_names())
+    for planner, goal, wall, _solved in rows:
+        assert wall < 0.4 * 1.6 + 0.3, (planner, goal, wall)
+    solved = {(p, g) for p, g, _, s in rows if s}
+    assert ("RRTConnect", "pose") in solved and ("RRTConnect", "alternatives") in solved
+    assert ("PRM", "pose") in solved
