@@ -161,3 +161,53 @@ def test_no_planner_goal_pairing_hangs_past_its_time_limit(tmp_path):
     solved = {(p, g) for p, g, _, s in rows if s}
     assert ("RRTConnect", "pose") in solved and ("RRTConnect", "alternatives") in solved
     assert ("PRM", "pose") in solved
+
+
+def test_scene_file_pose_goals_and_plan_json_rows(capsys):
+    from cspace_ompl.cli import main
+
+    scene_file = Path(__file__).parent / "data" / "scenes" / "arm7_pose_goal.yaml"
+    assert main(["plan", str(scene_file), "--json"]) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert [r["query"] for r in rows] == [
+        "hand_over_the_crate",
+        "in_link0_per_axis",
+        "alternatives",
+    ]
+    model = load_robot(ROBOTS / "arm7.urdf")
+    ref = yourdfpy.URDF.load(str(ROBOTS / "arm7.urdf"), load_meshes=False)
+    target = np.eye(4)
+    target[:3, 3] = [0.681, -0.0923, 0.4403]
+    from cspace_ompl.topology import matrix_from_quaternion
+
+    target[:3, :3] = matrix_from_quaternion(np.array([-0.1545, -0.8387, -0.3551, 0.3829]))
+    for row in rows[:2]:
+        assert row["solved"] and row["joint_names"] == [f"joint{i}" for i in range(1, 8)]
+        q = dict(zip(row["joint_names"], row["goal_state"]))
+        ref.update_cfg(q | {"finger_joint1": 0.02})
+        dp, do = _gap(ref.get_transform("hand", model.root), target)
+        assert dp <= row["pose_error"]["position"] + 1e-9 <= 2e-3 and do <= 0.01
+        np.testing.assert_allclose(row["goal_state"], row["path"][-1])
+    assert rows[2]["solved"] and "pose_error" not in rows[2]
+    np.testing.assert_allclose(
+        rows[2]["goal_state"], [-0.74, 1.125, 1.206, -0.814, 0.035, 0.984, -2.395], atol=1e-6
+    )
+
+
+def test_scene_pose_goal_errors_name_the_element(tmp_path):
+    from cspace_ompl.scene import load_scene
+
+    base = (Path(__file__).parent / "data" / "scenes" / "arm7_pose_goal.yaml").read_text()
+    cases = {
+        "link: hand\n": ("link: hnad\n", "did you mean 'hand'"),
+        "tolerance: {position: 0.001, orientation: 0.01}": (
+            "tolerance: {position: 0.001, orientation: 0.01, angle: 1}",
+            "unknown key 'angle'",
+        ),
+    }
+    for old, (new, msg) in cases.items():
+        f = tmp_path / "bad.yaml"
+        f.write_text(base.replace(old, new, 1).replace("../../../robots", str(ROBOTS)))
+        with pytest.raises(co.SceneError, match=msg) as err:
+            load_scene(f)
+        assert "queries[0].goal" in str(err.value)

@@ -35,6 +35,8 @@ def result_row(problem: str, query: str, res) -> dict[str, Any]:
         "length": d["length"],
         "validity_checks": d["validity_checks"],
         "motion_checks": d["motion_checks"],
+        # pose goals (planning/_goals.py): the goal state reached and its pose error
+        **{k: d[k] for k in ("goal_state", "pose_error") if k in d},
     }
 
 

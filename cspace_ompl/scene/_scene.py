@@ -33,6 +33,7 @@ from ._fields import (
     join,
     read_yaml,
 )
+from ._pose_goals import is_pose_goal, parse_pose_goal
 
 __all__ = ["ModelCache", "PlannerSettings", "Query", "Scene", "load_scene", "pose_matrix"]
 
@@ -87,7 +88,7 @@ class Query:
 
     name: str
     start: np.ndarray
-    goal: np.ndarray
+    goal: Any  # a configuration (ndarray), or a PoseGoal/AnyGoal (scene/_pose_goals.py)
     tolerance: float | None = None
     expect: dict = field(default_factory=dict)
     scene: Scene | None = field(default=None, repr=False)
@@ -557,7 +558,11 @@ def load_scene(
         qd = as_mapping(qd, path, file)
         check_keys(qd, QUERY_KEYS, path, file, required=("start", "goal"))
         start = _config(qd["start"], spec, "start", join(path, "start"), file, srdf, group_name)
-        goal = _config(qd["goal"], spec, "goal", join(path, "goal"), file, srdf, group_name)
+        if is_pose_goal(qd["goal"]):  # a pose or alternatives: scene/_pose_goals.py
+            cfg = lambda v, p: _config(v, spec, "goal", p, file, srdf, group_name)  # noqa: E731
+            goal = parse_pose_goal(qd["goal"], model, join(path, "goal"), file, cfg)
+        else:
+            goal = _config(qd["goal"], spec, "goal", join(path, "goal"), file, srdf, group_name)
         tol = None
         if "tolerance" in qd:
             tol = as_number(qd["tolerance"], join(path, "tolerance"), file, nonnegative=True)
