@@ -407,19 +407,21 @@ def request_data() -> dict:
     return yaml.safe_load((DATA / "table.request.yaml").read_text())
 
 
-def test_pose_goals_are_refused():
+def test_visibility_goals_are_refused(tmp_path):
+    data = yaml.safe_load((DATA / "pose_goal.request.yaml").read_text())
+    data["goal_constraints"][0]["visibility_constraints"] = [{"target_radius": 0.1}]
     request_error(
-        DATA / "pose_goal.request.yaml",
-        "goal_constraints[0].position_constraints",
-        "refused until pose goals exist",
+        write(tmp_path, data, "case.request.yaml"),
+        "goal_constraints[0].visibility_constraints",
+        "visibility constraints are not supported",
     )
 
 
 BAD_REQUESTS = {
-    "orientation goal": (
+    "orientation goal without an orientation": (
         _set("goal_constraints[0].orientation_constraints", [{"link_name": "hand"}]),
-        "goal_constraints[0].orientation_constraints",
-        "refused until pose goals exist",
+        "goal_constraints[0].orientation_constraints[0]",
+        "'orientation' is missing",
     ),
     "path constraints": (
         _set("path_constraints.joint_constraints", [{"joint_name": "joint1", "position": 0}]),

@@ -16,7 +16,9 @@ message part                     becomes
 ``allowed_collision_matrix``     the pairs whose entry is true; an object id is
                                  expanded to the names of all its obstacles
 ``robot_state.joint_state``      ``{name: position}``
-``goal_constraints[]``           one :class:`JointGoal` each
+``goal_constraints[]``           one :class:`JointGoal` each; with position or
+                                 orientation constraints a ``ConstraintSet``
+                                 (:mod:`._moveit_goals`)
 ================================ ==============================================
 
 Poses compose as in MoveIt ≥ 1.1.6, which added the object ``pose`` (older
@@ -52,8 +54,8 @@ dropped silently. In scenes: collision-object operations other than ADD,
 planes, mesh ``resource`` files, unknown primitive types, non-zero
 ``link_padding``, ``link_scale`` other than 1, an octomap with data,
 non-identity ``fixed_frame_transforms``, attached objects, multi-DoF joint
-states, true default ACM entries. In requests: position, orientation and
-visibility goals, path and trajectory constraints, reference trajectories.
+states, true default ACM entries. In requests: visibility goals, path and
+trajectory constraints, reference trajectories.
 Unknown keys are refused with a "did you mean". Metadata (names, colours,
 headers, velocities, scaling factors, workspace parameters...) is accepted and
 ignored.
@@ -683,9 +685,9 @@ def _refuse(doc: _Doc, c: Mapping, where: str, keys, what: str) -> None:
 
 def _joint_goal(doc: _Doc, v: Any, where: str) -> JointGoal:
     c = doc.mapping(v, where, ("name", *_CONSTRAINT_LISTS))
-    _refuse(doc, c, where, _CONSTRAINT_LISTS[1:], "position, orientation and visibility goals")
+    pose = any(doc.items(c, k, where) for k in _CONSTRAINT_LISTS[1:])  # _moveit_goals.py
     constraints = doc.items(c, "joint_constraints", where)
-    if not constraints:
+    if not constraints and not pose:
         raise doc.fail(
             _at(where, "joint_constraints"),
             "the goal has no joint constraints",
@@ -716,6 +718,10 @@ def _joint_goal(doc: _Doc, v: Any, where: str) -> JointGoal:
         tolerances[name] = (below, above)
         if jc.get("weight") is not None:
             doc.number(jc["weight"], f"{w}.weight")
+    if pose:  # position/orientation constraints, bound to the robot later
+        from ._moveit_goals import constraint_set
+
+        return constraint_set(doc, c, where, JointGoal(values, tolerances))
     return JointGoal(values, tolerances)
 
 

@@ -9,6 +9,9 @@
   joint constraints are boxes ``[position − below, position + above]``; the
   goal is the L1 ball of radius ``min`` over the group's tolerances, which lies
   inside that box, so every state that reaches it satisfies all constraints.
+* Goals with position/orientation constraints, and several alternative
+  ``goal_constraints``, become pose goals and alternatives
+  (:func:`~cspace_ompl.scene._moveit_goals.goal_from_moveit`).
 * SRDF ``<group_state>`` names may replace the start or the goal (``start:`` /
   ``goal:`` in the scene file's ``moveit:`` block).
 """
@@ -140,9 +143,16 @@ def load_moveit_problem(
     q_start = _group_config(
         start_values, joints, spec, "the start state", rfile, "start_state.joint_state"
     )
+    from ._moveit_goals import goal_from_moveit
+
+    goal_obj = None  # pose goals and alternatives (scene/_moveit_goals.py)
+    if goal is None:
+        goal_obj = goal_from_moveit(req.goals, model, checker.group.joints, state, rfile)
     if goal is not None:
         goal_values = _state(srdf_obj, req.group, goal, rfile, "goal")
         tol = None
+    elif goal_obj is not None:
+        goal_values, tol = None, None
     else:
         if len(req.goals) > 1:
             raise SceneError(
@@ -162,9 +172,11 @@ def load_moveit_problem(
             )
         goal_values = g.values
         tol = min(min(b, a) for n, (b, a) in g.tolerances.items() if n in group_set)
-    q_goal = _group_config(
-        goal_values, joints, spec, "the goal", rfile, "goal_constraints[0].joint_constraints"
-    )
+    q_goal = goal_obj
+    if goal_values is not None:
+        q_goal = _group_config(
+            goal_values, joints, spec, "the goal", rfile, "goal_constraints[0].joint_constraints"
+        )
     if planner is None:
         from ..planning import PLANNERS
 

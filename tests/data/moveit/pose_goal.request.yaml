@@ -1,4 +1,5 @@
-# A pose goal (position + orientation constraints): refused until pose goals exist.
+# A pose goal (position + orientation constraints on the hand), MoveIt 1 style (no
+# parameterization: XYZ Euler angles), vectors as flow lists.
 group_name: arm
 start_state:
   joint_state:
