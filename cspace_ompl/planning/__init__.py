@@ -1,5 +1,6 @@
 """Planning: the planner registry, :func:`plan` and :class:`PlanResult`."""
 
+from ._constrained import PathConstraint
 from ._goals import AnyGoal, ConstraintGoal, JointGoal, PoseGoal
 from ._plan import DEFAULT_GOAL_TOLERANCE, plan
 from ._registry import PLANNERS, PlannerInfo, get_planner, planner_names, register_planner
@@ -12,6 +13,7 @@ __all__ = [
     "AnyGoal",
     "ConstraintGoal",
     "JointGoal",
+    "PathConstraint",
     "PlanResult",
     "PlannerInfo",
     "PoseGoal",

@@ -203,6 +203,7 @@ def plan(
     resolution: float | None = None,
     check_motion: Callable | None = None,
     params: Mapping[str, Any] | None = None,
+    path_constraints=None,
 ):
     """Plan one query with an OMPL planner.
 
@@ -249,6 +250,9 @@ def plan(
     params : mapping, optional
         Planner parameters by OMPL setter name in snake case, e.g.
         ``{"range": 0.5, "goal_bias": 0.1}`` or ``{"max_nearest_neighbors": 10}``.
+    path_constraints : PathConstraint, optional
+        A link pose condition held along the whole path, planned with OMPL's
+        ``ProjectedStateSpace`` (see :mod:`cspace_ompl.planning._constrained`).
 
     Returns
     -------
@@ -276,6 +280,12 @@ def plan(
         return space.scene.plan(space.name, **overrides)
     planner = "RRTConnect" if planner is None else planner
     time = 1.0 if time is None else time
+    if path_constraints is not None:  # constrained paths: planning/_constrained.py
+        from ._constrained import plan_constrained
+
+        checker_obj = is_valid if is_valid is not None else space
+        return plan_constrained(checker_obj, start, goal, path_constraints, planner=planner,
+                                time=time, seed=seed, simplify=simplify is not False)  # fmt: skip
     simplify = True if simplify is None else simplify
     metric = "wrapped" if metric is None else metric
     if start is None or goal is None:
