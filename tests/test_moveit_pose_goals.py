@@ -132,3 +132,20 @@ def test_bad_pose_constraints_name_their_key(tmp_path):
     with pytest.raises(co.SceneError, match="'hnad' is not a link") as err:
         load_moveit_problem(DATA / "table.scene.yaml", f, urdf=URDF, srdf=SRDF, cache=CACHE)
     assert err.value.element == "goal_constraints[0].position_constraints[0].link_name"
+
+
+def test_moveit_path_constraints_hold_at_every_dense_state(ref):
+    _scene, res, q = _plan("level_path")
+    assert res.extra["constraint_error"] < 1e-3
+    dense = res.densify(0.005)  # straight joint-space segments between the dense states
+    tilts, heights = [], []
+    for x in dense:
+        ref.update_cfg(dict(zip(res.columns, x)) | {"finger_joint1": 0.0})
+        hand = ref.get_transform("hand", "link0")
+        tilts.append(np.arccos(np.clip(-hand[2, 2], -1, 1)))
+        heights.append(hand[2, 3])
+    assert max(tilts) <= 0.05 and np.max(np.abs(np.array(heights) - 0.51)) <= 0.005
+    ref.update_cfg(q | {"finger_joint1": 0.0})
+    hand = ref.get_transform("hand", "link0")
+    assert np.linalg.norm(hand[:3, 3] - [0.33, 0.0, 0.51]) <= 0.002
+    assert res.extra["pose_error"]["position"] <= 0.002

@@ -173,6 +173,7 @@ def test_scene_file_pose_goals_and_plan_json_rows(capsys):
         "hand_over_the_crate",
         "in_link0_per_axis",
         "alternatives",
+        "level_hand",
     ]
     model = load_robot(ROBOTS / "arm7.urdf")
     ref = yourdfpy.URDF.load(str(ROBOTS / "arm7.urdf"), load_meshes=False)
@@ -192,6 +193,12 @@ def test_scene_file_pose_goals_and_plan_json_rows(capsys):
     np.testing.assert_allclose(
         rows[2]["goal_state"], [-0.74, 1.125, 1.206, -0.814, 0.035, 0.984, -2.395], atol=1e-6
     )
+    # the path constraint: the hand points down (within 0.03 rad) at every path state
+    level = rows[3]
+    assert level["solved"] and len(level["path"]) > 5
+    for x in level["path"]:
+        ref.update_cfg(dict(zip(level["joint_names"], x)) | {"finger_joint1": 0.02})
+        assert ref.get_transform("hand", model.root)[2, 2] <= -np.cos(0.03)
 
 
 def test_scene_pose_goal_errors_name_the_element(tmp_path):

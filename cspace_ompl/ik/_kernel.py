@@ -395,3 +395,54 @@ def lm_solve(
             if lam > 1e4:
                 break
     return q, ep, eo, it
+
+
+@njit(cache=True)
+def path_rows(q, chain, tool, ntan, r_t, free, has_ori, axes, centre, has_pos, f, jout):
+    """Rows ``f`` and Jacobian ``jout`` of a path constraint (planning/_constrained.py).
+
+    Orientation (``has_ori``): ``log(R_tᵀ R)`` with Jacobian ``R_tᵀ J_ω`` (``free < 0``),
+    or the two components of ``R_tᵀ R e_free`` off the free axis, with Jacobian
+    ``−R_tᵀ [R e_free]_× J_ω`` on those rows. Position (``has_pos``): ``u · (p − c)``
+    per row ``u`` of ``axes``, Jacobian ``uᵀ J_v``.
+    """
+    lj, lo, la, lq, lm, lf, lc, lp = chain
+    t, jac = chain_fk_jac(q, lj, lo, la, lq, lm, lf, lc, lp, tool, ntan)
+    rtt = r_t.T.copy()
+    k = 0
+    if has_ori:
+        r = t[:3, :3].copy()
+        jw = jac[3:6].copy()
+        if free < 0:
+            w = rotation_log(_mm(rtt, r))
+            m = _mm(rtt, jw)
+            for i in range(3):
+                f[k + i] = w[i]
+                jout[k + i] = m[i]
+            k += 3
+        else:
+            a = r[:, free].copy()
+            loc = _mv(rtt, a)
+            skew = np.zeros((3, 3))
+            skew[0, 1], skew[0, 2], skew[1, 2] = -a[2], a[1], -a[0]
+            skew[1, 0], skew[2, 0], skew[2, 1] = a[2], -a[1], a[0]
+            m = _mm(_mm(rtt, skew), jw)
+            for i in range(3):
+                if i != free:
+                    f[k] = loc[i]
+                    for c in range(ntan):
+                        jout[k, c] = -m[i, c]
+                    k += 1
+    if has_pos:
+        for i in range(axes.shape[0]):
+            s = 0.0
+            for r_ in range(3):
+                s += axes[i, r_] * (t[r_, 3] - centre[r_])
+            f[k] = s
+            for c in range(ntan):
+                v = 0.0
+                for r_ in range(3):
+                    v += axes[i, r_] * jac[r_, c]
+                jout[k, c] = v
+            k += 1
+    return t

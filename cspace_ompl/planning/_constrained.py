@@ -72,6 +72,9 @@ class PathConstraint:
         The root (default) or a link the group does not move.
     offset : array_like, shape (3,), optional
         Tool point in the link frame.
+    checks : tuple of callables
+        Extra conditions ``check(q_full, poses) -> violation`` (0 when met) on
+        every state, e.g. a MoveIt region's free extents.
     """
 
     link: str
@@ -82,6 +85,7 @@ class PathConstraint:
     position_tolerance: float = 1e-3
     frame: str | None = None
     offset: np.ndarray | None = None
+    checks: tuple = ()
 
     def __post_init__(self) -> None:
         if self.orientation is None and self.position is None:
@@ -125,6 +129,7 @@ class _Rows:
         if pc.link not in model.links:
             raise PlanningError(f"link '{pc.link}' is not a link of robot '{model.name}'")
         self.layout = layout_for(model, self.group.joints)
+        self.kin = Kinematics(model)
         self.chain = chain_arrays(model, pc.link, self.layout)
         frame = np.eye(4)
         if pc.frame is not None and pc.frame != model.root:
@@ -152,36 +157,36 @@ class _Rows:
             self.axes = pc.position_axes @ frame[:3, :3].T
             rows += len(self.axes)
         self.rows = rows
+        self._base = np.asarray(self.group.base, dtype=float).copy()
+        self._index = np.asarray(self.group.index)
+        self._r_t = np.eye(3) if self.r_t is None else np.ascontiguousarray(self.r_t)
+        self._free = -1 if self.free is None else self.free
+        has_pos = pc.position is not None
+        self._axes = np.ascontiguousarray(self.axes) if has_pos else np.zeros((0, 3))
+        self._centre = np.asarray(self.centre, dtype=float) if has_pos else np.zeros(3)
+
+    def _full(self, x) -> np.ndarray:
+        q = self._base.copy()
+        q[self._index] = x
+        return q
 
     def _fk(self, x):
         from ..ik._kernel import chain_fk_jac
 
-        q = self.group.full_from_group(np.asarray(x, dtype=float))
         lj, lo, la, lq, lm, lf, lc, lp = self.chain
-        return chain_fk_jac(q, lj, lo, la, lq, lm, lf, lc, lp, self.tool, self.layout.ntan)
+        return chain_fk_jac(self._full(x), lj, lo, la, lq, lm, lf, lc, lp, self.tool,
+                            self.layout.ntan)  # fmt: skip
 
     def evaluate(self, x, jacobian: bool = True):
-        """``f`` (rows,) and ``J`` (rows, n) at group vector ``x``."""
-        from ..ik._kernel import rotation_log
+        """``f`` (rows,) and ``J`` (rows, n) at group vector ``x`` (compiled: ``path_rows``)."""
+        from ..ik._kernel import path_rows
 
-        t, jac = self._fk(x)
-        f, jr = [], []
-        if self.r_t is not None:
-            r = t[:3, :3]
-            if self.free is None:
-                f.extend(rotation_log(np.ascontiguousarray(self.r_t.T @ r)))
-                jr.append(self.r_t.T @ jac[3:])
-            else:
-                a = r[:, self.free]
-                others = [k for k in range(3) if k != self.free]
-                local = self.r_t.T @ a
-                f.extend(local[others])
-                skew = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
-                jr.append(-(self.r_t.T @ skew @ jac[3:])[others])
-        if self.pc.position is not None:
-            f.extend(self.axes @ (t[:3, 3] - self.centre))
-            jr.append(self.axes @ jac[:3])
-        return np.asarray(f), (np.vstack(jr) if jacobian else None)
+        f = np.empty(self.rows)
+        jac = np.empty((self.rows, self.layout.ntan))
+        path_rows(self._full(x), self.chain, self.tool, self.layout.ntan, self._r_t,
+                  self._free, self.r_t is not None, self._axes, self._centre,
+                  self.pc.position is not None, f, jac)  # fmt: skip
+        return f, (jac if jacobian else None)
 
     def within(self, x) -> bool:
         """The tolerances themselves (not only the projection's) hold at ``x``."""
@@ -202,6 +207,10 @@ class _Rows:
         if pc.position is not None:
             if np.any(np.abs(self.axes @ (t[:3, 3] - self.centre)) > pc.position_tolerance):
                 return False
+        if pc.checks:
+            q_full = self.group.full_from_group(np.asarray(x, dtype=float))
+            poses = self.kin.link_poses(q_full)
+            return all(chk(q_full, poses) == 0.0 for chk in pc.checks)
         return True
 
     def max_error(self, path) -> float:
@@ -232,6 +241,24 @@ def _ompl_constraint(rows: _Rows, n: int):
                 out[:, :] = 0.0
 
     return PoseConstraint()
+
+
+class _Status:
+    def __init__(self, text):
+        self.text = text
+
+    def asString(self):
+        return self.text
+
+
+def _fine(spec, path, step: float = 0.01):
+    """The path's states and its first and last segment densified (joint steps <= step)."""
+    out = list(path)
+    for a, b in ((path[0], path[1]), (path[-2], path[-1])) if len(path) > 1 else ():
+        n = int(np.ceil(float(spec.distance(a, b)) / step))  # L1: bounds every joint step
+        if n > 1:
+            out.extend(spec.interpolate(a, b, np.arange(1, n) / n).reshape(-1, len(a)))
+    return out
 
 
 def _lift(spec, q, ref):
@@ -279,6 +306,7 @@ def plan_constrained(checker, start, goal, constraint: PathConstraint, *, planne
                                 rng=np.random.default_rng(seed), seed=q0)  # fmt: skip
         goals = prepared.pool
     else:
+        prepared = None
         qg = spec.check_config(goal, "goal")
         if not valid(qg):
             raise PlanningError(
@@ -307,14 +335,24 @@ def plan_constrained(checker, start, goal, constraint: PathConstraint, *, planne
         return bool(valid(spec.wrap(read(s))))
 
     ss.setStateValidityChecker(is_valid)
-    s = css.allocState()
-    s.copy(q0.tolist())
+
+    def on_manifold(q):
+        """An OMPL state of ``q`` projected onto ``f = 0`` (Newton), and its values."""
+        st = css.allocState()
+        st.copy(np.asarray(q, dtype=float).tolist())
+        if not con.project(st):
+            raise PlanningError(
+                "a start or goal state cannot be projected onto the path constraint",
+                hint="start and end where the constraint holds",
+            )
+        return st, read(st)
+
+    s, q0_on = on_manifold(q0)
     ss.getProblemDefinition().addStartState(s)
     g = ob.GoalStates(csi)
-    for q in goals[:1]:  # one goal state: see planning/_goals.py on goals of several states
-        gs = css.allocState()
-        gs.copy(_lift(spec, q, q0).tolist())
-        g.addState(gs)
+    # one goal state: PRM hangs on goals of several states (planning/_goals.py)
+    gs, qg_on = on_manifold(_lift(spec, goals[0], q0))
+    g.addState(gs)
     ss.setGoal(g)
     info = get_planner(planner)
     ss.setPlanner(info.factory(csi))
@@ -337,10 +375,28 @@ def plan_constrained(checker, start, goal, constraint: PathConstraint, *, planne
             simplify_time = _time.perf_counter() - t1
         opath = ss.getSolutionPath()
         opath.interpolate()
-        path = spec.wrap(np.array([read(opath.getState(i)) for i in range(opath.getStateCount())]))
+        states = [read(opath.getState(i)) for i in range(opath.getStateCount())]
+        # The start and goal as given lie within the tolerances but not exactly on
+        # f = 0: join them to their projections (a step of about 1e-3 or less),
+        # checked like every other state below.
+        if np.max(np.abs(states[0] - q0_on)) < 1e-9 and np.max(np.abs(q0_on - q0)) > 0:
+            states.insert(0, q0)
+        if exact and not is_goal_object(goal) and np.max(np.abs(qg_on - goals[0])) > 0:
+            states.append(_lift(spec, goals[0], q0))
+        path = spec.wrap(np.array(states))
+        if exact and not all(valid(x) for x in _fine(spec, path)):
+            exact = False
+            status = _Status(status.asString() + " (a join to the start or goal leaves the "
+                             "tolerances)")  # fmt: skip
+    prepared = prepared if is_goal_object(goal) else None
+    if exact and prepared is not None and not prepared.satisfied(path[-1]):
+        exact = False
+        status = _Status(status.asString() + " (last state misses the goal under the numpy FK)")
     extra = {"constraint_error": rows.max_error(path) if len(path) else None}
     if exact:
         extra["goal_state"] = [float(x) for x in path[-1]]
+        if prepared is not None:
+            extra.update(prepared.report(path[-1]))
     return PlanResult(
         solved=exact,
         approximate=(not exact) and len(path) > 0,

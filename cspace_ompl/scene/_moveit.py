@@ -195,6 +195,7 @@ class MoveItRequest:
     goals: list[JointGoal]
     planner_id: str | None = None
     allowed_planning_time: float | None = None
+    path_constraints: Any = None  # a ConstraintSet (_moveit_goals.py), or None
 
 
 def _at(where: str, key: str | int) -> str:
@@ -753,7 +754,12 @@ def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
     req = doc.mapping(data, "", _REQUEST_KEYS)
     start = doc.robot_state(req.get("start_state"), "start_state")
     path_c = doc.sub(req, "path_constraints", "", ("name", *_CONSTRAINT_LISTS))
-    _refuse(doc, path_c, "path_constraints", _CONSTRAINT_LISTS, "path constraints")
+    _refuse(doc, path_c, "path_constraints", _CONSTRAINT_LISTS[::3], "path constraints")
+    path_set = None  # position/orientation path constraints: _moveit_goals.py
+    if any(doc.items(path_c, k, "path_constraints") for k in _CONSTRAINT_LISTS[1:3]):
+        from ._moveit_goals import constraint_set
+
+        path_set = constraint_set(doc, path_c, "path_constraints", JointGoal({}, {}))
     traj = req.get("trajectory_constraints")
     if isinstance(traj, Mapping):
         traj = doc.mapping(traj, "trajectory_constraints", ("constraints",)).get("constraints")
@@ -791,4 +797,5 @@ def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
         goals=[_joint_goal(doc, g, f"goal_constraints[{i}]") for i, g in enumerate(goals)],
         planner_id=planner,
         allowed_planning_time=time or None,
+        path_constraints=path_set,
     )

@@ -20,6 +20,9 @@ message part                becomes
 ``joint_constraints``       ``position − below ≤ q ≤ position + above``
 several ``goal_constraints`` alternatives: meeting any one solves the request
 ``visibility_constraints``  refused (a clear error)
+``path_constraints``        a :class:`~cspace_ompl.planning.PathConstraint` (one
+                            orientation and/or one thin box or small sphere, see
+                            :func:`path_constraint_from_moveit`)
 =========================== ==========================================================
 
 ``header.frame_id`` may be ``""``, ``world``, ``/world``, the root link, or any
@@ -42,7 +45,7 @@ import numpy as np
 
 from ..errors import CspaceError, SceneError
 
-__all__ = ["ConstraintSet", "constraint_set", "goal_from_moveit"]
+__all__ = ["ConstraintSet", "constraint_set", "goal_from_moveit", "path_constraint_from_moveit"]
 
 _ROOT_FRAMES = ("", "world", "/world")
 _POSITION_KEYS = (
@@ -360,3 +363,73 @@ def goal_from_moveit(goals, model, joints, state, file, kin=None):
         tol = min(min(b, a) for n, (b, a) in g.tolerances.items() if n in joints)
         out.append(JointGoal(q, tol))
     return out[0] if len(out) == 1 else AnyGoal(out)
+
+
+#: A box side (or sphere diameter) of a path position constraint at most this wide
+#: (m) is held at its centre as an equality; wider sides are only checked.
+HOLD_WIDTH = 0.02
+
+
+def path_constraint_from_moveit(cset: ConstraintSet, model, file):
+    """A :class:`~cspace_ompl.planning.PathConstraint` from ``path_constraints``.
+
+    One orientation and/or one position constraint, on the same link and frame.
+    The orientation is held at its centre, with an axis whose tolerance is π or
+    more left free (the tolerances are checked on the rotation vector; for the
+    small tolerances of path constraints XYZ Euler angles agree with it to second
+    order). A position region is one box or sphere: box sides at most
+    :data:`HOLD_WIDTH` wide are held at the centre (tolerance half the narrowest
+    held side), a small sphere holds all three axes (tolerance ``r/√3``, the
+    inscribed cube); the whole region is also checked at every state.
+    """
+    from ..planning import PathConstraint
+    from ..robot import Kinematics
+
+    where = "path_constraints"
+    if len(cset.positions) > 1 or len(cset.orientations) > 1:
+        raise SceneError(
+            "several position or orientation path constraints are not supported",
+            file=file, element=where, hint="keep one of each, on the same link",
+        )  # fmt: skip
+    pos = cset.positions[0] if cset.positions else None
+    ori = cset.orientations[0] if cset.orientations else None
+    if pos is not None and ori is not None and (pos.link, pos.frame) != (ori.link, ori.frame):
+        raise SceneError(
+            "the position and orientation path constraints name different links or frames",
+            file=file, element=where, hint="constrain one link, in one frame",
+        )  # fmt: skip
+    first = pos or ori
+    kin = Kinematics(model)
+    checks_of = _Checks(model, kin, cset, file)
+    kw: dict = {"link": first.link, "frame": _frame_link(first.frame, model)}
+    if ori is not None:
+        kw["orientation"] = ori.quaternion
+        kw["orientation_tolerance"] = ori.tolerances
+    if pos is not None:
+        if len(pos.region) != 1 or pos.region[0][0] not in ("box", "sphere"):
+            raise SceneError(
+                "a path position constraint must be one box or sphere",
+                file=file, element=f"{pos.where}.constraint_region",
+                hint="give one primitive: a thin box (a plane or line) or a small sphere",
+            )  # fmt: skip
+        kind, dims, pose = pos.region[0]
+        widths = np.array(dims * 3 if kind == "sphere" else dims, dtype=float)
+        if kind == "sphere":
+            widths *= 2.0
+        held = widths <= HOLD_WIDTH
+        if not held.any():
+            raise SceneError(
+                f"the path position region is wider than {HOLD_WIDTH} m in every direction",
+                file=file, element=f"{pos.where}.constraint_region",
+                hint="a path region must be thin along a held axis (a plane, a line, a point)",
+            )  # fmt: skip
+        tol = float(np.min(widths[held])) / 2
+        kw["position_tolerance"] = tol / np.sqrt(3) if kind == "sphere" else tol
+        kw["position"] = pose[:3, 3]
+        kw["position_axes"] = pose[:3, :3].T[held]
+        kw["offset"] = pos.offset
+        kw["checks"] = (checks_of.position(pos),)
+    try:
+        return PathConstraint(**kw)
+    except CspaceError as exc:
+        raise SceneError(exc.message, file=file, element=where, hint=exc.hint) from None

@@ -187,6 +187,10 @@ def load_moveit_problem(
             planner.time = float(req.allowed_planning_time)
     label = name or Path(request_file).stem.replace(".request", "")
     query = Query(label, q_start, q_goal, tol, {})
+    if req.path_constraints is not None:  # scene/_moveit_goals.py
+        from ._moveit_goals import path_constraint_from_moveit
+
+        query.path_constraint = path_constraint_from_moveit(req.path_constraints, model, rfile)
     scene = Scene(
         str(scene_file), label, model, checker, [query], planner, dict(expect or {}), srdf_obj
     )

@@ -29,7 +29,7 @@ from collections.abc import Callable, Mapping
 from ..errors import CspaceError, SceneError
 from ._fields import as_list, as_mapping, as_number, as_str, as_vector, check_keys, join
 
-__all__ = ["is_pose_goal", "parse_pose_goal"]
+__all__ = ["is_pose_goal", "parse_path_constraint", "parse_pose_goal"]
 
 POSE_KEYS = ("link", "position", "orientation", "frame", "offset", "free_axis", "tolerance")
 TOLERANCE_KEYS = ("position", "orientation")
@@ -124,3 +124,54 @@ def parse_pose_goal(value, model, path: str, file, config: Callable):
         else:
             goals.append(config(item, p))
     return AnyGoal(goals)
+
+
+PATH_KEYS = ("link", "orientation", "position", "position_axes", "frame", "offset", "tolerance")
+
+
+def parse_path_constraint(value, model, path: str, file):
+    """A :class:`~cspace_ompl.planning.PathConstraint` from a query's ``path_constraint``::
+
+    path_constraint:
+      link: hand
+      orientation: [1, 0, 0, 0]            # held along the path
+      position: [0.3, 0.0, 0.5]            # optional: held along position_axes
+      position_axes: [[0, 0, 1]]           # default: all three
+      tolerance: {orientation: [0.02, 0.02, 3.1416], position: 0.001}
+    """
+    from ..planning import PathConstraint
+
+    d = as_mapping(value, path, file)
+    check_keys(d, PATH_KEYS, path, file, required=("link",))
+    links = sorted(model.links)
+    kw: dict = {"link": as_str(d["link"], join(path, "link"), file, links)}
+    if "orientation" in d:
+        kw["orientation"] = as_vector(d["orientation"], 4, join(path, "orientation"), file)
+    if "position" in d:
+        kw["position"] = as_vector(d["position"], 3, join(path, "position"), file)
+    if "position_axes" in d:
+        ap = join(path, "position_axes")
+        axes = as_list(d["position_axes"], ap, file)
+        kw["position_axes"] = [as_vector(a, 3, join(ap, i), file) for i, a in enumerate(axes)]
+    if "frame" in d:
+        kw["frame"] = as_str(d["frame"], join(path, "frame"), file, links)
+    if "offset" in d:
+        kw["offset"] = as_vector(d["offset"], 3, join(path, "offset"), file)
+    if "tolerance" in d:
+        tp = join(path, "tolerance")
+        t = as_mapping(d["tolerance"], tp, file)
+        check_keys(t, TOLERANCE_KEYS, tp, file)
+        if "position" in t:
+            kw["position_tolerance"] = as_number(t["position"], join(tp, "position"), file,
+                                                 positive=True)  # fmt: skip
+        if "orientation" in t:
+            v = t["orientation"]
+            kw["orientation_tolerance"] = (
+                as_vector(v, 3, join(tp, "orientation"), file)
+                if isinstance(v, list)
+                else as_number(v, join(tp, "orientation"), file, positive=True)
+            )
+    try:
+        return PathConstraint(**kw)
+    except CspaceError as exc:
+        raise SceneError(exc.message, file=file, element=path, hint=exc.hint) from None

@@ -33,7 +33,7 @@ from ._fields import (
     join,
     read_yaml,
 )
-from ._pose_goals import is_pose_goal, parse_pose_goal
+from ._pose_goals import is_pose_goal, parse_path_constraint, parse_pose_goal
 
 __all__ = ["ModelCache", "PlannerSettings", "Query", "Scene", "load_scene", "pose_matrix"]
 
@@ -63,7 +63,7 @@ ROBOT_KEYS = (
 )
 OBSTACLE_KEYS = ("name", "type", "size", "radius", "length", "file", "scale", "pose")
 SELF_KEYS = ("enabled", "padding", "obstacle_padding", "allowed")
-QUERY_KEYS = ("name", "start", "goal", "tolerance", "expect")
+QUERY_KEYS = ("name", "start", "goal", "tolerance", "expect", "path_constraint")
 PLANNER_KEYS = ("name", "time", "seed", "simplify", "metric", "resolution", "params")
 EXPECT_KEYS = ("solvable", "max_length", "error")
 OBSTACLE_TYPES = ("box", "sphere", "cylinder", "capsule", "cone", "mesh")
@@ -92,6 +92,7 @@ class Query:
     tolerance: float | None = None
     expect: dict = field(default_factory=dict)
     scene: Scene | None = field(default=None, repr=False)
+    path_constraint: Any = None  # a PathConstraint (scene/_pose_goals.py)
 
 
 @dataclass
@@ -152,6 +153,8 @@ class Scene:
             params=s.params or None,
             goal_tolerance=q.tolerance,
         )
+        if q.path_constraint is not None:
+            kw["path_constraints"] = q.path_constraint
         kw.update(overrides)
         return plan(self.checker, q.start, q.goal, **kw)
 
@@ -568,7 +571,11 @@ def load_scene(
             tol = as_number(qd["tolerance"], join(path, "tolerance"), file, nonnegative=True)
         expect = _expect(qd.get("expect", {}), join(path, "expect"), file)
         name = as_str(qd.get("name", f"q{i}"), join(path, "name"), file)
-        queries.append(Query(name, start, goal, tol, expect))
+        query = Query(name, start, goal, tol, expect)
+        if "path_constraint" in qd:  # scene/_pose_goals.py
+            pc, pc_path = qd["path_constraint"], join(path, "path_constraint")
+            query.path_constraint = parse_path_constraint(pc, model, pc_path, file)
+        queries.append(query)
     if not queries:
         raise SceneError(
             "the scene has no queries",

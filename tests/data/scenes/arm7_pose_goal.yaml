@@ -2,7 +2,8 @@
 # joint goal of arm7_table.yaml), given in the world and, in the second query,
 # relative to link0 with per-axis orientation tolerances; the third query has
 # two alternatives, one of them a hand pose inside the crate (no valid IK
-# solution), so the configuration must be the one reached.
+# solution), so the configuration must be the one reached; the fourth keeps the
+# hand pointing down along the whole path (a path constraint, free about z).
 name: arm7_pose_goal
 robot:
   urdf: ../../../robots/arm7.urdf
@@ -38,5 +39,17 @@ queries:
       any:
         - {link: hand, position: [0.5, 0.0, 0.37], orientation: [1, 0, 0, 0]}
         - {joint1: -0.74, joint2: 1.125, joint3: 1.206, joint4: -0.814, joint5: 0.035, joint6: 0.984, joint7: -2.395}
+    expect: {solvable: true}
+  - name: level_hand
+    start: ready
+    goal:
+      link: hand
+      position: [0.3, -0.35, 0.593]
+      orientation: [1, 0, 0, 0]
+      tolerance: {position: 0.001, orientation: [0.01, 0.01, 3.1416]}
+    path_constraint:
+      link: hand
+      orientation: [1, 0, 0, 0]
+      tolerance: {orientation: [0.03, 0.03, 3.1416]}
     expect: {solvable: true}
 planner: {name: RRTConnect, time: 5.0, seed: 5}
