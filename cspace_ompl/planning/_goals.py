@@ -12,10 +12,12 @@ A goal given to ``plan()`` may be
 * an :class:`AnyGoal`, or a list of the above (not of numbers): any one satisfies.
 
 Each becomes a Python ``ob.GoalSampleableRegion`` (:func:`goal_region_class`).
-Before ``solve()`` starts, collision-free goal configurations are computed —
-distinct IK solutions, nearest the start first — within a share of the time
-limit, and ``sampleGoal`` hands them out in turn, so RRTConnect grows goal
-trees from several of them (PRM and PRM*, which hang on goals of two or more
+Before ``solve()`` starts, a first few collision-free goal configurations
+are computed — distinct IK solutions, nearest the start first — within a share
+of the time limit; ``sampleGoal`` hands them out in turn and, once all were
+handed out, computes one more (a few milliseconds of IK, in the planner's own
+thread) up to :data:`GOAL_SAMPLES_MAX`, so RRTConnect grows goal trees from
+several of them (PRM and PRM*, which hang on goals of two or more
 states in the ompl 2.0 wheel, get the single sample nearest the start). Nothing
 runs in a second thread (OMPL's
 ``GoalLazySamples`` with a Python sampler starves under the GIL).
@@ -49,8 +51,15 @@ __all__ = [
 
 #: Share of the time limit spent on IK goal samples before planning starts.
 GOAL_SAMPLE_SHARE = 0.25
-#: Distinct goal samples computed per pose goal (at most).
-GOAL_SAMPLES = 6
+#: Distinct goal samples computed per pose goal before planning starts (at most).
+GOAL_SAMPLES = 2
+#: Goal samples a pose goal may grow to while planning (one more per sampleGoal call
+#: once the others were handed out).
+GOAL_SAMPLES_MAX = 12
+#: Seconds one such extra sample may take (the planner waits for it).
+GROW_TIME = 0.01
+#: Consecutive failed extra samples after which a goal stops growing.
+GROW_FAILURES = 4
 #: Threshold of the OMPL goal region; ``distanceGoal`` is 0 inside, >= 1e-9 outside.
 GOAL_THRESHOLD = 1e-10
 #: m/rad: orientation error against position error in ``distanceGoal`` (as in IK).
@@ -130,6 +139,9 @@ class _Joint:
     def samples(self, is_valid, rng, seed, budget) -> list:
         return [self.q] if is_valid(self.q) else []
 
+    def grow(self, is_valid, rng) -> np.ndarray | None:
+        return None  # one configuration: nothing more to sample
+
     def report(self, q) -> dict:
         return {}
 
@@ -197,6 +209,15 @@ class _Pose:
         )
         return [s.q for s in res.solutions if self._violation(s.q) == 0.0]
 
+    def grow(self, is_valid, rng) -> np.ndarray | None:
+        """One more collision-free IK solution from a random seed, or None."""
+        res = self.solver.solve(
+            self.solver.spec.sample(rng), rng=rng, n_solutions=1, restarts=1_000,
+            time_limit=GROW_TIME, is_valid=is_valid,
+        )  # fmt: skip
+        good = [s.q for s in res.solutions if self._violation(s.q) == 0.0]
+        return good[0] if good else None
+
     def report(self, q) -> dict:
         ep, eo, _ = self.solver.errors(self.solver.group.full_from_group(q))
         return {"pose_error": {"position": ep, "orientation": eo}}
@@ -213,10 +234,32 @@ def _flatten(goal) -> list:
 class PreparedGoal:
     """The alternatives of one goal, bound to a robot, with their goal samples."""
 
-    def __init__(self, alternatives, pool, owners):
+    def __init__(self, alternatives, pool, owners, spec=None, is_valid=None, rng=None,
+                 grow=False):  # fmt: skip
         self.alternatives = alternatives
         self.pool = pool
         self.owners = owners
+        self.spec, self.is_valid, self.rng = spec, is_valid, rng
+        self.growing = grow and any(isinstance(a, _Pose) for a in alternatives)
+        self._failures = 0
+        self._turn = 0
+
+    def can_grow(self) -> bool:
+        return self.growing and len(self.pool) < GOAL_SAMPLES_MAX
+
+    def grow(self) -> None:
+        """Add one more distinct goal sample (round robin over the alternatives)."""
+        alt = self.alternatives[self._turn % len(self.alternatives)]
+        self._turn += 1
+        q = alt.grow(self.is_valid, self.rng)
+        if q is not None and all(float(self.spec.distance(q, p)) > 0.05 for p in self.pool):
+            self.pool.append(np.asarray(q, dtype=float))
+            self.owners.append(self.alternatives.index(alt))
+            self._failures = 0
+            return
+        self._failures += 1
+        if self._failures >= GROW_FAILURES:
+            self.growing = False
 
     def distance(self, q) -> float:
         return min(a.distance(q) for a in self.alternatives)
@@ -302,7 +345,10 @@ def prepare_goal(
     order = sorted(range(len(pool)), key=lambda i: float(spec.distance(pool[i], seed)))
     if max_samples is not None:
         order = order[:max_samples]
-    return PreparedGoal(alts, [pool[i] for i in order], [owners[i] for i in order])
+    return PreparedGoal(
+        alts, [pool[i] for i in order], [owners[i] for i in order], spec, is_valid, rng,
+        grow=max_samples is None,
+    )  # fmt: skip
 
 
 _GOAL_REGION = None
@@ -338,12 +384,19 @@ def goal_region_class():
                     return math.inf
 
             def sampleGoal(self, state) -> None:
-                pool = self.prepared.pool
+                prepared = self.prepared
+                try:
+                    if self.next >= len(prepared.pool) and prepared.can_grow():
+                        prepared.grow()
+                except BaseException as exc:  # never let an exception unwind through C++
+                    self.error = self.error or exc
+                    prepared.growing = False
+                pool = prepared.pool
                 self.ospace.state_from_config(pool[self.next % len(pool)], state)
                 self.next += 1
 
             def maxSampleCount(self) -> int:
-                return len(self.prepared.pool)
+                return len(self.prepared.pool) + int(self.prepared.can_grow())
 
         _GOAL_REGION = GoalRegion
     return _GOAL_REGION

@@ -1,0 +1,124 @@
+"""Pose-goal planning against joint-goal planning on the perf scenes.
+
+For every problem under ``tests/data/perf/`` (MoveIt format, the mesh arm), the
+joint goal's hand pose (our FK) becomes a :class:`cspace_ompl.PoseGoal` within
+1 mm / 0.01 rad. Both goals are planned with the problem's planner settings
+(RRTConnect, 1 s for planning plus simplification) from the same start, with the
+same seeds. Every returned path is re-checked densely with ``validate_path``,
+and every pose-goal final state is checked against the pose with yourdfpy's FK
+(independent of ours). Prints success and median times per problem and in
+total, and a PNG figure.
+
+Usage::
+
+    python benchmarks/bench_pose_goals.py [--seeds 3] [--figure pose_goals.png]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+from pathlib import Path
+
+import numpy as np
+import yourdfpy
+
+import cspace_ompl as co
+from cspace_ompl.robot import Kinematics
+from cspace_ompl.scene import ModelCache, load_scene, validate_path
+from cspace_ompl.topology import quaternion_from_matrix, rotation_angle
+
+ROOT = Path(__file__).resolve().parents[1]
+PERF = sorted((ROOT / "tests" / "data" / "perf").glob("*_[0-9].yaml"))
+LINK, POS_TOL, ORI_TOL = "hand", 1e-3, 0.01
+
+
+def run(seeds: int):
+    cache = ModelCache()
+    ref = None
+    rows = []
+    for path in PERF:
+        scene = load_scene(path, cache=cache)
+        q = scene.queries[0]
+        chk = scene.checker
+        model = scene.model
+        if ref is None:
+            ref = yourdfpy.URDF.load(model.file, build_scene_graph=True, load_meshes=False)
+        kin = Kinematics(model)
+        target = kin.link_pose(chk.group.full_from_group(q.goal), LINK)
+        goal = co.PoseGoal(LINK, target[:3, 3], quaternion_from_matrix(target[:3, :3]),
+                           position_tolerance=POS_TOL, orientation_tolerance=ORI_TOL)  # fmt: skip
+        row = {"problem": scene.name, "joint": [], "pose": []}
+        for seed in range(1, seeds + 1):
+            for kind, g in (("joint", q.goal), ("pose", goal)):
+                res = co.plan(chk, q.start, g, planner=scene.planner.name, time=scene.planner.time,
+                              seed=seed, params=scene.planner.params or None,
+                              goal_tolerance=q.tolerance)  # fmt: skip
+                ok = res.solved and validate_path(chk, res.path).valid
+                if ok and kind == "pose":
+                    full = chk.group.full_from_group(res.path[-1])
+                    ref.update_cfg({n: full[i] for i, n in enumerate(model.dof_joints)})
+                    got = ref.get_transform(LINK, model.root)
+                    dp = np.linalg.norm(got[:3, 3] - target[:3, 3])
+                    do = rotation_angle(quaternion_from_matrix(got[:3, :3]),
+                                        quaternion_from_matrix(target[:3, :3]))  # fmt: skip
+                    ok = bool(dp <= POS_TOL and do <= ORI_TOL)
+                row[kind].append((ok, res.total_time_s, res.solved))
+        rows.append(row)
+        sys.stderr.write(f"  {scene.name}: joint {sum(r[0] for r in row['joint'])}/{seeds}, "
+                         f"pose {sum(r[0] for r in row['pose'])}/{seeds}\n")  # fmt: skip
+    return rows
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--figure", default="pose_goals.png")
+    args = ap.parse_args()
+    rows = run(args.seeds)
+    print(f"Pose goals vs joint goals on {len(rows)} perf problems x {args.seeds} seeds "
+          f"(RRTConnect, 1 s; pose within {POS_TOL * 1e3:g} mm / {ORI_TOL} rad under yourdfpy; "
+          "every path valid under validate_path)")  # fmt: skip
+    print(f"{'problem':22s} {'joint ok':>9s} {'joint ms':>9s} {'pose ok':>8s} {'pose ms':>8s}")
+    tot = {"joint": [], "pose": []}
+    for r in rows:
+        cells = []
+        for kind in ("joint", "pose"):
+            ok = sum(x[0] for x in r[kind])
+            med = statistics.median(x[1] for x in r[kind]) * 1e3
+            cells += [f"{ok}/{len(r[kind])}", f"{med:.1f}"]
+            tot[kind] += r[kind]
+        print(f"{r['problem']:22s} {cells[0]:>9s} {cells[1]:>9s} {cells[2]:>8s} {cells[3]:>8s}")
+    rate = {k: sum(x[0] for x in v) / len(v) for k, v in tot.items()}
+    med = {k: statistics.median(x[1] for x in v) * 1e3 for k, v in tot.items()}
+    print(f"{'total':22s} {rate['joint']:9.1%} {med['joint']:9.1f} {rate['pose']:8.1%} "
+          f"{med['pose']:8.1f}")  # fmt: skip
+    print(f"pose/joint median time ratio: {med['pose'] / med['joint']:.2f}; "
+          f"target (pose success >= joint success): "
+          f"{'met' if rate['pose'] >= rate['joint'] else 'NOT met'}")  # fmt: skip
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = [r["problem"] for r in rows]
+    x = np.arange(len(names))
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for kind, off in (("joint", -0.2), ("pose", 0.2)):
+        a1.bar(x + off, [np.mean([v[0] for v in r[kind]]) for r in rows], 0.4, label=kind)
+        a2.bar(x + off, [statistics.median(v[1] for v in r[kind]) * 1e3 for r in rows], 0.4,
+               label=kind)  # fmt: skip
+    a1.set_ylabel("success rate")
+    a2.set_ylabel("median total time (ms)")
+    a2.set_xticks(x, names, rotation=45, ha="right", fontsize=8)
+    a1.legend()
+    a1.set_title("joint goals vs pose goals (FK of the joint goal), perf scenes")
+    fig.tight_layout()
+    fig.savefig(args.figure, dpi=120)
+    print(f"figure: {args.figure}")
+
+
+if __name__ == "__main__":
+    main()
