@@ -151,7 +151,7 @@ def test_no_planner_goal_pairing_hangs_past_its_time_limit(tmp_path):
         [sys.executable, str(script), str(ROBOTS / "arm7.urdf")],
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=300,  # a cold numba cache compiles the kernels first (about 25 s CPU)
     )
     assert out.returncode == 0, out.stderr[-2000:]
     rows = json.loads(out.stdout.strip().splitlines()[-1])
@@ -218,3 +218,17 @@ def test_scene_pose_goal_errors_name_the_element(tmp_path):
         with pytest.raises(co.SceneError, match=msg) as err:
             load_scene(f)
         assert "queries[0].goal" in str(err.value)
+
+
+def test_example_runs_clean():
+    root = Path(__file__).resolve().parents[1]
+    out = subprocess.run(
+        [sys.executable, str(root / "examples" / "pose_goals.py")],
+        capture_output=True, text=True, timeout=180, cwd=root,
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stderr == "" and "leaked" not in out.stdout
+    lines = out.stdout.splitlines()
+    assert lines[0].startswith("ik: solved 3") and lines[1].startswith("pose goal: True")
+    tilt = float(lines[2].split("max tilt ")[1].split()[0])
+    assert lines[2].startswith("constrained: True") and tilt <= 0.03

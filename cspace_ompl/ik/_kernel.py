@@ -446,3 +446,44 @@ def path_rows(q, chain, tool, ntan, r_t, free, has_ori, axes, centre, has_pos, f
                 jout[k, c] = v
             k += 1
     return t
+
+
+_WARM = False
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the kernels with the types IK and
+    constrained planning use, on a one-joint chain, so that a time-limited caller
+    does not pay the first compilation inside its budget."""
+    global _WARM
+    if _WARM:
+        return
+    chain = (
+        np.ones(1, dtype=np.int64),
+        np.eye(4)[None].copy(),
+        np.array([[0.0, 0.0, 1.0]]),
+        np.zeros(1, dtype=np.int64),
+        np.ones(1),
+        np.zeros(1),
+        np.zeros(1, dtype=np.int64),
+        np.eye(3)[None].copy(),
+    )
+    empty = (
+        np.zeros(0, dtype=np.int64),
+        np.zeros((0, 4, 4)),
+        np.zeros((0, 3)),
+        np.zeros(0, dtype=np.int64),
+        np.zeros(0),
+        np.zeros(0),
+        np.zeros(0, dtype=np.int64),
+        np.zeros((0, 3, 3)),
+    )
+    one = np.ones(1, dtype=np.int64)
+    lm_solve(np.zeros(1), chain, empty, np.eye(4), np.eye(4), 1, one, np.zeros(1, dtype=np.int64),
+             np.zeros(1, dtype=np.int64), np.full(1, -np.inf), np.full(1, np.inf), True, 1, 0,
+             0.3, 1e-6, 1e-6, 2, 0.5)  # fmt: skip
+    f, jac = np.empty(3), np.empty((3, 1))
+    path_rows(np.zeros(1), chain, np.eye(4), 1, np.eye(3), -1, True, np.zeros((0, 3)),
+              np.zeros(3), False, f, jac)  # fmt: skip
+    rotation_log(np.eye(3))
+    _WARM = True

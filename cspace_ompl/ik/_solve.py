@@ -163,6 +163,9 @@ class IkSolver:
     """
 
     def __init__(self, robot, target: PoseTarget, joints=None, fixed=None) -> None:
+        from ._kernel import warm_up
+
+        warm_up()  # the first call in a process compiles or loads the kernels
         self.model, self.group, self.checker, self.kin = _group_of(robot, joints, fixed)
         model = self.model
         for what, name in (("link", target.link), ("frame", target.frame)):

@@ -16,9 +16,11 @@ Before ``solve()`` starts, a first few collision-free goal configurations
 are computed — distinct IK solutions, nearest the start first — within a share
 of the time limit; ``sampleGoal`` hands them out in turn and, once all were
 handed out, computes one more (a few milliseconds of IK, in the planner's own
-thread) up to :data:`GOAL_SAMPLES_MAX`, so RRTConnect grows goal trees from
-several of them (PRM and PRM*, which hang on goals of two or more
-states in the ompl 2.0 wheel, get the single sample nearest the start). Nothing
+thread), at most one per quarter of the time limit and up to
+:data:`GOAL_SAMPLES_MAX`, so RRTConnect grows goal trees from several of them
+on hard problems without splitting its effort on easy ones (PRM and PRM*,
+which hang on goals of two or more states in the ompl 2.0 wheel, get the single
+sample nearest the start). Nothing
 runs in a second thread (OMPL's
 ``GoalLazySamples`` with a Python sampler starves under the GIL).
 
@@ -32,6 +34,7 @@ last state of the returned path with the numpy FK.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -52,10 +55,12 @@ __all__ = [
 #: Share of the time limit spent on IK goal samples before planning starts.
 GOAL_SAMPLE_SHARE = 0.25
 #: Distinct goal samples computed per pose goal before planning starts (at most).
-GOAL_SAMPLES = 2
+GOAL_SAMPLES = 1
 #: Goal samples a pose goal may grow to while planning (one more per sampleGoal call
-#: once the others were handed out).
+#: once the others were handed out, at most one per GROW_EVERY of the time limit).
 GOAL_SAMPLES_MAX = 12
+#: Fraction of the time limit between two extra goal samples.
+GROW_EVERY = 0.25
 #: Seconds one such extra sample may take (the planner waits for it).
 GROW_TIME = 0.01
 #: Consecutive failed extra samples after which a goal stops growing.
@@ -243,9 +248,19 @@ class PreparedGoal:
         self.growing = grow and any(isinstance(a, _Pose) for a in alternatives)
         self._failures = 0
         self._turn = 0
+        self.t_start: float | None = None  # set when planning starts (ompl_goal)
+        self.time_limit = 1.0
 
     def can_grow(self) -> bool:
-        return self.growing and len(self.pool) < GOAL_SAMPLES_MAX
+        """Room for one more sample: at most one per :data:`GROW_EVERY` of the time
+        limit since planning started (several goal roots split RRTConnect's effort,
+        which was measured to hurt on easy problems), up to :data:`GOAL_SAMPLES_MAX`."""
+        if not self.growing or len(self.pool) >= GOAL_SAMPLES_MAX:
+            return False
+        if self.t_start is None:
+            return True
+        allowed = 1 + (time.perf_counter() - self.t_start) / (GROW_EVERY * self.time_limit)
+        return len(self.pool) < allowed
 
     def grow(self) -> None:
         """Add one more distinct goal sample (round robin over the alternatives)."""
@@ -273,7 +288,9 @@ class PreparedGoal:
         best = min(self.alternatives, key=lambda a: a.distance(q))
         return {"goal_state": [float(x) for x in q], **best.report(q)}
 
-    def ompl_goal(self, si, ospace):
+    def ompl_goal(self, si, ospace, time_limit: float | None = None):
+        if time_limit is not None:
+            self.t_start, self.time_limit = time.perf_counter(), float(time_limit)
         return goal_region_class()(si, ospace, self)
 
 

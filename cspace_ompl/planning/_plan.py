@@ -281,7 +281,10 @@ def plan(
     planner = "RRTConnect" if planner is None else planner
     time = 1.0 if time is None else time
     if path_constraints is not None:  # constrained paths: planning/_constrained.py
+        from ..ik._kernel import warm_up
         from ._constrained import plan_constrained
+
+        warm_up()  # compiled (or loaded) outside the time limit
 
         checker_obj = is_valid if is_valid is not None else space
         return plan_constrained(checker_obj, start, goal, path_constraints, planner=planner,
@@ -290,6 +293,10 @@ def plan(
     metric = "wrapped" if metric is None else metric
     if start is None or goal is None:
         raise PlanningError("plan() needs a start and a goal", hint="plan(space, start, goal, ...)")
+    if is_goal_object(goal):  # IK kernels: compiled (or loaded) outside the time limit
+        from ..ik._kernel import warm_up
+
+        warm_up()
     t_begin = _time.perf_counter()
     _check_metric(metric)
     info = get_planner(planner)
@@ -338,7 +345,7 @@ def plan(
     s_state = ospace.state_from_config(q_start)
     ss.getProblemDefinition().addStartState(s_state)
     if prepared is not None:
-        goal_obj = prepared.ompl_goal(si, ospace)
+        goal_obj = prepared.ompl_goal(si, ospace, time)
     else:
         g_state = ospace.state_from_config(q_goal)
         goal_obj = ob.GoalState(si)
