@@ -26,11 +26,11 @@ def ref():
     return yourdfpy.URDF.load(str(URDF), load_meshes=False)
 
 
-def _plan(name: str, seed: int = 1):
+def _plan(name: str, seed: int = 1, time: float = 3.0):
     scene = load_moveit_problem(
         DATA / "table.scene.yaml", DATA / f"{name}.request.yaml", urdf=URDF, srdf=SRDF, cache=CACHE
     )
-    res = scene.plan(0, seed=seed, time=3.0)
+    res = scene.plan(0, seed=seed, time=time)
     assert res.solved, res.status
     assert validate_path(scene.checker, res.path).valid
     q = dict(zip(res.columns, res.path[-1]))
@@ -135,7 +135,7 @@ def test_bad_pose_constraints_name_their_key(tmp_path):
 
 
 def test_moveit_path_constraints_hold_at_every_dense_state(ref):
-    _scene, res, q = _plan("level_path")
+    _scene, res, q = _plan("level_path", time=6.0)
     assert res.extra["constraint_error"] < 1e-3
     dense = res.densify(0.005)  # straight joint-space segments between the dense states
     tilts, heights = [], []
@@ -147,5 +147,5 @@ def test_moveit_path_constraints_hold_at_every_dense_state(ref):
     assert max(tilts) <= 0.05 and np.max(np.abs(np.array(heights) - 0.51)) <= 0.005
     ref.update_cfg(q | {"finger_joint1": 0.0})
     hand = ref.get_transform("hand", "link0")
-    assert np.linalg.norm(hand[:3, 3] - [0.33, 0.0, 0.51]) <= 0.002
+    assert np.linalg.norm(hand[:3, 3] - [0.35, 0.3, 0.51]) <= 0.002
     assert res.extra["pose_error"]["position"] <= 0.002

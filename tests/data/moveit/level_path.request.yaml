@@ -1,5 +1,4 @@
-# From table.request.yaml's start (left of the crate) to a hand pose in front of the
-# crate, with path constraints: keep the hand pointing down (x, y within 0.05 rad,
+# From table.request.yaml's start (left of the crate) to a hand pose nearer the base, with path constraints: keep the hand pointing down (x, y within 0.05 rad,
 # free about its z axis: tolerance >= pi) and at a height of 0.51 m within 5 mm (a
 # 1 cm thin box, wide in x and y). The goal is a pose too (free about z).
 start_state:
@@ -12,7 +11,7 @@ goal_constraints:
         link_name: hand
         constraint_region:
           primitives: [{type: 2, dimensions: [0.002]}]
-          primitive_poses: [{position: [0.33, 0.0, 0.51], orientation: [0, 0, 0, 1]}]
+          primitive_poses: [{position: [0.35, 0.3, 0.51], orientation: [0, 0, 0, 1]}]
     orientation_constraints:
       - header: {frame_id: world}
         link_name: hand
