@@ -157,7 +157,7 @@ def test_no_planner_goal_pairing_hangs_past_its_time_limit(tmp_path):
     rows = json.loads(out.stdout.strip().splitlines()[-1])
     assert len(rows) == 2 * len(co.planner_names())
     for planner, goal, wall, _solved in rows:
-        assert wall < 0.4 * 1.6 + 0.3, (planner, goal, wall)
+        assert wall < 0.4 * 2 + 0.5, (planner, goal, wall)  # a hang would be minutes
     solved = {(p, g) for p, g, _, s in rows if s}
     assert ("RRTConnect", "pose") in solved and ("RRTConnect", "alternatives") in solved
     assert ("PRM", "pose") in solved

@@ -59,6 +59,8 @@ GOAL_SAMPLES = 1
 #: Goal samples a pose goal may grow to while planning (one more per sampleGoal call
 #: once the others were handed out, at most one per GROW_EVERY of the time limit).
 GOAL_SAMPLES_MAX = 12
+#: Radius (planning metric) of the plain goal ball PRM gets around its one sample.
+PLAIN_THRESHOLD = 1e-6
 #: Fraction of the time limit between two extra goal samples.
 GROW_EVERY = 0.25
 #: Seconds one such extra sample may take (the planner waits for it).
@@ -246,6 +248,7 @@ class PreparedGoal:
         self.owners = owners
         self.spec, self.is_valid, self.rng = spec, is_valid, rng
         self.growing = grow and any(isinstance(a, _Pose) for a in alternatives)
+        self.plain = not grow and len(pool) == 1
         self._failures = 0
         self._turn = 0
         self.t_start: float | None = None  # set when planning starts (ompl_goal)
@@ -289,8 +292,20 @@ class PreparedGoal:
         return {"goal_state": [float(x) for x in q], **best.report(q)}
 
     def ompl_goal(self, si, ospace, time_limit: float | None = None):
+        """The OMPL goal: a :func:`goal_region_class` region, or, for a single fixed
+        sample (PRM), a plain C++ ``ob.GoalState`` around it (threshold 1e-6). PRM's
+        solution-checking thread calls the goal's virtual methods; a Python goal makes
+        it take the GIL there, and it was seen to deadlock against the main thread's
+        ``join`` at the end of ``solve``."""
         if time_limit is not None:
             self.t_start, self.time_limit = time.perf_counter(), float(time_limit)
+        if self.plain:
+            from .._ompl import ob
+
+            goal = ob.GoalState(si)
+            goal.setState(ospace.state_from_config(self.pool[0]))
+            goal.setThreshold(PLAIN_THRESHOLD)
+            return goal
         return goal_region_class()(si, ospace, self)
 
 
