@@ -189,6 +189,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .bench.commands import add_bench_commands
     from .geometry2d.commands import add_geometry_commands
+    from .ik.commands import add_ik_command
     from .scene.commands import add_scene_commands
     from .webview.commands import add_view_commands
 
@@ -196,6 +197,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_bench_commands(sub)
     add_geometry_commands(sub)
     add_view_commands(sub)
+    add_ik_command(sub)
     return parser
 
 

@@ -9,6 +9,9 @@
   joint constraints are boxes ``[position − below, position + above]``; the
   goal is the L1 ball of radius ``min`` over the group's tolerances, which lies
   inside that box, so every state that reaches it satisfies all constraints.
+* Goals with position/orientation constraints, and several alternative
+  ``goal_constraints``, become pose goals and alternatives
+  (:func:`~cspace_ompl.scene._moveit_goals.goal_from_moveit`).
 * SRDF ``<group_state>`` names may replace the start or the goal (``start:`` /
   ``goal:`` in the scene file's ``moveit:`` block).
 """
@@ -278,9 +281,16 @@ def load_moveit_problem(
         start_multi,
     )
     q_start = fix_start_bounds(spec, q_start, rfile, "start_state")
+    from ._moveit_goals import goal_from_moveit
+
+    goal_obj = None  # pose goals and alternatives (scene/_moveit_goals.py)
+    if goal is None:
+        goal_obj = goal_from_moveit(req.goals, full, checker.group.joints, state.joints, rfile)
     if goal is not None:
         goal_values = _state(srdf_obj, req.group, goal, rfile, "goal")
         tol = None
+    elif goal_obj is not None:
+        goal_values, tol = None, None
     else:
         if len(req.goals) > 1:
             raise SceneError(
@@ -300,9 +310,11 @@ def load_moveit_problem(
             )
         goal_values = g.values
         tol = min(min(b, a) for n, (b, a) in g.tolerances.items() if n in group_set)
-    q_goal = _group_config(
-        goal_values, joints, spec, "the goal", rfile, "goal_constraints[0].joint_constraints"
-    )
+    q_goal = goal_obj
+    if goal_values is not None:
+        q_goal = _group_config(
+            goal_values, joints, spec, "the goal", rfile, "goal_constraints[0].joint_constraints"
+        )
     if planner is None:
         from ..planning import PLANNERS
 
@@ -314,6 +326,10 @@ def load_moveit_problem(
     planner.scaling = req.scaling
     label = name or Path(request_file).stem.replace(".request", "")
     query = Query(label, q_start, q_goal, tol, {})
+    if req.path_constraints is not None:  # scene/_moveit_goals.py
+        from ._moveit_goals import path_constraint_from_moveit
+
+        query.path_constraint = path_constraint_from_moveit(req.path_constraints, full, rfile)
     scene = Scene(
         str(scene_file), label, full, checker, [query], planner, dict(expect or {}), srdf_obj
     )

@@ -33,6 +33,7 @@ from ._fields import (
     join,
     read_yaml,
 )
+from ._pose_goals import is_pose_goal, parse_path_constraint, parse_pose_goal
 
 __all__ = ["ModelCache", "PlannerSettings", "Query", "Scene", "load_scene", "pose_matrix"]
 
@@ -66,7 +67,7 @@ OBSTACLE_KEYS = ("name", "type", "size", "radius", "length", "file", "scale", "p
 SELF_KEYS = ("enabled", "padding", "obstacle_padding", "allowed", "pairs")
 SELF_PAIRS = ("auto", "srdf")
 VIRTUAL_JOINT_KEYS = ("name", "type", "parent_frame", "child_link")
-QUERY_KEYS = ("name", "start", "goal", "tolerance", "expect")
+QUERY_KEYS = ("name", "start", "goal", "tolerance", "expect", "path_constraint")
 PLANNER_KEYS = (
     "name", "time", "seed", "simplify", "metric", "resolution", "params", "trajectory"
 )  # fmt: skip
@@ -95,10 +96,11 @@ class Query:
 
     name: str
     start: np.ndarray
-    goal: np.ndarray
+    goal: Any  # a configuration (ndarray), or a PoseGoal/AnyGoal (scene/_pose_goals.py)
     tolerance: float | None = None
     expect: dict = field(default_factory=dict)
     scene: Scene | None = field(default=None, repr=False)
+    path_constraint: Any = None  # a PathConstraint (scene/_pose_goals.py)
 
 
 @dataclass
@@ -159,6 +161,8 @@ class Scene:
             params=s.params or None,
             goal_tolerance=q.tolerance,
         )
+        if q.path_constraint is not None:
+            kw["path_constraints"] = q.path_constraint
         kw.update(overrides)
         return plan(self.checker, q.start, q.goal, **kw)
 
@@ -661,13 +665,21 @@ def load_scene(
         qd = as_mapping(qd, path, file)
         check_keys(qd, QUERY_KEYS, path, file, required=("start", "goal"))
         start = _config(qd["start"], spec, "start", join(path, "start"), file, srdf, group_name)
-        goal = _config(qd["goal"], spec, "goal", join(path, "goal"), file, srdf, group_name)
+        if is_pose_goal(qd["goal"]):  # a pose or alternatives: scene/_pose_goals.py
+            cfg = lambda v, p: _config(v, spec, "goal", p, file, srdf, group_name)  # noqa: E731
+            goal = parse_pose_goal(qd["goal"], model, join(path, "goal"), file, cfg)
+        else:
+            goal = _config(qd["goal"], spec, "goal", join(path, "goal"), file, srdf, group_name)
         tol = None
         if "tolerance" in qd:
             tol = as_number(qd["tolerance"], join(path, "tolerance"), file, nonnegative=True)
         expect = _expect(qd.get("expect", {}), join(path, "expect"), file)
         name = as_str(qd.get("name", f"q{i}"), join(path, "name"), file)
-        queries.append(Query(name, start, goal, tol, expect))
+        query = Query(name, start, goal, tol, expect)
+        if "path_constraint" in qd:  # scene/_pose_goals.py
+            pc, pc_path = qd["path_constraint"], join(path, "path_constraint")
+            query.path_constraint = parse_path_constraint(pc, model, pc_path, file)
+        queries.append(query)
     if not queries:
         raise SceneError(
             "the scene has no queries",
