@@ -7,7 +7,10 @@ locked-down lxml parser before anything else sees them:
   that *declares* entities (``<!ENTITY ...>``) is refused outright, which stops
   both external-entity file reads and "billion laughs" bombs;
 * no recovery mode: malformed XML is an error with its line number;
-* a size cap (64 MiB by default).
+* UTF-8 (or ASCII) only, as urdfdom requires; other encodings are refused
+  by name before parsing;
+* regular files only, with a size cap (``max_xml_mb``, 64 MiB by default;
+  see :mod:`cspace_ompl._limits`).
 
 yourdfpy parses with ``recover=True`` and crashes with a bare ``TypeError`` on
 XML it cannot recover; the bytes it gets from this module are already known to
@@ -23,10 +26,7 @@ from lxml import etree
 
 from ..errors import ModelError
 
-__all__ = ["MAX_XML_BYTES", "read_xml"]
-
-#: Largest robot description accepted, in bytes.
-MAX_XML_BYTES = 64 * 1024 * 1024
+__all__ = ["parse_xml_bytes", "read_xml"]
 
 
 def _parser() -> etree.XMLParser:
@@ -63,27 +63,22 @@ def read_xml(path: str | os.PathLike[str], kind: str = "URDF") -> tuple[etree._E
     ModelError
         Missing or unreadable file, too large, entity declarations, malformed XML.
     """
+    from .._readers import read_bounded
+
     p = Path(path)
-    if not p.is_file():
-        raise ModelError(
-            f"{kind} file does not exist", file=p, hint=f"check the path to the {kind}"
-        )
-    size = p.stat().st_size
-    if size > MAX_XML_BYTES:
-        raise ModelError(
-            f"{kind} is {size / 2**20:.0f} MiB, over the {MAX_XML_BYTES // 2**20} MiB limit",
-            file=p,
-            hint="is this really a robot description?",
-        )
-    try:
-        data = p.read_bytes()
-    except OSError as exc:
-        raise ModelError(f"cannot read the {kind}: {exc.strerror}", file=p) from None
+    data = read_bounded(p, kind=kind, limit="max_xml_mb", error=ModelError)
     return parse_xml_bytes(data, p, kind), data
 
 
 def parse_xml_bytes(data: bytes, path: str | os.PathLike[str], kind: str = "URDF"):
-    """Strictly parse XML bytes (see :func:`read_xml`); ``path`` is for messages."""
+    """Strictly parse XML bytes (see :func:`read_xml`); ``path`` is for messages.
+
+    Anything but UTF-8 (or ASCII) is refused by name first, so an entity
+    declaration cannot hide from the byte check below in UTF-16 or UTF-32.
+    """
+    from .._readers import check_xml_encoding
+
+    check_xml_encoding(data, path, kind, ModelError)
     if b"<!ENTITY" in data or b"<!entity" in data:
         line = data[: data.find(b"<!ENTITY") if b"<!ENTITY" in data else 0].count(b"\n") + 1
         raise ModelError(

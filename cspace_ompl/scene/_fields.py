@@ -27,55 +27,22 @@ __all__ = [
     "read_yaml",
 ]
 
-#: Largest scene file accepted.
-MAX_YAML_BYTES = 64 * 1024 * 1024
-
 
 def read_yaml(path: str | os.PathLike[str], what: str = "scene") -> Any:
-    """``yaml.safe_load`` a file; syntax errors and unsafe tags become SceneError.
+    """Read a YAML file through the bounded reader and loader.
 
-    Only plain YAML data is accepted: ``safe_load`` refuses every
-    language-specific tag (``!!python/object`` and the like).
+    Only plain YAML data is accepted (``SafeLoader``: no ``!!python/...``
+    tags). The file must be a regular UTF-8 file under the ``max_yaml_mb``
+    cap; duplicate keys, alias bombs, deep nesting and huge integers are
+    refused (see :mod:`cspace_ompl._yaml`). Every problem is a SceneError.
     """
-    import yaml
+    from .._readers import decode_utf8, read_bounded
+    from .._yaml import load_yaml
 
     p = Path(path)
-    if not p.is_file():
-        raise SceneError(f"{what} file does not exist", file=p, hint="check the path")
-    if p.stat().st_size > MAX_YAML_BYTES:
-        raise SceneError(
-            f"{what} file is larger than {MAX_YAML_BYTES // 2**20} MiB",
-            file=p,
-            hint="is this really a scene file?",
-        )
-    try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SceneError(
-            f"cannot read the {what}: {exc}",
-            file=p,
-            hint="check the file's permissions and encoding (UTF-8)",
-        ) from None
-    try:
-        return yaml.safe_load(text)
-    except yaml.constructor.ConstructorError as exc:
-        mark = exc.problem_mark
-        raise SceneError(
-            f"refused YAML tag: {exc.problem}",
-            file=p,
-            element=f"line {mark.line + 1}" if mark else None,
-            hint="scene files hold plain data only (no !!python/... tags)",
-        ) from None
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark
-        raise SceneError(
-            f"YAML syntax error: {exc.problem}",
-            file=p,
-            element=f"line {mark.line + 1}, column {mark.column + 1}" if mark else None,
-            hint="fix the YAML syntax",
-        ) from None
-    except yaml.YAMLError as exc:
-        raise SceneError(f"YAML error: {exc}", file=p, hint="fix the YAML") from None
+    data = read_bounded(p, kind=what, limit="max_yaml_mb", error=SceneError)
+    text = decode_utf8(data, p, what, SceneError)
+    return load_yaml(text, p, what, SceneError)
 
 
 def _join(path: str, key: str | int) -> str:

@@ -1,0 +1,149 @@
+"""Resource limits on every input, with documented defaults a user can raise.
+
+Every reader, planner and checker in cspace_ompl looks its caps up here, so
+that one table (below, and the README's robustness section) says what is
+refused and how to raise it. A limit is read, in order of precedence, from
+
+1. :func:`set_limit` (the CLI's ``--limit NAME=VALUE`` flag calls it);
+2. the environment variable ``CSPACE_OMPL_<NAME>`` (upper case), e.g.
+   ``CSPACE_OMPL_MAX_MESH_MB=200``;
+3. the default in :data:`DEFAULTS`.
+
+===================  ==========  ==================================================
+name                 default     what it bounds
+===================  ==========  ==================================================
+max_xml_mb           64          URDF / SRDF file size (MiB)
+max_mesh_mb          64          mesh file size (MiB); the largest real mesh seen
+                                 (example-robot-data) is a 28.8 MB COLLADA file
+max_yaml_mb          16          scene / MoveIt YAML file size (MiB)
+max_json_mb          64          ``validate --path`` JSON file size (MiB)
+max_yaml_nodes       2000000     YAML nodes after alias expansion
+max_alias_nodes      100000      nodes aliases may add, plus 2 per byte of the file
+max_depth            64          YAML / JSON nesting depth
+max_int_digits       30          digits of an integer in YAML / JSON
+max_mesh_vertices    5000000     vertices of one mesh
+max_mesh_faces       10000000    faces of one mesh
+max_coordinate       10000       magnitude of positions / sizes / mesh vertices (m)
+max_time_s           3600        planning time per query (s); larger is clamped
+max_links            20000       links of one robot
+max_obstacles        200000      obstacles of one scene
+max_queries          100000      queries of one scene
+max_check_states     20000000    states ``validate`` may check for one path
+===================  ==========  ==================================================
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+from .errors import InputError
+
+__all__ = ["DEFAULTS", "get_limit", "reset_limits", "set_limit"]
+
+#: Default value of every limit (see the module docstring for meanings).
+DEFAULTS: dict[str, float] = {
+    "max_xml_mb": 64,
+    "max_mesh_mb": 64,
+    "max_yaml_mb": 16,
+    "max_json_mb": 64,
+    "max_yaml_nodes": 2_000_000,
+    "max_alias_nodes": 100_000,
+    "max_depth": 64,
+    "max_int_digits": 30,
+    "max_mesh_vertices": 5_000_000,
+    "max_mesh_faces": 10_000_000,
+    "max_coordinate": 1e4,
+    "max_time_s": 3600.0,
+    "max_links": 20_000,
+    "max_obstacles": 200_000,
+    "max_queries": 100_000,
+    "max_check_states": 20_000_000,
+}
+
+#: OMPL's clock (``std::chrono`` nanoseconds in a signed 64-bit count) overflows
+#: near 9.2e9 s; no limit may raise the time cap past this.
+OMPL_TIME_CEILING_S = 1e9
+
+_OVERRIDES: dict[str, float] = {}
+
+
+def _parse(name: str, raw, source: str) -> float:
+    try:
+        value = float(raw)
+    except (TypeError, ValueError):
+        raise InputError(
+            f"limit {name} = {raw!r} is not a number",
+            element=source,
+            hint=f"give a positive number, e.g. {name}={DEFAULTS[name]:g}",
+        ) from None
+    if not (math.isfinite(value) and value > 0):
+        raise InputError(
+            f"limit {name} = {raw!r} must be a finite positive number",
+            element=source,
+            hint=f"give a positive number, e.g. {name}={DEFAULTS[name]:g}",
+        )
+    if name == "max_time_s" and value > OMPL_TIME_CEILING_S:
+        raise InputError(
+            f"limit max_time_s = {raw!r} is beyond what OMPL's clock can represent",
+            element=source,
+            hint=f"give at most {OMPL_TIME_CEILING_S:g} s",
+        )
+    return value
+
+
+def _check_name(name: str) -> str:
+    if not isinstance(name, str) or name not in DEFAULTS:
+        raise InputError(
+            f"unknown limit {name!r}",
+            hint=f"known limits: {', '.join(DEFAULTS)}",
+        )
+    return name
+
+
+def env_name(name: str) -> str:
+    """The environment variable that overrides limit ``name``."""
+    return "CSPACE_OMPL_" + name.upper()
+
+
+def get_limit(name: str) -> float:
+    """The current value of limit ``name`` (override, environment, default)."""
+    _check_name(name)
+    if name in _OVERRIDES:
+        return _OVERRIDES[name]
+    raw = os.environ.get(env_name(name))
+    if raw is not None and raw.strip():
+        return _parse(name, raw, env_name(name))
+    return float(DEFAULTS[name])
+
+
+def get_int_limit(name: str) -> int:
+    """:func:`get_limit` as an int (counts, digits)."""
+    return int(get_limit(name))
+
+
+def set_limit(name: str, value) -> None:
+    """Override limit ``name`` for this process (``None`` removes the override)."""
+    _check_name(name)
+    if value is None:
+        _OVERRIDES.pop(name, None)
+        return
+    _OVERRIDES[name] = _parse(name, value, f"limit {name}")
+
+
+def set_limit_from_text(text: str) -> None:
+    """``NAME=VALUE`` (the CLI's ``--limit``) -> :func:`set_limit`."""
+    name, sep, value = str(text).partition("=")
+    if not sep:
+        raise InputError(f"--limit {text!r} is not NAME=VALUE", hint="e.g. --limit max_mesh_mb=200")
+    set_limit(name.strip(), value.strip())
+
+
+def reset_limits() -> None:
+    """Drop every override made with :func:`set_limit`."""
+    _OVERRIDES.clear()
+
+
+def limit_hint(name: str) -> str:
+    """The fix to quote when limit ``name`` refuses an input."""
+    return f"raise it with --limit {name}=VALUE or {env_name(name)}=VALUE if the input is genuine"
