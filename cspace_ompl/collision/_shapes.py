@@ -143,7 +143,9 @@ def shape_from_primitive(
             kind, fcl.Cone(r, length), local, zero, float(np.hypot(r, length / 2)), size=(r, length)
         )
     if kind == "mesh":
-        verts, faces = mesh
+        from ._mesh_check import validate_mesh
+
+        verts, faces = validate_mesh(*mesh, "mesh")
         if p:
             verts = verts + p * _vertex_normals(verts, faces)
         model = fcl.BVHModel()
@@ -183,12 +185,12 @@ def load_mesh(path: str, scale=(1.0, 1.0, 1.0), file=None, element=None):
     key = (str(path), tuple(float(s) for s in scale))
     if key in _MESH_CACHE:
         return _MESH_CACHE[key]
-    try:
-        import trimesh
+    from ._mesh_check import load_mesh_arrays, validate_mesh
 
-        loaded = trimesh.load(path, force="mesh", process=False)
-        verts = np.asarray(loaded.vertices, dtype=float)
-        faces = np.asarray(loaded.faces, dtype=np.int64)
+    try:
+        verts, faces = load_mesh_arrays(path, file, element)
+    except ModelError:
+        raise
     except Exception as exc:  # trimesh raises many kinds of errors on bad files
         raise ModelError(
             f"cannot read mesh {path}: {type(exc).__name__}: {exc}",
@@ -196,16 +198,9 @@ def load_mesh(path: str, scale=(1.0, 1.0, 1.0), file=None, element=None):
             element=element,
             hint="use a valid STL, OBJ or DAE file",
         ) from None
-    if len(faces) == 0 or len(verts) < 3:
-        raise ModelError(
-            f"mesh {path} has no triangles",
-            file=file,
-            element=element,
-            hint="export the mesh with its faces",
-        )
-    if not np.all(np.isfinite(verts)):
-        raise ModelError(f"mesh {path} has non-finite vertices", file=file, element=element)
-    verts = verts * np.asarray(scale, dtype=float)
+    with np.errstate(all="ignore"):
+        verts = verts * np.asarray(scale, dtype=float)
+    verts, faces = validate_mesh(verts, faces, f"mesh {path}", file, element)
     if np.linalg.det(np.diag(scale)) < 0:  # a mirroring scale flips the winding
         faces = faces[:, ::-1]
     _MESH_CACHE[key] = (verts, faces)
