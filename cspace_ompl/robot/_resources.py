@@ -69,11 +69,19 @@ def resolve_resource(
                 element=element,
                 hint="write package://PACKAGE/path/to/mesh.stl",
             )
+        if name in (".", "..") or "\\" in name:
+            raise ModelError(
+                f"package URI {uri!r} names the package {name!r}, which is refused",
+                file=urdf_file,
+                element=element,
+                hint="name the package (package://PACKAGE/...); '.' and '..' would leave it",
+            )
         tried = []
         for root in [*roots, urdf_dir]:
             for pkg_dir in (root / name, root) if root.name == name else (root / name,):
                 candidate = (pkg_dir / rel).resolve()
-                if not _inside(candidate, pkg_dir.resolve()):
+                lexical = Path(os.path.normpath(pkg_dir / rel))  # symlinked packages stay fine
+                if not (_inside(candidate, pkg_dir.resolve()) and _inside(lexical, root)):
                     raise ModelError(
                         f"mesh URI {uri!r} climbs out of its package",
                         file=urdf_file,
