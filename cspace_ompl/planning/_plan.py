@@ -101,8 +101,13 @@ def _check_endpoint(spec: Spec, q, what: str, state_fn, checker) -> np.ndarray:
 
 
 def _apply_params(planner, name: str, params: Mapping[str, Any]) -> None:
-    """Set planner parameters through OMPL's setters: ``goal_bias`` → ``setGoalBias``."""
-    for key, value in params.items():
+    """Set planner parameters through OMPL's setters: ``goal_bias`` → ``setGoalBias``.
+
+    Values are validated first against :data:`~cspace_ompl.planning._params.PARAMETERS`.
+    """
+    from ._params import check_params
+
+    for key, value in check_params(name, params).items():
         setter = "set" + "".join(part[:1].upper() + part[1:] for part in str(key).split("_"))
         fn = getattr(planner, setter, None)
         if fn is None:
@@ -118,9 +123,9 @@ def _apply_params(planner, name: str, params: Mapping[str, Any]) -> None:
             )
         try:
             fn(value)
-        except (TypeError, ValueError) as exc:
+        except (TypeError, ValueError, RuntimeError, OverflowError) as exc:
             raise PlanningError(
-                f"planner {name}: bad value {value!r} for {key!r} ({exc})"
+                f"planner {name}: OMPL refused {value!r} for {key!r} ({exc})"
             ) from None
 
 
@@ -276,17 +281,24 @@ def plan(
     if start is None or goal is None:
         raise PlanningError("plan() needs a start and a goal", hint="plan(space, start, goal, ...)")
     t_begin = _time.perf_counter()
+    from ._params import check_arguments, check_seed, check_time
+
+    time = check_time(time)
+    seed = check_seed(seed)
+    tol = check_arguments(planner, metric, simplify, goal_tolerance, resolution, params)
+    tol = DEFAULT_GOAL_TOLERANCE if tol is None else tol
     _check_metric(metric)
     info = get_planner(planner)
-    if not (isinstance(time, (int, float)) and math.isfinite(time) and time > 0):
-        raise PlanningError(f"time limit {time!r} must be a positive number of seconds")
     spec, checker, state_fn, check_motion = _resolve_checker(space, is_valid, check_motion)
     edge_fn = _edge_function(check_motion, metric)
+    # The start and goal checks count against the deadline: a checker slower than
+    # the limit ends the query here, unsolved, rather than after planning on.
     q_start = _check_endpoint(spec, start, "start", state_fn, checker)
+    if _time.perf_counter() - t_begin >= time:
+        return _timed_out(spec, "start", info.name, metric, seed, t_begin)
     q_goal = _check_endpoint(spec, goal, "goal", state_fn, checker)
-    tol = DEFAULT_GOAL_TOLERANCE if goal_tolerance is None else float(goal_tolerance)
-    if not (math.isfinite(tol) and tol >= 0):
-        raise PlanningError(f"goal tolerance {goal_tolerance!r} must be >= 0")
+    if _time.perf_counter() - t_begin >= time:
+        return _timed_out(spec, "goal", info.name, metric, seed, t_begin)
 
     from .._ompl import ob, og, seed_ompl
     from ..spaces._ompl_space import OmplSpace
@@ -311,9 +323,16 @@ def plan(
         edge_validator = EdgeValidator(si, ospace, edge_fn, cutoff)
         si.setMotionValidator(edge_validator)
     elif resolution is not None:
-        if not (math.isfinite(resolution) and resolution > 0):
-            raise PlanningError(f"resolution {resolution!r} must be > 0")
-        si.setStateValidityCheckingResolution(min(1.0, resolution / spec.max_extent(metric)))
+        from ._params import MIN_RESOLUTION_FRACTION
+
+        fraction = min(1.0, float(resolution) / spec.max_extent(metric))
+        if fraction < MIN_RESOLUTION_FRACTION:
+            raise PlanningError(
+                f"resolution {resolution!r} is below {MIN_RESOLUTION_FRACTION:g} of the "
+                "space's extent: one edge would cost over a million checks",
+                hint="give a coarser resolution",
+            )
+        si.setStateValidityCheckingResolution(fraction)
 
     s_state = ospace.state_from_config(q_start)
     g_state = ospace.state_from_config(q_goal)
@@ -345,7 +364,9 @@ def plan(
     t0 = _time.perf_counter()
     try:
         status = ss.solve(ptc)
-    except RuntimeError as exc:
+    except CspaceError:
+        raise
+    except (RuntimeError, TypeError, ValueError, OverflowError, MemoryError) as exc:
         raise PlanningError(f"OMPL planner {info.name} failed: {exc}") from None
     plan_time = _time.perf_counter() - t0
     _raise_callback_error(state_checker, edge_validator)
@@ -410,6 +431,27 @@ def plan(
         validity_checks=validity_checks,
         motion_checks=int(motion_checks),
         planner=info.name,
+        metric=metric,
+        seed=seed,
+        spec=spec,
+    )
+
+
+def _timed_out(spec: Spec, what: str, planner: str, metric: str, seed, t_begin: float):
+    """The unsolved result of a query whose time ran out while checking ``what``."""
+    return PlanResult(
+        solved=False,
+        approximate=False,
+        status=f"time limit reached while checking the {what}",
+        path=np.empty((0, spec.n_coords)),
+        columns=spec.columns,
+        length=math.inf,
+        plan_time_s=0.0,
+        simplify_time_s=0.0,
+        total_time_s=_time.perf_counter() - t_begin,
+        validity_checks=1 if what == "start" else 2,
+        motion_checks=0,
+        planner=planner,
         metric=metric,
         seed=seed,
         spec=spec,
