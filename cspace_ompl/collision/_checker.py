@@ -34,9 +34,10 @@ skipped. The verdict is still the one a state-by-state FCL check of the same
 states gives; only the work shrinks (about 10x fewer evaluations on the perf
 scenes' random edges).
 
-**Threads.** Not thread-safe: the FCL objects hold the last transforms. Use one
-checker per thread. (OMPL's PRM calls back from a second thread, but the GIL
-serialises those calls.)
+**Threads.** Every public check holds the checker's lock (the FCL objects hold
+the last transforms), so a checker shared by threads answers as it does alone;
+see :mod:`cspace_ompl.collision._threadsafe`. Threads that check in parallel
+get no speed-up from sharing one: give each its own checker.
 """
 
 from __future__ import annotations
@@ -53,6 +54,7 @@ from ..robot._kinematics import Kinematics
 from ..robot._model import RobotModel
 from ..spaces._components import SE2, SE3, Circle, Interval
 from ._shapes import Shape, fcl_transform, shape_from_geometry
+from ._threadsafe import make_thread_safe
 from ._world import World
 
 __all__ = ["DEFAULT_RESOLUTION", "RobotChecker", "bisection_order"]
@@ -133,6 +135,7 @@ def _acm_pairs(acm) -> set[frozenset]:
     return {frozenset(p) for p in acm}
 
 
+@make_thread_safe
 class RobotChecker:
     """Validity and motion checks of a robot among obstacles, backed by FCL.
 
