@@ -28,7 +28,7 @@ max_time_s           3600        planning time per query (s); larger is clamped
 max_links            20000       links of one robot
 max_obstacles        200000      obstacles of one scene
 max_queries          100000      queries of one scene
-max_check_states     20000000    states ``validate`` may check for one path
+max_check_states     5000000     states ``validate`` may check for one path
 ===================  ==========  ==================================================
 """
 
@@ -58,7 +58,7 @@ DEFAULTS: dict[str, float] = {
     "max_links": 20_000,
     "max_obstacles": 200_000,
     "max_queries": 100_000,
-    "max_check_states": 20_000_000,
+    "max_check_states": 5_000_000,
 }
 
 #: OMPL's clock (``std::chrono`` nanoseconds in a signed 64-bit count) overflows

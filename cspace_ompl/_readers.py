@@ -67,7 +67,9 @@ def read_bounded(
         raise error(
             f"{kind} is {_file_kind(st.st_mode)}, not a regular file",
             file=p,
-            hint=f"give the path of a {kind} file",
+            hint=f"give the path of a regular {kind} file"
+            if "file" not in kind
+            else "give the path of a regular file",
         )
     cap = int(get_limit(limit) * 2**20)
     if st.st_size > cap:

@@ -105,6 +105,13 @@ def build_parser() -> argparse.ArgumentParser:
         description="Configuration spaces with the right topology, planned with OMPL.",
     )
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    parser.add_argument(
+        "--limit",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="raise a resource limit, e.g. max_mesh_mb=200 (see README, Robustness); repeatable",
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
 
@@ -143,11 +150,26 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _one_line_warnings() -> None:
+    """Warnings print as one line, ``cspace-ompl: warning: ...``, without source lines."""
+    import warnings
+
+    def fmt(message, category, filename, lineno, line=None):
+        return f"cspace-ompl: warning: {message}\n"
+
+    warnings.formatwarning = fmt
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point: parse ``argv`` and run the command; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    _one_line_warnings()
     try:
+        from ._limits import set_limit_from_text
+
+        for text in args.limit:
+            set_limit_from_text(text)
         return int(args.func(args) or 0)
     except KeyboardInterrupt:
         print("cspace-ompl: interrupted", file=sys.stderr)

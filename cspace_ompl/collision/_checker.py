@@ -197,10 +197,10 @@ class RobotChecker:
                 f"unknown checker mode {mode!r}", hint=f"use one of {', '.join(MODES)}"
             )
 
-        if not (math.isfinite(padding) and padding >= 0):
-            raise ModelError(f"padding {padding} must be >= 0", hint="give a margin in metres")
-        if not (math.isfinite(resolution) and resolution > 0):
-            raise ModelError(f"resolution {resolution} must be > 0", hint="e.g. 0.01 (1 cm)")
+        from .._ranges import check_resolution_reach, check_step
+
+        padding = check_step(padding, "padding", floor=0, error=ModelError, allow_zero=True)
+        resolution = check_step(resolution, "resolution", floor=1e-6, error=ModelError, unit=" m")
         self.model = model
         self.group = joints if isinstance(joints, JointGroup) else JointGroup(model, joints, fixed)
         self.spec = self.group.spec
@@ -238,6 +238,7 @@ class RobotChecker:
         self._world_skip = self._world_skip_mask()
         self.self_pairs, self._pair_shapes = self._self_collision_pairs(self_collision)
         self._radii = self._motion_radii()
+        check_resolution_reach(self)
         self._lo, self._hi = self._coordinate_bounds()
         self._has_se3 = any(isinstance(c, SE3) for c in self.spec.components)
         # per column: the motion bound's weight; SE(2) x, y pairs count as one

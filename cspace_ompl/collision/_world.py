@@ -150,9 +150,13 @@ class World:
     def __init__(self, obstacles: Sequence[Obstacle] = (), padding: float = 0.0) -> None:
         import fcl
 
+        from .._ranges import check_obstacles
+
+        if isinstance(padding, bool) or not isinstance(padding, (int, float, np.number)):
+            raise SceneError(f"obstacle padding {padding!r} is not a number")
         if not np.isfinite(padding) or padding < 0:
             raise SceneError(f"obstacle padding {padding} must be >= 0")
-        self.obstacles = list(obstacles)
+        self.obstacles = check_obstacles(obstacles)  # types, count and magnitude caps
         names = [o.name for o in self.obstacles]
         if len(set(names)) != len(names):
             dup = sorted({n for n in names if names.count(n) > 1})

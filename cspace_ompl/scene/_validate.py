@@ -9,7 +9,6 @@ reason (which link hits what).
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from dataclasses import dataclass
@@ -19,7 +18,7 @@ import numpy as np
 
 from ..errors import SceneError
 
-__all__ = ["PathReport", "path_from_json", "validate_path"]
+__all__ = ["PathReport", "load_path_document", "metric_of", "path_from_json", "validate_path"]
 
 
 @dataclass
@@ -57,10 +56,31 @@ class PathReport:
         }
 
 
+#: Smallest ``joint_step`` (rad or m): finer asks for billions of states per radian.
+MIN_JOINT_STEP = 1e-5
+#: States interpolated and checked per batch (bounds the scratch memory).
+DENSE_BATCH = 50_000
+
+
 def validate_path(checker, path, metric: str = "wrapped", joint_step: float = 0.005) -> PathReport:
-    """Re-check ``path`` (N, d) densely with ``checker`` (a RobotChecker)."""
+    """Re-check ``path`` (N, d) densely with ``checker`` (a RobotChecker).
+
+    ``joint_step`` must be finite and at least :data:`MIN_JOINT_STEP`; the
+    total number of states is counted before any is checked and may not pass
+    the ``max_check_states`` limit; segments are checked in batches of at
+    most :data:`DENSE_BATCH` states.
+    """
+    from .._ranges import check_state_budget, check_step
+
+    joint_step = check_step(joint_step, "joint step", floor=MIN_JOINT_STEP, error=SceneError)
     spec = checker.spec
-    P = np.asarray(path, dtype=float)
+    try:
+        P = np.asarray(path, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise SceneError(
+            "the path is not a list of numeric waypoints",
+            hint="give a list of waypoints, one list of numbers each",
+        ) from None
     if P.ndim != 2 or P.shape[1] != spec.n_coords:
         raise SceneError(
             f"path has shape {P.shape}, expected (N, {spec.n_coords}) for {list(spec.columns)}",
@@ -78,25 +98,30 @@ def validate_path(checker, path, metric: str = "wrapped", joint_step: float = 0.
         return PathReport(
             False, len(P), states, bad_waypoint=i, reason=checker.explain(P[i]) or "invalid"
         )
+    counts = []
     for i in range(len(P) - 1):
         a, b = P[i], P[i + 1]
         coord = float(np.max(np.abs(_steps(spec, a, b, metric))))
         work = checker.motion_bound(a, b, metric) / checker.resolution
-        n = max(1, math.ceil(max(coord / joint_step, work)))
-        ts = np.arange(1, n + 1) / n
-        dense = spec.interpolate(a, b, ts, metric).reshape(n, -1)
-        states += n
-        good = checker.is_valid_batch(dense)
-        if not good.all():
-            k = int(np.nonzero(~good)[0][0])
-            return PathReport(
-                False,
-                len(P),
-                states,
-                bad_segment=i,
-                t=float(ts[k]),
-                reason=checker.explain(dense[k]) or "invalid",
-            )
+        counts.append(max(1, math.ceil(max(coord / joint_step, work))))
+    check_state_budget(len(P) + sum(counts), "the dense re-check of this path")
+    for i, n in enumerate(counts):
+        a, b = P[i], P[i + 1]
+        for first in range(1, n + 1, DENSE_BATCH):
+            ts = np.arange(first, min(first + DENSE_BATCH, n + 1)) / n
+            dense = spec.interpolate(a, b, ts, metric).reshape(len(ts), -1)
+            states += len(ts)
+            good = checker.is_valid_batch(dense)
+            if not good.all():
+                k = int(np.nonzero(~good)[0][0])
+                return PathReport(
+                    False,
+                    len(P),
+                    states,
+                    bad_segment=i,
+                    t=float(ts[k]),
+                    reason=checker.explain(dense[k]) or "invalid",
+                )
     return PathReport(True, len(P), states)
 
 
@@ -122,24 +147,14 @@ def path_from_json(path: str | os.PathLike[str], columns, query: str | None = No
     column is an error.
     """
     p = Path(path)
-    try:
-        text = p.read_text()
-    except OSError as exc:
-        raise SceneError(
-            f"cannot read the path file: {exc.strerror}", file=p, hint="check the path"
-        ) from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        try:  # JSON lines, as `plan --json` prints them
-            data = [json.loads(line) for line in text.splitlines() if line.strip()]
-        except json.JSONDecodeError:
-            raise SceneError(
-                f"not JSON: {exc.msg} (line {exc.lineno})",
-                file=p,
-                hint='give a plan --json row, {"path": [...]}, or a list of waypoints',
-            ) from None
+    data = load_path_document(p)
     if isinstance(data, list) and data and isinstance(data[0], dict):
+        if not all(isinstance(r, dict) for r in data):
+            raise SceneError(
+                "a list of rows holds something that is not a JSON object",
+                file=p,
+                hint="give plan --json rows (objects), or a list of waypoints",
+            )
         rows = [r for r in data if query is None or r.get("query") == query]
         rows = [r for r in rows if "path" in r]
         if not rows:
@@ -161,7 +176,7 @@ def path_from_json(path: str | os.PathLike[str], columns, query: str | None = No
         data = data["path"]
     try:
         arr = np.asarray(data, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise SceneError(
             "the path is not a list of numeric waypoints",
             file=p,
@@ -174,7 +189,13 @@ def path_from_json(path: str | os.PathLike[str], columns, query: str | None = No
             hint="give a list of waypoints, one list of numbers each",
         )
     if names is not None:
-        names = list(names)
+        if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+            raise SceneError(
+                "joint_names must be a list of strings",
+                file=p,
+                element="joint_names",
+                hint=f"give the column names, e.g. {list(columns)}",
+            )
         if len(names) != arr.shape[1]:
             raise SceneError(
                 f"{len(names)} joint_names but {arr.shape[1]} columns",
@@ -191,3 +212,24 @@ def path_from_json(path: str | os.PathLike[str], columns, query: str | None = No
             )
         arr = arr[:, [names.index(c) for c in columns]]
     return arr
+
+
+def load_path_document(path: str | os.PathLike[str]):
+    """The parsed JSON (or JSON lines) of a path file, through the bounded readers.
+
+    A regular UTF-8 file under ``max_json_mb``, nested at most ``max_depth``
+    deep, with integers of at most ``max_int_digits`` digits.
+    """
+    from .._readers import decode_utf8, read_bounded
+    from .._yaml import load_json
+
+    p = Path(path)
+    data = read_bounded(p, kind="path file", limit="max_json_mb", error=SceneError)
+    return load_json(decode_utf8(data, p, "path file", SceneError), p, SceneError)
+
+
+def metric_of(document) -> str:
+    """The metric a ``plan --json`` row (or its first row) was planned in; else wrapped."""
+    row = document[0] if isinstance(document, list) and document else document
+    metric = row.get("metric", "wrapped") if isinstance(row, dict) else "wrapped"
+    return metric if metric in ("wrapped", "naive") else "wrapped"

@@ -241,16 +241,10 @@ def run_plan(args) -> int:
 
 def run_validate(args) -> int:
     from ._scene import ModelCache
-    from ._validate import path_from_json, validate_path
+    from ._validate import load_path_document, metric_of, path_from_json, validate_path
 
+    metric = args.metric or metric_of(load_path_document(args.path))  # bounded, before the robot
     scene = load_problem(args.problem, args, ModelCache())
-    metric = args.metric
-    if metric is None:
-        try:
-            row = json.loads(Path(args.path).read_text().splitlines()[0])
-            metric = row.get("metric", "wrapped") if isinstance(row, dict) else "wrapped"
-        except (OSError, ValueError, IndexError):
-            metric = "wrapped"
     path = path_from_json(args.path, scene.spec.columns, args.query)
     report = validate_path(scene.checker, path, metric=metric, joint_step=args.joint_step)
     if args.json:

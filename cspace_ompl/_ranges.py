@@ -1,0 +1,143 @@
+"""Numbers in range: magnitudes, steps, resolutions and counts that C++ can take.
+
+FCL segfaults on coordinates near 1e300, a step of 1e-300 asks for an
+allocation of exabytes, and a checking resolution larger than the robot can
+move proves nothing. These checks run before any of that happens:
+
+* :func:`check_obstacles` -- a world's obstacles are :class:`Obstacle`
+  objects, at most ``max_obstacles`` of them, each with sizes and a position
+  within ``max_coordinate`` (1e4 m, the cap URDF magnitudes already had);
+* :func:`check_step` -- a step is a finite number above a floor;
+* :func:`check_resolution_reach` -- a checker's edge resolution is no larger
+  than the robot's reach (its largest lever arm or shape);
+* :func:`check_state_budget` -- a dense re-check asks for at most
+  ``max_check_states`` states.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+from ._limits import get_int_limit, get_limit, limit_hint
+from .errors import CspaceError, InputError, ModelError, SceneError
+
+__all__ = ["check_obstacles", "check_resolution_reach", "check_state_budget", "check_step"]
+
+
+def check_obstacles(obstacles) -> list:
+    """Validate a world's obstacle list; return it as a list.
+
+    Raises
+    ------
+    InputError
+        Not a sequence of Obstacle objects.
+    SceneError
+        Too many obstacles, or a size or position beyond ``max_coordinate``.
+    """
+    from .collision._world import Obstacle
+
+    if isinstance(obstacles, (str, bytes)) or not hasattr(obstacles, "__iter__"):
+        raise InputError(
+            f"obstacles must be a sequence of Obstacle, got {type(obstacles).__name__}",
+            hint="World([Obstacle('box', 'box', (1, 1, 1)), ...])",
+        )
+    cap_n = get_int_limit("max_obstacles")
+    items = []
+    for i, o in enumerate(obstacles):
+        if i >= cap_n:
+            raise SceneError(
+                f"more than {cap_n:,} obstacles (max_obstacles)",
+                element="obstacles",
+                hint=limit_hint("max_obstacles"),
+            )
+        if not isinstance(o, Obstacle):
+            raise InputError(
+                f"obstacle {i} is {type(o).__name__}, not an Obstacle",
+                element=f"obstacles[{i}]",
+                hint="build obstacles with cspace_ompl.collision.Obstacle",
+            )
+        items.append(o)
+    cap = get_limit("max_coordinate")
+    for o in items:
+        size = np.abs(np.asarray(o.size, dtype=float))
+        where = np.abs(np.asarray(o.pose, dtype=float)[:3, 3])
+        if size.size and float(size.max()) > cap:
+            raise SceneError(
+                f"size {list(o.size)} is beyond the {cap:g} m limit (max_coordinate)",
+                element=f"obstacle '{o.name}'",
+                hint="check the units, or " + limit_hint("max_coordinate"),
+            )
+        if float(where.max()) > cap:
+            raise SceneError(
+                f"position {o.pose[:3, 3].tolist()} is beyond the {cap:g} m limit "
+                "(max_coordinate)",
+                element=f"obstacle '{o.name}'",
+                hint="check the units, or " + limit_hint("max_coordinate"),
+            )
+    return items
+
+
+def check_step(
+    value,
+    what: str,
+    *,
+    floor: float,
+    error: type[CspaceError] = InputError,
+    unit: str = "",
+    allow_zero: bool = False,
+) -> float:
+    """A finite step strictly above ``floor`` (and never a bool); 0 too if ``allow_zero``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise error(f"{what} {value!r} is not a number", hint=f"give a number above {floor:g}")
+    x = float(value)
+    if allow_zero and x == 0:
+        return 0.0
+    if not math.isfinite(x) or x <= 0:
+        raise error(
+            f"{what} {value!r} must be a finite positive number",
+            hint=f"give a number above {floor:g}{unit}",
+        )
+    if x < floor:
+        raise error(
+            f"{what} {value!r} is below the floor of {floor:g}{unit}: the check would "
+            "allocate and visit an unbounded number of states",
+            hint=f"give at least {floor:g}{unit}",
+        )
+    return x
+
+
+def robot_reach(checker) -> float:
+    """The robot's reach (m): its largest lever arm, or its largest shape, at least 1 mm."""
+    radii = np.asarray(getattr(checker, "_radii", ()), dtype=float)
+    shapes = np.asarray(getattr(checker, "_radius", ()), dtype=float)
+    best = max(
+        float(np.max(radii[np.isfinite(radii)], initial=0.0)),
+        float(np.max(shapes[np.isfinite(shapes)], initial=0.0)),
+    )
+    return max(best, 1e-3)
+
+
+def check_resolution_reach(checker) -> None:
+    """Refuse an edge resolution larger than the robot's reach: such a check cannot fail."""
+    reach = robot_reach(checker)
+    if checker.resolution > reach:
+        raise ModelError(
+            f"resolution {checker.resolution:g} m is larger than the robot's reach "
+            f"({reach:.3g} m): edge checks at it could never find a collision",
+            element="resolution",
+            hint=f"give a resolution well below {reach:.3g} m, e.g. 0.01",
+        )
+
+
+def check_state_budget(n_states: int, what: str = "the re-check") -> None:
+    """Refuse a dense check of more than ``max_check_states`` states."""
+    cap = get_int_limit("max_check_states")
+    if n_states > cap:
+        raise SceneError(
+            f"{what} would visit {n_states:,} states, over the {cap:,} limit "
+            "(max_check_states)",
+            hint="use a coarser --joint-step or --resolution, or " + limit_hint("max_check_states"),
+        )
