@@ -25,7 +25,8 @@ max_mesh_vertices    5000000     vertices of one mesh
 max_mesh_faces       10000000    faces of one mesh
 max_coordinate       10000       magnitude of positions / sizes / mesh vertices (m)
 max_time_s           3600        planning time per query (s); larger is clamped
-max_links            20000       links of one robot
+max_links            5000        links of one robot
+max_self_pairs       1000000     self-collision candidate link pairs (n (n - 1) / 2)
 max_obstacles        200000      obstacles of one scene
 max_queries          100000      queries of one scene
 max_check_states     5000000     states ``validate`` may check for one path
@@ -55,7 +56,8 @@ DEFAULTS: dict[str, float] = {
     "max_mesh_faces": 10_000_000,
     "max_coordinate": 1e4,
     "max_time_s": 3600.0,
-    "max_links": 20_000,
+    "max_links": 5_000,
+    "max_self_pairs": 1_000_000,
     "max_obstacles": 200_000,
     "max_queries": 100_000,
     "max_check_states": 5_000_000,

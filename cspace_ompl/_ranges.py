@@ -24,7 +24,14 @@ import numpy as np
 from ._limits import get_int_limit, get_limit, limit_hint
 from .errors import CspaceError, InputError, ModelError, SceneError
 
-__all__ = ["check_obstacles", "check_resolution_reach", "check_state_budget", "check_step"]
+__all__ = [
+    "check_obstacles",
+    "check_pair_count",
+    "check_resolution_reach",
+    "check_state_budget",
+    "check_step",
+    "nearest_moving_joint",
+]
 
 
 def check_obstacles(obstacles) -> list:
@@ -72,8 +79,7 @@ def check_obstacles(obstacles) -> list:
             )
         if float(where.max()) > cap:
             raise SceneError(
-                f"position {o.pose[:3, 3].tolist()} is beyond the {cap:g} m limit "
-                "(max_coordinate)",
+                f"position {o.pose[:3, 3].tolist()} is beyond the {cap:g} m limit (max_coordinate)",
                 element=f"obstacle '{o.name}'",
                 hint="check the units, or " + limit_hint("max_coordinate"),
             )
@@ -137,7 +143,43 @@ def check_state_budget(n_states: int, what: str = "the re-check") -> None:
     cap = get_int_limit("max_check_states")
     if n_states > cap:
         raise SceneError(
-            f"{what} would visit {n_states:,} states, over the {cap:,} limit "
-            "(max_check_states)",
+            f"{what} would visit {n_states:,} states, over the {cap:,} limit (max_check_states)",
             hint="use a coarser --joint-step or --resolution, or " + limit_hint("max_check_states"),
+        )
+
+
+def nearest_moving_joint(joints, moving) -> dict[str, str | None]:
+    """For every link, the name of the nearest joint above it that moves (or None).
+
+    ``joints`` are URDF joints (``name``, ``parent``, ``child``); ``moving`` is a
+    set of joint names. Walks the tree once from its roots: O(links), with no
+    recursion, so a 10,000-link chain costs milliseconds.
+    """
+    children: dict[str, list] = {}
+    has_parent = set()
+    for j in joints:
+        children.setdefault(j.parent, []).append(j)
+        has_parent.add(j.child)
+    out: dict[str, str | None] = {}
+    stack = [(link, None) for link in children if link not in has_parent]
+    while stack:
+        link, above = stack.pop()
+        if link in out:
+            continue
+        out[link] = above
+        for j in children.get(link, ()):
+            stack.append((j.child, j.name if j.name in moving else above))
+    return out
+
+
+def check_pair_count(n_links: int) -> None:
+    """Refuse a robot whose self-collision candidates (n (n - 1) / 2) pass ``max_self_pairs``."""
+    pairs = n_links * (n_links - 1) // 2
+    cap = get_int_limit("max_self_pairs")
+    if pairs > cap:
+        raise ModelError(
+            f"{n_links:,} links with collision geometry make {pairs:,} self-collision "
+            f"candidate pairs, over the {cap:,} limit (max_self_pairs)",
+            element="self_collision",
+            hint="disable self-collision, or " + limit_hint("max_self_pairs"),
         )

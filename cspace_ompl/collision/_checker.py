@@ -280,31 +280,28 @@ class RobotChecker:
         moving = set(self.group.joints) | {
             m for m in model.mimic_joints if model.mimic_resolution(m)[0] in self.group.joints
         }
-        parent_joint = {j.child: j for j in model.joints}
+        from .._ranges import check_pair_count, nearest_moving_joint
 
-        def chain(link):
-            out = []
-            while link in parent_joint:
-                out.append(parent_joint[link].name)
-                link = parent_joint[link].parent
-            return out
-
+        # Two links move against each other iff a moving joint lies on the path
+        # between them, i.e. iff their nearest moving ancestor joints differ.
+        moves_with = nearest_moving_joint(model.joints, moving)
         links_with_geom = sorted({self.shape_link[g] for g in range(len(self.shapes))})
+        check_pair_count(len(links_with_geom))
+        shapes_of: dict[int, list[int]] = {}
+        for g, li in enumerate(self.shape_link):
+            shapes_of.setdefault(li, []).append(g)
         pairs, shape_pairs = [], []
         for a_i, la in enumerate(links_with_geom):
+            na = kin.link_names[la]
             for lb in links_with_geom[a_i + 1 :]:
-                na, nb = kin.link_names[la], kin.link_names[lb]
+                nb = kin.link_names[lb]
+                if moves_with.get(na) == moves_with.get(nb):
+                    continue  # their relative pose can never change
                 key = frozenset((na, nb))
                 if key in adjacent or key in self.allowed:
                     continue
-                ca, cb = chain(na), chain(nb)
-                between = set(ca) ^ set(cb)  # joints on the path between the two links
-                if not (between & moving):
-                    continue  # their relative pose can never change
                 pairs.append((na, nb))
-                ga = [g for g in range(len(self.shapes)) if self.shape_link[g] == la]
-                gb = [g for g in range(len(self.shapes)) if self.shape_link[g] == lb]
-                shape_pairs.extend((x, y) for x in ga for y in gb)
+                shape_pairs.extend((x, y) for x in shapes_of[la] for y in shapes_of[lb])
         return pairs, np.array(shape_pairs, dtype=int).reshape(-1, 2)
 
     def _motion_radii(self) -> np.ndarray:
@@ -326,8 +323,9 @@ class RobotChecker:
         for g, li in enumerate(self.shape_link):
             shapes_of.setdefault(li, []).append(g)
 
-        def reach(link: str) -> float:
-            """Max distance from ``link``'s frame origin to any robot point below it."""
+        memo: dict[str, float] = {}
+
+        def own(link: str) -> float:
             best = 0.0
             for g in shapes_of.get(kin.link_index[link], []):
                 s = self.shapes[g]
@@ -339,8 +337,26 @@ class RobotChecker:
                     stroke = max(abs(j.lower), abs(j.upper))
                 elif j.type in ("planar", "floating"):
                     stroke = math.inf  # an unbounded joint below: no finite bound
-                best = max(best, float(np.linalg.norm(j.origin[:3, 3])) + stroke + reach(j.child))
+                best = max(best, float(np.linalg.norm(j.origin[:3, 3])) + stroke + memo[j.child])
             return best
+
+        def reach(link: str) -> float:
+            """Max distance from ``link``'s frame origin to any robot point below it.
+
+            Memoised, and walked with an explicit stack (post-order), so a long
+            chain neither recurses past Python's limit nor repeats subtrees.
+            """
+            stack = [(link, False)]
+            while stack:
+                name, ready = stack.pop()
+                if name in memo:
+                    continue
+                if ready:
+                    memo[name] = own(name)
+                    continue
+                stack.append((name, True))
+                stack.extend((j.child, False) for j in children.get(name, []))
+            return memo[link]
 
         radii = np.zeros(self.spec.n_coords)
         for comp, sl in zip(self.spec.components, self.spec.slices):

@@ -261,11 +261,8 @@ def check_arguments(planner, metric, simplify, goal_tolerance, resolution, param
         )
     if resolution is not None:
         _number(resolution, "resolution", positive=True)
-    if params is not None and not isinstance(params, Mapping):
-        raise PlanningError(
-            f"params must be a mapping, got {type(params).__name__}",
-            hint='give e.g. {"range": 0.5}',
-        )
+    if params is not None:
+        check_params(planner, params)  # values now, before any check costs time
     if goal_tolerance is None:
         return None
     return _number(goal_tolerance, "goal tolerance", positive=False)

@@ -112,7 +112,10 @@ class JointGroup:
                 hint="remove it from the fixed values or from the group",
             )
         sl = full.slices[comp_index[name]]
-        v = np.atleast_1d(np.asarray(value, dtype=float))
+        try:
+            v = np.atleast_1d(np.asarray(value, dtype=float))
+        except (TypeError, ValueError, OverflowError):  # a string, a mapping, ragged lists
+            v = np.full(0, np.nan)
         if v.shape != (sl.stop - sl.start,) or not np.all(np.isfinite(v)):
             raise ModelError(
                 f"fixed value {value!r} for '{name}' needs {sl.stop - sl.start} finite numbers",

@@ -67,7 +67,23 @@ def read_xml(path: str | os.PathLike[str], kind: str = "URDF") -> tuple[etree._E
 
     p = Path(path)
     data = read_bounded(p, kind=kind, limit="max_xml_mb", error=ModelError)
-    return parse_xml_bytes(data, p, kind), data
+    root = parse_xml_bytes(data, p, kind)
+    if kind == "URDF":
+        _check_link_count(root, p)
+    return root, data
+
+
+def _check_link_count(root, path) -> None:
+    """Refuse a robot of more than ``max_links`` links before anything walks it."""
+    from .._limits import get_int_limit, limit_hint
+
+    n, cap = len(root.findall("link")), get_int_limit("max_links")
+    if n > cap:
+        raise ModelError(
+            f"the robot has {n:,} links, over the {cap:,} limit (max_links)",
+            file=path,
+            hint=limit_hint("max_links"),
+        )
 
 
 def parse_xml_bytes(data: bytes, path: str | os.PathLike[str], kind: str = "URDF"):

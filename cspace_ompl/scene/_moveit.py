@@ -366,7 +366,7 @@ def _check_operation(doc: _Doc, v: Any, where: str) -> None:
         m = re.fullmatch(r"b'\\x([0-9a-fA-F]{2})'", v.strip())
         names = {s: k for k, s in _OPERATIONS.items()}
         code = int(m.group(1), 16) if m else names.get(v.strip().upper(), v)
-    if isinstance(code, bool) or code not in _OPERATIONS:
+    if isinstance(code, bool) or not isinstance(code, (int, str)) or code not in _OPERATIONS:
         raise doc.fail(where, f"unknown operation {v!r}", "use ADD (0)")
     if code != 0:
         raise doc.fail(
