@@ -57,6 +57,10 @@ __all__ = [
     "torus",
 ]
 
+from ._api_guard import guard_namespace
+
+guard_namespace(globals(), __all__)  # wrong argument types -> InputError
+
 _LAZY = {
     "plan": ("planning", "plan"),
     "PlanResult": ("planning", "PlanResult"),
@@ -71,7 +75,8 @@ def __getattr__(name: str):
         import importlib
 
         mod, attr = _LAZY[name]
-        value = getattr(importlib.import_module(f".{mod}", __name__), attr)
-        globals()[name] = value
+        ns = {name: getattr(importlib.import_module(f".{mod}", __name__), attr)}
+        guard_namespace(ns, [name])
+        value = globals()[name] = ns[name]
         return value
     raise AttributeError(f"module 'cspace_ompl' has no attribute {name!r}")

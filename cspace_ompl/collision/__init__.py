@@ -18,3 +18,7 @@ __all__ = [
     "shape_from_geometry",
     "shape_from_primitive",
 ]
+
+from .._api_guard import guard_namespace
+
+guard_namespace(globals(), __all__)  # wrong argument types -> InputError

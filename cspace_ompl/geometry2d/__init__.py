@@ -113,3 +113,7 @@ __all__ = [
     "urdf_arm_grid",
     "urdf_disc_checker",
 ]
+
+from .._api_guard import guard_namespace
+
+guard_namespace(globals(), __all__)  # wrong argument types -> InputError

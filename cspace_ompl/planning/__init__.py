@@ -15,3 +15,7 @@ __all__ = [
     "planner_names",
     "register_planner",
 ]
+
+from .._api_guard import guard_namespace
+
+guard_namespace(globals(), __all__)  # wrong argument types -> InputError

@@ -30,3 +30,7 @@ __all__ = [
     "resolve_resource",
     "rotation_about_axis",
 ]
+
+from .._api_guard import guard_namespace
+
+guard_namespace(globals(), __all__)  # wrong argument types -> InputError

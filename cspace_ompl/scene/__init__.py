@@ -27,3 +27,7 @@ __all__ = [
     "result_row",
     "validate_path",
 ]
+
+from .._api_guard import guard_namespace
+
+guard_namespace(globals(), __all__)  # wrong argument types -> InputError

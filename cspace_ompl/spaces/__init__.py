@@ -28,11 +28,16 @@ __all__ = [
     "torus",
 ]
 
+from .._api_guard import guard_namespace
+
+guard_namespace(globals(), __all__)  # wrong argument types -> InputError
+
 
 def __getattr__(name: str):
     # OmplSpace imports OMPL; keep `import cspace_ompl.spaces` light without it.
     if name == "OmplSpace":
+        from .._api_guard import _guard_class
         from ._ompl_space import OmplSpace
 
-        return OmplSpace
+        return _guard_class(OmplSpace)
     raise AttributeError(name)

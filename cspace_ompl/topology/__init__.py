@@ -137,3 +137,7 @@ __all__ = [
     "unwrap_angles",
     "wrap_angle",
 ]
+
+from .._api_guard import guard_namespace
+
+guard_namespace(globals(), __all__)  # wrong argument types -> InputError
