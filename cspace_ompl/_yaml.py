@@ -5,8 +5,9 @@ data, ever -- that also
 
 * refuses **duplicate keys**, giving the lines of both (PyYAML lets the last
   one win silently);
-* reads floats the **YAML 1.2** way: ``1e-3`` is the number 0.001 (PyYAML's
-  YAML 1.1 resolver reads it as a string);
+* reads numbers the **YAML 1.2** way: ``1e-3`` is the number 0.001 (PyYAML's
+  YAML 1.1 resolver reads it as a string), ``010`` is ten and ``1:30`` a
+  string (YAML 1.1's octal and base-60 integers are gone);
 * caps the **nesting depth** while composing (a 1,000-deep document would
   otherwise end in ``RecursionError``);
 * caps the number of nodes **after alias expansion**. PyYAML builds an alias
@@ -56,6 +57,9 @@ _FLOAT_12 = re.compile(
     |\.(?:nan|NaN|NAN))$""",
     re.X,
 )
+# YAML 1.2 core schema integers (PyYAML's underscores kept; no 1.1 sexagesimal "1:30",
+# and "010" is ten, not eight).
+_INT_12 = re.compile(r"^(?:[-+]?[0-9][0-9_]*|0o[0-7_]+|0x[0-9a-fA-F_]+|0b[01_]+)$")
 _FLOAT_TAG = "tag:yaml.org,2002:float"
 _INT_TAG = "tag:yaml.org,2002:int"
 _MERGE_TAG = "tag:yaml.org,2002:merge"
@@ -156,6 +160,7 @@ class BoundedLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
     def construct_yaml_int(self, node):
+        """YAML 1.2 core integers: decimal (leading zeros allowed), 0o, 0x; no sexagesimal."""
         digits = sum(c.isdigit() for c in str(node.value))
         if digits > self._max_digits:
             raise YamlLimitError(
@@ -163,14 +168,20 @@ class BoundedLoader(yaml.SafeLoader):
                 node.start_mark,
                 limit="max_int_digits",
             )
-        return super().construct_yaml_int(node)
+        text = str(self.construct_scalar(node)).replace("_", "")
+        sign = -1 if text.startswith("-") else 1
+        body = text.lstrip("+-").lower()
+        if body.startswith(("0x", "0o", "0b")):
+            return sign * int(body, 0)
+        return sign * int(body, 10)
 
 
 BoundedLoader.add_constructor(_INT_TAG, BoundedLoader.construct_yaml_int)
 BoundedLoader.yaml_implicit_resolvers = {
-    ch: [(tag, rx) for tag, rx in resolvers if tag != _FLOAT_TAG]
+    ch: [(tag, rx) for tag, rx in resolvers if tag not in (_FLOAT_TAG, _INT_TAG)]
     for ch, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
 }
+BoundedLoader.add_implicit_resolver(_INT_TAG, _INT_12, list("-+0123456789"))
 BoundedLoader.add_implicit_resolver(_FLOAT_TAG, _FLOAT_12, list("-+0123456789."))
 
 
@@ -193,7 +204,12 @@ def load_yaml(text: str, file, what: str, error: type[CspaceError]) -> Any:
     error : CspaceError subclass
         Raised on every problem, with the line and column.
     """
+    import sys
+
     loader = BoundedLoader(text)
+    # PyYAML composes recursively, about four frames per level: let max_depth fit.
+    old_limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(old_limit, 8 * get_int_limit("max_depth") + 500))
     try:
         return loader.get_single_data()
     except YamlLimitError as exc:
@@ -221,6 +237,7 @@ def load_yaml(text: str, file, what: str, error: type[CspaceError]) -> Any:
     except RecursionError:  # pragma: no cover - the depth cap comes first
         raise error("nesting too deep", file=file, hint=limit_hint("max_depth")) from None
     finally:
+        sys.setrecursionlimit(old_limit)
         loader.dispose()
 
 

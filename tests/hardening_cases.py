@@ -197,9 +197,12 @@ def _bomb_into(text: str, key: str, anchor_block: str, alias: str) -> str:
         else:
             out.append(line)
     assert done, key
-    return "x_bomb:\n" + "".join("  " + ln + "\n" for ln in anchor_block.splitlines()) + "\n".join(
-        out
-    ) + "\n"
+    return (
+        "x_bomb:\n"
+        + "".join("  " + ln + "\n" for ln in anchor_block.splitlines())
+        + "\n".join(out)
+        + "\n"
+    )
 
 
 # -- the cases -------------------------------------------------------------------------------
@@ -220,9 +223,9 @@ def _cases() -> list[Case]:
 
         def utf_entity(tmp, enc=enc):
             text = (
-                '<?xml version="1.0" encoding="{e}"?>\n<!DOCTYPE r [<!ENTITY n "pwned">]>\n'
+                f'<?xml version="1.0" encoding="{enc.upper()}"?>\n<!DOCTYPE r [<!ENTITY n "pwned">]>\n'
                 '<robot name="&n;"><link name="a"/></robot>\n'
-            ).format(e=enc.upper())
+            )
             p = tmp / "r.urdf"
             p.write_bytes(text.encode(enc))
             return ["info", str(p)]
@@ -315,8 +318,9 @@ def _cases() -> list[Case]:
                 "plan",
                 str(
                     scene2r(
-                        t, "obstacles:\n  - {name: b, type: box, size: [1, 1, 1], "
-                        "pose: {xyz: [1e300, 0, 0]}}\n"
+                        t,
+                        "obstacles:\n  - {name: b, type: box, size: [1, 1, 1], "
+                        "pose: {xyz: [1e300, 0, 0]}}\n",
                     )
                 ),
             ],
@@ -457,7 +461,7 @@ def _cases() -> list[Case]:
     add(Case("path_dev_urandom", path_case(None, special="/dev/urandom"), match="regular file"))
     add(Case("path_fifo", path_case(None, special="fifo"), match="FIFO"))
     add(Case("path_directory", path_case(None, special="/tmp"), match="directory"))
-    add(Case("path_non_utf8", path_case(b'[[0, 0], [1, \xff]]'), match="UTF-8"))
+    add(Case("path_non_utf8", path_case(b"[[0, 0], [1, \xff]]"), match="UTF-8"))
     add(Case("path_5000_digits", path_case(b"[[" + b"1" * 5000 + b", 0]]"), match="digits"))
     add(Case("path_wrong_rows", path_case(b'[{"path": 5}, 3]'), match="not a JSON object"))
     add(
@@ -576,7 +580,9 @@ def _cases() -> list[Case]:
                     t,
                     moveit_pair(
                         t,
-                        scene_edit=lambda s: s.replace("- id: shelf", f"- id: shelf\n      operation: {op}"),
+                        scene_edit=lambda s: s.replace(
+                            "- id: shelf", f"- id: shelf\n      operation: {op}"
+                        ),
                     ),
                 ),
                 match="operation",

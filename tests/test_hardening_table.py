@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from hardening_cases import CI_CASES, Outcome, run_cli  # noqa: E402
+from hardening_cases import CI_CASES, Outcome, run_cli
 
 MAX_RSS_MB = 500
 

@@ -547,6 +547,16 @@ class RobotChecker:
         return True
 
     # -- public checks -----------------------------------------------------------------------
+    def _edge_args(self, q1, q2) -> None:
+        """Refuse edge endpoints that are not two (d,) configurations (no broadcasting)."""
+        d = (self.spec.n_coords,)
+        if np.shape(q1) != d or np.shape(q2) != d:
+            raise InputError(
+                f"edge endpoints have shapes {np.shape(q1)} and {np.shape(q2)}, expected {d} "
+                f"for joints {list(self.spec.columns)}",
+                hint="give two configurations of one value per planning coordinate",
+            )
+
     def _as_batch(self, q) -> np.ndarray:
         Q = np.asarray(q, dtype=float)
         Q = np.atleast_2d(Q)
@@ -635,6 +645,7 @@ class RobotChecker:
         planning metric's interpolation (the long way round for the naive twin)
         and SE(3) rotations count their rotation angle.
         """
+        self._edge_args(q1, q2)
         q1 = np.asarray(q1, dtype=float)
         q2 = np.asarray(q2, dtype=float)
         if self._fast is not None and not self._has_se3:
@@ -680,6 +691,7 @@ class RobotChecker:
         intermediate states are checked, in bisection order, stopping at the
         first invalid one.
         """
+        self._edge_args(q1, q2)
         if self.motion == "exact":
             return self.check_motion_exact(q1, q2, metric)
         self.motion_checks += 1
@@ -736,6 +748,7 @@ class RobotChecker:
 
         The start ``q1`` is assumed valid, as OMPL does.
         """
+        self._edge_args(q1, q2)
         self.motion_checks += 1
         q1 = np.asarray(q1, dtype=float)
         q2 = np.asarray(q2, dtype=float)

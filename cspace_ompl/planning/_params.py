@@ -98,18 +98,46 @@ PARAMETERS: dict[str, Param] = {
     "num_sampling_attempts": _SMALL_COUNT,
 }
 
+#: Setters of the registered planners that take a bool (from the 2.0 wheel's bindings).
+BOOL_PARAMETERS = {
+    "intermediate_states",
+    "cache_cc",
+    "extended_fmt",
+    "heuristics",
+    "nearest_k",
+    "admissible_cost_to_come",
+    "delay_cc",
+    "focus_search",
+    "informed_sampling",
+    "k_nearest",
+    "new_state_rejection",
+    "ordered_sampling",
+    "pruned_measure",
+    "sample_rejection",
+    "tree_pruning",
+    "consider_approximate_solutions",
+    "delay_rewiring_until_initial_solution",
+    "drop_samples_on_prune",
+    "just_in_time_sampling",
+    "pruning",
+    "stop_on_soln_improvement",
+    "strict_queue_ordering",
+    "use_k_nearest",
+}
+
 #: Setters that take no value or an OMPL object: not settable from data.
 NOT_SETTABLE = {"projection_evaluator", "default_connection_strategy"}
 
 _BOOL = Param("bool")
 
 
-def check_params(planner: str, params: Any) -> dict[str, Any]:
+def check_params(planner: str, params: Any, strict: bool = False) -> dict[str, Any]:
     """Validate planner parameters; return them converted (ints as int, floats as float).
 
     Names are checked against the planner's setters by the caller; this checks
-    the values. Unknown names get the boolean rule only if the caller found a
-    setter for them (every setter not in :data:`PARAMETERS` takes a bool).
+    the values. A name in neither table passes unchecked unless ``strict``
+    (the caller found a setter for it: every setter not in :data:`PARAMETERS`
+    takes a bool).
 
     Raises
     ------
@@ -134,8 +162,10 @@ def check_params(planner: str, params: Any) -> dict[str, Any]:
                 f"planner {planner}: parameter {key!r} cannot be set from data",
                 hint="leave it out; cspace_ompl sets it itself",
             )
-        rule = PARAMETERS.get(key, _BOOL)
-        out[key] = _check_value(planner, key, value, rule)
+        rule = PARAMETERS.get(key)
+        if rule is None and (strict or key in BOOL_PARAMETERS):
+            rule = _BOOL
+        out[key] = value if rule is None else _check_value(planner, key, value, rule)
     return out
 
 

@@ -105,10 +105,12 @@ def _apply_params(planner, name: str, params: Mapping[str, Any]) -> None:
 
     Values are validated first against :data:`~cspace_ompl.planning._params.PARAMETERS`.
     """
-    from ._params import check_params
+    from ._params import BOOL_PARAMETERS, PARAMETERS, check_params
 
     for key, value in check_params(name, params).items():
-        setter = "set" + "".join(part[:1].upper() + part[1:] for part in str(key).split("_"))
+        if key not in PARAMETERS and key not in BOOL_PARAMETERS and hasattr(planner, _setter(key)):
+            value = check_params(name, {key: value}, strict=True)[key]
+        setter = _setter(key)
         fn = getattr(planner, setter, None)
         if fn is None:
             valid = sorted(
@@ -127,6 +129,11 @@ def _apply_params(planner, name: str, params: Mapping[str, Any]) -> None:
             raise PlanningError(
                 f"planner {name}: OMPL refused {value!r} for {key!r} ({exc})"
             ) from None
+
+
+def _setter(key) -> str:
+    """``goal_bias`` → ``setGoalBias``."""
+    return "set" + "".join(part[:1].upper() + part[1:] for part in str(key).split("_"))
 
 
 def _split_camel(s: str) -> list[str]:

@@ -82,6 +82,15 @@ PLANNERS: dict[str, PlannerInfo] = {
 
 def register_planner(name: str, factory: Callable, **flags) -> PlannerInfo:
     """Register (or replace) a planner: ``factory(si)`` returns an OMPL planner."""
+    if not isinstance(name, str) or not name.isidentifier():
+        raise PlanningError(
+            f"planner name {name!r} is not a name", hint="give an identifier such as 'MyRRT'"
+        )
+    if not callable(factory):
+        raise PlanningError(
+            f"planner factory for {name!r} is not callable",
+            hint="give a function (SpaceInformation) -> OMPL planner",
+        )
     info = PlannerInfo(name, factory, **flags)
     PLANNERS[name] = info
     return info
