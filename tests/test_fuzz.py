@@ -24,7 +24,14 @@ from cspace_ompl.errors import CspaceError
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def run_fuzzer(body: str, examples: int) -> str:
+def _cap_address_space() -> None:  # runs in the child
+    import resource
+
+    cap = 3 * 2**30  # a normal plan maps about 550 MB; Linux ignores RLIMIT_RSS
+    resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
+
+
+def run_fuzzer(body: str, examples: int, capped: bool = False) -> str:
     script = (
         textwrap.dedent(
             """
@@ -50,6 +57,7 @@ def run_fuzzer(body: str, examples: int) -> str:
         capture_output=True,
         text=True,
         timeout=900,
+        preexec_fn=_cap_address_space if capped else None,
     )
     assert proc.returncode == 0, (
         f"exit {proc.returncode}\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
@@ -250,6 +258,57 @@ def test_moveit_fuzzing_only_raises_cspace_errors():
     out = run_fuzzer(MOVEIT_FUZZ, 120)
     ok, errors = map(int, out.split()[1:])
     assert ok > 0 and errors > 0
+
+
+HOSTILE_FUZZ = """
+import random, time
+sys.path.insert(0, str(ROOT / "tests"))
+from hostile import MOVEIT, bad_mesh_ply, hostile_yaml, moveit_sources, scene_sources
+from cspace_ompl.collision import load_mesh
+from cspace_ompl.scene import load_moveit_problem, load_scene
+import warnings
+warnings.simplefilter("ignore")
+SCENES = scene_sources()
+MOVE = moveit_sources()
+worst = 0.0
+for i in range(EXAMPLES):
+    rng = random.Random(i)
+    t0 = time.perf_counter()
+    kind = i % 3
+    try:
+        if kind == 0:
+            src, doc = SCENES[rng.randrange(len(SCENES))]
+            p = TMP / "s.yaml"
+            p.write_text(hostile_yaml(doc, rng))
+            load_scene(p).plan(time=0.05)
+        elif kind == 1:
+            which = sorted(MOVE)[rng.randrange(len(MOVE))]
+            p = TMP / f"{which}.yaml"
+            p.write_text(hostile_yaml(MOVE[which], rng))
+            base = which.split(".")[0]
+            scene = p if which.endswith("scene") else MOVEIT / f"{base}.scene.yaml"
+            request = p if which.endswith("request") else MOVEIT / f"{base}.request.yaml"
+            load_moveit_problem(scene, request, urdf=ROOT / "robots" / "arm7.urdf",
+                                srdf=ROOT / "robots" / "arm7.srdf")
+        else:
+            p = TMP / f"m{i}.ply"
+            p.write_bytes(bad_mesh_ply(rng))
+            load_mesh(str(p))
+        counts["ok"] += 1
+    except CspaceError:
+        counts["error"] += 1
+    worst = max(worst, time.perf_counter() - t0)
+print("WORST", round(worst, 3))
+"""
+
+
+def test_hostile_fuzzing_alias_bombs_deep_nesting_bad_meshes_huge_numbers():
+    """Alias bombs, deep nests, 5000-digit integers, wrong types at every key, bad meshes:
+    each input loads or raises a CspaceError, in a subprocess capped at 3 GB of address
+    space (a crash, a MemoryError or a RecursionError fails the test)."""
+    out = run_fuzzer(HOSTILE_FUZZ, 150, capped=True)
+    ok, errors = map(int, out.split()[1:])
+    assert ok + errors == 150 and ok > 0 and errors > 0
 
 
 numbers = st.floats(allow_nan=True, allow_infinity=True, allow_subnormal=True, width=64)
