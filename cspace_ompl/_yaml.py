@@ -204,14 +204,10 @@ def load_yaml(text: str, file, what: str, error: type[CspaceError]) -> Any:
     error : CspaceError subclass
         Raised on every problem, with the line and column.
     """
-    import sys
+    from ._yaml_stream import stream_load
 
-    loader = BoundedLoader(text)
-    # PyYAML composes recursively, about four frames per level: let max_depth fit.
-    old_limit = sys.getrecursionlimit()
-    sys.setrecursionlimit(max(old_limit, 8 * get_int_limit("max_depth") + 500))
     try:
-        return loader.get_single_data()
+        return stream_load(text)
     except YamlLimitError as exc:
         raise error(
             exc.problem, file=file, element=_where(exc.problem_mark), hint=exc.hint
@@ -226,6 +222,13 @@ def load_yaml(text: str, file, what: str, error: type[CspaceError]) -> Any:
             hint=f"{what} files hold plain data only (no !!python/... tags, hashable keys)",
         ) from None
     except yaml.MarkedYAMLError as exc:
+        if "nesting depth" in str(exc.problem):  # libyaml's own cap (1000) came first
+            raise error(
+                f"nesting deeper than {get_int_limit('max_depth')} levels (max_depth)",
+                file=file,
+                element=_where(exc.problem_mark),
+                hint=limit_hint("max_depth"),
+            ) from None
         raise error(
             f"YAML syntax error: {exc.problem}",
             file=file,
@@ -234,11 +237,8 @@ def load_yaml(text: str, file, what: str, error: type[CspaceError]) -> Any:
         ) from None
     except yaml.YAMLError as exc:
         raise error(f"YAML error: {exc}", file=file, hint="fix the YAML") from None
-    except RecursionError:  # pragma: no cover - the depth cap comes first
+    except RecursionError:  # pragma: no cover - the builder has no recursion
         raise error("nesting too deep", file=file, hint=limit_hint("max_depth")) from None
-    finally:
-        sys.setrecursionlimit(old_limit)
-        loader.dispose()
 
 
 def _where(mark) -> str | None:

@@ -1,0 +1,237 @@
+"""Building YAML data straight from parser events: no node graph, C speed when available.
+
+PyYAML's ``load`` composes the whole document into a graph of nodes, each
+with two marks, before constructing anything: about 400 bytes per node, so an
+8 MB scene of 100,000 obstacles (1.6 million nodes) needed 1.2 GB and, in pure
+Python, 110 s on this machine. :class:`StreamLoader` keeps PyYAML's scanner and
+parser (libyaml's C ones when installed: ``yaml.CParser``) and its safe scalar
+constructors and resolver, but builds the Python containers directly from the
+event stream, with an explicit stack (no recursion at any depth), so memory
+is that of the data itself.
+
+The rules of :class:`~cspace_ompl._yaml.BoundedLoader` apply unchanged:
+duplicate keys (with both lines), YAML 1.2 numbers, the depth cap, the node
+cap counting each alias at its anchor's expanded size (checked per event, so
+a bomb stops within a few dozen events), recursive aliases, the integer digit
+cap, and only the tags of plain data (``str``, ``int``, ``float``, ``bool``,
+``null``, ``binary``, ``timestamp``, ``map``, ``seq``). Merge keys (``<<``) keep
+their meaning: explicit keys win over merged ones.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import yaml
+from yaml.nodes import ScalarNode
+
+from ._yaml import _MERGE_TAG, BoundedLoader, YamlLimitError
+
+__all__ = ["stream_load"]
+
+_MAP_TAGS = (None, "!", "tag:yaml.org,2002:map")
+_SEQ_TAGS = (None, "!", "tag:yaml.org,2002:seq")
+
+
+class _Frame:
+    __slots__ = ("anchor", "key", "key_line", "kind", "merges", "seen", "start", "value")
+
+    def __init__(self, kind: str, value, anchor, start: int) -> None:
+        self.kind = kind
+        self.value = value
+        self.anchor = anchor
+        self.start = start
+        self.key = _NO_KEY
+        self.key_line = 0
+        self.seen: dict | None = {} if kind == "map" else None
+        self.merges: list | None = None
+
+
+_NO_KEY = object()
+
+
+def _parser_class():
+    if not yaml.__with_libyaml__:
+        return None
+    from yaml.cyaml import CParser
+
+    return CParser
+
+
+class _Rules(BoundedLoader):
+    """BoundedLoader's limits, resolver and constructors, fed by another parser."""
+
+
+def stream_load(text: str) -> Any:
+    """Load one YAML document under the bounded rules; raises PyYAML errors with marks."""
+    rules = _Rules(text)
+    cparser = _parser_class()
+    try:
+        if cparser is not None:
+            parser = cparser(text)
+            get_event = parser.get_event
+        else:
+            get_event = rules.get_event
+        return _build(rules, get_event)
+    finally:
+        if cparser is not None:
+            parser.dispose()
+        rules.dispose()
+
+
+def _build(rules: _Rules, get_event) -> Any:
+    event = get_event()  # StreamStart
+    event = get_event()
+    if isinstance(event, yaml.StreamEndEvent):
+        return None
+    if not isinstance(event, yaml.DocumentStartEvent):  # pragma: no cover - parser guarantees
+        raise YamlLimitError("expected a document", event.start_mark)
+    anchors: dict[str, Any] = {}
+    sizes = rules._sizes
+    stack: list[_Frame] = []
+    root: list = []
+    max_depth = rules._max_depth
+
+    def place(value, mark, line: int) -> None:
+        if not stack:
+            root.append(value)
+            return
+        top = stack[-1]
+        if top.kind == "seq":
+            top.value.append(value)
+            return
+        if top.key is _NO_KEY:
+            try:
+                hash(value)
+            except TypeError:
+                raise yaml.constructor.ConstructorError(
+                    "while constructing a mapping", None, "found unhashable key", mark
+                ) from None
+            top.key, top.key_line = value, line
+            return
+        key, top.key = top.key, _NO_KEY
+        if isinstance(key, _Merge):
+            items = value if isinstance(value, list) else [value]
+            if not all(isinstance(m, dict) for m in items):
+                raise yaml.constructor.ConstructorError(
+                    "while constructing a mapping",
+                    None,
+                    "expected a mapping or list of mappings for merging",
+                    mark,
+                )
+            top.merges = (top.merges or []) + items
+            return
+        if key in top.seen:
+            raise YamlLimitError(
+                f"duplicate key {_short(key)} (first on line {top.seen[key]}, again on "
+                f"line {top.key_line})",
+                mark,
+                hint="keep one of the two; YAML does not allow repeated keys",
+            )
+        top.seen[key] = top.key_line
+        top.value[key] = value
+
+    while True:
+        event = get_event()
+        mark = event.start_mark
+        kind = type(event)
+        if kind is yaml.ScalarEvent:
+            rules._count(1, mark)
+            if event.anchor is not None:
+                sizes[event.anchor] = 1
+            value = _scalar(rules, event, stack)
+            if event.anchor is not None:
+                anchors[event.anchor] = value
+            place(value, mark, mark.line + 1)
+        elif kind is yaml.AliasEvent:
+            if event.anchor not in anchors:
+                if event.anchor in sizes:  # an anchor still being built
+                    raise YamlLimitError(
+                        f"alias *{event.anchor} is used inside its own anchor (a recursive "
+                        "structure), which is refused",
+                        mark,
+                        hint="write the data out without self-reference",
+                    )
+                raise yaml.composer.ComposerError(
+                    None, None, f"found undefined alias {event.anchor!r}", mark
+                )
+            size = sizes[event.anchor]
+            rules._alias_nodes += size
+            rules._count(size, mark, alias=True)
+            place(anchors[event.anchor], mark, mark.line + 1)
+        elif kind is yaml.MappingStartEvent or kind is yaml.SequenceStartEvent:
+            is_map = kind is yaml.MappingStartEvent
+            if event.tag not in (_MAP_TAGS if is_map else _SEQ_TAGS):
+                raise yaml.constructor.ConstructorError(
+                    None,
+                    None,
+                    f"could not determine a constructor for the tag {event.tag!r}",
+                    mark,
+                )
+            if len(stack) + 1 > max_depth:
+                raise YamlLimitError(
+                    f"nesting deeper than {max_depth} levels (max_depth)",
+                    mark,
+                    limit="max_depth",
+                )
+            rules._count(1, mark)
+            if event.anchor is not None:
+                sizes[event.anchor] = None  # in progress
+            stack.append(
+                _Frame("map" if is_map else "seq", {} if is_map else [], event.anchor, rules._nodes)
+            )
+        elif kind is yaml.MappingEndEvent or kind is yaml.SequenceEndEvent:
+            frame = stack.pop()
+            value = frame.value
+            if frame.merges:
+                for merged in frame.merges:
+                    for k, v in merged.items():
+                        if k not in frame.seen:
+                            frame.seen[k] = 0
+                            value[k] = v
+            if frame.anchor is not None:
+                sizes[frame.anchor] = rules._nodes - frame.start + 1
+                anchors[frame.anchor] = value
+            place(value, mark, mark.line + 1)
+        elif kind is yaml.DocumentEndEvent:
+            break
+        else:  # pragma: no cover - nothing else occurs inside a document
+            raise YamlLimitError(f"unexpected YAML event {kind.__name__}", mark)
+    event = get_event()
+    if not isinstance(event, yaml.StreamEndEvent):
+        raise yaml.composer.ComposerError(
+            "expected a single document in the stream",
+            None,
+            "but found another document",
+            event.start_mark,
+        )
+    return root[0] if root else None
+
+
+class _Merge:
+    """The ``<<`` key of a mapping (a merge), distinct from the string ``'<<'``."""
+
+    __slots__ = ()
+
+    def __hash__(self) -> int:
+        return id(self)
+
+
+def _scalar(rules: _Rules, event, stack: list[_Frame]):
+    tag = event.tag
+    if tag is None or tag == "!":
+        tag = rules.resolve(ScalarNode, event.value, event.implicit)
+    if tag == _MERGE_TAG and stack and stack[-1].kind == "map" and stack[-1].key is _NO_KEY:
+        return _Merge()
+    constructor = rules.yaml_constructors.get(tag)
+    if constructor is None:
+        raise yaml.constructor.ConstructorError(
+            None, None, f"could not determine a constructor for the tag {tag!r}", event.start_mark
+        )
+    node = ScalarNode(tag, event.value, event.start_mark, event.end_mark, event.style)
+    return constructor(rules, node)
+
+
+def _short(key) -> str:
+    text = repr(key)
+    return text if len(text) <= 60 else text[:57] + "..."
