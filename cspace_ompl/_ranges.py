@@ -25,6 +25,7 @@ from ._limits import get_int_limit, get_limit, limit_hint
 from .errors import CspaceError, InputError, ModelError, SceneError
 
 __all__ = [
+    "check_count",
     "check_obstacles",
     "check_pair_count",
     "check_resolution_reach",
@@ -183,3 +184,16 @@ def check_pair_count(n_links: int) -> None:
             element="self_collision",
             hint="disable self-collision, or " + limit_hint("max_self_pairs"),
         )
+
+
+def check_count(items: list, file=None, what: str = "queries", limit: str = "max_queries") -> list:
+    """Refuse a list longer than its limit (``max_queries`` by default); return it."""
+    cap = get_int_limit(limit)
+    if len(items) > cap:
+        raise SceneError(
+            f"{len(items):,} {what}, over the {cap:,} limit ({limit})",
+            file=file,
+            element=what,
+            hint=limit_hint(limit),
+        )
+    return items

@@ -552,7 +552,9 @@ def load_scene(
     )
     spec = checker.spec
     queries = []
-    for i, qd in enumerate(as_list(data["queries"], "queries", file)):
+    from .._ranges import check_count
+
+    for i, qd in enumerate(check_count(as_list(data["queries"], "queries", file), file)):
         path = f"queries[{i}]"
         qd = as_mapping(qd, path, file)
         check_keys(qd, QUERY_KEYS, path, file, required=("start", "goal"))
