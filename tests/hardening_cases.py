@@ -223,7 +223,8 @@ def _cases() -> list[Case]:
 
         def utf_entity(tmp, enc=enc):
             text = (
-                f'<?xml version="1.0" encoding="{enc.upper()}"?>\n<!DOCTYPE r [<!ENTITY n "pwned">]>\n'
+                f'<?xml version="1.0" encoding="{enc.upper()}"?>\n'
+                '<!DOCTYPE r [<!ENTITY n "pwned">]>\n'
                 '<robot name="&n;"><link name="a"/></robot>\n'
             )
             p = tmp / "r.urdf"

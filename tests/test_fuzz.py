@@ -377,6 +377,13 @@ def test_zero_and_denormal_quaternions():
                 "minkowski",
                 "slices",
                 "perf",
+                "srdf",
+                "--samples",
+                "retime",
+                "--trajectory",
+                "--dt",
+                "--max-acceleration",
+                "joint1=-1",
                 "--json",
                 "--time",
                 "-1",
@@ -411,8 +418,19 @@ def test_cli_never_crashes(argv):
     from cspace_ompl.cli import build_parser
 
     commands = set(build_parser()._subparsers._group_actions[0].choices)
-    assert commands <= {"info", "plan", "validate", "cobs", "minkowski", "slices", "perf",
-                        "compare", "bench"}, "a new command: add it to this fuzzer"
+    assert commands <= {
+        "info",
+        "plan",
+        "validate",
+        "cobs",
+        "minkowski",
+        "slices",
+        "perf",
+        "srdf",
+        "compare",
+        "bench",
+        "retime",
+    }, "a new command: add it to this fuzzer"
     from cspace_ompl.cli import main
 
     try:

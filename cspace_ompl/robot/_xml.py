@@ -20,10 +20,12 @@ be well formed and entity-free.
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 from lxml import etree
 
+from .._quirks import warn_quirk
 from ..errors import ModelError
 
 __all__ = ["parse_xml_bytes", "read_xml"]
@@ -67,6 +69,7 @@ def read_xml(path: str | os.PathLike[str], kind: str = "URDF") -> tuple[etree._E
 
     p = Path(path)
     data = read_bounded(p, kind=kind, limit="max_xml_mb", error=ModelError)
+    data = normalise_declaration(data, p)
     root = parse_xml_bytes(data, p, kind)
     if kind == "URDF":
         _check_link_count(root, p)
@@ -84,6 +87,32 @@ def _check_link_count(root, path) -> None:
             file=path,
             hint=limit_hint("max_links"),
         )
+
+
+_DECLARATION = re.compile(rb"""^<\?xml\s+version\s*=\s*(["'])([^"']*)\1""")
+
+
+def normalise_declaration(data: bytes, path) -> bytes:
+    """Accept the XML declaration quirks urdfdom (TinyXML2) accepts, with a warning.
+
+    Blank lines before ``<?xml ...?>`` are dropped, and a version other than
+    1.0 (``<?xml version="0.0"?>`` is common) is read as 1.0.
+    """
+    stripped = data.lstrip(b" \t\r\n")
+    if stripped is not data and stripped.startswith(b"<?xml") and stripped != data:
+        warn_quirk(
+            "blank lines before the XML declaration are ignored", file=path, element="line 1"
+        )
+        data = stripped
+    m = _DECLARATION.match(data)
+    if m and m.group(2) != b"1.0":
+        warn_quirk(
+            f"XML declaration version {m.group(2).decode(errors='replace')!r} is read as '1.0'",
+            file=path,
+            element="line 1",
+        )
+        data = data[: m.start(2)] + b"1.0" + data[m.end(2) :]
+    return data
 
 
 def parse_xml_bytes(data: bytes, path: str | os.PathLike[str], kind: str = "URDF"):
