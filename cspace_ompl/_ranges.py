@@ -129,6 +129,8 @@ def robot_reach(checker) -> float:
 
 def check_resolution_reach(checker) -> None:
     """Refuse an edge resolution larger than the robot's reach: such a check cannot fail."""
+    if not getattr(checker, "shapes", None):
+        return  # no geometry: nothing can collide, any resolution gives the same answer
     reach = robot_reach(checker)
     if checker.resolution > reach:
         raise ModelError(
