@@ -34,9 +34,10 @@ skipped. The verdict is still the one a state-by-state FCL check of the same
 states gives; only the work shrinks (about 10x fewer evaluations on the perf
 scenes' random edges).
 
-**Threads.** Not thread-safe: the FCL objects hold the last transforms. Use one
-checker per thread. (OMPL's PRM calls back from a second thread, but the GIL
-serialises those calls.)
+**Threads.** Every public check holds the checker's lock (the FCL objects hold
+the last transforms), so a checker shared by threads answers as it does alone;
+see :mod:`cspace_ompl.collision._threadsafe`. Threads that check in parallel
+get no speed-up from sharing one: give each its own checker.
 """
 
 from __future__ import annotations
@@ -53,6 +54,7 @@ from ..robot._kinematics import Kinematics
 from ..robot._model import RobotModel
 from ..spaces._components import SE2, SE3, Circle, Interval
 from ._shapes import Shape, fcl_transform, shape_from_geometry
+from ._threadsafe import make_thread_safe
 from ._world import World
 
 __all__ = ["DEFAULT_RESOLUTION", "RobotChecker", "bisection_order"]
@@ -133,6 +135,7 @@ def _acm_pairs(acm) -> set[frozenset]:
     return {frozenset(p) for p in acm}
 
 
+@make_thread_safe
 class RobotChecker:
     """Validity and motion checks of a robot among obstacles, backed by FCL.
 
@@ -194,10 +197,10 @@ class RobotChecker:
                 f"unknown checker mode {mode!r}", hint=f"use one of {', '.join(MODES)}"
             )
 
-        if not (math.isfinite(padding) and padding >= 0):
-            raise ModelError(f"padding {padding} must be >= 0", hint="give a margin in metres")
-        if not (math.isfinite(resolution) and resolution > 0):
-            raise ModelError(f"resolution {resolution} must be > 0", hint="e.g. 0.01 (1 cm)")
+        from .._ranges import check_resolution_reach, check_step
+
+        padding = check_step(padding, "padding", floor=0, error=ModelError, allow_zero=True)
+        resolution = check_step(resolution, "resolution", floor=1e-6, error=ModelError, unit=" m")
         self.model = model
         self.group = joints if isinstance(joints, JointGroup) else JointGroup(model, joints, fixed)
         self.spec = self.group.spec
@@ -237,6 +240,7 @@ class RobotChecker:
         self._world_skip = self._world_skip_mask()
         self.self_pairs, self._pair_shapes = self._self_collision_pairs(self_collision)
         self._radii = self._motion_radii()
+        check_resolution_reach(self)
         self._lo, self._hi = self._coordinate_bounds()
         self._has_se3 = any(isinstance(c, SE3) for c in self.spec.components)
         # per column: the motion bound's weight; SE(2) x, y pairs count as one
@@ -280,31 +284,28 @@ class RobotChecker:
         moving = set(self.group.joints) | {
             m for m in model.mimic_joints if model.mimic_resolution(m)[0] in self.group.joints
         }
-        parent_joint = {j.child: j for j in model.joints}
+        from .._ranges import check_pair_count, nearest_moving_joint
 
-        def chain(link):
-            out = []
-            while link in parent_joint:
-                out.append(parent_joint[link].name)
-                link = parent_joint[link].parent
-            return out
-
+        # Two links move against each other iff a moving joint lies on the path
+        # between them, i.e. iff their nearest moving ancestor joints differ.
+        moves_with = nearest_moving_joint(model.joints, moving)
         links_with_geom = sorted({self.shape_link[g] for g in range(len(self.shapes))})
+        check_pair_count(len(links_with_geom))
+        shapes_of: dict[int, list[int]] = {}
+        for g, li in enumerate(self.shape_link):
+            shapes_of.setdefault(li, []).append(g)
         pairs, shape_pairs = [], []
         for a_i, la in enumerate(links_with_geom):
+            na = kin.link_names[la]
             for lb in links_with_geom[a_i + 1 :]:
-                na, nb = kin.link_names[la], kin.link_names[lb]
+                nb = kin.link_names[lb]
+                if moves_with.get(na) == moves_with.get(nb):
+                    continue  # their relative pose can never change
                 key = frozenset((na, nb))
                 if key in adjacent or key in self.allowed:
                     continue
-                ca, cb = chain(na), chain(nb)
-                between = set(ca) ^ set(cb)  # joints on the path between the two links
-                if not (between & moving):
-                    continue  # their relative pose can never change
                 pairs.append((na, nb))
-                ga = [g for g in range(len(self.shapes)) if self.shape_link[g] == la]
-                gb = [g for g in range(len(self.shapes)) if self.shape_link[g] == lb]
-                shape_pairs.extend((x, y) for x in ga for y in gb)
+                shape_pairs.extend((x, y) for x in shapes_of[la] for y in shapes_of[lb])
         return pairs, np.array(shape_pairs, dtype=int).reshape(-1, 2)
 
     def _motion_radii(self) -> np.ndarray:
@@ -326,8 +327,9 @@ class RobotChecker:
         for g, li in enumerate(self.shape_link):
             shapes_of.setdefault(li, []).append(g)
 
-        def reach(link: str) -> float:
-            """Max distance from ``link``'s frame origin to any robot point below it."""
+        memo: dict[str, float] = {}
+
+        def own(link: str) -> float:
             best = 0.0
             for g in shapes_of.get(kin.link_index[link], []):
                 s = self.shapes[g]
@@ -339,8 +341,26 @@ class RobotChecker:
                     stroke = max(abs(j.lower), abs(j.upper))
                 elif j.type in ("planar", "floating"):
                     stroke = math.inf  # an unbounded joint below: no finite bound
-                best = max(best, float(np.linalg.norm(j.origin[:3, 3])) + stroke + reach(j.child))
+                best = max(best, float(np.linalg.norm(j.origin[:3, 3])) + stroke + memo[j.child])
             return best
+
+        def reach(link: str) -> float:
+            """Max distance from ``link``'s frame origin to any robot point below it.
+
+            Memoised, and walked with an explicit stack (post-order), so a long
+            chain neither recurses past Python's limit nor repeats subtrees.
+            """
+            stack = [(link, False)]
+            while stack:
+                name, ready = stack.pop()
+                if name in memo:
+                    continue
+                if ready:
+                    memo[name] = own(name)
+                    continue
+                stack.append((name, True))
+                stack.extend((j.child, False) for j in children.get(name, []))
+            return memo[link]
 
         radii = np.zeros(self.spec.n_coords)
         for comp, sl in zip(self.spec.components, self.spec.slices):
@@ -531,6 +551,16 @@ class RobotChecker:
         return True
 
     # -- public checks -----------------------------------------------------------------------
+    def _edge_args(self, q1, q2) -> None:
+        """Refuse edge endpoints that are not two (d,) configurations (no broadcasting)."""
+        d = (self.spec.n_coords,)
+        if np.shape(q1) != d or np.shape(q2) != d:
+            raise InputError(
+                f"edge endpoints have shapes {np.shape(q1)} and {np.shape(q2)}, expected {d} "
+                f"for joints {list(self.spec.columns)}",
+                hint="give two configurations of one value per planning coordinate",
+            )
+
     def _as_batch(self, q) -> np.ndarray:
         Q = np.asarray(q, dtype=float)
         Q = np.atleast_2d(Q)
@@ -619,6 +649,7 @@ class RobotChecker:
         planning metric's interpolation (the long way round for the naive twin)
         and SE(3) rotations count their rotation angle.
         """
+        self._edge_args(q1, q2)
         q1 = np.asarray(q1, dtype=float)
         q2 = np.asarray(q2, dtype=float)
         if self._fast is not None and not self._has_se3:
@@ -664,6 +695,7 @@ class RobotChecker:
         intermediate states are checked, in bisection order, stopping at the
         first invalid one.
         """
+        self._edge_args(q1, q2)
         if self.motion == "exact":
             return self.check_motion_exact(q1, q2, metric)
         self.motion_checks += 1
@@ -720,6 +752,7 @@ class RobotChecker:
 
         The start ``q1`` is assumed valid, as OMPL does.
         """
+        self._edge_args(q1, q2)
         self.motion_checks += 1
         q1 = np.asarray(q1, dtype=float)
         q2 = np.asarray(q2, dtype=float)

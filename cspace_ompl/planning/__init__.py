@@ -28,3 +28,7 @@ __all__ = [
     "register_planner",
     "retime",
 ]
+
+from .._api_guard import guard_namespace
+
+guard_namespace(globals(), __all__)  # wrong argument types -> InputError

@@ -36,3 +36,7 @@ __all__ = [
     "rigid_bodies",
     "rotation_about_axis",
 ]
+
+from .._api_guard import guard_namespace
+
+guard_namespace(globals(), __all__)  # wrong argument types -> InputError
