@@ -257,6 +257,17 @@ class RobotChecker:
         self.state_evals = 0
         self.motion_checks = 0
 
+    @property
+    def motion_radii(self) -> np.ndarray:
+        """Per group coordinate, metres of robot-point motion per unit of it (d,).
+
+        The ``r_i`` of the motion bound ``Σ r_i |Δq_i|``; the planners' default
+        step (``planning._defaults.default_range``) is set from them.
+        """
+        out = np.array(self._radii, dtype=float)
+        out.setflags(write=False)
+        return out
+
     # -- setup ------------------------------------------------------------------------
     def _world_skip_mask(self) -> np.ndarray:
         """(G, M) True where the ACM allows robot shape g to touch obstacle m."""

@@ -27,6 +27,10 @@ MIN_THREADED_TIME = 0.02
 
 #: Rounds of (reduce vertices, collapse close vertices, partial shortcut).
 SIMPLIFY_ROUNDS = 5
+#: How paths are shortened when a whole-edge check is given: ``"shortcut"``
+#: (:func:`._shortcut.shortcut_path`, direct edge checks) or ``"ompl"`` (OMPL's
+#: PathSimplifier primitives through the motion validator, as without one).
+SIMPLIFIER = "shortcut"
 #: A simplification round that shortens the path by less than this fraction ends them.
 SIMPLIFY_MIN_GAIN = 1e-3
 
@@ -157,6 +161,31 @@ def _simplify(ps, path, deadline: float) -> None:
         before, length = length, path.length()
         if not changed or before - length < SIMPLIFY_MIN_GAIN * before:
             return
+
+
+def _shortcut(path, edge_fn, spec, metric, seed, deadline):
+    """:func:`._shortcut.shortcut_path` with the plan's edge check; returns the new
+    path and the number of edge checks it made."""
+    from ._shortcut import shortcut_path
+
+    calls = 0
+
+    def edge_ok(a, b) -> bool:
+        nonlocal calls
+        calls += 1
+        try:
+            return bool(edge_fn(a, b))
+        except CspaceError:
+            raise
+        except Exception as exc:
+            raise PlanningError(
+                f"the validity checker raised {type(exc).__name__}: {exc}",
+                hint="fix the checker; it must return True or False",
+            ) from exc
+
+    rng = np.random.default_rng(seed)
+    out = shortcut_path(path, edge_ok, spec, metric, rng, deadline, rounds=SIMPLIFY_ROUNDS)
+    return spec.wrap(out), calls
 
 
 def _verify(si, path) -> bool:
@@ -291,6 +320,7 @@ def plan(
     from .._ompl import ob, og, seed_ompl
     from ..spaces._ompl_space import OmplSpace
     from ._callbacks import CoordinateProjection, EdgeValidator, PathLengthObjective, StateChecker
+    from ._defaults import default_params
 
     if seed is not None:
         seed_ompl(seed)
@@ -325,6 +355,7 @@ def plan(
     if info.informed:
         ss.setOptimizationObjective(PathLengthObjective(si))
     ompl_planner = info.factory(si)
+    params = default_params(ompl_planner, checker, spec, metric, params)
     if params:
         _apply_params(ompl_planner, info.name, params)
     ss.setPlanner(ompl_planner)
@@ -382,9 +413,13 @@ def plan(
         state_checker.deadline = deadline
         if edge_validator is not None:
             edge_validator.deadline = deadline
-        opath = ospace.path_from_configs(si, path)
-        _simplify(og.PathSimplifier(si), opath, deadline)
-        path = ospace.configs_from_path(opath)
+        if edge_fn is not None and SIMPLIFIER == "shortcut":
+            path, extra = _shortcut(path, edge_fn, spec, metric, seed, deadline)
+            edge_validator.count += extra
+        else:
+            opath = ospace.path_from_configs(si, path)
+            _simplify(og.PathSimplifier(si), opath, deadline)
+            path = ospace.configs_from_path(opath)
         simplify_time = _time.perf_counter() - t1
         _raise_callback_error(state_checker, edge_validator)
 

@@ -158,15 +158,15 @@ def request_yaml(name, k, start, goal) -> str:
 
 
 def wrapper_yaml(name, k) -> str:
-    # RRTConnect's range: 1 rad instead of OMPL's default (a fifth of the space's
-    # extent, 2.5 rad for this arm); in the perf runs it halved the shelf times. Both
-    # the fast path and the naive baseline plan with it.
+    # No planner params: perf measures the defaults a user gets (the robot-derived
+    # RRTConnect range of cspace_ompl.planning._defaults); `cspace-ompl perf` adds a
+    # `range: 1` run for comparison.
     return (
         f"# Performance problem {name} #{k} (MoveIt format).\n"
         f"name: {name}_{k}\nmoveit:\n  scene: {name}.scene.yaml\n"
         f"  request: {name}_{k}.request.yaml\n  urdf: ../../../robots/arm7_mesh.urdf\n"
         "  srdf: ../../../robots/arm7_mesh.srdf\n  package_roots: [../../../robots]\n"
-        "planner: {name: RRTConnect, time: 1.0, seed: 1, params: {range: 1.0}}\n"
+        "planner: {name: RRTConnect, time: 1.0, seed: 1}\n"
     )
 
 

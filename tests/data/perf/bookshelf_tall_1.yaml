@@ -6,4 +6,4 @@ moveit:
   urdf: ../../../robots/arm7_mesh.urdf
   srdf: ../../../robots/arm7_mesh.srdf
   package_roots: [../../../robots]
-planner: {name: RRTConnect, time: 1.0, seed: 1, params: {range: 1.0}}
+planner: {name: RRTConnect, time: 1.0, seed: 1}

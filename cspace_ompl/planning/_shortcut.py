@@ -1,0 +1,191 @@
+"""Path shortening on numpy paths with a whole-edge check: REDUCE, then SHORTCUT.
+
+:func:`shortcut_path` replaces OMPL's ``PathSimplifier`` rounds when ``plan()``
+has a whole-edge check (a robot checker's ``check_motion``): it calls that check
+directly, with no OMPL state conversion or Python/C++ crossing per edge, and
+spends its checks where they pay:
+
+1. **REDUCE** (greedy, as VAMP's simplifier): from each kept vertex ``i``, try
+   the farthest vertex first and halve the jump on a failure, so that
+   ``O(n log n)`` edge checks drop every vertex a straight edge can skip.
+2. **SHORTCUT** (partial shortcuts, as OMPL's ``partialShortcutPath``): two
+   random points ``a``, ``b`` on the path, no more than a third of its length
+   apart; if the edge ``a → b`` is free and shorter than the path between them,
+   it replaces that stretch. The pieces ``p_k → a`` and ``b → p_m`` kept of the
+   two cut edges are not checked again: each is a stretch of an approved edge
+   (a geodesic's stretch is a geodesic), whose checked states already cover it.
+3. REDUCE again, and rounds of 2-3 until one shortens the path by less than
+   ``min_gain`` of its length, or the deadline passes.
+
+Every change is accepted only on a "free" answer from the edge check, so the
+result is as valid as the input. Randomness comes from ``rng``: the same seed
+gives the same path unless the deadline cuts the work short.
+"""
+
+from __future__ import annotations
+
+import time as _time
+from collections.abc import Callable
+
+import numpy as np
+
+__all__ = ["shortcut_path"]
+
+
+class _Geometry:
+    """The metric's edge lengths and interpolation on a path.
+
+    For the common joint spaces (circles and intervals only, wrapped metric) in
+    plain numpy per column: ``Δ = b − a`` with angle differences taken the short
+    way, ``d = Σ w_i |Δ_i|``, ``a + tΔ``; otherwise through the spec.
+    """
+
+    def __init__(self, spec, metric: str) -> None:
+        from ..spaces._components import Circle, Interval
+
+        self.spec, self.metric = spec, metric
+        self.fast = metric == "wrapped" and all(
+            isinstance(c, (Circle, Interval)) for c in spec.components
+        )
+        if self.fast:
+            self.w = np.ones(spec.n_coords)
+            for weight, sl in zip(spec.weights, spec.slices):
+                self.w[sl] = float(weight)
+            self.angles = np.asarray(spec.wrapped_mask, dtype=bool)
+
+    def _delta(self, a, b):
+        d = b - a
+        m = self.angles
+        d[..., m] = (d[..., m] + np.pi) % (2 * np.pi) - np.pi
+        return d
+
+    def lengths(self, P: np.ndarray) -> np.ndarray:
+        """Lengths (N-1,) of the path's edges."""
+        if len(P) < 2:
+            return np.zeros(0)
+        if self.fast:
+            return np.abs(self._delta(P[:-1], P[1:])) @ self.w
+        if self.metric == "wrapped":
+            return np.atleast_1d(np.asarray(self.spec.distance(P[:-1], P[1:]), dtype=float))
+        return np.array([self.spec.length(P[i : i + 2], self.metric) for i in range(len(P) - 1)])
+
+    def at(self, a, b, t: float) -> np.ndarray:
+        """The point at fraction ``t`` of the edge a → b."""
+        if self.fast:
+            q = a + t * self._delta(a, b)
+            m = self.angles
+            q[m] = (q[m] + np.pi) % (2 * np.pi) - np.pi
+            return q
+        return np.asarray(self.spec.interpolate(a, b, t, self.metric), dtype=float).reshape(-1)
+
+
+def _reduce(P: np.ndarray, edge_ok, deadline: float) -> np.ndarray:
+    """Greedy vertex reduction: from each kept vertex, the farthest reachable one
+    (trying the last vertex first, halving the jump after each failure)."""
+    n = len(P)
+    keep = [0]
+    i = 0
+    while i < n - 1:
+        j = n - 1
+        while j > i + 1:
+            if _time.perf_counter() >= deadline:
+                return np.concatenate([P[keep], P[i + 1 :]])
+            if edge_ok(P[i], P[j]):
+                break
+            j = i + 1 + (j - i - 1) // 2
+        keep.append(j)
+        i = j
+    return P[keep]
+
+
+def _point_at(geo: _Geometry, P: np.ndarray, cum: np.ndarray, s: float):
+    """The point at arc length ``s`` and the index of the edge it lies on."""
+    k = int(np.searchsorted(cum, s, side="right")) - 1
+    k = min(max(k, 0), len(P) - 2)
+    seg = cum[k + 1] - cum[k]
+    t = 0.0 if seg <= 0 else min(max((s - cum[k]) / seg, 0.0), 1.0)
+    return geo.at(P[k], P[k + 1], t), k
+
+
+def _shortcuts(P, edge_ok, geo, rng, deadline, tries, range_ratio=0.33):
+    """Partial shortcuts between random points of the path (see the module docstring)."""
+    cum = None
+    for _ in range(tries):
+        if len(P) < 3 or _time.perf_counter() >= deadline:
+            break
+        if cum is None:
+            cum = np.concatenate([[0.0], np.cumsum(geo.lengths(P))])
+        total = cum[-1]
+        if total <= 0:
+            break
+        s1 = rng.uniform(0.0, total)
+        s2 = s1 + rng.uniform(-1.0, 1.0) * range_ratio * total
+        s2 = min(max(s2, 0.0), total)
+        s1, s2 = min(s1, s2), max(s1, s2)
+        a, ka = _point_at(geo, P, cum, s1)
+        b, kb = _point_at(geo, P, cum, s2)
+        if kb - ka < 1:
+            continue  # the same edge: nothing to gain
+        direct = float(geo.lengths(np.stack([a, b]))[0])
+        if direct >= (s2 - s1) * (1 - 1e-9):
+            continue
+        if not edge_ok(a, b):
+            continue
+        P = np.concatenate([P[: ka + 1], a[None], b[None], P[kb + 1 :]])
+        cum = None
+    return P
+
+
+def shortcut_path(
+    path: np.ndarray,
+    edge_ok: Callable[[np.ndarray, np.ndarray], bool],
+    spec,
+    metric: str,
+    rng: np.random.Generator,
+    deadline: float,
+    rounds: int = 5,
+    tries: int | None = None,
+    min_gain: float = 1e-3,
+) -> np.ndarray:
+    """Shorten a valid path (N, d) with whole-edge checks; returns the new path.
+
+    Parameters
+    ----------
+    path : ndarray, shape (N, d)
+        Waypoints whose edges ``edge_ok`` approves.
+    edge_ok : callable
+        ``edge_ok(q1, q2) -> bool``: is the edge free (``q1`` assumed valid)?
+    spec : Spec
+        For the metric's distance and interpolation.
+    metric : {"wrapped", "naive"}
+    rng : numpy.random.Generator
+    deadline : float
+        ``time.perf_counter()`` value at which shortening stops.
+    rounds : int
+        Most rounds of SHORTCUT + REDUCE after the first REDUCE.
+    tries : int, optional
+        Shortcut attempts per round (default ``max(10, 2 N)``).
+    min_gain : float
+        A round that shortens the path by less than this fraction ends them.
+
+    Returns
+    -------
+    ndarray, shape (M, d), M <= N + 2 rounds · tries
+        Same first and last waypoint; length in the metric never larger.
+    """
+    P = np.array(path, dtype=float)
+    if len(P) < 3:
+        return P
+    geo = _Geometry(spec, metric)
+    P = _reduce(P, edge_ok, deadline)
+    length = float(np.sum(geo.lengths(P)))
+    for _ in range(rounds):
+        if len(P) < 3 or _time.perf_counter() >= deadline:
+            break
+        n_tries = tries if tries is not None else max(10, 2 * len(P))
+        P = _shortcuts(P, edge_ok, geo, rng, deadline, n_tries)
+        P = _reduce(P, edge_ok, deadline)
+        before, length = length, float(np.sum(geo.lengths(P)))
+        if before - length < min_gain * before:
+            break
+    return P
