@@ -52,6 +52,7 @@ from ..robot._group import JointGroup
 from ..robot._kinematics import Kinematics
 from ..robot._model import RobotModel
 from ..spaces._components import SE2, SE3, Circle, Interval
+from ._codes import CHECK_FREE, CHECK_UNSURE
 from ._shapes import Shape, fcl_transform, shape_from_geometry
 from ._world import World
 
@@ -84,9 +85,9 @@ def bisection_order(n: int) -> np.ndarray:
 @functools.lru_cache(maxsize=8192)
 def _bisection_order(n: int) -> np.ndarray:
     try:
-        from ._kernels import bisection_order as compiled
+        from ._provider import kernels
 
-        out = compiled(n)
+        out = kernels().bisection_order(n)
     except ImportError:  # pragma: no cover - numba is a dependency
         order, seen, intervals = [n], {0, n}, [(0, n)]
         while intervals:
@@ -557,9 +558,9 @@ class RobotChecker:
             if q.shape == (self.spec.n_coords,):  # one compiled call
                 self.state_checks += 1
                 code = fast.check_state(np.ascontiguousarray(q))
-                if code == 3:
-                    return self._state_free(None, fast.wc[0], fast.pc[0], fast.qts[0])
-                return code == 0
+                if code == CHECK_UNSURE:
+                    return self._state_free(None, fast.wc0, fast.pc0, fast.qts0)
+                return code == CHECK_FREE
         return bool(self.is_valid_batch(q)[0])
 
     def is_valid_batch(self, Q) -> np.ndarray:
@@ -586,7 +587,7 @@ class RobotChecker:
         """
         out = np.ones(len(Q), dtype=bool)
         if self.mode == "fast":
-            from ._kernels import HIT, UNSURE
+            from ._codes import HIT, UNSURE
 
             count, status, wc, pc, poses = self._fast.classify(Q, stop_at_hit)
             if stop_at_hit and count and status[count - 1] == HIT:
@@ -703,13 +704,13 @@ class RobotChecker:
         radii, res = self._bound_radii, self.resolution
         code, evaluated = fast.check_edge(q1, q2, radii, res, naive)
         self.state_checks += int(fast.counts[3])
-        while code == 3:  # an UNSURE state: FCL decides, then the check goes on
-            if not self._state_free(None, fast.wc[0], fast.pc[0], fast.qts[0]):
+        while code == CHECK_UNSURE:  # FCL decides that state, then the check goes on
+            if not self._state_free(None, fast.wc0, fast.pc0, fast.qts0):
                 self.state_evals += evaluated
                 return False
             code, evaluated = fast.check_edge(q1, q2, radii, res, naive, int(fast.counts[2]))
         self.state_evals += evaluated
-        return code == 0
+        return code == CHECK_FREE
 
     def check_motion_exact(self, q1, q2, metric: str = "wrapped", floor: float = 1e-4) -> bool:
         """Certified edge check with no resolution: adaptive bisection on clearance.

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _codes as C
 from ._spheres import inner_spheres, outer_spheres, surface_probes
 
 __all__ = ["FastPath", "fast_path_available"]
@@ -21,12 +22,18 @@ _EXACT_ROBOT = ("sphere", "box", "cylinder", "capsule")
 
 
 def fast_path_available() -> bool:
-    """Whether numba imports (the compiled fast path is used only then)."""
-    try:
-        import numba  # noqa: F401
-    except ImportError:  # pragma: no cover - numba is a dependency
+    """Whether compiled kernels exist: an ahead-of-time build, or numba to JIT them."""
+    import importlib.util
+
+    from ._provider import kernels
+
+    if importlib.util.find_spec("numba") is not None:
+        return True
+    try:  # pragma: no cover - numba is a dependency
+        kernels()
+    except ImportError:
         return False
-    return True
+    return True  # pragma: no cover
 
 
 def _obstacle_params(shape) -> tuple[np.ndarray, np.ndarray]:
@@ -52,8 +59,10 @@ class FastPath:
     """
 
     def __init__(self, checker) -> None:
-        from . import _kernels as K
+        from ._provider import kernels
 
+        K = kernels()
+        self.provider = K.name
         kin = checker.kin
         group = checker.group
         self.base = np.ascontiguousarray(group.base, dtype=float)
@@ -64,7 +73,7 @@ class FastPath:
         G = len(shapes)
         self.G = G
         self.gi = np.zeros((G, 4), dtype=np.int64)
-        self.gf = np.zeros((G, K.GF_WIDTH))
+        self.gf = np.zeros((G, C.GF_WIDTH))
         so, si = [], []
         self.starts = np.zeros((4, G + 1), dtype=np.int64)
         for g, (shape, link) in enumerate(zip(shapes, checker.shape_link)):
@@ -73,9 +82,9 @@ class FastPath:
             # primitives only
             exact = shape.kind in _EXACT_ROBOT
             self.gi[g] = (frame_of[link], 1, int(exact), 0)
-            self.gf[g, K.GF_LOCAL : K.GF_LOCAL + 16] = (rel[link] @ shape.local).ravel()
-            self.gf[g, K.GF_BC : K.GF_BC + 3] = shape.center
-            self.gf[g, K.GF_BR] = shape.radius * (1 + 1e-12) + 1e-12
+            self.gf[g, C.GF_LOCAL : C.GF_LOCAL + 16] = (rel[link] @ shape.local).ravel()
+            self.gf[g, C.GF_BC : C.GF_BC + 3] = shape.center
+            self.gf[g, C.GF_BR] = shape.radius * (1 + 1e-12) + 1e-12
             size = shape.size if shape.kind != "mesh" else ()
             c, r = outer_spheres(shape.kind, size, shape.vertices, shape.faces)
             so.append(np.column_stack([c, r]))
@@ -94,14 +103,14 @@ class FastPath:
         world = checker.world
         M = len(world)
         self.M = M
-        self.of = np.zeros((M, K.OF_WIDTH))
+        self.of = np.zeros((M, C.OF_WIDTH))
         for k, shape in enumerate(world.shapes):
             inv, par = _obstacle_params(shape)
-            self.of[k, K.OF_INV : K.OF_INV + 16] = inv.ravel()
-            self.of[k, K.OF_PAR : K.OF_PAR + 3] = par[:3]
-            self.of[k, K.OF_KIND] = par[3]
-            self.of[k, K.OF_LO : K.OF_LO + 3] = world.aabb_lo[k]
-            self.of[k, K.OF_HI : K.OF_HI + 3] = world.aabb_hi[k]
+            self.of[k, C.OF_INV : C.OF_INV + 16] = inv.ravel()
+            self.of[k, C.OF_PAR : C.OF_PAR + 3] = par[:3]
+            self.of[k, C.OF_KIND] = par[3]
+            self.of[k, C.OF_LO : C.OF_LO + 3] = world.aabb_lo[k]
+            self.of[k, C.OF_HI : C.OF_HI + 3] = world.aabb_hi[k]
         self.skip = np.ascontiguousarray(checker._world_skip.reshape(G, M))
         self.pairs = np.ascontiguousarray(checker._pair_shapes.reshape(-1, 2), dtype=np.int64)
         self._convex_parts(shapes, world)
@@ -112,6 +121,7 @@ class FastPath:
         self._classify = K.classify
         self._check_edge = K.check_edge
         self._check_state = K.check_state
+        self._clearance_bound = K.clearance_bound
         # the edge kernel's motion bounds and bounds
         rg, rp = checker._shape_motion_radii()
         self.rg = np.ascontiguousarray(rg)
@@ -123,17 +133,74 @@ class FastPath:
         self.hi = np.ascontiguousarray(checker._hi, dtype=float)
         self.counts = np.zeros(4, dtype=np.int64)
         self.proven = np.zeros(256, dtype=np.bool_)
-        self.wact = np.ones((self.G, self.M), dtype=np.bool_)
-        self.pact = np.ones(self.P, dtype=np.bool_)
+        self._pack(checker)
         self._reserve(64)
+
+    def _pack(self, checker) -> None:
+        """The static arrays into the flat buffers ``F``, ``I``, ``B`` and the edge
+        check's scratch into ``SF``, ``SB``, with the slot table ``T`` (see
+        :mod:`._codes`). The attributes become views of the buffers."""
+        G, M, P = self.G, self.M, self.P
+        floats = {
+            C.S_BASE: self.base, C.S_JF: self.jf, C.S_GF: self.gf, C.S_SO: self.so,
+            C.S_SI: self.si, C.S_OF: self.of, C.S_PVERTS: self.pverts, C.S_PPAR: self.ppar,
+            C.S_PC: self.pc_, C.S_OPOSE: self.opose, C.S_OPAR: self.opar, C.S_RG: self.rg,
+            C.S_RP: self.rp, C.S_LO: self.lo, C.S_HI: self.hi,
+            C.S_RADII: np.asarray(checker._bound_radii, dtype=float),
+        }  # fmt: skip
+        ints = {
+            C.S_GIDX: self.gidx, C.S_JI: self.ji, C.S_GI: self.gi, C.S_STARTS: self.starts,
+            C.S_PAIRS: self.pairs, C.S_PSTART: self.pstart, C.S_PK: self.pk, C.S_PV: self.pv,
+            C.S_OPK: self.opk, C.S_PAIRWITH: self.pair_with,
+            C.S_NLINKS: np.array([self.n_links]),
+        }  # fmt: skip
+        bools = {C.S_SKIP: self.skip, C.S_ANGLE: self.angle_mask}
+        sfloats = {C.S_QTS0: np.zeros((G, 7))}
+        sbools = {
+            C.S_WACT: np.ones((G, M), dtype=np.bool_), C.S_PACT: np.ones(P, dtype=np.bool_),
+            C.S_WC0: np.zeros((G, M), dtype=np.bool_), C.S_PC0: np.zeros(P, dtype=np.bool_),
+        }  # fmt: skip
+        T = np.zeros((C.N_SLOTS, 4), dtype=np.int64)
+        views = {}
+        bufs = []
+        for group, dtype in (
+            (floats, float), (ints, np.int64), (bools, np.bool_), (sfloats, float),
+            (sbools, np.bool_),
+        ):  # fmt: skip
+            total = sum(int(np.asarray(a).size) for a in group.values())
+            buf = np.zeros(max(total, 1), dtype=dtype)
+            off = 0
+            for slot, a in group.items():
+                a = np.asarray(a, dtype=dtype)
+                n = int(a.size)
+                shape = (*a.shape, 1, 1, 1)[:3] if a.ndim else (1, 1, 1)
+                T[slot] = (off, *shape)
+                buf[off : off + n] = a.ravel()
+                views[slot] = buf[off : off + n].reshape(a.shape)
+                off += n
+            bufs.append(buf)
+        self.F, self.I, self.B, self.SF, self.SB = bufs
+        self.T = T
+        for name, slot in (
+            ("base", C.S_BASE), ("jf", C.S_JF), ("gf", C.S_GF), ("so", C.S_SO), ("si", C.S_SI),
+            ("of", C.S_OF), ("pverts", C.S_PVERTS), ("ppar", C.S_PPAR), ("pc_", C.S_PC),
+            ("opose", C.S_OPOSE), ("opar", C.S_OPAR), ("rg", C.S_RG), ("rp", C.S_RP),
+            ("lo", C.S_LO), ("hi", C.S_HI), ("gidx", C.S_GIDX), ("ji", C.S_JI),
+            ("gi", C.S_GI), ("starts", C.S_STARTS), ("pairs", C.S_PAIRS),
+            ("pstart", C.S_PSTART), ("pk", C.S_PK), ("pv", C.S_PV), ("opk", C.S_OPK),
+            ("pair_with", C.S_PAIRWITH), ("skip", C.S_SKIP), ("angle_mask", C.S_ANGLE),
+            ("wact", C.S_WACT), ("pact", C.S_PACT),
+        ):  # fmt: skip
+            setattr(self, name, views[slot])
+        self.radii = views[C.S_RADII]
+        self.wc0, self.pc0, self.qts0 = views[C.S_WC0], views[C.S_PC0], views[C.S_QTS0]
 
     def _convex_parts(self, shapes, world) -> None:
         """Convex parts for the separation proofs: a primitive is one part; a mesh
         is split into its connected components, each standing for its convex hull
         (which holds its triangles). Obstacles are parts too: exact primitives, or
         the axis-aligned box around a mesh or a cone."""
-        from . import _kernels as K
-
+        K = C
         kind_of = {
             "sphere": K.P_SPHERE,
             "box": K.P_BOX,
@@ -215,74 +282,54 @@ class FastPath:
         if len(Q) > self.cap:
             self._reserve(max(len(Q), 2 * self.cap))
         count = self._classify(
-            Q, self.base, self.gidx, self.ji, self.jf, self.n_links, self.gi, self.gf,
-            self.starts, self.so, self.si, self.of, self.skip, self.pairs,
-            self.pstart, self.pk, self.pv, self.pverts, self.ppar, self.pc_,
-            self.opk, self.opose, self.opar,
-            stop_at_hit, self.status, self.wc, self.pc, self.poses, self.qts,
+            Q, bool(stop_at_hit), self.F, self.I, self.B, self.T,
+            self.status, self.wc, self.pc, self.poses, self.qts,
         )  # fmt: skip
         return count, self.status, self.wc, self.pc, self.poses
 
     def check_edge(self, a, b, radii, resolution: float, naive: bool, resume: int = 0):
         """The states of the edge a → b at ``resolution`` (``counts[3]`` of them), with
-        proven-free ones skipped (see the kernel). Returns ``(code, evaluated)``:
-        code 0 (free), 1 (a HIT), 2 (out of bounds) or 3 (an UNSURE state in row 0
-        of ``wc``, ``pc``, ``qts``: decide it with FCL, then call again with
-        ``resume=self.counts[2]`` if it is free)."""
-        a = np.asarray(a, dtype=float)
-        b = np.asarray(b, dtype=float)
+        proven-free ones skipped (see the kernel). Returns ``(code, evaluated)`` with a
+        ``CHECK_*`` code: free, a hit, out of bounds, or UNSURE (a state whose candidate
+        pairs and FCL placements are in ``wc0``, ``pc0``, ``qts0``: decide it with
+        FCL, then call again with ``resume=self.counts[2]`` if it is free).
+        ``radii`` must be the checker's bound radii (packed as ``self.radii``)."""
+        a = np.ascontiguousarray(a, dtype=float)
+        b = np.ascontiguousarray(b, dtype=float)
         while True:
             code = self._check_edge(
-                a, b, radii, resolution, naive,
-                self.angle_mask, self.pair_with, self.lo, self.hi, self.rg, self.rp,
-                self.base, self.gidx, self.ji, self.jf, self.n_links, self.gi, self.gf,
-                self.starts, self.so, self.si, self.of, self.skip, self.pairs,
-                self.pstart, self.pk, self.pv, self.pverts, self.ppar, self.pc_,
-                self.opk, self.opose, self.opar, self.wc, self.pc, self.qts,
-                self.proven, self.wact, self.pact, resume, self.counts,
+                a, b, float(resolution), bool(naive), int(resume), self.F, self.I, self.B,
+                self.T, self.SF, self.SB, self.counts, self.proven,
             )  # fmt: skip
-            if code != 4:
+            if code != C.CHECK_GROW:
                 return code, int(self.counts[0])
             self.proven = np.zeros(max(int(self.counts[3]) + 1, 2 * len(self.proven)), bool)
 
     def check_state(self, q: np.ndarray) -> int:
-        """One state: 0 free, 1 HIT, 2 not finite or out of bounds, 3 UNSURE (FCL
-        decides, from row 0 of ``wc``, ``pc``, ``qts``)."""
-        return self._check_state(
-            q, self.lo, self.hi, self.base, self.gidx, self.ji, self.jf, self.n_links,
-            self.gi, self.gf, self.starts, self.so, self.si, self.of, self.skip,
-            self.pairs, self.pstart, self.pk, self.pv, self.pverts, self.ppar, self.pc_,
-            self.opk, self.opose, self.opar, self.wc, self.pc, self.qts,
+        """One state: a ``CHECK_*`` code (UNSURE: FCL decides, from ``wc0``, ``pc0``,
+        ``qts0``)."""
+        return self._check_state(q, self.F, self.I, self.B, self.T, self.SF, self.SB)
+
+    def raw_calls(self, a, b, q) -> dict:
+        """The compiled entry points called with their arguments ready, for
+        ``benchmarks/bench_dispatch.py``."""
+        ce, cs = self._check_edge, self._check_state
+        F, I, B, T, SF, SB, counts, proven = (
+            self.F, self.I, self.B, self.T, self.SF, self.SB, self.counts, self.proven
         )  # fmt: skip
+        return {
+            "check_edge": lambda: ce(a, b, 0.01, False, 0, F, I, B, T, SF, SB, counts, proven),
+            "check_state": lambda: cs(q, F, I, B, T, SF, SB),
+        }
 
     def clearance_bound(self, Q: np.ndarray):
         """Lower bounds on the clearance of each state: ``(overall (N,), per obstacle
         pair (N, G, M), per self pair (N, P))`` (see the kernel)."""
-        from . import _kernels as K
-
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=float)
         out = np.empty(len(Q))
         wb = np.empty((len(Q), self.G, self.M))
         pb = np.empty((len(Q), self.P))
-        K.clearance_bound(
-            Q,
-            self.base,
-            self.gidx,
-            self.ji,
-            self.jf,
-            self.n_links,
-            self.gi,
-            self.gf,
-            self.starts,
-            self.so,
-            self.si,
-            self.of,
-            self.skip,
-            self.pairs,
-            out,
-            wb,
-            pb,
-        )
+        self._clearance_bound(Q, self.F, self.I, self.B, self.T, out, wb, pb)
         return out, wb, pb
 
 
@@ -299,7 +346,9 @@ def _compact_kinematics(steps, base: np.ndarray, gidx: np.ndarray):
     index and offset (4x4).
     """
     from ..robot._kinematics import _frame_with_z
-    from . import _kernels as K
+    from ._provider import kernels
+
+    K = kernels()
 
     group_cols = set(int(c) for c in gidx)
     frame_of = {0: 0}
@@ -315,34 +364,34 @@ def _compact_kinematics(steps, base: np.ndarray, gidx: np.ndarray):
         elif isinstance(source, slice):
             col = source.start
             cols = list(range(source.start, source.stop))
-        row = np.zeros(K.JF_WIDTH)
-        row[K.JF_AXIS : K.JF_AXIS + 3] = axis
-        row[K.JF_MULT] = mult
-        row[K.JF_OFF] = off
-        row[K.JF_FRAME : K.JF_FRAME + 9] = (np.eye(3) if pframe is None else pframe).ravel()
+        row = np.zeros(C.JF_WIDTH)
+        row[C.JF_AXIS : C.JF_AXIS + 3] = axis
+        row[C.JF_MULT] = mult
+        row[C.JF_OFF] = off
+        row[C.JF_FRAME : C.JF_FRAME + 9] = (np.eye(3) if pframe is None else pframe).ravel()
         before = rel[parent] @ np.asarray(origin, dtype=float)
         if not any(c in group_cols for c in cols):  # constant for the group
             motion = np.eye(4)
-            if kind != K.J_FIXED:
-                K._motion(row, kind, base, col, m)
+            if kind != C.J_FIXED:
+                K.motion(row, kind, base, col, m)
                 motion = m.reshape(4, 4).copy()
             frame_of[child] = frame_of[parent]
             rel[child] = before @ motion
             continue
         after = np.eye(4)
-        if kind in (K.J_ROT, K.J_PRISM):
+        if kind in (C.J_ROT, C.J_PRISM):
             turn = np.eye(4)
             turn[:3, :3] = _frame_with_z(np.asarray(axis, dtype=float))
             before = before @ turn
             after = turn.T
-        row[K.JF_ORIG : K.JF_ORIG + 16] = before.ravel()
+        row[C.JF_ORIG : C.JF_ORIG + 16] = before.ravel()
         frame = len(rows_i) + 1
         rows_i.append((frame_of[parent], frame, kind, col))
         rows_f.append(row)
         frame_of[child] = frame
         rel[child] = after
     ji = np.array(rows_i, dtype=np.int64).reshape(-1, 4)
-    jf = np.array(rows_f, dtype=float).reshape(-1, K.JF_WIDTH)
+    jf = np.array(rows_f, dtype=float).reshape(-1, C.JF_WIDTH)
     return np.ascontiguousarray(ji), np.ascontiguousarray(jf), frame_of, rel
 
 

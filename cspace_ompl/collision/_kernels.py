@@ -27,21 +27,88 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["FREE", "FREE_MARGIN", "HIT", "HIT_MARGIN", "UNSURE", "classify", "interpolate_edge"]
+from ._codes import (  # compile-time constants for numba
+    CHECK_FREE,
+    CHECK_GROW,
+    CHECK_HIT,
+    CHECK_OUT,
+    CHECK_UNSURE,
+    FREE,
+    FREE_MARGIN,
+    GF_BC,
+    GF_BR,
+    GF_LOCAL,
+    HIT,
+    HIT_MARGIN,
+    J_FLOAT,
+    J_PLANAR,
+    J_PRISM,
+    J_ROT,
+    JF_AXIS,
+    JF_FRAME,
+    JF_MULT,
+    JF_OFF,
+    JF_ORIG,
+    O_AABB,
+    O_BOX,
+    O_CYLINDER,
+    O_SPHERE,
+    OF_HI,
+    OF_KIND,
+    OF_LO,
+    OF_PAR,
+    P_BOX,
+    P_CAPSULE,
+    P_SPHERE,
+    P_VERTS,
+    S_ANGLE,
+    S_BASE,
+    S_GF,
+    S_GI,
+    S_GIDX,
+    S_HI,
+    S_JF,
+    S_JI,
+    S_LO,
+    S_NLINKS,
+    S_OF,
+    S_OPAR,
+    S_OPK,
+    S_OPOSE,
+    S_PACT,
+    S_PAIRS,
+    S_PAIRWITH,
+    S_PC,
+    S_PC0,
+    S_PK,
+    S_PPAR,
+    S_PSTART,
+    S_PV,
+    S_PVERTS,
+    S_QTS0,
+    S_RADII,
+    S_RG,
+    S_RP,
+    S_SI,
+    S_SKIP,
+    S_SO,
+    S_STARTS,
+    S_WACT,
+    S_WC0,
+    UNSURE,
+)
 
-FREE, HIT, UNSURE = 0, 1, 2
-FREE_MARGIN = 1e-5  # metres
-HIT_MARGIN = 1e-4  # metres
-
-# joint type codes
-J_FIXED, J_ROT, J_PRISM, J_PLANAR, J_FLOAT = 0, 1, 2, 3, 4
-# obstacle kind codes; >= 10: no exact distance, bounded by the AABB only
-O_SPHERE, O_BOX, O_CYLINDER, O_CAPSULE, O_AABB = 0, 1, 2, 3, 10
-
-# column layout of the packed float arrays
-JF_ORIG, JF_AXIS, JF_MULT, JF_OFF, JF_FRAME, JF_WIDTH = 0, 16, 19, 20, 21, 30
-GF_LOCAL, GF_BC, GF_BR, GF_WIDTH = 0, 16, 19, 20
-OF_INV, OF_PAR, OF_KIND, OF_LO, OF_HI, OF_WIDTH = 0, 16, 19, 20, 23, 26
+__all__ = [
+    "FREE",
+    "FREE_MARGIN",
+    "HIT",
+    "HIT_MARGIN",
+    "UNSURE",
+    "check_edge",
+    "check_state",
+    "classify",
+    "interpolate_edge",
+]
 
 
 @njit(cache=True)
@@ -277,7 +344,7 @@ def _parts_clear_each_other(pose_a, a, pose_b, b, pstart, pk, pv, pverts, ppar, 
 
 
 @njit(cache=True)
-def classify(
+def _classify_arrays(
     Q,
     base,
     gidx,
@@ -482,7 +549,7 @@ def interpolate_edge(a, b, ts, angle_mask, naive):
 
 
 @njit(cache=True)
-def clearance_bound(
+def _clearance_arrays(
     Q, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs, out, wb, pb
 ):
     """Lower bounds on every state's clearance (m), into ``out`` (>= N,).
@@ -590,7 +657,6 @@ def edge_bound(a, b, radii, angle_mask, pair_with, naive):
 # exact support points, so a poor direction can only cost a proof, never make one
 # wrong.
 
-P_VERTS, P_SPHERE, P_BOX, P_CAPSULE, P_CYLINDER = 0, 1, 2, 3, 4
 
 #: GJK steps spent on one pair of parts before it is left to FCL.
 GJK_ITERATIONS = 24
@@ -1201,10 +1267,10 @@ def _eval_state(
 
 
 @njit(cache=True)
-def check_edge(
+def _check_edge_arrays(
     a, b, radii, resolution, naive, angle_mask, pair_with, lo, hi, rg, rp, base, gidx,
     ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs, pstart, pk, pv, pverts,
-    ppar, pc_, opk, opose, opar, wc, pc, qts, proven, wact, pact, resume, counts,
+    ppar, pc_, opk, opose, opar, wc0, pc0, qts0, proven, wact, pact, resume, counts,
 ):  # fmt: skip
     """Check the n states k/n (k = 1..n) of the edge a → b, skipping proven-free ones.
 
@@ -1229,11 +1295,11 @@ def check_edge(
     """
     bound = edge_bound(a, b, radii, angle_mask, pair_with, naive)
     if not np.isfinite(bound) or bound / resolution > 1e9:
-        return 2
+        return CHECK_OUT
     n = max(1, int(np.ceil(bound / resolution - 1e-9)))
     counts[3] = n
     if n + 1 > proven.shape[0]:
-        return 4
+        return CHECK_GROW
     two_pi = 2.0 * np.pi
     dim = a.shape[0]
     d = b - a
@@ -1257,9 +1323,9 @@ def check_edge(
                 v = a[i] + tk * d[i]
                 if angle_mask[i]:
                     if not np.isfinite(v):
-                        return 2
+                        return CHECK_OUT
                 elif not (v >= lo[i] and v <= hi[i]):  # NaN fails too
-                    return 2
+                    return CHECK_OUT
         for k in range(n + 1):
             proven[k] = False
     G = gi.shape[0]
@@ -1311,7 +1377,7 @@ def check_edge(
         st, s_ = _eval_state(
             q, full, gidx, ji, jf, gi, gf, starts, so, si, of, skip, pairs, pstart, pk,
             pv, pverts, ppar, pc_, opk, opose, opar, dg, dp, n, links, t, m, pose, gc, oc,
-            ic, placed, pcw, wc[0], pc[0], wgap, wlev, pgap, plev, wact, pact, wst, pst,
+            ic, placed, pcw, wc0, pc0, wgap, wlev, pgap, plev, wact, pact, wst, pst,
         )  # fmt: skip
         counts[0] += 1
         proven[idx] = True
@@ -1330,21 +1396,21 @@ def check_edge(
                     pact[p] = False
         if idx != 0:  # the start is assumed valid: only its clearance is used
             if st == HIT:
-                return 1
+                return CHECK_HIT
             if st == UNSURE:
                 for g in range(G):
-                    _quat_trans(pose[g], qts[0, g])
+                    _quat_trans(pose[g], qts0[g])
                 counts[2] = step + 1
-                return 3
+                return CHECK_UNSURE
         for k in range(max(1, idx - s_), min(n, idx + s_) + 1):
             proven[k] = True
-    return 0
+    return CHECK_FREE
 
 
 @njit(cache=True)
-def check_state(
+def _check_state_arrays(
     q, lo, hi, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs,
-    pstart, pk, pv, pverts, ppar, pc_, opk, opose, opar, wc, pc, qts,
+    pstart, pk, pv, pverts, ppar, pc_, opk, opose, opar, wc0, pc0, qts0,
 ):  # fmt: skip
     """One state, as :func:`classify` decides it: 0 free, 1 HIT, 2 not finite or
     out of bounds, 3 UNSURE (candidate pairs and FCL placements in row 0 of
@@ -1352,7 +1418,7 @@ def check_state(
     for i in range(q.shape[0]):
         v = q[i]
         if not (np.isfinite(v) and v >= lo[i] and v <= hi[i]):
-            return 2
+            return CHECK_OUT
     G = gi.shape[0]
     M = of.shape[0]
     P = pairs.shape[0]
@@ -1375,13 +1441,89 @@ def check_state(
     st, _ = _eval_state(
         q, full, gidx, ji, jf, gi, gf, starts, so, si, of, skip, pairs, pstart, pk, pv,
         pverts, ppar, pc_, opk, opose, opar, dg, dp, 0, links, t, m, pose, gc, oc, ic,
-        placed, pcw, wc[0], pc[0], wgap, wlev, pgap, plev, np.ones((G, M), np.bool_),
+        placed, pcw, wc0, pc0, wgap, wlev, pgap, plev, np.ones((G, M), np.bool_),
         np.ones(P, np.bool_), np.empty((G, M), np.int64), np.empty(P, np.int64),
     )  # fmt: skip
     if st == HIT:
-        return 1
+        return CHECK_HIT
     if st == UNSURE:
         for g in range(G):
-            _quat_trans(pose[g], qts[0, g])
-        return 3
-    return 0
+            _quat_trans(pose[g], qts0[g])
+        return CHECK_UNSURE
+    return CHECK_FREE
+
+
+# -- packed entry points: the calls from Python ------------------------------------------
+# Each slices its views of the model out of the flat buffers (see ._codes) and calls
+# the array kernels above; the views cost nothing, the call from Python a few arguments.
+
+
+@njit(cache=True, inline="always")
+def _v1(buf, T, k):
+    o = T[k, 0]
+    return buf[o : o + T[k, 1]]
+
+
+@njit(cache=True, inline="always")
+def _v2(buf, T, k):
+    o = T[k, 0]
+    return buf[o : o + T[k, 1] * T[k, 2]].reshape((T[k, 1], T[k, 2]))
+
+
+@njit(cache=True)
+def check_edge(a, b, resolution, naive, resume, F, I, B, T, SF, SB, counts, proven):
+    """The edge a → b at ``resolution`` from the packed model (see ``_check_edge_arrays``).
+
+    Returns a ``CHECK_*`` code; ``counts`` as there, and for ``CHECK_UNSURE`` the
+    candidate pairs and FCL placements in the ``S_WC0``, ``S_PC0``, ``S_QTS0`` slots.
+    """
+    return _check_edge_arrays(
+        a, b, _v1(F, T, S_RADII), resolution, naive, _v1(B, T, S_ANGLE),
+        _v1(I, T, S_PAIRWITH), _v1(F, T, S_LO), _v1(F, T, S_HI), _v2(F, T, S_RG),
+        _v2(F, T, S_RP), _v1(F, T, S_BASE), _v1(I, T, S_GIDX), _v2(I, T, S_JI),
+        _v2(F, T, S_JF), I[T[S_NLINKS, 0]], _v2(I, T, S_GI), _v2(F, T, S_GF),
+        _v2(I, T, S_STARTS), _v2(F, T, S_SO), _v2(F, T, S_SI), _v2(F, T, S_OF),
+        _v2(B, T, S_SKIP), _v2(I, T, S_PAIRS), _v1(I, T, S_PSTART), _v1(I, T, S_PK),
+        _v2(I, T, S_PV), _v2(F, T, S_PVERTS), _v2(F, T, S_PPAR), _v2(F, T, S_PC),
+        _v1(I, T, S_OPK), _v2(F, T, S_OPOSE), _v2(F, T, S_OPAR), _v2(SB, T, S_WC0),
+        _v1(SB, T, S_PC0), _v2(SF, T, S_QTS0), proven, _v2(SB, T, S_WACT),
+        _v1(SB, T, S_PACT), resume, counts,
+    )  # fmt: skip
+
+
+@njit(cache=True)
+def check_state(q, F, I, B, T, SF, SB):
+    """One state from the packed model: a ``CHECK_*`` code (see ``_check_state_arrays``)."""
+    return _check_state_arrays(
+        q, _v1(F, T, S_LO), _v1(F, T, S_HI), _v1(F, T, S_BASE), _v1(I, T, S_GIDX),
+        _v2(I, T, S_JI), _v2(F, T, S_JF), I[T[S_NLINKS, 0]], _v2(I, T, S_GI),
+        _v2(F, T, S_GF), _v2(I, T, S_STARTS), _v2(F, T, S_SO), _v2(F, T, S_SI),
+        _v2(F, T, S_OF), _v2(B, T, S_SKIP), _v2(I, T, S_PAIRS), _v1(I, T, S_PSTART),
+        _v1(I, T, S_PK), _v2(I, T, S_PV), _v2(F, T, S_PVERTS), _v2(F, T, S_PPAR),
+        _v2(F, T, S_PC), _v1(I, T, S_OPK), _v2(F, T, S_OPOSE), _v2(F, T, S_OPAR),
+        _v2(SB, T, S_WC0), _v1(SB, T, S_PC0), _v2(SF, T, S_QTS0),
+    )  # fmt: skip
+
+
+@njit(cache=True)
+def classify(Q, stop_at_hit, F, I, B, T, status, wc, pc, poses, qts):
+    """A batch of states from the packed model (see ``_classify_arrays``)."""
+    return _classify_arrays(
+        Q, _v1(F, T, S_BASE), _v1(I, T, S_GIDX), _v2(I, T, S_JI), _v2(F, T, S_JF),
+        I[T[S_NLINKS, 0]], _v2(I, T, S_GI), _v2(F, T, S_GF), _v2(I, T, S_STARTS),
+        _v2(F, T, S_SO), _v2(F, T, S_SI), _v2(F, T, S_OF), _v2(B, T, S_SKIP),
+        _v2(I, T, S_PAIRS), _v1(I, T, S_PSTART), _v1(I, T, S_PK), _v2(I, T, S_PV),
+        _v2(F, T, S_PVERTS), _v2(F, T, S_PPAR), _v2(F, T, S_PC), _v1(I, T, S_OPK),
+        _v2(F, T, S_OPOSE), _v2(F, T, S_OPAR), stop_at_hit, status, wc, pc, poses, qts,
+    )  # fmt: skip
+
+
+@njit(cache=True)
+def clearance_bound(Q, F, I, B, T, out, wb, pb):
+    """Clearance lower bounds from the packed model (see ``_clearance_arrays``)."""
+    _clearance_arrays(
+        Q, _v1(F, T, S_BASE), _v1(I, T, S_GIDX), _v2(I, T, S_JI), _v2(F, T, S_JF),
+        I[T[S_NLINKS, 0]], _v2(I, T, S_GI), _v2(F, T, S_GF), _v2(I, T, S_STARTS),
+        _v2(F, T, S_SO), _v2(F, T, S_SI), _v2(F, T, S_OF), _v2(B, T, S_SKIP),
+        _v2(I, T, S_PAIRS), out, wb, pb,
+    )  # fmt: skip

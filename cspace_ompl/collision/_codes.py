@@ -1,0 +1,97 @@
+"""Names for the compiled kernels' codes and packed layouts (no numba needed).
+
+Both the kernels (:mod:`._kernels`, compiled by numba or ahead of time) and
+their callers (:mod:`._fast`, :mod:`._checker`) read these, so importing them
+costs nothing at start-up.
+
+**Status of one state** (``classify``): :data:`FREE`, :data:`HIT`, :data:`UNSURE`.
+
+**Result of an edge or single-state check** (``check_edge``, ``check_state``):
+:data:`CHECK_FREE`, :data:`CHECK_HIT`, :data:`CHECK_OUT` (not finite or out of
+bounds), :data:`CHECK_UNSURE` (FCL decides the flagged pairs; an edge check is
+then resumed), :data:`CHECK_GROW` (the edge's ``proven`` buffer is too short).
+
+**Packed model.** The static arrays of a :class:`._fast.FastPath` live in three
+flat buffers -- floats ``F``, integers ``I``, booleans ``B`` -- and its scratch
+arrays in ``SF`` (floats) and ``SB`` (booleans). One int table ``T`` (rows
+indexed by the ``S_*`` slot numbers below) gives, per slot, the offset into its
+buffer and up to three dimensions: ``T[slot] = (offset, d0, d1, d2)``. A compiled
+entry point slices its views out of the buffers, so a call from Python passes
+a handful of arguments instead of forty.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "CHECK_FREE",
+    "CHECK_GROW",
+    "CHECK_HIT",
+    "CHECK_OUT",
+    "CHECK_UNSURE",
+    "FREE",
+    "HIT",
+    "UNSURE",
+]
+
+# -- per-state status (classify) ------------------------------------------------------
+FREE, HIT, UNSURE = 0, 1, 2
+
+# -- results of check_edge / check_state ----------------------------------------------
+CHECK_FREE, CHECK_HIT, CHECK_OUT, CHECK_UNSURE, CHECK_GROW = 0, 1, 2, 3, 4
+
+# -- margins (metres) -----------------------------------------------------------------
+FREE_MARGIN = 1e-5
+HIT_MARGIN = 1e-4
+
+# -- joint type codes -----------------------------------------------------------------
+J_FIXED, J_ROT, J_PRISM, J_PLANAR, J_FLOAT = 0, 1, 2, 3, 4
+# obstacle kind codes; >= 10: no exact distance, bounded by the AABB only
+O_SPHERE, O_BOX, O_CYLINDER, O_CAPSULE, O_AABB = 0, 1, 2, 3, 10
+# convex part kinds of the separation proofs
+P_VERTS, P_SPHERE, P_BOX, P_CAPSULE, P_CYLINDER = 0, 1, 2, 3, 4
+
+# -- column layout of the packed float rows -------------------------------------------
+JF_ORIG, JF_AXIS, JF_MULT, JF_OFF, JF_FRAME, JF_WIDTH = 0, 16, 19, 20, 21, 30
+GF_LOCAL, GF_BC, GF_BR, GF_WIDTH = 0, 16, 19, 20
+OF_INV, OF_PAR, OF_KIND, OF_LO, OF_HI, OF_WIDTH = 0, 16, 19, 20, 23, 26
+
+# -- slots of the packed model (rows of T) --------------------------------------------
+# floats (F)
+(
+    S_BASE,
+    S_JF,
+    S_GF,
+    S_SO,
+    S_SI,
+    S_OF,
+    S_PVERTS,
+    S_PPAR,
+    S_PC,
+    S_OPOSE,
+    S_OPAR,
+    S_RG,
+    S_RP,
+    S_LO,
+    S_HI,
+    S_RADII,
+) = range(16)
+# integers (I)
+(
+    S_GIDX,
+    S_JI,
+    S_GI,
+    S_STARTS,
+    S_PAIRS,
+    S_PSTART,
+    S_PK,
+    S_PV,
+    S_OPK,
+    S_PAIRWITH,
+    S_NLINKS,
+) = range(16, 27)
+# booleans (B)
+S_SKIP, S_ANGLE = 27, 28
+# scratch floats (SF) and booleans (SB)
+S_QTS0 = 29
+S_WACT, S_PACT, S_WC0, S_PC0 = 30, 31, 32, 33
+N_SLOTS = 34

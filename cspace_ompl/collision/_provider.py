@@ -1,0 +1,61 @@
+"""Where the compiled kernels come from: ahead-of-time module, or numba's JIT.
+
+:func:`kernels` returns one namespace with the entry points the fast path
+calls (``check_edge``, ``check_state``, ``classify``, ``clearance_bound``,
+``edge_bound``, ``interpolate_edge``, ``bisection_order``, ``motion``). When
+an ahead-of-time build of :mod:`._kernels` for this source, numba version,
+Python and CPU sits in the model cache (see :mod:`._aot`), it is loaded as a
+plain extension module -- numba itself is then never imported, which saves
+about a second of start-up. Otherwise numba's JIT (with its own on-disk cache)
+provides the same functions. Both run the same source, so verdicts agree.
+"""
+
+from __future__ import annotations
+
+import os
+from types import SimpleNamespace
+
+__all__ = ["ENTRY_POINTS", "kernels"]
+
+#: The compiled functions callers use, by name in :mod:`._kernels` (``motion`` is
+#: ``_motion``).
+ENTRY_POINTS = (
+    "check_edge",
+    "check_state",
+    "classify",
+    "clearance_bound",
+    "edge_bound",
+    "interpolate_edge",
+    "bisection_order",
+    "motion",
+)
+
+_CACHED: SimpleNamespace | None = None
+
+
+def _jit() -> SimpleNamespace:
+    from . import _kernels as K
+
+    ns = {name: getattr(K, "_motion" if name == "motion" else name) for name in ENTRY_POINTS}
+    return SimpleNamespace(name="numba-jit", **ns)
+
+
+def kernels() -> SimpleNamespace:
+    """The kernels of this process (loaded once): AOT if available, else numba JIT.
+
+    ``CSPACE_OMPL_AOT=off`` forces the JIT kernels.
+    """
+    global _CACHED
+    if _CACHED is None:
+        mod = None
+        if os.environ.get("CSPACE_OMPL_AOT", "").strip().lower() not in ("off", "0", "no"):
+            from ._aot import load
+
+            mod = load()
+        if mod is not None:
+            _CACHED = SimpleNamespace(
+                name="aot", **{name: getattr(mod, name) for name in ENTRY_POINTS}
+            )
+        else:
+            _CACHED = _jit()
+    return _CACHED
