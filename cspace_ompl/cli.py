@@ -148,7 +148,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.func(args) or 0)
+        rc = int(args.func(args) or 0)
+        from .collision._provider import after_cli_command
+
+        after_cli_command()  # the one-time background AOT build of the kernels
+        return rc
     except KeyboardInterrupt:
         print("cspace-ompl: interrupted", file=sys.stderr)
         return 130

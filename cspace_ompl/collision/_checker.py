@@ -105,6 +105,17 @@ def _bisection_order(n: int) -> np.ndarray:
     return out
 
 
+def _robot_shape(geom, padding: float, file, element) -> Shape:
+    """:func:`shape_from_geometry`, with mesh files read through the model cache."""
+    if geom.kind == "mesh":
+        from ._modelcache import cached_mesh
+        from ._shapes import shape_from_primitive
+
+        mesh = cached_mesh(geom.filename, geom.size, file, element)
+        return shape_from_primitive("mesh", None, geom.origin, padding, mesh)
+    return shape_from_geometry(geom, padding, file, element)
+
+
 def _acm_pairs(acm) -> set[frozenset]:
     """Allowed pairs from a MoveIt ACM ``{entry_names, entry_values}`` or a pair list."""
     if acm is None:
@@ -213,7 +224,7 @@ class RobotChecker:
             link = model.links[lname]
             for i, geom in enumerate(link.collisions):
                 self.shapes.append(
-                    shape_from_geometry(geom, padding, model.file, f"link '{lname}' collision {i}")
+                    _robot_shape(geom, padding, model.file, f"link '{lname}' collision {i}")
                 )
                 self.shape_link.append(self.kin.link_index[lname])
         self.objects = [fcl.CollisionObject(s.geometry, fcl.Transform()) for s in self.shapes]

@@ -76,6 +76,9 @@ class FastPath:
         self.gf = np.zeros((G, C.GF_WIDTH))
         so, si = [], []
         self.starts = np.zeros((4, G + 1), dtype=np.int64)
+        from ._modelcache import cached_shape_model
+
+        model = cached_shape_model(shapes, _shape_model)
         for g, (shape, link) in enumerate(zip(shapes, checker.shape_link)):
             # inner spheres prove hits against obstacles for primitives and
             # meshes (a mesh's surface points), against other shapes for
@@ -85,17 +88,8 @@ class FastPath:
             self.gf[g, C.GF_LOCAL : C.GF_LOCAL + 16] = (rel[link] @ shape.local).ravel()
             self.gf[g, C.GF_BC : C.GF_BC + 3] = shape.center
             self.gf[g, C.GF_BR] = shape.radius * (1 + 1e-12) + 1e-12
-            size = shape.size if shape.kind != "mesh" else ()
-            c, r = outer_spheres(shape.kind, size, shape.vertices, shape.faces)
-            so.append(np.column_stack([c, r]))
-            if exact:
-                c, r = inner_spheres(shape.kind, size)
-            elif shape.kind == "mesh":
-                c = surface_probes(shape.vertices)
-                r = np.zeros(len(c))
-            else:
-                c, r = np.zeros((0, 3)), np.zeros(0)
-            si.append(np.column_stack([c, r]))
+            so.append(model[g][0])
+            si.append(model[g][1])
             self.starts[0, g + 1] = self.starts[0, g] + len(so[-1])
             self.starts[1, g + 1] = self.starts[1, g] + len(si[-1])
         self.so = np.ascontiguousarray(np.concatenate(so) if so else np.zeros((0, 4)))
@@ -113,7 +107,7 @@ class FastPath:
             self.of[k, C.OF_HI : C.OF_HI + 3] = world.aabb_hi[k]
         self.skip = np.ascontiguousarray(checker._world_skip.reshape(G, M))
         self.pairs = np.ascontiguousarray(checker._pair_shapes.reshape(-1, 2), dtype=np.int64)
-        self._convex_parts(shapes, world)
+        self._convex_parts(shapes, world, [m[2] for m in model])
         self.P = len(self.pairs)
         self.angle_mask = np.ascontiguousarray(checker.spec.wrapped_mask, dtype=np.bool_)
         self.interpolate_edge = K.interpolate_edge
@@ -195,7 +189,7 @@ class FastPath:
         self.radii = views[C.S_RADII]
         self.wc0, self.pc0, self.qts0 = views[C.S_WC0], views[C.S_PC0], views[C.S_QTS0]
 
-    def _convex_parts(self, shapes, world) -> None:
+    def _convex_parts(self, shapes, world, mesh_parts) -> None:
         """Convex parts for the separation proofs: a primitive is one part; a mesh
         is split into its connected components, each standing for its convex hull
         (which holds its triangles). Obstacles are parts too: exact primitives, or
@@ -210,9 +204,9 @@ class FastPath:
         }
         pstart, pk, pv, ppar, pcen, verts = [0], [], [], [], [], []
         nverts = 0
-        for shape in shapes:
+        for shape, parts in zip(shapes, mesh_parts):
             if shape.kind == "mesh":
-                for part in _mesh_parts(shape.vertices, shape.faces):
+                for part in parts:
                     lo, hi = part.min(axis=0), part.max(axis=0)
                     c = 0.5 * (lo + hi)
                     pk.append(K.P_VERTS)
@@ -331,6 +325,25 @@ class FastPath:
         pb = np.empty((len(Q), self.P))
         self._clearance_bound(Q, self.F, self.I, self.B, self.T, out, wb, pb)
         return out, wb, pb
+
+
+def _shape_model(shape):
+    """One shape's ``(outer spheres (k, 4), inner spheres (j, 4), convex parts)``: the
+    part of the fast path's model that depends on the shape alone (and is cached)."""
+    exact = shape.kind in _EXACT_ROBOT
+    size = shape.size if shape.kind != "mesh" else ()
+    c, r = outer_spheres(shape.kind, size, shape.vertices, shape.faces)
+    outer = np.column_stack([c, r]).reshape(-1, 4)
+    if exact:
+        c, r = inner_spheres(shape.kind, size)
+    elif shape.kind == "mesh":
+        c = surface_probes(shape.vertices)
+        r = np.zeros(len(c))
+    else:
+        c, r = np.zeros((0, 3)), np.zeros(0)
+    inner = np.column_stack([c, r]).reshape(-1, 4)
+    parts = _mesh_parts(shape.vertices, shape.faces) if shape.kind == "mesh" else []
+    return outer, inner, parts
 
 
 def _compact_kinematics(steps, base: np.ndarray, gidx: np.ndarray):

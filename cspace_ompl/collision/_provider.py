@@ -59,3 +59,17 @@ def kernels() -> SimpleNamespace:
         else:
             _CACHED = _jit()
     return _CACHED
+
+
+def after_cli_command() -> None:
+    """Called by the ``cspace-ompl`` command line when a command ends: if it ran the
+    JIT kernels, start the one-time background ahead-of-time build (see :mod:`._aot`)
+    so that later commands start without numba. Never raises."""
+    if _CACHED is None or _CACHED.name != "numba-jit" or os.environ.get("CI"):
+        return
+    try:
+        from ._aot import build_in_background
+
+        build_in_background()
+    except Exception:  # pragma: no cover - a convenience, never a failure
+        pass
