@@ -16,9 +16,16 @@ Exactness is measured on many random states and edges against two FCL
 references: the checker in ``numpy`` mode (our FK, a bounding-sphere prefilter
 in numpy, FCL for everything else) on the full sample, and the naive baseline
 on a subsample. Speed: states/s, edges/s, and RRTConnect + simplification
-planning (1 s limit, the same seeds) per problem, as medians. Also the wall
-time of ``cspace-ompl info`` and the peak RSS of one ``plan`` invocation over
-100 problems.
+planning (1 s limit, the same seeds) per problem, as medians, with the
+**default planner settings** (the robot-derived range; a scene's
+``planner.params`` still apply) -- ``plan_median_ms`` and ``success_rate`` --
+and, for comparison on the fast path, with ``range: 1`` and with OMPL's own
+default range. Every returned path is re-checked densely with
+:func:`~cspace_ompl.scene.validate_path`. Also: the start-up of ``cspace-ompl
+plan`` on one problem in a fresh process (cold and warm cache), the first-plan
+latency, a per-phase time split of the median problem (see
+:mod:`.perf_startup`), the wall time of ``cspace-ompl info`` and the peak RSS
+of one ``plan`` invocation over 100 problems.
 """
 
 from __future__ import annotations
@@ -186,34 +193,26 @@ def run_perf(
     edge_naive_s = statistics.median(t_edge_naive)
 
     # -- planning -----------------------------------------------------------------------
+    from ..scene._validate import validate_path
+
     fast_times, naive_times, fast_ok, naive_ok, per_problem = [], [], [], [], []
+    invalid_paths = 0
     for k, p in enumerate(problems):
         _log(f"perf: planning {k + 1}/{len(problems)} {Path(p.path).stem}")
         q = p.scene.queries[0]
         params = p.scene.planner.params or None  # the scene's planner settings, both sides
         for s in range(plan_seeds):
             r = plan(
-                p.fast,
-                q.start,
-                q.goal,
-                planner="RRTConnect",
-                time=plan_time,
-                seed=s + 1,
-                goal_tolerance=q.tolerance,
-                params=params,
-            )
+                p.fast, q.start, q.goal, planner="RRTConnect", time=plan_time, seed=s + 1,
+                goal_tolerance=q.tolerance, params=params,
+            )  # fmt: skip
             rn = plan(
-                p.fast.spec,
-                q.start,
-                q.goal,
-                p.naive.is_valid,
-                check_motion=p.naive_edge,
-                planner="RRTConnect",
-                time=plan_time,
-                seed=s + 1,
-                goal_tolerance=q.tolerance,
+                p.fast.spec, q.start, q.goal, p.naive.is_valid, check_motion=p.naive_edge,
+                planner="RRTConnect", time=plan_time, seed=s + 1, goal_tolerance=q.tolerance,
                 params=params,
-            )
+            )  # fmt: skip
+            valid = bool(validate_path(p.fast, r.path).valid) if r.solved else None
+            invalid_paths += valid is False
             fast_times.append(r.total_time_s)
             naive_times.append(rn.total_time_s)
             fast_ok.append(r.solved)
@@ -224,12 +223,45 @@ def run_perf(
                     "seed": s + 1,
                     "fast_ms": r.total_time_s * 1e3,
                     "fast_solved": r.solved,
+                    "fast_valid": valid,
+                    "fast_plan_ms": r.plan_time_s * 1e3,
+                    "fast_simplify_ms": r.simplify_time_s * 1e3,
+                    "fast_length": r.length,
                     "baseline_ms": rn.total_time_s * 1e3,
                     "baseline_solved": rn.solved,
                 }
             )
     plan_median = statistics.median(fast_times)
     base_median = statistics.median(naive_times)
+    # the same problems and seeds with other ranges, fast path only
+    compare = {}
+    for label, extra in (("range1", {"range": 1.0}), ("ompl_range", {"range": 0.0})):
+        _log(f"perf: planning with {extra} for comparison")
+        times, oks = [], []
+        for p in problems:
+            q = p.scene.queries[0]
+            params = {**(p.scene.planner.params or {}), **extra}
+            for s in range(plan_seeds):
+                r = plan(
+                    p.fast, q.start, q.goal, planner="RRTConnect", time=plan_time,
+                    seed=s + 1, goal_tolerance=q.tolerance, params=params,
+                )  # fmt: skip
+                times.append(r.total_time_s)
+                oks.append(r.solved)
+        compare[label] = (statistics.median(times) * 1e3, float(np.mean(oks)))
+    # the per-phase split of the median problem (default settings)
+    solved = sorted((x for x in per_problem if x["fast_solved"]), key=lambda x: x["fast_ms"])
+    phases = None
+    if solved:
+        from .perf_startup import phase_split
+
+        mid = solved[len(solved) // 2]
+        pm = next(p for p in problems if Path(p.path).stem == mid["problem"])
+        phases = phase_split(
+            pm.fast, pm.scene.queries[0], mid["seed"], plan_time, pm.scene.planner.params or None
+        )
+        phases["problem"] = mid["problem"]
+        phases["seed"] = mid["seed"]
 
     out = {
         "scenes": [Path(s).stem for s in scenes],
@@ -255,10 +287,22 @@ def run_perf(
         "plan_speedup": base_median / plan_median,
         "success_rate": float(np.mean(fast_ok)),
         "baseline_success_rate": float(np.mean(naive_ok)),
+        "plan_time_limit_s": plan_time,
+        "invalid_paths": invalid_paths,
+        "plan_median_ms_range1": compare["range1"][0],
+        "success_rate_range1": compare["range1"][1],
+        "plan_median_ms_ompl_range": compare["ompl_range"][0],
+        "success_rate_ompl_range": compare["ompl_range"][1],
+        "phases": phases,
         "plans": per_problem,
     }
     if measure_startup:
+        from .perf_startup import first_plan_latency, plan_startup
+
         out["startup_s"] = _startup_time()
+        _log("perf: start-up of `cspace-ompl plan` in fresh processes")
+        out["plan_startup"] = plan_startup(scenes[0])
+        out["first_plan"] = first_plan_latency(scenes[0])
     if measure_memory:
         out["peak_rss_mb_100_problems"] = _peak_rss(scenes)
     return out
@@ -312,8 +356,38 @@ def format_report(r: dict) -> str:
         f"{r['plan_median_ms']:12.1f} {r['plan_speedup']:9.1f}",
         f"{'success rate':34s} {r['baseline_success_rate']:12.2f} {r['success_rate']:12.2f}",
     ]
+    lines.append(
+        f"{'  with range 1 / OMPL default range':34s} {'':12s} "
+        f"{r['plan_median_ms_range1']:12.1f} (success {r['success_rate_range1']:.2f}) / "
+        f"{r['plan_median_ms_ompl_range']:.1f} (success {r['success_rate_ompl_range']:.2f})"
+    )
+    lines.append(
+        f"success at {r['plan_time_limit_s']:g} s, default settings: {r['success_rate']:.2f}; "
+        f"returned paths invalid under validate: {r['invalid_paths']}"
+    )
+    ph = r.get("phases")
+    if ph:
+        lines.append(
+            f"phases of the median problem ({ph['problem']}, seed {ph['seed']}), ms: "
+            f"state evaluations {ph['state_evaluations_ms']:.1f}, FCL {ph['fcl_ms']:.1f}, "
+            f"checker Python {ph['checker_python_ms']:.1f}, OMPL (sampling, NN, crossing) "
+            f"{ph['ompl_sampling_nn_crossing_ms']:.1f}, setup {ph['plan_setup_ms']:.1f}, "
+            f"simplification {ph['simplification_ms']:.1f}; total {ph['total_ms']:.1f}"
+        )
     if "startup_s" in r:
         lines.append(f"cspace-ompl info start-up: {r['startup_s']:.2f} s")
+    if "plan_startup" in r:
+        ps, fp = r["plan_startup"], r["first_plan"]
+        lines.append(
+            f"cspace-ompl plan start-up (fresh process, one problem): warm cache "
+            f"{ps['warm_s']:.2f} s, model cache without AOT kernels "
+            f"{ps['model_cache_only_s']:.2f} s, cold {ps['cold_s']:.2f} s"
+        )
+        lines.append(
+            f"first-plan latency (fresh process, warm cache, {fp['provider']} kernels): "
+            f"import + load {fp['load_s']:.2f} s, first plan {fp['first_plan_s'] * 1e3:.0f} ms, "
+            f"second {fp['second_plan_s'] * 1e3:.0f} ms"
+        )
     if "peak_rss_mb_100_problems" in r:
         lines.append(
             f"peak RSS, one plan invocation over 100 problems: "

@@ -1,0 +1,173 @@
+"""``cspace-ompl perf``'s start-up, first-plan and per-phase figures.
+
+* :func:`plan_startup` -- wall time of ``cspace-ompl plan PROBLEM --json`` in a
+  fresh process, three ways: **cold** (an empty cache directory: no model cache,
+  no ahead-of-time kernels; numba's own JIT cache as it is), **model cache
+  only** (``CSPACE_OMPL_AOT=off``) and **warm** (model cache and AOT kernels).
+* :func:`first_plan_latency` -- in a fresh process with a warm cache: loading the
+  problem, the first ``plan()`` call and a second one.
+* :func:`phase_split` -- one plan of one problem, timed by phase: the compiled
+  state evaluations, FCL's narrow phase, the checker's Python around them, OMPL
+  (sampling, nearest neighbours, tree bookkeeping and the C++/Python crossing
+  with state conversion -- one figure, as OMPL has no Python hooks to split it)
+  and simplification.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+__all__ = ["first_plan_latency", "phase_split", "plan_startup"]
+
+
+def _run_plan(problem: str, env: dict) -> float:
+    t = time.perf_counter()
+    subprocess.run(
+        [sys.executable, "-m", "cspace_ompl.cli", "plan", problem, "--json"],
+        check=True,
+        capture_output=True,
+        env=env,
+    )
+    return time.perf_counter() - t
+
+
+def plan_startup(problem: str, repeats: int = 3) -> dict:
+    """Median wall seconds of a fresh ``cspace-ompl plan`` (see the module docstring)."""
+    from ..collision._aot import build
+
+    env = {**os.environ, "CI": "1"}  # no background AOT builds from these runs
+    t = time.perf_counter()
+    built = build()
+    build_s = time.perf_counter() - t
+    out: dict = {"aot_available": built is not None, "aot_build_s": build_s}
+    cold = []
+    for _ in range(repeats):
+        with tempfile.TemporaryDirectory() as tmp:
+            cold.append(_run_plan(problem, {**env, "CSPACE_OMPL_CACHE_DIR": tmp}))
+    _run_plan(problem, env)  # fill the model cache
+    out["cold_s"] = statistics.median(cold)
+    out["model_cache_only_s"] = statistics.median(
+        _run_plan(problem, {**env, "CSPACE_OMPL_AOT": "off"}) for _ in range(repeats)
+    )
+    out["warm_s"] = statistics.median(_run_plan(problem, env) for _ in range(repeats))
+    return out
+
+
+_PROBE = """
+import json, sys, time
+t0 = time.perf_counter()
+from cspace_ompl import plan
+from cspace_ompl.scene import load_scene
+sc = load_scene(sys.argv[1])
+q = sc.queries[0]
+t1 = time.perf_counter()
+r1 = plan(sc.checker, q.start, q.goal, time=5.0, seed=1, goal_tolerance=q.tolerance)
+t2 = time.perf_counter()
+r2 = plan(sc.checker, q.start, q.goal, time=5.0, seed=1, goal_tolerance=q.tolerance)
+t3 = time.perf_counter()
+print(json.dumps({"load_s": t1 - t0, "first_plan_s": t2 - t1, "second_plan_s": t3 - t2,
+                  "solved": r1.solved and r2.solved, "provider": sc.checker._fast.provider}))
+"""
+
+
+def first_plan_latency(problem: str, repeats: int = 3) -> dict:
+    """Import + load, first and second ``plan()`` in fresh processes (medians, s)."""
+    runs = []
+    for _ in range(repeats):
+        res = subprocess.run(
+            [sys.executable, "-c", _PROBE, problem],
+            check=True,
+            capture_output=True,
+            text=True,
+            env={**os.environ, "CI": "1"},
+        )
+        runs.append(json.loads(res.stdout.strip().splitlines()[-1]))
+    out = {k: statistics.median(r[k] for r in runs) for k in runs[0] if k.endswith("_s")}
+    out["solved"] = all(r["solved"] for r in runs)
+    out["provider"] = runs[-1]["provider"]
+    return out
+
+
+class _Timer:
+    def __init__(self) -> None:
+        self.total = 0.0
+        self.calls = 0
+
+    def wrap(self, fn):
+        def timed(*args, **kwargs):
+            t = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                self.total += time.perf_counter() - t
+                self.calls += 1
+
+        return timed
+
+
+def phase_split(checker, query, seed: int, time_limit: float = 1.0, params=None) -> dict:
+    """Milliseconds per phase of one plan + simplification (see the module docstring).
+
+    The plan is run twice with the same seed (deterministic planner): once without
+    simplification, timed by phase, and once with it for the simplification time.
+    """
+    from .. import plan
+
+    fast = checker._fast
+    kernel, fcl, calls = _Timer(), _Timer(), _Timer()
+    fast.check_state = kernel.wrap(fast.check_state)
+    fast.check_edge = kernel.wrap(fast.check_edge)
+    checker._state_free = fcl.wrap(checker._state_free)
+    is_valid, check_motion = checker.is_valid, checker.check_motion
+
+    def timed_valid(q):
+        t = time.perf_counter()
+        try:
+            return is_valid(q)
+        finally:
+            calls.total += time.perf_counter() - t
+            calls.calls += 1
+
+    def timed_motion(q1, q2, metric="wrapped"):
+        t = time.perf_counter()
+        try:
+            return check_motion(q1, q2, metric)
+        finally:
+            calls.total += time.perf_counter() - t
+            calls.calls += 1
+
+    checker.is_valid, checker.check_motion = timed_valid, timed_motion
+    try:
+        raw = plan(
+            checker, query.start, query.goal, time=time_limit, seed=seed,
+            goal_tolerance=query.tolerance, simplify=False, params=params,
+        )  # fmt: skip
+    finally:  # the instance attributes shadowed the methods: drop them
+        del checker.is_valid, checker.check_motion, checker._state_free
+        del fast.check_state, fast.check_edge
+    full = plan(
+        checker, query.start, query.goal, time=time_limit, seed=seed,
+        goal_tolerance=query.tolerance, params=params,
+    )  # fmt: skip
+    ms = 1e3
+    return {
+        "problem": Path(getattr(query, "name", "") or "").stem or None,
+        "solved": bool(raw.solved and full.solved),
+        "state_evaluations_ms": kernel.total * ms,
+        "fcl_ms": fcl.total * ms,
+        "checker_python_ms": max(calls.total - kernel.total - fcl.total, 0.0) * ms,
+        "ompl_sampling_nn_crossing_ms": max(raw.plan_time_s - calls.total, 0.0) * ms,
+        "plan_setup_ms": max(raw.total_time_s - raw.plan_time_s, 0.0) * ms,
+        "simplification_ms": full.simplify_time_s * ms,
+        "total_ms": full.total_time_s * ms,
+        "checks": calls.calls,
+        "kernel_calls": kernel.calls,
+        "fcl_calls": fcl.calls,
+    }
