@@ -287,63 +287,6 @@ def _quat_trans(p, qt):
 
 
 @njit(cache=True)
-def _parts_clear_obstacle(
-    pose, g, k, pstart, pk, pv, pverts, ppar, pc_, pcw, opk, opose, opar, ofk
-):
-    """Is every convex part of shape g provably more than FREE_MARGIN from obstacle k?"""
-    centre = np.empty(3)
-    for r in range(pstart[g], pstart[g + 1]):
-        if _sd(pcw[r, 0], pcw[r, 1], pcw[r, 2], ofk) > pc_[r, 3] + FREE_MARGIN:
-            continue
-        centre[0], centre[1], centre[2] = opose[k, 3], opose[k, 7], opose[k, 11]
-        gap = separation_gap(
-            pk[r],
-            pverts,
-            pv[r, 0],
-            pv[r, 1],
-            pose,
-            ppar[r],
-            opk[k],
-            0,
-            0,
-            opose[k],
-            opar[k],
-            pcw[r],
-            centre,
-        )
-        if gap <= FREE_MARGIN:
-            return False
-    return True
-
-
-@njit(cache=True)
-def _parts_clear_each_other(pose_a, a, pose_b, b, pstart, pk, pv, pverts, ppar, pc_, pcw):
-    """Is every part of shape a provably more than FREE_MARGIN from every part of b?"""
-    for ra in range(pstart[a], pstart[a + 1]):
-        for rb in range(pstart[b], pstart[b + 1]):
-            if _dist(pcw[ra], pcw[rb]) > pc_[ra, 3] + pc_[rb, 3] + FREE_MARGIN:
-                continue
-            gap = separation_gap(
-                pk[ra],
-                pverts,
-                pv[ra, 0],
-                pv[ra, 1],
-                pose_a,
-                ppar[ra],
-                pk[rb],
-                pv[rb, 0],
-                pv[rb, 1],
-                pose_b,
-                ppar[rb],
-                pcw[ra],
-                pcw[rb],
-            )
-            if gap <= FREE_MARGIN:
-                return False
-    return True
-
-
-@njit(cache=True)
 def _classify_arrays(
     Q,
     base,
@@ -418,100 +361,23 @@ def _classify_arrays(
     ic = np.empty((si.shape[0], 3))
     placed = np.zeros(G, dtype=np.bool_)
     pcw = np.empty((pk.shape[0], 3))  # world centres of the parts of placed shapes
+    wgap = np.empty((G, M))
+    wlev = np.empty((G, M), dtype=np.int8)
+    pgap = np.empty(P)
+    plev = np.empty(P, dtype=np.int8)
+    dg = np.zeros(G)
+    dp = np.zeros(P)
+    wact = np.ones((G, M), np.bool_)
+    pact = np.ones(P, np.bool_)
+    wst = np.empty((G, M), np.int64)
+    pst = np.empty(P, np.int64)
     for s in range(n):
-        for k in range(gidx.shape[0]):
-            full[gidx[k]] = Q[s, k]
-        forward_kinematics(full, ji, jf, links, t, m)
-        for g in range(G):
-            pose = poses[s, g]
-            _shape_pose(links, gi, gf, g, pose)
-            _place(pose, gf[g, GF_BC : GF_BC + 3], gc[g])
-            placed[g] = False
-        st = FREE
-        for g in range(G):
-            for k in range(M):
-                wc[s, g, k] = False
-            if st == HIT:
-                continue
-            for k in range(M):
-                if skip[g, k]:
-                    continue
-                ofk = of[k]
-                if _sd(gc[g, 0], gc[g, 1], gc[g, 2], ofk) > gf[g, GF_BR] + FREE_MARGIN:
-                    continue
-                if not placed[g]:
-                    _place_spheres(poses[s, g], g, starts, so, si, oc, ic)
-                    for r in range(pstart[g], pstart[g + 1]):
-                        _place(poses[s, g], pc_[r], pcw[r])
-                    placed[g] = True
-                if gi[g, 1] and ofk[OF_KIND] < O_AABB:
-                    for q in range(starts[1, g], starts[1, g + 1]):
-                        if _sd(ic[q, 0], ic[q, 1], ic[q, 2], ofk) < si[q, 3] - HIT_MARGIN:
-                            st = HIT
-                            break
-                    if st == HIT:
-                        break
-                for q in range(starts[0, g], starts[0, g + 1]):
-                    if _sd(oc[q, 0], oc[q, 1], oc[q, 2], ofk) <= so[q, 3] + FREE_MARGIN:
-                        if not _parts_clear_obstacle(
-                            poses[s, g],
-                            g,
-                            k,
-                            pstart,
-                            pk,
-                            pv,
-                            pverts,
-                            ppar,
-                            pc_,
-                            pcw,
-                            opk,
-                            opose,
-                            opar,
-                            ofk,
-                        ):
-                            wc[s, g, k] = True
-                            st = UNSURE
-                        break
-        for p in range(P):
-            pc[s, p] = False
-            if st == HIT:
-                continue
-            a, b = pairs[p, 0], pairs[p, 1]
-            if _dist(gc[a], gc[b]) > gf[a, GF_BR] + gf[b, GF_BR] + FREE_MARGIN:
-                continue
-            for g in (a, b):
-                if not placed[g]:
-                    _place_spheres(poses[s, g], g, starts, so, si, oc, ic)
-                    for r in range(pstart[g], pstart[g + 1]):
-                        _place(poses[s, g], pc_[r], pcw[r])
-                    placed[g] = True
-            if gi[a, 2] and gi[b, 2]:
-                for qa in range(starts[1, a], starts[1, a + 1]):
-                    for qb in range(starts[1, b], starts[1, b + 1]):
-                        if _dist(ic[qa], ic[qb]) < si[qa, 3] + si[qb, 3] - HIT_MARGIN:
-                            st = HIT
-                            break
-                    if st == HIT:
-                        break
-                if st == HIT:
-                    continue
-            near = False
-            for qa in range(starts[0, a], starts[0, a + 1]):
-                if _dist(oc[qa], gc[b]) > so[qa, 3] + gf[b, GF_BR] + FREE_MARGIN:
-                    continue
-                for qb in range(starts[0, b], starts[0, b + 1]):
-                    if _dist(oc[qa], oc[qb]) <= so[qa, 3] + so[qb, 3] + FREE_MARGIN:
-                        near = True
-                        break
-                if near:
-                    break
-            if near and _parts_clear_each_other(
-                poses[s, a], a, poses[s, b], b, pstart, pk, pv, pverts, ppar, pc_, pcw
-            ):
-                near = False
-            if near:
-                pc[s, p] = True
-                st = UNSURE
+        # one state as the edge check evaluates it, without the skip (limit 0)
+        st, _ = _eval_state(
+            Q[s], full, gidx, ji, jf, gi, gf, starts, so, si, of, skip, pairs, pstart, pk,
+            pv, pverts, ppar, pc_, opk, opose, opar, dg, dp, 0, links, t, m, poses[s], gc,
+            oc, ic, placed, pcw, wc[s], pc[s], wgap, wlev, pgap, plev, wact, pact, wst, pst,
+        )  # fmt: skip
         status[s] = st
         if st == UNSURE:
             for g in range(G):
@@ -519,6 +385,19 @@ def _classify_arrays(
         if st == HIT and stop_at_hit:
             return s + 1
     return n
+
+
+@njit(cache=True, inline="always")
+def _angle_step(ai, bi, naive):
+    """The signed step of an angle from ai to bi under the metric's interpolation:
+    OMPL's shorter arc (wrapped), or the difference of the values in [0, 2π) (naive)."""
+    two_pi = 2.0 * np.pi
+    if naive:
+        return (bi % two_pi) - (ai % two_pi)
+    x = ((bi + np.pi) % two_pi - np.pi) - ((ai + np.pi) % two_pi - np.pi)
+    if abs(x) > np.pi:
+        x = x - two_pi if x > 0 else x + two_pi
+    return x
 
 
 @njit(cache=True)
@@ -529,15 +408,7 @@ def interpolate_edge(a, b, ts, angle_mask, naive):
     d = b - a
     for i in range(a.shape[0]):
         if angle_mask[i]:
-            if naive:
-                d[i] = (b[i] % two_pi) - (a[i] % two_pi)
-            else:
-                wa = (a[i] + np.pi) % two_pi - np.pi
-                wb = (b[i] + np.pi) % two_pi - np.pi
-                x = wb - wa
-                if abs(x) > np.pi:
-                    x = x - two_pi if x > 0 else x + two_pi
-                d[i] = x
+            d[i] = _angle_step(a[i], b[i], naive)
     out = np.empty((ts.shape[0], a.shape[0]))
     for k in range(ts.shape[0]):
         for i in range(a.shape[0]):
@@ -622,7 +493,6 @@ def edge_bound(a, b, radii, angle_mask, pair_with, naive):
     """Bound on robot-point motion along the edge a → b: ``Σ r_i |Δq_i|``, with
     angles stepping the metric's way and SE(2) (x, y) pairs as one Euclidean step
     (``pair_with[i] = j`` marks x column i paired with y column j). No SE(3)."""
-    two_pi = 2.0 * np.pi
     total = 0.0
     skip = np.zeros(a.shape[0], dtype=np.bool_)
     for i in range(a.shape[0]):
@@ -636,14 +506,7 @@ def edge_bound(a, b, radii, angle_mask, pair_with, naive):
             continue
         d = b[i] - a[i]
         if angle_mask[i]:
-            if naive:
-                d = (b[i] % two_pi) - (a[i] % two_pi)
-            else:
-                wa = (a[i] + np.pi) % two_pi - np.pi
-                wb = (b[i] + np.pi) % two_pi - np.pi
-                d = abs(wb - wa)
-                if d > np.pi:
-                    d = two_pi - d
+            d = _angle_step(a[i], b[i], naive)
         total += radii[i] * abs(d)
     return total
 
@@ -1305,15 +1168,7 @@ def _check_edge_arrays(
     d = b - a
     for i in range(dim):
         if angle_mask[i]:
-            if naive:
-                d[i] = (b[i] % two_pi) - (a[i] % two_pi)
-            else:
-                wa = (a[i] + np.pi) % two_pi - np.pi
-                wb = (b[i] + np.pi) % two_pi - np.pi
-                x = wb - wa
-                if abs(x) > np.pi:
-                    x = x - two_pi if x > 0 else x + two_pi
-                d[i] = x
+            d[i] = _angle_step(a[i], b[i], naive)
     if resume == 0:
         counts[0] = 0
         # bounds, on every state (as the plain check does)
