@@ -118,3 +118,25 @@ def test_planned_arm_paths_are_shortened_and_valid_with_the_defaults():
         P = short.path
         assert all(chk.check_motion(p, q) for p, q in itertools.pairwise(P))
         assert chk.is_valid_batch(chk.spec.densify(P, 0.004)).all()
+
+
+def test_dense_edge_check_gives_the_validate_path_verdict():
+    """check_motion_dense checks exactly validate_path's states: same verdict on every
+    edge, from the skipping kernel and from the plain FCL-backed batch check."""
+    from cspace_ompl.scene._validate import validate_path
+
+    model = load_robot(ROBOTS / "arm7.urdf")
+    t = np.eye(4)
+    t[:3, 3] = [0.45, 0.0, 0.4]
+    world = World([Obstacle("post", "cylinder", (0.05, 0.8), t)])
+    chk = RobotChecker(model, world, srdf=ROBOTS / "arm7.srdf")
+    rng = np.random.default_rng(9)
+    seen = {True: 0, False: 0}
+    while min(seen.values()) < 8:
+        a, b = chk.spec.sample(rng, 2)
+        if not chk.is_valid(a):
+            continue
+        b = a + (b - a) * rng.uniform(0.05, 0.6)
+        dense = chk.check_motion_dense(a, b)
+        assert dense == validate_path(chk, np.stack([a, b])).valid
+        seen[dense] += 1

@@ -706,6 +706,58 @@ class RobotChecker:
             chunk *= 4
         return True
 
+    def check_motion_dense(
+        self, q1, q2, metric: str = "wrapped", joint_step: float = 0.005
+    ) -> bool:
+        """:meth:`check_motion` at the states :func:`~cspace_ompl.scene.validate_path`
+        re-checks: ``n = max(ceil(bound / resolution), ceil(max_i |Δq_i| / joint_step))``
+        states ``k/n`` (k = 1..n), so an edge this approves also passes that dense
+        re-check. The path shortener accepts its shortcuts with it: a shortcut hugs the
+        obstacles it cuts past, where the 1 cm states of :meth:`check_motion` alone can
+        step over a corner. Same skipping and the same FCL verdicts as check_motion.
+        """
+        q1 = np.asarray(q1, dtype=float)
+        q2 = np.asarray(q2, dtype=float)
+        d = q2 - q1
+        mask = np.asarray(self.spec.wrapped_mask, dtype=bool)
+        if mask.any():
+            if metric == "naive":
+                d[mask] = np.mod(q2[mask], 2 * np.pi) - np.mod(q1[mask], 2 * np.pi)
+            else:
+                d[mask] = (d[mask] + np.pi) % (2 * np.pi) - np.pi
+        coord = float(np.max(np.abs(d))) if d.size else 0.0
+        bound = self.motion_bound(q1, q2, metric)
+        if not (math.isfinite(bound) and math.isfinite(coord)):
+            return False
+        n = max(1, math.ceil(max(coord / joint_step, bound / self.resolution)))
+        if (
+            self.motion == "discrete"
+            and self._fast is not None
+            and not self._has_se3
+            and self.shapes
+            and bound > 0
+        ):
+            self.motion_checks += 1
+            fast = self._fast
+            res = bound / n  # the kernel then checks exactly the n states k/n
+            naive = metric == "naive"
+            code, evaluated = fast.check_edge(q1, q2, fast.radii, res, naive)
+            self.state_checks += int(fast.counts[3])
+            while code == CHECK_UNSURE:
+                if not self._state_free(None, fast.wc0, fast.pc0, fast.qts0):
+                    self.state_evals += evaluated
+                    return False
+                code, evaluated = fast.check_edge(
+                    q1, q2, fast.radii, res, naive, int(fast.counts[2])
+                )
+            self.state_evals += evaluated
+            return code == CHECK_FREE
+        ts = np.arange(1, n + 1) / n
+        states = np.asarray(self.spec.interpolate(q1, q2, ts, metric)).reshape(n, -1)
+        self.motion_checks += 1
+        self.state_checks += n
+        return bool(self._in_bounds(states).all() and self._decide(states, True).all())
+
     def _check_motion_fast(self, q1, q2, metric: str) -> bool:
         """The compiled edge check: the same states and verdicts as checking
         :meth:`motion_states` one by one, but states that the clearance of an

@@ -258,7 +258,9 @@ def plan(
         then return the same path for the same seed.
     simplify : bool
         Shorten the path after planning (default True): deterministic rounds of
-        vertex reduction and shortcutting, within the time left.
+        vertex reduction and shortcutting, within the time left. With a
+        whole-edge check they call it directly (:mod:`._shortcut`); otherwise
+        OMPL's ``PathSimplifier`` primitives run through the motion validator.
     goal_tolerance : float, optional
         Radius of the goal ball in the planning metric (default 1e-6).
     metric : {"wrapped", "naive"}
@@ -273,6 +275,9 @@ def plan(
     params : mapping, optional
         Planner parameters by OMPL setter name in snake case, e.g.
         ``{"range": 0.5, "goal_bias": 0.1}`` or ``{"max_nearest_neighbors": 10}``.
+        A planner with a ``range`` gets one set from the robot when none is
+        given and the checker has motion radii (see :mod:`._defaults`; about
+        1 rad on a 7-DoF arm), instead of OMPL's fifth of the space's extent.
 
     Returns
     -------
@@ -414,7 +419,13 @@ def plan(
         if edge_validator is not None:
             edge_validator.deadline = deadline
         if edge_fn is not None and SIMPLIFIER == "shortcut":
-            path, extra = _shortcut(path, edge_fn, spec, metric, seed, deadline)
+            # a checker that can re-check edges at validate_path's density approves
+            # the shortcuts with it (they hug obstacle corners)
+            dense = getattr(checker, "check_motion_dense", None)
+            shortcut_fn = edge_fn
+            if callable(dense) and getattr(check_motion, "__self__", None) is checker:
+                shortcut_fn = lambda q1, q2: dense(q1, q2, metric)  # noqa: E731
+            path, extra = _shortcut(path, shortcut_fn, spec, metric, seed, deadline)
             edge_validator.count += extra
         else:
             opath = ospace.path_from_configs(si, path)

@@ -12,8 +12,9 @@ spends its checks where they pay:
    random points ``a``, ``b`` on the path, no more than a third of its length
    apart; if the edge ``a → b`` is free and shorter than the path between them,
    it replaces that stretch. The pieces ``p_k → a`` and ``b → p_m`` kept of the
-   two cut edges are not checked again: each is a stretch of an approved edge
-   (a geodesic's stretch is a geodesic), whose checked states already cover it.
+   two cut edges are checked too: a discrete check of an edge (states 1 cm apart)
+   does not vouch for a piece of it, whose own states lie elsewhere, so every
+   edge of the result was approved by the check itself.
 3. REDUCE again, and rounds of 2-3 until one shortens the path by less than
    ``min_gain`` of its length, or the deadline passes.
 
@@ -131,6 +132,10 @@ def _shortcuts(P, edge_ok, geo, rng, deadline, tries, range_ratio=0.33):
             continue
         if not edge_ok(a, b):
             continue
+        # the kept pieces of the two cut edges are new edges too: a discrete check of
+        # an edge does not check its pieces at their own states
+        if not edge_ok(P[ka], a) or not edge_ok(b, P[kb + 1]):
+            continue
         P = np.concatenate([P[: ka + 1], a[None], b[None], P[kb + 1 :]])
         cum = None
     return P
@@ -164,7 +169,7 @@ def shortcut_path(
     rounds : int
         Most rounds of SHORTCUT + REDUCE after the first REDUCE.
     tries : int, optional
-        Shortcut attempts per round (default ``max(10, 2 N)``).
+        Shortcut attempts per round (default ``max(6, N)``).
     min_gain : float
         A round that shortens the path by less than this fraction ends them.
 
@@ -182,7 +187,7 @@ def shortcut_path(
     for _ in range(rounds):
         if len(P) < 3 or _time.perf_counter() >= deadline:
             break
-        n_tries = tries if tries is not None else max(10, 2 * len(P))
+        n_tries = tries if tries is not None else max(6, len(P))
         P = _shortcuts(P, edge_ok, geo, rng, deadline, n_tries)
         P = _reduce(P, edge_ok, deadline)
         before, length = length, float(np.sum(geo.lengths(P)))
