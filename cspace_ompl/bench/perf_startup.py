@@ -27,6 +27,14 @@ from pathlib import Path
 __all__ = ["first_plan_latency", "phase_split", "plan_startup"]
 
 
+def _env(**extra) -> dict:
+    """The environment of the measured processes: no background AOT builds (``CI``),
+    and Python's bytecode cache on, as in a normal install (a shell that sets
+    ``PYTHONDONTWRITEBYTECODE`` recompiles ~100 modules per process: +0.2 s)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    return {**env, "CI": "1", **extra}
+
+
 def _run_plan(problem: str, env: dict) -> float:
     t = time.perf_counter()
     subprocess.run(
@@ -42,7 +50,7 @@ def plan_startup(problem: str, repeats: int = 3) -> dict:
     """Median wall seconds of a fresh ``cspace-ompl plan`` (see the module docstring)."""
     from ..collision._aot import build
 
-    env = {**os.environ, "CI": "1"}  # no background AOT builds from these runs
+    env = _env()
     t = time.perf_counter()
     built = build()
     build_s = time.perf_counter() - t
@@ -51,7 +59,7 @@ def plan_startup(problem: str, repeats: int = 3) -> dict:
     for _ in range(repeats):
         with tempfile.TemporaryDirectory() as tmp:
             cold.append(_run_plan(problem, {**env, "CSPACE_OMPL_CACHE_DIR": tmp}))
-    _run_plan(problem, env)  # fill the model cache
+    _run_plan(problem, env)  # fill the model cache (and the bytecode cache)
     out["cold_s"] = statistics.median(cold)
     out["model_cache_only_s"] = statistics.median(
         _run_plan(problem, {**env, "CSPACE_OMPL_AOT": "off"}) for _ in range(repeats)
@@ -86,7 +94,7 @@ def first_plan_latency(problem: str, repeats: int = 3) -> dict:
             check=True,
             capture_output=True,
             text=True,
-            env={**os.environ, "CI": "1"},
+            env=_env(),
         )
         runs.append(json.loads(res.stdout.strip().splitlines()[-1]))
     out = {k: statistics.median(r[k] for r in runs) for k in runs[0] if k.endswith("_s")}
