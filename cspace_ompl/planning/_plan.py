@@ -163,48 +163,28 @@ def _simplify(ps, path, deadline: float) -> None:
             return
 
 
-def _shortcut(path, edge_fn, spec, metric, seed, deadline, dense=None):
+def _shortcut(path, edge_fn, spec, metric, seed, deadline):
     """:func:`._shortcut.shortcut_path` with the plan's edge check; returns the new
-    path and the number of edge checks it made.
-
-    With ``dense`` (the checker's ``check_motion_dense``: the states
-    ``validate_path`` re-checks), every edge of the result that the planner did not
-    make itself is re-checked at that density: a shortcut hugs the obstacles it cuts
-    past, where states 1 cm apart can step over a corner. If one fails, the
-    shortening is redone with the dense check accepting every change (rare; the
-    same seed, so the same draws).
-    """
+    path and the number of edge checks it made."""
     from ._shortcut import shortcut_path
 
     calls = 0
 
-    def checked(fn):
-        def edge_ok(a, b) -> bool:
-            nonlocal calls
-            calls += 1
-            try:
-                return bool(fn(a, b))
-            except CspaceError:
-                raise
-            except Exception as exc:
-                raise PlanningError(
-                    f"the validity checker raised {type(exc).__name__}: {exc}",
-                    hint="fix the checker; it must return True or False",
-                ) from exc
+    def edge_ok(a, b) -> bool:
+        nonlocal calls
+        calls += 1
+        try:
+            return bool(edge_fn(a, b))
+        except CspaceError:
+            raise
+        except Exception as exc:
+            raise PlanningError(
+                f"the validity checker raised {type(exc).__name__}: {exc}",
+                hint="fix the checker; it must return True or False",
+            ) from exc
 
-        return edge_ok
-
-    def run(fn):
-        rng = np.random.default_rng(seed)
-        return shortcut_path(path, checked(fn), spec, metric, rng, deadline, SIMPLIFY_ROUNDS)
-
-    out = run(edge_fn)
-    if dense is not None:
-        raw = {(a.tobytes(), b.tobytes()) for a, b in itertools.pairwise(path)}
-        dense_ok = checked(lambda a, b: dense(a, b, metric))
-        new = [(a, b) for a, b in itertools.pairwise(out) if (a.tobytes(), b.tobytes()) not in raw]
-        if not all(dense_ok(a, b) for a, b in new):
-            out = run(lambda a, b: dense(a, b, metric))
+    rng = np.random.default_rng(seed)
+    out = shortcut_path(path, edge_ok, spec, metric, rng, deadline, rounds=SIMPLIFY_ROUNDS)
     return spec.wrap(out), calls
 
 
@@ -439,10 +419,13 @@ def plan(
         if edge_validator is not None:
             edge_validator.deadline = deadline
         if edge_fn is not None and SIMPLIFIER == "shortcut":
+            # a checker that can re-check edges at validate_path's density approves
+            # the shortcuts with it (they hug obstacle corners)
             dense = getattr(checker, "check_motion_dense", None)
-            if not (callable(dense) and getattr(check_motion, "__self__", None) is checker):
-                dense = None
-            path, extra = _shortcut(path, edge_fn, spec, metric, seed, deadline, dense)
+            shortcut_fn = edge_fn
+            if callable(dense) and getattr(check_motion, "__self__", None) is checker:
+                shortcut_fn = lambda q1, q2: dense(q1, q2, metric)  # noqa: E731
+            path, extra = _shortcut(path, shortcut_fn, spec, metric, seed, deadline)
             edge_validator.count += extra
         else:
             opath = ospace.path_from_configs(si, path)
