@@ -352,17 +352,8 @@ def test_cli_never_crashes(argv):
     from cspace_ompl.cli import build_parser
 
     commands = set(build_parser()._subparsers._group_actions[0].choices)
-    assert commands <= {
-        "info",
-        "plan",
-        "validate",
-        "cobs",
-        "minkowski",
-        "slices",
-        "perf",
-        "compare",
-        "bench",
-    }, "a new command: add it to this fuzzer"
+    assert commands <= {"info", "plan", "validate", "cobs", "minkowski", "slices", "perf",
+                        "compare", "bench"}, "a new command: add it to this fuzzer"
     from cspace_ompl.cli import main
 
     try:
