@@ -226,7 +226,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         for text in args.limit:
             set_limit_from_text(text)
-        return int(args.func(args) or 0)
+        rc = int(args.func(args) or 0)
+        from .collision._provider import after_cli_command
+
+        after_cli_command()  # the one-time background AOT build of the kernels
+        return rc
     except KeyboardInterrupt:
         print("cspace-ompl: interrupted", file=sys.stderr)
         return 130

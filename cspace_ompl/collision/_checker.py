@@ -53,6 +53,7 @@ from ..robot._group import JointGroup
 from ..robot._kinematics import Kinematics
 from ..robot._model import RobotModel
 from ..spaces._components import SE2, SE3, Circle, Interval
+from ._codes import CHECK_FREE, CHECK_UNSURE
 from ._shapes import Shape, fcl_transform, shape_from_geometry
 from ._threadsafe import make_thread_safe
 from ._world import World
@@ -86,9 +87,9 @@ def bisection_order(n: int) -> np.ndarray:
 @functools.lru_cache(maxsize=8192)
 def _bisection_order(n: int) -> np.ndarray:
     try:
-        from ._kernels import bisection_order as compiled
+        from ._provider import kernels
 
-        out = compiled(n)
+        out = kernels().bisection_order(n)
     except ImportError:  # pragma: no cover - numba is a dependency
         order, seen, intervals = [n], {0, n}, [(0, n)]
         while intervals:
@@ -104,6 +105,17 @@ def _bisection_order(n: int) -> np.ndarray:
         out = np.array(order, dtype=int)
     out.setflags(write=False)
     return out
+
+
+def _robot_shape(geom, padding: float, file, element) -> Shape:
+    """:func:`shape_from_geometry`, with mesh files read through the model cache."""
+    if geom.kind == "mesh":
+        from ._modelcache import cached_mesh
+        from ._shapes import shape_from_primitive
+
+        mesh = cached_mesh(geom.filename, geom.size, file, element)
+        return shape_from_primitive("mesh", None, geom.origin, padding, mesh)
+    return shape_from_geometry(geom, padding, file, element)
 
 
 def _acm_pairs(acm) -> set[frozenset]:
@@ -215,7 +227,7 @@ class RobotChecker:
             link = model.links[lname]
             for i, geom in enumerate(link.collisions):
                 self.shapes.append(
-                    shape_from_geometry(geom, padding, model.file, f"link '{lname}' collision {i}")
+                    _robot_shape(geom, padding, model.file, f"link '{lname}' collision {i}")
                 )
                 self.shape_link.append(self.kin.link_index[lname])
         self.objects = [fcl.CollisionObject(s.geometry, fcl.Transform()) for s in self.shapes]
@@ -262,6 +274,17 @@ class RobotChecker:
         self.state_checks = 0
         self.state_evals = 0
         self.motion_checks = 0
+
+    @property
+    def motion_radii(self) -> np.ndarray:
+        """Per group coordinate, metres of robot-point motion per unit of it (d,).
+
+        The ``r_i`` of the motion bound ``Σ r_i |Δq_i|``; the planners' default
+        step (``planning._defaults.default_range``) is set from them.
+        """
+        out = np.array(self._radii, dtype=float)
+        out.setflags(write=False)
+        return out
 
     # -- setup ------------------------------------------------------------------------
     def _world_skip_mask(self) -> np.ndarray:
@@ -580,9 +603,9 @@ class RobotChecker:
             if q.shape == (self.spec.n_coords,):  # one compiled call
                 self.state_checks += 1
                 code = fast.check_state(np.ascontiguousarray(q))
-                if code == 3:
-                    return self._state_free(None, fast.wc[0], fast.pc[0], fast.qts[0])
-                return code == 0
+                if code == CHECK_UNSURE:
+                    return self._state_free(None, fast.wc0, fast.pc0, fast.qts0)
+                return code == CHECK_FREE
         return bool(self.is_valid_batch(q)[0])
 
     def is_valid_batch(self, Q) -> np.ndarray:
@@ -609,7 +632,7 @@ class RobotChecker:
         """
         out = np.ones(len(Q), dtype=bool)
         if self.mode == "fast":
-            from ._kernels import HIT, UNSURE
+            from ._codes import HIT, UNSURE
 
             count, status, wc, pc, poses = self._fast.classify(Q, stop_at_hit)
             if stop_at_hit and count and status[count - 1] == HIT:
@@ -719,6 +742,58 @@ class RobotChecker:
             chunk *= 4
         return True
 
+    def check_motion_dense(
+        self, q1, q2, metric: str = "wrapped", joint_step: float = 0.005
+    ) -> bool:
+        """:meth:`check_motion` at the states :func:`~cspace_ompl.scene.validate_path`
+        re-checks: ``n = max(ceil(bound / resolution), ceil(max_i |Δq_i| / joint_step))``
+        states ``k/n`` (k = 1..n), so an edge this approves also passes that dense
+        re-check. The path shortener accepts its shortcuts with it: a shortcut hugs the
+        obstacles it cuts past, where the 1 cm states of :meth:`check_motion` alone can
+        step over a corner. Same skipping and the same FCL verdicts as check_motion.
+        """
+        q1 = np.asarray(q1, dtype=float)
+        q2 = np.asarray(q2, dtype=float)
+        d = q2 - q1
+        mask = np.asarray(self.spec.wrapped_mask, dtype=bool)
+        if mask.any():
+            if metric == "naive":
+                d[mask] = np.mod(q2[mask], 2 * np.pi) - np.mod(q1[mask], 2 * np.pi)
+            else:
+                d[mask] = (d[mask] + np.pi) % (2 * np.pi) - np.pi
+        coord = float(np.max(np.abs(d))) if d.size else 0.0
+        bound = self.motion_bound(q1, q2, metric)
+        if not (math.isfinite(bound) and math.isfinite(coord)):
+            return False
+        n = max(1, math.ceil(max(coord / joint_step, bound / self.resolution)))
+        if (
+            self.motion == "discrete"
+            and self._fast is not None
+            and not self._has_se3
+            and self.shapes
+            and bound > 0
+        ):
+            self.motion_checks += 1
+            fast = self._fast
+            res = bound / n  # the kernel then checks exactly the n states k/n
+            naive = metric == "naive"
+            code, evaluated = fast.check_edge(q1, q2, fast.radii, res, naive)
+            self.state_checks += int(fast.counts[3])
+            while code == CHECK_UNSURE:
+                if not self._state_free(None, fast.wc0, fast.pc0, fast.qts0):
+                    self.state_evals += evaluated
+                    return False
+                code, evaluated = fast.check_edge(
+                    q1, q2, fast.radii, res, naive, int(fast.counts[2])
+                )
+            self.state_evals += evaluated
+            return code == CHECK_FREE
+        ts = np.arange(1, n + 1) / n
+        states = np.asarray(self.spec.interpolate(q1, q2, ts, metric)).reshape(n, -1)
+        self.motion_checks += 1
+        self.state_checks += n
+        return bool(self._in_bounds(states).all() and self._decide(states, True).all())
+
     def _check_motion_fast(self, q1, q2, metric: str) -> bool:
         """The compiled edge check: the same states and verdicts as checking
         :meth:`motion_states` one by one, but states that the clearance of an
@@ -728,13 +803,13 @@ class RobotChecker:
         radii, res = self._bound_radii, self.resolution
         code, evaluated = fast.check_edge(q1, q2, radii, res, naive)
         self.state_checks += int(fast.counts[3])
-        while code == 3:  # an UNSURE state: FCL decides, then the check goes on
-            if not self._state_free(None, fast.wc[0], fast.pc[0], fast.qts[0]):
+        while code == CHECK_UNSURE:  # FCL decides that state, then the check goes on
+            if not self._state_free(None, fast.wc0, fast.pc0, fast.qts0):
                 self.state_evals += evaluated
                 return False
             code, evaluated = fast.check_edge(q1, q2, radii, res, naive, int(fast.counts[2]))
         self.state_evals += evaluated
-        return code == 0
+        return code == CHECK_FREE
 
     def check_motion_exact(self, q1, q2, metric: str = "wrapped", floor: float = 1e-4) -> bool:
         """Certified edge check with no resolution: adaptive bisection on clearance.

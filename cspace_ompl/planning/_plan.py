@@ -28,6 +28,10 @@ MIN_THREADED_TIME = 0.02
 
 #: Rounds of (reduce vertices, collapse close vertices, partial shortcut).
 SIMPLIFY_ROUNDS = 5
+#: How paths are shortened when a whole-edge check is given: ``"shortcut"``
+#: (:func:`._shortcut.shortcut_path`, direct edge checks) or ``"ompl"`` (OMPL's
+#: PathSimplifier primitives through the motion validator, as without one).
+SIMPLIFIER = "shortcut"
 #: A simplification round that shortens the path by less than this fraction ends them.
 SIMPLIFY_MIN_GAIN = 1e-3
 
@@ -172,6 +176,31 @@ def _simplify(ps, path, deadline: float) -> None:
             return
 
 
+def _shortcut(path, edge_fn, spec, metric, seed, deadline):
+    """:func:`._shortcut.shortcut_path` with the plan's edge check; returns the new
+    path and the number of edge checks it made."""
+    from ._shortcut import shortcut_path
+
+    calls = 0
+
+    def edge_ok(a, b) -> bool:
+        nonlocal calls
+        calls += 1
+        try:
+            return bool(edge_fn(a, b))
+        except CspaceError:
+            raise
+        except Exception as exc:
+            raise PlanningError(
+                f"the validity checker raised {type(exc).__name__}: {exc}",
+                hint="fix the checker; it must return True or False",
+            ) from exc
+
+    rng = np.random.default_rng(seed)
+    out = shortcut_path(path, edge_ok, spec, metric, rng, deadline, rounds=SIMPLIFY_ROUNDS)
+    return spec.wrap(out), calls
+
+
 def _verify(si, path) -> bool:
     """Every state and edge of an OMPL path passes the space's checkers."""
     states = path.getStates()
@@ -247,7 +276,9 @@ def plan(
         then return the same path for the same seed.
     simplify : bool
         Shorten the path after planning (default True): deterministic rounds of
-        vertex reduction and shortcutting, within the time left.
+        vertex reduction and shortcutting, within the time left. With a
+        whole-edge check they call it directly (:mod:`._shortcut`); otherwise
+        OMPL's ``PathSimplifier`` primitives run through the motion validator.
     goal_tolerance : float, optional
         Radius of the goal ball in the planning metric (default 1e-6).
     metric : {"wrapped", "naive"}
@@ -262,6 +293,9 @@ def plan(
     params : mapping, optional
         Planner parameters by OMPL setter name in snake case, e.g.
         ``{"range": 0.5, "goal_bias": 0.1}`` or ``{"max_nearest_neighbors": 10}``.
+        A planner with a ``range`` gets one set from the robot when none is
+        given and the checker has motion radii (see :mod:`._defaults`; about
+        1 rad on a 7-DoF arm), instead of OMPL's fifth of the space's extent.
     path_constraints : PathConstraint, optional
         A link pose condition held along the whole path, planned with OMPL's
         ``ProjectedStateSpace`` (see :mod:`cspace_ompl.planning._constrained`).
@@ -337,6 +371,7 @@ def plan(
     from .._ompl import ob, og, seed_ompl
     from ..spaces._ompl_space import OmplSpace
     from ._callbacks import CoordinateProjection, EdgeValidator, PathLengthObjective, StateChecker
+    from ._defaults import default_params
 
     if seed is not None:
         seed_ompl(seed)
@@ -381,6 +416,7 @@ def plan(
     if info.informed:
         ss.setOptimizationObjective(PathLengthObjective(si))
     ompl_planner = info.factory(si)
+    params = default_params(ompl_planner, checker, spec, metric, params)
     if params:
         _apply_params(ompl_planner, info.name, params)
     ss.setPlanner(ompl_planner)
@@ -443,9 +479,19 @@ def plan(
         state_checker.deadline = deadline
         if edge_validator is not None:
             edge_validator.deadline = deadline
-        opath = ospace.path_from_configs(si, path)
-        _simplify(og.PathSimplifier(si), opath, deadline)
-        path = ospace.configs_from_path(opath)
+        if edge_fn is not None and SIMPLIFIER == "shortcut":
+            # a checker that can re-check edges at validate_path's density approves
+            # the shortcuts with it (they hug obstacle corners)
+            dense = getattr(checker, "check_motion_dense", None)
+            shortcut_fn = edge_fn
+            if callable(dense) and getattr(check_motion, "__self__", None) is checker:
+                shortcut_fn = lambda q1, q2: dense(q1, q2, metric)  # noqa: E731
+            path, extra = _shortcut(path, shortcut_fn, spec, metric, seed, deadline)
+            edge_validator.count += extra
+        else:
+            opath = ospace.path_from_configs(si, path)
+            _simplify(og.PathSimplifier(si), opath, deadline)
+            path = ospace.configs_from_path(opath)
         simplify_time = _time.perf_counter() - t1
         _raise_callback_error(state_checker, edge_validator)
 
