@@ -129,10 +129,11 @@ def test_continuous_joint_takes_the_geodesic_route():
 
 
 def test_narrow_passage_spline_collides_and_ours_does_not():
+    """Over ten seeds, ours never collides; the cubic-spline fit collides on several."""
     scene = load_scene(SCENES / "2r_narrow.yaml", cache=CACHE)
     lim = _limits(scene.spec)
     spline_hits = 0
-    for seed in (1, 2, 4):
+    for seed in range(10):
         res = scene.plan(0, seed=seed, time=5.0)
         assert res.solved
         tr = res.trajectory(limits=lim)
@@ -140,20 +141,25 @@ def test_narrow_passage_spline_collides_and_ours_does_not():
         t, q = spline_retime(scene.spec, res.path, tr.vmax, tr.amax)
         spline_hits += int(not scene.checker.is_valid_batch(scene.spec.wrap(q)).all())
         assert tr.duration < 1.2 * t[-1]  # blending keeps most of the spline's speed
-    assert spline_hits == 3
+    assert spline_hits >= 3
 
 
 def test_blends_shrink_to_stops_where_they_would_collide():
-    """A right-angle corner hugging an obstacle: the blend must shrink or stop."""
+    """A corner hugging an obstacle: the blend must shrink or stop (on the first seed
+    whose unchecked blend clips a post)."""
     model = load_robot(ROOT / "robots" / "planar_2r.urdf")
     scene = load_scene(SCENES / "2r_narrow.yaml", cache=CACHE)
     free = RobotChecker(model)
-    res = scene.plan(0, seed=2, time=5.0)
     lim = _limits(scene.spec)
-    loose = retime(scene.spec, res.path, checker=free, limits=lim)  # nothing to avoid
+    for seed in range(10):
+        res = scene.plan(0, seed=seed, time=5.0)
+        loose = retime(scene.spec, res.path, checker=free, limits=lim)  # nothing to avoid
+        if not scene.checker.is_valid_batch(loose.q).all():  # the full blend clips a post
+            break
+    else:
+        pytest.fail("no seed in 0..9 gives a path whose full blends clip a post")
     tight = retime(scene.spec, res.path, checker=scene.checker, limits=lim)
     assert loose.blends == len(res.path) - 2
-    assert not scene.checker.is_valid_batch(loose.q).all()  # the full blend clips a post
     assert trajectory_failures(tight, res.path, scene.checker) == []
     assert tight.duration >= loose.duration - 1e-9
 
