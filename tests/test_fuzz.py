@@ -338,6 +338,10 @@ def test_zero_and_denormal_quaternions():
                 "--obstacle=1,2",
                 "--k",
                 "--states",
+                "ik",
+                "--link",
+                "hand",
+                "--xyz",
             ]
         ),
         min_size=1,
@@ -353,7 +357,7 @@ def test_cli_never_crashes(argv):
 
     commands = set(build_parser()._subparsers._group_actions[0].choices)
     assert commands <= {"info", "plan", "validate", "cobs", "minkowski", "slices", "perf",
-                        "compare", "bench"}, "a new command: add it to this fuzzer"
+                        "compare", "bench", "ik"}, "a new command: add it to this fuzzer"
     from cspace_ompl.cli import main
 
     try:
