@@ -99,7 +99,9 @@ def _frame(doc, c: Mapping, where: str) -> str:
 def _region_primitive(doc, v, where: str) -> tuple[str, tuple]:
     p = doc.mapping(v, where, ("type", "dimensions", "polygon"))
     t = p.get("type")
-    kind = t.strip().lower() if isinstance(t, str) else _KINDS.get(t)
+    kind = t.strip().lower() if isinstance(t, str) else None
+    if isinstance(t, int) and not isinstance(t, bool):
+        kind = _KINDS.get(t)
     if kind not in _DIMS:
         raise doc.fail(
             f"{where}.type",
@@ -171,7 +173,7 @@ def _orientation(doc, v, where: str) -> OrientationConstraint:
             raise doc.fail(where, f"'{k}' is missing", f"add {k}: <radians>")
         tols.append(doc.number(c[k], f"{where}.{k}", positive=True))
     par = c.get("parameterization", 0)
-    if par not in _PARAMETERIZATION or isinstance(par, bool):
+    if isinstance(par, bool) or not isinstance(par, int) or par not in _PARAMETERIZATION:
         raise doc.fail(f"{where}.parameterization", f"unknown parameterization {par!r}",
                        "use 0 (XYZ Euler angles) or 1 (rotation vector)")  # fmt: skip
     if c.get("weight") is not None:
