@@ -197,6 +197,8 @@ class IkSolver:
         if self._ori == ORI_AXIS:
             self._angle_gate = target.angle_tolerance
         self._shiftable = self._shiftable_columns()
+        self._no_lo = np.full(len(self.layout.lo), -np.inf)  # kernel_errors: no clamping
+        self._no_hi = np.full(len(self.layout.lo), np.inf)
         if self.layout.ntan == 0 or not self._moves_target():
             raise InputError(
                 f"no joint of the group moves link '{target.link}' relative to "
@@ -248,6 +250,23 @@ class IkSolver:
             MAX_STEP,
         )
         return q, ep, eo
+
+    def kernel_errors(self, q_full: np.ndarray) -> tuple[float, float]:
+        """Position and orientation errors of a full configuration under the compiled FK
+        (no iteration: :func:`lm_solve` with ``max_iter = 0``)."""
+        q = np.asarray(q_full, dtype=float)
+        lay = self.layout
+        _, ep, eo, _ = lm_solve(
+            q, self._link, self._frame, self._tool, self._pose, lay.ntan, lay.ckind, lay.cq,
+            lay.ct, self._no_lo, self._no_hi,
+            self.target.position is not None, self._ori, self._axis, ORIENTATION_WEIGHT,
+            self._stop_p, self._stop_o, 0, MAX_STEP,
+        )  # fmt: skip
+        return ep, eo
+
+    def may_accept(self, ep: float, eo: float) -> bool:
+        """False when the compiled errors already rule the target out (1% slack)."""
+        return ep <= 1.01 * self.target.position_tolerance and eo <= 1.01 * self._angle_gate
 
     def _nearest(self, qg: np.ndarray, seed: np.ndarray) -> np.ndarray:
         qg = self.spec.wrap(qg)
@@ -324,7 +343,7 @@ class IkSolver:
             score = ep + ORIENTATION_WEIGHT * eo
             if score < best_err:
                 best, best_err = qg, score
-            if ep > self.target.position_tolerance or eo > self._angle_gate:
+            if not self.may_accept(ep, eo):
                 continue  # the kernel's own errors already rule it out
             sol = self.solution(qg)
             if not self.target.accepts(sol.position_error, sol.orientation_error, sol.axis_errors):

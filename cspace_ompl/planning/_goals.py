@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import PlanningError
+from ..errors import CspaceError, PlanningError
 from ..ik._target import PoseTarget
 
 __all__ = [
@@ -167,8 +167,8 @@ class _Pose:
             self.solver = IkSolver(robot, target)
         except PlanningError:
             raise
-        except Exception as exc:
-            raise PlanningError(getattr(exc, "message", str(exc)), element=what) from None
+        except CspaceError as exc:
+            raise PlanningError(exc.message, element=what, hint=exc.hint) from None
         self.target = target
         self._narrow(ranges)
 
@@ -199,7 +199,11 @@ class _Pose:
         return v
 
     def distance(self, q) -> float:
-        ep, eo, axes = self.solver.errors(self.solver.group.full_from_group(q))
+        q_full = self.solver.group.full_from_group(q)
+        ep, eo = self.solver.kernel_errors(q_full)  # compiled: a few µs
+        if not self.solver.may_accept(ep, eo):
+            return max(ep + ORIENTATION_WEIGHT * eo, 1e-9)
+        ep, eo, axes = self.solver.errors(q_full)  # the numpy FK decides
         extra = self._violation(q)
         if self.target.accepts(ep, eo, axes) and extra == 0.0:
             return 0.0
