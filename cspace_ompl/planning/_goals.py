@@ -54,7 +54,10 @@ __all__ = [
 
 #: Share of the time limit spent on IK goal samples before planning starts.
 GOAL_SAMPLE_SHARE = 0.25
-#: Distinct goal samples computed per pose goal before planning starts (at most).
+#: Distinct IK solutions computed per pose goal before planning starts (at most,
+#: within GOAL_SAMPLE_SHARE of the time limit); the nearest to the start go first.
+GOAL_CANDIDATES = 6
+#: Goal samples handed to the planner at the start; the other candidates come later.
 GOAL_SAMPLES = 1
 #: Goal samples a pose goal may grow to while planning (one more per sampleGoal call
 #: once the others were handed out, at most one per GROW_EVERY of the time limit).
@@ -213,7 +216,7 @@ class _Pose:
         res = self.solver.solve(
             seed,
             rng=rng,
-            n_solutions=GOAL_SAMPLES,
+            n_solutions=GOAL_CANDIDATES,
             restarts=10_000,
             time_limit=budget,
             is_valid=is_valid,
@@ -255,6 +258,7 @@ class PreparedGoal:
         self.plain = not grow and len(pool) == 1
         self._failures = 0
         self._turn = 0
+        self.reserve: list = []  # candidates computed before planning, not yet handed out
         self.t_start: float | None = None  # set when planning starts (ompl_goal)
         self.time_limit = 1.0
 
@@ -270,7 +274,13 @@ class PreparedGoal:
         return len(self.pool) < allowed
 
     def grow(self) -> None:
-        """Add one more distinct goal sample (round robin over the alternatives)."""
+        """Add one more distinct goal sample: the next candidate computed before
+        planning, else a new IK solution (round robin over the alternatives)."""
+        if self.reserve:
+            q, owner = self.reserve.pop(0)
+            self.pool.append(q)
+            self.owners.append(owner)
+            return
         alt = self.alternatives[self._turn % len(self.alternatives)]
         self._turn += 1
         q = alt.grow(self.is_valid, self.rng)
@@ -379,12 +389,13 @@ def prepare_goal(
             hint="move the goal pose, widen its tolerances or give more time",
         )  # fmt: skip
     order = sorted(range(len(pool)), key=lambda i: float(spec.distance(pool[i], seed)))
-    if max_samples is not None:
-        order = order[:max_samples]
-    return PreparedGoal(
-        alts, [pool[i] for i in order], [owners[i] for i in order], spec, is_valid, rng,
+    first = order[: GOAL_SAMPLES if max_samples is None else min(max_samples, GOAL_SAMPLES)]
+    prepared = PreparedGoal(
+        alts, [pool[i] for i in first], [owners[i] for i in first], spec, is_valid, rng,
         grow=max_samples is None,
     )  # fmt: skip
+    prepared.reserve = [(pool[i], owners[i]) for i in order[len(first) :]]
+    return prepared
 
 
 _GOAL_REGION = None
