@@ -12,23 +12,22 @@ A goal given to ``plan()`` may be
 * an :class:`AnyGoal`, or a list of the above (not of numbers): any one satisfies.
 
 Each becomes a Python ``ob.GoalSampleableRegion`` (:func:`goal_region_class`).
-Before ``solve()`` starts, a first few collision-free goal configurations
-are computed — distinct IK solutions, nearest the start first — within a share
-of the time limit; ``sampleGoal`` hands them out in turn and, once all were
-handed out, computes one more (a few milliseconds of IK, in the planner's own
+Before ``solve()`` starts, up to :data:`GOAL_CANDIDATES` collision-free goal
+configurations (distinct IK solutions) are computed within a share of the time
+limit. The one nearest the start is handed out first; ``sampleGoal`` adds the
+others and then new ones (a few milliseconds of IK each, in the planner's own
 thread), at most one per quarter of the time limit and up to
-:data:`GOAL_SAMPLES_MAX`, so RRTConnect grows goal trees from several of them
-on hard problems without splitting its effort on easy ones (PRM and PRM*,
-which hang on goals of two or more states in the ompl 2.0 wheel, get the single
-sample nearest the start). Nothing
-runs in a second thread (OMPL's
-``GoalLazySamples`` with a Python sampler starves under the GIL).
+:data:`GOAL_SAMPLES_MAX`. So RRTConnect grows goal trees from several of them on
+hard problems without splitting its effort on easy ones. PRM and PRM*, which
+hang on goals of two or more states in the ompl 2.0 wheel, get the single
+sample nearest the start in a plain ``ob.GoalState``. Nothing runs in a second
+thread (OMPL's ``GoalLazySamples`` with a Python sampler starves under the GIL).
 
 ``distanceGoal(q)`` is 0 exactly when ``q`` meets the goal and positive
-otherwise (the goal's threshold is 1e-10, as OMPL tests ``d < threshold``): position error plus
-0.3 m/rad × orientation error for poses, the true distance beyond the tolerance
-for joint goals, the smallest over alternatives. "Solved" is re-checked on the
-last state of the returned path with the numpy FK.
+otherwise (the threshold is 1e-10, as OMPL tests ``d < threshold``): position
+error plus 0.3 m/rad × orientation error for poses, the true distance beyond
+the tolerance for joint goals, the smallest over alternatives. "Solved" is
+re-checked on the last state of the returned path with the numpy FK.
 """
 
 from __future__ import annotations
