@@ -86,6 +86,13 @@ def test_moveit_pose_goal_on_the_cli(capsys):
     row = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert rc == 0 and row["solved"] and len(row["goal_state"]) == 7
     assert row["pose_error"]["orientation"] <= 0.01
+    # the "done when": the mesh arm, with a package root
+    robots = ROOT / "robots"
+    mesh = ["--urdf", str(robots / "arm7_mesh.urdf"), "--srdf", str(robots / "arm7_mesh.srdf"),
+            "--package-root", str(robots)]  # fmt: skip
+    rc = main(["plan", pair, *mesh, "--json", "--seed", "2"])
+    row = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert rc == 0 and row["solved"] and row["pose_error"]["position"] <= 0.0018
 
 
 def test_region_membership_per_primitive():
