@@ -232,3 +232,20 @@ def test_example_runs_clean():
     assert lines[0].startswith("ik: solved 3") and lines[1].startswith("pose goal: True")
     tilt = float(lines[2].split("max tilt ")[1].split()[0])
     assert lines[2].startswith("constrained: True") and tilt <= 0.03
+
+
+def test_scene_path_constraint_errors_name_the_element(tmp_path):
+    from cspace_ompl.scene import load_scene
+
+    base = (Path(__file__).parent / "data" / "scenes" / "arm7_pose_goal.yaml").read_text()
+    base = base.replace("../../../robots", str(ROBOTS))
+    f = tmp_path / "bad.yaml"
+    tail = "[1, 0, 0, 0]\n      tolerance: {orientation: [0.03"
+    f.write_text(base.replace(f"      orientation: {tail}", f"      orientaton: {tail}"))
+    with pytest.raises(co.SceneError, match="did you mean 'orientation'") as err:
+        load_scene(f)
+    assert "queries[3].path_constraint" in str(err.value)
+    f.write_text(base.replace("tolerance: {orientation: [0.03, 0.03, 3.1416]}",
+                              "tolerance: {orientation: [4, 4, 0.1]}"))  # fmt: skip
+    with pytest.raises(co.SceneError, match="one axis free, not two"):
+        load_scene(f)
