@@ -54,8 +54,9 @@ dropped silently. In scenes: collision-object operations other than ADD,
 planes, mesh ``resource`` files, unknown primitive types, non-zero
 ``link_padding``, ``link_scale`` other than 1, an octomap with data,
 non-identity ``fixed_frame_transforms``, attached objects, multi-DoF joint
-states, true default ACM entries. In requests: visibility goals, path and
-trajectory constraints, reference trajectories.
+states, true default ACM entries. In requests: visibility goals, joint and
+visibility path constraints (position/orientation path constraints are read by
+:mod:`._moveit_goals`), trajectory constraints, reference trajectories.
 Unknown keys are refused with a "did you mean". Metadata (names, colours,
 headers, velocities, scaling factors, workspace parameters...) is accepted and
 ignored.
