@@ -728,7 +728,7 @@ def _joint_goal(doc: _Doc, v: Any, where: str) -> JointGoal:
 
 
 def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
-    """Read a ``moveit_msgs/MotionPlanRequest`` YAML file with joint-space goals.
+    """Read a ``moveit_msgs/MotionPlanRequest`` YAML file (joint and pose goals).
 
     Parameters
     ----------
@@ -742,10 +742,11 @@ def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
     Raises
     ------
     SceneError
-        YAML problems and unknown keys; no goal, or a goal without joint
-        constraints; position, orientation or visibility goals, path or
-        trajectory constraints, reference trajectories (refused until pose
-        goals exist); attached objects or multi-DoF joints in the start state.
+        YAML problems and unknown keys; no goal, or a goal without any
+        constraint; visibility goals, joint and visibility path constraints,
+        trajectory constraints, reference trajectories; malformed position or
+        orientation constraints (:mod:`._moveit_goals`); attached objects or
+        multi-DoF joints in the start state.
         The error's ``element`` is the key path.
     """
     doc = _Doc(os.fspath(path))
