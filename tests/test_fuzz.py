@@ -404,6 +404,10 @@ def test_zero_and_denormal_quaternions():
                 "--obstacle=1,2",
                 "--k",
                 "--states",
+                "ik",
+                "--link",
+                "hand",
+                "--xyz",
             ]
         ),
         min_size=1,
@@ -434,6 +438,7 @@ def test_cli_never_crashes(argv):
         "retime",
         "view",
         "explore",
+        "ik",
     }, "a new command: add it to this fuzzer"
     from cspace_ompl.cli import main
 

@@ -12,23 +12,22 @@ A goal given to ``plan()`` may be
 * an :class:`AnyGoal`, or a list of the above (not of numbers): any one satisfies.
 
 Each becomes a Python ``ob.GoalSampleableRegion`` (:func:`goal_region_class`).
-Before ``solve()`` starts, a first few collision-free goal configurations
-are computed — distinct IK solutions, nearest the start first — within a share
-of the time limit; ``sampleGoal`` hands them out in turn and, once all were
-handed out, computes one more (a few milliseconds of IK, in the planner's own
+Before ``solve()`` starts, up to :data:`GOAL_CANDIDATES` collision-free goal
+configurations (distinct IK solutions) are computed within a share of the time
+limit. The one nearest the start is handed out first; ``sampleGoal`` adds the
+others and then new ones (a few milliseconds of IK each, in the planner's own
 thread), at most one per quarter of the time limit and up to
-:data:`GOAL_SAMPLES_MAX`, so RRTConnect grows goal trees from several of them
-on hard problems without splitting its effort on easy ones (PRM and PRM*,
-which hang on goals of two or more states in the ompl 2.0 wheel, get the single
-sample nearest the start). Nothing
-runs in a second thread (OMPL's
-``GoalLazySamples`` with a Python sampler starves under the GIL).
+:data:`GOAL_SAMPLES_MAX`. So RRTConnect grows goal trees from several of them on
+hard problems without splitting its effort on easy ones. PRM and PRM*, which
+hang on goals of two or more states in the ompl 2.0 wheel, get the single
+sample nearest the start in a plain ``ob.GoalState``. Nothing runs in a second
+thread (OMPL's ``GoalLazySamples`` with a Python sampler starves under the GIL).
 
 ``distanceGoal(q)`` is 0 exactly when ``q`` meets the goal and positive
-otherwise (the goal's threshold is 1e-10, as OMPL tests ``d < threshold``): position error plus
-0.3 m/rad × orientation error for poses, the true distance beyond the tolerance
-for joint goals, the smallest over alternatives. "Solved" is re-checked on the
-last state of the returned path with the numpy FK.
+otherwise (the threshold is 1e-10, as OMPL tests ``d < threshold``): position
+error plus 0.3 m/rad × orientation error for poses, the true distance beyond
+the tolerance for joint goals, the smallest over alternatives. "Solved" is
+re-checked on the last state of the returned path with the numpy FK.
 """
 
 from __future__ import annotations
@@ -40,7 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import PlanningError
+from ..errors import CspaceError, PlanningError
 from ..ik._target import PoseTarget
 
 __all__ = [
@@ -54,7 +53,10 @@ __all__ = [
 
 #: Share of the time limit spent on IK goal samples before planning starts.
 GOAL_SAMPLE_SHARE = 0.25
-#: Distinct goal samples computed per pose goal before planning starts (at most).
+#: Distinct IK solutions computed per pose goal before planning starts (at most,
+#: within GOAL_SAMPLE_SHARE of the time limit); the nearest to the start go first.
+GOAL_CANDIDATES = 6
+#: Goal samples handed to the planner at the start; the other candidates come later.
 GOAL_SAMPLES = 1
 #: Goal samples a pose goal may grow to while planning (one more per sampleGoal call
 #: once the others were handed out, at most one per GROW_EVERY of the time limit).
@@ -167,8 +169,8 @@ class _Pose:
             self.solver = IkSolver(robot, target)
         except PlanningError:
             raise
-        except Exception as exc:
-            raise PlanningError(getattr(exc, "message", str(exc)), element=what) from None
+        except CspaceError as exc:
+            raise PlanningError(exc.message, element=what, hint=exc.hint) from None
         self.target = target
         self._narrow(ranges)
 
@@ -199,7 +201,11 @@ class _Pose:
         return v
 
     def distance(self, q) -> float:
-        ep, eo, axes = self.solver.errors(self.solver.group.full_from_group(q))
+        q_full = self.solver.group.full_from_group(q)
+        ep, eo = self.solver.kernel_errors(q_full)  # compiled: a few µs
+        if not self.solver.may_accept(ep, eo):
+            return max(ep + ORIENTATION_WEIGHT * eo, 1e-9)
+        ep, eo, axes = self.solver.errors(q_full)  # the numpy FK decides
         extra = self._violation(q)
         if self.target.accepts(ep, eo, axes) and extra == 0.0:
             return 0.0
@@ -209,7 +215,7 @@ class _Pose:
         res = self.solver.solve(
             seed,
             rng=rng,
-            n_solutions=GOAL_SAMPLES,
+            n_solutions=GOAL_CANDIDATES,
             restarts=10_000,
             time_limit=budget,
             is_valid=is_valid,
@@ -251,6 +257,7 @@ class PreparedGoal:
         self.plain = not grow and len(pool) == 1
         self._failures = 0
         self._turn = 0
+        self.reserve: list = []  # candidates computed before planning, not yet handed out
         self.t_start: float | None = None  # set when planning starts (ompl_goal)
         self.time_limit = 1.0
 
@@ -266,7 +273,13 @@ class PreparedGoal:
         return len(self.pool) < allowed
 
     def grow(self) -> None:
-        """Add one more distinct goal sample (round robin over the alternatives)."""
+        """Add one more distinct goal sample: the next candidate computed before
+        planning, else a new IK solution (round robin over the alternatives)."""
+        if self.reserve:
+            q, owner = self.reserve.pop(0)
+            self.pool.append(q)
+            self.owners.append(owner)
+            return
         alt = self.alternatives[self._turn % len(self.alternatives)]
         self._turn += 1
         q = alt.grow(self.is_valid, self.rng)
@@ -375,12 +388,13 @@ def prepare_goal(
             hint="move the goal pose, widen its tolerances or give more time",
         )  # fmt: skip
     order = sorted(range(len(pool)), key=lambda i: float(spec.distance(pool[i], seed)))
-    if max_samples is not None:
-        order = order[:max_samples]
-    return PreparedGoal(
-        alts, [pool[i] for i in order], [owners[i] for i in order], spec, is_valid, rng,
+    first = order[: GOAL_SAMPLES if max_samples is None else min(max_samples, GOAL_SAMPLES)]
+    prepared = PreparedGoal(
+        alts, [pool[i] for i in first], [owners[i] for i in first], spec, is_valid, rng,
         grow=max_samples is None,
     )  # fmt: skip
+    prepared.reserve = [(pool[i], owners[i]) for i in order[len(first) :]]
+    return prepared
 
 
 _GOAL_REGION = None

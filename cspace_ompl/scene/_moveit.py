@@ -54,8 +54,9 @@ dropped silently. In scenes: collision-object operations other than ADD,
 planes, mesh ``resource`` files, unknown primitive types, non-zero
 ``link_padding``, ``link_scale`` other than 1, an octomap with data,
 non-identity ``fixed_frame_transforms``, attached objects, multi-DoF joint
-states, true default ACM entries. In requests: visibility goals, path and
-trajectory constraints, reference trajectories.
+states, true default ACM entries. In requests: visibility goals, joint and
+visibility path constraints (position/orientation path constraints are read by
+:mod:`._moveit_goals`), trajectory constraints, reference trajectories.
 Unknown keys are refused with a "did you mean". Metadata (names, colours,
 headers, velocities, scaling factors, workspace parameters...) is accepted and
 ignored.
@@ -906,8 +907,8 @@ def _refuse(doc: _Doc, c: Mapping, where: str, keys, what: str) -> None:
         if doc.items(c, key, where):
             raise doc.fail(
                 _at(where, key),
-                f"{what} are refused until pose goals exist: only joint-space goals are supported",
-                "give the goal as joint_constraints (solve pose goals by IK first)",
+                f"{what} are not supported",
+                "path constraints take position and orientation constraints; remove the rest",
             )
 
 
@@ -954,7 +955,7 @@ def _joint_goal(doc: _Doc, v: Any, where: str) -> JointGoal:
 
 
 def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
-    """Read a ``moveit_msgs/MotionPlanRequest`` YAML file with joint-space goals.
+    """Read a ``moveit_msgs/MotionPlanRequest`` YAML file (joint and pose goals).
 
     Parameters
     ----------
@@ -968,10 +969,11 @@ def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
     Raises
     ------
     SceneError
-        YAML problems and unknown keys; no goal, or a goal without joint
-        constraints; position, orientation or visibility goals, path or
-        trajectory constraints, reference trajectories (refused until pose
-        goals exist). The error's ``element`` is the key path.
+        YAML problems and unknown keys; no goal, or a goal without any
+        constraint; visibility goals, joint and visibility path constraints,
+        trajectory constraints, reference trajectories; malformed position or
+        orientation constraints (:mod:`._moveit_goals`).
+        The error's ``element`` is the key path.
     """
     doc = _Doc(os.fspath(path))
     data = read_yaml(path, "motion plan request")
