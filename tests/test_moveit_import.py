@@ -426,12 +426,12 @@ BAD_REQUESTS = {
     "path constraints": (
         _set("path_constraints.joint_constraints", [{"joint_name": "joint1", "position": 0}]),
         "path_constraints.joint_constraints",
-        "path constraints are refused",
+        "joint and visibility path constraints are not supported",
     ),
     "trajectory constraints": (
         _set("trajectory_constraints.constraints", [{"joint_constraints": []}]),
         "trajectory_constraints",
-        "trajectory constraints are refused",
+        "trajectory constraints are not supported",
     ),
     "no goal": (_set("goal_constraints", []), "goal_constraints", "no goal"),
     "goal without joints": (

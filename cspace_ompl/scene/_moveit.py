@@ -983,7 +983,13 @@ def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
     start = doc.robot_state(req.get("start_state"), "start_state")
     workspace = _workspace(doc, req.get("workspace_parameters"))
     path_c = doc.sub(req, "path_constraints", "", ("name", *_CONSTRAINT_LISTS))
-    _refuse(doc, path_c, "path_constraints", _CONSTRAINT_LISTS[::3], "path constraints")
+    _refuse(
+        doc,
+        path_c,
+        "path_constraints",
+        _CONSTRAINT_LISTS[::3],
+        "joint and visibility path constraints",
+    )
     path_set = None  # position/orientation path constraints: _moveit_goals.py
     if any(doc.items(path_c, k, "path_constraints") for k in _CONSTRAINT_LISTS[1:3]):
         from ._moveit_goals import constraint_set
