@@ -638,8 +638,8 @@ class RobotChecker:
         planning metric's interpolation (the long way round for the naive twin)
         and SE(3) rotations count their rotation angle.
         """
-        q1 = np.asarray(q1, dtype=float)
-        q2 = np.asarray(q2, dtype=float)
+        q1 = np.ascontiguousarray(q1, dtype=float)  # the AOT kernels take C arrays only
+        q2 = np.ascontiguousarray(q2, dtype=float)
         if self._fast is not None and not self._has_se3:
             return self._fast.edge_bound(
                 q1, q2, self._bound_radii, self._fast.angle_mask, self._se2_yaw, metric == "naive"
@@ -668,8 +668,8 @@ class RobotChecker:
         ts = bisection_order(n) / n
         if self._fast is not None and not self._has_se3:
             return self._fast.interpolate_edge(
-                np.asarray(q1, dtype=float),
-                np.asarray(q2, dtype=float),
+                np.ascontiguousarray(q1, dtype=float),
+                np.ascontiguousarray(q2, dtype=float),
                 ts,
                 self._fast.angle_mask,
                 metric == "naive",
