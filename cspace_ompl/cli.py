@@ -149,9 +149,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         rc = int(args.func(args) or 0)
-        from .collision._provider import after_cli_command
-
-        after_cli_command()  # the one-time background AOT build of the kernels
+        provider = sys.modules.get("cspace_ompl.collision._provider")
+        if provider is not None:  # the command ran kernels: maybe build them ahead of time
+            provider.after_cli_command()
         return rc
     except KeyboardInterrupt:
         print("cspace-ompl: interrupted", file=sys.stderr)
