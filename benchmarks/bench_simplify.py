@@ -1,10 +1,12 @@
 """Path shortening on the perf scenes: OMPL's 5 rounds against the direct shortcutter.
 
 The same RRTConnect paths (same seeds, default range) are shortened by each
-method; prints median simplification time and the median ratio of the
-shortened length to the raw path's, plus the sums over all problems.
+method (``--budget F S``: also the shortcutter stopped after max(S, F x plan
+time)); prints the median and total shortening time, the ratio of the shortened
+length to the raw path's (median and mean), and how many results fail a dense
+``validate_path`` re-check.
 
-    python benchmarks/bench_simplify.py [--seeds 3]
+    python benchmarks/bench_simplify.py [--seeds 3] [--budget 3 0.005]
 """
 
 from __future__ import annotations
@@ -21,6 +23,10 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--time", type=float, default=1.0)
+    ap.add_argument(
+        "--budget", nargs=2, type=float, metavar=("FACTOR", "FLOOR_S"),
+        help="also run the shortcutter with a budget of max(FLOOR_S, FACTOR x plan time)",
+    )  # fmt: skip
     args = ap.parse_args()
     from cspace_ompl import plan
     from cspace_ompl.planning import _plan
@@ -33,14 +39,15 @@ def main() -> None:
     for sc in loaded:
         q = sc.queries[0]
         plan(sc.checker, q.start, q.goal, time=0.2, seed=1)
-    methods = ["none", "ompl", "shortcut"]
+    methods = ["none", "ompl", "shortcut"] + (["budget"] if args.budget else [])
     res = {m: {"t": [], "len": [], "invalid": 0} for m in methods}
     for path, sc in zip(scenes, loaded):
         q = sc.queries[0]
         for s in range(args.seeds):
             out = {}
             for m in methods:
-                _plan.SIMPLIFIER = "ompl" if m == "none" else m
+                _plan.SIMPLIFIER = {"none": "ompl", "budget": "shortcut"}.get(m, m)
+                _plan.SIMPLIFY_BUDGET = tuple(args.budget) if m == "budget" else None
                 r = plan(
                     sc.checker, q.start, q.goal, time=args.time, seed=s + 1,
                     goal_tolerance=q.tolerance, simplify=m != "none",

@@ -31,6 +31,10 @@ SIMPLIFY_ROUNDS = 5
 #: (:func:`._shortcut.shortcut_path`, direct edge checks) or ``"ompl"`` (OMPL's
 #: PathSimplifier primitives through the motion validator, as without one).
 SIMPLIFIER = "shortcut"
+#: Optional budget for shortening tied to the planning time: ``(factor, floor_s)``
+#: stops it after ``max(floor_s, factor · plan time)`` (None: only the time limit).
+#: Measured by ``benchmarks/bench_simplify.py --budget``; off by default.
+SIMPLIFY_BUDGET: tuple[float, float] | None = None
 #: A simplification round that shortens the path by less than this fraction ends them.
 SIMPLIFY_MIN_GAIN = 1e-3
 
@@ -415,6 +419,9 @@ def plan(
     simplify_time = 0.0
     if exact and simplify and len(path) > 2 and _time.perf_counter() < deadline:
         t1 = _time.perf_counter()
+        if SIMPLIFY_BUDGET is not None:
+            factor, floor = SIMPLIFY_BUDGET
+            deadline = min(deadline, t1 + max(floor, factor * plan_time))
         state_checker.deadline = deadline
         if edge_validator is not None:
             edge_validator.deadline = deadline
