@@ -24,6 +24,7 @@ LOCKED_METHODS = (
     "is_valid",
     "is_valid_batch",
     "check_motion",
+    "check_motion_dense",
     "check_motion_exact",
     "motion_bound",
     "motion_states",
