@@ -217,17 +217,6 @@ def test_viewer_robot_colours_slider_to_the_end_and_red_links_in_collision(serve
         return int(np.count_nonzero((g > r + 40) & (g > b + 20)))
 
     assert green(img) < 20
-    # Visual meshes off, collision geometry on: the orange goes, the green comes.
-    tab.get_by_text("visual meshes").click()
-    tab.get_by_text("collision geometry").click()
-    assert wait_until(lambda: not v.show_visual.value and v.show_collision.value)
-    img = rgb(settle(tab, 0.7))
-    assert orange(img) < 0.1 * with_robot  # those pixels were the robot's visuals
-    assert green(img) > 150
-    tab.get_by_text("visual meshes").click()
-    tab.get_by_text("collision geometry").click()
-    assert wait_until(lambda: v.show_visual.value and not v.show_collision.value)
-
     # The timeline slider, from the keyboard, reaches the path's last state.
     slider = tab.get_by_role("slider").first
     slider.focus()
@@ -252,6 +241,15 @@ def test_viewer_robot_colours_slider_to_the_end_and_red_links_in_collision(serve
     # Play runs the animation forward.
     tab.get_by_role("button", name="Play").click()
     assert wait_until(lambda: v.index > k_bad + 3)
+    v.set_playing(False)
+
+    # Visual meshes off, collision geometry on: the orange goes, the green comes.
+    tab.get_by_text("visual meshes").click()
+    tab.get_by_text("collision geometry").click()
+    assert wait_until(lambda: not v.show_visual.value and v.show_collision.value)
+    img = rgb(settle(tab, 0.7))
+    assert orange(img) < 0.1 * with_robot  # those pixels were the robot's visuals
+    assert green(img) > 150
 
 
 def test_dragging_an_obstacle_redraws_the_cspace_as_the_library_grid(serve):
