@@ -191,9 +191,9 @@ def run_explore(args) -> int:
 def planar_obstacles(world) -> list:
     """A scene's obstacles as movable planar obstacles (their footprints in z = 0).
 
-    Cylinders, capsules, cones and spheres become discs of their radius; boxes
-    become their rotated rectangle (x, y edges); meshes their convex hull in
-    the plane is not computed: they are refused.
+    Cylinders, capsules, cones and spheres become discs of their radius, boxes
+    their rectangle (x and y edges, rotated by the pose). Meshes are refused
+    with a :class:`CliError`.
     """
     import numpy as np
 
