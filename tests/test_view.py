@@ -262,6 +262,8 @@ def test_screenshot_without_chromium_is_one_line_and_exit_2(tmp_path, monkeypatc
         ["explore", "3r", "--lengths", "1,1"],
         ["explore", "2r", "--port", "70000"],
         ["explore", "2r", "--screenshot", "out.jpg"],
+        ["explore", "2r", "--host", "999.1.1.1"],  # viser alone would retry forever
+        ["view", "examples/scenes/arm_table.yaml", "--host", "10.255.255.1"],  # not ours
     ],
 )
 def test_bad_explore_flags_are_one_line_errors(argv, capsys):
@@ -290,3 +292,13 @@ def test_co_view_from_python_serves_the_path_and_prints_the_url(capsys):
         assert res.length == pytest.approx(0.2, abs=1e-3)
     finally:
         v.stop()
+
+
+def test_a_port_in_use_is_an_error_not_a_silent_move(capsys):
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        assert main(["explore", "minkowski", "--port", str(port)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and f"127.0.0.1:{port}" in err[0] and "in use" in err[0]

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import socket
 import threading
 
 from ..errors import CliError
@@ -27,6 +28,26 @@ def import_viser():
             hint="pip install 'cspace_ompl[view]'",
         ) from None
     return viser
+
+
+def _check_bind(host: str, port: int) -> None:
+    """Bind ``host:port`` once ourselves: viser retries an address it cannot bind forever."""
+    try:
+        infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
+    except OSError as exc:
+        raise CliError(
+            f"--host {host}: {exc.strerror or exc}", hint="e.g. --host 127.0.0.1"
+        ) from None
+    family, kind, proto, _, addr = infos[0]
+    with socket.socket(family, kind, proto) as sock:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            sock.bind(addr)
+        except OSError as exc:
+            raise CliError(
+                f"cannot listen on {host}:{port}: {exc.strerror or exc}",
+                hint="choose another --host or --port (no --port: a free one)",
+            ) from None
 
 
 class ViewServer:
@@ -48,16 +69,14 @@ class ViewServer:
         viser = import_viser()
         if not 0 <= int(port) <= 65535:
             raise CliError(f"--port {port} is not a TCP port", hint="use 0..65535 (0: any free)")
+        _check_bind(host, int(port))
         with contextlib.redirect_stdout(io.StringIO()):
-            try:
-                self.server = viser.ViserServer(host=host, port=int(port), verbose=False)
-            except OSError as exc:
-                raise CliError(
-                    f"cannot listen on {host}:{port}: {exc.strerror or exc}",
-                    hint="choose another --port, or leave it out for a free one",
-                ) from None
+            self.server = viser.ViserServer(host=host, port=int(port), verbose=False)
         self.host = host
         self.port = int(self.server.get_port())
+        if port and self.port != int(port):  # viser moves to the next port when one is taken
+            self.stop()
+            raise CliError(f"port {port} on {host} is in use", hint="choose another --port")
         self.url = f"http://{host}:{self.port}"
         self.server.gui.configure_theme(
             control_layout="floating",
