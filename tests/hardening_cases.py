@@ -99,15 +99,27 @@ SOAK_ONLY = {
     "mesh_index_negative_urdf",
     "mesh_huge_vertex_scene",
     "mesh_nan_vertex_urdf",
+    "mesh_nan_vertex_scene",
     "mesh_all_degenerate_scene",
     "dae_utf16",
     "obstacle_size_1e300",
+    "alias_bomb_obstacle_name",
+    "alias_bomb_expect_error",
     "alias_bomb_query_name",
     "moveit_alias_bomb_group_name",
     "moveit_alias_bomb_name",
+    "moveit_alias_bomb_weight",
+    "moveit_alias_bomb_position",
+    "path_dev_urandom",
     "path_directory",
     "path_ragged",
     "path_strings",
+    "path_wrong_names",
+    "joint_step_zero",
+    "resolution_tiny",
+    "state_budget",
+    "seed_5000_digits",
+    "moveit_operation_map",
     "moveit_position_string",
 }
 
@@ -590,6 +602,19 @@ def _cases() -> list[Case]:
             )
         )
     add(Case("held_joint_string", _held_string, match="joint3"))
+
+    def chain(tmp):
+        parts = ['<robot name="chain">', '<link name="l0"/>']
+        for i in range(1, 10_001):
+            parts.append(
+                f'<link name="l{i}"/><joint name="j{i}" type="revolute"><parent link="l{i - 1}"/>'
+                f'<child link="l{i}"/><axis xyz="0 0 1"/>'
+                '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+            )
+        (tmp / "chain.urdf").write_text("\n".join([*parts, "</robot>"]))
+        return ["info", str(tmp / "chain.urdf")]
+
+    add(Case("chain_10000_links", chain, match="max_links"))
     add(
         Case(
             "moveit_position_string",

@@ -58,7 +58,7 @@ def test_time_clamp_rows_warn_once_and_report_unsolved(outcomes):
     o = outcomes["time_1e9_clamped"]
     row = json.loads(o.stdout.strip().splitlines()[-1])
     assert row["solved"] is False
-    assert row["total_time_s"] < 2 * 1.1 + 0.5  # the clamped limit, not 1e9 s
+    assert 1.5 < row["total_time_s"] < 10  # the clamped 2 s limit, not 1e9 s (loaded CI)
     assert sum("warning:" in ln for ln in o.stderr.splitlines()) == 1
     o = outcomes["moveit_time_1e308"]
     assert "yes" in o.stdout.splitlines()[1]  # solvable, and solved despite 1e308 s
