@@ -20,6 +20,7 @@ their meaning: explicit keys win over merged ones.
 
 from __future__ import annotations
 
+import sys
 from typing import Any
 
 import yaml
@@ -229,7 +230,10 @@ def _scalar(rules: _Rules, event, stack: list[_Frame]):
             None, None, f"could not determine a constructor for the tag {tag!r}", event.start_mark
         )
     node = ScalarNode(tag, event.value, event.start_mark, event.end_mark, event.style)
-    return constructor(rules, node)
+    value = constructor(rules, node)
+    if type(value) is str and len(value) <= 64:
+        value = sys.intern(value)  # keys repeat in every obstacle: store each once
+    return value
 
 
 def _short(key) -> str:
