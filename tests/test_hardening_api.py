@@ -452,3 +452,24 @@ def test_locked_checker_keeps_prm_working_from_two_threads():
     for t in threads:
         t.join(30)
     assert results == [True, True]
+
+
+def test_bounded_loader_as_a_plain_pyyaml_loader_applies_the_same_rules():
+    """``yaml.load(text, Loader=BoundedLoader)`` (no streaming builder) refuses the same."""
+    import yaml
+
+    from cspace_ompl._yaml import BoundedLoader, YamlLimitError
+
+    assert yaml.load("a: 1e-3\nb: 010\n", Loader=BoundedLoader) == {"a": 0.001, "b": 10}
+    bomb = 'a0: &a0 ["x","x","x","x","x","x","x","x","x","x"]\n' + "".join(
+        f"a{k}: &a{k} [" + ",".join([f"*a{k - 1}"] * 10) + "]\n" for k in range(1, 9)
+    )
+    for text, word in (
+        (bomb, "alias"),
+        ("a: 1\na: 2\n", "duplicate key"),
+        ("a: " + "[" * 100 + "]" * 100, "max_depth"),
+        ("a: &x [1, *x]\n", "recursive"),
+        ("a: " + "5" * 100 + "\n", "digits"),
+    ):
+        with pytest.raises(YamlLimitError, match=word):
+            yaml.load(text, Loader=BoundedLoader)
