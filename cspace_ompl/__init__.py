@@ -33,6 +33,7 @@ __version__ = "0.1.0"
 __all__ = [
     "SE2",
     "SE3",
+    "AnyGoal",
     "Box",
     "Circle",
     "CliError",
@@ -40,16 +41,20 @@ __all__ = [
     "GeometryError",
     "InputError",
     "Interval",
+    "JointGoal",
     "ModelError",
     "OmplSpace",
+    "PathConstraint",
     "PlanResult",
     "PlanningError",
+    "PoseGoal",
     "QuirkWarning",
     "SceneError",
     "Spec",
     "__version__",
     "box",
     "circle",
+    "ik",
     "interval",
     "plan",
     "planner_names",
@@ -57,6 +62,7 @@ __all__ = [
     "se3",
     "set_ompl_log",
     "torus",
+    "view",
 ]
 
 from ._api_guard import guard_namespace
@@ -65,10 +71,16 @@ guard_namespace(globals(), __all__)  # wrong argument types -> InputError
 
 _LAZY = {
     "plan": ("planning", "plan"),
+    "PoseGoal": ("planning", "PoseGoal"),
+    "JointGoal": ("planning", "JointGoal"),
+    "AnyGoal": ("planning", "AnyGoal"),
+    "PathConstraint": ("planning", "PathConstraint"),
+    "ik": ("ik", "ik"),
     "PlanResult": ("planning", "PlanResult"),
     "planner_names": ("planning", "planner_names"),
     "OmplSpace": ("spaces._ompl_space", "OmplSpace"),
     "set_ompl_log": ("_ompl", "set_ompl_log"),
+    "view": ("webview._viewer", "view"),
 }
 
 

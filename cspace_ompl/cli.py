@@ -196,11 +196,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .bench.commands import add_bench_commands
     from .geometry2d.commands import add_geometry_commands
+    from .ik.commands import add_ik_command
     from .scene.commands import add_scene_commands
+    from .webview.commands import add_view_commands
 
     add_scene_commands(sub)
     add_bench_commands(sub)
     add_geometry_commands(sub)
+    add_view_commands(sub)
+    add_ik_command(sub)
     return parser
 
 
@@ -222,7 +226,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         for text in args.limit:
             set_limit_from_text(text)
-        return int(args.func(args) or 0)
+        rc = int(args.func(args) or 0)
+        from .collision._provider import after_cli_command
+
+        after_cli_command()  # the one-time background AOT build of the kernels
+        return rc
     except KeyboardInterrupt:
         print("cspace-ompl: interrupted", file=sys.stderr)
         return 130

@@ -404,6 +404,10 @@ def test_zero_and_denormal_quaternions():
                 "--obstacle=1,2",
                 "--k",
                 "--states",
+                "ik",
+                "--link",
+                "hand",
+                "--xyz",
             ]
         ),
         min_size=1,
@@ -415,6 +419,8 @@ def test_cli_never_crashes(argv):
     2 (usage or CspaceError); never a traceback."""
     if "perf" in argv:
         return  # minutes long by design
+    if "view" in argv or "explore" in argv:
+        return  # they serve until Ctrl-C; their flag errors are tested in test_view.py
     from cspace_ompl.cli import build_parser
 
     commands = set(build_parser()._subparsers._group_actions[0].choices)
@@ -430,6 +436,9 @@ def test_cli_never_crashes(argv):
         "compare",
         "bench",
         "retime",
+        "view",
+        "explore",
+        "ik",
     }, "a new command: add it to this fuzzer"
     from cspace_ompl.cli import main
 

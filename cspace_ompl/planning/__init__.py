@@ -1,5 +1,7 @@
 """Planning: the planner registry, :func:`plan` and :class:`PlanResult`."""
 
+from ._constrained import PathConstraint
+from ._goals import AnyGoal, ConstraintGoal, JointGoal, PoseGoal
 from ._limits import Limits, read_joint_limits
 from ._plan import DEFAULT_GOAL_TOLERANCE, plan
 from ._registry import PLANNERS, PlannerInfo, get_planner, planner_names, register_planner
@@ -10,9 +12,14 @@ __all__ = [
     "DEFAULT_GOAL_TOLERANCE",
     "PLANNERS",
     "TIMING_KEYS",
+    "AnyGoal",
+    "ConstraintGoal",
+    "JointGoal",
     "Limits",
+    "PathConstraint",
     "PlanResult",
     "PlannerInfo",
+    "PoseGoal",
     "Trajectory",
     "get_planner",
     "plan",

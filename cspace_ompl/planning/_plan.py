@@ -13,6 +13,7 @@ import numpy as np
 
 from ..errors import CspaceError, InputError, PlanningError
 from ..spaces._spec import Spec, _check_metric
+from ._goals import is_goal_object, prepare_goal_for_plan
 from ._registry import get_planner
 from ._result import PlanResult
 
@@ -27,6 +28,10 @@ MIN_THREADED_TIME = 0.02
 
 #: Rounds of (reduce vertices, collapse close vertices, partial shortcut).
 SIMPLIFY_ROUNDS = 5
+#: How paths are shortened when a whole-edge check is given: ``"shortcut"``
+#: (:func:`._shortcut.shortcut_path`, direct edge checks) or ``"ompl"`` (OMPL's
+#: PathSimplifier primitives through the motion validator, as without one).
+SIMPLIFIER = "shortcut"
 #: A simplification round that shortens the path by less than this fraction ends them.
 SIMPLIFY_MIN_GAIN = 1e-3
 
@@ -171,6 +176,31 @@ def _simplify(ps, path, deadline: float) -> None:
             return
 
 
+def _shortcut(path, edge_fn, spec, metric, seed, deadline):
+    """:func:`._shortcut.shortcut_path` with the plan's edge check; returns the new
+    path and the number of edge checks it made."""
+    from ._shortcut import shortcut_path
+
+    calls = 0
+
+    def edge_ok(a, b) -> bool:
+        nonlocal calls
+        calls += 1
+        try:
+            return bool(edge_fn(a, b))
+        except CspaceError:
+            raise
+        except Exception as exc:
+            raise PlanningError(
+                f"the validity checker raised {type(exc).__name__}: {exc}",
+                hint="fix the checker; it must return True or False",
+            ) from exc
+
+    rng = np.random.default_rng(seed)
+    out = shortcut_path(path, edge_ok, spec, metric, rng, deadline, rounds=SIMPLIFY_ROUNDS)
+    return spec.wrap(out), calls
+
+
 def _verify(si, path) -> bool:
     """Every state and edge of an OMPL path passes the space's checkers."""
     states = path.getStates()
@@ -214,6 +244,7 @@ def plan(
     resolution: float | None = None,
     check_motion: Callable | None = None,
     params: Mapping[str, Any] | None = None,
+    path_constraints=None,
 ):
     """Plan one query with an OMPL planner.
 
@@ -230,6 +261,10 @@ def plan(
     start, goal : array_like, shape (d,)
         Configurations in the spec's column order. Angles may be any real
         value; they are wrapped. Bounded coordinates must be inside bounds.
+        The goal may also be a :class:`~cspace_ompl.planning.PoseGoal`, a
+        ``JointGoal``, a ``ConstraintGoal`` or a list of alternatives (any one
+        satisfies); see :mod:`cspace_ompl.planning._goals`. The result's
+        ``extra`` then holds ``goal_state`` and ``pose_error``.
     is_valid : callable or checker object, optional
         ``is_valid(q) -> bool``. Default: everything is valid.
     planner : str
@@ -241,7 +276,9 @@ def plan(
         then return the same path for the same seed.
     simplify : bool
         Shorten the path after planning (default True): deterministic rounds of
-        vertex reduction and shortcutting, within the time left.
+        vertex reduction and shortcutting, within the time left. With a
+        whole-edge check they call it directly (:mod:`._shortcut`); otherwise
+        OMPL's ``PathSimplifier`` primitives run through the motion validator.
     goal_tolerance : float, optional
         Radius of the goal ball in the planning metric (default 1e-6).
     metric : {"wrapped", "naive"}
@@ -256,6 +293,12 @@ def plan(
     params : mapping, optional
         Planner parameters by OMPL setter name in snake case, e.g.
         ``{"range": 0.5, "goal_bias": 0.1}`` or ``{"max_nearest_neighbors": 10}``.
+        A planner with a ``range`` gets one set from the robot when none is
+        given and the checker has motion radii (see :mod:`._defaults`; about
+        1 rad on a 7-DoF arm), instead of OMPL's fifth of the space's extent.
+    path_constraints : PathConstraint, optional
+        A link pose condition held along the whole path, planned with OMPL's
+        ``ProjectedStateSpace`` (see :mod:`cspace_ompl.planning._constrained`).
 
     Returns
     -------
@@ -283,10 +326,23 @@ def plan(
         return space.scene.plan(space.name, **overrides)
     planner = "RRTConnect" if planner is None else planner
     time = 1.0 if time is None else time
+    if path_constraints is not None:  # constrained paths: planning/_constrained.py
+        from ..ik._kernel import warm_up
+        from ._constrained import plan_constrained
+
+        warm_up()  # compiled (or loaded) outside the time limit
+
+        checker_obj = is_valid if is_valid is not None else space
+        return plan_constrained(checker_obj, start, goal, path_constraints, planner=planner,
+                                time=time, seed=seed, simplify=simplify is not False)  # fmt: skip
     simplify = True if simplify is None else simplify
     metric = "wrapped" if metric is None else metric
     if start is None or goal is None:
         raise PlanningError("plan() needs a start and a goal", hint="plan(space, start, goal, ...)")
+    if is_goal_object(goal):  # IK kernels: compiled (or loaded) outside the time limit
+        from ..ik._kernel import warm_up
+
+        warm_up()
     t_begin = _time.perf_counter()
     from ._params import check_arguments, check_seed, check_time
 
@@ -303,13 +359,19 @@ def plan(
     q_start = _check_endpoint(spec, start, "start", state_fn, checker)
     if _time.perf_counter() - t_begin >= time:
         return _timed_out(spec, "start", info.name, metric, seed, t_begin)
-    q_goal = _check_endpoint(spec, goal, "goal", state_fn, checker)
+    prepared = None  # a pose goal or alternatives (planning/_goals.py)
+    if is_goal_object(goal):
+        prepared = prepare_goal_for_plan(goal, space, checker, spec, state_fn, q_start,
+                                         tol, time, seed, info)  # fmt: skip
+    else:
+        q_goal = _check_endpoint(spec, goal, "goal", state_fn, checker)
     if _time.perf_counter() - t_begin >= time:
         return _timed_out(spec, "goal", info.name, metric, seed, t_begin)
 
     from .._ompl import ob, og, seed_ompl
     from ..spaces._ompl_space import OmplSpace
     from ._callbacks import CoordinateProjection, EdgeValidator, PathLengthObjective, StateChecker
+    from ._defaults import default_params
 
     if seed is not None:
         seed_ompl(seed)
@@ -342,15 +404,19 @@ def plan(
         si.setStateValidityCheckingResolution(fraction)
 
     s_state = ospace.state_from_config(q_start)
-    g_state = ospace.state_from_config(q_goal)
     ss.getProblemDefinition().addStartState(s_state)
-    goal_obj = ob.GoalState(si)
-    goal_obj.setState(g_state)
-    goal_obj.setThreshold(tol)
+    if prepared is not None:
+        goal_obj = prepared.ompl_goal(si, ospace, time)
+    else:
+        g_state = ospace.state_from_config(q_goal)
+        goal_obj = ob.GoalState(si)
+        goal_obj.setState(g_state)
+        goal_obj.setThreshold(tol)
     ss.setGoal(goal_obj)
     if info.informed:
         ss.setOptimizationObjective(PathLengthObjective(si))
     ompl_planner = info.factory(si)
+    params = default_params(ompl_planner, checker, spec, metric, params)
     if params:
         _apply_params(ompl_planner, info.name, params)
     ss.setPlanner(ompl_planner)
@@ -376,7 +442,7 @@ def plan(
     except (RuntimeError, TypeError, ValueError, OverflowError, MemoryError) as exc:
         raise PlanningError(f"OMPL planner {info.name} failed: {exc}") from None
     plan_time = _time.perf_counter() - t0
-    _raise_callback_error(state_checker, edge_validator)
+    _raise_callback_error(state_checker, edge_validator, goal_obj)
 
     status_str = status.asString()
     exact = bool(ss.haveExactSolutionPath())
@@ -403,6 +469,9 @@ def plan(
     path = np.empty((0, spec.n_coords))
     if exact or approximate:
         path = ospace.configs_from_path(ss.getSolutionPath())
+    if exact and prepared is not None and not prepared.satisfied(path[-1]):
+        exact, approximate = False, True  # "solved" is our FK's verdict on the last state
+        status_str += " (last state misses the goal under the numpy FK)"
 
     simplify_time = 0.0
     if exact and simplify and len(path) > 2 and _time.perf_counter() < deadline:
@@ -410,9 +479,19 @@ def plan(
         state_checker.deadline = deadline
         if edge_validator is not None:
             edge_validator.deadline = deadline
-        opath = ospace.path_from_configs(si, path)
-        _simplify(og.PathSimplifier(si), opath, deadline)
-        path = ospace.configs_from_path(opath)
+        if edge_fn is not None and SIMPLIFIER == "shortcut":
+            # a checker that can re-check edges at validate_path's density approves
+            # the shortcuts with it (they hug obstacle corners)
+            dense = getattr(checker, "check_motion_dense", None)
+            shortcut_fn = edge_fn
+            if callable(dense) and getattr(check_motion, "__self__", None) is checker:
+                shortcut_fn = lambda q1, q2: dense(q1, q2, metric)  # noqa: E731
+            path, extra = _shortcut(path, shortcut_fn, spec, metric, seed, deadline)
+            edge_validator.count += extra
+        else:
+            opath = ospace.path_from_configs(si, path)
+            _simplify(og.PathSimplifier(si), opath, deadline)
+            path = ospace.configs_from_path(opath)
         simplify_time = _time.perf_counter() - t1
         _raise_callback_error(state_checker, edge_validator)
 
@@ -425,6 +504,7 @@ def plan(
         counted.state_checks - states_before if counted is not None else state_checker.count
     )
     length = spec.length(path, metric) if len(path) else math.inf
+    extra = prepared.report(path[-1]) if prepared is not None and len(path) else {}
     return PlanResult(
         solved=exact,
         approximate=approximate,
@@ -441,7 +521,7 @@ def plan(
         metric=metric,
         seed=seed,
         spec=spec,
-        extra={"checker": checker},  # for res.trajectory(): limits and the re-check
+        extra={**extra, "checker": checker},  # checker: for res.trajectory()
     )
 
 
