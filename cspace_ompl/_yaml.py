@@ -161,7 +161,7 @@ class BoundedLoader(yaml.SafeLoader):
 
     def construct_yaml_int(self, node):
         """YAML 1.2 core integers: decimal (leading zeros allowed), 0o, 0x; no sexagesimal."""
-        digits = sum(c.isdigit() for c in str(node.value))
+        digits = sum(c.isalnum() for c in str(node.value).lower().lstrip("+-0").lstrip("xob"))
         if digits > self._max_digits:
             raise YamlLimitError(
                 f"an integer of {digits} digits (more than {self._max_digits}, max_int_digits)",

@@ -247,6 +247,8 @@ def test_recursive_alias_depth_and_digits():
         _load("a: " + "[" * 1000 + "]" * 1000 + "\n")
     with pytest.raises(SceneError, match="5000 digits"):
         _load("a: " + "7" * 5000 + "\n")
+    with pytest.raises(SceneError, match="300 digits"):  # hex digits count too (soak find)
+        _load("a: 0x" + "f" * 300 + "\n")
     assert _load("a: " + "[" * 60 + "]" * 60 + "\n")["a"] is not None
     _limits.set_limit("max_depth", 2000)
     try:

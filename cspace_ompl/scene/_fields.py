@@ -133,7 +133,10 @@ def as_number(v, path: str, file, *, positive: bool = False, nonnegative: bool =
             element=path,
             hint="write a plain number",
         )
-    x = float(v)
+    try:
+        x = float(v)
+    except OverflowError:  # an integer beyond the float range
+        x = math.inf
     if not math.isfinite(x):
         raise SceneError(f"{x} is not finite", file=file, element=path, hint="give a finite number")
     if positive and x <= 0:
