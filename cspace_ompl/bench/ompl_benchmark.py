@@ -44,12 +44,15 @@ so far are kept, and the experiment is renamed
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import re
+import signal
 import subprocess
 import sys
 import tempfile
+import threading
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -238,7 +241,8 @@ def _run_benchmark(scene, query, metric, planners, runs, time, seed, simplify) -
     request = ot.Request(float(time), MAX_MEMORY_MB, int(runs), 0.05, False, False, bool(simplify))
     interrupted = False
     try:
-        bench.benchmark(request)
+        with _interrupt_as_flag(ctrl_c):
+            bench.benchmark(request)
     except KeyboardInterrupt:
         interrupted = True
     with tempfile.TemporaryDirectory(prefix="cspace-bench-") as tmp:
@@ -263,6 +267,40 @@ def _run_benchmark(scene, query, metric, planners, runs, time, seed, simplify) -
     return text, False
 
 
+@contextlib.contextmanager
+def _interrupt_as_flag(ctrl_c: _DeferredInterrupt):
+    """While OMPL benchmarks, Ctrl-C only sets a flag; the next pre-run event raises.
+
+    A ``KeyboardInterrupt`` raised by Python's signal handler at an arbitrary point
+    of a callback can unwind through C++ while a planner's thread (PRM's roadmap
+    thread) is still joinable, and ``std::terminate`` aborts the process ("terminate
+    called without an active exception", exit -6). With this handler the only
+    exception is the one ``between_runs`` raises before a run, when no planner
+    thread exists; the run that was going on ends at its own time limit. A second
+    Ctrl-C raises at once.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def on_sigint(signum, frame) -> None:
+        if ctrl_c.requested:  # a second Ctrl-C: the user insists
+            signal.default_int_handler(signum, frame)
+        ctrl_c.request()
+        print(
+            "cspace-ompl: interrupt: finishing the current run (Ctrl-C again to abort)",
+            file=sys.stderr,
+        )
+
+    previous = signal.signal(signal.SIGINT, on_sigint)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if ctrl_c.requested:
+        raise KeyboardInterrupt
+
+
 class _DeferredInterrupt:
     """Hold a Ctrl-C that lands inside a validity check until the next run starts.
 
@@ -274,6 +312,9 @@ class _DeferredInterrupt:
 
     def __init__(self) -> None:
         self.requested = False
+
+    def request(self) -> None:
+        self.requested = True
 
     def wrap(self, fn):
         def call(*args):
