@@ -22,6 +22,10 @@ __all__ = ["build_parser", "main"]
 
 def _add_robot_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--base", choices=("se2", "se3"), help="add a virtual planar/floating base")
+    _add_package_args(p)
+
+
+def _add_package_args(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--package-root",
         action="append",
@@ -163,16 +167,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--samples", type=int, default=10_000, help="random configurations")
     p.add_argument("--seed", type=int, default=0, help="random seed")
     p.add_argument("--out", metavar="FILE.srdf", help="write here instead of stdout")
-    p.add_argument(
-        "--package-root",
-        action="append",
-        default=[],
-        metavar="DIR",
-        help="folder in which package://NAME/... is looked up; repeatable",
-    )
-    p.add_argument(
-        "--allow-absolute", action="store_true", help="accept absolute mesh paths in the URDF"
-    )
+    _add_package_args(p)
     p.set_defaults(func=run_srdf)
 
     p = sub.add_parser("perf", help="fast path against the naive OMPL + FCL baseline")

@@ -562,9 +562,8 @@ def _check_mimic(joints: dict[str, JointData], file) -> None:
             and j.type in ("revolute", "prismatic")
             and j.lower == j.upper
         ):
-            _hold(
-                j, float(j.lower), file, f"its limits have zero width ([{j.lower:g}, {j.upper:g}])"
-            )
+            why = f"its limits have zero width ([{j.lower:g}, {j.upper:g}])"
+            _hold(j, float(j.lower), file, why, "zero width")
     changed = True
     while changed:  # a follower of a held joint is held too, and so are its followers
         changed = False
@@ -572,11 +571,11 @@ def _check_mimic(joints: dict[str, JointData], file) -> None:
             if j.mimic is not None and joints[j.mimic[0]].type == "fixed":
                 leader = joints[j.mimic[0]]
                 value = j.mimic[1] * (leader.held or 0.0) + j.mimic[2]
-                _hold(j, value, file, f"it mimics '{leader.name}', a fixed joint")
+                _hold(j, value, file, f"it mimics '{leader.name}', a fixed joint", "mimics fixed")
                 changed = True
 
 
-def _hold(j: JointData, value: float, file, why: str) -> None:
+def _hold(j: JointData, value: float, file, why: str, group: str) -> None:
     """Turn ``j`` into a fixed joint at ``value`` (its motion folded into the origin)."""
     from ..topology import matrix_from_quaternion
 
@@ -591,7 +590,7 @@ def _hold(j: JointData, value: float, file, why: str) -> None:
         f"{why}; held at {value:g} as a fixed joint",
         file=file,
         element=f"joint '{j.name}'",
-        group="held: " + why.split(",")[0].split("(")[0][:12],
+        group="held: " + group,
     )
     j.origin = j.origin @ motion
     j.written_type = j.written_type or j.type

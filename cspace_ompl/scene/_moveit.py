@@ -330,6 +330,24 @@ class _Doc:
             t[:3, :3] = self.rotation(d[keys[1]], _at(where, keys[1]))
         return t
 
+    def _named_values(self, d: Mapping, where: str, names_key: str, values_key: str):
+        """``(name, value, value's key path)`` of two parallel lists, names unique."""
+        names = self.items(d, names_key, where)
+        values = self.items(d, values_key, where)
+        if len(names) != len(values):
+            raise self.fail(
+                _at(where, values_key),
+                f"{len(names)} joint names but {len(values)} {values_key}",
+                f"give one {values_key.rstrip('s')} per name",
+            )
+        seen: set[str] = set()
+        for i, (n, v) in enumerate(zip(names, values)):
+            n = self.text(n, f"{where}.{names_key}[{i}]")
+            if n in seen:
+                raise self.fail(f"{where}.{names_key}[{i}]", f"joint '{n}' is listed twice")
+            seen.add(n)
+            yield n, v, f"{where}.{values_key}[{i}]"
+
     def robot_state(self, v: Any, where: str) -> RobotState:
         """A ``RobotState``: joint positions, multi-DoF transforms, attached objects."""
         state = self.mapping(v, where, _STATE_KEYS)
@@ -339,34 +357,11 @@ class _Doc:
             out.attached.append((aw, self.mapping(a, aw, _ATTACHED_KEYS)))
         mw = _at(where, "multi_dof_joint_state")
         multi = self.sub(state, "multi_dof_joint_state", where, _MULTI_DOF_KEYS)
-        names = self.items(multi, "joint_names", mw)
-        transforms = self.items(multi, "transforms", mw)
-        if len(names) != len(transforms):
-            raise self.fail(
-                _at(mw, "transforms"),
-                f"{len(names)} joint names but {len(transforms)} transforms",
-                "give one transform per joint name",
-            )
-        for i, (n, t) in enumerate(zip(names, transforms)):
-            n = self.text(n, f"{mw}.joint_names[{i}]")
-            if n in out.multi_dof:
-                raise self.fail(f"{mw}.joint_names[{i}]", f"joint '{n}' is listed twice")
-            out.multi_dof[n] = self.pose(t, f"{mw}.transforms[{i}]", ("translation", "rotation"))
+        for n, t, tw in self._named_values(multi, mw, "joint_names", "transforms"):
+            out.multi_dof[n] = self.pose(t, tw, ("translation", "rotation"))
         js = self.sub(state, "joint_state", where, _JOINT_STATE_KEYS)
-        where = _at(where, "joint_state")
-        names = self.items(js, "name", where)
-        positions = self.items(js, "position", where)
-        if len(names) != len(positions):
-            raise self.fail(
-                _at(where, "position"),
-                f"{len(names)} joint names but {len(positions)} positions",
-                "give one position per name",
-            )
-        for i, (n, p) in enumerate(zip(names, positions)):
-            n = self.text(n, f"{where}.name[{i}]")
-            if n in out.joints:
-                raise self.fail(f"{where}.name[{i}]", f"joint '{n}' is listed twice")
-            out.joints[n] = self.number(p, f"{where}.position[{i}]")
+        for n, p, pw in self._named_values(js, _at(where, "joint_state"), "name", "position"):
+            out.joints[n] = self.number(p, pw)
         return out
 
 
