@@ -67,15 +67,13 @@ def stream_load(text: str) -> Any:
     """Load one YAML document under the bounded rules; raises PyYAML errors with marks."""
     rules = _Rules(text)
     cparser = _parser_class()
+    # Made before the try: a Ctrl-C while it is built must stay a KeyboardInterrupt,
+    # not become an UnboundLocalError in the finally clause.
+    parser = cparser(text) if cparser is not None else None
     try:
-        if cparser is not None:
-            parser = cparser(text)
-            get_event = parser.get_event
-        else:
-            get_event = rules.get_event
-        return _build(rules, get_event)
+        return _build(rules, parser.get_event if parser is not None else rules.get_event)
     finally:
-        if cparser is not None:
+        if parser is not None:
             parser.dispose()
         rules.dispose()
 
