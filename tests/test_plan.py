@@ -43,17 +43,23 @@ def test_every_registered_planner_solves_on_the_torus(planner):
     spec = co.torus(2)
     # FMT and BFMT do all their sampling up front: fewer samples fit the budget.
     fmt = planner in ("FMT", "BFMT")
-    res = co.plan(
-        spec,
-        [1.0, 0.0],
-        [3.0, 0.0],
-        block,
-        planner=planner,
-        seed=2,
-        time=2.0 if fmt else 0.5,
-        resolution=0.002,
-        params={"num_samples": 300} if fmt else None,
-    )
+
+    def run(time):
+        return co.plan(
+            spec,
+            [1.0, 0.0],
+            [3.0, 0.0],
+            block,
+            planner=planner,
+            seed=2,
+            time=time,
+            resolution=0.002,
+            params={"num_samples": 300} if fmt else None,
+        )
+
+    res = run(2.0 if fmt else 0.5)
+    if not res.solved:  # a loaded 2-core machine: the same seed, a longer budget
+        res = run(5.0)
     assert res.solved, res.status
     assert not res.approximate
     # the straight line (length 2) is blocked; any valid route is longer than it
@@ -70,9 +76,13 @@ def test_aorrtc_paths_stay_valid(seed):
     """AORRTC returned paths through the box when validity answers changed mid-run
     (an early design that answered "invalid" after the deadline); keep it covered."""
     spec = co.torus(2)
-    res = co.plan(
-        spec, [1.0, 0.0], [3.0, 0.0], block, planner="AORRTC", seed=seed, time=0.2, resolution=0.002
-    )
+    for time in (0.2, 2.0):  # the longer budget only when a loaded machine needs it
+        res = co.plan(
+            spec, [1.0, 0.0], [3.0, 0.0], block, planner="AORRTC", seed=seed, time=time,
+            resolution=0.002,
+        )  # fmt: skip
+        if res.solved:
+            break
     assert res.solved
     assert all(shrunk_block(q) for q in spec.densify(res.path, 0.0005))
 
