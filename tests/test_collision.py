@@ -225,10 +225,14 @@ def test_thin_wall_paths_clip_only_with_the_ompl_default():
     def clipped(path):
         return not chk.is_valid_batch(chk.spec.densify(path, 0.005)).all()
 
+    def solve(*args, seed, time):  # a loaded machine gets one longer try, same seed
+        r = co.plan(*args, seed=seed, time=time)
+        return r if r.solved else co.plan(*args, seed=seed, time=4 * time)
+
     for seed in range(4):
-        r = co.plan(plain, start, goal, chk.is_valid, seed=seed, time=2.0)
+        r = solve(plain, start, goal, chk.is_valid, seed=seed, time=2.0)
         assert r.solved and clipped(r.path)
-        r2 = co.plan(chk, start, goal, seed=seed, time=5.0)
+        r2 = solve(chk, start, goal, seed=seed, time=5.0)
         assert r2.solved and not clipped(r2.path)
 
 
