@@ -398,6 +398,28 @@ def lm_solve(
 
 
 @njit(cache=True)
+def group_errors(qg, index, base, link_chain, frame_chain, tool, pose, ntan, pos_on, ori_mode,
+                 free_axis):  # fmt: skip
+    """Position (m) and orientation (rad) errors of a *group* configuration ``qg``.
+
+    The full configuration is ``base`` with ``qg`` scattered into the columns
+    ``index`` (as :meth:`JointGroup.full_from_group`), built here so that a goal
+    region's ``distanceGoal`` costs one compiled call: no Python-level copy, no
+    clamping, no LM step (the same errors as :func:`lm_solve` with
+    ``max_iter = 0`` on a configuration inside its limits).
+    """
+    q = base.copy()
+    for i in range(index.shape[0]):
+        q[index[i]] = qg[i]
+    lj, lo_, la, lq, lm, lf, lc, lp = link_chain
+    fj, fo, fa, fq, fm, ff, fc, fp = frame_chain
+    tl, jl = chain_fk_jac(q, lj, lo_, la, lq, lm, lf, lc, lp, tool, ntan)
+    tt, jt = chain_fk_jac(q, fj, fo, fa, fq, fm, ff, fc, fp, pose, ntan)
+    _, _, ep, eo = _residual(tl, jl, tt, jt, pos_on, ori_mode, free_axis, 1.0)
+    return ep, eo
+
+
+@njit(cache=True)
 def path_rows(q, chain, tool, ntan, r_t, free, has_ori, axes, centre, has_pos, f, jout):
     """Rows ``f`` and Jacobian ``jout`` of a path constraint (planning/_constrained.py).
 
@@ -482,6 +504,8 @@ def warm_up() -> None:
     lm_solve(np.zeros(1), chain, empty, np.eye(4), np.eye(4), 1, one, np.zeros(1, dtype=np.int64),
              np.zeros(1, dtype=np.int64), np.full(1, -np.inf), np.full(1, np.inf), True, 1, 0,
              0.3, 1e-6, 1e-6, 2, 0.5)  # fmt: skip
+    group_errors(np.zeros(1), np.zeros(1, dtype=np.int64), np.zeros(1), chain, empty, np.eye(4),
+                 np.eye(4), 1, True, 1, 0)  # fmt: skip
     f, jac = np.empty(3), np.empty((3, 1))
     path_rows(np.zeros(1), chain, np.eye(4), 1, np.eye(3), -1, True, np.zeros((0, 3)),
               np.zeros(3), False, f, jac)  # fmt: skip

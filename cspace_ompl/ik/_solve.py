@@ -31,7 +31,7 @@ from ..robot._kinematics import Kinematics
 from ..robot._model import RobotModel
 from ..spaces._components import Interval
 from ._chain import chain_arrays, layout_for
-from ._kernel import ORI_AXIS, ORI_FULL, ORI_NONE, lm_solve
+from ._kernel import ORI_AXIS, ORI_FULL, ORI_NONE, group_errors, lm_solve
 from ._target import AXES, PoseTarget, pose_errors
 
 __all__ = ["IkResult", "IkSolution", "IkSolver", "ik"]
@@ -197,6 +197,8 @@ class IkSolver:
         if self._ori == ORI_AXIS:
             self._angle_gate = target.angle_tolerance
         self._shiftable = self._shiftable_columns()
+        self._index = np.ascontiguousarray(self.group.index, dtype=np.int64)  # group_errors
+        self._base = np.ascontiguousarray(self.group.base, dtype=float)
         self._no_lo = np.full(len(self.layout.lo), -np.inf)  # kernel_errors: no clamping
         self._no_hi = np.full(len(self.layout.lo), np.inf)
         if self.layout.ntan == 0 or not self._moves_target():
@@ -263,6 +265,14 @@ class IkSolver:
             self._stop_p, self._stop_o, 0, MAX_STEP,
         )  # fmt: skip
         return ep, eo
+
+    def group_errors(self, qg: np.ndarray) -> tuple[float, float]:
+        """:meth:`kernel_errors` of a *group* configuration ``qg`` (d,), float64, in one
+        compiled call (:func:`~._kernel.group_errors`): a goal region's hot path."""
+        return group_errors(
+            qg, self._index, self._base, self._link, self._frame, self._tool, self._pose,
+            self.layout.ntan, self.target.position is not None, self._ori, self._axis,
+        )  # fmt: skip
 
     def may_accept(self, ep: float, eo: float) -> bool:
         """False when the compiled errors already rule the target out (1% slack)."""

@@ -12,12 +12,12 @@ A goal given to ``plan()`` may be
 * an :class:`AnyGoal`, or a list of the above (not of numbers): any one satisfies.
 
 Each becomes a Python ``ob.GoalSampleableRegion`` (:func:`goal_region_class`).
-Before ``solve()`` starts, up to :data:`GOAL_CANDIDATES` collision-free goal
-configurations (distinct IK solutions) are computed within a share of the time
-limit. The one nearest the start is handed out first; ``sampleGoal`` adds the
-others and then new ones (a few milliseconds of IK each, in the planner's own
-thread), at most one per quarter of the time limit and up to
-:data:`GOAL_SAMPLES_MAX`. So RRTConnect grows goal trees from several of them on
+Before ``solve()`` starts, :data:`GOAL_CANDIDATES` (one) collision-free goal
+configuration is computed per alternative: IK seeded from the start, as MoveIt
+seeds from the current state, with random restarts if that fails, within a
+share of the time limit. ``sampleGoal`` adds new ones (a few milliseconds of IK
+each, in the planner's own thread), at most one per quarter of the time limit
+and up to :data:`GOAL_SAMPLES_MAX`. So RRTConnect grows goal trees from several of them on
 hard problems without splitting its effort on easy ones. PRM and PRM*, which
 hang on goals of two or more states in the ompl 2.0 wheel, get the single
 sample nearest the start in a plain ``ob.GoalState``. Nothing runs in a second
@@ -54,8 +54,10 @@ __all__ = [
 #: Share of the time limit spent on IK goal samples before planning starts.
 GOAL_SAMPLE_SHARE = 0.25
 #: Distinct IK solutions computed per pose goal before planning starts (at most,
-#: within GOAL_SAMPLE_SHARE of the time limit); the nearest to the start go first.
-GOAL_CANDIDATES = 6
+#: within GOAL_SAMPLE_SHARE of the time limit), the first from the start as seed.
+#: One: the others come from ``sampleGoal`` in the planner's thread (measured with
+#: benchmarks/bench_pose_goals.py: six up front cost 10-40 ms of every query).
+GOAL_CANDIDATES = 1
 #: Goal samples handed to the planner at the start; the other candidates come later.
 GOAL_SAMPLES = 1
 #: Goal samples a pose goal may grow to while planning (one more per sampleGoal call
@@ -201,11 +203,10 @@ class _Pose:
         return v
 
     def distance(self, q) -> float:
-        q_full = self.solver.group.full_from_group(q)
-        ep, eo = self.solver.kernel_errors(q_full)  # compiled: a few µs
+        ep, eo = self.solver.group_errors(q)  # one compiled call: a few µs
         if not self.solver.may_accept(ep, eo):
             return max(ep + ORIENTATION_WEIGHT * eo, 1e-9)
-        ep, eo, axes = self.solver.errors(q_full)  # the numpy FK decides
+        ep, eo, axes = self.solver.errors(self.solver.group.full_from_group(q))  # numpy FK decides
         extra = self._violation(q)
         if self.target.accepts(ep, eo, axes) and extra == 0.0:
             return 0.0
@@ -419,12 +420,16 @@ def goal_region_class():
                 self.setThreshold(GOAL_THRESHOLD)
                 self.ospace = ospace
                 self.prepared = prepared
+                alts = prepared.alternatives
+                self.distance = alts[0].distance if len(alts) == 1 else prepared.distance
                 self.next = 0
                 self.error: BaseException | None = None
 
             def distanceGoal(self, state) -> float:
+                # RRTConnect calls this on every start-tree extension (approximate
+                # solutions): one compiled FK call for a single pose goal
                 try:
-                    return self.prepared.distance(self.ospace.config_from_state(state))
+                    return self.distance(self.ospace.config_from_state(state))
                 except BaseException as exc:  # never let an exception unwind through C++
                     self.error = self.error or exc
                     return math.inf
@@ -442,7 +447,11 @@ def goal_region_class():
                 self.next += 1
 
             def maxSampleCount(self) -> int:
-                return len(self.prepared.pool) + int(self.prepared.can_grow())
+                # called on most RRTConnect iterations: keep it short
+                prepared = self.prepared
+                if not prepared.growing:
+                    return len(prepared.pool)
+                return len(prepared.pool) + int(prepared.can_grow())
 
         _GOAL_REGION = GoalRegion
     return _GOAL_REGION
