@@ -156,3 +156,64 @@ def test_moveit_path_constraints_hold_at_every_dense_state(ref):
     hand = ref.get_transform("hand", "link0")
     assert np.linalg.norm(hand[:3, 3] - [0.35, 0.3, 0.51]) <= 0.002
     assert res.extra["pose_error"]["position"] <= 0.002
+
+
+# -- goal frames: fixed frames, world subframes, attached subframes -------------------
+def _t(p, q) -> np.ndarray:
+    m = np.eye(4)
+    q = np.asarray(q, dtype=float)
+    m[:3, :3] = matrix_from_quaternion(q / np.linalg.norm(q))
+    m[:3, 3] = p
+    return m
+
+
+# the numbers of tests/data/moveit/frames.scene.yaml and frames_attached.request.yaml
+_GOAL_FRAME = _t([0.3, -0.1, 0.2], [0.0, 0.0, 0.2588190451, 0.9659258263])  # in link0
+_TRAY = _GOAL_FRAME @ _t([-0.9, -0.5, 0.05], [0, 0, 0, 1])
+_SLOT = _TRAY @ _t([0.1, 0.2, 0.3], [0.7071067812, 0, 0, 0.7071067812])
+_PROBE = _t([0, 0, 0.1], [0, 0, 0, 1])  # in link1
+_MARK = _PROBE @ _t([0.2, 0.0, 0.05], [0.0, 0.3826834324, 0.0, 0.9238795325])
+
+
+def _frame_goal(kind: str):
+    data = yaml.safe_load((DATA / f"frames_{kind}.request.yaml").read_text())
+    g = data["goal_constraints"][0]
+    p = g["position_constraints"][0]["constraint_region"]["primitive_poses"][0]["position"]
+    return np.array(p), g["orientation_constraints"][0]["orientation"]
+
+
+@pytest.mark.parametrize("kind", ["fixed", "world", "attached"])
+def test_goal_frames_fixed_world_subframe_and_attached_subframe(ref, kind):
+    scene = load_moveit_problem(DATA / "frames.scene.yaml", DATA / f"frames_{kind}.request.yaml",
+                                urdf=URDF, srdf=SRDF, cache=CACHE)  # fmt: skip
+    res = scene.plan(0, seed=1, time=3.0)
+    assert res.solved, res.status
+    assert validate_path(scene.checker, res.path).valid
+    p_goal, q_goal = _frame_goal(kind)
+    r_t = _t([0, 0, 0], q_goal)[:3, :3]
+
+    def rel_at(q_frame, q_hand):
+        ref.update_cfg(dict(zip(res.columns, q_frame)) | {"finger_joint1": 0.0})
+        frame = {"fixed": _GOAL_FRAME, "world": _SLOT}.get(kind)
+        if frame is None:  # attached to link1: the frame at the configuration q_frame
+            frame = ref.get_transform("link1", "link0") @ _MARK
+        ref.update_cfg(dict(zip(res.columns, q_hand)) | {"finger_joint1": 0.0})
+        return np.linalg.inv(frame) @ ref.get_transform("hand", "link0")
+
+    rel = rel_at(res.path[-1], res.path[-1])
+    assert np.linalg.norm(rel[:3, 3] - p_goal) <= 0.002  # the 2 mm sphere
+    assert np.all(np.abs(_rotvec(r_t.T @ rel[:3, :3])) <= 0.01)
+    if kind == "attached":  # frozen at the start, the frame would put the hand elsewhere
+        frozen = rel_at(res.path[0], res.path[-1])
+        assert np.linalg.norm(frozen[:3, 3] - p_goal) > 0.05
+
+
+def test_unknown_goal_frame_names_its_key(tmp_path):
+    data = yaml.safe_load((DATA / "frames_fixed.request.yaml").read_text())
+    data["goal_constraints"][0]["orientation_constraints"][0]["header"]["frame_id"] = "tray/nope"
+    f = tmp_path / "bad.request.yaml"
+    f.write_text(yaml.safe_dump(data))
+    with pytest.raises(co.SceneError) as err:
+        load_moveit_problem(DATA / "frames.scene.yaml", f, urdf=URDF, srdf=SRDF, cache=CACHE)
+    msg = str(err.value)
+    assert "orientation_constraints[0].header.frame_id" in msg and "tray/slot" in msg

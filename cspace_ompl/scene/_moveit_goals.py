@@ -25,8 +25,15 @@ several ``goal_constraints`` alternatives: meeting any one solves the request
                             :func:`path_constraint_from_moveit`)
 =========================== ==========================================================
 
-``header.frame_id`` may be ``""``, ``world``, ``/world``, the root link, or any
-robot link; a link frame is evaluated at each state (it may move with the group).
+``header.frame_id`` may be ``""``, ``world``, ``/world``, the root link, any
+robot link, a ``fixed_frame_transforms`` child, a collision object's id or one of
+its subframes (``id/name``), world or attached (:func:`goal_frames`). A link
+frame is evaluated at each state (it may move with the group); fixed frames and
+world objects are static; an attached object and its subframes move with their
+link, so they are evaluated at each state like that link's frame. Each
+constraint is rewritten, exactly, into its frame's link (or the root): region
+poses ``P → T·P`` and target orientation ``R_q → R_T·R_q``, with ``T`` the
+frame's pose in that link.
 Vectors may be mappings ``{x, y, z}`` or lists ``[x, y, z]``.
 
 IK aims at the centre of the first primitive of the first position constraint,
@@ -38,14 +45,21 @@ state of the path.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from ..errors import CspaceError, SceneError
 
-__all__ = ["ConstraintSet", "constraint_set", "goal_from_moveit", "path_constraint_from_moveit"]
+__all__ = [
+    "ConstraintSet",
+    "GoalFrame",
+    "constraint_set",
+    "goal_frames",
+    "goal_from_moveit",
+    "path_constraint_from_moveit",
+]
 
 _ROOT_FRAMES = ("", "world", "/world")
 _POSITION_KEYS = (
@@ -230,6 +244,91 @@ def _axis_violation(orient: OrientationConstraint, r_link: np.ndarray, r_frame: 
     return float(np.sum(np.maximum(np.abs(e) - orient.tolerances, 0.0)))
 
 
+@dataclass(frozen=True)
+class GoalFrame:
+    """A named frame a constraint may be given in: ``pose`` (4, 4) relative to the
+    robot link ``link`` (moves with it), or to the root when ``link`` is None."""
+
+    link: str | None
+    pose: np.ndarray
+
+
+def goal_frames(named: Mapping, sources=()) -> dict[str, GoalFrame]:
+    """Named frames for goal and path constraints.
+
+    Parameters
+    ----------
+    named : mapping of str to ndarray (4, 4)
+        The planning scene's static frames in the root frame
+        (:attr:`MoveItScene.frames`: fixed frames, world object ids and subframes).
+    sources : sequence of (doc, RobotState, frames)
+        Where attached objects come from (the scene's and the request's robot
+        state), with the reader's document (for key paths) and the ``_Frames``
+        resolving their header frames at that state. Each object id and subframe
+        ``id/name`` becomes a frame fixed to its ``link_name``.
+    """
+    from ._moveit import _ATTACHED_KEYS, _OBJECT_KEYS, _at
+
+    out = {name: GoalFrame(None, np.asarray(t, dtype=float)) for name, t in named.items()}
+    for doc, state, frames in sources:
+        for where, v in () if state is None else state.attached:
+            a = doc.mapping(v, where, _ATTACHED_KEYS)
+            link = doc.text(a.get("link_name") or "", _at(where, "link_name"))
+            ow = _at(where, "object")
+            obj = doc.mapping(a.get("object"), ow, _OBJECT_KEYS)
+            oid = doc.text(obj.get("id") or "", _at(ow, "id"))
+            frame = doc.sub(obj, "header", ow).get("frame_id") or link
+            base = frames.pose(doc.text(frame, _at(ow, "header.frame_id")), ow)
+            base = base @ doc.pose(obj.get("pose"), _at(ow, "pose"))
+            to_link = np.linalg.inv(frames.pose(link, _at(where, "link_name")))
+            out[oid] = GoalFrame(link, to_link @ base)
+            names = doc.items(obj, "subframe_names", ow)
+            for i, (n, p) in enumerate(zip(names, doc.items(obj, "subframe_poses", ow))):
+                n = doc.text(n, f"{ow}.subframe_names[{i}]")
+                sub = base @ doc.pose(p, f"{ow}.subframe_poses[{i}]")
+                out[f"{oid}/{n}"] = GoalFrame(link, to_link @ sub)
+    return out
+
+
+def _in_frame(name: str, model, frames, where: str, file) -> tuple[str, np.ndarray | None]:
+    """``(link or "", T)``: a constraint frame as a robot link (or the root, ``""``)
+    and the frame's pose in it (None for the link itself)."""
+    if name in _ROOT_FRAMES or name == model.root:
+        return "", None
+    if name in model.links:
+        return name, None
+    if frames and name in frames:
+        f = frames[name]
+        return (f.link or ""), f.pose
+    known = sorted(frames or ())
+    raise SceneError(
+        f"frame '{name}' is neither 'world', a link of robot '{model.name}', a fixed "
+        "frame nor a collision object (or subframe)",
+        file=file,
+        element=f"{where}.header.frame_id",
+        hint="use 'world', a link" + (f", or one of: {', '.join(known)}" if known else ""),
+    )
+
+
+def _resolve(cset: ConstraintSet, model, frames, file) -> ConstraintSet:
+    """The same constraints with every ``header.frame_id`` a robot link or the root:
+    region poses ``P → T·P`` and target rotations ``R_q → R_T·R_q`` (exact)."""
+    from ..topology import matrix_from_quaternion, quaternion_from_matrix
+
+    positions, orientations = [], []
+    for c in cset.positions:
+        link, t = _in_frame(c.frame, model, frames, c.where, file)
+        region = c.region if t is None else [(k, d, t @ pose) for k, d, pose in c.region]
+        positions.append(replace(c, frame=link if t is not None else c.frame, region=region))
+    for c in cset.orientations:
+        link, t = _in_frame(c.frame, model, frames, c.where, file)
+        if t is not None:
+            q = quaternion_from_matrix(t[:3, :3] @ matrix_from_quaternion(c.quaternion))
+            c = replace(c, frame=link, quaternion=np.asarray(q, dtype=float))
+        orientations.append(c)
+    return replace(cset, positions=positions, orientations=orientations)
+
+
 class _Checks:
     """The constraints of one set as ``check(q_full, poses) -> violation`` callables."""
 
@@ -274,9 +373,10 @@ def _frame_link(name: str, model) -> str | None:
     return None if name in _ROOT_FRAMES or name == model.root else name
 
 
-def _bind_set(cset: ConstraintSet, model, kin, joints, held, file):
+def _bind_set(cset: ConstraintSet, model, kin, joints, held, file, frames=None):
     from ..planning import ConstraintGoal, PoseGoal
 
+    cset = _resolve(cset, model, frames, file)
     checks_of = _Checks(model, kin, cset, file)
     checks = [checks_of.position(c) for c in cset.positions]
     checks += [checks_of.orientation(c) for c in cset.orientations]
@@ -321,7 +421,7 @@ def _bind_set(cset: ConstraintSet, model, kin, joints, held, file):
     return ConstraintGoal(target, checks, ranges, description=cset.where)
 
 
-def goal_from_moveit(goals, model, joints, state, file, kin=None):
+def goal_from_moveit(goals, model, joints, state, file, kin=None, frames=None):
     """The plan() goal of a request's ``goal_constraints``, or None for one joint goal.
 
     Parameters
@@ -336,6 +436,8 @@ def goal_from_moveit(goals, model, joints, state, file, kin=None):
         Held joint values (the scene's robot state with the request's start).
     file : str
         The request file, for errors.
+    frames : mapping of str to GoalFrame, optional
+        Named frames besides the root and the links (:func:`goal_frames`).
 
     Returns
     -------
@@ -351,7 +453,7 @@ def goal_from_moveit(goals, model, joints, state, file, kin=None):
     for i, g in enumerate(goals):
         where = f"goal_constraints[{i}]"
         if isinstance(g, ConstraintSet):
-            out.append(_bind_set(g, model, kin, joints, state, file))
+            out.append(_bind_set(g, model, kin, joints, state, file, frames))
             continue
         missing = [j for j in joints if j not in g.values]
         if missing:
@@ -372,7 +474,7 @@ def goal_from_moveit(goals, model, joints, state, file, kin=None):
 HOLD_WIDTH = 0.02
 
 
-def path_constraint_from_moveit(cset: ConstraintSet, model, file):
+def path_constraint_from_moveit(cset: ConstraintSet, model, file, frames=None):
     """A :class:`~cspace_ompl.planning.PathConstraint` from ``path_constraints``.
 
     One orientation and/or one position constraint, on the same link and frame.
@@ -388,6 +490,7 @@ def path_constraint_from_moveit(cset: ConstraintSet, model, file):
     from ..robot import Kinematics
 
     where = "path_constraints"
+    cset = _resolve(cset, model, frames, file)
     if len(cset.positions) > 1 or len(cset.orientations) > 1:
         raise SceneError(
             "several position or orientation path constraints are not supported",

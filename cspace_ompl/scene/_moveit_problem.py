@@ -281,11 +281,16 @@ def load_moveit_problem(
         start_multi,
     )
     q_start = fix_start_bounds(spec, q_start, rfile, "start_state")
-    from ._moveit_goals import goal_from_moveit
+    from ._moveit_goals import goal_frames, goal_from_moveit
 
+    # constraint frames: fixed frames, objects and their subframes (attached ones move)
+    sframes = _Frames(sdoc, model, ps.state)
+    sframes.named = dict(ps.frames)
+    named = goal_frames(ps.frames, [(sdoc, ps.state, sframes), (rdoc, state, frames)])
     goal_obj = None  # pose goals and alternatives (scene/_moveit_goals.py)
     if goal is None:
-        goal_obj = goal_from_moveit(req.goals, full, checker.group.joints, state.joints, rfile)
+        goal_obj = goal_from_moveit(req.goals, full, checker.group.joints, state.joints, rfile,
+                                    frames=named)  # fmt: skip
     if goal is not None:
         goal_values = _state(srdf_obj, req.group, goal, rfile, "goal")
         tol = None
@@ -329,7 +334,8 @@ def load_moveit_problem(
     if req.path_constraints is not None:  # scene/_moveit_goals.py
         from ._moveit_goals import path_constraint_from_moveit
 
-        query.path_constraint = path_constraint_from_moveit(req.path_constraints, full, rfile)
+        query.path_constraint = path_constraint_from_moveit(req.path_constraints, full, rfile,
+                                                            frames=named)  # fmt: skip
     scene = Scene(
         str(scene_file), label, full, checker, [query], planner, dict(expect or {}), srdf_obj
     )
