@@ -79,9 +79,15 @@ def run(seeds: int, only=()):
         row = {"problem": scene.name, "joint": [], "pose": []}
         for seed in range(1, seeds + 1):
             for kind, g in (("joint", q.goal), ("pose", goal)):
-                res = co.plan(chk, q.start, g, planner=scene.planner.name, time=scene.planner.time,
-                              seed=seed, params=scene.planner.params or None,
-                              goal_tolerance=q.tolerance)  # fmt: skip
+                try:
+                    res = co.plan(chk, q.start, g, planner=scene.planner.name,
+                                  time=scene.planner.time, seed=seed,
+                                  params=scene.planner.params or None,
+                                  goal_tolerance=q.tolerance)  # fmt: skip
+                except co.PlanningError as exc:  # no collision-free IK solution in time
+                    sys.stderr.write(f"  {scene.name} seed {seed} ({kind}): {exc}\n")
+                    row[kind].append((False, scene.planner.time, scene.planner.time))
+                    continue
                 if res.solved:
                     _check(chk, model, ref, res, target, kind, scene.name, seed)
                 setup = res.total_time_s - res.plan_time_s - res.simplify_time_s

@@ -194,6 +194,34 @@ def _warm_up(scene) -> None:
         pass
 
 
+def require_joint_goal(scene, query, tool: str, hint: str) -> None:
+    """Refuse a query whose goal is not one configuration (a pose goal, alternatives)
+    or that has a path constraint, for tools that drive OMPL with a plain
+    ``GoalState`` (``bench``) or compare checkers on joint goals (``perf``).
+
+    Raises
+    ------
+    SceneError
+        Naming the scene file, the query and what to use instead.
+    """
+    from ..errors import SceneError
+    from ..planning._goals import is_goal_object
+
+    what = None
+    if is_goal_object(query.goal):
+        what = "a pose goal or alternative goals"
+    elif getattr(query, "path_constraint", None) is not None:
+        what = "a path constraint"
+    if what is not None:
+        raise SceneError(
+            f"{tool} plans joint-space goals only, and query '{query.name}' of scene "
+            f"'{scene.name}' has {what}",
+            file=scene.file,
+            element=f"queries.{query.name}",
+            hint=hint,
+        )
+
+
 def long_way(spec, path: np.ndarray, metric: str, resolution: float = LONG_WAY_RESOLUTION) -> bool:
     """Did the motion turn some angle by more than π, net?
 

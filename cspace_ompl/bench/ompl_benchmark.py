@@ -195,8 +195,11 @@ def _run_benchmark(scene, query, metric, planners, runs, time, seed, simplify) -
         StateChecker,
     )
     from ..spaces import OmplSpace
+    from .compare import require_joint_goal
 
     q = scene.query(query)
+    # OMPL's Benchmark shares one C++ GoalState across its planners and runs
+    require_joint_goal(scene, q, "bench", "plan pose goals with `cspace-ompl compare` or `plan`")
     infos = [get_planner(p) for p in planners]
     checker = scene.checker
     q_start = scene.spec.check_config(q.start, "start")

@@ -135,6 +135,11 @@ def run_perf(
     cache = ModelCache()
     _log(f"perf: loading {len(scenes)} scenes")
     problems = [_Problem(p, cache) for p in scenes]
+    from .compare import require_joint_goal  # pose goals: benchmarks/bench_pose_goals.py
+
+    for p in problems:
+        require_joint_goal(p.scene, p.scene.queries[0], "perf",
+                           "measure pose goals with benchmarks/bench_pose_goals.py")  # fmt: skip
     rng = np.random.default_rng(seed)
     for p in problems:  # compile (or load) the kernels outside the timings
         warm = p.fast.spec.sample(rng, 4)

@@ -38,6 +38,9 @@ __all__ = ["IkResult", "IkSolution", "IkSolver", "ik"]
 
 #: Weight (m/rad) of orientation rows against position rows in the solve.
 ORIENTATION_WEIGHT = 0.3
+#: rad (or m): how far inside its limits :meth:`IkSolver.interior` wants each joint
+#: that moves the target (at most 5% of the joint's range).
+LIMIT_MARGIN = 0.1
 #: Longest step (in tangent coordinates) of one LM iteration.
 MAX_STEP = 0.5
 MAX_ITER = 100
@@ -197,6 +200,7 @@ class IkSolver:
         if self._ori == ORI_AXIS:
             self._angle_gate = target.angle_tolerance
         self._shiftable = self._shiftable_columns()
+        self._margin_cols, self._margin_lo, self._margin_hi = self._limit_margins()
         self._index = np.ascontiguousarray(self.group.index, dtype=np.int64)  # group_errors
         self._base = np.ascontiguousarray(self.group.base, dtype=float)
         self._no_lo = np.full(len(self.layout.lo), -np.inf)  # kernel_errors: no clamping
@@ -210,6 +214,31 @@ class IkSolver:
 
     def _moves_target(self) -> bool:
         return bool(np.any(self._link[6] >= 0) or np.any(self._frame[6] >= 0))
+
+    def _limit_margins(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Group columns of the revolute/prismatic joints that move the target, with
+        their limits pulled in by :data:`LIMIT_MARGIN` (for :meth:`interior`)."""
+        to_col = {int(f): c for c, f in enumerate(self.group.index)}
+        cols = set()
+        for chain in (self._link, self._frame):
+            for jt, qi, tc in zip(chain[0], chain[3], chain[6]):
+                if jt in (1, 2) and tc >= 0 and int(qi) in to_col:
+                    cols.add(to_col[int(qi)])
+        out = []
+        for comp, sl in zip(self.spec.components, self.spec.slices):
+            if isinstance(comp, Interval) and sl.start in cols and sl.stop - sl.start == 1:
+                m = min(LIMIT_MARGIN, 0.05 * (comp.upper - comp.lower))
+                out.append((sl.start, comp.lower + m, comp.upper - m))
+        a = np.array(out, dtype=float).reshape(-1, 3)
+        return a[:, 0].astype(np.int64), a[:, 1], a[:, 2]
+
+    def interior(self, qg) -> bool:
+        """Whether every limited joint that moves the target is at least
+        :data:`LIMIT_MARGIN` (or 5% of its range) inside its limits. LM clamps steps
+        into the limits, so IK solutions often sit on a limit, where half of the
+        neighbourhood is out of bounds: a poor goal for a planner's goal tree."""
+        v = np.asarray(qg, dtype=float)[self._margin_cols]
+        return bool(np.all(v >= self._margin_lo) and np.all(v <= self._margin_hi))
 
     def _shiftable_columns(self) -> list[tuple[int, float, float]]:
         """(group column, lower, upper) of revolute joints with a range over 2π."""

@@ -53,6 +53,9 @@ __all__ = [
 
 #: Share of the time limit spent on IK goal samples before planning starts.
 GOAL_SAMPLE_SHARE = 0.25
+#: Share of the time limit IK may take before planning when no goal sample was found
+#: within GOAL_SAMPLE_SHARE (then the query raises a PlanningError).
+GOAL_SAMPLE_MAX_SHARE = 0.9
 #: Distinct IK solutions computed per pose goal before planning starts (at most,
 #: within GOAL_SAMPLE_SHARE of the time limit), the first from the start as seed.
 #: One: the others come from ``sampleGoal`` in the planner's thread (measured with
@@ -69,6 +72,9 @@ PLAIN_THRESHOLD = 1e-6
 GROW_EVERY = 0.25
 #: Seconds one such extra sample may take (the planner waits for it).
 GROW_TIME = 0.01
+#: Seconds the first goal sample may look for a solution inside the joint limits'
+#: margins (:meth:`~cspace_ompl.ik.IkSolver.interior`) before any will do.
+INTERIOR_TIME = 0.05
 #: Consecutive failed extra samples after which a goal stops growing.
 GROW_FAILURES = 4
 #: Threshold of the OMPL goal region; ``distanceGoal`` is 0 inside, >= 1e-9 outside.
@@ -212,22 +218,37 @@ class _Pose:
             return 0.0
         return max(ep + ORIENTATION_WEIGHT * eo + extra, 1e-9)
 
+    def _inside(self, is_valid):
+        interior = self.solver.interior
+        return lambda q: interior(q) and is_valid(q)
+
     def samples(self, is_valid, rng, seed, budget) -> list:
-        res = self.solver.solve(
-            seed,
-            rng=rng,
-            n_solutions=GOAL_CANDIDATES,
-            restarts=10_000,
-            time_limit=budget,
-            is_valid=is_valid,
-        )
-        return [s.q for s in res.solutions if self._violation(s.q) == 0.0]
+        """Goal samples before planning: IK solutions inside the joint limits'
+        margins (:meth:`IkSolver.interior`) for up to :data:`INTERIOR_TIME`, then any
+        collision-free ones."""
+        out: list = []
+        t_end = time.perf_counter() + budget
+        for valid, share in ((self._inside(is_valid), None), (is_valid, 1.0)):
+            left = t_end - time.perf_counter()
+            if out or left <= 0:
+                break
+            res = self.solver.solve(
+                seed,
+                rng=rng,
+                n_solutions=GOAL_CANDIDATES,
+                restarts=10_000,
+                time_limit=min(INTERIOR_TIME, 0.5 * left) if share is None else left,
+                is_valid=valid,
+            )
+            out = [s.q for s in res.solutions if self._violation(s.q) == 0.0]
+        return out
 
     def grow(self, is_valid, rng) -> np.ndarray | None:
-        """One more collision-free IK solution from a random seed, or None."""
+        """One more collision-free IK solution inside the limits' margins from a
+        random seed, or None."""
         res = self.solver.solve(
             self.solver.spec.sample(rng), rng=rng, n_solutions=1, restarts=1_000,
-            time_limit=GROW_TIME, is_valid=is_valid,
+            time_limit=GROW_TIME, is_valid=self._inside(is_valid),
         )  # fmt: skip
         good = [s.q for s in res.solutions if self._violation(s.q) == 0.0]
         return good[0] if good else None
@@ -324,8 +345,9 @@ class PreparedGoal:
 
 
 def prepare_goal(
-    goal, robot, spec, is_valid, *, tolerance, budget, rng, seed, max_samples=None
-) -> PreparedGoal:
+    goal, robot, spec, is_valid, *, tolerance, budget, rng, seed, max_samples=None,
+    budget_max=None,
+) -> PreparedGoal:  # fmt: skip
     """Bind a goal object to the robot and compute its collision-free goal samples.
 
     Parameters
@@ -339,6 +361,9 @@ def prepare_goal(
         Default radius of joint goals.
     budget : float
         Seconds for the samples of all alternatives together.
+    budget_max : float, optional
+        Seconds IK may go on when ``budget`` found no goal sample at all (the
+        planner has nothing to aim at until one exists).
     seed : ndarray
         The start: IK solutions nearest it come first.
     max_samples : int, optional
@@ -375,11 +400,19 @@ def prepare_goal(
     if not alts:
         raise PlanningError("the list of alternative goals is empty", hint="give at least one")
     pool, owners = [], []
+    t0 = time.perf_counter()
     share = budget / len(alts)
     for k, alt in enumerate(alts):
         for q in alt.samples(is_valid, rng, seed, share):
             pool.append(np.asarray(q, dtype=float))
             owners.append(k)
+    rest = (budget_max or budget) - (time.perf_counter() - t0)
+    poses = [k for k, a in enumerate(alts) if isinstance(a, _Pose)]
+    if not pool and poses and rest > 0:  # none yet: IK may use most of the time limit
+        for k in poses:
+            for q in alts[k].samples(is_valid, rng, seed, rest / len(poses)):
+                pool.append(np.asarray(q, dtype=float))
+                owners.append(k)
     if not pool:
         raise PlanningError(
             "no valid goal configuration: "
@@ -471,5 +504,5 @@ def prepare_goal_for_plan(goal, space, checker, spec, state_fn, q_start, tol, ti
     max_samples = 1 if info.multithreaded else None
     return prepare_goal(
         goal, robot, spec, state_fn, tolerance=tol, budget=GOAL_SAMPLE_SHARE * time,
-        rng=rng, seed=q_start, max_samples=max_samples,
+        rng=rng, seed=q_start, max_samples=max_samples, budget_max=GOAL_SAMPLE_MAX_SHARE * time,
     )  # fmt: skip
