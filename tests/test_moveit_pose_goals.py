@@ -217,3 +217,28 @@ def test_unknown_goal_frame_names_its_key(tmp_path):
         load_moveit_problem(DATA / "frames.scene.yaml", f, urdf=URDF, srdf=SRDF, cache=CACHE)
     msg = str(err.value)
     assert "orientation_constraints[0].header.frame_id" in msg and "tray/slot" in msg
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "element", "fix"),
+    [
+        ("path_constraints", {"joint_constraints": [{"joint_name": "joint1", "position": 0}]},
+         "path_constraints.joint_constraints", "narrowing its limits"),
+        ("path_constraints", {"visibility_constraints": [{"target_radius": 0.1}]},
+         "path_constraints.visibility_constraints", "one position and/or one orientation"),
+        ("trajectory_constraints", {"constraints": [{"joint_constraints": []}]},
+         "trajectory_constraints", "remove trajectory_constraints: plan to the goal"),
+    ],
+)  # fmt: skip
+def test_unsupported_request_parts_say_what_and_what_to_do(tmp_path, key, value, element, fix):
+    from cspace_ompl.scene._moveit import load_motion_plan_request
+
+    data = yaml.safe_load((DATA / "pose_goal_moveit2.request.yaml").read_text())
+    data[key] = value
+    f = tmp_path / "bad.request.yaml"
+    f.write_text(yaml.safe_dump(data))
+    with pytest.raises(co.SceneError) as err:
+        load_motion_plan_request(f)
+    msg = str(err.value)
+    assert element in msg and "are not supported" in msg and fix in msg
+    assert "pose goals exist" not in msg

@@ -897,14 +897,17 @@ def load_planning_scene(path: str | os.PathLike[str], *, model=None, data=None) 
 
 
 # -- motion plan request -----------------------------------------------------------------
-def _refuse(doc: _Doc, c: Mapping, where: str, keys, what: str) -> None:
+_PATH_HINT = (
+    "path constraints take one position and/or one orientation constraint; remove the "
+    "rest (a joint can be kept in a range by narrowing its limits in the URDF, or held "
+    "by leaving it out of the planning group)"
+)
+
+
+def _refuse(doc: _Doc, c: Mapping, where: str, keys, what: str, hint: str = _PATH_HINT) -> None:
     for key in keys:
         if doc.items(c, key, where):
-            raise doc.fail(
-                _at(where, key),
-                f"{what} are not supported",
-                "path constraints take position and orientation constraints; remove the rest",
-            )
+            raise doc.fail(_at(where, key), f"{what} are not supported", hint)
 
 
 def _joint_goal(doc: _Doc, v: Any, where: str) -> JointGoal:
@@ -1000,6 +1003,8 @@ def load_motion_plan_request(path: str | os.PathLike[str]) -> MoveItRequest:
             "",
             ["trajectory_constraints"],
             "trajectory constraints",
+            "remove trajectory_constraints: plan to the goal, with path_constraints for "
+            "what must hold along the whole motion",
         )
     if req.get("reference_trajectories"):
         raise doc.fail(
