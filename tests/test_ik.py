@@ -251,3 +251,18 @@ def test_cli_ik_json(capsys):
     rc = main(["ik", str(ROBOTS / "arm7.urdf"), "--link", "hand", "--xyz", "3", "0", "0"])
     assert rc == 1 and "unreachable" in capsys.readouterr().out
     assert main(["ik", str(ROBOTS / "arm7.urdf"), "--link", "nope", "--xyz", "0", "0", "0"]) == 2
+
+
+def test_co_ik_stays_callable_after_the_subpackage_is_imported():
+    # plan() with a pose goal imports cspace_ompl.ik, which sets the attribute
+    # cspace_ompl.ik to the subpackage: it must still solve like the function.
+    import importlib
+
+    import cspace_ompl as co
+
+    importlib.import_module("cspace_ompl.ik._kernel")
+    model = load_robot(ROBOTS / "arm7.urdf")
+    res = co.ik(model, "hand", [0.4, 0.1, 0.5], rng=0)
+    assert res.status == "solved" and res.solutions[0].position_error <= 1e-3
+    with pytest.raises(co.CspaceError):
+        co.ik(model, "no_such_link", [0.4, 0.1, 0.5])

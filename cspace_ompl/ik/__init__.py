@@ -8,6 +8,9 @@
 ('solved', True)
 """
 
+import sys as _sys
+import types as _types
+
 from ._target import PoseTarget, pose_errors
 
 __all__ = ["IkResult", "IkSolution", "IkSolver", "PoseTarget", "ik", "pose_errors"]
@@ -22,3 +25,24 @@ def __getattr__(name: str):
         globals()[name] = value
         return value
     raise AttributeError(f"module 'cspace_ompl.ik' has no attribute {name!r}")
+
+
+class _CallableModule(_types.ModuleType):
+    """``cspace_ompl.ik`` is both this subpackage and the function :func:`ik`.
+
+    Importing the subpackage (as ``plan()`` does for pose goals) makes Python set
+    the attribute ``cspace_ompl.ik`` to the *module*, which then shadows the lazily
+    exported function: ``co.ik(...)`` failed with "'module' object is not callable"
+    after any pose-goal plan. Calling the module calls the function.
+    """
+
+    def __call__(self, *args, **kwargs):
+        from .._api_guard import guard_namespace
+        from ._solve import ik
+
+        ns = {"ik": ik}
+        guard_namespace(ns, ["ik"])  # the same boundary as cspace_ompl.ik the function
+        return ns["ik"](*args, **kwargs)
+
+
+_sys.modules[__name__].__class__ = _CallableModule
