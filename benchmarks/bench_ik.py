@@ -14,7 +14,7 @@ each call, as a user calling ``ik()`` pays it.
 
 Usage::
 
-    python benchmarks/bench_ik.py [--poses 1000] [--figure ik_times.png]
+    python benchmarks/bench_ik.py [--poses 1000] [--out benchmarks/out]
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ import numpy as np
 import yourdfpy
 
 from cspace_ompl.collision import RobotChecker
-from cspace_ompl.ik import ik
+from cspace_ompl.ik import IkSolver, PoseTarget, ik
 from cspace_ompl.robot import Kinematics, load_robot
 from cspace_ompl.topology import matrix_from_se3, quaternion_from_matrix, rotation_angle
 
@@ -73,7 +73,8 @@ def run_case(file, link, kw, n, rng):
     kin = Kinematics(model)
     ref = yourdfpy.URDF.load(str(ROBOTS / file), build_scene_graph=True, load_meshes=False)
     ik(model, link, kin.link_pose(model.default_config(), link), rng=0)  # load the kernels
-    times, ok, attempts = [], 0, []
+    times, reuse, ok, attempts = [], [], 0, []
+    solver = None  # one IkSolver re-aimed with set_target (the reusable path)
     done = 0
     while done < n:
         q = model.spec.sample(rng)
@@ -84,6 +85,15 @@ def run_case(file, link, kw, n, rng):
         res = ik(model, link, goal, rng=done)
         times.append(time.perf_counter() - t0)
         attempts.append(res.attempts)
+        target = PoseTarget(link, goal[:3, 3], quaternion_from_matrix(goal[:3, :3]))
+        t0 = time.perf_counter()
+        if solver is None:
+            solver = IkSolver(model, target)
+        else:
+            solver.set_target(target)
+        res2 = solver.solve(rng=np.random.default_rng(done))
+        reuse.append(time.perf_counter() - t0)
+        assert res2.success == res.success  # same seeds, same answer
         if res.success:
             got = reference_pose(model, ref, res.solutions[0].q_full, link)
             dp = np.linalg.norm(got[:3, 3] - goal[:3, 3])
@@ -94,28 +104,31 @@ def run_case(file, link, kw, n, rng):
         done += 1
         if done % 200 == 0:
             print(f"  {file}: {done}/{n}", file=sys.stderr)
-    return np.array(times), ok, np.array(attempts)
+    return np.array(times), ok, np.array(attempts), np.array(reuse)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--poses", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--figure", default="ik_times.png", help="PNG of the time distributions")
+    ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "out"),
+                    help="directory for the PNG of the time distributions (created)")  # fmt: skip
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
     rows, data = [], []
     for label, file, link, kw in CASES:
-        times, ok, att = run_case(file, link, kw, args.poses, rng)
+        times, ok, att, reuse = run_case(file, link, kw, args.poses, rng)
         rows.append((label, ok / len(times), np.median(times) * 1e3, np.percentile(times, 95) * 1e3,
-                     times.max() * 1e3, np.mean(att)))  # fmt: skip
+                     times.max() * 1e3, np.mean(att), np.median(reuse) * 1e3))  # fmt: skip
         data.append((label, times))
     print(f"IK on {args.poses} random reachable poses per robot (success: 1 mm / 0.01 rad "
           "under yourdfpy / group-product FK)")  # fmt: skip
+    print("reuse: one IkSolver re-aimed with set_target, same seeds (ik() builds one per call)")
     print(f"{'robot':40s} {'success':>8s} {'median ms':>10s} {'p95 ms':>8s} {'max ms':>8s} "
-          f"{'seeds':>6s}")  # fmt: skip
-    for label, rate, med, p95, mx, att in rows:
-        print(f"{label:40s} {rate:8.1%} {med:10.2f} {p95:8.2f} {mx:8.1f} {att:6.2f}")
+          f"{'seeds':>6s} {'reuse ms':>9s} {'ratio':>6s}")  # fmt: skip
+    for label, rate, med, p95, mx, att, reu in rows:
+        print(f"{label:40s} {rate:8.1%} {med:10.2f} {p95:8.2f} {mx:8.1f} {att:6.2f} "
+              f"{reu:9.2f} {reu / med:6.2f}")  # fmt: skip
     verdict = "met" if all(r[1] >= 0.99 and r[2] <= 5.0 for r in rows) else "NOT met"
     print(f"targets (>= 99% success, median <= 5 ms on every robot): {verdict}")
 
@@ -135,8 +148,10 @@ def main() -> None:
     ax.legend(fontsize=8)
     ax.set_title("cspace_ompl IK: time per reachable pose")
     fig.tight_layout()
-    fig.savefig(args.figure, dpi=120)
-    print(f"figure: {args.figure}")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out / "ik_times.png", dpi=120)
+    print(f"figure: {out / 'ik_times.png'}")
 
 
 if __name__ == "__main__":

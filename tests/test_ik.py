@@ -266,3 +266,30 @@ def test_co_ik_stays_callable_after_the_subpackage_is_imported():
     assert res.status == "solved" and res.solutions[0].position_error <= 1e-3
     with pytest.raises(co.CspaceError):
         co.ik(model, "no_such_link", [0.4, 0.1, 0.5])
+
+
+def test_set_target_reuses_the_solver_and_matches_a_fresh_one():
+    from cspace_ompl.ik import IkSolver
+    from cspace_ompl.topology import quaternion_from_matrix
+
+    model = load_robot(ROBOTS / "arm7.urdf")
+    kin = Kinematics(model)
+    ref = yourdfpy.URDF.load(str(ROBOTS / "arm7.urdf"), load_meshes=False)
+    rng = np.random.default_rng(3)
+    solver = None
+    for link in ("hand", "hand", "link5"):  # the same link twice, then another chain
+        q = model.spec.sample(rng)
+        goal = kin.link_pose(q, link)
+        target = PoseTarget(link, goal[:3, 3], quaternion_from_matrix(goal[:3, :3]))
+        if solver is None:
+            solver = IkSolver(model, target)
+        else:
+            solver.set_target(target)
+        got = solver.solve(rng=np.random.default_rng(1))
+        fresh = IkSolver(model, target).solve(rng=np.random.default_rng(1))
+        assert got.success and np.allclose(got.q, fresh.q)
+        ref.update_cfg(dict(zip(model.spec.columns, got.solutions[0].q_full)))
+        pose = ref.get_transform(link, model.root)
+        assert np.linalg.norm(pose[:3, 3] - goal[:3, 3]) <= 1e-3
+    with pytest.raises(InputError):
+        solver.set_target(PoseTarget("nope", [0.4, 0.0, 0.5]))

@@ -170,6 +170,23 @@ class IkSolver:
 
         warm_up()  # the first call in a process compiles or loads the kernels
         self.model, self.group, self.checker, self.kin = _group_of(robot, joints, fixed)
+        self.spec = self.group.spec
+        self.layout = layout_for(self.model, self.group.joints)
+        self._shiftable = self._shiftable_columns()
+        self._index = np.ascontiguousarray(self.group.index, dtype=np.int64)  # group_errors
+        self._base = np.ascontiguousarray(self.group.base, dtype=float)
+        self._no_lo = np.full(len(self.layout.lo), -np.inf)  # kernel_errors: no clamping
+        self._no_hi = np.full(len(self.layout.lo), np.inf)
+        self.target: PoseTarget | None = None
+        self.set_target(target)
+
+    def set_target(self, target: PoseTarget) -> None:
+        """Aim the solver at another target, reusing what depends only on the robot.
+
+        The chains (and the limit margins) are rebuilt only when ``link`` or
+        ``frame`` change; a new pose, tool point or tolerance costs a few µs
+        instead of building a solver (``benchmarks/bench_ik.py`` measures both).
+        """
         model = self.model
         for what, name in (("link", target.link), ("frame", target.frame)):
             if name is not None and name not in model.links:
@@ -178,11 +195,18 @@ class IkSolver:
                     element=what,
                     hint=f"choose from: {', '.join(sorted(model.links))}",
                 )
+        old = self.target
+        if old is None or (old.link, old.frame) != (target.link, target.frame):
+            self._link = chain_arrays(model, target.link, self.layout)
+            self._frame = chain_arrays(model, target.frame, self.layout)
+            if self.layout.ntan == 0 or not self._moves_target():
+                raise InputError(
+                    f"no joint of the group moves link '{target.link}' relative to "
+                    f"'{target.frame or model.root}'",
+                    hint="include the joints between them in the group",
+                )
+            self._margin_cols, self._margin_lo, self._margin_hi = self._limit_margins()
         self.target = target
-        self.spec = self.group.spec
-        self.layout = layout_for(model, self.group.joints)
-        self._link = chain_arrays(model, target.link, self.layout)
-        self._frame = chain_arrays(model, target.frame, self.layout)
         self._tool = np.ascontiguousarray(target.tool)
         self._pose = np.ascontiguousarray(target.matrix)
         if target.orientation is None:
@@ -199,18 +223,6 @@ class IkSolver:
         self._angle_gate = 2.0 * float(np.max(tol_o)) if self._ori == ORI_FULL else np.inf
         if self._ori == ORI_AXIS:
             self._angle_gate = target.angle_tolerance
-        self._shiftable = self._shiftable_columns()
-        self._margin_cols, self._margin_lo, self._margin_hi = self._limit_margins()
-        self._index = np.ascontiguousarray(self.group.index, dtype=np.int64)  # group_errors
-        self._base = np.ascontiguousarray(self.group.base, dtype=float)
-        self._no_lo = np.full(len(self.layout.lo), -np.inf)  # kernel_errors: no clamping
-        self._no_hi = np.full(len(self.layout.lo), np.inf)
-        if self.layout.ntan == 0 or not self._moves_target():
-            raise InputError(
-                f"no joint of the group moves link '{target.link}' relative to "
-                f"'{target.frame or model.root}'",
-                hint="include the joints between them in the group",
-            )
 
     def _moves_target(self) -> bool:
         return bool(np.any(self._link[6] >= 0) or np.any(self._frame[6] >= 0))
@@ -384,15 +396,20 @@ class IkSolver:
                 best, best_err = qg, score
             if not self.may_accept(ep, eo):
                 continue  # the kernel's own errors already rule it out
+            if any(self.spec.distance(s.q, qg) <= distinct for s in found):
+                continue
+            # the filter before the numpy FK check: most rejected attempts skip it
+            if valid is not None and not valid(qg):
+                if not collided:  # "in collision" needs one that met the pose
+                    sol = self.solution(qg)
+                    collided += self.target.accepts(
+                        sol.position_error, sol.orientation_error, sol.axis_errors
+                    )
+                continue
             sol = self.solution(qg)
             if not self.target.accepts(sol.position_error, sol.orientation_error, sol.axis_errors):
                 continue
-            if any(self.spec.distance(s.q, qg) <= distinct for s in found):
-                continue
             if valid is not None:
-                if not valid(qg):
-                    collided += 1
-                    continue
                 sol = replace(sol, collision_free=True)
             found.append(sol)
             if len(found) >= n_solutions:
