@@ -208,6 +208,38 @@ def test_goal_frames_fixed_world_subframe_and_attached_subframe(ref, kind):
         assert np.linalg.norm(frozen[:3, 3] - p_goal) > 0.05
 
 
+def test_goal_frame_of_an_attached_object_id_is_its_pose(ref, tmp_path):
+    # "probe" is also the name of the object's link (at link1's origin); the frame
+    # MoveIt means is the object's pose, 0.1 m up link1's z axis.
+    from cspace_ompl.topology import quaternion_from_matrix
+
+    p, q = _frame_goal("fixed")
+    hand = _GOAL_FRAME @ _t(p, q)
+    q_goal = [-0.197, -0.063, -0.212, -1.955, -0.014, 1.893, 0.784]
+    ref.update_cfg({f"joint{i + 1}": v for i, v in enumerate(q_goal)} | {"finger_joint1": 0.0})
+    rel = np.linalg.inv(ref.get_transform("link1", "link0") @ _PROBE) @ hand
+    data = yaml.safe_load((DATA / "frames_attached.request.yaml").read_text())
+    goal = data["goal_constraints"][0]
+    goal["position_constraints"][0]["header"]["frame_id"] = "probe"
+    region = goal["position_constraints"][0]["constraint_region"]["primitive_poses"][0]
+    region["position"] = [float(x) for x in rel[:3, 3]]
+    goal["orientation_constraints"][0]["header"]["frame_id"] = "probe"
+    goal["orientation_constraints"][0]["orientation"] = [
+        float(x) for x in quaternion_from_matrix(rel[:3, :3])
+    ]
+    f = tmp_path / "probe.request.yaml"
+    f.write_text(yaml.safe_dump(data))
+    scene = load_moveit_problem(DATA / "frames.scene.yaml", f, urdf=URDF, srdf=SRDF, cache=CACHE)
+    res = scene.plan(0, seed=1, time=3.0)
+    assert res.solved and validate_path(scene.checker, res.path).valid
+    ref.update_cfg(dict(zip(res.columns, res.path[-1])) | {"finger_joint1": 0.0})
+    got = np.linalg.inv(ref.get_transform("link1", "link0") @ _PROBE) @ ref.get_transform(
+        "hand", "link0"
+    )
+    assert np.linalg.norm(got[:3, 3] - rel[:3, 3]) <= 0.002
+    assert np.all(np.abs(_rotvec(rel[:3, :3].T @ got[:3, :3])) <= 0.01)
+
+
 def test_unknown_goal_frame_names_its_key(tmp_path):
     data = yaml.safe_load((DATA / "frames_fixed.request.yaml").read_text())
     data["goal_constraints"][0]["orientation_constraints"][0]["header"]["frame_id"] = "tray/nope"

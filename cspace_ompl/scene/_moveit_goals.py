@@ -295,11 +295,11 @@ def _in_frame(name: str, model, frames, where: str, file) -> tuple[str, np.ndarr
     and the frame's pose in it (None for the link itself)."""
     if name in _ROOT_FRAMES or name == model.root:
         return "", None
+    if frames and name in frames:  # first: an attached object is also a link, at its
+        f = frames[name]  # parent's origin, while its frame is the object's pose
+        return (f.link or ""), f.pose
     if name in model.links:
         return name, None
-    if frames and name in frames:
-        f = frames[name]
-        return (f.link or ""), f.pose
     known = sorted(frames or ())
     raise SceneError(
         f"frame '{name}' is neither 'world', a link of robot '{model.name}', a fixed "
