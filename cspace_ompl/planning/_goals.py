@@ -74,7 +74,7 @@ GROW_EVERY = 0.25
 GROW_TIME = 0.01
 #: Seconds the first goal sample may look for a solution inside the joint limits'
 #: margins (:meth:`~cspace_ompl.ik.IkSolver.interior`) before any will do.
-INTERIOR_TIME = 0.05
+INTERIOR_TIME = 0.02
 #: Consecutive failed extra samples after which a goal stops growing.
 GROW_FAILURES = 4
 #: Threshold of the OMPL goal region; ``distanceGoal`` is 0 inside, >= 1e-9 outside.
