@@ -15,10 +15,13 @@ Each becomes a Python ``ob.GoalSampleableRegion`` (:func:`goal_region_class`).
 Before ``solve()`` starts, :data:`GOAL_CANDIDATES` (one) collision-free goal
 configuration is computed per alternative: IK seeded from the start, as MoveIt
 seeds from the current state, with random restarts if that fails, within a
-share of the time limit. ``sampleGoal`` adds new ones (a few milliseconds of IK
-each, in the planner's own thread), at most one per quarter of the time limit
-and up to :data:`GOAL_SAMPLES_MAX`. So RRTConnect grows goal trees from several of them on
-hard problems without splitting its effort on easy ones. PRM and PRM*, which
+share of the time limit, preferring solutions inside the joint limits' margins
+(LM clamps into the limits, and a goal on a limit is a poor goal-tree root).
+``sampleGoal`` adds new ones (a few milliseconds of IK each, in the planner's
+own thread), at most one per quarter of the time limit and up to
+:data:`GOAL_SAMPLES_MAX`. RRTConnect asks for another goal only when its goal
+tree has grown to twice the samples it has, so a goal tree trapped in a narrow
+passage gets no company; an easy problem is not split between several roots. PRM and PRM*, which
 hang on goals of two or more states in the ompl 2.0 wheel, get the single
 sample nearest the start in a plain ``ob.GoalState``. Nothing runs in a second
 thread (OMPL's ``GoalLazySamples`` with a Python sampler starves under the GIL).
