@@ -31,13 +31,16 @@ from ..robot._kinematics import Kinematics
 from ..robot._model import RobotModel
 from ..spaces._components import Interval
 from ._chain import chain_arrays, layout_for
-from ._kernel import ORI_AXIS, ORI_FULL, ORI_NONE, lm_solve
+from ._kernel import ORI_AXIS, ORI_FULL, ORI_NONE, group_errors, lm_solve
 from ._target import AXES, PoseTarget, pose_errors
 
 __all__ = ["IkResult", "IkSolution", "IkSolver", "ik"]
 
 #: Weight (m/rad) of orientation rows against position rows in the solve.
 ORIENTATION_WEIGHT = 0.3
+#: rad (or m): how far inside its limits :meth:`IkSolver.interior` wants each joint
+#: that moves the target (at most 5% of the joint's range).
+LIMIT_MARGIN = 0.1
 #: Longest step (in tangent coordinates) of one LM iteration.
 MAX_STEP = 0.5
 MAX_ITER = 100
@@ -167,6 +170,23 @@ class IkSolver:
 
         warm_up()  # the first call in a process compiles or loads the kernels
         self.model, self.group, self.checker, self.kin = _group_of(robot, joints, fixed)
+        self.spec = self.group.spec
+        self.layout = layout_for(self.model, self.group.joints)
+        self._shiftable = self._shiftable_columns()
+        self._index = np.ascontiguousarray(self.group.index, dtype=np.int64)  # group_errors
+        self._base = np.ascontiguousarray(self.group.base, dtype=float)
+        self._no_lo = np.full(len(self.layout.lo), -np.inf)  # kernel_errors: no clamping
+        self._no_hi = np.full(len(self.layout.lo), np.inf)
+        self.target: PoseTarget | None = None
+        self.set_target(target)
+
+    def set_target(self, target: PoseTarget) -> None:
+        """Aim the solver at another target, reusing what depends only on the robot.
+
+        The chains (and the limit margins) are rebuilt only when ``link`` or
+        ``frame`` change; a new pose, tool point or tolerance costs a few µs
+        instead of building a solver (``benchmarks/bench_ik.py`` measures both).
+        """
         model = self.model
         for what, name in (("link", target.link), ("frame", target.frame)):
             if name is not None and name not in model.links:
@@ -175,11 +195,18 @@ class IkSolver:
                     element=what,
                     hint=f"choose from: {', '.join(sorted(model.links))}",
                 )
+        old = self.target
+        if old is None or (old.link, old.frame) != (target.link, target.frame):
+            self._link = chain_arrays(model, target.link, self.layout)
+            self._frame = chain_arrays(model, target.frame, self.layout)
+            if self.layout.ntan == 0 or not self._moves_target():
+                raise InputError(
+                    f"no joint of the group moves link '{target.link}' relative to "
+                    f"'{target.frame or model.root}'",
+                    hint="include the joints between them in the group",
+                )
+            self._margin_cols, self._margin_lo, self._margin_hi = self._limit_margins()
         self.target = target
-        self.spec = self.group.spec
-        self.layout = layout_for(model, self.group.joints)
-        self._link = chain_arrays(model, target.link, self.layout)
-        self._frame = chain_arrays(model, target.frame, self.layout)
         self._tool = np.ascontiguousarray(target.tool)
         self._pose = np.ascontiguousarray(target.matrix)
         if target.orientation is None:
@@ -196,18 +223,34 @@ class IkSolver:
         self._angle_gate = 2.0 * float(np.max(tol_o)) if self._ori == ORI_FULL else np.inf
         if self._ori == ORI_AXIS:
             self._angle_gate = target.angle_tolerance
-        self._shiftable = self._shiftable_columns()
-        self._no_lo = np.full(len(self.layout.lo), -np.inf)  # kernel_errors: no clamping
-        self._no_hi = np.full(len(self.layout.lo), np.inf)
-        if self.layout.ntan == 0 or not self._moves_target():
-            raise InputError(
-                f"no joint of the group moves link '{target.link}' relative to "
-                f"'{target.frame or model.root}'",
-                hint="include the joints between them in the group",
-            )
 
     def _moves_target(self) -> bool:
         return bool(np.any(self._link[6] >= 0) or np.any(self._frame[6] >= 0))
+
+    def _limit_margins(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Group columns of the revolute/prismatic joints that move the target, with
+        their limits pulled in by :data:`LIMIT_MARGIN` (for :meth:`interior`)."""
+        to_col = {int(f): c for c, f in enumerate(self.group.index)}
+        cols = set()
+        for chain in (self._link, self._frame):
+            for jt, qi, tc in zip(chain[0], chain[3], chain[6]):
+                if jt in (1, 2) and tc >= 0 and int(qi) in to_col:
+                    cols.add(to_col[int(qi)])
+        out = []
+        for comp, sl in zip(self.spec.components, self.spec.slices):
+            if isinstance(comp, Interval) and sl.start in cols and sl.stop - sl.start == 1:
+                m = min(LIMIT_MARGIN, 0.05 * (comp.upper - comp.lower))
+                out.append((sl.start, comp.lower + m, comp.upper - m))
+        a = np.array(out, dtype=float).reshape(-1, 3)
+        return a[:, 0].astype(np.int64), a[:, 1], a[:, 2]
+
+    def interior(self, qg) -> bool:
+        """Whether every limited joint that moves the target is at least
+        :data:`LIMIT_MARGIN` (or 5% of its range) inside its limits. LM clamps steps
+        into the limits, so IK solutions often sit on a limit, where half of the
+        neighbourhood is out of bounds: a poor goal for a planner's goal tree."""
+        v = np.asarray(qg, dtype=float)[self._margin_cols]
+        return bool(np.all(v >= self._margin_lo) and np.all(v <= self._margin_hi))
 
     def _shiftable_columns(self) -> list[tuple[int, float, float]]:
         """(group column, lower, upper) of revolute joints with a range over 2π."""
@@ -263,6 +306,14 @@ class IkSolver:
             self._stop_p, self._stop_o, 0, MAX_STEP,
         )  # fmt: skip
         return ep, eo
+
+    def group_errors(self, qg: np.ndarray) -> tuple[float, float]:
+        """:meth:`kernel_errors` of a *group* configuration ``qg`` (d,), float64, in one
+        compiled call (:func:`~._kernel.group_errors`): a goal region's hot path."""
+        return group_errors(
+            qg, self._index, self._base, self._link, self._frame, self._tool, self._pose,
+            self.layout.ntan, self.target.position is not None, self._ori, self._axis,
+        )  # fmt: skip
 
     def may_accept(self, ep: float, eo: float) -> bool:
         """False when the compiled errors already rule the target out (1% slack)."""
@@ -345,15 +396,20 @@ class IkSolver:
                 best, best_err = qg, score
             if not self.may_accept(ep, eo):
                 continue  # the kernel's own errors already rule it out
+            if any(self.spec.distance(s.q, qg) <= distinct for s in found):
+                continue
+            # the filter before the numpy FK check: most rejected attempts skip it
+            if valid is not None and not valid(qg):
+                if not collided:  # "in collision" needs one that met the pose
+                    sol = self.solution(qg)
+                    collided += self.target.accepts(
+                        sol.position_error, sol.orientation_error, sol.axis_errors
+                    )
+                continue
             sol = self.solution(qg)
             if not self.target.accepts(sol.position_error, sol.orientation_error, sol.axis_errors):
                 continue
-            if any(self.spec.distance(s.q, qg) <= distinct for s in found):
-                continue
             if valid is not None:
-                if not valid(qg):
-                    collided += 1
-                    continue
                 sol = replace(sol, collision_free=True)
             found.append(sol)
             if len(found) >= n_solutions:

@@ -12,13 +12,16 @@ A goal given to ``plan()`` may be
 * an :class:`AnyGoal`, or a list of the above (not of numbers): any one satisfies.
 
 Each becomes a Python ``ob.GoalSampleableRegion`` (:func:`goal_region_class`).
-Before ``solve()`` starts, up to :data:`GOAL_CANDIDATES` collision-free goal
-configurations (distinct IK solutions) are computed within a share of the time
-limit. The one nearest the start is handed out first; ``sampleGoal`` adds the
-others and then new ones (a few milliseconds of IK each, in the planner's own
-thread), at most one per quarter of the time limit and up to
-:data:`GOAL_SAMPLES_MAX`. So RRTConnect grows goal trees from several of them on
-hard problems without splitting its effort on easy ones. PRM and PRM*, which
+Before ``solve()`` starts, :data:`GOAL_CANDIDATES` (one) collision-free goal
+configuration is computed per alternative: IK seeded from the start, as MoveIt
+seeds from the current state, with random restarts if that fails, within a
+share of the time limit, preferring solutions inside the joint limits' margins
+(LM clamps into the limits, and a goal on a limit is a poor goal-tree root).
+``sampleGoal`` adds new ones (a few milliseconds of IK each, in the planner's
+own thread), at most one per quarter of the time limit and up to
+:data:`GOAL_SAMPLES_MAX`. RRTConnect asks for another goal only when its goal
+tree has grown to twice the samples it has, so a goal tree trapped in a narrow
+passage gets no company; an easy problem is not split between several roots. PRM and PRM*, which
 hang on goals of two or more states in the ompl 2.0 wheel, get the single
 sample nearest the start in a plain ``ob.GoalState``. Nothing runs in a second
 thread (OMPL's ``GoalLazySamples`` with a Python sampler starves under the GIL).
@@ -53,9 +56,14 @@ __all__ = [
 
 #: Share of the time limit spent on IK goal samples before planning starts.
 GOAL_SAMPLE_SHARE = 0.25
+#: Share of the time limit IK may take before planning when no goal sample was found
+#: within GOAL_SAMPLE_SHARE (then the query raises a PlanningError).
+GOAL_SAMPLE_MAX_SHARE = 0.9
 #: Distinct IK solutions computed per pose goal before planning starts (at most,
-#: within GOAL_SAMPLE_SHARE of the time limit); the nearest to the start go first.
-GOAL_CANDIDATES = 6
+#: within GOAL_SAMPLE_SHARE of the time limit), the first from the start as seed.
+#: One: the others come from ``sampleGoal`` in the planner's thread (measured with
+#: benchmarks/bench_pose_goals.py: six up front cost 10-40 ms of every query).
+GOAL_CANDIDATES = 1
 #: Goal samples handed to the planner at the start; the other candidates come later.
 GOAL_SAMPLES = 1
 #: Goal samples a pose goal may grow to while planning (one more per sampleGoal call
@@ -67,6 +75,9 @@ PLAIN_THRESHOLD = 1e-6
 GROW_EVERY = 0.25
 #: Seconds one such extra sample may take (the planner waits for it).
 GROW_TIME = 0.01
+#: Seconds the first goal sample may look for a solution inside the joint limits'
+#: margins (:meth:`~cspace_ompl.ik.IkSolver.interior`) before any will do.
+INTERIOR_TIME = 0.02
 #: Consecutive failed extra samples after which a goal stops growing.
 GROW_FAILURES = 4
 #: Threshold of the OMPL goal region; ``distanceGoal`` is 0 inside, >= 1e-9 outside.
@@ -201,32 +212,46 @@ class _Pose:
         return v
 
     def distance(self, q) -> float:
-        q_full = self.solver.group.full_from_group(q)
-        ep, eo = self.solver.kernel_errors(q_full)  # compiled: a few µs
+        ep, eo = self.solver.group_errors(q)  # one compiled call: a few µs
         if not self.solver.may_accept(ep, eo):
             return max(ep + ORIENTATION_WEIGHT * eo, 1e-9)
-        ep, eo, axes = self.solver.errors(q_full)  # the numpy FK decides
+        ep, eo, axes = self.solver.errors(self.solver.group.full_from_group(q))  # numpy FK decides
         extra = self._violation(q)
         if self.target.accepts(ep, eo, axes) and extra == 0.0:
             return 0.0
         return max(ep + ORIENTATION_WEIGHT * eo + extra, 1e-9)
 
+    def _inside(self, is_valid):
+        interior = self.solver.interior
+        return lambda q: interior(q) and is_valid(q)
+
     def samples(self, is_valid, rng, seed, budget) -> list:
-        res = self.solver.solve(
-            seed,
-            rng=rng,
-            n_solutions=GOAL_CANDIDATES,
-            restarts=10_000,
-            time_limit=budget,
-            is_valid=is_valid,
-        )
-        return [s.q for s in res.solutions if self._violation(s.q) == 0.0]
+        """Goal samples before planning: IK solutions inside the joint limits'
+        margins (:meth:`IkSolver.interior`) for up to :data:`INTERIOR_TIME`, then any
+        collision-free ones."""
+        out: list = []
+        t_end = time.perf_counter() + budget
+        for valid, share in ((self._inside(is_valid), None), (is_valid, 1.0)):
+            left = t_end - time.perf_counter()
+            if out or left <= 0:
+                break
+            res = self.solver.solve(
+                seed,
+                rng=rng,
+                n_solutions=GOAL_CANDIDATES,
+                restarts=10_000,
+                time_limit=min(INTERIOR_TIME, 0.5 * left) if share is None else left,
+                is_valid=valid,
+            )
+            out = [s.q for s in res.solutions if self._violation(s.q) == 0.0]
+        return out
 
     def grow(self, is_valid, rng) -> np.ndarray | None:
-        """One more collision-free IK solution from a random seed, or None."""
+        """One more collision-free IK solution inside the limits' margins from a
+        random seed, or None."""
         res = self.solver.solve(
             self.solver.spec.sample(rng), rng=rng, n_solutions=1, restarts=1_000,
-            time_limit=GROW_TIME, is_valid=is_valid,
+            time_limit=GROW_TIME, is_valid=self._inside(is_valid),
         )  # fmt: skip
         good = [s.q for s in res.solutions if self._violation(s.q) == 0.0]
         return good[0] if good else None
@@ -323,8 +348,9 @@ class PreparedGoal:
 
 
 def prepare_goal(
-    goal, robot, spec, is_valid, *, tolerance, budget, rng, seed, max_samples=None
-) -> PreparedGoal:
+    goal, robot, spec, is_valid, *, tolerance, budget, rng, seed, max_samples=None,
+    budget_max=None,
+) -> PreparedGoal:  # fmt: skip
     """Bind a goal object to the robot and compute its collision-free goal samples.
 
     Parameters
@@ -338,6 +364,9 @@ def prepare_goal(
         Default radius of joint goals.
     budget : float
         Seconds for the samples of all alternatives together.
+    budget_max : float, optional
+        Seconds IK may go on when ``budget`` found no goal sample at all (the
+        planner has nothing to aim at until one exists).
     seed : ndarray
         The start: IK solutions nearest it come first.
     max_samples : int, optional
@@ -374,11 +403,19 @@ def prepare_goal(
     if not alts:
         raise PlanningError("the list of alternative goals is empty", hint="give at least one")
     pool, owners = [], []
+    t0 = time.perf_counter()
     share = budget / len(alts)
     for k, alt in enumerate(alts):
         for q in alt.samples(is_valid, rng, seed, share):
             pool.append(np.asarray(q, dtype=float))
             owners.append(k)
+    rest = (budget_max or budget) - (time.perf_counter() - t0)
+    poses = [k for k, a in enumerate(alts) if isinstance(a, _Pose)]
+    if not pool and poses and rest > 0:  # none yet: IK may use most of the time limit
+        for k in poses:
+            for q in alts[k].samples(is_valid, rng, seed, rest / len(poses)):
+                pool.append(np.asarray(q, dtype=float))
+                owners.append(k)
     if not pool:
         raise PlanningError(
             "no valid goal configuration: "
@@ -419,12 +456,16 @@ def goal_region_class():
                 self.setThreshold(GOAL_THRESHOLD)
                 self.ospace = ospace
                 self.prepared = prepared
+                alts = prepared.alternatives
+                self.distance = alts[0].distance if len(alts) == 1 else prepared.distance
                 self.next = 0
                 self.error: BaseException | None = None
 
             def distanceGoal(self, state) -> float:
+                # RRTConnect calls this on every start-tree extension (approximate
+                # solutions): one compiled FK call for a single pose goal
                 try:
-                    return self.prepared.distance(self.ospace.config_from_state(state))
+                    return self.distance(self.ospace.config_from_state(state))
                 except BaseException as exc:  # never let an exception unwind through C++
                     self.error = self.error or exc
                     return math.inf
@@ -442,7 +483,11 @@ def goal_region_class():
                 self.next += 1
 
             def maxSampleCount(self) -> int:
-                return len(self.prepared.pool) + int(self.prepared.can_grow())
+                # called on most RRTConnect iterations: keep it short
+                prepared = self.prepared
+                if not prepared.growing:
+                    return len(prepared.pool)
+                return len(prepared.pool) + int(prepared.can_grow())
 
         _GOAL_REGION = GoalRegion
     return _GOAL_REGION
@@ -462,5 +507,5 @@ def prepare_goal_for_plan(goal, space, checker, spec, state_fn, q_start, tol, ti
     max_samples = 1 if info.multithreaded else None
     return prepare_goal(
         goal, robot, spec, state_fn, tolerance=tol, budget=GOAL_SAMPLE_SHARE * time,
-        rng=rng, seed=q_start, max_samples=max_samples,
+        rng=rng, seed=q_start, max_samples=max_samples, budget_max=GOAL_SAMPLE_MAX_SHARE * time,
     )  # fmt: skip
