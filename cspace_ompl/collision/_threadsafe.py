@@ -61,3 +61,23 @@ def make_thread_safe(cls):
         if fn is not None and not hasattr(fn, "__wrapped_unlocked__"):
             setattr(cls, name, _locked(fn))
     return cls
+
+
+def unlocked_method(obj, name: str, bound=None):
+    """``(fn, lock)`` for a locked public method of ``obj``, for callers that take the
+    lock themselves: ``with lock: fn(obj, *args)`` is the same check as ``obj.<name>(*args)``
+    without the wrapper layers (the lock and the API guard: about 1 µs per call).
+
+    Returns None unless ``bound`` (default: ``getattr(obj, name)``) is the class's own
+    locked method bound to ``obj`` -- an instance attribute or a subclass override
+    without the lock keeps its own behaviour.
+    """
+    if bound is None:
+        bound = getattr(obj, name, None)
+    cls_fn = getattr(type(obj), name, None)
+    raw = getattr(cls_fn, "__wrapped_unlocked__", None)
+    if raw is None or getattr(bound, "__self__", None) is not obj:
+        return None
+    if getattr(bound, "__func__", None) is not cls_fn:
+        return None
+    return raw, _lock_of(obj)

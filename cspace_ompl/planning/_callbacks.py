@@ -39,6 +39,7 @@ __all__ = [
     "PathLengthObjective",
     "RobotValidityChecker",
     "StateChecker",
+    "make_callbacks",
 ]
 
 
@@ -125,6 +126,118 @@ class EdgeValidator(ob.MotionValidator):
         except BaseException as exc:
             _record(self, exc)
             return False
+
+
+class _DirectStateChecker(StateChecker):
+    """:class:`StateChecker` for a robot checker's own ``is_valid``, called directly.
+
+    The same verdicts as ``checker.is_valid(q)`` with less Python in between: the
+    state's reals are serialised into a buffer of this object's own (one C++
+    call, no allocation), and the undecorated method is called under the
+    checker's lock, which this object takes itself -- the public method's API
+    guard and lock wrapper are skipped, not the lock. The buffer is only written
+    under that lock, so PRM's two threads stay correct.
+    """
+
+    def __init__(self, ospace, checker, raw, lock, deadline: float) -> None:
+        super().__init__(ospace, checker.is_valid, deadline)
+        self._checker = checker
+        self._raw = raw
+        self._lock = lock
+        self._read = ospace.state_reader()
+
+    def __call__(self, state) -> bool:
+        if self.error is not None:
+            return False
+        if time.perf_counter() > self.deadline:
+            self.cutoff = True
+            return False
+        self.count += 1
+        try:
+            with self._lock:
+                return bool(self._raw(self._checker, self._read(state)))
+        except BaseException as exc:
+            _record(self, exc)
+            return False
+
+
+class _DirectEdgeValidator(EdgeValidator):
+    """:class:`EdgeValidator` for a robot checker's own ``check_motion``, called
+    directly (see :class:`_DirectStateChecker`): two state buffers, the
+    undecorated method with the planning metric, under the checker's lock."""
+
+    def __init__(self, si, ospace, checker, raw, lock, metric: str, deadline: float) -> None:
+        super().__init__(si, ospace, checker.check_motion, deadline)
+        self._checker = checker
+        self._raw = raw
+        self._lock = lock
+        self._metric = metric
+        self._read1 = ospace.state_reader()
+        self._read2 = ospace.state_reader()
+
+    def checkMotion(self, s1, s2) -> bool:
+        if self.error is not None:
+            return False
+        if time.perf_counter() > self.deadline:
+            self.cutoff = True
+            return False
+        self.count += 1
+        try:
+            with self._lock:
+                return bool(
+                    self._raw(self._checker, self._read1(s1), self._read2(s2), self._metric)
+                )
+        except BaseException as exc:
+            _record(self, exc)
+            return False
+
+
+#: Call a robot checker's methods directly from the callbacks (False: through the
+#: public methods, as any checker; ``benchmarks/bench_callbacks.py`` compares both).
+DIRECT_CALLBACKS = True
+
+
+def make_callbacks(si, ospace: OmplSpace, checker, state_fn, check_motion, metric, deadline):
+    """The state checker and the motion validator (None without ``check_motion``) for
+    :func:`~cspace_ompl.plan`.
+
+    For a :class:`~cspace_ompl.collision.RobotChecker` passed as itself (its own
+    ``is_valid`` / ``check_motion``, the wrapped metric or a twin whose reals are
+    the configuration) they call the checker's methods directly
+    (:class:`_DirectStateChecker`, :class:`_DirectEdgeValidator`): about 2-3 µs
+    less per call; any other checker goes through :class:`StateChecker` and
+    :class:`EdgeValidator` with ``state_fn`` and ``check_motion`` as given
+    (``check_motion`` gets ``metric=`` when it accepts it).
+    """
+    from ..collision._threadsafe import unlocked_method
+
+    direct = DIRECT_CALLBACKS and metric == "wrapped" and ospace.state_reader() is not None
+    state_cb = None
+    if direct and checker is not None:
+        found = unlocked_method(checker, "is_valid", state_fn)
+        if found is not None:
+            state_cb = _DirectStateChecker(ospace, checker, *found, deadline)
+    if state_cb is None:
+        state_cb = StateChecker(ospace, state_fn, deadline)
+    if check_motion is None:
+        return state_cb, None
+    found = unlocked_method(checker, "check_motion", check_motion) if direct else None
+    if found is not None:
+        return state_cb, _DirectEdgeValidator(si, ospace, checker, *found, metric, deadline)
+    return state_cb, EdgeValidator(si, ospace, _edge_function(check_motion, metric), deadline)
+
+
+def _edge_function(check_motion, metric: str):
+    """Bind the planning metric to ``check_motion`` when it accepts ``metric=``."""
+    import inspect
+
+    try:
+        params = inspect.signature(check_motion).parameters
+    except (TypeError, ValueError):
+        params = {}
+    if "metric" in params:
+        return lambda q1, q2: check_motion(q1, q2, metric=metric)
+    return check_motion
 
 
 class PathLengthObjective(ob.OptimizationObjective):

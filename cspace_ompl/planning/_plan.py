@@ -374,7 +374,7 @@ def plan(
 
     from .._ompl import ob, og, seed_ompl
     from ..spaces._ompl_space import OmplSpace
-    from ._callbacks import CoordinateProjection, EdgeValidator, PathLengthObjective, StateChecker
+    from ._callbacks import CoordinateProjection, PathLengthObjective, make_callbacks
     from ._defaults import default_params
 
     if seed is not None:
@@ -389,11 +389,11 @@ def plan(
     # slow checker cannot hold a planner iteration far past the limit. Planners
     # that may misuse such answers get them only at the very end of the allowance.
     cutoff = deadline + (0.05 * time + 0.02 if info.cutoff_safe else 0.09 * time + 0.035)
-    state_checker = StateChecker(ospace, state_fn, cutoff)
+    state_checker, edge_validator = make_callbacks(
+        si, ospace, checker, state_fn, check_motion, metric, cutoff
+    )
     si.setStateValidityChecker(state_checker)
-    edge_validator = None
-    if edge_fn is not None:
-        edge_validator = EdgeValidator(si, ospace, edge_fn, cutoff)
+    if edge_validator is not None:
         si.setMotionValidator(edge_validator)
     elif resolution is not None:
         from ._params import MIN_RESOLUTION_FRACTION

@@ -28,6 +28,8 @@ wrapped space, and the naive coordinates for the twin.
 
 from __future__ import annotations
 
+import ctypes
+import threading
 from itertools import repeat
 
 import numpy as np
@@ -122,6 +124,12 @@ class OmplSpace:
         self.space.setup()
         self.n_reals = spec.n_coords if metric == "wrapped" else spec.n_naive
         self._get = self.space.getValueAddressAtIndex
+        # One C++ call reads all reals (serialize into a buffer), where reading them
+        # one by one costs a binding call each; only where the layouts provably agree.
+        self._serializes = (
+            self.space.getSerializationLength() == 8 * self.n_reals and _check_serialize(self)
+        )
+        self._tls = threading.local()
         # Hot-path conversion for the naive twin without SE(3): the reals are
         # the configuration except that angles live in [0, 2π).
         self._naive_angles = None
@@ -149,9 +157,36 @@ class OmplSpace:
         return state
 
     def reals_from_state(self, state: ob.State) -> np.ndarray:
-        """The raw reals of an OMPL state, shape (n_reals,)."""
+        """The raw reals of an OMPL state, shape (n_reals,) (a new array)."""
+        if self._serializes:
+            read = getattr(self._tls, "read", None)
+            if read is None:  # one buffer per thread: PRM converts from two
+                read = self._tls.read = self.state_reader()
+            return read(state).copy()
         n = self.n_reals
         return np.fromiter(map(self._get, repeat(state, n), range(n)), float, n)
+
+    def state_reader(self):
+        """A function ``read(state) -> ndarray (n_reals,)`` that writes the state's
+        reals into **one buffer of its own** and returns it (the same array at every
+        call: copy it to keep it; one reader per thread). For the checker callbacks,
+        which hand the values straight to a compiled check: 0.15 µs per state, against
+        about 2 µs for :meth:`reals_from_state`'s index reads.
+
+        Returns None when the space's serialisation is not its reals in order.
+        """
+        if not self._serializes:
+            return None
+        buf = np.zeros(self.n_reals)
+        cap = _capsule(buf)
+        serialize = self.space.serialize
+
+        def read(state):
+            serialize(cap, state)
+            return buf
+
+        read.buffer = buf  # keeps the memory alive as long as the reader
+        return read
 
     def config_from_state(self, state: ob.State) -> np.ndarray:
         """Configuration of an OMPL state, shape (d,). This is the hot path of
@@ -201,3 +236,36 @@ class OmplSpace:
         import sys
 
         self.space.sanityChecks(sys.float_info.epsilon, float(np.finfo(np.float32).eps), 0xFFFFFFFF)
+
+
+#: The capsule name nanobind accepts for a ``void *`` argument (kept alive here:
+#: a capsule stores the pointer to its name, not a copy).
+_NB_HANDLE = b"nb_handle"
+_capsule_new = None
+
+
+def _capsule(buf: np.ndarray):
+    """A ``void *`` capsule on ``buf``'s memory, for ``StateSpace.serialize``."""
+    global _capsule_new
+    if _capsule_new is None:
+        fn = ctypes.pythonapi.PyCapsule_New
+        fn.restype = ctypes.py_object
+        fn.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_void_p]
+        _capsule_new = fn
+    return _capsule_new(buf.ctypes.data, _NB_HANDLE, None)
+
+
+def _check_serialize(ospace: OmplSpace) -> bool:
+    """Does ``serialize`` write the reals in ``getValueAddressAtIndex`` order? Checked
+    on one state with distinct values (a layout this code does not know fails it)."""
+    n = ospace.n_reals
+    state = ospace.space.allocState()  # owned by Python (freeState would free it twice)
+    probe = np.arange(1.0, n + 1) / (n + 2)  # distinct values
+    ospace.space.copyFromReals(state, probe.tolist())
+    values = np.array([ospace.space.getValueAddressAtIndex(state, i) for i in range(n)])
+    buf = np.full(n + 1, np.nan)  # one spare: nothing may be written past the reals
+    try:
+        ospace.space.serialize(_capsule(buf), state)
+    except (TypeError, ValueError, AttributeError, OSError):
+        return False
+    return bool(np.array_equal(buf[:n], values) and np.isnan(buf[n]))
