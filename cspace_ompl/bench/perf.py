@@ -141,6 +141,12 @@ def run_perf(
         p.fast.is_valid_batch(warm)
         p.fast.is_valid(warm[0])
         p.fast.check_motion(warm[0], warm[1])
+    # One untimed plan first: the first plan() of a process also imports OMPL and the
+    # planning modules (70-130 ms, counted once in the first problem's time until this
+    # warm-up); the fresh-process cost is reported separately as ``first_plan``.
+    q0 = problems[0].scene.queries[0]
+    plan(problems[0].fast, q0.start, q0.goal, planner="RRTConnect", time=0.2, seed=12345,
+         goal_tolerance=q0.tolerance)  # fmt: skip
 
     # -- exactness ------------------------------------------------------------------
     per = max(1, states // len(problems))

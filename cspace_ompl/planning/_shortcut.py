@@ -18,6 +18,10 @@ spends its checks where they pay:
 3. REDUCE again, and rounds of 2-3 until one shortens the path by less than
    ``min_gain`` of its length, or the deadline passes.
 
+Each edge's verdict is remembered (REDUCE after a round asks about most of the
+same edges again), and shortcuts that would save less than :data:`MIN_CUT` of
+the path are not tried.
+
 Every change is accepted only on a "free" answer from the edge check, so the
 result is as valid as the input. Randomness comes from ``rng``: the same seed
 gives the same path unless the deadline cuts the work short.
@@ -30,7 +34,15 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["shortcut_path"]
+__all__ = ["MIN_CUT", "shortcut_path"]
+
+#: Shortcuts that would save less than this fraction of the path's length are not
+#: checked. An accepted shortcut costs three full edge checks (the shortcut and the
+#: two kept pieces, 95% of the state evaluations are on edges found free), so small
+#: gains are the expensive ones: on the perf scenes' 33 solved paths (3 seeds) this
+#: cuts the evaluations by a third for a 0.5% longer mean path
+#: (``benchmarks/bench_shortcut_variants.py``).
+MIN_CUT = 5e-3
 
 
 class _Geometry:
@@ -80,7 +92,38 @@ class _Geometry:
         return np.asarray(self.spec.interpolate(a, b, t, self.metric), dtype=float).reshape(-1)
 
 
-def _reduce(P: np.ndarray, edge_ok, deadline: float) -> np.ndarray:
+def _memoized(edge_ok):
+    """``edge_ok`` with its verdicts remembered by the endpoints' bytes."""
+    seen: dict[bytes, bool] = {}
+
+    def check(a, b) -> bool:
+        key = a.tobytes() + b.tobytes()
+        got = seen.get(key)
+        if got is None:
+            got = seen[key] = bool(edge_ok(a, b))
+        return got
+
+    return check
+
+
+def _prefiltered(edge_ok, prefilter):
+    """``edge_ok`` asked only about edges that ``prefilter`` finds free."""
+
+    def check(a, b) -> bool:
+        return bool(prefilter(a, b)) and bool(edge_ok(a, b))
+
+    return check
+
+
+def _over_fn(deadline: float, stop):
+    """``over() -> bool``: has the deadline passed, or has ``stop()`` said so?"""
+    clock = _time.perf_counter
+    if stop is None:
+        return lambda: clock() >= deadline
+    return lambda: clock() >= deadline or bool(stop())
+
+
+def _reduce(P: np.ndarray, edge_ok, over) -> np.ndarray:
     """Greedy vertex reduction: from each kept vertex, the farthest reachable one
     (trying the last vertex first, halving the jump after each failure)."""
     n = len(P)
@@ -89,7 +132,7 @@ def _reduce(P: np.ndarray, edge_ok, deadline: float) -> np.ndarray:
     while i < n - 1:
         j = n - 1
         while j > i + 1:
-            if _time.perf_counter() >= deadline:
+            if over():
                 return np.concatenate([P[keep], P[i + 1 :]])
             if edge_ok(P[i], P[j]):
                 break
@@ -108,11 +151,11 @@ def _point_at(geo: _Geometry, P: np.ndarray, cum: np.ndarray, s: float):
     return geo.at(P[k], P[k + 1], t), k
 
 
-def _shortcuts(P, edge_ok, geo, rng, deadline, tries, range_ratio=0.33):
+def _shortcuts(P, edge_ok, geo, rng, over, tries, range_ratio=0.33, min_cut=0.0):
     """Partial shortcuts between random points of the path (see the module docstring)."""
     cum = None
     for _ in range(tries):
-        if len(P) < 3 or _time.perf_counter() >= deadline:
+        if len(P) < 3 or over():
             break
         if cum is None:
             cum = np.concatenate([[0.0], np.cumsum(geo.lengths(P))])
@@ -128,7 +171,7 @@ def _shortcuts(P, edge_ok, geo, rng, deadline, tries, range_ratio=0.33):
         if kb - ka < 1:
             continue  # the same edge: nothing to gain
         direct = float(geo.lengths(np.stack([a, b]))[0])
-        if direct >= (s2 - s1) * (1 - 1e-9):
+        if direct >= (s2 - s1) * (1 - 1e-9) or (s2 - s1) - direct < min_cut * total:
             continue
         if not edge_ok(a, b):
             continue
@@ -151,6 +194,10 @@ def shortcut_path(
     rounds: int = 5,
     tries: int | None = None,
     min_gain: float = 1e-3,
+    memo: bool = True,
+    prefilter: Callable[[np.ndarray, np.ndarray], bool] | None = None,
+    min_cut: float = MIN_CUT,
+    stop: Callable[[], bool] | None = None,
 ) -> np.ndarray:
     """Shorten a valid path (N, d) with whole-edge checks; returns the new path.
 
@@ -172,6 +219,19 @@ def shortcut_path(
         Shortcut attempts per round (default ``max(6, N)``).
     min_gain : float
         A round that shortens the path by less than this fraction ends them.
+    memo : bool
+        Remember each edge's verdict (by its endpoints' bytes): REDUCE after a
+        round asks again about most of the edges it asked about before. The
+        result is the same path with fewer checks.
+    prefilter : callable, optional
+        A cheaper ``prefilter(q1, q2) -> bool`` (the planner's own edge check) asked
+        first: its "hit" is a real collision state, so the edge is refused without
+        the dense check; its "free" still needs ``edge_ok``. Same verdicts.
+    min_cut : float
+        Skip shortcuts that would save less than this fraction of the path's length.
+    stop : callable, optional
+        ``stop() -> bool``, asked with the deadline: a work budget (e.g. state
+        evaluations tied to the planner's, see :func:`evaluation_budget`).
 
     Returns
     -------
@@ -182,14 +242,19 @@ def shortcut_path(
     if len(P) < 3:
         return P
     geo = _Geometry(spec, metric)
-    P = _reduce(P, edge_ok, deadline)
+    if memo:
+        edge_ok = _memoized(edge_ok)
+    if prefilter is not None:
+        edge_ok = _prefiltered(edge_ok, prefilter)
+    over = _over_fn(deadline, stop)
+    P = _reduce(P, edge_ok, over)
     length = float(np.sum(geo.lengths(P)))
     for _ in range(rounds):
-        if len(P) < 3 or _time.perf_counter() >= deadline:
+        if len(P) < 3 or over():
             break
         n_tries = tries if tries is not None else max(6, len(P))
-        P = _shortcuts(P, edge_ok, geo, rng, deadline, n_tries)
-        P = _reduce(P, edge_ok, deadline)
+        P = _shortcuts(P, edge_ok, geo, rng, over, n_tries, min_cut=min_cut)
+        P = _reduce(P, edge_ok, over)
         before, length = length, float(np.sum(geo.lengths(P)))
         if before - length < min_gain * before:
             break
