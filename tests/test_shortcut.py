@@ -140,3 +140,50 @@ def test_dense_edge_check_gives_the_validate_path_verdict():
         dense = chk.check_motion_dense(a, b)
         assert dense == validate_path(chk, np.stack([a, b])).valid
         seen[dense] += 1
+
+
+def test_memo_gives_the_same_path_with_fewer_checks_and_min_cut_and_stop_hold():
+    spec = co.Spec([co.Interval("x", -1, 1), co.Interval("y", -1, 1)])
+    _, edge_ok = disk_world()
+    rng0 = np.random.default_rng(5)
+    # a long random valid walk around the disk
+    path = [np.array([-0.9, -0.9])]
+    while len(path) < 40:
+        q = np.clip(path[-1] + rng0.uniform(-0.3, 0.3, 2), -1, 1)
+        if edge_ok(path[-1], q):
+            path.append(q)
+    path.append(np.array([0.9, 0.9]))
+    path = np.array(path)
+    if not edge_ok(path[-2], path[-1]):
+        path = np.insert(path, len(path) - 1, [[0.9, -0.9]], axis=0)
+    assert all(edge_ok(a, b) for a, b in itertools.pairwise(path))
+    calls = {}
+    outs = {}
+    for memo in (False, True):
+        n = [0]
+
+        def counted(a, b, n=n):
+            n[0] += 1
+            return edge_ok(a, b)
+
+        outs[memo] = shortcut_path(path, counted, spec, "wrapped", np.random.default_rng(2),
+                                   time.perf_counter() + 10, memo=memo, min_cut=0.0)  # fmt: skip
+        calls[memo] = n[0]
+    np.testing.assert_array_equal(outs[False], outs[True])
+    assert calls[True] < calls[False]
+    # skipping small cuts: still valid, never longer than the input, fewer checks
+    n = [0]
+
+    def counted(a, b):
+        n[0] += 1
+        return edge_ok(a, b)
+
+    cut = shortcut_path(path, counted, spec, "wrapped", np.random.default_rng(2),
+                        time.perf_counter() + 10, min_cut=0.05)  # fmt: skip
+    assert all(edge_ok(a, b) for a, b in itertools.pairwise(cut))
+    assert spec.length(cut) <= spec.length(path)
+    assert n[0] < calls[True]
+    # a work budget that is spent at once leaves the path as it was
+    same = shortcut_path(path, edge_ok, spec, "wrapped", np.random.default_rng(2),
+                         time.perf_counter() + 10, stop=lambda: True)  # fmt: skip
+    np.testing.assert_array_equal(same, path)

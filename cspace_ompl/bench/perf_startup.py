@@ -7,10 +7,12 @@
 * :func:`first_plan_latency` -- in a fresh process with a warm cache: loading the
   problem, the first ``plan()`` call and a second one.
 * :func:`phase_split` -- one plan of one problem, timed by phase: the compiled
-  state evaluations, FCL's narrow phase, the checker's Python around them, OMPL
-  (sampling, nearest neighbours, tree bookkeeping and the C++/Python crossing
-  with state conversion -- one figure, as OMPL has no Python hooks to split it)
-  and simplification.
+  state evaluations, FCL's narrow phase, the Python between OMPL and them (the
+  callbacks, state conversion and the checker's methods, timed whole), OMPL
+  (sampling, nearest neighbours, tree bookkeeping and the C++ -> Python
+  crossing -- one figure, as OMPL has no Python hooks to split it; a ``perf
+  record`` of a cage run puts 34 of its 39% in the nearest-neighbour distance
+  calls) and simplification.
 """
 
 from __future__ import annotations
@@ -133,32 +135,30 @@ def phase_split(checker, query, seed: int, time_limit: float = 1.0, params=None)
     fast.check_state = kernel.wrap(fast.check_state)
     fast.check_edge = kernel.wrap(fast.check_edge)
     checker._state_free = fcl.wrap(checker._state_free)
-    is_valid, check_motion = checker.is_valid, checker.check_motion
+    # The callbacks OMPL calls are timed whole (class level, restored below), so that
+    # "checker Python" is everything between OMPL and the kernels and the OMPL figure
+    # is OMPL's own work plus the C++ -> Python crossings.
+    from ..planning import _callbacks as cb
 
-    def timed_valid(q):
-        t = time.perf_counter()
-        try:
-            return is_valid(q)
-        finally:
-            calls.total += time.perf_counter() - t
-            calls.calls += 1
-
-    def timed_motion(q1, q2, metric="wrapped"):
-        t = time.perf_counter()
-        try:
-            return check_motion(q1, q2, metric)
-        finally:
-            calls.total += time.perf_counter() - t
-            calls.calls += 1
-
-    checker.is_valid, checker.check_motion = timed_valid, timed_motion
+    patched = []
+    for cls, name in (
+        (cb.StateChecker, "__call__"),
+        (cb._DirectStateChecker, "__call__"),
+        (cb.EdgeValidator, "checkMotion"),
+        (cb._DirectEdgeValidator, "checkMotion"),
+    ):
+        fn = cls.__dict__[name]
+        patched.append((cls, name, fn))
+        setattr(cls, name, calls.wrap(fn))
     try:
         raw = plan(
             checker, query.start, query.goal, time=time_limit, seed=seed,
             goal_tolerance=query.tolerance, simplify=False, params=params,
         )  # fmt: skip
-    finally:  # the instance attributes shadowed the methods: drop them
-        del checker.is_valid, checker.check_motion, checker._state_free
+    finally:  # restore the classes; the instance attributes shadowed methods: drop them
+        for cls, name, fn in patched:
+            setattr(cls, name, fn)
+        del checker._state_free
         del fast.check_state, fast.check_edge
     full = plan(
         checker, query.start, query.goal, time=time_limit, seed=seed,
