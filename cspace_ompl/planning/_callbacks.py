@@ -26,6 +26,7 @@ serialises the calls, and the counters are only incremented under it.
 from __future__ import annotations
 
 import time
+import weakref
 from collections.abc import Callable
 
 import numpy as np
@@ -211,7 +212,7 @@ def make_callbacks(si, ospace: OmplSpace, checker, state_fn, check_motion, metri
     """
     from ..collision._threadsafe import unlocked_method
 
-    direct = DIRECT_CALLBACKS and metric == "wrapped" and ospace.state_reader() is not None
+    direct = DIRECT_CALLBACKS and metric == "wrapped" and ospace._serializes
     state_cb = None
     if direct and checker is not None:
         found = unlocked_method(checker, "is_valid", state_fn)
@@ -229,15 +230,36 @@ def make_callbacks(si, ospace: OmplSpace, checker, state_fn, check_motion, metri
 
 def _edge_function(check_motion, metric: str):
     """Bind the planning metric to ``check_motion`` when it accepts ``metric=``."""
-    import inspect
-
-    try:
-        params = inspect.signature(check_motion).parameters
-    except (TypeError, ValueError):
-        params = {}
-    if "metric" in params:
+    if _takes_metric(check_motion):
         return lambda q1, q2: check_motion(q1, q2, metric=metric)
     return check_motion
+
+
+#: function -> does it take ``metric=``? (``inspect.signature`` costs about 0.5 ms
+#: per plan on a guarded method; the answer never changes for a function). Weak
+#: keys: a cached function is not kept alive.
+_TAKES_METRIC: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _takes_metric(fn) -> bool:
+    import inspect
+
+    key = getattr(fn, "__func__", fn)
+    try:
+        found = _TAKES_METRIC.get(key)
+    except TypeError:  # not weakly referenceable, or unhashable
+        key, found = None, None
+    if found is None:
+        try:
+            found = "metric" in inspect.signature(fn).parameters
+        except (TypeError, ValueError):
+            found = False
+        if key is not None:
+            try:
+                _TAKES_METRIC[key] = found
+            except TypeError:
+                pass
+    return found
 
 
 class PathLengthObjective(ob.OptimizationObjective):

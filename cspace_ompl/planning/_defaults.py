@@ -32,6 +32,7 @@ OMPL's default stays.
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 
@@ -81,13 +82,29 @@ def default_range(checker, spec, metric: str = "wrapped") -> float | None:
     return value if math.isfinite(value) and value > 0 else None
 
 
+#: checker -> {(spec, metric): default range}; weak keys (the radii are fixed per
+#: checker, and computing the range costs about 0.3 ms of every plan's setup).
+_CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _cached_range(checker, spec, metric: str) -> float | None:
+    try:
+        per = _CACHE.setdefault(checker, {})
+        key = (spec, metric)
+        if key not in per:
+            per[key] = default_range(checker, spec, metric)
+        return per[key]
+    except TypeError:  # a checker without weak references, or an unhashable spec
+        return default_range(checker, spec, metric)
+
+
 def default_params(planner, checker, spec, metric: str, params) -> dict:
     """``params`` with the robot's default ``range`` added where the planner has one
     and the caller did not set it."""
     out = dict(params or {})
     if "range" in out or not callable(getattr(planner, "setRange", None)):
         return out
-    value = default_range(checker, spec, metric)
+    value = _cached_range(checker, spec, metric)
     if value is not None:
         out["range"] = value
     return out

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import inspect
 import itertools
 import math
 import time as _time
@@ -74,13 +73,9 @@ def _edge_function(check_motion, metric: str):
     """Bind the planning metric to ``check_motion`` when it accepts ``metric=``."""
     if check_motion is None:
         return None
-    try:
-        params = inspect.signature(check_motion).parameters
-    except (TypeError, ValueError):
-        params = {}
-    if "metric" in params:
-        return lambda q1, q2: check_motion(q1, q2, metric=metric)
-    return check_motion
+    from ._callbacks import _edge_function as bind
+
+    return bind(check_motion, metric)
 
 
 def _check_endpoint(spec: Spec, q, what: str, state_fn, checker) -> np.ndarray:

@@ -125,10 +125,15 @@ class OmplSpace:
         self.n_reals = spec.n_coords if metric == "wrapped" else spec.n_naive
         self._get = self.space.getValueAddressAtIndex
         # One C++ call reads all reals (serialize into a buffer), where reading them
-        # one by one costs a binding call each; only where the layouts provably agree.
-        self._serializes = (
-            self.space.getSerializationLength() == 8 * self.n_reals and _check_serialize(self)
-        )
+        # one by one costs a binding call each; only where the layouts provably agree
+        # (checked once per layout: the check costs more than the rest of a plan's setup).
+        key = (metric, tuple(type(c).__name__ for c in spec.components))
+        ok = _SERIALIZES.get(key)
+        if ok is None:
+            ok = _SERIALIZES[key] = self.space.getSerializationLength() == 8 * self.n_reals and (
+                _check_serialize(self)
+            )
+        self._serializes = ok
         self._tls = threading.local()
         # Hot-path conversion for the naive twin without SE(3): the reals are
         # the configuration except that angles live in [0, 2π).
@@ -237,6 +242,9 @@ class OmplSpace:
 
         self.space.sanityChecks(sys.float_info.epsilon, float(np.finfo(np.float32).eps), 0xFFFFFFFF)
 
+
+#: (metric, component type names) -> does ``serialize`` write the reals in order?
+_SERIALIZES: dict[tuple, bool] = {}
 
 #: The capsule name nanobind accepts for a ``void *`` argument (kept alive here:
 #: a capsule stores the pointer to its name, not a copy).
