@@ -34,7 +34,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["MIN_CUT", "shortcut_path"]
+__all__ = ["MEMO", "MIN_CUT", "shortcut_path"]
 
 #: Shortcuts that would save less than this fraction of the path's length are not
 #: checked. An accepted shortcut costs three full edge checks (the shortcut and the
@@ -43,6 +43,8 @@ __all__ = ["MIN_CUT", "shortcut_path"]
 #: cuts the evaluations by a third for a 0.5% longer mean path
 #: (``benchmarks/bench_shortcut_variants.py``).
 MIN_CUT = 5e-3
+#: Remember edge verdicts within one shortening (see ``memo``).
+MEMO = True
 
 
 class _Geometry:
@@ -194,9 +196,9 @@ def shortcut_path(
     rounds: int = 5,
     tries: int | None = None,
     min_gain: float = 1e-3,
-    memo: bool = True,
+    memo: bool | None = None,
     prefilter: Callable[[np.ndarray, np.ndarray], bool] | None = None,
-    min_cut: float = MIN_CUT,
+    min_cut: float | None = None,
     stop: Callable[[], bool] | None = None,
 ) -> np.ndarray:
     """Shorten a valid path (N, d) with whole-edge checks; returns the new path.
@@ -219,19 +221,20 @@ def shortcut_path(
         Shortcut attempts per round (default ``max(6, N)``).
     min_gain : float
         A round that shortens the path by less than this fraction ends them.
-    memo : bool
-        Remember each edge's verdict (by its endpoints' bytes): REDUCE after a
+    memo : bool, optional
+        Default :data:`MEMO`. Remember each edge's verdict (by its endpoints' bytes): REDUCE after a
         round asks again about most of the edges it asked about before. The
         result is the same path with fewer checks.
     prefilter : callable, optional
         A cheaper ``prefilter(q1, q2) -> bool`` (the planner's own edge check) asked
         first: its "hit" is a real collision state, so the edge is refused without
         the dense check; its "free" still needs ``edge_ok``. Same verdicts.
-    min_cut : float
-        Skip shortcuts that would save less than this fraction of the path's length.
+    min_cut : float, optional
+        Default :data:`MIN_CUT`. Skip shortcuts that would save less than this
+        fraction of the path's length.
     stop : callable, optional
-        ``stop() -> bool``, asked with the deadline: a work budget (e.g. state
-        evaluations tied to the planner's, see :func:`evaluation_budget`).
+        ``stop() -> bool``, asked with the deadline: a work budget, e.g. state
+        evaluations tied to the planner's (``benchmarks/bench_shortcut_variants.py``).
 
     Returns
     -------
@@ -242,6 +245,8 @@ def shortcut_path(
     if len(P) < 3:
         return P
     geo = _Geometry(spec, metric)
+    memo = MEMO if memo is None else memo
+    min_cut = MIN_CUT if min_cut is None else min_cut
     if memo:
         edge_ok = _memoized(edge_ok)
     if prefilter is not None:
