@@ -26,6 +26,10 @@ plan`` on one problem in a fresh process (cold and warm cache), the first-plan
 latency, a per-phase time split of the median problem (see
 :mod:`.perf_startup`), the wall time of ``cspace-ompl info`` and the peak RSS
 of one ``plan`` invocation over 100 problems.
+
+One untimed ``plan()`` runs before the timed ones: the first call of a process
+imports OMPL and the planning modules, which ``first_plan`` reports on its own
+and which would otherwise land in the first problem's time.
 """
 
 from __future__ import annotations
