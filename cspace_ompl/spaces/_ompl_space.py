@@ -28,7 +28,6 @@ wrapped space, and the naive coordinates for the twin.
 
 from __future__ import annotations
 
-import ctypes
 import threading
 from itertools import repeat
 
@@ -256,6 +255,8 @@ def _capsule(buf: np.ndarray):
     """A ``void *`` capsule on ``buf``'s memory, for ``StateSpace.serialize``."""
     global _capsule_new
     if _capsule_new is None:
+        import ctypes  # lazily: only planning needs it
+
         fn = ctypes.pythonapi.PyCapsule_New
         fn.restype = ctypes.py_object
         fn.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_void_p]
