@@ -13,6 +13,10 @@ sessions' load hits them alike:
 * ``shortcutter``: only the shortcutter changed (memo, ``MIN_CUT``);
 * ``after``: both (the defaults).
 
+Wall times follow the other sessions' load (and the 1 s limit is wall time);
+the CPU time of each plan (``time.process_time``) is printed too, as it moves
+less with the load.
+
 Per variant: the median of plan + simplification (``total_time_s``, as
 ``plan_median_ms``), the success rate, the median planning and simplification
 times of the solved runs, the mean path length of the runs every variant solved,
@@ -26,6 +30,7 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import time
 from pathlib import Path
 
 import numpy as np
@@ -73,25 +78,28 @@ def main() -> None:
                 _callbacks.DIRECT_CALLBACKS = cfg["direct"]
                 _shortcut.MEMO = cfg["memo"]
                 _shortcut.MIN_CUT = default_cut if cfg["min_cut"] is None else cfg["min_cut"]
+                c = time.process_time()
                 try:
                     r = plan(sc.checker, q.start, q.goal, planner="RRTConnect", time=args.time,
                              seed=s, goal_tolerance=q.tolerance, params=params)  # fmt: skip
                 finally:
                     _callbacks.DIRECT_CALLBACKS, _shortcut.MEMO = True, True
                     _shortcut.MIN_CUT = default_cut
+                r.extra["cpu_s"] = time.process_time() - c
                 ok = bool(validate_path(sc.checker, r.path).valid) if r.solved else None
                 rows[v].append((n, s, r, ok))
     both = [
         i for i in range(len(rows[chosen[0]])) if all(rows[v][i][2].solved for v in chosen)
     ]  # fmt: skip
     print(f"{len(names)} problems x {args.seeds} seeds, {args.time:g} s limit, default settings")
-    print(f"{'variant':18s} {'median ms':>9s} {'success':>8s} {'plan ms':>8s} {'simpl ms':>9s} "
-          f"{'length':>8s} {'invalid':>7s}")  # fmt: skip
+    print(f"{'variant':18s} {'median ms':>9s} {'CPU ms':>7s} {'success':>8s} {'plan ms':>8s} "
+          f"{'simpl ms':>9s} {'length':>8s} {'invalid':>7s}")  # fmt: skip
     for v in chosen:
         res = rows[v]
         solved = [r for _, _, r, _ in res if r.solved]
         print(
             f"{v:18s} {statistics.median(r.total_time_s for _, _, r, _ in res) * 1e3:9.1f} "
+            f"{statistics.median(r.extra['cpu_s'] for _, _, r, _ in res) * 1e3:7.1f} "
             f"{np.mean([r.solved for _, _, r, _ in res]):8.2f} "
             f"{statistics.median(r.plan_time_s for r in solved) * 1e3:8.1f} "
             f"{statistics.median(r.simplify_time_s for r in solved) * 1e3:9.1f} "
@@ -99,15 +107,17 @@ def main() -> None:
             f"{sum(ok is False for *_, ok in res):7d}"
         )
     a, b = chosen[0], chosen[-1]
-    print(f"\nper problem, median ms (total / plan / simplify): {a} -> {b}")
+    print(f"\nper problem, median ms (total / plan / simplify, CPU): {a} -> {b}")
     for n in names:
         cells = []
         for v in (a, b):
             rs = [r for m, _, r, _ in rows[v] if m == n]
             med = [statistics.median(getattr(r, k) for r in rs) * 1e3
                    for k in ("total_time_s", "plan_time_s", "simplify_time_s")]  # fmt: skip
-            cells.append("/".join(f"{x:.1f}" for x in med) + f" ({sum(r.solved for r in rs)} ok)")
-        print(f"  {n:20s} {cells[0]:>30s} -> {cells[1]}")
+            cpu = statistics.median(r.extra["cpu_s"] for r in rs) * 1e3
+            cells.append("/".join(f"{x:.1f}" for x in med) + f", {cpu:.1f} "
+                          f"({sum(r.solved for r in rs)} ok)")  # fmt: skip
+        print(f"  {n:20s} {cells[0]:>36s} -> {cells[1]}")
 
 
 if __name__ == "__main__":
