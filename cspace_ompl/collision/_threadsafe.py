@@ -10,6 +10,9 @@ clearances from several threads equal the single-threaded answers.
 PRM keeps working: its second thread's callbacks take the same lock, and a
 thread waiting for the lock releases the GIL while it waits, so the holder can
 finish. The cost is about 0.1 µs per call, against tens of µs per check.
+
+:func:`unlocked_method` hands the undecorated method and the lock to callers that
+take the lock themselves (``plan()``'s OMPL callbacks), skipping the wrapper layers.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from __future__ import annotations
 import functools
 import threading
 
-__all__ = ["LOCKED_METHODS", "make_thread_safe"]
+__all__ = ["LOCKED_METHODS", "make_thread_safe", "unlocked_method"]
 
 #: The public methods of RobotChecker that read or write per-call state.
 LOCKED_METHODS = (
