@@ -51,6 +51,10 @@ def main() -> None:
     ap.add_argument("--time", type=float, default=1.0)
     ap.add_argument("--problems", default="")
     ap.add_argument("--variants", default=",".join(VARIANTS))
+    ap.add_argument("--phases", nargs=2, metavar=("PROBLEM", "SEED"),
+                    help="only the per-phase split of one problem and seed, per variant "
+                         "(perf's phase_split, best of --repeats)")  # fmt: skip
+    ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
 
     from cspace_ompl import plan
@@ -62,6 +66,9 @@ def main() -> None:
     if args.problems:
         names = [n for n in names if n in args.problems.split(",")]
     chosen = [v for v in args.variants.split(",") if v]
+    if args.phases:
+        _phases(args, chosen)
+        return
     cache = ModelCache()
     scenes = {n: load_scene(ROOT / "tests/data/perf" / f"{n}.yaml", cache=cache) for n in names}
     first = scenes[names[0]]
@@ -118,6 +125,55 @@ def main() -> None:
             cells.append("/".join(f"{x:.1f}" for x in med) + f", {cpu:.1f} "
                           f"({sum(r.solved for r in rs)} ok)")  # fmt: skip
         print(f"  {n:20s} {cells[0]:>36s} -> {cells[1]}")
+
+
+def _set(v: str, default_cut: float) -> None:
+    from cspace_ompl.planning import _callbacks, _shortcut
+
+    cfg = VARIANTS[v]
+    _callbacks.DIRECT_CALLBACKS = cfg["direct"]
+    _shortcut.MEMO = cfg["memo"]
+    _shortcut.MIN_CUT = default_cut if cfg["min_cut"] is None else cfg["min_cut"]
+
+
+def _phases(args, chosen) -> None:
+    """perf's per-phase split of one problem and seed, per variant, interleaved; each
+    phase the best of the repeats (on this loaded machine a run that is descheduled
+    once gains a whole time slice, 4-8 ms, in whichever phase it was in)."""
+    from cspace_ompl import plan
+    from cspace_ompl.bench.perf_startup import phase_split
+    from cspace_ompl.planning import _shortcut
+    from cspace_ompl.scene import load_scene
+
+    name, seed = args.phases[0], int(args.phases[1])
+    sc = load_scene(ROOT / "tests/data/perf" / f"{name}.yaml")
+    q = sc.queries[0]
+    plan(sc.checker, q.start, q.goal, time=0.2, seed=999, goal_tolerance=q.tolerance)
+    default_cut = _shortcut.MIN_CUT
+    keys = (
+        "state_evaluations_ms",
+        "fcl_ms",
+        "checker_python_ms",
+        "ompl_sampling_nn_crossing_ms",
+        "plan_setup_ms",
+        "simplification_ms",
+        "total_ms",
+    )
+    got = {v: {k: [] for k in keys} for v in chosen}
+    for _ in range(args.repeats):
+        for v in chosen:
+            _set(v, default_cut)
+            try:
+                ph = phase_split(sc.checker, q, seed, args.time, sc.planner.params or None)
+            finally:
+                _set("after", default_cut)
+            for k in keys:
+                got[v][k].append(ph[k])
+    print(f"{name} seed {seed}: per-phase ms, best of {args.repeats} (interleaved)")
+    print(f"{'phase':30s} " + " ".join(f"{v:>17s}" for v in chosen))
+    for k in keys:
+        cells = " ".join(f"{min(got[v][k]):17.2f}" for v in chosen)
+        print(f"{k.removesuffix('_ms'):30s} {cells}")
 
 
 if __name__ == "__main__":
