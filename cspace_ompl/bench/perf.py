@@ -20,7 +20,9 @@ planning (1 s limit, the same seeds) per problem, as medians, with the
 **default planner settings** (the robot-derived range; a scene's
 ``planner.params`` still apply) -- ``plan_median_ms`` and ``success_rate`` --
 and, for comparison on the fast path, with ``range: 1`` and with OMPL's own
-default range. Every returned path is re-checked densely with
+default range; ``plan_median_cpu_ms`` is the median CPU time of the same default
+plans (``time.process_time``), which the other processes' load moves less than
+the wall time. Every returned path is re-checked densely with
 :func:`~cspace_ompl.scene.validate_path`. Also: the start-up of ``cspace-ompl
 plan`` on one problem in a fresh process (cold and warm cache), the first-plan
 latency, a per-phase time split of the median problem (see
@@ -206,16 +208,19 @@ def run_perf(
     from ..scene._validate import validate_path
 
     fast_times, naive_times, fast_ok, naive_ok, per_problem = [], [], [], [], []
+    fast_cpu = []  # CPU seconds of each fast plan: the other sessions' load moves it less
     invalid_paths = 0
     for k, p in enumerate(problems):
         _log(f"perf: planning {k + 1}/{len(problems)} {Path(p.path).stem}")
         q = p.scene.queries[0]
         params = p.scene.planner.params or None  # the scene's planner settings, both sides
         for s in range(plan_seeds):
+            cpu = time.process_time()
             r = plan(
                 p.fast, q.start, q.goal, planner="RRTConnect", time=plan_time, seed=s + 1,
                 goal_tolerance=q.tolerance, params=params,
             )  # fmt: skip
+            fast_cpu.append(time.process_time() - cpu)
             rn = plan(
                 p.fast.spec, q.start, q.goal, p.naive.is_valid, check_motion=p.naive_edge,
                 planner="RRTConnect", time=plan_time, seed=s + 1, goal_tolerance=q.tolerance,
@@ -232,6 +237,7 @@ def run_perf(
                     "problem": Path(p.path).stem,
                     "seed": s + 1,
                     "fast_ms": r.total_time_s * 1e3,
+                    "fast_cpu_ms": fast_cpu[-1] * 1e3,
                     "fast_solved": r.solved,
                     "fast_valid": valid,
                     "fast_plan_ms": r.plan_time_s * 1e3,
@@ -293,6 +299,7 @@ def run_perf(
         "edge_ms": edge_fast_s * 1e3,
         "edge_speedup": edge_naive_s / edge_fast_s,
         "plan_median_ms": plan_median * 1e3,
+        "plan_median_cpu_ms": statistics.median(fast_cpu) * 1e3,
         "baseline_plan_median_ms": base_median * 1e3,
         "plan_speedup": base_median / plan_median,
         "success_rate": float(np.mean(fast_ok)),
@@ -371,6 +378,11 @@ def format_report(r: dict) -> str:
         f"{r['plan_median_ms_range1']:12.1f} (success {r['success_rate_range1']:.2f}) / "
         f"{r['plan_median_ms_ompl_range']:.1f} (success {r['success_rate_ompl_range']:.2f})"
     )
+    if "plan_median_cpu_ms" in r:
+        lines.append(
+            f"{'  CPU time of the same plans (ms)':34s} {'':12s} {r['plan_median_cpu_ms']:12.1f} "
+            "(median; wall time on a shared machine includes the others' load)"
+        )
     lines.append(
         f"success at {r['plan_time_limit_s']:g} s, default settings: {r['success_rate']:.2f}; "
         f"returned paths invalid under validate: {r['invalid_paths']}"
