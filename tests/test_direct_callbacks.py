@@ -136,3 +136,26 @@ def test_a_plain_function_checker_keeps_the_public_path(table):
     # a user function may keep its argument: each call gets its own array
     assert seen[0] is not seen[1]
     np.testing.assert_allclose(seen[0], 0.1)
+
+
+def test_phase_split_times_the_direct_callbacks_and_restores_them(table):
+    from cspace_ompl.bench.perf_startup import phase_split
+
+    chk, q = table
+    patched = [
+        (_callbacks.StateChecker, "__call__"),
+        (_callbacks._DirectStateChecker, "__call__"),
+        (_callbacks.EdgeValidator, "checkMotion"),
+        (_callbacks._DirectEdgeValidator, "checkMotion"),
+    ]
+    before = [cls.__dict__[name] for cls, name in patched]
+    ph = phase_split(chk, q, seed=4, time_limit=5.0)
+    assert ph["solved"]
+    # every OMPL callback went through the timed direct path: one kernel call or more
+    # per check, and the parts fit inside the planning time
+    assert ph["checks"] > 0 and ph["kernel_calls"] >= ph["checks"]
+    parts = ph["state_evaluations_ms"] + ph["fcl_ms"] + ph["checker_python_ms"]
+    assert 0 < parts <= ph["total_ms"]
+    for (cls, name), fn in zip(patched, before):
+        assert cls.__dict__[name] is fn, f"{cls.__name__}.{name} was not restored"
+    assert "is_valid" not in chk.__dict__ and "_state_free" not in chk.__dict__
