@@ -84,6 +84,12 @@ class _Geometry:
             return np.atleast_1d(np.asarray(self.spec.distance(P[:-1], P[1:]), dtype=float))
         return np.array([self.spec.length(P[i : i + 2], self.metric) for i in range(len(P) - 1)])
 
+    def distance(self, a: np.ndarray, b: np.ndarray) -> float:
+        """The metric's distance between two configurations (d,)."""
+        if self.fast:
+            return float(np.abs(self._delta(a, b)) @ self.w)
+        return float(self.lengths(np.stack([a, b]))[0])
+
     def at(self, a, b, t: float) -> np.ndarray:
         """The point at fraction ``t`` of the edge a → b."""
         if self.fast:
@@ -172,7 +178,7 @@ def _shortcuts(P, edge_ok, geo, rng, over, tries, range_ratio=0.33, min_cut=0.0)
         b, kb = _point_at(geo, P, cum, s2)
         if kb - ka < 1:
             continue  # the same edge: nothing to gain
-        direct = float(geo.lengths(np.stack([a, b]))[0])
+        direct = geo.distance(a, b)
         if direct >= (s2 - s1) * (1 - 1e-9) or (s2 - s1) - direct < min_cut * total:
             continue
         if not edge_ok(a, b):
