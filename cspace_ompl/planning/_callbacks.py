@@ -203,10 +203,11 @@ def make_callbacks(si, ospace: OmplSpace, checker, state_fn, check_motion, metri
     :func:`~cspace_ompl.plan`.
 
     For a :class:`~cspace_ompl.collision.RobotChecker` passed as itself (its own
-    ``is_valid`` / ``check_motion``, the wrapped metric or a twin whose reals are
-    the configuration) they call the checker's methods directly
-    (:class:`_DirectStateChecker`, :class:`_DirectEdgeValidator`): about 2-3 µs
-    less per call; any other checker goes through :class:`StateChecker` and
+    ``is_valid`` / ``check_motion``) on the wrapped metric, with a space whose
+    states serialise as their reals, they call the checker's methods directly
+    (:class:`_DirectStateChecker`, :class:`_DirectEdgeValidator`): 1-7 µs less per
+    call (``benchmarks/bench_callbacks.py``); any other checker, and the naive
+    twin, go through :class:`StateChecker` and
     :class:`EdgeValidator` with ``state_fn`` and ``check_motion`` as given
     (``check_motion`` gets ``metric=`` when it accepts it).
     """
