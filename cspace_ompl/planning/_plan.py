@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import inspect
 import itertools
 import math
 import time as _time
@@ -74,13 +73,9 @@ def _edge_function(check_motion, metric: str):
     """Bind the planning metric to ``check_motion`` when it accepts ``metric=``."""
     if check_motion is None:
         return None
-    try:
-        params = inspect.signature(check_motion).parameters
-    except (TypeError, ValueError):
-        params = {}
-    if "metric" in params:
-        return lambda q1, q2: check_motion(q1, q2, metric=metric)
-    return check_motion
+    from ._callbacks import _edge_function as bind
+
+    return bind(check_motion, metric)
 
 
 def _check_endpoint(spec: Spec, q, what: str, state_fn, checker) -> np.ndarray:
@@ -374,7 +369,7 @@ def plan(
 
     from .._ompl import ob, og, seed_ompl
     from ..spaces._ompl_space import OmplSpace
-    from ._callbacks import CoordinateProjection, EdgeValidator, PathLengthObjective, StateChecker
+    from ._callbacks import CoordinateProjection, PathLengthObjective, make_callbacks
     from ._defaults import default_params
 
     if seed is not None:
@@ -389,11 +384,11 @@ def plan(
     # slow checker cannot hold a planner iteration far past the limit. Planners
     # that may misuse such answers get them only at the very end of the allowance.
     cutoff = deadline + (0.05 * time + 0.02 if info.cutoff_safe else 0.09 * time + 0.035)
-    state_checker = StateChecker(ospace, state_fn, cutoff)
+    state_checker, edge_validator = make_callbacks(
+        si, ospace, checker, state_fn, check_motion, metric, cutoff
+    )
     si.setStateValidityChecker(state_checker)
-    edge_validator = None
-    if edge_fn is not None:
-        edge_validator = EdgeValidator(si, ospace, edge_fn, cutoff)
+    if edge_validator is not None:
         si.setMotionValidator(edge_validator)
     elif resolution is not None:
         from ._params import MIN_RESOLUTION_FRACTION
