@@ -30,7 +30,18 @@ import numpy as np
 
 from ..errors import ModelError
 
-__all__ = ["Shape", "fcl_transform", "shape_from_geometry", "shape_from_primitive"]
+__all__ = [
+    "PRIMITIVES",
+    "Shape",
+    "fcl_transform",
+    "primitive_dims",
+    "primitive_geometry",
+    "shape_from_geometry",
+    "shape_from_primitive",
+]
+
+#: The shapes FCL has a closed form for (everything but meshes).
+PRIMITIVES = ("box", "sphere", "cylinder", "capsule", "cone")
 
 
 @dataclass
@@ -107,41 +118,12 @@ def shape_from_primitive(
     local : (4, 4)
     padding : float
     """
+    p = float(padding)
+    if kind in PRIMITIVES:
+        dims, radius = primitive_dims(kind, size, p)
+        return Shape(kind, primitive_geometry(kind, dims), local, np.zeros(3), radius, size=dims)
     import fcl
 
-    p = float(padding)
-    zero = np.zeros(3)
-    if kind == "box":
-        dims = np.asarray(size, dtype=float) + 2 * p
-        return Shape(
-            kind,
-            fcl.Box(*dims),
-            local,
-            zero,
-            float(np.linalg.norm(dims) / 2),
-            size=tuple(dims.tolist()),
-        )
-    if kind == "sphere":
-        r = float(size[0]) + p
-        return Shape(kind, fcl.Sphere(r), local, zero, r, size=(r,))
-    if kind == "cylinder":
-        r, length = float(size[0]) + p, float(size[1]) + 2 * p
-        return Shape(
-            kind,
-            fcl.Cylinder(r, length),
-            local,
-            zero,
-            float(np.hypot(r, length / 2)),
-            size=(r, length),
-        )
-    if kind == "capsule":
-        r, length = float(size[0]) + p, float(size[1])
-        return Shape(kind, fcl.Capsule(r, length), local, zero, length / 2 + r, size=(r, length))
-    if kind == "cone":
-        r, length = float(size[0]) + p, float(size[1]) + 2 * p
-        return Shape(
-            kind, fcl.Cone(r, length), local, zero, float(np.hypot(r, length / 2)), size=(r, length)
-        )
     if kind == "mesh":
         from ._mesh_check import validate_mesh
 
@@ -161,6 +143,43 @@ def shape_from_primitive(
     raise ModelError(
         f"shape kind {kind!r} is not supported", hint="use box, sphere, cylinder, capsule or mesh"
     )
+
+
+def primitive_dims(kind: str, size, padding: float) -> tuple[tuple[float, ...], float]:
+    """``(padded dims, bounding-sphere radius)`` of a primitive (see the module table).
+
+    ``dims``: box (x, y, z); sphere (r,); cylinder, capsule and cone (radius, length).
+    """
+    p = float(padding)
+    if kind == "box":
+        dims = np.asarray(size, dtype=float) + 2 * p
+        return tuple(dims.tolist()), float(np.linalg.norm(dims) / 2)
+    if kind == "sphere":
+        r = float(size[0]) + p
+        return (r,), r
+    r = float(size[0]) + p
+    if kind == "capsule":
+        length = float(size[1])
+        return (r, length), length / 2 + r
+    if kind in ("cylinder", "cone"):
+        length = float(size[1]) + 2 * p
+        return (r, length), float(np.hypot(r, length / 2))
+    raise ModelError(
+        f"shape kind {kind!r} is not supported", hint="use box, sphere, cylinder, capsule or mesh"
+    )
+
+
+def primitive_geometry(kind: str, dims: tuple[float, ...]):
+    """The FCL geometry of a primitive of padded ``dims`` (from :func:`primitive_dims`)."""
+    import fcl
+
+    return {
+        "box": fcl.Box,
+        "sphere": fcl.Sphere,
+        "cylinder": fcl.Cylinder,
+        "capsule": fcl.Capsule,
+        "cone": fcl.Cone,
+    }[kind](*dims)
 
 
 def _vertex_normals(verts: np.ndarray, faces: np.ndarray) -> np.ndarray:

@@ -613,10 +613,13 @@ def _world(doc: _Doc, world: Mapping, frames: _Frames):
             "octomaps are not supported",
             "remove the octomap, or replace its occupied cells by boxes",
         )
-    obstacles: list[Obstacle] = []
+    from ._obstacle_stream import ObstacleTable, consume  # compact, consumed as read
+
+    obstacles = ObstacleTable()
     names_of: dict[str, list[str]] = {}
     taken: dict[str, str] = {}
-    for i, v in enumerate(doc.items(world, "collision_objects", "world")):
+    items = doc.items(world, "collision_objects", "world")
+    for i, v in consume(items, world.get("collision_objects")):
         where = f"world.collision_objects[{i}]"
         oid, obs = _collision_object(doc, v, where, frames)
         if oid in names_of:

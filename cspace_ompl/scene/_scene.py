@@ -600,10 +600,9 @@ def load_scene(
             for i, j in enumerate(as_list(robot["joints"], "robot.joints", file))
         ]
     fixed = as_mapping(robot.get("fixed", {}), "robot.fixed", file)
-    obstacles = [
-        _obstacle(o, i, base, file)
-        for i, o in enumerate(as_list(data.get("obstacles", []), "obstacles", file))
-    ]
+    from ._obstacle_stream import read_obstacles  # compact, consumed as read
+
+    obstacles = read_obstacles(data, "obstacles", file, lambda o, i: _obstacle(o, i, base, file))
     sc = data.get("self_collision", {})
     if sc == "auto":
         sc = {"enabled": True, "pairs": "auto"}

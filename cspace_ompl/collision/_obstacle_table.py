@@ -1,0 +1,156 @@
+"""Obstacles stored as compact arrays (a struct of arrays), read as :class:`Obstacle` objects.
+
+A scene of 1e5 obstacles held as a list of :class:`~cspace_ompl.collision.Obstacle`
+dataclasses costs about 600 bytes per obstacle (an instance dict, a (4, 4) array
+object, a tuple of floats). An :class:`ObstacleTable` keeps, per obstacle:
+
+=========  ================  ====================================================
+field      storage           bytes
+=========  ================  ====================================================
+name       ``list[str]``     8 (the string itself is shared with the parsed file)
+kind       int8 code         1
+size       3 float64         24 (unused trailing values are 0)
+pose       16 float64        128 (the full 4×4 matrix, as given)
+=========  ================  ====================================================
+
+Mesh obstacles (few, and each carries its own arrays) are kept whole, by index.
+
+The table is a read-only :class:`~collections.abc.Sequence` of ``Obstacle``:
+``table[i]`` builds a fresh ``Obstacle`` (without re-validating it) whose pose
+is a copy, so it cannot change the stored one. Readers append obstacles one at
+a time (:meth:`append`), so no list of ``Obstacle`` objects is ever held.
+"""
+
+from __future__ import annotations
+
+from array import array
+from collections.abc import Iterable, Iterator, Sequence
+
+import numpy as np
+
+__all__ = ["KIND_CODES", "KIND_NAMES", "ObstacleTable"]
+
+#: Kind codes of the table, in this order.
+KIND_NAMES = ("box", "sphere", "cylinder", "capsule", "cone", "mesh")
+KIND_CODES = {k: i for i, k in enumerate(KIND_NAMES)}
+_N_SIZE = {"box": 3, "sphere": 1, "cylinder": 2, "capsule": 2, "cone": 2, "mesh": 3}
+
+
+class ObstacleTable(Sequence):
+    """A growable, compact sequence of obstacles.
+
+    Parameters
+    ----------
+    obstacles : iterable of Obstacle, optional
+        Appended in order.
+
+    Attributes
+    ----------
+    names : list of str
+        Length M.
+    """
+
+    def __init__(self, obstacles: Iterable = ()) -> None:
+        self.names: list[str] = []
+        self._kind = array("b")
+        self._size = array("d")
+        self._pose = array("d")
+        self._meshes: dict[int, object] = {}
+        self._frozen: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self.extend(obstacles)
+
+    # -- building ------------------------------------------------------------------
+    def append(self, ob) -> None:
+        """Store one validated :class:`Obstacle` (its fields are copied)."""
+        self._thaw()
+        i = len(self.names)
+        self.names.append(ob.name)
+        self._kind.append(KIND_CODES[ob.kind])
+        size = tuple(ob.size)
+        self._size.extend((*size, *(0.0,) * (3 - len(size))))
+        self._pose.extend(np.asarray(ob.pose, dtype=float).ravel().tolist())
+        if ob.kind == "mesh":
+            self._meshes[i] = ob
+
+    def extend(self, obstacles: Iterable) -> None:
+        for ob in obstacles:
+            self.append(ob)
+
+    def _thaw(self) -> None:
+        if self._frozen is not None:  # appending after arrays() was read
+            kind, size, pose = self._frozen
+            self._kind = array("b", kind.tobytes())
+            self._size = array("d", size.tobytes())
+            self._pose = array("d", pose.tobytes())
+            self._frozen = None
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(kind (M,) int8, size (M, 3), pose (M, 4, 4))``, read-only views.
+
+        The growable buffers are converted once and released; a later
+        :meth:`append` converts back.
+        """
+        if self._frozen is None:
+            M = len(self.names)
+            kind = np.frombuffer(self._kind, dtype=np.int8).copy()
+            size = np.frombuffer(self._size, dtype=float).copy().reshape(M, 3)
+            pose = np.frombuffer(self._pose, dtype=float).copy().reshape(M, 4, 4)
+            for a in (kind, size, pose):
+                a.setflags(write=False)
+            self._kind, self._size, self._pose = array("b"), array("d"), array("d")
+            self._frozen = (kind, size, pose)
+        return self._frozen
+
+    # -- reading -------------------------------------------------------------------
+    def __len__(self) -> int:
+        return len(self.names)
+
+    def kind(self, i: int) -> str:
+        """The kind of obstacle ``i``, without building it."""
+        return KIND_NAMES[self.arrays()[0][i]]
+
+    def sizes_of(self, i: int) -> tuple[float, ...]:
+        """The size tuple of obstacle ``i`` (as :attr:`Obstacle.size`), without building it."""
+        kind, size, _ = self.arrays()
+        return tuple(size[i, : _N_SIZE[KIND_NAMES[kind[i]]]].tolist())
+
+    def mesh(self, i: int):
+        """The stored mesh :class:`Obstacle` ``i`` (None if ``i`` is not a mesh)."""
+        return self._meshes.get(i)
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return [self[j] for j in range(*i.indices(len(self)))]
+        n = len(self)
+        i = int(i)
+        if i < 0:
+            i += n
+        if not 0 <= i < n:
+            raise IndexError("obstacle index out of range")
+        from ._world import Obstacle
+
+        if i in self._meshes:
+            return self._meshes[i]
+        kind, _, pose = self.arrays()
+        k = KIND_NAMES[kind[i]]
+        ob = object.__new__(Obstacle)  # the stored values were validated on append
+        ob.name = self.names[i]
+        ob.kind = k
+        ob.size = self.sizes_of(i)
+        ob.pose = pose[i].copy()
+        ob.filename = None
+        ob.vertices = None
+        ob.faces = None
+        return ob
+
+    def __iter__(self) -> Iterator:
+        for i in range(len(self)):
+            yield self[i]
+
+    def __repr__(self) -> str:
+        return f"ObstacleTable({len(self)} obstacles)"
+
+
+def as_table(obstacles: Sequence) -> ObstacleTable:
+    """``obstacles`` as a table (a table is returned as is)."""
+    return obstacles if isinstance(obstacles, ObstacleTable) else ObstacleTable(obstacles)
