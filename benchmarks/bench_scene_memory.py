@@ -42,7 +42,13 @@ MOVEIT = ROOT / "tests" / "data" / "moveit"
 KINDS = ("box", "sphere", "cylinder")
 #: The 1e5-obstacle files pass the default ``max_yaml_mb`` (16) and ``max_yaml_nodes``
 #: (2e6) caps, which refuse them with the limit named; raised here the documented way.
-LIMITS = {"CSPACE_OMPL_MAX_YAML_MB": "64", "CSPACE_OMPL_MAX_YAML_NODES": "10000000"}
+#: The JIT kernels always (an ahead-of-time build appearing in the shared cache
+#: between two runs would change the baseline by the ~40 MB numba costs).
+LIMITS = {
+    "CSPACE_OMPL_MAX_YAML_MB": "64",
+    "CSPACE_OMPL_MAX_YAML_NODES": "10000000",
+    "CSPACE_OMPL_AOT": "off",
+}
 
 
 def _obstacle_rows(n: int, seed: int = 0):
