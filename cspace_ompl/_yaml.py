@@ -190,7 +190,7 @@ def _short(key) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def load_yaml(text: str, file, what: str, error: type[CspaceError]) -> Any:
+def load_yaml(text: str, file, what: str, error: type[CspaceError], sinks=None) -> Any:
     """Load one YAML document with :class:`BoundedLoader`; problems become ``error``.
 
     Parameters
@@ -203,11 +203,13 @@ def load_yaml(text: str, file, what: str, error: type[CspaceError]) -> Any:
         ``"scene"``, ``"planning scene"``..., for messages.
     error : CspaceError subclass
         Raised on every problem, with the line and column.
+    sinks : mapping of str to callable, optional
+        Top-level list keys streamed item by item (see :mod:`._yaml_stream`).
     """
     from ._yaml_stream import stream_load
 
     try:
-        return stream_load(text)
+        return stream_load(text, sinks)
     except YamlLimitError as exc:
         raise error(
             exc.problem, file=file, element=_where(exc.problem_mark), hint=exc.hint

@@ -16,11 +16,18 @@ a bomb stops within a few dozen events), recursive aliases, the integer digit
 cap, and only the tags of plain data (``str``, ``int``, ``float``, ``bool``,
 ``null``, ``binary``, ``timestamp``, ``map``, ``seq``). Merge keys (``<<``) keep
 their meaning: explicit keys win over merged ones.
+
+**Sinks.** ``stream_load(text, sinks={"obstacles": f})`` hands every item of
+the top-level mapping's ``obstacles`` list to ``f(item, index)`` as soon as
+the item is complete, and leaves that list empty in the result: a reader can
+turn each item into its compact form at once, so the parsed list never exists
+whole (a list with an anchor, or given by an alias, is kept as usual).
 """
 
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import yaml
@@ -35,7 +42,18 @@ _SEQ_TAGS = (None, "!", "tag:yaml.org,2002:seq")
 
 
 class _Frame:
-    __slots__ = ("anchor", "key", "key_line", "kind", "merges", "seen", "start", "value")
+    __slots__ = (
+        "anchor",
+        "key",
+        "key_line",
+        "kind",
+        "merges",
+        "n",
+        "seen",
+        "sink",
+        "start",
+        "value",
+    )
 
     def __init__(self, kind: str, value, anchor, start: int) -> None:
         self.kind = kind
@@ -46,6 +64,8 @@ class _Frame:
         self.key_line = 0
         self.seen: dict | None = {} if kind == "map" else None
         self.merges: list | None = None
+        self.sink: Callable[[Any, int], None] | None = None
+        self.n = 0
 
 
 _NO_KEY = object()
@@ -63,22 +83,27 @@ class _Rules(BoundedLoader):
     """BoundedLoader's limits, resolver and constructors, fed by another parser."""
 
 
-def stream_load(text: str) -> Any:
-    """Load one YAML document under the bounded rules; raises PyYAML errors with marks."""
+def stream_load(text: str, sinks: Mapping[str, Callable[[Any, int], None]] | None = None) -> Any:
+    """Load one YAML document under the bounded rules; raises PyYAML errors with marks.
+
+    ``sinks``: top-level keys whose list items go to ``sink(item, index)`` instead
+    of into the list (see the module docstring). What a sink raises propagates.
+    """
     rules = _Rules(text)
     cparser = _parser_class()
     # Made before the try: a Ctrl-C while it is built must stay a KeyboardInterrupt,
     # not become an UnboundLocalError in the finally clause.
     parser = cparser(text) if cparser is not None else None
     try:
-        return _build(rules, parser.get_event if parser is not None else rules.get_event)
+        get_event = parser.get_event if parser is not None else rules.get_event
+        return _build(rules, get_event, sinks or {})
     finally:
         if parser is not None:
             parser.dispose()
         rules.dispose()
 
 
-def _build(rules: _Rules, get_event) -> Any:
+def _build(rules: _Rules, get_event, sinks: Mapping) -> Any:
     event = get_event()  # StreamStart
     event = get_event()
     if isinstance(event, yaml.StreamEndEvent):
@@ -97,6 +122,10 @@ def _build(rules: _Rules, get_event) -> Any:
             return
         top = stack[-1]
         if top.kind == "seq":
+            if top.sink is not None:
+                top.sink(value, top.n)
+                top.n += 1
+                return
             top.value.append(value)
             return
         if top.key is _NO_KEY:
@@ -176,9 +205,19 @@ def _build(rules: _Rules, get_event) -> Any:
             rules._count(1, mark)
             if event.anchor is not None:
                 sizes[event.anchor] = None  # in progress
-            stack.append(
-                _Frame("map" if is_map else "seq", {} if is_map else [], event.anchor, rules._nodes)
+            frame = _Frame(
+                "map" if is_map else "seq", {} if is_map else [], event.anchor, rules._nodes
             )
+            if (
+                sinks
+                and not is_map
+                and event.anchor is None
+                and len(stack) == 1
+                and stack[0].kind == "map"
+                and isinstance(stack[0].key, str)
+            ):
+                frame.sink = sinks.get(stack[0].key)
+            stack.append(frame)
         elif kind is yaml.MappingEndEvent or kind is yaml.SequenceEndEvent:
             frame = stack.pop()
             value = frame.value

@@ -227,3 +227,59 @@ def test_moveit_reader_consumes_into_the_table(arm):
     back = ps.obstacles[0]
     assert back.size == (0.02, 0.5, 1.0)
     np.testing.assert_allclose(back.pose[:3, 3], (0.62 + 0.14, 0.0, 0.5))
+
+
+def test_yaml_sink_streams_the_top_level_list_only():
+    from cspace_ompl._yaml import load_yaml
+
+    text = (
+        "name: s\nobstacles:\n  - {a: 1}\n  - &x {b: [1, 2]}\n  - *x\n"
+        "other: [{c: 3}]\nnested: {obstacles: [1, 2]}\n"
+    )
+    got = []
+    data = load_yaml(text, "f", "scene", SceneError, {"obstacles": lambda v, i: got.append((i, v))})
+    assert got == [(0, {"a": 1}), (1, {"b": [1, 2]}), (2, {"b": [1, 2]})]
+    assert data == {
+        "name": "s",
+        "obstacles": [],
+        "other": [{"c": 3}],
+        "nested": {"obstacles": [1, 2]},
+    }
+    # an anchored list, or one given by an alias, is left in the data
+    for text in ("obstacles: &l [1, 2]\n", "a: &l [1, 2]\nobstacles: *l\n"):
+        got.clear()
+        data = load_yaml(text, "f", "scene", SceneError, {"obstacles": lambda v, i: got.append(v)})
+        assert got == [] and data["obstacles"] == [1, 2]
+
+
+def test_streamed_scene_errors_name_the_item_and_the_cap(tmp_path):
+    from cspace_ompl import _limits
+    from cspace_ompl.scene import load_scene
+
+    p = tmp_path / "s.yaml"
+    text = _scene_text(30)
+    p.write_text(text.replace("name: o15, type: box", "name: o15, type: boxx"))
+    with pytest.raises(SceneError, match=r"obstacles\[15\]\.type"):
+        load_scene(p)
+    p.write_text(text)
+    _limits.set_limit("max_obstacles", 20)
+    try:
+        with pytest.raises(SceneError, match=r"more than 20 obstacles \(max_obstacles\)"):
+            load_scene(p)
+    finally:
+        _limits.reset_limits()
+    # a list given by an alias is consumed from the data: the same table
+    from cspace_ompl._yaml import load_yaml
+    from cspace_ompl.scene._obstacle_stream import ObstacleSink, read_obstacles
+    from cspace_ompl.scene._scene import _obstacle
+
+    _, _, rest = text.partition("obstacles:\n")
+    rows, _, _ = rest.partition("\nqueries:")
+    tables = []
+    for doc in (f"obstacles:\n{rows}\n", f"x: &l\n{rows}\nobstacles: *l\n"):
+        sink = ObstacleSink(lambda o, i: _obstacle(o, i, tmp_path, "f"), "f")
+        data = load_yaml(doc, "f", "scene", SceneError, {"obstacles": sink})
+        tables.append(read_obstacles(data, "obstacles", "f", sink.build, sink=sink))
+        assert data["obstacles"] == ([] if len(tables) == 1 else [None] * 30)
+    assert tables[0].names == tables[1].names == [f"o{i}" for i in range(30)]
+    assert np.array_equal(tables[0].arrays()[2], tables[1].arrays()[2])

@@ -28,13 +28,14 @@ __all__ = [
 ]
 
 
-def read_yaml(path: str | os.PathLike[str], what: str = "scene") -> Any:
+def read_yaml(path: str | os.PathLike[str], what: str = "scene", sinks=None) -> Any:
     """Read a YAML file through the bounded reader and loader.
 
     Only plain YAML data is accepted (``SafeLoader``: no ``!!python/...``
     tags). The file must be a regular UTF-8 file under the ``max_yaml_mb``
     cap; duplicate keys, alias bombs, deep nesting and huge integers are
     refused (see :mod:`cspace_ompl._yaml`). Every problem is a SceneError.
+    ``sinks`` streams top-level lists item by item (:mod:`cspace_ompl._yaml_stream`).
     """
     from .._readers import decode_utf8, read_bounded
     from .._yaml import load_yaml
@@ -42,7 +43,7 @@ def read_yaml(path: str | os.PathLike[str], what: str = "scene") -> Any:
     p = Path(path)
     data = read_bounded(p, kind=what, limit="max_yaml_mb", error=SceneError)
     text = decode_utf8(data, p, what, SceneError)
-    return load_yaml(text, p, what, SceneError)
+    return load_yaml(text, p, what, SceneError, sinks)
 
 
 def _join(path: str, key: str | int) -> str:

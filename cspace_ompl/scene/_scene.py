@@ -495,7 +495,10 @@ def load_scene(
     file = str(path)
     cache = cache if cache is not None else ModelCache()
     base = Path(path).resolve().parent
-    data = read_yaml(path)
+    from ._obstacle_stream import ObstacleSink, read_obstacles  # compact, streamed
+
+    sink = ObstacleSink(lambda o, i: _obstacle(o, i, base, file), file)
+    data = read_yaml(path, sinks={"obstacles": sink})
     if data is None:
         raise SceneError(
             "the scene file is empty",
@@ -600,9 +603,7 @@ def load_scene(
             for i, j in enumerate(as_list(robot["joints"], "robot.joints", file))
         ]
     fixed = as_mapping(robot.get("fixed", {}), "robot.fixed", file)
-    from ._obstacle_stream import read_obstacles  # compact, consumed as read
-
-    obstacles = read_obstacles(data, "obstacles", file, lambda o, i: _obstacle(o, i, base, file))
+    obstacles = read_obstacles(data, "obstacles", file, sink.build, sink=sink)
     sc = data.get("self_collision", {})
     if sc == "auto":
         sc = {"enabled": True, "pairs": "auto"}
