@@ -26,6 +26,7 @@ whole (a list with an anchor, or given by an alias, is kept as usual).
 
 from __future__ import annotations
 
+import re
 import sys
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -81,6 +82,10 @@ def _parser_class():
 
 class _Rules(BoundedLoader):
     """BoundedLoader's limits, resolver and constructors, fed by another parser."""
+
+    def __init__(self, text: str) -> None:
+        super().__init__(text)
+        self._memo: dict[str, Any] = {}
 
 
 def stream_load(text: str, sinks: Mapping[str, Callable[[Any, int], None]] | None = None) -> Any:
@@ -255,10 +260,32 @@ class _Merge:
         return id(self)
 
 
+# Plain decimal numbers, which every implicit resolver before the float and int
+# ones refuses, so they resolve to these tags; read with float() / int() directly
+# (equal to the YAML 1.2 constructors' result for them: no "_", at most 18 digits).
+_PLAIN_FLOAT = re.compile(
+    r"[-+]?(?:[0-9]+\.[0-9]*(?:[eE][-+]?[0-9]+)?|[0-9]+[eE][-+]?[0-9]+|\.[0-9]+(?:[eE][-+]?[0-9]+)?)\Z"
+)
+_PLAIN_INT = re.compile(r"[-+]?[0-9]{1,18}\Z")
+#: Resolved plain scalars other than numbers (keys, kinds, names) kept per load,
+#: up to this many distinct texts.
+_MEMO_MAX = 4096
+
+
 def _scalar(rules: _Rules, event, stack: list[_Frame]):
     tag = event.tag
+    text = event.value
+    plain = tag is None and event.implicit[0]
+    if plain:
+        if _PLAIN_FLOAT.match(text):
+            return float(text)
+        if _PLAIN_INT.match(text):
+            return int(text)
+        memo = rules._memo
+        if text in memo:
+            return memo[text]
     if tag is None or tag == "!":
-        tag = rules.resolve(ScalarNode, event.value, event.implicit)
+        tag = rules.resolve(ScalarNode, text, event.implicit)
     if tag == _MERGE_TAG and stack and stack[-1].kind == "map" and stack[-1].key is _NO_KEY:
         return _Merge()
     constructor = rules.yaml_constructors.get(tag)
@@ -266,10 +293,12 @@ def _scalar(rules: _Rules, event, stack: list[_Frame]):
         raise yaml.constructor.ConstructorError(
             None, None, f"could not determine a constructor for the tag {tag!r}", event.start_mark
         )
-    node = ScalarNode(tag, event.value, event.start_mark, event.end_mark, event.style)
+    node = ScalarNode(tag, text, event.start_mark, event.end_mark, event.style)
     value = constructor(rules, node)
     if type(value) is str and len(value) <= 64:
         value = sys.intern(value)  # keys repeat in every obstacle: store each once
+    if plain and tag != _MERGE_TAG and len(rules._memo) < _MEMO_MAX:
+        rules._memo[text] = value  # str, bool, None or a timestamp: immutable
     return value
 
 
