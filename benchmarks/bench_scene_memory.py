@@ -12,7 +12,7 @@ positions and orientations, seed 0) into a temporary directory, then in a fresh 
 2. checks ``--states`` random states and ``--edges`` random edges with the real
    checker (so the lazily built FCL objects are counted);
 
-and reports the load time, the peak RSS of that process
+and reports the load time (wall, and CPU: the machine may be shared), the peak RSS of that process
 (``getrusage(RUSAGE_SELF).ru_maxrss`` at exit, i.e. what a parent reads from
 ``RUSAGE_CHILDREN``), the peak above the robot-only baseline (the same problem
 with no obstacles, measured the same way in its own fresh process), the file
@@ -117,6 +117,10 @@ _CHILD = r"""
 import json, resource, sys, time
 import numpy as np
 fmt, scene, request, n_states, n_edges = sys.argv[1:6]
+def cpu():
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+c0 = cpu()
 t0 = time.perf_counter()
 if fmt in ("project", "terse"):
     from cspace_ompl.scene import load_scene
@@ -125,6 +129,7 @@ else:
     from cspace_ompl.scene import load_moveit_problem
     sc = load_moveit_problem(scene, request, urdf=sys.argv[6], srdf=sys.argv[7])
 t_load = time.perf_counter() - t0
+cpu_load = cpu() - c0
 chk = sc.checker
 rng = np.random.default_rng(1)
 Q = chk.spec.sample(rng, int(n_states))
@@ -133,7 +138,7 @@ valid = [chk.is_valid(q) for q in Q]
 edges = [chk.check_motion(Q[i], Q[i + 1]) for i in range(min(int(n_edges), len(Q) - 1))]
 t_check = time.perf_counter() - t0
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-print(json.dumps({"load_s": t_load, "check_s": t_check, "peak_mb": peak,
+print(json.dumps({"load_s": t_load, "load_cpu_s": cpu_load, "check_s": t_check, "peak_mb": peak,
                   "obstacles": len(chk.world), "valid": int(sum(valid)),
                   "free_edges": int(sum(edges))}))
 """
@@ -225,6 +230,7 @@ def main() -> None:
                     "obstacles": n,
                     "file_mb": round(size_mb, 3),
                     "load_s": round(m["load_s"], 2),
+                    "load_cpu_s": round(m["load_cpu_s"], 2),
                     "check_s": round(m["check_s"], 2),
                     "peak_mb": round(m["peak_mb"], 1),
                     "baseline_mb": round(base["peak_mb"], 1),
@@ -236,7 +242,7 @@ def main() -> None:
                 rows.append(row)
                 print(
                     f"{fmt:8s} {n:>7,d} obstacles: file {size_mb:6.2f} MB, "
-                    f"load {m['load_s']:6.2f} s, "
+                    f"load {m['load_s']:6.2f} s ({m['load_cpu_s']:6.2f} s CPU), "
                     f"peak {m['peak_mb']:6.0f} MB, {above:6.1f} MB above baseline = "
                     f"{row['ratio']:5.1f}x the file",
                     file=sys.stderr,
