@@ -250,15 +250,13 @@ def _where(mark) -> str | None:
 _JSON_STRINGS = re.compile(r'"(?:[^"\\]|\\.)*"', re.S)
 
 
-def load_json(text: str, file, error: type[CspaceError]) -> Any:
-    """``json.loads`` with the depth and integer-digit caps; problems become ``error``.
+def json_guard(text: str, file, error: type[CspaceError]):
+    """Refuse JSON nested deeper than ``max_depth``; return a ``parse_int`` with the digit cap.
 
     The depth is measured before parsing (brackets outside strings), so a
     100,000-deep document costs one linear scan, not a ``RecursionError``.
-    JSON lines (one document per line) are read as a list of documents.
+    Use as ``json.loads(text, parse_int=json_guard(text, file, error))``.
     """
-    import json
-
     import numpy as np
 
     max_depth = get_int_limit("max_depth")
@@ -285,6 +283,19 @@ def load_json(text: str, file, error: type[CspaceError]) -> Any:
             )
         return int(s)
 
+    return parse_int
+
+
+def load_json(text: str, file, error: type[CspaceError]) -> Any:
+    """``json.loads`` with the depth and integer-digit caps; problems become ``error``.
+
+    The depth is measured before parsing (brackets outside strings), so a
+    100,000-deep document costs one linear scan, not a ``RecursionError``.
+    JSON lines (one document per line) are read as a list of documents.
+    """
+    import json
+
+    parse_int = json_guard(text, file, error)
     try:
         return json.loads(text, parse_int=parse_int)
     except json.JSONDecodeError as exc:

@@ -121,6 +121,9 @@ SOAK_ONLY = {
     "seed_5000_digits",
     "moveit_operation_map",
     "moveit_position_string",
+    "polygon_dev_zero",
+    "polygon_5000_digits",
+    "polygon_non_utf8",
 }
 
 
@@ -627,6 +630,36 @@ def _cases() -> list[Case]:
             match="number",
         )
     )
+
+    # Polygon JSON (minkowski, slices, cobs --obstacle-polygon): found in Hardening II's
+    # second pass, read unbounded before (deep nesting: exit 3; a FIFO: a hang).
+    square = '{"vertices": [[0, 0], [1, 0], [1, 1], [0, 1]]}'
+
+    def polygon_case(content: bytes | None, special=None):
+        def build(tmp):
+            p = tmp / "a.json"
+            if special == "fifo":
+                os.mkfifo(p)
+            elif special is not None:
+                p = Path(special)
+            else:
+                p.write_bytes(content)
+            (tmp / "b.json").write_text(square)
+            return ["minkowski", str(p), str(tmp / "b.json")]
+
+        return build
+
+    add(Case("polygon_deep_json", polygon_case(deep.encode()), match="max_depth"))
+    add(Case("polygon_fifo", polygon_case(None, special="fifo"), match="FIFO"))
+    add(Case("polygon_dev_zero", polygon_case(None, special="/dev/zero"), match="regular file"))
+    add(
+        Case(
+            "polygon_5000_digits",
+            polygon_case(square.replace("[1, 1]", f"[{'1' * 5000}, 1]").encode()),
+            match="digits",
+        )
+    )
+    add(Case("polygon_non_utf8", polygon_case(b'{"vertices": [[0, \xff]]}'), match="UTF-8"))
     return cases
 
 

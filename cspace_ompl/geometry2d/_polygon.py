@@ -254,18 +254,21 @@ def polygon_from_json(path: str | os.PathLike[str]) -> np.ndarray:
         Unreadable file, malformed JSON, a missing or malformed ``vertices``
         list, or a degenerate polygon. The message names the file.
     """
+    from .._readers import decode_utf8, read_bounded
+    from .._yaml import json_guard
+
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+    if not path.exists():
         raise GeometryError(
-            f"cannot be read ({reason})",
+            "cannot be read (No such file or directory)",
             file=path,
             hint="pass an existing, readable UTF-8 JSON polygon file",
-        ) from None
+        )
+    # a regular UTF-8 file under max_json_mb, nested at most max_depth deep (Hardening II)
+    raw_bytes = read_bounded(path, kind="polygon", limit="max_json_mb", error=GeometryError)
+    text = decode_utf8(raw_bytes, path, "polygon file", GeometryError)
     try:
-        data = json.loads(text)
+        data = json.loads(text, parse_int=json_guard(text, path, GeometryError))
     except json.JSONDecodeError as exc:
         raise GeometryError(
             f"is not valid JSON: {exc.msg}",
