@@ -27,7 +27,6 @@ whole (a list with an anchor, or given by an alias, is kept as usual).
 from __future__ import annotations
 
 import re
-import sys
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -86,6 +85,7 @@ class _Rules(BoundedLoader):
     def __init__(self, text: str) -> None:
         super().__init__(text)
         self._memo: dict[str, Any] = {}
+        self._strings: dict[str, str] = {}
 
 
 def stream_load(text: str, sinks: Mapping[str, Callable[[Any, int], None]] | None = None) -> Any:
@@ -295,8 +295,14 @@ def _scalar(rules: _Rules, event, stack: list[_Frame]):
         )
     node = ScalarNode(tag, text, event.start_mark, event.end_mark, event.style)
     value = constructor(rules, node)
+    strings = rules._strings
     if type(value) is str and len(value) <= 64:
-        value = sys.intern(value)  # keys repeat in every obstacle: store each once
+        # keys and kinds repeat in every obstacle: one object each (a per-load table,
+        # not sys.intern, whose table would keep 1e5 unique names alive)
+        if value in strings:
+            value = strings[value]
+        elif len(strings) < _MEMO_MAX:
+            strings[value] = value
     if plain and tag != _MERGE_TAG and len(rules._memo) < _MEMO_MAX:
         rules._memo[text] = value  # str, bool, None or a timestamp: immutable
     return value
