@@ -130,6 +130,9 @@ def _broad_phase(n: int) -> dict:
         obs.append(Obstacle(f"o{i}", "sphere", (0.05,), pose))
     t0 = time.perf_counter()
     world = World(obs)
+    build_world = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    manager = world.manager  # built on first use: FCL objects for all obstacles, the tree
     build = time.perf_counter() - t0
     import fcl
 
@@ -137,9 +140,14 @@ def _broad_phase(n: int) -> dict:
     t0 = time.perf_counter()
     reps = 1000
     for _ in range(reps):
-        world.manager.collide(probe, fcl.CollisionData(), fcl.defaultCollisionCallback)
+        manager.collide(probe, fcl.CollisionData(), fcl.defaultCollisionCallback)
     query = (time.perf_counter() - t0) / reps
-    return {"obstacles": n, "build_s": round(build, 3), "collide_us": round(query * 1e6, 2)}
+    return {
+        "obstacles": n,
+        "world_s": round(build_world, 3),
+        "build_s": round(build, 3),
+        "collide_us": round(query * 1e6, 2),
+    }
 
 
 def main() -> int:
