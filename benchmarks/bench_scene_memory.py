@@ -171,6 +171,7 @@ def breakdown(n: int, fmt: str) -> None:
     """tracemalloc snapshot after loading: the largest allocation sites."""
     import tracemalloc
 
+    os.environ.update(LIMITS)
     with tempfile.TemporaryDirectory() as td:
         scene, request = write(fmt, Path(td), n)
         tracemalloc.start(1)

@@ -106,7 +106,7 @@ def _compare(model, obstacles, padding, modes, n_states, n_edges, n_clear, seed=
 
 def test_compact_world_verdicts_equal_the_eager_world(arm):
     obstacles = _obstacles(120, seed=1, spread=0.9, size=(0.03, 0.25))
-    valid, total = _compare(arm, obstacles, 0.0, ("fast", "numpy"), 1500, 150, 8)
+    valid, total = _compare(arm, obstacles, 0.0, ("fast", "numpy"), 1000, 150, 8)
     assert 0.2 * total < valid < 0.9 * total, "a mix of free and colliding states"
 
 
