@@ -46,7 +46,26 @@ def cache_dir() -> Path | None:
 
 
 def file_digest(path: str | os.PathLike[str]) -> str:
-    """SHA-256 of a file's bytes (``"missing"`` when it cannot be read)."""
+    """SHA-256 of a file's bytes (``"missing"`` when it cannot be read).
+
+    Only a regular file within the readers' size caps is read (Hardening II): a
+    FIFO would block and ``/dev/zero`` never end, and a file over the caps is
+    refused by its bounded reader anyway, so such files get a digest of their
+    type, or of their size and modification time, instead of their bytes.
+    """
+    import stat
+
+    from ._limits import get_limit
+
+    try:
+        st = os.stat(path)
+    except OSError:
+        return "missing"
+    if not stat.S_ISREG(st.st_mode):
+        return f"not-a-regular-file:{stat.S_IFMT(st.st_mode)}"
+    cap = max(get_limit("max_mesh_mb"), get_limit("max_xml_mb"), get_limit("max_yaml_mb"))
+    if st.st_size > cap * 2**20:
+        return f"over-the-caps:{st.st_size}:{st.st_mtime_ns}"
     h = hashlib.sha256()
     try:
         with open(path, "rb") as fh:

@@ -122,6 +122,8 @@ SOAK_ONLY = {
     "moveit_operation_map",
     "moveit_position_string",
     "polygon_dev_zero",
+    "mesh_dev_zero",
+    "mesh_fifo",
     "polygon_5000_digits",
     "polygon_non_utf8",
 }
@@ -311,6 +313,22 @@ def _cases() -> list[Case]:
         return robot_scene(tmp, urdf(tmp, '<mesh filename="big.stl"/>'))
 
     add(Case("mesh_200mb", big_mesh, match="over the 64 MiB limit"))
+
+    # A mesh that is a FIFO or a device (the URDF resolver refuses both; the model
+    # cache's content digest no longer reads such files either).
+    def special_mesh(target):
+        def build(tmp):
+            p = tmp / "m.stl"
+            if target == "fifo":
+                os.mkfifo(p)
+            else:
+                p.symlink_to(target)
+            return robot_scene(tmp, urdf(tmp, '<mesh filename="m.stl"/>'))
+
+        return build
+
+    add(Case("mesh_fifo", special_mesh("fifo"), match="not found"))
+    add(Case("mesh_dev_zero", special_mesh("/dev/zero"), match="climbs out"))
 
     def dae_entity(tmp):
         (tmp / "m.dae").write_text(

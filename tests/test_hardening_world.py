@@ -283,3 +283,27 @@ def test_streamed_scene_errors_name_the_item_and_the_cap(tmp_path):
         assert data["obstacles"] == ([] if len(tables) == 1 else [None] * 30)
     assert tables[0].names == tables[1].names == [f"o{i}" for i in range(30)]
     assert np.array_equal(tables[0].arrays()[2], tables[1].arrays()[2])
+
+
+def test_cache_digest_never_reads_special_or_oversized_files(tmp_path):
+    import os
+
+    from cspace_ompl import _limits
+    from cspace_ompl._diskcache import file_digest
+
+    fifo = tmp_path / "f.stl"
+    os.mkfifo(fifo)
+    assert file_digest(fifo).startswith("not-a-regular-file")  # would block if opened
+    assert file_digest("/dev/zero").startswith("not-a-regular-file")  # would never end
+    big = tmp_path / "big.stl"
+    with open(big, "wb") as fh:
+        fh.truncate(3 * 2**20)
+    _limits.set_limit("max_mesh_mb", 1)
+    _limits.set_limit("max_xml_mb", 1)
+    _limits.set_limit("max_yaml_mb", 1)
+    try:
+        assert file_digest(big).startswith("over-the-caps:3145728:")
+    finally:
+        _limits.reset_limits()
+    assert len(file_digest(big)) == 64  # within the caps: the bytes' SHA-256
+    assert file_digest(tmp_path / "nope") == "missing"

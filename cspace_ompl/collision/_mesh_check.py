@@ -62,10 +62,10 @@ def load_mesh_arrays(path, file=None, element=None) -> tuple[np.ndarray, np.ndar
     The file is read by :func:`read_mesh_file` and parsed by trimesh from
     memory, so trimesh never opens the path itself.
     """
+    p = Path(path)
+    data = read_mesh_file(p, file, element)  # refusals first: trimesh takes seconds to import
     import trimesh
 
-    p = Path(path)
-    data = read_mesh_file(p, file, element)
     loaded = trimesh.load(
         io.BytesIO(data), file_type=p.suffix.lower().lstrip("."), force="mesh", process=False
     )
