@@ -158,6 +158,9 @@ def test_table_reads_back_the_obstacles():
     assert world.obstacles[0].pose[3, 3] == 1.0
     assert world.name_of(world.objects[7]) == "o7" and world.name_of(object()) == "?"
     assert len(list(world.manager.getObjects())) == 50
+    with pytest.raises(InputError, match="read-only"):
+        table.append(obstacles[0])  # the world owns the table now
+    assert World([*world.obstacles, Obstacle("x", "sphere", (1.0,))]).names[-1] == "x"
     with pytest.raises(IndexError):
         world.obstacles[50]
     with pytest.raises(IndexError):

@@ -57,11 +57,25 @@ class ObstacleTable(Sequence):
         self._pose = array("d")
         self._meshes: dict[int, object] = {}
         self._frozen: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._sealed = False
         self.extend(obstacles)
 
     # -- building ------------------------------------------------------------------
     def append(self, ob) -> None:
-        """Store one validated :class:`Obstacle` (its fields are copied)."""
+        """Store one validated :class:`Obstacle` (its fields are copied).
+
+        Raises
+        ------
+        InputError
+            The table belongs to a :class:`World` (it is read-only from then on).
+        """
+        if self._sealed:
+            from ..errors import InputError
+
+            raise InputError(
+                "this obstacle table belongs to a World and is read-only",
+                hint="build a new World from list(world.obstacles) + [...]",
+            )
         self._thaw()
         i = len(self.names)
         self.names.append(ob.name)
@@ -75,6 +89,11 @@ class ObstacleTable(Sequence):
     def extend(self, obstacles: Iterable) -> None:
         for ob in obstacles:
             self.append(ob)
+
+    def seal(self) -> None:
+        """Make the table read-only (a :class:`World` seals the table it is given)."""
+        self.arrays()
+        self._sealed = True
 
     def _thaw(self) -> None:
         if self._frozen is not None:  # appending after arrays() was read

@@ -182,6 +182,7 @@ class World:
             table = check_table(obstacles)  # count and magnitude caps, vectorised
         else:
             table = ObstacleTable(check_obstacles(obstacles))  # types, count, magnitudes
+        table.seal()  # its arrays are the world's from now on
         self.obstacles = table
         names = table.names
         if len(set(names)) != len(names):
