@@ -310,3 +310,28 @@ def test_cache_digest_never_reads_special_or_oversized_files(tmp_path):
         _limits.reset_limits()
     assert len(file_digest(big)) == 64  # within the caps: the bytes' SHA-256
     assert file_digest(tmp_path / "nope") == "missing"
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "1.5", "-0.0", "+1.", "1e5", "1E-3", ".5", "-.5e3", "010", "-0", "+7", "1_000",
+        "0x1F", "0o17", "1.5e", "yes", "null", "~", "2001-12-14", "1:30", ".inf", "-.inf",
+        "12345678901234567890", "123456789012345678", "'1.5'", '"7"', "1e400", "0.1",
+    ],
+)  # fmt: skip
+def test_stream_loader_fast_scalars_equal_the_bounded_loader(text):
+    import math
+
+    import yaml
+
+    from cspace_ompl._yaml import BoundedLoader
+    from cspace_ompl._yaml_stream import stream_load
+
+    doc = f"a: {text}\nb: [{text}, {text}]\n"
+    got, want = stream_load(doc), yaml.load(doc, Loader=BoundedLoader)
+    for a, b in ((got["a"], want["a"]), *zip(got["b"], want["b"])):
+        assert type(a) is type(b)
+        assert a == b or (isinstance(a, float) and math.isnan(a) and math.isnan(b))
+        if isinstance(a, float):
+            assert math.copysign(1, a) == math.copysign(1, b)
