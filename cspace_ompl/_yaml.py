@@ -190,7 +190,7 @@ def _short(key) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def load_yaml(text: str, file, what: str, error: type[CspaceError]) -> Any:
+def load_yaml(text: str, file, what: str, error: type[CspaceError], sinks=None) -> Any:
     """Load one YAML document with :class:`BoundedLoader`; problems become ``error``.
 
     Parameters
@@ -203,11 +203,13 @@ def load_yaml(text: str, file, what: str, error: type[CspaceError]) -> Any:
         ``"scene"``, ``"planning scene"``..., for messages.
     error : CspaceError subclass
         Raised on every problem, with the line and column.
+    sinks : mapping of str to callable, optional
+        Top-level list keys streamed item by item (see :mod:`._yaml_stream`).
     """
     from ._yaml_stream import stream_load
 
     try:
-        return stream_load(text)
+        return stream_load(text, sinks)
     except YamlLimitError as exc:
         raise error(
             exc.problem, file=file, element=_where(exc.problem_mark), hint=exc.hint
@@ -248,15 +250,13 @@ def _where(mark) -> str | None:
 _JSON_STRINGS = re.compile(r'"(?:[^"\\]|\\.)*"', re.S)
 
 
-def load_json(text: str, file, error: type[CspaceError]) -> Any:
-    """``json.loads`` with the depth and integer-digit caps; problems become ``error``.
+def json_guard(text: str, file, error: type[CspaceError]):
+    """Refuse JSON nested deeper than ``max_depth``; return a ``parse_int`` with the digit cap.
 
     The depth is measured before parsing (brackets outside strings), so a
     100,000-deep document costs one linear scan, not a ``RecursionError``.
-    JSON lines (one document per line) are read as a list of documents.
+    Use as ``json.loads(text, parse_int=json_guard(text, file, error))``.
     """
-    import json
-
     import numpy as np
 
     max_depth = get_int_limit("max_depth")
@@ -283,6 +283,19 @@ def load_json(text: str, file, error: type[CspaceError]) -> Any:
             )
         return int(s)
 
+    return parse_int
+
+
+def load_json(text: str, file, error: type[CspaceError]) -> Any:
+    """``json.loads`` with the depth and integer-digit caps; problems become ``error``.
+
+    The depth is measured before parsing (brackets outside strings), so a
+    100,000-deep document costs one linear scan, not a ``RecursionError``.
+    JSON lines (one document per line) are read as a list of documents.
+    """
+    import json
+
+    parse_int = json_guard(text, file, error)
     try:
         return json.loads(text, parse_int=parse_int)
     except json.JSONDecodeError as exc:
