@@ -45,14 +45,11 @@ _HERE = Path(__file__).resolve().parent
 _SOURCES = ("_kernels.py", "_codes.py")
 
 _A1, _A2 = "f8[::1]", "f8[:, ::1]"
-_PACK = "f8[::1], i8[::1], b1[::1], i8[:, ::1]"  # F, I, B, T
+_PACK = "f8[::1], i8[::1], b1[::1]"  # F, I (slot table at its head), B
 #: name -> (function in _kernels, signature)
 SIGNATURES = {
-    "check_edge": (
-        "check_edge",
-        f"i8({_A1}, {_A1}, f8, b1, i8, {_PACK}, f8[::1], b1[::1], i8[::1], b1[::1])",
-    ),
-    "check_state": ("check_state", f"i8({_A1}, {_PACK}, f8[::1], b1[::1])"),
+    "check_edge": ("check_edge", f"i8({_A1}, {_A1}, f8, b1, i8, {_PACK}, b1[::1])"),
+    "check_state": ("check_state", f"i8({_A1}, {_PACK})"),
     "classify": (
         "classify",
         f"i8({_A2}, b1, {_PACK}, i1[::1], b1[:, :, ::1], b1[:, ::1], f8[:, :, ::1], f8[:, :, ::1])",

@@ -12,12 +12,13 @@ bounds), :data:`CHECK_UNSURE` (FCL decides the flagged pairs; an edge check is
 then resumed), :data:`CHECK_GROW` (the edge's ``proven`` buffer is too short).
 
 **Packed model.** The static arrays of a :class:`._fast.FastPath` live in three
-flat buffers -- floats ``F``, integers ``I``, booleans ``B`` -- and its scratch
-arrays in ``SF`` (floats) and ``SB`` (booleans). One int table ``T`` (rows
-indexed by the ``S_*`` slot numbers below) gives, per slot, the offset into its
-buffer and up to three dimensions: ``T[slot] = (offset, d0, d1, d2)``. A compiled
-entry point slices its views out of the buffers, so a call from Python passes
-a handful of arguments instead of forty.
+flat buffers -- floats ``F``, integers ``I``, booleans ``B`` -- together with
+the scratch arrays of the kernels. One int table ``T`` (rows indexed by the
+``S_*`` slot numbers below), stored at the head of ``I``, gives per slot the
+offset into its buffer and up to three dimensions: ``T[slot] = (offset, d0, d1,
+d2)``. A compiled entry point slices its views out of the buffers and bundles
+them into two NamedTuples (the model, the scratch), so a call from Python passes
+the states and three buffers instead of forty arrays.
 """
 
 from __future__ import annotations
@@ -91,7 +92,34 @@ OF_INV, OF_PAR, OF_KIND, OF_LO, OF_HI, OF_WIDTH = 0, 16, 19, 20, 23, 26
 ) = range(16, 27)
 # booleans (B)
 S_SKIP, S_ANGLE = 27, 28
-# scratch floats (SF) and booleans (SB)
+# scratch: floats (in F since the kernel restructure; SF before), booleans (in B; SB)
 S_QTS0 = 29
 S_WACT, S_PACT, S_WC0, S_PC0 = 30, 31, 32, 33
-N_SLOTS = 34
+# slots added by the kernel restructure (the numbers above are unchanged): the
+# scratch of one state evaluation, so that no entry point allocates
+# floats (F)
+(
+    S_FULL,
+    S_LINKS,
+    S_TM,
+    S_POSE,
+    S_GC,
+    S_OC,
+    S_IC,
+    S_PCW,
+    S_WGAP,
+    S_WEND,
+    S_PGAP,
+    S_PEND,
+    S_DG,
+    S_DP,
+    S_Q,
+    S_GW,
+) = range(34, 50)
+# integers (I)
+S_WLEV, S_PLEV, S_WST, S_PST, S_COUNTS = range(50, 55)
+# booleans (B): placed flags; every pair active (classify, check_state)
+S_PLACED, S_WALL, S_PALL = range(55, 58)
+N_SLOTS = 58
+#: The slot table ``T`` itself is the first ``4 * N_SLOTS`` entries of ``I``.
+T_SIZE = 4 * N_SLOTS

@@ -125,15 +125,15 @@ class FastPath:
         self.pair_with = np.ascontiguousarray(checker._se2_yaw, dtype=np.int64)
         self.lo = np.ascontiguousarray(checker._lo, dtype=float)
         self.hi = np.ascontiguousarray(checker._hi, dtype=float)
-        self.counts = np.zeros(4, dtype=np.int64)
         self.proven = np.zeros(256, dtype=np.bool_)
         self._pack(checker)
         self._reserve(64)
 
     def _pack(self, checker) -> None:
-        """The static arrays into the flat buffers ``F``, ``I``, ``B`` and the edge
-        check's scratch into ``SF``, ``SB``, with the slot table ``T`` (see
-        :mod:`._codes`). The attributes become views of the buffers."""
+        """The static arrays and every kernel scratch array into the flat buffers
+        ``F`` (floats), ``I`` (integers; the slot table ``T`` at its head) and ``B``
+        (booleans) (see :mod:`._codes`). The attributes become views of the
+        buffers."""
         G, M, P = self.G, self.M, self.P
         floats = {
             C.S_BASE: self.base, C.S_JF: self.jf, C.S_GF: self.gf, C.S_SO: self.so,
@@ -141,29 +141,43 @@ class FastPath:
             C.S_PC: self.pc_, C.S_OPOSE: self.opose, C.S_OPAR: self.opar, C.S_RG: self.rg,
             C.S_RP: self.rp, C.S_LO: self.lo, C.S_HI: self.hi,
             C.S_RADII: np.asarray(checker._bound_radii, dtype=float),
+            # scratch
+            C.S_QTS0: np.zeros((G, 7)), C.S_FULL: np.zeros(len(self.base)),
+            C.S_LINKS: np.zeros((self.n_links, 16)), C.S_TM: np.zeros((2, 16)),
+            C.S_POSE: np.zeros((G, 16)), C.S_GC: np.zeros((G, 3)),
+            C.S_OC: np.zeros((len(self.so), 3)), C.S_IC: np.zeros((len(self.si), 3)),
+            C.S_PCW: np.zeros((len(self.pk), 3)), C.S_WGAP: np.zeros((G, M)),
+            C.S_WEND: np.zeros((G, M)), C.S_PGAP: np.zeros(P), C.S_PEND: np.zeros(P),
+            C.S_DG: np.zeros(G), C.S_DP: np.zeros(P), C.S_Q: np.zeros(len(self.gidx)),
+            C.S_GW: np.zeros((7, 3)),
         }  # fmt: skip
         ints = {
             C.S_GIDX: self.gidx, C.S_JI: self.ji, C.S_GI: self.gi, C.S_STARTS: self.starts,
             C.S_PAIRS: self.pairs, C.S_PSTART: self.pstart, C.S_PK: self.pk, C.S_PV: self.pv,
             C.S_OPK: self.opk, C.S_PAIRWITH: self.pair_with,
             C.S_NLINKS: np.array([self.n_links]),
+            # scratch
+            C.S_WLEV: np.zeros((G, M)), C.S_PLEV: np.zeros(P), C.S_WST: np.zeros((G, M)),
+            C.S_PST: np.zeros(P), C.S_COUNTS: np.zeros(4),
         }  # fmt: skip
-        bools = {C.S_SKIP: self.skip, C.S_ANGLE: self.angle_mask}
-        sfloats = {C.S_QTS0: np.zeros((G, 7))}
-        sbools = {
-            C.S_WACT: np.ones((G, M), dtype=np.bool_), C.S_PACT: np.ones(P, dtype=np.bool_),
-            C.S_WC0: np.zeros((G, M), dtype=np.bool_), C.S_PC0: np.zeros(P, dtype=np.bool_),
+        bools = {
+            C.S_SKIP: self.skip, C.S_ANGLE: self.angle_mask,
+            C.S_WALL: np.ones((G, M)), C.S_PALL: np.ones(P),
+            # scratch
+            C.S_WACT: np.ones((G, M)), C.S_PACT: np.ones(P), C.S_WC0: np.zeros((G, M)),
+            C.S_PC0: np.zeros(P), C.S_PLACED: np.zeros(G),
         }  # fmt: skip
         T = np.zeros((C.N_SLOTS, 4), dtype=np.int64)
         views = {}
         bufs = []
-        for group, dtype in (
-            (floats, float), (ints, np.int64), (bools, np.bool_), (sfloats, float),
-            (sbools, np.bool_),
-        ):  # fmt: skip
-            total = sum(int(np.asarray(a).size) for a in group.values())
+        for group, dtype, head in (
+            (floats, float, 0),
+            (ints, np.int64, C.T_SIZE),
+            (bools, bool, 0),
+        ):
+            total = head + sum(int(np.asarray(a).size) for a in group.values())
             buf = np.zeros(max(total, 1), dtype=dtype)
-            off = 0
+            off = head
             for slot, a in group.items():
                 a = np.asarray(a, dtype=dtype)
                 n = int(a.size)
@@ -173,8 +187,9 @@ class FastPath:
                 views[slot] = buf[off : off + n].reshape(a.shape)
                 off += n
             bufs.append(buf)
-        self.F, self.I, self.B, self.SF, self.SB = bufs
-        self.T = T
+        self.F, self.I, self.B = bufs
+        self.I[: C.T_SIZE] = T.ravel()
+        self.T = self.I[: C.T_SIZE].reshape(C.N_SLOTS, 4)
         for name, slot in (
             ("base", C.S_BASE), ("jf", C.S_JF), ("gf", C.S_GF), ("so", C.S_SO), ("si", C.S_SI),
             ("of", C.S_OF), ("pverts", C.S_PVERTS), ("ppar", C.S_PPAR), ("pc_", C.S_PC),
@@ -183,7 +198,7 @@ class FastPath:
             ("gi", C.S_GI), ("starts", C.S_STARTS), ("pairs", C.S_PAIRS),
             ("pstart", C.S_PSTART), ("pk", C.S_PK), ("pv", C.S_PV), ("opk", C.S_OPK),
             ("pair_with", C.S_PAIRWITH), ("skip", C.S_SKIP), ("angle_mask", C.S_ANGLE),
-            ("wact", C.S_WACT), ("pact", C.S_PACT),
+            ("wact", C.S_WACT), ("pact", C.S_PACT), ("counts", C.S_COUNTS),
         ):  # fmt: skip
             setattr(self, name, views[slot])
         self.radii = views[C.S_RADII]
@@ -276,7 +291,7 @@ class FastPath:
         if len(Q) > self.cap:
             self._reserve(max(len(Q), 2 * self.cap))
         count = self._classify(
-            Q, bool(stop_at_hit), self.F, self.I, self.B, self.T,
+            Q, bool(stop_at_hit), self.F, self.I, self.B,
             self.status, self.wc, self.pc, self.poses, self.qts,
         )  # fmt: skip
         return count, self.status, self.wc, self.pc, self.poses
@@ -293,7 +308,7 @@ class FastPath:
         while True:
             code = self._check_edge(
                 a, b, float(resolution), bool(naive), int(resume), self.F, self.I, self.B,
-                self.T, self.SF, self.SB, self.counts, self.proven,
+                self.proven,
             )  # fmt: skip
             if code != C.CHECK_GROW:
                 return code, int(self.counts[0])
@@ -302,18 +317,16 @@ class FastPath:
     def check_state(self, q: np.ndarray) -> int:
         """One state: a ``CHECK_*`` code (UNSURE: FCL decides, from ``wc0``, ``pc0``,
         ``qts0``)."""
-        return self._check_state(q, self.F, self.I, self.B, self.T, self.SF, self.SB)
+        return self._check_state(q, self.F, self.I, self.B)
 
     def raw_calls(self, a, b, q) -> dict:
         """The compiled entry points called with their arguments ready, for
         ``benchmarks/bench_dispatch.py``."""
         ce, cs = self._check_edge, self._check_state
-        F, I, B, T, SF, SB, counts, proven = (
-            self.F, self.I, self.B, self.T, self.SF, self.SB, self.counts, self.proven
-        )  # fmt: skip
+        F, I, B, proven = self.F, self.I, self.B, self.proven
         return {
-            "check_edge": lambda: ce(a, b, 0.01, False, 0, F, I, B, T, SF, SB, counts, proven),
-            "check_state": lambda: cs(q, F, I, B, T, SF, SB),
+            "check_edge": lambda: ce(a, b, 0.01, False, 0, F, I, B, proven),
+            "check_state": lambda: cs(q, F, I, B),
         }
 
     def clearance_bound(self, Q: np.ndarray):
@@ -323,7 +336,7 @@ class FastPath:
         out = np.empty(len(Q))
         wb = np.empty((len(Q), self.G, self.M))
         pb = np.empty((len(Q), self.P))
-        self._clearance_bound(Q, self.F, self.I, self.B, self.T, out, wb, pb)
+        self._clearance_bound(Q, self.F, self.I, self.B, out, wb, pb)
         return out, wb, pb
 
 

@@ -17,15 +17,28 @@ Pairs closer than :data:`FREE_MARGIN` are never declared free, and
 penetrations shallower than :data:`HIT_MARGIN` never declared hits, so that
 rounding (ours or FCL's contact tolerance) cannot make the two disagree.
 
-The data come packed in a few flat arrays (see :class:`._fast.FastPath`), and
-the outputs are written into buffers the caller owns: the per-call cost is
-then one dispatch, not dozens of array conversions.
+**Layout.** The data come packed in three flat arrays ``F``, ``I``, ``B`` (see
+:class:`._fast.FastPath` and :mod:`._codes`), which also hold every scratch
+array the kernels use: an entry point allocates nothing. It slices its views
+out of them once and bundles them into two NamedTuples, :data:`Model` (the
+robot, the obstacles, the pair lists) and :data:`Work` (scratch and the
+persistent edge state), which it passes on. The call from Python thus costs
+one dispatch of a few arguments.
+
+**Inner loops** address rows by index (``pose[g, i]``, ``_sd(x, y, z, of, k)``)
+instead of taking row views (``pose[g]``): every view is a reference-counted
+array in numba, and the atomic count updates were two fifths of the time of a
+state evaluation before.
 """
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
 from numba import njit
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 from ._codes import (  # compile-time constants for numba
     CHECK_FREE,
@@ -49,6 +62,7 @@ from ._codes import (  # compile-time constants for numba
     JF_MULT,
     JF_OFF,
     JF_ORIG,
+    N_SLOTS,
     O_AABB,
     O_BOX,
     O_CYLINDER,
@@ -63,14 +77,22 @@ from ._codes import (  # compile-time constants for numba
     P_VERTS,
     S_ANGLE,
     S_BASE,
+    S_COUNTS,
+    S_DG,
+    S_DP,
+    S_FULL,
+    S_GC,
     S_GF,
     S_GI,
     S_GIDX,
+    S_GW,
     S_HI,
+    S_IC,
     S_JF,
     S_JI,
+    S_LINKS,
     S_LO,
-    S_NLINKS,
+    S_OC,
     S_OF,
     S_OPAR,
     S_OPK,
@@ -78,13 +100,22 @@ from ._codes import (  # compile-time constants for numba
     S_PACT,
     S_PAIRS,
     S_PAIRWITH,
+    S_PALL,
     S_PC,
     S_PC0,
+    S_PCW,
+    S_PEND,
+    S_PGAP,
     S_PK,
+    S_PLACED,
+    S_PLEV,
+    S_POSE,
     S_PPAR,
+    S_PST,
     S_PSTART,
     S_PV,
     S_PVERTS,
+    S_Q,
     S_QTS0,
     S_RADII,
     S_RG,
@@ -93,8 +124,15 @@ from ._codes import (  # compile-time constants for numba
     S_SKIP,
     S_SO,
     S_STARTS,
+    S_TM,
     S_WACT,
+    S_WALL,
     S_WC0,
+    S_WEND,
+    S_WGAP,
+    S_WLEV,
+    S_WST,
+    T_SIZE,
     UNSURE,
 )
 
@@ -104,11 +142,109 @@ __all__ = [
     "HIT",
     "HIT_MARGIN",
     "UNSURE",
+    "Model",
+    "Work",
     "check_edge",
     "check_state",
     "classify",
     "interpolate_edge",
 ]
+
+#: The static model, as views of ``F``, ``I``, ``B`` (shapes in :class:`._fast.FastPath`):
+#: kinematics (``base``, ``gidx``, ``ji``, ``jf``), shapes (``gi``, ``gf``) with their
+#: sphere covers (``starts``, ``so``, ``si``), obstacles (``of``), the ACM (``skip``),
+#: self pairs (``pairs``), convex parts (``pstart`` .. ``pcp``; obstacles: ``opk`` ..
+#: ``opar``), bounds (``lo``, ``hi``), motion radii (``radii``, ``rg``, ``rp``), the
+#: metric (``angle``, ``pair_with``), and all-true pair masks (``wall``, ``pall``).
+Model = namedtuple(
+    "Model",
+    (
+        "base", "gidx", "ji", "jf", "gi", "gf", "starts", "so", "si", "of", "skip",
+        "pairs", "pstart", "pk", "pv", "pverts", "ppar", "pcp", "opk", "opose", "opar",
+        "lo", "hi", "radii", "rg", "rp", "angle", "pair_with", "wall", "pall",
+    ),
+)  # fmt: skip
+
+#: Scratch of the kernels and the state an edge check keeps between resumed calls
+#: (``wact``, ``pact``, ``counts``), as views of ``F``, ``I``, ``B``; ``wc0``, ``pc0``,
+#: ``qts0`` hold an UNSURE state's candidate pairs and FCL placements.
+Work = namedtuple(
+    "Work",
+    (
+        "full", "links", "tm", "pose", "gc", "oc", "ic", "pcw", "wgap", "wend", "pgap",
+        "pend", "dg", "dp", "q", "gw", "wlev", "plev", "wst", "pst", "placed", "wact",
+        "pact", "wc0", "pc0", "qts0", "counts",
+    ),
+)  # fmt: skip
+
+
+@intrinsic
+def _borrowed(typingctx, arr):
+    """The same array without its reference count (meminfo and parent NULL).
+
+    Every array view numba makes (a row, a NamedTuple field) increments and later
+    decrements its owner's reference count atomically; with the count gone these
+    become no-ops. Safe only for arrays that outlive the compiled call and are
+    never returned or stored from it: the buffers an entry point is given.
+    """
+    if not isinstance(arr, types.Array):
+        return None
+
+    def codegen(context, builder, signature, args):
+        ary = context.make_array(arr)(context, builder, value=args[0])
+        ary.meminfo = cgutils.get_null_value(ary.meminfo.type)
+        ary.parent = cgutils.get_null_value(ary.parent.type)
+        return ary._getvalue()
+
+    return arr(arr), codegen
+
+
+@njit(cache=True, inline="always")
+def _v1(buf, T, k):
+    o = T[k, 0]
+    return buf[o : o + T[k, 1]]
+
+
+@njit(cache=True, inline="always")
+def _v2(buf, T, k):
+    o = T[k, 0]
+    return buf[o : o + T[k, 1] * T[k, 2]].reshape((T[k, 1], T[k, 2]))
+
+
+@njit(cache=True, inline="always")
+def _table(I):
+    return I[:T_SIZE].reshape((N_SLOTS, 4))
+
+
+@njit(cache=True, inline="always")
+def _model(F, I, B):
+    F, I, B = _borrowed(F), _borrowed(I), _borrowed(B)
+    T = _table(I)
+    return Model(
+        _v1(F, T, S_BASE), _v1(I, T, S_GIDX), _v2(I, T, S_JI), _v2(F, T, S_JF),
+        _v2(I, T, S_GI), _v2(F, T, S_GF), _v2(I, T, S_STARTS), _v2(F, T, S_SO),
+        _v2(F, T, S_SI), _v2(F, T, S_OF), _v2(B, T, S_SKIP), _v2(I, T, S_PAIRS),
+        _v1(I, T, S_PSTART), _v1(I, T, S_PK), _v2(I, T, S_PV), _v2(F, T, S_PVERTS),
+        _v2(F, T, S_PPAR), _v2(F, T, S_PC), _v1(I, T, S_OPK), _v2(F, T, S_OPOSE),
+        _v2(F, T, S_OPAR), _v1(F, T, S_LO), _v1(F, T, S_HI), _v1(F, T, S_RADII),
+        _v2(F, T, S_RG), _v2(F, T, S_RP), _v1(B, T, S_ANGLE), _v1(I, T, S_PAIRWITH),
+        _v2(B, T, S_WALL), _v1(B, T, S_PALL),
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _work(F, I, B):
+    F, I, B = _borrowed(F), _borrowed(I), _borrowed(B)
+    T = _table(I)
+    return Work(
+        _v1(F, T, S_FULL), _v2(F, T, S_LINKS), _v2(F, T, S_TM), _v2(F, T, S_POSE),
+        _v2(F, T, S_GC), _v2(F, T, S_OC), _v2(F, T, S_IC), _v2(F, T, S_PCW),
+        _v2(F, T, S_WGAP), _v2(F, T, S_WEND), _v1(F, T, S_PGAP), _v1(F, T, S_PEND),
+        _v1(F, T, S_DG), _v1(F, T, S_DP), _v1(F, T, S_Q), _v2(F, T, S_GW),
+        _v2(I, T, S_WLEV), _v1(I, T, S_PLEV), _v2(I, T, S_WST), _v1(I, T, S_PST),
+        _v1(B, T, S_PLACED), _v2(B, T, S_WACT), _v1(B, T, S_PACT), _v2(B, T, S_WC0),
+        _v1(B, T, S_PC0), _v2(F, T, S_QTS0), _v1(I, T, S_COUNTS),
+    )  # fmt: skip
 
 
 @njit(cache=True)
@@ -157,24 +293,29 @@ def _motion(jf, kind, full, col, m):
 
 
 @njit(cache=True, inline="always")
-def _aff_mul(a, b, out):
-    """out = a @ b for flat 4x4 rigid transforms: rows 0..2 only (the last is 0 0 0 1)."""
+def _aff(A, ia, oa, Bm, ib, ob, C, ic, oc):
+    """C[ic, oc:oc+12] = A[ia, oa:] · Bm[ib, ob:] for flat 4x4 rigid transforms stored
+    in rows of 2-D arrays (rows 0..2 of the matrices; the last is 0 0 0 1)."""
     for i in range(3):
-        a0, a1, a2, a3 = a[4 * i], a[4 * i + 1], a[4 * i + 2], a[4 * i + 3]
-        out[4 * i] = a0 * b[0] + a1 * b[4] + a2 * b[8]
-        out[4 * i + 1] = a0 * b[1] + a1 * b[5] + a2 * b[9]
-        out[4 * i + 2] = a0 * b[2] + a1 * b[6] + a2 * b[10]
-        out[4 * i + 3] = a0 * b[3] + a1 * b[7] + a2 * b[11] + a3
+        a0, a1 = A[ia, oa + 4 * i], A[ia, oa + 4 * i + 1]
+        a2, a3 = A[ia, oa + 4 * i + 2], A[ia, oa + 4 * i + 3]
+        C[ic, oc + 4 * i] = a0 * Bm[ib, ob] + a1 * Bm[ib, ob + 4] + a2 * Bm[ib, ob + 8]
+        C[ic, oc + 4 * i + 1] = a0 * Bm[ib, ob + 1] + a1 * Bm[ib, ob + 5] + a2 * Bm[ib, ob + 9]
+        C[ic, oc + 4 * i + 2] = a0 * Bm[ib, ob + 2] + a1 * Bm[ib, ob + 6] + a2 * Bm[ib, ob + 10]
+        C[ic, oc + 4 * i + 3] = (
+            a0 * Bm[ib, ob + 3] + a1 * Bm[ib, ob + 7] + a2 * Bm[ib, ob + 11] + a3
+        )
 
 
-@njit(cache=True, inline="always")
-def forward_kinematics(full, ji, jf, links, t, m):
+@njit(cache=True)
+def forward_kinematics(full, ji, jf, links, tm):
     """Flat frame poses ``links`` (F, 16) of one full configuration (frame 0 = root).
 
     The table is the compact one :class:`._fast.FastPath` builds: one row per
     joint that moves with the group, from its parent frame through a constant
     transform (the joint origin, the fixed joints above it, and a rotation taking
     the joint axis to z), so revolute and prismatic joints act about or along z.
+    ``tm`` (2, 16) is scratch.
     """
     for f in range(links.shape[0]):
         links[f, 12], links[f, 13], links[f, 14], links[f, 15] = 0.0, 0.0, 0.0, 1.0
@@ -183,332 +324,108 @@ def forward_kinematics(full, ji, jf, links, t, m):
     links[0, 8], links[0, 9], links[0, 10], links[0, 11] = 0.0, 0.0, 1.0, 0.0
     for j in range(ji.shape[0]):
         parent, child, kind, col = ji[j, 0], ji[j, 1], ji[j, 2], ji[j, 3]
-        _aff_mul(links[parent], jf[j, JF_ORIG : JF_ORIG + 16], t)
-        out = links[child]
+        _aff(links, parent, 0, jf, j, JF_ORIG, tm, 0, 0)
         if kind == J_ROT:  # about z: T · Rz(angle)
             ang = jf[j, JF_MULT] * full[col] + jf[j, JF_OFF]
             sn, cs = np.sin(ang), np.cos(ang)
             for i in range(3):
-                x, y = t[4 * i], t[4 * i + 1]
-                out[4 * i] = cs * x + sn * y
-                out[4 * i + 1] = cs * y - sn * x
-                out[4 * i + 2] = t[4 * i + 2]
-                out[4 * i + 3] = t[4 * i + 3]
+                x, y = tm[0, 4 * i], tm[0, 4 * i + 1]
+                links[child, 4 * i] = cs * x + sn * y
+                links[child, 4 * i + 1] = cs * y - sn * x
+                links[child, 4 * i + 2] = tm[0, 4 * i + 2]
+                links[child, 4 * i + 3] = tm[0, 4 * i + 3]
         elif kind == J_PRISM:  # along z
             v = jf[j, JF_MULT] * full[col] + jf[j, JF_OFF]
             for i in range(3):
-                out[4 * i] = t[4 * i]
-                out[4 * i + 1] = t[4 * i + 1]
-                out[4 * i + 2] = t[4 * i + 2]
-                out[4 * i + 3] = t[4 * i + 3] + v * t[4 * i + 2]
-        else:
-            _motion(jf[j], kind, full, col, m)
-            _aff_mul(t, m, out)
+                links[child, 4 * i] = tm[0, 4 * i]
+                links[child, 4 * i + 1] = tm[0, 4 * i + 1]
+                links[child, 4 * i + 2] = tm[0, 4 * i + 2]
+                links[child, 4 * i + 3] = tm[0, 4 * i + 3] + v * tm[0, 4 * i + 2]
+        else:  # planar, floating: rare, so the general motion matrix
+            _motion(jf[j], kind, full, col, tm[1])
+            _aff(tm, 0, 0, tm, 1, 0, links, child, 0)
 
 
 @njit(cache=True, inline="always")
-def _shape_pose(links, gi, gf, g, out):
-    """World pose of robot shape g (flat 4x4) from the frame poses."""
-    _aff_mul(links[gi[g, 0]], gf[g, GF_LOCAL : GF_LOCAL + 16], out)
-    out[12], out[13], out[14], out[15] = 0.0, 0.0, 0.0, 1.0
-
-
-@njit(cache=True, inline="always")
-def _place(p, c, out):
-    """out = p · c for a flat 4x4 pose and a point."""
+def _place(P, ip, X, ix, ox, out, io):
+    """out[io, :3] = P[ip] · X[ix, ox:ox+3] for a flat 4x4 pose row and a point."""
+    x0, x1, x2 = X[ix, ox], X[ix, ox + 1], X[ix, ox + 2]
     for i in range(3):
-        out[i] = p[4 * i] * c[0] + p[4 * i + 1] * c[1] + p[4 * i + 2] * c[2] + p[4 * i + 3]
+        r = 4 * i
+        out[io, i] = P[ip, r] * x0 + P[ip, r + 1] * x1 + P[ip, r + 2] * x2 + P[ip, r + 3]
 
 
 @njit(cache=True, inline="always")
-def _place_spheres(pose, g, starts, so, si, oc, ic):
-    """World centres of shape g's outer and inner spheres (only when needed)."""
-    for q in range(starts[0, g], starts[0, g + 1]):
-        _place(pose, so[q], oc[q])
-    for q in range(starts[1, g], starts[1, g + 1]):
-        _place(pose, si[q], ic[q])
+def _pose_shapes(md, wk, pose):
+    """World poses (flat 4x4, ``pose`` (G, 16)) and bounding-sphere centres of every shape."""
+    gi, gf, gc, links, placed = md.gi, md.gf, wk.gc, wk.links, wk.placed
+    for g in range(gi.shape[0]):
+        _aff(links, gi[g, 0], 0, gf, g, GF_LOCAL, pose, g, 0)
+        pose[g, 12], pose[g, 13], pose[g, 14], pose[g, 15] = 0.0, 0.0, 0.0, 1.0
+        _place(pose, g, gf, g, GF_BC, gc, g)
+        placed[g] = False
 
 
 @njit(cache=True, inline="always")
-def _sd(x0, x1, x2, of):
-    """Signed distance from a world point to an obstacle (AABB kinds: a lower bound)."""
-    kind = int(of[OF_KIND])
+def _sd(x0, x1, x2, of, k):
+    """Signed distance from a world point to obstacle k (AABB kinds: a lower bound)."""
+    kind = int(of[k, OF_KIND])
     if kind >= O_AABB:
-        qx = max(of[OF_LO] - x0, x0 - of[OF_HI])
-        qy = max(of[OF_LO + 1] - x1, x1 - of[OF_HI + 1])
-        qz = max(of[OF_LO + 2] - x2, x2 - of[OF_HI + 2])
+        qx = max(of[k, OF_LO] - x0, x0 - of[k, OF_HI])
+        qy = max(of[k, OF_LO + 1] - x1, x1 - of[k, OF_HI + 1])
+        qz = max(of[k, OF_LO + 2] - x2, x2 - of[k, OF_HI + 2])
         ox, oy, oz = max(qx, 0.0), max(qy, 0.0), max(qz, 0.0)
         return np.sqrt(ox * ox + oy * oy + oz * oz) + min(max(qx, max(qy, qz)), 0.0)
-    x = of[0] * x0 + of[1] * x1 + of[2] * x2 + of[3]
-    y = of[4] * x0 + of[5] * x1 + of[6] * x2 + of[7]
-    z = of[8] * x0 + of[9] * x1 + of[10] * x2 + of[11]
+    x = of[k, 0] * x0 + of[k, 1] * x1 + of[k, 2] * x2 + of[k, 3]
+    y = of[k, 4] * x0 + of[k, 5] * x1 + of[k, 6] * x2 + of[k, 7]
+    z = of[k, 8] * x0 + of[k, 9] * x1 + of[k, 10] * x2 + of[k, 11]
     if kind == O_SPHERE:
-        return np.sqrt(x * x + y * y + z * z) - of[OF_PAR]
+        return np.sqrt(x * x + y * y + z * z) - of[k, OF_PAR]
     if kind == O_BOX:
-        qx, qy, qz = abs(x) - of[OF_PAR], abs(y) - of[OF_PAR + 1], abs(z) - of[OF_PAR + 2]
+        qx = abs(x) - of[k, OF_PAR]
+        qy = abs(y) - of[k, OF_PAR + 1]
+        qz = abs(z) - of[k, OF_PAR + 2]
         ox, oy, oz = max(qx, 0.0), max(qy, 0.0), max(qz, 0.0)
         return np.sqrt(ox * ox + oy * oy + oz * oz) + min(max(qx, max(qy, qz)), 0.0)
     if kind == O_CYLINDER:
-        dr = np.sqrt(x * x + y * y) - of[OF_PAR]
-        dz = abs(z) - of[OF_PAR + 1]
+        dr = np.sqrt(x * x + y * y) - of[k, OF_PAR]
+        dz = abs(z) - of[k, OF_PAR + 1]
         odr, odz = max(dr, 0.0), max(dz, 0.0)
         return np.sqrt(odr * odr + odz * odz) + min(max(dr, dz), 0.0)
-    zc = min(max(z, -of[OF_PAR + 1]), of[OF_PAR + 1])  # capsule
-    return np.sqrt(x * x + y * y + (z - zc) * (z - zc)) - of[OF_PAR]
+    zc = min(max(z, -of[k, OF_PAR + 1]), of[k, OF_PAR + 1])  # capsule
+    return np.sqrt(x * x + y * y + (z - zc) * (z - zc)) - of[k, OF_PAR]
 
 
 @njit(cache=True, inline="always")
-def _dist(a, b):
-    dx, dy, dz = a[0] - b[0], a[1] - b[1], a[2] - b[2]
+def _dist(A, ia, Bm, ib):
+    """Distance between the points A[ia, :3] and Bm[ib, :3]."""
+    dx, dy, dz = A[ia, 0] - Bm[ib, 0], A[ia, 1] - Bm[ib, 1], A[ia, 2] - Bm[ib, 2]
     return np.sqrt(dx * dx + dy * dy + dz * dz)
 
 
 @njit(cache=True)
-def _quat_trans(p, qt):
-    """FCL's placement of a flat pose: quaternion (w, x, y, z) then translation."""
-    m00, m01, m02 = p[0], p[1], p[2]
-    m10, m11, m12 = p[4], p[5], p[6]
-    m20, m21, m22 = p[8], p[9], p[10]
-    tr = m00 + m11 + m22
-    if tr > 0:
-        s = np.sqrt(tr + 1.0) * 2
-        w, x, y, z = 0.25 * s, (m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s
-    elif m00 > m11 and m00 > m22:
-        s = np.sqrt(1.0 + m00 - m11 - m22) * 2
-        w, x, y, z = (m21 - m12) / s, 0.25 * s, (m01 + m10) / s, (m02 + m20) / s
-    elif m11 > m22:
-        s = np.sqrt(1.0 + m11 - m00 - m22) * 2
-        w, x, y, z = (m02 - m20) / s, (m01 + m10) / s, 0.25 * s, (m12 + m21) / s
-    else:
-        s = np.sqrt(1.0 + m22 - m00 - m11) * 2
-        w, x, y, z = (m10 - m01) / s, (m02 + m20) / s, (m12 + m21) / s, 0.25 * s
-    qt[0], qt[1], qt[2], qt[3] = w, x, y, z
-    qt[4], qt[5], qt[6] = p[3], p[7], p[11]
-
-
-@njit(cache=True)
-def _classify_arrays(
-    Q,
-    base,
-    gidx,
-    ji,
-    jf,
-    n_links,
-    gi,
-    gf,
-    starts,
-    so,
-    si,
-    of,
-    skip,
-    pairs,
-    pstart,
-    pk,
-    pv,
-    pverts,
-    ppar,
-    pc_,
-    opk,
-    opose,
-    opar,
-    stop_at_hit,
-    status,
-    wc,
-    pc,
-    poses,
-    qts,
-):
-    """Classify the N group configurations ``Q`` (N, d) into the caller's buffers.
-
-    Parameters (packed by :class:`._fast.FastPath`)
-    ----------
-    base, gidx : the full configuration and where the group's columns go
-    ji (J, 4) int, jf (J, 30) : joints -- parent, child, type, column; origin,
-        axis, mimic multiplier and offset, planar frame
-    gi (G, 4) int, gf (G, 20) : shapes -- link, proves hits vs obstacles, vs
-        shapes; local pose, bounding sphere
-    starts (4, G + 1) int : outer and inner sphere ranges per shape
-    so (S, 4), si (T, 4) : outer and inner spheres (centre, radius), shape frame
-    of (M, 26) : obstacles -- inverse pose, parameters, kind, AABB
-    skip (G, M) bool : ACM-allowed (shape, obstacle) pairs
-    pairs (P, 2) int : checked self-collision shape pairs
-    status (>= N,) int8, wc (>= N, G, M) bool, pc (>= N, P) bool,
-    pstart (G + 1,) int, pk (R,) int, pv (R, 2) int, pverts (V, 3), ppar (R, 3),
-    pc_ (R, 4) : the convex parts of every shape (mesh parts: vertex ranges of
-        ``pverts``; primitives: one part with parameters), with bounding spheres,
-        for the separation proofs of pairs the spheres leave undecided
-    opk (M,) int, opose (M, 16), opar (M, 3) : every obstacle (or its AABB) as a
-        convex part
-    poses (>= N, G, 16), qts (>= N, G, 7) : outputs; ``qts`` holds, for UNSURE
-        states, each shape's quaternion (w, x, y, z) and translation for FCL
-
-    Returns
-    -------
-    int
-        The number of states classified (less than N only when ``stop_at_hit``
-        stopped at a HIT, which is then the last classified state).
-    """
-    n = Q.shape[0]
-    G = gi.shape[0]
-    M = of.shape[0]
-    P = pairs.shape[0]
-    full = base.copy()
-    links = np.empty((n_links, 16))
-    t = np.empty(16)
-    m = np.empty(16)
-    gc = np.empty((G, 3))
-    oc = np.empty((so.shape[0], 3))
-    ic = np.empty((si.shape[0], 3))
-    placed = np.zeros(G, dtype=np.bool_)
-    pcw = np.empty((pk.shape[0], 3))  # world centres of the parts of placed shapes
-    wgap = np.empty((G, M))
-    wlev = np.empty((G, M), dtype=np.int8)
-    pgap = np.empty(P)
-    plev = np.empty(P, dtype=np.int8)
-    dg = np.zeros(G)
-    dp = np.zeros(P)
-    wact = np.ones((G, M), np.bool_)
-    pact = np.ones(P, np.bool_)
-    wst = np.empty((G, M), np.int64)
-    pst = np.empty(P, np.int64)
-    for s in range(n):
-        # one state as the edge check evaluates it, without the skip (limit 0)
-        st, _ = _eval_state(
-            Q[s], full, gidx, ji, jf, gi, gf, starts, so, si, of, skip, pairs, pstart, pk,
-            pv, pverts, ppar, pc_, opk, opose, opar, dg, dp, 0, links, t, m, poses[s], gc,
-            oc, ic, placed, pcw, wc[s], pc[s], wgap, wlev, pgap, plev, wact, pact, wst, pst,
-        )  # fmt: skip
-        status[s] = st
-        if st == UNSURE:
-            for g in range(G):
-                _quat_trans(poses[s, g], qts[s, g])
-        if st == HIT and stop_at_hit:
-            return s + 1
-    return n
-
-
-@njit(cache=True, inline="always")
-def _angle_step(ai, bi, naive):
-    """The signed step of an angle from ai to bi under the metric's interpolation:
-    OMPL's shorter arc (wrapped), or the difference of the values in [0, 2π) (naive)."""
-    two_pi = 2.0 * np.pi
-    if naive:
-        return (bi % two_pi) - (ai % two_pi)
-    x = ((bi + np.pi) % two_pi - np.pi) - ((ai + np.pi) % two_pi - np.pi)
-    if abs(x) > np.pi:
-        x = x - two_pi if x > 0 else x + two_pi
-    return x
-
-
-@njit(cache=True)
-def interpolate_edge(a, b, ts, angle_mask, naive):
-    """States ``a + t·δ`` for every t: δ the metric's step (OMPL's shorter-arc rule,
-    or the naive difference in [0, 2π)), angles wrapped to [-π, π). No SE(3)."""
-    two_pi = 2.0 * np.pi
-    d = b - a
-    for i in range(a.shape[0]):
-        if angle_mask[i]:
-            d[i] = _angle_step(a[i], b[i], naive)
-    out = np.empty((ts.shape[0], a.shape[0]))
-    for k in range(ts.shape[0]):
-        for i in range(a.shape[0]):
-            v = a[i] + ts[k] * d[i]
-            if angle_mask[i]:
-                v = (v + np.pi) % two_pi - np.pi
-            out[k, i] = v
-    return out
-
-
-@njit(cache=True)
-def _clearance_arrays(
-    Q, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs, out, wb, pb
-):
-    """Lower bounds on every state's clearance (m), into ``out`` (>= N,).
-
-    The smallest gap between any outer sphere and any obstacle (exact signed
-    distances; AABB distances for meshes and cones, which are smaller) or
-    between the outer spheres of a checked self-collision pair. The shapes lie
-    inside their outer spheres, so the true clearance -- to obstacles and
-    between checked links -- is at least this. It is negative or zero whenever
-    something may touch.
-    """
-    n = Q.shape[0]
-    G = gi.shape[0]
-    M = of.shape[0]
-    P = pairs.shape[0]
-    full = base.copy()
-    links = np.empty((n_links, 16))
-    t = np.empty(16)
-    m = np.empty(16)
-    pose = np.empty((G, 16))
-    gc = np.empty((G, 3))
-    oc = np.empty((so.shape[0], 3))
-    ic = np.empty((si.shape[0], 3))
-    for s in range(n):
-        for k in range(gidx.shape[0]):
-            full[gidx[k]] = Q[s, k]
-        forward_kinematics(full, ji, jf, links, t, m)
-        for g in range(G):
-            _shape_pose(links, gi, gf, g, pose[g])
-            _place(pose[g], gf[g, GF_BC : GF_BC + 3], gc[g])
-            _place_spheres(pose[g], g, starts, so, si, oc, ic)
-        best = np.inf
-        for g in range(G):
-            for k in range(M):
-                wb[s, g, k] = np.inf
-                if skip[g, k]:
-                    continue
-                coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], of[k]) - gf[g, GF_BR]
-                if coarse > 0.25:  # far: the coarse bound is good enough
-                    wb[s, g, k] = coarse
-                else:
-                    fine = np.inf
-                    for q in range(starts[0, g], starts[0, g + 1]):
-                        d = _sd(oc[q, 0], oc[q, 1], oc[q, 2], of[k]) - so[q, 3]
-                        if d < fine:
-                            fine = d
-                    wb[s, g, k] = fine
-                if wb[s, g, k] < best:
-                    best = wb[s, g, k]
-        for p in range(P):
-            a, b = pairs[p, 0], pairs[p, 1]
-            coarse = _dist(gc[a], gc[b]) - gf[a, GF_BR] - gf[b, GF_BR]
-            if coarse > 0.25:
-                pb[s, p] = coarse
-            else:
-                fine = np.inf
-                for qa in range(starts[0, a], starts[0, a + 1]):
-                    for qb in range(starts[0, b], starts[0, b + 1]):
-                        d = _dist(oc[qa], oc[qb]) - so[qa, 3] - so[qb, 3]
-                        if d < fine:
-                            fine = d
-                pb[s, p] = fine
-            if pb[s, p] < best:
-                best = pb[s, p]
-        out[s] = best
-
-
-@njit(cache=True)
-def edge_bound(a, b, radii, angle_mask, pair_with, naive):
-    """Bound on robot-point motion along the edge a → b: ``Σ r_i |Δq_i|``, with
-    angles stepping the metric's way and SE(2) (x, y) pairs as one Euclidean step
-    (``pair_with[i] = j`` marks x column i paired with y column j). No SE(3)."""
-    total = 0.0
-    skip = np.zeros(a.shape[0], dtype=np.bool_)
-    for i in range(a.shape[0]):
-        if skip[i]:
-            continue
-        j = pair_with[i]
-        if j >= 0:
-            dx, dy = b[i] - a[i], b[j] - a[j]
-            total += np.sqrt(dx * dx + dy * dy)
-            skip[j] = True
-            continue
-        d = b[i] - a[i]
-        if angle_mask[i]:
-            d = _angle_step(a[i], b[i], naive)
-        total += radii[i] * abs(d)
-    return total
+def _quat_trans(pose, qts):
+    """FCL's placement of every shape: quaternion (w, x, y, z) then translation,
+    from the flat poses ``pose`` (G, 16) into ``qts`` (G, 7)."""
+    for g in range(pose.shape[0]):
+        m00, m01, m02 = pose[g, 0], pose[g, 1], pose[g, 2]
+        m10, m11, m12 = pose[g, 4], pose[g, 5], pose[g, 6]
+        m20, m21, m22 = pose[g, 8], pose[g, 9], pose[g, 10]
+        tr = m00 + m11 + m22
+        if tr > 0:
+            s = np.sqrt(tr + 1.0) * 2
+            w, x, y, z = 0.25 * s, (m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s
+        elif m00 > m11 and m00 > m22:
+            s = np.sqrt(1.0 + m00 - m11 - m22) * 2
+            w, x, y, z = (m21 - m12) / s, 0.25 * s, (m01 + m10) / s, (m02 + m20) / s
+        elif m11 > m22:
+            s = np.sqrt(1.0 + m11 - m00 - m22) * 2
+            w, x, y, z = (m02 - m20) / s, (m01 + m10) / s, 0.25 * s, (m12 + m21) / s
+        else:
+            s = np.sqrt(1.0 + m22 - m00 - m11) * 2
+            w, x, y, z = (m10 - m01) / s, (m02 + m20) / s, (m12 + m21) / s, 0.25 * s
+        qts[g, 0], qts[g, 1], qts[g, 2], qts[g, 3] = w, x, y, z
+        qts[g, 4], qts[g, 5], qts[g, 6] = pose[g, 3], pose[g, 7], pose[g, 11]
 
 
 # -- separation proofs for convex parts (GJK) ------------------------------------------
@@ -536,17 +453,17 @@ REFINE_BUDGET = 4
 
 
 @njit(cache=True)
-def _support(kind, verts, v0, v1, pose, par, dx, dy, dz, out):
-    """Support point of a placed convex part in direction d, into out (3,).
+def _support(kind, verts, v0, v1, P, ip, par, ir, dx, dy, dz, out, io):
+    """Support point of a placed convex part in direction d, into ``out[io]``.
 
-    kind P_VERTS: hull of verts[v0:v1] (shape frame) placed by ``pose`` (flat 4x4);
-    P_SPHERE/P_BOX/P_CAPSULE/P_CYLINDER: the primitive with parameters ``par``
-    (radius; half extents; radius, half length) placed by ``pose``.
+    kind P_VERTS: hull of verts[v0:v1] (shape frame) placed by the flat pose
+    ``P[ip]``; P_SPHERE/P_BOX/P_CAPSULE/P_CYLINDER: the primitive with parameters
+    ``par[ir]`` (radius; half extents; radius, half length) placed by ``P[ip]``.
     """
     # direction in the part's frame: Rᵀ d
-    lx = pose[0] * dx + pose[4] * dy + pose[8] * dz
-    ly = pose[1] * dx + pose[5] * dy + pose[9] * dz
-    lz = pose[2] * dx + pose[6] * dy + pose[10] * dz
+    lx = P[ip, 0] * dx + P[ip, 4] * dy + P[ip, 8] * dz
+    ly = P[ip, 1] * dx + P[ip, 5] * dy + P[ip, 9] * dz
+    lz = P[ip, 2] * dx + P[ip, 6] * dy + P[ip, 10] * dz
     px = py = pz = 0.0
     if kind == P_VERTS:
         best = -np.inf
@@ -556,26 +473,27 @@ def _support(kind, verts, v0, v1, pose, par, dx, dy, dz, out):
                 best = d
                 px, py, pz = verts[i, 0], verts[i, 1], verts[i, 2]
     elif kind == P_BOX:
-        px = par[0] if lx >= 0 else -par[0]
-        py = par[1] if ly >= 0 else -par[1]
-        pz = par[2] if lz >= 0 else -par[2]
+        px = par[ir, 0] if lx >= 0 else -par[ir, 0]
+        py = par[ir, 1] if ly >= 0 else -par[ir, 1]
+        pz = par[ir, 2] if lz >= 0 else -par[ir, 2]
     else:
         n = np.sqrt(lx * lx + ly * ly + lz * lz)
+        r0 = par[ir, 0]
         if kind == P_SPHERE:
             if n > 0:
-                px, py, pz = par[0] * lx / n, par[0] * ly / n, par[0] * lz / n
+                px, py, pz = r0 * lx / n, r0 * ly / n, r0 * lz / n
         elif kind == P_CAPSULE:
-            pz = par[1] if lz >= 0 else -par[1]
+            pz = par[ir, 1] if lz >= 0 else -par[ir, 1]
             if n > 0:
-                px, py, pz = par[0] * lx / n, par[0] * ly / n, pz + par[0] * lz / n
+                px, py, pz = r0 * lx / n, r0 * ly / n, pz + r0 * lz / n
         else:  # cylinder: axial end plus the rim in the radial direction
-            pz = par[1] if lz >= 0 else -par[1]
+            pz = par[ir, 1] if lz >= 0 else -par[ir, 1]
             r = np.sqrt(lx * lx + ly * ly)
             if r > 0:
-                px, py = par[0] * lx / r, par[0] * ly / r
-    out[0] = pose[0] * px + pose[1] * py + pose[2] * pz + pose[3]
-    out[1] = pose[4] * px + pose[5] * py + pose[6] * pz + pose[7]
-    out[2] = pose[8] * px + pose[9] * py + pose[10] * pz + pose[11]
+                px, py = r0 * lx / r, r0 * ly / r
+    out[io, 0] = P[ip, 0] * px + P[ip, 1] * py + P[ip, 2] * pz + P[ip, 3]
+    out[io, 1] = P[ip, 4] * px + P[ip, 5] * py + P[ip, 6] * pz + P[ip, 7]
+    out[io, 2] = P[ip, 8] * px + P[ip, 9] * py + P[ip, 10] * pz + P[ip, 11]
 
 
 @njit(cache=True)
@@ -606,10 +524,10 @@ def _tri_closest(ax, ay, az, bx, by, bz, cx, cy, cz):
 
 
 @njit(cache=True)
-def _closest_on_simplex(W, k, v):
+def _closest_on_simplex(W, k):
     """Closest point to the origin on the hull of W[:k] (k <= 4), by trying every
-    vertex, edge and face; W is reduced to the supporting sub-simplex. Returns the
-    new k, or 0 when the origin is inside the tetrahedron."""
+    vertex, edge and face, into ``W[4]``; W[:k] is reduced to the supporting
+    sub-simplex. Returns the new k, or 0 when the origin is inside the tetrahedron."""
     best = np.inf
     mask = 0
     bx = by = bz = 0.0
@@ -656,7 +574,7 @@ def _closest_on_simplex(W, k, v):
                 break
         if inside:
             return 0
-    v[0], v[1], v[2] = bx, by, bz
+    W[4, 0], W[4, 1], W[4, 2] = bx, by, bz
     n = 0
     for i in range(k):
         if mask & (1 << i):
@@ -667,45 +585,46 @@ def _closest_on_simplex(W, k, v):
 
 @njit(cache=True)
 def separation_gap(
-    ka, verts, a0, a1, pose_a, par_a, kb, b0, b1, pose_b, par_b, ca, cb, target=FREE_MARGIN
+    ka, verts, a0, a1, PA, ia, para, ra, kb, b0, b1, PB, ib, parb, rb, ca, cb, target, gw
 ):
     """A lower bound (m) on the distance between two placed convex parts (GJK).
 
-    It stops as soon as the bound exceeds ``target`` (default FREE_MARGIN: a
-    separation proof), or when GJK converges or runs out of steps; the result
-    is positive and above FREE_MARGIN only when the parts are provably that far
-    apart, otherwise the best bound found (possibly negative). ``ca``, ``cb``
-    are world points inside the parts (their centres), which seed the direction.
+    Part A: kind ``ka``, vertices ``verts[a0:a1]`` (P_VERTS), pose ``PA[ia]``,
+    parameters ``para[ra]``; part B likewise. ``ca``, ``cb`` are world points
+    (3-tuples) inside the parts (their centres), which seed the direction;
+    ``gw`` (7, 3) is scratch (simplex, direction, support points).
+
+    It stops as soon as the bound exceeds ``target`` (FREE_MARGIN: a separation
+    proof), or when GJK converges or runs out of steps; the result is positive
+    and above FREE_MARGIN only when the parts are provably that far apart,
+    otherwise the best bound found (possibly negative).
     """
-    W = np.empty((4, 3))
-    v = np.empty(3)
-    sa = np.empty(3)
-    sb = np.empty(3)
-    v[0], v[1], v[2] = ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]
-    if v[0] == 0 and v[1] == 0 and v[2] == 0:
-        v[0] = 1.0
+    v0, v1, v2 = ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]
+    if v0 == 0 and v1 == 0 and v2 == 0:
+        v0 = 1.0
     k = 0
     best = -np.inf
     for _ in range(GJK_ITERATIONS):
-        nv = np.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
+        nv = np.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
         if nv < 1e-12:
             return best
         # w = support of A − B in direction −v
-        _support(ka, verts, a0, a1, pose_a, par_a, -v[0], -v[1], -v[2], sa)
-        _support(kb, verts, b0, b1, pose_b, par_b, v[0], v[1], v[2], sb)
-        w0, w1, w2 = sa[0] - sb[0], sa[1] - sb[1], sa[2] - sb[2]
-        gap = (w0 * v[0] + w1 * v[1] + w2 * v[2]) / nv
+        _support(ka, verts, a0, a1, PA, ia, para, ra, -v0, -v1, -v2, gw, 5)
+        _support(kb, verts, b0, b1, PB, ib, parb, rb, v0, v1, v2, gw, 6)
+        w0, w1, w2 = gw[5, 0] - gw[6, 0], gw[5, 1] - gw[6, 1], gw[5, 2] - gw[6, 2]
+        gap = (w0 * v0 + w1 * v1 + w2 * v2) / nv
         if gap > best:
             best = gap
         if best > target:
             return best
         if nv - gap < 1e-9 * max(nv, 1.0):  # converged: this is the distance
             return best
-        W[k, 0], W[k, 1], W[k, 2] = w0, w1, w2
+        gw[k, 0], gw[k, 1], gw[k, 2] = w0, w1, w2
         k += 1
-        k = _closest_on_simplex(W, k, v)
+        k = _closest_on_simplex(gw, k)
         if k == 0:
             return -1.0  # overlapping hulls
+        v0, v1, v2 = gw[4, 0], gw[4, 1], gw[4, 2]
     return best
 
 
@@ -776,60 +695,51 @@ def _steps_within(gap, delta, limit):
     return int(r)
 
 
-@njit(cache=True)
-def _outer_gap_obstacle(g, k, starts, so, oc, ofk):
+@njit(cache=True, inline="always")
+def _outer_gap_obstacle(md, wk, g, k):
+    """Lower bound on the gap between shape g's outer spheres and obstacle k."""
+    starts, so, oc, of = md.starts, md.so, wk.oc, md.of
     best = np.inf
     for q in range(starts[0, g], starts[0, g + 1]):
-        d = _sd(oc[q, 0], oc[q, 1], oc[q, 2], ofk) - so[q, 3]
+        d = _sd(oc[q, 0], oc[q, 1], oc[q, 2], of, k) - so[q, 3]
         if d < best:
             best = d
     return best
 
 
-@njit(cache=True)
-def _outer_gap_pair(a, b, starts, so, oc, gc, gf):
+@njit(cache=True, inline="always")
+def _outer_gap_pair(md, wk, a, b):
+    """Lower bound on the gap between the outer spheres of shapes a and b."""
+    starts, so, oc, gc, gf = md.starts, md.so, wk.oc, wk.gc, md.gf
     best = np.inf
+    rb = gf[b, GF_BR]
     for qa in range(starts[0, a], starts[0, a + 1]):
-        lb = _dist(oc[qa], gc[b]) - so[qa, 3] - gf[b, GF_BR]
-        if lb >= best:
+        if _dist(oc, qa, gc, b) - so[qa, 3] - rb >= best:
             continue
         for qb in range(starts[0, b], starts[0, b + 1]):
-            d = _dist(oc[qa], oc[qb]) - so[qa, 3] - so[qb, 3]
+            d = _dist(oc, qa, oc, qb) - so[qa, 3] - so[qb, 3]
             if d < best:
                 best = d
     return best
 
 
-@njit(cache=True)
-def _parts_gap_obstacle(
-    pose, g, k, pstart, pk, pv, pverts, ppar, pc_, pcw, opk, opose, opar, ofk, target
-):
+@njit(cache=True, inline="always")
+def _parts_gap_obstacle(md, wk, pose, g, k, target):
     """A lower bound on the gap between shape g's convex parts and obstacle k."""
-    centre = np.empty(3)
+    pstart, pk, pv, pcp, pcw, of, opose = md.pstart, md.pk, md.pv, md.pcp, wk.pcw, md.of, md.opose
     best = np.inf
+    centre = (opose[k, 3], opose[k, 7], opose[k, 11])
     for r in range(pstart[g], pstart[g + 1]):
-        coarse = _sd(pcw[r, 0], pcw[r, 1], pcw[r, 2], ofk) - pc_[r, 3]
+        coarse = _sd(pcw[r, 0], pcw[r, 1], pcw[r, 2], of, k) - pcp[r, 3]
         if coarse > target:
             if coarse < best:
                 best = coarse
             continue
-        centre[0], centre[1], centre[2] = opose[k, 3], opose[k, 7], opose[k, 11]
         gap = separation_gap(
-            pk[r],
-            pverts,
-            pv[r, 0],
-            pv[r, 1],
-            pose,
-            ppar[r],
-            opk[k],
-            0,
-            0,
-            opose[k],
-            opar[k],
-            pcw[r],
-            centre,
-            target,
-        )
+            pk[r], md.pverts, pv[r, 0], pv[r, 1], pose, g, md.ppar, r,
+            md.opk[k], 0, 0, opose, k, md.opar, k,
+            (pcw[r, 0], pcw[r, 1], pcw[r, 2]), centre, target, wk.gw,
+        )  # fmt: skip
         gap = max(gap, coarse)
         if gap < best:
             best = gap
@@ -838,33 +748,24 @@ def _parts_gap_obstacle(
     return best
 
 
-@njit(cache=True)
-def _parts_gap_pair(pose_a, a, pose_b, b, pstart, pk, pv, pverts, ppar, pc_, pcw, target):
+@njit(cache=True, inline="always")
+def _parts_gap_pair(md, wk, pose, a, b, target):
     """A lower bound on the gap between the convex parts of shapes a and b."""
+    pstart, pk, pv, pcp, pcw = md.pstart, md.pk, md.pv, md.pcp, wk.pcw
     best = np.inf
     for ra in range(pstart[a], pstart[a + 1]):
         for rb in range(pstart[b], pstart[b + 1]):
-            coarse = _dist(pcw[ra], pcw[rb]) - pc_[ra, 3] - pc_[rb, 3]
+            coarse = _dist(pcw, ra, pcw, rb) - pcp[ra, 3] - pcp[rb, 3]
             if coarse > target:
                 if coarse < best:
                     best = coarse
                 continue
             gap = separation_gap(
-                pk[ra],
-                pverts,
-                pv[ra, 0],
-                pv[ra, 1],
-                pose_a,
-                ppar[ra],
-                pk[rb],
-                pv[rb, 0],
-                pv[rb, 1],
-                pose_b,
-                ppar[rb],
-                pcw[ra],
-                pcw[rb],
-                target,
-            )
+                pk[ra], md.pverts, pv[ra, 0], pv[ra, 1], pose, a, md.ppar, ra,
+                pk[rb], pv[rb, 0], pv[rb, 1], pose, b, md.ppar, rb,
+                (pcw[ra, 0], pcw[ra, 1], pcw[ra, 2]), (pcw[rb, 0], pcw[rb, 1], pcw[rb, 2]),
+                target, wk.gw,
+            )  # fmt: skip
             gap = max(gap, coarse)
             if gap < best:
                 best = gap
@@ -874,175 +775,145 @@ def _parts_gap_pair(pose_a, a, pose_b, b, pstart, pk, pv, pverts, ppar, pc_, pcw
 
 
 @njit(cache=True, inline="always")
-def _place_once(g, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed):
-    if not placed[g]:
-        _place_spheres(pose[g], g, starts, so, si, oc, ic)
-        for r in range(pstart[g], pstart[g + 1]):
-            _place(pose[g], pc_[r], pcw[r])
-        placed[g] = True
+def _place_once(md, wk, pose, g):
+    """World centres of shape g's outer and inner spheres and convex parts (once)."""
+    if not wk.placed[g]:
+        starts, oc, ic, pcw = md.starts, wk.oc, wk.ic, wk.pcw
+        so, si, pcp = md.so, md.si, md.pcp
+        for q in range(starts[0, g], starts[0, g + 1]):
+            _place(pose, g, so, q, 0, oc, q)
+        for q in range(starts[1, g], starts[1, g + 1]):
+            _place(pose, g, si, q, 0, ic, q)
+        for r in range(md.pstart[g], md.pstart[g + 1]):
+            _place(pose, g, pcp, r, 0, pcw, r)
+        wk.placed[g] = True
 
 
 @njit(cache=True)
-def _eval_state(
-    q,
-    full,
-    gidx,
-    ji,
-    jf,
-    gi,
-    gf,
-    starts,
-    so,
-    si,
-    of,
-    skip,
-    pairs,
-    pstart,
-    pk,
-    pv,
-    pverts,
-    ppar,
-    pc_,
-    opk,
-    opose,
-    opar,
-    dg,
-    dp,
-    limit,
-    links,
-    t,
-    m,
-    pose,
-    gc,
-    oc,
-    ic,
-    placed,
-    pcw,
-    wc_row,
-    pc_row,
-    wgap,
-    wlev,
-    pgap,
-    plev,
-    wact,
-    pact,
-    wst,
-    pst,
-):
-    """Classify one state as :func:`classify` does; for a FREE state also return how
-    many steps either side of it are provably free (0..limit). Returns (status, steps).
+def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
+    """Classify one group configuration ``q``: FREE, HIT or UNSURE (candidate pairs
+    flagged in ``wc_row`` (G, M), ``pc_row`` (P,)); shape poses into ``pose`` (G, 16).
 
-    Every pair's gap gets a lower bound on the way (level 0: bounding spheres,
-    1: sphere covers, 2: convex parts). For a FREE state the pair allowing the
-    fewest steps is then refined, level by level, until it is fully refined --
-    so no pair is refined unless it limits the skip. Pairs not marked active
-    (``wact``, ``pact``) are known to be free here and are not looked at.
+    With ``limit == 0`` (classification) that is all. With ``limit > 0`` (the edge
+    check, whose per-step motions are in ``wk.dg``, ``wk.dp``), every pair's gap
+    gets a lower bound on the way (level 0: bounding spheres, 1: sphere covers,
+    2: convex parts), and for a FREE state the pair allowing the fewest steps is
+    then refined, level by level, until it is fully refined -- so no pair is
+    refined unless it limits the skip. Pairs not marked active (``wact``,
+    ``pact``) are known to be free here and are not looked at.
+
+    Returns ``(status, steps)``: steps either side of a FREE state that are
+    provably free (0..limit).
     """
+    gi, gf, of, skip, pairs, starts, si = md.gi, md.gf, md.of, md.skip, md.pairs, md.starts, md.si
+    gc, ic, wgap, wlev, pgap, plev = wk.gc, wk.ic, wk.wgap, wk.wlev, wk.pgap, wk.plev
     G = gi.shape[0]
     M = of.shape[0]
     P = pairs.shape[0]
+    gaps = limit > 0
+    full, gidx = wk.full, md.gidx
     for k in range(gidx.shape[0]):
         full[gidx[k]] = q[k]
-    forward_kinematics(full, ji, jf, links, t, m)
-    for g in range(G):
-        _shape_pose(links, gi, gf, g, pose[g])
-        _place(pose[g], gf[g, GF_BC : GF_BC + 3], gc[g])
-        placed[g] = False
+    forward_kinematics(full, md.ji, md.jf, wk.links, wk.tm)
+    _pose_shapes(md, wk, pose)
     st = FREE
     for g in range(G):
         for k in range(M):
             wc_row[g, k] = False
-            wgap[g, k] = np.inf
-            wlev[g, k] = 2
+        if gaps:
+            for k in range(M):
+                wgap[g, k] = np.inf
+                wlev[g, k] = 2
         if st == HIT:
             continue
+        br = gf[g, GF_BR]
+        gx, gy, gz = gc[g, 0], gc[g, 1], gc[g, 2]
         for k in range(M):
             if skip[g, k] or not wact[g, k]:
                 continue
-            ofk = of[k]
-            coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], ofk) - gf[g, GF_BR]
-            wgap[g, k] = coarse
-            wlev[g, k] = 0
+            coarse = _sd(gx, gy, gz, of, k) - br
+            if gaps:
+                wgap[g, k] = coarse
+                wlev[g, k] = 0
             if coarse > FREE_MARGIN:
                 continue
-            _place_once(g, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
-            if gi[g, 1] and ofk[OF_KIND] < O_AABB:
+            _place_once(md, wk, pose, g)
+            if gi[g, 1] and of[k, OF_KIND] < O_AABB:
                 for qq in range(starts[1, g], starts[1, g + 1]):
-                    if _sd(ic[qq, 0], ic[qq, 1], ic[qq, 2], ofk) < si[qq, 3] - HIT_MARGIN:
+                    if _sd(ic[qq, 0], ic[qq, 1], ic[qq, 2], of, k) < si[qq, 3] - HIT_MARGIN:
                         st = HIT
                         break
                 if st == HIT:
                     break
-            gap = max(coarse, _outer_gap_obstacle(g, k, starts, so, oc, ofk))
-            wgap[g, k] = gap
-            wlev[g, k] = 1
+            gap = max(coarse, _outer_gap_obstacle(md, wk, g, k))
+            if gaps:
+                wgap[g, k] = gap
+                wlev[g, k] = 1
             if gap > FREE_MARGIN:
                 continue
-            gp = _parts_gap_obstacle(
-                pose[g],
-                g,
-                k,
-                pstart,
-                pk,
-                pv,
-                pverts,
-                ppar,
-                pc_,
-                pcw,
-                opk,
-                opose,
-                opar,
-                ofk,
-                FREE_MARGIN,
-            )
-            wgap[g, k] = max(gap, gp)
-            wlev[g, k] = 2
+            gp = _parts_gap_obstacle(md, wk, pose, g, k, FREE_MARGIN)
+            if gaps:
+                wgap[g, k] = max(gap, gp)
+                wlev[g, k] = 2
             if gp > FREE_MARGIN:
                 continue
             wc_row[g, k] = True
             st = UNSURE
     for p in range(P):
         pc_row[p] = False
-        pgap[p] = np.inf
-        plev[p] = 2
+        if gaps:
+            pgap[p] = np.inf
+            plev[p] = 2
         if st == HIT or not pact[p]:
             continue
         a, b = pairs[p, 0], pairs[p, 1]
-        coarse = _dist(gc[a], gc[b]) - gf[a, GF_BR] - gf[b, GF_BR]
-        pgap[p] = coarse
-        plev[p] = 0
+        coarse = _dist(gc, a, gc, b) - gf[a, GF_BR] - gf[b, GF_BR]
+        if gaps:
+            pgap[p] = coarse
+            plev[p] = 0
         if coarse > FREE_MARGIN:
             continue
-        _place_once(a, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
-        _place_once(b, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
+        _place_once(md, wk, pose, a)
+        _place_once(md, wk, pose, b)
         if gi[a, 2] and gi[b, 2]:
             for qa in range(starts[1, a], starts[1, a + 1]):
                 for qb in range(starts[1, b], starts[1, b + 1]):
-                    if _dist(ic[qa], ic[qb]) < si[qa, 3] + si[qb, 3] - HIT_MARGIN:
+                    if _dist(ic, qa, ic, qb) < si[qa, 3] + si[qb, 3] - HIT_MARGIN:
                         st = HIT
                         break
                 if st == HIT:
                     break
             if st == HIT:
                 continue
-        gap = max(coarse, _outer_gap_pair(a, b, starts, so, oc, gc, gf))
-        pgap[p] = gap
-        plev[p] = 1
+        gap = max(coarse, _outer_gap_pair(md, wk, a, b))
+        if gaps:
+            pgap[p] = gap
+            plev[p] = 1
         if gap > FREE_MARGIN:
             continue
-        gp = _parts_gap_pair(
-            pose[a], a, pose[b], b, pstart, pk, pv, pverts, ppar, pc_, pcw, FREE_MARGIN
-        )
-        pgap[p] = max(gap, gp)
-        plev[p] = 2
+        gp = _parts_gap_pair(md, wk, pose, a, b, FREE_MARGIN)
+        if gaps:
+            pgap[p] = max(gap, gp)
+            plev[p] = 2
         if gp > FREE_MARGIN:
             continue
         pc_row[p] = True
         st = UNSURE
-    if st != FREE or limit == 0:
+    if st != FREE or not gaps:
         return st, 0
-    # the skip: refine the limiting pair until it is refined fully (or the budget ends);
-    # the steps each pair allows are computed once and updated where refined
+    return FREE, _refine_skip(md, wk, pose, wact, pact, limit)
+
+
+@njit(cache=True)
+def _refine_skip(md, wk, pose, wact, pact, limit):
+    """The skip of a FREE state: refine the limiting pair until it is refined fully
+    (or the budget ends); the steps each pair allows are computed once and updated
+    where refined. Returns the steps either side that are provably free."""
+    skip, pairs, dg, dp = md.skip, md.pairs, wk.dg, wk.dp
+    wgap, wlev, pgap, plev, wst, pst = wk.wgap, wk.wlev, wk.pgap, wk.plev, wk.wst, wk.pst
+    G = md.gi.shape[0]
+    M = md.of.shape[0]
+    P = pairs.shape[0]
     for g in range(G):
         for k in range(M):
             if dg[g] <= 0.0 or skip[g, k] or not wact[g, k]:
@@ -1054,7 +925,7 @@ def _eval_state(
             pst[p] = limit
         else:
             pst[p] = _steps_within(pgap[p], dp[p], limit)
-    for _ in range(REFINE_BUDGET + 1):
+    for it in range(REFINE_BUDGET + 1):
         best, second, bw, bg, bk = limit, limit, -1, -1, -1
         for g in range(G):
             for k in range(M):
@@ -1074,81 +945,195 @@ def _eval_state(
                 else:
                     second = s_
         if bw < 0 or best >= limit:
-            return FREE, limit
-        if _ == REFINE_BUDGET:
-            return FREE, best
+            return limit
+        if it == REFINE_BUDGET:
+            return best
         if bw == 1:
             g, k = bg, bk
             if wlev[g, k] >= REFINE_LEVEL:
-                return FREE, best
-            _place_once(g, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
+                return best
+            _place_once(md, wk, pose, g)
             if wlev[g, k] == 0:
-                wgap[g, k] = max(wgap[g, k], _outer_gap_obstacle(g, k, starts, so, oc, of[k]))
+                wgap[g, k] = max(wgap[g, k], _outer_gap_obstacle(md, wk, g, k))
                 wlev[g, k] = 1
-                wst[g, k] = _steps_within(wgap[g, k], dg[g], limit)
             else:
                 want = (second + 1) * dg[g] + 2.0 * FREE_MARGIN
-                gp = _parts_gap_obstacle(
-                    pose[g],
-                    g,
-                    k,
-                    pstart,
-                    pk,
-                    pv,
-                    pverts,
-                    ppar,
-                    pc_,
-                    pcw,
-                    opk,
-                    opose,
-                    opar,
-                    of[k],
-                    want,
-                )
-                wgap[g, k] = max(wgap[g, k], gp)
+                wgap[g, k] = max(wgap[g, k], _parts_gap_obstacle(md, wk, pose, g, k, want))
                 wlev[g, k] = 2
-                wst[g, k] = _steps_within(wgap[g, k], dg[g], limit)
+            wst[g, k] = _steps_within(wgap[g, k], dg[g], limit)
         else:
             p = bg
             if plev[p] >= REFINE_LEVEL_SELF:
-                return FREE, best
+                return best
             a, b = pairs[p, 0], pairs[p, 1]
-            _place_once(a, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
-            _place_once(b, pose, starts, so, si, oc, ic, pstart, pc_, pcw, placed)
+            _place_once(md, wk, pose, a)
+            _place_once(md, wk, pose, b)
             if plev[p] == 0:
-                pgap[p] = max(pgap[p], _outer_gap_pair(a, b, starts, so, oc, gc, gf))
+                pgap[p] = max(pgap[p], _outer_gap_pair(md, wk, a, b))
                 plev[p] = 1
-                pst[p] = _steps_within(pgap[p], dp[p], limit)
             else:
                 want = (second + 1) * dp[p] + 2.0 * FREE_MARGIN
-                gp = _parts_gap_pair(
-                    pose[a], a, pose[b], b, pstart, pk, pv, pverts, ppar, pc_, pcw, want
-                )
-                pgap[p] = max(pgap[p], gp)
+                pgap[p] = max(pgap[p], _parts_gap_pair(md, wk, pose, a, b, want))
                 plev[p] = 2
-                pst[p] = _steps_within(pgap[p], dp[p], limit)
+            pst[p] = _steps_within(pgap[p], dp[p], limit)
+    return 0  # not reached: the loop returns at it == REFINE_BUDGET
+
+
+@njit(cache=True, inline="always")
+def _angle_step(ai, bi, naive):
+    """The signed step of an angle from ai to bi under the metric's interpolation:
+    OMPL's shorter arc (wrapped), or the difference of the values in [0, 2π) (naive)."""
+    two_pi = 2.0 * np.pi
+    if naive:
+        return (bi % two_pi) - (ai % two_pi)
+    x = ((bi + np.pi) % two_pi - np.pi) - ((ai + np.pi) % two_pi - np.pi)
+    if abs(x) > np.pi:
+        x = x - two_pi if x > 0 else x + two_pi
+    return x
 
 
 @njit(cache=True)
-def _check_edge_arrays(
-    a, b, radii, resolution, naive, angle_mask, pair_with, lo, hi, rg, rp, base, gidx,
-    ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs, pstart, pk, pv, pverts,
-    ppar, pc_, opk, opose, opar, wc0, pc0, qts0, proven, wact, pact, resume, counts,
-):  # fmt: skip
+def interpolate_edge(a, b, ts, angle_mask, naive):
+    """States ``a + t·δ`` for every t: δ the metric's step (OMPL's shorter-arc rule,
+    or the naive difference in [0, 2π)), angles wrapped to [-π, π). No SE(3)."""
+    two_pi = 2.0 * np.pi
+    d = b - a
+    for i in range(a.shape[0]):
+        if angle_mask[i]:
+            d[i] = _angle_step(a[i], b[i], naive)
+    out = np.empty((ts.shape[0], a.shape[0]))
+    for k in range(ts.shape[0]):
+        for i in range(a.shape[0]):
+            v = a[i] + ts[k] * d[i]
+            if angle_mask[i]:
+                v = (v + np.pi) % two_pi - np.pi
+            out[k, i] = v
+    return out
+
+
+@njit(cache=True)
+def edge_bound(a, b, radii, angle_mask, pair_with, naive):
+    """Bound on robot-point motion along the edge a → b: ``Σ r_i |Δq_i|``, with
+    angles stepping the metric's way and SE(2) (x, y) pairs as one Euclidean step
+    (``pair_with[i] = j`` marks x column i paired with y column j). No SE(3)."""
+    total = 0.0
+    skip = np.zeros(a.shape[0], dtype=np.bool_)
+    for i in range(a.shape[0]):
+        if skip[i]:
+            continue
+        j = pair_with[i]
+        if j >= 0:
+            dx, dy = b[i] - a[i], b[j] - a[j]
+            total += np.sqrt(dx * dx + dy * dy)
+            skip[j] = True
+            continue
+        d = b[i] - a[i]
+        if angle_mask[i]:
+            d = _angle_step(a[i], b[i], naive)
+        total += radii[i] * abs(d)
+    return total
+
+
+# -- separation proofs for convex parts (GJK) ------------------------------------------
+#
+# A mesh is split into connected parts; every triangle lies in its part's convex hull,
+# so two parts whose hulls are more than FREE_MARGIN apart cannot have touching
+# triangles -- which is all FCL tests for meshes. GJK only chooses the direction v:
+# the proof is the gap min over the Minkowski difference of p·v/|v|, computed from
+# exact support points, so a poor direction can only cost a proof, never make one
+# wrong.
+
+
+#: GJK steps spent on one pair of parts before it is left to FCL.
+GJK_ITERATIONS = 24
+
+#: How far the edge check refines the gap of the pair that limits its skip, for
+#: (shape, obstacle) pairs and for self pairs: 1 -- sphere covers, 2 -- GJK on the
+#: convex parts. (Self pairs rarely limit the skip -- few joints move one shape
+#: against the other -- and their GJK costs more than the states it saves.)
+REFINE_LEVEL = 2
+REFINE_LEVEL_SELF = 1
+
+#: At most this many refinements per evaluated state (measured: 3-8 cost the same).
+REFINE_BUDGET = 4
+
+
+# -- entry points: the calls from Python ---------------------------------------------------
+# Each builds the Model and Work bundles from the flat buffers (views: no copies, no
+# allocation) and runs the kernel body. Classification and single states pass a
+# run-time zero as the skip limit, so that _eval_state is compiled once for all.
+
+
+@njit(cache=True)
+def classify(Q, stop_at_hit, F, I, B, status, wc, pc, poses, qts):
+    """Classify the N group configurations ``Q`` (N, d) into the caller's buffers.
+
+    ``status`` (>= N,) int8 gets FREE/HIT/UNSURE; for UNSURE states ``wc`` (>= N, G,
+    M) and ``pc`` (>= N, P) flag the candidate (shape, obstacle) and self pairs for
+    FCL and ``qts`` (>= N, G, 7) holds each shape's quaternion (w, x, y, z) and
+    translation; ``poses`` (>= N, G, 16) gets every state's flat shape poses.
+
+    Returns
+    -------
+    int
+        The number of states classified (less than N only when ``stop_at_hit``
+        stopped at a HIT, which is then the last classified state).
+    """
+    md = _model(F, I, B)
+    wk = _work(F, I, B)
+    Q, status, wc, pc = _borrowed(Q), _borrowed(status), _borrowed(wc), _borrowed(pc)
+    poses, qts = _borrowed(poses), _borrowed(qts)
+    n = Q.shape[0]
+    no_skip = n - n  # a run-time 0 (see above)
+    for s in range(n):
+        st, _ = _eval_state(Q[s], md, wk, poses[s], wc[s], pc[s], md.wall, md.pall, no_skip)
+        status[s] = st
+        if st == UNSURE:
+            _quat_trans(poses[s], qts[s])
+        if st == HIT and stop_at_hit:
+            return s + 1
+    return n
+
+
+@njit(cache=True)
+def check_state(q, F, I, B):
+    """One state, as :func:`classify` decides it, in one compiled call: a ``CHECK_*``
+    code -- free, HIT, not finite or out of bounds, or UNSURE (candidate pairs and
+    FCL placements in the ``S_WC0``, ``S_PC0``, ``S_QTS0`` slots)."""
+    md = _model(F, I, B)
+    lo, hi = md.lo, md.hi
+    for i in range(q.shape[0]):
+        v = q[i]
+        if not (np.isfinite(v) and v >= lo[i] and v <= hi[i]):
+            return CHECK_OUT
+    wk = _work(F, I, B)
+    q = _borrowed(q)
+    no_skip = q.shape[0] - q.shape[0]
+    st, _ = _eval_state(q, md, wk, wk.pose, wk.wc0, wk.pc0, md.wall, md.pall, no_skip)
+    if st == HIT:
+        return CHECK_HIT
+    if st == UNSURE:
+        _quat_trans(wk.pose, wk.qts0)
+        return CHECK_UNSURE
+    return CHECK_FREE
+
+
+@njit(cache=True)
+def check_edge(a, b, resolution, naive, resume, F, I, B, proven):
     """Check the n states k/n (k = 1..n) of the edge a → b, skipping proven-free ones.
 
     ``n = max(1, ceil(bound / resolution))`` with the global motion bound of
-    :func:`edge_bound` (``radii``), as ``RobotChecker.motion_states`` has it; it
-    goes to ``counts[3]``. States are visited end first, then in bisection order;
-    the start state a is evaluated for its clearance only (it is assumed valid).
-    Returns a code:
-    0 -- every state is free; 1 -- some state is a HIT; 2 -- some state is out of
-    bounds; 3 -- a state is UNSURE: its candidate pairs and FCL placements are in
-    row 0 of ``wc``, ``pc``, ``qts``, for FCL to decide. Most UNSURE states of an
-    edge are collisions, so the check stops there; if FCL finds the state free,
-    call again with ``resume = counts[2]`` to go on (``proven`` (>= n + 1) keeps
-    what is known between the calls). ``counts[0]`` counts the states evaluated.
-    4 -- ``proven`` is too short for n + 1 states: grow it and call again.
+    :func:`edge_bound` (the model's ``radii``), as ``RobotChecker.motion_states``
+    has it; it goes to ``counts[3]`` (the ``S_COUNTS`` slot). States are visited
+    end first, then in bisection order; the start state a is evaluated for its
+    clearance only (it is assumed valid). Returns a ``CHECK_*`` code: free, a HIT,
+    out of bounds, or UNSURE -- a state's candidate pairs and FCL placements are in
+    the ``S_WC0``, ``S_PC0``, ``S_QTS0`` slots, for FCL to decide. Most UNSURE
+    states of an edge are collisions, so the check stops there; if FCL finds the
+    state free, call again with ``resume = counts[2]`` to go on (``proven`` (>= n +
+    1) keeps what is known between the calls). ``counts[0]`` counts the states
+    evaluated. CHECK_GROW: ``proven`` is too short for n + 1 states: grow it and
+    call again.
 
     Edge-level culling: once both ends are evaluated, a pair whose end gaps add
     up to more than n steps of its motion (``g0 + gn > n·δ``) is free at every
@@ -1156,7 +1141,12 @@ def _check_edge_arrays(
     marked inactive in ``wact``/``pact`` (which, like ``proven``, persist between
     resumed calls) for the rest of the edge.
     """
-    bound = edge_bound(a, b, radii, angle_mask, pair_with, naive)
+    md = _model(F, I, B)
+    wk = _work(F, I, B)
+    a, b, proven = _borrowed(a), _borrowed(b), _borrowed(proven)
+    counts = wk.counts
+    angle_mask, pair_with = md.angle, md.pair_with
+    bound = edge_bound(a, b, md.radii, angle_mask, pair_with, naive)
     if not np.isfinite(bound) or bound / resolution > 1e9:
         return CHECK_OUT
     n = max(1, int(np.ceil(bound / resolution - 1e-9)))
@@ -1165,10 +1155,12 @@ def _check_edge_arrays(
         return CHECK_GROW
     two_pi = 2.0 * np.pi
     dim = a.shape[0]
+    lo, hi = md.lo, md.hi
     d = b - a
     for i in range(dim):
         if angle_mask[i]:
             d[i] = _angle_step(a[i], b[i], naive)
+    wact, pact = wk.wact, wk.pact
     if resume == 0:
         counts[0] = 0
         # bounds, on every state (as the plain check does)
@@ -1183,34 +1175,16 @@ def _check_edge_arrays(
                     return CHECK_OUT
         for k in range(n + 1):
             proven[k] = False
-    G = gi.shape[0]
-    dg = np.empty(G)
-    dp = np.empty(pairs.shape[0])
-    _per_step(d, rg, pair_with, n, dg)
-    _per_step(d, rp, pair_with, n, dp)
-    full = base.copy()
-    links = np.empty((n_links, 16))
-    t = np.empty(16)
-    m = np.empty(16)
-    pose = np.empty((G, 16))
-    gc = np.empty((G, 3))
-    oc = np.empty((so.shape[0], 3))
-    ic = np.empty((si.shape[0], 3))
-    placed = np.zeros(G, dtype=np.bool_)
-    pcw = np.empty((pk.shape[0], 3))
-    q = np.empty(dim)
-    wgap = np.empty((G, of.shape[0]))
-    wlev = np.empty((G, of.shape[0]), dtype=np.int8)
-    pgap = np.empty(pairs.shape[0])
-    plev = np.empty(pairs.shape[0], dtype=np.int8)
-    wend = np.empty((G, of.shape[0]))
-    pend = np.empty(pairs.shape[0])
-    wst = np.empty((G, of.shape[0]), dtype=np.int64)
-    pst = np.empty(pairs.shape[0], dtype=np.int64)
-    end_free = False
-    if resume == 0:
         wact[:, :] = True
         pact[:] = True
+    G = md.gi.shape[0]
+    M = md.of.shape[0]
+    P = md.pairs.shape[0]
+    dg, dp, wgap, pgap, wend, pend = wk.dg, wk.dp, wk.wgap, wk.pgap, wk.wend, wk.pend
+    _per_step(d, md.rg, pair_with, n, dg)
+    _per_step(d, md.rp, pair_with, n, dp)
+    q = wk.q
+    end_free = False
     order = bisection_order(n)
     for step in range(resume, n + 1):
         if step == 0:
@@ -1229,32 +1203,30 @@ def _check_edge_arrays(
             if angle_mask[i]:
                 v = (v + np.pi) % two_pi - np.pi
             q[i] = v
-        st, s_ = _eval_state(
-            q, full, gidx, ji, jf, gi, gf, starts, so, si, of, skip, pairs, pstart, pk,
-            pv, pverts, ppar, pc_, opk, opose, opar, dg, dp, n, links, t, m, pose, gc, oc,
-            ic, placed, pcw, wc0, pc0, wgap, wlev, pgap, plev, wact, pact, wst, pst,
-        )  # fmt: skip
+        st, s_ = _eval_state(q, md, wk, wk.pose, wk.wc0, wk.pc0, wact, pact, n)
         counts[0] += 1
         proven[idx] = True
         if step == 0 and st == FREE:
-            wend[:, :] = wgap
-            pend[:] = pgap
+            for g in range(G):
+                for k in range(M):
+                    wend[g, k] = wgap[g, k]
+            for p in range(P):
+                pend[p] = pgap[p]
             end_free = True
         elif step == 1 and st == FREE and end_free:
             for g in range(G):
                 span = n * dg[g] + 4.0 * FREE_MARGIN
-                for k in range(of.shape[0]):
+                for k in range(M):
                     if wgap[g, k] + wend[g, k] > span:
                         wact[g, k] = False
-            for p in range(pairs.shape[0]):
+            for p in range(P):
                 if pgap[p] + pend[p] > n * dp[p] + 4.0 * FREE_MARGIN:
                     pact[p] = False
         if idx != 0:  # the start is assumed valid: only its clearance is used
             if st == HIT:
                 return CHECK_HIT
             if st == UNSURE:
-                for g in range(G):
-                    _quat_trans(pose[g], qts0[g])
+                _quat_trans(wk.pose, wk.qts0)
                 counts[2] = step + 1
                 return CHECK_UNSURE
         for k in range(max(1, idx - s_), min(n, idx + s_) + 1):
@@ -1263,122 +1235,60 @@ def _check_edge_arrays(
 
 
 @njit(cache=True)
-def _check_state_arrays(
-    q, lo, hi, base, gidx, ji, jf, n_links, gi, gf, starts, so, si, of, skip, pairs,
-    pstart, pk, pv, pverts, ppar, pc_, opk, opose, opar, wc0, pc0, qts0,
-):  # fmt: skip
-    """One state, as :func:`classify` decides it: 0 free, 1 HIT, 2 not finite or
-    out of bounds, 3 UNSURE (candidate pairs and FCL placements in row 0 of
-    ``wc``, ``pc``, ``qts``). One compiled call for the planner's single checks."""
-    for i in range(q.shape[0]):
-        v = q[i]
-        if not (np.isfinite(v) and v >= lo[i] and v <= hi[i]):
-            return CHECK_OUT
-    G = gi.shape[0]
+def clearance_bound(Q, F, I, B, out, wb, pb):
+    """Lower bounds on every state's clearance (m), into ``out`` (>= N,), with the
+    bound per (shape, obstacle) pair in ``wb`` (>= N, G, M) and per self pair in
+    ``pb`` (>= N, P).
+
+    The smallest gap between any outer sphere and any obstacle (exact signed
+    distances; AABB distances for meshes and cones, which are smaller) or
+    between the outer spheres of a checked self-collision pair. The shapes lie
+    inside their outer spheres, so the true clearance -- to obstacles and
+    between checked links -- is at least this. It is negative or zero whenever
+    something may touch.
+    """
+    md = _model(F, I, B)
+    wk = _work(F, I, B)
+    Q, out, wb, pb = _borrowed(Q), _borrowed(out), _borrowed(wb), _borrowed(pb)
+    gf, of, skip, pairs, starts, so = md.gf, md.of, md.skip, md.pairs, md.starts, md.so
+    gc, oc, pose = wk.gc, wk.oc, wk.pose
+    G = md.gi.shape[0]
     M = of.shape[0]
     P = pairs.shape[0]
-    full = base.copy()
-    links = np.empty((n_links, 16))
-    t = np.empty(16)
-    m = np.empty(16)
-    pose = np.empty((G, 16))
-    gc = np.empty((G, 3))
-    oc = np.empty((so.shape[0], 3))
-    ic = np.empty((si.shape[0], 3))
-    placed = np.zeros(G, dtype=np.bool_)
-    pcw = np.empty((pk.shape[0], 3))
-    wgap = np.empty((G, M))
-    wlev = np.empty((G, M), dtype=np.int8)
-    pgap = np.empty(P)
-    plev = np.empty(P, dtype=np.int8)
-    dg = np.zeros(G)
-    dp = np.zeros(P)
-    st, _ = _eval_state(
-        q, full, gidx, ji, jf, gi, gf, starts, so, si, of, skip, pairs, pstart, pk, pv,
-        pverts, ppar, pc_, opk, opose, opar, dg, dp, 0, links, t, m, pose, gc, oc, ic,
-        placed, pcw, wc0, pc0, wgap, wlev, pgap, plev, np.ones((G, M), np.bool_),
-        np.ones(P, np.bool_), np.empty((G, M), np.int64), np.empty(P, np.int64),
-    )  # fmt: skip
-    if st == HIT:
-        return CHECK_HIT
-    if st == UNSURE:
+    full, gidx = wk.full, md.gidx
+    for s in range(Q.shape[0]):
+        for k in range(gidx.shape[0]):
+            full[gidx[k]] = Q[s, k]
+        forward_kinematics(full, md.ji, md.jf, wk.links, wk.tm)
+        _pose_shapes(md, wk, pose)
         for g in range(G):
-            _quat_trans(pose[g], qts0[g])
-        return CHECK_UNSURE
-    return CHECK_FREE
-
-
-# -- packed entry points: the calls from Python ------------------------------------------
-# Each slices its views of the model out of the flat buffers (see ._codes) and calls
-# the array kernels above; the views cost nothing, the call from Python a few arguments.
-
-
-@njit(cache=True, inline="always")
-def _v1(buf, T, k):
-    o = T[k, 0]
-    return buf[o : o + T[k, 1]]
-
-
-@njit(cache=True, inline="always")
-def _v2(buf, T, k):
-    o = T[k, 0]
-    return buf[o : o + T[k, 1] * T[k, 2]].reshape((T[k, 1], T[k, 2]))
-
-
-@njit(cache=True)
-def check_edge(a, b, resolution, naive, resume, F, I, B, T, SF, SB, counts, proven):
-    """The edge a → b at ``resolution`` from the packed model (see ``_check_edge_arrays``).
-
-    Returns a ``CHECK_*`` code; ``counts`` as there, and for ``CHECK_UNSURE`` the
-    candidate pairs and FCL placements in the ``S_WC0``, ``S_PC0``, ``S_QTS0`` slots.
-    """
-    return _check_edge_arrays(
-        a, b, _v1(F, T, S_RADII), resolution, naive, _v1(B, T, S_ANGLE),
-        _v1(I, T, S_PAIRWITH), _v1(F, T, S_LO), _v1(F, T, S_HI), _v2(F, T, S_RG),
-        _v2(F, T, S_RP), _v1(F, T, S_BASE), _v1(I, T, S_GIDX), _v2(I, T, S_JI),
-        _v2(F, T, S_JF), I[T[S_NLINKS, 0]], _v2(I, T, S_GI), _v2(F, T, S_GF),
-        _v2(I, T, S_STARTS), _v2(F, T, S_SO), _v2(F, T, S_SI), _v2(F, T, S_OF),
-        _v2(B, T, S_SKIP), _v2(I, T, S_PAIRS), _v1(I, T, S_PSTART), _v1(I, T, S_PK),
-        _v2(I, T, S_PV), _v2(F, T, S_PVERTS), _v2(F, T, S_PPAR), _v2(F, T, S_PC),
-        _v1(I, T, S_OPK), _v2(F, T, S_OPOSE), _v2(F, T, S_OPAR), _v2(SB, T, S_WC0),
-        _v1(SB, T, S_PC0), _v2(SF, T, S_QTS0), proven, _v2(SB, T, S_WACT),
-        _v1(SB, T, S_PACT), resume, counts,
-    )  # fmt: skip
-
-
-@njit(cache=True)
-def check_state(q, F, I, B, T, SF, SB):
-    """One state from the packed model: a ``CHECK_*`` code (see ``_check_state_arrays``)."""
-    return _check_state_arrays(
-        q, _v1(F, T, S_LO), _v1(F, T, S_HI), _v1(F, T, S_BASE), _v1(I, T, S_GIDX),
-        _v2(I, T, S_JI), _v2(F, T, S_JF), I[T[S_NLINKS, 0]], _v2(I, T, S_GI),
-        _v2(F, T, S_GF), _v2(I, T, S_STARTS), _v2(F, T, S_SO), _v2(F, T, S_SI),
-        _v2(F, T, S_OF), _v2(B, T, S_SKIP), _v2(I, T, S_PAIRS), _v1(I, T, S_PSTART),
-        _v1(I, T, S_PK), _v2(I, T, S_PV), _v2(F, T, S_PVERTS), _v2(F, T, S_PPAR),
-        _v2(F, T, S_PC), _v1(I, T, S_OPK), _v2(F, T, S_OPOSE), _v2(F, T, S_OPAR),
-        _v2(SB, T, S_WC0), _v1(SB, T, S_PC0), _v2(SF, T, S_QTS0),
-    )  # fmt: skip
-
-
-@njit(cache=True)
-def classify(Q, stop_at_hit, F, I, B, T, status, wc, pc, poses, qts):
-    """A batch of states from the packed model (see ``_classify_arrays``)."""
-    return _classify_arrays(
-        Q, _v1(F, T, S_BASE), _v1(I, T, S_GIDX), _v2(I, T, S_JI), _v2(F, T, S_JF),
-        I[T[S_NLINKS, 0]], _v2(I, T, S_GI), _v2(F, T, S_GF), _v2(I, T, S_STARTS),
-        _v2(F, T, S_SO), _v2(F, T, S_SI), _v2(F, T, S_OF), _v2(B, T, S_SKIP),
-        _v2(I, T, S_PAIRS), _v1(I, T, S_PSTART), _v1(I, T, S_PK), _v2(I, T, S_PV),
-        _v2(F, T, S_PVERTS), _v2(F, T, S_PPAR), _v2(F, T, S_PC), _v1(I, T, S_OPK),
-        _v2(F, T, S_OPOSE), _v2(F, T, S_OPAR), stop_at_hit, status, wc, pc, poses, qts,
-    )  # fmt: skip
-
-
-@njit(cache=True)
-def clearance_bound(Q, F, I, B, T, out, wb, pb):
-    """Clearance lower bounds from the packed model (see ``_clearance_arrays``)."""
-    _clearance_arrays(
-        Q, _v1(F, T, S_BASE), _v1(I, T, S_GIDX), _v2(I, T, S_JI), _v2(F, T, S_JF),
-        I[T[S_NLINKS, 0]], _v2(I, T, S_GI), _v2(F, T, S_GF), _v2(I, T, S_STARTS),
-        _v2(F, T, S_SO), _v2(F, T, S_SI), _v2(F, T, S_OF), _v2(B, T, S_SKIP),
-        _v2(I, T, S_PAIRS), out, wb, pb,
-    )  # fmt: skip
+            _place_once(md, wk, pose, g)
+        best = np.inf
+        for g in range(G):
+            for k in range(M):
+                wb[s, g, k] = np.inf
+                if skip[g, k]:
+                    continue
+                coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], of, k) - gf[g, GF_BR]
+                if coarse > 0.25:  # far: the coarse bound is good enough
+                    wb[s, g, k] = coarse
+                else:
+                    wb[s, g, k] = _outer_gap_obstacle(md, wk, g, k)
+                if wb[s, g, k] < best:
+                    best = wb[s, g, k]
+        for p in range(P):
+            a, b = pairs[p, 0], pairs[p, 1]
+            coarse = _dist(gc, a, gc, b) - gf[a, GF_BR] - gf[b, GF_BR]
+            if coarse > 0.25:
+                pb[s, p] = coarse
+            else:
+                fine = np.inf
+                for qa in range(starts[0, a], starts[0, a + 1]):
+                    for qb in range(starts[0, b], starts[0, b + 1]):
+                        dd = _dist(oc, qa, oc, qb) - so[qa, 3] - so[qb, 3]
+                        if dd < fine:
+                            fine = dd
+                pb[s, p] = fine
+            if pb[s, p] < best:
+                best = pb[s, p]
+        out[s] = best
