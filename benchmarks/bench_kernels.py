@@ -15,7 +15,8 @@ Printed per scene, then as medians over the scenes:
   only: ``FastPath.classify``);
 * single state (the raw ``check_state`` entry point, µs/state, dispatch included);
 * edge check (``check_motion`` on 60 edges, FCL for undecided states included,
-  µs/edge);
+  µs/edge), and the edge kernel alone (one ``FastPath.check_edge`` call per edge,
+  which stops at the first state FCL must decide: no FCL);
 * verdicts: disagreements between old and new (states and edges; must be 0);
 * planning (``--plan``): RRTConnect, default settings, seeds 1..N, old and new
   interleaved, median plan + simplify ms and the solved count.
@@ -115,7 +116,12 @@ def bench_scene(name: str, old, rng, plan_seeds: int) -> dict:
         raw = sw.raw_state[which]
         t_single = best_time(lambda: [raw(q) for q in Q]) / len(Q)
         t_edge = best_time(lambda: [chk.check_motion(a, b) for a, b in E], 3) / len(E)
-        for key, v in (("batch", t_batch), ("single", t_single), ("edge", t_edge)):
+        radii, res = fast.radii, chk.resolution
+        t_kedge = best_time(lambda: [fast.check_edge(a, b, radii, res, False) for a, b in E], 3)
+        t_kedge /= len(E)
+        for key, v in (
+            ("batch", t_batch), ("single", t_single), ("edge", t_edge), ("kedge", t_kedge)
+        ):  # fmt: skip
             k = f"{key}_{which}"
             out[k] = min(out.get(k, np.inf), v * 1e6)
         verdicts[which] = (
@@ -158,15 +164,17 @@ def main() -> None:
         rows.append(bench_scene(name, old, rng, args.plan))
     print("per state/edge (best of interleaved runs), µs; ratio = old / new")
     hdr = f"{'scene':20s} {'batch old':>9s} {'new':>6s} {'single old':>10s} {'new':>6s}"
-    print(hdr + f" {'edge old':>9s} {'new':>7s} {'disagree s/e':>12s}")
+    hdr += f" {'edge old':>9s} {'new':>7s} {'kernel old':>10s} {'new':>7s}"
+    print(hdr + f" {'disagree s/e':>12s}")
     for r in rows:
         print(
             f"{r['scene']:20s} {r['batch_old']:9.2f} {r['batch_new']:6.2f} "
             f"{r['single_old']:10.2f} {r['single_new']:6.2f} {r['edge_old']:9.1f} "
-            f"{r['edge_new']:7.1f} {r['disagree_states']:6d}/{r['disagree_edges']}"
+            f"{r['edge_new']:7.1f} {r['kedge_old']:10.1f} {r['kedge_new']:7.1f} "
+            f"{r['disagree_states']:6d}/{r['disagree_edges']}"
         )
     print("median over scenes:")
-    for key in ("batch", "single", "edge"):
+    for key in ("batch", "single", "edge", "kedge"):
         o = statistics.median(r[f"{key}_old"] for r in rows)
         n = statistics.median(r[f"{key}_new"] for r in rows)
         print(f"  {key:7s} old {o:8.2f} µs  new {n:8.2f} µs  ratio {o / n:5.2f}")

@@ -120,6 +120,8 @@ S_WACT, S_PACT, S_WC0, S_PC0 = 30, 31, 32, 33
 S_WLEV, S_PLEV, S_WST, S_PST, S_COUNTS = range(50, 55)
 # booleans (B): placed flags; every pair active (classify, check_state)
 S_PLACED, S_WALL, S_PALL = range(55, 58)
-N_SLOTS = 58
+# floats (F): the convex parts' vertices as rows x, y, z (3, V), for the support loop
+S_PVT = 58
+N_SLOTS = 59
 #: The slot table ``T`` itself is the first ``4 * N_SLOTS`` entries of ``I``.
 T_SIZE = 4 * N_SLOTS

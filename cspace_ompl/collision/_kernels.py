@@ -114,7 +114,7 @@ from ._codes import (  # compile-time constants for numba
     S_PST,
     S_PSTART,
     S_PV,
-    S_PVERTS,
+    S_PVT,
     S_Q,
     S_QTS0,
     S_RADII,
@@ -160,7 +160,7 @@ Model = namedtuple(
     "Model",
     (
         "base", "gidx", "ji", "jf", "gi", "gf", "starts", "so", "si", "of", "skip",
-        "pairs", "pstart", "pk", "pv", "pverts", "ppar", "pcp", "opk", "opose", "opar",
+        "pairs", "pstart", "pk", "pv", "pvt", "ppar", "pcp", "opk", "opose", "opar",
         "lo", "hi", "radii", "rg", "rp", "angle", "pair_with", "wall", "pall",
     ),
 )  # fmt: skip
@@ -224,7 +224,7 @@ def _model(F, I, B):
         _v1(F, T, S_BASE), _v1(I, T, S_GIDX), _v2(I, T, S_JI), _v2(F, T, S_JF),
         _v2(I, T, S_GI), _v2(F, T, S_GF), _v2(I, T, S_STARTS), _v2(F, T, S_SO),
         _v2(F, T, S_SI), _v2(F, T, S_OF), _v2(B, T, S_SKIP), _v2(I, T, S_PAIRS),
-        _v1(I, T, S_PSTART), _v1(I, T, S_PK), _v2(I, T, S_PV), _v2(F, T, S_PVERTS),
+        _v1(I, T, S_PSTART), _v1(I, T, S_PK), _v2(I, T, S_PV), _v2(F, T, S_PVT),
         _v2(F, T, S_PPAR), _v2(F, T, S_PC), _v1(I, T, S_OPK), _v2(F, T, S_OPOSE),
         _v2(F, T, S_OPAR), _v1(F, T, S_LO), _v1(F, T, S_HI), _v1(F, T, S_RADII),
         _v2(F, T, S_RG), _v2(F, T, S_RP), _v1(B, T, S_ANGLE), _v1(I, T, S_PAIRWITH),
@@ -397,6 +397,32 @@ def _sd(x0, x1, x2, of, k):
 
 
 @njit(cache=True, inline="always")
+def _far(x0, x1, x2, of, k, r):
+    """Whether ``_sd(x, of, k) > r`` (r >= 0) provably holds, decided on squared
+    distances where that saves the square root (AABB, box, sphere). The squared
+    test asks for a relative 1e-9 more than r², so rounding can only make it say
+    no -- and a no sends the pair on to the finer tests, never to a wrong verdict."""
+    kind = int(of[k, OF_KIND])
+    if kind >= O_AABB:
+        ox = max(of[k, OF_LO] - x0, x0 - of[k, OF_HI], 0.0)
+        oy = max(of[k, OF_LO + 1] - x1, x1 - of[k, OF_HI + 1], 0.0)
+        oz = max(of[k, OF_LO + 2] - x2, x2 - of[k, OF_HI + 2], 0.0)
+        return ox * ox + oy * oy + oz * oz > r * r * (1.0 + 1e-9)
+    x = of[k, 0] * x0 + of[k, 1] * x1 + of[k, 2] * x2 + of[k, 3]
+    y = of[k, 4] * x0 + of[k, 5] * x1 + of[k, 6] * x2 + of[k, 7]
+    z = of[k, 8] * x0 + of[k, 9] * x1 + of[k, 10] * x2 + of[k, 11]
+    if kind == O_BOX:
+        ox = max(abs(x) - of[k, OF_PAR], 0.0)
+        oy = max(abs(y) - of[k, OF_PAR + 1], 0.0)
+        oz = max(abs(z) - of[k, OF_PAR + 2], 0.0)
+        return ox * ox + oy * oy + oz * oz > r * r * (1.0 + 1e-9)
+    if kind == O_SPHERE:
+        rs = r + of[k, OF_PAR]
+        return x * x + y * y + z * z > rs * rs * (1.0 + 1e-9)
+    return _sd(x0, x1, x2, of, k) > r
+
+
+@njit(cache=True, inline="always")
 def _dist(A, ia, Bm, ib):
     """Distance between the points A[ia, :3] and Bm[ib, :3]."""
     dx, dy, dz = A[ia, 0] - Bm[ib, 0], A[ia, 1] - Bm[ib, 1], A[ia, 2] - Bm[ib, 2]
@@ -452,13 +478,23 @@ REFINE_LEVEL_SELF = 1
 REFINE_BUDGET = 4
 
 
-@njit(cache=True)
-def _support(kind, verts, v0, v1, P, ip, par, ir, dx, dy, dz, out, io):
+@njit(cache=True, fastmath={"nnan", "nsz"})
+def _max_projection(vt, v0, v1, lx, ly, lz):
+    """max over i in [v0, v1) of vt[:, i] · l (vertices are finite: no NaN to keep)."""
+    best = -np.inf
+    for i in range(v0, v1):
+        best = max(best, vt[0, i] * lx + vt[1, i] * ly + vt[2, i] * lz)
+    return best
+
+
+@njit(cache=True, inline="always")
+def _support(kind, vt, v0, v1, P, ip, par, ir, dx, dy, dz, out, io):
     """Support point of a placed convex part in direction d, into ``out[io]``.
 
-    kind P_VERTS: hull of verts[v0:v1] (shape frame) placed by the flat pose
-    ``P[ip]``; P_SPHERE/P_BOX/P_CAPSULE/P_CYLINDER: the primitive with parameters
-    ``par[ir]`` (radius; half extents; radius, half length) placed by ``P[ip]``.
+    kind P_VERTS: hull of the vertices ``vt[:, v0:v1]`` (rows x, y, z; shape frame)
+    placed by the flat pose ``P[ip]``; P_SPHERE/P_BOX/P_CAPSULE/P_CYLINDER: the
+    primitive with parameters ``par[ir]`` (radius; half extents; radius, half
+    length) placed by ``P[ip]``.
     """
     # direction in the part's frame: Rᵀ d
     lx = P[ip, 0] * dx + P[ip, 4] * dy + P[ip, 8] * dz
@@ -466,12 +502,22 @@ def _support(kind, verts, v0, v1, P, ip, par, ir, dx, dy, dz, out, io):
     lz = P[ip, 2] * dx + P[ip, 6] * dy + P[ip, 10] * dz
     px = py = pz = 0.0
     if kind == P_VERTS:
-        best = -np.inf
+        # the largest projection first (a branch-free max over rows: vectorised),
+        # then the first vertex reaching it -- the same products, so the same bits
+        best = _max_projection(vt, v0, v1, lx, ly, lz)
+        found = False
         for i in range(v0, v1):
-            d = verts[i, 0] * lx + verts[i, 1] * ly + verts[i, 2] * lz
-            if d > best:
-                best = d
-                px, py, pz = verts[i, 0], verts[i, 1], verts[i, 2]
+            if vt[0, i] * lx + vt[1, i] * ly + vt[2, i] * lz >= best:
+                px, py, pz = vt[0, i], vt[1, i], vt[2, i]
+                found = True
+                break
+        if not found:  # only if the two computations rounded apart: the plain search
+            best = -np.inf
+            for i in range(v0, v1):
+                d = vt[0, i] * lx + vt[1, i] * ly + vt[2, i] * lz
+                if d > best:
+                    best = d
+                    px, py, pz = vt[0, i], vt[1, i], vt[2, i]
     elif kind == P_BOX:
         px = par[ir, 0] if lx >= 0 else -par[ir, 0]
         py = par[ir, 1] if ly >= 0 else -par[ir, 1]
@@ -585,11 +631,11 @@ def _closest_on_simplex(W, k):
 
 @njit(cache=True)
 def separation_gap(
-    ka, verts, a0, a1, PA, ia, para, ra, kb, b0, b1, PB, ib, parb, rb, ca, cb, target, gw
+    ka, vt, a0, a1, PA, ia, para, ra, kb, b0, b1, PB, ib, parb, rb, ca, cb, target, gw
 ):
     """A lower bound (m) on the distance between two placed convex parts (GJK).
 
-    Part A: kind ``ka``, vertices ``verts[a0:a1]`` (P_VERTS), pose ``PA[ia]``,
+    Part A: kind ``ka``, vertices ``vt[:, a0:a1]`` (P_VERTS), pose ``PA[ia]``,
     parameters ``para[ra]``; part B likewise. ``ca``, ``cb`` are world points
     (3-tuples) inside the parts (their centres), which seed the direction;
     ``gw`` (7, 3) is scratch (simplex, direction, support points).
@@ -609,8 +655,8 @@ def separation_gap(
         if nv < 1e-12:
             return best
         # w = support of A − B in direction −v
-        _support(ka, verts, a0, a1, PA, ia, para, ra, -v0, -v1, -v2, gw, 5)
-        _support(kb, verts, b0, b1, PB, ib, parb, rb, v0, v1, v2, gw, 6)
+        _support(ka, vt, a0, a1, PA, ia, para, ra, -v0, -v1, -v2, gw, 5)
+        _support(kb, vt, b0, b1, PB, ib, parb, rb, v0, v1, v2, gw, 6)
         w0, w1, w2 = gw[5, 0] - gw[6, 0], gw[5, 1] - gw[6, 1], gw[5, 2] - gw[6, 2]
         gap = (w0 * v0 + w1 * v1 + w2 * v2) / nv
         if gap > best:
@@ -736,7 +782,7 @@ def _parts_gap_obstacle(md, wk, pose, g, k, target):
                 best = coarse
             continue
         gap = separation_gap(
-            pk[r], md.pverts, pv[r, 0], pv[r, 1], pose, g, md.ppar, r,
+            pk[r], md.pvt, pv[r, 0], pv[r, 1], pose, g, md.ppar, r,
             md.opk[k], 0, 0, opose, k, md.opar, k,
             (pcw[r, 0], pcw[r, 1], pcw[r, 2]), centre, target, wk.gw,
         )  # fmt: skip
@@ -761,7 +807,7 @@ def _parts_gap_pair(md, wk, pose, a, b, target):
                     best = coarse
                 continue
             gap = separation_gap(
-                pk[ra], md.pverts, pv[ra, 0], pv[ra, 1], pose, a, md.ppar, ra,
+                pk[ra], md.pvt, pv[ra, 0], pv[ra, 1], pose, a, md.ppar, ra,
                 pk[rb], pv[rb, 0], pv[rb, 1], pose, b, md.ppar, rb,
                 (pcw[ra, 0], pcw[ra, 1], pcw[ra, 2]), (pcw[rb, 0], pcw[rb, 1], pcw[rb, 2]),
                 target, wk.gw,
@@ -831,12 +877,16 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
         for k in range(M):
             if skip[g, k] or not wact[g, k]:
                 continue
-            coarse = _sd(gx, gy, gz, of, k) - br
             if gaps:
+                coarse = _sd(gx, gy, gz, of, k) - br
                 wgap[g, k] = coarse
                 wlev[g, k] = 0
-            if coarse > FREE_MARGIN:
+                if coarse > FREE_MARGIN:
+                    continue
+            elif _far(gx, gy, gz, of, k, br + FREE_MARGIN):  # no gap wanted: no root
                 continue
+            else:
+                coarse = _sd(gx, gy, gz, of, k) - br
             _place_once(md, wk, pose, g)
             if gi[g, 1] and of[k, OF_KIND] < O_AABB:
                 for qq in range(starts[1, g], starts[1, g + 1]):
@@ -867,6 +917,11 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
         if st == HIT or not pact[p]:
             continue
         a, b = pairs[p, 0], pairs[p, 1]
+        if not gaps:  # squared first: most pairs are far apart
+            dx, dy, dz = gc[a, 0] - gc[b, 0], gc[a, 1] - gc[b, 1], gc[a, 2] - gc[b, 2]
+            rs = gf[a, GF_BR] + gf[b, GF_BR] + FREE_MARGIN
+            if dx * dx + dy * dy + dz * dz > rs * rs * (1.0 + 1e-9):
+                continue
         coarse = _dist(gc, a, gc, b) - gf[a, GF_BR] - gf[b, GF_BR]
         if gaps:
             pgap[p] = coarse
