@@ -122,6 +122,8 @@ S_WLEV, S_PLEV, S_WST, S_PST, S_COUNTS = range(50, 55)
 S_PLACED, S_WALL, S_PALL = range(55, 58)
 # floats (F): the convex parts' vertices as rows x, y, z (3, V), for the support loop
 S_PVT = 58
-N_SLOTS = 59
+# floats (F): GJK's last direction per (part, obstacle) and per (part, part) pair
+S_GD = 59
+N_SLOTS = 60
 #: The slot table ``T`` itself is the first ``4 * N_SLOTS`` entries of ``I``.
 T_SIZE = 4 * N_SLOTS

@@ -150,6 +150,7 @@ class FastPath:
             C.S_WEND: np.zeros((G, M)), C.S_PGAP: np.zeros(P), C.S_PEND: np.zeros(P),
             C.S_DG: np.zeros(G), C.S_DP: np.zeros(P), C.S_Q: np.zeros(len(self.gidx)),
             C.S_GW: np.zeros((7, 3)), C.S_PVT: np.ascontiguousarray(self.pverts.T),
+            C.S_GD: np.zeros((len(self.pk) * (M + len(self.pk)), 3)),
         }  # fmt: skip
         ints = {
             C.S_GIDX: self.gidx, C.S_JI: self.ji, C.S_GI: self.gi, C.S_STARTS: self.starts,

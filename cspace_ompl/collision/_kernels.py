@@ -82,6 +82,7 @@ from ._codes import (  # compile-time constants for numba
     S_DP,
     S_FULL,
     S_GC,
+    S_GD,
     S_GF,
     S_GI,
     S_GIDX,
@@ -172,7 +173,7 @@ Work = namedtuple(
     "Work",
     (
         "full", "links", "tm", "pose", "gc", "oc", "ic", "pcw", "wgap", "wend", "pgap",
-        "pend", "dg", "dp", "q", "gw", "wlev", "plev", "wst", "pst", "placed", "wact",
+        "pend", "dg", "dp", "q", "gw", "gd", "wlev", "plev", "wst", "pst", "placed", "wact",
         "pact", "wc0", "pc0", "qts0", "counts",
     ),
 )  # fmt: skip
@@ -240,7 +241,7 @@ def _work(F, I, B):
         _v1(F, T, S_FULL), _v2(F, T, S_LINKS), _v2(F, T, S_TM), _v2(F, T, S_POSE),
         _v2(F, T, S_GC), _v2(F, T, S_OC), _v2(F, T, S_IC), _v2(F, T, S_PCW),
         _v2(F, T, S_WGAP), _v2(F, T, S_WEND), _v1(F, T, S_PGAP), _v1(F, T, S_PEND),
-        _v1(F, T, S_DG), _v1(F, T, S_DP), _v1(F, T, S_Q), _v2(F, T, S_GW),
+        _v1(F, T, S_DG), _v1(F, T, S_DP), _v1(F, T, S_Q), _v2(F, T, S_GW), _v2(F, T, S_GD),
         _v2(I, T, S_WLEV), _v1(I, T, S_PLEV), _v2(I, T, S_WST), _v1(I, T, S_PST),
         _v1(B, T, S_PLACED), _v2(B, T, S_WACT), _v1(B, T, S_PACT), _v2(B, T, S_WC0),
         _v1(B, T, S_PC0), _v2(F, T, S_QTS0), _v1(I, T, S_COUNTS),
@@ -631,23 +632,29 @@ def _closest_on_simplex(W, k):
 
 @njit(cache=True)
 def separation_gap(
-    ka, vt, a0, a1, PA, ia, para, ra, kb, b0, b1, PB, ib, parb, rb, ca, cb, target, gw
+    ka, vt, a0, a1, PA, ia, para, ra, kb, b0, b1, PB, ib, parb, rb, ca, cb, target, gw, gd, di
 ):
     """A lower bound (m) on the distance between two placed convex parts (GJK).
 
     Part A: kind ``ka``, vertices ``vt[:, a0:a1]`` (P_VERTS), pose ``PA[ia]``,
     parameters ``para[ra]``; part B likewise. ``ca``, ``cb`` are world points
     (3-tuples) inside the parts (their centres), which seed the direction;
-    ``gw`` (7, 3) is scratch (simplex, direction, support points).
+    ``gw`` (7, 3) is scratch (simplex, direction, support points). ``gd[di]`` is
+    this pair's last direction (zero: none yet): the search starts there and
+    leaves its own last direction there. Nearby states of an edge have nearly
+    the same one, so GJK then needs a step or two. Any direction gives a valid
+    bound, so a stale one can cost steps, never a wrong proof.
 
     It stops as soon as the bound exceeds ``target`` (FREE_MARGIN: a separation
     proof), or when GJK converges or runs out of steps; the result is positive
     and above FREE_MARGIN only when the parts are provably that far apart,
     otherwise the best bound found (possibly negative).
     """
-    v0, v1, v2 = ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]
-    if v0 == 0 and v1 == 0 and v2 == 0:
-        v0 = 1.0
+    v0, v1, v2 = gd[di, 0], gd[di, 1], gd[di, 2]
+    if v0 * v0 + v1 * v1 + v2 * v2 < 1e-24:
+        v0, v1, v2 = ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]
+        if v0 == 0 and v1 == 0 and v2 == 0:
+            v0 = 1.0
     k = 0
     best = -np.inf
     for _ in range(GJK_ITERATIONS):
@@ -661,9 +668,8 @@ def separation_gap(
         gap = (w0 * v0 + w1 * v1 + w2 * v2) / nv
         if gap > best:
             best = gap
-        if best > target:
-            return best
-        if nv - gap < 1e-9 * max(nv, 1.0):  # converged: this is the distance
+        if best > target or nv - gap < 1e-9 * max(nv, 1.0):  # proof, or converged
+            gd[di, 0], gd[di, 1], gd[di, 2] = v0, v1, v2
             return best
         gw[k, 0], gw[k, 1], gw[k, 2] = w0, w1, w2
         k += 1
@@ -671,6 +677,7 @@ def separation_gap(
         if k == 0:
             return -1.0  # overlapping hulls
         v0, v1, v2 = gw[4, 0], gw[4, 1], gw[4, 2]
+    gd[di, 0], gd[di, 1], gd[di, 2] = v0, v1, v2
     return best
 
 
@@ -773,6 +780,7 @@ def _outer_gap_pair(md, wk, a, b):
 def _parts_gap_obstacle(md, wk, pose, g, k, target):
     """A lower bound on the gap between shape g's convex parts and obstacle k."""
     pstart, pk, pv, pcp, pcw, of, opose = md.pstart, md.pk, md.pv, md.pcp, wk.pcw, md.of, md.opose
+    M = of.shape[0]
     best = np.inf
     centre = (opose[k, 3], opose[k, 7], opose[k, 11])
     for r in range(pstart[g], pstart[g + 1]):
@@ -784,7 +792,7 @@ def _parts_gap_obstacle(md, wk, pose, g, k, target):
         gap = separation_gap(
             pk[r], md.pvt, pv[r, 0], pv[r, 1], pose, g, md.ppar, r,
             md.opk[k], 0, 0, opose, k, md.opar, k,
-            (pcw[r, 0], pcw[r, 1], pcw[r, 2]), centre, target, wk.gw,
+            (pcw[r, 0], pcw[r, 1], pcw[r, 2]), centre, target, wk.gw, wk.gd, r * M + k,
         )  # fmt: skip
         gap = max(gap, coarse)
         if gap < best:
@@ -798,6 +806,8 @@ def _parts_gap_obstacle(md, wk, pose, g, k, target):
 def _parts_gap_pair(md, wk, pose, a, b, target):
     """A lower bound on the gap between the convex parts of shapes a and b."""
     pstart, pk, pv, pcp, pcw = md.pstart, md.pk, md.pv, md.pcp, wk.pcw
+    R = pk.shape[0]
+    base = R * md.of.shape[0]  # after the (part, obstacle) rows of wk.gd
     best = np.inf
     for ra in range(pstart[a], pstart[a + 1]):
         for rb in range(pstart[b], pstart[b + 1]):
@@ -810,7 +820,7 @@ def _parts_gap_pair(md, wk, pose, a, b, target):
                 pk[ra], md.pvt, pv[ra, 0], pv[ra, 1], pose, a, md.ppar, ra,
                 pk[rb], pv[rb, 0], pv[rb, 1], pose, b, md.ppar, rb,
                 (pcw[ra, 0], pcw[ra, 1], pcw[ra, 2]), (pcw[rb, 0], pcw[rb, 1], pcw[rb, 2]),
-                target, wk.gw,
+                target, wk.gw, wk.gd, base + ra * R + rb,
             )  # fmt: skip
             gap = max(gap, coarse)
             if gap < best:
@@ -959,7 +969,7 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
     return FREE, _refine_skip(md, wk, pose, wact, pact, limit)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _refine_skip(md, wk, pose, wact, pact, limit):
     """The skip of a FREE state: refine the limiting pair until it is refined fully
     (or the budget ends); the steps each pair allows are computed once and updated
