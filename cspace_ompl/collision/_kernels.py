@@ -133,7 +133,6 @@ from ._codes import (  # compile-time constants for numba
     S_WGAP,
     S_WLEV,
     S_WST,
-    T_SIZE,
     UNSURE,
 )
 
@@ -200,21 +199,64 @@ def _borrowed(typingctx, arr):
     return arr(arr), codegen
 
 
+def _view_codegen(ndim):
+    def codegen(context, builder, signature, args):
+        from numba.np.arrayobj import populate_array
+
+        buf_t, ret_t = signature.args[0], signature.return_type
+        src = context.make_array(buf_t)(context, builder, value=args[0])
+        out = context.make_array(ret_t)(context, builder)
+        itemsize = context.get_abi_sizeof(context.get_data_type(buf_t.dtype))
+        intp_t = context.get_value_type(types.intp)
+        size = intp_t(itemsize)
+        dims = list(args[2 : 2 + ndim])
+        strides = [size] if ndim == 1 else [builder.mul(dims[1], size), size]
+        populate_array(
+            out,
+            data=builder.gep(src.data, [args[1]]),
+            shape=dims,
+            strides=strides,
+            itemsize=size,
+            meminfo=None,
+        )
+        return out._getvalue()
+
+    return codegen
+
+
+@intrinsic
+def _view1(typingctx, buf, off, d0):
+    """``buf[off : off + d0]`` as a C-contiguous array without a reference count
+    (built in place: no slice arithmetic, no reshape call)."""
+    if not (isinstance(buf, types.Array) and buf.ndim == 1):
+        return None
+    ret = types.Array(buf.dtype, 1, "C")
+    return ret(buf, types.intp, types.intp), _view_codegen(1)
+
+
+@intrinsic
+def _view2(typingctx, buf, off, d0, d1):
+    """``buf[off : off + d0 * d1].reshape(d0, d1)`` likewise: numba's reshape calls
+    a C helper, which made building the 57 views of an entry point cost microseconds."""
+    if not (isinstance(buf, types.Array) and buf.ndim == 1):
+        return None
+    ret = types.Array(buf.dtype, 2, "C")
+    return ret(buf, types.intp, types.intp, types.intp), _view_codegen(2)
+
+
 @njit(cache=True, inline="always")
 def _v1(buf, T, k):
-    o = T[k, 0]
-    return buf[o : o + T[k, 1]]
+    return _view1(buf, T[k, 0], T[k, 1])
 
 
 @njit(cache=True, inline="always")
 def _v2(buf, T, k):
-    o = T[k, 0]
-    return buf[o : o + T[k, 1] * T[k, 2]].reshape((T[k, 1], T[k, 2]))
+    return _view2(buf, T[k, 0], T[k, 1], T[k, 2])
 
 
 @njit(cache=True, inline="always")
 def _table(I):
-    return I[:T_SIZE].reshape((N_SLOTS, 4))
+    return _view2(I, 0, N_SLOTS, 4)
 
 
 @njit(cache=True, inline="always")
