@@ -14,7 +14,7 @@ Printed per scene, then as medians over the scenes:
 * batch state check (``is_valid_batch`` of 400 random states, µs/state, kernel
   only: ``FastPath.classify``);
 * single state (the raw ``check_state`` entry point, µs/state, dispatch included);
-* edge check (``check_motion`` on 60 edges, FCL for undecided states included,
+* edge check (``check_motion`` on 200 edges, FCL for undecided states included,
   µs/edge), and the edge kernel alone (one ``FastPath.check_edge`` call per edge,
   which stops at the first state FCL must decide: no FCL);
 * verdicts: disagreements between old and new (states and edges; must be 0);
@@ -49,7 +49,7 @@ DEFAULT_SCENES = [
     "table_objects_1",
     "under_table_1",
 ]
-PLAN_SCENES = ["bookshelf_small_1", "bookshelf_tall_2", "bookshelf_thin_2", "under_table_1"]
+PLAN_SCENES = DEFAULT_SCENES
 
 
 def _old_kernels():
@@ -107,17 +107,17 @@ def bench_scene(name: str, old, rng, plan_seeds: int) -> dict:
     fast = chk._fast
     sw = Swap(fast, old)
     Q = np.ascontiguousarray(chk.spec.sample(rng, 400))
-    E = _random_edges(chk, rng, 60)
+    E = _random_edges(chk, rng, 200)
     out = {"scene": name}
     verdicts = {}
-    for which in ("old", "new", "old", "new"):  # twice each, interleaved; keep the best
+    for which in ("old", "new") * 3:  # three times each, interleaved; keep the best
         sw.use(which)
         t_batch = best_time(lambda: fast.classify(Q)) / len(Q)
         raw = sw.raw_state[which]
         t_single = best_time(lambda: [raw(q) for q in Q]) / len(Q)
-        t_edge = best_time(lambda: [chk.check_motion(a, b) for a, b in E], 3) / len(E)
+        t_edge = best_time(lambda: [chk.check_motion(a, b) for a, b in E], 5) / len(E)
         radii, res = fast.radii, chk.resolution
-        t_kedge = best_time(lambda: [fast.check_edge(a, b, radii, res, False) for a, b in E], 3)
+        t_kedge = best_time(lambda: [fast.check_edge(a, b, radii, res, False) for a, b in E], 5)
         t_kedge /= len(E)
         for key, v in (
             ("batch", t_batch), ("single", t_single), ("edge", t_edge), ("kedge", t_kedge)
