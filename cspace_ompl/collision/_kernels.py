@@ -37,7 +37,7 @@ from collections import namedtuple
 
 import numpy as np
 from numba import njit
-from numba.core import cgutils, types
+from numba.core import cgutils, config, types
 from numba.extending import intrinsic
 
 from ._codes import (  # compile-time constants for numba
@@ -242,6 +242,18 @@ def _view2(typingctx, buf, off, d0, d1):
         return None
     ret = types.Array(buf.dtype, 2, "C")
     return ret(buf, types.intp, types.intp, types.intp), _view_codegen(2)
+
+
+if config.DISABLE_JIT:  # pure Python (NUMBA_DISABLE_JIT=1, for debugging): plain views
+
+    def _borrowed(arr):
+        return arr
+
+    def _view1(buf, off, d0):
+        return buf[off : off + d0]
+
+    def _view2(buf, off, d0, d1):
+        return buf[off : off + d0 * d1].reshape((d0, d1))
 
 
 @njit(cache=True, inline="always")
