@@ -802,10 +802,14 @@ def _steps_within(gap, delta, limit):
     return int(r)
 
 
-@njit(cache=True, inline="always")
-def _outer_gap_obstacle(md, wk, g, k):
+# The gap helpers are compiled once each and take arrays (numba's inlining re-types
+# every inlined copy: inlining them into every call site cost a third more compile
+# time); the thin wrappers below unpack the bundles at the call sites.
+
+
+@njit(cache=True)
+def _outer_gap_obstacle_arrays(starts, so, oc, of, g, k):
     """Lower bound on the gap between shape g's outer spheres and obstacle k."""
-    starts, so, oc, of = md.starts, md.so, wk.oc, md.of
     best = np.inf
     for q in range(starts[0, g], starts[0, g + 1]):
         d = _sd(oc[q, 0], oc[q, 1], oc[q, 2], of, k) - so[q, 3]
@@ -814,10 +818,9 @@ def _outer_gap_obstacle(md, wk, g, k):
     return best
 
 
-@njit(cache=True, inline="always")
-def _outer_gap_pair(md, wk, a, b):
+@njit(cache=True)
+def _outer_gap_pair_arrays(starts, so, oc, gc, gf, a, b):
     """Lower bound on the gap between the outer spheres of shapes a and b."""
-    starts, so, oc, gc, gf = md.starts, md.so, wk.oc, wk.gc, md.gf
     best = np.inf
     rb = gf[b, GF_BR]
     for qa in range(starts[0, a], starts[0, a + 1]):
@@ -830,10 +833,11 @@ def _outer_gap_pair(md, wk, a, b):
     return best
 
 
-@njit(cache=True, inline="always")
-def _parts_gap_obstacle(md, wk, pose, g, k, target):
+@njit(cache=True)
+def _parts_gap_obstacle_arrays(
+    pstart, pk, pv, pvt, ppar, pcp, pcw, of, opk, opose, opar, gw, gd, pose, g, k, target
+):
     """A lower bound on the gap between shape g's convex parts and obstacle k."""
-    pstart, pk, pv, pcp, pcw, of, opose = md.pstart, md.pk, md.pv, md.pcp, wk.pcw, md.of, md.opose
     M = of.shape[0]
     best = np.inf
     centre = (opose[k, 3], opose[k, 7], opose[k, 11])
@@ -844,9 +848,8 @@ def _parts_gap_obstacle(md, wk, pose, g, k, target):
                 best = coarse
             continue
         gap = separation_gap(
-            pk[r], md.pvt, pv[r, 0], pv[r, 1], pose, g, md.ppar, r,
-            md.opk[k], 0, 0, opose, k, md.opar, k,
-            (pcw[r, 0], pcw[r, 1], pcw[r, 2]), centre, target, wk.gw, wk.gd, r * M + k,
+            pk[r], pvt, pv[r, 0], pv[r, 1], pose, g, ppar, r, opk[k], 0, 0, opose, k, opar, k,
+            (pcw[r, 0], pcw[r, 1], pcw[r, 2]), centre, target, gw, gd, r * M + k,
         )  # fmt: skip
         gap = max(gap, coarse)
         if gap < best:
@@ -856,12 +859,11 @@ def _parts_gap_obstacle(md, wk, pose, g, k, target):
     return best
 
 
-@njit(cache=True, inline="always")
-def _parts_gap_pair(md, wk, pose, a, b, target):
+@njit(cache=True)
+def _parts_gap_pair_arrays(pstart, pk, pv, pvt, ppar, pcp, pcw, gw, gd, pose, M, a, b, target):
     """A lower bound on the gap between the convex parts of shapes a and b."""
-    pstart, pk, pv, pcp, pcw = md.pstart, md.pk, md.pv, md.pcp, wk.pcw
     R = pk.shape[0]
-    base = R * md.of.shape[0]  # after the (part, obstacle) rows of wk.gd
+    base = R * M  # after the (part, obstacle) rows of gd
     best = np.inf
     for ra in range(pstart[a], pstart[a + 1]):
         for rb in range(pstart[b], pstart[b + 1]):
@@ -871,10 +873,10 @@ def _parts_gap_pair(md, wk, pose, a, b, target):
                     best = coarse
                 continue
             gap = separation_gap(
-                pk[ra], md.pvt, pv[ra, 0], pv[ra, 1], pose, a, md.ppar, ra,
-                pk[rb], pv[rb, 0], pv[rb, 1], pose, b, md.ppar, rb,
+                pk[ra], pvt, pv[ra, 0], pv[ra, 1], pose, a, ppar, ra,
+                pk[rb], pv[rb, 0], pv[rb, 1], pose, b, ppar, rb,
                 (pcw[ra, 0], pcw[ra, 1], pcw[ra, 2]), (pcw[rb, 0], pcw[rb, 1], pcw[rb, 2]),
-                target, wk.gw, wk.gd, base + ra * R + rb,
+                target, gw, gd, base + ra * R + rb,
             )  # fmt: skip
             gap = max(gap, coarse)
             if gap < best:
@@ -882,6 +884,32 @@ def _parts_gap_pair(md, wk, pose, a, b, target):
             if best <= FREE_MARGIN:
                 return best
     return best
+
+
+@njit(cache=True, inline="always")
+def _outer_gap_obstacle(md, wk, g, k):
+    return _outer_gap_obstacle_arrays(md.starts, md.so, wk.oc, md.of, g, k)
+
+
+@njit(cache=True, inline="always")
+def _outer_gap_pair(md, wk, a, b):
+    return _outer_gap_pair_arrays(md.starts, md.so, wk.oc, wk.gc, md.gf, a, b)
+
+
+@njit(cache=True, inline="always")
+def _parts_gap_obstacle(md, wk, pose, g, k, target):
+    return _parts_gap_obstacle_arrays(
+        md.pstart, md.pk, md.pv, md.pvt, md.ppar, md.pcp, wk.pcw, md.of, md.opk, md.opose,
+        md.opar, wk.gw, wk.gd, pose, g, k, target,
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _parts_gap_pair(md, wk, pose, a, b, target):
+    return _parts_gap_pair_arrays(
+        md.pstart, md.pk, md.pv, md.pvt, md.ppar, md.pcp, wk.pcw, wk.gw, wk.gd, pose,
+        md.of.shape[0], a, b, target,
+    )  # fmt: skip
 
 
 @njit(cache=True, inline="always")
@@ -1023,7 +1051,7 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
     return FREE, _refine_skip(md, wk, pose, wact, pact, limit)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _refine_skip(md, wk, pose, wact, pact, limit):
     """The skip of a FREE state: refine the limiting pair until it is refined fully
     (or the budget ends); the steps each pair allows are computed once and updated
