@@ -133,20 +133,48 @@ def run_perf(
     measure_memory: bool = True,
     repeats: int = 3,
 ) -> dict:
-    """Run the whole comparison and return the figures (see the module docstring)."""
+    """Run the whole comparison and return the figures (see the module docstring).
+
+    The stages run in this order: loading and warm-up, exactness, throughput,
+    planning with the default settings, the same plans with other ranges, the
+    per-phase split of the median problem, then start-up and memory.
+    """
+    scenes = scenes or DEFAULT_SCENES
+    rng = np.random.default_rng(seed)
+    problems = _load_problems(scenes, rng)
+    exactness, all_edges = _exactness(problems, rng, states, edges, naive_states, naive_edges)
+    out = {"scenes": [Path(s).stem for s in scenes], "exactness": exactness}
+    out.update(_throughput(problems, rng, all_edges, repeats))
+    planning, per_problem = _planning(problems, plan_time, plan_seeds)
+    out.update(planning)
+    out.update(_range_comparison(problems, plan_time, plan_seeds))
+    out["phases"] = _median_phases(problems, per_problem, plan_time)
+    out["plans"] = per_problem
+    if measure_startup:
+        from .perf_startup import first_plan_latency, plan_startup
+
+        out["startup_s"] = _startup_time()
+        _log("perf: start-up of `cspace-ompl plan` in fresh processes")
+        out["plan_startup"] = plan_startup(scenes[0])
+        out["first_plan"] = first_plan_latency(scenes[0])
+    if measure_memory:
+        out["peak_rss_mb_100_problems"] = _peak_rss(scenes)
+    return out
+
+
+def _load_problems(scenes: list[str], rng) -> list[_Problem]:
+    """Load every scene (joint goals only) and warm its kernels and OMPL outside the
+    timings."""
     from .. import plan
     from ..scene import ModelCache
+    from .compare import require_joint_goal  # pose goals: benchmarks/bench_pose_goals.py
 
-    scenes = scenes or DEFAULT_SCENES
     cache = ModelCache()
     _log(f"perf: loading {len(scenes)} scenes")
     problems = [_Problem(p, cache) for p in scenes]
-    from .compare import require_joint_goal  # pose goals: benchmarks/bench_pose_goals.py
-
     for p in problems:
         require_joint_goal(p.scene, p.scene.queries[0], "perf",
                            "measure pose goals with benchmarks/bench_pose_goals.py")  # fmt: skip
-    rng = np.random.default_rng(seed)
     for p in problems:  # compile (or load) the kernels outside the timings
         warm = p.fast.spec.sample(rng, 4)
         p.fast.is_valid_batch(warm)
@@ -158,8 +186,15 @@ def run_perf(
     q0 = problems[0].scene.queries[0]
     plan(problems[0].fast, q0.start, q0.goal, planner="RRTConnect", time=0.2, seed=12345,
          goal_tolerance=q0.tolerance)  # fmt: skip
+    return problems
 
-    # -- exactness ------------------------------------------------------------------
+
+def _exactness(problems, rng, states, edges, naive_states, naive_edges):
+    """Fast-path verdicts against the reference and the naive baseline.
+
+    Returns the ``exactness`` block and the random edges per problem (reused by the
+    throughput stage).
+    """
     per = max(1, states // len(problems))
     per_edge = max(1, edges // len(problems))
     n_states = n_edges = dis_states = dis_edges = 0
@@ -188,8 +223,20 @@ def run_perf(
             if i < neper:
                 naive_checked_edges += 1
                 naive_dis_edges += int(p.naive_edge(a, b) != f_ok)
+    block = {
+        "states": n_states,
+        "edges": n_edges,
+        "disagreements": dis_states + dis_edges,
+        "reference": "RobotChecker(mode='numpy'): our FK, numpy bounding-sphere prefilter, FCL",
+        "naive_states": naive_checked_states,
+        "naive_edges": naive_checked_edges,
+        "naive_disagreements": naive_dis_states + naive_dis_edges,
+    }
+    return block, all_edges
 
-    # -- throughput -------------------------------------------------------------------
+
+def _throughput(problems, rng, all_edges, repeats) -> dict:
+    """Median time per state (one call, batch) and per edge, fast and naive."""
     _log("perf: throughput")
     t_naive, t_single, t_batch, t_edge_fast, t_edge_naive = [], [], [], [], []
     for p in problems:
@@ -208,8 +255,25 @@ def run_perf(
     batch_s = statistics.median(t_batch)
     edge_fast_s = statistics.median(t_edge_fast)
     edge_naive_s = statistics.median(t_edge_naive)
+    return {
+        "naive_state_us": naive_state_s * 1e6,
+        "single_state_us": single_s * 1e6,
+        "batch_state_us": batch_s * 1e6,
+        "state_speedup": naive_state_s / batch_s,
+        "state_speedup_single": naive_state_s / single_s,
+        "naive_edge_ms": edge_naive_s * 1e3,
+        "edge_ms": edge_fast_s * 1e3,
+        "edge_speedup": edge_naive_s / edge_fast_s,
+    }
 
-    # -- planning -----------------------------------------------------------------------
+
+def _planning(problems, plan_time, plan_seeds):
+    """RRTConnect with the default settings, fast path against the naive baseline;
+    every solved fast path re-checked with ``validate``.
+
+    Returns the planning figures and one row per problem and seed.
+    """
+    from .. import plan
     from ..scene._validate import validate_path
 
     fast_times, naive_times, fast_ok, naive_ok, per_problem = [], [], [], [], []
@@ -254,8 +318,25 @@ def run_perf(
             )
     plan_median = statistics.median(fast_times)
     base_median = statistics.median(naive_times)
-    # the same problems and seeds with other ranges, fast path only
-    compare = {}
+    figures = {
+        "plan_median_ms": plan_median * 1e3,
+        "plan_median_cpu_ms": statistics.median(fast_cpu) * 1e3,
+        "baseline_plan_median_ms": base_median * 1e3,
+        "plan_speedup": base_median / plan_median,
+        "success_rate": float(np.mean(fast_ok)),
+        "baseline_success_rate": float(np.mean(naive_ok)),
+        "plan_time_limit_s": plan_time,
+        "invalid_paths": invalid_paths,
+    }
+    return figures, per_problem
+
+
+def _range_comparison(problems, plan_time, plan_seeds) -> dict:
+    """The same problems and seeds with ``range: 1`` and with OMPL's default range
+    (fast path only)."""
+    from .. import plan
+
+    out = {}
     for label, extra in (("range1", {"range": 1.0}), ("ompl_range", {"range": 0.0})):
         _log(f"perf: planning with {extra} for comparison")
         times, oks = [], []
@@ -269,65 +350,26 @@ def run_perf(
                 )  # fmt: skip
                 times.append(r.total_time_s)
                 oks.append(r.solved)
-        compare[label] = (statistics.median(times) * 1e3, float(np.mean(oks)))
-    # the per-phase split of the median problem (default settings)
-    solved = sorted((x for x in per_problem if x["fast_solved"]), key=lambda x: x["fast_ms"])
-    phases = None
-    if solved:
-        from .perf_startup import phase_split
-
-        mid = solved[len(solved) // 2]
-        pm = next(p for p in problems if Path(p.path).stem == mid["problem"])
-        phases = phase_split(
-            pm.fast, pm.scene.queries[0], mid["seed"], plan_time, pm.scene.planner.params or None
-        )
-        phases["problem"] = mid["problem"]
-        phases["seed"] = mid["seed"]
-
-    out = {
-        "scenes": [Path(s).stem for s in scenes],
-        "exactness": {
-            "states": n_states,
-            "edges": n_edges,
-            "disagreements": dis_states + dis_edges,
-            "reference": "RobotChecker(mode='numpy'): our FK, numpy bounding-sphere prefilter, FCL",
-            "naive_states": naive_checked_states,
-            "naive_edges": naive_checked_edges,
-            "naive_disagreements": naive_dis_states + naive_dis_edges,
-        },
-        "naive_state_us": naive_state_s * 1e6,
-        "single_state_us": single_s * 1e6,
-        "batch_state_us": batch_s * 1e6,
-        "state_speedup": naive_state_s / batch_s,
-        "state_speedup_single": naive_state_s / single_s,
-        "naive_edge_ms": edge_naive_s * 1e3,
-        "edge_ms": edge_fast_s * 1e3,
-        "edge_speedup": edge_naive_s / edge_fast_s,
-        "plan_median_ms": plan_median * 1e3,
-        "plan_median_cpu_ms": statistics.median(fast_cpu) * 1e3,
-        "baseline_plan_median_ms": base_median * 1e3,
-        "plan_speedup": base_median / plan_median,
-        "success_rate": float(np.mean(fast_ok)),
-        "baseline_success_rate": float(np.mean(naive_ok)),
-        "plan_time_limit_s": plan_time,
-        "invalid_paths": invalid_paths,
-        "plan_median_ms_range1": compare["range1"][0],
-        "success_rate_range1": compare["range1"][1],
-        "plan_median_ms_ompl_range": compare["ompl_range"][0],
-        "success_rate_ompl_range": compare["ompl_range"][1],
-        "phases": phases,
-        "plans": per_problem,
-    }
-    if measure_startup:
-        from .perf_startup import first_plan_latency, plan_startup
-
-        out["startup_s"] = _startup_time()
-        _log("perf: start-up of `cspace-ompl plan` in fresh processes")
-        out["plan_startup"] = plan_startup(scenes[0])
-        out["first_plan"] = first_plan_latency(scenes[0])
-    if measure_memory:
-        out["peak_rss_mb_100_problems"] = _peak_rss(scenes)
+        out[f"plan_median_ms_{label}"] = statistics.median(times) * 1e3
+        out[f"success_rate_{label}"] = float(np.mean(oks))
     return out
+
+
+def _median_phases(problems, per_problem, plan_time) -> dict | None:
+    """The per-phase split of the median solved plan (default settings), or None."""
+    solved = sorted((x for x in per_problem if x["fast_solved"]), key=lambda x: x["fast_ms"])
+    if not solved:
+        return None
+    from .perf_startup import phase_split
+
+    mid = solved[len(solved) // 2]
+    pm = next(p for p in problems if Path(p.path).stem == mid["problem"])
+    phases = phase_split(
+        pm.fast, pm.scene.queries[0], mid["seed"], plan_time, pm.scene.planner.params or None
+    )
+    phases["problem"] = mid["problem"]
+    phases["seed"] = mid["seed"]
+    return phases
 
 
 def _startup_time(repeats: int = 3) -> float:
