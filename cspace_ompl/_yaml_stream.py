@@ -109,6 +109,7 @@ def stream_load(text: str, sinks: Mapping[str, Callable[[Any, int], None]] | Non
 
 
 def _build(rules: _Rules, get_event, sinks: Mapping) -> Any:
+    """The single document of the stream as Python data, checked event by event."""
     event = get_event()  # StreamStart
     event = get_event()
     if isinstance(event, yaml.StreamEndEvent):
@@ -119,123 +120,24 @@ def _build(rules: _Rules, get_event, sinks: Mapping) -> Any:
     sizes = rules._sizes
     stack: list[_Frame] = []
     root: list = []
-    max_depth = rules._max_depth
-
-    def place(value, mark, line: int) -> None:
-        if not stack:
-            root.append(value)
-            return
-        top = stack[-1]
-        if top.kind == "seq":
-            if top.sink is not None:
-                top.sink(value, top.n)
-                top.n += 1
-                return
-            top.value.append(value)
-            return
-        if top.key is _NO_KEY:
-            try:
-                hash(value)
-            except TypeError:
-                raise yaml.constructor.ConstructorError(
-                    "while constructing a mapping", None, "found unhashable key", mark
-                ) from None
-            top.key, top.key_line = value, line
-            return
-        key, top.key = top.key, _NO_KEY
-        if isinstance(key, _Merge):
-            items = value if isinstance(value, list) else [value]
-            if not all(isinstance(m, dict) for m in items):
-                raise yaml.constructor.ConstructorError(
-                    "while constructing a mapping",
-                    None,
-                    "expected a mapping or list of mappings for merging",
-                    mark,
-                )
-            top.merges = (top.merges or []) + items
-            return
-        if key in top.seen:
-            raise YamlLimitError(
-                f"duplicate key {_short(key)} (first on line {top.seen[key]}, again on "
-                f"line {top.key_line})",
-                mark,
-                hint="keep one of the two; YAML does not allow repeated keys",
-            )
-        top.seen[key] = top.key_line
-        top.value[key] = value
-
     while True:
         event = get_event()
         mark = event.start_mark
         kind = type(event)
-        if kind is yaml.ScalarEvent:
+        if kind is yaml.ScalarEvent:  # the common case stays inline
             rules._count(1, mark)
             if event.anchor is not None:
                 sizes[event.anchor] = 1
             value = _scalar(rules, event, stack)
             if event.anchor is not None:
                 anchors[event.anchor] = value
-            place(value, mark, mark.line + 1)
+            _place(stack, root, value, mark, mark.line + 1)
         elif kind is yaml.AliasEvent:
-            if event.anchor not in anchors:
-                if event.anchor in sizes:  # an anchor still being built
-                    raise YamlLimitError(
-                        f"alias *{event.anchor} is used inside its own anchor (a recursive "
-                        "structure), which is refused",
-                        mark,
-                        hint="write the data out without self-reference",
-                    )
-                raise yaml.composer.ComposerError(
-                    None, None, f"found undefined alias {event.anchor!r}", mark
-                )
-            size = sizes[event.anchor]
-            rules._alias_nodes += size
-            rules._count(size, mark, alias=True)
-            place(anchors[event.anchor], mark, mark.line + 1)
+            _place(stack, root, _alias(rules, anchors, event, mark), mark, mark.line + 1)
         elif kind is yaml.MappingStartEvent or kind is yaml.SequenceStartEvent:
-            is_map = kind is yaml.MappingStartEvent
-            if event.tag not in (_MAP_TAGS if is_map else _SEQ_TAGS):
-                raise yaml.constructor.ConstructorError(
-                    None,
-                    None,
-                    f"could not determine a constructor for the tag {event.tag!r}",
-                    mark,
-                )
-            if len(stack) + 1 > max_depth:
-                raise YamlLimitError(
-                    f"nesting deeper than {max_depth} levels (max_depth)",
-                    mark,
-                    limit="max_depth",
-                )
-            rules._count(1, mark)
-            if event.anchor is not None:
-                sizes[event.anchor] = None  # in progress
-            frame = _Frame(
-                "map" if is_map else "seq", {} if is_map else [], event.anchor, rules._nodes
-            )
-            if (
-                sinks
-                and not is_map
-                and event.anchor is None
-                and len(stack) == 1
-                and stack[0].kind == "map"
-                and isinstance(stack[0].key, str)
-            ):
-                frame.sink = sinks.get(stack[0].key)
-            stack.append(frame)
+            _open(rules, stack, sinks, event, kind is yaml.MappingStartEvent, mark)
         elif kind is yaml.MappingEndEvent or kind is yaml.SequenceEndEvent:
-            frame = stack.pop()
-            value = frame.value
-            if frame.merges:
-                for merged in frame.merges:
-                    for k, v in merged.items():
-                        if k not in frame.seen:
-                            frame.seen[k] = 0
-                            value[k] = v
-            if frame.anchor is not None:
-                sizes[frame.anchor] = rules._nodes - frame.start + 1
-                anchors[frame.anchor] = value
-            place(value, mark, mark.line + 1)
+            _place(stack, root, _close(rules, anchors, stack), mark, mark.line + 1)
         elif kind is yaml.DocumentEndEvent:
             break
         else:  # pragma: no cover - nothing else occurs inside a document
@@ -249,6 +151,119 @@ def _build(rules: _Rules, get_event, sinks: Mapping) -> Any:
             event.start_mark,
         )
     return root[0] if root else None
+
+
+def _place(stack: list, root: list, value, mark, line: int) -> None:
+    """Put a finished value into the open collection (or the document root)."""
+    if not stack:
+        root.append(value)
+        return
+    top = stack[-1]
+    if top.kind == "seq":
+        if top.sink is not None:
+            top.sink(value, top.n)
+            top.n += 1
+            return
+        top.value.append(value)
+        return
+    if top.key is _NO_KEY:
+        try:
+            hash(value)
+        except TypeError:
+            raise yaml.constructor.ConstructorError(
+                "while constructing a mapping", None, "found unhashable key", mark
+            ) from None
+        top.key, top.key_line = value, line
+        return
+    key, top.key = top.key, _NO_KEY
+    if isinstance(key, _Merge):
+        items = value if isinstance(value, list) else [value]
+        if not all(isinstance(m, dict) for m in items):
+            raise yaml.constructor.ConstructorError(
+                "while constructing a mapping",
+                None,
+                "expected a mapping or list of mappings for merging",
+                mark,
+            )
+        top.merges = (top.merges or []) + items
+        return
+    if key in top.seen:
+        raise YamlLimitError(
+            f"duplicate key {_short(key)} (first on line {top.seen[key]}, again on "
+            f"line {top.key_line})",
+            mark,
+            hint="keep one of the two; YAML does not allow repeated keys",
+        )
+    top.seen[key] = top.key_line
+    top.value[key] = value
+
+
+def _alias(rules: _Rules, anchors: dict, event, mark):
+    """The anchored value, counted at its expanded size (recursion refused)."""
+    sizes = rules._sizes
+    if event.anchor not in anchors:
+        if event.anchor in sizes:  # an anchor still being built
+            raise YamlLimitError(
+                f"alias *{event.anchor} is used inside its own anchor (a recursive "
+                "structure), which is refused",
+                mark,
+                hint="write the data out without self-reference",
+            )
+        raise yaml.composer.ComposerError(
+            None, None, f"found undefined alias {event.anchor!r}", mark
+        )
+    size = sizes[event.anchor]
+    rules._alias_nodes += size
+    rules._count(size, mark, alias=True)
+    return anchors[event.anchor]
+
+
+def _open(rules: _Rules, stack: list, sinks: Mapping, event, is_map: bool, mark) -> None:
+    """Start a mapping or sequence: tag, depth and node checks, and the sink of a
+    top-level list named in ``sinks``."""
+    if event.tag not in (_MAP_TAGS if is_map else _SEQ_TAGS):
+        raise yaml.constructor.ConstructorError(
+            None,
+            None,
+            f"could not determine a constructor for the tag {event.tag!r}",
+            mark,
+        )
+    if len(stack) + 1 > rules._max_depth:
+        raise YamlLimitError(
+            f"nesting deeper than {rules._max_depth} levels (max_depth)",
+            mark,
+            limit="max_depth",
+        )
+    rules._count(1, mark)
+    if event.anchor is not None:
+        rules._sizes[event.anchor] = None  # in progress
+    frame = _Frame("map" if is_map else "seq", {} if is_map else [], event.anchor, rules._nodes)
+    if (
+        sinks
+        and not is_map
+        and event.anchor is None
+        and len(stack) == 1
+        and stack[0].kind == "map"
+        and isinstance(stack[0].key, str)
+    ):
+        frame.sink = sinks.get(stack[0].key)
+    stack.append(frame)
+
+
+def _close(rules: _Rules, anchors: dict, stack: list):
+    """Finish the innermost collection: apply merges, record its anchor's size."""
+    frame = stack.pop()
+    value = frame.value
+    if frame.merges:
+        for merged in frame.merges:
+            for k, v in merged.items():
+                if k not in frame.seen:
+                    frame.seen[k] = 0
+                    value[k] = v
+    if frame.anchor is not None:
+        rules._sizes[frame.anchor] = rules._nodes - frame.start + 1
+        anchors[frame.anchor] = value
+    return value
 
 
 class _Merge:
