@@ -694,17 +694,22 @@ def separation_gap(
     parameters ``para[ra]``; part B likewise. ``ca``, ``cb`` are world points
     (3-tuples) inside the parts (their centres), which seed the direction;
     ``gw`` (7, 3) is scratch (simplex, direction, support points). ``gd[di]`` is
-    this pair's last direction (zero: none yet): the search starts there and
-    leaves its own last direction there. Nearby states of an edge have nearly
-    the same one, so GJK then needs a step or two. Any direction gives a valid
-    bound, so a stale one can cost steps, never a wrong proof.
+    this pair's last direction (zero: none yet): with ``di >= 0`` the search
+    starts there and leaves its own last direction there. Nearby states of an
+    edge have nearly the same one, so GJK then needs a step or two (measured:
+    1.3 iterations instead of 1.9); unrelated states (a batch of random states)
+    do better from the centres (3.9 iterations instead of 2.9), so they pass
+    ``di = -1``. Any direction gives a valid bound, so a stale one can cost
+    steps, never a wrong proof.
 
     It stops as soon as the bound exceeds ``target`` (FREE_MARGIN: a separation
     proof), or when GJK converges or runs out of steps; the result is positive
     and above FREE_MARGIN only when the parts are provably that far apart,
     otherwise the best bound found (possibly negative).
     """
-    v0, v1, v2 = gd[di, 0], gd[di, 1], gd[di, 2]
+    v0 = v1 = v2 = 0.0
+    if di >= 0:
+        v0, v1, v2 = gd[di, 0], gd[di, 1], gd[di, 2]
     if v0 * v0 + v1 * v1 + v2 * v2 < 1e-24:
         v0, v1, v2 = ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]
         if v0 == 0 and v1 == 0 and v2 == 0:
@@ -723,7 +728,8 @@ def separation_gap(
         if gap > best:
             best = gap
         if best > target or nv - gap < 1e-9 * max(nv, 1.0):  # proof, or converged
-            gd[di, 0], gd[di, 1], gd[di, 2] = v0, v1, v2
+            if di >= 0:
+                gd[di, 0], gd[di, 1], gd[di, 2] = v0, v1, v2
             return best
         gw[k, 0], gw[k, 1], gw[k, 2] = w0, w1, w2
         k += 1
@@ -731,7 +737,8 @@ def separation_gap(
         if k == 0:
             return -1.0  # overlapping hulls
         v0, v1, v2 = gw[4, 0], gw[4, 1], gw[4, 2]
-    gd[di, 0], gd[di, 1], gd[di, 2] = v0, v1, v2
+    if di >= 0:
+        gd[di, 0], gd[di, 1], gd[di, 2] = v0, v1, v2
     return best
 
 
@@ -835,9 +842,10 @@ def _outer_gap_pair_arrays(starts, so, oc, gc, gf, a, b):
 
 @njit(cache=True)
 def _parts_gap_obstacle_arrays(
-    pstart, pk, pv, pvt, ppar, pcp, pcw, of, opk, opose, opar, gw, gd, pose, g, k, target
+    pstart, pk, pv, pvt, ppar, pcp, pcw, of, opk, opose, opar, gw, gd, pose, g, k, target, warm
 ):
-    """A lower bound on the gap between shape g's convex parts and obstacle k."""
+    """A lower bound on the gap between shape g's convex parts and obstacle k (GJK
+    warm-started from the pair's last direction if ``warm``)."""
     M = of.shape[0]
     best = np.inf
     centre = (opose[k, 3], opose[k, 7], opose[k, 11])
@@ -849,7 +857,7 @@ def _parts_gap_obstacle_arrays(
             continue
         gap = separation_gap(
             pk[r], pvt, pv[r, 0], pv[r, 1], pose, g, ppar, r, opk[k], 0, 0, opose, k, opar, k,
-            (pcw[r, 0], pcw[r, 1], pcw[r, 2]), centre, target, gw, gd, r * M + k,
+            (pcw[r, 0], pcw[r, 1], pcw[r, 2]), centre, target, gw, gd, r * M + k if warm else -1,
         )  # fmt: skip
         gap = max(gap, coarse)
         if gap < best:
@@ -860,8 +868,11 @@ def _parts_gap_obstacle_arrays(
 
 
 @njit(cache=True)
-def _parts_gap_pair_arrays(pstart, pk, pv, pvt, ppar, pcp, pcw, gw, gd, pose, M, a, b, target):
-    """A lower bound on the gap between the convex parts of shapes a and b."""
+def _parts_gap_pair_arrays(
+    pstart, pk, pv, pvt, ppar, pcp, pcw, gw, gd, pose, M, a, b, target, warm
+):
+    """A lower bound on the gap between the convex parts of shapes a and b (GJK
+    warm-started from the pair's last direction if ``warm``)."""
     R = pk.shape[0]
     base = R * M  # after the (part, obstacle) rows of gd
     best = np.inf
@@ -876,7 +887,7 @@ def _parts_gap_pair_arrays(pstart, pk, pv, pvt, ppar, pcp, pcw, gw, gd, pose, M,
                 pk[ra], pvt, pv[ra, 0], pv[ra, 1], pose, a, ppar, ra,
                 pk[rb], pv[rb, 0], pv[rb, 1], pose, b, ppar, rb,
                 (pcw[ra, 0], pcw[ra, 1], pcw[ra, 2]), (pcw[rb, 0], pcw[rb, 1], pcw[rb, 2]),
-                target, gw, gd, base + ra * R + rb,
+                target, gw, gd, base + ra * R + rb if warm else -1,
             )  # fmt: skip
             gap = max(gap, coarse)
             if gap < best:
@@ -897,18 +908,18 @@ def _outer_gap_pair(md, wk, a, b):
 
 
 @njit(cache=True, inline="always")
-def _parts_gap_obstacle(md, wk, pose, g, k, target):
+def _parts_gap_obstacle(md, wk, pose, g, k, target, warm):
     return _parts_gap_obstacle_arrays(
         md.pstart, md.pk, md.pv, md.pvt, md.ppar, md.pcp, wk.pcw, md.of, md.opk, md.opose,
-        md.opar, wk.gw, wk.gd, pose, g, k, target,
+        md.opar, wk.gw, wk.gd, pose, g, k, target, warm,
     )  # fmt: skip
 
 
 @njit(cache=True, inline="always")
-def _parts_gap_pair(md, wk, pose, a, b, target):
+def _parts_gap_pair(md, wk, pose, a, b, target, warm):
     return _parts_gap_pair_arrays(
         md.pstart, md.pk, md.pv, md.pvt, md.ppar, md.pcp, wk.pcw, wk.gw, wk.gd, pose,
-        md.of.shape[0], a, b, target,
+        md.of.shape[0], a, b, target, warm,
     )  # fmt: skip
 
 
@@ -993,7 +1004,7 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
                 wlev[g, k] = 1
             if gap > FREE_MARGIN:
                 continue
-            gp = _parts_gap_obstacle(md, wk, pose, g, k, FREE_MARGIN)
+            gp = _parts_gap_obstacle(md, wk, pose, g, k, FREE_MARGIN, gaps)
             if gaps:
                 wgap[g, k] = max(gap, gp)
                 wlev[g, k] = 2
@@ -1038,7 +1049,7 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
             plev[p] = 1
         if gap > FREE_MARGIN:
             continue
-        gp = _parts_gap_pair(md, wk, pose, a, b, FREE_MARGIN)
+        gp = _parts_gap_pair(md, wk, pose, a, b, FREE_MARGIN, gaps)
         if gaps:
             pgap[p] = max(gap, gp)
             plev[p] = 2
@@ -1105,7 +1116,7 @@ def _refine_skip(md, wk, pose, wact, pact, limit):
                 wlev[g, k] = 1
             else:
                 want = (second + 1) * dg[g] + 2.0 * FREE_MARGIN
-                wgap[g, k] = max(wgap[g, k], _parts_gap_obstacle(md, wk, pose, g, k, want))
+                wgap[g, k] = max(wgap[g, k], _parts_gap_obstacle(md, wk, pose, g, k, want, True))
                 wlev[g, k] = 2
             wst[g, k] = _steps_within(wgap[g, k], dg[g], limit)
         else:
@@ -1120,7 +1131,7 @@ def _refine_skip(md, wk, pose, wact, pact, limit):
                 plev[p] = 1
             else:
                 want = (second + 1) * dp[p] + 2.0 * FREE_MARGIN
-                pgap[p] = max(pgap[p], _parts_gap_pair(md, wk, pose, a, b, want))
+                pgap[p] = max(pgap[p], _parts_gap_pair(md, wk, pose, a, b, want, True))
                 plev[p] = 2
             pst[p] = _steps_within(pgap[p], dp[p], limit)
     return 0  # not reached: the loop returns at it == REFINE_BUDGET
