@@ -9,9 +9,20 @@ Quick tour::
     res = co.plan(spec, [0.1, 0.0], [2 * np.pi - 0.1, 0.0], seed=1)
     res.solved, res.length                   # True, ≈ 0.2 (across the ±π seam)
 
+A robot in one import::
+
+    robot = co.load_robot("robots/arm7_mesh.urdf", package_roots=["robots"])
+    checker = co.RobotChecker(robot, co.World())
+    res = co.plan(checker, start, goal, seed=1)
+
 Subpackages: :mod:`~cspace_ompl.topology` (numpy reference maths per manifold),
-:mod:`~cspace_ompl.spaces` (specs and OMPL spaces), :mod:`~cspace_ompl.planning`.
-Heavy modules (OMPL, FCL, yourdfpy, matplotlib) are imported on first use.
+:mod:`~cspace_ompl.spaces` (specs and OMPL spaces), :mod:`~cspace_ompl.robot`,
+:mod:`~cspace_ompl.collision`, :mod:`~cspace_ompl.scene`, :mod:`~cspace_ompl.planning`.
+Heavy modules (OMPL, FCL, yourdfpy, matplotlib) are imported on first use:
+``load_robot``, ``load_scene``, ``RobotChecker``, ``World``, ``Obstacle``,
+``plan`` and ``PoseGoal`` are exported lazily. The component classes are
+``CircleComponent``, ``SE2Component``...; the short names ``Circle``, ``SE2``...
+are deprecated aliases (one warning each).
 """
 
 from __future__ import annotations
@@ -26,41 +37,65 @@ from .errors import (
     PlanningError,
     SceneError,
 )
-from .spaces import SE2, SE3, Box, Circle, Interval, Spec, box, circle, interval, se2, se3, torus
+from .spaces import (
+    BoxComponent,
+    CircleComponent,
+    Component,
+    IntervalComponent,
+    SE2Component,
+    SE3Component,
+    SO3Component,
+    Spec,
+    box,
+    circle,
+    interval,
+    se2,
+    se3,
+    so3,
+    torus,
+)
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "SE2",
-    "SE3",
     "AnyGoal",
-    "Box",
-    "Circle",
+    "BoxComponent",
+    "CircleComponent",
     "CliError",
+    "Component",
     "CspaceError",
     "GeometryError",
     "InputError",
-    "Interval",
+    "IntervalComponent",
     "JointGoal",
     "ModelError",
+    "Obstacle",
     "OmplSpace",
     "PathConstraint",
     "PlanResult",
     "PlanningError",
     "PoseGoal",
     "QuirkWarning",
+    "RobotChecker",
+    "SE2Component",
+    "SE3Component",
+    "SO3Component",
     "SceneError",
     "Spec",
+    "World",
     "__version__",
     "box",
     "circle",
     "ik",
     "interval",
+    "load_robot",
+    "load_scene",
     "plan",
     "planner_names",
     "se2",
     "se3",
     "set_ompl_log",
+    "so3",
     "torus",
     "view",
 ]
@@ -81,6 +116,11 @@ _LAZY = {
     "OmplSpace": ("spaces._ompl_space", "OmplSpace"),
     "set_ompl_log": ("_ompl", "set_ompl_log"),
     "view": ("webview._viewer", "view"),
+    "load_robot": ("robot", "load_robot"),
+    "load_scene": ("scene", "load_scene"),
+    "RobotChecker": ("collision", "RobotChecker"),
+    "World": ("collision", "World"),
+    "Obstacle": ("collision", "Obstacle"),
 }
 
 
@@ -93,4 +133,8 @@ def __getattr__(name: str):
         guard_namespace(ns, [name])
         value = globals()[name] = ns[name]
         return value
+    from .spaces._deprecated import OLD_NAMES, deprecated_component
+
+    if name in OLD_NAMES:
+        return deprecated_component(name)
     raise AttributeError(f"module 'cspace_ompl' has no attribute {name!r}")

@@ -9,16 +9,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .spaces._components import SE3
 from .spaces._spec import Spec
-from .topology._circle import _wrap
+from .topology._circle import wrap
 
 __all__ = ["assert_angle_equal", "assert_config_equal", "assert_quaternion_equal", "config_error"]
 
 
 def assert_angle_equal(a, b, atol: float = 1e-9) -> None:
     """Assert that angles agree modulo 2π, element-wise."""
-    d = np.abs(_wrap(np.asarray(b, dtype=float) - np.asarray(a, dtype=float)))
+    d = np.abs(wrap(np.asarray(b, dtype=float) - np.asarray(a, dtype=float)))
     worst = float(np.max(d)) if d.size else 0.0
     if worst > atol:
         raise AssertionError(f"angles differ by {worst:.3e} (mod 2π) > {atol:.1e}: {a} vs {b}")
@@ -43,13 +42,14 @@ def config_error(spec: Spec, a, b) -> np.ndarray:
     A, B = np.broadcast_arrays(A, B)
     diff = np.abs(B - A)
     mask = spec.wrapped_mask
-    diff[:, mask] = np.abs(_wrap(B[:, mask] - A[:, mask]))
+    diff[:, mask] = np.abs(wrap(B[:, mask] - A[:, mask]))
     for comp, sl in zip(spec.components, spec.slices):
-        if isinstance(comp, SE3):
-            qa, qb = A[:, sl][:, 3:], B[:, sl][:, 3:]
+        qs = comp.quaternion_slice
+        if qs is not None:
+            qa, qb = A[:, sl][:, qs], B[:, sl][:, qs]
             flip = np.abs(qa + qb).max(axis=1) < np.abs(qa - qb).max(axis=1)
             q_err = np.where(flip[:, None], np.abs(qa + qb), np.abs(qa - qb))
-            diff[:, sl.start + 3 : sl.stop] = q_err
+            diff[:, sl.start + qs.start : sl.start + qs.stop] = q_err
     out = diff.max(axis=1)
     return float(out[0]) if np.ndim(a) == 1 and np.ndim(b) == 1 else out
 
@@ -70,7 +70,7 @@ def trajectory_rates(traj) -> np.ndarray:
     """Finite-difference rates of a trajectory's samples, per timing coordinate.
 
     Computed from ``traj.q`` alone: ``Δq/Δt`` for every column, except that an
-    SE(3) quaternion pair gives the body angular velocity
+    SE(3) or SO(3) quaternion pair gives the body angular velocity
     ``Log(q_k⁻¹ q_{k+1}) / Δt``. Shape (n − 1, m), in ``traj.coords`` order.
     """
     from .planning._timing import _log_quat
@@ -80,9 +80,10 @@ def trajectory_rates(traj) -> np.ndarray:
     out = []
     for comp, sl in zip(traj.spec.components, traj.spec.slices):
         q = traj.q[:, sl]
-        if isinstance(comp, SE3):
-            out.append(np.diff(q[:, :3], axis=0) / dt)
-            rel = _relative(q[:-1, 3:], q[1:, 3:])
+        qs = comp.quaternion_slice
+        if qs is not None:  # translation (if any) then the body angular velocity
+            out.append(np.diff(q[:, : qs.start], axis=0) / dt)
+            rel = _relative(q[:-1, qs], q[1:, qs])
             out.append(_log_quat(rel) / dt)
         else:
             out.append(np.diff(q, axis=0) / dt)

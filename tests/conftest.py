@@ -22,15 +22,20 @@ def harness_specs() -> dict[str, co.Spec]:
     return {
         "S1": co.circle(),
         "T2": co.torus(2),
-        "T3-weighted": co.Spec([co.Circle("a"), co.Circle("b"), co.Circle("c")], [1.0, 0.5, 2.0]),
+        "T3-weighted": co.Spec([co.CircleComponent(n) for n in "abc"], [1.0, 0.5, 2.0]),
         "I2": co.interval("u", -1.0, 2.0) * co.interval("v", 0.0, 0.5),
         "R3-box": co.box([-1, -2, -3], [1, 2, 3]),
         "SE2": co.se2((-2, -1), (2, 3), rot_weight=0.7),
         "SE3": co.se3((-1, -1, 0), (1, 2, 3), rot_weight=0.3),
+        "SO3": co.so3(),
+        "SO3xI2-weighted": co.Spec(
+            [co.SO3Component("hand"), co.IntervalComponent("a", -1, 1), co.CircleComponent("b")],
+            [0.4, 1.0, 2.0],
+        ),
         "SE3xT2xI4": co.se3(name="base")
         * co.torus(2)
-        * co.Spec([co.Interval(f"j{i}", -1.5, 1.5) for i in range(4)]),
+        * co.Spec([co.IntervalComponent(f"j{i}", -1.5, 1.5) for i in range(4)]),
         "SE2xS1xI3": co.se2((-3, -3), (3, 3), name="base")
         * co.circle("wrist")
-        * co.Spec([co.Interval(f"j{i}", -2, 2) for i in range(3)]),
+        * co.Spec([co.IntervalComponent(f"j{i}", -2, 2) for i in range(3)]),
     }

@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import cspace_ompl as co
-from cspace_ompl.spaces import SE3, OmplSpace
+from cspace_ompl.spaces import OmplSpace
 from cspace_ompl.testing import config_error
 
 SPECS = harness_specs()
@@ -34,12 +34,13 @@ def _release_spaces():
 
 
 def keep_out_of_so3_band(spec, A, B):
-    """Drop pairs whose SE(3) rotation is inside OMPL's zero band (half-angle < 1e-4)."""
+    """Drop pairs whose rotation is inside OMPL's SO(3) zero band (half-angle < 1e-4)."""
     keep = np.ones(len(A), dtype=bool)
     for comp, sl in zip(spec.components, spec.slices):
-        if isinstance(comp, SE3):
-            half = 0.5 * np.asarray(co.topology.rotation_angle(A[:, sl][:, 3:], B[:, sl][:, 3:]))
-            keep &= half > 1e-4
+        qs = comp.quaternion_slice
+        if qs is not None:
+            qa, qb = A[:, sl][:, qs], B[:, sl][:, qs]
+            keep &= 0.5 * np.asarray(co.topology.rotation_angle(qa, qb)) > 1e-4
     return A[keep], B[keep]
 
 
@@ -155,7 +156,7 @@ def test_documented_conventions_exactly():
     )
     assert d2 == pytest.approx(1.0 + 0.25 * (2 * np.pi - 6.0), abs=1e-12)
 
-    spec3 = co.Spec([co.Circle("a"), co.Interval("b", -1, 1)], weights=[2.0, 3.0])
+    spec3 = co.Spec([co.CircleComponent("a"), co.IntervalComponent("b", -1, 1)], weights=[2.0, 3.0])
     osp3 = OmplSpace(spec3)
     d3 = osp3.space.distance(
         osp3.state_from_config([3.0, 0.0]), osp3.state_from_config([-3.0, 0.5])
@@ -208,14 +209,14 @@ def test_labelled_columns_and_notation():
     assert spec.columns[7:9] == ("q0", "q1")
     assert spec.dim == 12 and spec.n_coords == 13
     assert SPECS["SE2xS1xI3"].notation == "SE(2) × S¹ × I³"
-    assert co.Spec([co.SE3("a"), co.SE3("b")]).notation == "SE(3)²"
+    assert co.Spec([co.SE3Component("a"), co.SE3Component("b")]).notation == "SE(3)²"
 
 
 def test_bad_specs_and_configs_raise():
     with pytest.raises(co.InputError, match="at least one"):
         co.Spec([])
     with pytest.raises(co.InputError, match="duplicate"):
-        co.Spec([co.Circle("a"), co.Circle("a")])
+        co.Spec([co.CircleComponent("a"), co.CircleComponent("a")])
     with pytest.raises(co.InputError, match="lower bound"):
         co.interval("x", 1.0, 0.0)
     with pytest.raises(co.InputError, match="finite"):

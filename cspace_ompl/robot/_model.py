@@ -32,7 +32,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
-from ..spaces._components import SE2, SE3, Circle, Component, Interval
+from ..spaces._base import Component
+from ..spaces._components import CircleComponent, IntervalComponent
+from ..spaces._rigid import SE2Component, SE3Component
 from ..spaces._spec import Spec
 from ._urdf import JOINT_TYPES, JointData, LinkData, UrdfData, parse_urdf
 
@@ -261,20 +263,20 @@ class RobotModel:
 
     def _component(self, j: JointData, bounds, workspace, rot_weight) -> Component:
         if j.type == "continuous":
-            return Circle(j.name)
+            return CircleComponent(j.name)
         if j.type == "prismatic" and j.quirk == "no limit":
             lo, hi = _prismatic_bounds(j, bounds, workspace, self.file)
-            return Interval(j.name, lo, hi)
+            return IntervalComponent(j.name, lo, hi)
         if j.type in ("revolute", "prismatic"):
-            return Interval(j.name, float(j.lower), float(j.upper))
+            return IntervalComponent(j.name, float(j.lower), float(j.upper))
         if j.type == "planar":
             lo, hi = _bounds_for(j, 2, bounds, workspace, self.file)
             kw = {} if rot_weight is None else {"rot_weight": rot_weight}
-            return SE2(j.name, lo, hi, **kw)
+            return SE2Component(j.name, lo, hi, **kw)
         if j.type == "floating":
             lo, hi = _bounds_for(j, 3, bounds, workspace, self.file)
             kw = {} if rot_weight is None else {"rot_weight": rot_weight}
-            return SE3(j.name, lo, hi, **kw)
+            return SE3Component(j.name, lo, hi, **kw)
         raise AssertionError(j.type)  # pragma: no cover
 
     def _check_dof(self) -> None:
@@ -370,17 +372,7 @@ class RobotModel:
 
         Planar and floating joints sit at the middle of their bounds with no rotation.
         """
-        q = []
-        for comp in self.spec.components:
-            if isinstance(comp, Interval):
-                q.append(float(np.clip(0.0, comp.lower, comp.upper)))
-            elif isinstance(comp, Circle):
-                q.append(0.0)
-            elif isinstance(comp, SE2):
-                q.extend([*(0.5 * (np.add(comp.lower, comp.upper))).tolist(), 0.0])
-            elif isinstance(comp, SE3):
-                q.extend([*(0.5 * (np.add(comp.lower, comp.upper))).tolist(), 0, 0, 0, 1.0])
-        return np.array(q, dtype=float)
+        return np.concatenate([c.default_config() for c in self.spec.components]).astype(float)
 
 
 def load_robot(

@@ -1,30 +1,44 @@
 """Configuration spaces: topology specs and the OMPL state spaces built from them.
 
-* :class:`Spec` -- a product of components (:class:`Circle`, :class:`Interval`,
-  :class:`Box`, :class:`SE2`, :class:`SE3`), with the numpy reference maths of
-  the whole product and the topology notation (``SE(3) × T² × I⁵``).
+* :class:`Spec` -- a product of components (:class:`CircleComponent`,
+  :class:`IntervalComponent`, :class:`BoxComponent`, :class:`SE2Component`,
+  :class:`SO3Component`, :class:`SE3Component`), with the numpy reference maths
+  of the whole product and the topology notation (``SE(3) × T² × I⁵``). The
+  factories :func:`torus`, :func:`circle`, :func:`interval`, :func:`box`,
+  :func:`se2`, :func:`so3` and :func:`se3` build one-factor specs.
 * :class:`OmplSpace` -- the OMPL ``CompoundStateSpace`` of a spec for one
   metric, ``"wrapped"`` (true topology) or ``"naive"`` (angles as reals), with
   numpy ↔ OMPL state conversion.
 """
 
-from ._components import SE2, SE3, Box, Circle, Component, Interval
-from ._spec import Spec, box, circle, interval, se2, se3, torus
+from ._base import Component, ProjectionAxis
+from ._components import (
+    BoxComponent,
+    CircleComponent,
+    IntervalComponent,
+    SE2Component,
+    SE3Component,
+    SO3Component,
+)
+from ._spec import Spec, box, circle, interval, se2, se3, so3, torus
 
 __all__ = [
-    "SE2",
-    "SE3",
-    "Box",
-    "Circle",
+    "BoxComponent",
+    "CircleComponent",
     "Component",
-    "Interval",
+    "IntervalComponent",
     "OmplSpace",
+    "ProjectionAxis",
+    "SE2Component",
+    "SE3Component",
+    "SO3Component",
     "Spec",
     "box",
     "circle",
     "interval",
     "se2",
     "se3",
+    "so3",
     "torus",
 ]
 
@@ -40,4 +54,8 @@ def __getattr__(name: str):
         from ._ompl_space import OmplSpace
 
         return _guard_class(OmplSpace)
+    from ._deprecated import OLD_NAMES, deprecated_component
+
+    if name in OLD_NAMES:
+        return deprecated_component(name)
     raise AttributeError(name)

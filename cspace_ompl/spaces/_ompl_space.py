@@ -34,63 +34,9 @@ import numpy as np
 
 from .._ompl import ob, og
 from ..topology._common import TWO_PI
-from ._components import _RPY_LOWER, _RPY_UPPER, SE2, SE3, Box, Circle, Component, Interval
 from ._spec import Spec, _check_metric
 
 __all__ = ["OmplSpace"]
-
-
-def _real_vector(lower, upper) -> ob.RealVectorStateSpace:
-    lower = np.atleast_1d(lower)
-    upper = np.atleast_1d(upper)
-    space = ob.RealVectorStateSpace(len(lower))
-    bounds = ob.RealVectorBounds(len(lower))
-    for i, (lo, hi) in enumerate(zip(lower, upper)):
-        bounds.setLow(i, float(lo))
-        bounds.setHigh(i, float(hi))
-    space.setBounds(bounds)
-    return space
-
-
-def _build(comp: Component, metric: str) -> ob.StateSpace:
-    if isinstance(comp, Circle):
-        if metric == "wrapped":
-            return ob.SO2StateSpace()
-        return _real_vector([0.0], [TWO_PI])
-    if isinstance(comp, Interval):
-        return _real_vector([comp.lower], [comp.upper])
-    if isinstance(comp, Box):
-        return _real_vector(comp.lower, comp.upper)
-    if isinstance(comp, SE2):
-        if metric == "wrapped":
-            space = ob.SE2StateSpace()
-            bounds = ob.RealVectorBounds(2)
-            for i in range(2):
-                bounds.setLow(i, comp.lower[i])
-                bounds.setHigh(i, comp.upper[i])
-            space.setBounds(bounds)
-            space.setSubspaceWeight(1, comp.rot_weight)
-            return space
-        space = ob.CompoundStateSpace()
-        space.addSubspace(_real_vector(comp.lower, comp.upper), 1.0)
-        space.addSubspace(_real_vector([0.0], [TWO_PI]), comp.rot_weight)
-        return space
-    if isinstance(comp, SE3):
-        if metric == "wrapped":
-            space = ob.SE3StateSpace()
-            bounds = ob.RealVectorBounds(3)
-            for i in range(3):
-                bounds.setLow(i, comp.lower[i])
-                bounds.setHigh(i, comp.upper[i])
-            space.setBounds(bounds)
-            # OMPL's SO(3) distance is the half angle: weight 2w gives w × full angle.
-            space.setSubspaceWeight(1, 2.0 * comp.rot_weight)
-            return space
-        space = ob.CompoundStateSpace()
-        space.addSubspace(_real_vector(comp.lower, comp.upper), 1.0)
-        space.addSubspace(_real_vector(_RPY_LOWER, _RPY_UPPER), comp.rot_weight)
-        return space
-    raise TypeError(f"no OMPL space for component {comp!r}")  # pragma: no cover
 
 
 class OmplSpace:
@@ -118,14 +64,15 @@ class OmplSpace:
         self.space = ob.CompoundStateSpace()
         self.space.setName(f"{spec.ascii_notation} ({metric})")
         for comp, w in zip(spec.components, spec.weights):
-            self.space.addSubspace(_build(comp, metric), w)
+            # each component builds its own OMPL space (Component.ompl_space)
+            self.space.addSubspace(comp.ompl_space(metric), w * comp.ompl_weight(metric))
         self.space.setup()
         self.n_reals = spec.n_coords if metric == "wrapped" else spec.n_naive
         self._get = self.space.getValueAddressAtIndex
         # Hot-path conversion for the naive twin without SE(3): the reals are
         # the configuration except that angles live in [0, 2π).
         self._naive_angles = None
-        if metric == "naive" and not any(isinstance(c, SE3) for c in spec.components):
+        if metric == "naive" and spec.n_naive == spec.n_coords:  # no rotation twin
             self._naive_angles = np.nonzero(spec.wrapped_mask)[0]
 
     # -- conversions -------------------------------------------------------------

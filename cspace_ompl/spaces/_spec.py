@@ -11,7 +11,7 @@ so on Tⁿ it is the L1 combination of the joint arcs.
 
 Topology notation
 -----------------
-Factors are written in a canonical order -- ``SE(3)``, ``SE(2)``, the circle
+Factors are written in a canonical order -- ``SE(3)``, ``SE(2)``, ``SO(3)``, the circle
 factors, the interval factors -- with powers for repeats: one circle is ``S¹``,
 n ≥ 2 circles are ``Tⁿ``, bounded intervals are ``Iᵏ`` (a bounded box in Rⁿ
 counts as ``Iⁿ``). For example a floating base, two continuous joints and five
@@ -28,9 +28,11 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from ..errors import InputError
-from ._components import METRICS, SE2, SE3, Box, Circle, Component, Interval
+from ._base import METRICS, Component
+from ._components import BoxComponent, CircleComponent, IntervalComponent
+from ._rigid import SE2Component, SE3Component, SO3Component
 
-__all__ = ["Spec", "box", "circle", "interval", "se2", "se3", "torus"]
+__all__ = ["Spec", "box", "circle", "interval", "se2", "se3", "so3", "torus"]
 
 _SUP = str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹")
 
@@ -75,7 +77,10 @@ class Spec:
             )
         for c in comps:
             if not isinstance(c, Component):
-                raise InputError(f"{c!r} is not a Component", hint="use Circle, Interval, ...")
+                raise InputError(
+                    f"{c!r} is not a Component",
+                    hint="use CircleComponent, IntervalComponent, ... or a factory (torus, se2...)",
+                )
         if weights is None:
             weights = (1.0,) * len(comps)
         w = tuple(float(x) for x in weights)
@@ -110,11 +115,11 @@ class Spec:
 
     # -- description -----------------------------------------------------------
     def _notation(self, ascii_: bool) -> str:
-        counts = {"SE(3)": 0, "SE(2)": 0, "S¹": 0, "I": 0}
+        counts = {"SE(3)": 0, "SE(2)": 0, "SO(3)": 0, "S¹": 0, "I": 0}
         for c in self.components:
             counts[c.symbol] += c.dim if c.symbol == "I" else 1
         parts = []
-        for sym in ("SE(3)", "SE(2)"):
+        for sym in ("SE(3)", "SE(2)", "SO(3)"):
             if counts[sym]:
                 parts.append(_power(sym, counts[sym], ascii_))
         if counts["S¹"] == 1:
@@ -186,7 +191,8 @@ class Spec:
                 f"{what} has {arr[0, bad[0]]} in column '{col}'", hint="give finite values"
             )
         for comp, sl in zip(self.components, self.slices):
-            if isinstance(comp, SE3) and not np.any(arr[0, sl][3:]):
+            qs = comp.quaternion_slice
+            if qs is not None and not np.any(arr[0, sl][qs]):
                 raise InputError(
                     f"{what} has a zero quaternion for '{comp.name}'",
                     hint="give a unit quaternion (x, y, z, w)",
@@ -244,7 +250,7 @@ class Spec:
         return out[0] if (sa and sb and np.ndim(t) == 0) else out
 
     def sample(self, rng: np.random.Generator, n: int | None = None) -> np.ndarray:
-        """Uniform samples (Shoemake for SE(3) rotations); (d,) or (n, d)."""
+        """Uniform samples (Shoemake for SO(3) and SE(3) rotations); (d,) or (n, d)."""
         m = 1 if n is None else int(n)
         out = np.concatenate([c.sample(rng, m) for c in self.components], axis=1)
         return out[0] if n is None else out
@@ -342,31 +348,36 @@ def torus(n: int, names: Sequence[str] | None = None) -> Spec:
         names = [f"q{i}" for i in range(n)]
     if len(names) != n or n < 1:
         raise InputError(f"torus({n}) needs {n} >= 1 names, got {list(names)}")
-    return Spec([Circle(str(nm)) for nm in names])
+    return Spec([CircleComponent(str(nm)) for nm in names])
 
 
 def circle(name: str = "theta") -> Spec:
     """S¹, one continuous joint."""
-    return Spec([Circle(name)])
+    return Spec([CircleComponent(name)])
 
 
 def interval(name: str, lower: float, upper: float) -> Spec:
     """One bounded coordinate ``[lower, upper]``."""
-    return Spec([Interval(name, lower, upper)])
+    return Spec([IntervalComponent(name, lower, upper)])
 
 
 def box(lower, upper, name: str = "p") -> Spec:
     """A bounded box of Rⁿ with the Euclidean metric."""
-    return Spec([Box(name, tuple(np.ravel(lower)), tuple(np.ravel(upper)))])
+    return Spec([BoxComponent(name, tuple(np.ravel(lower)), tuple(np.ravel(upper)))])
 
 
 def se2(lower=(-1.0, -1.0), upper=(1.0, 1.0), rot_weight: float = 0.5, name: str = "base") -> Spec:
     """SE(2) with ``(x, y)`` bounds and rotation weight ``w`` (OMPL default 0.5)."""
-    return Spec([SE2(name, tuple(lower), tuple(upper), rot_weight)])
+    return Spec([SE2Component(name, tuple(lower), tuple(upper), rot_weight)])
 
 
 def se3(
     lower=(-1.0, -1.0, -1.0), upper=(1.0, 1.0, 1.0), rot_weight: float = 0.5, name: str = "base"
 ) -> Spec:
     """SE(3) with ``(x, y, z)`` bounds and rotation weight ``w`` on the full angle."""
-    return Spec([SE3(name, tuple(lower), tuple(upper), rot_weight)])
+    return Spec([SE3Component(name, tuple(lower), tuple(upper), rot_weight)])
+
+
+def so3(name: str = "rot") -> Spec:
+    """SO(3), an orientation-only body: a unit quaternion, distance the rotation angle."""
+    return Spec([SO3Component(name)])

@@ -24,10 +24,12 @@ from ._circle import (
     circle_distance,
     circle_interpolate,
     random_angles,
+    signed_arc,
     torus_distance,
     torus_interpolate,
     torus_max_extent,
     unwrap_angles,
+    wrap,
     wrap_angle,
 )
 from ._euclidean import (
@@ -131,10 +133,12 @@ __all__ = [
     "se3_from_matrix",
     "se3_interpolate",
     "se3_inverse",
+    "signed_arc",
     "torus_distance",
     "torus_interpolate",
     "torus_max_extent",
     "unwrap_angles",
+    "wrap",
     "wrap_angle",
 ]
 

@@ -33,15 +33,30 @@ __all__ = [
     "circle_distance",
     "circle_interpolate",
     "random_angles",
+    "signed_arc",
     "torus_distance",
     "torus_interpolate",
     "torus_max_extent",
     "unwrap_angles",
+    "wrap",
     "wrap_angle",
 ]
 
 
-def _wrap(a: np.ndarray) -> np.ndarray:
+def wrap(a: np.ndarray) -> np.ndarray:
+    """Wrap angles to ``[-π, π)``, without input checks (the hot-path form).
+
+    Parameters
+    ----------
+    a : ndarray or float
+        Finite angles in radians, any shape.
+
+    Returns
+    -------
+    ndarray
+        Same shape; values already in ``[-π, π)`` are returned bit for bit.
+        :func:`wrap_angle` is the checked public form.
+    """
     # Values already in range are returned bit for bit, so wrapping is
     # idempotent and tiny angles keep their digits. np.mod may round a tiny
     # negative argument up to exactly 2π, which would give +π; fold that case
@@ -52,7 +67,7 @@ def _wrap(a: np.ndarray) -> np.ndarray:
 
 
 def wrap_angle(a):
-    """Wrap angles to ``[-π, π)``.
+    """Wrap angles to ``[-π, π)``, checking the input (see :func:`wrap`).
 
     Parameters
     ----------
@@ -64,13 +79,25 @@ def wrap_angle(a):
     float or ndarray
         ``a`` modulo 2π, shifted into ``[-π, π)``; same shape as ``a``.
     """
-    return scalar_or_array(_wrap(as_float_array(a, "angle")))
+    return scalar_or_array(wrap(as_float_array(a, "angle")))
 
 
-def _signed_arc(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Signed shorter-arc step from wrapped ``a`` to wrapped ``b`` (OMPL's tie rule)."""
+def signed_arc(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Signed shorter-arc step from wrapped ``a`` to wrapped ``b`` (OMPL's tie rule).
+
+    .. math:: δ(a, b) = Δ \\text{ if } |Δ| ≤ π \\text{ else } Δ − \\mathrm{sign}(Δ)\\,2π,
+              \\quad Δ = b − a
+
+    Both inputs must already lie in ``[-π, π)`` (see :func:`wrap`); no checks.
+    ``|δ|`` is the geodesic distance ``min(|Δ|, 2π−|Δ|)``. Shape: broadcast of a, b.
+    """
     diff = b - a
     return np.where(np.abs(diff) <= np.pi, diff, diff - np.sign(diff) * TWO_PI)
+
+
+# The private names other packages imported before these were public.
+_wrap = wrap
+_signed_arc = signed_arc
 
 
 def angle_difference(a, b):
@@ -78,9 +105,9 @@ def angle_difference(a, b):
 
     ``wrap(a) + angle_difference(a, b)`` equals ``b`` modulo 2π.
     """
-    a = _wrap(as_float_array(a, "a"))
-    b = _wrap(as_float_array(b, "b"))
-    return scalar_or_array(_signed_arc(a, b))
+    a = wrap(as_float_array(a, "a"))
+    b = wrap(as_float_array(b, "b"))
+    return scalar_or_array(signed_arc(a, b))
 
 
 def circle_distance(a, b):
@@ -88,10 +115,9 @@ def circle_distance(a, b):
 
     Returns values in ``[0, π]``.
     """
-    a = _wrap(as_float_array(a, "a"))
-    b = _wrap(as_float_array(b, "b"))
-    d = np.abs(b - a)
-    return scalar_or_array(np.where(d > np.pi, TWO_PI - d, d))
+    a = wrap(as_float_array(a, "a"))
+    b = wrap(as_float_array(b, "b"))
+    return scalar_or_array(np.abs(signed_arc(a, b)))
 
 
 def circle_interpolate(a, b, t):
@@ -101,10 +127,10 @@ def circle_interpolate(a, b, t):
 
     where ``δ`` is :func:`angle_difference`. ``t`` broadcasts with ``a`` and ``b``.
     """
-    a = _wrap(as_float_array(a, "a"))
-    b = _wrap(as_float_array(b, "b"))
+    a = wrap(as_float_array(a, "a"))
+    b = wrap(as_float_array(b, "b"))
     t = np.asarray(t, dtype=float)
-    return scalar_or_array(_wrap(a + t * _signed_arc(a, b)))
+    return scalar_or_array(wrap(a + t * signed_arc(a, b)))
 
 
 def unwrap_angles(angles, axis: int = 0) -> np.ndarray:
@@ -126,10 +152,10 @@ def unwrap_angles(angles, axis: int = 0) -> np.ndarray:
     ndarray, same shape
         The first sample wrapped to ``[-π, π)``, later samples offset by multiples of 2π.
     """
-    a = _wrap(as_float_array(angles, "angles"))
+    a = wrap(as_float_array(angles, "angles"))
     if a.ndim == 0 or a.shape[axis] == 0:
         return a
-    steps = _signed_arc(np.delete(a, -1, axis=axis), np.delete(a, 0, axis=axis))
+    steps = signed_arc(np.delete(a, -1, axis=axis), np.delete(a, 0, axis=axis))
     first = np.take(a, [0], axis=axis)
     return np.concatenate([first, first + np.cumsum(steps, axis=axis)], axis=axis)
 

@@ -26,7 +26,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..errors import InputError
-from ._circle import _weights, _wrap, torus_distance
+from ._circle import _weights, torus_distance, wrap
 from ._common import TWO_PI, as_float_array
 
 __all__ = ["ChordKDTree", "TorusKDTree", "chord_embedding", "knn_brute_force"]
@@ -98,7 +98,7 @@ class TorusKDTree:
         self._tree = cKDTree(self._embed(a), boxsize=self._box)
 
     def _embed(self, a: np.ndarray) -> np.ndarray:
-        x = (_wrap(a) + np.pi) * self.weights
+        x = (wrap(a) + np.pi) * self.weights
         # Guard the half-open box: rounding must never produce exactly the period.
         return np.where(x >= self._box, x - self._box, x)
 
@@ -132,7 +132,7 @@ class ChordKDTree:
     def __init__(self, angles, norm: str = "l1") -> None:
         from scipy.spatial import cKDTree
 
-        self.angles = _wrap(np.atleast_2d(as_float_array(angles, "angles")))
+        self.angles = wrap(np.atleast_2d(as_float_array(angles, "angles")))
         if norm not in ("l1", "l2"):
             raise InputError(f"unknown torus norm {norm!r}", hint="use 'l1' or 'l2'")
         self.norm = norm

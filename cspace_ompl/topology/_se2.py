@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ._circle import _signed_arc, _wrap
+from ._circle import signed_arc, wrap
 from ._common import (
     as_float_array,
     check_last_dim,
@@ -64,7 +64,7 @@ def se2_compose(a, b) -> np.ndarray:
     x = a[..., 0] + c * b[..., 0] - s * b[..., 1]
     y = a[..., 1] + s * b[..., 0] + c * b[..., 1]
     # Wrap each angle first: the raw sum of two huge finite angles overflows.
-    th = _wrap(_wrap(a[..., 2]) + _wrap(b[..., 2]))
+    th = wrap(wrap(a[..., 2]) + wrap(b[..., 2]))
     return np.stack([x, y, th], axis=-1)
 
 
@@ -74,7 +74,7 @@ def se2_inverse(a) -> np.ndarray:
     c, s = np.cos(a[..., 2]), np.sin(a[..., 2])
     x = -c * a[..., 0] - s * a[..., 1]
     y = s * a[..., 0] - c * a[..., 1]
-    return np.stack([x, y, _wrap(-a[..., 2])], axis=-1)
+    return np.stack([x, y, wrap(-a[..., 2])], axis=-1)
 
 
 def se2_distance(a, b, w: float = DEFAULT_SE2_WEIGHT, form: str = "ompl"):
@@ -97,8 +97,7 @@ def se2_distance(a, b, w: float = DEFAULT_SE2_WEIGHT, form: str = "ompl"):
     if not np.isfinite(w) or w < 0:
         raise InputError(f"SE(2) rotation weight {w} is invalid", hint="use a weight >= 0")
     dxy = stable_norm(difference(b[..., :2], a[..., :2], "translations"))
-    dth = np.abs(_wrap(b[..., 2]) - _wrap(a[..., 2]))
-    dth = np.where(dth > np.pi, 2 * np.pi - dth, dth)
+    dth = np.abs(signed_arc(wrap(a[..., 2]), wrap(b[..., 2])))
     if form == "ompl":
         out = dxy + w * dth
     elif form == "l2":
@@ -118,8 +117,8 @@ def se2_interpolate(a, b, t) -> np.ndarray:
     b = _se2(b, "b")
     tt = np.asarray(t, dtype=float)
     xy = a[..., :2] + tt[..., None] * (b[..., :2] - a[..., :2])
-    ta, tb = _wrap(a[..., 2]), _wrap(b[..., 2])
-    th = _wrap(ta + tt * _signed_arc(ta, tb))
+    ta, tb = wrap(a[..., 2]), wrap(b[..., 2])
+    th = wrap(ta + tt * signed_arc(ta, tb))
     return np.concatenate([xy, np.asarray(th)[..., None]], axis=-1)
 
 
@@ -140,7 +139,7 @@ def se2_from_matrix(m) -> np.ndarray:
     if m.shape[-2:] != (3, 3):
         raise InputError(f"matrix has shape {m.shape}", hint="pass (3, 3) or (N, 3, 3)")
     th = np.arctan2(m[..., 1, 0], m[..., 0, 0])
-    return np.stack([m[..., 0, 2], m[..., 1, 2], _wrap(th)], axis=-1)
+    return np.stack([m[..., 0, 2], m[..., 1, 2], wrap(th)], axis=-1)
 
 
 def random_se2(rng: np.random.Generator, x_bounds, y_bounds, n: int | None = None) -> np.ndarray:
