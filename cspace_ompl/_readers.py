@@ -174,3 +174,18 @@ def decode_utf8(data: bytes, path, kind: str, error: type[CspaceError]) -> str:
             element=f"line {line}",
             hint=f"save the {kind} as UTF-8",
         ) from None
+
+
+def read_yaml_file(path: str | os.PathLike[str], what: str, error: type[CspaceError]):
+    """Read a YAML file through the bounded reader and the bounded loader.
+
+    Only plain YAML data is accepted (``SafeLoader``: no ``!!python/...`` tags);
+    the file must be regular UTF-8 under the ``max_yaml_mb`` cap (see
+    :mod:`cspace_ompl._yaml`). Every problem is raised as ``error``, naming the file.
+    """
+    from ._yaml import load_yaml
+
+    p = Path(path)
+    data = read_bounded(p, kind=what, limit="max_yaml_mb", error=error)
+    text = decode_utf8(data, p, what, error)
+    return load_yaml(text, p, what, error)

@@ -32,6 +32,9 @@ __all__ = [
 ]
 
 
+_KEEP = object()  # relocate(): "keep this error's own value"
+
+
 class CspaceError(Exception):
     """Base class of every error cspace_ompl raises on purpose.
 
@@ -72,6 +75,36 @@ class CspaceError(Exception):
         if self.hint:
             text += f" (fix: {self.hint})"
         return text
+
+    def relocate(
+        self,
+        *,
+        file: str | os.PathLike[str] | None | object = _KEEP,
+        element: str | None | object = _KEEP,
+        kind: type[CspaceError] | None = None,
+    ) -> CspaceError:
+        """The same problem, placed in another file or element (and error class).
+
+        A reader that calls a lower layer (an SRDF group lookup, a ``World``)
+        re-raises what it gets where the user wrote it::
+
+            except CspaceError as exc:
+                raise exc.relocate(file=scene_file, element="robot.group", kind=SceneError) from None
+
+        Parameters
+        ----------
+        file, element : optional
+            The new location; a value left out keeps the error's own.
+        kind : CspaceError subclass, optional
+            The class of the new error (default: this error's class).
+        """
+        cls = kind or type(self)
+        return cls(
+            self.message,
+            file=self.file if file is _KEEP else file,
+            element=self.element if element is _KEEP else element,
+            hint=self.hint,
+        )
 
     def __reduce__(self):  # keep errors picklable across process pools
         return (

@@ -184,9 +184,10 @@ def read_joint_limits(path: str | os.PathLike[str]) -> tuple[Limits, tuple[float
     TrajectoryError, SceneError
         An unreadable file, an unknown key, a limit that is not a positive number.
     """
-    from ..scene._fields import read_yaml
+    from .._readers import read_yaml_file
+    from ..errors import SceneError
 
-    data = read_yaml(path, "joint limits")
+    data = read_yaml_file(path, "joint limits", SceneError)
     if data is None:
         data = {}
     data = _mapping(data, path, "", "write joint_limits: {NAME: {max_velocity: ...}}")

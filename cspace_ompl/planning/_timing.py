@@ -46,7 +46,7 @@ import numpy as np
 
 from ..errors import TrajectoryError
 from ..spaces._components import SE3
-from ..topology._circle import _signed_arc, _wrap
+from ..topology._circle import signed_arc, wrap
 from ..topology._common import TWO_PI
 
 __all__ = ["BlendedPath", "TimingMap"]
@@ -148,8 +148,8 @@ class TimingMap:
             if wrapped.any():
                 ang = block[:, wrapped]
                 if self.metric == "wrapped":
-                    w = _wrap(ang)
-                    steps = _signed_arc(w[:-1], w[1:])
+                    w = wrap(ang)
+                    steps = signed_arc(w[:-1], w[1:])
                     run = np.vstack([np.zeros(ang.shape[1]), np.cumsum(steps, 0)])
                     out[:, wrapped] = ang[0] + run
                 else:

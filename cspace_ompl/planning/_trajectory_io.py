@@ -47,7 +47,7 @@ def _vec3(v) -> dict:
 def moveit_trajectory(traj, spec, wrap: bool = False) -> dict:
     """The trajectory as a ``moveit_msgs/RobotTrajectory`` dict (see the module docstring)."""
     from ..spaces._components import SE2, SE3
-    from ..topology._circle import _wrap
+    from ..topology._circle import wrap as wrap_angles
 
     single, multi = [], []
     for comp, sl in zip(spec.components, spec.slices):
@@ -57,7 +57,7 @@ def moveit_trajectory(traj, spec, wrap: bool = False) -> dict:
     if wrap:
         mask = spec.wrapped_mask[cols]
         q = q.copy()
-        q[:, mask] = _wrap(q[:, mask])
+        q[:, mask] = wrap_angles(q[:, mask])
     points = [
         {
             "positions": [float(x) for x in q[k]],

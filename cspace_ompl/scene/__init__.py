@@ -4,11 +4,17 @@
 * :func:`load_moveit_problem` -- a MoveIt PlanningScene + MotionPlanRequest pair;
 * :func:`validate_path` -- re-check any path densely against a problem;
 * :func:`check_expect` -- the regression contract of a scene's ``expect`` block.
+
+Both readers build the one scene model of :mod:`._model` (:class:`Scene`,
+:class:`Query`, :class:`PlannerSettings`, :class:`ModelCache`) and read their
+files through a :class:`~._fields.Doc`, which binds the file once so every
+error names it with the key path.
 """
 
+from ._model import ModelCache, PlannerSettings, Query, Scene
 from ._moveit_problem import load_moveit_problem
 from ._run import check_expect, effective_expect, error_row, result_row
-from ._scene import ModelCache, PlannerSettings, Query, Scene, load_scene, pose_matrix
+from ._scene import load_scene, pose_matrix
 from ._validate import PathReport, path_from_json, validate_path
 
 __all__ = [

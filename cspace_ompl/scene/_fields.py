@@ -11,12 +11,12 @@ import difflib
 import math
 import os
 from collections.abc import Iterable, Mapping
-from pathlib import Path
 from typing import Any
 
 from ..errors import SceneError
 
 __all__ = [
+    "Doc",
     "as_bool",
     "as_list",
     "as_mapping",
@@ -24,6 +24,7 @@ __all__ = [
     "as_str",
     "as_vector",
     "check_keys",
+    "join",
     "read_yaml",
 ]
 
@@ -36,13 +37,9 @@ def read_yaml(path: str | os.PathLike[str], what: str = "scene") -> Any:
     cap; duplicate keys, alias bombs, deep nesting and huge integers are
     refused (see :mod:`cspace_ompl._yaml`). Every problem is a SceneError.
     """
-    from .._readers import decode_utf8, read_bounded
-    from .._yaml import load_yaml
+    from .._readers import read_yaml_file
 
-    p = Path(path)
-    data = read_bounded(p, kind=what, limit="max_yaml_mb", error=SceneError)
-    text = decode_utf8(data, p, what, SceneError)
-    return load_yaml(text, p, what, SceneError)
+    return read_yaml_file(path, what, SceneError)
 
 
 def _join(path: str, key: str | int) -> str:
@@ -170,3 +167,74 @@ def _kind(v) -> str:
 
 
 join = _join
+
+
+class Doc:
+    """Checked access to one YAML document: the file is bound once.
+
+    Every reader (the scene format, the MoveIt files) goes through one of
+    these, so each error names the file and the key path ``where`` without the
+    file being threaded through every call. The methods are the ``as_*``
+    checks above with the file filled in.
+    """
+
+    def __init__(self, file) -> None:
+        self.file = str(file)
+
+    def fail(self, where: str, message: str, hint: str | None = None) -> SceneError:
+        """A SceneError at key path ``where`` of this file (raise it)."""
+        return SceneError(message, file=self.file, element=where or "(top level)", hint=hint)
+
+    def keys(self, d: Mapping, allowed: Iterable[str], where: str, required=()) -> None:
+        """Refuse unknown keys (with a "did you mean") and missing required ones."""
+        check_keys(d, allowed, where, self.file, required=required)
+
+    def mapping(self, v: Any, where: str, keys=None) -> dict:
+        """``v`` as a mapping, its keys checked against ``keys`` when given."""
+        d = as_mapping(v, where, self.file)
+        if keys is not None:
+            check_keys(d, keys, where, self.file)
+        return d
+
+    def sequence(self, v: Any, where: str) -> list:
+        return as_list(v, where, self.file)
+
+    def number(self, v: Any, where: str, **kw) -> float:
+        return as_number(v, where, self.file, **kw)
+
+    def text(self, v: Any, where: str, choices: Iterable[str] | None = None) -> str:
+        return as_str(v, where, self.file, choices)
+
+    def boolean(self, v: Any, where: str) -> bool:
+        return as_bool(v, where, self.file)
+
+    def numbers(self, v: Any, n: int | None, where: str, what: str = "numbers") -> list[float]:
+        return as_vector(v, n, where, self.file, what)
+
+    def unit_rotation(self, q, where: str, stacklevel: int = 3):
+        """The (3, 3) rotation of quaternion ``q`` (x, y, z, w); normalised with a warning.
+
+        A zero quaternion is an error; a norm off 1 by more than 1e-6 warns
+        (``UserWarning`` naming the file and key path) and is normalised.
+        """
+        import warnings
+
+        import numpy as np
+
+        from ..topology import matrix_from_quaternion
+
+        q = np.asarray(q, dtype=float)
+        norm = float(np.linalg.norm(q))
+        if norm < 1e-12:
+            raise self.fail(
+                where,
+                "zero quaternion: not a rotation",
+                "give a unit quaternion [x, y, z, w], e.g. [0, 0, 0, 1]",
+            )
+        if abs(norm - 1.0) > 1e-6:
+            warnings.warn(
+                f"{self.file}: {where}: quaternion {q.tolist()} has norm {norm:.6g}; normalised",
+                UserWarning,
+                stacklevel=stacklevel,
+            )
+        return matrix_from_quaternion(q / norm)

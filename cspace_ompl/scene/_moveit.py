@@ -70,7 +70,6 @@ from __future__ import annotations
 import difflib
 import os
 import re
-import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -80,8 +79,7 @@ import numpy as np
 from .._quirks import warn_quirk
 from ..collision._world import Obstacle
 from ..errors import SceneError
-from ..topology import matrix_from_quaternion
-from ._fields import as_list, as_mapping, as_number, as_str, check_keys, read_yaml
+from ._fields import Doc, as_list, as_mapping, check_keys, join, read_yaml
 
 __all__ = [
     "DEFAULT_JOINT_TOLERANCE",
@@ -95,7 +93,6 @@ __all__ = [
 #: Tolerance (radians or metres) of a joint-constraint side that is not given.
 DEFAULT_JOINT_TOLERANCE = 1e-3
 
-_QUAT_NORM_TOL = 1e-6  # norm deviation reported as "not a unit quaternion"
 _IDENTITY_TOL = 1e-9  # slack of an "identity" fixed frame transform
 _ROOT_FRAMES = ("", "world", "/world")
 
@@ -244,21 +241,12 @@ class MoveItRequest:
     path_constraints: Any = None  # a ConstraintSet (_moveit_goals.py), or None
 
 
-def _at(where: str, key: str | int) -> str:
-    """The key path ``where`` extended by a key or a list index."""
-    if isinstance(key, int):
-        return f"{where}[{key}]"
-    return f"{where}.{key}" if where else key
+_at = join  # the key path ``where`` extended by a key or a list index
 
 
-class _Doc:
-    """Checked access to one YAML document; every error names the file and key path."""
-
-    def __init__(self, file: str) -> None:
-        self.file = file
-
-    def fail(self, where: str, message: str, hint: str | None = None) -> SceneError:
-        return SceneError(message, file=self.file, element=where or "(top level)", hint=hint)
+class _Doc(Doc):
+    """A MoveIt message dump: :class:`~._fields.Doc` with the messages' conventions
+    (null is an empty mapping or list, booleans may be 0/1, points may be mappings)."""
 
     def mapping(self, v: Any, where: str, keys=None) -> dict:
         """``v`` as a mapping (null is empty), its keys checked against ``keys``."""
@@ -274,12 +262,6 @@ class _Doc:
         """``d[key]`` as a list; missing or null is empty."""
         v = d.get(key)
         return [] if v is None else as_list(v, _at(where, key), self.file)
-
-    def number(self, v: Any, where: str, **kw) -> float:
-        return as_number(v, where, self.file, **kw)
-
-    def text(self, v: Any, where: str) -> str:
-        return as_str(v, where, self.file)
 
     def flag(self, v: Any, where: str) -> bool:
         """A boolean as MoveIt dumps write it: true/false, or 0/1."""
@@ -304,21 +286,7 @@ class _Doc:
 
     def rotation(self, v: Any, where: str) -> np.ndarray:
         """The (3, 3) rotation of a quaternion (x, y, z, w), normalised with a warning."""
-        q = np.array(self.vector(v, "xyzw", where, required="w"))
-        norm = float(np.linalg.norm(q))
-        if norm == 0.0:
-            raise self.fail(
-                where,
-                "the zero quaternion is not a rotation",
-                "give a unit quaternion (x, y, z, w), e.g. [0, 0, 0, 1]",
-            )
-        if abs(norm - 1.0) > _QUAT_NORM_TOL:
-            warnings.warn(
-                f"{self.file}: {where}: quaternion {q.tolist()} has norm {norm:.6g}; normalised",
-                UserWarning,
-                stacklevel=2,
-            )
-        return matrix_from_quaternion(q / norm)
+        return self.unit_rotation(self.vector(v, "xyzw", where, required="w"), where)
 
     def pose(self, v: Any, where: str, keys=("position", "orientation")) -> np.ndarray:
         """A ``Pose`` (or, with ``keys=("translation", "rotation")``, a ``Transform``), 4×4."""

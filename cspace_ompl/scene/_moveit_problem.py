@@ -27,8 +27,9 @@ from .._quirks import warn_quirk
 from ..errors import CspaceError, SceneError
 from ..robot._attached import derived_model
 from ..robot._group import fix_start_bounds
-from ._fields import as_list, as_mapping, as_str, check_keys, join
-from ._scene import ModelCache, PlannerSettings, Query, Scene, _expect, _make_checker, _planner
+from ._fields import Doc, join
+from ._model import ModelCache, PlannerSettings, Query, Scene, make_checker
+from ._settings import expectations, planner_settings, virtual_joint_setting
 
 __all__ = ["load_moveit_block", "load_moveit_problem"]
 
@@ -243,7 +244,7 @@ def load_moveit_problem(
         try:
             joints = srdf_obj.group_joints(req.group, full)
         except CspaceError as exc:
-            raise SceneError(exc.message, file=rfile, element="group_name", hint=exc.hint) from None
+            raise exc.relocate(file=rfile, element="group_name", kind=SceneError) from None
     else:
         joints = [j for j in full.dof_joints if not full.joint_by_name[j].virtual]
     group_set = set(joints)
@@ -253,7 +254,7 @@ def load_moveit_problem(
         from ..collision import auto_disabled_pairs
 
         pairs = [(a, b) for a, b, _ in auto_disabled_pairs(model, progress=True)]
-    checker = _make_checker(
+    checker = make_checker(
         full,
         ps.obstacles,
         str(scene_file),
@@ -268,7 +269,7 @@ def load_moveit_problem(
     )
     spec = checker.spec
     if start is not None:
-        start_values, start_multi = _state(srdf_obj, req.group, start, rfile, "start"), {}
+        start_values, start_multi = _state(rdoc, srdf_obj, req.group, start, "start"), {}
     else:
         start_values, start_multi = state.joints, state.multi_dof
     q_start = _group_config(
@@ -287,7 +288,7 @@ def load_moveit_problem(
     if goal is None:
         goal_obj = goal_from_moveit(req.goals, full, checker.group.joints, state.joints, rfile)
     if goal is not None:
-        goal_values = _state(srdf_obj, req.group, goal, rfile, "goal")
+        goal_values = _state(rdoc, srdf_obj, req.group, goal, "goal")
         tol = None
     elif goal_obj is not None:
         goal_values, tol = None, None
@@ -337,18 +338,18 @@ def load_moveit_problem(
     return scene
 
 
-def _state(srdf, group, name, file, what):
+def _state(doc, srdf, group, name, what):
+    """The values of SRDF group state ``name`` (the request's ``what``: start or goal)."""
     if srdf is None or group is None:
-        raise SceneError(
+        raise doc.fail(
+            what,
             f"{what} '{name}' names a group state, but there is no SRDF group",
-            file=file,
-            element=what,
-            hint="pass the robot's SRDF and a request with group_name",
+            "pass the robot's SRDF and a request with group_name",
         )
     try:
         return srdf.state(group, name)
     except CspaceError as exc:
-        raise SceneError(exc.message, file=file, element=what, hint=exc.hint) from None
+        raise exc.relocate(file=doc.file, element=what, kind=SceneError) from None
 
 
 def load_moveit_block(
@@ -359,40 +360,37 @@ def load_moveit_block(
     The file may also say ``self_collision: auto`` (or true/false), and
     ``moveit.virtual_joint: from_srdf`` (the default), ``none`` or a mapping.
     """
-    from ._scene import _virtual_joint_setting
-
-    block = as_mapping(data["moveit"], "moveit", file)
-    check_keys(block, MOVEIT_KEYS, "moveit", file, required=("scene", "request", "urdf"))
+    doc = Doc(file)
+    block = doc.mapping(data["moveit"], "moveit")
+    doc.keys(block, MOVEIT_KEYS, "moveit", required=("scene", "request", "urdf"))
     paths = {
-        k: base / as_str(block[k], join("moveit", k), file)
+        k: base / doc.text(block[k], join("moveit", k))
         for k in ("scene", "request", "urdf", "srdf")
         if k in block
     }
     roots = [
-        base / as_str(r, f"moveit.package_roots[{i}]", file)
-        for i, r in enumerate(as_list(block.get("package_roots", []), "moveit.package_roots", file))
+        base / doc.text(r, f"moveit.package_roots[{i}]")
+        for i, r in enumerate(doc.sequence(block.get("package_roots", []), "moveit.package_roots"))
     ]
     if "workspace" in data:
-        raise SceneError(
+        raise doc.fail(
+            "workspace",
             "the workspace comes from the MoveIt request (workspace_parameters)",
-            file=file,
-            element="workspace",
-            hint="remove the key from the scene file",
+            "remove the key from the scene file",
         )
     sc = data.get("self_collision", True)
     if sc not in (True, False, "auto"):
-        raise SceneError(
+        raise doc.fail(
+            "self_collision",
             f"self_collision {sc!r}: a MoveIt problem takes true, false or auto",
-            file=file,
-            element="self_collision",
-            hint="the SRDF and the scene's ACM give the pairs; auto adds the sampled ones",
+            "the SRDF and the scene's ACM give the pairs; auto adds the sampled ones",
         )
     if self_collision is not None:
         sc = {"auto": "auto", "on": True, "off": False}[self_collision]
     vj = block.get("virtual_joint", "from_srdf")
     if vj != "from_srdf":
-        vj = _virtual_joint_setting(vj, None, file)
-    planner = _planner(data.get("planner"), file) if "planner" in data else None
+        vj = virtual_joint_setting(doc, vj, None)
+    planner = planner_settings(doc, data.get("planner")) if "planner" in data else None
     scene = load_moveit_problem(
         paths["scene"],
         paths["request"],
@@ -401,10 +399,10 @@ def load_moveit_block(
         package_roots=roots,
         cache=cache,
         planner=planner,
-        start=as_str(block["start"], "moveit.start", file) if "start" in block else None,
-        goal=as_str(block["goal"], "moveit.goal", file) if "goal" in block else None,
+        start=doc.text(block["start"], "moveit.start") if "start" in block else None,
+        goal=doc.text(block["goal"], "moveit.goal") if "goal" in block else None,
         resolution=resolution or (planner.resolution if planner else None),
-        expect=_expect(data.get("expect", {}), "expect", file),
+        expect=expectations(doc, data.get("expect", {}), "expect"),
         name=str(data.get("name", Path(file).stem)),
         self_collision=sc,
         virtual_joint=vj if vj is not None else "none",

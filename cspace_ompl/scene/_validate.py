@@ -127,13 +127,13 @@ def validate_path(checker, path, metric: str = "wrapped", joint_step: float = 0.
 
 def _steps(spec, a, b, metric):
     """Per-coordinate change from a to b under the metric (angles the way it interpolates)."""
-    from ..topology._circle import _signed_arc, _wrap
+    from ..topology._circle import signed_arc, wrap
     from ..topology._naive import naive_angle
 
     d = b - a
     mask = spec.wrapped_mask
     if metric == "wrapped":
-        d[mask] = _signed_arc(_wrap(a[mask]), _wrap(b[mask]))
+        d[mask] = signed_arc(wrap(a[mask]), wrap(b[mask]))
     else:
         d[mask] = np.asarray(naive_angle(b[mask])) - np.asarray(naive_angle(a[mask]))
     return d

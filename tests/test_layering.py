@@ -1,0 +1,224 @@
+"""The package's layering, read from its imports with ``ast``.
+
+Layers, lowest first (README, "Architecture"): a module may import from its own
+layer and the layers below, never from one above, and the module import graph
+(lazy imports inside functions included) has no cycle. Known exceptions are
+listed below with the reason and the way out; the lists may only shrink.
+"""
+
+from __future__ import annotations
+
+import ast
+from collections import defaultdict
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1] / "cspace_ompl"
+PKG = "cspace_ompl"
+
+#: Layer of each top-level unit of the package (a subpackage or a module).
+LAYERS: list[tuple[str, set[str]]] = [
+    (
+        "base",
+        {
+            "errors",
+            "_limits",
+            "_quirks",
+            "_api_guard",
+            "_readers",
+            "_yaml",
+            "_yaml_stream",
+            "_diskcache",
+            "_ompl",
+            "_ranges",
+            "_version",
+        },
+    ),
+    ("topology", {"topology"}),
+    ("spaces", {"spaces"}),
+    ("robot/planning", {"robot", "ik", "planning"}),
+    ("collision", {"collision"}),
+    ("scene/geometry2d", {"scene", "geometry2d"}),
+    ("bench/webview", {"bench", "webview", "testing"}),
+    ("cli", {"cli", "__main__"}),
+    ("facade", {""}),  # cspace_ompl/__init__.py
+]
+
+#: Upward imports that remain, each with its way out.
+KNOWN_UPWARD = {
+    ("cspace_ompl._ranges", "cspace_ompl.collision._world"): (
+        "check_obstacles type-checks Obstacle; it belongs in collision/_world.py (hard2's file)"
+    ),
+}
+
+#: Import cycles that remain (as sorted module tuples), each with its way out.
+KNOWN_CYCLES = {
+    ("cspace_ompl._yaml", "cspace_ompl._yaml_stream"): (
+        "the stream loader subclasses the bounded loader and _yaml calls it lazily; "
+        "one module or a third one for the shared loader"
+    ),
+    ("cspace_ompl._ranges", "cspace_ompl.collision._world"): "see KNOWN_UPWARD",
+    ("cspace_ompl.scene._retime", "cspace_ompl.scene.commands"): (
+        "argparse helpers shared by two command modules; goes with the cli/ package"
+    ),
+    ("cspace_ompl.webview._se2_page", "cspace_ompl.webview.commands"): (
+        "argparse helpers shared by two command modules; goes with the cli/ package"
+    ),
+}
+
+
+def _modules(root: Path) -> dict[str, tuple[Path, bool]]:
+    out = {}
+    for f in root.rglob("*.py"):
+        parts = list(f.relative_to(root.parent).with_suffix("").parts)
+        is_pkg = parts[-1] == "__init__"
+        if is_pkg:
+            parts = parts[:-1]
+        out[".".join(parts)] = (f, is_pkg)
+    return out
+
+
+def _facade_names(modules) -> dict[str, str]:
+    """Names the package root re-exports -> the module that defines them."""
+    path, _ = modules[PKG]
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    names = {"__version__": f"{PKG}._version"}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module:
+            for a in node.names:
+                names[a.asname or a.name] = f"{PKG}.{node.module}"
+        if isinstance(node, ast.Assign) and any(
+            isinstance(t, ast.Name) and t.id == "_LAZY" for t in node.targets
+        ):
+            for key, value in zip(node.value.keys, node.value.values):
+                mod = ast.literal_eval(value)[0]
+                names[ast.literal_eval(key)] = f"{PKG}.{mod}"
+    return names
+
+
+def import_graph(root: Path = ROOT) -> dict[str, set[str]]:
+    """Module -> the package modules it imports (at module level or inside functions)."""
+    modules = _modules(root)
+    facade = _facade_names(modules)
+    edges: dict[str, set[str]] = defaultdict(set)
+    for mod, (path, is_pkg) in modules.items():
+        pkg = mod if is_pkg else mod.rsplit(".", 1)[0]
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import):
+                edges[mod] |= {a.name for a in node.names if a.name.split(".")[0] == PKG}
+            elif isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = pkg.split(".")[: len(pkg.split(".")) - (node.level - 1)]
+                    target = ".".join(base + ([node.module] if node.module else []))
+                else:
+                    target = node.module or ""
+                if target.split(".")[0] != PKG:
+                    continue
+                for a in node.names:
+                    sub = f"{target}.{a.name}"
+                    if sub in modules:
+                        edges[mod].add(sub)
+                    elif target == PKG:
+                        edges[mod].add(facade.get(a.name, PKG))
+                    else:
+                        edges[mod].add(target)
+        edges[mod].discard(mod)
+    return dict(edges)
+
+
+def layer_of(module: str) -> int:
+    parts = module.split(".")
+    unit = parts[1] if len(parts) > 1 else ""
+    for i, (_, units) in enumerate(LAYERS):
+        if unit in units:
+            return i
+    raise AssertionError(f"{module}: its package '{unit}' has no layer; add it to LAYERS")
+
+
+def upward_imports(edges: dict[str, set[str]]) -> list[tuple[str, str]]:
+    """(importer, imported) pairs where the imported module sits in a higher layer."""
+    return sorted(
+        (a, b) for a, targets in edges.items() for b in targets if layer_of(b) > layer_of(a)
+    )
+
+
+def cycles(edges: dict[str, set[str]]) -> list[tuple[str, ...]]:
+    """The import graph's strongly connected components of more than one module."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    found: list[tuple[str, ...]] = []
+    counter = 0
+
+    def visit(v: str) -> None:  # Tarjan's algorithm
+        nonlocal counter
+        index[v] = low[v] = counter
+        counter += 1
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(edges.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                found.append(tuple(sorted(comp)))
+
+    for v in sorted(set(edges) | {w for ws in edges.values() for w in ws}):
+        if v not in index:
+            visit(v)
+    return sorted(found)
+
+
+@pytest.fixture(scope="module")
+def graph():
+    return import_graph()
+
+
+def test_every_module_has_a_layer(graph):
+    for mod in graph:
+        layer_of(mod)
+
+
+def test_no_module_imports_from_a_layer_above(graph):
+    found = [pair for pair in upward_imports(graph) if pair not in KNOWN_UPWARD]
+    assert found == [], "upward imports: " + ", ".join(f"{a} -> {b}" for a, b in found)
+
+
+def test_no_import_cycles(graph):
+    found = [c for c in cycles(graph) if c not in KNOWN_CYCLES]
+    assert found == [], f"import cycles: {found}"
+
+
+def test_known_exceptions_still_exist(graph):
+    """A fixed exception must leave its list, so the lists only shrink."""
+    assert set(KNOWN_UPWARD) <= set(upward_imports(graph))
+    assert set(KNOWN_CYCLES) <= set(cycles(graph))
+
+
+def test_the_checks_fail_on_a_bad_graph(tmp_path):
+    """The guard can fail: a spaces module importing collision, and a two-module cycle."""
+    pkg = tmp_path / PKG
+    for sub in ("spaces", "collision", "topology"):
+        (pkg / sub).mkdir(parents=True)
+        (pkg / sub / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("_LAZY = {'plan': ('planning', 'plan')}\n")
+    (pkg / "spaces" / "_a.py").write_text("def f():\n    from ..collision import _b\n")
+    (pkg / "collision" / "_b.py").write_text("from ..spaces import _a\n")
+    (pkg / "topology" / "_c.py").write_text("from .. import plan\n")
+    edges = import_graph(pkg)
+    up = upward_imports(edges)
+    assert (f"{PKG}.spaces._a", f"{PKG}.collision._b") in up
+    assert (f"{PKG}.topology._c", f"{PKG}.planning") in up  # a facade name resolved
+    assert cycles(edges) == [(f"{PKG}.collision._b", f"{PKG}.spaces._a")]
