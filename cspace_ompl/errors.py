@@ -79,8 +79,8 @@ class CspaceError(Exception):
     def relocate(
         self,
         *,
-        file: str | os.PathLike[str] | None | object = _KEEP,
-        element: str | None | object = _KEEP,
+        file: str | os.PathLike[str] | object | None = _KEEP,
+        element: str | object | None = _KEEP,
         kind: type[CspaceError] | None = None,
     ) -> CspaceError:
         """The same problem, placed in another file or element (and error class).
@@ -89,7 +89,7 @@ class CspaceError(Exception):
         re-raises what it gets where the user wrote it::
 
             except CspaceError as exc:
-                raise exc.relocate(file=scene_file, element="robot.group", kind=SceneError) from None
+                raise exc.relocate(file=scene, element="robot.group", kind=SceneError) from None
 
         Parameters
         ----------
