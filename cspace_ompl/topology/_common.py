@@ -82,3 +82,32 @@ def stable_norm(d: np.ndarray) -> np.ndarray:
             hint="use coordinates of a sensible magnitude (metres)",
         )
     return out
+
+
+def check_rotation_weight(w: float, group: str) -> None:
+    """Refuse a rotation weight that is not a finite number >= 0."""
+    if not np.isfinite(w) or w < 0:
+        raise InputError(f"{group} rotation weight {w} is invalid", hint="use a weight >= 0")
+
+
+def rigid_distance(dt: np.ndarray, dr: np.ndarray, w: float, form: str, group: str):
+    """Translation ``dt`` and rotation ``dr`` combined with rotation weight ``w``.
+
+    ``form="ompl"``: ``dt + w·dr`` (OMPL's compound sum); ``form="l2"``:
+    ``sqrt(dt² + (w·dr)²)``. Returns a float or an ndarray of the broadcast shape.
+    """
+    if form == "ompl":
+        out = dt + w * dr
+    elif form == "l2":
+        out = np.sqrt(dt**2 + (w * dr) ** 2)
+    else:
+        raise InputError(f"unknown {group} metric form {form!r}", hint="use 'ompl' or 'l2'")
+    return scalar_or_array(out)
+
+
+def rigid_array(q, name: str, n: int, n_translation: int) -> np.ndarray:
+    """``q`` as a float array with last dimension ``n``, translations checked finite."""
+    arr = as_float_array(q, name)
+    check_last_dim(arr, n, name)
+    check_translation(arr[..., :n_translation], name)
+    return arr

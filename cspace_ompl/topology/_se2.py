@@ -28,10 +28,10 @@ from ..errors import InputError
 from ._circle import signed_arc, wrap
 from ._common import (
     as_float_array,
-    check_last_dim,
-    check_translation,
+    check_rotation_weight,
     difference,
-    scalar_or_array,
+    rigid_array,
+    rigid_distance,
     stable_norm,
 )
 
@@ -50,10 +50,7 @@ DEFAULT_SE2_WEIGHT = 0.5
 
 
 def _se2(q, name: str) -> np.ndarray:
-    arr = as_float_array(q, name)
-    check_last_dim(arr, 3, name)
-    check_translation(arr[..., :2], name)
-    return arr
+    return rigid_array(q, name, 3, 2)
 
 
 def se2_compose(a, b) -> np.ndarray:
@@ -94,17 +91,10 @@ def se2_distance(a, b, w: float = DEFAULT_SE2_WEIGHT, form: str = "ompl"):
     """
     a = _se2(a, "a")
     b = _se2(b, "b")
-    if not np.isfinite(w) or w < 0:
-        raise InputError(f"SE(2) rotation weight {w} is invalid", hint="use a weight >= 0")
+    check_rotation_weight(w, "SE(2)")
     dxy = stable_norm(difference(b[..., :2], a[..., :2], "translations"))
     dth = np.abs(signed_arc(wrap(a[..., 2]), wrap(b[..., 2])))
-    if form == "ompl":
-        out = dxy + w * dth
-    elif form == "l2":
-        out = np.sqrt(dxy**2 + (w * dth) ** 2)
-    else:
-        raise InputError(f"unknown SE(2) metric form {form!r}", hint="use 'ompl' or 'l2'")
-    return scalar_or_array(out)
+    return rigid_distance(dxy, dth, w, form, "SE(2)")
 
 
 def se2_interpolate(a, b, t) -> np.ndarray:

@@ -20,10 +20,10 @@ import numpy as np
 from ..errors import InputError
 from ._common import (
     as_float_array,
-    check_last_dim,
-    check_translation,
+    check_rotation_weight,
     difference,
-    scalar_or_array,
+    rigid_array,
+    rigid_distance,
     stable_norm,
 )
 from ._so3 import (
@@ -52,10 +52,7 @@ DEFAULT_SE3_WEIGHT = 0.5
 
 
 def _se3(q, name: str) -> np.ndarray:
-    arr = as_float_array(q, name)
-    check_last_dim(arr, 7, name)
-    check_translation(arr[..., :3], name)
-    return arr
+    return rigid_array(q, name, 7, 3)
 
 
 def se3_distance(a, b, w: float = DEFAULT_SE3_WEIGHT, form: str = "ompl"):
@@ -71,17 +68,10 @@ def se3_distance(a, b, w: float = DEFAULT_SE3_WEIGHT, form: str = "ompl"):
     """
     a = _se3(a, "a")
     b = _se3(b, "b")
-    if not np.isfinite(w) or w < 0:
-        raise InputError(f"SE(3) rotation weight {w} is invalid", hint="use a weight >= 0")
+    check_rotation_weight(w, "SE(3)")
     dt = stable_norm(difference(b[..., :3], a[..., :3], "translations"))
     th = np.asarray(rotation_angle(a[..., 3:], b[..., 3:]))
-    if form == "ompl":
-        out = dt + w * th
-    elif form == "l2":
-        out = np.sqrt(dt**2 + (w * th) ** 2)
-    else:
-        raise InputError(f"unknown SE(3) metric form {form!r}", hint="use 'ompl' or 'l2'")
-    return scalar_or_array(out)
+    return rigid_distance(dt, th, w, form, "SE(3)")
 
 
 def se3_interpolate(a, b, t) -> np.ndarray:
