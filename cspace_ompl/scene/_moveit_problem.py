@@ -187,14 +187,7 @@ def load_moveit_problem(
         ``workspace_parameters`` (default :data:`DEFAULT_WORKSPACE`).
     """
     from ._fields import read_yaml
-    from ._moveit import (
-        _Doc,
-        _Frames,
-        attached_objects,
-        check_state_joints,
-        load_motion_plan_request,
-        load_planning_scene,
-    )
+    from ._moveit import _Doc, load_motion_plan_request, load_planning_scene
 
     cache = cache if cache is not None else ModelCache()
     roots = [Path(p) for p in package_roots]
@@ -211,42 +204,15 @@ def load_moveit_problem(
     kw: dict = {}
     if vj is not None:
         kw["virtual_joint"] = vj
-        bounds = _base_bounds(
-            vj,
-            req.workspace if req.workspace is not None else workspace,
-            [scene_state, req.start_state],
-        )
+        ws = req.workspace if req.workspace is not None else workspace
+        bounds = _base_bounds(vj, ws, [scene_state, req.start_state])
         if bounds:
             kw["bounds"] = bounds
     model = cache.model(Path(urdf), package_roots=roots, **kw) if kw else base_model
     ps = load_planning_scene(scene_file, model=model, data=scene_data)
     rdoc = _Doc(rfile)
-    check_state_joints(rdoc, req.start_state, model)
-    state = type(req.start_state)(
-        joints={**ps.state.joints, **req.start_state.joints},
-        multi_dof={**ps.state.multi_dof, **req.start_state.multi_dof},
-        attached=req.start_state.attached,
-        where="start_state",
-    )
-    frames = _Frames(rdoc, model, state)
-    frames.named = dict(ps.frames)
-    attached = {a.name: a for a in ps.attached}
-    attached.update({a.name: a for a in attached_objects(rdoc, state, frames)})
-    full = derived_model(model, list(attached.values()), ps.link_padding, ps.link_scale)
-    if req.group:
-        if srdf_obj is None:
-            raise SceneError(
-                f"the request plans for group '{req.group}' but no SRDF was given",
-                file=rfile,
-                element="group_name",
-                hint="pass the robot's SRDF",
-            )
-        try:
-            joints = srdf_obj.group_joints(req.group, full)
-        except CspaceError as exc:
-            raise exc.relocate(file=rfile, element="group_name", kind=SceneError) from None
-    else:
-        joints = [j for j in full.dof_joints if not full.joint_by_name[j].virtual]
+    state, full = _start_state_model(rdoc, req, ps, model)
+    joints = _group_joints(req, srdf_obj, full, rfile)
     group_set = set(joints)
     fixed = _held_values(full, state, group_set, rfile)
     pairs = None
@@ -268,31 +234,84 @@ def load_moveit_problem(
         resolution=resolution,
     )
     spec = checker.spec
-    if start is not None:
-        start_values, start_multi = _state(rdoc, srdf_obj, req.group, start, "start"), {}
-    else:
-        start_values, start_multi = state.joints, state.multi_dof
-    q_start = _group_config(
-        start_values,
-        joints,
-        spec,
-        "the start state",
-        rfile,
-        "start_state.joint_state",
-        start_multi,
+    q_start = _start(rdoc, start, srdf_obj, req, state, joints, spec)
+    q_goal, tol = _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints)
+    if planner is None:
+        planner = _request_planner(req)
+    planner.scaling = req.scaling
+    label = name or Path(request_file).stem.replace(".request", "")
+    query = Query(label, q_start, q_goal, tol, {})
+    if req.path_constraints is not None:  # scene/_moveit_goals.py
+        from ._moveit_goals import path_constraint_from_moveit
+
+        query.path_constraint = path_constraint_from_moveit(req.path_constraints, full, rfile)
+    scene = Scene(
+        str(scene_file), label, full, checker, [query], planner, dict(expect or {}), srdf_obj
     )
-    q_start = fix_start_bounds(spec, q_start, rfile, "start_state")
+    query.scene = scene
+    return scene
+
+
+def _start(rdoc, start, srdf_obj, req, state, joints, spec) -> np.ndarray:
+    """The start configuration: a group state by name, or the start state's values."""
+    if start is not None:
+        values, multi = _state(rdoc, srdf_obj, req.group, start, "start"), {}
+    else:
+        values, multi = state.joints, state.multi_dof
+    where = "start_state.joint_state"
+    q = _group_config(values, joints, spec, "the start state", rdoc.file, where, multi)
+    return fix_start_bounds(spec, q, rdoc.file, "start_state")
+
+
+def _start_state_model(rdoc, req, ps, model):
+    """The start state (the scene's state overlaid by the request's) and the model
+    with the attached objects, link padding and scale of both."""
+    from ._moveit import _Frames, attached_objects, check_state_joints
+
+    check_state_joints(rdoc, req.start_state, model)
+    state = type(req.start_state)(
+        joints={**ps.state.joints, **req.start_state.joints},
+        multi_dof={**ps.state.multi_dof, **req.start_state.multi_dof},
+        attached=req.start_state.attached,
+        where="start_state",
+    )
+    frames = _Frames(rdoc, model, state)
+    frames.named = dict(ps.frames)
+    attached = {a.name: a for a in ps.attached}
+    attached.update({a.name: a for a in attached_objects(rdoc, state, frames)})
+    full = derived_model(model, list(attached.values()), ps.link_padding, ps.link_scale)
+    return state, full
+
+
+def _group_joints(req, srdf_obj, full, rfile) -> list[str]:
+    """The planning group's joints: the SRDF group of the request, or every DoF joint."""
+    if not req.group:
+        return [j for j in full.dof_joints if not full.joint_by_name[j].virtual]
+    if srdf_obj is None:
+        raise SceneError(
+            f"the request plans for group '{req.group}' but no SRDF was given",
+            file=rfile,
+            element="group_name",
+            hint="pass the robot's SRDF",
+        )
+    try:
+        return srdf_obj.group_joints(req.group, full)
+    except CspaceError as exc:
+        raise exc.relocate(file=rfile, element="group_name", kind=SceneError) from None
+
+
+def _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints):
+    """``(goal, tolerance)``: a group state by name, a pose goal (``_moveit_goals``),
+    or the request's joint constraints."""
     from ._moveit_goals import goal_from_moveit
 
-    goal_obj = None  # pose goals and alternatives (scene/_moveit_goals.py)
-    if goal is None:
-        goal_obj = goal_from_moveit(req.goals, full, checker.group.joints, state.joints, rfile)
+    rfile, spec, group_set = rdoc.file, checker.spec, set(joints)
     if goal is not None:
-        goal_values = _state(rdoc, srdf_obj, req.group, goal, "goal")
-        tol = None
-    elif goal_obj is not None:
-        goal_values, tol = None, None
+        goal_values, tol = _state(rdoc, srdf_obj, req.group, goal, "goal"), None
     else:
+        goal_obj = goal_from_moveit(req.goals, full, checker.group.joints, state.joints, rfile)
+        if goal_obj is not None:  # pose goals and alternatives
+            return goal_obj, None
         if len(req.goals) > 1:
             raise SceneError(
                 f"{len(req.goals)} alternative goal_constraints are not supported",
@@ -311,31 +330,21 @@ def load_moveit_problem(
             )
         goal_values = g.values
         tol = min(min(b, a) for n, (b, a) in g.tolerances.items() if n in group_set)
-    q_goal = goal_obj
-    if goal_values is not None:
-        q_goal = _group_config(
-            goal_values, joints, spec, "the goal", rfile, "goal_constraints[0].joint_constraints"
-        )
-    if planner is None:
-        from ..planning import PLANNERS
+    where = "goal_constraints[0].joint_constraints"
+    return _group_config(goal_values, joints, spec, "the goal", rfile, where), tol
 
-        planner = PlannerSettings()
-        if req.planner_id and req.planner_id.split("kConfigDefault")[0] in PLANNERS:
-            planner.name = req.planner_id.split("kConfigDefault")[0]
-        if req.allowed_planning_time and req.allowed_planning_time > 0:
-            planner.time = float(req.allowed_planning_time)
-    planner.scaling = req.scaling
-    label = name or Path(request_file).stem.replace(".request", "")
-    query = Query(label, q_start, q_goal, tol, {})
-    if req.path_constraints is not None:  # scene/_moveit_goals.py
-        from ._moveit_goals import path_constraint_from_moveit
 
-        query.path_constraint = path_constraint_from_moveit(req.path_constraints, full, rfile)
-    scene = Scene(
-        str(scene_file), label, full, checker, [query], planner, dict(expect or {}), srdf_obj
-    )
-    query.scene = scene
-    return scene
+def _request_planner(req) -> PlannerSettings:
+    """Planner defaults from the request: its ``planner_id`` and ``allowed_planning_time``
+    when they name a registered planner and a positive time."""
+    from ..planning import PLANNERS
+
+    planner = PlannerSettings()
+    if req.planner_id and req.planner_id.split("kConfigDefault")[0] in PLANNERS:
+        planner.name = req.planner_id.split("kConfigDefault")[0]
+    if req.allowed_planning_time and req.allowed_planning_time > 0:
+        planner.time = float(req.allowed_planning_time)
+    return planner
 
 
 def _state(doc, srdf, group, name, what):
