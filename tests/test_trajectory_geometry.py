@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cspace_ompl.planning._timing import BlendedPath, TimingMap
-from cspace_ompl.spaces import Spec, interval, se2, se3, torus
+from cspace_ompl.spaces import Spec, interval, se2, se3, so3, torus
 from cspace_ompl.testing import config_error
 from cspace_ompl.topology import rotation_angle
 
@@ -93,3 +93,23 @@ def test_se3_rotation_coordinates_are_body_rotation_vectors(seed, n):
     assert np.max(config_error(spec, q, ref)) < 1e-9
     q_end, _, _ = tmap.configs(X[1:], z, z, seg, X)
     assert np.max(config_error(spec, q_end, P[1:])) < 1e-9
+
+
+@settings(max_examples=30, deadline=None)
+@given(SEEDS, st.integers(2, 6))
+def test_so3_rotation_coordinates_are_body_rotation_vectors(seed, n):
+    """A bare SO(3) factor (next to a joint) times like the SE(3) rotation."""
+    rng = np.random.default_rng(seed)
+    spec = so3("hand") * interval("j", -1, 1)
+    P = spec.sample(rng, n)
+    tmap = TimingMap(spec)
+    X = tmap.coords_from_path(P)
+    assert X.shape == (n, 4) and tmap.has_se3
+    steps = np.linalg.norm(np.diff(X[:, :3], axis=0), axis=1)
+    np.testing.assert_allclose(steps, rotation_angle(P[:-1, :4], P[1:, :4]), atol=1e-9)
+    seg = np.arange(n - 1)
+    lam = rng.uniform(size=n - 1)[:, None]
+    Xm = X[:-1] + lam * (X[1:] - X[:-1])
+    z = np.zeros_like(Xm)
+    q, _, _ = tmap.configs(Xm, z, z, seg, X)
+    assert np.max(config_error(spec, q, spec.interpolate(P[:-1], P[1:], lam[:, 0]))) < 1e-9

@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError, PlanningError
-from ..spaces._components import Circle, Interval
+from ..topology._circle import wrap
 
 __all__ = ["PathConstraint", "plan_constrained"]
 
@@ -120,7 +120,7 @@ class _Rows:
         self.group = checker.group
         model = self.group.model
         for comp in self.group.spec.components:
-            if not isinstance(comp, (Interval, Circle)):
+            if comp.n_coords != 1:  # joints of one coordinate: revolute, prismatic, continuous
                 raise PlanningError(
                     f"constrained planning cannot move '{comp.name}' ({type(comp).__name__})",
                     hint="plan constrained paths for groups of revolute, prismatic and "
@@ -261,13 +261,18 @@ def _fine(spec, path, step: float = 0.01):
     return out
 
 
+def _ambient_bounds(spec) -> tuple[np.ndarray, np.ndarray]:
+    """Per column bounds of the ambient Rⁿ: joint limits, ``±WINDOW`` for continuous joints."""
+    lo = np.concatenate([c.coordinate_bounds()[0] for c in spec.components])
+    hi = np.concatenate([c.coordinate_bounds()[1] for c in spec.components])
+    return np.where(np.isfinite(lo), lo, -WINDOW), np.where(np.isfinite(hi), hi, WINDOW)
+
+
 def _lift(spec, q, ref):
     """Circle coordinates of ``q`` moved to the lift nearest ``ref`` (reals)."""
     out = np.array(q, dtype=float)
-    for comp, sl in zip(spec.components, spec.slices):
-        if isinstance(comp, Circle):
-            i = sl.start
-            out[i] = ref[i] + (out[i] - ref[i] + math.pi) % (2 * math.pi) - math.pi
+    m = spec.wrapped_mask
+    out[m] = ref[m] + wrap(out[m] - ref[m])
     return out
 
 
@@ -318,10 +323,9 @@ def plan_constrained(checker, start, goal, constraint: PathConstraint, *, planne
         seed_ompl(seed)
     amb = ob.RealVectorStateSpace(n)
     bounds = ob.RealVectorBounds(n)
-    for comp, sl in zip(spec.components, spec.slices):
-        lo, hi = (-WINDOW, WINDOW) if isinstance(comp, Circle) else (comp.lower, comp.upper)
-        bounds.setLow(sl.start, lo)
-        bounds.setHigh(sl.start, hi)
+    for i, (a, b) in enumerate(zip(*_ambient_bounds(spec))):
+        bounds.setLow(i, a)
+        bounds.setHigh(i, b)
     amb.setBounds(bounds)
     con = _ompl_constraint(rows, n)
     css = ob.ProjectedStateSpace(amb, con)

@@ -45,7 +45,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import TrajectoryError
-from ..spaces._components import SE3
 from ..topology._circle import signed_arc, wrap
 from ..topology._common import TWO_PI
 
@@ -105,13 +104,14 @@ class TimingMap:
         self.has_se3 = False
         m = 0
         for comp, sl in zip(spec.components, spec.slices):
-            if isinstance(comp, SE3):
+            qs = comp.quaternion_slice  # SE(3), SO(3): translation (if any), then a quaternion
+            if qs is not None:
                 if metric == "naive":
                     raise TrajectoryError(
-                        f"a naive plan of the SE(3) joint '{comp.name}' cannot be timed",
+                        f"a naive plan of the {comp.symbol} joint '{comp.name}' cannot be timed",
                         hint="its Euler-angle interpolation is no rigid motion; plan wrapped",
                     )
-                names = [f"{comp.name}.{c}" for c in ("x", "y", "z", "wx", "wy", "wz")]
+                names = [*comp.columns[: qs.start], *(f"{comp.name}.w{a}" for a in "xyz")]
                 self.has_se3 = True
             else:
                 names = list(comp.columns)
@@ -132,15 +132,16 @@ class TimingMap:
         X = np.empty((len(P), self.m))
         for i, (comp, sl, tl) in enumerate(self._cols):
             block = P[:, sl]
-            if isinstance(comp, SE3):
-                q = block[:, 3:] / np.linalg.norm(block[:, 3:], axis=1, keepdims=True)
+            qs = comp.quaternion_slice
+            if qs is not None:
+                q = block[:, qs] / np.linalg.norm(block[:, qs], axis=1, keepdims=True)
                 for k in range(1, len(q)):  # shorter arc: consecutive quaternions agree in sign
                     if np.dot(q[k - 1], q[k]) < 0:
                         q[k] = -q[k]
                 rel = _qmul(q[:-1] * np.array([-1.0, -1.0, -1.0, 1.0]), q[1:])
                 steps = _log_quat(rel)
                 rv = np.vstack([np.zeros(3), np.cumsum(steps, axis=0)])
-                X[:, tl] = np.concatenate([block[:, :3], rv], axis=1)
+                X[:, tl] = np.concatenate([block[:, : qs.start], rv], axis=1)
                 self._anchors[i] = q
                 continue
             out = block.copy()
@@ -169,16 +170,18 @@ class TimingMap:
         qd = np.empty_like(q)
         qdd = np.empty_like(q)
         for i, (comp, sl, tl) in enumerate(self._cols):
-            if not isinstance(comp, SE3):
+            qs = comp.quaternion_slice
+            if qs is None:
                 q[:, sl], qd[:, sl], qdd[:, sl] = X[:, tl], dX[:, tl], ddX[:, tl]
                 continue
-            t0 = tl.start
-            q[:, sl.start : sl.start + 3] = X[:, t0 : t0 + 3]
-            qd[:, sl.start : sl.start + 3] = dX[:, t0 : t0 + 3]
-            qdd[:, sl.start : sl.start + 3] = ddX[:, t0 : t0 + 3]
-            r, w, wd = X[:, t0 + 3 : t0 + 6], dX[:, t0 + 3 : t0 + 6], ddX[:, t0 + 3 : t0 + 6]
+            nt, t0 = qs.start, tl.start  # translation coordinates, first timing column
+            q[:, sl.start : sl.start + nt] = X[:, t0 : t0 + nt]
+            qd[:, sl.start : sl.start + nt] = dX[:, t0 : t0 + nt]
+            qdd[:, sl.start : sl.start + nt] = ddX[:, t0 : t0 + nt]
+            rot = slice(t0 + nt, t0 + nt + 3)
+            r, w, wd = X[:, rot], dX[:, rot], ddX[:, rot]
             anchor = self._anchors[i][seg]
-            rk = waypoints_X[seg, t0 + 3 : t0 + 6]
+            rk = waypoints_X[seg, rot]
             quat = _qmul(anchor, _exp_quat(r - rk))
             zero = np.zeros((n, 1))
             wq = np.concatenate([w, zero], axis=1)
@@ -186,9 +189,9 @@ class TimingMap:
             # q̇ = ½ q ⊗ ω ; q̈ = ½ q ⊗ ω̇ + ¼ q ⊗ ω ⊗ ω  (ω in the body frame)
             dquat = 0.5 * _qmul(quat, wq)
             ddquat = 0.5 * _qmul(quat, wdq) + 0.5 * _qmul(dquat, wq)
-            q[:, sl.start + 3 : sl.stop] = quat
-            qd[:, sl.start + 3 : sl.stop] = dquat
-            qdd[:, sl.start + 3 : sl.stop] = ddquat
+            q[:, sl.start + nt : sl.stop] = quat
+            qd[:, sl.start + nt : sl.stop] = dquat
+            qdd[:, sl.start + nt : sl.stop] = ddquat
         return q, qd, qdd
 
 
