@@ -296,6 +296,21 @@ def _joint(el, file, names: set[str]) -> JointData:
             hint='give a non-zero axis, e.g. xyz="0 0 1"',
         )
     axis = axis / norm if norm > 0 else axis
+    lower, upper, velocity, quirk = _joint_limits(el, jtype, file, element)
+    mimic = _joint_mimic(el, jtype, file, element)
+    j = JointData(
+        name, jtype, ends["parent"], ends["child"], origin, axis, lower, upper, velocity, mimic
+    )
+    if quirk == "no limit":
+        j.quirk = quirk
+        if jtype == "revolute":
+            j.type, j.written_type = "continuous", "revolute"
+    return j
+
+
+def _joint_limits(el, jtype: str, file, element: str):
+    """``(lower, upper, velocity, quirk)`` of a joint's ``<limit>``; quirk "no limit" when
+    the limits are huge or inverted (read as none, as Bullet does)."""
     lower = upper = velocity = None
     quirk = None
     lim = el.find("limit")
@@ -333,6 +348,11 @@ def _joint(el, file, names: set[str]) -> JointData:
         velocity = _limit_attr(lim, "velocity", file, element)
         if math.isinf(velocity):
             velocity = None
+    return lower, upper, velocity, quirk
+
+
+def _joint_mimic(el, jtype: str, file, element: str):
+    """``(leader, multiplier, offset)`` of a joint's ``<mimic>``, or None."""
     mimic = None
     mim = el.find("mimic")
     if mim is not None:
@@ -359,14 +379,7 @@ def _joint(el, file, names: set[str]) -> JointData:
             )
         else:
             mimic = (leader, mult, off)
-    j = JointData(
-        name, jtype, ends["parent"], ends["child"], origin, axis, lower, upper, velocity, mimic
-    )
-    if quirk == "no limit":
-        j.quirk = quirk
-        if jtype == "revolute":
-            j.type, j.written_type = "continuous", "revolute"
-    return j
+    return mimic
 
 
 def _limit_attr(lim, attr: str, file, element) -> float:
