@@ -276,28 +276,23 @@ def _lift(spec, q, ref):
     return out
 
 
-def plan_constrained(checker, start, goal, constraint: PathConstraint, *, planner="RRTConnect",
-                     time: float = 5.0, seed=None, simplify: bool = True):  # fmt: skip
-    """Plan with ``constraint`` held along the path (see the module notes).
+def _on_manifold(css, con, read, q):
+    """An OMPL state of ``q`` projected onto ``f = 0`` (Newton), and its values."""
+    st = css.allocState()
+    st.copy(np.asarray(q, dtype=float).tolist())
+    if not con.project(st):
+        raise PlanningError(
+            "a start or goal state cannot be projected onto the path constraint",
+            hint="start and end where the constraint holds",
+        )
+    return st, read(st)
 
-    ``goal`` is a configuration or a pose goal (its IK solutions that meet the
-    constraint are tried, nearest the start first). Returns a
-    :class:`~cspace_ompl.planning.PlanResult` whose path is the dense
-    interpolation of OMPL's solution, simplified (``simplifySolution``, which
-    shortcuts along the manifold) within the time left; ``extra["constraint_error"]``
-    is the largest ``‖f‖∞`` over it.
-    """
-    from .._ompl import ob, og, seed_ompl
+
+def _ends(checker, spec, rows, start, goal, time: float, seed):
+    """``(q0, goal configurations, prepared pose goal or None, validity)``: the start and
+    the goal checked against the checker and the constraint."""
     from ._goals import is_goal_object, prepare_goal
-    from ._registry import get_planner
-    from ._result import PlanResult
 
-    t_begin = _time.perf_counter()
-    if not hasattr(checker, "group"):
-        raise PlanningError("constrained planning needs a robot", hint="plan with a RobotChecker")
-    rows = _Rows(checker, constraint)
-    spec = checker.spec
-    n = spec.n_coords
     q0 = spec.check_config(start, "start")
     if not checker.is_valid(q0) or not rows.within(q0):
         raise PlanningError(
@@ -319,6 +314,32 @@ def plan_constrained(checker, start, goal, constraint: PathConstraint, *, planne
                 hint="choose a collision-free goal where the constraint holds",
             )  # fmt: skip
         goals = [qg]
+    return q0, goals, prepared, valid
+
+
+def plan_constrained(checker, start, goal, constraint: PathConstraint, *, planner="RRTConnect",
+                     time: float = 5.0, seed=None, simplify: bool = True):  # fmt: skip
+    """Plan with ``constraint`` held along the path (see the module notes).
+
+    ``goal`` is a configuration or a pose goal (its IK solutions that meet the
+    constraint are tried, nearest the start first). Returns a
+    :class:`~cspace_ompl.planning.PlanResult` whose path is the dense
+    interpolation of OMPL's solution, simplified (``simplifySolution``, which
+    shortcuts along the manifold) within the time left; ``extra["constraint_error"]``
+    is the largest ``‖f‖∞`` over it.
+    """
+    from .._ompl import ob, og, seed_ompl
+    from ._goals import is_goal_object
+    from ._registry import get_planner
+    from ._result import PlanResult
+
+    t_begin = _time.perf_counter()
+    if not hasattr(checker, "group"):
+        raise PlanningError("constrained planning needs a robot", hint="plan with a RobotChecker")
+    rows = _Rows(checker, constraint)
+    spec = checker.spec
+    n = spec.n_coords
+    q0, goals, prepared, valid = _ends(checker, spec, rows, start, goal, time, seed)
     if seed is not None:
         seed_ompl(seed)
     amb = ob.RealVectorStateSpace(n)
@@ -340,22 +361,11 @@ def plan_constrained(checker, start, goal, constraint: PathConstraint, *, planne
 
     ss.setStateValidityChecker(is_valid)
 
-    def on_manifold(q):
-        """An OMPL state of ``q`` projected onto ``f = 0`` (Newton), and its values."""
-        st = css.allocState()
-        st.copy(np.asarray(q, dtype=float).tolist())
-        if not con.project(st):
-            raise PlanningError(
-                "a start or goal state cannot be projected onto the path constraint",
-                hint="start and end where the constraint holds",
-            )
-        return st, read(st)
-
-    s, q0_on = on_manifold(q0)
+    s, q0_on = _on_manifold(css, con, read, q0)
     ss.getProblemDefinition().addStartState(s)
     g = ob.GoalStates(csi)
     # one goal state: PRM hangs on goals of several states (planning/_goals.py)
-    gs, qg_on = on_manifold(_lift(spec, goals[0], q0))
+    gs, qg_on = _on_manifold(css, con, read, _lift(spec, goals[0], q0))
     g.addState(gs)
     ss.setGoal(g)
     info = get_planner(planner)
@@ -392,7 +402,6 @@ def plan_constrained(checker, start, goal, constraint: PathConstraint, *, planne
             exact = False
             status = _Status(status.asString() + " (a join to the start or goal leaves the "
                              "tolerances)")  # fmt: skip
-    prepared = prepared if is_goal_object(goal) else None
     if exact and prepared is not None and not prepared.satisfied(path[-1]):
         exact = False
         status = _Status(status.asString() + " (last state misses the goal under the numpy FK)")
