@@ -152,3 +152,42 @@ def test_old_component_names_warn_once_and_still_work():
     msgs = [str(w.message) for w in caught if issubclass(w.category, DeprecationWarning)]
     assert len(msgs) == 1 and "CircleComponent" in msgs[0]
     assert co.torus(1).components[0] == first("q0")
+
+
+@pytest.mark.parametrize(
+    ("urdf", "kw"),
+    [
+        ("robots/free_flyer.urdf", {"workspace": [[-2, -2, -2], [2, 2, 2]]}),
+        ("robots/mobile_manipulator.urdf", {"workspace": [[-3, -3, 0], [3, 3, 2]]}),
+        ("robots/ur6_continuous.urdf", {}),
+    ],
+)
+def test_spec_reach_bound_is_the_checkers_motion_bound(urdf, kw):
+    """The components' reach bounds sum to the robot checker's edge bound (SE(3), SE(2),
+    S¹ and interval joints; wrapped and naive)."""
+    root = __import__("pathlib").Path(__file__).resolve().parents[1]
+    model = co.load_robot(root / urdf, **kw)
+    chk = co.RobotChecker(model, co.World(), mode="numpy")
+    rng = np.random.default_rng(4)
+    A, B = model.spec.sample(rng, 100), model.spec.sample(rng, 100)
+    for metric in ("wrapped", "naive"):
+        for a, b in zip(A, B):
+            want = chk.motion_bound(a, b, metric)
+            assert model.spec.reach_bound(a, b, chk._radii, metric) == pytest.approx(
+                want, rel=1e-12, abs=1e-12
+            )
+    lo, hi = model.spec.coordinate_bounds()
+    assert np.all(model.spec.in_bounds(np.clip(A, lo, hi)))
+    np.testing.assert_array_equal(model.spec.default_config(), model.default_config())
+
+
+def test_spec_projection_axes_read_the_reals_in_preference_order():
+    spec = co.so3("r") * co.interval("s", 0, 2) * co.se2((-2, -1), (2, 3)) * co.circle("c")
+    osp = OmplSpace(spec)
+    q = np.r_[_qz(0.4), 1.5, 1.0, -0.5, 0.7, -2.0]
+    st = osp.state_from_config(q)
+    values = [get(st) for get, _ in spec.projection_axes()]
+    # translation x, y; angles yaw, c; the slider; quaternion x, y, z
+    np.testing.assert_allclose(values, [1.0, -0.5, 0.7, -2.0, 1.5, *_qz(0.4)[:3]], atol=1e-12)
+    extents = [e for _, e in spec.projection_axes()]
+    assert extents[:2] == [4.0, 4.0] and extents[4] == 2.0

@@ -28,7 +28,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from ..errors import InputError
-from ._base import METRICS, Component
+from ._base import METRICS, PROJECTION_KINDS, Component
 from ._components import BoxComponent, CircleComponent, IntervalComponent
 from ._rigid import SE2Component, SE3Component, SO3Component
 
@@ -285,6 +285,43 @@ class Spec:
             1,
         )
         return out[0] if single else out
+
+    # -- what other layers ask (each component answers for its own columns) -----------
+    def coordinate_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per column ``(lower, upper)``, shape (d,) each; ±inf for angles and quaternions."""
+        lo, hi = zip(*(c.coordinate_bounds() for c in self.components))
+        return np.concatenate(lo).astype(float), np.concatenate(hi).astype(float)
+
+    def default_config(self) -> np.ndarray:
+        """A rest configuration (zeros clipped into bounds, identity rotations), (d,)."""
+        return np.concatenate([c.default_config() for c in self.components]).astype(float)
+
+    def reach_bound(self, a, b, weights, metric: str = "wrapped") -> float:
+        """``Σ_c`` of each component's bound on how far a carried point moves on a → b.
+
+        ``a``, ``b`` and ``weights`` (per column, from
+        :meth:`Component.motion_weights <cspace_ompl.spaces.Component.motion_weights>`)
+        have shape (d,); the motion is ``metric``'s interpolation.
+        """
+        return float(
+            sum(
+                c.reach_bound(a[sl], b[sl], weights[sl], metric)
+                for c, sl in zip(self.components, self.slices)
+            )
+        )
+
+    def projection_axes(self, naive: bool = False) -> list[tuple]:
+        """``(get(state), extent)`` pairs for a KPIECE projection, in preference order.
+
+        ``get`` reads one coordinate from a compound OMPL state of this spec's
+        :class:`OmplSpace`; translations come first, then angles, bounded reals,
+        and quaternion parts last (see :data:`~._base.PROJECTION_KINDS`).
+        """
+        by_kind: dict[str, list] = {k: [] for k in PROJECTION_KINDS}
+        for k, comp in enumerate(self.components):
+            for ax in comp.projection_axes(naive):
+                by_kind[ax.kind].append((lambda st, k=k, g=ax.get: g(st[k]), ax.extent))
+        return [pair for kind in PROJECTION_KINDS for pair in by_kind[kind]]
 
     # -- paths -------------------------------------------------------------------
     def length(self, path, metric: str = "wrapped") -> float:
