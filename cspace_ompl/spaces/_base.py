@@ -16,6 +16,7 @@ hook                         who asks
 ``projection_axes``           the KPIECE projection (``planning/_callbacks.py``)
 ``default_config``            :meth:`RobotModel.default_config`
 ``quaternion_slice``          zero-quaternion checks, comparisons up to sign
+``hypot_pair``                the compiled edge bound's Euclidean column pairs
 ============================ =========================================================
 
 Adding a factor is one subclass of :class:`Component` plus its tests.
@@ -131,6 +132,9 @@ class Component:
     n_naive = 0
     #: Local columns of a unit quaternion ``(x, y, z, w)``, if the factor has one.
     quaternion_slice: ClassVar[slice | None] = None
+    #: Local columns ``(i, j)`` whose changes count as one Euclidean step in
+    #: :meth:`reach_bound` (``hypot(Δq_i, Δq_j)``: SE(2)'s x and y), if any.
+    hypot_pair: ClassVar[tuple[int, int] | None] = None
 
     @property
     def columns(self) -> tuple[str, ...]:

@@ -181,6 +181,7 @@ class SE2Component(_RigidBody, Component):
     dim = 3
     n_coords = 3
     n_naive = 3
+    hypot_pair = (0, 1)
 
     _nt = 2
 
