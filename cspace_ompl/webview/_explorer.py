@@ -19,7 +19,6 @@ square) are planned with OMPL and drawn in every panel.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Sequence
 
 import numpy as np
@@ -451,10 +450,6 @@ class ArmExplorer:
 
     def serve_forever(self) -> None:
         """Block until Ctrl-C, then stop."""
-        try:
-            while True:
-                time.sleep(0.5)
-        except KeyboardInterrupt:
-            pass
-        finally:
-            self.stop()
+        from ._server import serve_until_interrupt
+
+        serve_until_interrupt(self)

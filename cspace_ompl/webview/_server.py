@@ -15,7 +15,7 @@ import threading
 
 from ..errors import CliError
 
-__all__ = ["ViewServer", "import_viser"]
+__all__ = ["ViewServer", "import_viser", "serve_until_interrupt"]
 
 
 def import_viser():
@@ -116,3 +116,16 @@ class ViewServer:
             client.camera.look_at = cam.look_at
             client.camera.up_direction = cam.up
             client.camera.fov = cam.fov
+
+
+def serve_until_interrupt(page) -> None:
+    """Keep ``page`` (anything with ``stop()``) served until Ctrl-C, then stop it."""
+    import time
+
+    try:
+        while True:
+            time.sleep(0.5)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        page.stop()

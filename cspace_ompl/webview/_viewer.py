@@ -339,11 +339,7 @@ def view(checker, path=None, *, block: bool = True, **kwargs) -> PathViewer:
     print(v.url, flush=True)
     if not block:
         return v
-    try:
-        while True:
-            time.sleep(0.5)
-    except KeyboardInterrupt:
-        pass
-    finally:
-        v.stop()
+    from ._server import serve_until_interrupt
+
+    serve_until_interrupt(v)
     return v

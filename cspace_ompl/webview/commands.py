@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 
 from ..errors import CliError
 
@@ -113,13 +112,9 @@ def _serve(page, args, what: str) -> int:
         return 0
     print(page.url, flush=True)
     print(f"cspace-ompl: serving the {what} at {page.url} (Ctrl-C to stop)", file=sys.stderr)
-    try:
-        while True:
-            time.sleep(0.5)
-    except KeyboardInterrupt:
-        pass
-    finally:
-        page.stop()
+    from ._server import serve_until_interrupt
+
+    serve_until_interrupt(page)
     return 0
 
 
