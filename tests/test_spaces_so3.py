@@ -191,3 +191,31 @@ def test_spec_projection_axes_read_the_reals_in_preference_order():
     np.testing.assert_allclose(values, [1.0, -0.5, 0.7, -2.0, 1.5, *_qz(0.4)[:3]], atol=1e-12)
     extents = [e for _, e in spec.projection_axes()]
     assert extents[:2] == [4.0, 4.0] and extents[4] == 2.0
+
+
+def test_so3_plan_is_timed_and_exported_as_a_rotating_body(tmp_path):
+    """plan -> trajectory -> MoveIt RobotTrajectory for a bare SO(3) body and a joint."""
+    import yaml
+
+    from cspace_ompl.planning import Limits
+    from cspace_ompl.planning._timing import TimingMap
+    from cspace_ompl.testing import trajectory_failures
+
+    spec = co.so3("hand") * co.interval("slide", 0.0, 1.0)
+    res = co.plan(spec, np.r_[_qz(0.0), 0.1], np.r_[_qz(2.0), 0.8], seed=2, time=2.0)
+    assert res.solved
+    coords = TimingMap(spec).coords
+    assert [c for c, _ in coords] == ["hand.wx", "hand.wy", "hand.wz", "slide"]
+    lim = Limits({c: 1.0 for c, _ in coords}, {c: 2.0 for c, _ in coords}, "test")
+    tr = res.trajectory(limits=lim, dt=0.02)
+    assert trajectory_failures(tr, res.path) == []
+    np.testing.assert_allclose(np.linalg.norm(tr.q[:, :4], axis=1), 1.0, atol=1e-12)
+    tr.write_moveit(tmp_path / "t.yaml")
+    msg = yaml.safe_load((tmp_path / "t.yaml").read_text())
+    assert msg["joint_trajectory"]["joint_names"] == ["slide"]
+    multi = msg["multi_dof_joint_trajectory"]
+    assert multi["joint_names"] == ["hand"]
+    last = multi["points"][-1]["transforms"][0]
+    assert last["translation"] == {"x": 0.0, "y": 0.0, "z": 0.0}
+    q_last = [last["rotation"][k] for k in "xyzw"]
+    assert_quaternion_equal(q_last, _qz(2.0), atol=1e-6)

@@ -46,12 +46,12 @@ def _vec3(v) -> dict:
 
 def moveit_trajectory(traj, spec, wrap: bool = False) -> dict:
     """The trajectory as a ``moveit_msgs/RobotTrajectory`` dict (see the module docstring)."""
-    from ..spaces._components import SE2, SE3
     from ..topology._circle import wrap as wrap_angles
 
-    single, multi = [], []
+    single, multi = [], []  # one-coordinate joints; planar (SE(2)) and rotating bodies
     for comp, sl in zip(spec.components, spec.slices):
-        (multi if isinstance(comp, (SE2, SE3)) else single).append((comp, sl))
+        rigid = comp.hypot_pair is not None or comp.quaternion_slice is not None
+        (multi if rigid else single).append((comp, sl))
     cols = [i for _, sl in single for i in range(sl.start, sl.stop)]
     q = traj.q[:, cols]
     if wrap:
@@ -81,7 +81,8 @@ def moveit_trajectory(traj, spec, wrap: bool = False) -> dict:
             tf, vel, acc = [], [], []
             for comp, sl in multi:
                 q, qd, qdd = traj.q[k, sl], traj.qd[k, sl], traj.qdd[k, sl]
-                if isinstance(comp, SE2):
+                qs = comp.quaternion_slice
+                if qs is None:  # planar: x, y, yaw
                     h = 0.5 * q[2]
                     rot = {"x": 0.0, "y": 0.0, "z": float(np.sin(h)), "w": float(np.cos(h))}
                     tf.append({"translation": _vec3([q[0], q[1], 0.0]), "rotation": rot})
@@ -94,12 +95,14 @@ def moveit_trajectory(traj, spec, wrap: bool = False) -> dict:
                     idx = [traj.coords.index(n) for n in names]
                     tf.append(
                         {
-                            "translation": _vec3(q[:3]),
-                            "rotation": dict(zip("xyzw", (float(x) for x in q[3:]))),
+                            "translation": _vec3([*q[: qs.start], 0.0, 0.0, 0.0][:3]),
+                            "rotation": dict(zip("xyzw", (float(x) for x in q[qs]))),
                         }
                     )
-                    vel.append({"linear": _vec3(qd[:3]), "angular": _vec3(traj.xd[k, idx])})
-                    acc.append({"linear": _vec3(qdd[:3]), "angular": _vec3(traj.xdd[k, idx])})
+                    lin_v = [*qd[: qs.start], 0.0, 0.0, 0.0][:3]
+                    lin_a = [*qdd[: qs.start], 0.0, 0.0, 0.0][:3]
+                    vel.append({"linear": _vec3(lin_v), "angular": _vec3(traj.xd[k, idx])})
+                    acc.append({"linear": _vec3(lin_a), "angular": _vec3(traj.xdd[k, idx])})
             mpoints.append(
                 {
                     "transforms": tf,
