@@ -3,21 +3,20 @@
 A component answers for itself everything other layers need to know about its
 kind, so no code outside ``spaces/`` dispatches on component classes:
 
-============================ =========================================================
-hook                         who asks
-============================ =========================================================
-``distance``, ``interpolate`` :class:`~cspace_ompl.spaces.Spec` (the numpy reference)
-``sample``, ``max_extent``
-``naive_from_config``         the naive twin's coordinates
-``ompl_space``, ``ompl_weight`` :class:`~cspace_ompl.spaces.OmplSpace`
-``coordinate_bounds``         the robot checker's bounds test
-``motion_weights``,           the robot checker's reach bound on an edge
-``reach_bound``
-``projection_axes``           the KPIECE projection (``planning/_callbacks.py``)
-``default_config``            :meth:`RobotModel.default_config`
-``quaternion_slice``          zero-quaternion checks, comparisons up to sign
-``hypot_pair``                the compiled edge bound's Euclidean column pairs
-============================ =========================================================
+=================================== ======================================================
+hook                                who asks
+=================================== ======================================================
+``distance``, ``interpolate``       ``Spec``, the numpy reference
+``sample``, ``max_extent``          ``Spec``, the numpy reference
+``naive_from_config``               the naive twin's coordinates
+``ompl_space``, ``ompl_weight``     ``OmplSpace``
+``coordinate_bounds``               the robot checker's bounds test
+``motion_weights``, ``reach_bound`` the robot checker's reach bound on an edge
+``projection_axes``                 the KPIECE projection (``planning/_callbacks.py``)
+``default_config``                  ``RobotModel.default_config``
+``quaternion_slice``                zero-quaternion checks, comparisons up to sign, timing
+``hypot_pair``                      the compiled edge bound's Euclidean column pairs
+=================================== ======================================================
 
 Adding a factor is one subclass of :class:`Component` plus its tests.
 """
