@@ -50,6 +50,9 @@ KNOWN_UPWARD = {
     ("cspace_ompl._ranges", "cspace_ompl.collision._world"): (
         "check_obstacles type-checks Obstacle; it belongs in collision/_world.py (hard2's file)"
     ),
+    ("cspace_ompl.planning._callbacks", "cspace_ompl.collision._threadsafe"): (
+        "the lock helpers know no FCL; _threadsafe.py belongs in the base layer"
+    ),
 }
 
 #: Import cycles that remain (as sorted module tuples), each with its way out.
@@ -59,6 +62,10 @@ KNOWN_CYCLES = {
         "one module or a third one for the shared loader"
     ),
     ("cspace_ompl._ranges", "cspace_ompl.collision._world"): "see KNOWN_UPWARD",
+    ("cspace_ompl.scene._moveit", "cspace_ompl.scene._moveit_goals"): (
+        "_moveit_goals reads _moveit's object key lists and _at (= _fields.join) back; "
+        "they can come from _fields (pose2's file)"
+    ),
     ("cspace_ompl.scene._retime", "cspace_ompl.scene.commands"): (
         "argparse helpers shared by two command modules; goes with the cli/ package"
     ),

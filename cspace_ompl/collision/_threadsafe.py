@@ -10,6 +10,9 @@ clearances from several threads equal the single-threaded answers.
 PRM keeps working: its second thread's callbacks take the same lock, and a
 thread waiting for the lock releases the GIL while it waits, so the holder can
 finish. The cost is about 0.1 µs per call, against tens of µs per check.
+
+:func:`unlocked_method` hands the undecorated method and the lock to callers that
+take the lock themselves (``plan()``'s OMPL callbacks), skipping the wrapper layers.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from __future__ import annotations
 import functools
 import threading
 
-__all__ = ["LOCKED_METHODS", "make_thread_safe"]
+__all__ = ["LOCKED_METHODS", "make_thread_safe", "unlocked_method"]
 
 #: The public methods of RobotChecker that read or write per-call state.
 LOCKED_METHODS = (
@@ -61,3 +64,23 @@ def make_thread_safe(cls):
         if fn is not None and not hasattr(fn, "__wrapped_unlocked__"):
             setattr(cls, name, _locked(fn))
     return cls
+
+
+def unlocked_method(obj, name: str, bound=None):
+    """``(fn, lock)`` for a locked public method of ``obj``, for callers that take the
+    lock themselves: ``with lock: fn(obj, *args)`` is the same check as ``obj.<name>(*args)``
+    without the wrapper layers (the lock and the API guard: about 1 µs per call).
+
+    Returns None unless ``bound`` (default: ``getattr(obj, name)``) is the class's own
+    locked method bound to ``obj`` -- an instance attribute or a subclass override
+    without the lock keeps its own behaviour.
+    """
+    if bound is None:
+        bound = getattr(obj, name, None)
+    cls_fn = getattr(type(obj), name, None)
+    raw = getattr(cls_fn, "__wrapped_unlocked__", None)
+    if raw is None or getattr(bound, "__self__", None) is not obj:
+        return None
+    if getattr(bound, "__func__", None) is not cls_fn:
+        return None
+    return raw, _lock_of(obj)

@@ -26,6 +26,7 @@ serialises the calls, and the counters are only incremented under it.
 from __future__ import annotations
 
 import time
+import weakref
 from collections.abc import Callable
 
 import numpy as np
@@ -39,6 +40,7 @@ __all__ = [
     "PathLengthObjective",
     "RobotValidityChecker",
     "StateChecker",
+    "make_callbacks",
 ]
 
 
@@ -125,6 +127,140 @@ class EdgeValidator(ob.MotionValidator):
         except BaseException as exc:
             _record(self, exc)
             return False
+
+
+class _DirectStateChecker(StateChecker):
+    """:class:`StateChecker` for a robot checker's own ``is_valid``, called directly.
+
+    The same verdicts as ``checker.is_valid(q)`` with less Python in between: the
+    state's reals are serialised into a buffer of this object's own (one C++
+    call, no allocation), and the undecorated method is called under the
+    checker's lock, which this object takes itself -- the public method's API
+    guard and lock wrapper are skipped, not the lock. The buffer is only written
+    under that lock, so PRM's two threads stay correct.
+    """
+
+    def __init__(self, ospace, checker, raw, lock, deadline: float) -> None:
+        super().__init__(ospace, checker.is_valid, deadline)
+        self._checker = checker
+        self._raw = raw
+        self._lock = lock
+        self._read = ospace.state_reader()
+
+    def __call__(self, state) -> bool:
+        if self.error is not None:
+            return False
+        if time.perf_counter() > self.deadline:
+            self.cutoff = True
+            return False
+        self.count += 1
+        try:
+            with self._lock:
+                return bool(self._raw(self._checker, self._read(state)))
+        except BaseException as exc:
+            _record(self, exc)
+            return False
+
+
+class _DirectEdgeValidator(EdgeValidator):
+    """:class:`EdgeValidator` for a robot checker's own ``check_motion``, called
+    directly (see :class:`_DirectStateChecker`): two state buffers, the
+    undecorated method with the planning metric, under the checker's lock."""
+
+    def __init__(self, si, ospace, checker, raw, lock, metric: str, deadline: float) -> None:
+        super().__init__(si, ospace, checker.check_motion, deadline)
+        self._checker = checker
+        self._raw = raw
+        self._lock = lock
+        self._metric = metric
+        self._read1 = ospace.state_reader()
+        self._read2 = ospace.state_reader()
+
+    def checkMotion(self, s1, s2) -> bool:
+        if self.error is not None:
+            return False
+        if time.perf_counter() > self.deadline:
+            self.cutoff = True
+            return False
+        self.count += 1
+        try:
+            with self._lock:
+                return bool(
+                    self._raw(self._checker, self._read1(s1), self._read2(s2), self._metric)
+                )
+        except BaseException as exc:
+            _record(self, exc)
+            return False
+
+
+#: Call a robot checker's methods directly from the callbacks (False: through the
+#: public methods, as any checker; ``benchmarks/bench_callbacks.py`` compares both).
+DIRECT_CALLBACKS = True
+
+
+def make_callbacks(si, ospace: OmplSpace, checker, state_fn, check_motion, metric, deadline):
+    """The state checker and the motion validator (None without ``check_motion``) for
+    :func:`~cspace_ompl.plan`.
+
+    For a :class:`~cspace_ompl.collision.RobotChecker` passed as itself (its own
+    ``is_valid`` / ``check_motion``) on the wrapped metric, with a space whose
+    states serialise as their reals, they call the checker's methods directly
+    (:class:`_DirectStateChecker`, :class:`_DirectEdgeValidator`): 1-7 µs less per
+    call (``benchmarks/bench_callbacks.py``); any other checker, and the naive
+    twin, go through :class:`StateChecker` and
+    :class:`EdgeValidator` with ``state_fn`` and ``check_motion`` as given
+    (``check_motion`` gets ``metric=`` when it accepts it).
+    """
+    from ..collision._threadsafe import unlocked_method
+
+    direct = DIRECT_CALLBACKS and metric == "wrapped" and ospace._serializes
+    state_cb = None
+    if direct and checker is not None:
+        found = unlocked_method(checker, "is_valid", state_fn)
+        if found is not None:
+            state_cb = _DirectStateChecker(ospace, checker, *found, deadline)
+    if state_cb is None:
+        state_cb = StateChecker(ospace, state_fn, deadline)
+    if check_motion is None:
+        return state_cb, None
+    found = unlocked_method(checker, "check_motion", check_motion) if direct else None
+    if found is not None:
+        return state_cb, _DirectEdgeValidator(si, ospace, checker, *found, metric, deadline)
+    return state_cb, EdgeValidator(si, ospace, _edge_function(check_motion, metric), deadline)
+
+
+def _edge_function(check_motion, metric: str):
+    """Bind the planning metric to ``check_motion`` when it accepts ``metric=``."""
+    if _takes_metric(check_motion):
+        return lambda q1, q2: check_motion(q1, q2, metric=metric)
+    return check_motion
+
+
+#: function -> does it take ``metric=``? (``inspect.signature`` costs about 0.5 ms
+#: per plan on a guarded method; the answer never changes for a function). Weak
+#: keys: a cached function is not kept alive.
+_TAKES_METRIC: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _takes_metric(fn) -> bool:
+    import inspect
+
+    key = getattr(fn, "__func__", fn)
+    try:
+        found = _TAKES_METRIC.get(key)
+    except TypeError:  # not weakly referenceable, or unhashable
+        key, found = None, None
+    if found is None:
+        try:
+            found = "metric" in inspect.signature(fn).parameters
+        except (TypeError, ValueError):
+            found = False
+        if key is not None:
+            try:
+                _TAKES_METRIC[key] = found
+            except TypeError:
+                pass
+    return found
 
 
 class PathLengthObjective(ob.OptimizationObjective):

@@ -211,7 +211,7 @@ def load_moveit_problem(
     model = cache.model(Path(urdf), package_roots=roots, **kw) if kw else base_model
     ps = load_planning_scene(scene_file, model=model, data=scene_data)
     rdoc = _Doc(rfile)
-    state, full = _start_state_model(rdoc, req, ps, model)
+    state, full, frames = _start_state_model(rdoc, req, ps, model)
     joints = _group_joints(req, srdf_obj, full, rfile)
     group_set = set(joints)
     fixed = _held_values(full, state, group_set, rfile)
@@ -235,7 +235,9 @@ def load_moveit_problem(
     )
     spec = checker.spec
     q_start = _start(rdoc, start, srdf_obj, req, state, joints, spec)
-    q_goal, tol = _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints)
+    # constraint frames: fixed frames, objects and their subframes (attached ones move)
+    named = _goal_frames(sdoc, rdoc, model, ps, state, frames)
+    q_goal, tol = _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints, named)
     if planner is None:
         planner = _request_planner(req)
     planner.scaling = req.scaling
@@ -244,7 +246,8 @@ def load_moveit_problem(
     if req.path_constraints is not None:  # scene/_moveit_goals.py
         from ._moveit_goals import path_constraint_from_moveit
 
-        query.path_constraint = path_constraint_from_moveit(req.path_constraints, full, rfile)
+        query.path_constraint = path_constraint_from_moveit(req.path_constraints, full, rfile,
+                                                            frames=named)  # fmt: skip
     scene = Scene(
         str(scene_file), label, full, checker, [query], planner, dict(expect or {}), srdf_obj
     )
@@ -280,7 +283,18 @@ def _start_state_model(rdoc, req, ps, model):
     attached = {a.name: a for a in ps.attached}
     attached.update({a.name: a for a in attached_objects(rdoc, state, frames)})
     full = derived_model(model, list(attached.values()), ps.link_padding, ps.link_scale)
-    return state, full
+    return state, full, frames
+
+
+def _goal_frames(sdoc, rdoc, model, ps, state, frames) -> dict:
+    """The frames goal constraints may name: fixed frames, objects and their subframes
+    in the scene's state and in the request's start state (``_moveit_goals.goal_frames``)."""
+    from ._moveit import _Frames
+    from ._moveit_goals import goal_frames
+
+    sframes = _Frames(sdoc, model, ps.state)
+    sframes.named = dict(ps.frames)
+    return goal_frames(ps.frames, [(sdoc, ps.state, sframes), (rdoc, state, frames)])
 
 
 def _group_joints(req, srdf_obj, full, rfile) -> list[str]:
@@ -300,7 +314,7 @@ def _group_joints(req, srdf_obj, full, rfile) -> list[str]:
         raise exc.relocate(file=rfile, element="group_name", kind=SceneError) from None
 
 
-def _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints):
+def _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints, named):
     """``(goal, tolerance)``: a group state by name, a pose goal (``_moveit_goals``),
     or the request's joint constraints."""
     from ._moveit_goals import goal_from_moveit
@@ -309,7 +323,8 @@ def _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints):
     if goal is not None:
         goal_values, tol = _state(rdoc, srdf_obj, req.group, goal, "goal"), None
     else:
-        goal_obj = goal_from_moveit(req.goals, full, checker.group.joints, state.joints, rfile)
+        goal_obj = goal_from_moveit(req.goals, full, checker.group.joints, state.joints, rfile,
+                                    frames=named)  # fmt: skip
         if goal_obj is not None:  # pose goals and alternatives
             return goal_obj, None
         if len(req.goals) > 1:
