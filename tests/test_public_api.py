@@ -107,3 +107,22 @@ def test_scene_plan_all_matches_planning_each_query():
         one = scene.plan(q.name, time=5.0)
         assert r.solved == one.solved
         np.testing.assert_array_equal(r.path, one.path)
+
+
+def test_plan_of_a_scene_is_deprecated_for_plan_all():
+    scene = co.load_scene(ROOT / "tests/data/scenes/2r_narrow.yaml")
+    with pytest.warns(DeprecationWarning, match="plan_all"):
+        listed = co.plan(scene, time=5.0)
+    again = scene.plan_all(time=5.0)
+    assert [r.solved for r in listed] == [r.solved for r in again]
+    for a, b in zip(listed, again):
+        np.testing.assert_array_equal(a.path, b.path)
+
+
+def test_cutoff_policy_constants():
+    """The named cutoff policy gives the former ``0.05·t + 0.02`` / ``0.09·t + 0.035``."""
+    from cspace_ompl.planning import _plan
+
+    assert _plan.cutoff_time(10.0, 2.0, True) == pytest.approx(10.0 + 0.05 * 2.0 + 0.02)
+    assert _plan.cutoff_time(10.0, 2.0, False) == pytest.approx(10.0 + 0.09 * 2.0 + 0.035)
+    assert _plan.VERIFY_UNTIL == (1.1, 0.045) and _plan.VERIFY_AT_LEAST == (0.1, 0.05)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import math
 import time as _time
+import warnings
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -16,7 +17,7 @@ from ._goals import is_goal_object, prepare_goal_for_plan
 from ._registry import get_planner
 from ._result import PlanResult
 
-__all__ = ["DEFAULT_GOAL_TOLERANCE", "plan"]
+__all__ = ["CUTOFF_LATE", "CUTOFF_SAFE", "DEFAULT_GOAL_TOLERANCE", "plan"]
 
 #: Radius of the goal ball, in the planning metric, when none is given.
 DEFAULT_GOAL_TOLERANCE = 1e-6
@@ -228,6 +229,90 @@ def _raise_callback_error(*callbacks) -> None:
         ) from err
 
 
+# -- the time-cutoff policy ------------------------------------------------------------
+#: A validity or edge check made after ``cutoff = deadline + CUTOFF_FACTOR·time +
+#: CUTOFF_SLACK_S`` is answered "invalid" without being run, so a slow checker
+#: cannot hold one planner iteration far past the limit. Planners whose answers
+#: stay honest under such replies (they only stop searching: the
+#: ``cutoff_safe`` registry flag) get the first pair; optimisers that may build on
+#: an unearned "invalid" get the later second pair, the very end of the allowance.
+#: The factors are fractions of the caller's time limit (5 % and 9 %) so the
+#: overrun scales with it; the slacks (20 ms, 35 ms) cover one slow FCL check and
+#: the OMPL termination poll on short limits. Measured by
+#: ``tests/test_time_limits.py`` (total time stays within 1.1·time + 50 ms).
+CUTOFF_SAFE = (0.05, 0.02)
+CUTOFF_LATE = (0.09, 0.035)
+#: An optimiser's path found while checks were being cut off is re-checked for
+#: real, within ``max(t_begin + VERIFY_UNTIL[0]·time + VERIFY_UNTIL[1], now +
+#: VERIFY_AT_LEAST[0]·time + VERIFY_AT_LEAST[1])``: some (AORRTC) overrun their own
+#: termination condition, so the re-check gets a short budget of its own rather
+#: than what is left, and the whole query still ends by about 1.1·time.
+VERIFY_UNTIL = (1.1, 0.045)
+VERIFY_AT_LEAST = (0.1, 0.05)
+
+
+def cutoff_time(deadline: float, time: float, cutoff_safe: bool) -> float:
+    """The instant after which checks are answered "invalid" unseen (see CUTOFF_SAFE)."""
+    factor, slack = CUTOFF_SAFE if cutoff_safe else CUTOFF_LATE
+    return deadline + factor * time + slack
+
+
+class _Checks:
+    """The two OMPL callbacks of one plan -- the state checker and the edge validator
+    (None when OMPL's discrete validator checks edges) -- and their deadline."""
+
+    def __init__(self, state, edge) -> None:
+        self.state = state
+        self.edge = edge
+        self.both = (state,) if edge is None else (state, edge)
+
+    def set_deadline(self, t: float) -> None:
+        for cb in self.both:
+            cb.deadline = t
+
+    def on_error(self, fn) -> None:
+        for cb in self.both:
+            cb.on_error = fn
+
+    @property
+    def cut_off(self) -> bool:
+        """Did a check arrive after the deadline (and get "invalid" unseen)?"""
+        return any(cb.cutoff for cb in self.both)
+
+    def clear_cut_off(self) -> None:
+        for cb in self.both:
+            cb.cutoff = False
+
+    def raise_errors(self, *others) -> None:
+        _raise_callback_error(*self.both, *others)
+
+    def motion_checks(self, si) -> int:
+        if self.edge is not None:
+            return int(self.edge.count)
+        return int(si.getMotionValidator().getCheckedMotionCount())
+
+
+class _Query:
+    """One prepared query: the resolved checker, the endpoints, the OMPL setup."""
+
+    # set by _resolve (arguments, endpoints) and _setup (OMPL objects)
+    spec: Spec
+    checker: Any
+    state_fn: Callable
+    check_motion: Callable | None
+    edge_fn: Callable | None
+    info: Any
+    metric: str
+    seed: int | None
+    time: float
+    t_begin: float
+    deadline: float
+    q_start: np.ndarray
+    q_goal: np.ndarray | None
+    prepared: Any
+    tol: float
+
+
 def plan(
     space,
     start=None,
@@ -256,7 +341,8 @@ def plan(
         is not given. A loaded :class:`~cspace_ompl.scene.Scene` plans all its
         queries with its own settings (returning a list of results); a
         :class:`~cspace_ompl.scene.Query` plans that query. Keyword arguments
-        given explicitly override the scene's settings.
+        given explicitly override the scene's settings. (A Scene returning a
+        list is deprecated: use ``scene.plan_all()``.)
     start, goal : array_like, shape (d,)
         Configurations in the spec's column order. Angles may be any real
         value; they are wrapped. Bounded coordinates must be inside bounds.
@@ -309,31 +395,16 @@ def plan(
         Unknown planner or parameter; start or goal invalid, out of bounds or NaN;
         a bad time limit.
     """
-    if hasattr(space, "queries") or hasattr(space, "scene"):
-        given = dict(
-            planner=planner,
-            time=time,
-            seed=seed,
-            simplify=simplify,
-            goal_tolerance=goal_tolerance,
-            metric=metric,
-            params=params,
-        )
-        overrides = {k: v for k, v in given.items() if v is not None}
-        if hasattr(space, "queries"):
-            return [space.plan(q.name, **overrides) for q in space.queries]
-        return space.scene.plan(space.name, **overrides)
+    if hasattr(space, "queries") or hasattr(space, "scene"):  # a Scene or a Query
+        given = dict(planner=planner, time=time, seed=seed, simplify=simplify,
+                     goal_tolerance=goal_tolerance, metric=metric, params=params)  # fmt: skip
+        return _plan_scene(space, {k: v for k, v in given.items() if v is not None})
     planner = "RRTConnect" if planner is None else planner
     time = 1.0 if time is None else time
     if path_constraints is not None:  # constrained paths: planning/_constrained.py
-        from ..ik._kernel import warm_up
-        from ._constrained import plan_constrained
-
-        warm_up()  # compiled (or loaded) outside the time limit
-
         checker_obj = is_valid if is_valid is not None else space
-        return plan_constrained(checker_obj, start, goal, path_constraints, planner=planner,
-                                time=time, seed=seed, simplify=simplify is not False)  # fmt: skip
+        return _plan_constrained(checker_obj, start, goal, path_constraints, planner, time, seed,
+                                 simplify)  # fmt: skip
     simplify = True if simplify is None else simplify
     metric = "wrapped" if metric is None else metric
     if start is None or goal is None:
@@ -342,188 +413,238 @@ def plan(
         from ..ik._kernel import warm_up
 
         warm_up()
-    t_begin = _time.perf_counter()
+    q = _resolve(space, start, goal, is_valid, planner, time, seed, simplify, goal_tolerance,
+                 metric, resolution, check_motion, params)  # fmt: skip
+    if isinstance(q, PlanResult):  # the time ran out on the start or goal check
+        return q
+    ss, si, ospace, checks, goal_obj = _setup(q, resolution, params)
+    status_str, exact, plan_time = _solve(q, ss, checks, goal_obj)
+    exact, status_str = _verify_cutoff(q, ss, si, checks, exact, status_str)
+    approximate = (not exact) and "Approximate" in status_str
+    path = np.empty((0, q.spec.n_coords))
+    if exact or approximate:
+        path = ospace.configs_from_path(ss.getSolutionPath())
+    if exact and q.prepared is not None and not q.prepared.satisfied(path[-1]):
+        exact, approximate = False, True  # "solved" is our FK's verdict on the last state
+        status_str += " (last state misses the goal under the numpy FK)"
+    simplify_time = 0.0
+    if exact and simplify and len(path) > 2 and _time.perf_counter() < q.deadline:
+        path, simplify_time = _simplify_path(q, si, ospace, checks, path, plan_time)
+    return _result(q, si, checks, path, exact, approximate, status_str, plan_time, simplify_time)
+
+
+def _plan_scene(space, overrides: dict):
+    """A Query's plan with its scene's settings; a Scene's plans (deprecated list)."""
+    if hasattr(space, "queries"):
+        warnings.warn(
+            "plan(scene) returning a list is deprecated; use scene.plan_all() "
+            "(or scene.plan(query))",
+            DeprecationWarning,
+            stacklevel=3,
+        )
+        return space.plan_all(**overrides)
+    return space.scene.plan(space.name, **overrides)
+
+
+def _plan_constrained(checker, start, goal, constraint, planner, time, seed, simplify):
+    from ..ik._kernel import warm_up
+    from ._constrained import plan_constrained
+
+    warm_up()  # compiled (or loaded) outside the time limit
+    return plan_constrained(checker, start, goal, constraint, planner=planner, time=time,
+                            seed=seed, simplify=simplify is not False)  # fmt: skip
+
+
+def _resolve(space, start, goal, is_valid, planner, time, seed, simplify, goal_tolerance,
+             metric, resolution, check_motion, params):  # fmt: skip
+    """Check the arguments, find the checker, check the start and the goal.
+
+    Returns a :class:`_Query`, or the unsolved result of a query whose time ran
+    out while its start or goal was checked (they count against the deadline).
+    """
     from ._params import check_arguments, check_seed, check_time
 
-    time = check_time(time)
-    seed = check_seed(seed)
+    q = _Query()
+    q.t_begin = _time.perf_counter()
+    q.time = check_time(time)
+    q.seed = check_seed(seed)
     tol = check_arguments(planner, metric, simplify, goal_tolerance, resolution, params)
-    tol = DEFAULT_GOAL_TOLERANCE if tol is None else tol
+    q.tol = DEFAULT_GOAL_TOLERANCE if tol is None else tol
     _check_metric(metric)
-    info = get_planner(planner)
-    spec, checker, state_fn, check_motion = _resolve_checker(space, is_valid, check_motion)
-    edge_fn = _edge_function(check_motion, metric)
-    # The start and goal checks count against the deadline: a checker slower than
-    # the limit ends the query here, unsolved, rather than after planning on.
-    q_start = _check_endpoint(spec, start, "start", state_fn, checker)
-    if _time.perf_counter() - t_begin >= time:
-        return _timed_out(spec, "start", info.name, metric, seed, t_begin)
-    prepared = None  # a pose goal or alternatives (planning/_goals.py)
+    q.metric = metric
+    q.info = get_planner(planner)
+    q.spec, q.checker, q.state_fn, q.check_motion = _resolve_checker(space, is_valid, check_motion)
+    q.edge_fn = _edge_function(q.check_motion, metric)
+    # A checker slower than the limit ends the query here, unsolved, rather than
+    # after planning on.
+    q.q_start = _check_endpoint(q.spec, start, "start", q.state_fn, q.checker)
+    if _time.perf_counter() - q.t_begin >= q.time:
+        return _timed_out(q.spec, "start", q.info.name, metric, q.seed, q.t_begin)
+    q.prepared, q.q_goal = None, None  # a pose goal or alternatives (planning/_goals.py)
     if is_goal_object(goal):
-        prepared = prepare_goal_for_plan(goal, space, checker, spec, state_fn, q_start,
-                                         tol, time, seed, info)  # fmt: skip
+        q.prepared = prepare_goal_for_plan(goal, space, q.checker, q.spec, q.state_fn, q.q_start,
+                                           q.tol, q.time, q.seed, q.info)  # fmt: skip
     else:
-        q_goal = _check_endpoint(spec, goal, "goal", state_fn, checker)
-    if _time.perf_counter() - t_begin >= time:
-        return _timed_out(spec, "goal", info.name, metric, seed, t_begin)
+        q.q_goal = _check_endpoint(q.spec, goal, "goal", q.state_fn, q.checker)
+    if _time.perf_counter() - q.t_begin >= q.time:
+        return _timed_out(q.spec, "goal", q.info.name, metric, q.seed, q.t_begin)
+    q.deadline = q.t_begin + q.time
+    return q
 
+
+def _setup(q: _Query, resolution, params):
+    """The OMPL space, callbacks, start, goal and planner: ``(ss, si, ospace, checks, goal)``."""
     from .._ompl import ob, og, seed_ompl
     from ..spaces._ompl_space import OmplSpace
     from ._callbacks import CoordinateProjection, PathLengthObjective, make_callbacks
     from ._defaults import default_params
 
-    if seed is not None:
-        seed_ompl(seed)
-    deadline = t_begin + time
+    spec, info, metric = q.spec, q.info, q.metric
+    if q.seed is not None:
+        seed_ompl(q.seed)
     ospace = OmplSpace(spec, metric)
     if info.projection:
         ospace.space.registerDefaultProjection(CoordinateProjection(ospace))
     ss = og.SimpleSetup(ospace.space)
     si = ss.getSpaceInformation()
-    # Checks made this long after the limit are answered "invalid" unseen, so a
-    # slow checker cannot hold a planner iteration far past the limit. Planners
-    # that may misuse such answers get them only at the very end of the allowance.
-    cutoff = deadline + (0.05 * time + 0.02 if info.cutoff_safe else 0.09 * time + 0.035)
-    state_checker, edge_validator = make_callbacks(
-        si, ospace, checker, state_fn, check_motion, metric, cutoff
+    cutoff = cutoff_time(q.deadline, q.time, info.cutoff_safe)
+    checks = _Checks(
+        *make_callbacks(si, ospace, q.checker, q.state_fn, q.check_motion, metric, cutoff)
     )
-    si.setStateValidityChecker(state_checker)
-    if edge_validator is not None:
-        si.setMotionValidator(edge_validator)
+    si.setStateValidityChecker(checks.state)
+    if checks.edge is not None:
+        si.setMotionValidator(checks.edge)
     elif resolution is not None:
-        from ._params import MIN_RESOLUTION_FRACTION
-
-        fraction = min(1.0, float(resolution) / spec.max_extent(metric))
-        if fraction < MIN_RESOLUTION_FRACTION:
-            raise PlanningError(
-                f"resolution {resolution!r} is below {MIN_RESOLUTION_FRACTION:g} of the "
-                "space's extent: one edge would cost over a million checks",
-                hint="give a coarser resolution",
-            )
-        si.setStateValidityCheckingResolution(fraction)
-
-    s_state = ospace.state_from_config(q_start)
-    ss.getProblemDefinition().addStartState(s_state)
-    if prepared is not None:
-        goal_obj = prepared.ompl_goal(si, ospace, time)
+        si.setStateValidityCheckingResolution(_resolution_fraction(spec, metric, resolution))
+    ss.getProblemDefinition().addStartState(ospace.state_from_config(q.q_start))
+    if q.prepared is not None:
+        goal_obj = q.prepared.ompl_goal(si, ospace, q.time)
     else:
-        g_state = ospace.state_from_config(q_goal)
         goal_obj = ob.GoalState(si)
-        goal_obj.setState(g_state)
-        goal_obj.setThreshold(tol)
+        goal_obj.setState(ospace.state_from_config(q.q_goal))
+        goal_obj.setThreshold(q.tol)
     ss.setGoal(goal_obj)
     if info.informed:
         ss.setOptimizationObjective(PathLengthObjective(si))
     ompl_planner = info.factory(si)
-    params = default_params(ompl_planner, checker, spec, metric, params)
+    params = default_params(ompl_planner, q.checker, spec, metric, params)
     if params:
         _apply_params(ompl_planner, info.name, params)
     ss.setPlanner(ompl_planner)
+    return ss, si, ospace, checks, goal_obj
+
+
+def _resolution_fraction(spec: Spec, metric: str, resolution: float) -> float:
+    """OMPL's discrete-validator resolution, a fraction of the space's extent."""
+    from ._params import MIN_RESOLUTION_FRACTION
+
+    fraction = min(1.0, float(resolution) / spec.max_extent(metric))
+    if fraction < MIN_RESOLUTION_FRACTION:
+        raise PlanningError(
+            f"resolution {resolution!r} is below {MIN_RESOLUTION_FRACTION:g} of the "
+            "space's extent: one edge would cost over a million checks",
+            hint="give a coarser resolution",
+        )
+    return fraction
+
+
+def _solve(q: _Query, ss, checks: _Checks, goal_obj) -> tuple[str, bool, float]:
+    """Run the planner until the deadline: ``(status, exact, planning seconds)``."""
+    from .._ompl import ob
 
     # The termination condition must be pure C++: PRM evaluates it from a second
     # thread while the main thread holds the GIL inside solve(), so a Python
     # condition can deadlock. Errors and Ctrl-C inside a callback terminate it.
-    remaining = max(deadline - _time.perf_counter(), 1e-6)
-    if info.multithreaded:
+    remaining = max(q.deadline - _time.perf_counter(), 1e-6)
+    if q.info.multithreaded:
         remaining = max(remaining, MIN_THREADED_TIME)
     ptc = ob.timedPlannerTerminationCondition(remaining)
     # A checker that counts its own states (edge states included) reports those.
-    counted = checker if isinstance(getattr(checker, "state_checks", None), int) else None
-    states_before = counted.state_checks if counted is not None else 0
-    state_checker.on_error = ptc.terminate
-    if edge_validator is not None:
-        edge_validator.on_error = ptc.terminate
+    q.counted = q.checker if isinstance(getattr(q.checker, "state_checks", None), int) else None
+    q.states_before = q.counted.state_checks if q.counted is not None else 0
+    checks.on_error(ptc.terminate)
     t0 = _time.perf_counter()
     try:
         status = ss.solve(ptc)
     except CspaceError:
         raise
     except (RuntimeError, TypeError, ValueError, OverflowError, MemoryError) as exc:
-        raise PlanningError(f"OMPL planner {info.name} failed: {exc}") from None
+        raise PlanningError(f"OMPL planner {q.info.name} failed: {exc}") from None
     plan_time = _time.perf_counter() - t0
-    _raise_callback_error(state_checker, edge_validator, goal_obj)
+    checks.raise_errors(goal_obj)
+    return status.asString(), bool(ss.haveExactSolutionPath()), plan_time
 
-    status_str = status.asString()
-    exact = bool(ss.haveExactSolutionPath())
-    cut = state_checker.cutoff or (edge_validator is not None and edge_validator.cutoff)
-    if exact and cut and not info.cutoff_safe:
-        # An optimiser saw "invalid" answers it did not earn: re-check its path for
-        # real. Some (AORRTC) overrun their own termination condition, so the
-        # re-check gets its own short budget rather than what is left.
-        verify_by = max(t_begin + 1.1 * time + 0.045, _time.perf_counter() + 0.1 * time + 0.05)
-        state_checker.deadline = verify_by
-        if edge_validator is not None:
-            edge_validator.deadline = verify_by
-        state_checker.cutoff = False
-        if edge_validator is not None:
-            edge_validator.cutoff = False
-        if (
-            not _verify(si, ss.getSolutionPath())
-            or state_checker.cutoff
-            or (edge_validator is not None and edge_validator.cutoff)
-        ):
-            exact = False
-            status_str += " (cut off at the time limit: path not verified)"
-    approximate = (not exact) and "Approximate" in status_str
-    path = np.empty((0, spec.n_coords))
-    if exact or approximate:
-        path = ospace.configs_from_path(ss.getSolutionPath())
-    if exact and prepared is not None and not prepared.satisfied(path[-1]):
-        exact, approximate = False, True  # "solved" is our FK's verdict on the last state
-        status_str += " (last state misses the goal under the numpy FK)"
 
-    simplify_time = 0.0
-    if exact and simplify and len(path) > 2 and _time.perf_counter() < deadline:
-        t1 = _time.perf_counter()
-        if SIMPLIFY_BUDGET is not None:
-            factor, floor = SIMPLIFY_BUDGET
-            deadline = min(deadline, t1 + max(floor, factor * plan_time))
-        state_checker.deadline = deadline
-        if edge_validator is not None:
-            edge_validator.deadline = deadline
-        if edge_fn is not None and SIMPLIFIER == "shortcut":
-            # a checker that can re-check edges at validate_path's density approves
-            # the shortcuts with it (they hug obstacle corners)
-            dense = getattr(checker, "check_motion_dense", None)
-            shortcut_fn = edge_fn
-            if callable(dense) and getattr(check_motion, "__self__", None) is checker:
-                shortcut_fn = lambda q1, q2: dense(q1, q2, metric)  # noqa: E731
-            path, extra = _shortcut(path, shortcut_fn, spec, metric, seed, deadline)
-            edge_validator.count += extra
-        else:
-            opath = ospace.path_from_configs(si, path)
-            _simplify(og.PathSimplifier(si), opath, deadline)
-            path = ospace.configs_from_path(opath)
-        simplify_time = _time.perf_counter() - t1
-        _raise_callback_error(state_checker, edge_validator)
-
-    motion_checks = (
-        edge_validator.count
-        if edge_validator is not None
-        else si.getMotionValidator().getCheckedMotionCount()
+def _verify_cutoff(q: _Query, ss, si, checks: _Checks, exact: bool, status_str: str):
+    """``(exact, status)``: an optimiser's path found while checks were cut off is
+    re-checked for real, within its own short budget (see VERIFY_UNTIL)."""
+    if not (exact and checks.cut_off and not q.info.cutoff_safe):
+        return exact, status_str
+    now = _time.perf_counter()
+    verify_by = max(
+        q.t_begin + VERIFY_UNTIL[0] * q.time + VERIFY_UNTIL[1],
+        now + VERIFY_AT_LEAST[0] * q.time + VERIFY_AT_LEAST[1],
     )
+    checks.set_deadline(verify_by)
+    checks.clear_cut_off()
+    if not _verify(si, ss.getSolutionPath()) or checks.cut_off:
+        return False, status_str + " (cut off at the time limit: path not verified)"
+    return exact, status_str
+
+
+def _simplify_path(q: _Query, si, ospace, checks: _Checks, path, plan_time: float):
+    """Shorten an exact path within the time left: ``(path, seconds spent)``."""
+    from .._ompl import og
+
+    t1 = _time.perf_counter()
+    deadline = q.deadline
+    if SIMPLIFY_BUDGET is not None:
+        factor, floor = SIMPLIFY_BUDGET
+        deadline = min(deadline, t1 + max(floor, factor * plan_time))
+    checks.set_deadline(deadline)
+    if q.edge_fn is not None and SIMPLIFIER == "shortcut":
+        # a checker that can re-check edges at validate_path's density approves
+        # the shortcuts with it (they hug obstacle corners)
+        dense = getattr(q.checker, "check_motion_dense", None)
+        shortcut_fn = q.edge_fn
+        if callable(dense) and getattr(q.check_motion, "__self__", None) is q.checker:
+            metric = q.metric
+            shortcut_fn = lambda q1, q2: dense(q1, q2, metric)  # noqa: E731
+        path, extra = _shortcut(path, shortcut_fn, q.spec, q.metric, q.seed, deadline)
+        checks.edge.count += extra
+    else:
+        opath = ospace.path_from_configs(si, path)
+        _simplify(og.PathSimplifier(si), opath, deadline)
+        path = ospace.configs_from_path(opath)
+    checks.raise_errors()
+    return path, _time.perf_counter() - t1
+
+
+def _result(q: _Query, si, checks: _Checks, path, exact, approximate, status_str, plan_time,
+            simplify_time) -> PlanResult:  # fmt: skip
+    counted = q.counted
     validity_checks = (
-        counted.state_checks - states_before if counted is not None else state_checker.count
+        counted.state_checks - q.states_before if counted is not None else checks.state.count
     )
-    length = spec.length(path, metric) if len(path) else math.inf
-    extra = prepared.report(path[-1]) if prepared is not None and len(path) else {}
+    length = q.spec.length(path, q.metric) if len(path) else math.inf
+    extra = q.prepared.report(path[-1]) if q.prepared is not None and len(path) else {}
     return PlanResult(
         solved=exact,
         approximate=approximate,
         status=status_str,
         path=path,
-        columns=spec.columns,
+        columns=q.spec.columns,
         length=length,
         plan_time_s=plan_time,
         simplify_time_s=simplify_time,
-        total_time_s=_time.perf_counter() - t_begin,
+        total_time_s=_time.perf_counter() - q.t_begin,
         validity_checks=validity_checks,
-        motion_checks=int(motion_checks),
-        planner=info.name,
-        metric=metric,
-        seed=seed,
-        spec=spec,
-        extra={**extra, "checker": checker},  # checker: for res.trajectory()
+        motion_checks=checks.motion_checks(si),
+        planner=q.info.name,
+        metric=q.metric,
+        seed=q.seed,
+        spec=q.spec,
+        extra={**extra, "checker": q.checker},  # checker: for res.trajectory()
     )
 
 
