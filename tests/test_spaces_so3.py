@@ -219,3 +219,11 @@ def test_so3_plan_is_timed_and_exported_as_a_rotating_body(tmp_path):
     assert last["translation"] == {"x": 0.0, "y": 0.0, "z": 0.0}
     q_last = [last["rotation"][k] for k in "xyzw"]
     assert_quaternion_equal(q_last, _qz(2.0), atol=1e-6)
+
+
+def test_kpiece_plans_on_so3_through_the_components_projection():
+    spec = co.so3() * co.interval("s", 0.0, 1.0)
+    res = co.plan(spec, np.r_[_qz(0.0), 0.1], np.r_[_qz(2.0), 0.9], planner="KPIECE1", seed=1,
+                  time=3.0)  # fmt: skip
+    assert res.solved
+    assert_quaternion_equal(res.path[-1][:4], _qz(2.0), atol=1e-5)

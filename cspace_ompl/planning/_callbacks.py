@@ -319,46 +319,9 @@ class CoordinateProjection(ob.ProjectionEvaluator):
 
 
 def _projection_coordinates(ospace: OmplSpace) -> list[tuple[Callable, float]]:
-    """(getter, extent) pairs for :class:`CoordinateProjection`, in preference order."""
-    from ..spaces._components import SE2, SE3, Box, Circle, Interval
-
-    naive = ospace.metric == "naive"
-    translation, angles, other, quats = [], [], [], []
-    two_pi = 2 * np.pi
-    for k, comp in enumerate(ospace.spec.components):
-        if isinstance(comp, Circle):
-            get = (lambda st, k=k: st[k][0]) if naive else (lambda st, k=k: st[k].value)
-            angles.append((get, two_pi))
-        elif isinstance(comp, Interval):
-            other.append((lambda st, k=k: st[k][0], comp.upper - comp.lower))
-        elif isinstance(comp, Box):
-            for j in range(comp.dim):
-                translation.append((lambda st, k=k, j=j: st[k][j], comp.upper[j] - comp.lower[j]))
-        elif isinstance(comp, SE2):
-            ext = [comp.upper[j] - comp.lower[j] for j in range(2)]
-            if naive:
-                translation.append((lambda st, k=k: st[k][0][0], ext[0]))
-                translation.append((lambda st, k=k: st[k][0][1], ext[1]))
-                angles.append((lambda st, k=k: st[k][1][0], two_pi))
-            else:
-                translation.append((lambda st, k=k: st[k].getX(), ext[0]))
-                translation.append((lambda st, k=k: st[k].getY(), ext[1]))
-                angles.append((lambda st, k=k: st[k].getYaw(), two_pi))
-        elif isinstance(comp, SE3):
-            for j in range(3):
-                ext = comp.upper[j] - comp.lower[j]
-                if naive:
-                    translation.append((lambda st, k=k, j=j: st[k][0][j], ext))
-                else:
-                    getter = ("getX", "getY", "getZ")[j]
-                    translation.append((lambda st, k=k, g=getter: getattr(st[k], g)(), ext))
-            if naive:
-                quats.extend((lambda st, k=k, j=j: st[k][1][j], two_pi) for j in range(3))
-            else:
-                quats.extend(
-                    (lambda st, k=k, a=a: getattr(st[k].rotation(), a), 2.0) for a in "xyz"
-                )
-    return translation + angles + other + quats
+    """(getter, extent) pairs for :class:`CoordinateProjection`, in preference order:
+    each component's projection axes (``Spec.projection_axes``)."""
+    return ospace.spec.projection_axes(ospace.metric == "naive")
 
 
 class RobotValidityChecker(ob.StateValidityChecker):
