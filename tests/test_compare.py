@@ -16,7 +16,6 @@ import numpy as np
 import pytest
 
 import cspace_ompl as co
-from cspace_ompl.bench.commands import add_bench_commands
 from cspace_ompl.bench.compare import (
     ROW_KEYS,
     derive_seed,
@@ -25,6 +24,7 @@ from cspace_ompl.bench.compare import (
     paired_ratios,
     summarize,
 )
+from cspace_ompl.cli.bench import add_bench_commands
 from cspace_ompl.errors import CliError, SceneError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -51,7 +51,7 @@ SUMMARY_KEYS = {
 DRIVER = """
 import argparse, sys
 from cspace_ompl import cli
-from cspace_ompl.bench.commands import add_bench_commands
+from cspace_ompl.cli.bench import add_bench_commands
 _build = cli.build_parser
 def build():
     p = _build()

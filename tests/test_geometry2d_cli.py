@@ -11,6 +11,7 @@ import sys
 import numpy as np
 import pytest
 
+from cspace_ompl.cli.geometry2d import add_geometry_commands
 from cspace_ompl.errors import GeometryError
 from cspace_ompl.geometry2d import (
     CircleObstacle,
@@ -19,7 +20,6 @@ from cspace_ompl.geometry2d import (
     minkowski_sum,
     polygon_from_json,
 )
-from cspace_ompl.geometry2d.commands import add_geometry_commands
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 SQUARE = [[0, 0], [1, 0], [1, 1], [0, 1]]
@@ -279,7 +279,7 @@ def test_figures_have_titles_labels_and_legends():
 def test_registering_commands_does_not_import_matplotlib_or_shapely():
     code = (
         "import argparse, sys\n"
-        "from cspace_ompl.geometry2d.commands import add_geometry_commands\n"
+        "from cspace_ompl.cli.geometry2d import add_geometry_commands\n"
         "p = argparse.ArgumentParser(); add_geometry_commands(p.add_subparsers())\n"
         "print(sorted(m for m in ('matplotlib', 'shapely') if m in sys.modules))\n"
     )

@@ -66,12 +66,6 @@ KNOWN_CYCLES = {
         "_moveit_goals reads _moveit's object key lists and _at (= _fields.join) back; "
         "they can come from _fields (pose2's file)"
     ),
-    ("cspace_ompl.scene._retime", "cspace_ompl.scene.commands"): (
-        "argparse helpers shared by two command modules; goes with the cli/ package"
-    ),
-    ("cspace_ompl.webview._se2_page", "cspace_ompl.webview.commands"): (
-        "argparse helpers shared by two command modules; goes with the cli/ package"
-    ),
 }
 
 
@@ -229,3 +223,26 @@ def test_the_checks_fail_on_a_bad_graph(tmp_path):
     assert (f"{PKG}.spaces._a", f"{PKG}.collision._b") in up
     assert (f"{PKG}.topology._c", f"{PKG}.planning") in up  # a facade name resolved
     assert cycles(edges) == [(f"{PKG}.collision._b", f"{PKG}.spaces._a")]
+
+
+#: Library modules that still use argparse, with the way out.
+KNOWN_ARGPARSE = {
+    "cspace_ompl.geometry2d.figures": "its __main__ figure script; move it to cli/ or benchmarks/",
+}
+
+
+def test_library_packages_hold_no_argparse():
+    """argparse lives in cspace_ompl/cli/ only (one module per command group)."""
+    found = set()
+    for mod, (path, _) in _modules(ROOT).items():
+        if mod.startswith(f"{PKG}.cli"):
+            continue
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and not node.level:
+                names = [node.module or ""]
+            if "argparse" in names:
+                found.add(mod)
+    assert found == set(KNOWN_ARGPARSE), sorted(found)

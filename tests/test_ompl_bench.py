@@ -15,8 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from cspace_ompl.bench.commands import add_bench_commands
 from cspace_ompl.bench.ompl_benchmark import split_benchmark_log, statistics_command
+from cspace_ompl.cli.bench import add_bench_commands
 from cspace_ompl.errors import CliError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -25,7 +25,7 @@ SEAM = str(ROOT / "tests" / "data" / "scenes" / "2r_seam.yaml")
 DRIVER = """
 import argparse, sys
 from cspace_ompl import cli
-from cspace_ompl.bench.commands import add_bench_commands
+from cspace_ompl.cli.bench import add_bench_commands
 _build = cli.build_parser
 def build():
     p = _build()

@@ -11,7 +11,6 @@ from pathlib import Path
 
 import pytest
 
-from cspace_ompl.bench.commands import add_bench_commands
 from cspace_ompl.bench.compare import TIMING_KEYS, derive_seed
 from cspace_ompl.bench.executors import (
     DaskExecutor,
@@ -19,6 +18,7 @@ from cspace_ompl.bench.executors import (
     SerialExecutor,
     make_executor,
 )
+from cspace_ompl.cli.bench import add_bench_commands
 from cspace_ompl.errors import CliError
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -274,7 +274,7 @@ def test_bad_explore_flags_are_one_line_errors(argv, capsys):
 
 def test_co_view_from_python_serves_the_path_and_prints_the_url(capsys):
     import cspace_ompl as co
-    import cspace_ompl.webview.commands  # a submodule import must not shadow co.view
+    import cspace_ompl.cli.view  # a submodule import must not shadow co.view
     from cspace_ompl.scene._scene import load_scene
 
     scene = load_scene(ROOT / "tests" / "data" / "scenes" / "2r_seam.yaml")

@@ -12,7 +12,7 @@
 
 Figures live in :mod:`cspace_ompl.geometry2d.figures` (matplotlib, imported
 lazily) and the ``cobs``, ``minkowski`` and ``slices`` CLI commands in
-:mod:`cspace_ompl.geometry2d.commands`. shapely is only needed for the
+:mod:`cspace_ompl.cli.geometry2d`. shapely is only needed for the
 Minkowski sum of non-convex polygons.
 """
 

@@ -25,7 +25,7 @@ from ._arm_cspace import FREE_RGB, PALETTE
 from ._planar import add_polygon, outline_segments, top_down_camera
 from ._server import ViewServer
 
-__all__ = ["LBODY", "SE2Explorer", "se2_explorer_from_args"]
+__all__ = ["LBODY", "SE2Explorer"]
 
 #: The L-shaped body of ``robots/se2_lbody.urdf`` (metres, reference point at the corner).
 LBODY = np.array([[0, 0], [0.6, 0], [0.6, 0.2], [0.2, 0.2], [0.2, 1.0], [0, 1.0]], dtype=float)
@@ -328,31 +328,3 @@ class SE2Explorer:
 def _disc_polygon(cx: float, cy: float, r: float, n: int = 24) -> np.ndarray:
     a = _TWO_PI * np.arange(n) / n
     return np.stack([cx + r * np.cos(a), cy + r * np.sin(a)], axis=1)
-
-
-def se2_explorer_from_args(args, discs) -> SE2Explorer:
-    """The SE(2) explorer of ``cspace-ompl explore se2`` (a scene, discs, or the gap)."""
-    from ..errors import CliError
-
-    obstacles = [_disc_polygon(*d) for d in discs]
-    robot, pose, bounds = LBODY, (-1.5, -0.5, 0.0), (-2.5, 2.5, -2.0, 2.0)
-    if args.scene:
-        from ..scene._scene import load_scene
-        from .commands import planar_obstacles
-
-        scene = load_scene(args.scene)
-        for ob in planar_obstacles(scene.checker.world):
-            obstacles.append(
-                _disc_polygon(ob.cx, ob.cy, ob.r) if ob.polygon is None else ob.shape()
-            )
-        if scene.queries:
-            q = scene.queries[0].start
-            if len(q) != 3:
-                raise CliError(f"{args.scene}: not an SE(2) body (start {q})")
-            pose = tuple(q)
-    elif not obstacles:
-        obstacles = [
-            np.array([[-0.1, 0.35], [0.1, 0.35], [0.1, 2.0], [-0.1, 2.0]]),
-            np.array([[-0.1, -2.0], [0.1, -2.0], [0.1, -0.35], [-0.1, -0.35]]),
-        ]
-    return SE2Explorer(robot, obstacles, bounds=bounds, pose=pose, host=args.host, port=args.port)

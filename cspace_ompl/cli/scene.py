@@ -9,40 +9,14 @@ if any row is an error. Unsolved is not an error.
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
-from pathlib import Path
 
 from ..errors import CliError, CspaceError
 
-__all__ = ["add_scene_commands", "load_problem", "run_plan", "run_validate"]
+__all__ = ["add_scene_commands", "run_plan", "run_validate"]
 
-
-def _add_problem_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--urdf", help="URDF for MoveIt pairs SCENE.yaml:REQUEST.yaml")
-    p.add_argument("--srdf", help="SRDF for MoveIt pairs")
-    p.add_argument(
-        "--package-root",
-        action="append",
-        default=[],
-        metavar="DIR",
-        help="package root for MoveIt pairs; repeatable",
-    )
-    p.add_argument(
-        "--resolution",
-        type=float,
-        metavar="R",
-        help="largest robot-point motion (m) between checked states (default 0.01)",
-    )
-    p.add_argument(
-        "--self-collision",
-        choices=("auto", "on", "off"),
-        default=None,
-        help="auto: also disable the sampled Always/Default pairs (MoveIt setup assistant "
-        "style, cached); on: SRDF and adjacent pairs only; off: no self-collision "
-        "(default: the scene's setting)",
-    )
+from ._problem import _add_problem_args, load_problem
 
 
 def add_scene_commands(sub) -> None:
@@ -66,7 +40,7 @@ def add_scene_commands(sub) -> None:
         help="edge checks at the resolution (default), or certified by clearance",
     )
     _add_problem_args(p)
-    from ._retime import add_retime_command, add_trajectory_args
+    from .retime import add_retime_command, add_trajectory_args
 
     add_trajectory_args(p)
     p.set_defaults(func=run_plan)
@@ -96,44 +70,6 @@ def add_scene_commands(sub) -> None:
     v.add_argument("--json", action="store_true", help="print the report as JSON")
     _add_problem_args(v)
     v.set_defaults(func=run_validate)
-
-
-def load_problem(problem: str, args, cache):
-    """A Scene from a scene file or a ``SCENE.yaml:REQUEST.yaml`` MoveIt pair."""
-    from ._scene import load_scene
-
-    if ":" in problem and not Path(problem).exists():
-        scene_file, _, request_file = problem.partition(":")
-        if not args.urdf:
-            raise CliError(
-                "a MoveIt pair needs --urdf (and usually --srdf)",
-                element=problem,
-                hint="add --urdf robot.urdf --srdf robot.srdf --package-root DIR",
-            )
-        from ._moveit_problem import load_moveit_problem
-
-        scene = load_moveit_problem(
-            scene_file,
-            request_file,
-            urdf=args.urdf,
-            srdf=args.srdf,
-            package_roots=args.package_root,
-            cache=cache,
-            resolution=args.resolution,
-            self_collision={"auto": "auto", "on": True, "off": False}.get(
-                getattr(args, "self_collision", None), True
-            ),
-        )
-    else:
-        scene = load_scene(
-            problem,
-            cache=cache,
-            resolution=args.resolution,
-            self_collision=getattr(args, "self_collision", None),
-        )
-    if getattr(args, "motion", "discrete") == "exact":
-        scene.checker.motion = "exact"
-    return scene
 
 
 class _Progress:
@@ -197,9 +133,9 @@ def _print_table(rows: list) -> None:
 
 
 def run_plan(args) -> int:
-    from ._retime import trajectory_summary, trajectory_value
-    from ._run import error_row, result_row
-    from ._scene import ModelCache
+    from ..scene._run import error_row, result_row
+    from ..scene._scene import ModelCache
+    from .retime import trajectory_summary, trajectory_value
 
     if args.time is not None and not args.time > 0:
         raise CliError(f"--time {args.time} must be > 0")
@@ -265,8 +201,8 @@ def run_plan(args) -> int:
 
 
 def run_validate(args) -> int:
-    from ._scene import ModelCache
-    from ._validate import load_path_document, metric_of, path_from_json, validate_path
+    from ..scene._scene import ModelCache
+    from ..scene._validate import load_path_document, metric_of, path_from_json, validate_path
 
     metric = args.metric or metric_of(load_path_document(args.path))  # bounded, before the robot
     scene = load_problem(args.problem, args, ModelCache())

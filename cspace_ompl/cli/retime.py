@@ -118,7 +118,7 @@ def trajectory_summary(rows: list) -> None:
 
 
 def add_retime_command(sub) -> None:
-    from .commands import _add_problem_args
+    from ._problem import _add_problem_args
 
     p = sub.add_parser("retime", help="time a path (TOPP-RA), re-checked against a problem")
     p.add_argument("problem", metavar="PROBLEM", help="a scene .yaml or SCENE.yaml:REQUEST.yaml")
@@ -162,9 +162,9 @@ def _row_metric(path: str, query: str | None) -> str:
 
 
 def run_retime(args) -> int:
-    from ._scene import ModelCache
-    from ._validate import path_from_json
-    from .commands import load_problem
+    from ..scene._scene import ModelCache
+    from ..scene._validate import path_from_json
+    from ._problem import load_problem
 
     _check_dt(args)
     scene = load_problem(args.problem, args, ModelCache())

@@ -34,7 +34,7 @@ def _add_server_args(p: argparse.ArgumentParser) -> None:
 
 
 def add_view_commands(sub) -> None:
-    from ..scene.commands import _add_problem_args
+    from ._problem import _add_problem_args
 
     p = sub.add_parser("view", help="show a robot, its scene and a path in the browser (viser)")
     p.add_argument("problem", metavar="PROBLEM", help="a scene .yaml or SCENE.yaml:REQUEST.yaml")
@@ -102,7 +102,7 @@ def _floats(text: str, flag: str, count: int | None = None) -> tuple[float, ...]
 def _serve(page, args, what: str) -> int:
     """Print the URL, then screenshot and exit, or serve until Ctrl-C."""
     if args.screenshot:
-        from ._screenshot import screenshot
+        from ..webview._screenshot import screenshot
 
         try:
             out = screenshot(page.url, args.screenshot)
@@ -112,7 +112,7 @@ def _serve(page, args, what: str) -> int:
         return 0
     print(page.url, flush=True)
     print(f"cspace-ompl: serving the {what} at {page.url} (Ctrl-C to stop)", file=sys.stderr)
-    from ._server import serve_until_interrupt
+    from ..webview._server import serve_until_interrupt
 
     serve_until_interrupt(page)
     return 0
@@ -122,12 +122,12 @@ def run_view(args) -> int:
     import numpy as np
 
     from ..scene._scene import ModelCache
-    from ..scene.commands import load_problem
-    from ._server import import_viser
+    from ..webview._server import import_viser
+    from ._problem import load_problem
 
     import_viser()
     if args.screenshot:
-        from ._screenshot import check_png_target
+        from ..webview._screenshot import check_png_target
 
         check_png_target(args.screenshot)
     scene = load_problem(args.problem, args, ModelCache())
@@ -152,7 +152,7 @@ def run_view(args) -> int:
                 file=sys.stderr,
             )
             path = np.stack([query.start, query.goal])
-    from ._viewer import PathViewer
+    from ..webview._viewer import PathViewer
 
     start = query.start if query is not None and path is None else None
     page = PathViewer(
@@ -162,22 +162,20 @@ def run_view(args) -> int:
 
 
 def run_explore(args) -> int:
-    from ._server import import_viser
+    from ..webview._server import import_viser
 
     import_viser()
     if args.screenshot:
-        from ._screenshot import check_png_target
+        from ..webview._screenshot import check_png_target
 
         check_png_target(args.screenshot)
     obstacles = [parse_obstacle(t) for t in args.obstacle]
     if args.robot in ("2r", "3r"):
         page = _arm_explorer(args, obstacles)
     elif args.robot == "se2":
-        from ._se2_page import se2_explorer_from_args
-
         page = se2_explorer_from_args(args, obstacles)
     else:
-        from ._minkowski_page import MinkowskiPage
+        from ..webview._minkowski_page import MinkowskiPage
 
         page = MinkowskiPage(host=args.host, port=args.port)
     return _serve(page, args, f"{args.robot} explorer")
@@ -192,7 +190,7 @@ def planar_obstacles(world) -> list:
     """
     import numpy as np
 
-    from ._arm_cspace import MovableObstacle
+    from ..webview._arm_cspace import MovableObstacle
 
     out = []
     for ob in world.obstacles:
@@ -214,8 +212,8 @@ def planar_obstacles(world) -> list:
 def _arm_explorer(args, obstacles):
     import numpy as np
 
-    from ._arm_cspace import MovableObstacle
-    from ._explorer import ArmExplorer
+    from ..webview._arm_cspace import MovableObstacle
+    from ..webview._explorer import ArmExplorer
 
     n = 2 if args.robot == "2r" else 3
     lengths = _DEFAULT_LENGTHS[args.robot]
@@ -265,3 +263,32 @@ def _arm_explorer(args, obstacles):
         host=args.host,
         port=args.port,
     )
+
+
+def se2_explorer_from_args(args, discs):
+    """The SE(2) explorer of ``cspace-ompl explore se2`` (a scene, discs, or the gap)."""
+    import numpy as np
+
+    from ..webview._se2_page import LBODY, SE2Explorer, _disc_polygon
+
+    obstacles = [_disc_polygon(*d) for d in discs]
+    robot, pose, bounds = LBODY, (-1.5, -0.5, 0.0), (-2.5, 2.5, -2.0, 2.0)
+    if args.scene:
+        from ..scene._scene import load_scene
+
+        scene = load_scene(args.scene)
+        for ob in planar_obstacles(scene.checker.world):
+            obstacles.append(
+                _disc_polygon(ob.cx, ob.cy, ob.r) if ob.polygon is None else ob.shape()
+            )
+        if scene.queries:
+            q = scene.queries[0].start
+            if len(q) != 3:
+                raise CliError(f"{args.scene}: not an SE(2) body (start {q})")
+            pose = tuple(q)
+    elif not obstacles:
+        obstacles = [
+            np.array([[-0.1, 0.35], [0.1, 0.35], [0.1, 2.0], [-0.1, 2.0]]),
+            np.array([[-0.1, -2.0], [0.1, -2.0], [0.1, -0.35], [-0.1, -0.35]]),
+        ]
+    return SE2Explorer(robot, obstacles, bounds=bounds, pose=pose, host=args.host, port=args.port)

@@ -52,8 +52,8 @@ def add_ik_command(sub) -> None:
 
 def run_ik(args: argparse.Namespace) -> int:
     from ..errors import CliError
+    from ..ik._solve import ik
     from ..robot import load_robot
-    from ._solve import ik
 
     tol = args.orientation_tolerance
     if len(tol) not in (1, 3):

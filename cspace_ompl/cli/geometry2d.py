@@ -118,9 +118,9 @@ def run_cobs(args: argparse.Namespace) -> int:
     """``cspace-ompl cobs``: compute, summarise and optionally save an arm C-space map."""
     import numpy as np
 
-    from ._arm_grid import CircleObstacle, arm_cspace_grid
-    from ._components import torus_components, torus_grid_path
-    from ._polygon import polygon_from_json
+    from ..geometry2d._arm_grid import CircleObstacle, arm_cspace_grid
+    from ..geometry2d._components import torus_components, torus_grid_path
+    from ..geometry2d._polygon import polygon_from_json
 
     lengths_text = args.lengths or _DEFAULT_LENGTHS.get(args.arm)
     if lengths_text is None:
@@ -185,7 +185,7 @@ def run_cobs(args: argparse.Namespace) -> int:
         _save_npy(args.npy, grid.occupancy)
         print(f"wrote {args.npy}")
     if args.png:
-        from .figures import figure_arm_cspace, save_figure
+        from ..geometry2d.figures import figure_arm_cspace, save_figure
 
         configs = None if start is None else np.stack([start, goal])
         fig = figure_arm_cspace(grid, obstacles, configs=configs, path=path, view=args.view)
@@ -199,8 +199,8 @@ def run_minkowski(args: argparse.Namespace) -> int:
     """``cspace-ompl minkowski``: the sum of two polygon files."""
     import json
 
-    from ._minkowski import minkowski_sum, negated_polygon
-    from ._polygon import polygon_from_json, signed_area
+    from ..geometry2d._minkowski import minkowski_sum, negated_polygon
+    from ..geometry2d._polygon import polygon_from_json, signed_area
 
     _check_writable(args.png, "--png")
     a = polygon_from_json(args.a)
@@ -226,7 +226,7 @@ def run_minkowski(args: argparse.Namespace) -> int:
         for x, y in result.exterior.tolist():
             print(f"  {x:.12g} {y:.12g}")
     if args.png:
-        from .figures import figure_minkowski, save_figure
+        from ..geometry2d.figures import figure_minkowski, save_figure
 
         save_figure(figure_minkowski(a, b, result, reflect_a=args.reflect_a), args.png)
         if not args.json:
@@ -236,8 +236,8 @@ def run_minkowski(args: argparse.Namespace) -> int:
 
 def run_slices(args: argparse.Namespace) -> int:
     """``cspace-ompl slices``: SE(2) C-obstacle slices of a polygon robot."""
-    from ._cobstacles import cobstacle_slices
-    from ._polygon import polygon_from_json
+    from ..geometry2d._cobstacles import cobstacle_slices
+    from ..geometry2d._polygon import polygon_from_json
 
     k = _int(args.k, "--k")
     resolution = _int(args.resolution, "--resolution")
@@ -262,7 +262,7 @@ def run_slices(args: argparse.Namespace) -> int:
         _save_npy(args.npy, grid.occupancy)
         print(f"wrote {args.npy}")
     if args.png:
-        from .figures import figure_se2_slices, save_figure
+        from ..geometry2d.figures import figure_se2_slices, save_figure
 
         shown = sorted({int(i * k / 4) for i in range(4)})
         save_figure(figure_se2_slices(grid, robot, obstacles, slices=shown), args.png)

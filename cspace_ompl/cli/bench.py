@@ -237,9 +237,9 @@ def _ompl_version() -> str:
 
 def run_compare(args: argparse.Namespace) -> int:
     """``cspace-ompl compare``: the paired wrapped-vs-naive sweep."""
-    from .compare import ROW_KEYS, make_tasks, paired_ratios, run_task, summarize
-    from .executors import make_executor
-    from .report import torus_problem, write_report
+    from ..bench.compare import ROW_KEYS, make_tasks, paired_ratios, run_task, summarize
+    from ..bench.executors import make_executor
+    from ..bench.report import torus_problem, write_report
 
     planners = _planners(args.planners)
     _check_numbers(args)
@@ -322,7 +322,7 @@ def _table(head, body) -> list[str]:
 
 
 def _print_compare(payload: dict) -> None:
-    from .report import _ci, _fmt, _pct
+    from ..bench.report import _ci, _fmt, _pct
 
     body = [
         (
@@ -368,8 +368,8 @@ def _print_compare(payload: dict) -> None:
 
 def run_bench(args: argparse.Namespace) -> int:
     """``cspace-ompl bench``: ompl.tools.Benchmark logs and, with --db, their database."""
-    from .executors import make_executor
-    from .ompl_benchmark import bench_task, build_database, make_bench_tasks
+    from ..bench.executors import make_executor
+    from ..bench.ompl_benchmark import bench_task, build_database, make_bench_tasks
 
     planners = _planners(args.planners)
     _check_bench_planners(planners)

@@ -1,0 +1,74 @@
+"""Problem arguments and loading shared by ``plan``, ``validate``, ``retime`` and ``view``."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from ..errors import CliError
+
+__all__ = ["_add_problem_args", "load_problem"]
+
+
+def _add_problem_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--urdf", help="URDF for MoveIt pairs SCENE.yaml:REQUEST.yaml")
+    p.add_argument("--srdf", help="SRDF for MoveIt pairs")
+    p.add_argument(
+        "--package-root",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="package root for MoveIt pairs; repeatable",
+    )
+    p.add_argument(
+        "--resolution",
+        type=float,
+        metavar="R",
+        help="largest robot-point motion (m) between checked states (default 0.01)",
+    )
+    p.add_argument(
+        "--self-collision",
+        choices=("auto", "on", "off"),
+        default=None,
+        help="auto: also disable the sampled Always/Default pairs (MoveIt setup assistant "
+        "style, cached); on: SRDF and adjacent pairs only; off: no self-collision "
+        "(default: the scene's setting)",
+    )
+
+
+def load_problem(problem: str, args, cache):
+    """A Scene from a scene file or a ``SCENE.yaml:REQUEST.yaml`` MoveIt pair."""
+    from ..scene._scene import load_scene
+
+    if ":" in problem and not Path(problem).exists():
+        scene_file, _, request_file = problem.partition(":")
+        if not args.urdf:
+            raise CliError(
+                "a MoveIt pair needs --urdf (and usually --srdf)",
+                element=problem,
+                hint="add --urdf robot.urdf --srdf robot.srdf --package-root DIR",
+            )
+        from ..scene._moveit_problem import load_moveit_problem
+
+        scene = load_moveit_problem(
+            scene_file,
+            request_file,
+            urdf=args.urdf,
+            srdf=args.srdf,
+            package_roots=args.package_root,
+            cache=cache,
+            resolution=args.resolution,
+            self_collision={"auto": "auto", "on": True, "off": False}.get(
+                getattr(args, "self_collision", None), True
+            ),
+        )
+    else:
+        scene = load_scene(
+            problem,
+            cache=cache,
+            resolution=args.resolution,
+            self_collision=getattr(args, "self_collision", None),
+        )
+    if getattr(args, "motion", "discrete") == "exact":
+        scene.checker.motion = "exact"
+    return scene
