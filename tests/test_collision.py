@@ -239,8 +239,15 @@ def test_thin_wall_paths_clip_only_with_the_ompl_default():
 def test_checker_input_errors(arm):
     with pytest.raises(co.InputError, match="expected \\(8,\\)"):
         arm.is_valid([0.0, 1.0])
-    with pytest.raises(co.ModelError, match="padding"):
+    with pytest.raises(co.InputError, match="padding"):
         RobotChecker(arm.model, padding=-1)
-    with pytest.raises(co.ModelError, match="resolution"):
+    with pytest.raises(co.InputError, match="resolution"):
         RobotChecker(arm.model, resolution=0)
     assert not arm.is_valid([np.nan] * 8)
+
+
+def test_wrong_checker_arguments_are_input_errors(arm):
+    """mode=, motion=, padding= and resolution= are arguments, not model problems."""
+    for kw, text in (({"mode": "bogus"}, "checker mode"), ({"motion": "bogus"}, "motion check")):
+        with pytest.raises(co.InputError, match=text):
+            RobotChecker(arm.model, **kw)

@@ -98,12 +98,11 @@ class PairStatistics:
 
 def _mid_config(model: RobotModel) -> np.ndarray:
     """The mid-range pose: bounded joints at their middle, the others as in the zero pose."""
-    from ..spaces._components import Interval
-
     q = model.default_config()
     for comp, sl in zip(model.spec.components, model.spec.slices):
-        if isinstance(comp, Interval):
-            q[sl] = 0.5 * (comp.lower + comp.upper)
+        if comp.n_coords == 1 and not comp.wrapped_mask[0]:  # a bounded joint
+            lo, hi = comp.coordinate_bounds()
+            q[sl] = 0.5 * (lo + hi)
     return q
 
 

@@ -52,7 +52,6 @@ from ..errors import InputError, ModelError
 from ..robot._group import JointGroup
 from ..robot._kinematics import Kinematics
 from ..robot._model import RobotModel
-from ..spaces._components import SE2, SE3, Circle, Interval
 from ._codes import CHECK_FREE, CHECK_UNSURE
 from ._shapes import Shape, fcl_transform, shape_from_geometry
 from ._threadsafe import make_thread_safe
@@ -201,18 +200,18 @@ class RobotChecker:
         import fcl
 
         if motion not in ("discrete", "exact"):
-            raise ModelError(f"unknown motion check {motion!r}", hint="use 'discrete' or 'exact'")
+            raise InputError(f"unknown motion check {motion!r}", hint="use 'discrete' or 'exact'")
         self.motion = motion
 
         if mode not in MODES:
-            raise ModelError(
+            raise InputError(
                 f"unknown checker mode {mode!r}", hint=f"use one of {', '.join(MODES)}"
             )
 
         from .._ranges import check_resolution_reach, check_step
 
-        padding = check_step(padding, "padding", floor=0, error=ModelError, allow_zero=True)
-        resolution = check_step(resolution, "resolution", floor=1e-6, error=ModelError, unit=" m")
+        padding = check_step(padding, "padding", floor=0, error=InputError, allow_zero=True)
+        resolution = check_step(resolution, "resolution", floor=1e-6, error=InputError, unit=" m")
         self.model = model
         self.group = joints if isinstance(joints, JointGroup) else JointGroup(model, joints, fixed)
         self.spec = self.group.spec
@@ -251,17 +250,22 @@ class RobotChecker:
         self.allowed = allowed
         self._world_skip = self._world_skip_mask()
         self.self_pairs, self._pair_shapes = self._self_collision_pairs(self_collision)
-        self._radii = self._motion_radii()
+        from ._reach import motion_radii, point_chains
+
+        self._shape_chains, reach = point_chains(self)
+        self._radii = motion_radii(self, reach)
         check_resolution_reach(self)
         self._lo, self._hi = self._coordinate_bounds()
-        self._has_se3 = any(isinstance(c, SE3) for c in self.spec.components)
-        # per column: the motion bound's weight; SE(2) x, y pairs count as one
-        # Euclidean step (flagged in _se2_yaw at the yaw column's x index)
+        # the compiled kernels take no quaternion factor (SE(3), SO(3))
+        self._has_se3 = any(c.quaternion_slice is not None for c in self.spec.components)
+        # per column: the motion bound's weight; a component's hypot pair (SE(2)'s
+        # x, y) counts as one Euclidean step, flagged at its first column
         self._bound_radii = np.ascontiguousarray(self._radii, dtype=float)
         self._se2_yaw = np.full(self.spec.n_coords, -1, dtype=np.int64)
         for comp, sl in zip(self.spec.components, self.spec.slices):
-            if isinstance(comp, SE2):
-                self._se2_yaw[sl.start] = sl.start + 1  # x column points at its y
+            if comp.hypot_pair is not None:
+                i, j = comp.hypot_pair
+                self._se2_yaw[sl.start + i] = sl.start + j  # x column points at its y
         self.mode = mode
         self._fast = None
         if mode == "fast":
@@ -331,158 +335,15 @@ class RobotChecker:
                 shape_pairs.extend((x, y) for x in shapes_of[la] for y in shapes_of[lb])
         return pairs, np.array(shape_pairs, dtype=int).reshape(-1, 2)
 
-    def _motion_radii(self) -> np.ndarray:
-        """Per group coordinate, the bound on robot-point motion per unit of it.
-
-        For a rotational coordinate: the largest distance from the joint's origin
-        to any point of the links it moves, bounded along the tree by the sum of
-        the joint offsets on the way plus the shape's bounding sphere (prismatic
-        joints on the way add their stroke). Translational coordinates move
-        points by exactly their own change: 1. Quaternion coordinates get 0 and
-        the SE(3) rotation is handled by the rotation angle (see
-        :meth:`motion_bound`).
-        """
-        model, kin = self.model, self.kin
-        children: dict[str, list] = {}
-        for j in model.joints:
-            children.setdefault(j.parent, []).append(j)
-        shapes_of: dict[int, list[int]] = {}
-        for g, li in enumerate(self.shape_link):
-            shapes_of.setdefault(li, []).append(g)
-
-        memo: dict[str, float] = {}
-
-        def own(link: str) -> float:
-            best = 0.0
-            for g in shapes_of.get(kin.link_index[link], []):
-                s = self.shapes[g]
-                c = s.local[:3, :3] @ s.center + s.local[:3, 3]
-                best = max(best, float(np.linalg.norm(c)) + s.radius)
-            for j in children.get(link, []):
-                stroke = 0.0
-                if j.type == "prismatic":
-                    stroke = max(abs(j.lower), abs(j.upper))
-                elif j.type in ("planar", "floating"):
-                    stroke = math.inf  # an unbounded joint below: no finite bound
-                best = max(best, float(np.linalg.norm(j.origin[:3, 3])) + stroke + memo[j.child])
-            return best
-
-        def reach(link: str) -> float:
-            """Max distance from ``link``'s frame origin to any robot point below it.
-
-            Memoised, and walked with an explicit stack (post-order), so a long
-            chain neither recurses past Python's limit nor repeats subtrees.
-            """
-            stack = [(link, False)]
-            while stack:
-                name, ready = stack.pop()
-                if name in memo:
-                    continue
-                if ready:
-                    memo[name] = own(name)
-                    continue
-                stack.append((name, True))
-                stack.extend((j.child, False) for j in children.get(name, []))
-            return memo[link]
-
-        radii = np.zeros(self.spec.n_coords)
-        for comp, sl in zip(self.spec.components, self.spec.slices):
-            j = model.joint_by_name[comp.name]
-            r = reach(j.child)
-            # mimic joints driven by this one move their subtrees too
-            for m in model.mimic_joints:
-                leader, mult, _ = model.mimic_resolution(m)
-                if leader == j.name:
-                    mj = model.joint_by_name[m]
-                    r_m = reach(mj.child) if mj.type != "prismatic" else 1.0
-                    r += abs(mult) * r_m
-            if isinstance(comp, (Circle, Interval)):
-                radii[sl] = 1.0 if j.type == "prismatic" else r
-            elif isinstance(comp, SE2):
-                radii[sl] = [1.0, 1.0, r]
-            elif isinstance(comp, SE3):
-                radii[sl] = [1.0, 1.0, 1.0, r, 0.0, 0.0, 0.0]
-        return radii
-
     def _shape_motion_radii(self) -> tuple[np.ndarray, np.ndarray]:
-        """The motion bound per robot shape, and per checked self pair.
+        """The motion bound per robot shape, and per checked self pair (see ``_reach``)."""
+        from ._reach import shape_motion_radii
 
-        ``Rg[g, i]`` bounds how far any point of shape g moves per unit of group
-        coordinate i: the distance from the joint's frame to the shape, bounded
-        up the tree by the joint offsets (and prismatic strokes) on the way, as
-        in :meth:`_motion_radii` but for that one shape. ``Rp[p, i]`` bounds how
-        fast the gap of self pair p can shrink: a joint that moves both shapes
-        moves them rigidly together and counts 0; one that moves one of them
-        counts that shape's radius. Joints driven through mimics add
-        ``|multiplier|`` times theirs. Quaternion columns get 0 (no SE(3) here).
-        """
-        model = self.model
-        parent_joint = {j.child: j for j in model.joints}
-        G = len(self.shapes)
-        # per shape: {joint name: distance from its child frame to the shape}
-        above: list[dict[str, float]] = []
-        for g, li in enumerate(self.shape_link):
-            s = self.shapes[g]
-            d = float(np.linalg.norm(s.local[:3, :3] @ s.center + s.local[:3, 3])) + s.radius
-            link = self.kin.link_names[li]
-            chain: dict[str, float] = {}
-            while link in parent_joint:
-                j = parent_joint[link]
-                chain[j.name] = d
-                stroke = 0.0
-                if j.type == "prismatic":
-                    stroke = max(abs(j.lower), abs(j.upper))
-                elif j.type in ("planar", "floating"):
-                    stroke = math.inf
-                d = d + float(np.linalg.norm(j.origin[:3, 3])) + stroke
-                link = j.parent
-            above.append(chain)
-
-        def weights(jname: str, g: int, comp) -> np.ndarray | None:
-            """The per-column weights of joint ``jname`` for shape g (None: not moved)."""
-            if jname not in above[g]:
-                return None
-            r = above[g][jname]
-            j = model.joint_by_name[jname]
-            if isinstance(comp, SE2):
-                return np.array([1.0, 1.0, r])
-            if isinstance(comp, SE3):
-                return np.array([1.0, 1.0, 1.0, r, 0.0, 0.0, 0.0])
-            return np.array([1.0 if j.type == "prismatic" else r])
-
-        n = self.spec.n_coords
-        P = len(self._pair_shapes)
-        Rg = np.zeros((G, n))
-        Rp = np.zeros((P, n))
-        for comp, sl in zip(self.spec.components, self.spec.slices):
-            driven = [(comp.name, 1.0)]
-            for m in model.mimic_joints:
-                leader, mult, _ = model.mimic_resolution(m)
-                if leader == comp.name:
-                    driven.append((m, abs(mult)))
-            for jname, mult in driven:
-                w = [weights(jname, g, comp) for g in range(G)]
-                for g in range(G):
-                    if w[g] is not None:
-                        Rg[g, sl] += mult * w[g]
-                for p, (a, b) in enumerate(self._pair_shapes.tolist()):
-                    if (w[a] is None) != (w[b] is None):
-                        Rp[p, sl] += mult * (w[a] if w[a] is not None else w[b])
-        return Rg, Rp
+        return shape_motion_radii(self, self._shape_chains)
 
     def _coordinate_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Per-column bounds of the group (±inf for angles and quaternion parts)."""
-        lo = np.full(self.spec.n_coords, -np.inf)
-        hi = np.full(self.spec.n_coords, np.inf)
-        for comp, sl in zip(self.spec.components, self.spec.slices):
-            if isinstance(comp, Interval):
-                lo[sl], hi[sl] = comp.lower, comp.upper
-            elif isinstance(comp, (SE2, SE3)):
-                k = 2 if isinstance(comp, SE2) else 3
-                lo[sl.start : sl.start + k] = comp.lower
-                hi[sl.start : sl.start + k] = comp.upper
-            elif not isinstance(comp, Circle):  # Box
-                lo[sl], hi[sl] = comp.lower, comp.upper
+        lo, hi = self.spec.coordinate_bounds()
         return lo - 1e-9, hi + 1e-9
 
     def _in_bounds(self, Q: np.ndarray) -> np.ndarray:
@@ -679,22 +540,7 @@ class RobotChecker:
             return self._fast.edge_bound(
                 q1, q2, self._bound_radii, self._fast.angle_mask, self._se2_yaw, metric == "naive"
             )
-        total = 0.0
-        for comp, sl in zip(self.spec.components, self.spec.slices):
-            a, b, r = q1[sl], q2[sl], self._radii[sl]
-            if isinstance(comp, SE3):
-                total += float(np.linalg.norm(b[:3] - a[:3])) + r[3] * _rotation_motion(
-                    a, b, metric
-                )
-            elif isinstance(comp, SE2):
-                total += float(np.hypot(*(b[:2] - a[:2]))) + r[2] * _angle_motion(
-                    a[2], b[2], metric
-                )
-            elif isinstance(comp, Circle):
-                total += r[0] * _angle_motion(a[0], b[0], metric)
-            else:
-                total += r[0] * abs(float(b[0] - a[0]))
-        return total
+        return self.spec.reach_bound(q1, q2, self._radii, metric)
 
     def motion_states(self, q1, q2, metric: str = "wrapped") -> np.ndarray:
         """The states checked on the edge q1 → q2 (excluding q1), in checking order."""
@@ -757,10 +603,13 @@ class RobotChecker:
         d = q2 - q1
         mask = np.asarray(self.spec.wrapped_mask, dtype=bool)
         if mask.any():
+            from ..spaces._base import naive
+            from ..topology._circle import signed_arc, wrap
+
             if metric == "naive":
-                d[mask] = np.mod(q2[mask], 2 * np.pi) - np.mod(q1[mask], 2 * np.pi)
+                d[mask] = naive(q2[mask]) - naive(q1[mask])
             else:
-                d[mask] = (d[mask] + np.pi) % (2 * np.pi) - np.pi
+                d[mask] = signed_arc(wrap(q1[mask]), wrap(q2[mask]))
         coord = float(np.max(np.abs(d))) if d.size else 0.0
         bound = self.motion_bound(q1, q2, metric)
         if not (math.isfinite(bound) and math.isfinite(coord)):
@@ -814,114 +663,24 @@ class RobotChecker:
     def check_motion_exact(self, q1, q2, metric: str = "wrapped", floor: float = 1e-4) -> bool:
         """Certified edge check with no resolution: adaptive bisection on clearance.
 
-        Schwarzer, Saha and Latombe (IEEE T-RO 2005): a segment [a, b] is free
-        when the bound on how far any robot point moves along it is smaller
-        than ``c(a) + c(b)``, the clearances at its ends; otherwise its
-        midpoint is checked exactly and both halves are tried. A point moving
-        less than ``c(a) + c(b)`` cannot reach an obstacle from both ends.
-        Two links move towards each other at up to twice the bound, so their
-        gaps count half. Clearances come from the sphere covers (a lower bound),
-        and from FCL distances when those are not positive. An edge that needs
-        segments below ``floor`` metres of motion (a near-touching pass) is
-        refused: it cannot be certified.
-
-        The start ``q1`` is assumed valid, as OMPL does.
+        A segment is free when the bound on how far any robot point moves along
+        it is below the sum of the clearances at its ends (Schwarzer, Saha and
+        Latombe 2005); see :mod:`._exact_motion`. An edge that needs segments
+        below ``floor`` metres of motion is refused. ``q1`` is assumed valid.
         """
-        self._edge_args(q1, q2)
-        self.motion_checks += 1
-        q1 = np.asarray(q1, dtype=float)
-        q2 = np.asarray(q2, dtype=float)
-        if not self.is_valid(q2):
-            return False
-        total = self.motion_bound(q1, q2, metric)
-        if total == 0.0:
-            return True
+        from ._exact_motion import check_motion_exact
 
-        def at(t: float) -> np.ndarray:
-            return np.asarray(self.spec.interpolate(q1, q2, t, metric), dtype=float)
-
-        stack = [(0.0, 1.0, self._clearance_lb(q1), self._clearance_lb(q2))]
-        while stack:
-            ta, tb, ca, cb = stack.pop()
-            bound = total * (tb - ta)
-            if bound < ca + cb:
-                continue
-            if bound < floor:
-                return False
-            tm = 0.5 * (ta + tb)
-            qm = at(tm)
-            if not self.is_valid(qm):
-                return False
-            cm = self._clearance_lb(qm)
-            stack.append((ta, tm, ca, cm))
-            stack.append((tm, tb, cm, cb))
-        return True
+        return check_motion_exact(self, q1, q2, metric, floor)
 
     def _clearance_lb(self, q: np.ndarray, margin: float = 1e-3) -> float:
-        """A lower bound on the clearance of a valid state (self gaps count half).
+        from ._exact_motion import clearance_lower_bound
 
-        Per pair: the sphere-cover bound; where it is below ``margin``, FCL's
-        exact distance for that pair only.
-        """
-        if not self.shapes:
-            return math.inf
-        if self._fast is None:
-            return self._fcl_clearance(q)
-        _, wb, pb = self._fast.clearance_bound(q[None])
-        wb, pb = wb[0], pb[0]
-        near_w = np.argwhere(wb < margin)
-        near_p = np.nonzero(pb < margin)[0]
-        best = min(
-            float(wb.min()) if wb.size else math.inf, float(pb.min()) / 2 if pb.size else math.inf
-        )
-        if not len(near_w) and not len(near_p):
-            return best
-        fcl = self._fcl
-        poses = self.shape_poses(q[None])[0]
-        req = fcl.DistanceRequest()
-        wb = wb.copy()
-        pb = pb.copy()
-        placed = set()
-        for g, m in near_w.tolist():
-            if g not in placed:
-                self.objects[g].setTransform(fcl_transform(poses[g]))
-                placed.add(g)
-            d = float(
-                fcl.distance(self.objects[g], self.world.objects[m], req, fcl.DistanceResult())
-            )
-            wb[g, m] = max(d, 0.0)
-        for k in near_p.tolist():
-            a, b = self._pair_shapes[k]
-            for g in (a, b):
-                if g not in placed:
-                    self.objects[g].setTransform(fcl_transform(poses[g]))
-                    placed.add(g)
-            d = float(fcl.distance(self.objects[a], self.objects[b], req, fcl.DistanceResult()))
-            pb[k] = max(d, 0.0)
-        return max(
-            0.0,
-            min(
-                float(wb.min()) if wb.size else math.inf,
-                float(pb.min()) / 2 if pb.size else math.inf,
-            ),
-        )
+        return clearance_lower_bound(self, q, margin)
 
     def _fcl_clearance(self, q: np.ndarray) -> float:
-        """Exact clearance by FCL distances: obstacles, and checked link pairs halved."""
-        fcl = self._fcl
-        poses = self.shape_poses(q[None])[0]
-        for g, obj in enumerate(self.objects):
-            obj.setTransform(fcl_transform(poses[g]))
-        best = math.inf
-        req = fcl.DistanceRequest()
-        for g, obj in enumerate(self.objects):
-            for m, wobj in enumerate(self.world.objects):
-                if not self._world_skip[g, m]:
-                    best = min(best, float(fcl.distance(obj, wobj, req, fcl.DistanceResult())))
-        for a, b in self._pair_shapes.tolist():
-            d = float(fcl.distance(self.objects[a], self.objects[b], req, fcl.DistanceResult()))
-            best = min(best, d / 2)
-        return max(best, 0.0)
+        from ._exact_motion import fcl_clearance
+
+        return fcl_clearance(self, q)
 
     def explain(self, q) -> str | None:
         """Why ``q`` is invalid, in words (None if it is valid)."""
@@ -930,104 +689,22 @@ class RobotChecker:
 
     def collisions(self, q) -> list[str]:
         """Every reason ``q`` is invalid: bounds, link–obstacle and link–link contacts."""
-        Q = self._as_batch(q)
-        if len(Q) != 1:
-            raise InputError("collisions() takes one configuration")
-        out = []
-        if not np.all(np.isfinite(Q)):
-            return ["configuration contains NaN or infinity"]
-        for comp, sl in zip(self.spec.components, self.spec.slices):
-            msg = comp.bounds_violation(Q[0, sl])
-            if msg:
-                out.append(f"out of bounds: {msg}")
-        if not self.shapes:
-            return out
-        fcl = self._fcl
-        poses = self.shape_poses(Q)[0]
-        for g, obj in enumerate(self.objects):
-            obj.setTransform(fcl_transform(poses[g]))
-        seen = set()
-        for g, obj in enumerate(self.objects):
-            lname = self.kin.link_names[self.shape_link[g]]
-            for m, wobj in enumerate(self.world.objects):
-                if self._world_skip[g, m]:
-                    continue
-                if fcl.collide(obj, wobj, self._request, fcl.CollisionResult()):
-                    key = (lname, self.world.names[m])
-                    if key not in seen:
-                        seen.add(key)
-                        out.append(f"link '{lname}' hits obstacle '{self.world.names[m]}'")
-        for a, b in self._pair_shapes.tolist():
-            if fcl.collide(self.objects[a], self.objects[b], self._request, fcl.CollisionResult()):
-                la = self.kin.link_names[self.shape_link[a]]
-                lb = self.kin.link_names[self.shape_link[b]]
-                if (la, lb) not in seen:
-                    seen.add((la, lb))
-                    out.append(f"link '{la}' hits link '{lb}' (self-collision)")
-        return out
+        from ._diagnostics import collisions
+
+        return collisions(self, q)
 
     def clearance(self, q) -> float:
         """Smallest distance (m) from the robot to any obstacle at ``q``.
 
         Negative when in collision: minus the largest penetration depth FCL's
         contact query reports (exact for primitive pairs; per-triangle for
-        meshes). FCL's signed-distance query is not used: it never returns on
-        some touching pairs (concentric spheres). ``inf`` in an empty world.
-        Self-collision is not included.
+        meshes). ``inf`` in an empty world. Self-collision is not included.
         """
-        Q = self._as_batch(q)
-        if not len(self.world) or not self.shapes:
-            return math.inf
-        fcl = self._fcl
-        poses = self.shape_poses(Q[:1])[0]
-        best = math.inf
-        dreq = fcl.DistanceRequest()
-        creq = fcl.CollisionRequest(enable_contact=True, num_max_contacts=16)
-        for g, obj in enumerate(self.objects):
-            obj.setTransform(fcl_transform(poses[g]))
-            for m, wobj in enumerate(self.world.objects):
-                if self._world_skip[g, m]:
-                    continue
-                d = float(fcl.distance(obj, wobj, dreq, fcl.DistanceResult()))
-                if d > 0:
-                    best = min(best, d)
-                    continue
-                res = fcl.CollisionResult()
-                if fcl.collide(obj, wobj, creq, res):
-                    depth = max((c.penetration_depth for c in res.contacts), default=0.0)
-                    best = min(best, -float(depth))
-                else:
-                    best = min(best, 0.0)
-        return best
+        from ._diagnostics import clearance
+
+        return clearance(self, q)
 
     def reset_counters(self) -> None:
         self.state_checks = 0
         self.state_evals = 0
         self.motion_checks = 0
-
-
-def _angle_motion(a: float, b: float, metric: str) -> float:
-    """How far an angle turns from a to b under the metric's interpolation."""
-    from ..topology._naive import naive_angle
-
-    if metric == "wrapped":
-        d = abs(((b - a) + math.pi) % (2 * math.pi) - math.pi)
-        return min(d, 2 * math.pi - d)
-    return abs(float(naive_angle(b)) - float(naive_angle(a)))
-
-
-def _rotation_motion(a: np.ndarray, b: np.ndarray, metric: str) -> float:
-    """Bound on the rotation angle swept from pose a to pose b (SE(3) layouts).
-
-    Wrapped: SLERP sweeps exactly the rotation angle. Naive: the roll-pitch-yaw
-    lerp turns at ``|ω| ≤ |ṙ| + |ṗ| + |ẏ|``, so the sum of the three naive angle
-    changes bounds the sweep.
-    """
-    from ..spaces._components import SE3 as _SE3
-    from ..topology import rotation_angle
-
-    if metric == "wrapped":
-        return float(rotation_angle(a[3:], b[3:]))
-    ea = _SE3._rpy(a[None])[0]
-    eb = _SE3._rpy(b[None])[0]
-    return float(np.sum(np.abs(eb - ea)))

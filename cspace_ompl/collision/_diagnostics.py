@@ -1,0 +1,93 @@
+"""What a checker says about one state beyond valid/invalid: why, and how far.
+
+:func:`collisions` lists every reason a configuration is invalid (bounds,
+link–obstacle and link–link contacts, from FCL's narrow phase on every pair);
+:func:`clearance` is the smallest robot–obstacle distance, negative inside (the
+largest penetration depth FCL's contact query reports). The checker's
+``collisions``, ``explain`` and ``clearance`` methods call these with its state.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import InputError
+from ._shapes import fcl_transform
+
+__all__ = ["clearance", "collisions"]
+
+
+def collisions(chk, q) -> list[str]:
+    """Every reason ``q`` is invalid: bounds, link–obstacle and link–link contacts."""
+    Q = chk._as_batch(q)
+    if len(Q) != 1:
+        raise InputError("collisions() takes one configuration")
+    out = []
+    if not np.all(np.isfinite(Q)):
+        return ["configuration contains NaN or infinity"]
+    for comp, sl in zip(chk.spec.components, chk.spec.slices):
+        msg = comp.bounds_violation(Q[0, sl])
+        if msg:
+            out.append(f"out of bounds: {msg}")
+    if not chk.shapes:
+        return out
+    fcl = chk._fcl
+    poses = chk.shape_poses(Q)[0]
+    for g, obj in enumerate(chk.objects):
+        obj.setTransform(fcl_transform(poses[g]))
+    seen = set()
+    for g, obj in enumerate(chk.objects):
+        lname = chk.kin.link_names[chk.shape_link[g]]
+        for m, wobj in enumerate(chk.world.objects):
+            if chk._world_skip[g, m]:
+                continue
+            if fcl.collide(obj, wobj, chk._request, fcl.CollisionResult()):
+                key = (lname, chk.world.names[m])
+                if key not in seen:
+                    seen.add(key)
+                    out.append(f"link '{lname}' hits obstacle '{chk.world.names[m]}'")
+    for a, b in chk._pair_shapes.tolist():
+        if fcl.collide(chk.objects[a], chk.objects[b], chk._request, fcl.CollisionResult()):
+            la = chk.kin.link_names[chk.shape_link[a]]
+            lb = chk.kin.link_names[chk.shape_link[b]]
+            if (la, lb) not in seen:
+                seen.add((la, lb))
+                out.append(f"link '{la}' hits link '{lb}' (self-collision)")
+    return out
+
+
+def clearance(chk, q) -> float:
+    """Smallest distance (m) from the robot to any obstacle at ``q``.
+
+    Negative when in collision: minus the largest penetration depth FCL's
+    contact query reports (exact for primitive pairs; per-triangle for
+    meshes). FCL's signed-distance query is not used: it never returns on
+    some touching pairs (concentric spheres). ``inf`` in an empty world.
+    Self-collision is not included.
+    """
+    Q = chk._as_batch(q)
+    if not len(chk.world) or not chk.shapes:
+        return math.inf
+    fcl = chk._fcl
+    poses = chk.shape_poses(Q[:1])[0]
+    best = math.inf
+    dreq = fcl.DistanceRequest()
+    creq = fcl.CollisionRequest(enable_contact=True, num_max_contacts=16)
+    for g, obj in enumerate(chk.objects):
+        obj.setTransform(fcl_transform(poses[g]))
+        for m, wobj in enumerate(chk.world.objects):
+            if chk._world_skip[g, m]:
+                continue
+            d = float(fcl.distance(obj, wobj, dreq, fcl.DistanceResult()))
+            if d > 0:
+                best = min(best, d)
+                continue
+            res = fcl.CollisionResult()
+            if fcl.collide(obj, wobj, creq, res):
+                depth = max((c.penetration_depth for c in res.contacts), default=0.0)
+                best = min(best, -float(depth))
+            else:
+                best = min(best, 0.0)
+    return best

@@ -1,0 +1,127 @@
+"""Reach analysis: how far robot points move per unit of each group coordinate.
+
+One walk up the kinematic tree, from every robot point -- each collision
+shape's bounding sphere and each link's frame origin -- records, per joint
+above the point, a bound on the distance from the joint's child frame to the
+point: the point's own offset, plus every joint offset on the way up (and the
+stroke of a prismatic joint, infinite for planar and floating ones). From those
+chains:
+
+* :func:`motion_radii` -- per group coordinate, ``r_i`` of the edge bound
+  ``Σ r_i |Δq_i|``: the largest chain value of the joint over all points (its
+  reach), with ``|multiplier|`` times the reach of the joints that mimic it,
+  laid out by the component (:meth:`Component.motion_weights
+  <cspace_ompl.spaces.Component.motion_weights>`);
+* :func:`shape_motion_radii` -- the same bound per robot shape, and per checked
+  self pair (a joint that moves both shapes of a pair moves them rigidly
+  together and counts 0).
+
+The chain sums are formed as ``(offset + stroke) + below``, the order of the
+former recursive reach, so the radii are the same to the bit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["motion_radii", "point_chains", "shape_motion_radii"]
+
+
+def _stroke(j) -> float:
+    if j.type == "prismatic":
+        return max(abs(j.lower), abs(j.upper))
+    if j.type in ("planar", "floating"):
+        return math.inf  # an unbounded joint below: no finite bound
+    return 0.0
+
+
+def point_chains(checker) -> tuple[list[dict[str, float]], dict[str, float]]:
+    """``(per-shape chains, per-joint reach)`` from one walk up from every point.
+
+    A chain maps each joint above a point to the bound on the distance from
+    that joint's child frame to the point. A joint's reach is the largest
+    value of its chains (0 when nothing lies below it).
+    """
+    model, kin = checker.model, checker.kin
+    parent_joint = {j.child: j for j in model.joints}
+    step = {j.name: float(np.linalg.norm(j.origin[:3, 3])) + _stroke(j) for j in model.joints}
+
+    def chain(link: str, d: float) -> dict[str, float]:
+        out: dict[str, float] = {}
+        while link in parent_joint:
+            j = parent_joint[link]
+            out[j.name] = d
+            d = step[j.name] + d
+            link = j.parent
+        return out
+
+    shape_chains = []
+    for g, li in enumerate(checker.shape_link):
+        s = checker.shapes[g]
+        d = float(np.linalg.norm(s.local[:3, :3] @ s.center + s.local[:3, 3])) + s.radius
+        shape_chains.append(chain(kin.link_names[li], d))
+    reach = {j.name: 0.0 for j in model.joints}
+    for c in shape_chains + [chain(link, 0.0) for link in kin.link_names]:
+        for name, d in c.items():
+            if d > reach[name]:
+                reach[name] = d
+    return shape_chains, reach
+
+
+def _driven(model, name: str) -> list[tuple[str, float]]:
+    """The joint ``name`` and the joints that mimic it, with ``|multiplier|`` (1 for itself)."""
+    out = [(name, 1.0)]
+    for m in model.mimic_joints:
+        leader, mult, _ = model.mimic_resolution(m)
+        if leader == name:
+            out.append((m, abs(mult)))
+    return out
+
+
+def motion_radii(checker, reach: dict[str, float]) -> np.ndarray:
+    """Per group coordinate, the bound on robot-point motion per unit of it, (d,).
+
+    Rotational coordinates: the joint's reach (plus the mimics' reach times
+    their multipliers; a prismatic mimic counts 1). Translational coordinates
+    move points by exactly their own change: 1. Quaternion coordinates get 0:
+    the rotation angle carries the bound (see ``Spec.reach_bound``).
+    """
+    model, spec = checker.model, checker.spec
+    radii = np.zeros(spec.n_coords)
+    for comp, sl in zip(spec.components, spec.slices):
+        j = model.joint_by_name[comp.name]
+        r = reach[j.name]
+        for m, mult in _driven(model, j.name)[1:]:
+            mj = model.joint_by_name[m]
+            r += mult * (reach[m] if mj.type != "prismatic" else 1.0)
+        radii[sl] = comp.motion_weights(r, j.type == "prismatic")
+    return radii
+
+
+def shape_motion_radii(checker, shape_chains) -> tuple[np.ndarray, np.ndarray]:
+    """The motion bound per robot shape ``Rg`` (G, d), and per checked self pair ``Rp`` (P, d).
+
+    ``Rg[g, i]`` bounds how far any point of shape g moves per unit of group
+    coordinate i; ``Rp[p, i]`` how fast the gap of self pair p can shrink.
+    Joints driven through mimics add ``|multiplier|`` times theirs.
+    """
+    model, spec = checker.model, checker.spec
+    G, P = len(checker.shapes), len(checker._pair_shapes)
+    Rg = np.zeros((G, spec.n_coords))
+    Rp = np.zeros((P, spec.n_coords))
+    pairs = checker._pair_shapes.tolist()
+    for comp, sl in zip(spec.components, spec.slices):
+        for jname, mult in _driven(model, comp.name):
+            linear = model.joint_by_name[jname].type == "prismatic"
+            w = [
+                comp.motion_weights(c[jname], linear) if jname in c else None for c in shape_chains
+            ]
+            for g in range(G):
+                if w[g] is not None:
+                    Rg[g, sl] += mult * w[g]
+            for p, (a, b) in enumerate(pairs):
+                if (w[a] is None) != (w[b] is None):
+                    Rp[p, sl] += mult * (w[a] if w[a] is not None else w[b])
+    return Rg, Rp
