@@ -80,21 +80,13 @@ def layout_for(model: RobotModel, joints) -> Layout:
     ckind, cq, ct, tcol = [], [], [], {}
     ntan = 0
     for comp, sl in zip(full.components, full.slices):
-        if isinstance(comp, SE2):
-            wrapped[sl.start + 2] = True
-        elif isinstance(comp, Circle):
-            wrapped[sl.start] = True
+        wrapped[sl] = comp.wrapped_mask  # the components say which columns wrap
         if comp.name not in chosen:
             continue
         kind = type(comp)
         if kind not in _TAN:  # pragma: no cover - a model only makes these four
             raise InputError(f"IK cannot move component '{comp.name}' of type {kind.__name__}")
-        if isinstance(comp, Interval):
-            lo[sl.start], hi[sl.start] = comp.lower, comp.upper
-        elif isinstance(comp, (SE2, SE3)):
-            n = len(comp.lower)
-            lo[sl.start : sl.start + n] = comp.lower
-            hi[sl.start : sl.start + n] = comp.upper
+        lo[sl], hi[sl] = comp.coordinate_bounds()  # ±inf for angles and quaternion parts
         ckind.append(_KIND[kind])
         cq.append(sl.start)
         ct.append(ntan)

@@ -56,12 +56,9 @@ class _Geometry:
     """
 
     def __init__(self, spec, metric: str) -> None:
-        from ..spaces._components import Circle, Interval
-
         self.spec, self.metric = spec, metric
-        self.fast = metric == "wrapped" and all(
-            isinstance(c, (Circle, Interval)) for c in spec.components
-        )
+        # one-coordinate factors (S¹, I): per-column |Δ| and linear steps are the metric
+        self.fast = metric == "wrapped" and all(c.n_coords == 1 for c in spec.components)
         if self.fast:
             self.w = np.ones(spec.n_coords)
             for weight, sl in zip(spec.weights, spec.slices):
