@@ -16,11 +16,18 @@ a bomb stops within a few dozen events), recursive aliases, the integer digit
 cap, and only the tags of plain data (``str``, ``int``, ``float``, ``bool``,
 ``null``, ``binary``, ``timestamp``, ``map``, ``seq``). Merge keys (``<<``) keep
 their meaning: explicit keys win over merged ones.
+
+**Sinks.** ``stream_load(text, sinks={"obstacles": f})`` hands every item of
+the top-level mapping's ``obstacles`` list to ``f(item, index)`` as soon as
+the item is complete, and leaves that list empty in the result: a reader can
+turn each item into its compact form at once, so the parsed list never exists
+whole (a list with an anchor, or given by an alias, is kept as usual).
 """
 
 from __future__ import annotations
 
-import sys
+import re
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import yaml
@@ -35,7 +42,18 @@ _SEQ_TAGS = (None, "!", "tag:yaml.org,2002:seq")
 
 
 class _Frame:
-    __slots__ = ("anchor", "key", "key_line", "kind", "merges", "seen", "start", "value")
+    __slots__ = (
+        "anchor",
+        "key",
+        "key_line",
+        "kind",
+        "merges",
+        "n",
+        "seen",
+        "sink",
+        "start",
+        "value",
+    )
 
     def __init__(self, kind: str, value, anchor, start: int) -> None:
         self.kind = kind
@@ -46,6 +64,8 @@ class _Frame:
         self.key_line = 0
         self.seen: dict | None = {} if kind == "map" else None
         self.merges: list | None = None
+        self.sink: Callable[[Any, int], None] | None = None
+        self.n = 0
 
 
 _NO_KEY = object()
@@ -62,23 +82,33 @@ def _parser_class():
 class _Rules(BoundedLoader):
     """BoundedLoader's limits, resolver and constructors, fed by another parser."""
 
+    def __init__(self, text: str) -> None:
+        super().__init__(text)
+        self._memo: dict[str, Any] = {}
+        self._strings: dict[str, str] = {}
 
-def stream_load(text: str) -> Any:
-    """Load one YAML document under the bounded rules; raises PyYAML errors with marks."""
+
+def stream_load(text: str, sinks: Mapping[str, Callable[[Any, int], None]] | None = None) -> Any:
+    """Load one YAML document under the bounded rules; raises PyYAML errors with marks.
+
+    ``sinks``: top-level keys whose list items go to ``sink(item, index)`` instead
+    of into the list (see the module docstring). What a sink raises propagates.
+    """
     rules = _Rules(text)
     cparser = _parser_class()
     # Made before the try: a Ctrl-C while it is built must stay a KeyboardInterrupt,
     # not become an UnboundLocalError in the finally clause.
     parser = cparser(text) if cparser is not None else None
     try:
-        return _build(rules, parser.get_event if parser is not None else rules.get_event)
+        get_event = parser.get_event if parser is not None else rules.get_event
+        return _build(rules, get_event, sinks or {})
     finally:
         if parser is not None:
             parser.dispose()
         rules.dispose()
 
 
-def _build(rules: _Rules, get_event) -> Any:
+def _build(rules: _Rules, get_event, sinks: Mapping) -> Any:
     event = get_event()  # StreamStart
     event = get_event()
     if isinstance(event, yaml.StreamEndEvent):
@@ -97,6 +127,10 @@ def _build(rules: _Rules, get_event) -> Any:
             return
         top = stack[-1]
         if top.kind == "seq":
+            if top.sink is not None:
+                top.sink(value, top.n)
+                top.n += 1
+                return
             top.value.append(value)
             return
         if top.key is _NO_KEY:
@@ -176,9 +210,19 @@ def _build(rules: _Rules, get_event) -> Any:
             rules._count(1, mark)
             if event.anchor is not None:
                 sizes[event.anchor] = None  # in progress
-            stack.append(
-                _Frame("map" if is_map else "seq", {} if is_map else [], event.anchor, rules._nodes)
+            frame = _Frame(
+                "map" if is_map else "seq", {} if is_map else [], event.anchor, rules._nodes
             )
+            if (
+                sinks
+                and not is_map
+                and event.anchor is None
+                and len(stack) == 1
+                and stack[0].kind == "map"
+                and isinstance(stack[0].key, str)
+            ):
+                frame.sink = sinks.get(stack[0].key)
+            stack.append(frame)
         elif kind is yaml.MappingEndEvent or kind is yaml.SequenceEndEvent:
             frame = stack.pop()
             value = frame.value
@@ -216,10 +260,32 @@ class _Merge:
         return id(self)
 
 
+# Plain decimal numbers, which every implicit resolver before the float and int
+# ones refuses, so they resolve to these tags; read with float() / int() directly
+# (equal to the YAML 1.2 constructors' result for them: no "_", at most 18 digits).
+_PLAIN_FLOAT = re.compile(
+    r"[-+]?(?:[0-9]+\.[0-9]*(?:[eE][-+]?[0-9]+)?|[0-9]+[eE][-+]?[0-9]+|\.[0-9]+(?:[eE][-+]?[0-9]+)?)\Z"
+)
+_PLAIN_INT = re.compile(r"[-+]?[0-9]{1,18}\Z")
+#: Resolved plain scalars other than numbers (keys, kinds, names) kept per load,
+#: up to this many distinct texts.
+_MEMO_MAX = 4096
+
+
 def _scalar(rules: _Rules, event, stack: list[_Frame]):
     tag = event.tag
+    text = event.value
+    plain = tag is None and event.implicit[0]
+    if plain:
+        if _PLAIN_FLOAT.match(text):
+            return float(text)
+        if _PLAIN_INT.match(text):
+            return int(text)
+        memo = rules._memo
+        if text in memo:
+            return memo[text]
     if tag is None or tag == "!":
-        tag = rules.resolve(ScalarNode, event.value, event.implicit)
+        tag = rules.resolve(ScalarNode, text, event.implicit)
     if tag == _MERGE_TAG and stack and stack[-1].kind == "map" and stack[-1].key is _NO_KEY:
         return _Merge()
     constructor = rules.yaml_constructors.get(tag)
@@ -227,10 +293,18 @@ def _scalar(rules: _Rules, event, stack: list[_Frame]):
         raise yaml.constructor.ConstructorError(
             None, None, f"could not determine a constructor for the tag {tag!r}", event.start_mark
         )
-    node = ScalarNode(tag, event.value, event.start_mark, event.end_mark, event.style)
+    node = ScalarNode(tag, text, event.start_mark, event.end_mark, event.style)
     value = constructor(rules, node)
+    strings = rules._strings
     if type(value) is str and len(value) <= 64:
-        value = sys.intern(value)  # keys repeat in every obstacle: store each once
+        # keys and kinds repeat in every obstacle: one object each (a per-load table,
+        # not sys.intern, whose table would keep 1e5 unique names alive)
+        if value in strings:
+            value = strings[value]
+        elif len(strings) < _MEMO_MAX:
+            strings[value] = value
+    if plain and tag != _MERGE_TAG and len(rules._memo) < _MEMO_MAX:
+        rules._memo[text] = value  # str, bool, None or a timestamp: immutable
     return value
 
 

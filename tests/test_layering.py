@@ -61,7 +61,12 @@ KNOWN_CYCLES = {
         "the stream loader subclasses the bounded loader and _yaml calls it lazily; "
         "one module or a third one for the shared loader"
     ),
-    ("cspace_ompl._ranges", "cspace_ompl.collision._world"): "see KNOWN_UPWARD",
+    (
+        "cspace_ompl._ranges",
+        "cspace_ompl.collision._obstacle_table",
+        "cspace_ompl.collision._world",
+        "cspace_ompl.collision._world_arrays",
+    ): "see KNOWN_UPWARD (_ranges.check_obstacles)",
     ("cspace_ompl.scene._moveit", "cspace_ompl.scene._moveit_goals"): (
         "_moveit_goals reads _moveit's object key lists and _at (= _fields.join) back; "
         "they can come from _fields (pose2's file)"

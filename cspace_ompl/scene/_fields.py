@@ -29,17 +29,18 @@ __all__ = [
 ]
 
 
-def read_yaml(path: str | os.PathLike[str], what: str = "scene") -> Any:
+def read_yaml(path: str | os.PathLike[str], what: str = "scene", sinks=None) -> Any:
     """Read a YAML file through the bounded reader and loader.
 
     Only plain YAML data is accepted (``SafeLoader``: no ``!!python/...``
     tags). The file must be a regular UTF-8 file under the ``max_yaml_mb``
     cap; duplicate keys, alias bombs, deep nesting and huge integers are
     refused (see :mod:`cspace_ompl._yaml`). Every problem is a SceneError.
+    ``sinks`` streams top-level lists item by item (:mod:`cspace_ompl._yaml_stream`).
     """
     from .._readers import read_yaml_file
 
-    return read_yaml_file(path, what, SceneError)
+    return read_yaml_file(path, what, SceneError, sinks)
 
 
 def _join(path: str, key: str | int) -> str:

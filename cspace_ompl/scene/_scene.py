@@ -92,7 +92,12 @@ def _pose(doc: Doc, pose, path: str) -> np.ndarray:
     return m
 
 
-def _obstacle(doc: Doc, d, i: int, base: Path, path: str | None = None):
+def _obstacle(d, i: int, base: Path, file, path: str | None = None):
+    """Obstacle ``i`` of a scene file named ``file`` (for callers without a Doc)."""
+    return _read_obstacle(Doc(file), d, i, base, path)
+
+
+def _read_obstacle(doc: Doc, d, i: int, base: Path, path: str | None = None):
     from ..collision import Obstacle
 
     path = path or f"obstacles[{i}]"
@@ -214,7 +219,7 @@ def _attached(doc: Doc, items, base: Path) -> list:
             for k, t in enumerate(doc.sequence(d.get("touch_links", []), join(path, "touch_links")))
         )
         shape = {k: v for k, v in d.items() if k not in ("link", "touch_links")}
-        o = _obstacle(doc, shape, i, base, path)
+        o = _read_obstacle(doc, shape, i, base, path)
         mesh = (o.vertices, o.faces) if o.vertices is not None else None
         geom = Geometry(o.kind, o.size, o.pose, filename=o.filename, mesh=mesh)
         out.append(AttachedObject(o.name, link, [geom], touch))
@@ -248,7 +253,10 @@ def load_scene(
     doc = Doc(path)
     cache = cache if cache is not None else ModelCache()
     base = Path(path).resolve().parent
-    data = read_yaml(path)
+    from ._obstacle_stream import ObstacleSink, read_obstacles  # compact, streamed
+
+    sink = ObstacleSink(lambda o, i: _read_obstacle(doc, o, i, base), doc.file)
+    data = read_yaml(path, sinks={"obstacles": sink})
     if data is None:
         raise SceneError(
             "the scene file is empty",
@@ -283,10 +291,7 @@ def load_scene(
         model = derived_model(model, _attached(doc, data["attached"], base))
     group_name, joints = _group(doc, robot, srdf, model)
     fixed = doc.mapping(robot.get("fixed", {}), "robot.fixed")
-    obstacles = [
-        _obstacle(doc, o, i, base)
-        for i, o in enumerate(doc.sequence(data.get("obstacles", []), "obstacles"))
-    ]
+    obstacles = read_obstacles(data, "obstacles", doc.file, sink.build, sink=sink)
     sc = _self_collision(doc, data.get("self_collision", {}), srdf, self_collision)
     planner = planner_settings(doc, data.get("planner"))
     allowed = sc["allowed"]
