@@ -110,6 +110,12 @@ def record() -> dict:
         out["queries"][f"{key}/{planner}/{seed}/{metric}"] = _entry(res)
     scene = load_scene(ARM_SCENE)
     chk, q = scene.checker, scene.queries[0]
+    # Compile (or load) the kernels before the timed plans: a cold numba compile
+    # inside plan() would count against its time limit and change the answers.
+    chk.is_valid(q.start)
+    chk.check_motion(q.start, q.goal)
+    chk.check_motion_dense(q.start, q.goal)
+    chk.clearance(q.start)
     for planner, seed, simplify in ARM_QUERIES:
         res = co.plan(
             chk, q.start, q.goal, planner=planner, seed=seed, time=TIME,
