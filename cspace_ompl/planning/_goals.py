@@ -181,7 +181,7 @@ class _Pose:
         except PlanningError:
             raise
         except CspaceError as exc:
-            raise PlanningError(exc.message, element=what, hint=exc.hint) from None
+            raise exc.relocate(element=what, kind=PlanningError) from None
         self.target = target
         self._narrow(ranges)
 

@@ -83,7 +83,7 @@ def _check_endpoint(spec: Spec, q, what: str, state_fn, checker) -> np.ndarray:
     try:
         qn = spec.check_config(q, what)
     except InputError as exc:
-        raise PlanningError(exc.message, element=what, hint=exc.hint) from None
+        raise exc.relocate(element=what, kind=PlanningError) from None
     try:
         ok = state_fn(qn)
     except CspaceError:

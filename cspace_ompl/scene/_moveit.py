@@ -568,7 +568,7 @@ def _collision_object(
         try:
             out.append(Obstacle(oid if len(shapes) == 1 else f"{oid}/{k}", **kw))
         except SceneError as exc:
-            raise doc.fail(shape_where, exc.message, exc.hint) from None
+            raise exc.relocate(file=doc.file, element=shape_where, kind=SceneError) from None
     return oid, out
 
 

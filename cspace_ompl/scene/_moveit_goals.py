@@ -417,7 +417,7 @@ def _bind_set(cset: ConstraintSet, model, kin, joints, held, file, frames=None):
             **kw,
         )
     except CspaceError as exc:
-        raise SceneError(exc.message, file=file, element=cset.where, hint=exc.hint) from None
+        raise exc.relocate(file=file, element=cset.where, kind=SceneError) from None
     return ConstraintGoal(target, checks, ranges, description=cset.where)
 
 
@@ -537,4 +537,4 @@ def path_constraint_from_moveit(cset: ConstraintSet, model, file, frames=None):
     try:
         return PathConstraint(**kw)
     except CspaceError as exc:
-        raise SceneError(exc.message, file=file, element=where, hint=exc.hint) from None
+        raise exc.relocate(file=file, element=where, kind=SceneError) from None

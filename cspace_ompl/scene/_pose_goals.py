@@ -88,7 +88,7 @@ def _pose(d, model, path: str, file):
             offset=offset,
         )
     except CspaceError as exc:
-        raise SceneError(exc.message, file=file, element=path, hint=exc.hint) from None
+        raise exc.relocate(file=file, element=path, kind=SceneError) from None
 
 
 def parse_pose_goal(value, model, path: str, file, config: Callable):
@@ -174,4 +174,4 @@ def parse_path_constraint(value, model, path: str, file):
     try:
         return PathConstraint(**kw)
     except CspaceError as exc:
-        raise SceneError(exc.message, file=file, element=path, hint=exc.hint) from None
+        raise exc.relocate(file=file, element=path, kind=SceneError) from None
