@@ -27,8 +27,9 @@ from .._quirks import warn_quirk
 from ..errors import CspaceError, SceneError
 from ..robot._attached import derived_model
 from ..robot._group import fix_start_bounds
-from ._fields import as_list, as_mapping, as_str, check_keys, join
-from ._scene import ModelCache, PlannerSettings, Query, Scene, _expect, _make_checker, _planner
+from ._fields import Doc, join
+from ._model import ModelCache, PlannerSettings, Query, Scene, make_checker
+from ._settings import expectations, planner_settings, virtual_joint_setting
 
 __all__ = ["load_moveit_block", "load_moveit_problem"]
 
@@ -186,14 +187,7 @@ def load_moveit_problem(
         ``workspace_parameters`` (default :data:`DEFAULT_WORKSPACE`).
     """
     from ._fields import read_yaml
-    from ._moveit import (
-        _Doc,
-        _Frames,
-        attached_objects,
-        check_state_joints,
-        load_motion_plan_request,
-        load_planning_scene,
-    )
+    from ._moveit import _Doc, load_motion_plan_request, load_planning_scene
 
     cache = cache if cache is not None else ModelCache()
     roots = [Path(p) for p in package_roots]
@@ -210,42 +204,15 @@ def load_moveit_problem(
     kw: dict = {}
     if vj is not None:
         kw["virtual_joint"] = vj
-        bounds = _base_bounds(
-            vj,
-            req.workspace if req.workspace is not None else workspace,
-            [scene_state, req.start_state],
-        )
+        ws = req.workspace if req.workspace is not None else workspace
+        bounds = _base_bounds(vj, ws, [scene_state, req.start_state])
         if bounds:
             kw["bounds"] = bounds
     model = cache.model(Path(urdf), package_roots=roots, **kw) if kw else base_model
     ps = load_planning_scene(scene_file, model=model, data=scene_data)
     rdoc = _Doc(rfile)
-    check_state_joints(rdoc, req.start_state, model)
-    state = type(req.start_state)(
-        joints={**ps.state.joints, **req.start_state.joints},
-        multi_dof={**ps.state.multi_dof, **req.start_state.multi_dof},
-        attached=req.start_state.attached,
-        where="start_state",
-    )
-    frames = _Frames(rdoc, model, state)
-    frames.named = dict(ps.frames)
-    attached = {a.name: a for a in ps.attached}
-    attached.update({a.name: a for a in attached_objects(rdoc, state, frames)})
-    full = derived_model(model, list(attached.values()), ps.link_padding, ps.link_scale)
-    if req.group:
-        if srdf_obj is None:
-            raise SceneError(
-                f"the request plans for group '{req.group}' but no SRDF was given",
-                file=rfile,
-                element="group_name",
-                hint="pass the robot's SRDF",
-            )
-        try:
-            joints = srdf_obj.group_joints(req.group, full)
-        except CspaceError as exc:
-            raise SceneError(exc.message, file=rfile, element="group_name", hint=exc.hint) from None
-    else:
-        joints = [j for j in full.dof_joints if not full.joint_by_name[j].virtual]
+    state, full, frames = _start_state_model(rdoc, req, ps, model)
+    joints = _group_joints(req, srdf_obj, full, rfile)
     group_set = set(joints)
     fixed = _held_values(full, state, group_set, rfile)
     pairs = None
@@ -253,7 +220,7 @@ def load_moveit_problem(
         from ..collision import auto_disabled_pairs
 
         pairs = [(a, b) for a, b, _ in auto_disabled_pairs(model, progress=True)]
-    checker = _make_checker(
+    checker = make_checker(
         full,
         ps.obstacles,
         str(scene_file),
@@ -267,36 +234,99 @@ def load_moveit_problem(
         resolution=resolution,
     )
     spec = checker.spec
-    if start is not None:
-        start_values, start_multi = _state(srdf_obj, req.group, start, rfile, "start"), {}
-    else:
-        start_values, start_multi = state.joints, state.multi_dof
-    q_start = _group_config(
-        start_values,
-        joints,
-        spec,
-        "the start state",
-        rfile,
-        "start_state.joint_state",
-        start_multi,
-    )
-    q_start = fix_start_bounds(spec, q_start, rfile, "start_state")
-    from ._moveit_goals import goal_frames, goal_from_moveit
-
+    q_start = _start(rdoc, start, srdf_obj, req, state, joints, spec)
     # constraint frames: fixed frames, objects and their subframes (attached ones move)
+    named = _goal_frames(sdoc, rdoc, model, ps, state, frames)
+    q_goal, tol = _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints, named)
+    if planner is None:
+        planner = _request_planner(req)
+    planner.scaling = req.scaling
+    label = name or Path(request_file).stem.replace(".request", "")
+    query = Query(label, q_start, q_goal, tol, {})
+    if req.path_constraints is not None:  # scene/_moveit_goals.py
+        from ._moveit_goals import path_constraint_from_moveit
+
+        query.path_constraint = path_constraint_from_moveit(req.path_constraints, full, rfile,
+                                                            frames=named)  # fmt: skip
+    scene = Scene(
+        str(scene_file), label, full, checker, [query], planner, dict(expect or {}), srdf_obj
+    )
+    query.scene = scene
+    return scene
+
+
+def _start(rdoc, start, srdf_obj, req, state, joints, spec) -> np.ndarray:
+    """The start configuration: a group state by name, or the start state's values."""
+    if start is not None:
+        values, multi = _state(rdoc, srdf_obj, req.group, start, "start"), {}
+    else:
+        values, multi = state.joints, state.multi_dof
+    where = "start_state.joint_state"
+    q = _group_config(values, joints, spec, "the start state", rdoc.file, where, multi)
+    return fix_start_bounds(spec, q, rdoc.file, "start_state")
+
+
+def _start_state_model(rdoc, req, ps, model):
+    """The start state (the scene's state overlaid by the request's) and the model
+    with the attached objects, link padding and scale of both."""
+    from ._moveit import _Frames, attached_objects, check_state_joints
+
+    check_state_joints(rdoc, req.start_state, model)
+    state = type(req.start_state)(
+        joints={**ps.state.joints, **req.start_state.joints},
+        multi_dof={**ps.state.multi_dof, **req.start_state.multi_dof},
+        attached=req.start_state.attached,
+        where="start_state",
+    )
+    frames = _Frames(rdoc, model, state)
+    frames.named = dict(ps.frames)
+    attached = {a.name: a for a in ps.attached}
+    attached.update({a.name: a for a in attached_objects(rdoc, state, frames)})
+    full = derived_model(model, list(attached.values()), ps.link_padding, ps.link_scale)
+    return state, full, frames
+
+
+def _goal_frames(sdoc, rdoc, model, ps, state, frames) -> dict:
+    """The frames goal constraints may name: fixed frames, objects and their subframes
+    in the scene's state and in the request's start state (``_moveit_goals.goal_frames``)."""
+    from ._moveit import _Frames
+    from ._moveit_goals import goal_frames
+
     sframes = _Frames(sdoc, model, ps.state)
     sframes.named = dict(ps.frames)
-    named = goal_frames(ps.frames, [(sdoc, ps.state, sframes), (rdoc, state, frames)])
-    goal_obj = None  # pose goals and alternatives (scene/_moveit_goals.py)
-    if goal is None:
+    return goal_frames(ps.frames, [(sdoc, ps.state, sframes), (rdoc, state, frames)])
+
+
+def _group_joints(req, srdf_obj, full, rfile) -> list[str]:
+    """The planning group's joints: the SRDF group of the request, or every DoF joint."""
+    if not req.group:
+        return [j for j in full.dof_joints if not full.joint_by_name[j].virtual]
+    if srdf_obj is None:
+        raise SceneError(
+            f"the request plans for group '{req.group}' but no SRDF was given",
+            file=rfile,
+            element="group_name",
+            hint="pass the robot's SRDF",
+        )
+    try:
+        return srdf_obj.group_joints(req.group, full)
+    except CspaceError as exc:
+        raise exc.relocate(file=rfile, element="group_name", kind=SceneError) from None
+
+
+def _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints, named):
+    """``(goal, tolerance)``: a group state by name, a pose goal (``_moveit_goals``),
+    or the request's joint constraints."""
+    from ._moveit_goals import goal_from_moveit
+
+    rfile, spec, group_set = rdoc.file, checker.spec, set(joints)
+    if goal is not None:
+        goal_values, tol = _state(rdoc, srdf_obj, req.group, goal, "goal"), None
+    else:
         goal_obj = goal_from_moveit(req.goals, full, checker.group.joints, state.joints, rfile,
                                     frames=named)  # fmt: skip
-    if goal is not None:
-        goal_values = _state(srdf_obj, req.group, goal, rfile, "goal")
-        tol = None
-    elif goal_obj is not None:
-        goal_values, tol = None, None
-    else:
+        if goal_obj is not None:  # pose goals and alternatives
+            return goal_obj, None
         if len(req.goals) > 1:
             raise SceneError(
                 f"{len(req.goals)} alternative goal_constraints are not supported",
@@ -315,46 +345,35 @@ def load_moveit_problem(
             )
         goal_values = g.values
         tol = min(min(b, a) for n, (b, a) in g.tolerances.items() if n in group_set)
-    q_goal = goal_obj
-    if goal_values is not None:
-        q_goal = _group_config(
-            goal_values, joints, spec, "the goal", rfile, "goal_constraints[0].joint_constraints"
-        )
-    if planner is None:
-        from ..planning import PLANNERS
-
-        planner = PlannerSettings()
-        if req.planner_id and req.planner_id.split("kConfigDefault")[0] in PLANNERS:
-            planner.name = req.planner_id.split("kConfigDefault")[0]
-        if req.allowed_planning_time and req.allowed_planning_time > 0:
-            planner.time = float(req.allowed_planning_time)
-    planner.scaling = req.scaling
-    label = name or Path(request_file).stem.replace(".request", "")
-    query = Query(label, q_start, q_goal, tol, {})
-    if req.path_constraints is not None:  # scene/_moveit_goals.py
-        from ._moveit_goals import path_constraint_from_moveit
-
-        query.path_constraint = path_constraint_from_moveit(req.path_constraints, full, rfile,
-                                                            frames=named)  # fmt: skip
-    scene = Scene(
-        str(scene_file), label, full, checker, [query], planner, dict(expect or {}), srdf_obj
-    )
-    query.scene = scene
-    return scene
+    where = "goal_constraints[0].joint_constraints"
+    return _group_config(goal_values, joints, spec, "the goal", rfile, where), tol
 
 
-def _state(srdf, group, name, file, what):
+def _request_planner(req) -> PlannerSettings:
+    """Planner defaults from the request: its ``planner_id`` and ``allowed_planning_time``
+    when they name a registered planner and a positive time."""
+    from ..planning import PLANNERS
+
+    planner = PlannerSettings()
+    if req.planner_id and req.planner_id.split("kConfigDefault")[0] in PLANNERS:
+        planner.name = req.planner_id.split("kConfigDefault")[0]
+    if req.allowed_planning_time and req.allowed_planning_time > 0:
+        planner.time = float(req.allowed_planning_time)
+    return planner
+
+
+def _state(doc, srdf, group, name, what):
+    """The values of SRDF group state ``name`` (the request's ``what``: start or goal)."""
     if srdf is None or group is None:
-        raise SceneError(
+        raise doc.fail(
+            what,
             f"{what} '{name}' names a group state, but there is no SRDF group",
-            file=file,
-            element=what,
-            hint="pass the robot's SRDF and a request with group_name",
+            "pass the robot's SRDF and a request with group_name",
         )
     try:
         return srdf.state(group, name)
     except CspaceError as exc:
-        raise SceneError(exc.message, file=file, element=what, hint=exc.hint) from None
+        raise exc.relocate(file=doc.file, element=what, kind=SceneError) from None
 
 
 def load_moveit_block(
@@ -365,40 +384,37 @@ def load_moveit_block(
     The file may also say ``self_collision: auto`` (or true/false), and
     ``moveit.virtual_joint: from_srdf`` (the default), ``none`` or a mapping.
     """
-    from ._scene import _virtual_joint_setting
-
-    block = as_mapping(data["moveit"], "moveit", file)
-    check_keys(block, MOVEIT_KEYS, "moveit", file, required=("scene", "request", "urdf"))
+    doc = Doc(file)
+    block = doc.mapping(data["moveit"], "moveit")
+    doc.keys(block, MOVEIT_KEYS, "moveit", required=("scene", "request", "urdf"))
     paths = {
-        k: base / as_str(block[k], join("moveit", k), file)
+        k: base / doc.text(block[k], join("moveit", k))
         for k in ("scene", "request", "urdf", "srdf")
         if k in block
     }
     roots = [
-        base / as_str(r, f"moveit.package_roots[{i}]", file)
-        for i, r in enumerate(as_list(block.get("package_roots", []), "moveit.package_roots", file))
+        base / doc.text(r, f"moveit.package_roots[{i}]")
+        for i, r in enumerate(doc.sequence(block.get("package_roots", []), "moveit.package_roots"))
     ]
     if "workspace" in data:
-        raise SceneError(
+        raise doc.fail(
+            "workspace",
             "the workspace comes from the MoveIt request (workspace_parameters)",
-            file=file,
-            element="workspace",
-            hint="remove the key from the scene file",
+            "remove the key from the scene file",
         )
     sc = data.get("self_collision", True)
     if sc not in (True, False, "auto"):
-        raise SceneError(
+        raise doc.fail(
+            "self_collision",
             f"self_collision {sc!r}: a MoveIt problem takes true, false or auto",
-            file=file,
-            element="self_collision",
-            hint="the SRDF and the scene's ACM give the pairs; auto adds the sampled ones",
+            "the SRDF and the scene's ACM give the pairs; auto adds the sampled ones",
         )
     if self_collision is not None:
         sc = {"auto": "auto", "on": True, "off": False}[self_collision]
     vj = block.get("virtual_joint", "from_srdf")
     if vj != "from_srdf":
-        vj = _virtual_joint_setting(vj, None, file)
-    planner = _planner(data.get("planner"), file) if "planner" in data else None
+        vj = virtual_joint_setting(doc, vj, None)
+    planner = planner_settings(doc, data.get("planner")) if "planner" in data else None
     scene = load_moveit_problem(
         paths["scene"],
         paths["request"],
@@ -407,10 +423,10 @@ def load_moveit_block(
         package_roots=roots,
         cache=cache,
         planner=planner,
-        start=as_str(block["start"], "moveit.start", file) if "start" in block else None,
-        goal=as_str(block["goal"], "moveit.goal", file) if "goal" in block else None,
+        start=doc.text(block["start"], "moveit.start") if "start" in block else None,
+        goal=doc.text(block["goal"], "moveit.goal") if "goal" in block else None,
         resolution=resolution or (planner.resolution if planner else None),
-        expect=_expect(data.get("expect", {}), "expect", file),
+        expect=expectations(doc, data.get("expect", {}), "expect"),
         name=str(data.get("name", Path(file).stem)),
         self_collision=sc,
         virtual_joint=vj if vj is not None else "none",
