@@ -2,11 +2,9 @@
 
 FCL segfaults on coordinates near 1e300, a step of 1e-300 asks for an
 allocation of exabytes, and a checking resolution larger than the robot can
-move proves nothing. These checks run before any of that happens:
+move proves nothing. These checks run before any of that happens (a world's
+obstacles are checked in :mod:`cspace_ompl.collision._world_arrays`):
 
-* :func:`check_obstacles` -- a world's obstacles are :class:`Obstacle`
-  objects, at most ``max_obstacles`` of them, each with sizes and a position
-  within ``max_coordinate`` (1e4 m, the cap URDF magnitudes already had);
 * :func:`check_step` -- a step is a finite number above a floor;
 * :func:`check_resolution_reach` -- a checker's edge resolution is no larger
   than the robot's reach (its largest lever arm or shape);
@@ -21,70 +19,17 @@ import numbers
 
 import numpy as np
 
-from ._limits import get_int_limit, get_limit, limit_hint
+from ._limits import get_int_limit, limit_hint
 from .errors import CspaceError, InputError, ModelError, SceneError
 
 __all__ = [
     "check_count",
-    "check_obstacles",
     "check_pair_count",
     "check_resolution_reach",
     "check_state_budget",
     "check_step",
     "nearest_moving_joint",
 ]
-
-
-def check_obstacles(obstacles) -> list:
-    """Validate a world's obstacle list; return it as a list.
-
-    Raises
-    ------
-    InputError
-        Not a sequence of Obstacle objects.
-    SceneError
-        Too many obstacles, or a size or position beyond ``max_coordinate``.
-    """
-    from .collision._world import Obstacle
-
-    if isinstance(obstacles, (str, bytes)) or not hasattr(obstacles, "__iter__"):
-        raise InputError(
-            f"obstacles must be a sequence of Obstacle, got {type(obstacles).__name__}",
-            hint="World([Obstacle('box', 'box', (1, 1, 1)), ...])",
-        )
-    cap_n = get_int_limit("max_obstacles")
-    items = []
-    for i, o in enumerate(obstacles):
-        if i >= cap_n:
-            raise SceneError(
-                f"more than {cap_n:,} obstacles (max_obstacles)",
-                element="obstacles",
-                hint=limit_hint("max_obstacles"),
-            )
-        if not isinstance(o, Obstacle):
-            raise InputError(
-                f"obstacle {i} is {type(o).__name__}, not an Obstacle",
-                element=f"obstacles[{i}]",
-                hint="build obstacles with cspace_ompl.collision.Obstacle",
-            )
-        items.append(o)
-    cap = get_limit("max_coordinate")
-    for o in items:
-        size = np.abs(np.asarray(o.size, dtype=float))
-        where = np.abs(np.asarray(o.pose, dtype=float)[:3, 3])
-        if size.size and float(size.max()) > cap:
-            raise SceneError(
-                f"size {list(o.size)} is beyond the {cap:g} m limit (max_coordinate)",
-                element=f"obstacle '{o.name}'",
-                hint="check the units, or " + limit_hint("max_coordinate"),
-            )
-        if float(where.max()) > cap:
-            raise SceneError(
-                f"position {o.pose[:3, 3].tolist()} is beyond the {cap:g} m limit (max_coordinate)",
-                element=f"obstacle '{o.name}'",
-                hint="check the units, or " + limit_hint("max_coordinate"),
-            )
-    return items
 
 
 def check_step(

@@ -33,7 +33,7 @@ from typing import Any
 import yaml
 from yaml.nodes import ScalarNode
 
-from ._yaml import _MERGE_TAG, BoundedLoader, YamlLimitError
+from ._yaml_rules import _MERGE_TAG, BoundedLoader, YamlLimitError
 
 __all__ = ["stream_load"]
 

@@ -29,9 +29,11 @@ LAYERS: list[tuple[str, set[str]]] = [
             "_readers",
             "_yaml",
             "_yaml_stream",
+            "_yaml_rules",
             "_diskcache",
             "_ompl",
             "_ranges",
+            "_threadsafe",
             "_version",
         },
     ),
@@ -46,32 +48,10 @@ LAYERS: list[tuple[str, set[str]]] = [
 ]
 
 #: Upward imports that remain, each with its way out.
-KNOWN_UPWARD = {
-    ("cspace_ompl._ranges", "cspace_ompl.collision._world"): (
-        "check_obstacles type-checks Obstacle; it belongs in collision/_world.py (hard2's file)"
-    ),
-    ("cspace_ompl.planning._callbacks", "cspace_ompl.collision._threadsafe"): (
-        "the lock helpers know no FCL; _threadsafe.py belongs in the base layer"
-    ),
-}
+KNOWN_UPWARD: dict[tuple[str, str], str] = {}
 
 #: Import cycles that remain (as sorted module tuples), each with its way out.
-KNOWN_CYCLES = {
-    ("cspace_ompl._yaml", "cspace_ompl._yaml_stream"): (
-        "the stream loader subclasses the bounded loader and _yaml calls it lazily; "
-        "one module or a third one for the shared loader"
-    ),
-    (
-        "cspace_ompl._ranges",
-        "cspace_ompl.collision._obstacle_table",
-        "cspace_ompl.collision._world",
-        "cspace_ompl.collision._world_arrays",
-    ): "see KNOWN_UPWARD (_ranges.check_obstacles)",
-    ("cspace_ompl.scene._moveit", "cspace_ompl.scene._moveit_goals"): (
-        "_moveit_goals reads _moveit's object key lists and _at (= _fields.join) back; "
-        "they can come from _fields (pose2's file)"
-    ),
-}
+KNOWN_CYCLES: dict[tuple[str, ...], str] = {}
 
 
 def _modules(root: Path) -> dict[str, tuple[Path, bool]]:

@@ -153,7 +153,7 @@ def test_virtual_base_se3_and_se2(rng):
     for link in ("link0", "link4", "hand"):
         i, i0 = kin.link_index[link], Kinematics(fixed).link_index[link]
         np.testing.assert_allclose(P[:, i], T @ P0[:, i0], atol=1e-12)
-    with pytest.raises(co.ModelError, match="unknown base"):
+    with pytest.raises(co.InputError, match="unknown base"):
         load_robot(ROBOTS / "arm7.urdf", base="se4")
 
 

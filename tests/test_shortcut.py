@@ -34,7 +34,7 @@ def disk_world(centre=(0.0, 0.0), radius=0.5):
 
 
 def test_shortcut_keeps_endpoints_validity_and_never_lengthens():
-    spec = co.Spec([co.Interval("x", -1, 1), co.Interval("y", -1, 1)])
+    spec = co.Spec([co.IntervalComponent("x", -1, 1), co.IntervalComponent("y", -1, 1)])
     _, edge_ok = disk_world()
     rng = np.random.default_rng(0)
     # a zig-zag around the disk: valid but long
@@ -53,7 +53,7 @@ def test_shortcut_keeps_endpoints_validity_and_never_lengthens():
 
 
 def test_shortcut_free_space_gives_the_geodesic_across_the_seam():
-    spec = co.Spec([co.Circle("a"), co.Interval("y", -1, 1)])
+    spec = co.Spec([co.CircleComponent("a"), co.IntervalComponent("y", -1, 1)])
     path = np.array([[3.0, 0.0], [2.0, 0.5], [0.0, 0.5], [-2.0, 0.5], [-3.0, 0.0]])
     out = shortcut_path(
         path, lambda a, b: True, spec, "wrapped", np.random.default_rng(1), time.perf_counter() + 5
@@ -63,7 +63,7 @@ def test_shortcut_free_space_gives_the_geodesic_across_the_seam():
 
 
 def test_shortcut_is_deterministic_for_a_seed_and_respects_the_deadline():
-    spec = co.Spec([co.Interval("x", -1, 1), co.Interval("y", -1, 1)])
+    spec = co.Spec([co.IntervalComponent("x", -1, 1), co.IntervalComponent("y", -1, 1)])
     _, edge_ok = disk_world()
     path = np.array([[-0.9, -0.1], [-0.7, 0.7], [0.1, 0.9], [0.8, 0.8], [0.9, 0.0]])
     a = shortcut_path(path, edge_ok, spec, "wrapped", np.random.default_rng(5), 1e300)
@@ -143,7 +143,7 @@ def test_dense_edge_check_gives_the_validate_path_verdict():
 
 
 def test_memo_gives_the_same_path_with_fewer_checks_and_min_cut_and_stop_hold():
-    spec = co.Spec([co.Interval("x", -1, 1), co.Interval("y", -1, 1)])
+    spec = co.Spec([co.IntervalComponent("x", -1, 1), co.IntervalComponent("y", -1, 1)])
     _, edge_ok = disk_world()
     rng0 = np.random.default_rng(5)
     # a long random valid walk around the disk

@@ -36,7 +36,7 @@ scenes' random edges).
 
 **Threads.** Every public check holds the checker's lock (the FCL objects hold
 the last transforms), so a checker shared by threads answers as it does alone;
-see :mod:`cspace_ompl.collision._threadsafe`. Threads that check in parallel
+see :mod:`cspace_ompl._threadsafe`. Threads that check in parallel
 get no speed-up from sharing one: give each its own checker.
 """
 
@@ -48,13 +48,13 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from .._threadsafe import make_thread_safe
 from ..errors import InputError, ModelError
 from ..robot._group import JointGroup
 from ..robot._kinematics import Kinematics
 from ..robot._model import RobotModel
 from ._codes import CHECK_FREE, CHECK_UNSURE
 from ._shapes import Shape, fcl_transform, shape_from_geometry
-from ._threadsafe import make_thread_safe
 from ._world import World
 
 __all__ = ["DEFAULT_RESOLUTION", "RobotChecker", "bisection_order"]

@@ -146,7 +146,7 @@ class ObstacleTable(Sequence):
             i += n
         if not 0 <= i < n:
             raise IndexError("obstacle index out of range")
-        from ._world import Obstacle
+        from ._obstacle import Obstacle
 
         if i in self._meshes:
             return self._meshes[i]

@@ -13,134 +13,21 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import SceneError
+from ._obstacle import Obstacle
 from ._obstacle_table import KIND_NAMES, ObstacleTable
 from ._shapes import (
     Shape,
     fcl_transform,
-    load_mesh,
     primitive_dims,
     primitive_geometry,
-    shape_from_primitive,
 )
+from ._world_arrays import check_obstacles, check_table, padded_arrays
 
 __all__ = ["Obstacle", "ObstacleTable", "World"]
-
-_SIZES = {"box": 3, "sphere": 1, "cylinder": 2, "capsule": 2, "cone": 2}
-
-
-@dataclass
-class Obstacle:
-    """One obstacle.
-
-    Attributes
-    ----------
-    name : str
-    kind : {"box", "sphere", "cylinder", "capsule", "cone", "mesh"}
-    size : tuple
-        box (x, y, z); sphere (r,); cylinder, capsule and cone (radius, length),
-        length along the local z axis (a cone's apex at +length/2); mesh: scale
-        (sx, sy, sz).
-    pose : ndarray (4, 4)
-        Pose in the world (the robot's root frame).
-    filename : str, optional
-        Mesh file, for meshes.
-    vertices, faces : ndarray, optional
-        An in-memory mesh (V, 3) and (F, 3), instead of a file.
-    """
-
-    name: str
-    kind: str
-    size: tuple
-    pose: np.ndarray = field(default_factory=lambda: np.eye(4))
-    filename: str | None = None
-    vertices: np.ndarray | None = field(default=None, repr=False)
-    faces: np.ndarray | None = field(default=None, repr=False)
-
-    def __post_init__(self) -> None:
-        if self.kind not in (*_SIZES, "mesh"):
-            raise SceneError(
-                f"obstacle kind {self.kind!r} is not supported",
-                element=f"obstacle '{self.name}'",
-                hint="use box, sphere, cylinder, capsule or mesh",
-            )
-        size = tuple(float(s) for s in np.atleast_1d(np.asarray(self.size, dtype=float)))
-        want = _SIZES.get(self.kind, 3)
-        if len(size) != want:
-            raise SceneError(
-                f"{self.kind} needs {want} size values, got {len(size)}",
-                element=f"obstacle '{self.name}'",
-                hint={
-                    "box": "size: [x, y, z]",
-                    "sphere": "size: [radius]",
-                    "cylinder": "size: [radius, length]",
-                    "capsule": "size: [radius, length]",
-                    "cone": "size: [radius, length]",
-                    "mesh": "scale: [sx, sy, sz]",
-                }[self.kind],
-            )
-        if (
-            not all(np.isfinite(size))
-            or (self.kind != "mesh" and min(size) <= 0)
-            or (self.kind == "mesh" and min(abs(s) for s in size) == 0)
-        ):
-            raise SceneError(
-                f"{self.kind} size {list(size)} must be finite and positive",
-                element=f"obstacle '{self.name}'",
-                hint="give positive sizes",
-            )
-        self.size = size
-        self.pose = np.asarray(self.pose, dtype=float)
-        if self.pose.shape != (4, 4) or not np.all(np.isfinite(self.pose)):
-            raise SceneError("pose must be a finite 4×4 matrix", element=f"obstacle '{self.name}'")
-        if self.kind == "mesh":
-            self._check_mesh()
-
-    def _check_mesh(self) -> None:
-        where = f"obstacle '{self.name}'"
-        if self.vertices is None:
-            if not self.filename:
-                raise SceneError(
-                    "a mesh obstacle needs a file, or vertices and faces",
-                    element=where,
-                    hint="give file: path/to/mesh.stl",
-                )
-            return
-        v = np.asarray(self.vertices, dtype=float)
-        f = None if self.faces is None else np.asarray(self.faces)
-        ok = (
-            v.ndim == 2
-            and v.shape[1] == 3
-            and np.all(np.isfinite(v))
-            and f is not None
-            and f.ndim == 2
-            and f.shape[1] == 3
-            and len(f) > 0
-            and np.issubdtype(f.dtype, np.integer)
-            and f.min() >= 0
-            and f.max() < len(v)
-        )
-        if not ok:
-            raise SceneError(
-                "mesh vertices must be (V, 3) finite numbers and faces (F, 3) indices into them",
-                element=where,
-                hint="check the mesh's vertex and triangle lists",
-            )
-        self.vertices = v * np.asarray(self.size)
-        self.faces = f.astype(np.int64)
-
-    def shape(self, padding: float = 0.0) -> Shape:
-        mesh = None
-        if self.kind == "mesh":
-            if self.vertices is not None:
-                mesh = (self.vertices, self.faces)
-            else:
-                mesh = load_mesh(self.filename, self.size, element=f"obstacle '{self.name}'")
-        return shape_from_primitive(self.kind, self.size, self.pose, padding, mesh)
 
 
 class World:
@@ -170,15 +57,11 @@ class World:
     """
 
     def __init__(self, obstacles: Sequence[Obstacle] = (), padding: float = 0.0) -> None:
-        from .._ranges import check_obstacles
-
         if isinstance(padding, bool) or not isinstance(padding, (int, float, np.number)):
             raise SceneError(f"obstacle padding {padding!r} is not a number")
         if not np.isfinite(padding) or padding < 0:
             raise SceneError(f"obstacle padding {padding} must be >= 0")
         if isinstance(obstacles, ObstacleTable):
-            from ._world_arrays import check_table
-
             table = check_table(obstacles)  # count and magnitude caps, vectorised
         else:
             table = ObstacleTable(check_obstacles(obstacles))  # types, count, magnitudes
@@ -192,7 +75,6 @@ class World:
             )
         self.names = names
         self.padding = float(padding)
-        from ._world_arrays import padded_arrays
 
         self._kind, self._pose = table.arrays()[0], table.arrays()[2]
         self._mesh_shapes = {i: table.mesh(i).shape(padding) for i in table._meshes}

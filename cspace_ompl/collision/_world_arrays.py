@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._limits import get_int_limit, get_limit, limit_hint
-from ..errors import SceneError
+from ..errors import InputError, SceneError
 from ._obstacle_table import KIND_CODES, ObstacleTable
 
 __all__ = ["check_table", "padded_arrays"]
@@ -33,7 +33,7 @@ def check_table(table: ObstacleTable) -> ObstacleTable:
     ------
     SceneError
         Too many obstacles, or a size or position beyond ``max_coordinate``
-        (the first such obstacle is named, as :func:`cspace_ompl._ranges.check_obstacles`
+        (the first such obstacle is named, as :func:`check_obstacles`
         does for a list).
     """
     cap_n = get_int_limit("max_obstacles")
@@ -101,3 +101,55 @@ def padded_arrays(table: ObstacleTable, padding: float, mesh_shapes: dict):
     for m, shape in mesh_shapes.items():
         lo[m], hi[m] = shape.world_aabb()
     return dims, lo, hi
+
+
+def check_obstacles(obstacles) -> list:
+    """Validate a world's obstacle list; return it as a list.
+
+    Raises
+    ------
+    InputError
+        Not a sequence of Obstacle objects.
+    SceneError
+        Too many obstacles, or a size or position beyond ``max_coordinate``.
+    """
+    from ._obstacle import Obstacle
+
+    if isinstance(obstacles, (str, bytes)) or not hasattr(obstacles, "__iter__"):
+        raise InputError(
+            f"obstacles must be a sequence of Obstacle, got {type(obstacles).__name__}",
+            hint="World([Obstacle('box', 'box', (1, 1, 1)), ...])",
+        )
+    cap_n = get_int_limit("max_obstacles")
+    items = []
+    for i, o in enumerate(obstacles):
+        if i >= cap_n:
+            raise SceneError(
+                f"more than {cap_n:,} obstacles (max_obstacles)",
+                element="obstacles",
+                hint=limit_hint("max_obstacles"),
+            )
+        if not isinstance(o, Obstacle):
+            raise InputError(
+                f"obstacle {i} is {type(o).__name__}, not an Obstacle",
+                element=f"obstacles[{i}]",
+                hint="build obstacles with cspace_ompl.collision.Obstacle",
+            )
+        items.append(o)
+    cap = get_limit("max_coordinate")
+    for o in items:
+        size = np.abs(np.asarray(o.size, dtype=float))
+        where = np.abs(np.asarray(o.pose, dtype=float)[:3, 3])
+        if size.size and float(size.max()) > cap:
+            raise SceneError(
+                f"size {list(o.size)} is beyond the {cap:g} m limit (max_coordinate)",
+                element=f"obstacle '{o.name}'",
+                hint="check the units, or " + limit_hint("max_coordinate"),
+            )
+        if float(where.max()) > cap:
+            raise SceneError(
+                f"position {o.pose[:3, 3].tolist()} is beyond the {cap:g} m limit (max_coordinate)",
+                element=f"obstacle '{o.name}'",
+                hint="check the units, or " + limit_hint("max_coordinate"),
+            )
+    return items

@@ -211,7 +211,7 @@ def make_callbacks(si, ospace: OmplSpace, checker, state_fn, check_motion, metri
     :class:`EdgeValidator` with ``state_fn`` and ``check_motion`` as given
     (``check_motion`` gets ``metric=`` when it accepts it).
     """
-    from ..collision._threadsafe import unlocked_method
+    from .._threadsafe import unlocked_method
 
     direct = DIRECT_CALLBACKS and metric == "wrapped" and ospace._serializes
     state_cb = None

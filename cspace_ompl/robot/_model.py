@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import InputError, ModelError
 from ..spaces._base import Component
 from ..spaces._components import CircleComponent, IntervalComponent
 from ..spaces._rigid import SE2Component, SE3Component
@@ -172,7 +172,7 @@ class RobotModel:
         self.package_roots = tuple(str(p) for p in package_roots)
         self._data = data
         if base is not None and virtual_joint is not None:
-            raise ModelError(
+            raise InputError(
                 "give either base= or virtual_joint=, not both",
                 file=self.file,
                 hint="an SRDF virtual joint already places the robot's root",
@@ -209,7 +209,7 @@ class RobotModel:
     def _add_virtual_base(self, base: str) -> None:
         kinds = {"se2": "planar", "se3": "floating"}
         if base not in kinds:
-            raise ModelError(
+            raise InputError(
                 f"unknown base {base!r}",
                 file=self.file,
                 hint="use base='se2' (planar) or base='se3' (floating)",

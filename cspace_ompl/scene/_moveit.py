@@ -80,6 +80,8 @@ from .._quirks import warn_quirk
 from ..collision._world import Obstacle
 from ..errors import SceneError
 from ._fields import Doc, as_list, as_mapping, check_keys, join, read_yaml
+from ._moveit_keys import ATTACHED_KEYS as _ATTACHED_KEYS
+from ._moveit_keys import OBJECT_KEYS as _OBJECT_KEYS
 
 __all__ = [
     "DEFAULT_JOINT_TOLERANCE",
@@ -102,12 +104,7 @@ _SCENE_KEYS = tuple(
 )
 _STATE_KEYS = ("joint_state", "multi_dof_joint_state", "attached_collision_objects", "is_diff")
 _MULTI_DOF_KEYS = ("header", "joint_names", "transforms", "twist", "wrench")
-_ATTACHED_KEYS = ("link_name", "object", "touch_links", "detach_posture", "weight")
 _JOINT_STATE_KEYS = ("header", "name", "position", "velocity", "effort")
-_OBJECT_KEYS = tuple(
-    "header pose id type primitives primitive_poses meshes mesh_poses planes plane_poses "
-    "subframe_names subframe_poses operation".split()
-)
 _ACM_KEYS = ("entry_names", "entry_values", "default_entry_names", "default_entry_values")
 _REQUEST_KEYS = tuple(
     "workspace_parameters start_state goal_constraints path_constraints trajectory_constraints "

@@ -267,7 +267,9 @@ def goal_frames(named: Mapping, sources=()) -> dict[str, GoalFrame]:
         resolving their header frames at that state. Each object id and subframe
         ``id/name`` becomes a frame fixed to its ``link_name``.
     """
-    from ._moveit import _ATTACHED_KEYS, _OBJECT_KEYS, _at
+    from ._fields import join as _at
+    from ._moveit_keys import ATTACHED_KEYS as _ATTACHED_KEYS
+    from ._moveit_keys import OBJECT_KEYS as _OBJECT_KEYS
 
     out = {name: GoalFrame(None, np.asarray(t, dtype=float)) for name, t in named.items()}
     for doc, state, frames in sources:
