@@ -311,6 +311,7 @@ class _Query:
     q_goal: np.ndarray | None
     prepared: Any
     tol: float
+    dense_approved: set  # (a, b) bytes of edges already passed at validate's density
 
 
 def plan(
@@ -430,7 +431,67 @@ def plan(
     simplify_time = 0.0
     if exact and simplify and len(path) > 2 and _time.perf_counter() < q.deadline:
         path, simplify_time = _simplify_path(q, si, ospace, checks, path, plan_time)
+    if exact:  # nothing returned as solved may fail validate_path's dense re-check
+        path, exact, approximate, status_str = _dense_verify(q, path, status_str)
     return _result(q, si, checks, path, exact, approximate, status_str, plan_time, simplify_time)
+
+
+#: Seconds a repair sub-plan gets at least, even when the caller's time is spent
+#: (one small detour on a mesh arm takes a few milliseconds).
+REPAIR_MIN_TIME = 0.05
+
+
+def _dense_verify(q: _Query, path, status_str: str):
+    """Re-check every edge of a solved path at ``validate_path``'s density, and
+    replan the edges that fail: ``(path, exact, approximate, status)``.
+
+    The planner's edge check visits states 1 cm of robot motion apart (the
+    checker's resolution); between two of them a finger can clip a board's corner
+    that ``validate_path`` (0.005 rad and the resolution, whichever is denser)
+    then finds. Such an edge is replaced by a sub-plan between its ends whose
+    edges are all checked at the dense states (:meth:`RobotChecker.check_motion_dense`),
+    within the time left (at least :data:`REPAIR_MIN_TIME`). If a repair fails,
+    the result is not solved: the valid prefix up to the failing edge is returned
+    as an approximate path. Applies when the checker has ``check_motion_dense``
+    and is the query's own edge check (a robot checker); other checkers keep the
+    planner's edges.
+    """
+    dense = getattr(q.checker, "check_motion_dense", None)
+    if not callable(dense) or getattr(q.check_motion, "__self__", None) is not q.checker:
+        return path, True, False, status_str
+    metric = q.metric
+
+    def edge_ok(a, b) -> bool:
+        return bool(dense(a, b, metric))
+
+    out = [path[0]]
+    repaired = 0
+    approved = q.dense_approved  # edges the shortener accepted with the same check
+    for i in range(len(path) - 1):
+        a, b = path[i], path[i + 1]
+        if (a.tobytes(), b.tobytes()) in approved or edge_ok(a, b):
+            out.append(b)
+            continue
+        sub = _repair_edge(q, a, b, edge_ok)
+        if sub is None:
+            msg = (f" (edge {i} fails the dense re-check and could not be replanned in "
+                   "time; the valid part is returned)")  # fmt: skip
+            return np.asarray(out), False, True, status_str + msg
+        out.extend(sub[1:])
+        repaired += 1
+    if repaired:
+        status_str += f" ({repaired} edge(s) replanned at the dense re-check's states)"
+    return np.asarray(out), True, False, status_str
+
+
+def _repair_edge(q: _Query, a, b, edge_ok):
+    """A path from ``a`` to ``b`` whose edges pass ``edge_ok``, or None."""
+    left = max(q.deadline - _time.perf_counter(), REPAIR_MIN_TIME)
+    res = plan(q.spec, a, b, q.state_fn, planner="RRTConnect", time=left,
+               seed=q.seed, metric=q.metric, check_motion=edge_ok)  # fmt: skip
+    if not res.solved:
+        return None
+    return np.asarray(res.path)
 
 
 def _plan_scene(space, overrides: dict):
@@ -465,6 +526,7 @@ def _resolve(space, start, goal, is_valid, planner, time, seed, simplify, goal_t
     from ._params import check_arguments, check_seed, check_time
 
     q = _Query()
+    q.dense_approved = set()
     q.t_begin = _time.perf_counter()
     q.time = check_time(time)
     q.seed = check_seed(seed)
@@ -608,8 +670,14 @@ def _simplify_path(q: _Query, si, ospace, checks: _Checks, path, plan_time: floa
         dense = getattr(q.checker, "check_motion_dense", None)
         shortcut_fn = q.edge_fn
         if callable(dense) and getattr(q.check_motion, "__self__", None) is q.checker:
-            metric = q.metric
-            shortcut_fn = lambda q1, q2: dense(q1, q2, metric)  # noqa: E731
+            metric, approved = q.metric, q.dense_approved
+
+            def shortcut_fn(q1, q2) -> bool:
+                ok = bool(dense(q1, q2, metric))
+                if ok:  # _dense_verify need not check this edge again
+                    approved.add((np.asarray(q1).tobytes(), np.asarray(q2).tobytes()))
+                return ok
+
         path, extra = _shortcut(path, shortcut_fn, q.spec, q.metric, q.seed, deadline)
         checks.edge.count += extra
     else:
