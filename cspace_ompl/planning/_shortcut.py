@@ -181,8 +181,15 @@ def _shortcuts(P, edge_ok, geo, rng, over, tries, range_ratio=0.33, min_cut=0.0)
         if not edge_ok(a, b):
             continue
         # the kept pieces of the two cut edges are new edges too: a discrete check of
-        # an edge does not check its pieces at their own states
-        if not edge_ok(P[ka], a) or not edge_ok(b, P[kb + 1]):
+        # an edge does not check its pieces at their own states. The deadline is asked
+        # before each one, so a slow edge check overruns it by one call at most.
+        if over():
+            break
+        if not edge_ok(P[ka], a):
+            continue
+        if over():
+            break
+        if not edge_ok(b, P[kb + 1]):
             continue
         P = np.concatenate([P[: ka + 1], a[None], b[None], P[kb + 1 :]])
         cum = None
