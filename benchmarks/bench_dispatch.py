@@ -10,7 +10,7 @@ FastPath rows). Rows:
   proven)`` (9 arguments) and ``check_state(q, F, I, B)`` (4), which build the
   Model/Work NamedTuples inside;
 * ``old packed``: the entry points before the restructure (13 and 7 arguments,
-  ``benchmarks/_kernels_v1.py``, numba JIT; ``--old`` to include them, they
+  ``benchmarks/_old_kernels.py`` (from git), numba JIT; ``--old`` to include them, they
   compile on first use);
 * ``floor``: numba no-ops taking the same argument types: what the dispatch
   of numba's JIT costs before any work.
@@ -63,7 +63,9 @@ def main() -> None:
     rows.update({f"{k}, new entry point": v for k, v in s.raw_calls(a, b, q).items()})
     if "--old" in sys.argv:
         sys.path.insert(0, str(Path(__file__).resolve().parent))
-        import _kernels_v1 as old
+        from _old_kernels import load_old_kernels
+
+        old = load_old_kernels()
 
         F, I, B, T, counts, proven = s.F, s.I, s.B, s.T, s.counts, s.proven
         rows["check_edge, old packed (13 args)"] = lambda: old.check_edge(

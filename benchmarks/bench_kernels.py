@@ -1,8 +1,8 @@
 """The compiled kernels before and after the restructure, on the same states, edges
 and planning problems, in one invocation.
 
-"old" is the frozen copy ``benchmarks/_kernels_v1.py`` (the kernels of main at
-7797e49: positional arrays inside, row views in the inner loops); "new" is
+"old" is main's kernels at 7797e49, read from git by ``benchmarks/_old_kernels.py``
+(positional arrays inside, row views in the inner loops); "new" is
 ``cspace_ompl.collision._kernels``. Both run on the same packed buffers of one
 :class:`FastPath` (the new layout keeps every old slot), so only the kernels
 differ; the old ones are swapped in on the FastPath instance for the checker
@@ -29,7 +29,6 @@ The first run compiles both kernel sets (a minute or two; cached afterwards).
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import os
 import statistics
 import sys
@@ -53,12 +52,10 @@ PLAN_SCENES = DEFAULT_SCENES
 
 
 def _old_kernels():
-    spec = importlib.util.spec_from_file_location(
-        "_kernels_v1", Path(__file__).resolve().parent / "_kernels_v1.py"
-    )
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from _old_kernels import load_old_kernels
+
+    return load_old_kernels()
 
 
 class Swap:
