@@ -10,7 +10,7 @@ linear interpolation, extent and bounds, and its ``sampleUniform`` draws the sam
 ``uniformReal(low, high)``, so a seeded RRTConnect grows **the same tree**.
 
 This script measures, on one perf problem and seed (``--problem``, ``--seed``),
-alternating the two layouts (the library's ``_build`` patched for the run only):
+alternating the two layouts (RRTConnect's ``uniform_only`` flag switched for each run; on by default):
 CPU time of the plan (``time.process_time``, best and median of ``--repeats``),
 and that the validity/motion checks and the path are identical. It then shows
 where the two layouts differ: ``sampleUniformNear`` close to a bound (RealVector
@@ -41,20 +41,16 @@ def main() -> None:
     ap.add_argument("--time", type=float, default=30.0)
     args = ap.parse_args()
 
+    import dataclasses
+
     import cspace_ompl as co
-    import cspace_ompl.spaces._ompl_space as osp
     from cspace_ompl._ompl import ob
+    from cspace_ompl.planning import _registry
     from cspace_ompl.scene import load_scene
-    from cspace_ompl.spaces._components import Interval
 
-    original = osp._build
-
-    def time_build(comp, metric):
-        if isinstance(comp, Interval):
-            space = ob.TimeStateSpace()
-            space.setBounds(comp.lower, comp.upper)
-            return space
-        return original(comp, metric)
+    info = _registry.PLANNERS["RRTConnect"]
+    original = dataclasses.replace(info, uniform_only=False)
+    time_build = dataclasses.replace(info, uniform_only=True)
 
     sc = load_scene(ROOT / "tests/data/perf" / f"{args.problem}.yaml")
     chk, q = sc.checker, sc.queries[0]
@@ -64,14 +60,14 @@ def main() -> None:
     try:
         for _ in range(args.repeats):
             for name, build in (("RealVector(1)", original), ("Time", time_build)):
-                osp._build = build
+                _registry.PLANNERS["RRTConnect"] = build
                 t = time.process_time()
                 r = co.plan(chk, q.start, q.goal, time=args.time, seed=args.seed,
                             goal_tolerance=q.tolerance, simplify=False)  # fmt: skip
                 cpu[name].append(time.process_time() - t)
                 results.setdefault(name, r)
     finally:
-        osp._build = original
+        _registry.PLANNERS["RRTConnect"] = info
     a, b = results["RealVector(1)"], results["Time"]
     same = (a.validity_checks, a.motion_checks) == (b.validity_checks, b.motion_checks) and (
         a.path.shape == b.path.shape and np.array_equal(a.path, b.path)

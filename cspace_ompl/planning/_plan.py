@@ -564,7 +564,7 @@ def _setup(q: _Query, resolution, params):
     spec, info, metric = q.spec, q.info, q.metric
     if q.seed is not None:
         seed_ompl(q.seed)
-    ospace = OmplSpace(spec, metric)
+    ospace = OmplSpace(spec, metric, uniform_only=info.uniform_only)
     if info.projection:
         ospace.space.registerDefaultProjection(CoordinateProjection(ospace))
     ss = og.SimpleSetup(ospace.space)

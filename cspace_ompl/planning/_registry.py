@@ -17,6 +17,11 @@ provide and promise:
 * ``informed`` -- uses informed sampling, which OMPL supports only on plain
   RealVector/SE2/SE3 spaces; on our compound spaces it gets a Python
   path-length objective so that OMPL falls back to rejection sampling.
+* ``uniform_only`` -- draws states only with ``sampleUniform`` (RRT,
+  RRTConnect), so it plans in the cheaper interval layout of
+  :class:`~cspace_ompl.spaces.OmplSpace` (``TimeStateSpace`` intervals: the same
+  metric, interpolation and draws, the same tree for a seed, a third less of
+  OMPL's own time on a 7-DoF arm).
 """
 
 from __future__ import annotations
@@ -41,6 +46,7 @@ class PlannerInfo:
     informed: bool = False
     multithreaded: bool = False
     cutoff_safe: bool = False
+    uniform_only: bool = False  # draws only sampleUniform: the cheaper interval layout
 
 
 def _og(cls_name: str) -> Callable:
@@ -53,9 +59,11 @@ def _og(cls_name: str) -> Callable:
 
 
 PLANNERS: dict[str, PlannerInfo] = {
-    "RRT": PlannerInfo("RRT", _og("RRT"), deterministic=True, cutoff_safe=True),
+    "RRT": PlannerInfo(
+        "RRT", _og("RRT"), deterministic=True, cutoff_safe=True, uniform_only=True
+    ),
     "RRTConnect": PlannerInfo(
-        "RRTConnect", _og("RRTConnect"), deterministic=True, cutoff_safe=True
+        "RRTConnect", _og("RRTConnect"), deterministic=True, cutoff_safe=True, uniform_only=True
     ),
     "KPIECE1": PlannerInfo(
         "KPIECE1", _og("KPIECE1"), deterministic=True, projection=True, cutoff_safe=True

@@ -24,6 +24,16 @@ OMPL's: shorter arc on SO2, component-wise on SE2, linear + SLERP on SE3.
 
 A state's reals (``copyFromReals`` order) are the configuration columns for the
 wrapped space, and the naive coordinates for the twin.
+
+``OmplSpace(spec, metric, uniform_only=True)`` builds each Interval as a bounded
+``TimeStateSpace`` instead: the same metric ``|Δ|`` (``fabs`` where RealVector(1)
+loops and takes a square root), the same linear interpolation, extent, bounds,
+serialisation and ``sampleUniform`` draw (``uniformReal(low, high)``), so a seeded
+planner that only samples uniformly grows the *same tree* -- with a third less of
+OMPL's own time on a 7-DoF arm, which is nearly all nearest-neighbour distance calls
+(``benchmarks/bench_space_layout.py``). Its ``sampleUniformNear`` differs (it clamps
+onto a bound where RealVector clips the interval), so only planners registered as
+``uniform_only`` (RRT, RRTConnect) get it.
 """
 
 from __future__ import annotations
@@ -58,22 +68,28 @@ class OmplSpace:
     be converted concurrently.
     """
 
-    def __init__(self, spec: Spec, metric: str = "wrapped") -> None:
+    def __init__(self, spec: Spec, metric: str = "wrapped", *, uniform_only: bool = False) -> None:
         _check_metric(metric)
         self.spec = spec
         self.metric = metric
         self.space = ob.CompoundStateSpace()
         self.space.setName(f"{spec.ascii_notation} ({metric})")
+        layout = []
         for comp, w in zip(spec.components, spec.weights):
-            # each component builds its own OMPL space (Component.ompl_space)
-            self.space.addSubspace(comp.ompl_space(metric), w * comp.ompl_weight(metric))
+            # each component builds its own OMPL space (Component.ompl_space); the
+            # uniform-only layout swaps intervals for the cheaper TimeStateSpace
+            sub = _time_interval(comp) if uniform_only else None
+            layout.append(type(comp).__name__ if sub is None else "TimeInterval")
+            if sub is None:
+                sub = comp.ompl_space(metric)
+            self.space.addSubspace(sub, w * comp.ompl_weight(metric))
         self.space.setup()
         self.n_reals = spec.n_coords if metric == "wrapped" else spec.n_naive
         self._get = self.space.getValueAddressAtIndex
         # One C++ call reads all reals (serialize into a buffer), where reading them
         # one by one costs a binding call each; only where the layouts provably agree
         # (checked once per layout: the check costs more than the rest of a plan's setup).
-        key = (metric, tuple(type(c).__name__ for c in spec.components))
+        key = (metric, tuple(layout))
         ok = _SERIALIZES.get(key)
         if ok is None:
             ok = _SERIALIZES[key] = self.space.getSerializationLength() == 8 * self.n_reals and (
@@ -209,6 +225,18 @@ def _capsule(buf: np.ndarray):
         fn.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_void_p]
         _capsule_new = fn
     return _capsule_new(buf.ctypes.data, _NB_HANDLE, None)
+
+
+def _time_interval(comp):
+    """A bounded ``TimeStateSpace`` for an Interval component (the metric ``|Δ|``
+    of ``RealVectorStateSpace(1)``, computed with ``fabs``), else None."""
+    from ._components import IntervalComponent
+
+    if type(comp) is not IntervalComponent:
+        return None
+    space = ob.TimeStateSpace()
+    space.setBounds(float(comp.lower), float(comp.upper))
+    return space
 
 
 def _check_serialize(ospace: OmplSpace) -> bool:
