@@ -159,7 +159,7 @@ class _Joint:
     def samples(self, is_valid, rng, seed, budget) -> list:
         return [self.q] if is_valid(self.q) else []
 
-    def grow(self, is_valid, rng) -> np.ndarray | None:
+    def grow(self, is_valid, rng, time_limit=None) -> np.ndarray | None:
         return None  # one configuration: nothing more to sample
 
     def report(self, q) -> dict:
@@ -246,12 +246,13 @@ class _Pose:
             out = [s.q for s in res.solutions if self._violation(s.q) == 0.0]
         return out
 
-    def grow(self, is_valid, rng) -> np.ndarray | None:
+    def grow(self, is_valid, rng, time_limit=None) -> np.ndarray | None:
         """One more collision-free IK solution inside the limits' margins from a
-        random seed, or None."""
+        random seed, within ``time_limit`` seconds (default :data:`GROW_TIME`), or None."""
         res = self.solver.solve(
             self.solver.spec.sample(rng), rng=rng, n_solutions=1, restarts=1_000,
-            time_limit=GROW_TIME, is_valid=self._inside(is_valid),
+            time_limit=GROW_TIME if time_limit is None else time_limit,
+            is_valid=self._inside(is_valid),
         )  # fmt: skip
         good = [s.q for s in res.solutions if self._violation(s.q) == 0.0]
         return good[0] if good else None
@@ -297,9 +298,10 @@ class PreparedGoal:
         allowed = 1 + (time.perf_counter() - self.t_start) / (GROW_EVERY * self.time_limit)
         return len(self.pool) < allowed
 
-    def grow(self) -> None:
+    def grow(self, time_limit: float | None = None) -> None:
         """Add one more distinct goal sample: the next candidate computed before
-        planning, else a new IK solution (round robin over the alternatives)."""
+        planning, else a new IK solution (round robin over the alternatives, within
+        ``time_limit`` seconds)."""
         if self.reserve:
             q, owner = self.reserve.pop(0)
             self.pool.append(q)
@@ -307,7 +309,7 @@ class PreparedGoal:
             return
         alt = self.alternatives[self._turn % len(self.alternatives)]
         self._turn += 1
-        q = alt.grow(self.is_valid, self.rng)
+        q = alt.grow(self.is_valid, self.rng, time_limit)
         if q is not None and all(float(self.spec.distance(q, p)) > 0.05 for p in self.pool):
             self.pool.append(np.asarray(q, dtype=float))
             self.owners.append(self.alternatives.index(alt))

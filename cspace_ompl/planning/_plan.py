@@ -13,6 +13,7 @@ import numpy as np
 
 from ..errors import CspaceError, InputError, PlanningError
 from ..spaces._spec import Spec, _check_metric
+from . import _forest
 from ._goals import is_goal_object, prepare_goal_for_plan
 from ._registry import get_planner
 from ._result import PlanResult
@@ -312,6 +313,8 @@ class _Query:
     prepared: Any
     tol: float
     dense_approved: set  # (a, b) bytes of edges already passed at validate's density
+    backwards: bool  # a goal region planned from its roots to the start (_forest.py)
+    roots: list  # the goal roots handed to the planner as start states (backwards)
 
 
 def plan(
@@ -419,12 +422,17 @@ def plan(
     if isinstance(q, PlanResult):  # the time ran out on the start or goal check
         return q
     ss, si, ospace, checks, goal_obj = _setup(q, resolution, params)
-    status_str, exact, plan_time = _solve(q, ss, checks, goal_obj)
+    status_str, exact, plan_time = _solve(q, ss, ospace, checks, goal_obj)
     exact, status_str = _verify_cutoff(q, ss, si, checks, exact, status_str)
     approximate = (not exact) and "Approximate" in status_str
+    if q.backwards and approximate:  # its closest approach ends near the start
+        approximate = False
+        status_str += "; no approximate path (it would not begin at the start)"
     path = np.empty((0, q.spec.n_coords))
     if exact or approximate:
         path = ospace.configs_from_path(ss.getSolutionPath())
+        if q.backwards:
+            path = _forest.forward_path(q, path)
     if exact and q.prepared is not None and not q.prepared.satisfied(path[-1]):
         exact, approximate = False, True  # "solved" is our FK's verdict on the last state
         status_str += " (last state misses the goal under the numpy FK)"
@@ -578,10 +586,14 @@ def _setup(q: _Query, resolution, params):
         si.setMotionValidator(checks.edge)
     elif resolution is not None:
         si.setStateValidityCheckingResolution(_resolution_fraction(spec, metric, resolution))
-    ss.getProblemDefinition().addStartState(ospace.state_from_config(q.q_start))
-    if q.prepared is not None:
+    q.backwards = _forest.applies(q)
+    if q.backwards:  # goal roots as start states, the start as the goal
+        goal_obj = _forest.setup(q, ss, si, ospace)
+    elif q.prepared is not None:
+        ss.getProblemDefinition().addStartState(ospace.state_from_config(q.q_start))
         goal_obj = q.prepared.ompl_goal(si, ospace, q.time)
     else:
+        ss.getProblemDefinition().addStartState(ospace.state_from_config(q.q_start))
         goal_obj = ob.GoalState(si)
         goal_obj.setState(ospace.state_from_config(q.q_goal))
         goal_obj.setThreshold(q.tol)
@@ -610,7 +622,7 @@ def _resolution_fraction(spec: Spec, metric: str, resolution: float) -> float:
     return fraction
 
 
-def _solve(q: _Query, ss, checks: _Checks, goal_obj) -> tuple[str, bool, float]:
+def _solve(q: _Query, ss, ospace, checks: _Checks, goal_obj) -> tuple[str, bool, float]:
     """Run the planner until the deadline: ``(status, exact, planning seconds)``."""
     from .._ompl import ob
 
@@ -620,21 +632,28 @@ def _solve(q: _Query, ss, checks: _Checks, goal_obj) -> tuple[str, bool, float]:
     remaining = max(q.deadline - _time.perf_counter(), 1e-6)
     if q.info.multithreaded:
         remaining = max(remaining, MIN_THREADED_TIME)
-    ptc = ob.timedPlannerTerminationCondition(remaining)
     # A checker that counts its own states (edge states included) reports those.
     q.counted = q.checker if isinstance(getattr(q.checker, "state_checks", None), int) else None
     q.states_before = q.counted.state_checks if q.counted is not None else 0
-    checks.on_error(ptc.terminate)
+
+    def run(until: float) -> str:
+        ptc = ob.timedPlannerTerminationCondition(max(until - _time.perf_counter(), 1e-6))
+        checks.on_error(ptc.terminate)
+        try:
+            status = ss.solve(ptc)
+        except CspaceError:
+            raise
+        except (RuntimeError, TypeError, ValueError, OverflowError, MemoryError) as exc:
+            raise PlanningError(f"OMPL planner {q.info.name} failed: {exc}") from None
+        checks.raise_errors(goal_obj)
+        return status.asString()
+
+    if q.backwards:  # slices, with more goal roots between them (planning/_forest.py)
+        return _forest.solve(q, ss, ospace, run)
     t0 = _time.perf_counter()
-    try:
-        status = ss.solve(ptc)
-    except CspaceError:
-        raise
-    except (RuntimeError, TypeError, ValueError, OverflowError, MemoryError) as exc:
-        raise PlanningError(f"OMPL planner {q.info.name} failed: {exc}") from None
+    status = run(_time.perf_counter() + remaining)
     plan_time = _time.perf_counter() - t0
-    checks.raise_errors(goal_obj)
-    return status.asString(), bool(ss.haveExactSolutionPath()), plan_time
+    return status, bool(ss.haveExactSolutionPath()), plan_time
 
 
 def _verify_cutoff(q: _Query, ss, si, checks: _Checks, exact: bool, status_str: str):

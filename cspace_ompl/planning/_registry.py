@@ -22,6 +22,9 @@ provide and promise:
   :class:`~cspace_ompl.spaces.OmplSpace` (``TimeStateSpace`` intervals: the same
   metric, interpolation and draws, the same tree for a seed, a third less of
   OMPL's own time on a 7-DoF arm).
+* ``reversible`` -- its two trees are alike and it takes every start state as
+  a root (RRTConnect), so a goal region (pose goal, constraints, alternatives) is
+  planned backwards, from several goal roots to the start (:mod:`._forest`).
 """
 
 from __future__ import annotations
@@ -47,6 +50,7 @@ class PlannerInfo:
     multithreaded: bool = False
     cutoff_safe: bool = False
     uniform_only: bool = False  # draws only sampleUniform: the cheaper interval layout
+    reversible: bool = False  # goal regions are planned backwards from their roots
 
 
 def _og(cls_name: str) -> Callable:
@@ -63,7 +67,12 @@ PLANNERS: dict[str, PlannerInfo] = {
         "RRT", _og("RRT"), deterministic=True, cutoff_safe=True, uniform_only=True
     ),
     "RRTConnect": PlannerInfo(
-        "RRTConnect", _og("RRTConnect"), deterministic=True, cutoff_safe=True, uniform_only=True
+        "RRTConnect",
+        _og("RRTConnect"),
+        deterministic=True,
+        cutoff_safe=True,
+        uniform_only=True,
+        reversible=True,
     ),
     "KPIECE1": PlannerInfo(
         "KPIECE1", _og("KPIECE1"), deterministic=True, projection=True, cutoff_safe=True
