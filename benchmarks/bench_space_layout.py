@@ -10,7 +10,8 @@ linear interpolation, extent and bounds, and its ``sampleUniform`` draws the sam
 ``uniformReal(low, high)``, so a seeded RRTConnect grows **the same tree**.
 
 This script measures, on one perf problem and seed (``--problem``, ``--seed``),
-alternating the two layouts (RRTConnect's ``uniform_only`` flag switched for each run; on by default):
+alternating the two layouts (RRTConnect's ``uniform_only`` flag switched per run;
+on by default):
 CPU time of the plan (``time.process_time``, best and median of ``--repeats``),
 and that the validity/motion checks and the path are identical. It then shows
 where the two layouts differ: ``sampleUniformNear`` close to a bound (RealVector

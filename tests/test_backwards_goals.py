@@ -38,7 +38,8 @@ def arm():
 def _pose_error(model, ref, q, link, target):
     ref.update_cfg({n: float(q[i]) for i, n in enumerate(model.dof_joints)})
     got = ref.get_transform(link, model.root)
-    ang = rotation_angle(quaternion_from_matrix(got[:3, :3]), quaternion_from_matrix(target[:3, :3]))
+    q_got, q_want = quaternion_from_matrix(got[:3, :3]), quaternion_from_matrix(target[:3, :3])
+    ang = rotation_angle(q_got, q_want)
     return float(np.linalg.norm(got[:3, 3] - target[:3, 3])), float(ang)
 
 
@@ -64,7 +65,7 @@ def test_pose_goal_backwards_with_added_roots(arm, monkeypatch):
 
 
 def test_easy_pose_goal_is_solved_with_its_first_root(arm):
-    model, checker, kin, ref = arm
+    _, checker, kin, _ = arm
     target = kin.link_pose(GOAL_Q, "hand")
     goal = co.PoseGoal("hand", target[:3, 3], quaternion_from_matrix(target[:3, :3]))
     res = co.plan(checker, START, goal, time=2.0, seed=2)
@@ -74,7 +75,7 @@ def test_easy_pose_goal_is_solved_with_its_first_root(arm):
 
 
 def test_unsolved_backwards_plan_returns_no_approximate_path(arm):
-    model, checker, kin, ref = arm
+    _, checker, kin, _ = arm
     target = kin.link_pose(GOAL_Q, "hand")
     goal = co.PoseGoal("hand", target[:3, 3], quaternion_from_matrix(target[:3, :3]))
 
@@ -93,7 +94,7 @@ def test_unsolved_backwards_plan_returns_no_approximate_path(arm):
 
 
 def test_joint_alternatives_backwards_end_at_one_of_them(arm):
-    model, checker, kin, ref = arm
+    checker = arm[1]
     other = np.array([-1.0, 0.3, 0.0, -1.8, 0.0, 2.0, 0.5, 0.0])
     assert checker.is_valid(GOAL_Q) and checker.is_valid(other)
     res = co.plan(checker, START, [co.JointGoal(GOAL_Q, 1e-6), co.JointGoal(other, 1e-6)],

@@ -98,7 +98,8 @@ def test_seeded_plan_is_the_same_in_both_layouts(planner, monkeypatch):
     start, goal = [-0.9, 0.0, 0.3, -0.3], [0.9, 0.0, -0.3, 0.3]
     res = {}
     for flag in (False, True):
-        monkeypatch.setitem(_registry.PLANNERS, planner, dataclasses.replace(info, uniform_only=flag))
+        flagged = dataclasses.replace(info, uniform_only=flag)
+        monkeypatch.setitem(_registry.PLANNERS, planner, flagged)
         res[flag] = co.plan(spec, start, goal, _walls, planner=planner, time=5.0, seed=3,
                             simplify=False)  # fmt: skip
     a, b = res[False], res[True]

@@ -89,9 +89,11 @@ def solve(q, ss, ospace, run) -> tuple[str, bool, float]:
         boundary = _time.perf_counter() + SLICE_SHARE * q.time
     plan_time = _time.perf_counter() - t0
     roots = len(q.roots)
-    return f"{status} (planned backwards from {roots} goal root{'s' * (roots > 1)})", bool(
-        ss.haveExactSolutionPath()
-    ), plan_time
+    return (
+        f"{status} (planned backwards from {roots} goal root{'s' * (roots > 1)})",
+        bool(ss.haveExactSolutionPath()),
+        plan_time,
+    )
 
 
 def _add_roots(q, ss, ospace, target: int) -> None:

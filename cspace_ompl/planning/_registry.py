@@ -63,9 +63,7 @@ def _og(cls_name: str) -> Callable:
 
 
 PLANNERS: dict[str, PlannerInfo] = {
-    "RRT": PlannerInfo(
-        "RRT", _og("RRT"), deterministic=True, cutoff_safe=True, uniform_only=True
-    ),
+    "RRT": PlannerInfo("RRT", _og("RRT"), deterministic=True, cutoff_safe=True, uniform_only=True),
     "RRTConnect": PlannerInfo(
         "RRTConnect",
         _og("RRTConnect"),
