@@ -25,11 +25,12 @@ and the edge checks are symmetric) ``plan()`` swaps the roles:
   region; the last state is then checked against the goal with the numpy FK, as
   every goal-region result is.
 
-Measured on the hard perf problems (cage_1, cage_2, bookshelf_thin_1, 12 seeds,
-1 s): joint goals 18/36, pose goals through the Python goal region 15/36, pose
-goals from 4 IK roots backwards 21-25/36 (``benchmarks/bench_pose_goals.py``
-gives the full comparison). An unsolved backwards plan returns no approximate
-path: its closest approach ends near the start, not at it.
+Measured with ``python benchmarks/bench_pose_goals.py --seeds 20`` (the 14 perf
+problems, pose goals made by FK from the joint goals, 1 s): pose goals 251/280
+solved against 248/280 for the joint goals (before: 246 against 248); the cages
+gain most (cage_1 11 against 7, cage_2 6 against 5), the thin shelf loses a little
+(14 against 16). An unsolved backwards plan returns no approximate path: its
+closest approach ends near the start, not at it.
 """
 
 from __future__ import annotations
@@ -41,7 +42,7 @@ import numpy as np
 __all__ = ["FIRST_SHARE", "ROOTS_AFTER_FIRST", "ROOTS_MAX", "SLICE_SHARE", "applies"]
 
 #: Share of the time limit planned with the first goal root alone.
-FIRST_SHARE = 0.1
+FIRST_SHARE = 0.25
 #: Goal roots once the first share is spent unsolved.
 ROOTS_AFTER_FIRST = 4
 #: Goal roots at most (one more per SLICE_SHARE after the first share).

@@ -11,7 +11,9 @@ A goal given to ``plan()`` may be
   ``goal_constraints``, see :mod:`cspace_ompl.scene._moveit_goals`);
 * an :class:`AnyGoal`, or a list of the above (not of numbers): any one satisfies.
 
-Each becomes a Python ``ob.GoalSampleableRegion`` (:func:`goal_region_class`).
+Each becomes a Python ``ob.GoalSampleableRegion`` (:func:`goal_region_class`),
+except with RRTConnect, which plans a goal region backwards from its goal samples
+(:mod:`._forest`: the samples are start states, more are added between slices).
 Before ``solve()`` starts, :data:`GOAL_CANDIDATES` (one) collision-free goal
 configuration is computed per alternative: IK seeded from the start, as MoveIt
 seeds from the current state, with random restarts if that fails, within a
