@@ -39,3 +39,12 @@ def harness_specs() -> dict[str, co.Spec]:
         * co.circle("wrist")
         * co.Spec([co.IntervalComponent(f"j{i}", -2, 2) for i in range(3)]),
     }
+
+
+def default_sigint() -> None:
+    """``preexec_fn`` for CLI subprocesses that a test interrupts: a process started
+    from a background job inherits SIGINT ignored (POSIX), and Python then installs no
+    KeyboardInterrupt handler, so Ctrl-C would be lost whatever the code does."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)

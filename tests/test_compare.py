@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import default_sigint
 
 import cspace_ompl as co
 from cspace_ompl.bench.compare import (
@@ -391,6 +392,7 @@ def test_ctrl_c_keeps_finished_rows_in_order():
             *("--json", "--workers", "2"),
         ],
         start_new_session=True,
+        preexec_fn=default_sigint,  # Ctrl-C works even under a background job
     )
     lines = []
     deadline = time.monotonic() + 60

@@ -9,6 +9,8 @@ import sys
 import time
 from pathlib import Path
 
+from conftest import default_sigint
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -20,6 +22,7 @@ def test_ctrl_c_during_plan_keeps_finished_rows():
         stderr=subprocess.PIPE,
         text=True,
         cwd=ROOT,
+        preexec_fn=default_sigint,  # Ctrl-C works even under a background job
     )
     rows = []
     deadline = time.time() + 120

@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 
 import pytest
+from conftest import default_sigint
 
 from cspace_ompl.bench.ompl_benchmark import split_benchmark_log, statistics_command
 from cspace_ompl.cli.bench import add_bench_commands
@@ -205,6 +206,7 @@ def test_ctrl_c_keeps_the_finished_runs(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
+        preexec_fn=default_sigint,  # Ctrl-C works even under a background job
     )
     first = proc.stderr.readline()  # "cspace-ompl: bench: 4 benchmark(s) ..."
     assert "bench" in first
