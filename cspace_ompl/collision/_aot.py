@@ -62,6 +62,7 @@ SIGNATURES = {
     "interpolate_edge": ("interpolate_edge", f"f8[:, ::1]({_A1}, {_A1}, {_A1}, b1[::1], b1)"),
     "bisection_order": ("bisection_order", "i8[::1](i8)"),
     "motion": ("_motion", f"void({_A1}, i8, {_A1}, i8, {_A1})"),
+    "pair_tables": ("pair_tables", f"void({_A1}, {_PACK})"),
 }
 
 

@@ -55,6 +55,10 @@ P_VERTS, P_SPHERE, P_BOX, P_CAPSULE, P_CYLINDER = 0, 1, 2, 3, 4
 JF_ORIG, JF_AXIS, JF_MULT, JF_OFF, JF_FRAME, JF_WIDTH = 0, 16, 19, 20, 21, 30
 GF_LOCAL, GF_BC, GF_BR, GF_WIDTH = 0, 16, 19, 20
 OF_INV, OF_PAR, OF_KIND, OF_LO, OF_HI, OF_WIDTH = 0, 16, 19, 20, 23, 26
+# a self pair's table grid: per column (two): lowest grid value, step, 1 / step, and
+# the pair's motion radius for that column
+PTF_LO0, PTF_H0, PTF_INV0, PTF_R0, PTF_LO1, PTF_H1, PTF_INV1, PTF_R1, PTF_WIDTH = range(9)
+PTI_OFF, PTI_C0, PTI_C1, PTI_N0, PTI_N1, PTI_WIDTH = range(6)
 
 # -- slots of the packed model (rows of T) --------------------------------------------
 # floats (F)
@@ -124,6 +128,10 @@ S_PLACED, S_WALL, S_PALL = range(55, 58)
 S_PVT = 58
 # floats (F): GJK's last direction per (part, obstacle) and per (part, part) pair
 S_GD = 59
-N_SLOTS = 60
+# self-pair gap tables (see :mod:`._pairtable`): floats (F) -- every table's values
+# back to back (PT), per pair the grid (PTF, (P, PTF_WIDTH)); integers (I) -- per pair
+# (offset into PT or -1: no table, first column, second column or -1, n0, n1) (PTI)
+S_PT, S_PTF, S_PTI = 60, 61, 62
+N_SLOTS = 63
 #: The slot table ``T`` itself is the first ``4 * N_SLOTS`` entries of ``I``.
 T_SIZE = 4 * N_SLOTS

@@ -126,7 +126,16 @@ class FastPath:
         self.lo = np.ascontiguousarray(checker._lo, dtype=float)
         self.hi = np.ascontiguousarray(checker._hi, dtype=float)
         self.proven = np.zeros(256, dtype=np.bool_)
+        from ._pairtable import fill_tables, table_layout
+
+        self.pti, self.ptf, n_pt, q0 = table_layout(
+            checker, self.rp, self.lo, self.hi, self.angle_mask
+        )
+        self.pt = np.zeros(max(n_pt, 1))
         self._pack(checker)
+        #: where the self-pair gap tables came from: "cached", "built" or "none"
+        self.table_source = fill_tables(self, K.pair_tables, q0)
+        self._table_off = self.pti[:, C.PTI_OFF].copy()
         self._reserve(64)
 
     def _pack(self, checker) -> None:
@@ -141,6 +150,7 @@ class FastPath:
             C.S_PC: self.pc_, C.S_OPOSE: self.opose, C.S_OPAR: self.opar, C.S_RG: self.rg,
             C.S_RP: self.rp, C.S_LO: self.lo, C.S_HI: self.hi,
             C.S_RADII: np.asarray(checker._bound_radii, dtype=float),
+            C.S_PT: self.pt, C.S_PTF: self.ptf,
             # scratch
             C.S_QTS0: np.zeros((G, 7)), C.S_FULL: np.zeros(len(self.base)),
             C.S_LINKS: np.zeros((self.n_links, 16)), C.S_TM: np.zeros((2, 16)),
@@ -156,7 +166,7 @@ class FastPath:
             C.S_GIDX: self.gidx, C.S_JI: self.ji, C.S_GI: self.gi, C.S_STARTS: self.starts,
             C.S_PAIRS: self.pairs, C.S_PSTART: self.pstart, C.S_PK: self.pk, C.S_PV: self.pv,
             C.S_OPK: self.opk, C.S_PAIRWITH: self.pair_with,
-            C.S_NLINKS: np.array([self.n_links]),
+            C.S_NLINKS: np.array([self.n_links]), C.S_PTI: self.pti,
             # scratch
             C.S_WLEV: np.zeros((G, M)), C.S_PLEV: np.zeros(P), C.S_WST: np.zeros((G, M)),
             C.S_PST: np.zeros(P), C.S_COUNTS: np.zeros(4),
@@ -200,6 +210,7 @@ class FastPath:
             ("pstart", C.S_PSTART), ("pk", C.S_PK), ("pv", C.S_PV), ("opk", C.S_OPK),
             ("pair_with", C.S_PAIRWITH), ("skip", C.S_SKIP), ("angle_mask", C.S_ANGLE),
             ("wact", C.S_WACT), ("pact", C.S_PACT), ("counts", C.S_COUNTS),
+            ("pt", C.S_PT), ("ptf", C.S_PTF), ("pti", C.S_PTI),
         ):  # fmt: skip
             setattr(self, name, views[slot])
         self.radii = views[C.S_RADII]
@@ -273,6 +284,11 @@ class FastPath:
                 self.opk[k] = K.P_BOX
                 self.opose[k] = pose.ravel()
                 self.opar[k] = 0.5 * (hi - lo)
+
+    def use_pair_tables(self, on: bool) -> None:
+        """Switch the self-pair gap tables on (as built) or off (every pair the way
+        it went before them), for the old-versus-new benchmarks."""
+        self.pti[:, C.PTI_OFF] = self._table_off if on else -1
 
     def _reserve(self, n: int) -> None:
         self.cap = n

@@ -75,6 +75,19 @@ from ._codes import (  # compile-time constants for numba
     P_CAPSULE,
     P_SPHERE,
     P_VERTS,
+    PTF_H0,
+    PTF_H1,
+    PTF_INV0,
+    PTF_INV1,
+    PTF_LO0,
+    PTF_LO1,
+    PTF_R0,
+    PTF_R1,
+    PTI_C0,
+    PTI_C1,
+    PTI_N0,
+    PTI_N1,
+    PTI_OFF,
     S_ANGLE,
     S_BASE,
     S_COUNTS,
@@ -114,6 +127,9 @@ from ._codes import (  # compile-time constants for numba
     S_PPAR,
     S_PST,
     S_PSTART,
+    S_PT,
+    S_PTF,
+    S_PTI,
     S_PV,
     S_PVT,
     S_Q,
@@ -148,6 +164,7 @@ __all__ = [
     "check_state",
     "classify",
     "interpolate_edge",
+    "pair_tables",
 ]
 
 #: The static model, as views of ``F``, ``I``, ``B`` (shapes in :class:`._fast.FastPath`):
@@ -155,13 +172,15 @@ __all__ = [
 #: sphere covers (``starts``, ``so``, ``si``), obstacles (``of``), the ACM (``skip``),
 #: self pairs (``pairs``), convex parts (``pstart`` .. ``pcp``; obstacles: ``opk`` ..
 #: ``opar``), bounds (``lo``, ``hi``), motion radii (``radii``, ``rg``, ``rp``), the
-#: metric (``angle``, ``pair_with``), and all-true pair masks (``wall``, ``pall``).
+#: metric (``angle``, ``pair_with``), all-true pair masks (``wall``, ``pall``), and the
+#: self-pair gap tables (``pt``, ``ptf``, ``pti``; see :mod:`._pairtable`).
 Model = namedtuple(
     "Model",
     (
         "base", "gidx", "ji", "jf", "gi", "gf", "starts", "so", "si", "of", "skip",
         "pairs", "pstart", "pk", "pv", "pvt", "ppar", "pcp", "opk", "opose", "opar",
-        "lo", "hi", "radii", "rg", "rp", "angle", "pair_with", "wall", "pall",
+        "lo", "hi", "radii", "rg", "rp", "angle", "pair_with", "wall", "pall", "pt", "ptf",
+        "pti",
     ),
 )  # fmt: skip
 
@@ -283,7 +302,8 @@ def _model(F, I, B):
         _v2(F, T, S_PPAR), _v2(F, T, S_PC), _v1(I, T, S_OPK), _v2(F, T, S_OPOSE),
         _v2(F, T, S_OPAR), _v1(F, T, S_LO), _v1(F, T, S_HI), _v1(F, T, S_RADII),
         _v2(F, T, S_RG), _v2(F, T, S_RP), _v1(B, T, S_ANGLE), _v1(I, T, S_PAIRWITH),
-        _v2(B, T, S_WALL), _v1(B, T, S_PALL),
+        _v2(B, T, S_WALL), _v1(B, T, S_PALL), _v1(F, T, S_PT), _v2(F, T, S_PTF),
+        _v2(I, T, S_PTI),
     )  # fmt: skip
 
 
@@ -938,6 +958,87 @@ def _place_once(md, wk, pose, g):
         wk.placed[g] = True
 
 
+# -- self-pair gap tables ----------------------------------------------------------------
+#
+# A self pair whose gap moves with at most two group coordinates (the wrist against
+# the hand: the last two joints) has a table over a grid of those coordinates of a
+# lower bound on its gap (see :mod:`._pairtable`). The gap changes by at most
+# ``Σ r_i |Δq_i|`` (the pair's motion radii ``rp``, as the edge check's skip uses),
+# and not at all with the other coordinates, so ``table(nearest grid point) - Σ r_i
+# |q_i - g_i|`` is a lower bound at q.
+
+
+@njit(cache=True, inline="always")
+def _grid_index(x, lo, inv, n):
+    """The nearest of n grid points ``lo + i·h`` to x (clamped; 0 for NaN)."""
+    t = (x - lo) * inv + 0.5
+    if not t >= 1.0:
+        return 0
+    if t >= n:
+        return n - 1
+    return int(t)
+
+
+@njit(cache=True, inline="always")
+def _table_gap(pt, ptf, pti, q, p):
+    """A lower bound on self pair p's gap at group configuration q from its table
+    (-inf: no table)."""
+    off = pti[p, PTI_OFF]
+    if off < 0:
+        return -np.inf
+    x = q[pti[p, PTI_C0]]
+    lo, h = ptf[p, PTF_LO0], ptf[p, PTF_H0]
+    i = _grid_index(x, lo, ptf[p, PTF_INV0], pti[p, PTI_N0])
+    loss = ptf[p, PTF_R0] * abs(x - (lo + i * h))
+    c1 = pti[p, PTI_C1]
+    if c1 >= 0:
+        n1 = pti[p, PTI_N1]
+        y = q[c1]
+        lo, h = ptf[p, PTF_LO1], ptf[p, PTF_H1]
+        j = _grid_index(y, lo, ptf[p, PTF_INV1], n1)
+        loss += ptf[p, PTF_R1] * abs(y - (lo + j * h))
+        i = i * n1 + j
+    return pt[off + i] - loss
+
+
+@njit(cache=True)
+def pair_tables(q0, F, I, B):
+    """Fill the self-pair gap tables (the ``S_PT`` slot) for the grids in ``S_PTI``,
+    ``S_PTF``: at every grid point (the other coordinates as in ``q0`` (d,)) the best
+    of the pair's lower bounds -- bounding spheres, sphere covers, GJK on the convex
+    parts run to convergence -- less 1e-9 m for rounding. Every one of them bounds
+    the distance between the pair's meshes or primitives from below, as FCL sees
+    them. Uses the kernels' scratch (call it before anything else runs)."""
+    md = _model(F, I, B)
+    wk = _work(F, I, B)
+    q0 = _borrowed(q0)
+    pt, ptf, pti, pairs, gf, gc = md.pt, md.ptf, md.pti, md.pairs, md.gf, wk.gc
+    full, gidx, q, pose = wk.full, md.gidx, wk.q, wk.pose
+    for p in range(pairs.shape[0]):
+        off = pti[p, PTI_OFF]
+        if off < 0:
+            continue
+        a, b = pairs[p, 0], pairs[p, 1]
+        c0, c1, n0, n1 = pti[p, PTI_C0], pti[p, PTI_C1], pti[p, PTI_N0], pti[p, PTI_N1]
+        for i in range(n0):
+            for j in range(n1):
+                for k in range(q.shape[0]):
+                    q[k] = q0[k]
+                q[c0] = ptf[p, PTF_LO0] + i * ptf[p, PTF_H0]
+                if c1 >= 0:
+                    q[c1] = ptf[p, PTF_LO1] + j * ptf[p, PTF_H1]
+                for k in range(gidx.shape[0]):
+                    full[gidx[k]] = q[k]
+                forward_kinematics(full, md.ji, md.jf, wk.links, wk.tm)
+                _pose_shapes(md, wk, pose)
+                _place_once(md, wk, pose, a)
+                _place_once(md, wk, pose, b)
+                gap = _dist(gc, a, gc, b) - gf[a, GF_BR] - gf[b, GF_BR]
+                gap = max(gap, _outer_gap_pair(md, wk, a, b))
+                gap = max(gap, _parts_gap_pair(md, wk, pose, a, b, 1e9, True))
+                pt[off + i * n1 + j] = gap - 1e-9
+
+
 @njit(cache=True)
 def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
     """Classify one group configuration ``q``: FREE, HIT or UNSURE (candidate pairs
@@ -1026,10 +1127,11 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
             if dx * dx + dy * dy + dz * dz > rs * rs * (1.0 + 1e-9):
                 continue
         coarse = _dist(gc, a, gc, b) - gf[a, GF_BR] - gf[b, GF_BR]
+        tg = _table_gap(md.pt, md.ptf, md.pti, q, p)
         if gaps:
-            pgap[p] = coarse
-            plev[p] = 0
-        if coarse > FREE_MARGIN:
+            pgap[p] = max(coarse, tg)
+            plev[p] = 0 if tg <= coarse else 1  # a table bound: no sphere-cover refinement
+        if coarse > FREE_MARGIN or tg > FREE_MARGIN:
             continue
         _place_once(md, wk, pose, a)
         _place_once(md, wk, pose, b)

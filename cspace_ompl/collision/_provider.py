@@ -2,7 +2,8 @@
 
 :func:`kernels` returns one namespace with the entry points the fast path
 calls (``check_edge``, ``check_state``, ``classify``, ``clearance_bound``,
-``edge_bound``, ``interpolate_edge``, ``bisection_order``, ``motion``). When
+``edge_bound``, ``interpolate_edge``, ``bisection_order``, ``motion``,
+``pair_tables``). When
 an ahead-of-time build of :mod:`._kernels` for this source, numba version,
 Python and CPU sits in the model cache (see :mod:`._aot`), it is loaded as a
 plain extension module -- numba itself is then never imported, which saves
@@ -28,6 +29,7 @@ ENTRY_POINTS = (
     "interpolate_edge",
     "bisection_order",
     "motion",
+    "pair_tables",
 )
 
 _CACHED: SimpleNamespace | None = None
