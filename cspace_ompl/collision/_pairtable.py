@@ -35,7 +35,8 @@ between the two columns so that the largest loss ``Σ rp_c h_c / 2`` is smallest
 (``n_c ∝ rp_c · range_c``). Built by the compiled kernel ``pair_tables`` (AOT
 or JIT) in well under a second, and kept in the model cache (``pair_table``
 entries, keyed by every model array the tables depend on and by the code);
-without a cache it is rebuilt, with the same values.
+without a cache it is rebuilt, with the same values. Under ``NUMBA_DISABLE_JIT=1``
+(kernels as plain Python) no table is built: every pair goes the usual way.
 """
 
 from __future__ import annotations
@@ -104,6 +105,14 @@ def table_layout(checker, rp: np.ndarray, lo: np.ndarray, hi: np.ndarray, angle:
     return pti, ptf, total, q0
 
 
+def _pure_python() -> bool:
+    """Whether the kernels run as plain Python (``NUMBA_DISABLE_JIT=1``, debugging)."""
+    import sys
+
+    cfg = sys.modules.get("numba.core.config")
+    return bool(cfg is not None and getattr(cfg, "DISABLE_JIT", False))
+
+
 def _key(fast, q0: np.ndarray) -> str:
     """The cache key: every packed model array the tables depend on, and the code."""
     from .._diskcache import content_key
@@ -129,6 +138,9 @@ def fill_tables(fast, build, q0: np.ndarray) -> str:
     from .._diskcache import load_arrays, save_arrays
 
     n = int(np.sum(np.where(fast.pti[:, C.PTI_OFF] >= 0, 1, 0)))
+    if n and _pure_python():  # tens of thousands of GJK runs in Python: go without
+        fast.pti[:, C.PTI_OFF] = -1
+        n = 0
     if n == 0:
         return "none"
     key = _key(fast, q0)
