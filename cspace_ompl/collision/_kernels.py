@@ -1037,6 +1037,7 @@ def pair_tables(q0, F, I, B):
                 gap = max(gap, _outer_gap_pair(md, wk, a, b))
                 gap = max(gap, _parts_gap_pair(md, wk, pose, a, b, 1e9, True))
                 pt[off + i * n1 + j] = gap - 1e-9
+    wk.gd[:, :] = 0.0  # no warm start left behind: built or cached, the same runs follow
 
 
 @njit(cache=True)
