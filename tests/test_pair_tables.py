@@ -140,3 +140,29 @@ def test_tables_need_no_cache(scene, monkeypatch):
     again = RobotChecker(chk.model, chk.world, joints=chk.group, srdf=None, acm=list(chk.allowed))
     assert again._fast.table_source == "built"
     assert np.array_equal(again._fast.pt, chk._fast.pt)
+
+
+def test_tables_through_the_cache_and_a_corrupt_entry(scene, monkeypatch, tmp_path):
+    """Stored on a miss, loaded on a hit (the same values), and a tampered entry is
+    refused by its checksum and rebuilt."""
+    monkeypatch.setenv("CSPACE_OMPL_CACHE_DIR", str(tmp_path))
+    chk = scene.checker
+
+    def fresh():
+        return RobotChecker(
+            chk.model, chk.world, joints=chk.group, srdf=None, acm=list(chk.allowed)
+        )._fast
+
+    first = fresh()
+    assert first.table_source == "built"
+    (entry,) = (tmp_path / "pair_table").glob("*.npz")
+    second = fresh()
+    assert second.table_source == "cached"
+    assert np.array_equal(second.pt, first.pt)
+    with np.load(entry) as data:
+        arrays = {k: data[k] for k in data.files}
+    arrays["pt"] = arrays["pt"] + 1.0  # larger bounds: unsafe if it were used
+    np.savez(entry, **arrays)
+    third = fresh()
+    assert third.table_source == "built"
+    assert np.array_equal(third.pt, first.pt)

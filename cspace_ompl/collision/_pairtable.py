@@ -36,7 +36,9 @@ between the two columns so that the largest loss ``Σ rp_c h_c / 2`` is smallest
 or JIT) in well under a second, and kept in the model cache (``pair_table``
 entries, keyed by every model array the tables depend on and by the code);
 without a cache it is rebuilt, with the same values. Under ``NUMBA_DISABLE_JIT=1``
-(kernels as plain Python) no table is built: every pair goes the usual way.
+(kernels as plain Python; tens of thousands of GJK runs would take minutes) and
+with ``CSPACE_OMPL_PAIR_TABLES=off`` (before/after comparisons of ``cspace-ompl
+perf``) no table is built: every pair goes the usual way.
 """
 
 from __future__ import annotations
@@ -113,6 +115,13 @@ def _pure_python() -> bool:
     return bool(cfg is not None and getattr(cfg, "DISABLE_JIT", False))
 
 
+def _switched_off() -> bool:
+    """``CSPACE_OMPL_PAIR_TABLES=off``: no tables (for before/after runs of ``perf``)."""
+    import os
+
+    return os.environ.get("CSPACE_OMPL_PAIR_TABLES", "").strip().lower() in ("off", "0", "no")
+
+
 def _key(fast, q0: np.ndarray) -> str:
     """The cache key: every packed model array the tables depend on, and the code."""
     from .._diskcache import content_key
@@ -138,7 +147,7 @@ def fill_tables(fast, build, q0: np.ndarray) -> str:
     from .._diskcache import load_arrays, save_arrays
 
     n = int(np.sum(np.where(fast.pti[:, C.PTI_OFF] >= 0, 1, 0)))
-    if n and _pure_python():  # tens of thousands of GJK runs in Python: go without
+    if n and (_pure_python() or _switched_off()):
         fast.pti[:, C.PTI_OFF] = -1
         n = 0
     if n == 0:
