@@ -159,6 +159,9 @@ def test_tables_through_the_cache_and_a_corrupt_entry(scene, monkeypatch, tmp_pa
     second = fresh()
     assert second.table_source == "cached"
     assert np.array_equal(second.pt, first.pt)
+    # built or cached, the packed buffers are the same bits (the build's scratch is undone)
+    for name in ("F", "I", "B"):
+        assert np.array_equal(getattr(second, name), getattr(first, name)), name
     with np.load(entry) as data:
         arrays = {k: data[k] for k in data.files}
     arrays["pt"] = arrays["pt"] + 1.0  # larger bounds: unsafe if it were used

@@ -157,8 +157,14 @@ def fill_tables(fast, build, q0: np.ndarray) -> str:
     if hit is not None and "pt" in hit and hit["pt"].shape == fast.pt.shape:
         fast.pt[:] = hit["pt"]
         return "cached"
+    # the build runs in the kernels' scratch; put every buffer back as it was (the
+    # table aside), so that built or cached, the packed buffers are the same bits
+    before = fast.F.copy(), fast.I.copy(), fast.B.copy()
     build(np.ascontiguousarray(q0, dtype=float), fast.F, fast.I, fast.B)
-    save_arrays("pair_table", key, {"pt": np.array(fast.pt)})
+    table = np.array(fast.pt)
+    fast.F[:], fast.I[:], fast.B[:] = before
+    fast.pt[:] = table
+    save_arrays("pair_table", key, {"pt": table})
     return "built"
 
 
