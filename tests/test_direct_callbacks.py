@@ -149,8 +149,13 @@ def test_phase_split_times_the_direct_callbacks_and_restores_them(table):
         (_callbacks._DirectEdgeValidator, "checkMotion"),
     ]
     before = [cls.__dict__[name] for cls, name in patched]
+    from cspace_ompl.planning import _plan
+
+    verify = _plan._dense_verify
     ph = phase_split(chk, q, seed=4, time_limit=5.0)
     assert ph["solved"]
+    assert _plan._dense_verify is verify  # skipped in the timed run only, restored
+    assert 0.0 <= ph["dense_recheck_ms"] <= ph["total_ms"]
     # every OMPL callback went through the timed direct path: one kernel call or more
     # per check, and the parts fit inside the planning time
     assert ph["checks"] > 0 and ph["kernel_calls"] >= ph["checks"]

@@ -441,6 +441,7 @@ def format_report(r: dict) -> str:
             f"state evaluations {ph['state_evaluations_ms']:.1f}, FCL {ph['fcl_ms']:.1f}, "
             f"checker Python {ph['checker_python_ms']:.1f}, OMPL (sampling, NN, crossing) "
             f"{ph['ompl_sampling_nn_crossing_ms']:.1f}, setup {ph['plan_setup_ms']:.1f}, "
+            f"dense re-check {ph.get('dense_recheck_ms', 0.0):.1f}, "
             f"simplification {ph['simplification_ms']:.1f}; total {ph['total_ms']:.1f}"
         )
     if "startup_s" in r:

@@ -12,7 +12,10 @@
   (sampling, nearest neighbours, tree bookkeeping and the C++ -> Python
   crossing -- one figure, as OMPL has no Python hooks to split it; a ``perf
   record`` of a cage run puts 34 of its 39% in the nearest-neighbour distance
-  calls) and simplification.
+  calls), set-up, simplification and ``plan()``'s dense re-check of the returned
+  path (after shortening only the edges the shortener did not approve). The timed
+  run without simplification skips its own dense re-check, which is no phase of
+  the shortened plan, so that it shows in neither the state evaluations nor the set-up.
 """
 
 from __future__ import annotations
@@ -150,12 +153,20 @@ def phase_split(checker, query, seed: int, time_limit: float = 1.0, params=None)
         fn = cls.__dict__[name]
         patched.append((cls, name, fn))
         setattr(cls, name, calls.wrap(fn))
+    # The unshortened path's dense re-check is not a phase of the plan being split
+    # (after shortening it re-checks almost nothing: dense_recheck_ms below), so the
+    # timed run skips it and its kernel and Python time land in no phase.
+    from ..planning import _plan as plan_module
+
+    dense_verify = plan_module._dense_verify
+    plan_module._dense_verify = lambda q, path, status: (path, True, False, status)
     try:
         raw = plan(
             checker, query.start, query.goal, time=time_limit, seed=seed,
             goal_tolerance=query.tolerance, simplify=False, params=params,
         )  # fmt: skip
     finally:  # restore the classes; the instance attributes shadowed methods: drop them
+        plan_module._dense_verify = dense_verify
         for cls, name, fn in patched:
             setattr(cls, name, fn)
         del checker._state_free
@@ -173,6 +184,7 @@ def phase_split(checker, query, seed: int, time_limit: float = 1.0, params=None)
         "checker_python_ms": max(calls.total - kernel.total - fcl.total, 0.0) * ms,
         "ompl_sampling_nn_crossing_ms": max(raw.plan_time_s - calls.total, 0.0) * ms,
         "plan_setup_ms": max(raw.total_time_s - raw.plan_time_s, 0.0) * ms,
+        "dense_recheck_ms": full.extra.get("dense_recheck_s", 0.0) * ms,
         "simplification_ms": full.simplify_time_s * ms,
         "total_ms": full.total_time_s * ms,
         "checks": calls.calls,

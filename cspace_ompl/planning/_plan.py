@@ -439,8 +439,11 @@ def plan(
     simplify_time = 0.0
     if exact and simplify and len(path) > 2 and _time.perf_counter() < q.deadline:
         path, simplify_time = _simplify_path(q, si, ospace, checks, path, plan_time)
+    q.verify_s = 0.0
     if exact:  # nothing returned as solved may fail validate_path's dense re-check
+        t_verify = _time.perf_counter()
         path, exact, approximate, status_str = _dense_verify(q, path, status_str)
+        q.verify_s = _time.perf_counter() - t_verify
     return _result(q, si, checks, path, exact, approximate, status_str, plan_time, simplify_time)
 
 
@@ -731,7 +734,8 @@ def _result(q: _Query, si, checks: _Checks, path, exact, approximate, status_str
         metric=q.metric,
         seed=q.seed,
         spec=q.spec,
-        extra={**extra, "checker": q.checker},  # checker: for res.trajectory()
+        # checker: for res.trajectory(); dense_recheck_s: _dense_verify's seconds
+        extra={**extra, "checker": q.checker, "dense_recheck_s": getattr(q, "verify_s", 0.0)},
     )
 
 
