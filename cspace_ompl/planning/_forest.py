@@ -26,11 +26,10 @@ and the edge checks are symmetric) ``plan()`` swaps the roles:
   every goal-region result is.
 
 Measured with ``python benchmarks/bench_pose_goals.py --seeds 20`` (the 14 perf
-problems, pose goals made by FK from the joint goals, 1 s): pose goals 251/280
-solved against 248/280 for the joint goals (before: 246 against 248); the cages
-gain most (cage_1 11 against 7, cage_2 6 against 5), the thin shelf loses a little
-(14 against 16). An unsolved backwards plan returns no approximate path: its
-closest approach ends near the start, not at it.
+problems, pose goals made by FK from the joint goals, 1 s): pose goals 261/280
+solved against 252/280 for the joint goals (before: 246 against 248); the cages
+gain most (cage_1 10 against 8, cage_2 12 against 7). An unsolved backwards plan
+returns no approximate path: its closest approach ends near the start, not at it.
 """
 
 from __future__ import annotations
