@@ -169,3 +169,44 @@ def test_tables_through_the_cache_and_a_corrupt_entry(scene, monkeypatch, tmp_pa
     third = fresh()
     assert third.table_source == "built"
     assert np.array_equal(third.pt, first.pt)
+
+
+def test_table_build_stays_within_its_budget(monkeypatch):
+    """A robot with many two-joint pairs or big hulls tabulates only what fits the
+    budget (a registry humanoid or flying arm took up to five times longer to load
+    without it), and every table built is still a lower bound of FCL's distance."""
+    import sysconfig
+    import warnings
+
+    from cspace_ompl.collision import _codes as C
+    from cspace_ompl.collision import _pairtable as PT
+    from cspace_ompl.robot import load_robot
+
+    share = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix" / "share"
+    corpus = share / "example-robot-data" / "robots"
+    if not corpus.is_dir():
+        pytest.skip("example-robot-data is in the test extra: pip install -e .[test]")
+    urdf = corpus / "g1_description" / "urdf" / "g1_29dof_with_hand_rev_1_0.urdf"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        model = load_robot(urdf, package_roots=[share], workspace=[[-2, -2, -2], [2, 2, 2]])
+        chk = RobotChecker(model)
+    fast = chk._fast
+    tab = np.flatnonzero(fast.pti[:, C.PTI_OFF] >= 0)
+    rp = fast.rp
+    candidates = [
+        p for p in range(len(rp)) if np.all(np.isfinite(rp[p])) and 1 <= np.sum(rp[p] > 0) <= 2
+    ]
+    assert len(candidates) > PT.MAX_TABLES  # the budget has something to cut
+    assert 0 < len(tab) <= PT.MAX_TABLES
+    points = fast.pti[tab, C.PTI_N0] * np.maximum(fast.pti[tab, C.PTI_N1], 1)
+    cost = PT.pair_costs(fast.pairs, fast.pstart, fast.pv)[tab]
+    assert float(np.sum(points * cost)) <= PT.BUDGET_WORK
+    assert int(np.sum(points)) <= PT.BUDGET_POINTS
+    # the tables kept are lower bounds of FCL's distance on random states
+    rng = np.random.default_rng(2)
+    Q = chk.spec.sample(rng, 40)
+    bounds = PT.table_bounds(fast, Q)
+    for p in tab:
+        dist, _ = _pair_distance(chk, Q, int(p))
+        assert np.all(bounds[:, p] <= dist + 1e-9)

@@ -126,11 +126,12 @@ class FastPath:
         self.lo = np.ascontiguousarray(checker._lo, dtype=float)
         self.hi = np.ascontiguousarray(checker._hi, dtype=float)
         self.proven = np.zeros(256, dtype=np.bool_)
-        from ._pairtable import fill_tables, table_layout
+        from ._pairtable import fill_tables, pair_costs, table_layout
 
         self.pti, self.ptf, n_pt, q0 = table_layout(
-            checker, self.rp, self.lo, self.hi, self.angle_mask
-        )
+            checker, self.rp, self.lo, self.hi, self.angle_mask,
+            pair_costs(self.pairs, self.pstart, self.pv),
+        )  # fmt: skip
         self.pt = np.zeros(max(n_pt, 1))
         self._pack(checker)
         #: where the self-pair gap tables came from: "cached", "built" or "none"

@@ -30,7 +30,10 @@ component, whose quaternion or paired columns the radii do not bound one by
 one), with finite radii. A continuous joint's grid spans [-π, π] (the kernels'
 states are wrapped there).
 
-**Size and cost.** At most :data:`TABLE_POINTS` grid points per pair, split
+**Size and cost.** At most :data:`MAX_TABLES` pairs per robot (the fewest
+joints and the shortest radii first), :data:`BUDGET_WORK` GJK support vertices to
+build them and :data:`BUDGET_POINTS` grid points in all,
+at most :data:`TABLE_POINTS` per pair, split
 between the two columns so that the largest loss ``Σ rp_c h_c / 2`` is smallest
 (``n_c ∝ rp_c · range_c``). Built by the compiled kernel ``pair_tables`` (AOT
 or JIT) in well under a second, and kept in the model cache (``pair_table``
@@ -50,15 +53,45 @@ import numpy as np
 
 from . import _codes as C
 
-__all__ = ["TABLE_POINTS", "fill_tables", "table_layout"]
+__all__ = [
+    "BUDGET_POINTS", "BUDGET_WORK", "MAX_TABLES", "TABLE_POINTS", "fill_tables", "pair_costs",
+    "table_layout",
+]  # fmt: skip
 
 #: Grid points per tabulated pair (float64 each).
 TABLE_POINTS = 1 << 14
+#: Grid points per robot, all tables together: the build runs GJK at each of them,
+#: and a humanoid has dozens of pairs that move with two joints (fingers, toes), so
+#: without this budget loading a registry robot took up to five times longer (G1 with
+#: hands: 10 s -> 47 s cold). The arm's four wrist tables use all of it (0.2 s).
+BUDGET_POINTS = 4 * TABLE_POINTS
+#: Tables per robot at most; the pairs whose gap moves with the fewest joints and the
+#: shortest radii (the nearest pairs: those GJK sees in almost every state) first.
+MAX_TABLES = 6
+#: GJK work per robot for all its tables: grid points times the pair's support
+#: vertices per point (:func:`pair_costs`). The arm7_mesh's four wrist tables need
+#: 2.9e7 (0.2 s); a robot with bigger hulls (a flying arm's 27 s build without it)
+#: tabulates only the pairs that fit, in the order above.
+BUDGET_WORK = 6e7
+
+
+def pair_costs(pairs: np.ndarray, pstart: np.ndarray, pv: np.ndarray) -> np.ndarray:
+    """GJK support vertices per grid point of each self pair (P,): every part of one
+    shape against every part of the other, each run touching both parts' vertices
+    (a primitive counts as one)."""
+    nv = np.maximum(pv[:, 1] - pv[:, 0], 1).astype(float)
+    parts = np.diff(pstart)
+    verts = np.array([nv[pstart[s] : pstart[s + 1]].sum() for s in range(len(parts))])
+    a, b = pairs[:, 0], pairs[:, 1]
+    return parts[b] * verts[a] + parts[a] * verts[b]
+
 
 _ONE_DOF = ("revolute", "continuous", "prismatic")
 
 
-def table_layout(checker, rp: np.ndarray, lo: np.ndarray, hi: np.ndarray, angle: np.ndarray):
+def table_layout(
+    checker, rp: np.ndarray, lo: np.ndarray, hi: np.ndarray, angle: np.ndarray, cost=None
+):
     """The grids: ``(pti (P, PTI_WIDTH) int64, ptf (P, PTF_WIDTH), total points, q0 (d,))``.
 
     ``pti[p] = (offset or -1, c0, c1 or -1, n0, n1)``; ``ptf[p]`` the grid's lowest
@@ -78,7 +111,7 @@ def table_layout(checker, rp: np.ndarray, lo: np.ndarray, hi: np.ndarray, angle:
         return pti, ptf, 0, q0  # pragma: no cover - not for one-coordinate joints
     # a column's grid: finite bounds, or an angle's [-π, π]
     usable = (np.isfinite(lo) & np.isfinite(hi)) | np.asarray(angle, dtype=bool)
-    total = 0
+    candidates = []
     for p in range(P):
         r = rp[p]
         if not np.all(np.isfinite(r)):
@@ -86,14 +119,29 @@ def table_layout(checker, rp: np.ndarray, lo: np.ndarray, hi: np.ndarray, angle:
         cols = np.flatnonzero(r > 0)
         if not 1 <= len(cols) <= 2 or not np.all(usable[cols]):
             continue
+        candidates.append((len(cols), float(np.sum(r[cols])), p, cols))
+    candidates.sort(key=lambda t: t[:3])
+    chosen = candidates[:MAX_TABLES]
+    points = min(TABLE_POINTS, BUDGET_POINTS // max(len(chosen), 1))
+    if cost is not None:  # drop the pairs whose GJK work would pass the budget
+        kept, work = [], 0.0
+        for cand in chosen:
+            w = points * float(cost[cand[2]])
+            if work + w <= BUDGET_WORK:
+                kept.append(cand)
+                work += w
+        chosen = kept
+    total = 0
+    for _, _, p, cols in sorted(chosen, key=lambda t: t[2]):
+        r = rp[p]
         ranges = span_hi[cols] - span_lo[cols]
         weight = np.maximum(r[cols] * ranges, 1e-12)
         if len(cols) == 1:
-            sizes = [TABLE_POINTS]
+            sizes = [points]
         else:
-            n0 = round(math.sqrt(TABLE_POINTS * weight[0] / weight[1]))
-            n0 = min(max(n0, 2), TABLE_POINTS // 2)
-            sizes = [n0, TABLE_POINTS // n0]
+            n0 = round(math.sqrt(points * weight[0] / weight[1]))
+            n0 = min(max(n0, 2), points // 2)
+            sizes = [n0, points // n0]
         row_i = [total, cols[0], -1, sizes[0], 1]
         for k, c in enumerate(cols):
             n = sizes[k]
