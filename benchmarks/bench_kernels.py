@@ -30,9 +30,7 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -49,10 +47,11 @@ DEFAULT_SCENES = [
     "under_table_1",
 ]
 PLAN_SCENES = DEFAULT_SCENES
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import _ab_bench as _ab  # noqa: E402  (the shared A/B measurement, next to this file)
 
 
 def _old_kernels():
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
     from _old_kernels import load_old_kernels
 
     return load_old_kernels()
@@ -85,66 +84,15 @@ class Swap:
         f._classify, f._check_edge, f._check_state = self.old if which == "old" else self.new
 
 
-def best_time(fn, repeats: int = 5) -> float:
-    fn()
-    best = float("inf")
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
-    return best
-
-
 def bench_scene(name: str, old, rng, plan_seeds: int) -> dict:
-    from cspace_ompl.bench.perf import _random_edges
     from cspace_ompl.scene import load_scene
 
     sc = load_scene(ROOT / "tests/data/perf" / f"{name}.yaml")
-    chk = sc.checker
-    fast = chk._fast
-    sw = Swap(fast, old)
-    Q = np.ascontiguousarray(chk.spec.sample(rng, 400))
-    E = _random_edges(chk, rng, 200)
+    sw = Swap(sc.checker._fast, old)
     out = {"scene": name}
-    verdicts = {}
-    for which in ("old", "new") * 3:  # three times each, interleaved; keep the best
-        sw.use(which)
-        t_batch = best_time(lambda: fast.classify(Q)) / len(Q)
-        raw = sw.raw_state[which]
-        t_single = best_time(lambda: [raw(q) for q in Q]) / len(Q)
-        t_edge = best_time(lambda: [chk.check_motion(a, b) for a, b in E], 5) / len(E)
-        radii, res = fast.radii, chk.resolution
-        t_kedge = best_time(lambda: [fast.check_edge(a, b, radii, res, False) for a, b in E], 5)
-        t_kedge /= len(E)
-        for key, v in (
-            ("batch", t_batch), ("single", t_single), ("edge", t_edge), ("kedge", t_kedge)
-        ):  # fmt: skip
-            k = f"{key}_{which}"
-            out[k] = min(out.get(k, np.inf), v * 1e6)
-        verdicts[which] = (
-            chk.is_valid_batch(Q),
-            np.array([chk.is_valid(q) for q in Q]),
-            np.array([chk.check_motion(a, b) for a, b in E]),
-        )
-    o, n = verdicts["old"], verdicts["new"]
-    out["disagree_states"] = int(np.sum(o[0] != n[0]) + np.sum(o[1] != n[1]))
-    out["disagree_edges"] = int(np.sum(o[2] != n[2]))
-    if plan_seeds and name in PLAN_SCENES:
-        from cspace_ompl import plan
-
-        q = sc.queries[0]
-        params = sc.planner.params or None
-        for which in ("old", "new"):
-            out[f"plan_{which}"] = []
-        for s in range(plan_seeds):
-            for which in ("old", "new") if s % 2 == 0 else ("new", "old"):
-                sw.use(which)
-                r = plan(
-                    chk, q.start, q.goal, planner="RRTConnect", time=1.0, seed=s + 1,
-                    goal_tolerance=q.tolerance, params=params,
-                )  # fmt: skip
-                out[f"plan_{which}"].append((r.total_time_s * 1e3, bool(r.solved)))
-    sw.use("new")
+    seeds = plan_seeds if name in PLAN_SCENES else 0
+    Q, E = _ab.sample(sc.checker, rng)
+    out.update(_ab.measure(sc, sw.use, ("old", "new"), Q, E, seeds, sw.raw_state.get))
     return out
 
 
@@ -159,42 +107,7 @@ def main() -> None:
     for name in args.scenes:
         print(f"bench_kernels: {name}", file=sys.stderr, flush=True)
         rows.append(bench_scene(name, old, rng, args.plan))
-    print("per state/edge (best of interleaved runs), µs; ratio = old / new")
-    hdr = f"{'scene':20s} {'batch old':>9s} {'new':>6s} {'single old':>10s} {'new':>6s}"
-    hdr += f" {'edge old':>9s} {'new':>7s} {'kernel old':>10s} {'new':>7s}"
-    print(hdr + f" {'disagree s/e':>12s}")
-    for r in rows:
-        print(
-            f"{r['scene']:20s} {r['batch_old']:9.2f} {r['batch_new']:6.2f} "
-            f"{r['single_old']:10.2f} {r['single_new']:6.2f} {r['edge_old']:9.1f} "
-            f"{r['edge_new']:7.1f} {r['kedge_old']:10.1f} {r['kedge_new']:7.1f} "
-            f"{r['disagree_states']:6d}/{r['disagree_edges']}"
-        )
-    print("median over scenes:")
-    for key in ("batch", "single", "edge", "kedge"):
-        o = statistics.median(r[f"{key}_old"] for r in rows)
-        n = statistics.median(r[f"{key}_new"] for r in rows)
-        print(f"  {key:7s} old {o:8.2f} µs  new {n:8.2f} µs  ratio {o / n:5.2f}")
-    planned = [r for r in rows if "plan_old" in r]
-    if planned:
-        print("planning, RRTConnect default settings, 1 s limit: median plan+simplify ms")
-        all_o, all_n = [], []
-        for r in planned:
-            o = [t for t, _ in r["plan_old"]]
-            n = [t for t, _ in r["plan_new"]]
-            all_o += o
-            all_n += n
-            so = sum(ok for _, ok in r["plan_old"])
-            sn = sum(ok for _, ok in r["plan_new"])
-            print(
-                f"  {r['scene']:20s} old {statistics.median(o):7.1f} ({so}/{len(o)} solved)"
-                f"  new {statistics.median(n):7.1f} ({sn}/{len(n)} solved)"
-                f"  ratio {statistics.median(o) / statistics.median(n):5.2f}"
-            )
-        mo, mn = statistics.median(all_o), statistics.median(all_n)
-        print(f"  {'all':20s} old {mo:7.1f}  new {mn:7.1f}  ratio {mo / mn:5.2f}")
-    bad = sum(r["disagree_states"] + r["disagree_edges"] for r in rows)
-    print(f"verdict disagreements old vs new: {bad}")
+    _ab.report(rows, ("old", "new"), "old vs new")
 
 
 if __name__ == "__main__":

@@ -24,16 +24,6 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _callback_classes(cb):
-    """The callback classes OMPL calls (direct and public), with their method."""
-    return (
-        (cb._DirectStateChecker, "__call__"),
-        (cb._DirectEdgeValidator, "checkMotion"),
-        (cb.StateChecker, "__call__"),
-        (cb.EdgeValidator, "checkMotion"),
-    )
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seeds", type=int, default=3)
@@ -42,23 +32,8 @@ def main() -> None:
     ap.add_argument("--problems", default="", help="comma-separated (default: all 14)")
     args = ap.parse_args()
 
-    class _Timer:  # CPU seconds inside the wrapped callbacks (robust to other load)
-        def __init__(self) -> None:
-            self.total, self.calls = 0.0, 0
-
-        def wrap(self, fn):
-            def timed(*a, **k):
-                t = time.process_time()
-                try:
-                    return fn(*a, **k)
-                finally:
-                    self.total += time.process_time() - t
-                    self.calls += 1
-
-            return timed
-
     from cspace_ompl import plan
-    from cspace_ompl.planning import _callbacks as cb
+    from cspace_ompl.bench.perf_startup import _Timer, restore_callbacks, time_callbacks
     from cspace_ompl.scene import ModelCache, load_scene
 
     names = sorted(p.stem for p in (ROOT / "tests/data/perf").glob("*_[0-9].yaml"))
@@ -75,20 +50,15 @@ def main() -> None:
         q = sc.queries[0]
         plan(sc.checker, q.start, q.goal, time=0.2, seed=999, goal_tolerance=q.tolerance)
         for seed in range(1, args.seeds + 1):
-            timer = _Timer()
-            patched = []
-            for cls, name in _callback_classes(cb):
-                fn = cls.__dict__[name]
-                patched.append((cls, name, fn))
-                setattr(cls, name, timer.wrap(fn))
+            timer = _Timer(time.process_time)  # CPU: robust to other load
+            patched = time_callbacks(timer)
             c0 = time.process_time()
             try:
                 r = plan(sc.checker, q.start, q.goal, time=args.time, seed=seed,
                          goal_tolerance=q.tolerance, simplify=False,
                          params=sc.planner.params or None)  # fmt: skip
             finally:
-                for cls, name, fn in patched:
-                    setattr(cls, name, fn)
+                restore_callbacks(patched)
             cpu = time.process_time() - c0
             setup = max(r.total_time_s - r.plan_time_s, 0.0)
             own = max(cpu - setup - timer.total, 0.0)  # CPU of planning outside the callbacks

@@ -48,3 +48,42 @@ def default_sigint() -> None:
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+#: The arm7 start ("ready") and a goal beside the box of :func:`arm7_box`.
+ARM7_START = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785, 0.0])
+ARM7_GOAL = np.array([1.2, 0.5, 0.0, -1.5, 0.0, 1.8, 0.5, 0.0])
+
+
+def arm7_box():
+    """``(model, checker, kinematics, yourdfpy reference)``: arm7 with its SRDF beside
+    one box (the pose-goal tests' scene)."""
+    from pathlib import Path
+
+    import yourdfpy
+
+    from cspace_ompl.collision import Obstacle, RobotChecker, World
+    from cspace_ompl.robot import Kinematics, load_robot
+
+    robots = Path(__file__).resolve().parents[1] / "robots"
+    model = load_robot(robots / "arm7.urdf")
+    box = np.eye(4)
+    box[:3, 3] = [0.5, 0.0, 0.25]
+    world = World([Obstacle("box", "box", (0.2, 0.6, 0.5), box)])
+    checker = RobotChecker(model, world, srdf=robots / "arm7.srdf")
+    ref = yourdfpy.URDF.load(str(robots / "arm7.urdf"), load_meshes=False)
+    return model, checker, Kinematics(model), ref
+
+
+def yourdfpy_pose(model, ref, q, link):
+    """The pose (4, 4) of ``link`` at the full configuration ``q`` under yourdfpy."""
+    ref.update_cfg({n: float(q[i]) for i, n in enumerate(model.dof_joints)})
+    return ref.get_transform(link, model.root)
+
+
+def pose_gap(a, b):
+    """``(position error m, rotation angle rad)`` between two poses (4, 4)."""
+    from cspace_ompl.topology import quaternion_from_matrix, rotation_angle
+
+    ang = rotation_angle(quaternion_from_matrix(a[:3, :3]), quaternion_from_matrix(b[:3, :3]))
+    return float(np.linalg.norm(a[:3, 3] - b[:3, 3])), float(ang)

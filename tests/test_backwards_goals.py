@@ -9,38 +9,27 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yourdfpy
+from conftest import ARM7_GOAL, ARM7_START, arm7_box, pose_gap, yourdfpy_pose
 
 import cspace_ompl as co
-from cspace_ompl.collision import Obstacle, RobotChecker, World
 from cspace_ompl.planning import _forest
-from cspace_ompl.robot import Kinematics, load_robot
+from cspace_ompl.robot import Kinematics
 from cspace_ompl.scene import ModelCache, load_scene
 from cspace_ompl.scene._validate import validate_path
-from cspace_ompl.topology import quaternion_from_matrix, rotation_angle
+from cspace_ompl.topology import quaternion_from_matrix
 
 ROOT = Path(__file__).resolve().parents[1]
-ROBOTS = ROOT / "robots"
-START = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785, 0.0])
-GOAL_Q = np.array([1.2, 0.5, 0.0, -1.5, 0.0, 1.8, 0.5, 0.0])
+START = ARM7_START
+GOAL_Q = ARM7_GOAL
 
 
 @pytest.fixture(scope="module")
 def arm():
-    model = load_robot(ROBOTS / "arm7.urdf")
-    box = np.eye(4)
-    box[:3, 3] = [0.5, 0.0, 0.25]
-    world = World([Obstacle("box", "box", (0.2, 0.6, 0.5), box)])
-    checker = RobotChecker(model, world, srdf=ROBOTS / "arm7.srdf")
-    ref = yourdfpy.URDF.load(str(ROBOTS / "arm7.urdf"), load_meshes=False)
-    return model, checker, Kinematics(model), ref
+    return arm7_box()
 
 
 def _pose_error(model, ref, q, link, target):
-    ref.update_cfg({n: float(q[i]) for i, n in enumerate(model.dof_joints)})
-    got = ref.get_transform(link, model.root)
-    q_got, q_want = quaternion_from_matrix(got[:3, :3]), quaternion_from_matrix(target[:3, :3])
-    ang = rotation_angle(q_got, q_want)
-    return float(np.linalg.norm(got[:3, 3] - target[:3, 3])), float(ang)
+    return pose_gap(yourdfpy_pose(model, ref, q, link), target)
 
 
 def _roots(status: str) -> int:

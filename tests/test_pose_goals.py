@@ -11,37 +11,21 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yourdfpy
+from conftest import ARM7_GOAL, ARM7_START, arm7_box, pose_gap, yourdfpy_pose
 
 import cspace_ompl as co
-from cspace_ompl.collision import Obstacle, RobotChecker, World
-from cspace_ompl.robot import Kinematics, load_robot
+from cspace_ompl.robot import load_robot
 from cspace_ompl.scene._validate import validate_path
-from cspace_ompl.topology import quaternion_from_matrix, rotation_angle
+from cspace_ompl.topology import quaternion_from_matrix
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
-START = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785, 0.0])
-GOAL_Q = np.array([1.2, 0.5, 0.0, -1.5, 0.0, 1.8, 0.5, 0.0])
+START, GOAL_Q = ARM7_START, ARM7_GOAL
+_yourdfpy_pose, _gap = yourdfpy_pose, pose_gap
 
 
 @pytest.fixture(scope="module")
 def setup():
-    model = load_robot(ROBOTS / "arm7.urdf")
-    box = np.eye(4)
-    box[:3, 3] = [0.5, 0.0, 0.25]
-    world = World([Obstacle("box", "box", (0.2, 0.6, 0.5), box)])
-    checker = RobotChecker(model, world, srdf=ROBOTS / "arm7.srdf")
-    ref = yourdfpy.URDF.load(str(ROBOTS / "arm7.urdf"), load_meshes=False)
-    return model, checker, Kinematics(model), ref
-
-
-def _yourdfpy_pose(model, ref, q, link):
-    ref.update_cfg({n: float(q[i]) for i, n in enumerate(model.dof_joints)})
-    return ref.get_transform(link, model.root)
-
-
-def _gap(a, b):
-    ang = rotation_angle(quaternion_from_matrix(a[:3, :3]), quaternion_from_matrix(b[:3, :3]))
-    return float(np.linalg.norm(a[:3, 3] - b[:3, 3])), float(ang)
+    return arm7_box()
 
 
 def test_pose_goal_solves_and_meets_the_pose_under_yourdfpy(setup):

@@ -109,20 +109,49 @@ def first_plan_latency(problem: str, repeats: int = 3) -> dict:
 
 
 class _Timer:
-    def __init__(self) -> None:
+    """Seconds spent inside the functions it wraps, by ``clock`` (wall by default)."""
+
+    def __init__(self, clock=time.perf_counter) -> None:
         self.total = 0.0
         self.calls = 0
+        self.clock = clock
 
     def wrap(self, fn):
+        clock = self.clock
+
         def timed(*args, **kwargs):
-            t = time.perf_counter()
+            t = clock()
             try:
                 return fn(*args, **kwargs)
             finally:
-                self.total += time.perf_counter() - t
+                self.total += clock() - t
                 self.calls += 1
 
         return timed
+
+
+def time_callbacks(timer: _Timer) -> list:
+    """Wrap the methods OMPL calls on the plan's callbacks (state checker and edge
+    validator, direct and public) in ``timer``, at class level; returns what
+    :func:`restore_callbacks` puts back."""
+    from ..planning import _callbacks as cb
+
+    patched = []
+    for cls, name in (
+        (cb.StateChecker, "__call__"),
+        (cb._DirectStateChecker, "__call__"),
+        (cb.EdgeValidator, "checkMotion"),
+        (cb._DirectEdgeValidator, "checkMotion"),
+    ):
+        fn = cls.__dict__[name]
+        patched.append((cls, name, fn))
+        setattr(cls, name, timer.wrap(fn))
+    return patched
+
+
+def restore_callbacks(patched: list) -> None:
+    for cls, name, fn in patched:
+        setattr(cls, name, fn)
 
 
 def phase_split(checker, query, seed: int, time_limit: float = 1.0, params=None) -> dict:
@@ -141,18 +170,7 @@ def phase_split(checker, query, seed: int, time_limit: float = 1.0, params=None)
     # The callbacks OMPL calls are timed whole (class level, restored below), so that
     # "checker Python" is everything between OMPL and the kernels and the OMPL figure
     # is OMPL's own work plus the C++ -> Python crossings.
-    from ..planning import _callbacks as cb
-
-    patched = []
-    for cls, name in (
-        (cb.StateChecker, "__call__"),
-        (cb._DirectStateChecker, "__call__"),
-        (cb.EdgeValidator, "checkMotion"),
-        (cb._DirectEdgeValidator, "checkMotion"),
-    ):
-        fn = cls.__dict__[name]
-        patched.append((cls, name, fn))
-        setattr(cls, name, calls.wrap(fn))
+    patched = time_callbacks(calls)
     # The unshortened path's dense re-check is not a phase of the plan being split
     # (after shortening it re-checks almost nothing: dense_recheck_ms below), so the
     # timed run skips it and its kernel and Python time land in no phase.
@@ -167,8 +185,7 @@ def phase_split(checker, query, seed: int, time_limit: float = 1.0, params=None)
         )  # fmt: skip
     finally:  # restore the classes; the instance attributes shadowed methods: drop them
         plan_module._dense_verify = dense_verify
-        for cls, name, fn in patched:
-            setattr(cls, name, fn)
+        restore_callbacks(patched)
         del checker._state_free
         del fast.check_state, fast.check_edge
     full = plan(

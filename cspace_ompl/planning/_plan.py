@@ -315,6 +315,7 @@ class _Query:
     dense_approved: set  # (a, b) bytes of edges already passed at validate's density
     backwards: bool  # a goal region planned from its roots to the start (_forest.py)
     roots: list  # the goal roots handed to the planner as start states (backwards)
+    verify_s: float  # seconds of _dense_verify
 
 
 def plan(
@@ -735,7 +736,7 @@ def _result(q: _Query, si, checks: _Checks, path, exact, approximate, status_str
         seed=q.seed,
         spec=q.spec,
         # checker: for res.trajectory(); dense_recheck_s: _dense_verify's seconds
-        extra={**extra, "checker": q.checker, "dense_recheck_s": getattr(q, "verify_s", 0.0)},
+        extra={**extra, "checker": q.checker, "dense_recheck_s": q.verify_s},
     )
 
 
