@@ -217,11 +217,21 @@ class RobotChecker:
         self.spec = self.group.spec
         self.kin = Kinematics(model)
         self.world = world if world is not None else World()
+        if not isinstance(self.world, World):
+            raise InputError(
+                f"world must be a World, got {type(self.world).__name__}",
+                hint="RobotChecker(model, World([...]))",
+            )
+        # every checker of a world shares the world's lock with its edits: an edit
+        # waits for the check in progress (see _world.py, "Edits and queries")
+        self.__dict__["_check_lock"] = self.world._lock
+        self._world_version = self.world.version
         self.resolution = float(resolution)
         self.padding = float(padding)
         # Robot geometry: one FCL object per URDF collision element.
         self.shapes: list[Shape] = []
         self.shape_link: list[int] = []
+        self.shape_names: list[str] = []  # a link's name, or an attached object's
         for lname in self.kin.link_names:
             link = model.links[lname]
             for i, geom in enumerate(link.collisions):
@@ -229,6 +239,7 @@ class RobotChecker:
                     _robot_shape(geom, padding, model.file, f"link '{lname}' collision {i}")
                 )
                 self.shape_link.append(self.kin.link_index[lname])
+                self.shape_names.append(lname)
         self.objects = [fcl.CollisionObject(s.geometry, fcl.Transform()) for s in self.shapes]
         self._link_idx = np.array(self.shape_link, dtype=int)
         self._local = np.array([s.local for s in self.shapes]).reshape(-1, 4, 4)
@@ -248,13 +259,21 @@ class RobotChecker:
                 srdf_obj = srdf_obj.for_model(model)
             allowed |= {frozenset((a, b)) for a, b, _ in srdf_obj.disabled}
         self.allowed = allowed
+        self._acm_names = {n for pair in allowed for n in pair}
         self._world_skip = self._world_skip_mask()
+        self._self_collision = bool(self_collision)
         self.self_pairs, self._pair_shapes = self._self_collision_pairs(self_collision)
         from ._reach import motion_radii, point_chains
 
         self._shape_chains, reach = point_chains(self)
+        self._reach = reach
         self._radii = motion_radii(self, reach)
         check_resolution_reach(self)
+        self._rg, self._rp = self._shape_motion_radii()
+        # attached objects (attach()) are shapes and pairs after the robot's own
+        from ._attach import AttachState
+
+        self._attach = AttachState(self)
         self._lo, self._hi = self._coordinate_bounds()
         # the compiled kernels take no quaternion factor (SE(3), SO(3))
         self._has_se3 = any(c.quaternion_slice is not None for c in self.spec.components)
@@ -292,16 +311,111 @@ class RobotChecker:
 
     # -- setup ------------------------------------------------------------------------
     def _world_skip_mask(self) -> np.ndarray:
-        """(G, M) True where the ACM allows robot shape g to touch obstacle m."""
-        mask = np.zeros((len(self.shapes), len(self.world)), dtype=bool)
-        for g, li in enumerate(self.shape_link):
-            lname = self.kin.link_names[li]
-            for m, oname in enumerate(self.world.names):
-                if frozenset((lname, oname)) in self.allowed:
-                    mask[g, m] = True
-        return mask
+        """(G, M) True where the ACM allows robot shape g to touch obstacle m (a view
+        of ``_wskip``, whose spare columns take obstacles added to the world)."""
+        M = len(self.world)
+        self._wskip = np.zeros((len(self.shapes), M + max(8, M // 4)), dtype=bool)
+        for m in range(M):
+            self._wskip[:, m] = self._skip_column(self.world.names[m])
+        return self._wskip[:, :M]
+
+    def _skip_column(self, name: str) -> np.ndarray:
+        """(G,) True where the ACM allows shape g to touch the obstacle ``name``."""
+        if name not in self._acm_names:
+            return np.zeros(len(self.shapes), dtype=bool)
+        return np.array([frozenset((n, name)) in self.allowed for n in self.shape_names], bool)
+
+    # -- the live world ---------------------------------------------------------------
+    def _sync_world(self) -> None:
+        """Take in the world's edits since the last check: the ACM columns and the
+        fast path's rows of the edited obstacles only (see ``World.changes_since``)."""
+        w = self.world
+        with w._lock:
+            rows = w.changes_since(self._world_version)
+            M = len(w)
+            if M > self._wskip.shape[1]:
+                grown = np.zeros((len(self.shapes), M + max(16, M // 2)), dtype=bool)
+                grown[:, : self._wskip.shape[1]] = self._wskip
+                self._wskip = grown
+            for r in range(M) if rows is None else rows:
+                if r < M:
+                    self._wskip[:, r] = self._skip_column(w.names[r])
+            self._world_skip = self._wskip[:, :M]
+            if self._fast is not None:
+                self._fast.refresh_obstacles(self, rows)
+            self._world_version = w.version
+
+    @property
+    def world_version(self) -> int:
+        """The world version this checker's last check saw (``world.version`` is now)."""
+        return self._world_version
+
+    def pinned(self, what: str = "a query"):
+        """A context that refuses world edits while it runs (see ``World.pinned``);
+        ``plan()`` and ``validate_path`` use it. Yields the world version, synced."""
+        if self._world_version != self.world.version:
+            with self.world._lock:
+                self._sync_world()
+        return self.world.pinned(what)
+
+    def attach(self, name_or_shape, link: str, q=None, pose_in_link=None, touch_links=()):
+        """Attach an object to ``link``: it moves with the link from the next check on.
+
+        Parameters
+        ----------
+        name_or_shape : str or Obstacle
+            The name of a world obstacle (taken out of the world), or an Obstacle.
+        link : str
+            A link of the robot.
+        q : (d,) array, optional
+            The configuration at which the object's world pose (the obstacle's
+            pose) is fixed to the link, as when a gripper closes on a part:
+            ``pose_in_link = T_link(q)⁻¹ · pose``.
+        pose_in_link : (4, 4) array, optional
+            The object's pose in the link's frame instead (its own pose is then
+            ignored). Give ``q`` or ``pose_in_link``.
+        touch_links : sequence of str
+            Links it may touch besides ``link``.
+
+        The object is robot geometry from then on (the checker's ``padding``):
+        checked against the world and against every link except ``link``,
+        ``touch_links`` and the links that never move against ``link``, as
+        MoveIt does. The configuration space does not change. Returns the
+        object's pose in the link frame (4, 4).
+
+        Raises
+        ------
+        InputError
+            An unknown link or obstacle, a name in use, neither or both of ``q``
+            and ``pose_in_link``.
+        WorldBusyError
+            A query is using the world.
+        """
+        from ._attach import attach
+
+        with self.world._lock:
+            return attach(self, name_or_shape, link, q, pose_in_link, touch_links)
+
+    def detach(self, name: str, q=None, back_to_world: bool = True):
+        """Detach the object ``name`` (attached with :meth:`attach`).
+
+        With ``back_to_world`` it becomes a world obstacle again, at its pose at
+        configuration ``q`` (required then), and is returned; else it is dropped
+        (returns None).
+        """
+        from ._attach import detach
+
+        with self.world._lock:
+            return detach(self, name, q, back_to_world)
+
+    @property
+    def attached(self) -> dict:
+        """The objects attached with :meth:`attach`: name → ``(link, pose_in_link (4,
+        4), touch_links)`` (a copy)."""
+        return self._attach.summary()
 
     def _self_collision_pairs(self, enabled: bool):
+        self._moves_with = {}
         if not enabled:
             return [], np.zeros((0, 2), dtype=int)
         from ..robot._adjacency import adjacent_link_pairs
@@ -316,6 +430,7 @@ class RobotChecker:
         # Two links move against each other iff a moving joint lies on the path
         # between them, i.e. iff their nearest moving ancestor joints differ.
         moves_with = nearest_moving_joint(model.joints, moving)
+        self._moves_with = moves_with
         links_with_geom = sorted({self.shape_link[g] for g in range(len(self.shapes))})
         check_pair_count(len(links_with_geom))
         shapes_of: dict[int, list[int]] = {}
@@ -458,6 +573,8 @@ class RobotChecker:
 
     def is_valid(self, q) -> bool:
         """Is configuration ``q`` (shape (d,)) in bounds and collision-free?"""
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         fast = self._fast
         if fast is not None and self.shapes:
             q = np.asarray(q, dtype=float)
@@ -475,6 +592,8 @@ class RobotChecker:
         Kinematics and the sphere tests run on the whole batch in one compiled
         call; FCL sees only the pairs they leave undecided.
         """
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         Q = self._as_batch(Q)
         self.state_checks += len(Q)
         finite = np.all(np.isfinite(Q), axis=1)
@@ -564,6 +683,8 @@ class RobotChecker:
         intermediate states are checked, in bisection order, stopping at the
         first invalid one.
         """
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         self._edge_args(q1, q2)
         if self.motion == "exact":
             return self.check_motion_exact(q1, q2, metric)
@@ -598,6 +719,8 @@ class RobotChecker:
         obstacles it cuts past, where the 1 cm states of :meth:`check_motion` alone can
         step over a corner. Same skipping and the same FCL verdicts as check_motion.
         """
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         q1 = np.asarray(q1, dtype=float)
         q2 = np.asarray(q2, dtype=float)
         d = q2 - q1
@@ -668,6 +791,8 @@ class RobotChecker:
         Latombe 2005); see :mod:`._exact_motion`. An edge that needs segments
         below ``floor`` metres of motion is refused. ``q1`` is assumed valid.
         """
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         from ._exact_motion import check_motion_exact
 
         return check_motion_exact(self, q1, q2, metric, floor)
@@ -689,6 +814,8 @@ class RobotChecker:
 
     def collisions(self, q) -> list[str]:
         """Every reason ``q`` is invalid: bounds, link–obstacle and link–link contacts."""
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         from ._diagnostics import collisions
 
         return collisions(self, q)
@@ -700,6 +827,8 @@ class RobotChecker:
         contact query reports (exact for primitive pairs; per-triangle for
         meshes). ``inf`` in an empty world. Self-collision is not included.
         """
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         from ._diagnostics import clearance
 
         return clearance(self, q)

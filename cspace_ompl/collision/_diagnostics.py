@@ -39,7 +39,7 @@ def collisions(chk, q) -> list[str]:
         obj.setTransform(fcl_transform(poses[g]))
     seen = set()
     for g, obj in enumerate(chk.objects):
-        lname = chk.kin.link_names[chk.shape_link[g]]
+        lname = chk.shape_names[g]
         for m, wobj in enumerate(chk.world.objects):
             if chk._world_skip[g, m]:
                 continue
@@ -50,8 +50,8 @@ def collisions(chk, q) -> list[str]:
                     out.append(f"link '{lname}' hits obstacle '{chk.world.names[m]}'")
     for a, b in chk._pair_shapes.tolist():
         if fcl.collide(chk.objects[a], chk.objects[b], chk._request, fcl.CollisionResult()):
-            la = chk.kin.link_names[chk.shape_link[a]]
-            lb = chk.kin.link_names[chk.shape_link[b]]
+            la = chk.shape_names[a]
+            lb = chk.shape_names[b]
             if (la, lb) not in seen:
                 seen.add((la, lb))
                 out.append(f"link '{la}' hits link '{lb}' (self-collision)")

@@ -19,6 +19,14 @@ __all__ = ["FastPath", "fast_path_available"]
 _JTYPE = {"fixed": 0, "revolute": 1, "continuous": 1, "prismatic": 2, "planar": 3, "floating": 4}
 _OKIND = {"sphere": 0, "box": 1, "cylinder": 2, "capsule": 3}
 _EXACT_ROBOT = ("sphere", "box", "cylinder", "capsule")
+_PART_KIND = {
+    "sphere": C.P_SPHERE,
+    "box": C.P_BOX,
+    "cylinder": C.P_CYLINDER,
+    "capsule": C.P_CAPSULE,
+    "cone": C.P_CYLINDER,
+}
+_FAR = 1e9  # where free obstacle rows sit (never reached: they are skipped)
 
 
 def fast_path_available() -> bool:
@@ -67,47 +75,20 @@ class FastPath:
         group = checker.group
         self.base = np.ascontiguousarray(group.base, dtype=float)
         self.gidx = np.ascontiguousarray(group.index, dtype=np.int64)
-        self.ji, self.jf, frame_of, rel = _compact_kinematics(kin._steps, self.base, self.gidx)
+        self.ji, self.jf, self._frame_of, self._rel = _compact_kinematics(
+            kin._steps, self.base, self.gidx
+        )
         self.n_links = int(self.ji[:, 1].max()) + 1 if len(self.ji) else 1
-        shapes = checker.shapes
-        G = len(shapes)
-        self.G = G
-        self.gi = np.zeros((G, 4), dtype=np.int64)
-        self.gf = np.zeros((G, C.GF_WIDTH))
-        so, si = [], []
-        self.starts = np.zeros((4, G + 1), dtype=np.int64)
         from ._modelcache import cached_shape_model
 
-        model = cached_shape_model(shapes, _shape_model)
-        for g, (shape, link) in enumerate(zip(shapes, checker.shape_link)):
-            # inner spheres prove hits against obstacles for primitives and
-            # meshes (a mesh's surface points), against other shapes for
-            # primitives only
-            exact = shape.kind in _EXACT_ROBOT
-            self.gi[g] = (frame_of[link], 1, int(exact), 0)
-            self.gf[g, C.GF_LOCAL : C.GF_LOCAL + 16] = (rel[link] @ shape.local).ravel()
-            self.gf[g, C.GF_BC : C.GF_BC + 3] = shape.center
-            self.gf[g, C.GF_BR] = shape.radius * (1 + 1e-12) + 1e-12
-            so.append(model[g][0])
-            si.append(model[g][1])
-            self.starts[0, g + 1] = self.starts[0, g] + len(so[-1])
-            self.starts[1, g + 1] = self.starts[1, g] + len(si[-1])
-        self.so = np.ascontiguousarray(np.concatenate(so) if so else np.zeros((0, 4)))
-        self.si = np.ascontiguousarray(np.concatenate(si) if si else np.zeros((0, 4)))
-        world = checker.world
-        M = len(world)
+        self._models = list(cached_shape_model(checker.shapes, _shape_model))
+        self._robot_rows(checker)
+        M = len(checker.world)
         self.M = M
-        self.of = np.zeros((M, C.OF_WIDTH))
-        for k, shape in enumerate(world.shapes):
-            inv, par = _obstacle_params(shape)
-            self.of[k, C.OF_INV : C.OF_INV + 16] = inv.ravel()
-            self.of[k, C.OF_PAR : C.OF_PAR + 3] = par[:3]
-            self.of[k, C.OF_KIND] = par[3]
-            self.of[k, C.OF_LO : C.OF_LO + 3] = world.aabb_lo[k]
-            self.of[k, C.OF_HI : C.OF_HI + 3] = world.aabb_hi[k]
-        self.skip = np.ascontiguousarray(checker._world_skip.reshape(G, M))
+        self.Mcap = M + max(8, M // 4)  # free rows, so that adding obstacles is O(1)
+        self._world_rows(checker)
         self.pairs = np.ascontiguousarray(checker._pair_shapes.reshape(-1, 2), dtype=np.int64)
-        self._convex_parts(shapes, world, [m[2] for m in model])
+        self._convex_parts(checker.shapes, [m[2] for m in self._models])
         self.P = len(self.pairs)
         self.angle_mask = np.ascontiguousarray(checker.spec.wrapped_mask, dtype=np.bool_)
         self.interpolate_edge = K.interpolate_edge
@@ -117,9 +98,8 @@ class FastPath:
         self._check_state = K.check_state
         self._clearance_bound = K.clearance_bound
         # the edge kernel's motion bounds and bounds
-        rg, rp = checker._shape_motion_radii()
-        self.rg = np.ascontiguousarray(rg)
-        self.rp = np.ascontiguousarray(rp, dtype=float).reshape(
+        self.rg = np.ascontiguousarray(checker._rg)
+        self.rp = np.ascontiguousarray(checker._rp, dtype=float).reshape(
             len(self.pairs), checker.spec.n_coords
         )
         self.pair_with = np.ascontiguousarray(checker._se2_yaw, dtype=np.int64)
@@ -137,14 +117,167 @@ class FastPath:
         #: where the self-pair gap tables came from: "cached", "built" or "none"
         self.table_source = fill_tables(self, K.pair_tables, q0)
         self._table_off = self.pti[:, C.PTI_OFF].copy()
+        # the robot as built: attached objects are shapes and pairs after these
+        self.G0, self.P0 = self.G, self.P
+        self._pti0, self._ptf0 = self.pti.copy(), self.ptf.copy()
         self._reserve(64)
+
+    # -- rows of the packed model ---------------------------------------------------------
+    def _robot_rows(self, checker) -> None:
+        """Per robot shape: frame, flags, local pose and bounding sphere (``gi``, ``gf``)
+        and the sphere covers (``so``, ``si``, ``starts``), from ``self._models``."""
+        shapes = checker.shapes
+        G = len(shapes)
+        self.G = G
+        self.gi = np.zeros((G, 4), dtype=np.int64)
+        self.gf = np.zeros((G, C.GF_WIDTH))
+        so, si = [], []
+        self.starts = np.zeros((4, G + 1), dtype=np.int64)
+        for g, (shape, link) in enumerate(zip(shapes, checker.shape_link)):
+            # inner spheres prove hits against obstacles for primitives and
+            # meshes (a mesh's surface points), against other shapes for
+            # primitives only
+            exact = shape.kind in _EXACT_ROBOT
+            self.gi[g] = (self._frame_of[link], 1, int(exact), 0)
+            self.gf[g, C.GF_LOCAL : C.GF_LOCAL + 16] = (self._rel[link] @ shape.local).ravel()
+            self.gf[g, C.GF_BC : C.GF_BC + 3] = shape.center
+            self.gf[g, C.GF_BR] = shape.radius * (1 + 1e-12) + 1e-12
+            so.append(self._models[g][0])
+            si.append(self._models[g][1])
+            self.starts[0, g + 1] = self.starts[0, g] + len(so[-1])
+            self.starts[1, g + 1] = self.starts[1, g] + len(si[-1])
+        self.so = np.ascontiguousarray(np.concatenate(so) if so else np.zeros((0, 4)))
+        self.si = np.ascontiguousarray(np.concatenate(si) if si else np.zeros((0, 4)))
+
+    def _world_rows(self, checker) -> None:
+        """The obstacle rows (``of``, ``opk``, ``opose``, ``opar``) and the ACM mask
+        ``skip`` (G, Mcap) for every obstacle; rows past the world's end are free
+        (skipped by every kernel loop)."""
+        cap, G = self.Mcap, self.G
+        self.of = np.zeros((cap, C.OF_WIDTH))
+        self.opk = np.zeros(cap, dtype=np.int64)
+        self.opose = np.zeros((cap, 16))
+        self.opar = np.zeros((cap, 3))
+        self.skip = np.ones((G, cap), dtype=np.bool_)
+        world = checker.world
+        M = len(world)
+        self.skip[:, :M] = checker._world_skip.reshape(G, M)
+        lo, hi = world.aabb_lo, world.aabb_hi
+        for k in range(cap):
+            if k < M:
+                self._write_obstacle(k, world.shapes[k], lo[k], hi[k])
+            else:
+                self._free_obstacle(k)
+
+    def _write_obstacle(self, k: int, shape, lo, hi) -> None:
+        """Obstacle row k: its exact parameters, bounds and convex part."""
+        inv, par = _obstacle_params(shape)
+        row = self.of[k]
+        row[:] = 0.0
+        row[C.OF_INV : C.OF_INV + 16] = inv.ravel()
+        row[C.OF_PAR : C.OF_PAR + 3] = par[:3]
+        row[C.OF_KIND] = par[3]
+        row[C.OF_LO : C.OF_LO + 3] = lo
+        row[C.OF_HI : C.OF_HI + 3] = hi
+        if shape.kind in ("sphere", "box", "cylinder", "capsule"):
+            self.opk[k] = _PART_KIND[shape.kind]
+            self.opose[k] = shape.local.ravel()
+            size = shape.size
+            self.opar[k] = (
+                np.asarray(size) / 2
+                if shape.kind == "box"
+                else (size[0], 0.0, 0.0)
+                if shape.kind == "sphere"
+                else (size[0], size[1] / 2, 0.0)
+            )
+        else:  # its axis-aligned bounding box
+            pose = np.eye(4)
+            pose[:3, 3] = 0.5 * (np.asarray(lo) + np.asarray(hi))
+            self.opk[k] = C.P_BOX
+            self.opose[k] = pose.ravel()
+            self.opar[k] = 0.5 * (np.asarray(hi) - np.asarray(lo))
+
+    def _free_obstacle(self, k: int) -> None:
+        """A free row: a point box far away, skipped for every shape."""
+        self.of[k] = 0.0
+        self.of[k, C.OF_KIND] = C.O_AABB
+        self.of[k, C.OF_LO : C.OF_LO + 3] = _FAR
+        self.of[k, C.OF_HI : C.OF_HI + 3] = _FAR
+        self.opk[k] = C.P_BOX
+        self.opose[k] = np.eye(4).ravel()
+        self.opose[k, [3, 7, 11]] = _FAR
+        self.opar[k] = 0.0
+        self.skip[:, k] = True
+
+    # -- edits: the world's, and attached objects -----------------------------------------
+    def refresh_obstacles(self, checker, rows) -> None:
+        """Bring the obstacle rows in line with the checker's world after edits.
+
+        ``rows`` are the world rows edited (``World.changes_since``), or None for
+        all. Only those rows are rewritten -- exact parameters, bounds, convex
+        part, ACM column, GJK warm starts -- unless the world outgrew the free
+        rows, when the obstacle rows are rebuilt with room to spare (amortised
+        O(1) per added obstacle).
+        """
+        world = checker.world
+        M = len(world)
+        if M > self.Mcap:
+            self.Mcap = M + max(16, M // 2)
+            self.M = M
+            self._world_rows(checker)
+            self._pack(checker)
+            self._reserve(self.cap)
+            return
+        if rows is None:
+            rows = range(self.Mcap)
+        lo, hi = world._lo, world._hi  # rows < M are live
+        gd = self._gd
+        R = len(self.pk)
+        skip = checker._world_skip
+        for k in rows:
+            if k >= self.Mcap:
+                continue
+            if k < M:
+                self._write_obstacle(k, world.shapes[k], lo[k], hi[k])
+                self.skip[:, k] = skip[:, k]
+            else:
+                self._free_obstacle(k)
+            gd[k : R * self.Mcap : self.Mcap] = 0.0  # no warm start from the old obstacle
+        self.M = M
+
+    def robot_changed(self, checker, models) -> None:
+        """Re-pack after attaching or detaching objects: ``checker.shapes`` are the
+        robot's own ``G0`` shapes, then the attached ones, whose ``(outer, inner,
+        parts)`` are ``models``; ``checker._pair_shapes`` the ``P0`` self pairs, then
+        the attached objects' pairs. The robot's own rows and pair tables are kept."""
+        self._models = self._models[: self.G0] + list(models)
+        self._robot_rows(checker)
+        M = len(checker.world)
+        skip = np.ones((self.G, self.Mcap), dtype=np.bool_)
+        skip[:, :M] = checker._world_skip
+        self.skip = skip
+        self.pairs = np.ascontiguousarray(checker._pair_shapes.reshape(-1, 2), dtype=np.int64)
+        self.P = len(self.pairs)
+        self._convex_parts(checker.shapes, [m[2] for m in self._models])
+        self.rg = np.ascontiguousarray(checker._rg)
+        self.rp = np.ascontiguousarray(checker._rp, dtype=float).reshape(self.P, -1)
+        extra = self.P - self.P0
+        on = bool(np.array_equal(self.pti[: self.P0, C.PTI_OFF], self._table_off[: self.P0]))
+        self.pti = np.concatenate([self._pti0, np.full((extra, C.PTI_WIDTH), -1, np.int64)])
+        self.ptf = np.concatenate([self._ptf0, np.zeros((extra, C.PTF_WIDTH))])
+        self._table_off = self.pti[:, C.PTI_OFF].copy()
+        if not on:
+            self.pti[:, C.PTI_OFF] = -1
+        self.pt = np.array(self.pt)  # keep the table values (the robot's pairs come first)
+        self._pack(checker)
+        self._reserve(self.cap)
 
     def _pack(self, checker) -> None:
         """The static arrays and every kernel scratch array into the flat buffers
         ``F`` (floats), ``I`` (integers; the slot table ``T`` at its head) and ``B``
         (booleans) (see :mod:`._codes`). The attributes become views of the
         buffers."""
-        G, M, P = self.G, self.M, self.P
+        G, M, P = self.G, self.Mcap, self.P
         floats = {
             C.S_BASE: self.base, C.S_JF: self.jf, C.S_GF: self.gf, C.S_SO: self.so,
             C.S_SI: self.si, C.S_OF: self.of, C.S_PVERTS: self.pverts, C.S_PPAR: self.ppar,
@@ -216,20 +349,15 @@ class FastPath:
             setattr(self, name, views[slot])
         self.radii = views[C.S_RADII]
         self.wc0, self.pc0, self.qts0 = views[C.S_WC0], views[C.S_PC0], views[C.S_QTS0]
+        self._gd = views[C.S_GD]
 
-    def _convex_parts(self, shapes, world, mesh_parts) -> None:
+    def _convex_parts(self, shapes, mesh_parts) -> None:
         """Convex parts for the separation proofs: a primitive is one part; a mesh
         is split into its connected components, each standing for its convex hull
-        (which holds its triangles). Obstacles are parts too: exact primitives, or
-        the axis-aligned box around a mesh or a cone."""
+        (which holds its triangles). Obstacles are parts too (see
+        :meth:`_write_obstacle`): exact primitives, or the axis-aligned box around a
+        mesh or a cone."""
         K = C
-        kind_of = {
-            "sphere": K.P_SPHERE,
-            "box": K.P_BOX,
-            "cylinder": K.P_CYLINDER,
-            "capsule": K.P_CAPSULE,
-            "cone": K.P_CYLINDER,
-        }
         pstart, pk, pv, ppar, pcen, verts = [0], [], [], [], [], []
         nverts = 0
         for shape, parts in zip(shapes, mesh_parts):
@@ -251,7 +379,7 @@ class FastPath:
                     par = (size[0], 0.0, 0.0)
                 else:  # cylinder, capsule; a cone lies inside its cylinder
                     par = (size[0], size[1] / 2, 0.0)
-                pk.append(kind_of[shape.kind])
+                pk.append(_PART_KIND[shape.kind])
                 pv.append((0, 0))
                 ppar.append(par)
                 pcen.append((*shape.center, shape.radius))
@@ -262,29 +390,6 @@ class FastPath:
         self.ppar = np.array(ppar, dtype=float).reshape(-1, 3)
         self.pc_ = np.array(pcen, dtype=float).reshape(-1, 4)
         self.pverts = np.ascontiguousarray(np.concatenate(verts) if verts else np.zeros((1, 3)))
-        M = len(world)
-        self.opk = np.zeros(M, dtype=np.int64)
-        self.opose = np.zeros((M, 16))
-        self.opar = np.zeros((M, 3))
-        for k, shape in enumerate(world.shapes):
-            if shape.kind in ("sphere", "box", "cylinder", "capsule"):
-                self.opk[k] = kind_of[shape.kind]
-                self.opose[k] = shape.local.ravel()
-                size = shape.size
-                self.opar[k] = (
-                    np.asarray(size) / 2
-                    if shape.kind == "box"
-                    else (size[0], 0.0, 0.0)
-                    if shape.kind == "sphere"
-                    else (size[0], size[1] / 2, 0.0)
-                )
-            else:  # its axis-aligned bounding box
-                lo, hi = world.aabb_lo[k], world.aabb_hi[k]
-                pose = np.eye(4)
-                pose[:3, 3] = 0.5 * (lo + hi)
-                self.opk[k] = K.P_BOX
-                self.opose[k] = pose.ravel()
-                self.opar[k] = 0.5 * (hi - lo)
 
     def use_pair_tables(self, on: bool) -> None:
         """Switch the self-pair gap tables on (as built) or off (every pair the way
@@ -294,7 +399,7 @@ class FastPath:
     def _reserve(self, n: int) -> None:
         self.cap = n
         self.status = np.zeros(n, dtype=np.int8)
-        self.wc = np.zeros((n, self.G, self.M), dtype=np.bool_)
+        self.wc = np.zeros((n, self.G, self.Mcap), dtype=np.bool_)
         self.pc = np.zeros((n, self.P), dtype=np.bool_)
         self.poses = np.zeros((n, self.G, 16))
         self.qts = np.zeros((n, self.G, 7))
@@ -352,7 +457,7 @@ class FastPath:
         pair (N, G, M), per self pair (N, P))`` (see the kernel)."""
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=float)
         out = np.empty(len(Q))
-        wb = np.empty((len(Q), self.G, self.M))
+        wb = np.empty((len(Q), self.G, self.Mcap))
         pb = np.empty((len(Q), self.P))
         self._clearance_bound(Q, self.F, self.I, self.B, out, wb, pb)
         return out, wb, pb

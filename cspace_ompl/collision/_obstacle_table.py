@@ -15,7 +15,10 @@ pose       16 float64        128 (the full 4×4 matrix, as given)
 
 Mesh obstacles (few, and each carries its own arrays) are kept whole, by index.
 
-The table is a read-only :class:`~collections.abc.Sequence` of ``Obstacle``:
+The table is a read-only :class:`~collections.abc.Sequence` of ``Obstacle`` for
+everyone but the :class:`~cspace_ompl.collision.World` that owns it, which edits it
+in place through the ``_owner_*`` methods (rows in capacity buffers, so an add is
+amortised O(1) and a removal moves the last row into the gap):
 ``table[i]`` builds a fresh ``Obstacle`` (without re-validating it) whose pose
 is a copy, so it cannot change the stored one. Readers append obstacles one at
 a time (:meth:`append`), so no list of ``Obstacle`` objects is ever held.
@@ -57,6 +60,7 @@ class ObstacleTable(Sequence):
         self._pose = array("d")
         self._meshes: dict[int, object] = {}
         self._frozen: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._store: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self._sealed = False
         self.extend(obstacles)
 
@@ -101,24 +105,86 @@ class ObstacleTable(Sequence):
             self._kind = array("b", kind.tobytes())
             self._size = array("d", size.tobytes())
             self._pose = array("d", pose.tobytes())
-            self._frozen = None
+            self._frozen = self._store = None
 
     def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(kind (M,) int8, size (M, 3), pose (M, 4, 4))``, read-only views.
 
         The growable buffers are converted once and released; a later
-        :meth:`append` converts back.
+        :meth:`append` converts back. The views are those of the table's current
+        length: read them again after its :class:`World` was edited.
         """
         if self._frozen is None:
             M = len(self.names)
             kind = np.frombuffer(self._kind, dtype=np.int8).copy()
             size = np.frombuffer(self._size, dtype=float).copy().reshape(M, 3)
             pose = np.frombuffer(self._pose, dtype=float).copy().reshape(M, 4, 4)
-            for a in (kind, size, pose):
-                a.setflags(write=False)
             self._kind, self._size, self._pose = array("b"), array("d"), array("d")
-            self._frozen = (kind, size, pose)
+            self._store = (kind, size, pose)  # capacity buffers (writable by the world)
+            self._frozen = self._views(M)
         return self._frozen
+
+    def _views(self, M: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        out = tuple(a[:M] for a in self._store)
+        for a in out:
+            a.setflags(write=False)
+        return out
+
+    # -- edits, by the World that owns the table (see World.add/remove/move) ----------
+    def _owner_put(self, i: int, ob) -> None:
+        """Row ``i`` := obstacle ``ob`` (``i == len(self)`` appends; capacity doubles)."""
+        self.arrays()
+        M = len(self.names)
+        if i == M:
+            kind, size, pose = self._store
+            if M == len(kind):  # full: grow by half (at least 16 rows)
+                cap = M + max(16, M // 2)
+                self._store = tuple(
+                    np.concatenate([a, np.zeros((cap - M, *a.shape[1:]), a.dtype)])
+                    for a in self._store
+                )
+            self.names.append(ob.name)
+            M += 1
+        else:
+            self.names[i] = ob.name
+        kind, size, pose = self._store
+        kind[i] = KIND_CODES[ob.kind]
+        sz = tuple(ob.size)
+        size[i] = (*sz, *(0.0,) * (3 - len(sz)))
+        pose[i] = np.asarray(ob.pose, dtype=float)
+        self._meshes.pop(i, None)
+        if ob.kind == "mesh":
+            self._meshes[i] = ob
+        self._frozen = self._views(M)
+
+    def _owner_set_pose(self, i: int, pose: np.ndarray) -> None:
+        """Obstacle ``i``'s pose := ``pose`` (a mesh's stored Obstacle gets a copy of it)."""
+        self.arrays()
+        self._store[2][i] = pose
+        mesh = self._meshes.get(i)
+        if mesh is not None:
+            import copy
+
+            mesh = copy.copy(mesh)  # not replace(): that would scale its vertices again
+            mesh.pose = np.array(pose, dtype=float)
+            self._meshes[i] = mesh
+
+    def _owner_swap_remove(self, i: int) -> None:
+        """Drop row ``i``: the last row moves into it (O(1); the order changes)."""
+        self.arrays()
+        last = len(self.names) - 1
+        if i != last:
+            for a in self._store:
+                a[i] = a[last]
+            self.names[i] = self.names[last]
+            mesh = self._meshes.pop(last, None)
+            self._meshes.pop(i, None)
+            if mesh is not None:
+                self._meshes[i] = mesh
+        else:
+            self._meshes.pop(i, None)
+        self.names.pop()
+        self._frozen = self._views(last)
 
     # -- reading -------------------------------------------------------------------
     def __len__(self) -> int:

@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-__all__ = ["motion_radii", "point_chains", "shape_motion_radii"]
+__all__ = ["chain_of", "motion_radii", "point_chains", "shape_motion_radii", "shape_offset"]
 
 
 def _stroke(j) -> float:
@@ -37,6 +37,32 @@ def _stroke(j) -> float:
     return 0.0
 
 
+def _steps(model) -> tuple[dict, dict]:
+    parent_joint = {j.child: j for j in model.joints}
+    step = {j.name: float(np.linalg.norm(j.origin[:3, 3])) + _stroke(j) for j in model.joints}
+    return parent_joint, step
+
+
+def chain_of(model, link: str, d: float, steps=None) -> dict[str, float]:
+    """The chain of a point ``d`` metres from ``link``'s frame: per joint above it, a
+    bound on the distance from that joint's child frame to the point."""
+    parent_joint, step = steps if steps is not None else _steps(model)
+    out: dict[str, float] = {}
+    while link in parent_joint:
+        j = parent_joint[link]
+        out[j.name] = d
+        d = step[j.name] + d
+        link = j.parent
+    return out
+
+
+def shape_offset(shape) -> float:
+    """How far any point of ``shape`` lies from its link's frame origin (at most)."""
+    return float(np.linalg.norm(shape.local[:3, :3] @ shape.center + shape.local[:3, 3])) + (
+        shape.radius
+    )
+
+
 def point_chains(checker) -> tuple[list[dict[str, float]], dict[str, float]]:
     """``(per-shape chains, per-joint reach)`` from one walk up from every point.
 
@@ -45,25 +71,13 @@ def point_chains(checker) -> tuple[list[dict[str, float]], dict[str, float]]:
     value of its chains (0 when nothing lies below it).
     """
     model, kin = checker.model, checker.kin
-    parent_joint = {j.child: j for j in model.joints}
-    step = {j.name: float(np.linalg.norm(j.origin[:3, 3])) + _stroke(j) for j in model.joints}
-
-    def chain(link: str, d: float) -> dict[str, float]:
-        out: dict[str, float] = {}
-        while link in parent_joint:
-            j = parent_joint[link]
-            out[j.name] = d
-            d = step[j.name] + d
-            link = j.parent
-        return out
-
+    steps = _steps(model)
     shape_chains = []
     for g, li in enumerate(checker.shape_link):
-        s = checker.shapes[g]
-        d = float(np.linalg.norm(s.local[:3, :3] @ s.center + s.local[:3, 3])) + s.radius
-        shape_chains.append(chain(kin.link_names[li], d))
+        d = shape_offset(checker.shapes[g])
+        shape_chains.append(chain_of(model, kin.link_names[li], d, steps))
     reach = {j.name: 0.0 for j in model.joints}
-    for c in shape_chains + [chain(link, 0.0) for link in kin.link_names]:
+    for c in shape_chains + [chain_of(model, link, 0.0, steps) for link in kin.link_names]:
         for name, d in c.items():
             if d > reach[name]:
                 reach[name] = d
@@ -100,18 +114,19 @@ def motion_radii(checker, reach: dict[str, float]) -> np.ndarray:
     return radii
 
 
-def shape_motion_radii(checker, shape_chains) -> tuple[np.ndarray, np.ndarray]:
+def shape_motion_radii(checker, shape_chains, pairs=None) -> tuple[np.ndarray, np.ndarray]:
     """The motion bound per robot shape ``Rg`` (G, d), and per checked self pair ``Rp`` (P, d).
 
     ``Rg[g, i]`` bounds how far any point of shape g moves per unit of group
     coordinate i; ``Rp[p, i]`` how fast the gap of self pair p can shrink.
-    Joints driven through mimics add ``|multiplier|`` times theirs.
+    Joints driven through mimics add ``|multiplier|`` times theirs. ``pairs``
+    (default: the checker's self pairs) are shape index pairs into ``shape_chains``.
     """
     model, spec = checker.model, checker.spec
-    G, P = len(checker.shapes), len(checker._pair_shapes)
+    pairs = checker._pair_shapes.tolist() if pairs is None else [tuple(p) for p in pairs]
+    G, P = len(shape_chains), len(pairs)
     Rg = np.zeros((G, spec.n_coords))
     Rp = np.zeros((P, spec.n_coords))
-    pairs = checker._pair_shapes.tolist()
     for comp, sl in zip(spec.components, spec.slices):
         for jname, mult in _driven(model, comp.name):
             linear = model.joint_by_name[jname].type == "prismatic"

@@ -23,7 +23,7 @@ from .._limits import get_int_limit, get_limit, limit_hint
 from ..errors import InputError, SceneError
 from ._obstacle_table import KIND_CODES, ObstacleTable
 
-__all__ = ["check_table", "padded_arrays"]
+__all__ = ["check_obstacles", "check_table", "padded_arrays", "padded_rows"]
 
 
 def check_table(table: ObstacleTable) -> ObstacleTable:
@@ -62,44 +62,53 @@ def check_table(table: ObstacleTable) -> ObstacleTable:
     return table
 
 
-def padded_arrays(table: ObstacleTable, padding: float, mesh_shapes: dict):
+def padded_arrays(table: ObstacleTable, padding, mesh_shapes: dict):
     """``(dims (M, 3), aabb_lo (M, 3), aabb_hi (M, 3))`` of a table's padded obstacles.
 
     ``dims``: box (x, y, z); sphere (r, 0, 0); cylinder, capsule, cone
-    (radius, length, 0); meshes 0. ``mesh_shapes`` maps mesh indices to their
-    padded :class:`Shape` (their bounds come from its vertices).
+    (radius, length, 0); meshes 0. ``padding`` is one number or one per
+    obstacle (M,). ``mesh_shapes`` maps mesh indices to their padded
+    :class:`Shape` (their bounds come from its vertices).
     """
     kind, size, pose = table.arrays()
-    M = len(table)
-    p = float(padding)
+    pad = np.broadcast_to(np.asarray(padding, dtype=float), (len(table),))
+    dims, lo, hi = padded_rows(kind, size, pose, pad)
+    for m, shape in mesh_shapes.items():
+        lo[m], hi[m] = shape.world_aabb()
+    return dims, lo, hi
+
+
+def padded_rows(kind: np.ndarray, size: np.ndarray, pose: np.ndarray, pad: np.ndarray):
+    """:func:`padded_arrays` of some rows: kind (n,), size (n, 3), pose (n, 4, 4),
+    padding (n,). Mesh rows are left 0 (their bounds come from their shapes)."""
+    M = len(kind)
     dims = np.zeros((M, 3))
     lo = np.zeros((M, 3))
     hi = np.zeros((M, 3))
     rot, t = pose[:, :3, :3], pose[:, :3, 3]
     box = kind == KIND_CODES["box"]
     if box.any():
-        d = size[box] + 2 * p
+        d = size[box] + 2 * pad[box, None]
         dims[box] = d
         ext = (np.abs(rot[box]) @ (d / 2)[..., None])[..., 0]
         lo[box], hi[box] = t[box] - ext, t[box] + ext
     sphere = kind == KIND_CODES["sphere"]
     if sphere.any():
-        r = size[sphere, 0] + p
+        r = size[sphere, 0] + pad[sphere]
         dims[sphere, 0] = r
         lo[sphere], hi[sphere] = t[sphere] - r[:, None], t[sphere] + r[:, None]
-    for name, grow in (("cylinder", 2 * p), ("cone", 2 * p), ("capsule", 0.0)):
+    for name, grow in (("cylinder", 2.0), ("cone", 2.0), ("capsule", 0.0)):
         sel = kind == KIND_CODES[name]
         if not sel.any():
             continue
+        p = pad[sel]
         r = size[sel, 0] + p
-        length = size[sel, 1] + grow if grow else size[sel, 1]
+        length = size[sel, 1] + grow * p if grow else size[sel, 1]
         dims[sel, 0], dims[sel, 1] = r, length
         axis = rot[sel][:, :, 2] * (length / 2)[:, None]
         a, b = t[sel] - axis, t[sel] + axis
         lo[sel] = np.minimum(a, b) - r[:, None]
         hi[sel] = np.maximum(a, b) + r[:, None]
-    for m, shape in mesh_shapes.items():
-        lo[m], hi[m] = shape.world_aabb()
     return dims, lo, hi
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+
 import itertools
 import math
 import time as _time
@@ -404,6 +406,21 @@ def plan(
         given = dict(planner=planner, time=time, seed=seed, simplify=simplify,
                      goal_tolerance=goal_tolerance, metric=metric, params=params)  # fmt: skip
         return _plan_scene(space, {k: v for k, v in given.items() if v is not None})
+    # a robot checker's world is pinned for the whole query: an edit from another
+    # thread (or a callback) is refused until it returns (see collision/_world.py)
+    pin = getattr(is_valid if is_valid is not None else space, "pinned", None)
+    with pin("plan()") if callable(pin) else contextlib.nullcontext() as version:
+        res = _plan_query(space, start, goal, is_valid, planner, time, seed, simplify,
+                          goal_tolerance, metric, resolution, check_motion, params,
+                          path_constraints)  # fmt: skip
+    if version is not None and isinstance(res, PlanResult):
+        res.extra["world_version"] = version  # the world it was planned against
+    return res
+
+
+def _plan_query(space, start, goal, is_valid, planner, time, seed, simplify, goal_tolerance,
+                metric, resolution, check_motion, params, path_constraints):  # fmt: skip
+    """:func:`plan` of one query, its arguments as given."""
     planner = "RRTConnect" if planner is None else planner
     time = 1.0 if time is None else time
     if path_constraints is not None:  # constrained paths: planning/_constrained.py

@@ -1,0 +1,257 @@
+"""Objects attached to a robot link at run time: :meth:`RobotChecker.attach` and ``detach``.
+
+An attached object is robot geometry: one more shape on its link's frame, checked
+against the world and against the robot's shapes, except those of its link, its
+``touch_links`` and the links that never move against its link (the rule
+:meth:`RobotChecker._self_collision_pairs` applies to every link pair), as MoveIt
+checks attached bodies. Nothing of the robot is rebuilt: the object's shape, its
+sphere cover and convex parts, its self pairs, its row of the ACM mask and its
+motion radii are appended after the robot's own (``G0`` shapes, ``P0`` self pairs),
+and the compiled fast path is re-packed (:meth:`FastPath.robot_changed`). The
+motion bound grows with the object (the joints above its link now carry it), so
+edge checks keep their resolution. The configuration space is unchanged.
+
+The static attached objects of a scene file or a MoveIt ``robot_state`` are links
+of a derived robot model (:func:`~cspace_ompl.robot.derived_model`), not these;
+they cannot be detached at run time.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ._obstacle import Obstacle
+from ._shapes import Shape
+
+__all__ = ["AttachState", "attach", "detach"]
+
+
+@dataclass
+class _Entry:
+    name: str
+    link: str
+    obstacle: Obstacle  # kind, size and mesh; its pose is the one it was attached at
+    pose_in_link: np.ndarray
+    touch_links: tuple[str, ...]
+    shape: Shape  # padded, posed in the link frame
+    model: tuple  # (outer, inner, parts) of the fast path
+
+
+class AttachState:
+    """What a checker had before any attachment, and the objects attached since."""
+
+    def __init__(self, chk) -> None:
+        self.G0 = len(chk.shapes)
+        self.P0 = len(chk._pair_shapes)
+        self.n_pairs0 = len(chk.self_pairs)
+        self.reach0 = dict(chk._reach)
+        self.entries: dict[str, _Entry] = {}
+        self.version = 0
+
+    def summary(self) -> dict:
+        return {
+            e.name: (e.link, e.pose_in_link.copy(), e.touch_links) for e in self.entries.values()
+        }
+
+
+def _link_pose(chk, link: str, q) -> np.ndarray:
+    Q = chk._as_batch(q)
+    if len(Q) != 1:
+        raise InputError("q must be one configuration", hint="give a (d,) array")
+    if not np.all(np.isfinite(Q)):
+        raise InputError("q contains NaN or infinity", hint="give a finite configuration")
+    return chk.kin.link_poses(chk._full(Q))[0, chk.kin.link_index[link]]
+
+
+def _matrix(T, what: str) -> np.ndarray:
+    try:
+        M = np.array(T, dtype=float)
+    except (TypeError, ValueError):
+        M = None
+    if M is None or M.shape != (4, 4) or not np.all(np.isfinite(M)):
+        raise InputError(f"{what} must be a finite 4x4 matrix", hint="give a homogeneous transform")
+    return M
+
+
+def _busy(chk, what: str) -> None:
+    chk.world._editable(what)  # a plan in progress: the robot must not change either
+
+
+def _check_link(chk, link, what: str) -> str:
+    if not isinstance(link, str) or link not in chk.kin.link_index:
+        names = ", ".join(chk.kin.link_names[:12])
+        raise InputError(
+            f"{what}: {link!r} is not a link of robot '{chk.model.name}'",
+            hint=f"links: {names}" + (", ..." if len(chk.kin.link_names) > 12 else ""),
+        )
+    return link
+
+
+def attach(chk, name_or_shape, link, q, pose_in_link, touch_links) -> np.ndarray:
+    """See :meth:`RobotChecker.attach`."""
+    _busy(chk, "attach")
+    chk._sync_world()
+    link = _check_link(chk, link, "attach")
+    if isinstance(touch_links, str):
+        touch_links = (touch_links,)
+    touch = tuple(_check_link(chk, t, "attach: touch_links") for t in touch_links)
+    from_world = isinstance(name_or_shape, str)
+    if from_world:
+        ob = chk.world.obstacle(name_or_shape)
+    elif isinstance(name_or_shape, Obstacle):
+        ob = name_or_shape
+        if ob.name in chk.world:
+            raise InputError(
+                f"attach: the world has an obstacle named '{ob.name}'",
+                hint="attach that one by its name, or give the new object another name",
+            )
+    else:
+        raise InputError(
+            f"attach takes an obstacle name or an Obstacle, got {type(name_or_shape).__name__}",
+            hint="checker.attach('part', 'hand', q=q) or checker.attach(Obstacle(...), 'hand', ...)",
+        )
+    name = ob.name
+    st = chk._attach
+    if name in st.entries or name in chk.model.links:
+        raise InputError(
+            f"attach: '{name}' is already attached or is the name of a link",
+            hint="detach it first, or rename the object",
+        )
+    if (q is None) == (pose_in_link is None):
+        raise InputError(
+            "attach: give q (the configuration at which the object's world pose is held) "
+            "or pose_in_link (its pose in the link frame), not both and not neither",
+            hint="checker.attach('part', 'hand', q=q_grasp)",
+        )
+    if pose_in_link is not None:
+        T = _matrix(pose_in_link, "pose_in_link")
+    else:
+        T = np.linalg.solve(_link_pose(chk, link, q), ob.pose)
+    shape = ob.shape(chk.padding)
+    shape = Shape(
+        shape.kind, shape.geometry, T, shape.center, shape.radius, shape.vertices, shape.faces,
+        shape.size,
+    )  # fmt: skip
+    from ._fast import _shape_model
+
+    model = _shape_model(shape) if chk._fast is not None else None
+    if from_world:
+        chk.world.remove(name)
+        chk._sync_world()
+    st.entries[name] = _Entry(name, link, ob, T, touch, shape, model)
+    _rebuild(chk)
+    return T.copy()
+
+
+def detach(chk, name, q, back_to_world: bool):
+    """See :meth:`RobotChecker.detach`."""
+    _busy(chk, "detach")
+    chk._sync_world()
+    st = chk._attach
+    e = st.entries.get(name) if isinstance(name, str) else None
+    if e is None:
+        if name in getattr(chk.model, "attached", {}):
+            raise InputError(
+                f"detach: '{name}' is part of the robot model (attached by the scene file "
+                "or the robot state), not attached at run time",
+                hint="leave it out of the scene's attached objects, or attach it with "
+                "checker.attach() to detach it later",
+            )
+        known = ", ".join(st.entries) or "none"
+        raise InputError(f"detach: no object '{name}' is attached", hint=f"attached: {known}")
+    out = None
+    if back_to_world:
+        if q is None:
+            raise InputError(
+                "detach: back_to_world needs q, the configuration it is let go at",
+                hint="checker.detach('part', q=q_place), or back_to_world=False to drop it",
+            )
+        pose = _link_pose(chk, e.link, q) @ e.pose_in_link
+        out = copy.copy(e.obstacle)  # not replace(): that would scale a mesh again
+        out.pose = pose
+        chk.world.add(out)
+        chk._sync_world()
+    del st.entries[name]
+    _rebuild(chk)
+    return out
+
+
+def _rebuild(chk) -> None:
+    """The checker's shapes, pairs, masks and radii: the robot's own, then one block
+    per attached object; then the fast path re-packed."""
+    import fcl
+
+    from ._reach import chain_of, motion_radii, shape_motion_radii, shape_offset
+
+    st = chk._attach
+    G0, P0 = st.G0, st.P0
+    kin = chk.kin
+    del chk.shapes[G0:], chk.shape_link[G0:], chk.objects[G0:], chk.shape_names[G0:]
+    del chk._shape_chains[G0:], chk.self_pairs[st.n_pairs0 :]
+    pairs = [tuple(p) for p in chk._pair_shapes[:P0].tolist()]
+    reach = dict(st.reach0)
+    skip_rows = [chk._wskip[:G0]]
+    attached_of = {}
+    for e in st.entries.values():
+        g = len(chk.shapes)
+        chk.shapes.append(e.shape)
+        chk.shape_link.append(kin.link_index[e.link])
+        chk.objects.append(fcl.CollisionObject(e.shape.geometry, fcl.Transform()))
+        chk.shape_names.append(e.name)
+        attached_of[g] = e
+        chain = chain_of(chk.model, e.link, shape_offset(e.shape))
+        chk._shape_chains.append(chain)
+        for j, d in chain.items():
+            reach[j] = max(reach.get(j, 0.0), d)
+        row = np.zeros((1, chk._wskip.shape[1]), dtype=bool)
+        M = len(chk.world)
+        for m in range(M):
+            name = chk.world.names[m]
+            if name in chk._acm_names:
+                row[0, m] = frozenset((e.name, name)) in chk.allowed
+        skip_rows.append(row)
+        if not chk._self_collision:
+            continue
+        exempt = {e.link, *e.touch_links}
+        mine = chk._moves_with.get(e.link)
+        partners = []
+        for g2 in range(g):
+            other = attached_of.get(g2)
+            link2 = kin.link_names[chk.shape_link[g2]]
+            name2 = chk.shape_names[g2]
+            if other is None and link2 in exempt:
+                continue
+            if other is not None and (e.name in other.touch_links or other.link in exempt):
+                continue
+            if chk._moves_with.get(link2) == mine:
+                continue  # rigid together: their relative pose never changes
+            if frozenset((e.name, name2)) in chk.allowed:
+                continue
+            pairs.append((g2, g))
+            if name2 not in partners:
+                partners.append(name2)
+        chk.self_pairs.extend((e.name, n) for n in partners)
+    G = len(chk.shapes)
+    chk._pair_shapes = np.array(pairs, dtype=int).reshape(-1, 2)
+    chk._wskip = np.vstack(skip_rows)
+    chk._world_skip = chk._wskip[:, : len(chk.world)]
+    chk._link_idx = np.array(chk.shape_link, dtype=int)
+    chk._local = np.array([s.local for s in chk.shapes]).reshape(G, 4, 4)
+    chk._center = np.array([s.center for s in chk.shapes]).reshape(G, 3)
+    chk._radius = np.array([s.radius for s in chk.shapes])
+    chk._reach = reach
+    chk._radii = motion_radii(chk, reach)
+    chk._bound_radii = np.ascontiguousarray(chk._radii, dtype=float)
+    if G > G0:
+        rg, rp = shape_motion_radii(chk, chk._shape_chains, pairs[P0:])
+        chk._rg = np.concatenate([chk._rg[:G0], rg[G0:]])
+        chk._rp = np.concatenate([chk._rp[:P0], rp]).reshape(len(pairs), -1)
+    else:
+        chk._rg, chk._rp = chk._rg[:G0], chk._rp[:P0]
+    st.version += 1
+    if chk._fast is not None:
+        chk._fast.robot_changed(chk, [e.model for e in st.entries.values()])
