@@ -49,6 +49,8 @@ class AttachState:
         self.P0 = len(chk._pair_shapes)
         self.n_pairs0 = len(chk.self_pairs)
         self.reach0 = dict(chk._reach)
+        self.radii0 = chk._radii.copy()
+        self.steps = None  # the reach walk's joint steps, made on first attach
         self.entries: dict[str, _Entry] = {}
         self.version = 0
 
@@ -203,7 +205,11 @@ def _rebuild(chk) -> None:
         chk.objects.append(fcl.CollisionObject(e.shape.geometry, fcl.Transform()))
         chk.shape_names.append(e.name)
         attached_of[g] = e
-        chain = chain_of(chk.model, e.link, shape_offset(e.shape))
+        if st.steps is None:
+            from ._reach import _steps
+
+            st.steps = _steps(chk.model)
+        chain = chain_of(chk.model, e.link, shape_offset(e.shape), st.steps)
         chk._shape_chains.append(chain)
         for j, d in chain.items():
             reach[j] = max(reach.get(j, 0.0), d)
@@ -244,11 +250,15 @@ def _rebuild(chk) -> None:
     chk._center = np.array([s.center for s in chk.shapes]).reshape(G, 3)
     chk._radius = np.array([s.radius for s in chk.shapes])
     chk._reach = reach
-    chk._radii = motion_radii(chk, reach)
+    chk._radii = motion_radii(chk, reach) if st.entries else st.radii0.copy()
     chk._bound_radii = np.ascontiguousarray(chk._radii, dtype=float)
     if G > G0:
-        rg, rp = shape_motion_radii(chk, chk._shape_chains, pairs[P0:])
-        chk._rg = np.concatenate([chk._rg[:G0], rg[G0:]])
+        # only the rows of the new shapes and pairs (the robot's own are kept)
+        used = sorted({*range(G0, G), *(i for p in pairs[P0:] for i in p)})
+        at = {g: i for i, g in enumerate(used)}
+        sub = [chk._shape_chains[g] for g in used]
+        rg, rp = shape_motion_radii(chk, sub, [(at[a], at[b]) for a, b in pairs[P0:]])
+        chk._rg = np.concatenate([chk._rg[:G0], rg[[at[g] for g in range(G0, G)]]])
         chk._rp = np.concatenate([chk._rp[:P0], rp]).reshape(len(pairs), -1)
     else:
         chk._rg, chk._rp = chk._rg[:G0], chk._rp[:P0]

@@ -9,9 +9,13 @@ it. Building it costs milliseconds; the first call compiles the kernels
 
 from __future__ import annotations
 
+import functools
+import math
+
 import numpy as np
 
 from . import _codes as C
+from ._shapes import Shape
 from ._spheres import inner_spheres, outer_spheres, surface_probes
 
 __all__ = ["FastPath", "fast_path_available"]
@@ -42,6 +46,18 @@ def fast_path_available() -> bool:
     except ImportError:
         return False
     return True  # pragma: no cover
+
+
+class _Fill:
+    """A scratch slot of :meth:`FastPath._pack`: its shape and its first value (0 or
+    1), without an array of its own to copy."""
+
+    __slots__ = ("shape", "size", "value")
+
+    def __init__(self, shape, value) -> None:
+        self.shape = shape if isinstance(shape, tuple) else (int(shape),)
+        self.size = math.prod(self.shape)
+        self.value = value
 
 
 def _obstacle_params(shape) -> tuple[np.ndarray, np.ndarray]:
@@ -120,34 +136,50 @@ class FastPath:
         # the robot as built: attached objects are shapes and pairs after these
         self.G0, self.P0 = self.G, self.P
         self._pti0, self._ptf0 = self.pti.copy(), self.ptf.copy()
+        self._rows0 = (self.gi.copy(), self.gf.copy(), self.so.copy(), self.si.copy())
+        nv = int(self.pv[:, 1].max()) if len(self.pv) else 0
+        self._parts0 = (
+            self.pstart.copy(), self.pk.copy(), self.pv.copy(), self.ppar.copy(),
+            self.pc_.copy(), self.pverts[:nv].copy(), self.pverts.copy(),
+        )  # fmt: skip
         self._reserve(64)
 
     # -- rows of the packed model ---------------------------------------------------------
     def _robot_rows(self, checker) -> None:
         """Per robot shape: frame, flags, local pose and bounding sphere (``gi``, ``gf``)
-        and the sphere covers (``so``, ``si``, ``starts``), from ``self._models``."""
+        and the sphere covers (``so``, ``si``, ``starts``), from ``self._models``. The
+        robot's own rows are made once; attached objects' rows are appended."""
         shapes = checker.shapes
         G = len(shapes)
-        self.G = G
-        self.gi = np.zeros((G, 4), dtype=np.int64)
-        self.gf = np.zeros((G, C.GF_WIDTH))
+        base = getattr(self, "_rows0", None)
+        g0 = 0 if base is None else len(base[0])
+        gi = np.zeros((G - g0, 4), dtype=np.int64)
+        gf = np.zeros((G - g0, C.GF_WIDTH))
         so, si = [], []
-        self.starts = np.zeros((4, G + 1), dtype=np.int64)
-        for g, (shape, link) in enumerate(zip(shapes, checker.shape_link)):
+        for g in range(g0, G):
+            shape, link = shapes[g], checker.shape_link[g]
             # inner spheres prove hits against obstacles for primitives and
             # meshes (a mesh's surface points), against other shapes for
             # primitives only
             exact = shape.kind in _EXACT_ROBOT
-            self.gi[g] = (self._frame_of[link], 1, int(exact), 0)
-            self.gf[g, C.GF_LOCAL : C.GF_LOCAL + 16] = (self._rel[link] @ shape.local).ravel()
-            self.gf[g, C.GF_BC : C.GF_BC + 3] = shape.center
-            self.gf[g, C.GF_BR] = shape.radius * (1 + 1e-12) + 1e-12
+            r = g - g0
+            gi[r] = (self._frame_of[link], 1, int(exact), 0)
+            gf[r, C.GF_LOCAL : C.GF_LOCAL + 16] = (self._rel[link] @ shape.local).ravel()
+            gf[r, C.GF_BC : C.GF_BC + 3] = shape.center
+            gf[r, C.GF_BR] = shape.radius * (1 + 1e-12) + 1e-12
             so.append(self._models[g][0])
             si.append(self._models[g][1])
-            self.starts[0, g + 1] = self.starts[0, g] + len(so[-1])
-            self.starts[1, g + 1] = self.starts[1, g] + len(si[-1])
+        if base is not None:
+            gi = np.concatenate([base[0], gi])
+            gf = np.concatenate([base[1], gf])
+            so, si = [base[2], *so], [base[3], *si]
+        self.G = G
+        self.gi, self.gf = gi, gf
         self.so = np.ascontiguousarray(np.concatenate(so) if so else np.zeros((0, 4)))
         self.si = np.ascontiguousarray(np.concatenate(si) if si else np.zeros((0, 4)))
+        self.starts = np.zeros((4, G + 1), dtype=np.int64)
+        self.starts[0, 1:] = np.cumsum([len(m[0]) for m in self._models[:G]])
+        self.starts[1, 1:] = np.cumsum([len(m[1]) for m in self._models[:G]])
 
     def _world_rows(self, checker) -> None:
         """The obstacle rows (``of``, ``opk``, ``opose``, ``opar``) and the ACM mask
@@ -286,15 +318,15 @@ class FastPath:
             C.S_RADII: np.asarray(checker._bound_radii, dtype=float),
             C.S_PT: self.pt, C.S_PTF: self.ptf,
             # scratch
-            C.S_QTS0: np.zeros((G, 7)), C.S_FULL: np.zeros(len(self.base)),
-            C.S_LINKS: np.zeros((self.n_links, 16)), C.S_TM: np.zeros((2, 16)),
-            C.S_POSE: np.zeros((G, 16)), C.S_GC: np.zeros((G, 3)),
-            C.S_OC: np.zeros((len(self.so), 3)), C.S_IC: np.zeros((len(self.si), 3)),
-            C.S_PCW: np.zeros((len(self.pk), 3)), C.S_WGAP: np.zeros((G, M)),
-            C.S_WEND: np.zeros((G, M)), C.S_PGAP: np.zeros(P), C.S_PEND: np.zeros(P),
-            C.S_DG: np.zeros(G), C.S_DP: np.zeros(P), C.S_Q: np.zeros(len(self.gidx)),
-            C.S_GW: np.zeros((7, 3)), C.S_PVT: np.ascontiguousarray(self.pverts.T),
-            C.S_GD: np.zeros((len(self.pk) * (M + len(self.pk)), 3)),
+            C.S_QTS0: _Fill((G, 7), 0), C.S_FULL: _Fill(len(self.base), 0),
+            C.S_LINKS: _Fill((self.n_links, 16), 0), C.S_TM: _Fill((2, 16), 0),
+            C.S_POSE: _Fill((G, 16), 0), C.S_GC: _Fill((G, 3), 0),
+            C.S_OC: _Fill((len(self.so), 3), 0), C.S_IC: _Fill((len(self.si), 3), 0),
+            C.S_PCW: _Fill((len(self.pk), 3), 0), C.S_WGAP: _Fill((G, M), 0),
+            C.S_WEND: _Fill((G, M), 0), C.S_PGAP: _Fill(P, 0), C.S_PEND: _Fill(P, 0),
+            C.S_DG: _Fill(G, 0), C.S_DP: _Fill(P, 0), C.S_Q: _Fill(len(self.gidx), 0),
+            C.S_GW: _Fill((7, 3), 0), C.S_PVT: np.ascontiguousarray(self.pverts.T),
+            C.S_GD: _Fill((len(self.pk) * (M + len(self.pk)), 3), 0),
         }  # fmt: skip
         ints = {
             C.S_GIDX: self.gidx, C.S_JI: self.ji, C.S_GI: self.gi, C.S_STARTS: self.starts,
@@ -302,15 +334,15 @@ class FastPath:
             C.S_OPK: self.opk, C.S_PAIRWITH: self.pair_with,
             C.S_NLINKS: np.array([self.n_links]), C.S_PTI: self.pti,
             # scratch
-            C.S_WLEV: np.zeros((G, M)), C.S_PLEV: np.zeros(P), C.S_WST: np.zeros((G, M)),
-            C.S_PST: np.zeros(P), C.S_COUNTS: np.zeros(4),
+            C.S_WLEV: _Fill((G, M), 0), C.S_PLEV: _Fill(P, 0), C.S_WST: _Fill((G, M), 0),
+            C.S_PST: _Fill(P, 0), C.S_COUNTS: _Fill(4, 0),
         }  # fmt: skip
         bools = {
             C.S_SKIP: self.skip, C.S_ANGLE: self.angle_mask,
-            C.S_WALL: np.ones((G, M)), C.S_PALL: np.ones(P),
+            C.S_WALL: _Fill((G, M), 1), C.S_PALL: _Fill(P, 1),
             # scratch
-            C.S_WACT: np.ones((G, M)), C.S_PACT: np.ones(P), C.S_WC0: np.zeros((G, M)),
-            C.S_PC0: np.zeros(P), C.S_PLACED: np.zeros(G),
+            C.S_WACT: _Fill((G, M), 1), C.S_PACT: _Fill(P, 1), C.S_WC0: _Fill((G, M), 0),
+            C.S_PC0: _Fill(P, 0), C.S_PLACED: _Fill(G, 0),
         }  # fmt: skip
         T = np.zeros((C.N_SLOTS, 4), dtype=np.int64)
         views = {}
@@ -320,15 +352,18 @@ class FastPath:
             (ints, np.int64, C.T_SIZE),
             (bools, bool, 0),
         ):
-            total = head + sum(int(np.asarray(a).size) for a in group.values())
+            group = {k: a if isinstance(a, _Fill) else np.asarray(a, dtype) for k, a in group.items()}
+            total = head + sum(int(a.size) for a in group.values())
             buf = np.zeros(max(total, 1), dtype=dtype)
             off = head
             for slot, a in group.items():
-                a = np.asarray(a, dtype=dtype)
                 n = int(a.size)
-                shape = (*a.shape, 1, 1, 1)[:3] if a.ndim else (1, 1, 1)
+                shape = (*a.shape, 1, 1, 1)[:3] if len(a.shape) else (1, 1, 1)
                 T[slot] = (off, *shape)
-                buf[off : off + n] = a.ravel()
+                if not isinstance(a, _Fill):
+                    buf[off : off + n] = a.ravel()
+                elif a.value:  # scratch starts as zeros (the buffer's own) or ones
+                    buf[off : off + n] = a.value
                 views[slot] = buf[off : off + n].reshape(a.shape)
                 off += n
             bufs.append(buf)
@@ -360,6 +395,13 @@ class FastPath:
         K = C
         pstart, pk, pv, ppar, pcen, verts = [0], [], [], [], [], []
         nverts = 0
+        base = getattr(self, "_parts0", None)
+        if base is not None:  # the robot's own parts, then the attached objects'
+            g0 = len(base[0]) - 1
+            pstart, pk, pv = list(base[0]), list(base[1]), [tuple(x) for x in base[2]]
+            ppar, pcen, verts = [tuple(x) for x in base[3]], [tuple(x) for x in base[4]], [base[5]]
+            nverts = len(base[5])
+            shapes, mesh_parts = shapes[g0:], mesh_parts[g0:]
         for shape, parts in zip(shapes, mesh_parts):
             if shape.kind == "mesh":
                 for part in parts:
@@ -390,6 +432,8 @@ class FastPath:
         self.ppar = np.array(ppar, dtype=float).reshape(-1, 3)
         self.pc_ = np.array(pcen, dtype=float).reshape(-1, 4)
         self.pverts = np.ascontiguousarray(np.concatenate(verts) if verts else np.zeros((1, 3)))
+        if base is not None and nverts == len(base[5]):
+            self.pverts = base[6]  # no new vertices (the (1, 3) stand-in when none)
 
     def use_pair_tables(self, on: bool) -> None:
         """Switch the self-pair gap tables on (as built) or off (every pair the way
@@ -466,6 +510,20 @@ class FastPath:
 def _shape_model(shape):
     """One shape's ``(outer spheres (k, 4), inner spheres (j, 4), convex parts)``: the
     part of the fast path's model that depends on the shape alone (and is cached)."""
+    if shape.kind != "mesh":  # kind and size only: attached primitives reuse them
+        return _primitive_model(shape.kind, tuple(shape.size))
+    return _shape_model_of(shape)
+
+
+@functools.lru_cache(maxsize=256)
+def _primitive_model(kind: str, size: tuple):
+    out = _shape_model_of(Shape(kind, None, np.eye(4), np.zeros(3), 0.0, size=size))
+    for a in out[:2]:
+        a.setflags(write=False)
+    return out
+
+
+def _shape_model_of(shape):
     exact = shape.kind in _EXACT_ROBOT
     size = shape.size if shape.kind != "mesh" else ()
     c, r = outer_spheres(shape.kind, size, shape.vertices, shape.faces)
