@@ -146,9 +146,22 @@ class World:
     def aabb_lo(self) -> np.ndarray:
         return self._ro(self._lo)
 
+    @aabb_lo.setter
+    def aabb_lo(self, value) -> None:  # a subclass may set its own bounds
+        self._lo = self._rows(value)
+
     @property
     def aabb_hi(self) -> np.ndarray:
         return self._ro(self._hi)
+
+    @aabb_hi.setter
+    def aabb_hi(self, value) -> None:
+        self._hi = self._rows(value)
+
+    def _rows(self, value) -> np.ndarray:
+        out = np.zeros((len(self._own), 3))
+        out[: len(self)] = np.asarray(value, dtype=float).reshape(len(self), 3)
+        return out
 
     def _ro(self, a: np.ndarray) -> np.ndarray:
         v = a[: len(self)]

@@ -9,6 +9,8 @@ reason (which link hits what).
 
 from __future__ import annotations
 
+import contextlib
+
 import math
 import os
 from dataclasses import dataclass
@@ -70,6 +72,12 @@ def validate_path(checker, path, metric: str = "wrapped", joint_step: float = 0.
     the ``max_check_states`` limit; segments are checked in batches of at
     most :data:`DENSE_BATCH` states.
     """
+    pin = getattr(checker, "pinned", None)  # the world may not change under the re-check
+    with pin("validate_path()") if callable(pin) else contextlib.nullcontext():
+        return _validate_path(checker, path, metric, joint_step)
+
+
+def _validate_path(checker, path, metric: str, joint_step: float) -> PathReport:
     from .._ranges import check_state_budget, check_step
 
     joint_step = check_step(joint_step, "joint step", floor=MIN_JOINT_STEP, error=SceneError)
