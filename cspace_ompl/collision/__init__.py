@@ -3,7 +3,7 @@
 from ._acm_tool import AUTO_SAMPLES, PairStatistics, auto_disabled_pairs, sample_collision_pairs
 from ._checker import DEFAULT_RESOLUTION, RobotChecker, bisection_order
 from ._shapes import Shape, load_mesh, shape_from_geometry, shape_from_primitive
-from ._world import Obstacle, World
+from ._world import Obstacle, World, WorldBusyError
 
 __all__ = [
     "AUTO_SAMPLES",
@@ -13,6 +13,7 @@ __all__ = [
     "RobotChecker",
     "Shape",
     "World",
+    "WorldBusyError",
     "auto_disabled_pairs",
     "bisection_order",
     "load_mesh",

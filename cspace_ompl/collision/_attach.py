@@ -165,16 +165,15 @@ def detach(chk, name, q, back_to_world: bool):
             )
         known = ", ".join(st.entries) or "none"
         raise InputError(f"detach: no object '{name}' is attached", hint=f"attached: {known}")
-    out = None
+    out = copy.copy(e.obstacle)  # not replace(): that would scale a mesh again
+    out.pose = e.pose_in_link.copy()  # dropped: posed in the link frame
     if back_to_world:
         if q is None:
             raise InputError(
                 "detach: back_to_world needs q, the configuration it is let go at",
                 hint="checker.detach('part', q=q_place), or back_to_world=False to drop it",
             )
-        pose = _link_pose(chk, e.link, q) @ e.pose_in_link
-        out = copy.copy(e.obstacle)  # not replace(): that would scale a mesh again
-        out.pose = pose
+        out.pose = _link_pose(chk, e.link, q) @ e.pose_in_link
         chk.world.add(out)
         chk._sync_world()
     del st.entries[name]

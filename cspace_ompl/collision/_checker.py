@@ -400,8 +400,8 @@ class RobotChecker:
         """Detach the object ``name`` (attached with :meth:`attach`).
 
         With ``back_to_world`` it becomes a world obstacle again, at its pose at
-        configuration ``q`` (required then), and is returned; else it is dropped
-        (returns None).
+        configuration ``q`` (required then); else it is dropped. Returns the
+        object as an Obstacle: posed in the world, or (dropped) in the link frame.
         """
         from ._attach import detach
 
