@@ -45,11 +45,13 @@ def _random_obstacles(rng, n):
     for i in range(n):
         kind = kinds[i % len(kinds)]
         T = np.eye(4)
-        T[:3, 3] = rng.uniform([-0.8, -0.8, 0.0], [0.8, 0.8, 1.1])
+        T[:3, 3] = rng.uniform([-0.9, -0.9, 0.0], [0.9, 0.9, 1.1])
+        if np.linalg.norm(T[:2, 3]) < 0.3:  # keep the arm's base free
+            T[:2, 3] += 0.4 * np.sign(T[:2, 3])
         q = rng.normal(size=4)
         T[:3, :3] = co.topology.matrix_from_quaternion(q / np.linalg.norm(q))
         size = {"box": 3, "sphere": 1}.get(kind, 2)
-        out.append(Obstacle(f"o{i}", kind, tuple(rng.uniform(0.04, 0.25, size)), T))
+        out.append(Obstacle(f"o{i}", kind, tuple(rng.uniform(0.03, 0.12, size)), T))
     return out
 
 
@@ -69,6 +71,7 @@ def _reference(model, world, **kw):
 
 def _agree(chk, ref, Q, edges=60):
     fast = np.array([chk.is_valid(q) for q in Q])
+    assert 0.1 < fast.mean() < 0.9  # both verdicts are tested
     np.testing.assert_array_equal(chk.is_valid_batch(Q), fast)
     np.testing.assert_array_equal(fast, ref.is_valid_batch(Q))
     starts = np.flatnonzero(fast)[:edges]
@@ -80,28 +83,32 @@ def _agree(chk, ref, Q, edges=60):
 
 def test_edits_agree_with_a_checker_built_from_scratch(arm):
     rng = np.random.default_rng(3)
-    world = World(_random_obstacles(rng, 40))
+    world = World(_random_obstacles(rng, 12))
     chk = RobotChecker(arm, world)
     Q = _states(chk, rng, 300)
-    _agree(chk, _reference(arm, world), Q)
-    n = 40
+    last = _agree(chk, _reference(arm, world), Q)
+    n = 12
+    changed = 0
     for step in range(12):  # moves, adds, removes, own paddings, mixed between checks
         for _ in range(4):
             op = rng.integers(4)
             name = world.names[int(rng.integers(len(world)))]
             if op == 0:
                 T = world.obstacle(name).pose
-                T[:3, 3] = rng.uniform([-0.8, -0.8, 0.0], [0.8, 0.8, 1.1])
+                T[:3, 3] = _random_obstacles(rng, 1)[0].pose[:3, 3]
                 world.move(name, T)
             elif op == 1:
-                where = _box("x", rng.uniform([-0.8, -0.8, 0.0], [0.8, 0.8, 1.1])).pose
-                world.add(Obstacle(f"n{n}", "sphere", (float(rng.uniform(0.05, 0.2)),), where))
+                where = _random_obstacles(rng, 1)[0].pose
+                world.add(Obstacle(f"n{n}", "sphere", (float(rng.uniform(0.03, 0.12)),), where))
                 n += 1
             elif op == 2 and len(world) > 5:
                 world.remove(name)
             else:
                 world.set_padding(name, float(rng.uniform(0.0, 0.05)))
-        _agree(chk, _reference(arm, world), Q, edges=20)
+        now = _agree(chk, _reference(arm, world), Q, edges=20)
+        changed += int(np.sum(now != last))
+        last = now
+    assert changed > 50  # the edits changed many verdicts
     assert chk.world_version == world.version
 
 
@@ -111,7 +118,7 @@ def test_growing_past_the_free_rows_and_emptying(arm):
     chk = RobotChecker(arm, world)
     Q = _states(chk, rng, 150)
     for i in range(1, 60):  # far beyond the free rows
-        world.add(_box(f"b{i}", rng.uniform([-0.8, -0.8, 0.0], [0.8, 0.8, 1.1])))
+        world.add(_box(f"b{i}", _random_obstacles(rng, 1)[0].pose[:3, 3], (0.05, 0.05, 0.05)))
         if i % 20 == 0:
             _agree(chk, _reference(arm, world), Q, edges=10)
     for name in list(world.names):
