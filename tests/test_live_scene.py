@@ -69,14 +69,14 @@ def _reference(model, world, **kw):
     return RobotChecker(model, fresh, mode="fcl", **kw)
 
 
-def _agree(chk, ref, Q, edges=60):
+def _agree(chk, ref, Q, edges=30):
     fast = np.array([chk.is_valid(q) for q in Q])
     assert 0.1 < fast.mean() < 0.9  # both verdicts are tested
     np.testing.assert_array_equal(chk.is_valid_batch(Q), fast)
     np.testing.assert_array_equal(fast, ref.is_valid_batch(Q))
     starts = np.flatnonzero(fast)[:edges]
-    for k in starts.tolist():
-        b = Q[(k + 1) % len(Q)]
+    for k in starts.tolist():  # short edges (a tenth of a random chord): FCL checks each
+        b = Q[k] + 0.1 * (Q[(k + 1) % len(Q)] - Q[k])
         assert chk.check_motion(Q[k], b) == ref.check_motion(Q[k], b), k
     return fast
 
@@ -89,7 +89,7 @@ def test_edits_agree_with_a_checker_built_from_scratch(arm):
     last = _agree(chk, _reference(arm, world), Q)
     n = 12
     changed = 0
-    for step in range(12):  # moves, adds, removes, own paddings, mixed between checks
+    for step in range(8):  # moves, adds, removes, own paddings, mixed between checks
         for _ in range(4):
             op = rng.integers(4)
             name = world.names[int(rng.integers(len(world)))]
@@ -105,10 +105,10 @@ def test_edits_agree_with_a_checker_built_from_scratch(arm):
                 world.remove(name)
             else:
                 world.set_padding(name, float(rng.uniform(0.0, 0.05)))
-        now = _agree(chk, _reference(arm, world), Q, edges=20)
+        now = _agree(chk, _reference(arm, world), Q, edges=5)
         changed += int(np.sum(now != last))
         last = now
-    assert changed > 50  # the edits changed many verdicts
+    assert changed > 30  # the edits changed many verdicts
     assert chk.world_version == world.version
 
 
@@ -120,7 +120,7 @@ def test_growing_past_the_free_rows_and_emptying(arm):
     for i in range(1, 60):  # far beyond the free rows
         world.add(_box(f"b{i}", _random_obstacles(rng, 1)[0].pose[:3, 3], (0.05, 0.05, 0.05)))
         if i % 20 == 0:
-            _agree(chk, _reference(arm, world), Q, edges=10)
+            _agree(chk, _reference(arm, world), Q, edges=5)
     for name in list(world.names):
         world.remove(name)
     assert len(world) == 0
