@@ -34,6 +34,14 @@ def _add_problem_args(p: argparse.ArgumentParser) -> None:
         "style, cached); on: SRDF and adjacent pairs only; off: no self-collision "
         "(default: the scene's setting)",
     )
+    p.add_argument(
+        "--scene-diff",
+        action="append",
+        default=[],
+        metavar="DIFF.yaml",
+        help="a MoveIt PlanningScene diff (is_diff: true) applied to every problem before "
+        "it is planned or checked; repeatable, applied in order",
+    )
 
 
 def load_problem(problem: str, args, cache):
@@ -71,4 +79,8 @@ def load_problem(problem: str, args, cache):
         )
     if getattr(args, "motion", "discrete") == "exact":
         scene.checker.motion = "exact"
+    for diff in getattr(args, "scene_diff", None) or ():
+        from ..scene._moveit_diff import apply_planning_scene
+
+        apply_planning_scene(scene, diff)
     return scene

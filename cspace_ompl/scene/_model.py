@@ -63,6 +63,17 @@ class Scene:
     expect : dict
         Scene-level expectations (``solvable``, ``max_length``, ``error``),
         overridden per query.
+    objects : dict
+        MoveIt collision object id → names of its obstacles (a MoveIt scene's; a
+        project scene's obstacles are each their own object), kept up to date by
+        :meth:`apply_diff`.
+    attached_objects : dict
+        Object id → names of the shapes attached at run time by diffs.
+    object_poses : dict
+        Object id → its own pose (4, 4) in the root frame (MoveIt objects; a MOVE
+        moves the object's shapes rigidly from it).
+    robot_state : RobotState or None
+        The MoveIt scene's robot state: the link frames diffs are posed in.
     """
 
     file: str
@@ -73,6 +84,22 @@ class Scene:
     planner: PlannerSettings
     expect: dict = field(default_factory=dict)
     srdf: Any = None
+    objects: dict = field(default_factory=dict, repr=False)
+    attached_objects: dict = field(default_factory=dict, repr=False)
+    object_poses: dict = field(default_factory=dict, repr=False)
+    robot_state: Any = field(default=None, repr=False)
+
+    @property
+    def world(self):
+        """The checker's world (edit it between plans; see ``World.move``)."""
+        return self.checker.world
+
+    def apply_diff(self, doc_or_file):
+        """Apply a MoveIt ``PlanningScene`` diff (``is_diff: true``); see
+        :func:`~cspace_ompl.scene.apply_planning_scene`."""
+        from ._moveit_diff import apply_planning_scene
+
+        return apply_planning_scene(self, doc_or_file)
 
     @property
     def spec(self):

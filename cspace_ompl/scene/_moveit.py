@@ -152,6 +152,8 @@ class MoveItScene:
         ``robot_state.attached_collision_objects``, posed in their links' frames.
     link_padding, link_scale : dict of str to float
         Per-link padding (m) and scale (non-neutral entries only).
+    objects : dict of str to list of str
+        Per collision object id, the names of its obstacles (for diffs).
     """
 
     file: str
@@ -164,6 +166,7 @@ class MoveItScene:
     attached: list = field(default_factory=list)
     link_padding: dict[str, float] = field(default_factory=dict)
     link_scale: dict[str, float] = field(default_factory=dict)
+    objects: dict[str, list[str]] = field(default_factory=dict)
 
 
 @dataclass
@@ -412,20 +415,28 @@ class _Frames:
         return self.link_poses()[link]
 
 
-def _check_operation(doc: _Doc, v: Any, where: str) -> None:
-    """Accept ADD only: 0, "ADD" in any case, or ROS 2's byte rendering ``b'\\x00'``."""
+def operation_code(doc: _Doc, v: Any, where: str) -> int:
+    """A ``CollisionObject.operation``: 0-3, a name (ADD, REMOVE, APPEND, MOVE) in any
+    case, or ROS 2's byte rendering ``b'\\x00'``."""
     code = v
     if isinstance(v, str):
         m = re.fullmatch(r"b'\\x([0-9a-fA-F]{2})'", v.strip())
         names = {s: k for k, s in _OPERATIONS.items()}
         code = int(m.group(1), 16) if m else names.get(v.strip().upper(), v)
     if isinstance(code, bool) or not isinstance(code, (int, str)) or code not in _OPERATIONS:
-        raise doc.fail(where, f"unknown operation {v!r}", "use ADD (0)")
+        raise doc.fail(where, f"unknown operation {v!r}", "use ADD (0), REMOVE (1), APPEND (2) or MOVE (3)")
+    return int(code)
+
+
+def _check_operation(doc: _Doc, v: Any, where: str) -> None:
+    """A full scene takes ADD only (the other operations edit a scene: a diff)."""
+    code = operation_code(doc, v, where)
     if code != 0:
         raise doc.fail(
             where,
-            f"operation {_OPERATIONS[code]} ({code}) is not supported, only ADD is",
-            "give the final scene, every object added (operation: 0)",
+            f"operation {_OPERATIONS[code]} ({code}) is not supported in a full scene, only ADD is",
+            "give the final scene, every object added (operation: 0), or apply the edits as "
+            "a diff (is_diff: true; --scene-diff, apply_planning_scene)",
         )
 
 
@@ -861,6 +872,7 @@ def load_planning_scene(path: str | os.PathLike[str], *, model=None, data=None) 
         attached=attached,
         link_padding=padding,
         link_scale=scale,
+        objects=names_of,
     )
 
 

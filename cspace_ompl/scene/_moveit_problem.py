@@ -251,6 +251,9 @@ def load_moveit_problem(
     scene = Scene(
         str(scene_file), label, full, checker, [query], planner, dict(expect or {}), srdf_obj
     )
+    scene.objects = {k: list(v) for k, v in ps.objects.items()}
+    scene.object_poses = {k: ps.frames[k] for k in ps.objects if k in ps.frames}
+    scene.robot_state = ps.state
     query.scene = scene
     return scene
 
