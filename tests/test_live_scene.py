@@ -298,3 +298,31 @@ def test_edits_are_refused_during_a_plan_from_another_thread(arm):
     if res.solved:
         assert validate_path(RobotChecker(arm, then, srdf=ROBOTS / "arm7_mesh.srdf", acm=ACM), res.path).valid
     world.move("box", poses[0])  # edits work again
+
+
+def test_attached_mesh_and_primitive_agree_with_a_derived_model(arm):
+    """Two objects at once (a mesh on the forearm, a box in the hand), then one detached."""
+    import trimesh
+
+    rng = np.random.default_rng(7)
+    world = World([_box("table", (0.0, 0.0, -0.05), (3.0, 3.0, 0.1)), *_random_obstacles(rng, 6)])
+    chk = RobotChecker(arm, world, **KW)
+    ico = trimesh.creation.icosphere(subdivisions=2, radius=0.06)
+    T_mesh, T_box = np.eye(4), np.eye(4)
+    T_mesh[:3, 3] = [0.25, 0.0, 0.0]  # sticking out of the forearm
+    T_box[2, 3] = 0.16
+    chk.attach(Obstacle("ball", "mesh", (1.0, 1.0, 1.0), vertices=ico.vertices, faces=ico.faces),
+               "link5", pose_in_link=T_mesh)  # fmt: skip
+    chk.attach(Obstacle("part", "box", (0.12, 0.12, 0.3)), "hand", pose_in_link=T_box,
+               touch_links=FINGERS)  # fmt: skip
+    objs = [
+        AttachedObject("ball", "link5", [Geometry("mesh", (1.0, 1.0, 1.0), T_mesh,
+                                                  mesh=(ico.vertices, ico.faces))]),
+        AttachedObject("part", "hand", [Geometry("box", (0.12, 0.12, 0.3), T_box)], FINGERS),
+    ]  # fmt: skip
+    Q = _states(chk, rng, 300)
+    ref = RobotChecker(derived_model(arm, objs), World(list(world.obstacles)), mode="fcl", **KW)
+    _agree(chk, ref, Q, edges=10)
+    chk.detach("ball", back_to_world=False)
+    ref = RobotChecker(derived_model(arm, objs[1:]), World(list(world.obstacles)), mode="fcl", **KW)
+    _agree(chk, ref, Q, edges=10)

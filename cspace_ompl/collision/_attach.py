@@ -51,6 +51,8 @@ class AttachState:
         self.reach0 = dict(chk._reach)
         self.radii0 = chk._radii.copy()
         self.steps = None  # the reach walk's joint steps, made on first attach
+        self.driven = None  # per component, its driving joints (see _radii_rows)
+        self.contrib: dict = {}  # per robot shape, its motion-bound contributions
         self.entries: dict[str, _Entry] = {}
         self.version = 0
 
@@ -186,7 +188,7 @@ def _rebuild(chk) -> None:
     per attached object; then the fast path re-packed."""
     import fcl
 
-    from ._reach import chain_of, motion_radii, shape_motion_radii, shape_offset
+    from ._reach import chain_of, motion_radii, shape_offset
 
     st = chk._attach
     G0, P0 = st.G0, st.P0
@@ -213,11 +215,10 @@ def _rebuild(chk) -> None:
         for j, d in chain.items():
             reach[j] = max(reach.get(j, 0.0), d)
         row = np.zeros((1, chk._wskip.shape[1]), dtype=bool)
-        M = len(chk.world)
-        for m in range(M):
-            name = chk.world.names[m]
-            if name in chk._acm_names:
-                row[0, m] = frozenset((e.name, name)) in chk.allowed
+        if e.name in chk._acm_names:  # the ACM names the object: its allowed obstacles
+            for name in chk._acm_names:
+                if name in chk.world and frozenset((e.name, name)) in chk.allowed:
+                    row[0, chk.world.index(name)] = True
         skip_rows.append(row)
         if not chk._self_collision:
             continue
@@ -253,14 +254,53 @@ def _rebuild(chk) -> None:
     chk._bound_radii = np.ascontiguousarray(chk._radii, dtype=float)
     if G > G0:
         # only the rows of the new shapes and pairs (the robot's own are kept)
-        used = sorted({*range(G0, G), *(i for p in pairs[P0:] for i in p)})
-        at = {g: i for i, g in enumerate(used)}
-        sub = [chk._shape_chains[g] for g in used]
-        rg, rp = shape_motion_radii(chk, sub, [(at[a], at[b]) for a, b in pairs[P0:]])
-        chk._rg = np.concatenate([chk._rg[:G0], rg[[at[g] for g in range(G0, G)]]])
+        rg, rp = _radii_rows(chk, st, range(G0, G), pairs[P0:])
+        chk._rg = np.concatenate([chk._rg[:G0], rg])
         chk._rp = np.concatenate([chk._rp[:P0], rp]).reshape(len(pairs), -1)
     else:
         chk._rg, chk._rp = chk._rg[:G0], chk._rp[:P0]
     st.version += 1
     if chk._fast is not None:
         chk._fast.robot_changed(chk, [e.model for e in st.entries.values()])
+
+
+def _radii_rows(chk, st, shapes, pairs) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`~._reach.shape_motion_radii`'s rows for some shapes and pairs only: the
+    motion bound per shape ``Rg`` (n, d) and per self pair ``Rp`` (p, d).
+
+    Per shape, the contribution of each (component, driving joint) above it is made
+    once (the robot's own shapes: once per checker); a shape's row is the sum of its
+    contributions, a pair's the sum of those of the joints that move one shape and not
+    the other, as in ``shape_motion_radii``."""
+    if st.driven is None:  # per component: the joints driving it, once per checker
+        from ._reach import _driven
+
+        model = chk.model
+        st.driven = [
+            (comp, sl, [(j, m, model.joint_by_name[j].type == "prismatic")
+                        for j, m in _driven(model, comp.name)])
+            for comp, sl in zip(chk.spec.components, chk.spec.slices)
+        ]  # fmt: skip
+    d = chk.spec.n_coords
+
+    def contrib(g) -> dict:
+        if g < st.G0 and g in st.contrib:
+            return st.contrib[g]
+        chain, out = chk._shape_chains[g], {}
+        for ci, (comp, sl, joints) in enumerate(st.driven):
+            for j, mult, linear in joints:
+                if j in chain:
+                    v = np.zeros(d)
+                    v[sl] = mult * np.asarray(comp.motion_weights(chain[j], linear))
+                    out[(ci, j)] = v
+        if g < st.G0:
+            st.contrib[g] = out
+        return out
+
+    new = {g: contrib(g) for g in shapes}
+    rg = np.array([sum(new[g].values(), np.zeros(d)) for g in shapes]).reshape(-1, d)
+    rows = []
+    for a, b in pairs:
+        ca, cb = contrib(a) if a not in new else new[a], contrib(b) if b not in new else new[b]
+        rows.append(sum((ca.get(k, cb.get(k)) for k in ca.keys() ^ cb.keys()), np.zeros(d)))
+    return rg, np.array(rows).reshape(-1, d)

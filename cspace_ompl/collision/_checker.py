@@ -108,11 +108,12 @@ def _bisection_order(n: int) -> np.ndarray:
 
 def _robot_shape(geom, padding: float, file, element) -> Shape:
     """:func:`shape_from_geometry`, with mesh files read through the model cache."""
-    if geom.kind == "mesh":
+    if geom.kind == "mesh" and getattr(geom, "mesh", None) is None:
         from ._modelcache import cached_mesh
         from ._shapes import shape_from_primitive
 
         mesh = cached_mesh(geom.filename, geom.size, file, element)
+        padding = padding + getattr(geom, "padding", 0.0)  # a link's own (MoveIt link_padding)
         return shape_from_primitive("mesh", None, geom.origin, padding, mesh)
     return shape_from_geometry(geom, padding, file, element)
 

@@ -302,7 +302,7 @@ class FastPath:
             self.pti[:, C.PTI_OFF] = -1
         self.pt = np.array(self.pt)  # keep the table values (the robot's pairs come first)
         self._pack(checker)
-        self._reserve(self.cap)
+        self._reserve(16)  # grows on demand (classify)
 
     def _pack(self, checker) -> None:
         """The static arrays and every kernel scratch array into the flat buffers
@@ -398,8 +398,6 @@ class FastPath:
         base = getattr(self, "_parts0", None)
         if base is not None:  # the robot's own parts, then the attached objects'
             g0 = len(base[0]) - 1
-            pstart, pk, pv = list(base[0]), list(base[1]), [tuple(x) for x in base[2]]
-            ppar, pcen, verts = [tuple(x) for x in base[3]], [tuple(x) for x in base[4]], [base[5]]
             nverts = len(base[5])
             shapes, mesh_parts = shapes[g0:], mesh_parts[g0:]
         for shape, parts in zip(shapes, mesh_parts):
@@ -426,13 +424,24 @@ class FastPath:
                 ppar.append(par)
                 pcen.append((*shape.center, shape.radius))
             pstart.append(len(pk))
-        self.pstart = np.array(pstart, dtype=np.int64)
-        self.pk = np.array(pk, dtype=np.int64)
-        self.pv = np.array(pv, dtype=np.int64).reshape(-1, 2)
-        self.ppar = np.array(ppar, dtype=float).reshape(-1, 3)
-        self.pc_ = np.array(pcen, dtype=float).reshape(-1, 4)
-        self.pverts = np.ascontiguousarray(np.concatenate(verts) if verts else np.zeros((1, 3)))
-        if base is not None and nverts == len(base[5]):
+        pstart = np.array(pstart, dtype=np.int64)
+        pk = np.array(pk, dtype=np.int64)
+        pv = np.array(pv, dtype=np.int64).reshape(-1, 2)
+        ppar = np.array(ppar, dtype=float).reshape(-1, 3)
+        pcen = np.array(pcen, dtype=float).reshape(-1, 4)
+        if base is None:
+            self.pstart, self.pk, self.pv, self.ppar, self.pc_ = pstart, pk, pv, ppar, pcen
+            self.pverts = np.ascontiguousarray(np.concatenate(verts) if verts else np.zeros((1, 3)))
+            return
+        # after the robot's own: part indices continue from its last part
+        self.pstart = np.concatenate([base[0], pstart[1:] + base[0][-1]])
+        self.pk = np.concatenate([base[1], pk])
+        self.pv = np.concatenate([base[2], pv])
+        self.ppar = np.concatenate([base[3], ppar])
+        self.pc_ = np.concatenate([base[4], pcen])
+        if verts:
+            self.pverts = np.ascontiguousarray(np.concatenate([base[5], *verts]))
+        else:
             self.pverts = base[6]  # no new vertices (the (1, 3) stand-in when none)
 
     def use_pair_tables(self, on: bool) -> None:
