@@ -17,8 +17,10 @@ one process:
   ``--mesh-faces`` faces, about), each followed by one check.
 
 Prints each median (ms), the ratio rebuild / edit and the targets (edit + check <= 1 ms,
-ratio >= 20x, attach/detach of a primitive <= 1 ms). Verdicts are compared with a
-checker built from scratch on the edited world at the end (they must agree).
+ratio >= 20x, attach/detach of a primitive <= 1 ms), with the CPU time of attach and
+detach beside the wall time (the machine is shared) and the load average. Verdicts are
+compared with a checker built from scratch on the edited world at the end (they must
+agree).
 
 Run:  python benchmarks/bench_live_scene.py [--obstacles 1000] [--reps 300] [--json]
 """
@@ -27,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -125,27 +128,32 @@ def main(argv=None) -> int:
 
     in_hand = np.eye(4)
     in_hand[2, 3] = 0.12
-    sub = max(1, int(round(np.log(max(args.mesh_faces, 20) / 20) / np.log(4))))
+    sub = max(1, round(np.log(max(args.mesh_faces, 20) / 20) / np.log(4)))
     ico = trimesh.creation.icosphere(subdivisions=sub, radius=0.04)
     shapes = {
         "primitive": Obstacle("held", "box", (0.04, 0.04, 0.10)),
         "mesh": Obstacle("held", "mesh", (1.0, 1.0, 1.0), vertices=ico.vertices, faces=ico.faces),
     }
-    attach = {}
+    attach, attach_cpu = {}, {}
     for kind, ob in shapes.items():
-        ta, td = [], []
+        ta, td, ca, cd = [], [], [], []
         for _ in range(max(20, args.reps // 5)):
             q = state()
-            t0 = time.perf_counter()
-            chk.attach(ob, "hand", pose_in_link=in_hand, touch_links=("finger_left", "finger_right"))
+            c0, t0 = time.process_time(), time.perf_counter()
+            chk.attach(
+                ob, "hand", pose_in_link=in_hand, touch_links=("finger_left", "finger_right")
+            )
             chk.is_valid(q)
             ta.append(time.perf_counter() - t0)
+            ca.append(time.process_time() - c0)
             q = state()
-            t0 = time.perf_counter()
+            c0, t0 = time.process_time(), time.perf_counter()
             chk.detach("held", back_to_world=False)
             chk.is_valid(q)
             td.append(time.perf_counter() - t0)
+            cd.append(time.process_time() - c0)
         attach[kind] = (_median_ms(ta), _median_ms(td))
+        attach_cpu[kind] = (_median_ms(ca), _median_ms(cd))
     # -- exactness after all these edits ----------------------------------------------
     ref = RobotChecker(model, World(list(world.obstacles)), srdf=srdf, mode="numpy")
     Q = states[:400]
@@ -160,7 +168,10 @@ def main(argv=None) -> int:
         "ratio_rebuild_over_edit": {k: _median_ms(rebuild) / v for k, v in med.items()},
         "attach_ms": {k: v[0] for k, v in attach.items()},
         "detach_ms": {k: v[1] for k, v in attach.items()},
-        "mesh_faces": int(len(ico.faces)),
+        "attach_cpu_ms": {k: v[0] for k, v in attach_cpu.items()},
+        "detach_cpu_ms": {k: v[1] for k, v in attach_cpu.items()},
+        "load_average": os.getloadavg()[0],
+        "mesh_faces": len(ico.faces),
         "disagreements": disagree,
         "targets": {
             "edit_plus_check_le_1ms": all(v <= 1.0 for v in med.values()),
@@ -171,7 +182,8 @@ def main(argv=None) -> int:
     if args.json:
         print(json.dumps(out))
         return 0
-    print(f"arm7_mesh among {args.obstacles} boxes; medians over {args.reps} edits")
+    print(f"arm7_mesh among {args.obstacles} boxes; medians over {args.reps} edits "
+          f"(load average {out['load_average']:.1f} on {os.cpu_count()} cores)")  # fmt: skip
     print(f"  check alone                 {out['check_alone_ms']:8.3f} ms")
     for k, v in med.items():
         r = out["ratio_rebuild_over_edit"][k]
@@ -179,8 +191,9 @@ def main(argv=None) -> int:
     print(f"  rebuild (World + checker) + check {out['rebuild_plus_check_ms']:8.1f} ms")
     for kind in ("primitive", "mesh"):
         extra = f" ({out['mesh_faces']} faces)" if kind == "mesh" else ""
-        print(f"  attach {kind}{extra} + check {attach[kind][0]:8.3f} ms, "
-              f"detach + check {attach[kind][1]:8.3f} ms")  # fmt: skip
+        print(f"  attach {kind}{extra} + check {attach[kind][0]:8.3f} ms "
+              f"(CPU {attach_cpu[kind][0]:.3f}), detach + check {attach[kind][1]:8.3f} ms "
+              f"(CPU {attach_cpu[kind][1]:.3f})")  # fmt: skip
     print(f"  verdicts against a checker built from scratch: {disagree} disagreements of {len(Q)}")
     print(f"  targets: {out['targets']}")
     return 0 if disagree == 0 else 1

@@ -27,7 +27,7 @@ import numpy as np
 
 import cspace_ompl as co
 from cspace_ompl.collision import Obstacle, RobotChecker, World
-from cspace_ompl.robot import Kinematics, load_robot
+from cspace_ompl.robot import load_robot
 from cspace_ompl.scene import validate_path
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
@@ -62,7 +62,7 @@ def make_world() -> World:
 
 def hand_goal(at: np.ndarray, up: float = 0.0) -> co.PoseGoal:
     """The hand pointing down, ``up`` metres above holding a part centred at ``at``."""
-    xyz = at + [0.0, 0.0, GRASP_DEPTH + up]
+    xyz = np.asarray(at) + np.array([0.0, 0.0, GRASP_DEPTH + up])
     return co.PoseGoal("hand", xyz.tolist(), DOWN, orientation_tolerance=[0.01, 0.01, np.pi])
 
 
@@ -148,7 +148,7 @@ def run(args) -> list[dict]:
           f"{'check ms':>8} {'motion s':>8} {'replans':>7}  attached")  # fmt: skip
     for r in rows:
         print(
-            f"{r['segment']:<10} {str(r['valid']):>5} {r['world_version']:>5} "
+            f"{r['segment']:<10} {r['valid']!s:>5} {r['world_version']:>5} "
             f"{r['plan_ms']:8.1f} {r['time_ms']:8.1f} {r['check_ms']:8.1f} "
             f"{r['duration_s']:8.2f} {r['replans']:>7}  {','.join(r['attached']) or '-'}"
         )

@@ -89,7 +89,7 @@ def test_edits_agree_with_a_checker_built_from_scratch(arm):
     last = _agree(chk, _reference(arm, world), Q)
     n = 12
     changed = 0
-    for step in range(8):  # moves, adds, removes, own paddings, mixed between checks
+    for _step in range(8):  # moves, adds, removes, own paddings, mixed between checks
         for _ in range(4):
             op = rng.integers(4)
             name = world.names[int(rng.integers(len(world)))]
@@ -175,8 +175,7 @@ def test_attach_a_box_to_the_hand(arm):
     # the reference: the part as a link of a derived model, exact FCL checks
     geom = Geometry("box", (0.12, 0.12, 0.30), in_hand)
     ref_model = derived_model(arm, [AttachedObject("part", "hand", [geom], FINGERS)])
-    ref = RobotChecker(ref_model, World(list(world.obstacles)), srdf=ROBOTS / "arm7_mesh.srdf", acm=ACM,
-                       mode="fcl")  # fmt: skip
+    ref = RobotChecker(ref_model, World(list(world.obstacles)), mode="fcl", **KW)
     held = _agree(chk, ref, Q)
     # a state where only the part hits the table (the arm alone is free)
     hits = np.flatnonzero(free & ~held)
@@ -296,7 +295,9 @@ def test_edits_are_refused_during_a_plan_from_another_thread(arm):
     assert v in pose_at
     then = World([table, Obstacle("box", "box", (0.1, 0.1, 0.1), poses[pose_at[v]])])
     if res.solved:
-        assert validate_path(RobotChecker(arm, then, srdf=ROBOTS / "arm7_mesh.srdf", acm=ACM), res.path).valid
+        assert validate_path(
+            RobotChecker(arm, then, srdf=ROBOTS / "arm7_mesh.srdf", acm=ACM), res.path
+        ).valid
     world.move("box", poses[0])  # edits work again
 
 

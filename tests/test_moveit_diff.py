@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 from pathlib import Path
 
@@ -89,8 +90,8 @@ def test_add_replace_move_append_remove():
     assert not any(n.startswith(("table", "bottle")) for n in world.names)
     # the fast path after all this agrees with a checker built from scratch
     acm = [tuple(p) for p in scene.checker.allowed]
-    ref = RobotChecker(scene.model, World(list(world.obstacles)), srdf=ROOT / "robots" / "arm7.srdf",
-                       acm=acm, joints=scene.checker.group, mode="fcl")  # fmt: skip
+    ref = RobotChecker(scene.model, World(list(world.obstacles)), srdf=ROOT / "robots" /
+                       "arm7.srdf", acm=acm, joints=scene.checker.group, mode="fcl")  # fmt: skip
     rng = np.random.default_rng(0)
     lo, hi = scene.spec.coordinate_bounds()
     Q = rng.uniform(lo, hi, size=(200, scene.spec.n_coords))
@@ -132,7 +133,8 @@ def test_attach_and_detach_through_attached_collision_objects(tmp_path):
     ("msg", "where", "text"),
     [
         ({"is_diff": False}, "is_diff", "not a diff"),
-        (_diff({"id": "nope", "operation": "REMOVE"}), "world.collision_objects[0].id", "no object 'nope'"),
+        (_diff({"id": "nope", "operation": "REMOVE"}), "world.collision_objects[0].id",
+         "no object 'nope'"),
         (_diff({**_box("b", (0, 0, 0)), "operation": "SPIN"}), "operation", "unknown operation"),
         (_diff(attached=[{"link_name": "wrist", "object": _box("t", (0, 0, 0))}]),
          "link_name", "not a link"),
@@ -161,7 +163,12 @@ def test_a_full_scene_refuses_other_operations(tmp_path):
 
 def test_scene_diff_on_the_command_line(tmp_path, capsys):
     pair = f"{PAIR[0]}:{PAIR[1]}"
-    robot = ["--urdf", str(ROOT / "robots" / "arm7.urdf"), "--srdf", str(ROOT / "robots" / "arm7.srdf")]
+    robot = [
+        "--urdf",
+        str(ROOT / "robots" / "arm7.urdf"),
+        "--srdf",
+        str(ROOT / "robots" / "arm7.srdf"),
+    ]
     assert main(["plan", pair, *robot, "--json", "--seed", "1"]) == 0
     row = json.loads(capsys.readouterr().out)
     assert row["solved"]
@@ -170,7 +177,7 @@ def test_scene_diff_on_the_command_line(tmp_path, capsys):
     # a box on the path, where it leaves the start and the goal free
     scene = _load()
     P = np.asarray(row["path"])
-    dense = np.concatenate([scene.checker.motion_states(a, b) for a, b in zip(P[:-1], P[1:])])
+    dense = np.concatenate([scene.checker.motion_states(a, b) for a, b in itertools.pairwise(P)])
     block = tmp_path / "block.yaml"
     for mid in dense[len(dense) // 4 : 3 * len(dense) // 4 : 3]:
         msg = _diff(_box("block", _hand(scene, mid)[:3, 3].tolist(), (0.08, 0.08, 0.08)))
@@ -201,7 +208,9 @@ def test_scene_diff_on_the_command_line(tmp_path, capsys):
     assert row2["solved"]
     if row2["solved"]:
         path.write_text(json.dumps({"joint_names": row2["joint_names"], "path": row2["path"]}))
-        assert main(["validate", pair, *robot, "--path", str(path), "--scene-diff", str(block)]) == 0
+        assert (
+            main(["validate", pair, *robot, "--path", str(path), "--scene-diff", str(block)]) == 0
+        )
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump({"is_diff": False}))
     assert main(["plan", pair, *robot, "--scene-diff", str(bad)]) == 2

@@ -22,7 +22,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _example():
-    spec = importlib.util.spec_from_file_location("pick_and_place", ROOT / "examples" / "pick_and_place.py")
+    spec = importlib.util.spec_from_file_location(
+        "pick_and_place", ROOT / "examples" / "pick_and_place.py"
+    )
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod

@@ -116,7 +116,7 @@ def attach(chk, name_or_shape, link, q, pose_in_link, touch_links) -> np.ndarray
     else:
         raise InputError(
             f"attach takes an obstacle name or an Obstacle, got {type(name_or_shape).__name__}",
-            hint="checker.attach('part', 'hand', q=q) or checker.attach(Obstacle(...), 'hand', ...)",
+            hint="checker.attach('part', 'hand', q=q), or an Obstacle instead of 'part'",
         )
     name = ob.name
     st = chk._attach

@@ -352,7 +352,9 @@ class FastPath:
             (ints, np.int64, C.T_SIZE),
             (bools, bool, 0),
         ):
-            group = {k: a if isinstance(a, _Fill) else np.asarray(a, dtype) for k, a in group.items()}
+            group = {
+                k: a if isinstance(a, _Fill) else np.asarray(a, dtype) for k, a in group.items()
+            }
             total = head + sum(int(a.size) for a in group.values())
             buf = np.zeros(max(total, 1), dtype=dtype)
             off = head

@@ -380,7 +380,9 @@ class World:
             self._dims[m] = 0.0
             self._lo[m], self._hi[m] = self._mesh_shapes[m].world_aabb()
             return
-        dims, lo, hi = padded_rows(kind[m : m + 1], size[m : m + 1], pose[m : m + 1], np.array([pad]))
+        dims, lo, hi = padded_rows(
+            kind[m : m + 1], size[m : m + 1], pose[m : m + 1], np.array([pad])
+        )
         self._dims[m], self._lo[m], self._hi[m] = dims[0], lo[0], hi[0]
 
     def _drop_object(self, m: int) -> None:

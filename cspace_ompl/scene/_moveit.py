@@ -424,7 +424,9 @@ def operation_code(doc: _Doc, v: Any, where: str) -> int:
         names = {s: k for k, s in _OPERATIONS.items()}
         code = int(m.group(1), 16) if m else names.get(v.strip().upper(), v)
     if isinstance(code, bool) or not isinstance(code, (int, str)) or code not in _OPERATIONS:
-        raise doc.fail(where, f"unknown operation {v!r}", "use ADD (0), REMOVE (1), APPEND (2) or MOVE (3)")
+        raise doc.fail(
+            where, f"unknown operation {v!r}", "use ADD (0), REMOVE (1), APPEND (2) or MOVE (3)"
+        )
     return int(code)
 
 

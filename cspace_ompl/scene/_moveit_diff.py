@@ -147,9 +147,7 @@ def _refuse_whole_scene_parts(doc: _Doc, msg: Mapping) -> None:
         )
     for key in ("link_padding", "link_scale", "fixed_frame_transforms"):
         if msg.get(key):
-            raise doc.fail(
-                key, f"{key} in a diff is not supported", f"put {key} in the scene file"
-            )
+            raise doc.fail(key, f"{key} in a diff is not supported", f"put {key} in the scene file")
     world = msg.get("world") or {}
     octo = (world.get("octomap") or {}) if isinstance(world, Mapping) else {}
     inner = octo.get("octomap") if isinstance(octo, Mapping) else None

@@ -10,7 +10,6 @@ reason (which link hits what).
 from __future__ import annotations
 
 import contextlib
-
 import math
 import os
 from dataclasses import dataclass
