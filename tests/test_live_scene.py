@@ -87,6 +87,7 @@ def test_edits_agree_with_a_checker_built_from_scratch(arm):
     chk = RobotChecker(arm, world)
     Q = _states(chk, rng, 300)
     last = _agree(chk, _reference(arm, world), Q)
+    fast, pairs, model = chk._fast, chk._pair_shapes, chk.model
     n = 12
     changed = 0
     for _step in range(8):  # moves, adds, removes, own paddings, mixed between checks
@@ -110,6 +111,8 @@ def test_edits_agree_with_a_checker_built_from_scratch(arm):
         last = now
     assert changed > 30  # the edits changed many verdicts
     assert chk.world_version == world.version
+    # followed in place: the same robot model, fast path and self pairs (not re-sampled)
+    assert chk._fast is fast and chk._pair_shapes is pairs and chk.model is model
 
 
 def test_growing_past_the_free_rows_and_emptying(arm):

@@ -214,3 +214,11 @@ def test_scene_diff_on_the_command_line(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump({"is_diff": False}))
     assert main(["plan", pair, *robot, "--scene-diff", str(bad)]) == 2
+
+
+def test_view_and_retime_take_the_flag_too():
+    from cspace_ompl.cli import build_parser
+
+    for cmd in (["view", "p.yaml"], ["retime", "p.yaml", "--path", "x.json"]):
+        args = build_parser().parse_args([*cmd, "--scene-diff", "a.yaml", "--scene-diff", "b.yaml"])
+        assert args.scene_diff == ["a.yaml", "b.yaml"]
