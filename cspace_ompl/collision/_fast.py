@@ -48,6 +48,23 @@ def fast_path_available() -> bool:
     return True  # pragma: no cover
 
 
+#: The packed slots a FastPath reads or writes after packing, as attributes (views).
+_VIEWS = (
+    ("base", C.S_BASE), ("jf", C.S_JF), ("gf", C.S_GF), ("so", C.S_SO), ("si", C.S_SI),
+    ("of", C.S_OF), ("pverts", C.S_PVERTS), ("ppar", C.S_PPAR), ("pc_", C.S_PC),
+    ("opose", C.S_OPOSE), ("opar", C.S_OPAR), ("rg", C.S_RG), ("rp", C.S_RP),
+    ("lo", C.S_LO), ("hi", C.S_HI), ("gidx", C.S_GIDX), ("ji", C.S_JI),
+    ("gi", C.S_GI), ("starts", C.S_STARTS), ("pairs", C.S_PAIRS),
+    ("pstart", C.S_PSTART), ("pk", C.S_PK), ("pv", C.S_PV), ("opk", C.S_OPK),
+    ("pair_with", C.S_PAIRWITH), ("skip", C.S_SKIP), ("angle_mask", C.S_ANGLE),
+    ("wact", C.S_WACT), ("pact", C.S_PACT), ("counts", C.S_COUNTS),
+    ("pt", C.S_PT), ("ptf", C.S_PTF), ("pti", C.S_PTI),
+    ("radii", C.S_RADII), ("wc0", C.S_WC0), ("pc0", C.S_PC0), ("qts0", C.S_QTS0),
+    ("_gd", C.S_GD),
+)  # fmt: skip
+_VIEWED = frozenset(slot for _, slot in _VIEWS)
+
+
 class _Fill:
     """A scratch slot of :meth:`FastPath._pack`: its shape and its first value (0 or
     1), without an array of its own to copy."""
@@ -344,7 +361,7 @@ class FastPath:
             C.S_WACT: _Fill((G, M), 1), C.S_PACT: _Fill(P, 1), C.S_WC0: _Fill((G, M), 0),
             C.S_PC0: _Fill(P, 0), C.S_PLACED: _Fill(G, 0),
         }  # fmt: skip
-        T = np.zeros((C.N_SLOTS, 4), dtype=np.int64)
+        T = [(0, 0, 0, 0)] * C.N_SLOTS
         views = {}
         bufs = []
         for group, dtype, head in (
@@ -363,30 +380,18 @@ class FastPath:
                 shape = (*a.shape, 1, 1, 1)[:3] if len(a.shape) else (1, 1, 1)
                 T[slot] = (off, *shape)
                 if not isinstance(a, _Fill):
-                    buf[off : off + n] = a.ravel()
+                    buf[off : off + n] = a.reshape(-1)
                 elif a.value:  # scratch starts as zeros (the buffer's own) or ones
                     buf[off : off + n] = a.value
-                views[slot] = buf[off : off + n].reshape(a.shape)
+                if slot in _VIEWED:
+                    views[slot] = buf[off : off + n].reshape(a.shape)
                 off += n
             bufs.append(buf)
         self.F, self.I, self.B = bufs
-        self.I[: C.T_SIZE] = T.ravel()
+        self.I[: C.T_SIZE] = np.array(T, dtype=np.int64).reshape(-1)
         self.T = self.I[: C.T_SIZE].reshape(C.N_SLOTS, 4)
-        for name, slot in (
-            ("base", C.S_BASE), ("jf", C.S_JF), ("gf", C.S_GF), ("so", C.S_SO), ("si", C.S_SI),
-            ("of", C.S_OF), ("pverts", C.S_PVERTS), ("ppar", C.S_PPAR), ("pc_", C.S_PC),
-            ("opose", C.S_OPOSE), ("opar", C.S_OPAR), ("rg", C.S_RG), ("rp", C.S_RP),
-            ("lo", C.S_LO), ("hi", C.S_HI), ("gidx", C.S_GIDX), ("ji", C.S_JI),
-            ("gi", C.S_GI), ("starts", C.S_STARTS), ("pairs", C.S_PAIRS),
-            ("pstart", C.S_PSTART), ("pk", C.S_PK), ("pv", C.S_PV), ("opk", C.S_OPK),
-            ("pair_with", C.S_PAIRWITH), ("skip", C.S_SKIP), ("angle_mask", C.S_ANGLE),
-            ("wact", C.S_WACT), ("pact", C.S_PACT), ("counts", C.S_COUNTS),
-            ("pt", C.S_PT), ("ptf", C.S_PTF), ("pti", C.S_PTI),
-        ):  # fmt: skip
+        for name, slot in _VIEWS:
             setattr(self, name, views[slot])
-        self.radii = views[C.S_RADII]
-        self.wc0, self.pc0, self.qts0 = views[C.S_WC0], views[C.S_PC0], views[C.S_QTS0]
-        self._gd = views[C.S_GD]
 
     def _convex_parts(self, shapes, mesh_parts) -> None:
         """Convex parts for the separation proofs: a primitive is one part; a mesh
