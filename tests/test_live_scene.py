@@ -330,3 +330,21 @@ def test_attached_mesh_and_primitive_agree_with_a_derived_model(arm):
     chk.detach("ball", back_to_world=False)
     ref = RobotChecker(derived_model(arm, objs[1:]), World(list(world.obstacles)), mode="fcl", **KW)
     _agree(chk, ref, Q, edges=10)
+
+
+@pytest.mark.parametrize("n", [20, 300])  # 300: past the dense prefilter, FCL's broad phase
+def test_numpy_mode_follows_edits(arm, n):
+    rng = np.random.default_rng(11)
+    obs = _random_obstacles(rng, n)
+    for o in obs:
+        o.size = tuple(0.3 * s for s in o.size)  # small: most states stay free
+    world = World(obs)
+    chk = RobotChecker(arm, world, mode="numpy")
+    Q = _states(chk, rng, 120)
+    chk.is_valid_batch(Q)  # builds the broad phase (n = 300)
+    for k in range(10):
+        world.move(world.names[k], _random_obstacles(rng, 1)[0].pose)
+    world.remove(world.names[3])
+    world.add(Obstacle("new", "sphere", (0.15,), _box("x", (0.3, 0.2, 0.6)).pose))
+    ref = _reference(arm, world)
+    np.testing.assert_array_equal(chk.is_valid_batch(Q), ref.is_valid_batch(Q))
