@@ -30,6 +30,9 @@ max_self_pairs       1000000     self-collision candidate link pairs (n (n - 1) 
 max_obstacles        200000      obstacles of one scene
 max_queries          100000      queries of one scene
 max_check_states     5000000     states ``validate`` may check for one path
+max_cloud_mb         512         point cloud / octomap file size (MiB)
+max_cloud_points     5000000     points of one cloud; finest occupied cells of one
+                                 octomap (pruned blocks expanded)
 ===================  ==========  ==================================================
 """
 
@@ -61,6 +64,8 @@ DEFAULTS: dict[str, float] = {
     "max_obstacles": 200_000,
     "max_queries": 100_000,
     "max_check_states": 5_000_000,
+    "max_cloud_mb": 512,
+    "max_cloud_points": 5_000_000,
 }
 
 #: OMPL's clock (``std::chrono`` nanoseconds in a signed 64-bit count) overflows

@@ -514,19 +514,25 @@ class RobotChecker:
         if len(self.world):
             if world_row is not None:
                 gs, ms = np.nonzero(world_row)
+                from ._cloud_check import collides_row
+
                 for g, m in zip(gs.tolist(), ms.tolist()):
                     place(g)
-                    if fcl.collide(
-                        self.objects[g], self.world.objects[m], self._request, fcl.CollisionResult()
-                    ):
+                    if collides_row(self, g, m):  # fcl.collide, or a point cloud's elements
                         return False
             else:  # many obstacles: FCL's broad phase over the cached world tree
+                from ._cloud_check import cloud_rows, collides_row
+
+                clouds = cloud_rows(self.world)  # not in the broad phase
                 for g in range(len(self.objects)):
                     place(g)
                     cdata = fcl.CollisionData(self._request, fcl.CollisionResult())
                     self.world.manager.collide(self.objects[g], cdata, fcl.defaultCollisionCallback)
                     if cdata.result.is_collision and not self._skip_all_hits(g):
                         return False
+                    for m in clouds:
+                        if not self._world_skip[g, m] and collides_row(self, g, m):
+                            return False
         if pair_row is not None:
             for k in np.nonzero(pair_row)[0].tolist():
                 a, b = self._pair_shapes[k]
@@ -542,11 +548,10 @@ class RobotChecker:
         """With the broad phase: re-check a hit pairwise if the ACM allows some obstacles."""
         if not self._world_skip[g].any():
             return False
-        fcl = self._fcl
+        from ._cloud_check import collides_row
+
         for m in np.nonzero(~self._world_skip[g])[0].tolist():
-            if fcl.collide(
-                self.objects[g], self.world.objects[m], self._request, fcl.CollisionResult()
-            ):
+            if collides_row(self, g, m):
                 return False
         return True
 
@@ -621,9 +626,20 @@ class RobotChecker:
                 return out
             st = status[:count]
             out[:count][st == HIT] = False
-            qts = self._fast.qts
+            fast = self._fast
+            qts, clouds = fast.qts, list(fast._cloud_of)
             for k in np.flatnonzero(st == UNSURE).tolist():
-                if not self._state_free(None, wc[k], pc[k], qts[k]):
+                if clouds and wc[k][:, clouds].any():
+                    # a cloud's undecided elements are listed for one state at a time:
+                    # that state again, alone, then FCL on its list
+                    code = fast.check_state(np.ascontiguousarray(Q[k]))
+                    free = code == CHECK_FREE or (
+                        code == CHECK_UNSURE
+                        and self._state_free(None, fast.wc0, fast.pc0, fast.qts0)
+                    )
+                else:
+                    free = self._state_free(None, wc[k], pc[k], qts[k])
+                if not free:
                     out[k] = False
                     if stop_at_hit:
                         return out

@@ -48,6 +48,9 @@ HIT_MARGIN = 1e-4
 J_FIXED, J_ROT, J_PRISM, J_PLANAR, J_FLOAT = 0, 1, 2, 3, 4
 # obstacle kind codes; >= 10: no exact distance, bounded by the AABB only
 O_SPHERE, O_BOX, O_CYLINDER, O_CAPSULE, O_AABB = 0, 1, 2, 3, 10
+# a point cloud or octomap row (bounded by its AABB; its elements are in the S_CL* slots,
+# the cloud's index in OF_PAR)
+O_CLOUD = 11
 # convex part kinds of the separation proofs
 P_VERTS, P_SPHERE, P_BOX, P_CAPSULE, P_CYLINDER = 0, 1, 2, 3, 4
 
@@ -59,6 +62,25 @@ OF_INV, OF_PAR, OF_KIND, OF_LO, OF_HI, OF_WIDTH = 0, 16, 19, 20, 23, 26
 # the pair's motion radius for that column
 PTF_LO0, PTF_H0, PTF_INV0, PTF_R0, PTF_LO1, PTF_H1, PTF_INV1, PTF_R1, PTF_WIDTH = range(9)
 PTI_OFF, PTI_C0, PTI_C1, PTI_N0, PTI_N1, PTI_WIDTH = range(6)
+# a cloud's grid (see collision/_cloud.py): floats -- the lower corner of cell 0, the cell
+# edge and its inverse, the element centres' bounds, the padded element half size and the
+# radius of a ball around a centre that holds its element, the cloud's world rotation
+# (row-major) and translation; ints -- cells per axis, offsets into S_CLS and S_CLD, and
+# the element kind (E_SPHERE, E_BOX)
+CLF_O, CLF_H, CLF_INV, CLF_LO, CLF_HI, CLF_HALF, CLF_RB, CLF_ROT, CLF_T, CLF_WIDTH = (
+    0,
+    3,
+    4,
+    5,
+    8,
+    11,
+    12,
+    13,
+    22,
+    25,
+)
+CLI_NX, CLI_NY, CLI_NZ, CLI_COFF, CLI_DOFF, CLI_KIND, CLI_WIDTH = range(7)
+E_SPHERE, E_BOX = 0, 1
 
 # -- slots of the packed model (rows of T) --------------------------------------------
 # floats (F)
@@ -132,6 +154,17 @@ S_GD = 59
 # back to back (PT), per pair the grid (PTF, (P, PTF_WIDTH)); integers (I) -- per pair
 # (offset into PT or -1: no table, first column, second column or -1, n0, n1) (PTI)
 S_PT, S_PTF, S_PTI = 60, 61, 62
-N_SLOTS = 63
+# point clouds and octomaps (one world row each): floats (F) -- per cloud its grid and
+# pose (CLF), every element centre in its cloud's frame, sorted by cell (CLE, (E, 3)),
+# per cell the distance to the nearest occupied cell (CLD); integers (I) -- per cloud
+# (CLI), per cell the first element (CLS: global indices into CLE, one more per cloud);
+# scratch: an element's world pose and parameters for GJK (CLPOSE (1, 16), CLPAR (1, 3))
+S_CLF, S_CLE, S_CLD, S_CLI, S_CLS, S_CLPOSE, S_CLPAR = range(63, 70)
+# integers (I), scratch: the elements a state's GJK could not separate from a robot
+# shape, as (shape, row, element) (CLHIT, (CLHIT_CAP, 3)), and how many (CLHITN, (1,):
+# more than CLHIT_CAP means the list overflowed)
+S_CLHIT, S_CLHITN = 70, 71
+CLHIT_CAP = 4096
+N_SLOTS = 72
 #: The slot table ``T`` itself is the first ``4 * N_SLOTS`` entries of ``I``.
 T_SIZE = 4 * N_SLOTS

@@ -37,13 +37,15 @@ def collisions(chk, q) -> list[str]:
     poses = chk.shape_poses(Q)[0]
     for g, obj in enumerate(chk.objects):
         obj.setTransform(fcl_transform(poses[g]))
+    from ._cloud_check import collides_row
+
     seen = set()
-    for g, obj in enumerate(chk.objects):
+    for g in range(len(chk.objects)):
         lname = chk.shape_names[g]
-        for m, wobj in enumerate(chk.world.objects):
+        for m in range(len(chk.world)):
             if chk._world_skip[g, m]:
                 continue
-            if fcl.collide(obj, wobj, chk._request, fcl.CollisionResult()):
+            if collides_row(chk, g, m):
                 key = (lname, chk.world.names[m])
                 if key not in seen:
                     seen.add(key)
@@ -75,14 +77,20 @@ def clearance(chk, q) -> float:
     best = math.inf
     dreq = fcl.DistanceRequest()
     creq = fcl.CollisionRequest(enable_contact=True, num_max_contacts=16)
+    from ._cloud_check import cover, distance_row
+
     for g, obj in enumerate(chk.objects):
         obj.setTransform(fcl_transform(poses[g]))
         for m, wobj in enumerate(chk.world.objects):
             if chk._world_skip[g, m]:
                 continue
-            d = float(fcl.distance(obj, wobj, dreq, fcl.DistanceResult()))
+            d = distance_row(chk, g, m, dreq)
             if d > 0:
                 best = min(best, d)
+                continue
+            cloud = chk.world.cloud_shape(m)
+            if cloud is not None and cloud.exact_geometry() is None:
+                best = min(best, cloud.depth(obj, creq, *cover(chk, g)))  # the deepest element
                 continue
             res = fcl.CollisionResult()
             if fcl.collide(obj, wobj, creq, res):

@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from ._cloud_check import distance_row
 from ._shapes import fcl_transform
 
 __all__ = ["check_motion_exact", "clearance_lower_bound", "fcl_clearance"]
@@ -94,7 +95,7 @@ def clearance_lower_bound(chk, q: np.ndarray, margin: float = 1e-3) -> float:
         if g not in placed:
             chk.objects[g].setTransform(fcl_transform(poses[g]))
             placed.add(g)
-        d = float(fcl.distance(chk.objects[g], chk.world.objects[m], req, fcl.DistanceResult()))
+        d = distance_row(chk, g, m, req)
         wb[g, m] = max(d, 0.0)
     for k in near_p.tolist():
         a, b = chk._pair_shapes[k]
@@ -121,10 +122,10 @@ def fcl_clearance(chk, q: np.ndarray) -> float:
         obj.setTransform(fcl_transform(poses[g]))
     best = math.inf
     req = fcl.DistanceRequest()
-    for g, obj in enumerate(chk.objects):
-        for m, wobj in enumerate(chk.world.objects):
+    for g in range(len(chk.objects)):
+        for m in range(len(chk.world)):
             if not chk._world_skip[g, m]:
-                best = min(best, float(fcl.distance(obj, wobj, req, fcl.DistanceResult())))
+                best = min(best, distance_row(chk, g, m, req))
     for a, b in chk._pair_shapes.tolist():
         d = float(fcl.distance(chk.objects[a], chk.objects[b], req, fcl.DistanceResult()))
         best = min(best, d / 2)

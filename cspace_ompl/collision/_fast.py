@@ -58,7 +58,8 @@ _VIEWS = (
     ("pstart", C.S_PSTART), ("pk", C.S_PK), ("pv", C.S_PV), ("opk", C.S_OPK),
     ("pair_with", C.S_PAIRWITH), ("skip", C.S_SKIP), ("angle_mask", C.S_ANGLE),
     ("wact", C.S_WACT), ("pact", C.S_PACT), ("counts", C.S_COUNTS),
-    ("pt", C.S_PT), ("ptf", C.S_PTF), ("pti", C.S_PTI),
+    ("pt", C.S_PT), ("ptf", C.S_PTF), ("pti", C.S_PTI), ("clf", C.S_CLF),
+    ("clhit", C.S_CLHIT), ("clhitn", C.S_CLHITN),
     ("radii", C.S_RADII), ("wc0", C.S_WC0), ("pc0", C.S_PC0), ("qts0", C.S_QTS0),
     ("_gd", C.S_GD),
 )  # fmt: skip
@@ -212,6 +213,7 @@ class FastPath:
         M = len(world)
         self.skip[:, :M] = checker._world_skip.reshape(G, M)
         lo, hi = world.aabb_lo, world.aabb_hi
+        self._cloud_slots(world)
         for k in range(cap):
             if k < M:
                 self._write_obstacle(k, world.shapes[k], lo[k], hi[k])
@@ -228,6 +230,14 @@ class FastPath:
         row[C.OF_KIND] = par[3]
         row[C.OF_LO : C.OF_LO + 3] = lo
         row[C.OF_HI : C.OF_HI + 3] = hi
+        if k in self._cloud_of:  # a point cloud or octomap: its grid's pose and sizes
+            c = self._cloud_of[k]
+            row[C.OF_KIND] = C.O_CLOUD
+            row[C.OF_PAR] = c
+            f = self.clf[c]
+            f[C.CLF_HALF], f[C.CLF_RB] = shape.half, shape.reach
+            f[C.CLF_ROT : C.CLF_ROT + 9] = shape.local[:3, :3].ravel()
+            f[C.CLF_T : C.CLF_T + 3] = shape.local[:3, 3]
         if shape.kind in ("sphere", "box", "cylinder", "capsule"):
             self.opk[k] = _PART_KIND[shape.kind]
             self.opose[k] = shape.local.ravel()
@@ -245,6 +255,51 @@ class FastPath:
             self.opk[k] = C.P_BOX
             self.opose[k] = pose.ravel()
             self.opar[k] = 0.5 * (np.asarray(hi) - np.asarray(lo))
+
+    def _cloud_slots(self, world) -> None:
+        """The grids of the world's point clouds and octomaps (the ``S_CL*`` slots):
+        per cloud its grid numbers (``clf``, ``cli``), all element centres (``cle``),
+        cell starts (``cls``) and cell distances (``cld``), back to back. Poses and
+        padded sizes are written per row by :meth:`_write_obstacle`."""
+        rows = [k for k in range(len(world)) if world.cloud_shape(k) is not None]
+        n = len(rows)
+        self.clf = np.zeros((n, C.CLF_WIDTH))
+        self.cli = np.zeros((n, C.CLI_WIDTH), dtype=np.int64)
+        cle, cls, cld = [np.zeros((0, 3))], [np.zeros(0, np.int64)], [np.zeros(0)]
+        e_off = c_off = d_off = 0
+        self._cloud_of, self._cloud_grid, self._cloud_eoff = {}, {}, []
+        self.hits_ok = False
+        for c, k in enumerate(rows):
+            shape = world.cloud_shape(k)
+            g = shape.grid
+            self.clf[c, C.CLF_O : C.CLF_O + 3] = g.origin
+            self.clf[c, C.CLF_H], self.clf[c, C.CLF_INV] = g.h, 1.0 / g.h
+            self.clf[c, C.CLF_LO : C.CLF_LO + 3] = g.lo
+            self.clf[c, C.CLF_HI : C.CLF_HI + 3] = g.hi
+            self.cli[c, C.CLI_NX : C.CLI_NX + 3] = g.dims
+            self.cli[c, C.CLI_COFF], self.cli[c, C.CLI_DOFF] = c_off, d_off
+            self.cli[c, C.CLI_KIND] = shape.element
+            cle.append(g.elements)
+            cls.append(g.starts + e_off)
+            cld.append(g.dist)
+            e_off += len(g.elements)
+            c_off += len(g.starts)
+            d_off += g.n_cells
+            self._cloud_of[k] = c
+            self._cloud_grid[k] = id(g)
+            self._cloud_eoff.append(e_off - len(g.elements))
+        self.cle = np.ascontiguousarray(np.concatenate(cle))
+        self.cls = np.ascontiguousarray(np.concatenate(cls))
+        self.cld = np.ascontiguousarray(np.concatenate(cld))
+
+    def _clouds_changed(self, world, rows) -> bool:
+        """Whether an edit of ``rows`` changed which grid sits in which row."""
+        M = len(world)
+        for k in rows:
+            shape = world.cloud_shape(k) if k < M else None
+            if (None if shape is None else id(shape.grid)) != self._cloud_grid.get(k):
+                return True
+        return False
 
     def _free_obstacle(self, k: int) -> None:
         """A free row: a point box far away, skipped for every shape."""
@@ -280,6 +335,10 @@ class FastPath:
         if rows is None:
             rows = range(self.Mcap)
         lo, hi = world._lo, world._hi  # rows < M are live
+        if self._clouds_changed(world, rows):  # a cloud added, removed or moved to a row
+            self._cloud_slots(world)
+            self._pack(checker)
+            rows = sorted(set(rows) | set(self._cloud_of))
         gd = self._gd
         R = len(self.pk)
         skip = checker._world_skip
@@ -333,8 +392,10 @@ class FastPath:
             C.S_PC: self.pc_, C.S_OPOSE: self.opose, C.S_OPAR: self.opar, C.S_RG: self.rg,
             C.S_RP: self.rp, C.S_LO: self.lo, C.S_HI: self.hi,
             C.S_RADII: np.asarray(checker._bound_radii, dtype=float),
-            C.S_PT: self.pt, C.S_PTF: self.ptf,
+            C.S_PT: self.pt, C.S_PTF: self.ptf, C.S_CLF: self.clf, C.S_CLE: self.cle,
+            C.S_CLD: self.cld,
             # scratch
+            C.S_CLPOSE: _Fill((1, 16), 0), C.S_CLPAR: _Fill((1, 3), 0),
             C.S_QTS0: _Fill((G, 7), 0), C.S_FULL: _Fill(len(self.base), 0),
             C.S_LINKS: _Fill((self.n_links, 16), 0), C.S_TM: _Fill((2, 16), 0),
             C.S_POSE: _Fill((G, 16), 0), C.S_GC: _Fill((G, 3), 0),
@@ -349,10 +410,12 @@ class FastPath:
             C.S_GIDX: self.gidx, C.S_JI: self.ji, C.S_GI: self.gi, C.S_STARTS: self.starts,
             C.S_PAIRS: self.pairs, C.S_PSTART: self.pstart, C.S_PK: self.pk, C.S_PV: self.pv,
             C.S_OPK: self.opk, C.S_PAIRWITH: self.pair_with,
-            C.S_NLINKS: np.array([self.n_links]), C.S_PTI: self.pti,
+            C.S_NLINKS: np.array([self.n_links]), C.S_PTI: self.pti, C.S_CLI: self.cli,
+            C.S_CLS: self.cls,
             # scratch
             C.S_WLEV: _Fill((G, M), 0), C.S_PLEV: _Fill(P, 0), C.S_WST: _Fill((G, M), 0),
             C.S_PST: _Fill(P, 0), C.S_COUNTS: _Fill(4, 0),
+            C.S_CLHIT: _Fill((C.CLHIT_CAP, 3), 0), C.S_CLHITN: _Fill(1, 0),
         }  # fmt: skip
         bools = {
             C.S_SKIP: self.skip, C.S_ANGLE: self.angle_mask,
@@ -473,6 +536,7 @@ class FastPath:
         Q = np.ascontiguousarray(Q, dtype=float)
         if len(Q) > self.cap:
             self._reserve(max(len(Q), 2 * self.cap))
+        self.hits_ok = False  # the cloud hit list is the last state's only
         count = self._classify(
             Q, bool(stop_at_hit), self.F, self.I, self.B,
             self.status, self.wc, self.pc, self.poses, self.qts,
@@ -488,6 +552,7 @@ class FastPath:
         ``radii`` must be the checker's bound radii (packed as ``self.radii``)."""
         a = np.ascontiguousarray(a, dtype=float)
         b = np.ascontiguousarray(b, dtype=float)
+        self.hits_ok = True
         while True:
             code = self._check_edge(
                 a, b, float(resolution), bool(naive), int(resume), self.F, self.I, self.B,
@@ -500,7 +565,21 @@ class FastPath:
     def check_state(self, q: np.ndarray) -> int:
         """One state: a ``CHECK_*`` code (UNSURE: FCL decides, from ``wc0``, ``pc0``,
         ``qts0``)."""
+        self.hits_ok = True
         return self._check_state(q, self.F, self.I, self.B)
+
+    def cloud_hits(self, g: int, k: int):
+        """The elements of cloud row k (indices into its grid's sorted elements) that
+        the last UNSURE state of :meth:`check_state` or :meth:`check_edge` could not
+        separate from robot shape g, or None when unknown (after :meth:`classify`, or
+        an overflowing list): FCL then decides the pair on these alone."""
+        n = int(self.clhitn[0])
+        c = self._cloud_of.get(k)
+        if not self.hits_ok or c is None or n > C.CLHIT_CAP:
+            return None
+        h = self.clhit[:n]
+        sel = h[(h[:, 0] == g) & (h[:, 1] == k), 2]
+        return np.unique(sel) - self._cloud_eoff[c]
 
     def raw_calls(self, a, b, q) -> dict:
         """The compiled entry points called with their arguments ready, for

@@ -46,6 +46,23 @@ from ._codes import (  # compile-time constants for numba
     CHECK_HIT,
     CHECK_OUT,
     CHECK_UNSURE,
+    CLF_H,
+    CLF_HALF,
+    CLF_HI,
+    CLF_INV,
+    CLF_LO,
+    CLF_O,
+    CLF_RB,
+    CLF_ROT,
+    CLF_T,
+    CLHIT_CAP,
+    CLI_COFF,
+    CLI_DOFF,
+    CLI_KIND,
+    CLI_NX,
+    CLI_NY,
+    CLI_NZ,
+    E_BOX,
     FREE,
     FREE_MARGIN,
     GF_BC,
@@ -65,6 +82,7 @@ from ._codes import (  # compile-time constants for numba
     N_SLOTS,
     O_AABB,
     O_BOX,
+    O_CLOUD,
     O_CYLINDER,
     O_SPHERE,
     OF_HI,
@@ -90,6 +108,15 @@ from ._codes import (  # compile-time constants for numba
     PTI_OFF,
     S_ANGLE,
     S_BASE,
+    S_CLD,
+    S_CLE,
+    S_CLF,
+    S_CLHIT,
+    S_CLHITN,
+    S_CLI,
+    S_CLPAR,
+    S_CLPOSE,
+    S_CLS,
     S_COUNTS,
     S_DG,
     S_DP,
@@ -173,14 +200,15 @@ __all__ = [
 #: self pairs (``pairs``), convex parts (``pstart`` .. ``pcp``; obstacles: ``opk`` ..
 #: ``opar``), bounds (``lo``, ``hi``), motion radii (``radii``, ``rg``, ``rp``), the
 #: metric (``angle``, ``pair_with``), all-true pair masks (``wall``, ``pall``), and the
-#: self-pair gap tables (``pt``, ``ptf``, ``pti``; see :mod:`._pairtable`).
+#: self-pair gap tables (``pt``, ``ptf``, ``pti``; see :mod:`._pairtable`), and the point
+#: clouds' grids (``clf``, ``cle``, ``cld``, ``cli``, ``cls``; see :mod:`._cloud`).
 Model = namedtuple(
     "Model",
     (
         "base", "gidx", "ji", "jf", "gi", "gf", "starts", "so", "si", "of", "skip",
         "pairs", "pstart", "pk", "pv", "pvt", "ppar", "pcp", "opk", "opose", "opar",
         "lo", "hi", "radii", "rg", "rp", "angle", "pair_with", "wall", "pall", "pt", "ptf",
-        "pti",
+        "pti", "clf", "cle", "cld", "cli", "cls",
     ),
 )  # fmt: skip
 
@@ -192,7 +220,7 @@ Work = namedtuple(
     (
         "full", "links", "tm", "pose", "gc", "oc", "ic", "pcw", "wgap", "wend", "pgap",
         "pend", "dg", "dp", "q", "gw", "gd", "wlev", "plev", "wst", "pst", "placed", "wact",
-        "pact", "wc0", "pc0", "qts0", "counts",
+        "pact", "wc0", "pc0", "qts0", "counts", "clpose", "clpar", "clhit", "clhitn",
     ),
 )  # fmt: skip
 
@@ -303,7 +331,8 @@ def _model(F, I, B):
         _v2(F, T, S_OPAR), _v1(F, T, S_LO), _v1(F, T, S_HI), _v1(F, T, S_RADII),
         _v2(F, T, S_RG), _v2(F, T, S_RP), _v1(B, T, S_ANGLE), _v1(I, T, S_PAIRWITH),
         _v2(B, T, S_WALL), _v1(B, T, S_PALL), _v1(F, T, S_PT), _v2(F, T, S_PTF),
-        _v2(I, T, S_PTI),
+        _v2(I, T, S_PTI), _v2(F, T, S_CLF), _v2(F, T, S_CLE), _v1(F, T, S_CLD),
+        _v2(I, T, S_CLI), _v1(I, T, S_CLS),
     )  # fmt: skip
 
 
@@ -318,7 +347,8 @@ def _work(F, I, B):
         _v1(F, T, S_DG), _v1(F, T, S_DP), _v1(F, T, S_Q), _v2(F, T, S_GW), _v2(F, T, S_GD),
         _v2(I, T, S_WLEV), _v1(I, T, S_PLEV), _v2(I, T, S_WST), _v1(I, T, S_PST),
         _v1(B, T, S_PLACED), _v2(B, T, S_WACT), _v1(B, T, S_PACT), _v2(B, T, S_WC0),
-        _v1(B, T, S_PC0), _v2(F, T, S_QTS0), _v1(I, T, S_COUNTS),
+        _v1(B, T, S_PC0), _v2(F, T, S_QTS0), _v1(I, T, S_COUNTS), _v2(F, T, S_CLPOSE),
+        _v2(F, T, S_CLPAR), _v2(I, T, S_CLHIT), _v1(I, T, S_CLHITN),
     )  # fmt: skip
 
 
@@ -958,6 +988,267 @@ def _place_once(md, wk, pose, g):
         wk.placed[g] = True
 
 
+# -- point clouds and octomaps ------------------------------------------------------------
+#
+# A cloud is one obstacle row (kind O_CLOUD, its index in OF_PAR) whose elements --
+# spheres of the padded radius, or the octomap's boxes of the padded half edge, axis-
+# aligned in the cloud's frame -- sit in a dense grid (see collision/_cloud.py): per cell
+# a CSR range of element centres and the distance to the nearest occupied cell. A ball
+# is first bounded by one look-up (the cell's distance, or the distance to the centres'
+# box, less the elements' bounding radius), and only near the elements are the elements
+# of the cells it reaches visited. Cells along z are consecutive, so each (i, j) column
+# of cells is one range of elements.
+
+
+@njit(cache=True, inline="always")
+def _local(of, k, x0, x1, x2):
+    """A world point in obstacle k's frame (its inverse pose, OF_INV)."""
+    return (
+        of[k, 0] * x0 + of[k, 1] * x1 + of[k, 2] * x2 + of[k, 3],
+        of[k, 4] * x0 + of[k, 5] * x1 + of[k, 6] * x2 + of[k, 7],
+        of[k, 8] * x0 + of[k, 9] * x1 + of[k, 10] * x2 + of[k, 11],
+    )
+
+
+@njit(cache=True)
+def _cloud_bound(clf, cli, cld, c, x, y, z):
+    """A lower bound (m, >= 0) on the distance from the local point to every element
+    centre of cloud c: the distance to the centres' box, and to the nearest occupied
+    cell from the point's cell."""
+    ox = max(clf[c, CLF_LO] - x, x - clf[c, CLF_HI], 0.0)
+    oy = max(clf[c, CLF_LO + 1] - y, y - clf[c, CLF_HI + 1], 0.0)
+    oz = max(clf[c, CLF_LO + 2] - z, z - clf[c, CLF_HI + 2], 0.0)
+    best = np.sqrt(ox * ox + oy * oy + oz * oz)
+    inv = clf[c, CLF_INV]
+    fx = (x - clf[c, CLF_O]) * inv
+    fy = (y - clf[c, CLF_O + 1]) * inv
+    fz = (z - clf[c, CLF_O + 2]) * inv
+    nx, ny, nz = cli[c, CLI_NX], cli[c, CLI_NY], cli[c, CLI_NZ]
+    if fx >= 0.0 and fx < nx and fy >= 0.0 and fy < ny and fz >= 0.0 and fz < nz:
+        d = cld[cli[c, CLI_DOFF] + (int(fx) * ny + int(fy)) * nz + int(fz)]
+        if d > best:
+            best = d
+    return best
+
+
+@njit(cache=True, inline="always")
+def _cell_range(o, inv, n, x, r):
+    """Cells [a, b] of an axis (n cells, origin o) that [x - r, x + r] meets; a > b: none."""
+    f0 = (x - r - o) * inv
+    f1 = (x + r - o) * inv
+    if not (f1 >= 0.0 and f0 < n):  # NaN: none
+        return 1, 0
+    return int(max(f0, 0.0)), int(min(f1, n - 1.0))
+
+
+@njit(cache=True, inline="always")
+def _element_gap(dx, dy, dz, d2, s, half, box):
+    """Gap between a ball of radius s and an element (sphere of radius half, or the
+    axis-aligned box of half edge half) whose centre is (dx, dy, dz) away."""
+    if box:
+        qx, qy, qz = abs(dx) - half, abs(dy) - half, abs(dz) - half
+        ox, oy, oz = max(qx, 0.0), max(qy, 0.0), max(qz, 0.0)
+        return np.sqrt(ox * ox + oy * oy + oz * oz) + min(max(qx, max(qy, qz)), 0.0) - s
+    return np.sqrt(d2) - s - half
+
+
+@njit(cache=True)
+def _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, reach, stop):
+    """The smallest gap between the local ball (x, y, z; s) and the elements of cloud c
+    whose centres lie within ``s + r_b + reach`` of it, or ``reach`` if smaller (the
+    other elements are farther: a lower bound on the ball's gap to the cloud). Returns
+    early once the gap is below ``stop``."""
+    rb, half = clf[c, CLF_RB], clf[c, CLF_HALF]
+    box = cli[c, CLI_KIND] == E_BOX
+    R = s + rb + reach
+    inv = clf[c, CLF_INV]
+    nx, ny, nz = cli[c, CLI_NX], cli[c, CLI_NY], cli[c, CLI_NZ]
+    i0, i1 = _cell_range(clf[c, CLF_O], inv, nx, x, R)
+    j0, j1 = _cell_range(clf[c, CLF_O + 1], inv, ny, y, R)
+    l0, l1 = _cell_range(clf[c, CLF_O + 2], inv, nz, z, R)
+    best = reach
+    if i0 > i1 or j0 > j1 or l0 > l1:
+        return best
+    coff = cli[c, CLI_COFF]
+    R2 = R * R
+    for i in range(i0, i1 + 1):
+        for j in range(j0, j1 + 1):
+            base = coff + (i * ny + j) * nz
+            for e in range(cls[base + l0], cls[base + l1 + 1]):
+                dx, dy, dz = x - cle[e, 0], y - cle[e, 1], z - cle[e, 2]
+                d2 = dx * dx + dy * dy + dz * dz
+                if d2 > R2:
+                    continue
+                d = _element_gap(dx, dy, dz, d2, s, half, box)
+                if d < best:
+                    best = d
+                    if best < stop:
+                        return best
+    return best
+
+
+@njit(cache=True)
+def _cloud_outer(starts, so, oc, of, clf, cli, cle, cls, cld, g, k, c, reach):
+    """A lower bound on the gap between shape g's outer spheres and cloud row k (its
+    cloud c), exact for the elements within ``reach`` of a sphere (early out below
+    FREE_MARGIN)."""
+    rb = clf[c, CLF_RB]
+    best = np.inf
+    for q in range(starts[0, g], starts[0, g + 1]):
+        x, y, z = _local(of, k, oc[q, 0], oc[q, 1], oc[q, 2])
+        s = so[q, 3]
+        b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - s
+        if b <= reach:
+            b = max(b, _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, reach, FREE_MARGIN))
+        if b < best:
+            best = b
+            if best <= FREE_MARGIN:
+                return best
+    return best
+
+
+@njit(cache=True)
+def _cloud_inner_hit(starts, si, ic, of, clf, cli, cle, cls, cld, g, k, c):
+    """Whether an element of cloud c reaches more than HIT_MARGIN into an inner sphere
+    (or past a surface point) of shape g: a proven collision."""
+    rb = clf[c, CLF_RB]
+    for q in range(starts[1, g], starts[1, g + 1]):
+        x, y, z = _local(of, k, ic[q, 0], ic[q, 1], ic[q, 2])
+        s = si[q, 3]
+        if _cloud_bound(clf, cli, cld, c, x, y, z) - rb - s >= -HIT_MARGIN:
+            continue
+        if _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, 0.0, -HIT_MARGIN) < -HIT_MARGIN:
+            return True
+    return False
+
+
+@njit(cache=True)
+def _cloud_parts(
+    pstart, pk, pv, pvt, ppar, pcp, pcw, of, clf, cli, cle, cls, clpose, clpar, gw, gd, pose,
+    g, k, c, target, hits, nhits,
+):  # fmt: skip
+    """A lower bound on the gap between shape g's convex parts and cloud row k: GJK on
+    every element whose ball gap to a part's bounding ball is at most ``target``.
+
+    With ``nhits[0] >= 0`` every element GJK cannot separate (gap <= FREE_MARGIN)
+    is listed in ``hits`` as (g, k, element) -- FCL then decides the pair on those
+    alone -- and the search goes on; else it returns at the first."""
+    rb, half = clf[c, CLF_RB], clf[c, CLF_HALF]
+    box = cli[c, CLI_KIND] == E_BOX
+    reach = max(2.0 * target, target + 1e-4)
+    inv = clf[c, CLF_INV]
+    nx, ny, nz = cli[c, CLI_NX], cli[c, CLI_NY], cli[c, CLI_NZ]
+    coff = cli[c, CLI_COFF]
+    for a in range(3):  # the element's pose: the cloud's rotation, its own translation
+        for b in range(3):
+            clpose[0, 4 * a + b] = clf[c, CLF_ROT + 3 * a + b]
+    clpose[0, 12], clpose[0, 13], clpose[0, 14], clpose[0, 15] = 0.0, 0.0, 0.0, 1.0
+    clpar[0, 0] = half
+    clpar[0, 1] = half if box else 0.0
+    clpar[0, 2] = half if box else 0.0
+    ekind = P_BOX if box else P_SPHERE
+    best = reach
+    for r in range(pstart[g], pstart[g + 1]):
+        x, y, z = _local(of, k, pcw[r, 0], pcw[r, 1], pcw[r, 2])
+        s = pcp[r, 3]
+        R = s + rb + reach
+        i0, i1 = _cell_range(clf[c, CLF_O], inv, nx, x, R)
+        j0, j1 = _cell_range(clf[c, CLF_O + 1], inv, ny, y, R)
+        l0, l1 = _cell_range(clf[c, CLF_O + 2], inv, nz, z, R)
+        if i0 > i1 or j0 > j1 or l0 > l1:
+            continue
+        R2 = R * R
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                base = coff + (i * ny + j) * nz
+                for e in range(cls[base + l0], cls[base + l1 + 1]):
+                    ex, ey, ez = cle[e, 0], cle[e, 1], cle[e, 2]
+                    dx, dy, dz = x - ex, y - ey, z - ez
+                    d2 = dx * dx + dy * dy + dz * dz
+                    if d2 > R2:
+                        continue
+                    coarse = _element_gap(dx, dy, dz, d2, s, half, box)
+                    if coarse > target:
+                        if coarse < best:
+                            best = coarse
+                        continue
+                    wx = clf[c, CLF_ROT] * ex + clf[c, CLF_ROT + 1] * ey + clf[c, CLF_ROT + 2] * ez
+                    wy = (
+                        clf[c, CLF_ROT + 3] * ex + clf[c, CLF_ROT + 4] * ey
+                        + clf[c, CLF_ROT + 5] * ez
+                    )  # fmt: skip
+                    wz = (
+                        clf[c, CLF_ROT + 6] * ex + clf[c, CLF_ROT + 7] * ey
+                        + clf[c, CLF_ROT + 8] * ez
+                    )  # fmt: skip
+                    wx += clf[c, CLF_T]
+                    wy += clf[c, CLF_T + 1]
+                    wz += clf[c, CLF_T + 2]
+                    clpose[0, 3], clpose[0, 7], clpose[0, 11] = wx, wy, wz
+                    gap = separation_gap(
+                        pk[r], pvt, pv[r, 0], pv[r, 1], pose, g, ppar, r, ekind, 0, 0,
+                        clpose, 0, clpar, 0, (pcw[r, 0], pcw[r, 1], pcw[r, 2]), (wx, wy, wz),
+                        target, gw, gd, -1,
+                    )  # fmt: skip
+                    gap = max(gap, coarse)
+                    if gap < best:
+                        best = gap
+                    if gap <= FREE_MARGIN:
+                        n = nhits[0]
+                        if n < 0:
+                            return best
+                        if n < CLHIT_CAP:
+                            hits[n, 0], hits[n, 1], hits[n, 2] = g, k, e
+                        nhits[0] = n + 1
+    return best
+
+
+@njit(cache=True, inline="always")
+def _cloud_coarse(md, wk, g, k):
+    """Level 0 of (shape g, cloud row k): its bounding sphere against the grid."""
+    c = int(md.of[k, OF_PAR])
+    x, y, z = _local(md.of, k, wk.gc[g, 0], wk.gc[g, 1], wk.gc[g, 2])
+    b = _cloud_bound(md.clf, md.cli, md.cld, c, x, y, z)
+    return b - md.clf[c, CLF_RB] - md.gf[g, GF_BR]
+
+
+@njit(cache=True, inline="always")
+def _cloud_outer_gap(md, wk, g, k, reach):
+    c = int(md.of[k, OF_PAR])
+    reach = min(reach, md.clf[c, CLF_H])  # beyond a cell, enumerating costs more than it saves
+    return _cloud_outer(
+        md.starts, md.so, wk.oc, md.of, md.clf, md.cli, md.cle, md.cls, md.cld, g, k, c,
+        max(reach, 2.0 * FREE_MARGIN),
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _cloud_parts_gap(md, wk, pose, g, k, target, record):
+    """:func:`_cloud_parts` for (g, k); ``record``: list the undecided elements (the
+    list was reset by the caller), else stop at the first."""
+    c = int(md.of[k, OF_PAR])
+    target = min(target, md.clf[c, CLF_H])
+    keep = wk.clhitn[0]
+    if not record:
+        wk.clhitn[0] = -1
+    gap = _cloud_parts(
+        md.pstart, md.pk, md.pv, md.pvt, md.ppar, md.pcp, wk.pcw, md.of, md.clf, md.cli,
+        md.cle, md.cls, wk.clpose, wk.clpar, wk.gw, wk.gd, pose, g, k, c, target, wk.clhit,
+        wk.clhitn,
+    )  # fmt: skip
+    if not record:
+        wk.clhitn[0] = keep
+    return gap
+
+
+@njit(cache=True, inline="always")
+def _cloud_hit(md, wk, g, k):
+    c = int(md.of[k, OF_PAR])
+    return _cloud_inner_hit(
+        md.starts, md.si, wk.ic, md.of, md.clf, md.cli, md.cle, md.cls, md.cld, g, k, c
+    )
+
+
 # -- self-pair gap tables ----------------------------------------------------------------
 #
 # A self pair whose gap moves with at most two group coordinates (the wrist against
@@ -1067,6 +1358,7 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
         full[gidx[k]] = q[k]
     forward_kinematics(full, md.ji, md.jf, wk.links, wk.tm)
     _pose_shapes(md, wk, pose)
+    wk.clhitn[0] = 0  # this state's undecided cloud elements (see _cloud_parts)
     st = FREE
     for g in range(G):
         for k in range(M):
@@ -1081,6 +1373,34 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
         gx, gy, gz = gc[g, 0], gc[g, 1], gc[g, 2]
         for k in range(M):
             if skip[g, k] or not wact[g, k]:
+                continue
+            if of[k, OF_KIND] == O_CLOUD:  # a point cloud or octomap: its grid
+                coarse = _cloud_coarse(md, wk, g, k)
+                if gaps:
+                    wgap[g, k] = coarse
+                    wlev[g, k] = 0
+                if coarse > FREE_MARGIN:
+                    continue
+                _place_once(md, wk, pose, g)
+                # the sphere cover first: most shapes near a cloud are free, and a
+                # cloud's inner-sphere test costs more than an obstacle's
+                gap = max(coarse, _cloud_outer_gap(md, wk, g, k, 2.0 * FREE_MARGIN))
+                if gaps:
+                    wgap[g, k] = gap
+                    wlev[g, k] = 1
+                if gap > FREE_MARGIN:
+                    continue
+                if gi[g, 1] and _cloud_hit(md, wk, g, k):
+                    st = HIT
+                    break
+                gp = _cloud_parts_gap(md, wk, pose, g, k, FREE_MARGIN, True)
+                if gaps:
+                    wgap[g, k] = max(gap, gp)
+                    wlev[g, k] = 2
+                if gp > FREE_MARGIN:
+                    continue
+                wc_row[g, k] = True
+                st = UNSURE
                 continue
             if gaps:
                 coarse = _sd(gx, gy, gz, of, k) - br
@@ -1219,7 +1539,15 @@ def _refine_skip(md, wk, pose, wact, pact, limit):
             if wlev[g, k] >= REFINE_LEVEL:
                 return best
             _place_once(md, wk, pose, g)
-            if wlev[g, k] == 0:
+            if md.of[k, OF_KIND] == O_CLOUD:  # the grid, as far as the next step needs
+                want = (second + 1) * dg[g] + 2.0 * FREE_MARGIN
+                if wlev[g, k] == 0:
+                    wgap[g, k] = max(wgap[g, k], _cloud_outer_gap(md, wk, g, k, want))
+                    wlev[g, k] = 1
+                else:
+                    wgap[g, k] = max(wgap[g, k], _cloud_parts_gap(md, wk, pose, g, k, want, False))
+                    wlev[g, k] = 2
+            elif wlev[g, k] == 0:
                 wgap[g, k] = max(wgap[g, k], _outer_gap_obstacle(md, wk, g, k))
                 wlev[g, k] = 1
             else:
@@ -1535,11 +1863,18 @@ def clearance_bound(Q, F, I, B, out, wb, pb):
                 wb[s, g, k] = np.inf
                 if skip[g, k]:
                     continue
-                coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], of, k) - gf[g, GF_BR]
-                if coarse > 0.25:  # far: the coarse bound is good enough
-                    wb[s, g, k] = coarse
+                if of[k, OF_KIND] == O_CLOUD:
+                    coarse = _cloud_coarse(md, wk, g, k)
+                    if coarse > 0.25:
+                        wb[s, g, k] = coarse
+                    else:
+                        wb[s, g, k] = max(coarse, _cloud_outer_gap(md, wk, g, k, 0.05))
                 else:
-                    wb[s, g, k] = _outer_gap_obstacle(md, wk, g, k)
+                    coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], of, k) - gf[g, GF_BR]
+                    if coarse > 0.25:  # far: the coarse bound is good enough
+                        wb[s, g, k] = coarse
+                    else:
+                        wb[s, g, k] = _outer_gap_obstacle(md, wk, g, k)
                 if wb[s, g, k] < best:
                     best = wb[s, g, k]
         for p in range(P):

@@ -13,7 +13,8 @@ size       3 float64         24 (unused trailing values are 0)
 pose       16 float64        128 (the full 4×4 matrix, as given)
 =========  ================  ====================================================
 
-Mesh obstacles (few, and each carries its own arrays) are kept whole, by index.
+Mesh obstacles, point clouds and octomaps (few, and each carries its own
+arrays) are kept whole, by index (:data:`WHOLE_KINDS`).
 
 The table is a read-only :class:`~collections.abc.Sequence` of ``Obstacle`` for
 everyone but the :class:`~cspace_ompl.collision.World` that owns it, which edits it
@@ -31,12 +32,15 @@ from collections.abc import Iterable, Iterator, Sequence
 
 import numpy as np
 
-__all__ = ["KIND_CODES", "KIND_NAMES", "ObstacleTable"]
+__all__ = ["KIND_CODES", "KIND_NAMES", "WHOLE_KINDS", "ObstacleTable"]
 
 #: Kind codes of the table, in this order.
-KIND_NAMES = ("box", "sphere", "cylinder", "capsule", "cone", "mesh")
+KIND_NAMES = ("box", "sphere", "cylinder", "capsule", "cone", "mesh", "pointcloud", "octomap")
 KIND_CODES = {k: i for i, k in enumerate(KIND_NAMES)}
-_N_SIZE = {"box": 3, "sphere": 1, "cylinder": 2, "capsule": 2, "cone": 2, "mesh": 3}
+#: Kinds stored as whole Obstacle objects (their arrays are their own).
+WHOLE_KINDS = ("mesh", "pointcloud", "octomap")
+_N_SIZE = {"box": 3, "sphere": 1, "cylinder": 2, "capsule": 2, "cone": 2, "mesh": 3,
+           "pointcloud": 1, "octomap": 1}  # fmt: skip
 
 
 class ObstacleTable(Sequence):
@@ -87,7 +91,7 @@ class ObstacleTable(Sequence):
         size = tuple(ob.size)
         self._size.extend((*size, *(0.0,) * (3 - len(size))))
         self._pose.extend(np.asarray(ob.pose, dtype=float).ravel().tolist())
-        if ob.kind == "mesh":
+        if ob.kind in WHOLE_KINDS:
             self._meshes[i] = ob
 
     def extend(self, obstacles: Iterable) -> None:
@@ -153,7 +157,7 @@ class ObstacleTable(Sequence):
         size[i] = (*sz, *(0.0,) * (3 - len(sz)))
         pose[i] = np.asarray(ob.pose, dtype=float)
         self._meshes.pop(i, None)
-        if ob.kind == "mesh":
+        if ob.kind in WHOLE_KINDS:
             self._meshes[i] = ob
         self._frozen = self._views(M)
 

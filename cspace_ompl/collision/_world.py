@@ -37,8 +37,9 @@ from collections.abc import Iterator, Sequence
 import numpy as np
 
 from ..errors import InputError, SceneError
+from ._cloud import CloudShape
 from ._obstacle import Obstacle
-from ._obstacle_table import KIND_CODES, KIND_NAMES, ObstacleTable
+from ._obstacle_table import KIND_NAMES, WHOLE_KINDS, ObstacleTable
 from ._shapes import (
     Shape,
     fcl_transform,
@@ -199,8 +200,9 @@ class World:
                 import fcl
 
                 manager = fcl.DynamicAABBTreeCollisionManager()
-                if len(self):
-                    manager.registerObjects(list(self.objects))
+                objs = [o for o in self.objects if not isinstance(o, CloudRow)]
+                if objs:  # point clouds are checked by collides() (CloudRow)
+                    manager.registerObjects(objs)
                 manager.setup()
                 self._manager = manager
             return self._manager
@@ -374,7 +376,7 @@ class World:
         """Row m's padded dims and bounds from the table (and its mesh shape)."""
         kind, size, pose = self.obstacles.arrays()
         pad = self.padding + self._own[m]
-        if kind[m] == KIND_CODES["mesh"]:
+        if KIND_NAMES[kind[m]] in WHOLE_KINDS:  # meshes, point clouds, octomaps
             if not keep_mesh or m not in self._mesh_shapes:
                 self._mesh_shapes[m] = self.obstacles.mesh(m).shape(pad)
             self._dims[m] = 0.0
@@ -420,10 +422,57 @@ class World:
             import fcl
 
             pose = self.obstacles.arrays()[2][m]
-            obj = fcl.CollisionObject(self._geometry(m), fcl_transform(pose))
+            shape = self._mesh_shapes.get(m)
+            if isinstance(shape, CloudShape) and shape.exact_geometry() is None:
+                obj = CloudRow(self, m)  # no one FCL object: see collides()
+            else:
+                obj = fcl.CollisionObject(self._geometry(m), fcl_transform(pose))
             self._objects[m] = obj
             self._index[id(obj)] = m
         return obj
+
+
+    # -- checks of one row (point clouds have no single FCL object) -------------------
+    def cloud_shape(self, m: int):
+        """Row ``m``'s :class:`~._cloud.CloudShape` (a point cloud or an octomap), or None."""
+        shape = self._mesh_shapes.get(m)
+        return shape if isinstance(shape, CloudShape) else None
+
+    def collides(self, m: int, obj, request, centres=None, radii=None) -> bool:
+        """FCL's verdict on the placed robot object ``obj`` against obstacle ``m``.
+
+        For a point cloud (or a padded octomap) the elements near ``obj`` are
+        tested one by one; ``centres`` (k, 3) and ``radii`` (k,) are world balls
+        that cover ``obj`` (its sphere cover, or its bounding sphere), which
+        select them.
+        """
+        import fcl
+
+        cloud = self.cloud_shape(m)
+        if cloud is None:
+            return bool(fcl.collide(obj, self.objects[m], request, fcl.CollisionResult()))
+        return cloud.collides(obj, centres, radii, request)
+
+    def distance(self, m: int, obj, request, centre=None, radius: float = 0.0) -> float:
+        """FCL's distance from the placed ``obj`` (inside the world ball ``centre``,
+        ``radius``) to obstacle ``m`` (FCL's -1 or 0 when they touch)."""
+        import fcl
+
+        cloud = self.cloud_shape(m)
+        if cloud is None or cloud.exact_geometry() is not None:
+            return float(fcl.distance(obj, self.objects[m], request, fcl.DistanceResult()))
+        return cloud.distance(obj, centre, radius, request)
+
+
+class CloudRow:
+    """``world.objects[m]`` of a point cloud: not an FCL object (use
+    :meth:`World.collides` and :meth:`World.distance`)."""
+
+    def __init__(self, world: World, m: int) -> None:
+        self.world, self.m = world, m
+
+    def setTransform(self, tf) -> None:
+        pass
 
 
 def _names_hint(names) -> str:
