@@ -62,7 +62,7 @@ class CloudGrid:
         Element centres in the cloud's frame.
     size : float
         The elements' half extent (sphere radius, box half edge) before padding;
-        it sets the default cell edge ``h = max(2 · size, 5 mm)``.
+        it sets the default cell edge ``h = max(size, 5 mm)``.
     cell : float, optional
         The cell edge instead (it grows when the grid would exceed
         :data:`MAX_CELLS`).
@@ -82,13 +82,16 @@ class CloudGrid:
         ``elements[starts[c] : starts[c + 1]]``.
     dist : ndarray (nx·ny·nz,)
         Distance (m) from each cell to the nearest occupied cell (0 next to one).
+    cdist : ndarray (nx·ny·nz,)
+        A lower bound on the distance from each cell's centre to the nearest
+        element centre (exact next to an occupied cell).
     lo, hi : ndarray (3,)
         Bounds of the element centres.
     """
 
     def __init__(self, centres: np.ndarray, size: float, cell: float | None = None) -> None:
         pts = np.ascontiguousarray(np.asarray(centres, dtype=float).reshape(-1, 3))
-        h = float(cell) if cell is not None else max(2.0 * float(size), 0.005)
+        h = float(cell) if cell is not None else max(float(size), 0.005)
         if len(pts):
             lo, hi = pts.min(axis=0), pts.max(axis=0)
         else:
@@ -110,15 +113,29 @@ class CloudGrid:
         counts = np.bincount(flat, minlength=nx * ny * nz)
         self.starts = np.zeros(nx * ny * nz + 1, dtype=np.int64)
         np.cumsum(counts, out=self.starts[1:])
-        self.dist = self._distance_field(counts.reshape(nx, ny, nz) > 0)
+        self.dist, self.cdist = self._distance_field(counts.reshape(nx, ny, nz) > 0)
 
-    def _distance_field(self, occ: np.ndarray) -> np.ndarray:
+    def _distance_field(self, occ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(dist, cdist)`` per cell: the distance from the cell to the nearest
+        occupied cell, and a lower bound on the distance from the cell's centre to
+        the nearest element centre -- exact (a k-d tree query) on the cells next
+        to an occupied one, ``dist`` elsewhere."""
         if not occ.any():
-            return np.full(occ.size, 1e9)
+            far = np.full(occ.size, 1e9)
+            return far, far.copy()
         from scipy import ndimage
+        from scipy.spatial import cKDTree
 
         grown = ndimage.binary_dilation(occ, structure=np.ones((3, 3, 3), bool))
-        return np.ascontiguousarray(ndimage.distance_transform_edt(~grown).ravel() * self.h)
+        dist = np.ascontiguousarray(ndimage.distance_transform_edt(~grown).ravel() * self.h)
+        cdist = dist.copy()
+        band = np.flatnonzero(grown.ravel())
+        ny, nz = int(self.dims[1]), int(self.dims[2])
+        ijk = np.column_stack([band // (ny * nz), (band // nz) % ny, band % nz])
+        centres = self.origin + (ijk + 0.5) * self.h
+        d, _ = cKDTree(self.elements).query(centres)
+        cdist[band] = d * (1 - 1e-12) - 1e-12  # rounding can only lower a bound
+        return dist, cdist
 
     @property
     def n_cells(self) -> int:

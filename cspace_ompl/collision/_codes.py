@@ -158,13 +158,25 @@ S_PT, S_PTF, S_PTI = 60, 61, 62
 # pose (CLF), every element centre in its cloud's frame, sorted by cell (CLE, (E, 3)),
 # per cell the distance to the nearest occupied cell (CLD); integers (I) -- per cloud
 # (CLI), per cell the first element (CLS: global indices into CLE, one more per cloud);
-# scratch: an element's world pose and parameters for GJK (CLPOSE (1, 16), CLPAR (1, 3))
+# scratch: an element's world pose and parameters for GJK, and a shape-to-cloud transform
+# (CLPOSE (2, 16), CLPAR (1, 3))
 S_CLF, S_CLE, S_CLD, S_CLI, S_CLS, S_CLPOSE, S_CLPAR = range(63, 70)
 # integers (I), scratch: the elements a state's GJK could not separate from a robot
 # shape, as (shape, row, element) (CLHIT, (CLHIT_CAP, 3)), and how many (CLHITN, (1,):
 # more than CLHIT_CAP means the list overflowed)
 S_CLHIT, S_CLHITN = 70, 71
 CLHIT_CAP = 4096
-N_SLOTS = 72
+# the robot shapes' surface covers for clouds (see collision/_surface_cover.py): floats
+# (F) -- rows (centre, radius, part, surface point, has point) (SS, (n, 9)); integers (I)
+# -- per outer sphere (the rows of S_SO) its range of rows (SSR, (len(SO) + 1,))
+S_SS, S_SSR = 72, 73
+# booleans (B), scratch: the surface spheres (then the middle spheres) an element comes
+# within FREE_MARGIN of
+S_SSM = 74
+# the middle spheres of the surface covers: floats (SM, (w, 4): centre, radius), and per
+# outer sphere its range of them (ints, SMR, (len(SO) + 1,)); S_SSR is then per middle
+# sphere
+S_SM, S_SMR = 75, 76
+N_SLOTS = 77
 #: The slot table ``T`` itself is the first ``4 * N_SLOTS`` entries of ``I``.
 T_SIZE = 4 * N_SLOTS

@@ -166,7 +166,12 @@ from ._codes import (  # compile-time constants for numba
     S_RP,
     S_SI,
     S_SKIP,
+    S_SM,
+    S_SMR,
     S_SO,
+    S_SS,
+    S_SSM,
+    S_SSR,
     S_STARTS,
     S_TM,
     S_WACT,
@@ -208,7 +213,7 @@ Model = namedtuple(
         "base", "gidx", "ji", "jf", "gi", "gf", "starts", "so", "si", "of", "skip",
         "pairs", "pstart", "pk", "pv", "pvt", "ppar", "pcp", "opk", "opose", "opar",
         "lo", "hi", "radii", "rg", "rp", "angle", "pair_with", "wall", "pall", "pt", "ptf",
-        "pti", "clf", "cle", "cld", "cli", "cls",
+        "pti", "clf", "cle", "cld", "cli", "cls", "ss", "ssr", "sm", "smr",
     ),
 )  # fmt: skip
 
@@ -220,7 +225,7 @@ Work = namedtuple(
     (
         "full", "links", "tm", "pose", "gc", "oc", "ic", "pcw", "wgap", "wend", "pgap",
         "pend", "dg", "dp", "q", "gw", "gd", "wlev", "plev", "wst", "pst", "placed", "wact",
-        "pact", "wc0", "pc0", "qts0", "counts", "clpose", "clpar", "clhit", "clhitn",
+        "pact", "wc0", "pc0", "qts0", "counts", "clpose", "clpar", "clhit", "clhitn", "ssm",
     ),
 )  # fmt: skip
 
@@ -332,7 +337,8 @@ def _model(F, I, B):
         _v2(F, T, S_RG), _v2(F, T, S_RP), _v1(B, T, S_ANGLE), _v1(I, T, S_PAIRWITH),
         _v2(B, T, S_WALL), _v1(B, T, S_PALL), _v1(F, T, S_PT), _v2(F, T, S_PTF),
         _v2(I, T, S_PTI), _v2(F, T, S_CLF), _v2(F, T, S_CLE), _v1(F, T, S_CLD),
-        _v2(I, T, S_CLI), _v1(I, T, S_CLS),
+        _v2(I, T, S_CLI), _v1(I, T, S_CLS), _v2(F, T, S_SS), _v1(I, T, S_SSR),
+        _v2(F, T, S_SM), _v1(I, T, S_SMR),
     )  # fmt: skip
 
 
@@ -348,7 +354,7 @@ def _work(F, I, B):
         _v2(I, T, S_WLEV), _v1(I, T, S_PLEV), _v2(I, T, S_WST), _v1(I, T, S_PST),
         _v1(B, T, S_PLACED), _v2(B, T, S_WACT), _v1(B, T, S_PACT), _v2(B, T, S_WC0),
         _v1(B, T, S_PC0), _v2(F, T, S_QTS0), _v1(I, T, S_COUNTS), _v2(F, T, S_CLPOSE),
-        _v2(F, T, S_CLPAR), _v2(I, T, S_CLHIT), _v1(I, T, S_CLHITN),
+        _v2(F, T, S_CLPAR), _v2(I, T, S_CLHIT), _v1(I, T, S_CLHITN), _v1(B, T, S_SSM),
     )  # fmt: skip
 
 
@@ -1013,19 +1019,29 @@ def _local(of, k, x0, x1, x2):
 @njit(cache=True)
 def _cloud_bound(clf, cli, cld, c, x, y, z):
     """A lower bound (m, >= 0) on the distance from the local point to every element
-    centre of cloud c: the distance to the centres' box, and to the nearest occupied
-    cell from the point's cell."""
+    centre of cloud c: the distance to the centres' box; from the point's cell, the
+    distance to the nearest occupied cell, and the distance from the cell's centre to
+    the nearest element centre less the point's distance to that centre (``cld``
+    holds both per cell, (2 · cells,))."""
     ox = max(clf[c, CLF_LO] - x, x - clf[c, CLF_HI], 0.0)
     oy = max(clf[c, CLF_LO + 1] - y, y - clf[c, CLF_HI + 1], 0.0)
     oz = max(clf[c, CLF_LO + 2] - z, z - clf[c, CLF_HI + 2], 0.0)
     best = np.sqrt(ox * ox + oy * oy + oz * oz)
-    inv = clf[c, CLF_INV]
+    h, inv = clf[c, CLF_H], clf[c, CLF_INV]
     fx = (x - clf[c, CLF_O]) * inv
     fy = (y - clf[c, CLF_O + 1]) * inv
     fz = (z - clf[c, CLF_O + 2]) * inv
     nx, ny, nz = cli[c, CLI_NX], cli[c, CLI_NY], cli[c, CLI_NZ]
     if fx >= 0.0 and fx < nx and fy >= 0.0 and fy < ny and fz >= 0.0 and fz < nz:
-        d = cld[cli[c, CLI_DOFF] + (int(fx) * ny + int(fy)) * nz + int(fz)]
+        ix, iy, iz = int(fx), int(fy), int(fz)
+        cell = cli[c, CLI_DOFF] + 2 * ((ix * ny + iy) * nz + iz)
+        d = cld[cell]
+        if d > best:
+            best = d
+        ex = x - (clf[c, CLF_O] + (ix + 0.5) * h)
+        ey = y - (clf[c, CLF_O + 1] + (iy + 0.5) * h)
+        ez = z - (clf[c, CLF_O + 2] + (iz + 0.5) * h)
+        d = cld[cell + 1] - np.sqrt(ex * ex + ey * ey + ez * ez)
         if d > best:
             best = d
     return best
@@ -1088,18 +1104,14 @@ def _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, reach, stop):
 
 
 @njit(cache=True)
-def _cloud_outer(starts, so, oc, of, clf, cli, cle, cls, cld, g, k, c, reach):
+def _cloud_outer(starts, so, oc, of, clf, cli, cld, g, k, c):
     """A lower bound on the gap between shape g's outer spheres and cloud row k (its
-    cloud c), exact for the elements within ``reach`` of a sphere (early out below
-    FREE_MARGIN)."""
+    cloud c), one grid look-up per sphere (early out below FREE_MARGIN)."""
     rb = clf[c, CLF_RB]
     best = np.inf
     for q in range(starts[0, g], starts[0, g + 1]):
         x, y, z = _local(of, k, oc[q, 0], oc[q, 1], oc[q, 2])
-        s = so[q, 3]
-        b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - s
-        if b <= reach:
-            b = max(b, _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, reach, FREE_MARGIN))
+        b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - so[q, 3]
         if b < best:
             best = b
             if best <= FREE_MARGIN:
@@ -1123,23 +1135,94 @@ def _cloud_inner_hit(starts, si, ic, of, clf, cli, cle, cls, cld, g, k, c):
 
 
 @njit(cache=True)
-def _cloud_parts(
-    pstart, pk, pv, pvt, ppar, pcp, pcw, of, clf, cli, cle, cls, clpose, clpar, gw, gd, pose,
-    g, k, c, target, hits, nhits,
-):  # fmt: skip
-    """A lower bound on the gap between shape g's convex parts and cloud row k: GJK on
-    every element whose ball gap to a part's bounding ball is at most ``target``.
+def _probe_hit(clf, cli, cle, cls, cld, c, x, y, z):
+    """Whether the local point (on a robot shape's surface) lies more than HIT_MARGIN
+    inside an element of cloud c."""
+    rb = clf[c, CLF_RB]
+    if _cloud_bound(clf, cli, cld, c, x, y, z) - rb >= -HIT_MARGIN:
+        return False
+    return _cloud_ball(clf, cli, cle, cls, c, x, y, z, 0.0, 0.0, -HIT_MARGIN) < -HIT_MARGIN
 
-    With ``nhits[0] >= 0`` every element GJK cannot separate (gap <= FREE_MARGIN)
-    is listed in ``hits`` as (g, k, element) -- FCL then decides the pair on those
-    alone -- and the search goes on; else it returns at the first."""
+
+@njit(cache=True, inline="always")
+def _xf(m, x, y, z):
+    """The flat 3x4 transform ``m`` applied to a point."""
+    return (
+        m[0] * x + m[1] * y + m[2] * z + m[3],
+        m[4] * x + m[5] * y + m[6] * z + m[7],
+        m[8] * x + m[9] * y + m[10] * z + m[11],
+    )
+
+
+@njit(cache=True)
+def _cloud_surface(
+    starts, so, oc, pose, ss, ssr, sm, smr, ssm, of, clf, cli, cle, cls, cld, pstart, pk, pv,
+    pvt, ppar, pcw, clpose, clpar, gw, gd, g, k, c, reach, hits, nhits,
+):  # fmt: skip
+    """Shape g against cloud row k through its surface cover: ``(status, gap)``.
+
+    Outer spheres, then middle spheres, the grid proves free skip the spheres
+    under them. The surface spheres left are bounded by the grid, then by the
+    exact gaps of the elements within ``reach`` of them, and their surface points
+    are tried for a hit (inside an element by more than HIT_MARGIN: HIT). Then,
+    for the surface spheres an element comes closer to than FREE_MARGIN (marked
+    in ``ssm``: surface rows, then middle rows), GJK between those elements and
+    the sphere's convex part: an element it cannot separate makes the pair
+    UNSURE and, with ``nhits[0] >= 0``, is listed in ``hits`` as (g, k, element)
+    for FCL. ``gap`` is a lower bound on the pair's gap (exact up to ``reach``)."""
     rb, half = clf[c, CLF_RB], clf[c, CLF_HALF]
     box = cli[c, CLI_KIND] == E_BOX
-    reach = max(2.0 * target, target + 1e-4)
     inv = clf[c, CLF_INV]
     nx, ny, nz = cli[c, CLI_NX], cli[c, CLI_NY], cli[c, CLI_NZ]
     coff = cli[c, CLI_COFF]
-    for a in range(3):  # the element's pose: the cloud's rotation, its own translation
+    nss = ss.shape[0]
+    # shape frame -> cloud frame: of[k] (world -> cloud) after pose[g] (shape -> world)
+    m = clpose[1]  # scratch row
+    for a in range(3):
+        for b in range(4):
+            v = of[k, 4 * a] * pose[g, b] + of[k, 4 * a + 1] * pose[g, 4 + b]
+            v += of[k, 4 * a + 2] * pose[g, 8 + b]
+            if b == 3:
+                v += of[k, 4 * a + 3]
+            m[4 * a + b] = v
+    best = np.inf
+    marked = False
+    for q in range(starts[0, g], starts[0, g + 1]):
+        x, y, z = _local(of, k, oc[q, 0], oc[q, 1], oc[q, 2])
+        b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - so[q, 3]
+        if b > FREE_MARGIN:
+            best = min(best, b)
+            continue
+        for w in range(smr[q], smr[q + 1]):
+            ssm[nss + w] = False
+            x, y, z = _xf(m, sm[w, 0], sm[w, 1], sm[w, 2])
+            b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - sm[w, 3]
+            if b > FREE_MARGIN:
+                best = min(best, b)
+                continue
+            for u in range(ssr[w], ssr[w + 1]):
+                ssm[u] = False
+                x, y, z = _xf(m, ss[u, 0], ss[u, 1], ss[u, 2])
+                s = ss[u, 3]
+                bu = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - s
+                if bu > reach:
+                    best = min(best, bu)
+                    continue
+                if ss[u, 8] > 0.5:  # its surface point, inside an element: a hit
+                    lx, ly, lz = _xf(m, ss[u, 5], ss[u, 6], ss[u, 7])
+                    if _probe_hit(clf, cli, cle, cls, cld, c, lx, ly, lz):
+                        return HIT, -HIT_MARGIN
+                gu = _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, reach, -np.inf)
+                if gu <= FREE_MARGIN:  # its gap comes from the second pass
+                    ssm[u] = True
+                    ssm[nss + w] = True
+                    marked = True
+                else:
+                    best = min(best, max(bu, gu))
+    if not marked:
+        return FREE, best
+    # GJK on the elements closer than FREE_MARGIN to a marked sphere
+    for a in range(3):  # an element's world pose: the cloud's rotation, its translation
         for b in range(3):
             clpose[0, 4 * a + b] = clf[c, CLF_ROT + 3 * a + b]
     clpose[0, 12], clpose[0, 13], clpose[0, 14], clpose[0, 15] = 0.0, 0.0, 0.0, 1.0
@@ -1147,60 +1230,63 @@ def _cloud_parts(
     clpar[0, 1] = half if box else 0.0
     clpar[0, 2] = half if box else 0.0
     ekind = P_BOX if box else P_SPHERE
-    best = reach
-    for r in range(pstart[g], pstart[g + 1]):
-        x, y, z = _local(of, k, pcw[r, 0], pcw[r, 1], pcw[r, 2])
-        s = pcp[r, 3]
-        R = s + rb + reach
-        i0, i1 = _cell_range(clf[c, CLF_O], inv, nx, x, R)
-        j0, j1 = _cell_range(clf[c, CLF_O + 1], inv, ny, y, R)
-        l0, l1 = _cell_range(clf[c, CLF_O + 2], inv, nz, z, R)
-        if i0 > i1 or j0 > j1 or l0 > l1:
-            continue
-        R2 = R * R
-        for i in range(i0, i1 + 1):
-            for j in range(j0, j1 + 1):
-                base = coff + (i * ny + j) * nz
-                for e in range(cls[base + l0], cls[base + l1 + 1]):
-                    ex, ey, ez = cle[e, 0], cle[e, 1], cle[e, 2]
-                    dx, dy, dz = x - ex, y - ey, z - ez
-                    d2 = dx * dx + dy * dy + dz * dz
-                    if d2 > R2:
-                        continue
-                    coarse = _element_gap(dx, dy, dz, d2, s, half, box)
-                    if coarse > target:
-                        if coarse < best:
-                            best = coarse
-                        continue
-                    wx = clf[c, CLF_ROT] * ex + clf[c, CLF_ROT + 1] * ey + clf[c, CLF_ROT + 2] * ez
-                    wy = (
-                        clf[c, CLF_ROT + 3] * ex + clf[c, CLF_ROT + 4] * ey
-                        + clf[c, CLF_ROT + 5] * ez
-                    )  # fmt: skip
-                    wz = (
-                        clf[c, CLF_ROT + 6] * ex + clf[c, CLF_ROT + 7] * ey
-                        + clf[c, CLF_ROT + 8] * ez
-                    )  # fmt: skip
-                    wx += clf[c, CLF_T]
-                    wy += clf[c, CLF_T + 1]
-                    wz += clf[c, CLF_T + 2]
-                    clpose[0, 3], clpose[0, 7], clpose[0, 11] = wx, wy, wz
-                    gap = separation_gap(
-                        pk[r], pvt, pv[r, 0], pv[r, 1], pose, g, ppar, r, ekind, 0, 0,
-                        clpose, 0, clpar, 0, (pcw[r, 0], pcw[r, 1], pcw[r, 2]), (wx, wy, wz),
-                        target, gw, gd, -1,
-                    )  # fmt: skip
-                    gap = max(gap, coarse)
-                    if gap < best:
-                        best = gap
-                    if gap <= FREE_MARGIN:
-                        n = nhits[0]
-                        if n < 0:
-                            return best
-                        if n < CLHIT_CAP:
-                            hits[n, 0], hits[n, 1], hits[n, 2] = g, k, e
-                        nhits[0] = n + 1
-    return best
+    st = FREE
+    for q in range(starts[0, g], starts[0, g + 1]):
+        for w in range(smr[q], smr[q + 1]):
+            if not ssm[nss + w]:
+                continue
+            ssm[nss + w] = False
+            for u in range(ssr[w], ssr[w + 1]):
+                if not ssm[u]:
+                    continue
+                ssm[u] = False
+                x, y, z = _xf(m, ss[u, 0], ss[u, 1], ss[u, 2])
+                s = ss[u, 3]
+                R = s + rb + FREE_MARGIN
+                i0, i1 = _cell_range(clf[c, CLF_O], inv, nx, x, R)
+                j0, j1 = _cell_range(clf[c, CLF_O + 1], inv, ny, y, R)
+                l0, l1 = _cell_range(clf[c, CLF_O + 2], inv, nz, z, R)
+                part = pstart[g] + int(ss[u, 4])
+                R2 = R * R
+                gu = reach  # elements not visited are farther (see the first pass)
+                for i in range(i0, i1 + 1):
+                    for j in range(j0, j1 + 1):
+                        base = coff + (i * ny + j) * nz
+                        for e in range(cls[base + l0], cls[base + l1 + 1]):
+                            ex, ey, ez = cle[e, 0], cle[e, 1], cle[e, 2]
+                            dx, dy, dz = x - ex, y - ey, z - ez
+                            d2 = dx * dx + dy * dy + dz * dz
+                            if d2 > R2:
+                                continue
+                            ge = _element_gap(dx, dy, dz, d2, s, half, box)
+                            if ge > FREE_MARGIN:
+                                gu = min(gu, ge)
+                                continue
+                            wx = clf[c, CLF_ROT] * ex + clf[c, CLF_ROT + 1] * ey
+                            wx += clf[c, CLF_ROT + 2] * ez + clf[c, CLF_T]
+                            wy = clf[c, CLF_ROT + 3] * ex + clf[c, CLF_ROT + 4] * ey
+                            wy += clf[c, CLF_ROT + 5] * ez + clf[c, CLF_T + 1]
+                            wz = clf[c, CLF_ROT + 6] * ex + clf[c, CLF_ROT + 7] * ey
+                            wz += clf[c, CLF_ROT + 8] * ez + clf[c, CLF_T + 2]
+                            clpose[0, 3], clpose[0, 7], clpose[0, 11] = wx, wy, wz
+                            gp = separation_gap(
+                                pk[part], pvt, pv[part, 0], pv[part, 1], pose, g, ppar, part,
+                                ekind, 0, 0, clpose, 0, clpar, 0,
+                                (pcw[part, 0], pcw[part, 1], pcw[part, 2]), (wx, wy, wz),
+                                FREE_MARGIN, gw, gd, -1,
+                            )  # fmt: skip
+                            gu = min(gu, max(ge, gp))
+                            if gp > FREE_MARGIN:
+                                continue
+                            st = UNSURE
+                            n = nhits[0]
+                            if n < 0:
+                                return st, min(best, gu)
+                            if n < CLHIT_CAP:
+                                hits[n, 0], hits[n, 1], hits[n, 2] = g, k, e
+                            nhits[0] = n + 1
+                best = min(best, gu)
+    return st, best
 
 
 @njit(cache=True, inline="always")
@@ -1213,32 +1299,28 @@ def _cloud_coarse(md, wk, g, k):
 
 
 @njit(cache=True, inline="always")
-def _cloud_outer_gap(md, wk, g, k, reach):
+def _cloud_outer_gap(md, wk, g, k):
     c = int(md.of[k, OF_PAR])
-    reach = min(reach, md.clf[c, CLF_H])  # beyond a cell, enumerating costs more than it saves
-    return _cloud_outer(
-        md.starts, md.so, wk.oc, md.of, md.clf, md.cli, md.cle, md.cls, md.cld, g, k, c,
-        max(reach, 2.0 * FREE_MARGIN),
-    )  # fmt: skip
+    return _cloud_outer(md.starts, md.so, wk.oc, md.of, md.clf, md.cli, md.cld, g, k, c)
 
 
 @njit(cache=True, inline="always")
-def _cloud_parts_gap(md, wk, pose, g, k, target, record):
-    """:func:`_cloud_parts` for (g, k); ``record``: list the undecided elements (the
-    list was reset by the caller), else stop at the first."""
+def _cloud_surface_gap(md, wk, pose, g, k, reach, record):
+    """:func:`_cloud_surface` for (g, k): ``(status, gap)``; ``record``: list the
+    undecided elements (the list was reset by the caller's state)."""
     c = int(md.of[k, OF_PAR])
-    target = min(target, md.clf[c, CLF_H])
+    reach = max(min(reach, md.clf[c, CLF_H]), 2.0 * FREE_MARGIN)
     keep = wk.clhitn[0]
     if not record:
         wk.clhitn[0] = -1
-    gap = _cloud_parts(
-        md.pstart, md.pk, md.pv, md.pvt, md.ppar, md.pcp, wk.pcw, md.of, md.clf, md.cli,
-        md.cle, md.cls, wk.clpose, wk.clpar, wk.gw, wk.gd, pose, g, k, c, target, wk.clhit,
-        wk.clhitn,
+    st, gap = _cloud_surface(
+        md.starts, md.so, wk.oc, pose, md.ss, md.ssr, md.sm, md.smr, wk.ssm, md.of, md.clf,
+        md.cli, md.cle, md.cls, md.cld, md.pstart, md.pk, md.pv, md.pvt, md.ppar, wk.pcw, wk.clpose, wk.clpar, wk.gw,
+        wk.gd, g, k, c, reach, wk.clhit, wk.clhitn,
     )  # fmt: skip
     if not record:
         wk.clhitn[0] = keep
-    return gap
+    return st, gap
 
 
 @njit(cache=True, inline="always")
@@ -1358,7 +1440,7 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
         full[gidx[k]] = q[k]
     forward_kinematics(full, md.ji, md.jf, wk.links, wk.tm)
     _pose_shapes(md, wk, pose)
-    wk.clhitn[0] = 0  # this state's undecided cloud elements (see _cloud_parts)
+    wk.clhitn[0] = 0  # this state's undecided cloud elements (see _cloud_surface)
     st = FREE
     for g in range(G):
         for k in range(M):
@@ -1382,22 +1464,23 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
                 if coarse > FREE_MARGIN:
                     continue
                 _place_once(md, wk, pose, g)
-                # the sphere cover first: most shapes near a cloud are free, and a
-                # cloud's inner-sphere test costs more than an obstacle's
-                gap = max(coarse, _cloud_outer_gap(md, wk, g, k, 2.0 * FREE_MARGIN))
+                gap = max(coarse, _cloud_outer_gap(md, wk, g, k))
                 if gaps:
                     wgap[g, k] = gap
                     wlev[g, k] = 1
                 if gap > FREE_MARGIN:
                     continue
-                if gi[g, 1] and _cloud_hit(md, wk, g, k):
+                if gi[g, 1] and _cloud_hit(md, wk, g, k):  # inner spheres, probes: cheap
                     st = HIT
                     break
-                gp = _cloud_parts_gap(md, wk, pose, g, k, FREE_MARGIN, True)
+                cst, gp = _cloud_surface_gap(md, wk, pose, g, k, 2.0 * FREE_MARGIN, True)
+                if cst == HIT:
+                    st = HIT
+                    break
                 if gaps:
                     wgap[g, k] = max(gap, gp)
                     wlev[g, k] = 2
-                if gp > FREE_MARGIN:
+                if cst == FREE:
                     continue
                 wc_row[g, k] = True
                 st = UNSURE
@@ -1540,12 +1623,13 @@ def _refine_skip(md, wk, pose, wact, pact, limit):
                 return best
             _place_once(md, wk, pose, g)
             if md.of[k, OF_KIND] == O_CLOUD:  # the grid, as far as the next step needs
-                want = (second + 1) * dg[g] + 2.0 * FREE_MARGIN
                 if wlev[g, k] == 0:
-                    wgap[g, k] = max(wgap[g, k], _cloud_outer_gap(md, wk, g, k, want))
+                    wgap[g, k] = max(wgap[g, k], _cloud_outer_gap(md, wk, g, k))
                     wlev[g, k] = 1
                 else:
-                    wgap[g, k] = max(wgap[g, k], _cloud_parts_gap(md, wk, pose, g, k, want, False))
+                    want = (second + 1) * dg[g] + 2.0 * FREE_MARGIN
+                    _, gp = _cloud_surface_gap(md, wk, pose, g, k, want, False)
+                    wgap[g, k] = max(wgap[g, k], gp)
                     wlev[g, k] = 2
             elif wlev[g, k] == 0:
                 wgap[g, k] = max(wgap[g, k], _outer_gap_obstacle(md, wk, g, k))
@@ -1868,7 +1952,8 @@ def clearance_bound(Q, F, I, B, out, wb, pb):
                     if coarse > 0.25:
                         wb[s, g, k] = coarse
                     else:
-                        wb[s, g, k] = max(coarse, _cloud_outer_gap(md, wk, g, k, 0.05))
+                        _, gp = _cloud_surface_gap(md, wk, pose, g, k, 0.05, False)
+                        wb[s, g, k] = max(coarse, gp)
                 else:
                     coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], of, k) - gf[g, GF_BR]
                     if coarse > 0.25:  # far: the coarse bound is good enough

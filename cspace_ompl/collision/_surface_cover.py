@@ -1,0 +1,157 @@
+"""Small spheres over a robot shape's surface, grouped under its outer spheres.
+
+Against an obstacle, a mesh link's outer spheres (16 of them, 5-18 cm on the
+shipped arm) are tight enough: one signed distance each. Against a point
+cloud they are not: a ball of 10 cm near a scanned surface holds hundreds of
+points. So each robot shape also carries a **surface cover** for clouds:
+
+* meshes: the triangles split (midpoints) until no edge exceeds ``rho``, the
+  pieces grouped by the cube of edge ``rho`` their centroid falls in, by the
+  outer sphere their parent triangle lies in, and by the convex part (connected
+  component) it belongs to; one sphere per group, through the group's farthest
+  vertex (a ball holding a triangle's vertices holds the triangle, which is all
+  FCL tests for meshes), with one point of the surface inside it (the
+  centroid of one of its pieces: a proof of a hit when it lies inside an
+  element);
+* primitives (solids to FCL): their outer spheres themselves.
+
+Rows (shape frame): centre (3), radius, convex part (index among the shape's
+parts), a surface point (3) and whether it is one (1.0; primitives 0.0). Under
+each outer sphere the surface spheres are grouped again by cubes of ``MID ·
+rho`` under **middle spheres** (each holding its surface spheres), so a cloud
+check skips every sphere under an outer or middle sphere it proved free.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["SS_WIDTH", "surface_cover"]
+
+SS_C, SS_R, SS_PART, SS_P, SS_HASP, SS_WIDTH = 0, 3, 4, 5, 8, 9
+
+#: Largest edge (m) of the triangle pieces, and the edge of the grouping cubes.
+RHO = 0.012
+#: The middle spheres group the surface spheres in cubes of this many ``RHO``.
+MID = 4
+
+
+def _split(tri: np.ndarray, parent: np.ndarray, rho: float):
+    """Midpoint subdivision of triangles (n, 3, 3) until every edge is at most rho."""
+    done_t, done_p = [], []
+    while len(tri):
+        e = np.linalg.norm(tri[:, [1, 2, 0]] - tri, axis=2).max(axis=1)
+        small = e <= rho
+        done_t.append(tri[small])
+        done_p.append(parent[small])
+        big, par = tri[~small], parent[~small]
+        if not len(big):
+            break
+        a, b, c = big[:, 0], big[:, 1], big[:, 2]
+        ab, bc, ca = (a + b) / 2, (b + c) / 2, (c + a) / 2
+        tri = np.concatenate(
+            [np.stack(t, axis=1) for t in ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))]
+        )
+        parent = np.tile(par, 4)
+    return np.concatenate(done_t), np.concatenate(done_p)
+
+
+def surface_cover(shape, outer: np.ndarray, parts: list, rho: float = RHO):
+    """``(rows (n, SS_WIDTH), mids (w, 4), mid ranges (k + 1,), row ranges (w + 1,))``
+    for a shape with outer spheres ``outer`` (k, 4) and convex parts ``parts`` (a
+    mesh's vertex sets): the surface spheres, grouped under middle spheres, which
+    are grouped under the outer spheres."""
+    k = len(outer)
+    if shape.kind != "mesh":
+        rows = np.zeros((k, SS_WIDTH))
+        rows[:, SS_C : SS_C + 3] = outer[:, :3]
+        rows[:, SS_R] = outer[:, 3]
+        steps = np.arange(k + 1, dtype=np.int64)
+        return rows, np.array(outer[:, :4], dtype=float), steps, steps.copy()
+    v = np.asarray(shape.vertices, dtype=float)
+    f = np.asarray(shape.faces, dtype=np.int64)
+    tri = v[f]
+    # the outer sphere each triangle lies in (its vertices inside: so is the triangle)
+    d = np.linalg.norm(tri[:, :, None, :] - outer[None, None, :, :3], axis=3)  # (F, 3, k)
+    inside = (d <= outer[None, None, :, 3] * (1 + 1e-9) + 1e-12).all(axis=1)
+    q_of = np.where(inside.any(axis=1), inside.argmax(axis=1), -1)
+    if np.any(q_of < 0):  # cannot happen with a valid cover: say so rather than miss one
+        raise RuntimeError("a triangle lies in no outer sphere of its shape")
+    part_of = _part_of_faces(v, f, parts)
+    pieces, parent = _split(tri, np.arange(len(f)), rho)
+    cen = pieces.mean(axis=1)
+    cell = np.floor(cen / rho).astype(np.int64)
+    key = np.column_stack([q_of[parent], part_of[parent], cell])
+    order = np.lexsort(key.T[::-1])
+    key, pieces, cen = key[order], pieces[order], cen[order]
+    new = np.ones(len(key), dtype=bool)
+    new[1:] = np.any(key[1:] != key[:-1], axis=1)
+    first = np.flatnonzero(new)
+    group = np.cumsum(new) - 1
+    n = len(first)
+    pts = pieces.reshape(-1, 3)
+    g3 = np.repeat(group, 3)
+    lo = np.full((n, 3), np.inf)
+    hi = np.full((n, 3), -np.inf)
+    np.minimum.at(lo, g3, pts)
+    np.maximum.at(hi, g3, pts)
+    centre = 0.5 * (lo + hi)
+    r = np.zeros(n)
+    np.maximum.at(r, g3, np.linalg.norm(pts - centre[g3], axis=1))
+    rows = np.zeros((n, SS_WIDTH))
+    rows[:, SS_C : SS_C + 3] = centre
+    rows[:, SS_R] = r * (1 + 1e-9) + 1e-12
+    rows[:, SS_PART] = key[first, 1]
+    rows[:, SS_P : SS_P + 3] = cen[first]
+    rows[:, SS_HASP] = 1.0
+    return _grouped(rows, key[first, 0], k, rho)
+
+
+def _grouped(rows: np.ndarray, outer_of: np.ndarray, k: int, rho: float):
+    """Group surface spheres (of outer sphere ``outer_of``) under middle spheres,
+    cubes of edge ``MID · rho`` per outer sphere. Returns ``(rows, mids (w, 4),
+    mid ranges per outer sphere (k + 1,), row ranges per middle sphere (w + 1,))``,
+    rows sorted by middle sphere."""
+    cell = np.floor(rows[:, SS_C : SS_C + 3] / (MID * rho)).astype(np.int64)
+    key = np.column_stack([outer_of, cell])
+    order = np.lexsort(key.T[::-1])
+    rows, key = rows[order], key[order]
+    new = np.ones(len(key), dtype=bool)
+    new[1:] = np.any(key[1:] != key[:-1], axis=1)
+    group = np.cumsum(new) - 1
+    w = int(group[-1]) + 1 if len(group) else 0
+    c = rows[:, SS_C : SS_C + 3]
+    lo = np.full((w, 3), np.inf)
+    hi = np.full((w, 3), -np.inf)
+    np.minimum.at(lo, group, c)
+    np.maximum.at(hi, group, c)
+    mids = np.zeros((w, 4))
+    mids[:, :3] = 0.5 * (lo + hi)
+    r = np.zeros(w)
+    np.maximum.at(r, group, np.linalg.norm(c - mids[group, :3], axis=1) + rows[:, SS_R])
+    mids[:, 3] = r * (1 + 1e-9) + 1e-12
+    mid_ranges = np.zeros(k + 1, dtype=np.int64)
+    np.cumsum(np.bincount(key[new, 0], minlength=k), out=mid_ranges[1:])
+    row_ranges = np.zeros(w + 1, dtype=np.int64)
+    np.cumsum(np.bincount(group, minlength=w), out=row_ranges[1:])
+    return rows, mids, mid_ranges, row_ranges
+
+
+def _part_of_faces(v: np.ndarray, f: np.ndarray, parts: list) -> np.ndarray:
+    """The convex part (index into ``parts``) of every face: the part holding its
+    first vertex (parts are connected components, so all three agree)."""
+    if len(parts) <= 1:
+        return np.zeros(len(f), dtype=np.int64)
+    keys = {}
+    for i, p in enumerate(parts):
+        for row in np.round(np.asarray(p) / 1e-9).astype(np.int64):
+            keys[tuple(row)] = i
+    vk = np.round(v / 1e-9).astype(np.int64)
+    out = np.zeros(len(f), dtype=np.int64)
+    for j, face in enumerate(f):
+        for idx in face:
+            hit = keys.get(tuple(vk[idx]))
+            if hit is not None:
+                out[j] = hit
+                break
+    return out
