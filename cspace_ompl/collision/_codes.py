@@ -159,7 +159,7 @@ S_PT, S_PTF, S_PTI = 60, 61, 62
 # per cell the distance to the nearest occupied cell (CLD); integers (I) -- per cloud
 # (CLI), per cell the first element (CLS: global indices into CLE, one more per cloud);
 # scratch: an element's world pose and parameters for GJK, and a shape-to-cloud transform
-# (CLPOSE (2, 16), CLPAR (1, 3))
+# and back (CLPOSE (3, 16), CLPAR (1, 3))
 S_CLF, S_CLE, S_CLD, S_CLI, S_CLS, S_CLPOSE, S_CLPAR = range(63, 70)
 # integers (I), scratch: the elements a state's GJK could not separate from a robot
 # shape, as (shape, row, element) (CLHIT, (CLHIT_CAP, 3)), and how many (CLHITN, (1,):
@@ -177,6 +177,9 @@ S_SSM = 74
 # outer sphere its range of them (ints, SMR, (len(SO) + 1,)); S_SSR is then per middle
 # sphere
 S_SM, S_SMR = 75, 76
-N_SLOTS = 77
+# a mesh's surface spheres' triangle pieces: floats (SP, (t, 9): three vertices, shape
+# frame), per surface sphere its range of them (ints, SPR, (len(SS) + 1,))
+S_SP, S_SPR = 77, 78
+N_SLOTS = 79
 #: The slot table ``T`` itself is the first ``4 * N_SLOTS`` entries of ``I``.
 T_SIZE = 4 * N_SLOTS

@@ -303,34 +303,36 @@ class FastPath:
         return False
 
     def _surface_slots(self, checker):
-        """``(rows, mids, mid ranges, row ranges)`` of the shapes' surface covers (see
-        :mod:`._surface_cover`), global: parts counted per shape, middle-sphere ranges
-        per row of ``so``, row ranges per middle sphere. Built only once the world has
-        a cloud (and kept per shape); empty otherwise."""
+        """``(rows, mids, mid ranges, row ranges, pieces, piece ranges)`` of the shapes'
+        surface covers (see :mod:`._surface_cover`), global: parts counted per shape,
+        middle-sphere ranges per row of ``so``, row ranges per middle sphere, piece
+        ranges per row. Built only once the world has a cloud (and kept per shape);
+        empty otherwise."""
         if not self._cloud_of:
             return (
                 np.zeros((0, SS_WIDTH)), np.zeros((0, 4)),
                 np.zeros(len(self.so) + 1, dtype=np.int64), np.zeros(1, dtype=np.int64),
+                np.zeros((0, 9)), np.zeros(1, dtype=np.int64),
             )  # fmt: skip
         cache = self.__dict__.setdefault("_ss_cache", {})
-        rows, mids = [], []
-        mranges, rranges = [np.zeros(1, dtype=np.int64)], [np.zeros(1, dtype=np.int64)]
-        n = w = 0
+        rows, mids, tris = [], [], []
+        mranges, rranges, pranges = ([np.zeros(1, dtype=np.int64)] for _ in range(3))
+        n = w = t = 0
         for g, shape in enumerate(checker.shapes[: self.G]):
             key = (g, id(shape))
             if key not in cache:
                 cache[key] = surface_cover(shape, self._models[g][0], self._models[g][2])
-            r, mid, mr, rr = cache[key]
+            r, mid, mr, rr, tri, pr = cache[key]
             rows.append(r)
             mids.append(mid)
+            tris.append(tri)
             mranges.append(mr[1:] + w)
             rranges.append(rr[1:] + n)
+            pranges.append(pr[1:] + t)
             n += len(r)
             w += len(mid)
-        return (
-            np.concatenate(rows), np.concatenate(mids), np.concatenate(mranges),
-            np.concatenate(rranges),
-        )  # fmt: skip
+            t += len(tri)
+        return tuple(np.concatenate(a) for a in (rows, mids, mranges, rranges, tris, pranges))
 
     def _free_obstacle(self, k: int) -> None:
         """A free row: a point box far away, skipped for every shape."""
@@ -417,7 +419,7 @@ class FastPath:
         (booleans) (see :mod:`._codes`). The attributes become views of the
         buffers."""
         G, M, P = self.G, self.Mcap, self.P
-        ss, sm, smr, ssr = self._surface_slots(checker)
+        ss, sm, smr, ssr, sp, spr = self._surface_slots(checker)
         floats = {
             C.S_BASE: self.base, C.S_JF: self.jf, C.S_GF: self.gf, C.S_SO: self.so,
             C.S_SI: self.si, C.S_OF: self.of, C.S_PVERTS: self.pverts, C.S_PPAR: self.ppar,
@@ -427,8 +429,8 @@ class FastPath:
             C.S_PT: self.pt, C.S_PTF: self.ptf, C.S_CLF: self.clf, C.S_CLE: self.cle,
             C.S_CLD: self.cld,
             # scratch
-            C.S_CLPOSE: _Fill((2, 16), 0), C.S_CLPAR: _Fill((1, 3), 0),
-            C.S_SS: ss, C.S_SM: sm,
+            C.S_CLPOSE: _Fill((3, 16), 0), C.S_CLPAR: _Fill((1, 3), 0),
+            C.S_SS: ss, C.S_SM: sm, C.S_SP: sp,
             C.S_QTS0: _Fill((G, 7), 0), C.S_FULL: _Fill(len(self.base), 0),
             C.S_LINKS: _Fill((self.n_links, 16), 0), C.S_TM: _Fill((2, 16), 0),
             C.S_POSE: _Fill((G, 16), 0), C.S_GC: _Fill((G, 3), 0),
@@ -444,7 +446,7 @@ class FastPath:
             C.S_PAIRS: self.pairs, C.S_PSTART: self.pstart, C.S_PK: self.pk, C.S_PV: self.pv,
             C.S_OPK: self.opk, C.S_PAIRWITH: self.pair_with,
             C.S_NLINKS: np.array([self.n_links]), C.S_PTI: self.pti, C.S_CLI: self.cli,
-            C.S_CLS: self.cls, C.S_SSR: ssr, C.S_SMR: smr,
+            C.S_CLS: self.cls, C.S_SSR: ssr, C.S_SMR: smr, C.S_SPR: spr,
             # scratch
             C.S_WLEV: _Fill((G, M), 0), C.S_PLEV: _Fill(P, 0), C.S_WST: _Fill((G, M), 0),
             C.S_PST: _Fill(P, 0), C.S_COUNTS: _Fill(4, 0),

@@ -169,6 +169,8 @@ from ._codes import (  # compile-time constants for numba
     S_SM,
     S_SMR,
     S_SO,
+    S_SP,
+    S_SPR,
     S_SS,
     S_SSM,
     S_SSR,
@@ -213,7 +215,7 @@ Model = namedtuple(
         "base", "gidx", "ji", "jf", "gi", "gf", "starts", "so", "si", "of", "skip",
         "pairs", "pstart", "pk", "pv", "pvt", "ppar", "pcp", "opk", "opose", "opar",
         "lo", "hi", "radii", "rg", "rp", "angle", "pair_with", "wall", "pall", "pt", "ptf",
-        "pti", "clf", "cle", "cld", "cli", "cls", "ss", "ssr", "sm", "smr",
+        "pti", "clf", "cle", "cld", "cli", "cls", "ss", "ssr", "sm", "smr", "sp", "spr",
     ),
 )  # fmt: skip
 
@@ -338,7 +340,7 @@ def _model(F, I, B):
         _v2(B, T, S_WALL), _v1(B, T, S_PALL), _v1(F, T, S_PT), _v2(F, T, S_PTF),
         _v2(I, T, S_PTI), _v2(F, T, S_CLF), _v2(F, T, S_CLE), _v1(F, T, S_CLD),
         _v2(I, T, S_CLI), _v1(I, T, S_CLS), _v2(F, T, S_SS), _v1(I, T, S_SSR),
-        _v2(F, T, S_SM), _v1(I, T, S_SMR),
+        _v2(F, T, S_SM), _v1(I, T, S_SMR), _v2(F, T, S_SP), _v1(I, T, S_SPR),
     )  # fmt: skip
 
 
@@ -1155,9 +1157,58 @@ def _xf(m, x, y, z):
 
 
 @njit(cache=True)
+def _triangle_d2(px, py, pz, t, i):
+    """Squared distance from a point to the triangle ``t[i]`` (three vertices, flat),
+    by the closest point's Voronoi region (Ericson, Real-Time Collision Detection,
+    5.1.5)."""
+    ax, ay, az = t[i, 0], t[i, 1], t[i, 2]
+    abx, aby, abz = t[i, 3] - ax, t[i, 4] - ay, t[i, 5] - az
+    acx, acy, acz = t[i, 6] - ax, t[i, 7] - ay, t[i, 8] - az
+    apx, apy, apz = px - ax, py - ay, pz - az
+    d1 = abx * apx + aby * apy + abz * apz
+    d2 = acx * apx + acy * apy + acz * apz
+    if d1 <= 0.0 and d2 <= 0.0:
+        return apx * apx + apy * apy + apz * apz
+    bpx, bpy, bpz = px - t[i, 3], py - t[i, 4], pz - t[i, 5]
+    d3 = abx * bpx + aby * bpy + abz * bpz
+    d4 = acx * bpx + acy * bpy + acz * bpz
+    if d3 >= 0.0 and d4 <= d3:
+        return bpx * bpx + bpy * bpy + bpz * bpz
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+        v = d1 / (d1 - d3)
+        qx, qy, qz = apx - v * abx, apy - v * aby, apz - v * abz
+        return qx * qx + qy * qy + qz * qz
+    cpx, cpy, cpz = px - t[i, 6], py - t[i, 7], pz - t[i, 8]
+    d5 = abx * cpx + aby * cpy + abz * cpz
+    d6 = acx * cpx + acy * cpy + acz * cpz
+    if d6 >= 0.0 and d5 <= d6:
+        return cpx * cpx + cpy * cpy + cpz * cpz
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+        w = d2 / (d2 - d6)
+        qx, qy, qz = apx - w * acx, apy - w * acy, apz - w * acz
+        return qx * qx + qy * qy + qz * qz
+    va = d3 * d6 - d5 * d4
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
+        w = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        qx = bpx - w * (t[i, 6] - t[i, 3])
+        qy = bpy - w * (t[i, 7] - t[i, 4])
+        qz = bpz - w * (t[i, 8] - t[i, 5])
+        return qx * qx + qy * qy + qz * qz
+    den = 1.0 / (va + vb + vc)
+    v = vb * den
+    w = vc * den
+    qx = apx - abx * v - acx * w
+    qy = apy - aby * v - acy * w
+    qz = apz - abz * v - acz * w
+    return qx * qx + qy * qy + qz * qz
+
+
+@njit(cache=True)
 def _cloud_surface(
-    starts, so, oc, pose, ss, ssr, sm, smr, ssm, of, clf, cli, cle, cls, cld, pstart, pk, pv,
-    pvt, ppar, pcw, clpose, clpar, gw, gd, g, k, c, reach, hits, nhits,
+    starts, so, oc, pose, ss, ssr, sm, smr, sp, spr, ssm, of, clf, cli, cle, cls, cld, pstart,
+    pk, pv, pvt, ppar, pcw, clpose, clpar, gw, gd, g, k, c, reach, hits, nhits,
 ):  # fmt: skip
     """Shape g against cloud row k through its surface cover: ``(status, gap)``.
 
@@ -1190,14 +1241,14 @@ def _cloud_surface(
     for q in range(starts[0, g], starts[0, g + 1]):
         x, y, z = _local(of, k, oc[q, 0], oc[q, 1], oc[q, 2])
         b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - so[q, 3]
-        if b > FREE_MARGIN:
+        if b > reach:  # (a gap wanted: below it, look closer)
             best = min(best, b)
             continue
         for w in range(smr[q], smr[q + 1]):
             ssm[nss + w] = False
             x, y, z = _xf(m, sm[w, 0], sm[w, 1], sm[w, 2])
             b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - sm[w, 3]
-            if b > FREE_MARGIN:
+            if b > reach:
                 best = min(best, b)
                 continue
             for u in range(ssr[w], ssr[w + 1]):
@@ -1230,6 +1281,11 @@ def _cloud_surface(
     clpar[0, 1] = half if box else 0.0
     clpar[0, 2] = half if box else 0.0
     ekind = P_BOX if box else P_SPHERE
+    mi = clpose[2]  # cloud frame -> shape frame: the inverse of m
+    for a in range(3):
+        for b in range(3):
+            mi[4 * a + b] = m[4 * b + a]
+        mi[4 * a + 3] = -(m[a] * m[3] + m[4 + a] * m[7] + m[8 + a] * m[11])
     st = FREE
     for q in range(starts[0, g], starts[0, g + 1]):
         for w in range(smr[q], smr[q + 1]):
@@ -1261,6 +1317,26 @@ def _cloud_surface(
                             ge = _element_gap(dx, dy, dz, d2, s, half, box)
                             if ge > FREE_MARGIN:
                                 gu = min(gu, ge)
+                                continue
+                            if not box and spr[u + 1] > spr[u]:
+                                # a sphere against the mesh's triangles near it: exact
+                                px, py, pz = _xf(mi, ex, ey, ez)
+                                dmin = np.inf
+                                for t in range(spr[u], spr[u + 1]):
+                                    dmin = min(dmin, _triangle_d2(px, py, pz, sp, t))
+                                gt = np.sqrt(dmin) - half
+                                if gt < -HIT_MARGIN:
+                                    return HIT, -HIT_MARGIN
+                                gu = min(gu, max(ge, gt))
+                                if gt > FREE_MARGIN:
+                                    continue
+                                st = UNSURE
+                                n = nhits[0]
+                                if n < 0:
+                                    return st, min(best, gu)
+                                if n < CLHIT_CAP:
+                                    hits[n, 0], hits[n, 1], hits[n, 2] = g, k, e
+                                nhits[0] = n + 1
                                 continue
                             wx = clf[c, CLF_ROT] * ex + clf[c, CLF_ROT + 1] * ey
                             wx += clf[c, CLF_ROT + 2] * ez + clf[c, CLF_T]
@@ -1309,13 +1385,13 @@ def _cloud_surface_gap(md, wk, pose, g, k, reach, record):
     """:func:`_cloud_surface` for (g, k): ``(status, gap)``; ``record``: list the
     undecided elements (the list was reset by the caller's state)."""
     c = int(md.of[k, OF_PAR])
-    reach = max(min(reach, md.clf[c, CLF_H]), 2.0 * FREE_MARGIN)
+    reach = max(min(reach, 3.0 * md.clf[c, CLF_H]), 2.0 * FREE_MARGIN)
     keep = wk.clhitn[0]
     if not record:
         wk.clhitn[0] = -1
     st, gap = _cloud_surface(
-        md.starts, md.so, wk.oc, pose, md.ss, md.ssr, md.sm, md.smr, wk.ssm, md.of, md.clf,
-        md.cli, md.cle, md.cls, md.cld, md.pstart, md.pk, md.pv, md.pvt, md.ppar, wk.pcw, wk.clpose, wk.clpar, wk.gw,
+        md.starts, md.so, wk.oc, pose, md.ss, md.ssr, md.sm, md.smr, md.sp, md.spr, wk.ssm,
+        md.of, md.clf, md.cli, md.cle, md.cls, md.cld, md.pstart, md.pk, md.pv, md.pvt, md.ppar, wk.pcw, wk.clpose, wk.clpar, wk.gw,
         wk.gd, g, k, c, reach, wk.clhit, wk.clhitn,
     )  # fmt: skip
     if not record:

@@ -15,6 +15,10 @@ points. So each robot shape also carries a **surface cover** for clouds:
   element);
 * primitives (solids to FCL): their outer spheres themselves.
 
+A mesh's surface sphere also keeps its triangle pieces, so an element found
+near it is decided exactly against them (a sphere meets a triangle iff its
+centre lies within its radius of it).
+
 Rows (shape frame): centre (3), radius, convex part (index among the shape's
 parts), a surface point (3) and whether it is one (1.0; primitives 0.0). Under
 each outer sphere the surface spheres are grouped again by cubes of ``MID ·
@@ -57,17 +61,20 @@ def _split(tri: np.ndarray, parent: np.ndarray, rho: float):
 
 
 def surface_cover(shape, outer: np.ndarray, parts: list, rho: float = RHO):
-    """``(rows (n, SS_WIDTH), mids (w, 4), mid ranges (k + 1,), row ranges (w + 1,))``
-    for a shape with outer spheres ``outer`` (k, 4) and convex parts ``parts`` (a
-    mesh's vertex sets): the surface spheres, grouped under middle spheres, which
-    are grouped under the outer spheres."""
+    """The surface cover of a shape with outer spheres ``outer`` (k, 4) and convex
+    parts ``parts`` (a mesh's vertex sets): ``(rows (n, SS_WIDTH), mids (w, 4), mid
+    ranges (k + 1,), row ranges (w + 1,), pieces (t, 9), piece ranges (n + 1,))`` --
+    the surface spheres, grouped under middle spheres, which are grouped under the
+    outer spheres, and each surface sphere's triangle pieces (three vertices in the
+    shape frame; none for primitives)."""
     k = len(outer)
     if shape.kind != "mesh":
         rows = np.zeros((k, SS_WIDTH))
         rows[:, SS_C : SS_C + 3] = outer[:, :3]
         rows[:, SS_R] = outer[:, 3]
         steps = np.arange(k + 1, dtype=np.int64)
-        return rows, np.array(outer[:, :4], dtype=float), steps, steps.copy()
+        none = np.zeros((0, 9)), np.zeros(k + 1, dtype=np.int64)
+        return rows, np.array(outer[:, :4], dtype=float), steps, steps.copy(), *none
     v = np.asarray(shape.vertices, dtype=float)
     f = np.asarray(shape.faces, dtype=np.int64)
     tri = v[f]
@@ -104,7 +111,15 @@ def surface_cover(shape, outer: np.ndarray, parts: list, rho: float = RHO):
     rows[:, SS_PART] = key[first, 1]
     rows[:, SS_P : SS_P + 3] = cen[first]
     rows[:, SS_HASP] = 1.0
-    return _grouped(rows, key[first, 0], k, rho)
+    rows, mids, mid_ranges, row_ranges, order = _grouped(rows, key[first, 0], k, rho)
+    # the pieces, row by row in the new row order (a row's pieces are consecutive)
+    rank = np.empty(n, dtype=np.int64)
+    rank[order] = np.arange(n)
+    by_row = np.argsort(rank[group], kind="stable")
+    tris = np.ascontiguousarray(pieces[by_row].reshape(-1, 9))
+    piece_ranges = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(rank[group], minlength=n), out=piece_ranges[1:])
+    return rows, mids, mid_ranges, row_ranges, tris, piece_ranges
 
 
 def _grouped(rows: np.ndarray, outer_of: np.ndarray, k: int, rho: float):
@@ -134,7 +149,7 @@ def _grouped(rows: np.ndarray, outer_of: np.ndarray, k: int, rho: float):
     np.cumsum(np.bincount(key[new, 0], minlength=k), out=mid_ranges[1:])
     row_ranges = np.zeros(w + 1, dtype=np.int64)
     np.cumsum(np.bincount(group, minlength=w), out=row_ranges[1:])
-    return rows, mids, mid_ranges, row_ranges
+    return rows, mids, mid_ranges, row_ranges, order
 
 
 def _part_of_faces(v: np.ndarray, f: np.ndarray, parts: list) -> np.ndarray:

@@ -41,7 +41,9 @@ def _areas(ob) -> float:
     if ob.kind == "mesh":
         v, f = _mesh(ob)
         t = v[f]
-        return float(np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1).sum() / 2)
+        return float(
+            np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1).sum() / 2
+        )
     raise InputError(f"surface_points: obstacle '{ob.name}' of kind {ob.kind!r} has no surface")
 
 

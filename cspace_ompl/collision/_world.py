@@ -431,7 +431,6 @@ class World:
             self._index[id(obj)] = m
         return obj
 
-
     # -- checks of one row (point clouds have no single FCL object) -------------------
     def cloud_shape(self, m: int):
         """Row ``m``'s :class:`~._cloud.CloudShape` (a point cloud or an octomap), or None."""
