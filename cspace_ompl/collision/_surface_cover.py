@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["SS_WIDTH", "surface_cover"]
+__all__ = ["SS_WIDTH", "build_surface_cover", "surface_cover"]
 
 SS_C, SS_R, SS_PART, SS_P, SS_HASP, SS_WIDTH = 0, 3, 4, 5, 8, 9
 
@@ -60,7 +60,32 @@ def _split(tri: np.ndarray, parent: np.ndarray, rho: float):
     return np.concatenate(done_t), np.concatenate(done_p)
 
 
+_CACHE: dict = {}
+
+
 def surface_cover(shape, outer: np.ndarray, parts: list, rho: float = RHO):
+    """:func:`build_surface_cover`, kept per process by the shape's content (checkers
+    of one robot share it)."""
+    import hashlib
+
+    h = hashlib.blake2b(digest_size=16)
+    h.update(f"{shape.kind}|{tuple(shape.size)}|{rho!r}|{len(parts)}".encode())
+    for a in (shape.vertices, shape.faces, outer):
+        if a is not None:
+            h.update(np.ascontiguousarray(a).tobytes())
+    key = h.hexdigest()
+    out = _CACHE.get(key)
+    if out is None:
+        out = build_surface_cover(shape, outer, parts, rho)
+        for a in out:
+            a.setflags(write=False)
+        if len(_CACHE) > 512:
+            _CACHE.clear()
+        _CACHE[key] = out
+    return out
+
+
+def build_surface_cover(shape, outer: np.ndarray, parts: list, rho: float = RHO):
     """The surface cover of a shape with outer spheres ``outer`` (k, 4) and convex
     parts ``parts`` (a mesh's vertex sets): ``(rows (n, SS_WIDTH), mids (w, 4), mid
     ranges (k + 1,), row ranges (w + 1,), pieces (t, 9), piece ranges (n + 1,))`` --
@@ -96,15 +121,13 @@ def surface_cover(shape, outer: np.ndarray, parts: list, rho: float = RHO):
     first = np.flatnonzero(new)
     group = np.cumsum(new) - 1
     n = len(first)
-    pts = pieces.reshape(-1, 3)
+    pts = pieces.reshape(-1, 3)  # sorted by group: reduce over consecutive runs
     g3 = np.repeat(group, 3)
-    lo = np.full((n, 3), np.inf)
-    hi = np.full((n, 3), -np.inf)
-    np.minimum.at(lo, g3, pts)
-    np.maximum.at(hi, g3, pts)
+    at = 3 * first
+    lo = np.minimum.reduceat(pts, at, axis=0)
+    hi = np.maximum.reduceat(pts, at, axis=0)
     centre = 0.5 * (lo + hi)
-    r = np.zeros(n)
-    np.maximum.at(r, g3, np.linalg.norm(pts - centre[g3], axis=1))
+    r = np.maximum.reduceat(np.linalg.norm(pts - centre[g3], axis=1), at)
     rows = np.zeros((n, SS_WIDTH))
     rows[:, SS_C : SS_C + 3] = centre
     rows[:, SS_R] = r * (1 + 1e-9) + 1e-12
@@ -136,14 +159,10 @@ def _grouped(rows: np.ndarray, outer_of: np.ndarray, k: int, rho: float):
     group = np.cumsum(new) - 1
     w = int(group[-1]) + 1 if len(group) else 0
     c = rows[:, SS_C : SS_C + 3]
-    lo = np.full((w, 3), np.inf)
-    hi = np.full((w, 3), -np.inf)
-    np.minimum.at(lo, group, c)
-    np.maximum.at(hi, group, c)
+    at = np.flatnonzero(new)
     mids = np.zeros((w, 4))
-    mids[:, :3] = 0.5 * (lo + hi)
-    r = np.zeros(w)
-    np.maximum.at(r, group, np.linalg.norm(c - mids[group, :3], axis=1) + rows[:, SS_R])
+    mids[:, :3] = 0.5 * (np.minimum.reduceat(c, at, axis=0) + np.maximum.reduceat(c, at, axis=0))
+    r = np.maximum.reduceat(np.linalg.norm(c - mids[group, :3], axis=1) + rows[:, SS_R], at)
     mids[:, 3] = r * (1 + 1e-9) + 1e-12
     mid_ranges = np.zeros(k + 1, dtype=np.int64)
     np.cumsum(np.bincount(key[new, 0], minlength=k), out=mid_ranges[1:])
