@@ -19,7 +19,8 @@ Subpackages: :mod:`~cspace_ompl.topology` (numpy reference maths per manifold),
 :mod:`~cspace_ompl.spaces` (specs and OMPL spaces), :mod:`~cspace_ompl.robot`,
 :mod:`~cspace_ompl.collision`, :mod:`~cspace_ompl.scene`, :mod:`~cspace_ompl.planning`.
 Heavy modules (OMPL, FCL, yourdfpy, matplotlib) are imported on first use:
-``load_robot``, ``load_scene``, ``RobotChecker``, ``World``, ``Obstacle``,
+``load_robot``, ``load_scene``, ``RobotChecker``, ``World``, ``Obstacle``, ``PointCloud``,
+``OctoMap``,
 ``plan`` and ``PoseGoal`` are exported lazily. The component classes are
 ``CircleComponent``, ``SE2Component``...; the short names ``Circle``, ``SE2``...
 are deprecated aliases (one warning each).
@@ -70,10 +71,12 @@ __all__ = [
     "JointGoal",
     "ModelError",
     "Obstacle",
+    "OctoMap",
     "OmplSpace",
     "PathConstraint",
     "PlanResult",
     "PlanningError",
+    "PointCloud",
     "PoseGoal",
     "QuirkWarning",
     "RobotChecker",
@@ -121,6 +124,8 @@ _LAZY = {
     "RobotChecker": ("collision", "RobotChecker"),
     "World": ("collision", "World"),
     "Obstacle": ("collision", "Obstacle"),
+    "PointCloud": ("collision", "PointCloud"),
+    "OctoMap": ("collision", "OctoMap"),
 }
 
 

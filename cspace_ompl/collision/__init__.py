@@ -2,14 +2,18 @@
 
 from ._acm_tool import AUTO_SAMPLES, PairStatistics, auto_disabled_pairs, sample_collision_pairs
 from ._checker import DEFAULT_RESOLUTION, RobotChecker, bisection_order
+from ._cloud import OctoMap, PointCloud, self_filter, voxel_downsample
 from ._shapes import Shape, load_mesh, shape_from_geometry, shape_from_primitive
+from ._surface_sample import surface_points
 from ._world import Obstacle, World, WorldBusyError
 
 __all__ = [
     "AUTO_SAMPLES",
     "DEFAULT_RESOLUTION",
     "Obstacle",
+    "OctoMap",
     "PairStatistics",
+    "PointCloud",
     "RobotChecker",
     "Shape",
     "World",
@@ -18,8 +22,11 @@ __all__ = [
     "bisection_order",
     "load_mesh",
     "sample_collision_pairs",
+    "self_filter",
     "shape_from_geometry",
     "shape_from_primitive",
+    "surface_points",
+    "voxel_downsample",
 ]
 
 from .._api_guard import guard_namespace

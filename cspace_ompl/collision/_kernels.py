@@ -1391,8 +1391,9 @@ def _cloud_surface_gap(md, wk, pose, g, k, reach, record):
         wk.clhitn[0] = -1
     st, gap = _cloud_surface(
         md.starts, md.so, wk.oc, pose, md.ss, md.ssr, md.sm, md.smr, md.sp, md.spr, wk.ssm,
-        md.of, md.clf, md.cli, md.cle, md.cls, md.cld, md.pstart, md.pk, md.pv, md.pvt, md.ppar, wk.pcw, wk.clpose, wk.clpar, wk.gw,
-        wk.gd, g, k, c, reach, wk.clhit, wk.clhitn,
+        md.of, md.clf, md.cli, md.cle, md.cls, md.cld, md.pstart, md.pk, md.pv, md.pvt,
+        md.ppar, wk.pcw, wk.clpose, wk.clpar, wk.gw, wk.gd, g, k, c, reach, wk.clhit,
+        wk.clhitn,
     )  # fmt: skip
     if not record:
         wk.clhitn[0] = keep

@@ -52,7 +52,7 @@ What would change the geometry or the problem and is not modelled raises a
 :class:`~cspace_ompl.errors.SceneError` naming its key path; nothing is
 dropped silently. In scenes: collision-object operations other than ADD,
 planes, mesh ``resource`` files, unknown primitive types, non-zero
-``link_padding``, ``link_scale`` other than 1, an octomap with data,
+``link_padding``, ``link_scale`` other than 1, an octomap whose ``id`` is not ``OcTree``,
 non-identity ``fixed_frame_transforms``, attached objects, multi-DoF joint
 states, true default ACM entries. In requests: visibility goals, joint and
 visibility path constraints (position/orientation path constraints are read by
@@ -526,6 +526,60 @@ def _subframes(doc: _Doc, obj: Mapping, where: str, frames: _Frames, oid: str, b
         frames.add(f"{oid}/{n}", base @ doc.pose(p, f"{where}.subframe_poses[{i}]"), where)
 
 
+_OCTOMAP_WITH_POSE_KEYS = ("header", "origin", "octomap")
+_OCTOMAP_KEYS = ("header", "binary", "id", "resolution", "data")
+#: The obstacle name of a scene's octomap (MoveIt's own id for it).
+OCTOMAP_NAME = "<octomap>"
+
+
+def octomap_obstacle(doc: _Doc, world: Mapping, frames: _Frames, where: str = "world"):
+    """The ``world.octomap`` (an ``OctomapWithPose``) as an :class:`OctoMap` obstacle
+    named ``<octomap>``, posed at ``origin`` in ``header.frame_id``; None without data.
+
+    ``binary: true`` maps are OctoMap's binary stream; ``binary: false`` ones its full
+    probability stream (leaves at occupancy >= 0.5 are occupied). ``data`` holds int8
+    values (-128..127; 0..255 is read too); ``id`` must be ``OcTree``.
+    """
+    from .._octomap_format import leaves_from_binary, leaves_from_full
+    from ..collision import OctoMap
+
+    at = _at(where, "octomap")
+    wp = doc.sub(world, "octomap", where, _OCTOMAP_WITH_POSE_KEYS)
+    msg = doc.sub(wp, "octomap", at, _OCTOMAP_KEYS)
+    if not msg.get("data"):
+        return None
+    mw = _at(at, "octomap")
+    tree = doc.text(msg.get("id") or "OcTree", _at(mw, "id"))
+    if tree != "OcTree":
+        raise doc.fail(
+            _at(mw, "id"),
+            f"octree type {tree!r} is not supported (only OcTree)",
+            "publish the map as an OcTree (octomap_server's default)",
+        )
+    res = doc.number(msg.get("resolution"), _at(mw, "resolution"), positive=True)
+    binary = doc.flag(msg.get("binary", True), _at(mw, "binary"))
+    raw = msg["data"]
+    try:
+        values = np.asarray(raw if isinstance(raw, (list, tuple)) else list(raw))
+        ok = values.ndim == 1 and np.issubdtype(values.dtype, np.integer)
+    except (TypeError, ValueError):
+        ok = False
+    if not ok or values.min() < -128 or values.max() > 255:
+        raise doc.fail(
+            _at(mw, "data"),
+            "octomap data must be a list of int8 values (-128..127)",
+            "give the message's data field as it is published",
+        )
+    frame = doc.sub(wp, "header", at).get("frame_id") or ""
+    frame = doc.text(frame, _at(at, "header.frame_id"))
+    pose = frames.pose(frame, _at(at, "header.frame_id")) @ doc.pose(
+        wp.get("origin"), _at(at, "origin")
+    )
+    decode = leaves_from_binary if binary else leaves_from_full
+    data = decode(values, res, file=doc.file, element=_at(mw, "data"))
+    return OctoMap(OCTOMAP_NAME, data, pose, source=f"{doc.file}:{_at(mw, 'data')}")
+
+
 def _collision_object(
     doc: _Doc, v: Any, where: str, frames: _Frames, default_frame: str = "", register=True
 ):
@@ -584,18 +638,16 @@ def _collision_object(
 
 def _world(doc: _Doc, world: Mapping, frames: _Frames):
     """``(obstacles, {object id: obstacle names})`` of a ``PlanningSceneWorld``."""
-    octomap = doc.sub(doc.sub(world, "octomap", "world"), "octomap", "world.octomap")
-    if octomap.get("data"):
-        raise doc.fail(
-            "world.octomap.octomap.data",
-            "octomaps are not supported",
-            "remove the octomap, or replace its occupied cells by boxes",
-        )
     from ._obstacle_stream import ObstacleTable, consume  # compact, consumed as read
 
     obstacles = ObstacleTable()
     names_of: dict[str, list[str]] = {}
     taken: dict[str, str] = {}
+    octo = octomap_obstacle(doc, world, frames)
+    if octo is not None:
+        obstacles.append(octo)
+        names_of[octo.name] = [octo.name]
+        taken[octo.name] = "world.octomap"
     items = doc.items(world, "collision_objects", "world")
     for i, v in consume(items, world.get("collision_objects")):
         where = f"world.collision_objects[{i}]"

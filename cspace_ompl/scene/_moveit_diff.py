@@ -34,7 +34,7 @@ message part                                           effect
 
 Operations are numbers 0-3 or names in any case. Refused with a clear error (naming
 the key path): a message without ``is_diff: true``, and in a diff an allowed collision
-matrix, link padding or scale, fixed frame transforms, an octomap with data, planes
+matrix, link padding or scale, fixed frame transforms, planes
 and mesh ``resource`` files (as in full scenes). Object ids of the scene file are
 known (``Scene.objects``); in a project scene every obstacle is an object of its own.
 Goal frames stay those of the loaded files.
@@ -60,6 +60,7 @@ from ._moveit import (
     _Doc,
     _Frames,
     check_state_joints,
+    octomap_obstacle,
     operation_code,
 )
 from ._moveit_keys import ATTACHED_KEYS, OBJECT_KEYS
@@ -131,10 +132,21 @@ def apply_planning_scene(scene, doc_or_file, *, data: Any = None) -> DiffReport:
     world = doc.sub(msg, "world", "", ("collision_objects", "octomap"))
     for i, v in enumerate(doc.items(world, "collision_objects", "world")):
         edit.collision_object(v, f"world.collision_objects[{i}]")
+    octo = octomap_obstacle(doc, world, frames)
+    if octo is not None:  # as MoveIt: a diff's octomap replaces the scene's
+        w = scene.checker.world
+        edit._do("world.octomap", _replace_octomap, w, octo)
+        report.added.append(octo.name)
     for where, v in state.attached:
         edit.attached_object(v, where)
     report.world_version = scene.checker.world.version
     return report
+
+
+def _replace_octomap(world, octo) -> None:
+    if octo.name in world:
+        world.remove(octo.name)
+    world.add(octo)
 
 
 def _refuse_whole_scene_parts(doc: _Doc, msg: Mapping) -> None:
@@ -148,15 +160,6 @@ def _refuse_whole_scene_parts(doc: _Doc, msg: Mapping) -> None:
     for key in ("link_padding", "link_scale", "fixed_frame_transforms"):
         if msg.get(key):
             raise doc.fail(key, f"{key} in a diff is not supported", f"put {key} in the scene file")
-    world = msg.get("world") or {}
-    octo = (world.get("octomap") or {}) if isinstance(world, Mapping) else {}
-    inner = octo.get("octomap") if isinstance(octo, Mapping) else None
-    if isinstance(inner, Mapping) and inner.get("data"):
-        raise doc.fail(
-            "world.octomap.octomap.data",
-            "octomaps are not supported",
-            "remove the octomap, or replace its occupied cells by boxes",
-        )
 
 
 class _Editor:

@@ -60,11 +60,13 @@ ROBOT_KEYS = (
     "allow_absolute",
     "virtual_joint",
 )
-OBSTACLE_KEYS = ("name", "type", "size", "radius", "length", "file", "scale", "pose")
+OBSTACLE_KEYS = (
+    "name", "type", "size", "radius", "length", "file", "scale", "pose", "voxel", "threshold",
+)  # fmt: skip
 SELF_KEYS = ("enabled", "padding", "obstacle_padding", "allowed", "pairs")
 SELF_PAIRS = ("auto", "srdf")
 QUERY_KEYS = ("name", "start", "goal", "tolerance", "expect", "path_constraint")
-OBSTACLE_TYPES = ("box", "sphere", "cylinder", "capsule", "cone", "mesh")
+OBSTACLE_TYPES = ("box", "sphere", "cylinder", "capsule", "cone", "mesh", "pointcloud", "octomap")
 
 
 def pose_matrix(pose, path: str, file) -> np.ndarray:
@@ -113,8 +115,10 @@ def _read_obstacle(doc: Doc, d, i: int, base: Path, path: str | None = None):
         "capsule": ("radius", "length"),
         "cone": ("radius", "length"),
         "mesh": ("file", "scale"),
+        "pointcloud": ("file", "radius", "voxel"),
+        "octomap": ("file", "threshold"),
     }[kind]
-    for key in ("size", "radius", "length", "file", "scale"):
+    for key in ("size", "radius", "length", "file", "scale", "voxel", "threshold"):
         if key in d and key not in allowed:
             raise doc.fail(
                 join(path, key), f"a {kind} has no '{key}'", f"a {kind} takes {', '.join(allowed)}"
@@ -131,6 +135,8 @@ def _read_obstacle(doc: Doc, d, i: int, base: Path, path: str | None = None):
                     "give three positive edge lengths",
                 )
         return Obstacle(name, kind, tuple(size), pose)
+    if kind in ("pointcloud", "octomap"):
+        return _sensor_obstacle(doc, d, kind, name, pose, base, path)
     if kind == "mesh":
         if "file" not in d:
             raise doc.fail(
@@ -152,6 +158,26 @@ def _read_obstacle(doc: Doc, d, i: int, base: Path, path: str | None = None):
             raise doc.fail(path, f"missing key '{key}'", f"a {kind} needs {' and '.join(need)}")
         vals.append(doc.number(d[key], join(path, key), positive=True))
     return Obstacle(name, kind, tuple(vals), pose)
+
+
+def _sensor_obstacle(doc: Doc, d, kind: str, name: str, pose, base: Path, path: str):
+    """A ``pointcloud`` (``file`` .npy/.ply/.pcd, ``radius`` default 0.01 m, optional
+    ``voxel``) or ``octomap`` (``file`` .bt/.ot, optional ``threshold``) obstacle; the
+    file is relative to the scene file and ``pose`` is the sensor's (the map's origin)."""
+    from ..collision import OctoMap, PointCloud
+
+    if "file" not in d:
+        hint = "file: scans/table.pcd" if kind == "pointcloud" else "file: maps/room.bt"
+        raise doc.fail(path, "missing key 'file'", f"{hint} (relative to the scene)")
+    f = (base / doc.text(d["file"], join(path, "file"))).resolve()
+    if kind == "octomap":
+        thr = doc.number(d.get("threshold", 0.5), join(path, "threshold"), positive=True)
+        if not thr < 1:
+            raise doc.fail(join(path, "threshold"), f"threshold {thr} must be below 1", "0.5")
+        return OctoMap.from_file(name, f, pose, threshold=thr, file=doc.file)
+    radius = doc.number(d.get("radius", 0.01), join(path, "radius"), positive=True)
+    voxel = doc.number(d["voxel"], join(path, "voxel"), positive=True) if "voxel" in d else None
+    return PointCloud.from_file(name, f, radius, pose, voxel=voxel, file=doc.file)
 
 
 def _config(doc: Doc, value, spec, what: str, path: str, srdf, group: str | None) -> np.ndarray:
