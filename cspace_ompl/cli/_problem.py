@@ -42,6 +42,23 @@ def _add_problem_args(p: argparse.ArgumentParser) -> None:
         help="a MoveIt PlanningScene diff (is_diff: true) applied to every problem before "
         "it is planned or checked; repeatable, applied in order",
     )
+    p.add_argument(
+        "--pointcloud",
+        action="append",
+        default=[],
+        metavar="FILE",
+        help="a point cloud (.npy, .ply, .pcd; x y z in metres, in the frame the problem's "
+        "obstacles are posed in: a MoveIt scene's planning frame) added to every problem as "
+        "an obstacle; repeatable",
+    )
+    p.add_argument(
+        "--pointcloud-radius",
+        type=float,
+        default=0.01,
+        metavar="R",
+        help="radius (m) of the sphere around every point of the --pointcloud clouds "
+        "(default 0.01)",
+    )
 
 
 def load_problem(problem: str, args, cache):
@@ -83,4 +100,41 @@ def load_problem(problem: str, args, cache):
         from ..scene._moveit_diff import apply_planning_scene
 
         apply_planning_scene(scene, diff)
+    for cloud in _clouds(args):
+        if cloud.name in scene.checker.world:
+            raise CliError(
+                f"the scene already has an obstacle named '{cloud.name}'",
+                element="--pointcloud",
+                hint="rename the cloud file or the obstacle",
+            )
+        scene.checker.world.add(cloud)
     return scene
+
+
+def _clouds(args) -> list:
+    """The ``--pointcloud`` clouds, read once per invocation (shared by its problems)."""
+    files = getattr(args, "pointcloud", None) or ()
+    if not files:
+        return []
+    cached = getattr(args, "_pointclouds", None)
+    if cached is None:
+        import math
+
+        from ..collision import PointCloud
+
+        r = args.pointcloud_radius
+        if not (isinstance(r, float) and math.isfinite(r) and r > 0):
+            raise CliError(
+                f"--pointcloud-radius {r} must be a positive number of metres",
+                element="--pointcloud-radius",
+                hint="e.g. --pointcloud-radius 0.01",
+            )
+        cached, seen = [], set()
+        for i, f in enumerate(files):
+            name = f"pointcloud:{Path(f).name}"
+            if name in seen:
+                name = f"{name}#{i}"
+            seen.add(name)
+            cached.append(PointCloud.from_file(name, f, r))
+        args._pointclouds = cached
+    return cached
