@@ -188,7 +188,7 @@ def test_bad_ply_and_pcd(tmp_path):
         read_points(g)
     _pcd(g, PTS, "binary_compressed")
     g.write_bytes(g.read_bytes()[:-3])
-    with pytest.raises(SceneError, match="truncated|corrupt"):
+    with pytest.raises(SceneError, match=r"truncated|corrupt"):
         read_points(g)
     _pcd(g, PTS, "ascii")
     text = g.read_text().splitlines()
