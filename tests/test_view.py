@@ -302,3 +302,37 @@ def test_a_port_in_use_is_an_error_not_a_silent_move(capsys):
         assert main(["explore", "minkowski", "--port", str(port)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and f"127.0.0.1:{port}" in err[0] and "in use" in err[0]
+
+
+def test_viewer_shows_clouds_octomap_cells_and_attached_objects():
+    from cspace_ompl._octomap_format import binary_from_leaves, keys_from_points, leaves_from_binary
+    from cspace_ompl.collision import Obstacle, OctoMap, PointCloud
+    from cspace_ompl.scene._scene import load_scene
+    from cspace_ompl.webview import PathViewer
+    from cspace_ompl.webview._meshes import ATTACHED_COLOR, CLOUD_COLOR, OCTOMAP_COLOR
+
+    scene = load_scene(ARM_TABLE)
+    checker = scene.checker
+    rng = np.random.default_rng(2)
+    sensor = np.eye(4)
+    sensor[:3, 3] = (0.5, 0.4, 0.3)
+    cloud = PointCloud("scan", rng.uniform(-0.05, 0.05, (300, 3)), 0.01, sensor)
+    cells = rng.uniform(-0.4, -0.2, (50, 3))
+    data = leaves_from_binary(
+        binary_from_leaves(np.unique(keys_from_points(cells, 0.02), axis=0)), 0.02
+    )
+    checker.world.add(cloud)
+    checker.world.add(OctoMap("map", data))
+    q0 = scene.queries[0].start
+    checker.attach(Obstacle("cup", "cylinder", (0.03, 0.1)), "hand", pose_in_link=np.eye(4))
+    with PathViewer(checker, None, start=q0) as v:
+        kind, n, h = v.clouds["scan"]
+        assert kind == "pointcloud" and n == 300
+        np.testing.assert_allclose(h.points, cloud.world_points(), atol=1e-6)
+        assert tuple(np.asarray(h.colors).reshape(-1, 3)[0]) == CLOUD_COLOR
+        kind, n, h = v.clouds["map"]
+        assert kind == "octomap" and n == len(data.voxels())
+        np.testing.assert_allclose(h.batched_positions, data.voxels(), atol=1e-6)
+        assert tuple(np.asarray(h.batched_colors).reshape(-1, 3)[0]) == OCTOMAP_COLOR
+        assert len(v.attached) == 1 and tuple(v.attached[0].color) == ATTACHED_COLOR
+        assert v.attached[0].name.endswith("/hand/attached/cup")

@@ -267,10 +267,54 @@ def collision_parts(checker) -> list[MeshPart]:
     return parts
 
 
+#: Colours of the sensor data and attached objects in the viewer.
+CLOUD_COLOR = (20, 170, 160)
+OCTOMAP_COLOR = (150, 90, 200)
+ATTACHED_COLOR = (240, 170, 40)
+#: At most this many points (octomap cells) are drawn per cloud (an even subsample).
+MAX_DRAWN = 200_000
+
+
+def cloud_parts(world) -> list[tuple]:
+    """The world's point clouds and octomaps, to draw: ``(name, kind, centres (n, 3) in
+    the world, rotation (3, 3), element size, colour)``; ``kind`` is ``pointcloud``
+    (spheres of that radius) or ``octomap`` (cubes of that half edge, axis-aligned in
+    the map's frame). Large clouds are subsampled to :data:`MAX_DRAWN` elements."""
+    out = []
+    for ob in world.obstacles:
+        if ob.kind not in ("pointcloud", "octomap"):
+            continue
+        pts = ob.world_points()
+        if len(pts) > MAX_DRAWN:
+            pts = pts[:: -(-len(pts) // MAX_DRAWN)]
+        color = CLOUD_COLOR if ob.kind == "pointcloud" else OCTOMAP_COLOR
+        out.append((ob.name, ob.kind, pts, ob.pose[:3, :3], ob.size[0], color))
+    return out
+
+
+def attached_parts(checker) -> list[MeshPart]:
+    """The objects attached at run time (``checker.attach``), in their link frames."""
+    parts = []
+    g0 = checker._attach.G0
+    for g in range(g0, len(checker.shapes)):
+        s = checker.shapes[g]
+        link = checker.kin.link_names[checker.shape_link[g]]
+        if s.kind == "mesh":
+            v, f = s.vertices, s.faces
+        else:
+            v, f = mesh_from_primitive(s.kind, s.size)
+        name = checker.shape_names[g]
+        parts.append(MeshPart(link, _transformed(v, s.local), f, ATTACHED_COLOR, name))
+    return parts
+
+
 def obstacle_parts(world) -> list[MeshPart]:
-    """Every obstacle of ``world`` as a mesh in the world frame."""
+    """Every obstacle of ``world`` as a mesh in the world frame (point clouds and
+    octomaps: see :func:`cloud_parts`)."""
     parts = []
     for ob in world.obstacles:
+        if ob.kind in ("pointcloud", "octomap"):
+            continue
         if ob.kind == "mesh":
             v, f = ob.vertices, ob.faces
         else:

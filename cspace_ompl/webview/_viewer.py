@@ -3,7 +3,8 @@
 What the page shows:
 
 * the robot from its URDF ``<visual>`` meshes (collision shapes on a toggle);
-* the scene's obstacles, in grey;
+* the scene's obstacles, in grey; point clouds as teal points, octomap cells as
+  purple cubes, objects attached to the robot (``checker.attach``) in amber;
 * a path as an animation: a timeline slider over the densified path, a
   play/pause button, and the end effector's trace drawn as a blue line;
 * at a state in collision, the links in contact turn red and the panel says
@@ -22,7 +23,7 @@ import time
 
 import numpy as np
 
-from ._meshes import collision_parts, obstacle_parts, visual_parts
+from ._meshes import attached_parts, cloud_parts, collision_parts, obstacle_parts, visual_parts
 from ._server import ViewServer
 
 __all__ = ["PathViewer", "colliding_links", "view"]
@@ -30,6 +31,7 @@ __all__ = ["PathViewer", "colliding_links", "view"]
 _HIT = (230, 40, 40)
 _TRACE = (30, 150, 230)  # not the orange of the robots' materials
 _LINK_RE = re.compile(r"link '([^']+)'")
+_SENSOR = ("pointcloud", "octomap")
 
 
 def colliding_links(checker, q) -> dict[str, list[str]]:
@@ -186,6 +188,17 @@ class PathViewer:
                 color=part.color,
                 flat_shading=True,
             )
+        self._build_clouds(scene)
+        self.attached = []
+        for part in attached_parts(self.checker):
+            self.attached.append(
+                scene.add_mesh_simple(
+                    f"/robot/{part.link}/attached/{part.name}",
+                    part.vertices,
+                    part.faces,
+                    color=part.color,
+                )
+            )
         poses = self._link_poses(self.states)  # (M, L, 4, 4)
         tip = poses[:, -1, :3, 3]
         self.trace = tip
@@ -206,6 +219,40 @@ class PathViewer:
         )
         self._set_camera(poses)
 
+    def _build_clouds(self, scene) -> None:
+        """Point clouds as points of their sphere's diameter; octomap cells as one
+        batch of cubes (instanced) of the cell size, turned with the map."""
+        from ._meshes import mesh_from_primitive
+
+        self.clouds = {}
+        for name, kind, pts, rot, size, color in cloud_parts(self.checker.world):
+            if not len(pts):
+                continue
+            if kind == "pointcloud":
+                h = scene.add_point_cloud(
+                    f"/scene/{name}",
+                    pts.astype(np.float32),
+                    color,
+                    point_size=2.0 * float(size),
+                    point_shape="circle",
+                    precision="float32",
+                )
+            else:
+                v, f = mesh_from_primitive("box", (2.0 * size,) * 3)
+                m = np.eye(4)
+                m[:3, :3] = rot
+                q = np.tile(np.array(_wxyz(m), dtype=np.float32), (len(pts), 1))
+                h = scene.add_batched_meshes_simple(
+                    f"/scene/{name}",
+                    v.astype(np.float32),
+                    f.astype(np.uint32),
+                    batched_wxyzs=q,
+                    batched_positions=pts.astype(np.float32),
+                    batched_colors=color,
+                    flat_shading=True,
+                )
+            self.clouds[name] = (kind, len(pts), h)
+
     def _set_camera(self, poses: np.ndarray) -> None:
         """A fixed three-quarter view from behind the robot, towards its obstacles.
 
@@ -214,7 +261,12 @@ class PathViewer:
         is seen from its open side); it is raised by about 30°.
         """
         robot = poses[:, :, :3, 3].reshape(-1, 3)
-        obstacles = np.array([ob.pose[:3, 3] for ob in self.checker.world.obstacles]).reshape(-1, 3)
+        obstacles = np.array(
+            [
+                ob.world_points().mean(axis=0) if ob.kind in _SENSOR and len(ob) else ob.pose[:3, 3]
+                for ob in self.checker.world.obstacles
+            ]
+        ).reshape(-1, 3)
         pts = np.concatenate([robot, obstacles])
         lo, hi = pts.min(axis=0), pts.max(axis=0)
         centre = (lo + hi) / 2.0
