@@ -164,22 +164,15 @@ class _Reference:
                 return False
         return True
 
-    def distance(self, q) -> float:
-        fcl = self.fcl
-        best = np.inf
-        for o in self._placed(q):
-            dd = fcl.DistanceData(fcl.DistanceRequest(), fcl.DistanceResult())
-            self.man.distance(o, dd, fcl.defaultDistanceCallback)
-            best = min(best, dd.result.min_distance)
-        return best
 
-
-def _near_contact(chk, ref, thin, rng, n, hi):
+def _near_contact(chk, ref, thin, thick, rng, n):
+    """Half free states within reach of ``thick`` (the elements grown), half colliding
+    ones clear of ``thin`` (the elements shrunk to 1 mm): collision queries only."""
     free, hit = [], []
     while len(free) < n // 2 or len(hit) < n - n // 2:
         for q in chk.spec.sample(rng, 256):
             if ref.valid(q):
-                if len(free) < n // 2 and ref.distance(q) <= hi:
+                if len(free) < n // 2 and not thick.valid(q):
                     free.append(q)
             elif len(hit) < n - n // 2 and thin.valid(q):
                 hit.append(q)
@@ -208,7 +201,7 @@ def exactness(problems, args, rng) -> dict:
                 geom = fcl.Sphere(args.radius)
                 ref = _Reference(scene.checker, [fcl.CollisionObject(geom, fcl.Transform(p))
                                                  for p in pts])  # fmt: skip
-                hi = args.radius
+                grow = 2 * args.radius  # free states within one radius of the spheres
             else:
                 keys = np.unique(keys_from_points(pts, args.octomap_res), axis=0)
                 data = leaves_from_binary(binary_from_leaves(keys), args.octomap_res)
@@ -218,13 +211,15 @@ def exactness(problems, args, rng) -> dict:
                     scene.checker, [fcl.CollisionObject(tree, fcl_transform(np.eye(4)))]
                 )
                 pts = ob.world_points()
-                hi = args.octomap_res
-            thin_geom = fcl.Sphere(1e-3)
+                grow = 1.5 * args.octomap_res  # within one cell of the cells
+            thin_geom, thick_geom = fcl.Sphere(1e-3), fcl.Sphere(grow)
             thin = _Reference(scene.checker, [fcl.CollisionObject(thin_geom, fcl.Transform(p))
                                               for p in pts])  # fmt: skip
+            thick = _Reference(scene.checker, [fcl.CollisionObject(thick_geom, fcl.Transform(p))
+                                               for p in pts])  # fmt: skip
             fast = scene.checker  # the references have no self-collision: neither does this
             chk = RobotChecker(fast.model, World([ob]), joints=fast.group, self_collision=False)
-            Q = _near_contact(chk, ref, thin, rng, per, hi)
+            Q = _near_contact(chk, ref, thin, thick, rng, per)
             want = np.array([ref.valid(q) for q in Q])
             dis_s += int(np.sum(chk.is_valid_batch(Q) != want))
             dis_s += int(np.sum(np.array([chk.is_valid(q) for q in Q]) != want))

@@ -71,26 +71,19 @@ class _Reference:
                 return False
         return True
 
-    def distance(self, q) -> float:
-        best = np.inf
-        for o in self._placed(q):
-            dd = fcl.DistanceData(fcl.DistanceRequest(), fcl.DistanceResult())
-            self.man.distance(o, dd, fcl.defaultDistanceCallback)
-            best = min(best, dd.result.min_distance)
-        return best
 
-
-def _near_contact(chk, ref, thin, rng, n, hi):
-    """n random states near contact, half free and half not: free ones within ``hi``
-    of the elements (``ref``'s distance), colliding ones that are free of ``thin``
-    (the elements shrunk: only a shallow penetration)."""
+def _near_contact(chk, ref, thin, thick, rng, n):
+    """n random states near contact, half free and half not: free ones that collide
+    with ``thick`` (the elements grown), colliding ones that are free of ``thin`` (the
+    elements shrunk: a shallow penetration). Collision queries only (FCL's distance
+    over thousands of spheres is slow)."""
     free, hit = [], []
     while len(free) < n // 2 or len(hit) < n - n // 2:
         for q in chk.spec.sample(rng, 200):
             if ref.valid(q):
-                if ref.distance(q) <= hi and len(free) < n // 2:
+                if len(free) < n // 2 and not thick.valid(q):
                     free.append(q)
-            elif thin.valid(q) and len(hit) < n - n // 2:
+            elif len(hit) < n - n // 2 and thin.valid(q):
                 hit.append(q)
     out = np.array(free + hit)
     return out[rng.permutation(len(out))]
@@ -110,9 +103,11 @@ def test_cloud_against_fcl_spheres_near_contact(arm):
     cloud = PointCloud("scan", pts - pose[:3, 3], R, pose)
     chk = RobotChecker(arm, World([cloud]), self_collision=False)
     ref = _cloud_reference(arm, cloud)
-    # the robot's surface within 0-2 radii of a point centre: free within R of the
+    # the robot's surface within 0-2 radii of a point centre: free but within R of the
     # spheres, or touching them while clear of the centres (sphere radius 1 mm)
-    Q = _near_contact(chk, ref, _cloud_reference(arm, cloud, radius=0.001), rng, 150, R)
+    thin = _cloud_reference(arm, cloud, radius=0.001)
+    thick = _cloud_reference(arm, cloud, radius=2 * R)
+    Q = _near_contact(chk, ref, thin, thick, rng, 150)
     want = np.array([ref.valid(q) for q in Q])
     assert want.sum() == 75
     assert np.array_equal(chk.is_valid_batch(Q), want)
@@ -138,7 +133,11 @@ def test_octomap_against_fcl_octree_near_contact(arm):
     centres = _Reference(
         arm, [fcl.CollisionObject(fcl.Sphere(0.001), fcl.Transform(p)) for p in m.world_points()]
     )
-    Q = _near_contact(chk, ref, centres, rng, 120, res)
+    half = res / 2  # the cells' half edge: a ball of radius res * 1.5 reaches past them
+    thick = _Reference(
+        arm, [fcl.CollisionObject(fcl.Sphere(3 * half), fcl.Transform(p)) for p in m.world_points()]
+    )
+    Q = _near_contact(chk, ref, centres, thick, rng, 120)
     want = np.array([ref.valid(q) for q in Q])
     assert want.sum() == 60
     assert np.array_equal(chk.is_valid_batch(Q), want)
