@@ -264,7 +264,7 @@ def test_version_and_change_log():
 
 
 def test_edits_are_refused_during_a_plan_from_another_thread(arm):
-    """PRM plans (with its own second thread checking) while the main thread edits: every
+    """PRM* plans (with PRM's second thread checking) while the main thread edits: every
     edit during the plan is refused, and the path is valid against the world of the
     version the result recorded."""
     table = _box("table", (0.0, 0.0, -0.05), (2.0, 2.0, 0.1))
@@ -275,7 +275,8 @@ def test_edits_are_refused_during_a_plan_from_another_thread(arm):
     out = {}
 
     def run():
-        out["res"] = co.plan(chk, START, GOAL, planner="PRM", time=1.0, seed=1, simplify=False)
+        # PRMstar runs its whole time (it optimises), with PRM's second roadmap thread
+        out["res"] = co.plan(chk, START, GOAL, planner="PRMstar", time=0.6, seed=1, simplify=False)
 
     t = threading.Thread(target=run)
     t.start()
