@@ -12,8 +12,9 @@ and its timed samples -- before the world changes again. The table of timings pe
 segment is printed; ``--view`` opens the viewer on the whole motion.
 
 The approach, lift and retreat are short joint-space plans to pose goals here
-(straight Cartesian moves are the next issue's). The clutter is one box for now: it
-stands in for a sensed point cloud (see ``SENSED CLUTTER`` below).
+(straight Cartesian moves are the next issue's). The clutter is a sensed point cloud
+(see ``SENSED CLUTTER`` below): its points in the sensor's frame, the robot's own
+points filtered out, one world row.
 """
 
 from __future__ import annotations
@@ -26,7 +27,14 @@ from pathlib import Path
 import numpy as np
 
 import cspace_ompl as co
-from cspace_ompl.collision import Obstacle, RobotChecker, World
+from cspace_ompl.collision import (
+    Obstacle,
+    PointCloud,
+    RobotChecker,
+    World,
+    self_filter,
+    surface_points,
+)
 from cspace_ompl.robot import load_robot
 from cspace_ompl.scene import validate_path
 
@@ -41,6 +49,19 @@ PICK = np.array([0.50, -0.30, 0.30 + PART[2] / 2 + 0.002])  # on the table, 2 mm
 PLACE = np.array([0.05, 0.50, 0.46 + PART[2] / 2 + 0.003])  # on the shelf board
 # accelerations: URDFs give none (velocities come from the URDF)
 LIMITS = {j: {"max_acceleration": 3.0} for j in ARM}
+
+
+#: The sensor that sees the clutter: 1 m above the table, looking down.
+SENSOR = np.array([[1.0, 0, 0, 0.4], [0, -1.0, 0, 0.1], [0, 0, -1.0, 1.6], [0, 0, 0, 1.0]])
+
+
+def sensed_clutter(n: int = 6000, seed: int = 0) -> PointCloud:
+    """The clutter as a depth sensor sees it: ``n`` points on the surfaces of a
+    14 cm box between the table and the shelf, in the sensor's frame, 1 cm spheres."""
+    box = _box("clutter", (0.38, 0.12, 0.62), (0.14, 0.14, 0.14))
+    world_pts = surface_points([box], n, np.random.default_rng(seed))
+    local = (world_pts - SENSOR[:3, 3]) @ SENSOR[:3, :3]
+    return PointCloud("clutter", local, radius=0.01, pose=SENSOR)
 
 
 def _box(name, xyz, size):
@@ -131,11 +152,15 @@ def run(args) -> list[dict]:
     t_edit["attach"] = time.perf_counter() - t0
     q = segment(checker, "lift", q, hand_goal(PICK, up=0.12), args, rows, motion)
     # -- SENSED CLUTTER ------------------------------------------------------------------
-    # Something appears between the table and the shelf. A box stands in for it here;
-    # a point cloud of the sensed clutter (issue 24, item 3) takes its place later.
+    # Something appears between the table and the shelf: a depth sensor sees it as a
+    # point cloud (in the sensor's frame). The robot's own points are filtered out at
+    # the current state (the held part included), and the cloud goes into the world.
     t0 = time.perf_counter()
-    world.add(_box("clutter", (0.38, 0.12, 0.62), (0.14, 0.14, 0.14)))
+    cloud, dropped = self_filter(sensed_clutter(), checker, q, margin=0.02)
+    world.add(cloud)
     t_edit["add clutter"] = time.perf_counter() - t0
+    print(f"sensed clutter: {len(cloud):,} points of radius {cloud.radius} m "
+          f"({dropped} on the robot dropped)")  # fmt: skip
     # ---------------------------------------------------------------------------------
     q = segment(checker, "to shelf", q, hand_goal(PLACE, up=0.10), args, rows, motion)
     q = segment(checker, "place", q, hand_goal(PLACE), args, rows, motion)

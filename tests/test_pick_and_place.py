@@ -48,7 +48,7 @@ def test_pick_and_place_segments_are_valid_in_their_worlds(capsys):
     model = load_robot(ROOT / "robots" / "arm7_mesh.urdf")
     base = pp.make_world()
     table, shelf, back, part = (base.obstacle(n) for n in base.names)
-    clutter = pp._box("clutter", (0.38, 0.12, 0.62), (0.14, 0.14, 0.14))
+    clutter = pp.sensed_clutter()  # the same scan (seeded), none of it on the robot
     # the part in the hand: where the gripper closed (the approach's last state)
     from cspace_ompl.robot import Kinematics
 
@@ -79,3 +79,4 @@ def test_pick_and_place_segments_are_valid_in_their_worlds(capsys):
         assert validate_path(ref, r["path"]).valid, r["segment"]
         assert validate_path(ref, r["samples"]).valid, r["segment"]
     assert "placed at [0.05, 0.5, 0.51" in out
+    assert "(0 on the robot dropped)" in out  # the reference's clutter is the whole scan
