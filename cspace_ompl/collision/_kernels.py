@@ -1554,9 +1554,9 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
                 if cst == HIT:
                     st = HIT
                     break
-                if gaps:
+                if gaps:  # a bound exact only to 2 FREE_MARGIN: the skip may refine it
                     wgap[g, k] = max(gap, gp)
-                    wlev[g, k] = 2
+                    wlev[g, k] = 1
                 if cst == FREE:
                     continue
                 wc_row[g, k] = True
