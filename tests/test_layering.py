@@ -27,6 +27,8 @@ LAYERS: list[tuple[str, set[str]]] = [
             "_quirks",
             "_api_guard",
             "_readers",
+            "_cloud_files",
+            "_octomap_format",
             "_yaml",
             "_yaml_stream",
             "_yaml_rules",
