@@ -7,7 +7,15 @@ links) with independent computations.
 
 from __future__ import annotations
 
+import base64
+import logging
+import os
+import pickle
 import socket
+import subprocess
+import sys
+import textwrap
+import time
 from pathlib import Path
 
 import numpy as np
@@ -222,9 +230,8 @@ def test_viewer_highlights_exactly_the_links_the_checker_names():
         v.show(len(v.states) - 1)
         np.testing.assert_allclose(v.q, checker.spec.wrap(bad), atol=1e-12)
         reasons = checker.collisions(bad)
-        assert set(v.colliding) == {
-            name for r in reasons for name in __import__("re").findall(r"link '([^']+)'", r)
-        } or reasons[0].startswith("out of bounds")
+        assert set(v.colliding) == {link for r in reasons for link in r.links or ("",)}
+        assert v.colliding  # the sampled state is invalid: something is marked
         assert v.colliding == colliding_links(checker, bad)
         for link, handles in v._visuals.items():
             for h in handles:
@@ -302,3 +309,391 @@ def test_a_port_in_use_is_an_error_not_a_silent_move(capsys):
         assert main(["explore", "minkowski", "--port", str(port)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and f"127.0.0.1:{port}" in err[0] and "in use" in err[0]
+
+
+# -- hardening (issue 23): names, origins, screenshots, scenes that do not fit -------------
+
+PLANAR_2R = ROOT / "robots" / "planar_2r.urdf"
+PLANAR_3R = ROOT / "robots" / "planar_3r.urdf"
+
+
+def _scene_file(tmp_path, name: str, text: str) -> Path:
+    f = tmp_path / f"{name}.yaml"
+    f.write_text(textwrap.dedent(text))
+    return f
+
+
+def test_text_for_the_page_renders_literally_in_markdown_and_html():
+    """page_text() through an independent CommonMark renderer (html on, like viser's)."""
+    markdown_it = pytest.importorskip("markdown_it")
+    from html.parser import HTMLParser
+
+    from cspace_ompl.webview._text import node_name, page_text
+
+    md = markdown_it.MarkdownIt("commonmark", {"html": True}).enable("linkify", True)
+    nasty = [
+        '<iframe srcdoc="<script>parent.pwned=1</script>"></iframe>',
+        "<img src=x onerror=alert(1)>",
+        "**bold** _it_ `code` [link](javascript:alert(1)) ![i](x)",
+        "# heading\n\n- item\n<script>x</script>",
+        "&lt;b&gt; &amp; &#60;",
+        "back\\slash\\",
+        "crate near link 'link2'",
+        "http://evil.example/ <http://evil.example>",
+    ]
+
+    class Tags(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.tags = []
+            self.attrs = []
+            self.text = []
+
+        def handle_starttag(self, tag, attrs):
+            self.tags.append(tag)
+            self.attrs.append([k for k, _ in attrs])
+
+        def handle_data(self, data):
+            self.text.append(data)
+
+    for raw in nasty:
+        for context in ("{}", "- link hits '{}'", '<div title="{}">{}</div>'):
+            out = md.render(context.format(*[page_text(raw)] * context.count("{}")))
+            parser = Tags()
+            parser.feed(out)
+            assert set(parser.tags) <= {"p", "ul", "li", "div"}, (raw, context, out)
+            shown = "".join(parser.text)  # character references decoded by the parser
+            literal = raw.replace("\n", " ")
+            if context.startswith("<div"):  # raw HTML: one element, one attribute
+                assert parser.tags == ["div"] and parser.attrs == [["title"]], out
+                # (markdown escapes are not decoded in raw HTML: the text keeps its "\\")
+                assert shown.replace("\\", "") == literal.replace("\\", ""), out
+            else:
+                assert literal in shown, (raw, context, out)
+    # Scene-node names: one path component each, distinct names stay distinct.
+    names = ["a/b", "a%2Fb", "a", "a%b", "/", ""]
+    assert all("/" not in node_name(n) for n in names)
+    assert len({node_name(n) for n in names}) == len(names)
+
+
+def _two_r_scene(tmp_path, obstacle_name: str) -> Path:
+    # A post on link1 (x = 0.5 at q = 0), far from link2 when link2 points up.
+    return _scene_file(
+        tmp_path,
+        "named",
+        f"""
+        name: named
+        robot: {{urdf: {PLANAR_2R}}}
+        obstacles:
+          - {{name: {obstacle_name!r}, type: cylinder, radius: 0.1, length: 1.0,
+              pose: {{xyz: [0.5, 0.0, 0.0]}}}}
+        queries:
+          - {{name: q, start: [0.0, 1.5708], goal: [1.0, 1.5708]}}
+        """,
+    )
+
+
+def test_a_link_name_inside_an_obstacle_name_marks_no_link(tmp_path):
+    """Finding 29: 'crate near link 'link2'' hits link1 only; link2 stays its colour."""
+    from cspace_ompl.scene._scene import load_scene
+    from cspace_ompl.webview import PathViewer, colliding_links
+
+    name = "crate near link 'link2'"
+    checker = load_scene(_two_r_scene(tmp_path, name)).checker
+    q = np.array([0.0, np.pi / 2])
+    reasons = checker.collisions(q)
+    assert reasons == [f"link 'link1' hits obstacle '{name}'"]  # still the same sentence
+    assert reasons[0].kind == "obstacle" and reasons[0].links == ("link1",)
+    assert reasons[0].obstacle == name
+    assert pickle.loads(pickle.dumps(reasons[0])).links == ("link1",)  # survives a pool
+    assert set(colliding_links(checker, q)) == {"link1"}
+    with PathViewer(checker, start=q) as v:
+        assert set(v.colliding) == {"link1"}
+        for link, handles in v._visuals.items():
+            for h in handles:
+                assert (tuple(h.color) == (230, 40, 40)) == (link == "link1"), link
+
+
+def test_an_obstacle_named_like_a_link_does_not_hide_a_self_collision(tmp_path):
+    """The reasons were de-duplicated on (link, name) across kinds: 'link3' the
+    obstacle swallowed link1's self-collision with link3."""
+    from cspace_ompl.scene._scene import load_scene
+
+    f = _scene_file(
+        tmp_path,
+        "fold",
+        f"""
+        name: fold
+        robot: {{urdf: {PLANAR_3R}}}
+        self_collision: {{enabled: true}}
+        obstacles:
+          - {{name: link3, type: sphere, radius: 0.05, pose: {{xyz: [0.3, 0.0, 0.0]}}}}
+        queries:
+          - {{name: q, start: [0.0, 0.0, 0.0], goal: [0.0, 0.5, 0.0]}}
+        """,
+    )
+    checker = load_scene(f).checker
+    q = np.array([0.0, 2.8, 2.8])  # link2 folds back, link3 crosses link1
+    kinds = {(r.kind, r.links, r.obstacle) for r in checker.collisions(q)}
+    assert ("obstacle", ("link1",), "link3") in kinds
+    assert ("self", ("link1", "link3"), None) in kinds or (
+        "self",
+        ("link3", "link1"),
+        None,
+    ) in kinds
+
+
+def test_the_viewer_panel_escapes_names_and_notes(tmp_path):
+    from cspace_ompl.scene._scene import load_scene
+    from cspace_ompl.webview import PathViewer
+    from cspace_ompl.webview._text import page_text
+
+    name = '<iframe srcdoc="<script>parent.pwned=1</script>">'
+    checker = load_scene(_two_r_scene(tmp_path, name)).checker
+    with PathViewer(checker, start=[0.0, np.pi / 2], note="query '<b>x</b>' failed") as v:
+        text = v.status.content
+        assert "<" not in text and page_text(name) in text
+        assert page_text("query '<b>x</b>' failed") in text
+
+
+def _handshake(port: int, origin: str | None, host: str = "127.0.0.1") -> bytes:
+    """A raw websocket upgrade request (viser's subprotocol); returns the status line."""
+    import viser
+
+    lines = [
+        "GET / HTTP/1.1",
+        f"Host: {host}:{port}",
+        "Upgrade: websocket",
+        "Connection: Upgrade",
+        f"Sec-WebSocket-Key: {base64.b64encode(os.urandom(16)).decode()}",
+        "Sec-WebSocket-Version: 13",
+        f"Sec-WebSocket-Protocol: viser-v{viser.__version__}",
+    ]
+    if origin is not None:
+        lines.append(f"Origin: {origin}")
+    with socket.create_connection((host, port), timeout=10) as s:
+        s.sendall(("\r\n".join(lines) + "\r\n\r\n").encode())
+        data = b""
+        while b"\r\n" not in data:
+            chunk = s.recv(1024)
+            if not chunk:
+                break
+            data += chunk
+    return data.split(b"\r\n")[0]
+
+
+def test_a_websocket_from_a_foreign_origin_is_refused(caplog):
+    from cspace_ompl.webview._server import ViewServer
+
+    with ViewServer() as v:
+        p = v.port
+        for origin in (v.url, f"http://localhost:{p}", f"http://[::1]:{p}", None):
+            assert _handshake(p, origin) == b"HTTP/1.1 101 Switching Protocols", origin
+        for origin in (
+            f"http://evil.example:{p}",
+            f"http://localhost.evil.example:{p}",  # DNS rebinding: a name, not ours
+            f"http://127.0.0.1:{p + 1}",  # another server on this machine
+            f"https://127.0.0.1:{p}",
+            "null",  # a sandboxed frame or a file:// page
+            "http://127.0.0.1:notaport",
+        ):
+            assert _handshake(p, origin) == b"HTTP/1.1 403 Forbidden", origin
+        # The page itself still loads over plain HTTP.
+        with socket.create_connection(("127.0.0.1", p), timeout=10) as s:
+            s.sendall(f"GET / HTTP/1.1\r\nHost: 127.0.0.1:{p}\r\n\r\n".encode())
+            assert s.recv(64).startswith(b"HTTP/1.1 200")
+    # Another websockets server in this process is left alone.
+    from websockets.sync.client import connect
+    from websockets.sync.server import serve
+
+    with serve(lambda ws: ws.send("hi"), "127.0.0.1", 0) as other:
+        import threading
+
+        threading.Thread(target=other.serve_forever, daemon=True).start()
+        port = other.socket.getsockname()[1]
+        with connect(f"ws://127.0.0.1:{port}", origin="http://evil.example") as c:
+            assert c.recv(timeout=10) == "hi"
+        other.shutdown()
+
+
+def test_the_origin_policy_of_wildcard_and_named_hosts():
+    from cspace_ompl.webview._handshake import OriginPolicy
+
+    anywhere = OriginPolicy.for_server("0.0.0.0", 8080)
+    assert anywhere.allows("http://127.0.0.1:8080") and anywhere.allows("http://[::1]:8080")
+    assert anywhere.allows(f"http://{socket.gethostname()}:8080")
+    assert not anywhere.allows("http://evil.example:8080")
+    assert not anywhere.allows("http://192.0.2.1:8080")  # TEST-NET-1: not this machine
+    lan = OriginPolicy.for_server("192.0.2.1", 8080)
+    assert lan.allows("http://192.0.2.1:8080") and not lan.allows("http://127.0.0.1:8080")
+    v6 = OriginPolicy.for_server("::1", 8080)
+    assert v6.allows("http://[::1]:8080") and v6.allows("http://localhost:8080")
+    assert not v6.allows("http://[::1]:8081") and not v6.allows("ws://[::1]:8080")
+
+
+def test_a_client_that_hangs_up_mid_handshake_prints_nothing():
+    """Finding 28: a probe that connects and closes made websockets print a traceback."""
+    code = textwrap.dedent(
+        """
+        import socket, sys, time
+        from cspace_ompl.webview._server import ViewServer
+        v = ViewServer()
+        socket.create_connection(("127.0.0.1", v.port)).close()       # nothing sent
+        s = socket.create_connection(("127.0.0.1", v.port))
+        s.sendall(b"GET / HTTP/1.1\\r\\n")                             # half a request
+        s.close()
+        s = socket.create_connection(("127.0.0.1", v.port))
+        s.sendall(b"GET / HTTP/1.1\\r\\nUpgrade: websocket\\r\\n\\r\\n")  # no key
+        s.recv(100)
+        s.close()
+        time.sleep(1.0)
+        v.stop()
+        print("ok")
+        """
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=ROOT
+    )
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
+    assert out.stderr == ""
+
+
+def test_an_error_of_the_http_handler_is_still_logged(monkeypatch, caplog):
+    """Quiet hang-ups must not hide a real failure (viser's own filter hides it)."""
+    from cspace_ompl.webview._server import ViewServer
+
+    with ViewServer() as v:
+
+        def broken(self):
+            raise RuntimeError("disk on fire")
+
+        monkeypatch.setattr(Path, "read_bytes", broken)
+        with caplog.at_level(logging.ERROR, logger="cspace_ompl.webview"):
+            with socket.create_connection(("127.0.0.1", v.port), timeout=10) as s:
+                s.sendall(f"GET /index.html HTTP/1.1\r\nHost: 127.0.0.1:{v.port}\r\n\r\n".encode())
+                assert s.recv(64).startswith(b"HTTP/1.1 500")
+            deadline = time.monotonic() + 10
+            while not caplog.records and time.monotonic() < deadline:
+                time.sleep(0.05)
+        monkeypatch.undo()
+    errors = [r for r in caplog.records if r.name == "cspace_ompl.webview"]
+    assert errors and errors[0].exc_info and "disk on fire" in str(errors[0].exc_info[1])
+
+
+def test_urls_put_ipv6_hosts_in_brackets():
+    from cspace_ompl.webview._server import url_of
+
+    assert url_of("::1", 8080) == "http://[::1]:8080"
+    assert url_of("127.0.0.1", 80) == "http://127.0.0.1:80"
+    assert url_of("localhost", 1) == "http://localhost:1"
+
+
+def _has_ipv6_loopback() -> bool:
+    try:
+        with socket.socket(socket.AF_INET6) as s:
+            s.bind(("::1", 0))
+    except OSError:
+        return False
+    return True
+
+
+@pytest.mark.skipif(not _has_ipv6_loopback(), reason="no IPv6 loopback here")
+def test_a_server_on_ipv6_loopback_prints_a_url_that_works():
+    from cspace_ompl.webview._server import ViewServer
+
+    with ViewServer(host="::1") as v:
+        assert v.url == f"http://[::1]:{v.port}" == v.local_url
+        assert _handshake(v.port, v.url, host="::1") == b"HTTP/1.1 101 Switching Protocols"
+    with ViewServer(host="[::1]") as v:  # as written in a URL
+        assert v.host == "::1"
+
+
+def test_screenshot_to_a_folder_is_refused_before_the_render(tmp_path, capsys):
+    """Finding 9: it failed with exit 3 after the whole render."""
+    folder = tmp_path / "shot.png"
+    folder.mkdir()
+    t0 = time.monotonic()
+    rc = main(["view", str(ROOT / "tests/data/scenes/2r_seam.yaml"), "--screenshot", str(folder)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and "is a folder" in err[0], err
+    assert time.monotonic() - t0 < 60  # no scene load, no browser (seconds, not a render)
+
+
+def _no_serving(monkeypatch):
+    """Replace the serve-until-Ctrl-C loop: record the page and stop it."""
+    import cspace_ompl.webview._server as server
+
+    shown = []
+
+    def once(page):
+        shown.append(page)
+        page.stop()
+
+    monkeypatch.setattr(server, "serve_until_interrupt", once)
+    return shown
+
+
+def test_view_plan_of_an_unsolved_pose_goal_shows_the_start_and_says_so(
+    tmp_path, monkeypatch, capsys
+):
+    """Finding 10: exit 3 (np.stack of a configuration and a PoseGoal)."""
+    f = _scene_file(
+        tmp_path,
+        "pose_unsolvable",
+        f"""
+        # The posts at y = +-0.5 cut the torus: the tool pose (the FK of [pi, 0.5])
+        # is reachable only in the other component.
+        name: pose_unsolvable
+        robot: {{urdf: {PLANAR_2R}}}
+        obstacles:
+          - {{name: up, type: cylinder, radius: 0.1, length: 1.0, pose: {{xyz: [0.0, 0.5, 0.0]}}}}
+          - {{name: dn, type: cylinder, radius: 0.1, length: 1.0, pose: {{xyz: [0.0, -0.5, 0.0]}}}}
+        queries:
+          - name: other_side
+            start: [0.0, 0.5]
+            goal: {{link: tool, position: [-1.8776, -0.4794, 0.0], tolerance: {{position: 0.01}}}}
+        planner: {{name: RRTConnect, time: 0.3, seed: 4}}
+        """,
+    )
+    shown = _no_serving(monkeypatch)
+    assert main(["view", str(f), "--plan"]) == 0
+    out, err = capsys.readouterr()
+    err = err.strip().splitlines()
+    assert len(err) == 2 and "'other_side' was not solved" in err[0], err  # + "serving at"
+    (page,) = shown
+    np.testing.assert_allclose(page.states, [[0.0, 0.5]])
+    assert "not solved" in page.note and "not solved" in page.status.content
+    assert out.strip() == page.url
+
+
+def test_explore_refuses_scenes_that_do_not_fit_up_front(tmp_path, monkeypatch, capsys):
+    """Findings 10 and 27: a pose goal (exit 3 before); a 3R arm drawn as an SE(2) body."""
+    pose = _scene_file(
+        tmp_path,
+        "pose",
+        f"""
+        name: pose
+        robot: {{urdf: {PLANAR_2R}}}
+        queries:
+          - {{name: reach, start: [0.1, 0.0],
+              goal: {{link: tool, position: [1.0, 1.0, 0.0], tolerance: {{position: 0.01}}}}}}
+        """,
+    )
+    arm = ROOT / "tests" / "data" / "scenes" / "3r_seam.yaml"
+    mobile = ROOT / "tests" / "data" / "scenes" / "mobile_manipulator_crates.yaml"
+    for argv, words in (
+        (["explore", "2r", "--scene", str(pose)], ("pose goal", "--goal")),
+        (["explore", "se2", "--scene", str(arm)], ("not an SE(2) body", "explore 2r or 3r")),
+        (["explore", "se2", "--scene", str(mobile)], ("not an SE(2) body",)),
+    ):
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith("cspace-ompl: error:"), err
+        assert all(w in err[0] for w in words), err
+    # With --goal the pose goal does not matter; the SE(2) scene still works.
+    shown = _no_serving(monkeypatch)
+    assert main(["explore", "2r", "--scene", str(pose), "--goal", "1.0,0.5"]) == 0
+    np.testing.assert_allclose(shown[-1].goal, [1.0, 0.5])
+    lbody = ROOT / "tests" / "data" / "scenes" / "lbody_gap.yaml"
+    assert main(["explore", "se2", "--scene", str(lbody)]) == 0
+    np.testing.assert_allclose(shown[-1].pose, [-1.5, -0.5, 0.0])

@@ -4,6 +4,10 @@ Both serve a page on ``http://127.0.0.1:N`` (a free port unless ``--port``)
 and print the URL on stdout, then serve until Ctrl-C; with ``--screenshot
 OUT.png`` they render the page in headless Chromium instead, write the PNG
 and exit 0. A missing Chromium is a one-line error and exit 2.
+
+Arguments are checked before any server starts or any render: the
+screenshot path, a scene that does not fit the explorer (a pose goal without
+``--goal``, a robot that is not an SE(2) body for ``explore se2``).
 """
 
 from __future__ import annotations
@@ -105,7 +109,7 @@ def _serve(page, args, what: str) -> int:
         from ..webview._screenshot import screenshot
 
         try:
-            out = screenshot(page.url, args.screenshot)
+            out = screenshot(page.view.local_url, args.screenshot)
         finally:
             page.stop()
         print(f"wrote {out}")
@@ -133,7 +137,7 @@ def run_view(args) -> int:
     scene = load_problem(args.problem, args, ModelCache())
     query = scene.query(args.query if args.query else 0) if scene.queries else None
     metric = args.metric or "wrapped"
-    path = None
+    path = note = None
     if args.path:
         from ..scene._validate import path_from_json
 
@@ -146,19 +150,26 @@ def run_view(args) -> int:
         if res.solved:
             path = res.path
         else:
-            print(
-                f"cspace-ompl: query '{query.name}' was not solved ({res.status}); "
-                "showing its start and goal",
-                file=sys.stderr,
-            )
-            path = np.stack([query.start, query.goal])
+            goal = _joint_goal(query)
+            shown = "its start and goal" if goal is not None else "its start (no goal state)"
+            note = f"query '{query.name}' was not solved ({res.status}); showing {shown}"
+            print(f"cspace-ompl: {note}", file=sys.stderr)
+            if goal is not None:
+                path = np.stack([query.start, goal])
     from ..webview._viewer import PathViewer
 
     start = query.start if query is not None and path is None else None
     page = PathViewer(
-        scene.checker, path, start=start, metric=metric, host=args.host, port=args.port
+        scene.checker, path, start=start, metric=metric, host=args.host, port=args.port, note=note
     )
     return _serve(page, args, "viewer")
+
+
+def _joint_goal(query):
+    """The query's goal as a configuration, or None for a pose goal or alternatives."""
+    import numpy as np
+
+    return query.goal if isinstance(query.goal, np.ndarray) else None
 
 
 def run_explore(args) -> int:
@@ -228,7 +239,15 @@ def _arm_explorer(args, obstacles):
         model = scene.model
         obs = planar_obstacles(scene.checker.world) + obs
         if scene.queries:
-            start, goal = scene.queries[0].start, scene.queries[0].goal
+            query = scene.queries[0]
+            start, goal = query.start, _joint_goal(query)
+            if goal is None and not args.goal:
+                raise CliError(
+                    f"{args.scene}: query '{query.name}' has a pose goal; the explorer plans "
+                    "between joint configurations",
+                    hint=f"give --goal {','.join(['Q'] * n)} (radians), or a joint goal in the "
+                    "scene",
+                )
     elif args.urdf:
         from ..robot import load_robot
 
@@ -277,15 +296,20 @@ def se2_explorer_from_args(args, discs):
         from ..scene._scene import load_scene
 
         scene = load_scene(args.scene)
+        symbols = [c.symbol for c in scene.spec.components]
+        if symbols != ["SE(2)"]:
+            raise CliError(
+                f"{args.scene}: the robot is not an SE(2) body (its C-space is "
+                f"{' × '.join(symbols)}: {', '.join(scene.spec.columns)})",
+                hint="explore se2 takes a body on one planar joint (tests/data/scenes/"
+                "lbody_gap.yaml); for a planar arm use explore 2r or 3r --scene",
+            )
         for ob in planar_obstacles(scene.checker.world):
             obstacles.append(
                 _disc_polygon(ob.cx, ob.cy, ob.r) if ob.polygon is None else ob.shape()
             )
         if scene.queries:
-            q = scene.queries[0].start
-            if len(q) != 3:
-                raise CliError(f"{args.scene}: not an SE(2) body (start {q})")
-            pose = tuple(q)
+            pose = tuple(float(v) for v in scene.queries[0].start)
     elif not obstacles:
         obstacles = [
             np.array([[-0.1, 0.35], [0.1, 0.35], [0.1, 2.0], [-0.1, 2.0]]),

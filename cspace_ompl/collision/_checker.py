@@ -688,7 +688,11 @@ class RobotChecker:
         return "; ".join(hits) if hits else None
 
     def collisions(self, q) -> list[str]:
-        """Every reason ``q`` is invalid: bounds, link–obstacle and link–link contacts."""
+        """Every reason ``q`` is invalid: bounds, link–obstacle and link–link contacts.
+
+        Each reason is a ``str`` subclass with the parts as data (``kind``,
+        ``links``, ``obstacle``; see :class:`~cspace_ompl.collision._diagnostics.Collision`).
+        """
         from ._diagnostics import collisions
 
         return collisions(self, q)

@@ -1,7 +1,9 @@
 """What a checker says about one state beyond valid/invalid: why, and how far.
 
 :func:`collisions` lists every reason a configuration is invalid (bounds,
-link–obstacle and link–link contacts, from FCL's narrow phase on every pair);
+link–obstacle and link–link contacts, from FCL's narrow phase on every pair),
+each a :class:`Collision`: the sentence, with the links and the obstacle as
+data, so a caller never has to parse names back out of it;
 :func:`clearance` is the smallest robot–obstacle distance, negative inside (the
 largest penetration depth FCL's contact query reports). The checker's
 ``collisions``, ``explain`` and ``clearance`` methods call these with its state.
@@ -16,45 +18,79 @@ import numpy as np
 from ..errors import InputError
 from ._shapes import fcl_transform
 
-__all__ = ["clearance", "collisions"]
+__all__ = ["Collision", "clearance", "collisions"]
 
 
-def collisions(chk, q) -> list[str]:
+class Collision(str):
+    """One reason a configuration is invalid: the sentence, and who is involved.
+
+    A ``str`` (``"link 'a' hits obstacle 'b'"``), so lists of them print,
+    compare and serialise as before, with the parts as attributes: match on
+    these, never on the text (a name may contain ``link '...'`` itself).
+
+    Attributes
+    ----------
+    kind : {"obstacle", "self", "bounds", "nonfinite"}
+    links : tuple of str
+        The robot links in contact: one for ``"obstacle"``, two for
+        ``"self"``, none otherwise.
+    obstacle : str or None
+        The obstacle's name (kind ``"obstacle"``).
+    """
+
+    kind: str
+    links: tuple[str, ...]
+    obstacle: str | None
+
+    def __new__(cls, text: str, kind: str, links=(), obstacle: str | None = None):
+        self = super().__new__(cls, text)
+        self.kind = kind
+        self.links = tuple(links)
+        self.obstacle = obstacle
+        return self
+
+    def __reduce__(self):  # pickles whole (process pools), not as a plain str
+        return (Collision, (str(self), self.kind, self.links, self.obstacle))
+
+
+def collisions(chk, q) -> list[Collision]:
     """Every reason ``q`` is invalid: bounds, link–obstacle and link–link contacts."""
     Q = chk._as_batch(q)
     if len(Q) != 1:
         raise InputError("collisions() takes one configuration")
     out = []
     if not np.all(np.isfinite(Q)):
-        return ["configuration contains NaN or infinity"]
+        return [Collision("configuration contains NaN or infinity", "nonfinite")]
     for comp, sl in zip(chk.spec.components, chk.spec.slices):
         msg = comp.bounds_violation(Q[0, sl])
         if msg:
-            out.append(f"out of bounds: {msg}")
+            out.append(Collision(f"out of bounds: {msg}", "bounds"))
     if not chk.shapes:
         return out
     fcl = chk._fcl
     poses = chk.shape_poses(Q)[0]
     for g, obj in enumerate(chk.objects):
         obj.setTransform(fcl_transform(poses[g]))
-    seen = set()
+    seen = set()  # keyed with the kind: an obstacle may share a link's name
     for g, obj in enumerate(chk.objects):
         lname = chk.kin.link_names[chk.shape_link[g]]
         for m, wobj in enumerate(chk.world.objects):
             if chk._world_skip[g, m]:
                 continue
             if fcl.collide(obj, wobj, chk._request, fcl.CollisionResult()):
-                key = (lname, chk.world.names[m])
-                if key not in seen:
-                    seen.add(key)
-                    out.append(f"link '{lname}' hits obstacle '{chk.world.names[m]}'")
+                oname = chk.world.names[m]
+                if ("obstacle", lname, oname) not in seen:
+                    seen.add(("obstacle", lname, oname))
+                    text = f"link '{lname}' hits obstacle '{oname}'"
+                    out.append(Collision(text, "obstacle", (lname,), oname))
     for a, b in chk._pair_shapes.tolist():
         if fcl.collide(chk.objects[a], chk.objects[b], chk._request, fcl.CollisionResult()):
             la = chk.kin.link_names[chk.shape_link[a]]
             lb = chk.kin.link_names[chk.shape_link[b]]
-            if (la, lb) not in seen:
-                seen.add((la, lb))
-                out.append(f"link '{la}' hits link '{lb}' (self-collision)")
+            if ("self", la, lb) not in seen:
+                seen.add(("self", la, lb))
+                text = f"link '{la}' hits link '{lb}' (self-collision)"
+                out.append(Collision(text, "self", (la, lb)))
     return out
 
 

@@ -12,12 +12,22 @@ __all__ = ["check_png_target", "screenshot"]
 
 def check_png_target(out: str) -> Path:
     """The output path of ``--screenshot``, checked before any work is done."""
+    import os
+
     p = Path(out)
     if p.suffix.lower() != ".png":
         raise CliError(f"--screenshot {out}: the file must end in .png", hint="e.g. view.png")
+    if p.is_dir():  # a folder called x.png: found now, not after the whole render
+        raise CliError(
+            f"--screenshot {out}: is a folder", hint=f"give a file name, e.g. {p / 'view.png'}"
+        )
+    if p.exists() and not p.is_file():
+        raise CliError(f"--screenshot {out}: exists and is not a regular file")
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
         raise CliError(f"--screenshot {out}: folder {parent} does not exist", hint="create it")
+    if not os.access(parent, os.W_OK | os.X_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        raise CliError(f"--screenshot {out}: not writable", hint="choose another path")
     find_chromium()  # a missing browser is reported before the server starts
     return p
 
@@ -31,5 +41,9 @@ def screenshot(url: str, out: str | Path, viewport: tuple[int, int] = VIEWPORT) 
     out = Path(out)
     with browser_page(url, viewport) as page:
         wait_for_scene(page)
-        page.screenshot(path=str(out))
+        png = page.screenshot()
+    try:
+        out.write_bytes(png)
+    except OSError as exc:  # checked up front; this is a race or a full disk
+        raise CliError(f"--screenshot {out}: cannot write it: {exc.strerror or exc}") from None
     return out

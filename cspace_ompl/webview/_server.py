@@ -2,6 +2,8 @@
 
 viser's own default is ``0.0.0.0:8080``, which exposes the scene to the
 network; here the default is ``127.0.0.1`` on a port the OS picks (port 0).
+Websockets from pages of another origin are refused, and clients that hang up
+mid-handshake leave no traceback (:mod:`._handshake`).
 viser prints a banner and "Server stopped" on stdout with ``rich``; both are
 swallowed so that stdout carries only what our commands print (the URL).
 """
@@ -15,7 +17,9 @@ import threading
 
 from ..errors import CliError
 
-__all__ = ["ViewServer", "import_viser", "serve_until_interrupt"]
+__all__ = ["ViewServer", "import_viser", "serve_until_interrupt", "url_of"]
+
+_WILDCARD_LOOPBACK = {"0.0.0.0": "127.0.0.1", "": "127.0.0.1", "::": "::1"}
 
 
 def import_viser():
@@ -30,8 +34,19 @@ def import_viser():
     return viser
 
 
-def _check_bind(host: str, port: int) -> None:
-    """Bind ``host:port`` once ourselves: viser retries an address it cannot bind forever."""
+def url_of(host: str, port: int) -> str:
+    """``http://host:port``, an IPv6 literal in brackets (``http://[::1]:8080``)."""
+    h = host.strip()
+    if ":" in h and not h.startswith("["):
+        h = f"[{h}]"
+    return f"http://{h}:{int(port)}"
+
+
+def _check_bind(host: str, port: int) -> int:
+    """Bind ``host:port`` once ourselves: viser retries an address it cannot bind forever.
+
+    Returns the port bound (with ``port`` 0, a free one the OS chose).
+    """
     try:
         infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
     except OSError as exc:
@@ -48,6 +63,7 @@ def _check_bind(host: str, port: int) -> None:
                 f"cannot listen on {host}:{port}: {exc.strerror or exc}",
                 hint="choose another --host or --port (no --port: a free one)",
             ) from None
+        return int(sock.getsockname()[1])
 
 
 class ViewServer:
@@ -57,27 +73,33 @@ class ViewServer:
     ----------
     server : viser.ViserServer
     url : str
-        ``http://host:port``.
+        ``http://host:port`` (IPv6 in brackets).
+    local_url : str
+        The URL a browser on this machine opens: :attr:`url`, or for a
+        wildcard bind (``0.0.0.0``, ``::``) its loopback address.
 
     Notes
     -----
     A context manager: leaving it stops the server and joins viser's event
     loop thread, so no socket stays open after a test or a screenshot.
+
+    The port is chosen (and registered with the Origin check) before viser
+    binds it, so no websocket reaches the scene unchecked; if another process
+    takes the port in between, viser moves to the next one, and that server is
+    stopped (its scene still empty) and the start retried.
     """
 
     def __init__(self, host: str = "127.0.0.1", port: int = 0, title: str = "cspace_ompl") -> None:
-        viser = import_viser()
         if not 0 <= int(port) <= 65535:
             raise CliError(f"--port {port} is not a TCP port", hint="use 0..65535 (0: any free)")
-        _check_bind(host, int(port))
-        with contextlib.redirect_stdout(io.StringIO()):
-            self.server = viser.ViserServer(host=host, port=int(port), verbose=False)
+        host = host.strip()
+        if host.startswith("[") and host.endswith("]"):  # --host [::1], as in a URL
+            host = host[1:-1]
         self.host = host
-        self.port = int(self.server.get_port())
-        if port and self.port != int(port):  # viser moves to the next port when one is taken
-            self.stop()
-            raise CliError(f"port {port} on {host} is in use", hint="choose another --port")
-        self.url = f"http://{host}:{self.port}"
+        self._stopped = True
+        self._start(host, int(port))
+        self.url = url_of(host, self.port)
+        self.local_url = url_of(_WILDCARD_LOOPBACK.get(host, host), self.port)
         self.server.gui.configure_theme(
             control_layout="floating",
             control_width="medium",
@@ -86,15 +108,41 @@ class ViewServer:
             titlebar_content=None,
         )
         self.lock = threading.RLock()  # GUI callbacks run on viser's thread pool
-        self._stopped = False
+
+    def _start(self, host: str, port: int, attempts: int = 5) -> None:
+        from ._handshake import guard, unguard
+
+        viser = import_viser()
+        for _ in range(attempts):
+            wanted = _check_bind(host, port)
+            self._policy = guard(host, wanted)
+            try:
+                with contextlib.redirect_stdout(io.StringIO()):
+                    self.server = viser.ViserServer(host=host, port=wanted, verbose=False)
+            except BaseException:
+                unguard(self._policy)
+                raise
+            self._stopped = False
+            self.port = int(self.server.get_port())
+            if self.port == wanted:
+                return
+            # viser moved to the next port (taken since we looked): it serves
+            # there unchecked, with an empty scene, until this stop.
+            self.stop()
+            if port:
+                raise CliError(f"port {port} on {host} is in use", hint="choose another --port")
+        raise CliError(f"no free port on {host} after {attempts} tries", hint="give --port N")
 
     def stop(self) -> None:
         """Stop the server (idempotent), silently."""
         if self._stopped:
             return
         self._stopped = True
+        from ._handshake import unguard
+
         with contextlib.redirect_stdout(io.StringIO()):
             self.server.stop()
+        unguard(self._policy)
 
     def __enter__(self) -> ViewServer:
         return self

@@ -7,7 +7,9 @@ What the page shows:
 * a path as an animation: a timeline slider over the densified path, a
   play/pause button, and the end effector's trace drawn as a blue line;
 * at a state in collision, the links in contact turn red and the panel says
-  which link hits what (:meth:`RobotChecker.collisions`).
+  which link hits what (:meth:`RobotChecker.collisions`; the links are taken
+  from its structured reasons, never parsed out of the sentence, and every
+  name is escaped before it reaches the page, see :mod:`._text`).
 
 The state the page shows is also held here (:attr:`PathViewer.index`,
 :attr:`PathViewer.q`, :attr:`PathViewer.colliding`), so tests can compare
@@ -16,7 +18,6 @@ what the browser shows with what the library computes.
 
 from __future__ import annotations
 
-import re
 import threading
 import time
 
@@ -24,12 +25,12 @@ import numpy as np
 
 from ._meshes import collision_parts, obstacle_parts, visual_parts
 from ._server import ViewServer
+from ._text import node_name, page_text
 
 __all__ = ["PathViewer", "colliding_links", "view"]
 
 _HIT = (230, 40, 40)
 _TRACE = (30, 150, 230)  # not the orange of the robots' materials
-_LINK_RE = re.compile(r"link '([^']+)'")
 
 
 def colliding_links(checker, q) -> dict[str, list[str]]:
@@ -45,14 +46,15 @@ def colliding_links(checker, q) -> dict[str, list[str]]:
     -------
     dict
         ``{link: [reason, ...]}`` from :meth:`RobotChecker.collisions` (FCL,
-        exact narrow phase); empty when ``q`` is valid. Out-of-bounds reasons
-        are listed under the key ``""``.
+        exact narrow phase); empty when ``q`` is valid. A link is listed from
+        the reason's ``links`` (both links of a self-collision), so an
+        obstacle named ``"crate near link 'link2'"`` marks no ``link2``.
+        Out-of-bounds and non-finite reasons are listed under the key ``""``.
     """
     out: dict[str, list[str]] = {}
     for reason in checker.collisions(np.asarray(q, dtype=float)):
-        links = _LINK_RE.findall(reason)
-        for link in links or [""]:
-            out.setdefault(link, []).append(reason)
+        for link in reason.links or ("",):
+            out.setdefault(link, []).append(str(reason))
     return out
 
 
@@ -80,6 +82,9 @@ class PathViewer:
         Where to listen; port 0 picks a free one.
     frames : int
         About how many animation states the densified path gets.
+    note : str, optional
+        One line shown under the state in the panel (escaped), e.g. why
+        there is no path.
 
     Attributes
     ----------
@@ -104,8 +109,10 @@ class PathViewer:
         port: int = 0,
         frames: int = 240,
         title: str = "cspace_ompl view",
+        note: str | None = None,
     ) -> None:
         self.checker = checker
+        self.note = note
         self.spec = checker.spec
         self.metric = metric
         self.states = self._animation_states(path, start, frames)
@@ -157,12 +164,15 @@ class PathViewer:
         kin = self.checker.kin
         self._frames = {}
         for link in kin.link_names:
-            self._frames[link] = scene.add_frame(f"/robot/{link}", show_axes=False)
+            self._frames[link] = scene.add_frame(f"/robot/{node_name(link)}", show_axes=False)
         self._visuals: dict[str, list] = {}
         self._colors = {}
         for part in visual_parts(self.checker.model):
             h = scene.add_mesh_simple(
-                f"/robot/{part.link}/{part.name}", part.vertices, part.faces, color=part.color
+                f"/robot/{node_name(part.link)}/{node_name(part.name)}",
+                part.vertices,
+                part.faces,
+                color=part.color,
             )
             self._visuals.setdefault(part.link, []).append(h)
             self._colors[id(h)] = part.color
@@ -170,7 +180,7 @@ class PathViewer:
         for part in collision_parts(self.checker):
             self._collision.append(
                 scene.add_mesh_simple(
-                    f"/robot/{part.link}/collision/{part.name}",
+                    f"/robot/{node_name(part.link)}/collision/{node_name(part.name)}",
                     part.vertices,
                     part.faces,
                     color=part.color,
@@ -180,7 +190,7 @@ class PathViewer:
             )
         for part in obstacle_parts(self.checker.world):
             scene.add_mesh_simple(
-                f"/scene/{part.name}",
+                f"/scene/{node_name(part.name)}",
                 part.vertices,
                 part.faces,
                 color=part.color,
@@ -281,13 +291,15 @@ class PathViewer:
             self.status.content = self._status_text()
 
     def _status_text(self) -> str:
+        """The panel's markdown; every name in it comes from a file, so it is escaped."""
         n = len(self.states)
         head = f"**state {self.index + 1} / {n}**"
+        note = f"\n\n{page_text(self.note)}" if self.note else ""
         if not self.colliding:
-            return head + " · valid"
+            return head + " · valid" + note
         reasons = sorted({r for rs in self.colliding.values() for r in rs})
-        lines = "\n".join(f"- {r}" for r in reasons[:6])
-        return f"{head} · **in collision**\n\n{lines}"
+        lines = "\n".join(f"- {page_text(r)}" for r in reasons[:6])
+        return f"{head} · **in collision**{note}\n\n{lines}"
 
     def set_playing(self, playing: bool) -> None:
         """Start or pause the animation."""
