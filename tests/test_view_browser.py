@@ -12,6 +12,7 @@ a failure; elsewhere the tests are skipped with the reason.
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
 import socket
@@ -34,6 +35,7 @@ from cspace_ompl.geometry2d import (
 )
 from cspace_ompl.webview._arm_cspace import FREE_RGB, PALETTE, MovableObstacle
 from cspace_ompl.webview._browser import (
+    ACTION_TIMEOUT_S,
     CHROMIUM_ARGS,
     find_chromium,
     settle,
@@ -66,6 +68,7 @@ class Served:
     def __init__(self, browser, page_obj) -> None:
         self.obj = page_obj
         self.tab = browser.new_page(viewport={"width": 1280, "height": 800})
+        self.tab.set_default_timeout(ACTION_TIMEOUT_S * 1000)  # software WebGL, loaded CPU
         self.tab.goto(page_obj.url)
         wait_for_scene(self.tab)
 
@@ -408,3 +411,154 @@ def test_minkowski_vertex_drag_updates_the_sum_and_the_cobstacle(serve):
     c = img[px[:, 1].astype(int), px[:, 0].astype(int)]
     purple = (c[:, 2] > c[:, 1] + 20) & (c[:, 0] > c[:, 1])  # blue and red above green
     assert purple.mean() > 0.9
+
+
+# -- hardening (issue 23) ------------------------------------------------------------------
+
+HOSTILE_NAMES = (
+    '<img src=x onerror="window.__pwned_img = 1">',
+    '<iframe srcdoc="<script>parent.__pwned_iframe = 1</script>"></iframe>',
+)
+
+
+@contextlib.contextmanager
+def tab_at(browser, url: str):
+    """A tab on ``url``, without waiting for the 3-D scene (these tests read the DOM)."""
+    tab = browser.new_page(viewport={"width": 1280, "height": 800})
+    tab.set_default_timeout(ACTION_TIMEOUT_S * 1000)
+    try:
+        tab.goto(url)
+        yield tab
+    finally:
+        tab.close()
+
+
+def _flags(tab) -> list:
+    return tab.evaluate("() => [window.__pwned_img ?? null, window.__pwned_iframe ?? null]")
+
+
+def test_names_holding_html_run_no_script_and_show_as_text(browser, tmp_path):
+    """Finding 1: an obstacle name went unescaped into viser's markdown panel."""
+    import textwrap
+
+    from cspace_ompl.scene._scene import load_scene
+    from cspace_ompl.webview import PathViewer
+    from cspace_ompl.webview._server import ViewServer
+
+    # The control: the same names as raw markdown in a bare viser page do run.
+    with ViewServer() as bare:
+        for name in HOSTILE_NAMES:
+            bare.server.gui.add_markdown(name)
+        with tab_at(browser, bare.url) as tab:
+            assert wait_until(lambda: _flags(tab)[1] == 1, timeout=60), _flags(tab)
+
+    obstacles = "\n".join(
+        f"  - {{name: {n!r}, type: cylinder, radius: 0.1, length: 1.0, "
+        f"pose: {{xyz: [{0.3 + 0.4 * k}, 0.0, 0.0]}}}}"
+        for k, n in enumerate(HOSTILE_NAMES)
+    )
+    f = tmp_path / "hostile.yaml"
+    f.write_text(
+        textwrap.dedent(
+            f"""\
+            name: hostile
+            robot: {{urdf: {ROOT / "robots" / "planar_2r.urdf"}}}
+            queries: [{{name: q, start: [0.0, 1.5708], goal: [1.0, 1.5708]}}]
+            obstacles:
+            """
+        )
+        + obstacles
+        + "\n"
+    )
+    checker = load_scene(f).checker
+    assert {r.obstacle for r in checker.collisions([0.0, np.pi / 2])} == set(HOSTILE_NAMES)
+    with (
+        PathViewer(checker, start=[0.0, np.pi / 2], note=HOSTILE_NAMES[1]) as v,
+        tab_at(browser, v.url) as tab,
+    ):
+
+        def text() -> str:
+            return tab.evaluate("() => document.body.innerText")
+
+        assert wait_until(lambda: "in collision" in text(), timeout=60)
+        time.sleep(1.0)  # an iframe's script would have run by now (it ran in the control)
+        assert _flags(tab) == [None, None]
+        for name in HOSTILE_NAMES:
+            assert f"hits obstacle '{name}'" in text()  # the literal characters
+        assert HOSTILE_NAMES[1] in text()  # the note
+        assert tab.evaluate("() => document.querySelectorAll('iframe, img[onerror]').length") == 0
+
+
+def _try_websocket(tab, url: str) -> str:
+    import viser
+
+    return tab.evaluate(
+        """([url, proto]) => new Promise((resolve) => {
+            const ws = new WebSocket(url, [proto]);
+            ws.onopen = () => { resolve("open"); ws.close(); };
+            ws.onerror = () => resolve("refused");
+        })""",
+        [url, f"viser-v{viser.__version__}"],
+    )
+
+
+def test_a_page_of_another_origin_cannot_open_the_viewer_websocket(browser):
+    """Finding 2: any page could read the scene through the websocket."""
+    import http.server
+    import threading
+
+    from cspace_ompl.webview import MinkowskiPage
+
+    page = MinkowskiPage()
+    ws_url = f"ws://127.0.0.1:{page.view.port}"
+    with tab_at(browser, page.url) as tab:
+        assert _try_websocket(tab, ws_url) == "open"  # the viewer's own page
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def do_GET(self):
+            body = b"<!doctype html><title>elsewhere</title>"
+            self.send_response(200)
+            self.send_header("Content-Type", "text/html")
+            self.send_header("Content-Length", str(len(body)))
+            self.end_headers()
+            self.wfile.write(body)
+
+        def log_message(self, *args):
+            pass
+
+    other = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Quiet)
+    threading.Thread(target=other.serve_forever, daemon=True).start()
+    try:
+        with tab_at(browser, f"http://127.0.0.1:{other.server_address[1]}/") as tab:
+            assert _try_websocket(tab, ws_url) == "refused"
+    finally:
+        other.shutdown()
+        other.server_close()
+        page.stop()
+
+
+def test_screenshot_of_a_server_on_ipv6_loopback(browser, tmp_path):
+    """Finding 9: the URL was printed as http://::1:PORT and the screenshot failed.
+
+    In a subprocess: Playwright's sync API does not nest inside this module's browser.
+    """
+    import subprocess
+    import sys
+
+    try:
+        with socket.socket(socket.AF_INET6) as probe:
+            probe.bind(("::1", 0))
+    except OSError:
+        pytest.skip("no IPv6 loopback here")
+    out = tmp_path / "v6.png"
+    argv = ["explore", "minkowski", "--host", "::1", "--screenshot", str(out)]
+    run = subprocess.run(
+        [sys.executable, "-m", "cspace_ompl.cli", *argv],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.strip() == f"wrote {out}" and run.stderr == ""
+    img = rgb(out.read_bytes())
+    assert img.shape == (800, 1280, 3) and img.std() > 10  # a rendered page, not blank

@@ -20,6 +20,7 @@ from pathlib import Path
 from ..errors import CliError
 
 __all__ = [
+    "ACTION_TIMEOUT_S",
     "CHROMIUM_ARGS",
     "VIEWPORT",
     "browser_page",
@@ -30,6 +31,9 @@ __all__ = [
 ]
 
 VIEWPORT = (1280, 800)
+#: Playwright's default of 30 s per action is too short for a software-rendered
+#: screenshot on a loaded machine (seen: 2 cores at load 10-15).
+ACTION_TIMEOUT_S = 120.0
 SOFTWARE_NOTICE_ID = "webgl-software-rendering"
 CHROMIUM_ARGS = (
     "--no-sandbox",
@@ -80,6 +84,7 @@ def browser_page(url: str, viewport: tuple[int, int] = VIEWPORT) -> Iterator[obj
     exe = find_chromium()
     try:
         from playwright.sync_api import Error as PlaywrightError
+        from playwright.sync_api import TimeoutError as PlaywrightTimeout
         from playwright.sync_api import sync_playwright
     except ImportError:
         raise CliError(
@@ -93,8 +98,14 @@ def browser_page(url: str, viewport: tuple[int, int] = VIEWPORT) -> Iterator[obj
             raise CliError(f"Chromium ({exe}) did not start: {first}") from None
         try:
             page = browser.new_page(viewport={"width": viewport[0], "height": viewport[1]})
+            page.set_default_timeout(ACTION_TIMEOUT_S * 1000)
             page.goto(url)
             yield page
+        except PlaywrightTimeout:
+            raise CliError(
+                f"Chromium did not render {url} within {ACTION_TIMEOUT_S:.0f} s",
+                hint="the machine may be overloaded: retry",
+            ) from None
         finally:
             browser.close()
 
