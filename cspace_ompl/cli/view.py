@@ -243,8 +243,8 @@ def _arm_explorer(args, obstacles):
             start, goal = query.start, _joint_goal(query)
             if goal is None and not args.goal:
                 raise CliError(
-                    f"{args.scene}: query '{query.name}' has a pose goal; the explorer plans "
-                    "between joint configurations",
+                    f"{args.scene}: query '{query.name}' has a pose goal (or alternatives); "
+                    "the explorer plans between joint configurations",
                     hint=f"give --goal {','.join(['Q'] * n)} (radians), or a joint goal in the "
                     "scene",
                 )
@@ -301,8 +301,8 @@ def se2_explorer_from_args(args, discs):
             raise CliError(
                 f"{args.scene}: the robot is not an SE(2) body (its C-space is "
                 f"{' × '.join(symbols)}: {', '.join(scene.spec.columns)})",
-                hint="explore se2 takes a body on one planar joint (tests/data/scenes/"
-                "lbody_gap.yaml); for a planar arm use explore 2r or 3r --scene",
+                hint="explore se2 takes a scene whose robot is one body on a planar joint; "
+                "for a planar arm use explore 2r or 3r --scene",
             )
         for ob in planar_obstacles(scene.checker.world):
             obstacles.append(
