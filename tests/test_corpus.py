@@ -15,24 +15,23 @@ whose joints have zero-width limits) moves its only way: on a floating base.
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sysconfig
 import warnings
 from pathlib import Path
 
-import numpy as np
 import pytest
+from corpus_cases import (
+    ERD,
+    SHARE,
+    WORKSPACE,
+    matching_srdf,
+    plan_small_motion,
+    urdfdom_accepts,
+)
 
 import cspace_ompl as co
-from cspace_ompl.collision import RobotChecker, auto_disabled_pairs
 from cspace_ompl.robot import load_robot, parse_srdf
-from cspace_ompl.spaces._components import SE3, Interval
 
-PREFIX = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix"
-SHARE = PREFIX / "share"
-CORPUS = SHARE / "example-robot-data" / "robots"
-WORKSPACE = [[-2.0, -2.0, -2.0], [2.0, 2.0, 2.0]]
+CORPUS = ERD
 
 pytestmark = pytest.mark.skipif(
     not CORPUS.is_dir(), reason="example-robot-data is in the test extra: pip install -e .[test]"
@@ -44,19 +43,6 @@ EXPECTED_REFUSALS = {"ur_description/urdf/ur3.urdf": "the robot has no links"}
 
 def corpus_files() -> list[Path]:
     return sorted(CORPUS.rglob("*.urdf"))
-
-
-def urdfdom_accepts(path: Path) -> bool:
-    env = {**os.environ, "LD_LIBRARY_PATH": str(PREFIX / "lib")}
-    proc = subprocess.run(
-        [str(PREFIX / "bin" / "check_urdf"), str(path)], capture_output=True, env=env, timeout=60
-    )
-    return proc.returncode == 0
-
-
-def matching_srdf(path: Path) -> Path | None:
-    srdf = path.parent.parent / "srdf" / f"{path.stem}.srdf"
-    return srdf if srdf.is_file() else None
 
 
 @pytest.fixture(scope="module")
@@ -130,23 +116,55 @@ def test_virtual_joints_of_the_corpus_srdfs(loaded):
         assert model.joints[0].type == kind and model.topology == top
 
 
-def small_motion(spec, sign: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
-    """Mid-range (0 when unbounded) to ``sign · 0.3`` further in every joint, clamped."""
-    start, goal = [], []
-    d = 0.3 * sign
-    for comp in spec.components:
-        if isinstance(comp, Interval):
-            mid = 0.5 * (comp.lower + comp.upper)
-            start.append(mid)
-            goal.append(min(max(mid + d, comp.lower), comp.upper))
-        elif isinstance(comp, SE3):
-            mid = 0.5 * (np.add(comp.lower, comp.upper))
-            start.extend([*mid, 0, 0, 0, 1])
-            goal.extend([*(mid + d), 0, 0, np.sin(d / 2), np.cos(d / 2)])  # d rad about z
-        else:  # a circle
-            start.append(0.0)
-            goal.append(d)
-    return np.array(start), np.array(goal)
+#: urdfdom's leniency as met in the other corpora (benchmarks/corpus_sweep.py), written
+#: out here: (name, collision geometry of link 'l1', limits of joint 'j2').
+QUIRK_CASES = [
+    ("plane_implicit", '<plane normal="0 0 1"/>', 'lower="-1" upper="1"'),  # pybullet_data
+    ("concave_box", '<cdf filename="concave_box.cdf" scale="1 1 1"/>', 'lower="-1" upper="1"'),
+    ("racecar_scale4", '<mesh scale="1 1 1 1" filename="MESH"/>', 'lower="-1" upper="1"'),
+    ("ridgeback_999999", '<box size="0.1 0.1 0.1"/>', 'lower="-999999" upper="999999"'),  # rtb
+]
+
+
+@pytest.mark.parametrize(("name", "geometry", "limits"), QUIRK_CASES)
+def test_quirks_of_the_other_corpora_load_and_plan(tmp_path, name, geometry, limits):
+    """Files urdfdom accepts by dropping an element or reading a huge limit: load, parse in
+    yourdfpy, and plan the small motion, like the corpus files."""
+    import io
+
+    import yourdfpy
+
+    mesh = Path(__file__).resolve().parents[1] / "robots/arm7_description/meshes/hand.stl"
+    (tmp_path / "m.stl").write_bytes(mesh.read_bytes())
+    geometry = geometry.replace("MESH", "m.stl")
+    box = '<collision><geometry><box size="0.05 0.05 0.2"/></geometry></collision>'
+    joint = (
+        '<joint name="{n}" type="revolute"><parent link="{a}"/><child link="{b}"/>'
+        '<origin xyz="0 0 {z}"/><axis xyz="0 1 0"/><limit {lim} effort="1" velocity="1"/></joint>'
+    )
+    text = (
+        f'<?xml version="1.0"?>\n<robot name="{name}"><link name="base">{box}</link>'
+        f"<link name='l1'><visual><geometry>{geometry}</geometry></visual>"
+        f"<collision><geometry>{geometry}</geometry></collision></link><link name='l2'>{box}</link>"
+        + joint.format(n="j1", a="base", b="l1", z=0.3, lim='lower="-1" upper="1"')
+        + joint.format(n="j2", a="l1", b="l2", z=0.3, lim=limits)
+        + "</robot>\n"
+    )
+    p = tmp_path / f"{name}.urdf"
+    p.write_text(text)
+    assert urdfdom_accepts(p)
+    with pytest.warns(co.QuirkWarning) as rec:
+        model = load_robot(p)
+    quirks = [str(w.message) for w in rec if issubclass(w.category, co.QuirkWarning)]
+    if "999999" in limits:
+        assert model.topology == "S¹ × I" and len(quirks) == 1 and "no limit" in quirks[0]
+    else:
+        assert model.links["l1"].collisions == [] and model.topology == "I²"
+        assert any("link 'l1' has no collision geometry left" in q for q in quirks)
+    u = yourdfpy.URDF.load(io.BytesIO(model._data.data), build_scene_graph=True, load_meshes=False)
+    assert {link.name for link in u.robot.links} == {"base", "l1", "l2"}
+    ok, why = plan_small_motion(model)
+    assert ok, why
 
 
 def test_loadable_robots_plan_a_small_motion(loaded, tmp_path, monkeypatch):
@@ -160,29 +178,13 @@ def test_loadable_robots_plan_a_small_motion(loaded, tmp_path, monkeypatch):
                 model = load_robot(
                     CORPUS / rel, package_roots=[SHARE], workspace=WORKSPACE, base="se3"
                 )
-            srdf_path = matching_srdf(CORPUS / rel)
-            pairs = [(a, b) for a, b, _ in auto_disabled_pairs(model)]
-            chk = RobotChecker(model, srdf=parse_srdf(srdf_path) if srdf_path else None, acm=pairs)
-            start, goal = small_motion(chk.spec)
-            if not chk.is_valid(start):
-                failed[rel] = f"start in collision: {chk.explain(start)}"
-                continue
-            if not chk.is_valid(goal):
-                # +0.3 in every joint at once can fold a hand or cross the legs: a real
-                # self-collision, so the mirrored motion (-0.3) is tried instead
-                why = chk.explain(goal)
-                start, goal = small_motion(chk.spec, -1.0)
-                mirrored.append(rel)
-                if not chk.is_valid(goal):
-                    failed[rel] = f"both goals (±0.3) in self-collision: {why}; {chk.explain(goal)}"
-                    continue
-            res = co.plan(chk, start, goal, planner="RRTConnect", time=5.0, seed=1)
-            if not res.solved:
-                failed[rel] = "not solved in 5 s"
-                continue
-            dense = chk.spec.densify(res.path, 0.005)
-            assert chk.is_valid_batch(dense).all(), f"{rel}: the path collides when re-checked"
-            planned.append(rel)
+            ok, why = plan_small_motion(model, matching_srdf(CORPUS / rel))
+            if ok:
+                planned.append(rel)
+                if why == "mirrored":
+                    mirrored.append(rel)
+            else:
+                failed[rel] = why
     share = len(planned) / len(models)
     print(f"\ncorpus: {len(models)} loadable, {len(planned)} planned ({share:.0%})")
     print(f"mirrored (-0.3): {mirrored}")

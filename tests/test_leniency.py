@@ -95,10 +95,156 @@ def test_unlimited_prismatic_takes_workspace_bounds_or_says_so(tmp_path):
     assert "bounds=" in err.value.hint
 
 
-def test_the_1e4_cap_stays_below_the_sentinel(tmp_path):
-    p = urdf(tmp_path, joint(limit='lower="-5e4" upper="1"'))
-    with pytest.raises(co.ModelError, match="larger than 10000"):
-        load_robot(p)
+@pytest.mark.parametrize(
+    "limit", ['lower="-999999" upper="999999"', 'lower="-5e4" upper="1"', 'lower="-1" upper="1e7"']
+)
+def test_limits_over_the_cap_mean_no_limit_whatever_their_size(tmp_path, limit):
+    """±999999 (Robotics Toolbox xacro models) and anything else over 1e4: no limit."""
+    p = urdf(tmp_path, joint(limit=limit))
+    m, quirks = load_warning(p)
+    assert m.topology == "S¹" and m.joint_by_name["j1"].quirk == "no limit"
+    assert len(quirks) == 1 and "joint 'j1'" in quirks[0] and str(p) in quirks[0]
+    assert "beyond the 10000 cap (max_coordinate) is read as no limit" in quirks[0]
+    prismatic = urdf(tmp_path, joint(jtype="prismatic", limit=limit))
+    m2, _ = load_warning(prismatic, workspace=[[-1, -1, -1], [1, 1, 1]])
+    comp = m2.spec.components[0]
+    assert (comp.lower, comp.upper) == pytest.approx((-np.sqrt(12), np.sqrt(12)))
+
+
+@pytest.mark.parametrize(
+    ("where", "text"),
+    [
+        ("origin", 'xyz="0 0 5e4"'),
+        ("box", 'size="1 1 2e4"'),
+        ("mesh scale", 'scale="1 1 2e4"'),
+        ("mimic", 'multiplier="3e4"'),
+    ],
+)
+def test_the_cap_stays_for_every_other_number(tmp_path, where, text):
+    if where == "origin":
+        p = urdf(tmp_path, joint().replace('xyz="0 0 0.1"', text))
+    elif where == "mimic":
+        two = joint() + joint("j2", parent="arm", child="tip", extra=f'<mimic joint="j1" {text}/>')
+        p = urdf(tmp_path, two, links='<link name="tip"/>')
+    else:
+        mesh = ROBOTS / "arm7_description/meshes/hand.stl"
+        geo = f"<box {text}/>" if where == "box" else f'<mesh filename="{mesh}" {text}/>'
+        links = f'<link name="tip"><collision><geometry>{geo}</geometry></collision></link>'
+        p = urdf(tmp_path, joint() + joint("j2", parent="arm", child="tip"), links=links)
+    with pytest.raises(co.ModelError, match=r"larger than 10000 \(max_coordinate\)") as err:
+        load_robot(p, allow_absolute=True)
+    assert "max_coordinate" in err.value.hint
+
+
+def geometry_urdf(tmp_path: Path, collisions: list[str], visuals: list[str] = ()) -> Path:
+    """A 1-joint robot whose link 'arm' has these collision and visual geometries."""
+    col = "".join(f"<collision><geometry>{g}</geometry></collision>" for g in collisions)
+    vis = "".join(f"<visual><geometry>{g}</geometry></visual>" for g in visuals)
+    p = tmp_path / "robot.urdf"
+    p.write_text(
+        '<?xml version="1.0"?>\n<robot name="t"><link name="base"/>'
+        f'<link name="arm">{vis}{col}</link>{joint()}</robot>\n'
+    )
+    return p
+
+
+def _yourdfpy_reads(model) -> dict[str, int]:
+    """Collision elements per link as yourdfpy parses the bytes the model hands it."""
+    import io
+
+    import yourdfpy
+
+    u = yourdfpy.URDF.load(
+        io.BytesIO(model._data.data),
+        build_scene_graph=True,
+        load_meshes=False,
+        load_collision_meshes=False,
+    )
+    return {link.name: len(link.collisions) for link in u.robot.links}
+
+
+@pytest.mark.parametrize(
+    "geo",
+    [
+        '<plane normal="0 0 1"/>',  # pybullet's plane_implicit.urdf
+        '<cdf filename="concave_box.cdf" scale="1 1 1"/>',  # pybullet's toys/concave_box.urdf
+        '<capsule radius="0.1" length="0.2"/>',
+    ],
+)
+def test_unknown_geometry_kind_is_dropped_saying_what_is_lost(tmp_path, geo):
+    kind = geo[1:].split()[0]
+    p = geometry_urdf(tmp_path, [geo])
+    m, quirks = load_warning(p)
+    assert m.links["arm"].collisions == [] and m.dof == 1
+    assert len(quirks) == 1
+    assert quirks[0].startswith(f"{p}: link 'arm' collision 0: geometry '{kind}' is not supported")
+    assert "dropped (urdfdom drops it too)" in quirks[0]
+    assert quirks[0].endswith("link 'arm' has no collision geometry left")
+    # yourdfpy (the naive baseline, the FK reference) refuses unknown tags: it gets the
+    # bytes without the dropped element
+    assert _yourdfpy_reads(m) == {"base": 0, "arm": 0}
+    # a link with other geometry keeps it, and the warning says so
+    p2 = geometry_urdf(tmp_path, ['<box size="0.1 0.1 0.1"/>', geo])
+    m2, quirks2 = load_warning(p2)
+    assert [g.kind for g in m2.links["arm"].collisions] == ["box"]
+    assert len(quirks2) == 1 and "collision 1:" in quirks2[0]
+    assert quirks2[0].endswith("link 'arm' keeps 1 other collision element(s)")
+    assert _yourdfpy_reads(m2) == {"base": 0, "arm": 1}
+
+
+def test_mesh_scale_of_four_values_drops_the_visual_and_the_collision(tmp_path):
+    """As in pybullet's racecar/racecar_differential.urdf: ``scale="1 1 1 1"``."""
+    from cspace_ompl.bench.naive import NaiveChecker
+    from cspace_ompl.collision import World
+
+    mesh = ROBOTS / "arm7_description/meshes/hand.stl"
+    bad = f'<mesh scale="1 1 1 1" filename="{mesh}"/>'
+    p = geometry_urdf(tmp_path, [bad, '<sphere radius="0.05"/>'], visuals=[bad])
+    m, quirks = load_warning(p, allow_absolute=True)
+    assert [g.kind for g in m.links["arm"].collisions] == ["sphere"]
+    assert len(quirks) == 2
+    col = next(q for q in quirks if "collision 0" in q)
+    vis = next(q for q in quirks if "visual 0" in q)
+    assert "mesh scale '1 1 1 1' has 4 values, expected 3" in col
+    assert col.endswith("link 'arm' keeps 1 other collision element(s)")
+    assert "only drawn" in vis
+    assert _yourdfpy_reads(m) == {"base": 0, "arm": 1}
+    # the naive baseline builds from those bytes and agrees with the kept sphere
+    naive = NaiveChecker(m, World([]))
+    assert len(naive.objects) == 1
+
+
+@pytest.mark.parametrize(
+    ("geo", "why"),
+    [
+        ('<box size="1 2"/>', "box size '1 2' has 2 values, expected 3"),
+        ('<box size="a b c"/>', "is not 3 numbers"),
+        ("<box/>", "box size is missing"),
+        ("<sphere/>", "sphere radius is missing"),
+        ('<cylinder radius="nan" length="1"/>', "cylinder radius 'nan' is not finite"),
+        ("<mesh/>", "mesh has no filename"),
+        ("", "has no geometry"),
+    ],
+)
+def test_collision_elements_urdfdom_cannot_parse_are_dropped(tmp_path, geo, why):
+    p = geometry_urdf(tmp_path, [geo], visuals=[geo])
+    m, quirks = load_warning(p)
+    assert m.links["arm"].collisions == []
+    col = [q for q in quirks if "collision 0" in q]
+    vis = [q for q in quirks if "visual 0" in q]
+    assert len(col) == 1 and len(vis) == 1 and len(quirks) == 2
+    assert why in col[0] and col[0].endswith("link 'arm' has no collision geometry left")
+    assert _yourdfpy_reads(m) == {"base": 0, "arm": 0}
+
+
+def test_visual_elements_are_dropped_with_one_warning_per_file(tmp_path):
+    p = geometry_urdf(tmp_path, ['<box size="0.1 0.1 0.1"/>'], visuals=["<plane/>"] * 3)
+    m, quirks = load_warning(p)
+    assert len(quirks) == 1 and "visual 0" in quirks[0] and "2 more like it" in quirks[0]
+    assert len(m.links["arm"].collisions) == 1
+    # what urdfdom keeps in a visual element (a zero box) is not ours to refuse
+    p2 = geometry_urdf(tmp_path, ['<box size="0.1 0.1 0.1"/>'], visuals=['<box size="0 0 0"/>'])
+    assert load_warning(p2)[1] == []
 
 
 @pytest.mark.parametrize(
@@ -164,10 +310,12 @@ def test_xml_declaration_quirks(tmp_path, decl):
     assert m.dof == 1 and len(quirks) == 1 and "XML declaration" in quirks[0]
 
 
-def test_huge_velocity_means_no_velocity_limit(tmp_path):
-    p = urdf(tmp_path, joint().replace("velocity='1'", "velocity='1e16'"))
-    m, _ = load_warning(p)
+@pytest.mark.parametrize("velocity", ["1e16", "5e4"])
+def test_huge_velocity_means_no_velocity_limit(tmp_path, velocity):
+    p = urdf(tmp_path, joint().replace("velocity='1'", f"velocity='{velocity}'"))
+    m, quirks = load_warning(p)
     assert m.joint_by_name["j1"].velocity is None
+    assert len(quirks) == 1 and f"velocity {velocity} beyond the 10000 cap" in quirks[0]
 
 
 # -- SRDF ---------------------------------------------------------------------------------

@@ -67,7 +67,9 @@ def test_unknown_joint_type(tmp_path):
     assert "continuous" in e.hint and "floating" in e.hint
 
 
-def test_unknown_geometry(tmp_path):
+def test_unknown_geometry_is_dropped_not_refused(tmp_path):
+    """urdfdom drops a collision element of an unknown kind: a warning, not an error
+    (the leniency table; ``test_leniency.py`` checks the wording)."""
     body = GOOD_JOINT.replace('<link name="arm"/>', "")
     p = write(
         tmp_path,
@@ -75,8 +77,9 @@ def test_unknown_geometry(tmp_path):
         '<capsule radius="1" length="2"/></geometry></collision></link>' + body,
         links=False,
     )
-    e = expect(p, "geometry 'capsule' is not supported", element="link 'arm' collision 0")
-    assert "mesh" in e.hint
+    with pytest.warns(co.QuirkWarning, match="link 'arm' collision 0: geometry 'capsule'"):
+        m = load_robot(p)
+    assert m.links["arm"].collisions == []
 
 
 def test_missing_mesh_file(tmp_path):
@@ -137,12 +140,14 @@ def test_kinematic_loop(tmp_path):
     expect(write(tmp_path, body), "kinematic loop")
 
 
-def test_negative_and_nan_sizes(tmp_path):
+def test_sizes_without_meaning_are_refused(tmp_path):
+    """What urdfdom keeps but no collision shape can be (urdfdom *drops* NaN and a wrong
+    count of numbers, and so does this library: see ``test_leniency.py``)."""
     for geo, match in [
         ('<box size="1 -1 1"/>', "must be positive"),
         ('<sphere radius="0"/>', "must be positive"),
-        ('<cylinder radius="nan" length="1"/>', "not finite"),
-        ('<box size="1 1"/>', "has 2 values"),
+        ('<cylinder radius="-1" length="1"/>', "must be positive"),
+        ('<mesh filename="m.stl" scale="1 0 1"/>', "has a zero"),
     ]:
         p = write(
             tmp_path,
@@ -237,4 +242,13 @@ def test_srdf_errors(tmp_path):
 
 def test_absurd_magnitudes_are_refused(tmp_path):
     body = GOOD_JOINT.replace('xyz="0 0 0.1"', 'xyz="0 0 1e308"')
-    expect(write(tmp_path, body), "larger than 10000")
+    e = expect(write(tmp_path, body), "larger than 10000")
+    assert "max_coordinate" in e.hint
+    from cspace_ompl import _limits
+
+    _limits.set_limit("max_coordinate", 1e5)
+    try:  # the cap is the max_coordinate limit: raising it lets the number through
+        body = GOOD_JOINT.replace('xyz="0 0 0.1"', 'xyz="0 0 2e4"')
+        assert load_robot(write(tmp_path, body, name="r2.urdf")).dof == 1
+    finally:
+        _limits.reset_limits()

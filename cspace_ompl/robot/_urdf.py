@@ -5,6 +5,12 @@ This is the strict front end of robot loading: it checks the whole file
 files) and produces :class:`UrdfData`, so that nothing downstream -- yourdfpy
 included -- ever meets a file it could crash on. Every error names the file,
 the element and a fix.
+
+It is as lenient as urdfdom 6 where urdfdom is lenient, with one
+:class:`~cspace_ompl.QuirkWarning` each: a ``<collision>`` or ``<visual>``
+element urdfdom cannot parse (an unknown geometry kind, a mesh ``scale`` of 4
+values) is dropped, and a joint limit beyond the ``max_coordinate`` cap means
+"no limit". yourdfpy gets the bytes without the dropped elements.
 """
 
 from __future__ import annotations
@@ -16,7 +22,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from lxml import etree
 
+from .._limits import limit_hint
 from .._quirks import grouped_quirks, warn_quirk
 from ..errors import ModelError
 from ._resources import resolve_resource
@@ -35,12 +43,27 @@ JOINT_TYPES = {
 }
 GEOMETRY_TYPES = ("box", "cylinder", "sphere", "mesh")
 
-#: Largest geometry dimension, origin offset and joint limit accepted (metres or
-#: radians): anything larger is a typo, and would overflow later arithmetic.
-MAX_MAGNITUDE = 1e4
-#: A joint limit (or velocity) of at least this magnitude is a "no limit" sentinel
-#: (files write ±1e16, or ±1.79e308): read as no limit, with a warning.
-NO_LIMIT = 1e6
+
+def _cap() -> float:
+    """The magnitude cap on every URDF number (metres or radians): ``max_coordinate``.
+
+    Anything larger is a typo, and would overflow later arithmetic -- except a
+    joint limit, where a number over the cap is read as "no limit" (files write
+    ±999999, ±1e16 or ±1.79e308 for that).
+    """
+    from .._limits import get_limit
+
+    return get_limit("max_coordinate")
+
+
+class _Unparsable(ModelError):
+    """A value urdfdom cannot parse either: missing, not numbers, the wrong count, NaN.
+
+    In a joint it refuses the file, as urdfdom does. In a ``<collision>`` or
+    ``<visual>`` element (with an unknown geometry kind, a missing attribute or
+    a mesh without a filename) urdfdom 6 drops that element and keeps the file,
+    and so does :func:`parse_urdf`, with a warning.
+    """
 
 
 @dataclass(frozen=True)
@@ -101,13 +124,14 @@ class UrdfData:
     links: dict[str, LinkData]
     joints: list[JointData]
     root: str
+    #: the file's bytes for yourdfpy (re-serialised without dropped elements, if any)
     data: bytes = field(repr=False, default=b"")
 
 
 def _floats(text: str | None, n: int, what: str, file, element, default=None) -> tuple:
     if text is None:
         if default is None:
-            raise ModelError(
+            raise _Unparsable(
                 f"{what} is missing", file=file, element=element, hint=f"give {n} numbers"
             )
         return default
@@ -115,32 +139,33 @@ def _floats(text: str | None, n: int, what: str, file, element, default=None) ->
     try:
         vals = tuple(float(p) for p in parts)
     except ValueError:
-        raise ModelError(
+        raise _Unparsable(
             f"{what} {text!r} is not {n} numbers",
             file=file,
             element=element,
             hint=f"write {n} space-separated numbers",
         ) from None
     if len(vals) != n:
-        raise ModelError(
+        raise _Unparsable(
             f"{what} {text!r} has {len(vals)} values, expected {n}",
             file=file,
             element=element,
             hint=f"write {n} space-separated numbers",
         )
     if not all(math.isfinite(v) for v in vals):
-        raise ModelError(
+        raise _Unparsable(
             f"{what} {text!r} is not finite",
             file=file,
             element=element,
             hint="use finite numbers (no nan or inf)",
         )
-    if any(abs(v) > MAX_MAGNITUDE for v in vals):
+    cap = _cap()
+    if any(abs(v) > cap for v in vals):
         raise ModelError(
-            f"{what} {text!r} is larger than {MAX_MAGNITUDE:g}",
+            f"{what} {text!r} is larger than {cap:g} (max_coordinate)",
             file=file,
             element=element,
-            hint="use metres and radians of a real robot",
+            hint="use metres and radians of a real robot, or " + limit_hint("max_coordinate"),
         )
     return vals
 
@@ -149,7 +174,7 @@ def _float_attr(el, attr: str, what: str, file, element, default=None):
     text = el.get(attr)
     if text is None:
         if default is None:
-            raise ModelError(
+            raise _Unparsable(
                 f"{what} is missing", file=file, element=element, hint=f"add the '{attr}' attribute"
             )
         return default
@@ -170,22 +195,29 @@ def _origin(el, file, element) -> np.ndarray:
     return m
 
 
-def _geometry(col, link: str, idx: int, file, package_roots, allow_absolute) -> Geometry:
-    element = f"link '{link}' collision {idx}"
+def _geometry(
+    col, element: str, file, package_roots, allow_absolute, resolve: bool = True
+) -> Geometry:
+    """One ``<collision>`` (or ``<visual>``) element as a :class:`Geometry`.
+
+    Raises :class:`_Unparsable` for what urdfdom cannot parse either (the
+    caller drops the element), :class:`ModelError` for the rest. With
+    ``resolve=False`` (visual elements) a mesh file is not looked up.
+    """
     origin = _origin(col.find("origin"), file, element)
     geo = col.find("geometry")
     children = [c for c in geo] if geo is not None else []
     if geo is None or not children:
-        raise ModelError(
-            "collision has no geometry",
+        raise _Unparsable(
+            "has no geometry",
             file=file,
             element=element,
             hint="add <geometry> with a box, cylinder, sphere or mesh",
         )
-    shape = children[0]
+    shape = children[0]  # urdfdom reads the first one too
     kind = shape.tag
     if kind not in GEOMETRY_TYPES:
-        raise ModelError(
+        raise _Unparsable(
             f"geometry '{kind}' is not supported",
             file=file,
             element=element,
@@ -224,7 +256,7 @@ def _geometry(col, link: str, idx: int, file, package_roots, allow_absolute) -> 
         return Geometry("sphere", (r,), origin)
     uri = shape.get("filename")
     if not uri:
-        raise ModelError(
+        raise _Unparsable(
             "mesh has no filename", file=file, element=element, hint='add filename="package://..."'
         )
     scale = _floats(shape.get("scale"), 3, "mesh scale", file, element, default=(1.0, 1.0, 1.0))
@@ -235,8 +267,60 @@ def _geometry(col, link: str, idx: int, file, package_roots, allow_absolute) -> 
             element=element,
             hint="use non-zero scale factors",
         )
+    if not resolve:
+        return Geometry("mesh", scale, origin, uri=uri)
     path = resolve_resource(uri, file, package_roots, allow_absolute, element)
     return Geometry("mesh", scale, origin, filename=str(path), uri=uri)
+
+
+def _link(el, name: str, file, package_roots, allow_absolute) -> tuple[LinkData, list]:
+    """A ``<link>``'s collision geometry; returns it and the elements urdfdom would drop.
+
+    urdfdom 6 drops a ``<collision>`` or ``<visual>`` element it cannot parse
+    (an unknown geometry kind such as ``<plane>`` or ``<cdf>``, a mesh scale
+    of 4 values, a missing attribute) and loads the rest of the file. So does
+    this reader, with one warning per dropped collision element saying what
+    is lost, and one for all dropped visual elements of the file (they are
+    drawn only). Everything else wrong in a collision element is an error; in
+    a visual element, which nothing here uses, only what urdfdom drops counts.
+    """
+    link = LinkData(name)
+    dropped: list = []
+    lost: list[tuple[str, _Unparsable]] = []
+    for i, col in enumerate(el.findall("collision")):
+        try:
+            link.collisions.append(
+                _geometry(col, f"link '{name}' collision {i}", file, package_roots, allow_absolute)
+            )
+        except _Unparsable as exc:
+            dropped.append(col)
+            lost.append((f"link '{name}' collision {i}", exc))
+    for element, exc in lost:
+        left = (
+            f"link '{name}' has no collision geometry left"
+            if not link.collisions
+            else f"link '{name}' keeps {len(link.collisions)} other collision element(s)"
+        )
+        warn_quirk(
+            f"{exc.message}: the element is dropped (urdfdom drops it too); {left}",
+            file=file,
+            element=element,
+        )
+    for i, vis in enumerate(el.findall("visual")):
+        element = f"link '{name}' visual {i}"
+        try:
+            _geometry(vis, element, file, package_roots, allow_absolute, resolve=False)
+        except _Unparsable as exc:
+            dropped.append(vis)
+            warn_quirk(
+                f"{exc.message}: the element is dropped (urdfdom drops it too; it is only drawn)",
+                file=file,
+                element=element,
+                group="visual dropped",
+            )
+        except ModelError:
+            pass  # urdfdom keeps it, and nothing here reads visual geometry
+    return link, dropped
 
 
 def _joint(el, file, names: set[str]) -> JointData:
@@ -327,8 +411,8 @@ def _joint_limits(el, jtype: str, file, element: str):
         if math.isinf(lower) or math.isinf(upper):
             quirk = "no limit"
             warn_quirk(
-                f"limit [{lim.get('lower')}, {lim.get('upper')}] of magnitude >= {NO_LIMIT:g} "
-                "is read as no limit",
+                f"limit [{lim.get('lower')}, {lim.get('upper')}] beyond the {_cap():g} cap "
+                "(max_coordinate) is read as no limit (urdfdom accepts any magnitude)",
                 file=file,
                 element=element,
                 group="huge limits",
@@ -347,6 +431,13 @@ def _joint_limits(el, jtype: str, file, element: str):
     if lim is not None and lim.get("velocity") is not None:
         velocity = _limit_attr(lim, "velocity", file, element)
         if math.isinf(velocity):
+            warn_quirk(
+                f"velocity {lim.get('velocity')} beyond the {_cap():g} cap (max_coordinate) "
+                "is read as no velocity limit",
+                file=file,
+                element=element,
+                group="huge velocity",
+            )
             velocity = None
     return lower, upper, velocity, quirk
 
@@ -383,7 +474,11 @@ def _joint_mimic(el, jtype: str, file, element: str):
 
 
 def _limit_attr(lim, attr: str, file, element) -> float:
-    """A ``<limit>`` number: missing is 0 (as urdfdom reads it), ±inf past :data:`NO_LIMIT`."""
+    """A ``<limit>`` number: missing is 0 (as urdfdom reads it), ±inf past the cap.
+
+    Files write ±999999, ±1e16 or ±1.79e308 for "no limit", and urdfdom accepts
+    any magnitude; no real joint travels 1e4 m or rad (``max_coordinate``).
+    """
     text = lim.get(attr)
     if text is None:
         return 0.0
@@ -403,15 +498,8 @@ def _limit_attr(lim, attr: str, file, element) -> float:
             element=element,
             hint="use finite numbers (no nan)",
         )
-    if abs(v) >= NO_LIMIT:
+    if abs(v) > _cap():
         return math.copysign(math.inf, v)
-    if abs(v) > MAX_MAGNITUDE:
-        raise ModelError(
-            f"limit {attr} {text!r} is larger than {MAX_MAGNITUDE:g}",
-            file=file,
-            element=element,
-            hint=f"use metres and radians of a real robot, or >= {NO_LIMIT:g} for no limit",
-        )
     return v
 
 
@@ -425,9 +513,16 @@ def parse_urdf(
     Raises
     ------
     ModelError
-        For malformed XML, entity declarations, unknown joint or geometry types,
-        bad numbers, dangling or duplicate names, a link with two parents, a
+        For malformed XML, entity declarations, unknown joint types, bad
+        numbers, dangling or duplicate names, a link with two parents, a
         kinematic loop, several roots, mimic problems and missing meshes.
+
+    Warns
+    -----
+    QuirkWarning
+        For each collision element dropped as urdfdom drops it (an unknown
+        geometry kind, numbers it cannot parse), naming what the link has left;
+        for dropped visual elements; for limits read as "no limit".
     """
     with grouped_quirks():
         return _parse_urdf(path, package_roots, allow_absolute)
@@ -443,6 +538,7 @@ def _parse_urdf(path, package_roots, allow_absolute) -> UrdfData:
             hint="is this a URDF? (xacro files must be expanded first)",
         )
     links: dict[str, LinkData] = {}
+    changed = False  # elements dropped: yourdfpy gets the bytes without them
     for el in root_el.findall("link"):
         name = el.get("name")
         if not name:
@@ -459,10 +555,10 @@ def _parse_urdf(path, package_roots, allow_absolute) -> UrdfData:
                 element=f"link '{name}'",
                 hint="give every link a unique name",
             )
-        link = LinkData(name)
-        for i, col in enumerate(el.findall("collision")):
-            link.collisions.append(_geometry(col, name, i, file, package_roots, allow_absolute))
-        links[name] = link
+        links[name], dropped = _link(el, name, file, package_roots, allow_absolute)
+        for sub in dropped:
+            sub.getparent().remove(sub)
+            changed = True
     if not links:
         raise ModelError("the robot has no links", file=file, hint="add at least one <link>")
     joints: dict[str, JointData] = {}
@@ -504,6 +600,8 @@ def _parse_urdf(path, package_roots, allow_absolute) -> UrdfData:
         )
     _check_mimic(joints, file)
     name = root_el.get("name") or Path(file).stem
+    if changed:  # yourdfpy refuses unknown geometry kinds: hand it what was kept
+        data = etree.tostring(root_el, xml_declaration=True, encoding="UTF-8")
     return UrdfData(file, name, links, ordered, roots[0], data)
 
 
