@@ -30,6 +30,8 @@ max_self_pairs       1000000     self-collision candidate link pairs (n (n - 1) 
 max_obstacles        200000      obstacles of one scene
 max_queries          100000      queries of one scene
 max_check_states     5000000     states ``validate`` may check for one path
+max_pair_samples     1000000     random samples of the self-collision pair analysis
+                                 (``srdf --samples``; MoveIt's assistant: 10,000)
 ===================  ==========  ==================================================
 """
 
@@ -61,6 +63,7 @@ DEFAULTS: dict[str, float] = {
     "max_obstacles": 200_000,
     "max_queries": 100_000,
     "max_check_states": 5_000_000,
+    "max_pair_samples": 1_000_000,
 }
 
 #: OMPL's clock (``std::chrono`` nanoseconds in a signed 64-bit count) overflows

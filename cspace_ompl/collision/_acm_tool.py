@@ -106,6 +106,100 @@ def _mid_config(model: RobotModel) -> np.ndarray:
     return q
 
 
+#: Bytes the dense sphere prefilter may hold per batch, (n, P, 3) float64 three times over.
+_DENSE_BYTES = 64 * 2**20
+#: Above this many candidate pairs P, a k-d tree per sample finds the touching spheres:
+#: O(G log G + hits) for G shapes, instead of the dense O(P) = O(G²) per sample.
+_SPARSE_PAIRS = 20_000
+#: Configurations per forward-kinematics batch.
+_BATCH = 256
+
+
+def _check_samples(samples, what: str = "samples") -> int:
+    """``samples`` as an int in [1, ``max_pair_samples``], or an :class:`InputError`.
+
+    ``what`` names the argument in the message (the CLI's ``--samples``).
+    """
+    from .._limits import get_int_limit, limit_hint
+    from ..errors import InputError
+
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)):
+        raise InputError(f"{what} {samples!r} is not an integer", hint="give a count, e.g. 10000")
+    cap = get_int_limit("max_pair_samples")
+    if samples < 1:
+        raise InputError(f"{what} {samples} must be at least 1", hint="e.g. 10000")
+    if samples > cap:
+        raise InputError(
+            f"{what} {samples:,} is over the {cap:,} limit (max_pair_samples)",
+            hint="MoveIt's setup assistant samples 10,000 by default; "
+            + limit_hint("max_pair_samples"),
+        )
+    return int(samples)
+
+
+class _PairPrefilter:
+    """Which self pairs' bounding spheres touch, per sample, in bounded memory.
+
+    A pair ``(a, b)`` of shapes with sphere centres ``c`` and radii ``r`` is a
+    candidate when ``|c_a - c_b| <= (r_a + r_b)(1 + 1e-9) + 1e-12``, the
+    checker's own prefilter test; both paths below compute exactly that set.
+
+    * dense (P <= ``_SPARSE_PAIRS``): every pair at once, for as many samples
+      as ``_DENSE_BYTES`` allows (a 1,000-link chain's 499,500 pairs took a
+      (499500, 256, 3) array before: 3 GB);
+    * sparse: a k-d tree over the G centres returns the pairs closer than
+      ``2 max r`` (``scipy.spatial.cKDTree.query_pairs``); the exact test then
+      keeps the candidates among the self pairs (a sorted key lookup).
+    """
+
+    def __init__(self, chk: RobotChecker) -> None:
+        self.center = chk._center
+        self.radius = chk._radius
+        self.pairs = chk._pair_shapes
+        self.G = len(self.radius)
+        P = len(self.pairs)
+        self.sparse = P > _SPARSE_PAIRS
+        self.chunk = max(1, min(_BATCH, _DENSE_BYTES // max(1, P * 3 * 8 * 3)))
+        if self.sparse:
+            lo = np.minimum(self.pairs[:, 0], self.pairs[:, 1]).astype(np.int64)
+            hi = np.maximum(self.pairs[:, 0], self.pairs[:, 1]).astype(np.int64)
+            keys = lo * self.G + hi
+            self.order = np.argsort(keys, kind="stable")
+            self.keys = keys[self.order]
+            self.reach = 2.0 * float(self.radius.max()) * (1 + 1e-9) + 1e-12
+
+    def centers(self, poses: np.ndarray) -> np.ndarray:
+        """Sphere centres (n, G, 3) of shape poses (n, G, 4, 4)."""
+        return (poses[..., :3, :3] @ self.center[:, :, None])[..., 0] + poses[..., :3, 3]
+
+    def candidates(self, poses: np.ndarray) -> list[np.ndarray]:
+        """Per sample of ``poses`` (n, G, 4, 4), the indices of the candidate pairs."""
+        c = self.centers(poses)
+        if not self.sparse:
+            a, b = self.pairs[:, 0], self.pairs[:, 1]
+            bound = (self.radius[a] + self.radius[b]) * (1 + 1e-9) + 1e-12
+            out = []
+            for s in range(0, len(c), self.chunk):
+                d = np.linalg.norm(c[s : s + self.chunk, a] - c[s : s + self.chunk, b], axis=-1)
+                out.extend(np.flatnonzero(row) for row in d <= bound)
+            return out
+        from scipy.spatial import cKDTree
+
+        out = []
+        for ck in c:
+            near = cKDTree(ck).query_pairs(self.reach, output_type="ndarray")
+            if not len(near):
+                out.append(np.empty(0, dtype=np.int64))
+                continue
+            i, j = near[:, 0], near[:, 1]
+            d = np.linalg.norm(ck[i] - ck[j], axis=-1)
+            keep = d <= (self.radius[i] + self.radius[j]) * (1 + 1e-9) + 1e-12
+            keys = np.minimum(i, j)[keep].astype(np.int64) * self.G + np.maximum(i, j)[keep]
+            pos = np.minimum(np.searchsorted(self.keys, keys), len(self.keys) - 1)
+            out.append(np.sort(self.order[pos[self.keys[pos] == keys]]))
+        return out
+
+
 def sample_collision_pairs(
     model: RobotModel,
     samples: int = 10000,
@@ -116,22 +210,34 @@ def sample_collision_pairs(
 ) -> PairStatistics:
     """Count self-collisions of every non-adjacent link pair over random configurations.
 
+    Memory is bounded whatever the robot (see :class:`_PairPrefilter`); the
+    time is about ``samples`` times one forward kinematics pass, one sphere
+    prefilter (O(G log G) for robots of many shapes) and the FCL calls on
+    the candidates.
+
     Parameters
     ----------
     model : RobotModel
         Planar and floating joints are held at their default (they do not
         change self-collision).
     samples : int
+        At most the ``max_pair_samples`` limit (1,000,000 by default).
     rng : numpy.random.Generator, optional
     padding : float
         The robot padding the pairs will be checked with.
     progress : callable, optional
         Called as ``progress(done, samples)`` after each batch.
+
+    Raises
+    ------
+    InputError
+        ``samples`` not an integer in [1, ``max_pair_samples``].
     """
     import fcl
 
     from ..robot._adjacency import adjacent_link_pairs
 
+    samples = _check_samples(samples)
     rng = rng if rng is not None else np.random.default_rng(0)
     joints = [
         n for n in model.dof_joints if model.joint_by_name[n].type not in ("planar", "floating")
@@ -140,14 +246,15 @@ def sample_collision_pairs(
     counts = {tuple(p): 0 for p in chk.self_pairs}
     link_of = [chk.kin.link_names[i] for i in chk.shape_link]
     req = fcl.CollisionRequest()
+    prefilter = _PairPrefilter(chk)
 
     pair_shapes = chk._pair_shapes.tolist()
     objects = chk.objects
 
-    def colliding_pairs(poses, pmask) -> set[tuple[str, str]]:
+    def colliding_pairs(poses, ks) -> set[tuple[str, str]]:
         hit: set[tuple[str, str]] = set()
         placed: set[int] = set()
-        for k in np.flatnonzero(pmask).tolist():
+        for k in ks.tolist():
             a, b = pair_shapes[k]
             pair = (link_of[a], link_of[b])
             if pair in hit:
@@ -162,14 +269,11 @@ def sample_collision_pairs(
 
     done = 0
     while done < samples and counts:
-        n = min(256, samples - done)
-        Q = chk.spec.sample(rng, n)
-        poses = chk.shape_poses(Q)
-        _, pmask = chk._candidates(poses)
-        if pmask is not None:
-            for k in range(n):
-                for pair in colliding_pairs(poses[k], pmask[k]):
-                    counts[pair] += 1
+        n = min(_BATCH, samples - done)
+        poses = chk.shape_poses(chk.spec.sample(rng, n))
+        for k, ks in enumerate(prefilter.candidates(poses)):
+            for pair in colliding_pairs(poses[k], ks):
+                counts[pair] += 1
         done += n
         if progress is not None:
             progress(done, samples)
@@ -177,9 +281,7 @@ def sample_collision_pairs(
     if counts:
         for q_full in (model.default_config(), _mid_config(model)):
             poses0 = chk.shape_poses(chk.group.group_from_full(q_full[None]))
-            _, pmask0 = chk._candidates(poses0)
-            if pmask0 is not None:
-                default |= colliding_pairs(poses0[0], pmask0[0])
+            default |= colliding_pairs(poses0[0], prefilter.candidates(poses0)[0])
     geom_links = {chk.kin.link_names[i] for i in chk.shape_link}
     adjacent = {tuple(sorted(p)) for p in adjacent_link_pairs(model, geom_links) if len(p) == 2}
     return PairStatistics(samples, counts, default, adjacent)
@@ -239,21 +341,58 @@ def auto_disabled_pairs(
 
 
 class _ProgressBar:
-    """A one-line progress bar on stderr (only when stderr is a terminal)."""
+    """Progress of a long sampling run on stderr.
 
-    def __init__(self, label: str) -> None:
+    On a terminal: one bar redrawn in place. Elsewhere (a log, a pipe, CI): one
+    line every ``every_s`` seconds, with the count, the share, the time spent
+    and an estimate of the time left, so a long run is never silent; a run
+    shorter than ``every_s`` prints nothing.
+    """
+
+    def __init__(self, label: str, every_s: float | None = None, stream=None) -> None:
+        import time
+
         self.label = label
-        self.tty = sys.stderr.isatty()
+        self.stream = stream if stream is not None else sys.stderr
+        self.tty = self.stream.isatty()
+        self.every_s = _PROGRESS_EVERY_S if every_s is None else every_s
+        self._clock = time.monotonic
+        self.t0 = self._clock()
+        self.last = self.t0
 
     def __call__(self, done: int, total: int) -> None:
-        if not self.tty:
+        if self.tty:
+            width = 30
+            k = int(width * done / max(total, 1))
+            self.stream.write(f"\r{self.label}: [{'#' * k}{'.' * (width - k)}] {done}/{total}")
+            self.stream.flush()
             return
-        width = 30
-        k = int(width * done / max(total, 1))
-        sys.stderr.write(f"\r{self.label}: [{'#' * k}{'.' * (width - k)}] {done}/{total}")
-        sys.stderr.flush()
+        now = self._clock()
+        if now - self.last < self.every_s or done >= total:
+            return
+        self.last = now
+        spent = now - self.t0
+        left = spent * (total - done) / max(done, 1)
+        self.stream.write(
+            f"{self.label}: {done:,}/{total:,} samples ({100 * done / max(total, 1):.0f}%), "
+            f"{_duration(spent)} so far, about {_duration(left)} left\n"
+        )
+        self.stream.flush()
 
     def close(self) -> None:
         if self.tty:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+#: Seconds between progress lines when stderr is not a terminal.
+_PROGRESS_EVERY_S = 5.0
+
+
+def _duration(s: float) -> str:
+    """``42 s``, ``3 min``, ``2.5 h``."""
+    if s < 100:
+        return f"{s:.0f} s"
+    if s < 6000:
+        return f"{s / 60:.0f} min"
+    return f"{s / 3600:.1f} h"

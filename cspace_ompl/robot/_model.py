@@ -70,7 +70,10 @@ def _bounds_for(joint: JointData, n: int, bounds, workspace, file) -> tuple[tupl
             element=f"joint '{joint.name}'",
             hint=f"pass bounds={{'{joint.name}': [[xmin, xmax], [ymin, ymax]"
             + (", [zmin, zmax]" if n == 3 else "")
-            + "]} or a workspace",
+            + "]} or a workspace (a scene file: robot: {bounds: ...} or workspace:; "
+            f"cspace-ompl info and srdf: --bounds {joint.name}=XMIN,XMAX,YMIN,YMAX"
+            + (",ZMIN,ZMAX" if n == 3 else "")
+            + ")",
         )
     if b.shape != (n, 2) or not np.all(np.isfinite(b)) or np.any(b[:, 0] > b[:, 1]):
         raise ModelError(
@@ -106,7 +109,9 @@ def _prismatic_bounds(joint: JointData, bounds, workspace, file) -> tuple[float,
         "prismatic joint has no limit and no bounds were given",
         file=file,
         element=f"joint '{joint.name}'",
-        hint=f"pass bounds={{'{joint.name}': [min, max]}} or a workspace",
+        hint=f"pass bounds={{'{joint.name}': [min, max]}} or a workspace (a scene file: "
+        f"robot: {{bounds: ...}} or workspace:; cspace-ompl info and srdf: --bounds "
+        f"{joint.name}=MIN,MAX)",
     )
 
 
