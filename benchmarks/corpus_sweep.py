@@ -247,6 +247,10 @@ def main(argv=None) -> int:
     ap.add_argument("--time", type=float, default=5.0, help="planning time per robot (s)")
     ap.add_argument("--json", action="store_true", help="print one JSON object at the end")
     args = ap.parse_args(argv)
+    import logging
+
+    logging.getLogger("yourdfpy").setLevel(logging.ERROR)  # its per-file notes on mimics
+    warnings.simplefilter("ignore", UserWarning)  # mesh repairs; quirks are counted per file
     t0 = time.perf_counter()
     todo = corpora(args.corpus or ["erd", "pybullet", "rtb"], args.cache)
     for c in todo:

@@ -111,8 +111,9 @@ _DENSE_BYTES = 64 * 2**20
 #: Above this many candidate pairs P, a k-d tree per sample finds the touching spheres:
 #: O(G log G + hits) for G shapes, instead of the dense O(P) = O(G²) per sample.
 _SPARSE_PAIRS = 20_000
-#: Configurations per forward-kinematics batch.
+#: Configurations per forward-kinematics batch, and the bytes its poses may take.
 _BATCH = 256
+_POSE_BYTES = 64 * 2**20
 
 
 def _check_samples(samples, what: str = "samples") -> int:
@@ -267,9 +268,11 @@ def sample_collision_pairs(
                 hit.add(pair)
         return hit
 
+    # the (n, G, 4, 4) shape poses of a batch (and the link poses behind them) stay small
+    batch = max(1, min(_BATCH, _POSE_BYTES // (len(objects) * 16 * 8 * 2 + 1)))
     done = 0
     while done < samples and counts:
-        n = min(_BATCH, samples - done)
+        n = min(batch, samples - done)
         poses = chk.shape_poses(chk.spec.sample(rng, n))
         for k, ks in enumerate(prefilter.candidates(poses)):
             for pair in colliding_pairs(poses[k], ks):
