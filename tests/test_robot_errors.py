@@ -130,7 +130,8 @@ def test_mimic_cycle(tmp_path):
     ],
 )
 def test_structural_errors(tmp_path, body, match):
-    expect(write(tmp_path, body), match)
+    e = expect(write(tmp_path, body), match)
+    assert type(e) is co.ModelError  # never a private subclass (JSON prints error_type)
 
 
 def test_kinematic_loop(tmp_path):

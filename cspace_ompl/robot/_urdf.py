@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
-from .._limits import limit_hint
+from .._limits import get_limit, limit_hint
 from .._quirks import grouped_quirks, warn_quirk
 from ..errors import ModelError
 from ._resources import resolve_resource
@@ -51,18 +51,17 @@ def _cap() -> float:
     joint limit, where a number over the cap is read as "no limit" (files write
     ±999999, ±1e16 or ±1.79e308 for that).
     """
-    from .._limits import get_limit
-
     return get_limit("max_coordinate")
 
 
 class _Unparsable(ModelError):
     """A value urdfdom cannot parse either: missing, not numbers, the wrong count, NaN.
 
-    In a joint it refuses the file, as urdfdom does. In a ``<collision>`` or
-    ``<visual>`` element (with an unknown geometry kind, a missing attribute or
-    a mesh without a filename) urdfdom 6 drops that element and keeps the file,
-    and so does :func:`parse_urdf`, with a warning.
+    In a joint it refuses the file, as urdfdom does (:func:`parse_urdf` raises
+    it as a plain :class:`ModelError`). In a ``<collision>`` or ``<visual>``
+    element (with an unknown geometry kind, a missing attribute or a mesh
+    without a filename) urdfdom 6 drops that element and keeps the file, and
+    so does :func:`parse_urdf`, with a warning.
     """
 
 
@@ -525,7 +524,12 @@ def parse_urdf(
         for dropped visual elements; for limits read as "no limit".
     """
     with grouped_quirks():
-        return _parse_urdf(path, package_roots, allow_absolute)
+        try:
+            return _parse_urdf(path, package_roots, allow_absolute)
+        except _Unparsable as exc:  # outside visual and collision elements: an error
+            raise ModelError(
+                exc.message, file=exc.file, element=exc.element, hint=exc.hint
+            ) from None
 
 
 def _parse_urdf(path, package_roots, allow_absolute) -> UrdfData:
