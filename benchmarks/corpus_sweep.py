@@ -293,6 +293,10 @@ def main(argv=None) -> int:
         print(f"\n{c.name}: {len(refused)} accepted by urdfdom, not loaded here")
         for r in refused:
             print(f"  {r.file}: {r.reason}")
+        lenient = [r for r in c.rows if r.loaded and not r.urdfdom]
+        print(f"{c.name}: {len(lenient)} loaded here, refused by urdfdom")
+        for r in lenient:
+            print(f"  {r.file}")
         unplanned = [r for r in c.rows if r.loaded and r.planned is False]
         print(f"{c.name}: {len(unplanned)} loaded, not planned")
         for r in unplanned:
