@@ -30,7 +30,15 @@ max_self_pairs       1000000     self-collision candidate link pairs (n (n - 1) 
 max_obstacles        200000      obstacles of one scene
 max_queries          100000      queries of one scene
 max_check_states     5000000     states ``validate`` may check for one path
+max_trajectory_      1000000     samples of one timed trajectory (duration / dt + 1)
+samples
 ===================  ==========  ==================================================
+
+Each value must be a finite number inside its range in :data:`RANGES` (counts
+whole numbers); anything else is refused with one line naming the limit. The
+ceilings are what the code below them supports: ``max_depth`` stops at 1,000,
+libyaml's own nesting limit (raising ours past it could not help), and
+``max_int_digits`` at 4,300, the digits Python converts to an int.
 """
 
 from __future__ import annotations
@@ -40,7 +48,7 @@ import os
 
 from .errors import InputError
 
-__all__ = ["DEFAULTS", "get_limit", "reset_limits", "set_limit"]
+__all__ = ["DEFAULTS", "RANGES", "get_limit", "reset_limits", "set_limit"]
 
 #: Default value of every limit (see the module docstring for meanings).
 DEFAULTS: dict[str, float] = {
@@ -61,35 +69,85 @@ DEFAULTS: dict[str, float] = {
     "max_obstacles": 200_000,
     "max_queries": 100_000,
     "max_check_states": 5_000_000,
+    "max_trajectory_samples": 1_000_000,
 }
 
 #: OMPL's clock (``std::chrono`` nanoseconds in a signed 64-bit count) overflows
-#: near 9.2e9 s; no limit may raise the time cap past this.
+#: near 9.2e9 s; no limit may raise the time cap past this (``RANGES``' ceiling).
 OMPL_TIME_CEILING_S = 1e9
+#: libyaml refuses nesting deeper than this whatever our limit says (and Python's
+#: JSON parser stops near its recursion limit, also about 1,000).
+LIBYAML_MAX_DEPTH = 1000
+#: Python refuses to convert integers of more digits (``sys.get_int_max_str_digits``).
+PYTHON_INT_DIGITS = 4300
+_MIB_RANGE = (1e-3, 1e6)  # a kilobyte to a tebibyte
+_COUNT_RANGE = (1, 1e12)
+
+#: ``(lowest, highest)`` value of every limit: what the code beneath it supports.
+RANGES: dict[str, tuple[float, float]] = {
+    "max_xml_mb": _MIB_RANGE,
+    "max_mesh_mb": _MIB_RANGE,
+    "max_yaml_mb": _MIB_RANGE,
+    "max_json_mb": _MIB_RANGE,
+    "max_yaml_nodes": _COUNT_RANGE,
+    "max_alias_nodes": _COUNT_RANGE,
+    "max_depth": (1, LIBYAML_MAX_DEPTH),
+    "max_int_digits": (1, PYTHON_INT_DIGITS),
+    "max_mesh_vertices": _COUNT_RANGE,
+    "max_mesh_faces": _COUNT_RANGE,
+    "max_coordinate": (1e-3, 1e9),
+    "max_time_s": (1e-3, OMPL_TIME_CEILING_S),
+    "max_links": (1, 1e7),
+    "max_self_pairs": _COUNT_RANGE,
+    "max_obstacles": (1, 1e9),
+    "max_queries": (1, 1e9),
+    "max_check_states": _COUNT_RANGE,
+    "max_trajectory_samples": (2, 1e10),
+}
+#: Limits that count things: whole numbers only.
+COUNTS = frozenset(n for n in DEFAULTS if not n.endswith(("_mb", "_s")) and n != "max_coordinate")
+#: Why a ceiling is where it is, when it is a fact of a library below us.
+_CEILING_REASON = {
+    "max_depth": "libyaml's own nesting limit; a larger max_depth could not help",
+    "max_int_digits": "the digits Python converts to an int",
+    "max_time_s": "OMPL's clock overflows near 9.2e9 s",
+}
+
 
 _OVERRIDES: dict[str, float] = {}
 
 
-def _parse(name: str, raw, source: str) -> float:
+def _parse(name: str, raw, source: str | None) -> float:
+    """``raw`` as the value of limit ``name``: a finite number inside ``RANGES[name]``
+    (whole for counts), else an InputError naming the limit and its range."""
+    lo, hi = RANGES[name]
+    example = f"e.g. {name}={DEFAULTS[name]:g}"
     try:
         value = float(raw)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError(
             f"limit {name} = {raw!r} is not a number",
             element=source,
-            hint=f"give a positive number, e.g. {name}={DEFAULTS[name]:g}",
+            hint=f"give a number in [{lo:g}, {hi:g}], {example}",
         ) from None
-    if not (math.isfinite(value) and value > 0):
+    if not math.isfinite(value) or value <= 0:
         raise InputError(
             f"limit {name} = {raw!r} must be a finite positive number",
             element=source,
-            hint=f"give a positive number, e.g. {name}={DEFAULTS[name]:g}",
+            hint=f"give a number in [{lo:g}, {hi:g}], {example}",
         )
-    if name == "max_time_s" and value > OMPL_TIME_CEILING_S:
+    if not lo <= value <= hi:
+        why = _CEILING_REASON.get(name) if value > hi else None
         raise InputError(
-            f"limit max_time_s = {raw!r} is beyond what OMPL's clock can represent",
+            f"limit {name} = {raw!r} is outside [{lo:g}, {hi:g}]" + (f" ({why})" if why else ""),
             element=source,
-            hint=f"give at most {OMPL_TIME_CEILING_S:g} s",
+            hint=f"give a number in [{lo:g}, {hi:g}], {example}",
+        )
+    if name in COUNTS and value != math.floor(value):
+        raise InputError(
+            f"limit {name} = {raw!r} counts things: it must be a whole number",
+            element=source,
+            hint=example,
         )
     return value
 
@@ -130,7 +188,7 @@ def set_limit(name: str, value) -> None:
     if value is None:
         _OVERRIDES.pop(name, None)
         return
-    _OVERRIDES[name] = _parse(name, value, f"limit {name}")
+    _OVERRIDES[name] = _parse(name, value, None)
 
 
 def set_limit_from_text(text: str) -> None:

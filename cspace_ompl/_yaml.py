@@ -29,11 +29,12 @@ Limits come from :mod:`cspace_ompl._limits`.
 from __future__ import annotations
 
 import re
+import sys
 from typing import Any
 
 import yaml
 
-from ._limits import get_int_limit, limit_hint
+from ._limits import LIBYAML_MAX_DEPTH, get_int_limit, limit_hint
 from ._yaml_rules import BoundedLoader, YamlLimitError
 from ._yaml_stream import stream_load
 from .errors import CspaceError
@@ -75,10 +76,11 @@ def load_yaml(text: str, file, what: str, error: type[CspaceError], sinks=None) 
     except yaml.MarkedYAMLError as exc:
         if "nesting depth" in str(exc.problem):  # libyaml's own cap (1000) came first
             raise error(
-                f"nesting deeper than {get_int_limit('max_depth')} levels (max_depth)",
+                f"nesting deeper than {LIBYAML_MAX_DEPTH} levels, libyaml's own limit "
+                "(max_depth cannot raise it)",
                 file=file,
                 element=_where(exc.problem_mark),
-                hint=limit_hint("max_depth"),
+                hint="flatten the document",
             ) from None
         raise error(
             f"YAML syntax error: {exc.problem}",
@@ -89,7 +91,11 @@ def load_yaml(text: str, file, what: str, error: type[CspaceError], sinks=None) 
     except yaml.YAMLError as exc:
         raise error(f"YAML error: {exc}", file=file, hint="fix the YAML") from None
     except RecursionError:  # pragma: no cover - the builder has no recursion
-        raise error("nesting too deep", file=file, hint=limit_hint("max_depth")) from None
+        raise error(
+            "nesting too deep for the YAML parser (max_depth cannot raise it)",
+            file=file,
+            hint="flatten the document",
+        ) from None
 
 
 def _where(mark) -> str | None:
@@ -156,5 +162,11 @@ def load_json(text: str, file, error: type[CspaceError]) -> Any:
                 file=file,
                 hint='give a plan --json row, {"path": [...]}, or a list of waypoints',
             ) from None
-    except RecursionError:  # pragma: no cover - the depth scan comes first
-        raise error("JSON nested too deep", file=file, hint=limit_hint("max_depth")) from None
+    except RecursionError:  # max_depth near Python's recursion limit: the parser's own
+        raise error(
+            "JSON nested deeper than Python's JSON parser supports (about "
+            f"{sys.getrecursionlimit()} levels less the caller's frames; max_depth cannot "
+            "raise it)",
+            file=file,
+            hint="flatten the document",
+        ) from None

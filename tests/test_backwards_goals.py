@@ -115,3 +115,29 @@ def test_cage_pose_goal_backwards_is_valid_and_meets_the_pose():
     dp, do = _pose_error(model, ref, full, "hand", target)
     assert dp <= 1e-3 and do <= 0.01
     assert validate_path(chk, res.path).valid
+
+
+def test_slices_are_counted_in_planner_iterations():
+    """The root schedule is a function of the time limit, not of the clock: a slice
+    ends on its ``iterations + 1``-th evaluation of the termination condition."""
+    from cspace_ompl.planning._goals import ITERATIONS_PER_SECOND
+
+    assert _forest.first_iterations(2.0) == round(_forest.FIRST_SHARE * 2.0 * ITERATIONS_PER_SECOND)
+    assert _forest.slice_iterations(2.0) == round(_forest.SLICE_SHARE * 2.0 * ITERATIONS_PER_SECOND)
+    assert _forest.first_iterations(1e-9) == 1  # at least one iteration
+    cond = _forest.iteration_condition(3)
+    assert [cond() for _ in range(5)] == [False, False, False, True, True]
+
+
+def test_joint_alternatives_add_their_reserve_as_roots(arm, monkeypatch):
+    """Joint alternatives have no IK to grow, but their other valid configurations
+    (the reserve) become roots when the first slice ends unsolved."""
+    checker = arm[1]
+    other = np.array([-1.0, 0.3, 0.0, -1.8, 0.0, 2.0, 0.5, 0.0])
+    monkeypatch.setattr(_forest, "FIRST_SHARE", 1e-9)  # one iteration, then the roots
+    res = co.plan(checker, START, [co.JointGoal(GOAL_Q, 1e-6), co.JointGoal(other, 1e-6)],
+                  time=2.0, seed=3)  # fmt: skip
+    assert res.solved and _roots(res.status) == 2, res.status
+    ends = [float(np.abs(res.path[-1] - g).sum()) for g in (GOAL_Q, other)]
+    assert min(ends) <= 1e-6
+    assert validate_path(checker, res.path).valid

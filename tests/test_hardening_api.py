@@ -250,7 +250,7 @@ def test_recursive_alias_depth_and_digits():
     with pytest.raises(SceneError, match="300 digits"):  # hex digits count too (soak find)
         _load("a: 0x" + "f" * 300 + "\n")
     assert _load("a: " + "[" * 60 + "]" * 60 + "\n")["a"] is not None
-    _limits.set_limit("max_depth", 2000)
+    _limits.set_limit("max_depth", 1000)  # libyaml's own limit
     try:
         assert _load("a: " + "[" * 500 + "]" * 500 + "\n")
     finally:

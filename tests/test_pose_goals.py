@@ -233,3 +233,57 @@ def test_scene_path_constraint_errors_name_the_element(tmp_path):
                               "tolerance: {orientation: [4, 4, 0.1]}"))  # fmt: skip
     with pytest.raises(co.SceneError, match="one axis free, not two"):
         load_scene(f)
+
+
+def test_twenty_thousand_alternatives_honour_the_limit_and_summarise(setup):
+    """Red-team finding 8: 20,000 goal alternatives made a 5 s query run 25-30 s, and
+    unreachable ones gave a 249 KB line naming every goal. Now the goal preparation
+    counts against the limit, checks the alternatives nearest the start first, and
+    the error names five and counts the rest."""
+    import time
+
+    _, checker, _, _ = setup
+    inside = np.array([0.0, 1.2, 0.0, -0.3, 0.0, 1.5, 0.0, 0.0])  # the arm in the box
+    assert not checker.is_valid(inside)
+    blocked = [co.JointGoal(inside + 1e-6 * (i % 1000)) for i in range(20_000)]
+    t0 = time.perf_counter()
+    with pytest.raises(co.PlanningError) as err:
+        co.plan(checker, START, blocked, time=5.0, seed=1)
+    assert time.perf_counter() - t0 < 2 * 5.0 + 0.3  # the promise, with a load margin
+    msg = str(err.value)
+    assert "goal[0], goal[1], goal[2], goal[3], goal[4] and 19995 more" in msg
+    assert "every goal is invalid" in msg and len(msg) < 400
+    # one reachable alternative among them: found without checking all 20,000
+    res = co.plan(checker, START, [*blocked, GOAL_Q], time=5.0, seed=1)
+    assert res.solved
+    np.testing.assert_allclose(res.path[-1], GOAL_Q, atol=1e-6)
+    # too many to even bind within the limit: "time limit reached", in time
+    many = [co.JointGoal(inside + 1e-6 * (i % 1000)) for i in range(200_000)]
+    t0 = time.perf_counter()
+    res = co.plan(checker, START, many, time=0.5, seed=1, planner="RRT")
+    took = time.perf_counter() - t0
+    assert not res.solved and res.status == "time limit reached while checking the goal"
+    assert took < 2 * 0.5 + 0.3, took
+
+
+def test_many_joint_alternatives_distance_in_one_call(setup):
+    """The goal region's distance over joint alternatives is one numpy call, and equals
+    the smallest per-alternative distance beyond its tolerance (a numpy reference)."""
+    from cspace_ompl.planning._goals import prepare_goal
+
+    _, checker, _, _ = setup
+    spec = checker.spec
+    rng = np.random.default_rng(4)
+    qs = [q for q in spec.sample(rng, 400) if checker.is_valid(q)][:300]
+    tols = rng.uniform(0.0, 0.3, len(qs))
+    goal = [co.JointGoal(q, float(t)) for q, t in zip(qs, tols)]
+    prep = prepare_goal(goal, checker, spec, checker.is_valid, tolerance=1e-6, budget=1.0,
+                        rng=rng, seed=START)  # fmt: skip
+    for q in spec.sample(rng, 20):
+        d = np.array([spec.distance(q, g) for g in qs])
+        ref = np.where(d <= tols, 0.0, np.maximum(d - tols, 1e-9)).min()
+        assert prep.distance(q) == pytest.approx(ref, rel=1e-12, abs=1e-15)
+    assert prep.satisfied(qs[7])
+    near = prep.pool[0]  # the valid alternative nearest the start came first
+    dists = [spec.distance(START, q) for q in qs]
+    np.testing.assert_allclose(near, qs[int(np.argmin(dists))])

@@ -16,11 +16,14 @@ and the edge checks are symmetric) ``plan()`` swaps the roles:
 * the OMPL *start states* are the goal samples (collision-free IK solutions);
 * the OMPL *goal* is the real start, a plain C++ ``ob.GoalState`` (no Python call
   on every extension, as a Python goal region needs);
-* the planner runs for :data:`FIRST_SHARE` of the time limit with the first root
-  (an easy query is solved there, with no extra IK); if it has not solved, more IK
-  roots are added (:data:`ROOTS_AFTER_FIRST` in all, then one more per
-  :data:`SLICE_SHARE` of the limit, up to :data:`ROOTS_MAX`) and the planner
-  resumes with its trees intact;
+* the planner runs :func:`first_iterations` iterations with the first root (an
+  easy query is solved there, with no extra IK); if it has not solved, more IK roots
+  are added (:data:`ROOTS_AFTER_FIRST` in all, then one more per
+  :func:`slice_iterations`, up to :data:`ROOTS_MAX`) and the planner resumes with
+  its trees intact. The schedule counts planner iterations (evaluations of the
+  termination condition, one per RRTConnect extension), never wall time, and each
+  extra root gets :data:`ROOT_IK_RESTARTS` IK restarts: so a seed gives one path, in
+  any process and under any load, unless the time limit itself cuts the query short;
 * the solution is reversed, so it runs from the start to a state in the goal
   region; the last state is then checked against the goal with the numpy FK, as
   every goal-region result is.
@@ -38,19 +41,64 @@ import time as _time
 
 import numpy as np
 
-__all__ = ["FIRST_SHARE", "ROOTS_AFTER_FIRST", "ROOTS_MAX", "SLICE_SHARE", "applies"]
+from ._goals import ITERATIONS_PER_SECOND
 
-#: Share of the time limit planned with the first goal root alone.
+__all__ = [
+    "FIRST_SHARE",
+    "ROOTS_AFTER_FIRST",
+    "ROOTS_MAX",
+    "ROOT_IK_RESTARTS",
+    "SLICE_SHARE",
+    "applies",
+    "first_iterations",
+    "iteration_condition",
+    "slice_iterations",
+]
+
+#: Share of the time limit planned with the first goal root alone, counted in planner
+#: iterations at the nominal rate :data:`~._goals.ITERATIONS_PER_SECOND`.
 FIRST_SHARE = 0.25
 #: Goal roots once the first share is spent unsolved.
 ROOTS_AFTER_FIRST = 4
 #: Goal roots at most (one more per SLICE_SHARE after the first share).
 ROOTS_MAX = 8
-#: Share of the time limit between two root additions after the first.
+#: Share of the time limit between two root additions after the first (iterations too).
 SLICE_SHARE = 0.1
-#: Seconds of IK one extra root may take (collision-free solutions are 1-3% of the
-#: restarts between cage bars).
-ROOT_IK_TIME = 0.03
+#: IK restarts one extra root may take (collision-free solutions are 1-3% of the
+#: restarts between cage bars; a restart costs 1-3 ms on the mesh arm, so this is
+#: about the 30 ms of IK per root that the wall-clock schedule gave).
+ROOT_IK_RESTARTS = 15
+
+
+def first_iterations(time_limit: float) -> int:
+    """Planner iterations with the first root alone: ``max(1, FIRST_SHARE · time ·
+    ITERATIONS_PER_SECOND)``. A function of the caller's time limit only, so the
+    schedule, and the path, are the same on a busy machine as on an idle one."""
+    return max(1, round(FIRST_SHARE * time_limit * ITERATIONS_PER_SECOND))
+
+
+def slice_iterations(time_limit: float) -> int:
+    """Planner iterations between two root additions: ``max(1, SLICE_SHARE · time ·
+    ITERATIONS_PER_SECOND)``."""
+    return max(1, round(SLICE_SHARE * time_limit * ITERATIONS_PER_SECOND))
+
+
+def iteration_condition(iterations: int):
+    """A termination condition that holds from its ``iterations + 1``-th evaluation on.
+
+    OMPL's RRTConnect evaluates its condition once per iteration of its main loop, so
+    this ends a slice after ``iterations`` iterations. It is a Python callable, which
+    is safe here: the backwards planning applies to RRTConnect only, which runs in the
+    caller's thread (a Python condition can deadlock PRM's second thread)."""
+    from .._ompl import ob
+
+    count = [0]
+
+    def done() -> bool:
+        count[0] += 1
+        return count[0] > iterations
+
+    return ob.PlannerTerminationCondition(done)
 
 
 def applies(q) -> bool:
@@ -75,18 +123,22 @@ def setup(q, ss, si, ospace):
 
 
 def solve(q, ss, ospace, run) -> tuple[str, bool, float]:
-    """Run the planner in slices, adding goal roots between them:
-    ``(status, exact, planning seconds)``. ``run(until)`` runs one slice."""
+    """Run the planner in slices of iterations, adding goal roots between them:
+    ``(status, exact, planning seconds)``. ``run(until, iterations)`` runs one slice:
+    until the wall-clock instant ``until`` or after ``iterations`` planner
+    iterations, whichever comes first (None: no count)."""
     t0 = _time.perf_counter()
-    boundary = t0 + FIRST_SHARE * q.time
+    budget = first_iterations(q.time)
     target = ROOTS_AFTER_FIRST
     while True:
-        status = run(min(boundary, q.deadline))
-        if ss.haveExactSolutionPath() or _time.perf_counter() >= q.deadline:
+        # once no root can be added, nothing more is scheduled: run to the deadline
+        more = len(q.roots) < ROOTS_MAX and q.prepared.can_add()
+        status = run(q.deadline, budget if more else None)
+        if ss.haveExactSolutionPath() or _time.perf_counter() >= q.deadline or not more:
             break
         _add_roots(q, ss, ospace, min(target, ROOTS_MAX))
         target += 1
-        boundary = _time.perf_counter() + SLICE_SHARE * q.time
+        budget = slice_iterations(q.time)
     plan_time = _time.perf_counter() - t0
     roots = len(q.roots)
     return (
@@ -97,13 +149,14 @@ def solve(q, ss, ospace, run) -> tuple[str, bool, float]:
 
 
 def _add_roots(q, ss, ospace, target: int) -> None:
-    """Grow the goal samples to ``target`` (IK within the time left) and add the new
-    ones as start states; the planner picks them up when it resumes."""
+    """Grow the goal samples to ``target`` (:data:`ROOT_IK_RESTARTS` of IK each, within
+    the time left) and add the new ones as start states; the planner picks them up
+    when it resumes."""
     prepared = q.prepared
     pdef = ss.getProblemDefinition()
-    while len(q.roots) < target and prepared.growing and _time.perf_counter() < q.deadline:
+    while len(q.roots) < target and prepared.can_add() and _time.perf_counter() < q.deadline:
         before = len(prepared.pool)
-        prepared.grow(time_limit=min(ROOT_IK_TIME, max(q.deadline - _time.perf_counter(), 0.0)))
+        prepared.grow(restarts=ROOT_IK_RESTARTS, deadline=q.deadline)
         for root in prepared.pool[before:]:
             q.roots.append(np.asarray(root, dtype=float))
             pdef.addStartState(ospace.state_from_config(root))

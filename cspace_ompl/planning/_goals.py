@@ -16,17 +16,26 @@ except with RRTConnect, which plans a goal region backwards from its goal sample
 (:mod:`._forest`: the samples are start states, more are added between slices).
 Before ``solve()`` starts, :data:`GOAL_CANDIDATES` (one) collision-free goal
 configuration is computed per alternative: IK seeded from the start, as MoveIt
-seeds from the current state, with random restarts if that fails, within a
-share of the time limit, preferring solutions inside the joint limits' margins
+seeds from the current state, with random restarts if that fails, preferring
+solutions inside the joint limits' margins for :data:`INTERIOR_RESTARTS` restarts
 (LM clamps into the limits, and a goal on a limit is a poor goal-tree root).
-``sampleGoal`` adds new ones (a few milliseconds of IK each, in the planner's
-own thread), at most one per quarter of the time limit and up to
-:data:`GOAL_SAMPLES_MAX`. RRTConnect asks for another goal only when its goal
+``sampleGoal`` adds new ones (:data:`GROW_RESTARTS` IK restarts each, in the
+planner's own thread), at most one per :data:`GROW_EVERY` of the time limit and up
+to :data:`GOAL_SAMPLES_MAX`. RRTConnect asks for another goal only when its goal
 tree has grown to twice the samples it has, so a goal tree trapped in a narrow
 passage gets no company; an easy problem is not split between several roots. PRM and PRM*, which
 hang on goals of two or more states in the ompl 2.0 wheel, get the single
 sample nearest the start in a plain ``ob.GoalState``. Nothing runs in a second
 thread (OMPL's ``GoalLazySamples`` with a Python sampler starves under the GIL).
+
+**Determinism.** Every budget here is counted in work, never in wall time: IK in
+restarts, the planner's progress in goal evaluations (``distanceGoal`` calls, one
+per tree node) at the nominal rate :data:`ITERATIONS_PER_SECOND`. A seed then gives
+one path on a busy machine as on an idle one. Wall time only ends the query: at the
+time limit, and, with many alternatives, the samples before planning stop after
+:data:`GOAL_SAMPLE_SHARE` of it once one exists (and at
+:data:`GOAL_SAMPLE_MAX_SHARE` in any case). A query cut short by either is not
+reproducible, as with any planner that runs out of time.
 
 ``distanceGoal(q)`` is 0 exactly when ``q`` meets the goal and positive
 otherwise (the threshold is 1e-10, as OMPL tests ``d < threshold``): position
@@ -44,7 +53,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import CspaceError, PlanningError
+from ..errors import CspaceError, InputError, PlanningError
 from ..ik._target import PoseTarget
 
 __all__ = [
@@ -56,15 +65,16 @@ __all__ = [
     "prepare_goal",
 ]
 
-#: Share of the time limit spent on IK goal samples before planning starts.
+#: Share of the time limit after which no more alternatives get goal samples before
+#: planning, once one has one (a cut that only thousands of alternatives reach).
 GOAL_SAMPLE_SHARE = 0.25
 #: Share of the time limit IK may take before planning when no goal sample was found
-#: within GOAL_SAMPLE_SHARE (then the query raises a PlanningError).
+#: (then the query raises a PlanningError).
 GOAL_SAMPLE_MAX_SHARE = 0.9
-#: Distinct IK solutions computed per pose goal before planning starts (at most,
-#: within GOAL_SAMPLE_SHARE of the time limit), the first from the start as seed.
-#: One: the others come from ``sampleGoal`` in the planner's thread (measured with
-#: benchmarks/bench_pose_goals.py: six up front cost 10-40 ms of every query).
+#: Distinct IK solutions computed per pose goal before planning starts, the first
+#: from the start as seed. One: the others come from ``sampleGoal`` in the planner's
+#: thread (measured with benchmarks/bench_pose_goals.py: six up front cost 10-40 ms
+#: of every query).
 GOAL_CANDIDATES = 1
 #: Goal samples handed to the planner at the start; the other candidates come later.
 GOAL_SAMPLES = 1
@@ -73,15 +83,27 @@ GOAL_SAMPLES = 1
 GOAL_SAMPLES_MAX = 12
 #: Radius (planning metric) of the plain goal ball PRM gets around its one sample.
 PLAIN_THRESHOLD = 1e-6
-#: Fraction of the time limit between two extra goal samples.
+#: Nominal planner iterations per second of the time limit: turns the shares of the
+#: time limit below (and in :mod:`._forest`) into counts of planner progress, so the
+#: schedule does not depend on the machine's speed or load. RRTConnect made 2,700 to
+#: 6,200 iterations per second on the mesh arm's cage problems on this (loaded) machine.
+ITERATIONS_PER_SECOND = 4000
+#: Fraction of the time limit (in iterations) between two extra goal samples.
 GROW_EVERY = 0.25
-#: Seconds one such extra sample may take (the planner waits for it).
-GROW_TIME = 0.01
-#: Seconds the first goal sample may look for a solution inside the joint limits'
-#: margins (:meth:`~cspace_ompl.ik.IkSolver.interior`) before any will do.
-INTERIOR_TIME = 0.02
+#: IK restarts one such extra sample may take (the planner waits for it; a restart
+#: costs 1-3 ms on the mesh arm).
+GROW_RESTARTS = 5
+#: IK restarts the first goal sample may spend looking for a solution inside the
+#: joint limits' margins (:meth:`~cspace_ompl.ik.IkSolver.interior`) before any will do.
+INTERIOR_RESTARTS = 10
+#: IK restarts per pose alternative in the first pass before planning when there are
+#: several (a single pose goal searches until it has a sample or the time is spent);
+#: a second pass in rounds of as many restarts follows while no alternative has one.
+ALTERNATIVE_RESTARTS = 50
 #: Consecutive failed extra samples after which a goal stops growing.
 GROW_FAILURES = 4
+#: Alternatives named in an error about all of them (then "and N more").
+LABELS_SHOWN = 5
 #: Threshold of the OMPL goal region; ``distanceGoal`` is 0 inside, >= 1e-9 outside.
 GOAL_THRESHOLD = 1e-10
 #: m/rad: orientation error against position error in ``distanceGoal`` (as in IK).
@@ -146,22 +168,29 @@ def is_goal_object(goal) -> bool:
 
 
 # -- bound goals: one per alternative, knowing the robot ------------------------------
+def _left(deadline: float) -> float:
+    return max(deadline - time.perf_counter(), 0.0)
+
+
 class _Joint:
-    def __init__(self, spec, q, tol, what):
-        try:
-            self.q = spec.check_config(q, what)
-        except Exception as exc:  # InputError: name the alternative
-            raise PlanningError(getattr(exc, "message", str(exc)), element=what) from None
+    def __init__(self, spec, q, tol, what, checked: bool = False):
+        if checked:  # normalised by _bind_joints, in one batch
+            self.q = q
+        else:
+            try:
+                self.q = spec.check_config(q, what)
+            except InputError as exc:  # name the alternative
+                raise exc.relocate(element=what, kind=PlanningError) from None
         self.spec, self.tol = spec, tol
 
     def distance(self, q) -> float:
         d = float(self.spec.distance(q, self.q))
         return 0.0 if d <= self.tol else max(d - self.tol, 1e-9)
 
-    def samples(self, is_valid, rng, seed, budget) -> list:
+    def samples(self, is_valid, rng, seed, restarts, deadline) -> list:
         return [self.q] if is_valid(self.q) else []
 
-    def grow(self, is_valid, rng, time_limit=None) -> np.ndarray | None:
+    def grow(self, is_valid, rng, restarts, deadline) -> np.ndarray | None:
         return None  # one configuration: nothing more to sample
 
     def report(self, q) -> dict:
@@ -227,34 +256,36 @@ class _Pose:
         interior = self.solver.interior
         return lambda q: interior(q) and is_valid(q)
 
-    def samples(self, is_valid, rng, seed, budget) -> list:
+    def _solve(self, seed, rng, restarts, deadline, valid) -> list:
+        """Up to one IK solution that ``valid`` accepts and meets the extra conditions,
+        within ``restarts`` restarts after ``seed`` (None: until ``deadline``)."""
+        res = self.solver.solve(
+            seed,
+            rng=rng,
+            n_solutions=GOAL_CANDIDATES,
+            restarts=10**9 if restarts is None else restarts,
+            time_limit=_left(deadline),
+            is_valid=valid,
+        )
+        return [s.q for s in res.solutions if self._violation(s.q) == 0.0]
+
+    def samples(self, is_valid, rng, seed, restarts, deadline) -> list:
         """Goal samples before planning: IK solutions inside the joint limits'
-        margins (:meth:`IkSolver.interior`) for up to :data:`INTERIOR_TIME`, then any
-        collision-free ones."""
-        out: list = []
-        t_end = time.perf_counter() + budget
-        for valid, share in ((self._inside(is_valid), None), (is_valid, 1.0)):
-            left = t_end - time.perf_counter()
-            if out or left <= 0:
-                break
-            res = self.solver.solve(
-                seed,
-                rng=rng,
-                n_solutions=GOAL_CANDIDATES,
-                restarts=10_000,
-                time_limit=min(INTERIOR_TIME, 0.5 * left) if share is None else left,
-                is_valid=valid,
-            )
-            out = [s.q for s in res.solutions if self._violation(s.q) == 0.0]
+        margins (:meth:`IkSolver.interior`) for :data:`INTERIOR_RESTARTS` restarts,
+        then any collision-free ones for ``restarts`` more (None: until
+        ``deadline``). Counted in restarts, so the same ``rng`` gives the same
+        samples whatever the machine's speed; ``deadline`` only cuts it short."""
+        out = self._solve(seed, rng, INTERIOR_RESTARTS, deadline, self._inside(is_valid))
+        if not out and time.perf_counter() < deadline:
+            out = self._solve(seed, rng, restarts, deadline, is_valid)
         return out
 
-    def grow(self, is_valid, rng, time_limit=None) -> np.ndarray | None:
+    def grow(self, is_valid, rng, restarts, deadline) -> np.ndarray | None:
         """One more collision-free IK solution inside the limits' margins from a
-        random seed, within ``time_limit`` seconds (default :data:`GROW_TIME`), or None."""
+        random seed, within ``restarts`` restarts (and ``deadline``), or None."""
         res = self.solver.solve(
-            self.solver.spec.sample(rng), rng=rng, n_solutions=1, restarts=1_000,
-            time_limit=GROW_TIME if time_limit is None else time_limit,
-            is_valid=self._inside(is_valid),
+            self.solver.spec.sample(rng), rng=rng, n_solutions=1, restarts=restarts,
+            time_limit=_left(deadline), is_valid=self._inside(is_valid),
         )  # fmt: skip
         good = [s.q for s in res.solutions if self._violation(s.q) == 0.0]
         return good[0] if good else None
@@ -272,6 +303,30 @@ def _flatten(goal) -> list:
     return [goal]
 
 
+def summarise(first: Sequence[str], total: int) -> str:
+    """``"goal[0], goal[1], goal[2] and 19997 more"``: the ``first`` names of ``total``,
+    for one line."""
+    if total <= len(first):
+        return ", ".join(first)
+    return f"{', '.join(first)} and {total - len(first)} more"
+
+
+class _JointSet:
+    """The joint alternatives of a goal as one array, for a distance in one numpy call
+    (a goal of 20,000 alternatives costs a millisecond per ``distanceGoal``, not a second)."""
+
+    def __init__(self, spec, joints: list) -> None:
+        self.spec = spec
+        self.q = np.array([j.q for j in joints], dtype=float).reshape(len(joints), -1)
+        self.tol = np.array([j.tol for j in joints], dtype=float)
+
+    def distances(self, q) -> np.ndarray:
+        """Per alternative: 0 within its tolerance, else the true distance beyond it
+        (at least 1e-9), shape (m,)."""
+        d = np.atleast_1d(self.spec.distance(np.asarray(q, dtype=float)[None, :], self.q))
+        return np.where(d <= self.tol, 0.0, np.maximum(d - self.tol, 1e-9))
+
+
 class PreparedGoal:
     """The alternatives of one goal, bound to a robot, with their goal samples."""
 
@@ -286,32 +341,44 @@ class PreparedGoal:
         self._failures = 0
         self._turn = 0
         self.reserve: list = []  # candidates computed before planning, not yet handed out
-        self.t_start: float | None = None  # set when planning starts (ompl_goal)
+        self.evaluations: int | None = None  # distanceGoal calls since planning started
         self.time_limit = 1.0
+        self.deadline = math.inf  # of the query, once planning starts (ompl_goal)
+        joints = [k for k, a in enumerate(alternatives) if isinstance(a, _Joint)]
+        self._joint_index = np.array(joints, dtype=np.int64)
+        self._joints = _JointSet(spec, [alternatives[k] for k in joints]) if joints else None
+        self._others = [a for a in alternatives if not isinstance(a, _Joint)]
+
+    def can_add(self) -> bool:
+        """Can :meth:`grow` still add a sample (a candidate in reserve, or IK)?"""
+        return bool(self.reserve) or (self.growing and len(self.pool) < GOAL_SAMPLES_MAX)
 
     def can_grow(self) -> bool:
         """Room for one more sample: at most one per :data:`GROW_EVERY` of the time
         limit since planning started (several goal roots split RRTConnect's effort,
-        which was measured to hurt on easy problems), up to :data:`GOAL_SAMPLES_MAX`."""
+        which was measured to hurt on easy problems), up to :data:`GOAL_SAMPLES_MAX`.
+        The time is counted in goal evaluations at :data:`ITERATIONS_PER_SECOND`."""
         if not self.growing or len(self.pool) >= GOAL_SAMPLES_MAX:
             return False
-        if self.t_start is None:
+        if self.evaluations is None:
             return True
-        allowed = 1 + (time.perf_counter() - self.t_start) / (GROW_EVERY * self.time_limit)
-        return len(self.pool) < allowed
+        every = max(GROW_EVERY * self.time_limit * ITERATIONS_PER_SECOND, 1.0)
+        return len(self.pool) < 1 + self.evaluations / every
 
-    def grow(self, time_limit: float | None = None) -> None:
+    def grow(self, restarts: int = GROW_RESTARTS, deadline: float = math.inf) -> None:
         """Add one more distinct goal sample: the next candidate computed before
         planning, else a new IK solution (round robin over the alternatives, within
-        ``time_limit`` seconds)."""
+        ``restarts`` IK restarts and ``deadline``)."""
         if self.reserve:
             q, owner = self.reserve.pop(0)
             self.pool.append(q)
             self.owners.append(owner)
             return
+        if not self.growing:
+            return
         alt = self.alternatives[self._turn % len(self.alternatives)]
         self._turn += 1
-        q = alt.grow(self.is_valid, self.rng, time_limit)
+        q = alt.grow(self.is_valid, self.rng, restarts, deadline)
         if q is not None and all(float(self.spec.distance(q, p)) > 0.05 for p in self.pool):
             self.pool.append(np.asarray(q, dtype=float))
             self.owners.append(self.alternatives.index(alt))
@@ -321,8 +388,21 @@ class PreparedGoal:
         if self._failures >= GROW_FAILURES:
             self.growing = False
 
+    def _nearest(self, q) -> tuple[float, object]:
+        """``(distance, alternative)`` of the alternative nearest being met."""
+        best, who = math.inf, None
+        if self._joints is not None:
+            d = self._joints.distances(q)
+            i = int(np.argmin(d))
+            best, who = float(d[i]), self.alternatives[int(self._joint_index[i])]
+        for a in self._others:
+            d = a.distance(q)
+            if d < best:
+                best, who = d, a
+        return best, who
+
     def distance(self, q) -> float:
-        return min(a.distance(q) for a in self.alternatives)
+        return self._nearest(q)[0]
 
     def satisfied(self, q) -> bool:
         return self.distance(q) == 0.0
@@ -330,7 +410,7 @@ class PreparedGoal:
     def report(self, q) -> dict:
         """``goal_state`` and, for pose goals, ``pose_error`` of the alternative met
         (or the nearest one)."""
-        best = min(self.alternatives, key=lambda a: a.distance(q))
+        best = self._nearest(q)[1]
         return {"goal_state": [float(x) for x in q], **best.report(q)}
 
     def ompl_goal(self, si, ospace, time_limit: float | None = None):
@@ -340,7 +420,8 @@ class PreparedGoal:
         it take the GIL there, and it was seen to deadlock against the main thread's
         ``join`` at the end of ``solve``."""
         if time_limit is not None:
-            self.t_start, self.time_limit = time.perf_counter(), float(time_limit)
+            self.evaluations, self.time_limit = 0, float(time_limit)
+            self.deadline = time.perf_counter() + self.time_limit
         if self.plain:
             from .._ompl import ob
 
@@ -351,10 +432,136 @@ class PreparedGoal:
         return goal_region_class()(si, ospace, self)
 
 
+class _OutOfTime(Exception):
+    """The time limit passed while the goal was being prepared (plan() reports it)."""
+
+
+def _timed(items, deadline: float, every: int = 256):
+    """``items``, checking every ``every`` of them that ``deadline`` has not passed."""
+    for i, x in enumerate(items):
+        if i % every == 0 and time.perf_counter() >= deadline:
+            raise _OutOfTime
+        yield x
+
+
+def _label(i: int, single: bool) -> str:
+    return "goal" if single else f"goal[{i}]"
+
+
+def _bind_joints(spec, items: list, single: bool, tolerance: float, deadline: float) -> dict:
+    """``{index: _Joint}`` for the plain joint alternatives ``[(index, goal), ...]``,
+    checked and normalised in one batch (one configuration at a time costs 0.2 ms:
+    4 s for 20,000); a configuration the batch refuses is checked alone, which
+    raises the error naming it."""
+    rows, tols = [], []
+    for _, g in _timed(items, deadline):
+        if isinstance(g, JointGoal):
+            rows.append(g.q)
+            tols.append(tolerance if g.tolerance is None else float(g.tolerance))
+        else:
+            rows.append(g)
+            tols.append(tolerance)
+    try:
+        arr = np.asarray(rows, dtype=float)
+    except (TypeError, ValueError):
+        arr = None  # ragged or not numbers: one at a time names the culprit
+    if arr is None or arr.ndim != 2 or arr.shape[1] != spec.n_coords:
+        return {k: _Joint(spec, r, t, _label(k, single))
+                for (k, _), r, t in _timed(zip(items, rows, tols), deadline, 64)}  # fmt: skip
+    with np.errstate(invalid="ignore", over="ignore"):
+        ok = np.isfinite(arr).all(axis=1) & np.asarray(spec.in_bounds(arr), dtype=bool)
+        for comp, sl in zip(spec.components, spec.slices):
+            qs = comp.quaternion_slice
+            if qs is not None:
+                ok &= np.any(arr[:, sl][:, qs] != 0.0, axis=1)
+    for i in np.nonzero(~ok)[0]:  # raises, naming the alternative
+        k = items[int(i)][0]
+        _Joint(spec, arr[i], tols[i], _label(k, single))
+    wrapped = spec.wrap(arr) if len(arr) else arr
+    return {k: _Joint(spec, wrapped[i], tols[i], None, checked=True)
+            for i, (k, _) in enumerate(_timed(items, deadline))}  # fmt: skip
+
+
+def _bind(goal, robot, spec, tolerance: float, deadline: float):
+    """``(alternatives, single)`` of a goal bound to the robot (``single``: one goal,
+    not a list, so it is named "goal" rather than "goal[0]"). Raises _OutOfTime when
+    ``deadline`` passes while binding them."""
+    flat = _flatten(goal)
+    single = len(flat) == 1 and not isinstance(goal, (list, tuple, AnyGoal))
+    joints = [(i, g) for i, g in enumerate(_timed(flat, deadline))
+              if isinstance(g, (JointGoal, list, tuple, np.ndarray))]  # fmt: skip
+    bound = _bind_joints(spec, joints, single, tolerance, deadline) if joints else {}
+    for i, g in enumerate(_timed(flat, deadline, 1)):
+        if i in bound:
+            continue
+        what = _label(i, single)
+        if isinstance(g, (PoseTarget, ConstraintGoal)):
+            if robot is None:
+                raise PlanningError(
+                    "a pose goal needs a robot",
+                    element=what,
+                    hint="plan with a RobotChecker (or a scene with a robot)",
+                )
+            bound[i] = _Pose(robot, g, what)
+        else:
+            raise PlanningError(
+                f"cannot use {type(g).__name__} as a goal",
+                element=what,
+                hint="give a configuration, PoseGoal, JointGoal, ConstraintGoal or a list",
+            )
+    if not flat:
+        raise PlanningError("the list of alternative goals is empty", hint="give at least one")
+    return [bound[i] for i in range(len(flat))], single
+
+
+def _first_samples(alts, spec, is_valid, rng, seed, soft: float, hard: float):
+    """``(pool, owners, complete)``: goal samples of the alternatives before planning.
+
+    Joint goals first, nearest the start first (one distance call for all), each its
+    configuration if valid, until :data:`GOAL_SAMPLES_MAX` are found: a goal of
+    20,000 alternatives checks the few it needs, not all. Then each pose goal gets IK
+    (:meth:`_Pose.samples`: the only alternative, until it has a sample; among
+    several, :data:`ALTERNATIVE_RESTARTS` restarts). Once one sample exists, the pose
+    goals stop at ``soft``; with none, they get more rounds of restarts until
+    ``hard``. ``complete`` is False when ``hard`` passed before every alternative
+    was tried (and none had a sample).
+    """
+    joints = [k for k, a in enumerate(alts) if isinstance(a, _Joint)]
+    poses = [k for k, a in enumerate(alts) if isinstance(a, _Pose)]
+    pool, owners = [], []
+    if joints:
+        d = np.atleast_1d(spec.distance(np.array([alts[k].q for k in joints]), seed))
+        for i in np.argsort(d, kind="stable"):
+            if len(pool) >= GOAL_SAMPLES_MAX:
+                break
+            if time.perf_counter() >= hard:
+                return pool, owners, bool(pool)
+            k = joints[int(i)]
+            if is_valid(alts[k].q):
+                pool.append(np.asarray(alts[k].q, dtype=float))
+                owners.append(k)
+    restarts = None if len(alts) == 1 else ALTERNATIVE_RESTARTS
+    for k in poses:
+        now = time.perf_counter()
+        if now >= hard or (pool and now >= soft):
+            return pool, owners, bool(pool)
+        for q in alts[k].samples(is_valid, rng, seed, restarts, hard):
+            pool.append(np.asarray(q, dtype=float))
+            owners.append(k)
+    while not pool and restarts is not None and poses and time.perf_counter() < hard:
+        for k in poses:  # none yet: IK may use most of the time limit, in rounds
+            for q in alts[k].samples(is_valid, rng, seed, restarts, hard):
+                pool.append(np.asarray(q, dtype=float))
+                owners.append(k)
+            if pool or time.perf_counter() >= hard:
+                break
+    return pool, owners, True
+
+
 def prepare_goal(
     goal, robot, spec, is_valid, *, tolerance, budget, rng, seed, max_samples=None,
-    budget_max=None,
-) -> PreparedGoal:  # fmt: skip
+    budget_max=None, allow_timeout=False,
+) -> PreparedGoal | None:  # fmt: skip
     """Bind a goal object to the robot and compute its collision-free goal samples.
 
     Parameters
@@ -367,68 +574,50 @@ def prepare_goal(
     tolerance : float
         Default radius of joint goals.
     budget : float
-        Seconds for the samples of all alternatives together.
+        Seconds after which no more alternatives get samples, once one has one (the
+        samples themselves are counted in IK restarts, see :func:`_first_samples`).
     budget_max : float, optional
-        Seconds IK may go on when ``budget`` found no goal sample at all (the
-        planner has nothing to aim at until one exists).
+        Seconds the preparation may take in all (binding the alternatives included):
+        IK goes on until then when no goal sample was found.
     seed : ndarray
         The start: IK solutions nearest it come first.
     max_samples : int, optional
         Keep only this many goal samples (those nearest the start).
+    allow_timeout : bool
+        Return None when ``budget_max`` passes before every alternative was bound
+        and tried without a sample (``plan()`` then returns "time limit reached");
+        otherwise that raises a PlanningError.
 
     Raises
     ------
     PlanningError
         A pose goal without a robot, a bad alternative, or no valid goal sample.
     """
-    alts, labels = [], []
-    for i, g in enumerate(_flatten(goal)):
-        what = "goal" if i == 0 and not isinstance(goal, (list, tuple, AnyGoal)) else f"goal[{i}]"
-        if isinstance(g, JointGoal):
-            tol = tolerance if g.tolerance is None else float(g.tolerance)
-            alts.append(_Joint(spec, g.q, tol, what))
-        elif isinstance(g, (PoseTarget, ConstraintGoal)):
-            if robot is None:
-                raise PlanningError(
-                    "a pose goal needs a robot",
-                    element=what,
-                    hint="plan with a RobotChecker (or a scene with a robot)",
-                )
-            alts.append(_Pose(robot, g, what))
-        elif isinstance(g, (list, tuple, np.ndarray)):
-            alts.append(_Joint(spec, g, tolerance, what))
-        else:
-            raise PlanningError(
-                f"cannot use {type(g).__name__} as a goal",
-                element=what,
-                hint="give a configuration, PoseGoal, JointGoal, ConstraintGoal or a list",
-            )
-        labels.append(what)
-    if not alts:
-        raise PlanningError("the list of alternative goals is empty", hint="give at least one")
-    pool, owners = [], []
     t0 = time.perf_counter()
-    share = budget / len(alts)
-    for k, alt in enumerate(alts):
-        for q in alt.samples(is_valid, rng, seed, share):
-            pool.append(np.asarray(q, dtype=float))
-            owners.append(k)
-    rest = (budget_max or budget) - (time.perf_counter() - t0)
-    poses = [k for k, a in enumerate(alts) if isinstance(a, _Pose)]
-    if not pool and poses and rest > 0:  # none yet: IK may use most of the time limit
-        for k in poses:
-            for q in alts[k].samples(is_valid, rng, seed, rest / len(poses)):
-                pool.append(np.asarray(q, dtype=float))
-                owners.append(k)
+    hard = t0 + (budget_max or budget)
+    try:
+        alts, single = _bind(goal, robot, spec, tolerance, hard)
+        pool, owners, complete = _first_samples(alts, spec, is_valid, rng, seed, t0 + budget, hard)
+    except _OutOfTime:
+        complete = False
+    if not complete:
+        if allow_timeout:
+            return None
+        raise PlanningError(
+            "time limit reached while preparing the goal alternatives",
+            hint="give more time or fewer alternatives",
+        )
     if not pool:
+        labels = [_label(i, single) for i in range(min(len(alts), LABELS_SHOWN))]
         raise PlanningError(
             "no valid goal configuration: "
             + ("the pose has no collision-free IK solution within the limits"
                if any(isinstance(a, _Pose) for a in alts) else "every goal is invalid"),
-            element=", ".join(labels),
+            element=summarise(labels, len(alts)),
             hint="move the goal pose, widen its tolerances or give more time",
         )  # fmt: skip
-    order = sorted(range(len(pool)), key=lambda i: float(spec.distance(pool[i], seed)))
+    dist = np.atleast_1d(spec.distance(np.array(pool), seed))
+    order = sorted(range(len(pool)), key=lambda i: float(dist[i]))
     first = order[: GOAL_SAMPLES if max_samples is None else min(max_samples, GOAL_SAMPLES)]
     prepared = PreparedGoal(
         alts, [pool[i] for i in first], [owners[i] for i in first], spec, is_valid, rng,
@@ -468,6 +657,9 @@ def goal_region_class():
             def distanceGoal(self, state) -> float:
                 # RRTConnect calls this on every start-tree extension (approximate
                 # solutions): one compiled FK call for a single pose goal
+                prepared = self.prepared
+                if prepared.evaluations is not None:  # the progress can_grow counts
+                    prepared.evaluations += 1
                 try:
                     return self.distance(self.ospace.config_from_state(state))
                 except BaseException as exc:  # never let an exception unwind through C++
@@ -478,7 +670,7 @@ def goal_region_class():
                 prepared = self.prepared
                 try:
                     if self.next >= len(prepared.pool) and prepared.can_grow():
-                        prepared.grow()
+                        prepared.grow(GROW_RESTARTS, prepared.deadline)
                 except BaseException as exc:  # never let an exception unwind through C++
                     self.error = self.error or exc
                     prepared.growing = False
@@ -498,7 +690,8 @@ def goal_region_class():
 
 
 def prepare_goal_for_plan(goal, space, checker, spec, state_fn, q_start, tol, time, seed, info):
-    """``plan()``'s hook: find the robot, refuse unsupported pairings, prepare the goal."""
+    """``plan()``'s hook: find the robot, refuse unsupported pairings, prepare the goal
+    (None when the time limit ran out while preparing it)."""
     robot = None
     for obj in (checker, space):
         if obj is not None and hasattr(obj, "group") and hasattr(obj, "is_valid"):
@@ -512,4 +705,5 @@ def prepare_goal_for_plan(goal, space, checker, spec, state_fn, q_start, tol, ti
     return prepare_goal(
         goal, robot, spec, state_fn, tolerance=tol, budget=GOAL_SAMPLE_SHARE * time,
         rng=rng, seed=q_start, max_samples=max_samples, budget_max=GOAL_SAMPLE_MAX_SHARE * time,
+        allow_timeout=True,
     )  # fmt: skip

@@ -558,6 +558,8 @@ def _resolve(space, start, goal, is_valid, planner, time, seed, simplify, goal_t
     if is_goal_object(goal):
         q.prepared = prepare_goal_for_plan(goal, space, q.checker, q.spec, q.state_fn, q.q_start,
                                            q.tol, q.time, q.seed, q.info)  # fmt: skip
+        if q.prepared is None:  # the time ran out while preparing the goal's samples
+            return _timed_out(q.spec, "goal", q.info.name, metric, q.seed, q.t_begin)
     else:
         q.q_goal = _check_endpoint(q.spec, goal, "goal", q.state_fn, q.checker)
     if _time.perf_counter() - q.t_begin >= q.time:
@@ -640,8 +642,10 @@ def _solve(q: _Query, ss, ospace, checks: _Checks, goal_obj) -> tuple[str, bool,
     q.counted = q.checker if isinstance(getattr(q.checker, "state_checks", None), int) else None
     q.states_before = q.counted.state_checks if q.counted is not None else 0
 
-    def run(until: float) -> str:
+    def run(until: float, iterations: int | None = None) -> str:
         ptc = ob.timedPlannerTerminationCondition(max(until - _time.perf_counter(), 1e-6))
+        if iterations is not None:  # a slice counted in iterations (planning/_forest.py)
+            ptc = ob.plannerOrTerminationCondition(ptc, _forest.iteration_condition(iterations))
         checks.on_error(ptc.terminate)
         try:
             status = ss.solve(ptc)
