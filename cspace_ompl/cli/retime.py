@@ -19,8 +19,6 @@ import json
 import sys
 from pathlib import Path
 
-from ..errors import CliError
-
 __all__ = ["add_retime_command", "add_trajectory_args", "timed", "trajectory_summary"]
 
 
@@ -77,16 +75,24 @@ def _scaling(args, scene):
     return getattr(scene.planner, "scaling", None)
 
 
-def _check_dt(args) -> None:
-    if not (args.dt > 0):
-        raise CliError(f"--dt {args.dt} must be > 0", hint="e.g. --dt 0.01")
+def check_timing_flags(args) -> None:
+    """The timing flags' values, before any file is read or path timed: ``--dt`` in
+    its range, ``--scaling`` factors, and every ``NAME=VALUE`` limit's value."""
+    from ..planning._limits import limits_from_pairs, scaling_factors
+    from ..planning._trajectory import check_dt
+
+    check_dt(args.dt, "--dt")
+    if args.scaling is not None:
+        scaling_factors(tuple(args.scaling), "--scaling")
+    limits_from_pairs(args.max_velocity, "velocity")
+    limits_from_pairs(args.max_acceleration, "acceleration")
 
 
 def timed(args, scene, path, metric: str):
     """The :class:`~cspace_ompl.planning.Trajectory` of ``path`` under the flags."""
     from ..planning import retime
 
-    _check_dt(args)
+    check_timing_flags(args)
     return retime(
         scene.spec,
         path,
@@ -162,11 +168,16 @@ def _row_metric(path: str, query: str | None) -> str:
 
 
 def run_retime(args) -> int:
+    from ..planning._trajectory_io import check_output
     from ..scene._scene import ModelCache
     from ..scene._validate import path_from_json
     from ._problem import load_problem
 
-    _check_dt(args)
+    check_timing_flags(args)
+    for flag, out, kind in (("--moveit", args.moveit, "yaml"), ("--csv", args.csv, "csv"),
+                            ("--figure", args.figure, "figure")):  # fmt: skip
+        if out:  # refused now, not after the whole retime
+            check_output(out, flag, kind)
     scene = load_problem(args.problem, args, ModelCache())
     path = path_from_json(args.path, scene.spec.columns, args.query)
     metric = args.metric or _row_metric(args.path, args.query)

@@ -98,11 +98,17 @@ class Limits:
         Keys are joint names or coordinate names (see the module docstring).
     source : str
         Where they came from, for error messages.
+    strict : bool
+        Refuse names that are neither a joint of the robot nor a timing coordinate
+        (command-line pairs and a scene's own block: a typo would be ignored
+        silently). A MoveIt ``joint_limits.yaml`` is not strict: it may list joints
+        of other robots' groups.
     """
 
     velocity: dict[str, float] = field(default_factory=dict)
     acceleration: dict[str, float] = field(default_factory=dict)
     source: str = ""
+    strict: bool = False
 
     def merged(self, other: Limits) -> Limits:
         """These limits overridden name by name by ``other``'s."""
@@ -113,7 +119,17 @@ class Limits:
         )
 
 
-def _positive(value, what: str, file, element: str) -> float:
+#: Velocity and acceleration limits accepted (rad/s, m/s; rad/s², m/s²), and the
+#: smallest scaling factor. TOPP-RA squares path speeds: limits of 1e-300 overflow
+#: it, and a motion slower than 1e-6 rad/s is no motion. Together they keep every
+#: limit it sees at 1e-12 or more; the sample cap (max_trajectory_samples) then
+#: refuses what is too slow to sample.
+LIMIT_RANGE = (1e-6, 1e6)
+SCALING_MIN = 1e-6
+
+
+def _positive(value, what: str, file, element: str | None) -> float:
+    """A limit value: a number in :data:`LIMIT_RANGE`, else a TrajectoryError naming it."""
     if isinstance(value, str):  # YAML 1.1 reads 1e-3 as a string
         try:
             value = float(value)
@@ -133,6 +149,14 @@ def _positive(value, what: str, file, element: str) -> float:
             file=file,
             element=element,
             hint="write a positive number, e.g. 2.0",
+        )
+    lo, hi = LIMIT_RANGE
+    if not lo <= x <= hi:
+        raise TrajectoryError(
+            f"{what} {x:g} is outside [{lo:g}, {hi:g}]",
+            file=file,
+            element=element,
+            hint=f"give a limit between {lo:g} and {hi:g}, e.g. 2.0",
         )
     return x
 
@@ -219,7 +243,7 @@ def limits_from_block(block, file=None, element: str = "planner.trajectory") -> 
             element=element,
             hint=f"known keys: {', '.join(BLOCK_KEYS)}",
         )
-    out = Limits(source=os.fspath(file) if file is not None else element)
+    out = Limits(source=os.fspath(file) if file is not None else element, strict=True)
     for key, table in (("max_velocity", out.velocity), ("max_acceleration", out.acceleration)):
         where = f"{element}.{key}"
         for name, v in _mapping(block.get(key, {}), file, where, "write {NAME: VALUE}").items():
@@ -228,8 +252,10 @@ def limits_from_block(block, file=None, element: str = "planner.trajectory") -> 
 
 
 def limits_from_pairs(pairs: Iterable[str], kind: str = "acceleration") -> Limits:
-    """Limits from command-line ``NAME=VALUE`` strings (``kind`` is velocity or acceleration)."""
-    out = Limits(source=f"--max-{kind}")
+    """Limits from command-line ``NAME=VALUE`` strings (``kind`` is velocity or acceleration).
+
+    They are ``strict``: a name that is no joint or coordinate is refused."""
+    out = Limits(source=f"--max-{kind}", strict=True)
     table = out.velocity if kind == "velocity" else out.acceleration
     for p in pairs:
         name, sep, value = p.partition("=")
@@ -241,10 +267,11 @@ def limits_from_pairs(pairs: Iterable[str], kind: str = "acceleration") -> Limit
     return out
 
 
-def scaling_factors(scaling) -> tuple[float, float]:
+def scaling_factors(scaling, what: str | None = None) -> tuple[float, float]:
     """``(velocity, acceleration)`` factors from a float, a pair or None; 0 means 1.
 
-    Each must lie in [0, 1], as in MoveIt.
+    Each must lie in [0, 1], as in MoveIt, and be 0 or at least :data:`SCALING_MIN`.
+    ``what`` names the source in errors (``"--scaling"``).
     """
     if scaling is None:
         return 1.0, 1.0
@@ -252,14 +279,16 @@ def scaling_factors(scaling) -> tuple[float, float]:
     if len(pair) != 2:
         raise TrajectoryError(
             f"scaling {scaling!r} must be a number or (velocity, acceleration)",
+            element=what,
             hint="pass e.g. scaling=0.5 or scaling=(1.0, 0.5)",
         )
     out = []
     for name, f in zip(("velocity", "acceleration"), pair):
         f = float(f)
-        if not (math.isfinite(f) and 0.0 <= f <= 1.0):
+        if not (math.isfinite(f) and 0.0 <= f <= 1.0) or 0.0 < f < SCALING_MIN:
             raise TrajectoryError(
-                f"{name} scaling factor {f} is outside [0, 1]",
+                f"{name} scaling factor {f:g} is outside [{SCALING_MIN:g}, 1] (or 0)",
+                element=what,
                 hint="give a factor in (0, 1]; 0 means 1, as in MoveIt",
             )
         out.append(1.0 if f == 0.0 else f)
@@ -285,6 +314,23 @@ def _normalise(name: str, joints: Sequence[str]) -> str:
                 sub = name[len(j) + 1 :]
                 return f"{j}.{_ALIASES.get(sub, sub)}"
     return name
+
+
+def _check_names(lim: Limits, known: set, choices: Sequence[str]) -> None:
+    """Refuse a name of strict limits that no joint or coordinate has (did you mean?)."""
+    import difflib
+
+    for kind, table in (("velocity", lim.velocity), ("acceleration", lim.acceleration)):
+        for name in table:
+            if name in known:
+                continue
+            close = difflib.get_close_matches(name, choices, n=1)
+            raise TrajectoryError(
+                f"{kind} limit for {name!r}, which is no joint or coordinate of the robot",
+                element=lim.source or None,
+                hint=(f"did you mean {close[0]!r}? " if close else "")
+                + f"joints: {', '.join(choices)}",
+            )
 
 
 def resolve_limits(
@@ -313,14 +359,19 @@ def resolve_limits(
     Raises
     ------
     TrajectoryError
-        A coordinate without a velocity or an acceleration limit, naming all of them.
+        A coordinate without a velocity or an acceleration limit, naming all of them;
+        a name of ``strict`` limits that is no joint or coordinate (with a did-you-mean).
     """
     joints = sorted({j for _, j in coords}, key=len, reverse=True)
+    known = {n for coord, joint in coords for n in _candidates(coord, joint)}
+    choices = list(dict.fromkeys([j for _, j in coords] + [c for c, _ in coords]))
     merged = Limits()
     if model is not None:
+        known |= {j.name for j in model.joints}  # joints outside the group: not used
+        lo, hi = LIMIT_RANGE
         for j in model.joints:
             if j.velocity is not None and j.type in ("revolute", "continuous", "prismatic"):
-                if j.velocity > 0 and math.isfinite(j.velocity):
+                if lo <= j.velocity <= hi:  # else as if absent: a limit must be given
                     merged.velocity[j.name] = float(j.velocity)
         merged.source = f"{model.file} (<limit velocity>)"
     for lim in limits:
@@ -328,7 +379,13 @@ def resolve_limits(
             {_normalise(k, joints): v for k, v in lim.velocity.items()},
             {_normalise(k, joints): v for k, v in lim.acceleration.items()},
             lim.source,
+            lim.strict,
         )
+        if lim.strict:
+            _check_names(lim, known, choices)
+        for kind, table in (("velocity", lim.velocity), ("acceleration", lim.acceleration)):
+            for name, v in table.items():  # Limits built in Python were not checked yet
+                table[name] = _positive(v, f"{kind} limit of {name!r}", None, lim.source or None)
         merged = merged.merged(lim)
     vs, acc_s = scaling_factors(scaling)
     vmax, amax, missing = [], [], {"velocity": [], "acceleration": []}

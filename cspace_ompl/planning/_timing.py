@@ -355,4 +355,7 @@ class PartPath:
             pts.append(np.linspace(a, b, n + 1)[:-1])
         pts.append([self.s1])
         g = np.unique(np.concatenate(pts))
-        return g[np.concatenate([[True], np.diff(g) > 1e-12])]
+        g = g[np.concatenate([[True], np.diff(g) > 1e-12])]
+        # TOPP-RA wants the grid to span the part's interval exactly
+        g[0], g[-1] = self.s0, self.s1
+        return g

@@ -42,10 +42,18 @@ from ..errors import TrajectoryError
 from ._limits import Limits, resolve_limits
 from ._timing import BlendedPath, PartPath, TimingMap
 
-__all__ = ["Trajectory", "retime", "spline_retime"]
+__all__ = ["Trajectory", "check_dt", "retime", "spline_retime"]
 
 #: Halvings of a colliding blend before it becomes a stop.
 BLEND_HALVINGS = 4
+#: Sample periods accepted (s). Finer ones are refused by the sample cap
+#: (max_trajectory_samples) when the motion is long; a period over a minute is no
+#: trajectory, and slowing a short motion to it overflows the accelerations (÷ k²).
+DT_RANGE = (1e-9, 60.0)
+#: Waypoints closer than this to the last one kept (timing coordinates, so in the
+#: true metric: π and −π are one point of S¹) are merged before timing: TOPP-RA
+#: needs grid steps above 1e-12, and such an edge moves the robot by nothing.
+MERGE_TOLERANCE = 1e-9
 #: Grid points per unit of path parameter on lines (at most GRID_LINE_MAX on a path's
 #: lines in all), and per blend.
 GRID_PER_UNIT = 40.0
@@ -302,11 +310,54 @@ def _fd_ratios(x: np.ndarray, dt: float, vmax, amax) -> tuple[float, float]:
     return rv, ra
 
 
+def check_dt(dt, what: str = "dt") -> float:
+    """``dt`` as a float in :data:`DT_RANGE`, else a TrajectoryError naming ``what``."""
+    lo, hi = DT_RANGE
+    ok = isinstance(dt, (int, float, np.floating, np.integer)) and not isinstance(dt, bool)
+    if not ok or not math.isfinite(float(dt)) or not lo <= float(dt) <= hi:
+        raise TrajectoryError(
+            f"{what} {dt!r} must be a sample period in [{lo:g}, {hi:g}] s",
+            hint=f"e.g. {what} 0.01" if what.startswith("--") else "e.g. dt=0.01",
+        )
+    return float(dt)
+
+
 def _clean(tmap: TimingMap, P: np.ndarray) -> np.ndarray:
-    """Drop waypoints that repeat the previous one (zero-length edges)."""
+    """Merge near-duplicate waypoints: each one within :data:`MERGE_TOLERANCE` of the
+    last one kept is dropped, except the last waypoint, which replaces the one kept
+    before it (so the path still ends exactly at its goal)."""
     X = tmap.coords_from_path(P)
-    keep = np.concatenate([[True], np.linalg.norm(np.diff(X, axis=0), axis=1) > 1e-12])
+    if len(P) < 2:
+        return P
+    step = np.linalg.norm(np.diff(X, axis=0), axis=1)
+    if np.all(step > MERGE_TOLERANCE):  # the usual case: nothing to merge
+        return P
+    keep = [0]
+    for i in range(1, len(P)):
+        if np.linalg.norm(X[i] - X[keep[-1]]) > MERGE_TOLERANCE:
+            keep.append(i)
+    if keep[-1] != len(P) - 1:
+        if len(keep) > 1:
+            keep[-1] = len(P) - 1
+        else:  # every waypoint on the start: the start alone
+            return P[:1]
     return P[keep]
+
+
+def _check_samples(n: int, duration: float, dt: float) -> None:
+    """Refuse a trajectory of more than ``max_trajectory_samples`` samples before any
+    array of that size exists."""
+    from .._limits import get_limit, limit_hint
+
+    cap = get_limit("max_trajectory_samples")
+    if not n <= cap:
+        raise TrajectoryError(
+            f"the trajectory would have {n:.4g} samples ({duration:.4g} s every {dt:g} s), "
+            f"over max_trajectory_samples = {cap:.0f}",
+            element="trajectory",
+            hint="give a larger dt (--dt) or higher limits, or "
+            + limit_hint("max_trajectory_samples"),
+        )
 
 
 def _settle_blends(X: np.ndarray, alpha: np.ndarray, check: _Checker) -> BlendedPath:
@@ -342,7 +393,9 @@ def _sample(prof: _Profile, bpath: BlendedPath, X: np.ndarray, dt: float, vmax, 
     rv, ra = _ratios(xd_g, xdd_g, vmax, amax)
     k = max(1.0, rv, math.sqrt(ra))
     for _ in range(8):
-        n = max(1, math.ceil(k * T0 / dt - 1e-9))
+        steps = k * T0 / dt
+        _check_samples(steps + 1 if math.isfinite(steps) else math.inf, k * T0, dt)
+        n = max(1, math.ceil(steps - 1e-9))
         t = np.arange(n + 1) * dt
         k = float(t[-1]) / T0
         x, xd, xdd, seg = prof.evaluate(bpath, np.minimum(t / k, T0))
@@ -402,11 +455,12 @@ def retime(
     Raises
     ------
     TrajectoryError
-        A missing limit; a path that collides on one of its own edges.
+        A missing limit or one out of range; ``dt`` outside :data:`DT_RANGE`; more
+        samples than ``max_trajectory_samples``; a path that collides on one of its
+        own edges.
     """
     t_begin = _time.perf_counter()
-    if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
-        raise TrajectoryError(f"dt {dt!r} must be a positive number of seconds", hint="e.g. 0.01")
+    dt = check_dt(dt)
     if isinstance(limits, Limits):
         limits = [limits]
     tmap = TimingMap(spec, metric)
@@ -491,6 +545,8 @@ def spline_retime(
     if traj is None:
         raise TrajectoryError("TOPP-RA found no timing for the spline")
     T = float(traj.duration)
+    dt = check_dt(dt)
+    _check_samples(T / dt + 1, T, dt)
     t = np.linspace(0.0, T, max(2, math.ceil(T / dt) + 1))
     Xs = traj(t)
     seg = np.searchsorted(ss, np.interp(t, [0, T], [0, 1]), side="right") - 1

@@ -32,7 +32,44 @@ import numpy as np
 
 from ..errors import CliError
 
-__all__ = ["moveit_trajectory", "write_csv", "write_figure", "write_moveit"]
+__all__ = ["check_output", "moveit_trajectory", "write_csv", "write_figure", "write_moveit"]
+
+
+def figure_formats() -> list[str]:
+    """File extensions matplotlib can write (``png``, ``pdf``, ``svg``, ...)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    return sorted(FigureCanvasAgg(Figure()).get_supported_filetypes())
+
+
+def check_output(path, what: str, kind: str = "file") -> None:
+    """Refuse, before any work, an output ``path`` that cannot be written: a folder, a
+    missing or read-only parent folder, or (``kind="figure"``) an extension matplotlib
+    cannot write. ``what`` names the flag in the error (``--figure``)."""
+    p = os.fspath(path)
+    parent = os.path.dirname(os.path.abspath(p))
+    problem = None
+    if os.path.isdir(p):
+        problem = "is a folder"
+    elif not os.path.isdir(parent):
+        problem = f"is in a folder that does not exist ({parent})"
+    elif not os.access(parent, os.W_OK) or (os.path.exists(p) and not os.access(p, os.W_OK)):
+        problem = "cannot be written (permission denied)"
+    if problem:
+        raise CliError(f"{what} {p}: the output {problem}", hint="give a writable file path")
+    if kind == "figure":
+        ext = os.path.splitext(p)[1].lower().lstrip(".")
+        formats = figure_formats()
+        if ext not in formats:
+            as_what = f".{ext}" if ext else "a file without an extension"
+            raise CliError(
+                f"{what} {p}: cannot write a figure as {as_what}",
+                hint=f"use one of: {', '.join('.' + f for f in formats)}",
+            )
 
 
 def _stamp(t: float) -> dict:
