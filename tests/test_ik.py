@@ -293,3 +293,85 @@ def test_set_target_reuses_the_solver_and_matches_a_fresh_one():
         assert np.linalg.norm(pose[:3, 3] - goal[:3, 3]) <= 1e-3
     with pytest.raises(InputError):
         solver.set_target(PoseTarget("nope", [0.4, 0.0, 0.5]))
+
+
+# -- red-team findings (issue 23) --------------------------------------------------------
+def test_solutions_must_be_at_least_one(capsys):
+    """``--solutions 0`` or ``-1`` used to mean 1: refused, before the URDF is read."""
+    model = load_robot(ROBOTS / "arm7.urdf")
+    for n in (0, -1, 1.5, True):
+        with pytest.raises(InputError, match="n_solutions"):
+            ik(model, "hand", [0.4, 0.1, 0.5], n_solutions=n)
+    with pytest.raises(InputError, match="restarts"):
+        ik(model, "hand", [0.4, 0.1, 0.5], restarts=-1)
+    for n in ("0", "-1"):
+        assert main(["ik", "no/such.urdf", "--link", "hand", "--xyz", "0.4", "0", "0.5",
+                     "--solutions", n]) == 2  # fmt: skip
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and f"--solutions {n} must be at least 1" in err[0]
+
+
+def test_huge_and_tiny_quaternions_are_directions():
+    """[1e300, 1e300, 0, 0] was a "zero quaternion" with an overflow warning: it is the
+    direction [1, 1, 0, 0], as is [1e-300, 1e-300, 0, 0]; only zero is refused."""
+    import warnings
+
+    unit = np.array([1.0, 1.0, 0.0, 0.0]) / np.sqrt(2.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a numpy overflow or underflow warning fails
+        for scale in (1e300, 1e-300, 1.0):
+            t = PoseTarget("hand", [0.4, 0.1, 0.5], [scale, scale, 0.0, 0.0])
+            np.testing.assert_allclose(t.orientation, unit, rtol=0, atol=1e-15)
+            np.testing.assert_allclose(t.matrix[:3, :3] @ t.matrix[:3, :3].T, np.eye(3),
+                                       atol=1e-12)  # fmt: skip
+    with pytest.raises(InputError, match="quaternion is zero"):
+        PoseTarget("hand", [0.4, 0.1, 0.5], [0.0, 0.0, 0.0, 0.0])
+
+
+def test_cli_ik_with_a_huge_quaternion(capsys):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rc = main(["ik", str(ROBOTS / "arm7.urdf"), "--link", "hand", "--xyz", "0.4", "0.1",
+                   "0.5", "--quat", "1e300", "0", "0", "0", "--json"])  # fmt: skip
+    out = capsys.readouterr()
+    assert rc == 0 and out.err == "", out.err
+    model = load_robot(ROBOTS / "arm7.urdf")
+    got = Kinematics(model).link_pose(np.array(json.loads(out.out)["solutions"][0]["q"]), "hand")
+    goal = np.diag([1.0, -1.0, -1.0, 1.0])  # the direction (1, 0, 0, 0): π about x
+    goal[:3, 3] = [0.4, 0.1, 0.5]
+    dp, do = _pose_gap(got, goal)
+    assert dp <= 1e-3 and do <= 0.01
+
+
+def test_scene_quaternions_of_any_magnitude(tmp_path):
+    """A scene obstacle's ``quat`` of 1e300 is normalised with one warning (its true
+    norm), no numpy warning; the goal's too; zero is refused naming the key."""
+    import warnings
+
+    from cspace_ompl.errors import SceneError
+    from cspace_ompl.scene import load_scene
+
+    f = tmp_path / "q.yaml"
+    start = "[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785, 0.0]"
+    text = (
+        f"robot: {{urdf: {ROBOTS / 'arm7.urdf'}}}\n"
+        "obstacles:\n"
+        "  - {name: b, type: box, size: [0.1, 0.1, 0.1],"
+        " pose: {xyz: [1, 1, 1], quat: [1.0e300, 1.0e300, 0, 0]}}\n"
+        f"queries:\n  - {{start: {start}, goal: {{link: hand, position: [0.4, 0, 0.5],"
+        " orientation: [1.0e-300, 0, 0, 0]}}\n"
+    )
+    f.write_text(text)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        scene = load_scene(f)
+    msgs = [str(w.message) for w in caught]
+    assert len(msgs) == 1 and "has norm 1.41421e+300; normalised" in msgs[0], msgs
+    rot = np.asarray(scene.checker.world.obstacles[0].pose)[:3, :3]
+    axis = np.array([1.0, 1.0, 0.0]) / np.sqrt(2.0)  # [1, 1, 0, 0]/√2: π about x = y
+    np.testing.assert_allclose(rot, 2.0 * np.outer(axis, axis) - np.eye(3), atol=1e-12)
+    f.write_text(text.replace("[1.0e300, 1.0e300, 0, 0]", "[0, 0, 0, 0]"))
+    with pytest.raises(SceneError, match=r"obstacles\[0\]\.pose\.quat: zero quaternion"):
+        load_scene(f)

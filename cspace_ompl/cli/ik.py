@@ -11,6 +11,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from .._seeds import SEED_HELP, check_seed
+
 __all__ = ["add_ik_command", "run_ik"]
 
 
@@ -34,8 +36,8 @@ def add_ik_command(sub) -> None:
         help="one angle, or three per-axis values",
     )
     p.add_argument("--free-axis", choices=("x", "y", "z"), help="free rotation about this axis")
-    p.add_argument("--solutions", type=int, default=1, help="distinct solutions wanted")
-    p.add_argument("--seed", type=int, default=0, help="random seed of the restarts")
+    p.add_argument("--solutions", type=int, default=1, help="distinct solutions wanted (>= 1)")
+    p.add_argument("--seed", type=int, default=0, help=f"random seed of the restarts ({SEED_HELP})")
     p.add_argument("--joints", nargs="+", help="the group (default: every independent joint)")
     p.add_argument("--base", choices=("se2", "se3"), help="add a virtual planar/floating base")
     p.add_argument(
@@ -58,6 +60,11 @@ def run_ik(args: argparse.Namespace) -> int:
     tol = args.orientation_tolerance
     if len(tol) not in (1, 3):
         raise CliError("--orientation-tolerance takes one angle or three per-axis values")
+    if args.solutions < 1:  # before any file is read (0 and -1 used to mean 1)
+        raise CliError(
+            f"--solutions {args.solutions} must be at least 1", hint="e.g. --solutions 3"
+        )
+    check_seed(args.seed, "--seed", CliError)
     ws = None if args.workspace is None else [args.workspace[:3], args.workspace[3:]]
     model = load_robot(args.urdf, package_roots=args.package_root, base=args.base, workspace=ws)
     pose = list(args.xyz) + (list(args.quat) if args.quat else [])

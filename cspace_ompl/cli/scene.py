@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import sys
 
+from .._seeds import SEED_HELP, check_seed
 from ..errors import CliError, CspaceError
 
 __all__ = ["add_scene_commands", "run_plan", "run_validate"]
@@ -29,7 +30,7 @@ def add_scene_commands(sub) -> None:
     )
     p.add_argument("--planner", help="planner name (default: the scene's, or RRTConnect)")
     p.add_argument("--time", type=float, help="seconds for planning plus simplification")
-    p.add_argument("--seed", type=int, help="random seed")
+    p.add_argument("--seed", type=int, help=f"random seed ({SEED_HELP})")
     p.add_argument("--metric", choices=("wrapped", "naive"), help="wrapped (true) or naive")
     p.add_argument("--no-simplify", action="store_true", help="skip path simplification")
     p.add_argument("--json", action="store_true", help="one JSON object per query on stdout")
@@ -151,7 +152,7 @@ def run_plan(args) -> int:
     if args.time is not None:
         overrides["time"] = args.time
     if args.seed is not None:
-        overrides["seed"] = args.seed
+        overrides["seed"] = check_seed(args.seed, "--seed", CliError)
     if args.metric:
         overrides["metric"] = args.metric
     if args.no_simplify:

@@ -20,11 +20,13 @@ as distinct when that distance exceeds ``distinct``.
 
 from __future__ import annotations
 
+import numbers
 import time as _time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .._seeds import rng_from_seed
 from ..errors import InputError
 from ..robot._group import JointGroup
 from ..robot._kinematics import Kinematics
@@ -371,6 +373,8 @@ class IkSolver:
         the checker's own ``is_valid``.
         """
         t0 = _time.perf_counter()
+        _check_count(n_solutions, "n_solutions", 1)
+        _check_count(restarts, "restarts", 0)
         rng = np.random.default_rng() if rng is None else rng
         if seed is None:
             seed_g = self.group.group_from_full(self.group.base)
@@ -430,6 +434,15 @@ class IkSolver:
         )
 
 
+def _check_count(value, what: str, least: int) -> int:
+    """An integer count of at least ``least`` (``n_solutions=0`` used to mean 1)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < least:
+        raise InputError(
+            f"{what} {value!r} must be an integer >= {least}", hint=f"give e.g. {what}={least + 1}"
+        )
+    return int(value)
+
+
 def _target_from(link, pose, **kw) -> PoseTarget:
     if isinstance(pose, PoseTarget):
         return pose
@@ -487,11 +500,12 @@ def ik(
     position_tolerance, orientation_tolerance, free_axis, parameterization
         See :class:`PoseTarget`.
     n_solutions : int
-        How many distinct solutions to look for.
+        How many distinct solutions to look for (at least 1).
     restarts : int
-        Random restarts after the seed.
+        Random restarts after the seed (at least 0).
     rng : Generator or int, optional
-        Randomness of the restarts.
+        Randomness of the restarts: a Generator, or a seed from -2**63 to 2**64 - 1
+        (:mod:`cspace_ompl._seeds`).
 
     Returns
     -------
@@ -499,7 +513,7 @@ def ik(
         ``status == "unreachable"`` when no solution was found (never an exception).
     """
     if not isinstance(rng, np.random.Generator):
-        rng = np.random.default_rng(rng)
+        rng = rng_from_seed(rng, "rng")  # any 64-bit seed, negative ones too
     target = _target_from(
         link,
         pose,

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..topology import matrix_from_quaternion
+from ..topology import matrix_from_quaternion, quaternion_normalize
 
 __all__ = ["PoseTarget", "axis_errors", "pose_errors"]
 
@@ -103,10 +103,13 @@ class PoseTarget:
             raise InputError("a pose target needs a position, an orientation or both")
         if self.orientation is not None:
             q = _vector(self.orientation, 4, "orientation (quaternion x, y, z, w)")
-            n = np.linalg.norm(q)
-            if n < 1e-9:
-                raise InputError("orientation quaternion has zero length", hint="give [x, y, z, w]")
-            set_("orientation", q / n)
+            if not np.any(q):
+                raise InputError(
+                    "orientation quaternion is zero: no rotation", hint="give [x, y, z, w]"
+                )
+            # scaled by its largest component first: [1e300, 1e300, 0, 0] and
+            # [1e-300, 1e-300, 0, 0] are valid directions whose norm over- or underflows
+            set_("orientation", quaternion_normalize(q))
         tol_p = float(self.position_tolerance)
         if not (np.isfinite(tol_p) and tol_p > 0):
             raise InputError(f"position tolerance {self.position_tolerance!r} must be > 0")

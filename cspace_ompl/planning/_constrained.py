@@ -38,6 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._seeds import rng_from_seed
 from ..errors import InputError, PlanningError
 from ..topology._circle import wrap
 
@@ -303,7 +304,7 @@ def _ends(checker, spec, rows, start, goal, time: float, seed):
     valid = lambda q: checker.is_valid(q) and rows.within(q)  # noqa: E731
     if is_goal_object(goal):
         prepared = prepare_goal(goal, checker, spec, valid, tolerance=1e-6, budget=0.25 * time,
-                                rng=np.random.default_rng(seed), seed=q0)  # fmt: skip
+                                rng=rng_from_seed(seed), seed=q0)  # fmt: skip
         goals = prepared.pool
     else:
         prepared = None

@@ -53,6 +53,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._seeds import rng_from_seed
 from ..errors import CspaceError, InputError, PlanningError
 from ..ik._target import PoseTarget
 
@@ -697,7 +698,7 @@ def prepare_goal_for_plan(goal, space, checker, spec, state_fn, q_start, tol, ti
         if obj is not None and hasattr(obj, "group") and hasattr(obj, "is_valid"):
             robot = obj
             break
-    rng = np.random.default_rng(seed)
+    rng = rng_from_seed(seed)
     # OMPL's PRM (and PRM*) hang in this wheel on goals of two or more states, even a
     # plain ob.GoalStates, and were checked to solve with one: they get the one goal
     # sample nearest the start (tests/test_pose_goals.py runs every pairing).

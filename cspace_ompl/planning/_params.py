@@ -235,20 +235,11 @@ def check_time(time: Any, what: str = "time limit") -> float:
 
 
 def check_seed(seed: Any) -> int | None:
-    """A seed: ``None`` or an integer within 64 bits (``-2**63 .. 2**64 - 1``)."""
-    if seed is None:
-        return None
-    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
-        raise PlanningError(
-            f"seed {_short(seed)} is not an integer", hint="give an integer such as 42"
-        )
-    s = int(seed)
-    if not (-(2**63) <= s < 2**64):
-        raise PlanningError(
-            f"seed {_short(seed)} does not fit in 64 bits",
-            hint="give an integer between -2**63 and 2**64 - 1",
-        )
-    return s
+    """A seed: ``None`` or an integer within 64 bits (``-2**63 .. 2**64 - 1``); see
+    :mod:`cspace_ompl._seeds`, which every seed flag and argument shares."""
+    from .._seeds import check_seed as check
+
+    return check(seed, "seed", PlanningError)
 
 
 #: Smallest checking resolution, as a fraction of the space's extent: finer

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from .._seeds import rng_from_seed
 from ..errors import CspaceError, InputError, PlanningError
 from ..spaces._spec import Spec, _check_metric
 from . import _forest
@@ -197,7 +198,7 @@ def _shortcut(path, edge_fn, spec, metric, seed, deadline):
                 hint="fix the checker; it must return True or False",
             ) from exc
 
-    rng = np.random.default_rng(seed)
+    rng = rng_from_seed(seed)
     out = shortcut_path(path, edge_ok, spec, metric, rng, deadline, rounds=SIMPLIFY_ROUNDS)
     return spec.wrap(out), calls
 

@@ -216,7 +216,8 @@ class Doc:
         """The (3, 3) rotation of quaternion ``q`` (x, y, z, w); normalised with a warning.
 
         A zero quaternion is an error; a norm off 1 by more than 1e-6 warns
-        (``UserWarning`` naming the file and key path) and is normalised.
+        (``UserWarning`` naming the file and key path) and is normalised, without
+        overflow or underflow at any magnitude (scaled by the largest component first).
         """
         import warnings
 
@@ -225,17 +226,23 @@ class Doc:
         from ..topology import matrix_from_quaternion
 
         q = np.asarray(q, dtype=float)
-        norm = float(np.linalg.norm(q))
-        if norm < 1e-12:
+        scale = float(np.max(np.abs(q))) if q.size else 0.0
+        if not scale > 0.0:
             raise self.fail(
                 where,
                 "zero quaternion: not a rotation",
                 "give a unit quaternion [x, y, z, w], e.g. [0, 0, 0, 1]",
             )
-        if abs(norm - 1.0) > 1e-6:
+        # scaled by its largest component first, so that neither [1e300, 1e300, 0, 0]
+        # nor [1e-300, 1e-300, 0, 0] (valid directions) over- or underflows the norm
+        unit = q / scale
+        length = float(np.linalg.norm(unit))
+        unit /= length
+        norm = scale * length  # may be inf for the message: no arithmetic follows
+        if not abs(norm - 1.0) <= 1e-6:
             warnings.warn(
                 f"{self.file}: {where}: quaternion {q.tolist()} has norm {norm:.6g}; normalised",
                 UserWarning,
                 stacklevel=stacklevel,
             )
-        return matrix_from_quaternion(q / norm)
+        return matrix_from_quaternion(unit)

@@ -51,6 +51,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import CspaceError, SceneError
+from ..topology import quaternion_normalize
 
 __all__ = [
     "ConstraintSet",
@@ -177,7 +178,7 @@ def _orientation(doc, v, where: str) -> OrientationConstraint:
     if c.get("orientation") is None:
         raise doc.fail(where, "'orientation' is missing", "add orientation: [x, y, z, w]")
     q = np.array(doc.vector(c["orientation"], "xyzw", f"{where}.orientation", required="w"))
-    if np.linalg.norm(q) == 0:
+    if not np.any(q):
         raise doc.fail(f"{where}.orientation", "the zero quaternion is not a rotation",
                        "give a unit quaternion (x, y, z, w)")  # fmt: skip
     tols = []
@@ -193,7 +194,7 @@ def _orientation(doc, v, where: str) -> OrientationConstraint:
     if c.get("weight") is not None:
         doc.number(c["weight"], f"{where}.weight")
     return OrientationConstraint(
-        link, _frame(doc, c, where), q / np.linalg.norm(q), np.array(tols),
+        link, _frame(doc, c, where), quaternion_normalize(q), np.array(tols),
         _PARAMETERIZATION[par], where,
     )  # fmt: skip
 
