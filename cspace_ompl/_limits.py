@@ -205,5 +205,10 @@ def reset_limits() -> None:
 
 
 def limit_hint(name: str) -> str:
-    """The fix to quote when limit ``name`` refuses an input."""
+    """The fix to quote when limit ``name`` refuses an input (at its ceiling, raising
+    it cannot help, and the hint says so)."""
+    hi = RANGES[name][1]
+    if get_limit(name) >= hi:
+        why = _CEILING_REASON.get(name, "the highest value it takes")
+        return f"{name} is at its ceiling {hi:g} ({why}); make the input smaller"
     return f"raise it with --limit {name}=VALUE or {env_name(name)}=VALUE if the input is genuine"
