@@ -31,8 +31,11 @@ and the edge checks are symmetric) ``plan()`` swaps the roles:
 Measured with ``python benchmarks/bench_pose_goals.py --seeds 20`` (the 14 perf
 problems, pose goals made by FK from the joint goals, 1 s): pose goals 261/280
 solved against 252/280 for the joint goals (before: 246 against 248); the cages
-gain most (cage_1 10 against 8, cage_2 12 against 7). An unsolved backwards plan
-returns no approximate path: its closest approach ends near the start, not at it.
+gain most (cage_1 10 against 8, cage_2 12 against 7). The iteration-counted schedule
+solved as many as the wall-clock one it replaced: 167 of 242 pose goals in both, over
+three same-command runs on a loaded machine (README, pose goals). An unsolved
+backwards plan returns no approximate path: its closest approach ends near the start,
+not at it.
 """
 
 from __future__ import annotations
