@@ -29,6 +29,7 @@ and a bare joint name sets every coordinate of that joint.
 from __future__ import annotations
 
 import math
+import numbers
 import os
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -135,7 +136,7 @@ def _positive(value, what: str, file, element: str | None) -> float:
             value = float(value)
         except ValueError:
             pass
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise TrajectoryError(
             f"{what} must be a number, got {value!r}",
             file=file,
