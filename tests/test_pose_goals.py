@@ -269,7 +269,7 @@ def test_twenty_thousand_alternatives_honour_the_limit_and_summarise(setup):
 def test_many_joint_alternatives_distance_in_one_call(setup):
     """The goal region's distance over joint alternatives is one numpy call, and equals
     the smallest per-alternative distance beyond its tolerance (a numpy reference)."""
-    from cspace_ompl.planning._goals import prepare_goal
+    from cspace_ompl.planning._goal_samples import prepare_goal
 
     _, checker, _, _ = setup
     spec = checker.spec

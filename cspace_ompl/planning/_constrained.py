@@ -292,7 +292,8 @@ def _on_manifold(css, con, read, q):
 def _ends(checker, spec, rows, start, goal, time: float, seed):
     """``(q0, goal configurations, prepared pose goal or None, validity)``: the start and
     the goal checked against the checker and the constraint."""
-    from ._goals import is_goal_object, prepare_goal
+    from ._goal_samples import prepare_goal
+    from ._goals import is_goal_object
 
     q0 = spec.check_config(start, "start")
     if not checker.is_valid(q0) or not rows.within(q0):

@@ -15,7 +15,8 @@ from .._seeds import rng_from_seed
 from ..errors import CspaceError, InputError, PlanningError
 from ..spaces._spec import Spec, _check_metric
 from . import _forest
-from ._goals import is_goal_object, prepare_goal_for_plan
+from ._goal_samples import prepare_goal_for_plan
+from ._goals import is_goal_object
 from ._registry import get_planner
 from ._result import PlanResult
 
