@@ -13,6 +13,7 @@ import argparse
 import json
 import sys
 
+from .._seeds import SEED_HELP, check_seed, rng_from_seed
 from ..errors import CliError
 
 __all__ = ["add_robot_commands", "run_info", "run_srdf"]
@@ -36,7 +37,7 @@ def add_robot_commands(sub) -> None:
         default=10_000,
         help="random configurations (at most the max_pair_samples limit, 1,000,000)",
     )
-    p.add_argument("--seed", type=int, default=0, help="random seed")
+    p.add_argument("--seed", type=int, default=0, help=f"random seed ({SEED_HELP})")
     p.add_argument("--out", metavar="FILE.srdf", help="write here instead of stdout")
     _add_package_args(p)
     _add_bounds_args(p)
@@ -216,7 +217,6 @@ def run_info(args: argparse.Namespace) -> int:
 
 def run_srdf(args: argparse.Namespace) -> int:
     """Write ``<disable_collisions>`` with MoveIt's reasons, found by sampling."""
-    import numpy as np
 
     from ..collision._acm_tool import _check_samples, _ProgressBar, sample_collision_pairs
     from ..errors import InputError
@@ -235,7 +235,7 @@ def run_srdf(args: argparse.Namespace) -> int:
         )
     bar = _ProgressBar(f"sampling {model.name}")
     stats = sample_collision_pairs(
-        model, args.samples, np.random.default_rng(args.seed), progress=bar
+        model, args.samples, rng_from_seed(check_seed(args.seed, "--seed", CliError)), progress=bar
     )
     bar.close()
     text = stats.srdf(model.name)

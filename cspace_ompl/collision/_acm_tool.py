@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._seeds import rng_from_seed
 from ..robot._model import RobotModel
 from ._checker import RobotChecker
 from ._shapes import fcl_transform
@@ -333,7 +334,7 @@ def auto_disabled_pairs(
         return [tuple(str(x) for x in row) for row in hit["pairs"].tolist()]
     bar = _ProgressBar(f"self-collision pairs of {model.name}") if progress else None
     stats = sample_collision_pairs(
-        model, samples, np.random.default_rng(seed), padding=padding, progress=bar
+        model, samples, rng_from_seed(seed), padding=padding, progress=bar
     )
     if bar is not None:
         bar.close()
