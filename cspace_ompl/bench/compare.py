@@ -30,9 +30,16 @@ blended, re-checked timing of :func:`~cspace_ompl.planning.retime` (a naive plan
 is timed along the long way it sweeps); limits from the URDF and the scene's
 ``planner.trajectory``, else :data:`DURATION_DEFAULTS`; ``None`` if unsolved or
 untimeable;
+``duration_error`` -- ``None``, or why a solved path has no ``duration_s`` (a
+naive SE(3) plan: its roll-pitch-yaw interpolation is no rigid motion, so it is
+not timed; a timed motion that failed its re-check);
 ``long_way`` -- some angle column's net displacement along the path exceeds π
 (see :func:`long_way`), ``None`` if unsolved;
-``error`` -- ``None``, or the message of an error that stopped the run.
+``error`` -- ``None``, or the message of an error that stopped the run;
+``internal`` -- ``True`` when that error is a bug of cspace_ompl (an exception
+that is not a :class:`~cspace_ompl.errors.CspaceError`), else ``False``.
+
+No run ends a sweep: :func:`run_task` turns every failure into its row.
 """
 
 from __future__ import annotations
@@ -51,7 +58,10 @@ __all__ = [
     "LONG_WAY_RESOLUTION",
     "ROW_KEYS",
     "TIMING_KEYS",
+    "check_queries",
     "derive_seed",
+    "failed_row",
+    "internal_error_message",
     "long_way",
     "make_tasks",
     "paired_ratios",
@@ -71,6 +81,7 @@ ROW_KEYS = (
     "solved",
     "length",
     "duration_s",
+    "duration_error",
     "time_s",
     "plan_time_s",
     "simplify_time_s",
@@ -78,6 +89,7 @@ ROW_KEYS = (
     "motion_checks",
     "long_way",
     "error",
+    "internal",
 )
 
 #: Row keys that depend on wall time (everything else is reproducible).
@@ -222,6 +234,49 @@ def require_joint_goal(scene, query, tool: str, hint: str) -> None:
         )
 
 
+def check_queries(scenes: Sequence[tuple[str, Any]], tool: str, joint_goals_only: bool = False):
+    """Refuse, before a sweep starts, every query that no run of it could plan.
+
+    The start, and a goal that is one configuration, must lie in the bounds and
+    be valid under the scene's checker (``plan`` would refuse them in every
+    run). With ``joint_goals_only`` (``bench``), pose goals, alternative goals
+    and path constraints are refused too (:func:`require_joint_goal`).
+
+    Raises
+    ------
+    SceneError, InputError
+        Naming the scene file, the query, the configuration and the fix.
+    """
+    from ..errors import InputError, SceneError
+    from ..planning._goals import is_goal_object
+
+    for path, scene in scenes:
+        for q in scene.queries:
+            if joint_goals_only:
+                require_joint_goal(scene, q, tool, "plan it with `cspace-ompl compare` or `plan`")
+            ends = [("start", q.start)]
+            if not is_goal_object(q.goal):
+                ends.append(("goal", q.goal))
+            for what, conf in ends:
+                where = f"queries.{q.name}.{what}"
+                try:
+                    qn = scene.spec.check_config(conf, what)
+                except InputError as exc:
+                    raise exc.relocate(file=path, element=where, kind=SceneError) from None
+                if not scene.checker.is_valid(qn):
+                    explain = getattr(scene.checker, "explain", None)
+                    detail = explain(qn) if callable(explain) else None
+                    raise SceneError(
+                        f"the {what} of query '{q.name}' is invalid"
+                        + (f": {detail}" if detail else "")
+                        + ", so every run of it would fail",
+                        file=path,
+                        element=where,
+                        hint=f"choose a collision-free {what} inside the bounds; {tool} checks "
+                        "every query before the sweep starts",
+                    )
+
+
 def long_way(spec, path: np.ndarray, metric: str, resolution: float = LONG_WAY_RESOLUTION) -> bool:
     """Did the motion turn some angle by more than π, net?
 
@@ -251,27 +306,80 @@ def long_way(spec, path: np.ndarray, metric: str, resolution: float = LONG_WAY_R
     return bool(np.max(np.abs(net)) > np.pi + 1e-9)
 
 
-def trajectory_duration(scene, res) -> float | None:
-    """Seconds the solved path takes to execute (see ``duration_s``), else None."""
+def trajectory_duration(scene, res) -> tuple[float | None, str | None]:
+    """Seconds the solved path takes to execute (see ``duration_s``), and why not.
+
+    Returns
+    -------
+    duration : float or None
+        ``None`` if the run is unsolved or its path cannot be timed.
+    reason : str or None
+        ``None`` unless a solved path could not be timed: the message of the
+        :class:`~cspace_ompl.errors.CspaceError` that refused it (a naive SE(3)
+        plan, a timed motion that failed its re-check, a limit missing). Any
+        other exception is a bug and propagates.
+    """
     from ..errors import CspaceError
     from ..planning._limits import fallback_limits
 
     if not res.solved:
-        return None
+        return None, None
     v, a = DURATION_DEFAULTS
-    limits = fallback_limits(scene.spec, scene.model, res.metric, v, a)
-    if getattr(scene.planner, "trajectory", None) is not None:
-        limits.append(scene.planner.trajectory)
     try:
-        return float(res.trajectory(limits=limits).duration)
-    except CspaceError:
-        return None
+        limits = fallback_limits(scene.spec, scene.model, res.metric, v, a)
+        if getattr(scene.planner, "trajectory", None) is not None:
+            limits.append(scene.planner.trajectory)
+        return float(res.trajectory(limits=limits).duration), None
+    except CspaceError as exc:
+        return None, str(exc)
+
+
+def internal_error_message(exc: BaseException) -> str:
+    """One line for an exception that is a bug of ours: its type, its message and
+    the innermost frame of cspace_ompl it came from (the row keeps no traceback)."""
+    text = " ".join(str(exc).split())
+    if len(text) > 300:
+        text = text[:297] + "..."
+    return (
+        f"internal error: {type(exc).__name__}: {text}{error_location(exc)} "
+        "(a bug in cspace_ompl: please report it with the scene and this row)"
+    )
+
+
+def error_location(exc: BaseException) -> str:
+    """`` at cspace_ompl/FILE.py:LINE in FUNCTION``: the innermost frame of this package
+    in the exception's traceback, or ``""``."""
+    import traceback
+
+    frames = [f for f in traceback.extract_tb(exc.__traceback__) if "cspace_ompl" in f.filename]
+    if not frames:
+        return ""
+    f = frames[-1]
+    return f" at {f.filename[f.filename.rfind('cspace_ompl') :]}:{f.lineno} in {f.name}"
 
 
 def _empty_row(scene: str, query: str, planner: str, metric: str, run: int, seed: int) -> dict:
     row = dict.fromkeys(ROW_KEYS)
     row.update(scene=scene, query=query, planner=planner, metric=metric, run=run, seed=seed)
     row["solved"] = False
+    row["internal"] = False
+    return row
+
+
+def failed_row(task: dict, exc: BaseException) -> dict[str, Any]:
+    """The row of a task whose call failed outside :func:`run_task` (a task lost on a
+    Dask worker, say): an internal error, so the sweep keeps a row for it."""
+    name = os.path.splitext(os.path.basename(str(task.get("scene_path", "?"))))[0]
+    row = _empty_row(
+        name,
+        task.get("query"),
+        task.get("planner"),
+        task.get("metric"),
+        task.get("run"),
+        task.get("seed"),
+    )
+    row["error"] = internal_error_message(exc)
+    row["internal"] = True
     return row
 
 
@@ -289,9 +397,12 @@ def run_task(
     """Plan one (scene, query, planner, metric, run) and return its row.
 
     Safe to call from any process or thread: scenes are cached per process and
-    tasks of one process run one at a time. Errors of the run (a bad query, a
-    scene that fails to load on this machine) come back in ``row["error"]``,
-    never as an exception, so one bad task cannot sink a sweep.
+    tasks of one process run one at a time. Every failure comes back in the row,
+    never as an exception, so one bad task cannot sink a sweep: a path that
+    cannot be timed in ``duration_error``; a :class:`~cspace_ompl.errors.CspaceError`
+    (a scene that fails to load on this machine, a refused query) in ``error``;
+    any other exception (our bug) in ``error`` with ``internal: True``. Only
+    ``KeyboardInterrupt`` and ``SystemExit`` propagate.
 
     Parameters
     ----------
@@ -314,44 +425,39 @@ def run_task(
 
     with _TASK_LOCK:
         name = os.path.splitext(os.path.basename(scene_path))[0]
+        row = _empty_row(name, query, planner, metric, run, seed)
         try:
-            scene = _scene(scene_path)
-        except CspaceError as exc:
-            row = _empty_row(name, query, planner, metric, run, seed)
+            _plan_into(row, scene_path, query, planner, metric, seed, time, simplify, keep_path)
+        except CspaceError as exc:  # the run's own failure: a reason, not a bug
             row["error"] = str(exc)
-            return row
-        row = _empty_row(scene.name, query, planner, metric, run, seed)
-        try:
-            # The scene's planner params belong to the scene's planner: not applied.
-            res = scene.plan(
-                query,
-                planner=planner,
-                time=time,
-                seed=seed,
-                metric=metric,
-                simplify=simplify,
-                params=None,
-            )
-        except CspaceError as exc:
-            row["error"] = str(exc)
-            return row
-        except Exception as exc:  # keep the sweep going; the row says what happened
-            row["error"] = f"{type(exc).__name__}: {exc}"
-            return row
-        row.update(
-            solved=bool(res.solved),
-            length=float(res.length) if res.solved and math.isfinite(res.length) else None,
-            time_s=float(res.total_time_s),
-            plan_time_s=float(res.plan_time_s),
-            simplify_time_s=float(res.simplify_time_s),
-            validity_checks=int(res.validity_checks),
-            motion_checks=int(res.motion_checks),
-            long_way=long_way(scene.spec, res.path, metric) if res.solved else None,
-            duration_s=trajectory_duration(scene, res),
-        )
-        if keep_path and res.solved:
-            row["path"] = [[float(x) for x in p] for p in res.path]
+        except Exception as exc:  # a bug of ours: a row that says so, and the sweep goes on
+            row["error"] = internal_error_message(exc)
+            row["internal"] = True
         return row
+
+
+def _plan_into(row, scene_path, query, planner, metric, seed, time, simplify, keep_path) -> None:
+    """Plan one run and fill its row in place (so what was measured before a
+    failure stays in the row)."""
+    scene = _scene(scene_path)
+    row["scene"] = scene.name
+    # The scene's planner params belong to the scene's planner: not applied.
+    res = scene.plan(
+        query, planner=planner, time=time, seed=seed, metric=metric, simplify=simplify, params=None
+    )
+    row.update(
+        solved=bool(res.solved),
+        length=float(res.length) if res.solved and math.isfinite(res.length) else None,
+        time_s=float(res.total_time_s),
+        plan_time_s=float(res.plan_time_s),
+        simplify_time_s=float(res.simplify_time_s),
+        validity_checks=int(res.validity_checks),
+        motion_checks=int(res.motion_checks),
+    )
+    if keep_path and res.solved:
+        row["path"] = [[float(x) for x in p] for p in res.path]
+    row["long_way"] = long_way(scene.spec, res.path, metric) if res.solved else None
+    row["duration_s"], row["duration_error"] = trajectory_duration(scene, res)
 
 
 # -- statistics ----------------------------------------------------------------------------
@@ -381,10 +487,13 @@ def summarize(rows: Sequence[dict], by: Sequence[str] = ("planner", "metric")) -
     -------
     list of dict
         One per group, in first-seen order, with the ``by`` keys and
-        ``runs`` (rows in the group, errors included), ``errors``,
-        ``success_rate`` (solved / runs, in [0, 1]),
+        ``runs`` (rows in the group, errors included), ``errors`` (rows with
+        an ``error``) and ``internal_errors`` (those with ``internal``),
+        ``success_rate`` (solved / runs, in [0, 1]), ``untimed`` (solved runs
+        without a ``duration_s``),
         ``length_median`` and ``length_iqr`` (q75 − q25) over solved runs,
         ``time_median_s`` and ``time_p95_s`` over all runs that ran,
+        ``duration_median_s`` over solved and timed runs,
         ``long_way_share`` (share of solved runs that went the long way),
         ``validity_checks_median`` and ``motion_checks_median``.
         Statistics of an empty set are ``None``.
@@ -400,7 +509,9 @@ def summarize(rows: Sequence[dict], by: Sequence[str] = ("planner", "metric")) -
         entry.update(
             runs=len(group),
             errors=len(group) - len(ran),
+            internal_errors=sum(bool(r.get("internal")) for r in group),
             success_rate=len(solved) / len(group) if group else None,
+            untimed=sum(r.get("duration_s") is None for r in solved),
             length_median=_median(lengths),
             length_iqr=(q75 - q25) if q25 is not None else None,
             time_median_s=_median(times),

@@ -11,6 +11,14 @@ that finished so far come back with ``partial=True``. A task running in this
 process may raise a ``KeyboardInterrupt`` with a ``partial_result`` attribute:
 that result is kept too (a Benchmark stopped between two of its runs).
 
+No failure loses what finished. A task that raises (an ``Exception``: the task
+functions of this package return their failures as results, so this is a task
+lost on a Dask worker, or a bug) becomes ``on_failure(task, exc)`` when that is
+given, and the sweep goes on; without it, the sweep stops there. A sweep that
+cannot go on -- a worker process died (a crash inside C++ kills the process), the
+``on_result`` callback raised -- stops at once and comes back with
+``partial=True`` and ``error`` saying why, never as an exception.
+
 * :class:`SerialExecutor` -- in this process, one task after another.
 * :class:`ProcessPoolExecutor` -- ``concurrent.futures`` with the ``spawn``
   start method: a forked child would inherit OMPL's threads and locks in
@@ -40,6 +48,7 @@ __all__ = [
     "ProcessPoolExecutor",
     "SerialExecutor",
     "SweepOutcome",
+    "TaskLost",
     "make_executor",
 ]
 
@@ -48,21 +57,66 @@ DASK_CONNECT_TIMEOUT = 5.0
 
 #: Called after each finished task: ``on_result(done, total, index, result)``.
 ResultCallback = Callable[[int, int, int, Any], None]
+#: Makes the result of a task whose call raised: ``on_failure(task, exc)``.
+FailureCallback = Callable[[dict, BaseException], Any]
 
 
 @dataclass
 class SweepOutcome:
-    """Results in task order (finished tasks only) and whether some are missing."""
+    """Results in task order (finished tasks only) and whether some are missing.
+
+    Attributes
+    ----------
+    results : list
+        One per finished task, in task order.
+    indices : list of int
+        The task index of each result.
+    partial : bool
+        Some tasks have no result: Ctrl-C, or the sweep stopped (``error``).
+    total : int
+        Tasks in the sweep.
+    error : str or None
+        Why the sweep stopped before its end, other than Ctrl-C (a worker process
+        died, a callback raised); ``None`` otherwise.
+    """
 
     results: list[Any] = field(default_factory=list)
     indices: list[int] = field(default_factory=list)
     partial: bool = False
     total: int = 0
+    error: str | None = None
 
 
-def _collect(done: dict[int, Any], total: int, partial: bool) -> SweepOutcome:
+def _collect(
+    done: dict[int, Any], total: int, partial: bool, error: str | None = None
+) -> SweepOutcome:
     order = sorted(done)
-    return SweepOutcome([done[i] for i in order], order, partial, total)
+    return SweepOutcome([done[i] for i in order], order, partial or error is not None, total, error)
+
+
+def _describe(exc: BaseException) -> str:
+    return f"{type(exc).__name__}: {' '.join(str(exc).split())}".rstrip(": ")
+
+
+class _Stop(Exception):
+    """The sweep cannot go on; ``args[0]`` says why."""
+
+
+def _finish(done, i, result, total, on_result) -> None:
+    """Record one result and report it; a callback that raises stops the sweep."""
+    done[i] = result
+    if on_result is not None:
+        try:
+            on_result(len(done), total, i, result)
+        except Exception as exc:
+            raise _Stop(f"reporting the result of task {i} failed ({_describe(exc)})") from None
+
+
+def _failed(task, i, exc, on_failure):
+    """The result that stands for a task whose call raised, else stop the sweep."""
+    if on_failure is None:
+        raise _Stop(f"task {i} failed ({_describe(exc)})") from None
+    return on_failure(task, exc)
 
 
 class SerialExecutor:
@@ -72,21 +126,29 @@ class SerialExecutor:
     description = "serial"
 
     def run(
-        self, fn: Callable, tasks: Sequence[dict], on_result: ResultCallback | None = None
+        self,
+        fn: Callable,
+        tasks: Sequence[dict],
+        on_result: ResultCallback | None = None,
+        on_failure: FailureCallback | None = None,
     ) -> SweepOutcome:
         done: dict[int, Any] = {}
         i = 0
         try:
             for i, task in enumerate(tasks):
-                done[i] = fn(**task)
-                if on_result is not None:
-                    on_result(len(done), len(tasks), i, done[i])
+                try:
+                    result = fn(**task)
+                except Exception as exc:
+                    result = _failed(task, i, exc, on_failure)
+                _finish(done, i, result, len(tasks), on_result)
         except KeyboardInterrupt as exc:
             # A task may hand back what it finished before the interruption.
             partial = getattr(exc, "partial_result", None)
             if partial is not None and i not in done:
                 done[i] = partial
             return _collect(done, len(tasks), True)
+        except _Stop as stop:
+            return _collect(done, len(tasks), True, stop.args[0])
         return _collect(done, len(tasks), False)
 
     def close(self) -> None:
@@ -129,7 +191,11 @@ class ProcessPoolExecutor(SerialExecutor):
         self.description = f"process pool ({self.workers} workers, {start_method})"
 
     def run(
-        self, fn: Callable, tasks: Sequence[dict], on_result: ResultCallback | None = None
+        self,
+        fn: Callable,
+        tasks: Sequence[dict],
+        on_result: ResultCallback | None = None,
+        on_failure: FailureCallback | None = None,
     ) -> SweepOutcome:
         done: dict[int, Any] = {}
         if not tasks:
@@ -144,18 +210,28 @@ class ProcessPoolExecutor(SerialExecutor):
             futures = {pool.submit(fn, **task): i for i, task in enumerate(tasks)}
             for fut in cf.as_completed(futures):
                 i = futures[fut]
-                done[i] = fut.result()
-                if on_result is not None:
-                    on_result(len(done), len(tasks), i, done[i])
+                try:
+                    result = fut.result()
+                except cf.process.BrokenProcessPool:
+                    raise
+                except Exception as exc:
+                    result = _failed(tasks[i], i, exc, on_failure)
+                _finish(done, i, result, len(tasks), on_result)
         except KeyboardInterrupt:
             _stop_pool(pool, futures)
             return _collect(done, len(tasks), True)
         except cf.process.BrokenProcessPool as exc:
+            # A crash (a signal inside C++) killed a worker; the pool is unusable.
             _stop_pool(pool, futures)
-            raise CliError(
-                f"a worker process died ({exc})",
-                hint="run with --workers 1 (serial) to see the failing task",
-            ) from None
+            return _collect(
+                done,
+                len(tasks),
+                True,
+                f"a worker process died ({exc}); run with --workers 1 to find the task",
+            )
+        except _Stop as stop:
+            _stop_pool(pool, futures)
+            return _collect(done, len(tasks), True, stop.args[0])
         except BaseException:
             _stop_pool(pool, futures)
             raise
@@ -232,7 +308,11 @@ class DaskExecutor(SerialExecutor):
         self.description = f"dask ({address})"
 
     def run(
-        self, fn: Callable, tasks: Sequence[dict], on_result: ResultCallback | None = None
+        self,
+        fn: Callable,
+        tasks: Sequence[dict],
+        on_result: ResultCallback | None = None,
+        on_failure: FailureCallback | None = None,
     ) -> SweepOutcome:
         from distributed import as_completed
 
@@ -250,19 +330,17 @@ class DaskExecutor(SerialExecutor):
             for fut in as_completed(futures):
                 i = index[fut.key]
                 try:
-                    done[i] = fut.result()
+                    result = fut.result()
                 except Exception as exc:
-                    raise CliError(
-                        f"task {i} failed on a Dask worker: {type(exc).__name__}: {exc}",
-                        element="--dask",
-                        hint="every worker needs cspace_ompl installed and the scene files "
-                        "at the same paths",
-                    ) from None
-                if on_result is not None:
-                    on_result(len(done), len(tasks), i, done[i])
+                    # cspace_ompl missing on the worker, the worker killed, ...
+                    result = _failed(tasks[i], i, TaskLost(i, exc), on_failure)
+                _finish(done, i, result, len(tasks), on_result)
         except KeyboardInterrupt:
             self.client.cancel(futures)
             return _collect(done, len(tasks), True)
+        except _Stop as stop:
+            self.client.cancel(futures)
+            return _collect(done, len(tasks), True, stop.args[0])
         except BaseException:
             self.client.cancel(futures)
             raise
@@ -272,6 +350,17 @@ class DaskExecutor(SerialExecutor):
         client, self.client = getattr(self, "client", None), None
         if client is not None:
             client.close()
+
+
+class TaskLost(Exception):
+    """A task that raised on a Dask worker (not inside the task function: the task
+    functions return their failures), with the fix in its message."""
+
+    def __init__(self, index: int, exc: BaseException) -> None:
+        super().__init__(
+            f"task {index} failed on a Dask worker ({_describe(exc)}); every worker needs "
+            "cspace_ompl installed and the scene files at the same paths"
+        )
 
 
 def make_executor(workers: int | None = None, dask: str | None = None):

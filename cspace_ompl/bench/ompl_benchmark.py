@@ -61,8 +61,10 @@ from ..errors import CliError, CspaceError
 
 __all__ = [
     "BenchInterrupted",
+    "CheckerFailed",
     "bench_task",
     "build_database",
+    "failed_result",
     "make_bench_tasks",
     "split_benchmark_log",
     "statistics_command",
@@ -70,6 +72,11 @@ __all__ = [
 
 #: Memory limit per run handed to OMPL (MB).
 MAX_MEMORY_MB = 4096.0
+
+
+class CheckerFailed(RuntimeError):
+    """The scene's checker raised something other than a CspaceError inside a
+    Benchmark: an internal error of the run."""
 
 
 class BenchInterrupted(KeyboardInterrupt):
@@ -145,15 +152,17 @@ def bench_task(
     -------
     dict
         ``scene, query, metric, seed, planners, runs, experiment, log`` (the text
-        OMPL wrote), ``partial`` (False unless interrupted) and ``error``
-        (``None`` or a message; ``log`` is then empty).
+        OMPL wrote), ``partial`` (False unless interrupted), ``error``
+        (``None`` or a message; ``log`` is then empty) and ``internal``
+        (``True`` when that error is a bug of ours, not a
+        :class:`~cspace_ompl.errors.CspaceError`). Nothing else is raised.
 
     Raises
     ------
     BenchInterrupted
         On Ctrl-C, carrying the result with the runs finished so far.
     """
-    from .compare import _TASK_LOCK, _scene
+    from .compare import _TASK_LOCK, _scene, internal_error_message
 
     with _TASK_LOCK:
         result: dict[str, Any] = dict(
@@ -167,6 +176,7 @@ def bench_task(
             log="",
             partial=False,
             error=None,
+            internal=False,
         )
         try:
             scene = _scene(scene_path)
@@ -180,7 +190,30 @@ def bench_task(
             raise BenchInterrupted(result) from None
         except CspaceError as exc:
             result["error"] = str(exc)
+        except Exception as exc:  # a bug of ours: a result that says so; the sweep goes on
+            result["error"] = internal_error_message(exc)
+            result["internal"] = True
         return result
+
+
+def failed_result(task: dict, exc: BaseException) -> dict[str, Any]:
+    """The result of a task whose call failed outside :func:`bench_task` (lost on a
+    Dask worker, say): an internal error without a log."""
+    from .compare import internal_error_message
+
+    return dict(
+        scene=Path(str(task.get("scene_path", "?"))).stem,
+        query=task.get("query"),
+        metric=task.get("metric"),
+        seed=task.get("seed"),
+        planners=list(task.get("planners") or ()),
+        runs=task.get("runs"),
+        experiment=None,
+        log="",
+        partial=False,
+        error=internal_error_message(exc),
+        internal=True,
+    )
 
 
 def _run_benchmark(scene, query, metric, planners, runs, time, seed, simplify) -> tuple[str, bool]:
@@ -263,7 +296,14 @@ def _run_benchmark(scene, query, metric, planners, runs, time, seed, simplify) -
         raise BenchInterrupted(dict(log="", partial=True))
     if errors:
         err = errors[0]
-        raise CliError(f"{name}: the validity checker raised {type(err).__name__}: {err}")
+        if isinstance(err, CspaceError):
+            raise err.relocate()
+        # our checker raised: a bug, reported as one (a new exception: the stored one's
+        # traceback runs through OMPL's frames)
+        from .compare import error_location
+
+        where = error_location(err)
+        raise CheckerFailed(f"{name}: the checker raised {type(err).__name__}: {err}{where}")
     if interrupted:
         text = text.replace(f"Experiment {name}\n", f"Experiment {name}/partial\n", 1)
         raise BenchInterrupted(dict(log=text, partial=True))

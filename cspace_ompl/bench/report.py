@@ -298,7 +298,7 @@ def markdown_report(payload: Mapping, figures: Sequence[tuple[str, str]] = ()) -
     lines = ["# Wrapped against naive C-space topology", ""]
     if payload.get("partial"):
         lines += [
-            f"> **Partial sweep**: interrupted after {len(rows)} of {s.get('tasks')} runs.",
+            f"> **Partial sweep**: stopped after {len(rows)} of {s.get('tasks')} runs.",
             "",
         ]
     lines += [
@@ -319,28 +319,32 @@ def markdown_report(payload: Mapping, figures: Sequence[tuple[str, str]] = ()) -
         f"interval ({s['bootstrap']['resamples']} resamples). A length ratio above 1 means "
         "the naive planner's paths are longer.",
         "",
-        "| planner | length ratio | 95% CI | pairs | time ratio | 95% CI | pairs |",
-        "|---|---:|---|---:|---:|---|---:|",
+        "| planner | length ratio | 95% CI | pairs | time ratio | 95% CI | pairs "
+        "| execution ratio | 95% CI | pairs |",
+        "|---|---:|---|---:|---:|---|---:|---:|---|---:|",
     ]
     for r in payload["ratios"]:
         lines.append(
             f"| {r['planner']} | {_fmt(r['length_ratio'], 2)} | {_ci(r['length_ratio_ci'])} "
             f"| {r['length_pairs']} | {_fmt(r['time_ratio'], 2)} | {_ci(r['time_ratio_ci'])} "
-            f"| {r['time_pairs']} |"
+            f"| {r['time_pairs']} | {_fmt(r.get('duration_ratio'), 2)} "
+            f"| {_ci(r.get('duration_ratio_ci'))} | {r.get('duration_pairs', 0)} |"
         )
     lines += [
         "",
         "## Per planner and metric (all problems pooled)",
         "",
         "| planner | metric | runs | success | median length | length IQR | median time (s) "
-        "| p95 time (s) | long way | median validity checks | median motion checks |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| p95 time (s) | median execution (s) | untimed | long way "
+        "| median validity checks | median motion checks |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in payload["summary"]:
         lines.append(
             f"| {r['planner']} | {r['metric']} | {r['runs']} | {_pct(r['success_rate'])} "
             f"| {_fmt(r['length_median'])} | {_fmt(r['length_iqr'])} "
             f"| {_fmt(r['time_median_s'])} | {_fmt(r['time_p95_s'])} "
+            f"| {_fmt(r.get('duration_median_s'))} | {r.get('untimed', 0)} "
             f"| {_pct(r['long_way_share'])} | {_fmt(r['validity_checks_median'], 0)} "
             f"| {_fmt(r['motion_checks_median'], 0)} |"
         )
@@ -349,18 +353,33 @@ def markdown_report(payload: Mapping, figures: Sequence[tuple[str, str]] = ()) -
         "## Per problem",
         "",
         "| scene / query | planner | metric | success | median length | median time (s) "
-        "| long way |",
-        "|---|---|---|---:|---:|---:|---:|",
+        "| median execution (s) | long way |",
+        "|---|---|---|---:|---:|---:|---:|---:|",
     ]
     for r in summarize(rows, by=("scene", "query", "planner", "metric")):
         lines.append(
             f"| {r['scene']} / {r['query']} | {r['planner']} | {r['metric']} "
             f"| {_pct(r['success_rate'])} | {_fmt(r['length_median'])} "
-            f"| {_fmt(r['time_median_s'])} | {_pct(r['long_way_share'])} |"
+            f"| {_fmt(r['time_median_s'])} | {_fmt(r['duration_median_s'])} "
+            f"| {_pct(r['long_way_share'])} |"
         )
-    errors = [r for r in rows if r.get("error")]
+    untimed = [r for r in rows if r.get("duration_error")]
+    if untimed:
+        lines += [
+            "",
+            f"{len(untimed)} solved run(s) were not timed (no execution time), e.g. "
+            f"{untimed[0]['scene']} {untimed[0]['metric']}: `{untimed[0]['duration_error']}`",
+        ]
+    errors = [r for r in rows if r.get("error") and not r.get("internal")]
     if errors:
         lines += ["", f"{len(errors)} run(s) stopped with an error, e.g.: `{errors[0]['error']}`"]
+    internal = [r for r in rows if r.get("internal")]
+    if internal:
+        lines += [
+            "",
+            f"**{len(internal)} run(s) hit an internal error** (a bug; their rows are kept "
+            f"and counted as unsolved), e.g.: `{internal[0]['error']}`",
+        ]
     if figures:
         lines += ["", "## Figures", ""]
         for caption, rel in figures:
@@ -380,6 +399,14 @@ def markdown_report(payload: Mapping, figures: Sequence[tuple[str, str]] = ()) -
         "lengths use solved runs only; IQR = q75 − q25.",
         "- **Time** is the total wall time of a run (setup, planning, simplification); an "
         "unsolved run counts its full time.",
+        "- **Execution time** is the duration of the solved path timed by TOPP-RA "
+        "(`PlanResult.trajectory`: blended, re-checked against the scene) under the URDF's "
+        "velocity limits and the scene's `planner.trajectory`, else 1 rad/s (m/s) and "
+        "2 rad/s² (m/s²). A naive plan is timed along the long way it sweeps. **Naive SE(3) "
+        "runs are not timed**: their roll-pitch-yaw interpolation is no rigid motion, so no "
+        "honest body-velocity limit applies to it; such a row has no execution time and a "
+        "`duration_error`, and its pair is left out of the execution ratio, which uses pairs "
+        "timed under both metrics.",
         "- **Long way**: the path, densified with its own metric's interpolation and "
         "unwrapped, turns some angle column by more than π net (end minus start). Shares are "
         "over solved runs. SE(3) rotations have no angle column and never count.",

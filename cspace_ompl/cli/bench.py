@@ -5,20 +5,27 @@ query of every scene with every planner under both metrics, ``N`` paired runs
 each, and prints the rows, the summary per (planner, metric) and the
 naive/wrapped ratios: a table, or with ``--json`` exactly one JSON object on
 stdout (progress goes to stderr). ``--out DIR`` also writes ``report.md``,
-``rows.json`` (the same object) and the figures.
+``rows.json`` (the same object) and the figures, and appends every row to
+``rows.jsonl`` the moment its run finishes.
 
 ``bench SCENE... --log FILE.log [--db FILE.db]`` runs ``ompl.tools.Benchmark``
 once per (scene, query, metric) and writes OMPL's own log format; ``--db``
 builds the Planner Arena SQLite database with ``ompl_benchmark_statistics``.
 
 Both take ``--workers N`` (a local process pool) or ``--dask ADDRESS`` (a Dask
-cluster). Every input is checked before any planning starts. Ctrl-C writes
-what finished, marked partial, and exits with status 130.
+cluster). Every input is checked before any planning starts (flags, output
+paths, scenes, and every query's start and goal), and that is the only exit
+status 2. Once the sweep runs, no run ends it: a failed run is a row. Exit
+status: 0 when every row is a result (unsolved, untimed and runs that failed
+for a reason of their own included); 3 when a row holds an internal error or the
+sweep stopped early (a worker process died): what finished is written, marked
+partial; 130 on Ctrl-C, likewise written and marked partial.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -237,7 +244,7 @@ def _ompl_version() -> str:
 
 def run_compare(args: argparse.Namespace) -> int:
     """``cspace-ompl compare``: the paired wrapped-vs-naive sweep."""
-    from ..bench.compare import ROW_KEYS, make_tasks, paired_ratios, run_task, summarize
+    from ..bench.compare import check_queries, failed_row, make_tasks, run_task
     from ..bench.executors import make_executor
     from ..bench.report import torus_problem, write_report
 
@@ -245,15 +252,26 @@ def run_compare(args: argparse.Namespace) -> int:
     _check_numbers(args)
     out = _prepare_out_dir(args.out) if args.out else None
     scenes = _load_scenes(args.scenes)
+    check_queries(scenes, "compare")
     simplify = not args.no_simplify
     tasks = make_tasks(scenes, planners, args.runs, args.time, args.seed, simplify=simplify)
     if out is not None:  # keep the paths the torus figures draw
         torus = {s.name for _, s in scenes if torus_problem(s.spec)}
         for t, (_, scene) in zip(tasks, _task_scenes(tasks, scenes)):
             t["keep_path"] = scene.name in torus and t["planner"] == planners[0]
+    row_log = _RowLog(out / "rows.jsonl") if out is not None else None
+    progress = _Progress(len(tasks), "compare")
+
+    def finished(done: int, total: int, index: int, row: dict) -> None:
+        if row_log is not None:
+            row_log.append(row)
+        progress(done, total, index, row)
+
     with make_executor(args.workers, args.dask) as executor:
         print(f"cspace-ompl: compare: {len(tasks)} runs on {executor.description}", file=sys.stderr)
-        outcome = executor.run(run_task, tasks, _Progress(len(tasks), "compare"))
+        outcome = executor.run(run_task, tasks, finished, on_failure=failed_row)
+    if row_log is not None:
+        row_log.close()
     paths = {}
     rows = []
     for row in outcome.results:
@@ -261,11 +279,79 @@ def run_compare(args: argparse.Namespace) -> int:
         if path is not None:
             key = (row["scene"], row["query"], row["planner"], row["metric"], row["run"])
             paths[key] = path
-        rows.append({k: row[k] for k in ROW_KEYS})
+        rows.append(_row_fields(row))
+    payload, stats_error = _compare_payload(rows, outcome, scenes, planners, tasks, args, executor)
+    # the rows first: a Ctrl-C while the figures are drawn must not lose them
+    if out is not None:
+        (out / "rows.json").write_text(json.dumps(payload, indent=1) + "\n")
+    if args.json:
+        sys.stdout.write(json.dumps(payload) + "\n")
+        sys.stdout.flush()
+    else:
+        _print_compare(payload)
+    if out is not None and not stats_error:
+        written = write_report(out, payload, scenes={s.name: s for _, s in scenes}, paths=paths)
+        print(
+            f"cspace-ompl: wrote {out / 'rows.json'} and {len(written)} report file(s) in {out}",
+            file=sys.stderr,
+        )
+    return _sweep_status(rows, outcome, len(tasks), "runs", stats_error)
+
+
+def _row_fields(row: dict) -> dict:
+    from ..bench.compare import ROW_KEYS
+
+    return {k: row.get(k) for k in ROW_KEYS}
+
+
+class _RowLog:
+    """``--out DIR/rows.jsonl``: one JSON line per finished row, written as it finishes
+    (in the order runs finish), so a crash loses nothing that finished."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        try:
+            self.file = open(path, "w")  # kept open for the whole sweep
+        except OSError as exc:
+            raise CliError(f"cannot be written ({exc.strerror or exc})", file=path) from None
+
+    def append(self, row: dict) -> None:
+        if self.file is None:
+            return
+        try:
+            self.file.write(json.dumps(_row_fields(row)) + "\n")
+            self.file.flush()
+        except OSError as exc:  # a full disk must not stop the sweep: rows.json still follows
+            print(
+                f"cspace-ompl: warning: {self.path}: cannot append rows ({exc.strerror or exc}); "
+                "no further rows go there",
+                file=sys.stderr,
+            )
+            self.close()
+
+    def close(self) -> None:
+        f, self.file = self.file, None
+        if f is not None:
+            with contextlib.suppress(OSError):
+                f.close()
+
+
+def _compare_payload(rows, outcome, scenes, planners, tasks, args, executor):
+    """The ``--json`` object, and an internal-error message if the statistics failed
+    (the rows are then printed with empty ``summary`` and ``ratios``)."""
+    from ..bench.compare import internal_error_message, paired_ratios, summarize
+
+    stats_error = None
+    try:
+        summary = summarize(rows)
+        ratios = paired_ratios(rows, resamples=BOOTSTRAP_RESAMPLES, seed=args.seed)
+    except Exception as exc:  # a bug in the statistics must not lose the rows
+        stats_error = internal_error_message(exc)
+        summary, ratios = [], []
     payload = {
         "rows": rows,
-        "summary": summarize(rows),
-        "ratios": paired_ratios(rows, resamples=BOOTSTRAP_RESAMPLES, seed=args.seed),
+        "summary": summary,
+        "ratios": ratios,
         "partial": bool(outcome.partial),
         "settings": {
             "scenes": [str(p) for p, _ in scenes],
@@ -274,7 +360,7 @@ def run_compare(args: argparse.Namespace) -> int:
             "runs": args.runs,
             "time_s": args.time,
             "seed": args.seed,
-            "simplify": simplify,
+            "simplify": not args.no_simplify,
             "executor": executor.description,
             "tasks": len(tasks),
             "bootstrap": {
@@ -286,28 +372,47 @@ def run_compare(args: argparse.Namespace) -> int:
             "ompl_version": _ompl_version(),
         },
     }
-    # the rows first: a Ctrl-C while the figures are drawn must not lose them
-    if out is not None:
-        (out / "rows.json").write_text(json.dumps(payload, indent=1) + "\n")
-    if args.json:
-        sys.stdout.write(json.dumps(payload) + "\n")
-        sys.stdout.flush()
-    else:
-        _print_compare(payload)
-    if out is not None:
-        written = write_report(out, payload, scenes={s.name: s for _, s in scenes}, paths=paths)
+    return payload, stats_error
+
+
+def _sweep_status(rows, outcome, total: int, what: str, stats_error: str | None = None) -> int:
+    """The exit status of a sweep, with its stderr lines (see the module docstring).
+
+    130 after Ctrl-C; else 3 if the sweep stopped early, a row holds an internal
+    error or the statistics failed; else 0 -- unsolved, untimed and runs that failed
+    for a reason of their own are results.
+    """
+    internal = [r for r in rows if r.get("internal")]
+    failed = [r for r in rows if r.get("error") and not r.get("internal")]
+    if failed:
         print(
-            f"cspace-ompl: wrote {out / 'rows.json'} and {len(written)} report file(s) in {out}",
+            f"cspace-ompl: {len(failed)} of {len(rows)} {what} failed for a reason of their own "
+            f"(their rows say why), e.g. {failed[0]['error']}",
             file=sys.stderr,
         )
+    if internal:
+        print(
+            f"cspace-ompl: internal error in {len(internal)} of {len(rows)} {what}; "
+            f"the first: {internal[0]['error']}",
+            file=sys.stderr,
+        )
+    if stats_error:
+        print(f"cspace-ompl: {stats_error}", file=sys.stderr)
+    if outcome.error:
+        print(
+            f"cspace-ompl: internal error: the sweep stopped early: {outcome.error}; "
+            f"{len(rows)} of {total} {what} finished and were written (partial: true)",
+            file=sys.stderr,
+        )
+        return 3
     if outcome.partial:
         print(
-            f"cspace-ompl: interrupted; {len(rows)} of {len(tasks)} runs finished and were "
+            f"cspace-ompl: interrupted; {len(rows)} of {total} {what} finished and were "
             "written (partial: true)",
             file=sys.stderr,
         )
         return 130
-    return 2 if any(r["error"] for r in rows) else 0
+    return 3 if internal or stats_error else 0
 
 
 def _task_scenes(tasks, scenes):
@@ -358,6 +463,12 @@ def _print_compare(payload: dict) -> None:
     head = ("planner", "length naive/wrapped", "95% CI", "time naive/wrapped", "95% CI")
     head += ("execution naive/wrapped", "95% CI")
     print("\n".join(_table(head, body)))
+    untimed = [r for r in payload["rows"] if r.get("duration_error")]
+    if untimed:
+        print(
+            f"\n{len(untimed)} solved run(s) not timed (exec_s), e.g. "
+            f"{untimed[0]['scene']} {untimed[0]['metric']}: {untimed[0]['duration_error']}"
+        )
     errors = [r for r in payload["rows"] if r["error"]]
     if errors:
         print(f"\n{len(errors)} run(s) failed, e.g. {errors[0]['scene']}: {errors[0]['error']}")
@@ -368,8 +479,9 @@ def _print_compare(payload: dict) -> None:
 
 def run_bench(args: argparse.Namespace) -> int:
     """``cspace-ompl bench``: ompl.tools.Benchmark logs and, with --db, their database."""
+    from ..bench.compare import check_queries
     from ..bench.executors import make_executor
-    from ..bench.ompl_benchmark import bench_task, build_database, make_bench_tasks
+    from ..bench.ompl_benchmark import bench_task, build_database, failed_result, make_bench_tasks
 
     planners = _planners(args.planners)
     _check_bench_planners(planners)
@@ -379,6 +491,7 @@ def run_bench(args: argparse.Namespace) -> int:
     if db is not None and db.resolve() == log.resolve():
         raise CliError("--db and --log name the same file", file=log)
     scenes = _load_scenes(args.scenes)
+    check_queries(scenes, "bench", joint_goals_only=True)
     metrics = ("wrapped", "naive") if args.metric == "both" else (args.metric,)
     tasks = make_bench_tasks(
         scenes,
@@ -395,31 +508,28 @@ def run_bench(args: argparse.Namespace) -> int:
             f"{args.runs} runs on {executor.description}",
             file=sys.stderr,
         )
-        outcome = executor.run(bench_task, tasks, _Progress(len(tasks), "bench"))
+        outcome = executor.run(
+            bench_task, tasks, _Progress(len(tasks), "bench"), on_failure=failed_result
+        )
     results = outcome.results
     logs = [r["log"] for r in results if r["log"]]
     log.write_text("".join(logs))
     lines = [f"wrote {log}: {len(logs)} experiment(s), one OMPL log each, concatenated"]
-    status = 0
     for r in results:
-        state = "partial" if r["partial"] else ("error: " + r["error"] if r["error"] else "ok")
+        if r["partial"]:
+            state = "partial"
+        elif r["error"]:
+            state = "error: " + r["error"]
+        else:
+            state = "ok"
         lines.append(f"  {r['experiment'] or r['scene'] + '/' + r['query']}: {state}")
-        if r["error"]:
-            status = 2
     if db is not None and logs:
         build_database(logs, db)
         lines.append(f"wrote {db}: " + _db_summary(db))
     elif db is not None:
         lines.append(f"no database written: no experiment finished ({db})")
     print("\n".join(lines))
-    if outcome.partial:
-        print(
-            f"cspace-ompl: interrupted; {len(logs)} of {len(tasks)} benchmark(s) written "
-            "(an interrupted one keeps its finished runs and is named '.../partial')",
-            file=sys.stderr,
-        )
-        return 130
-    return status
+    return _sweep_status(results, outcome, len(tasks), "benchmark(s)")
 
 
 def _check_bench_planners(planners: list[str]) -> None:

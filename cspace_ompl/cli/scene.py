@@ -2,9 +2,12 @@
 
 ``plan`` loads every problem, sharing robot models between them, plans every
 query and prints one row per query: a table, or with ``--json`` one JSON
-object per line on stdout (progress and logs go to stderr). A problem that
-cannot be run gives an error row and the batch goes on; the exit status is 2
-if any row is an error. Unsolved is not an error.
+object per line on stdout (progress and logs go to stderr). No problem ends
+the batch: a problem or query that cannot be run (a
+:class:`~cspace_ompl.errors.CspaceError`: bad input) gives an error row, and
+one that fails with any other exception (our bug) an error row with
+``internal: true``. Exit status: 3 if any row is internal, else 2 if any row
+is an error, else 0 (unsolved is not an error); 130 on Ctrl-C.
 """
 
 from __future__ import annotations
@@ -160,13 +163,28 @@ def run_plan(args) -> int:
     status = 0
     rows: list = []
     progress = _Progress(len(args.problems))
+
+    def failed(problem: str, query: str | None, exc: Exception) -> None:
+        nonlocal status
+        row = error_row(problem, query, exc)
+        if isinstance(exc, CspaceError):
+            status = max(status, 2)
+        else:  # our bug: say so in the row; the other problems still run
+            from ..bench.compare import internal_error_message
+
+            if getattr(args, "debug", False):
+                raise exc
+            row["error"] = internal_error_message(exc)
+            row["internal"] = True
+            status = 3
+        _emit(row, args.json, rows)
+
     try:
         for k, problem in enumerate(args.problems):
             try:
                 scene = load_problem(problem, args, cache)
-            except CspaceError as exc:
-                _emit(error_row(problem, None, exc), args.json, rows)
-                status = 2
+            except Exception as exc:
+                failed(problem, None, exc)
                 progress.step(k + 1, problem)
                 continue
             for q in scene.queries:
@@ -176,9 +194,8 @@ def run_plan(args) -> int:
                     if args.trajectory:
                         row["trajectory"] = trajectory_value(args, scene, res)
                     _emit(row, args.json, rows)
-                except CspaceError as exc:
-                    _emit(error_row(problem, q.name, exc), args.json, rows)
-                    status = 2
+                except Exception as exc:
+                    failed(problem, q.name, exc)
             progress.step(k + 1, problem)
     except KeyboardInterrupt:
         if not args.json:

@@ -384,10 +384,15 @@ def fallback_limits(
     ``acceleration`` for every timing coordinate, and ``velocity`` for those whose
     joint has no URDF velocity limit (planar and floating bases always). Pass
     them first, so a scene's own limits override them.
+
+    The timing coordinates' names do not depend on the metric, so they are taken
+    from the wrapped reading even for a naive plan: whether that plan can be timed
+    at all (a naive SE(3) plan cannot) is for the timing itself to say, not for
+    the defaults.
     """
     from ._timing import TimingMap
 
-    coords = TimingMap(spec, metric).coords
+    coords = TimingMap(spec, "wrapped").coords
     joints = getattr(model, "joint_by_name", {})
 
     def urdf_velocity(j: str) -> bool:
