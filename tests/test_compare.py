@@ -37,7 +37,9 @@ SUMMARY_KEYS = {
     "metric",
     "runs",
     "errors",
+    "internal_errors",
     "success_rate",
+    "untimed",
     "length_median",
     "length_iqr",
     "time_median_s",
@@ -70,6 +72,12 @@ def run_command(argv: list[str]) -> int:
     add_bench_commands(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(argv)
     return args.func(args)
+
+
+def without_timing(rows):
+    from cspace_ompl.bench.compare import TIMING_KEYS
+
+    return [{k: v for k, v in r.items() if k not in TIMING_KEYS} for r in rows]
 
 
 def by_key(rows):
@@ -116,7 +124,8 @@ def test_json_is_one_object_with_every_row(seam_sweep):
     assert len(payload["rows"]) == 1 * 2 * 2 * 2 * 3 == payload["settings"]["tasks"]
     for row in payload["rows"]:
         assert tuple(row) == ROW_KEYS
-        assert row["error"] is None
+        assert row["error"] is None and row["internal"] is False
+        assert row["duration_error"] is None  # a torus path is always timed
         assert row["time_s"] >= row["plan_time_s"] > 0
     assert [(s["planner"], s["metric"]) for s in payload["summary"]] == [
         ("RRTConnect", "wrapped"),
@@ -177,6 +186,9 @@ def test_report_and_figures_written(seam_sweep):
     saved = json.loads((out / "rows.json").read_text())
     printed = json.loads(stdout)
     assert saved["summary"] == printed["summary"] and saved["ratios"] == printed["ratios"]
+    # rows.jsonl: every row, appended as its run finished (serial: in task order)
+    streamed = [json.loads(x) for x in (out / "rows.jsonl").read_text().splitlines()]
+    assert without_timing(streamed) == without_timing(printed["rows"])
     report = (out / "report.md").read_text()
     assert "| RRTConnect | wrapped | 6 | 100% |" in report
     assert "## Naive / wrapped ratios" in report and "bootstrap" in report
@@ -340,7 +352,7 @@ def test_bad_flags_are_clear_errors(argv, needle):
 def test_unwritable_out_and_missing_scene_fail_before_running(tmp_path):
     blocker = tmp_path / "a_file"
     blocker.write_text("x")
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     with pytest.raises(CliError) as err:
         run_command(["compare", SEAM, "--out", str(blocker / "report")])
     assert "cannot create the output folder" in str(err.value) and str(blocker) in str(err.value)
@@ -348,7 +360,9 @@ def test_unwritable_out_and_missing_scene_fail_before_running(tmp_path):
         run_command(["compare", SEAM, "--out", str(blocker)])
     with pytest.raises(SceneError):
         run_command(["compare", str(tmp_path / "missing.yaml")])
-    assert time.perf_counter() - t0 < 5  # nothing was planned
+    # CPU time, not wall time (a loaded machine): loading the scene once costs ~1 s, the
+    # 120 default runs it refused before would cost over 10
+    assert time.process_time() - t0 < 10  # nothing was planned
 
 
 def test_duplicate_scene_names_are_refused():
@@ -421,3 +435,90 @@ def test_ctrl_c_keeps_finished_rows_in_order():
     index = [order.index((r["query"], r["metric"], r["run"])) for r in rows]
     assert index == sorted(index)
     assert "partial: true" in err and "leaked" not in err
+
+
+def _json_sweep(argv: list[str]) -> tuple[int, dict]:
+    import contextlib
+    import io
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        status = run_command(argv)
+    assert buf.getvalue().count("\n") == 1  # one JSON object, whatever happened
+    return status, json.loads(buf.getvalue())
+
+
+def test_an_internal_error_in_one_run_is_a_row_and_the_sweep_goes_on(monkeypatch, tmp_path):
+    """A bug in one run (a KeyError out of the row's own computations) becomes that
+    run's row, marked internal; every other run still plans; exit status 3."""
+    from cspace_ompl.bench import compare
+
+    real = compare.long_way
+
+    def buggy(spec, path, metric, *a, **k):
+        if metric == "naive" and not buggy.raised:  # the first naive run only
+            buggy.raised = True
+            raise KeyError("injected-bug")
+        return real(spec, path, metric, *a, **k)
+
+    buggy.raised = False
+    monkeypatch.setattr(compare, "long_way", buggy)
+    out = tmp_path / "out"
+    argv = ["compare", SEAM, "--planners", "RRTConnect", "--runs", "2", "--time", "1"]
+    status, payload = _json_sweep([*argv, "--seed", "3", "--json", "--out", str(out)])
+    assert status == 3
+    rows = payload["rows"]
+    assert len(rows) == payload["settings"]["tasks"] == 2 * 2 * 2 and payload["partial"] is False
+    bad = [r for r in rows if r["internal"]]
+    assert len(bad) == 1 and bad[0]["metric"] == "naive"
+    assert bad[0]["error"].startswith("internal error: KeyError: 'injected-bug'")
+    assert "test_compare.py" not in bad[0]["error"] and "report it" in bad[0]["error"]
+    # what was measured before the fault stays in the row
+    assert bad[0]["solved"] is True and bad[0]["length"] > 2 * math.pi - 0.2 - 1e-6
+    good = [r for r in rows if not r["internal"]]
+    assert all(r["error"] is None and r["solved"] and r["duration_s"] > 0 for r in good)
+    naive = next(s for s in payload["summary"] if s["metric"] == "naive")
+    assert naive["internal_errors"] == 1 and naive["errors"] == 1
+    streamed = [json.loads(x) for x in (out / "rows.jsonl").read_text().splitlines()]
+    assert len(streamed) == 8 and sum(r["internal"] for r in streamed) == 1
+    assert "internal error" in (out / "report.md").read_text()
+
+
+def test_a_sweep_that_stops_early_prints_its_finished_rows_as_partial(monkeypatch, tmp_path):
+    """The sweep's own machinery fails after 3 runs (here the progress line): the JSON
+    object still comes out, partial, with the 3 rows; rows.jsonl has them; exit 3."""
+    from cspace_ompl.cli import bench as cli_bench
+
+    real = cli_bench._Progress.__call__
+
+    def failing(self, done, total, index, result):
+        if done == 3:
+            raise OSError("injected: stderr is gone")
+        return real(self, done, total, index, result)
+
+    monkeypatch.setattr(cli_bench._Progress, "__call__", failing)
+    out = tmp_path / "out"
+    argv = ["compare", SEAM, "--planners", "RRTConnect", "--runs", "3", "--time", "1", "--json"]
+    status, payload = _json_sweep([*argv, "--out", str(out)])
+    assert status == 3
+    assert payload["partial"] is True and payload["settings"]["tasks"] == 12
+    assert [(r["query"], r["metric"], r["run"]) for r in payload["rows"]] == [
+        ("across_seam", "wrapped", 0),
+        ("across_seam", "wrapped", 1),
+        ("across_seam", "wrapped", 2),
+    ]
+    assert all(r["solved"] and r["length"] == pytest.approx(0.2, abs=1e-6) for r in payload["rows"])
+    assert len((out / "rows.jsonl").read_text().splitlines()) == 3
+    assert json.loads((out / "rows.json").read_text())["partial"] is True
+
+
+def test_a_query_no_run_could_plan_is_refused_before_the_sweep(tmp_path):
+    bad = str(SCENES / "2r_start_in_collision.yaml")
+    t0 = time.process_time()
+    with pytest.raises(SceneError) as err:
+        run_command(["compare", SEAM, bad, "--runs", "50", "--time", "5", "--out", str(tmp_path)])
+    msg = str(err.value)
+    assert "2r_start_in_collision.yaml" in msg and "queries.bad_start.start" in msg
+    assert "link 'link2' hits obstacle 'post'" in msg and "before the sweep" in msg
+    assert time.process_time() - t0 < 20  # CPU time: nothing was planned (200 s of runs)
+    assert not (tmp_path / "rows.jsonl").exists()

@@ -194,6 +194,53 @@ def test_bad_inputs_are_clear_errors(tmp_path):
     assert not (tmp_path / "a.log").exists() and not (tmp_path / "b.log").exists()
 
 
+def test_an_internal_error_in_one_benchmark_is_reported_and_the_rest_runs(monkeypatch, tmp_path):
+    """A bug (a KeyError) inside one Benchmark: that experiment says "internal error",
+    the other three are in the log and the database, and the exit status is 3."""
+    from cspace_ompl.bench import ompl_benchmark
+
+    real = ompl_benchmark._run_benchmark
+
+    def buggy(scene, query, metric, *args):
+        if (query, metric) == ("across_seam", "naive"):
+            raise KeyError("injected-bug")
+        return real(scene, query, metric, *args)
+
+    monkeypatch.setattr(ompl_benchmark, "_run_benchmark", buggy)
+    log, db = tmp_path / "b.log", tmp_path / "b.db"
+    status, out = run_command(
+        [
+            *("bench", SEAM, "--planners", "RRTConnect", "--runs", "2", "--time", "0.5"),
+            *("--log", str(log), "--db", str(db)),
+        ]
+    )
+    assert status == 3
+    assert "2r_seam/across_seam/naive: error: internal error: KeyError: 'injected-bug'" in out
+    assert "2r_seam/elbow_across_pi/naive: ok" in out
+    names = [r[0] for r in db_runs(db)]
+    assert sorted(set(names)) == [
+        "2r_seam/across_seam/wrapped",
+        "2r_seam/elbow_across_pi/naive",
+        "2r_seam/elbow_across_pi/wrapped",
+    ]
+    assert len(names) == 3 * 2 and len(split_benchmark_log(log.read_text())) == 3
+
+
+def test_pose_goals_and_bad_starts_are_refused_before_the_sweep(tmp_path):
+    from cspace_ompl.errors import SceneError
+
+    scenes = ROOT / "tests" / "data" / "scenes"
+    log = str(tmp_path / "x.log")
+    for scene, needle in (
+        ("arm7_pose_goal.yaml", "bench plans joint-space goals only"),
+        ("2r_start_in_collision.yaml", "the start of query 'bad_start' is invalid"),
+    ):
+        with pytest.raises(SceneError, match=needle) as err:
+            run_command(["bench", SEAM, str(scenes / scene), "--runs", "100", "--log", log])
+        assert scene in str(err.value)
+    assert not (tmp_path / "x.log").exists()  # refused before anything ran
+
+
 def test_ctrl_c_keeps_the_finished_runs(tmp_path):
     log = tmp_path / "int.log"
     proc = subprocess.Popen(

@@ -6,6 +6,7 @@ import argparse
 import contextlib
 import io
 import json
+import os
 import time
 from pathlib import Path
 
@@ -131,6 +132,51 @@ def test_results_come_back_in_task_order_and_interrupts_keep_them(cluster):
         assert outcome.partial, ex.description
         assert len(outcome.results) >= 3 and outcome.indices == sorted(outcome.indices)
         assert outcome.results == [expected[i] for i in outcome.indices]
+
+
+def crash_or_fail(i: int, crash: int = -1, fail: int = -1) -> int:
+    """A task for the executor tests: dies like a segfault at ``crash``, raises at
+    ``fail`` (module level, so spawned workers can import it)."""
+    if i == crash:
+        os._exit(70)  # no cleanup, no exception: what a crash inside C++ looks like
+    if i == fail:
+        raise ValueError(f"task {i} is broken")
+    time.sleep(0.05)
+    return i
+
+
+def test_a_failing_task_is_a_result_and_the_sweep_goes_on(cluster):
+    tasks = [dict(i=i, fail=4) for i in range(8)]
+    for ex in _executors(cluster):
+        with ex:
+            outcome = ex.run(
+                crash_or_fail, tasks, on_failure=lambda t, e: ("failed", t["i"], str(e))
+            )
+            assert not outcome.partial and outcome.error is None, ex.description
+            assert outcome.results[:4] == [0, 1, 2, 3] and outcome.results[5:] == [5, 6, 7]
+            tag, i, text = outcome.results[4]
+            assert (tag, i) == ("failed", 4) and "task 4 is broken" in text, ex.description
+            if isinstance(ex, DaskExecutor):  # the message says what to check on the workers
+                assert "failed on a Dask worker" in text and "same paths" in text
+            # without on_failure the sweep stops there, and keeps what finished
+            outcome = ex.run(crash_or_fail, tasks)
+        assert outcome.partial and "task 4 failed" in outcome.error, ex.description
+        assert 4 not in outcome.indices
+        assert outcome.results == outcome.indices  # each result is its own index
+
+
+def test_a_dead_worker_process_stops_the_sweep_without_losing_what_finished():
+    tasks = [dict(i=i, crash=5) for i in range(12)]
+    with ProcessPoolExecutor(2) as ex:
+        t0 = time.monotonic()
+        outcome = ex.run(crash_or_fail, tasks)
+    assert outcome.partial is True and outcome.total == 12
+    assert "a worker process died" in outcome.error and "--workers 1" in outcome.error
+    assert 5 not in outcome.indices and outcome.results == outcome.indices
+    assert outcome.indices == sorted(outcome.indices)
+    # it returned, no hang on the broken pool: spawning two workers and 0.6 s of tasks
+    # take a few seconds; 60 s is a margin for a loaded machine, not a speed goal
+    assert time.monotonic() - t0 < 60
 
 
 def test_unreachable_scheduler_is_a_quick_clear_error():
