@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import yourdfpy
 from conftest import ARM7_GOAL, ARM7_START, arm7_box, pose_gap, yourdfpy_pose
+from wallclock import wall_bound
 
 import cspace_ompl as co
 from cspace_ompl.planning import _forest
@@ -59,7 +60,8 @@ def test_easy_pose_goal_is_solved_with_its_first_root(arm):
     goal = co.PoseGoal("hand", target[:3, 3], quaternion_from_matrix(target[:3, :3]))
     res = co.plan(checker, START, goal, time=2.0, seed=2)
     assert res.solved and _roots(res.status) == 1
-    assert res.plan_time_s < _forest.FIRST_SHARE * 2.0 + 0.05
+    # within the first root's share of the 2 s, with the scheduling margin of wallclock.py
+    assert res.plan_time_s < wall_bound(_forest.FIRST_SHARE * 2.0 + 0.05) < 2.0
     assert validate_path(checker, res.path).valid
 
 

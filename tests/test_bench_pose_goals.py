@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yourdfpy
+from wallclock import promise, wall_bound
 
 from cspace_ompl.bench.compare import run_task
 from cspace_ompl.bench.ompl_benchmark import bench_task
@@ -23,7 +24,7 @@ def test_compare_plans_a_pose_goal_and_reaches_the_pose():
     row = run_task(SCENE, "hand_over_the_crate", "RRTConnect", "wrapped", 0, 7, 3.0,
                    keep_path=True)  # fmt: skip
     assert row["error"] is None and row["solved"], row
-    assert row["length"] > 0 and row["time_s"] <= 3.5
+    assert row["length"] > 0 and row["time_s"] <= wall_bound(promise(3.0))  # wallclock.py
     ref = yourdfpy.URDF.load(str(ROOT / "robots" / "arm7.urdf"), load_meshes=False)
     last = row["path"][-1]
     ref.update_cfg({f"joint{i + 1}": v for i, v in enumerate(last)} | {"finger_joint1": 0.02})

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from wallclock import promise, wall_bound
 
 from cspace_ompl.cli import main
 
@@ -94,7 +95,7 @@ def test_overrides_reach_the_planner(capsys):
     rows = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
     assert all(r["planner"] == "RRT" and r["metric"] == "naive" for r in rows)
     assert all(r["simplify_time_s"] == 0.0 for r in rows)
-    assert all(r["total_time_s"] < 0.5 + 0.3 for r in rows)
+    assert all(r["total_time_s"] < wall_bound(promise(0.5)) for r in rows)  # wallclock.py
 
 
 def test_unsolved_is_not_an_error(capsys):

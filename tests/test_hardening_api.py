@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from wallclock import promise, wall_bound
 
 import cspace_ompl as co
 from cspace_ompl import _limits
@@ -132,7 +133,8 @@ def test_time_above_the_cap_is_clamped_with_one_warning():
             res = co.plan(spec, [0, 0], [1, 1], time=1e308, seed=1)
     finally:
         _limits.reset_limits()
-    assert res.solved and res.total_time_s < 3.5
+    # the clamped 3 s limit (with the scheduling margin of wallclock.py), not 1e308 s
+    assert res.solved and res.total_time_s < wall_bound(promise(3.0))
     msgs = [str(w.message) for w in caught]
     assert len(msgs) == 1 and "above the 3 s cap" in msgs[0]
 
@@ -140,7 +142,10 @@ def test_time_above_the_cap_is_clamped_with_one_warning():
 def test_a_slow_start_check_ends_the_query_within_its_time():
     spec = co.torus(2)
 
+    checks = []
+
     def slow(q):
+        checks.append(1)
         time.sleep(0.4)
         return True
 
@@ -149,7 +154,8 @@ def test_a_slow_start_check_ends_the_query_within_its_time():
     took = time.perf_counter() - t0
     assert not res.solved
     assert res.status == "time limit reached while checking the start"
-    assert took < 0.4 + 0.3  # one check, not the start and the goal and a plan
+    assert len(checks) == 1  # one check, not the start and the goal and a plan
+    assert took < wall_bound(0.4 + promise(0.2))  # that check, then the plan's promise
 
     calls = []
 
@@ -234,10 +240,10 @@ def test_an_alias_bomb_is_refused_in_milliseconds():
     for k in range(1, 10):
         lines.append(f"a{k}: &a{k} [" + ",".join([f"*a{k - 1}"] * 10) + "]")
     text = "\n".join(lines) + "\n"
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # CPU time: a loaded machine does not stretch it
     with pytest.raises(SceneError, match="alias"):
         _load(text)
-    assert time.perf_counter() - t0 < 0.5  # 1e10 leaves, refused after a few dozen nodes
+    assert time.process_time() - t0 < 0.5  # 1e10 leaves, refused after a few dozen nodes
 
 
 def test_recursive_alias_depth_and_digits():

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 import yourdfpy
 from conftest import ARM7_GOAL, ARM7_START, arm7_box, pose_gap, yourdfpy_pose
+from wallclock import promise, wall_bound
 
 import cspace_ompl as co
 from cspace_ompl.robot import load_robot
@@ -141,7 +142,7 @@ def test_no_planner_goal_pairing_hangs_past_its_time_limit(tmp_path):
     rows = json.loads(out.stdout.strip().splitlines()[-1])
     assert len(rows) == 2 * len(co.planner_names())
     for planner, goal, wall, _solved in rows:
-        assert wall < 0.4 * 2 + 0.5, (planner, goal, wall)  # a hang would be minutes
+        assert wall < wall_bound(promise(0.4)), (planner, goal, wall)  # a hang: minutes
     solved = {(p, g) for p, g, _, s in rows if s}
     assert ("RRTConnect", "pose") in solved and ("RRTConnect", "alternatives") in solved
     assert ("PRM", "pose") in solved

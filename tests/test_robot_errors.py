@@ -187,9 +187,9 @@ def test_billion_laughs_is_refused_quickly(tmp_path):
         f'<?xml version="1.0"?><!DOCTYPE r [<!ENTITY l0 "lol">{lol}]>'
         '<robot name="&l9;"><link name="a"/></robot>'
     )
-    t = time.perf_counter()
+    t = time.process_time()  # CPU time: a loaded machine does not stretch it
     expect(p, "declares XML entities")
-    assert time.perf_counter() - t < 1.0
+    assert time.process_time() - t < 1.0  # 10^9 "lol"s would take minutes
 
 
 def test_package_resolution_layouts_and_escapes(tmp_path):

@@ -14,6 +14,7 @@ import pytest
 
 from cspace_ompl.bench.compare import TIMING_KEYS, derive_seed
 from cspace_ompl.bench.executors import (
+    DASK_CONNECT_TIMEOUT,
     DaskExecutor,
     ProcessPoolExecutor,
     SerialExecutor,
@@ -183,7 +184,8 @@ def test_unreachable_scheduler_is_a_quick_clear_error():
     t0 = time.perf_counter()
     with pytest.raises(CliError) as err:
         run_json([*SWEEP, "--dask", "tcp://127.0.0.1:1"])
-    assert time.perf_counter() - t0 < 10
+    # a refused port answers at once; the bound is twice the connect timeout (5 s)
+    assert time.perf_counter() - t0 < 2 * DASK_CONNECT_TIMEOUT
     assert "cannot reach the Dask scheduler at 'tcp://127.0.0.1:1'" in str(err.value)
     assert "dask scheduler" in str(err.value)  # the fix
     with pytest.raises(CliError, match="missing port"):
