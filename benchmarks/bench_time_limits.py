@@ -17,9 +17,10 @@ Each case is planned ``--repeats`` times under two conditions: as the machine is
 shared machine is never idle, and it lags), and with ``--hogs`` CPU-bound processes
 beside it. It prints
 per case and condition the median and max overrun and the share of plans within
-the promise, then the pooled distribution (median, p90, max) per condition, and the
-largest ratio of wall time to promise, which the tests' margin (2 × promise + 0.3 s,
-tests/wallclock.py) must cover.
+the promise, on the wall time and on the wall time less the time the planning thread
+waited for a CPU (what the tests bound, tests/wallclock.py), then the pooled
+distribution (median, p90, max) per condition, and the largest ratio of time to
+promise, which the tests' margin (2 × promise + 0.3 s) must cover.
 
 Run:  python benchmarks/bench_time_limits.py [--repeats 5] [--hogs 2]
 """
@@ -35,7 +36,9 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from _cpu_hogs import cpu_hogs, load_average
+from wallclock import SchedClock  # the tests' own clock
 
 import cspace_ompl as co
 
@@ -127,14 +130,15 @@ def cases():
     return out
 
 
-def measure(all_cases, repeats: int) -> dict[str, list[tuple[float, float]]]:
-    """``case -> [(wall, limit), ...]``."""
-    out: dict[str, list[tuple[float, float]]] = {}
+def measure(all_cases, repeats: int) -> dict[str, list[tuple[float, float, float]]]:
+    """``case -> [(wall, busy, limit), ...]``; ``busy`` is the wall time less the time
+    this thread waited for a CPU (tests/wallclock.py)."""
+    out: dict[str, list[tuple[float, float, float]]] = {}
     for name, limit, run in all_cases:
         for k in range(repeats):
-            t = time.perf_counter()
-            run(k + 1)
-            out.setdefault(name, []).append((time.perf_counter() - t, limit))
+            with SchedClock() as clock:
+                run(k + 1)
+            out.setdefault(name, []).append((clock.wall, clock.busy, limit))
     return out
 
 
@@ -142,38 +146,44 @@ def ms(x: float) -> str:
     return f"{1000 * x:+.0f} ms"
 
 
-def report(condition: str, results: dict[str, list[tuple[float, float]]]) -> list[float]:
+def report(condition: str, results: dict[str, list[tuple[float, float, float]]]) -> None:
     print(f"\n{condition}")
-    head = ("case", "limit", "median overrun", "max overrun", "promise allows", "within")
+    head = ("case", "limit", "promise allows", "overrun median", "max", "within")
+    head += ("less CPU wait: median", "max", "within")
     rows = [head]
-    pooled = []
+    walls, busys = [], []
     for name, runs in results.items():
-        over = [w - lim for w, lim in runs]
-        lim = runs[0][1]
-        within = sum(w <= promise(lim) for w, lim in runs)
-        pooled += over
+        lim = runs[0][2]
+        over = [w - lim for w, _, lim in runs]
+        over_b = [b - lim for _, b, lim in runs]
+        walls += [(w, lim) for w, _, lim in runs]
+        busys += [(b, lim) for _, b, lim in runs]
         rows.append(
             (
                 name,
                 f"{lim:g} s",
+                ms(promise(lim) - lim),
                 ms(statistics.median(over)),
                 ms(max(over)),
-                ms(promise(lim) - lim),
-                f"{within}/{len(runs)}",
+                f"{sum(w <= promise(lim) for w, _, lim in runs)}/{len(runs)}",
+                ms(statistics.median(over_b)),
+                ms(max(over_b)),
+                f"{sum(b <= promise(lim) for _, b, lim in runs)}/{len(runs)}",
             )
         )
     widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
     for r in rows:
         print("  " + "  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip())
-    q = np.quantile(pooled, [0.5, 0.9])
-    ratio = max(w / promise(lim) for runs in results.values() for w, lim in runs)
-    n_in = sum(w <= promise(lim) for runs in results.values() for w, lim in runs)
-    print(
-        f"  all {len(pooled)} plans: overrun median {ms(q[0])}, p90 {ms(q[1])}, "
-        f"max {ms(max(pooled))}; within the promise {n_in}/{len(pooled)}; "
-        f"largest wall / promise {ratio:.2f}"
-    )
-    return pooled
+    for what, pairs in (("wall time", walls), ("wall time less CPU wait", busys)):
+        over = [t - lim for t, lim in pairs]
+        q = np.quantile(over, [0.5, 0.9])
+        n_in = sum(t <= promise(lim) for t, lim in pairs)
+        ratio = max(t / promise(lim) for t, lim in pairs)
+        print(
+            f"  {what}, all {len(pairs)} plans: overrun median {ms(q[0])}, p90 {ms(q[1])}, "
+            f"max {ms(max(over))}; within the promise {n_in}/{len(pairs)}; "
+            f"largest time / promise {ratio:.2f}"
+        )
 
 
 def main(argv=None) -> int:

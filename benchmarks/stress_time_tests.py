@@ -17,6 +17,7 @@ Run:  python benchmarks/stress_time_tests.py [--rounds 3] [--hogs 2] [-- PYTEST 
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import subprocess
 import sys
@@ -50,6 +51,7 @@ def run_round(extra: list[str]) -> tuple[bool, float, str, list[str]]:
         cwd=ROOT,
         capture_output=True,
         text=True,
+        env={**os.environ, "COLUMNS": "400"},  # the failure lines whole, with their values
     )
     took = time.perf_counter() - t
     lines = proc.stdout.strip().splitlines()

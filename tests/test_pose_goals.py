@@ -104,6 +104,8 @@ PAIRINGS = textwrap.dedent(
     """
     import json, sys, time
     import numpy as np
+    sys.path.insert(0, sys.argv[2])
+    from wallclock import SchedClock  # wall time less the wait for a CPU
     import cspace_ompl as co
     from cspace_ompl.collision import Obstacle, RobotChecker, World
     from cspace_ompl.robot import Kinematics, load_robot
@@ -121,9 +123,9 @@ PAIRINGS = textwrap.dedent(
     rows = []
     for planner in co.planner_names():
         for name, goal in (("pose", pose), ("alternatives", [other, pose, gq])):
-            t0 = time.perf_counter()
-            res = co.plan(checker, start, goal, planner=planner, time=0.4, seed=1)
-            rows.append([planner, name, time.perf_counter() - t0, res.solved])
+            with SchedClock() as clock:
+                res = co.plan(checker, start, goal, planner=planner, time=0.4, seed=1)
+            rows.append([planner, name, clock.busy, res.solved])
     print(json.dumps(rows))
     """
 )
@@ -133,7 +135,7 @@ def test_no_planner_goal_pairing_hangs_past_its_time_limit(tmp_path):
     script = tmp_path / "pairings.py"
     script.write_text(PAIRINGS.format(start=START.tolist(), goal=GOAL_Q.tolist()))
     out = subprocess.run(
-        [sys.executable, str(script), str(ROBOTS / "arm7.urdf")],
+        [sys.executable, str(script), str(ROBOTS / "arm7.urdf"), str(Path(__file__).parent)],
         capture_output=True,
         text=True,
         timeout=300,  # a cold numba cache compiles the kernels first (about 25 s CPU)
@@ -141,8 +143,8 @@ def test_no_planner_goal_pairing_hangs_past_its_time_limit(tmp_path):
     assert out.returncode == 0, out.stderr[-2000:]
     rows = json.loads(out.stdout.strip().splitlines()[-1])
     assert len(rows) == 2 * len(co.planner_names())
-    for planner, goal, wall, _solved in rows:
-        assert wall < wall_bound(promise(0.4)), (planner, goal, wall)  # a hang: minutes
+    for planner, goal, busy, _solved in rows:  # wallclock.py: a hang would be minutes
+        assert busy < wall_bound(promise(0.4)), (planner, goal, busy)
     solved = {(p, g) for p, g, _, s in rows if s}
     assert ("RRTConnect", "pose") in solved and ("RRTConnect", "alternatives") in solved
     assert ("PRM", "pose") in solved
