@@ -255,11 +255,18 @@ def test_ctrl_c_keeps_the_finished_runs(tmp_path):
         start_new_session=True,
         preexec_fn=default_sigint,  # Ctrl-C works even under a background job
     )
-    first = proc.stderr.readline()  # "cspace-ompl: bench: 4 benchmark(s) ..."
-    assert "bench" in first
-    second = proc.stderr.readline()  # "[1/4] ..." once the first Benchmark is done
-    assert second.startswith("[1/4]"), second
-    time.sleep(2.0)  # into the second Benchmark (20 runs of 0.15 s)
+    # "cspace-ompl: bench: 4 benchmark(s) ...", then "[1/4] ..." once the first Benchmark
+    # is done; other lines (a warning) may come between on a loaded or cold machine
+    seen = []
+    deadline = time.monotonic() + 120  # a hang fails; 20 runs of 0.15 s take about 4 s
+    while time.monotonic() < deadline:
+        line = proc.stderr.readline()
+        seen.append(line)
+        if line.startswith("[") or not line:
+            break
+    assert any("cspace-ompl: bench: 4 benchmark(s)" in x for x in seen), seen
+    assert seen[-1].startswith("[1/4]"), seen
+    time.sleep(2.0)  # into the second Benchmark (20 runs of 0.15 s: at least 3 s)
     os.killpg(proc.pid, signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
