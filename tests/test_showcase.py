@@ -40,7 +40,7 @@ RUNS, TIME = "1", "0.5"
 def reproduce_command() -> list[str]:
     """The ``cspace-ompl compare ...`` command of REPORT.md's "Reproduce" block."""
     text = (SHOWCASE / "REPORT.md").read_text()
-    block = re.search(r"Reproduce[^\n]*\n+```bash\n(.*?)```", text, re.S)
+    block = re.search(r"Reproduce.*?```bash\n(.*?)```", text, re.S)
     assert block, "REPORT.md has no ```bash block after 'Reproduce'"
     argv = shlex.split(block.group(1).replace("\\\n", " "))
     assert argv[:2] == ["cspace-ompl", "compare"], argv
