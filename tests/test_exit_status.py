@@ -32,8 +32,10 @@ def test_an_internal_error_in_one_problem_is_a_row_and_the_batch_goes_on(monkeyp
     empty, unsolvable = str(SCENES / "2r_empty.yaml"), str(SCENES / "2r_unsolvable.yaml")
     status = main(["plan", empty, empty, unsolvable, "--json", "--time", "0.5"])
     assert status == 3
-    rows = rows_of(capsys)
+    out = capsys.readouterr()
+    rows = [json.loads(x) for x in out.out.splitlines()]
     assert len(rows) == 3
+    assert "cspace-ompl: internal error in 1 row(s)" in out.err and "injected-bug" in out.err
     assert rows[0]["solved"] is True and "error" not in rows[0]
     assert rows[1]["internal"] is True and rows[1]["error_type"] == "KeyError"
     assert rows[1]["error"].startswith("internal error: KeyError: 'injected-bug'")

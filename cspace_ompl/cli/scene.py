@@ -164,6 +164,8 @@ def run_plan(args) -> int:
     rows: list = []
     progress = _Progress(len(args.problems))
 
+    internal: list[str] = []  # the messages of internal-error rows
+
     def failed(problem: str, query: str | None, exc: Exception) -> None:
         nonlocal status
         row = error_row(problem, query, exc)
@@ -176,6 +178,7 @@ def run_plan(args) -> int:
                 raise exc
             row["error"] = internal_error_message(exc)
             row["internal"] = True
+            internal.append(row["error"])
             status = 3
         _emit(row, args.json, rows)
 
@@ -212,6 +215,12 @@ def run_plan(args) -> int:
     if cache.loads:
         print(
             f"cspace-ompl: {cache.loads} robot model(s) loaded for {len(args.problems)} problem(s)",
+            file=sys.stderr,
+        )
+    if internal:
+        print(
+            f"cspace-ompl: internal error in {len(internal)} row(s) (run with --debug for the "
+            f"traceback); the first: {internal[0]}",
             file=sys.stderr,
         )
     return status
