@@ -53,6 +53,8 @@ from typing import Any
 
 import numpy as np
 
+from .._seeds import rng_from_seed
+
 __all__ = [
     "DURATION_DEFAULTS",
     "LONG_WAY_RESOLUTION",
@@ -590,7 +592,7 @@ def paired_ratios(
         time_ratio_ci: [lo, hi], length_pairs, time_pairs}``; a ratio without
         pairs is ``None``.
     """
-    rng = np.random.default_rng(seed)
+    rng = rng_from_seed(seed)
     out = []
     pairs = _group(
         (r for r in rows if r.get("error") is None), ("planner", "scene", "query", "run")

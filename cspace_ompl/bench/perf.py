@@ -45,6 +45,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .._seeds import rng_from_seed
+
 __all__ = ["DEFAULT_SCENES", "run_perf"]
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -140,7 +142,7 @@ def run_perf(
     per-phase split of the median problem, then start-up and memory.
     """
     scenes = scenes or DEFAULT_SCENES
-    rng = np.random.default_rng(seed)
+    rng = rng_from_seed(seed)
     problems = _load_problems(scenes, rng)
     exactness, all_edges = _exactness(problems, rng, states, edges, naive_states, naive_edges)
     out = {"scenes": [Path(s).stem for s in scenes], "exactness": exactness}

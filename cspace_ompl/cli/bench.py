@@ -34,6 +34,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from .._seeds import SEED_HELP, check_seed
 from ..errors import CliError
 
 __all__ = ["add_bench_commands", "run_bench", "run_compare"]
@@ -61,7 +62,9 @@ def _add_sweep_args(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--time", type=float, default=1.0, help="seconds per run, planning + simplification"
     )
-    p.add_argument("--seed", type=int, default=1, help="sweep seed; run seeds derive from it")
+    p.add_argument(
+        "--seed", type=int, default=1, help=f"sweep seed ({SEED_HELP}); run seeds derive from it"
+    )
     p.add_argument("--no-simplify", action="store_true", help="skip path simplification")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, metavar="N", help="local worker processes")
@@ -135,6 +138,7 @@ def _check_numbers(args) -> None:
         raise CliError(f"--time {args.time} must be a positive number of seconds")
     if args.workers is not None and args.workers < 1:
         raise CliError(f"--workers {args.workers} must be at least 1")
+    check_seed(args.seed, "--seed", CliError)
 
 
 def _probe_dir(path: Path) -> None:
