@@ -73,7 +73,7 @@ def collisions(chk, q) -> list[Collision]:
         obj.setTransform(fcl_transform(poses[g]))
     seen = set()  # keyed with the kind: an obstacle may share a link's name
     for g, obj in enumerate(chk.objects):
-        lname = chk.kin.link_names[chk.shape_link[g]]
+        lname = chk.shape_names[g]
         for m, wobj in enumerate(chk.world.objects):
             if chk._world_skip[g, m]:
                 continue
@@ -85,8 +85,8 @@ def collisions(chk, q) -> list[Collision]:
                     out.append(Collision(text, "obstacle", (lname,), oname))
     for a, b in chk._pair_shapes.tolist():
         if fcl.collide(chk.objects[a], chk.objects[b], chk._request, fcl.CollisionResult()):
-            la = chk.kin.link_names[chk.shape_link[a]]
-            lb = chk.kin.link_names[chk.shape_link[b]]
+            la = chk.shape_names[a]
+            lb = chk.shape_names[b]
             if ("self", la, lb) not in seen:
                 seen.add(("self", la, lb))
                 text = f"link '{la}' hits link '{lb}' (self-collision)"
