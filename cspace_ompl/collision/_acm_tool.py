@@ -223,8 +223,8 @@ def auto_disabled_pairs(
         padding=float(padding),
         joints=tuple(model.dof_joints),
     )
-    hit = _diskcache.load_arrays("self_pairs", key)
-    if hit is not None and hit.get("pairs") is not None and hit["pairs"].ndim == 2:
+    hit = _diskcache.load_arrays("self_pairs", key, {"pairs": ("U", (None, 3))})
+    if hit is not None and set(hit["pairs"][:, :2].ravel().tolist()) <= set(model.links):
         return [tuple(str(x) for x in row) for row in hit["pairs"].tolist()]
     bar = _ProgressBar(f"self-collision pairs of {model.name}") if progress else None
     stats = sample_collision_pairs(

@@ -10,8 +10,30 @@ module; :func:`load` imports it without numba in a few milliseconds.
   sources (``_kernels.py``, ``_codes.py``), the numba and Python versions, the
   platform and the host CPU (the code is built for it): a stale build is never
   found, only left behind.
-* **Integrity.** Beside ``<name>.so`` lies ``<name>.sha256``; a file whose hash
-  does not match is not loaded (a truncated library could crash the process).
+* **Trust: only modules this user's installation wrote are loaded.** Importing
+  an extension module runs its init code, so a module planted in the kernels
+  folder would run as the user on the next ``plan``. :func:`load` imports
+  ``<name>.so`` only when
+
+  - the folder ``<cache dir>/kernels/`` is a real directory (not a symlink)
+    owned by this user and writable by nobody else (:func:`build` creates it
+    with mode 0700);
+  - the module is a regular file (no symlink followed, no FIFO or device
+    opened) owned by this user, writable by nobody else, of at most
+    :data:`MAX_MODULE_BYTES` (the build is about 1 MB; it is hashed in 1 MiB
+    chunks, never read whole);
+  - ``<name>.stamp`` (a small regular file, same rules) holds
+    ``HMAC-SHA256(K, name | module bytes)``, where ``K`` is the cache's secret
+    key (:func:`cspace_ompl._diskcache.secret_key`: 32 random bytes in
+    ``<cache dir>/cache.key``, mode 0600, outside the kernels folder, made on the
+    first write). Unlike a plain checksum, a stamp cannot be recomputed for a
+    planted module without reading ``K``.
+
+  The descriptor that was hashed is the one imported (through
+  ``/proc/self/fd``), so the file cannot be swapped in between. What fails a
+  check is not loaded and numba's JIT runs instead. Out of scope, as for any
+  installed package: code already running as this user, which can read ``K``
+  or edit the package itself.
 * **Where.** ``<cache dir>/kernels/`` (see :mod:`cspace_ompl._diskcache`); with
   the cache disabled (``CSPACE_OMPL_CACHE_DIR=off``) nothing is built or loaded,
   and numba's JIT runs the same source.
@@ -28,18 +50,25 @@ arrays of these dtypes (see :class:`._fast.FastPath`).
 from __future__ import annotations
 
 import hashlib
+import hmac
 import importlib.machinery
 import importlib.util
 import os
 import platform
 import shutil
+import stat
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-__all__ = ["build", "build_in_background", "load", "module_path"]
+__all__ = ["MAX_MODULE_BYTES", "build", "build_in_background", "load", "module_path"]
+
+#: Largest module file :func:`load` reads (bytes); a build is about 1 MB.
+MAX_MODULE_BYTES = 64 << 20
+#: Largest stamp file read (bytes): 64 hex digits and a newline.
+_MAX_STAMP_BYTES = 256
 
 _HERE = Path(__file__).resolve().parent
 _SOURCES = ("_kernels.py", "_codes.py")
@@ -102,32 +131,86 @@ def module_path() -> Path | None:
     return root / "kernels" / f"cspace_ompl_kernels_{_key()}{suffix}"
 
 
-def _digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
+def _mac(secret: bytes, name: str, fh) -> str:
+    """``HMAC-SHA256(K, name | bytes of fh)``, read in 1 MiB chunks."""
+    h = hmac.new(secret, f"cspace_ompl kernels|{name}|".encode(), "sha256")
+    for chunk in iter(lambda: fh.read(1 << 20), b""):
+        h.update(chunk)
+    return h.hexdigest()
+
+
+def _stamp_path(path: Path) -> Path:
+    return path.with_suffix(".stamp")
+
+
+def _disabled() -> bool:
+    return os.environ.get("CSPACE_OMPL_AOT", "").strip().lower() in ("off", "0", "no")
 
 
 def load():
-    """The AOT module for this source, or None (missing, corrupt, or cache off)."""
-    if os.environ.get("CSPACE_OMPL_AOT", "").strip().lower() in ("off", "0", "no"):
+    """The AOT module for this source, or None (missing, untrusted, corrupt, or cache off).
+
+    See the module docstring for what a module must pass to be imported.
+    """
+    from .._diskcache import open_trusted, secret_key, trusted_dir
+
+    if _disabled():
         return None
     path = module_path()
-    if path is None or not path.is_file():
+    if path is None or not trusted_dir(path.parent):
         return None
-    stamp = path.with_suffix(".sha256")
+    secret = secret_key()
+    if secret is None:
+        return None
+    name = path.name.split(".")[0]
+    stamp = open_trusted(_stamp_path(path), _MAX_STAMP_BYTES)
+    if stamp is None:
+        return None
+    with stamp:
+        stored = stamp.read(_MAX_STAMP_BYTES).decode("ascii", "replace").strip()
+    fh = open_trusted(path, MAX_MODULE_BYTES)
+    if fh is None:
+        return None
     try:
-        if stamp.read_text().strip() != _digest(path):
-            return None
-        name = path.name.split(".")[0]
-        spec = importlib.util.spec_from_file_location(name, path)
-        if spec is None or spec.loader is None:
-            return None
-        mod = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(mod)
+        with fh:
+            if not hmac.compare_digest(stored, _mac(secret, name, fh)):
+                return None
+            mod = _import(name, path, fh.fileno())
     except Exception:
         return None
     if not all(hasattr(mod, n) for n in SIGNATURES):
         return None
     return mod
+
+
+def _import(name: str, path: Path, fd: int):
+    """Import the extension module open as ``fd`` -- the very file that was hashed
+    (``/proc/self/fd/N`` where it exists, else ``path``)."""
+    where = f"/proc/self/fd/{fd}"
+    if not os.path.exists(where):  # pragma: no cover - not Linux
+        where = str(path)
+    loader = importlib.machinery.ExtensionFileLoader(name, where)
+    spec = importlib.util.spec_from_file_location(name, where, loader=loader)
+    if spec is None:  # pragma: no cover - a loader was given
+        return None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _private_dir(folder: Path) -> bool:
+    """Create ``folder`` (mode 0700), or close an existing one of ours to others;
+    False when it is not a directory of this user's."""
+    from .._diskcache import trusted_dir
+
+    folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+    st = os.lstat(folder)
+    euid = getattr(os, "geteuid", None)
+    if not stat.S_ISDIR(st.st_mode) or (euid is not None and st.st_uid != euid()):
+        return False
+    if st.st_mode & 0o022:
+        os.chmod(folder, 0o700)
+    return trusted_dir(folder)
 
 
 def build(quiet: bool = True) -> Path | None:
@@ -137,6 +220,8 @@ def build(quiet: bool = True) -> Path | None:
     (numba's JIT then stays in use). Atomic: the module appears complete or
     not at all.
     """
+    from .._diskcache import secret_key
+
     path = module_path()
     if path is None:
         return None
@@ -154,7 +239,9 @@ def build(quiet: bool = True) -> Path | None:
         return None
     name = path.name.split(".")[0]
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
+        secret = secret_key(create=True)
+        if secret is None or not _private_dir(path.parent):
+            return None
         with tempfile.TemporaryDirectory(dir=path.parent) as tmp:
             cc = CC(name)
             cc.output_dir = tmp
@@ -166,10 +253,14 @@ def build(quiet: bool = True) -> Path | None:
                 warnings.simplefilter("ignore")
                 cc.compile()
             built = next(Path(tmp).glob(f"{name}*"))
-            stamp = Path(tmp) / "stamp"
-            stamp.write_text(_digest(built))
+            os.chmod(built, 0o700)
+            with open(built, "rb") as fh:
+                mac = _mac(secret, name, fh)
+            fd, stamp = tempfile.mkstemp(dir=tmp, suffix=".stamp")  # mode 0600
+            with os.fdopen(fd, "w") as fh:
+                fh.write(mac + "\n")
             os.replace(built, path)
-            os.replace(stamp, path.with_suffix(".sha256"))
+            os.replace(stamp, _stamp_path(path))
     except Exception:
         return None
     return path if load() is not None else None
@@ -181,17 +272,23 @@ def build_in_background() -> bool:
     A lock file (``<module>.lock``, younger than 15 minutes) keeps concurrent
     commands from starting several. Returns whether a build was started.
     """
-    if os.environ.get("CSPACE_OMPL_AOT", "").strip().lower() in ("off", "0", "no"):
+    if _disabled():
         return False
     path = module_path()
-    if path is None or path.is_file():
+    if path is None or os.path.lexists(path):
         return False
     lock = path.with_suffix(".lock")
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        if lock.exists() and time.time() - lock.stat().st_mtime < 900:
-            return False
-        lock.write_text(str(os.getpid()))
+        path.parent.mkdir(parents=True, exist_ok=True, mode=0o700)
+        if os.path.lexists(lock):
+            st = os.lstat(lock)
+            # a FIFO or a symlink there is not our lock: never open it (a FIFO blocks)
+            if not stat.S_ISREG(st.st_mode) or time.time() - st.st_mtime < 900:
+                return False
+        flags = os.O_WRONLY | os.O_CREAT | os.O_TRUNC | getattr(os, "O_NOFOLLOW", 0)
+        fd = os.open(lock, flags | getattr(os, "O_NONBLOCK", 0), 0o600)
+        with os.fdopen(fd, "w") as fh:
+            fh.write(str(os.getpid()))
         cmd = [sys.executable, "-m", "cspace_ompl.collision._aot"]
         if shutil.which("nice"):
             cmd = ["nice", "-n", "19", *cmd]

@@ -456,18 +456,50 @@ class RobotChecker:
             )
         return Q
 
+    def _config(self, q, method: str, batch: str | None = None) -> np.ndarray:
+        """``q`` as one configuration (d,), C-contiguous. A 2-D batch is refused (it was
+        answered for its first row only), naming ``batch``, the method for batches."""
+        d = self.spec.n_coords
+        try:
+            Q = np.ascontiguousarray(q, dtype=float)
+        except (TypeError, ValueError):
+            Q = None
+        if Q is not None and Q.ndim == 2:
+            hint = (
+                f"use {batch}(Q) for (N, {d}) batches"
+                if batch
+                else f"call {method}(q) once per configuration (row) of the batch"
+            )
+            raise InputError(
+                f"{method}() takes one configuration of shape ({d},), got a batch of shape "
+                f"{Q.shape}",
+                hint=hint,
+            )
+        if Q is not None and Q.ndim == 0 and d == 1:  # a scalar for a one-joint group
+            Q = Q.reshape(1)
+        if Q is None or Q.shape != (d,):
+            raise InputError(
+                f"configuration has shape {np.shape(q) if Q is not None else '?'}, expected "
+                f"({d},) for joints {list(self.spec.columns)}",
+                hint="give one value per planning coordinate",
+            )
+        return Q
+
     def is_valid(self, q) -> bool:
-        """Is configuration ``q`` (shape (d,)) in bounds and collision-free?"""
+        """Is configuration ``q`` (shape (d,)) in bounds and collision-free?
+
+        One configuration only: a batch (N, d) raises :class:`InputError` (use
+        :meth:`is_valid_batch`).
+        """
+        q = self._config(q, "is_valid", "is_valid_batch")
         fast = self._fast
-        if fast is not None and self.shapes:
-            q = np.asarray(q, dtype=float)
-            if q.shape == (self.spec.n_coords,):  # one compiled call
-                self.state_checks += 1
-                code = fast.check_state(np.ascontiguousarray(q))
-                if code == CHECK_UNSURE:
-                    return self._state_free(None, fast.wc0, fast.pc0, fast.qts0)
-                return code == CHECK_FREE
-        return bool(self.is_valid_batch(q)[0])
+        if fast is not None and self.shapes:  # one compiled call
+            self.state_checks += 1
+            code = fast.check_state(q)
+            if code == CHECK_UNSURE:
+                return self._state_free(None, fast.wc0, fast.pc0, fast.qts0)
+            return code == CHECK_FREE
+        return bool(self.is_valid_batch(q[None])[0])
 
     def is_valid_batch(self, Q) -> np.ndarray:
         """Validity of many configurations at once, (N, d) → (N,) bool.
@@ -598,6 +630,7 @@ class RobotChecker:
         obstacles it cuts past, where the 1 cm states of :meth:`check_motion` alone can
         step over a corner. Same skipping and the same FCL verdicts as check_motion.
         """
+        self._edge_args(q1, q2)
         q1 = np.asarray(q1, dtype=float)
         q2 = np.asarray(q2, dtype=float)
         d = q2 - q1
@@ -670,6 +703,7 @@ class RobotChecker:
         """
         from ._exact_motion import check_motion_exact
 
+        self._edge_args(q1, q2)
         return check_motion_exact(self, q1, q2, metric, floor)
 
     def _clearance_lb(self, q: np.ndarray, margin: float = 1e-3) -> float:
@@ -683,15 +717,16 @@ class RobotChecker:
         return fcl_clearance(self, q)
 
     def explain(self, q) -> str | None:
-        """Why ``q`` is invalid, in words (None if it is valid)."""
-        hits = self.collisions(q)
+        """Why ``q`` (shape (d,)) is invalid, in words (None if it is valid)."""
+        hits = self.collisions(self._config(q, "explain"))
         return "; ".join(hits) if hits else None
 
     def collisions(self, q) -> list[str]:
-        """Every reason ``q`` is invalid: bounds, link–obstacle and link–link contacts."""
+        """Every reason ``q`` (shape (d,)) is invalid: bounds, link–obstacle and
+        link–link contacts."""
         from ._diagnostics import collisions
 
-        return collisions(self, q)
+        return collisions(self, self._config(q, "collisions"))
 
     def clearance(self, q) -> float:
         """Smallest distance (m) from the robot to any obstacle at ``q``.
@@ -699,10 +734,11 @@ class RobotChecker:
         Negative when in collision: minus the largest penetration depth FCL's
         contact query reports (exact for primitive pairs; per-triangle for
         meshes). ``inf`` in an empty world. Self-collision is not included.
+        One configuration (d,) only: a batch raises :class:`InputError`.
         """
         from ._diagnostics import clearance
 
-        return clearance(self, q)
+        return clearance(self, self._config(q, "clearance"))
 
     def reset_counters(self) -> None:
         self.state_checks = 0

@@ -52,14 +52,26 @@ def cached_mesh(path: str, scale, file=None, element=None) -> tuple[np.ndarray, 
     if mem in _MESH_CACHE:
         return _MESH_CACHE[mem]
     key = content_key("mesh", [path], scale=scale, code=_code_digest("_shapes.py"))
-    hit = load_arrays("mesh", key)
-    if hit is not None and "vertices" in hit and "faces" in hit:
+    hit = load_arrays("mesh", key, _MESH_LAYOUT)
+    if hit is not None and _valid_mesh(hit["vertices"], hit["faces"]):
         out = (np.asarray(hit["vertices"], dtype=float), np.asarray(hit["faces"], dtype=np.int64))
         _MESH_CACHE[mem] = out
         return out
     verts, faces = load_mesh(path, scale, file, element)
     save_arrays("mesh", key, {"vertices": verts, "faces": faces})
     return verts, faces
+
+
+#: The layout of a ``mesh`` entry: float vertices (V, 3), integer faces (F, 3).
+_MESH_LAYOUT = {"vertices": ("f", (None, 3)), "faces": ("iu", (None, 3))}
+
+
+def _valid_mesh(vertices: np.ndarray, faces: np.ndarray) -> bool:
+    """A cached mesh the reader could have returned: finite vertices, faces indexing
+    them (else the entry is a miss, not the mesh file's fault)."""
+    if not np.all(np.isfinite(vertices)):
+        return False
+    return faces.size == 0 or (int(faces.min()) >= 0 and int(faces.max()) < len(vertices))
 
 
 def shape_digest(shapes) -> str:
@@ -86,8 +98,8 @@ def cached_shape_model(shapes, compute):
         n=len(shapes),
         code=_code_digest("_fast.py", "_spheres.py", "_modelcache.py"),
     )
-    hit = load_arrays("collision_model", key)
     G = len(shapes)
+    hit = load_arrays("collision_model", key, _model_layout(G))
     if hit is not None and _valid(hit, G):
         out = []
         so, si, pv = hit["outer"], hit["inner"], hit["part_verts"]
@@ -129,9 +141,24 @@ def cached_shape_model(shapes, compute):
     return out
 
 
+def _model_layout(G: int) -> dict:
+    """The layout of a ``collision_model`` entry for G shapes: spheres (k, 4) as
+    centre and radius, per-shape counts (G,), part lengths and vertices (n, 3)."""
+    return {
+        "outer": ("f", (None, 4)),
+        "inner": ("f", (None, 4)),
+        "outer_n": ("iu", (G,)),
+        "inner_n": ("iu", (G,)),
+        "parts_n": ("iu", (G,)),
+        "part_len": ("iu", (None,)),
+        "part_verts": ("f", (None, 3)),
+    }
+
+
 def _valid(hit: dict, G: int) -> bool:
-    need = ("outer", "inner", "outer_n", "inner_n", "parts_n", "part_len", "part_verts")
-    if not all(k in hit for k in need):
+    """The counts are non-negative and add up to the arrays they split."""
+    counts = ("outer_n", "inner_n", "parts_n", "part_len")
+    if any(hit[k].size and int(hit[k].min()) < 0 for k in counts):
         return False
     return (
         len(hit["outer_n"]) == G

@@ -201,8 +201,8 @@ def fill_tables(fast, build, q0: np.ndarray) -> str:
     if n == 0:
         return "none"
     key = _key(fast, q0)
-    hit = load_arrays("pair_table", key)
-    if hit is not None and "pt" in hit and hit["pt"].shape == fast.pt.shape:
+    hit = load_arrays("pair_table", key, {"pt": ("f", fast.pt.shape)})
+    if hit is not None:
         fast.pt[:] = hit["pt"]
         return "cached"
     # the build runs in the kernels' scratch; put every buffer back as it was (the

@@ -9,6 +9,18 @@ Python and CPU sits in the model cache (see :mod:`._aot`), it is loaded as a
 plain extension module -- numba itself is then never imported, which saves
 about a second of start-up. Otherwise numba's JIT (with its own on-disk cache)
 provides the same functions. Both run the same source, so verdicts agree.
+
+**Compiled before any clock starts.** The JIT kernels a query calls are
+compiled (or loaded from numba's on-disk cache) for their fixed signatures
+(:data:`._aot.SIGNATURES`) when :func:`kernels` first runs -- when the first
+checker's fast path is built -- not lazily at their first call. A lazy compile
+ran inside the first query's time limit: with the model cache off (so no
+ahead-of-time module) a 1 s query on a two-link arm ended "time limit reached
+while checking the start" on every run (about 1 s to load numba's cached code;
+about 2 minutes to compile it with numba's cache cold, on a loaded machine). The
+fast path passes C-contiguous arrays of exactly these types, so no later call
+dispatches to a new specialisation. ``pair_tables`` stays lazy: it runs only
+while a fast path is built, outside every query.
 """
 
 from __future__ import annotations
@@ -39,7 +51,25 @@ def _jit() -> SimpleNamespace:
     from . import _kernels as K
 
     ns = {name: getattr(K, "_motion" if name == "motion" else name) for name in ENTRY_POINTS}
+    warm_up(ns, [n for n in ENTRY_POINTS if n != "pair_tables"])
     return SimpleNamespace(name="numba-jit", **ns)
+
+
+def warm_up(ns: dict, names) -> None:
+    """Compile the JIT entry points ``names`` of ``ns`` for their fixed signatures now
+    (numba's own disk cache makes it a load after the first time), so that no
+    query's time limit pays for it. Plain Python functions (``NUMBA_DISABLE_JIT=1``)
+    are left as they are."""
+    from ._aot import SIGNATURES
+
+    if not all(hasattr(ns[n], "compile") for n in names):
+        return
+    from numba.core.sigutils import normalize_signature
+
+    for name in names:
+        args, _ = normalize_signature(SIGNATURES[name][1])
+        # the argument types alone: the key numba's cache and dispatch use for a call
+        ns[name].compile(tuple(args))
 
 
 def kernels() -> SimpleNamespace:
