@@ -159,3 +159,47 @@ def test_warm_plan_process_imports_neither_trimesh_scipy_nor_numba(aot_cache):
     assert all(r["solved"] for r in runs)
     assert runs[1]["provider"] == "aot"
     assert runs[1]["heavy"] == []
+
+
+@pytest.mark.slow
+def test_a_cold_jit_compile_is_not_counted_in_the_query_time(tmp_path):
+    """Red-team finding 5 (Hardening III): with the cache off (no ahead-of-time module)
+    a 1 s query on a trivial 2R scene ended "time limit reached while checking the
+    start" on every run -- the JIT compile ran inside the query's clock. The kernels are
+    now compiled when the checker is built. numba's own cache is cold here too (an empty
+    ``NUMBA_CACHE_DIR``), so the compile takes about a minute or two; then the query
+    solves in its second, and no kernel is compiled while it runs."""
+    probe = (
+        "import json, time\n"
+        "from cspace_ompl import plan\n"
+        "from cspace_ompl.collision import _kernels as K, _provider\n"
+        "from cspace_ompl.scene import load_scene\n"
+        "t = time.perf_counter()\n"
+        f"sc = load_scene({str(ROOT / 'tests/data/scenes/2r_empty.yaml')!r})\n"
+        "load_s = time.perf_counter() - t\n"
+        "names = [n for n in dir(K) if hasattr(getattr(K, n), 'signatures')]\n"
+        "sigs = lambda: {n: len(getattr(K, n).signatures) for n in names}\n"
+        "before = sigs()\n"
+        "q = sc.queries[0]\n"
+        "r = plan(sc.checker, q.start, q.goal, time=1.0, seed=1)\n"
+        "print(json.dumps({'solved': r.solved, 'status': r.status, 'load_s': load_s,\n"
+        "    'total_s': r.total_time_s, 'provider': sc.checker._fast.provider,\n"
+        "    'compiled_during_plan': {n: c for n, c in sigs().items() if c != before[n]},\n"
+        "    'compiled_at_load': sorted(n for n, c in before.items() if c)}))\n"
+    )
+    env = {
+        **__import__("os").environ,
+        "CSPACE_OMPL_CACHE_DIR": "off",
+        "NUMBA_CACHE_DIR": str(tmp_path / "numba"),
+    }
+    env.pop("CSPACE_OMPL_AOT", None)
+    run = subprocess.run(
+        [sys.executable, "-c", probe], env=env, capture_output=True, text=True, timeout=1800
+    )
+    assert run.returncode == 0, run.stderr
+    got = json.loads(run.stdout)
+    assert got["provider"] == "numba-jit"
+    assert got["solved"], got
+    assert got["compiled_during_plan"] == {}, got
+    assert {"check_state", "check_edge", "classify"} <= set(got["compiled_at_load"])
+    assert got["total_s"] < 1.0 * 2 + 0.3  # the query's own time, not the compile's

@@ -147,22 +147,16 @@ def _disabled() -> bool:
     return os.environ.get("CSPACE_OMPL_AOT", "").strip().lower() in ("off", "0", "no")
 
 
-def load():
-    """The AOT module for this source, or None (missing, untrusted, corrupt, or cache off).
-
-    See the module docstring for what a module must pass to be imported.
-    """
+def _open_verified(path: Path):
+    """The module file at ``path``, open, if it passes every check of the module
+    docstring (folder, file, stamp); else None. Nothing is imported."""
     from .._diskcache import open_trusted, secret_key, trusted_dir
 
-    if _disabled():
-        return None
-    path = module_path()
-    if path is None or not trusted_dir(path.parent):
+    if not trusted_dir(path.parent):
         return None
     secret = secret_key()
     if secret is None:
         return None
-    name = path.name.split(".")[0]
     stamp = open_trusted(_stamp_path(path), _MAX_STAMP_BYTES)
     if stamp is None:
         return None
@@ -172,10 +166,30 @@ def load():
     if fh is None:
         return None
     try:
+        if hmac.compare_digest(stored, _mac(secret, path.name.split(".")[0], fh)):
+            return fh
+    except OSError:
+        pass
+    fh.close()
+    return None
+
+
+def load():
+    """The AOT module for this source, or None (missing, untrusted, corrupt, or cache off).
+
+    See the module docstring for what a module must pass to be imported.
+    """
+    if _disabled():
+        return None
+    path = module_path()
+    if path is None:
+        return None
+    fh = _open_verified(path)
+    if fh is None:
+        return None
+    try:
         with fh:
-            if not hmac.compare_digest(stored, _mac(secret, name, fh)):
-                return None
-            mod = _import(name, path, fh.fileno())
+            mod = _import(path.name.split(".")[0], path, fh.fileno())
     except Exception:
         return None
     if not all(hasattr(mod, n) for n in SIGNATURES):
@@ -267,7 +281,8 @@ def build(quiet: bool = True) -> Path | None:
 
 
 def build_in_background() -> bool:
-    """Start one detached, low-priority :func:`build` unless one is fresh or done.
+    """Start one detached, low-priority :func:`build` unless one is fresh or done (a
+    module that passes :func:`load`'s checks).
 
     A lock file (``<module>.lock``, younger than 15 minutes) keeps concurrent
     commands from starting several. Returns whether a build was started.
@@ -275,7 +290,11 @@ def build_in_background() -> bool:
     if _disabled():
         return False
     path = module_path()
-    if path is None or os.path.lexists(path):
+    if path is None:
+        return False
+    done = _open_verified(path)  # a module that fails a check is rebuilt, not kept
+    if done is not None:
+        done.close()
         return False
     lock = path.with_suffix(".lock")
     try:

@@ -3,8 +3,10 @@
 :class:`FastPath` holds everything :func:`._kernels.classify` needs -- the
 kinematic tree, the shapes with their sphere covers, the obstacles with their
 exact parameters and bounds, the ACM and the self-collision pairs -- and calls
-it. Building it costs milliseconds; the first call compiles the kernels
-(cached on disk by numba afterwards).
+it. Building it costs milliseconds, except for the first one of a process
+without the ahead-of-time kernels: that one compiles the JIT kernels (or loads
+them from numba's disk cache, about a second), so that no query's time limit
+pays for it (see :mod:`._provider`).
 """
 
 from __future__ import annotations

@@ -20,7 +20,9 @@ while checking the start" on every run (about 1 s to load numba's cached code;
 about 2 minutes to compile it with numba's cache cold, on a loaded machine). The
 fast path passes C-contiguous arrays of exactly these types, so no later call
 dispatches to a new specialisation. ``pair_tables`` stays lazy: it runs only
-while a fast path is built, outside every query.
+while a fast path is built, outside every query. After a real compile (numba's
+cache missed) the garbage it left is collected at once, so that Python's full
+collection, which then took over a second, does not run inside the first query.
 """
 
 from __future__ import annotations
@@ -70,6 +72,14 @@ def warm_up(ns: dict, names) -> None:
         args, _ = normalize_signature(SIGNATURES[name][1])
         # the argument types alone: the key numba's cache and dispatch use for a call
         ns[name].compile(tuple(args))
+    stats = [getattr(ns[n], "stats", None) for n in names]
+    if any(s is not None and sum(s.cache_misses.values()) for s in stats):
+        # A real compile leaves a heap of garbage behind; collected now, not by a
+        # full collection inside the first query (1-1.6 s each, measured after a cold
+        # compile on the loaded 2-core machine: enough to end a 1 s query).
+        import gc
+
+        gc.collect()
 
 
 def kernels() -> SimpleNamespace:
