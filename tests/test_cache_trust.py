@@ -380,6 +380,7 @@ def test_fifos_in_the_cache_never_block(cache):
     path = _trusted_kernels(cache)
     path.write_bytes(b"\x7fELF not really")
     os.mkfifo(path.with_suffix(".stamp"))
+    os.mkfifo(path.with_suffix(".lock"))
     assert dc.save_arrays("k", "a" * 64, {"x": np.arange(3)})
     entry = cache / "k" / f"{'a' * 40}.npz"
     entry.unlink()
@@ -393,6 +394,7 @@ def test_fifos_in_the_cache_never_block(cache):
         from cspace_ompl import _diskcache as dc
         from cspace_ompl.collision import _aot
         out = {{"module": _aot.load() is None, "entry": dc.load_arrays("k", "a" * 64) is None}}
+        out["no build behind a FIFO lock"] = _aot.build_in_background() is False
         os.environ["CSPACE_OMPL_CACHE_DIR"] = {str(other)!r}
         out["key"] = dc.secret_key() is None
         out["key replaced"] = dc.secret_key(create=True) is not None
@@ -401,7 +403,10 @@ def test_fifos_in_the_cache_never_block(cache):
         cache,
         timeout=120,  # a blocking open of a FIFO never returns
     )
-    assert got == {"module": True, "entry": True, "key": True, "key replaced": True}
+    assert got == {
+        "module": True, "entry": True, "no build behind a FIFO lock": True, "key": True,
+        "key replaced": True,
+    }  # fmt: skip
 
 
 def _sparse(path: Path, size: int) -> None:
