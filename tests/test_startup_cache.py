@@ -166,9 +166,13 @@ def test_a_cold_jit_compile_is_not_counted_in_the_query_time(tmp_path):
     """Red-team finding 5 (Hardening III): with the cache off (no ahead-of-time module)
     a 1 s query on a trivial 2R scene ended "time limit reached while checking the
     start" on every run -- the JIT compile ran inside the query's clock. The kernels are
-    now compiled when the checker is built. numba's own cache is cold here too (an empty
-    ``NUMBA_CACHE_DIR``), so the compile takes about a minute or two; then the query
-    solves in its second, and no kernel is compiled while it runs."""
+    now compiled (or loaded from numba's own cache) when the checker is built; then the
+    query solves in its second, and no kernel is compiled or loaded while it runs.
+    numba's cache is the shared one (warm after the rest of the suite): with it, the
+    old code still loaded the kernels inside the query (0.8 s of a 1 s query), which
+    ``compiled_during_plan`` sees, since a dispatcher gains its signatures on that first
+    call. A cold numba cache (an empty ``NUMBA_CACHE_DIR``: a 3-minute compile under
+    load) is measured by hand, not in CI (README: Start-up)."""
     probe = (
         "import json, time\n"
         "from cspace_ompl import plan\n"
@@ -190,7 +194,6 @@ def test_a_cold_jit_compile_is_not_counted_in_the_query_time(tmp_path):
     env = {
         **__import__("os").environ,
         "CSPACE_OMPL_CACHE_DIR": "off",
-        "NUMBA_CACHE_DIR": str(tmp_path / "numba"),
     }
     env.pop("CSPACE_OMPL_AOT", None)
     run = subprocess.run(
