@@ -20,7 +20,7 @@ Subpackages: :mod:`~cspace_ompl.topology` (numpy reference maths per manifold),
 :mod:`~cspace_ompl.collision`, :mod:`~cspace_ompl.scene`, :mod:`~cspace_ompl.planning`.
 Heavy modules (OMPL, FCL, yourdfpy, matplotlib) are imported on first use:
 ``load_robot``, ``load_scene``, ``RobotChecker``, ``World``, ``Obstacle``,
-``plan`` and ``PoseGoal`` are exported lazily. The component classes are
+``plan``, ``PoseGoal`` and ``cartesian_path`` are exported lazily. The component classes are
 ``CircleComponent``, ``SE2Component``...; the short names ``Circle``, ``SE2``...
 are deprecated aliases (one warning each).
 """
@@ -64,6 +64,7 @@ __all__ = [
     "CliError",
     "Component",
     "CspaceError",
+    "Delta",
     "GeometryError",
     "InputError",
     "IntervalComponent",
@@ -85,6 +86,7 @@ __all__ = [
     "World",
     "__version__",
     "box",
+    "cartesian_path",
     "circle",
     "ik",
     "interval",
@@ -111,6 +113,8 @@ _LAZY = {
     "AnyGoal": ("planning", "AnyGoal"),
     "PathConstraint": ("planning", "PathConstraint"),
     "ik": ("ik", "ik"),
+    "cartesian_path": ("cartesian", "cartesian_path"),
+    "Delta": ("cartesian", "Delta"),
     "PlanResult": ("planning", "PlanResult"),
     "planner_names": ("planning", "planner_names"),
     "OmplSpace": ("spaces._ompl_space", "OmplSpace"),

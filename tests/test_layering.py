@@ -40,7 +40,7 @@ LAYERS: list[tuple[str, set[str]]] = [
     ("topology", {"topology"}),
     ("spaces", {"spaces"}),
     ("robot/planning", {"robot", "ik", "planning"}),
-    ("collision", {"collision"}),
+    ("collision", {"collision", "cartesian"}),  # cartesian: RobotChecker + IK
     ("scene/geometry2d", {"scene", "geometry2d"}),
     ("bench/webview", {"bench", "webview", "testing"}),
     ("cli", {"cli", "__main__"}),

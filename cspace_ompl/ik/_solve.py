@@ -307,6 +307,32 @@ class IkSolver:
         )  # fmt: skip
         return ep, eo
 
+    def solve_pose(
+        self, q_full: np.ndarray, pose: np.ndarray, *, clamp: bool = True, max_iter: int = MAX_ITER
+    ) -> tuple[np.ndarray, float, float]:
+        """One Levenberg–Marquardt solve from the full configuration ``q_full`` toward
+        ``pose`` (4, 4, in the target's frame), with the target's link, tool point,
+        orientation mode and stopping tolerances: the seeded step of a Cartesian path
+        (``cspace_ompl.cartesian``). No restarts, no wrapping, no collision check;
+        ``clamp=False`` drops the joint limits (to tell a step that a limit blocks
+        from one that no configuration meets).
+
+        Returns
+        -------
+        q_full : ndarray, shape (D,)
+        position_error, orientation_error : float
+            Under the compiled FK (m, rad).
+        """
+        lay = self.layout
+        lo, hi = (lay.lo, lay.hi) if clamp else (self._no_lo, self._no_hi)
+        q, ep, eo, _ = lm_solve(
+            np.ascontiguousarray(q_full, dtype=float), self._link, self._frame, self._tool,
+            np.ascontiguousarray(pose, dtype=float), lay.ntan, lay.ckind, lay.cq, lay.ct, lo, hi,
+            self.target.position is not None, self._ori, self._axis, ORIENTATION_WEIGHT,
+            self._stop_p, self._stop_o, max_iter, MAX_STEP,
+        )  # fmt: skip
+        return q, ep, eo
+
     def group_errors(self, qg: np.ndarray) -> tuple[float, float]:
         """:meth:`kernel_errors` of a *group* configuration ``qg`` (d,), float64, in one
         compiled call (:func:`~._kernel.group_errors`): a goal region's hot path."""

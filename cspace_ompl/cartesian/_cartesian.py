@@ -1,0 +1,273 @@
+""":func:`cartesian_path`: a straight (or screw) move of a link, tracked by IK.
+
+The stages, each of which may cut the path short (the earliest cut wins and names
+the stop reason):
+
+1. the waypoints are resolved to root-frame tool poses and joined by a
+   :class:`~._line.CartesianLine`, cut into steps of at most ``max_step`` metres and
+   ``max_rotation_step`` radians;
+2. :class:`~._track.Tracker` follows it, one IK solve per step seeded by the
+   previous configuration (``"ik"``, ``"jump"``, ``"joint_limit"``);
+3. every edge is re-checked for collisions at ``validate``'s density
+   (``"collision"``);
+4. MoveIt 2's jump thresholds are applied to the remaining path (``"jump"``).
+
+The fraction is MoveIt's: with ``n`` waypoints, the line parameter ``s ∈ [0, n]``
+of the last state kept, over ``n``.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+
+import numpy as np
+
+from .._ranges import check_step
+from ..errors import InputError
+from ..ik._solve import IkSolver
+from ..ik._target import AXES, PoseTarget
+from ._checks import absolute_jump, first_colliding_edge, relative_jump
+from ._line import CartesianLine
+from ._result import CartesianResult
+from ._track import Tracker
+from ._waypoints import resolve_waypoints
+
+__all__ = ["MIN_STEPS_FOR_JUMP_THRESHOLD", "ROTATION_STEP_PER_METRE", "cartesian_path"]
+
+#: MoveIt 2's ``MaxEEFStep(step)``: 3.5 rad of rotation per metre of translation step
+#: (2 degrees per centimetre), the default ``max_rotation_step``.
+ROTATION_STEP_PER_METRE = 3.5
+#: MoveIt 2 cuts every segment into at least this many steps when the relative jump
+#: threshold is on (fewer steps make the mean step meaningless).
+MIN_STEPS_FOR_JUMP_THRESHOLD = 10
+#: Fractions of the tolerances a configuration on the path (``STATE``) and the
+#: joint-space midpoint of each step (``MIDPOINT``) must meet: the error along a
+#: step is nearly parabolic, largest near its middle.
+STATE, MIDPOINT = 0.1, 0.5
+
+
+def _as_checker(robot):
+    from ..collision import RobotChecker
+    from ..robot._group import JointGroup
+    from ..robot._model import RobotModel
+
+    if isinstance(robot, RobotModel):
+        return RobotChecker(robot)
+    if isinstance(robot, JointGroup):
+        return RobotChecker(robot.model, joints=robot)
+    if callable(getattr(robot, "is_valid_batch", None)) and hasattr(robot, "group"):
+        return robot
+    raise InputError(
+        f"cartesian_path() takes a RobotChecker, a RobotModel or a JointGroup, got "
+        f"{type(robot).__name__}",
+        hint="build one with co.RobotChecker(co.load_robot(...), world)",
+    )
+
+
+def _threshold(value, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"{what} {value!r} is not a number", hint="give a number >= 0 (0: off)")
+    x = float(value)
+    if not (math.isfinite(x) and x >= 0):
+        raise InputError(f"{what} {value!r} must be finite and >= 0", hint="0 disables it")
+    return x
+
+
+def _orientation_mode(orientation_tolerance, free_axis, position_only):
+    """``(angle tolerance, free axis, position only)`` from a scalar or per-axis tolerance
+    (an axis at π or more is free; two free axes leave the position only)."""
+    tol = np.asarray(orientation_tolerance, dtype=float)
+    if tol.shape not in ((), (3,)) or not np.all(tol > 0) or np.any(np.isnan(tol)):
+        raise InputError(
+            f"orientation_tolerance {orientation_tolerance!r} must be one angle > 0 or three "
+            "[rx, ry, rz]"
+        )
+    if free_axis is not None and free_axis not in AXES:
+        raise InputError(f"free_axis {free_axis!r} is not one of x, y, z")
+    if tol.shape == ():
+        return float(tol), free_axis, bool(position_only)
+    wide = [a for a, t in zip("xyz", tol) if t >= np.pi]
+    if len(wide) >= 2:
+        return float(np.min(tol)), None, True
+    if len(wide) == 1:
+        free_axis = wide[0]
+    return float(min(t for a, t in zip("xyz", tol) if a not in wide)), free_axis, position_only
+
+
+def _frame_pose(checker, frame, q_full) -> np.ndarray:
+    model = checker.model
+    if frame in (None, "", "world", "/world", model.root):
+        return np.eye(4)
+    if frame not in model.links:
+        raise InputError(
+            f"frame '{frame}' is not a link of robot '{model.name}'",
+            hint=f"use the root ('{model.root}') or one of: {', '.join(sorted(model.links))}",
+        )
+    return checker.kin.link_pose(q_full, frame)
+
+
+def cartesian_path(
+    checker,
+    start,
+    waypoints,
+    *,
+    link: str,
+    offset=None,
+    frame: str | None = None,
+    interpolation: str = "linear",
+    max_step: float = 0.005,
+    max_rotation_step: float | None = None,
+    position_tolerance: float = 1e-3,
+    orientation_tolerance=0.01,
+    free_axis: str | None = None,
+    position_only: bool = False,
+    jump_threshold: float = 0.0,
+    revolute_jump_threshold: float = 0.0,
+    prismatic_jump_threshold: float = 0.0,
+    max_joint_step: float = 0.1,
+    avoid_collisions: bool = True,
+    joint_step: float = 0.005,
+) -> CartesianResult:
+    """Move the tool of ``link`` through ``waypoints`` on straight lines (or screws).
+
+    Parameters
+    ----------
+    checker : RobotChecker, RobotModel or JointGroup
+        The robot, its group and its obstacles (a model gets a checker with
+        self-collision only).
+    start : array_like, shape (d,)
+        The group's start configuration.
+    waypoints : sequence
+        Poses (4×4, or ``[x, y, z, qx, qy, qz, qw]``), positions ``[x, y, z]`` (the
+        orientation held) or :class:`Delta` moves, in ``frame``
+        (see :mod:`cspace_ompl.cartesian._waypoints`).
+    link : str
+        The link to move; its tool is the link frame times ``offset``.
+    offset : array_like, shape (3,) or (4, 4), optional
+        The tool point (or frame) in the link frame.
+    frame : str, optional
+        A link the absolute waypoints are given in, posed at ``start`` (default:
+        the root/world frame).
+    interpolation : {"linear", "screw"}
+        A straight line with SLERP (MoveIt's), or a constant twist (MPlib's screw).
+    max_step, max_rotation_step : float
+        The largest step of the tool (m) and of its rotation (rad) between states;
+        ``max_rotation_step`` defaults to ``3.5 × max_step`` (MoveIt 2's
+        ``MaxEEFStep``).
+    position_tolerance, orientation_tolerance : float
+        The bound on the tool error along the path (m, rad): every state meets a
+        tenth of it and the midpoint of every step half of it.
+        ``orientation_tolerance`` may be per axis ``[rx, ry, rz]``: an axis at π or
+        more is free (as a MoveIt orientation tolerance), otherwise the smallest
+        bounds the angle.
+    free_axis : {"x", "y", "z"}, optional
+        Rotation about this tool axis is free (its direction follows the SLERP).
+    position_only : bool
+        Only the tool point follows the line.
+    jump_threshold : float
+        MoveIt 2's relative threshold: cut before a step longer than this factor
+        times the mean step (0 disables it); every segment then has at least 10 steps.
+    revolute_jump_threshold, prismatic_jump_threshold : float
+        MoveIt 2's absolute thresholds (rad, m; 0 disables), on the true metric:
+        a continuous joint crossing ±π moves by its short arc.
+    max_joint_step : float
+        Steps that move any coordinate more than this (rad or m) are halved until
+        they do not; a motion that still jumps stops with ``"jump"``.
+    avoid_collisions : bool
+        Check every edge at ``validate``'s density (``joint_step`` and the
+        checker's resolution) and stop before the first one in collision.
+
+    Returns
+    -------
+    CartesianResult
+        ``solved`` when the whole motion was followed (``fraction == 1``); otherwise
+        the valid prefix, ``approximate``, with ``stop_reason``.
+    """
+    t0 = _time.perf_counter()
+    checker = _as_checker(checker)
+    spec = checker.spec
+    q0 = spec.check_config(start, "start")
+    max_step = check_step(max_step, "max_step", floor=1e-5, unit=" m")
+    if max_rotation_step is None:
+        max_rotation_step = ROTATION_STEP_PER_METRE * max_step
+    max_rot = check_step(max_rotation_step, "max_rotation_step", floor=1e-5, unit=" rad")
+    tol_p = check_step(position_tolerance, "position_tolerance", floor=1e-7, unit=" m")
+    tol_o, free_axis, position_only = _orientation_mode(
+        orientation_tolerance, free_axis, position_only
+    )
+    max_joint_step = check_step(max_joint_step, "max_joint_step", floor=1e-4)
+    jump = _threshold(jump_threshold, "jump_threshold")
+    rev = _threshold(revolute_jump_threshold, "revolute_jump_threshold")
+    pri = _threshold(prismatic_jump_threshold, "prismatic_jump_threshold")
+    target = PoseTarget(
+        link,
+        np.zeros(3),
+        None if position_only else np.array([0.0, 0.0, 0.0, 1.0]),
+        position_tolerance=STATE * tol_p,
+        orientation_tolerance=STATE * tol_o,
+        free_axis=None if position_only else free_axis,
+        offset=offset,
+    )
+    solver = IkSolver(checker, target)
+    q0_full = checker.group.full_from_group(q0)
+    tool = target.tool
+    start_pose = checker.kin.link_pose(q0_full, link) @ tool
+    poses = resolve_waypoints(waypoints, start_pose, _frame_pose(checker, frame, q0_full))
+    line = CartesianLine(poses, interpolation)
+    steps = line.steps(max_step, max_rot, MIN_STEPS_FOR_JUMP_THRESHOLD if jump > 0 else 1)
+    checks0 = checker.state_checks
+    if avoid_collisions and not checker.is_valid(q0):
+        Q, s, reason, solves = q0[None], np.zeros(1), "collision", 0
+    else:
+        tracker = Tracker(solver, STATE * tol_p, STATE * tol_o, MIDPOINT * tol_p,
+                          MIDPOINT * tol_o, max_joint_step)  # fmt: skip
+        track = tracker.run(q0_full, line, steps)
+        Q, s, reason, solves = spec.wrap(track.q), track.s, track.stop_reason, track.solves
+        Q = np.atleast_2d(Q)
+        if avoid_collisions:
+            i = first_colliding_edge(checker, Q, joint_step)
+            if i is not None:
+                Q, s, reason = Q[: i + 1], s[: i + 1], "collision"
+        cuts = [
+            j
+            for j in (relative_jump(spec, Q, jump), absolute_jump(spec, checker.model, Q, rev, pri))
+            if j is not None
+        ]
+        if cuts:
+            j = min(cuts)
+            Q, s, reason = Q[:j], s[:j], "jump"
+    n_seg = line.n_segments
+    fraction = float(s[-1]) / n_seg
+    if fraction >= 1.0 - 1e-12:
+        fraction, reason = 1.0, None
+    last_full = checker.group.full_from_group(Q[-1])
+    _, ep, eo = solver.solve_pose(last_full, poses[-1], max_iter=0)
+    pose_error = {"position": float(ep), "orientation": float(eo)}
+    solved = reason is None
+    total = _time.perf_counter() - t0
+    return CartesianResult(
+        solved=solved,
+        approximate=not solved and len(Q) > 1,
+        status="Cartesian path complete" if solved else f"Cartesian path stopped ({reason})",
+        path=Q,
+        columns=spec.columns,
+        length=spec.length(Q),
+        plan_time_s=total,
+        simplify_time_s=0.0,
+        total_time_s=total,
+        validity_checks=checker.state_checks - checks0,
+        motion_checks=max(0, len(Q) - 1) if avoid_collisions else 0,
+        planner="cartesian",
+        metric="wrapped",
+        seed=None,
+        spec=spec,
+        extra={"checker": checker, "pose_error": pose_error, "ik_solves": solves},
+        fraction=fraction,
+        stop_reason=reason,
+        link=link,
+        tool=tool,
+        line=line,
+        s=np.asarray(s, dtype=float),
+        pose_error=pose_error,
+    )
