@@ -4,7 +4,9 @@ Adding a scene needs no code: drop a YAML file in the folder. Every returned pat
 is re-validated by the dense checker (every joint ≤ 0.005 rad or m per step, robot
 points ≤ the edge resolution), then timed (``res.trajectory``) and the timed motion
 checked against the floors: limits by finite differences, rest and exact endpoints,
-and ``check_motion`` between consecutive samples.
+and ``check_motion`` between consecutive samples. A scene's ``cartesian:`` queries
+(straight-line moves) must reach their ``expect.fraction`` within 0.01 and their
+``stop_reason``, with a path that passes the same dense re-check.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from cspace_ompl.scene import (
     load_scene,
     validate_path,
 )
+from cspace_ompl.scene._run import check_cartesian_expect
 from cspace_ompl.testing import trajectory_failures
 
 SCENES = sorted((Path(__file__).parent / "data" / "scenes").glob("*.yaml"))
@@ -53,7 +56,22 @@ def test_scene_meets_its_expectations(path):
         failures = check_expect(raw.get("expect", {}), exc)
         assert not failures, failures
         return
-    assert scene.queries
+    assert scene.queries or scene.cartesian
+    for q in scene.cartesian:  # straight-line moves: expect.fraction within 0.01
+        try:
+            res = scene.cartesian_path(q.name)
+        except CspaceError as exc:
+            failures = check_cartesian_expect(q.expect, exc)
+            assert not failures, (q.name, failures)
+            continue
+        failures = check_cartesian_expect(q.expect, res)
+        assert not failures, (q.name, failures)
+        report = validate_path(scene.checker, res.path, metric=res.metric)
+        assert report.valid, (q.name, report.message())
+        if res.solved and len(res.path) > 1:
+            traj = res.trajectory(limits=_trajectory_limits(scene))
+            fails = trajectory_failures(traj, res.path, scene.checker)
+            assert not fails, (q.name, "trajectory", fails)
     for q in scene.queries:
         expect = effective_expect(scene, q)
         try:

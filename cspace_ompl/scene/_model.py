@@ -17,7 +17,7 @@ import numpy as np
 
 from ..errors import ModelError, SceneError
 
-__all__ = ["ModelCache", "PlannerSettings", "Query", "Scene", "make_checker"]
+__all__ = ["CartesianQuery", "ModelCache", "PlannerSettings", "Query", "Scene", "make_checker"]
 
 
 @dataclass
@@ -49,6 +49,31 @@ class Query:
 
 
 @dataclass
+class CartesianQuery:
+    """One Cartesian-path query of a scene (``cartesian:``, scene/_cartesian_queries.py).
+
+    Attributes
+    ----------
+    name, link : str
+    start : ndarray, shape (d,)
+    waypoints : list
+        Poses, positions and :class:`~cspace_ompl.cartesian.Delta` moves.
+    options : dict
+        Keyword arguments of :func:`~cspace_ompl.cartesian_path` (max_step, ...).
+    expect : dict
+        ``fraction`` (checked within :data:`FRACTION_SLACK`) and ``stop_reason``.
+    """
+
+    name: str
+    link: str
+    start: np.ndarray
+    waypoints: list
+    options: dict = field(default_factory=dict)
+    expect: dict = field(default_factory=dict)
+    scene: Scene | None = field(default=None, repr=False)
+
+
+@dataclass
 class Scene:
     """A loaded problem: robot checker, queries, planner settings and expectations.
 
@@ -73,6 +98,7 @@ class Scene:
     planner: PlannerSettings
     expect: dict = field(default_factory=dict)
     srdf: Any = None
+    cartesian: list[CartesianQuery] = field(default_factory=list)  # ``cartesian:`` queries
 
     @property
     def spec(self):
@@ -110,6 +136,28 @@ class Scene:
             kw["path_constraints"] = q.path_constraint
         kw.update(overrides)
         return plan(self.checker, q.start, q.goal, **kw)
+
+    def cartesian_query(self, which: int | str = 0) -> CartesianQuery:
+        """A Cartesian query by index or name."""
+        if isinstance(which, str):
+            for q in self.cartesian:
+                if q.name == which:
+                    return q
+            raise SceneError(
+                f"no cartesian query named '{which}'",
+                file=self.file,
+                hint=f"cartesian queries: {', '.join(q.name for q in self.cartesian) or 'none'}",
+            )
+        return self.cartesian[which]
+
+    def cartesian_path(self, query: int | str = 0, **overrides):
+        """Run one Cartesian query; keyword arguments override its options
+        (see :func:`~cspace_ompl.cartesian_path`)."""
+        from ..cartesian import cartesian_path
+
+        q = self.cartesian_query(query)
+        kw = {**q.options, **overrides}
+        return cartesian_path(self.checker, q.start, q.waypoints, link=q.link, **kw)
 
     def plan_all(self, **overrides) -> list:
         """Plan every query in order with the scene's settings; one PlanResult each."""

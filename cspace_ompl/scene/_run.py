@@ -11,7 +11,18 @@ from typing import Any
 
 from ..errors import CspaceError
 
-__all__ = ["check_expect", "effective_expect", "error_row", "result_row"]
+__all__ = [
+    "FRACTION_SLACK",
+    "cartesian_row",
+    "check_cartesian_expect",
+    "check_expect",
+    "effective_expect",
+    "error_row",
+    "result_row",
+]
+
+#: How far a Cartesian query's fraction may be from its ``expect.fraction``.
+FRACTION_SLACK = 0.01
 
 
 def result_row(problem: str, query: str, res) -> dict[str, Any]:
@@ -38,6 +49,44 @@ def result_row(problem: str, query: str, res) -> dict[str, Any]:
         # pose goals (planning/_goals.py): the goal state reached and its pose error
         **{k: d[k] for k in ("goal_state", "pose_error") if k in d},
     }
+
+
+def cartesian_row(problem: str, query: str, res) -> dict[str, Any]:
+    """The JSON row of one Cartesian path (``cspace-ompl cartesian --json``), the same
+    for scene queries and MoveIt requests: the group's joints, one row per state, the
+    fraction achieved, why it stopped (null when it did not) and the end's pose error
+    against the last waypoint."""
+    return {
+        "problem": problem,
+        "query": query,
+        "link": res.link,
+        "joint_names": list(res.columns),
+        "path": [[float(x) for x in row] for row in res.path],
+        "fraction": float(res.fraction),
+        "stop_reason": res.stop_reason,
+        "pose_error": dict(res.pose_error),
+        "solved": bool(res.solved),
+        "length": float(res.length),
+        "time_s": float(res.total_time_s),
+    }
+
+
+def check_cartesian_expect(expect: dict, outcome) -> list[str]:
+    """Failures of a Cartesian ``outcome`` (a CartesianResult or a raised error) against
+    ``expect``: ``fraction`` within :data:`FRACTION_SLACK`, ``stop_reason`` (null for
+    none), ``error`` as in :func:`check_expect`."""
+    want_error = expect.get("error")
+    if isinstance(outcome, BaseException) or want_error is not None:
+        return check_expect({"error": want_error} if want_error else {}, outcome)
+    failures = []
+    if "fraction" in expect and abs(outcome.fraction - expect["fraction"]) > FRACTION_SLACK:
+        failures.append(
+            f"expected fraction {expect['fraction']:.3f} (within {FRACTION_SLACK}), got "
+            f"{outcome.fraction:.3f} (stop reason {outcome.stop_reason})"
+        )
+    if "stop_reason" in expect and outcome.stop_reason != expect["stop_reason"]:
+        failures.append(f"expected stop reason {expect['stop_reason']}, got {outcome.stop_reason}")
+    return failures
 
 
 def error_row(problem: str, query: str | None, err: BaseException) -> dict[str, Any]:

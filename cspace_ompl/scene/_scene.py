@@ -46,6 +46,7 @@ TOP_KEYS = (
     "expect",
     "moveit",
     "attached",
+    "cartesian",  # straight-line moves: scene/_cartesian_queries.py
 )
 ROBOT_KEYS = (
     "urdf",
@@ -268,13 +269,22 @@ def load_scene(
     if "moveit" in data:
         from ._moveit_problem import load_moveit_block
 
+        if "cartesian" in data:
+            raise doc.fail(
+                "cartesian",
+                "cartesian queries cannot be combined with 'moveit'",
+                "run a MoveIt GetCartesianPath request with `cspace-ompl cartesian "
+                "SCENE.yaml:REQUEST.yaml`",
+            )
         for key in ("robot", "obstacles", "queries"):
             if key in data:
                 raise doc.fail(
                     key, f"'{key}' cannot be combined with 'moveit'", "the MoveIt files define it"
                 )
         return load_moveit_block(data, doc.file, base, cache, resolution, self_collision)
-    doc.keys(data, TOP_KEYS, "", required=("robot", "queries"))
+    doc.keys(data, TOP_KEYS, "", required=("robot",))
+    if "queries" not in data and "cartesian" not in data:
+        raise doc.fail("", "missing key 'queries'", "add 'queries:' (or 'cartesian:')")
     robot = doc.mapping(data["robot"], "robot")
     doc.keys(robot, ROBOT_KEYS, "robot", required=("urdf",))
     urdf = base / doc.text(robot["urdf"], "robot.urdf")
@@ -313,7 +323,17 @@ def load_scene(
         obstacle_padding=sc["obstacle_padding"],
         resolution=resolution or planner.resolution,
     )
-    queries = _queries(doc, data["queries"], checker.spec, model, srdf, group_name)
+    queries = []
+    if "queries" in data:
+        queries = _queries(doc, data["queries"], checker.spec, model, srdf, group_name)
+    cartesian = []
+    if "cartesian" in data:
+        from ._cartesian_queries import parse_cartesian_queries
+
+        def start_of(v, p):
+            return _config(doc, v, checker.spec, "start", p, srdf, group_name)
+
+        cartesian = parse_cartesian_queries(doc, data["cartesian"], model, start_of)
     scene = Scene(
         doc.file,
         str(data.get("name", Path(doc.file).stem)),
@@ -323,8 +343,9 @@ def load_scene(
         planner,
         expectations(doc, data.get("expect", {}), "expect"),
         srdf,
+        cartesian,
     )
-    for q in queries:
+    for q in [*queries, *cartesian]:
         q.scene = scene
     return scene
 
