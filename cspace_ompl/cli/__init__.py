@@ -3,7 +3,7 @@
 One module per command group: :mod:`.robot` (info, srdf), :mod:`.perf`,
 :mod:`.scene` (plan, validate) and :mod:`.retime`, :mod:`.bench` (compare,
 bench, sweep), :mod:`.geometry2d` (minkowski, cspace, cobstacles), :mod:`.view`
-(view, explore) and :mod:`.ik`; each registers its subcommands with
+(view, explore), :mod:`.ik` and :mod:`.cartesian`; each registers its subcommands with
 ``add_*(sub)`` and runs them in ``run_<name>(args) -> int``.
 
 Every subcommand lives in a function ``run_<name>(args) -> int``. Errors the
@@ -42,6 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
 
     from .bench import add_bench_commands
+    from .cartesian import add_cartesian_command
     from .geometry2d import add_geometry_commands
     from .ik import add_ik_command
     from .perf import add_perf_command
@@ -56,6 +57,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_geometry_commands(sub)
     add_view_commands(sub)
     add_ik_command(sub)
+    add_cartesian_command(sub)
     return parser
 
 

@@ -184,14 +184,24 @@ def _check_out_file(path: str, flag: str) -> Path:
     return p
 
 
-def _load_scenes(paths) -> list[tuple[str, Any]]:
+def _load_scenes(paths, tool: str = "compare") -> list[tuple[str, Any]]:
     from ..scene import ModelCache, load_scene
+    from ..scene._run import cartesian_skip_note
 
     cache = ModelCache()
     scenes = []
     seen: dict[str, str] = {}
     for path in paths:
         scene = load_scene(path, cache=cache)
+        note = cartesian_skip_note(path, [c.name for c in scene.cartesian], tool)
+        if note:
+            print(note, file=sys.stderr)
+        if not scene.queries:
+            raise CliError(
+                "the scene has no planning queries (only cartesian ones)",
+                file=path,
+                hint="give scenes with queries:, or run `cspace-ompl cartesian` on this one",
+            )
         if scene.name in seen:
             raise CliError(
                 f"scene name '{scene.name}' is used by {seen[scene.name]} too",
@@ -378,7 +388,7 @@ def run_bench(args: argparse.Namespace) -> int:
     db = _check_out_file(args.db, "--db") if args.db else None
     if db is not None and db.resolve() == log.resolve():
         raise CliError("--db and --log name the same file", file=log)
-    scenes = _load_scenes(args.scenes)
+    scenes = _load_scenes(args.scenes, "bench")
     metrics = ("wrapped", "naive") if args.metric == "both" else (args.metric,)
     tasks = make_bench_tasks(
         scenes,

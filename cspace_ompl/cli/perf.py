@@ -28,9 +28,35 @@ def add_perf_command(sub) -> None:
     p.set_defaults(func=run_perf)
 
 
+def _skip_cartesian(scenes) -> None:
+    """One line per scene with ``cartesian:`` queries (perf times planning queries only);
+    a scene with no planning query is refused before any work."""
+    import sys
+
+    from ..errors import CliError
+    from ..scene._fields import read_yaml
+    from ..scene._run import cartesian_skip_note
+
+    for path in scenes or ():
+        data = read_yaml(path)
+        if not isinstance(data, dict) or "cartesian" not in data:
+            continue
+        items = data["cartesian"] if isinstance(data["cartesian"], list) else []
+        names = [str(c.get("name", f"c{i}")) if isinstance(c, dict) else f"c{i}"
+                 for i, c in enumerate(items)]  # fmt: skip
+        print(cartesian_skip_note(path, names, "perf"), file=sys.stderr)
+        if not data.get("queries"):
+            raise CliError(
+                "the scene has no planning queries (only cartesian ones)",
+                file=path,
+                hint="perf times planning queries: give a scene with queries:",
+            )
+
+
 def run_perf(args: argparse.Namespace) -> int:
     from ..bench.perf import dumps, format_report, run_perf
 
+    _skip_cartesian(args.scenes)
     if args.quick:
         kw = dict(
             states=2000,

@@ -133,7 +133,7 @@ def _print_table(rows: list) -> None:
 
 
 def run_plan(args) -> int:
-    from ..scene._run import error_row, result_row
+    from ..scene._run import cartesian_skip_note, error_row, result_row
     from ..scene._scene import ModelCache
     from .retime import trajectory_summary, trajectory_value
 
@@ -169,6 +169,9 @@ def run_plan(args) -> int:
                 status = 2
                 progress.step(k + 1, problem)
                 continue
+            note = cartesian_skip_note(problem, [c.name for c in scene.cartesian], "plan")
+            if note:
+                print(note, file=sys.stderr)
             for q in scene.queries:
                 try:
                     res = scene.plan(q.name, **overrides)

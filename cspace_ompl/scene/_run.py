@@ -14,6 +14,7 @@ from ..errors import CspaceError
 __all__ = [
     "FRACTION_SLACK",
     "cartesian_row",
+    "cartesian_skip_note",
     "check_cartesian_expect",
     "check_expect",
     "effective_expect",
@@ -69,6 +70,20 @@ def cartesian_row(problem: str, query: str, res) -> dict[str, Any]:
         "length": float(res.length),
         "time_s": float(res.total_time_s),
     }
+
+
+def cartesian_skip_note(problem: str, names, tool: str) -> str | None:
+    """The one line ``plan``, ``compare``, ``bench`` and ``perf`` print for a scene's
+    ``cartesian:`` queries (their ``names``), which they do not run (None when there
+    are none)."""
+    names = list(names)
+    if not names:
+        return None
+    return (
+        f"cspace-ompl: {tool}: {problem}: skipping {len(names)} cartesian "
+        f"quer{'y' if len(names) == 1 else 'ies'} ({', '.join(names)}); run them with "
+        f"`cspace-ompl cartesian {problem}`"
+    )
 
 
 def check_cartesian_expect(expect: dict, outcome) -> list[str]:
