@@ -33,8 +33,11 @@ def add_cartesian_command(sub) -> None:
     from .retime import add_trajectory_args
 
     p = sub.add_parser("cartesian", help="straight-line moves of a link, tracked by IK")
-    p.add_argument("problem", metavar="PROBLEM",
-                   help="a scene .yaml, or SCENE.yaml:REQUEST.yaml (MoveIt GetCartesianPath)")  # fmt: skip
+    p.add_argument(
+        "problem",
+        metavar="PROBLEM",
+        help="a scene .yaml, or SCENE.yaml:REQUEST.yaml (a MoveIt GetCartesianPath request)",
+    )
     p.add_argument("--query", help="the query to run, or whose start an --xyz/--delta move takes")
     p.add_argument("--link", help="the link to move (with --xyz or --delta)")
     target = p.add_mutually_exclusive_group()
