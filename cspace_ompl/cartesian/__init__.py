@@ -15,6 +15,7 @@ This package sits at the collision layer: it needs the robot checker and IK.
 
 from ._cartesian import cartesian_path
 from ._line import INTERPOLATIONS, CartesianLine
+from ._mixed import MixedPlan, approach_and_move, join_trajectories
 from ._result import STOP_REASONS, CartesianResult
 from ._waypoints import DELTA_FRAMES, Delta
 
@@ -25,7 +26,10 @@ __all__ = [
     "CartesianLine",
     "CartesianResult",
     "Delta",
+    "MixedPlan",
+    "approach_and_move",
     "cartesian_path",
+    "join_trajectories",
 ]
 
 from .._api_guard import guard_namespace
