@@ -125,7 +125,7 @@ def cartesian_path(
     jump_threshold: float = 0.0,
     revolute_jump_threshold: float = 0.0,
     prismatic_jump_threshold: float = 0.0,
-    max_joint_step: float = 0.1,
+    max_joint_rate: float = 20.0,
     avoid_collisions: bool = True,
     joint_step: float = 0.005,
 ) -> CartesianResult:
@@ -171,9 +171,12 @@ def cartesian_path(
     revolute_jump_threshold, prismatic_jump_threshold : float
         MoveIt 2's absolute thresholds (rad, m; 0 disables), on the true metric:
         a continuous joint crossing ±π moves by its short arc.
-    max_joint_step : float
-        Steps that move any coordinate more than this (rad or m) are halved until
-        they do not; a motion that still jumps stops with ``"jump"``.
+    max_joint_rate : float
+        The joints may move at most this many rad (or m) per metre of tool travel
+        (a tool rotation counts as ``max_step / max_rotation_step`` metres per
+        radian: 20 rad/m is 0.1 rad per 5 mm step, 5.7 rad per radian of tool
+        rotation); faster is a jump, even when continuous (the wrist spinning by a
+        singularity), and stops the path with ``"jump"``.
     avoid_collisions : bool
         Check every edge at ``validate``'s density (``joint_step`` and the
         checker's resolution) and stop before the first one in collision.
@@ -196,7 +199,7 @@ def cartesian_path(
     tol_o, free_axis, position_only = _orientation_mode(
         orientation_tolerance, free_axis, position_only
     )
-    max_joint_step = check_step(max_joint_step, "max_joint_step", floor=1e-4)
+    max_joint_rate = check_step(max_joint_rate, "max_joint_rate", floor=1e-3)
     jump = _threshold(jump_threshold, "jump_threshold")
     rev = _threshold(revolute_jump_threshold, "revolute_jump_threshold")
     pri = _threshold(prismatic_jump_threshold, "prismatic_jump_threshold")
@@ -221,7 +224,7 @@ def cartesian_path(
         Q, s, reason, solves = q0[None], np.zeros(1), "collision", 0
     else:
         tracker = Tracker(solver, STATE * tol_p, STATE * tol_o, MIDPOINT * tol_p,
-                          MIDPOINT * tol_o, max_joint_step)  # fmt: skip
+                          MIDPOINT * tol_o, max_joint_rate, max_step / max_rot)  # fmt: skip
         track = tracker.run(q0_full, line, steps)
         Q, s, reason, solves = spec.wrap(track.q), track.s, track.stop_reason, track.solves
         Q = np.atleast_2d(Q)

@@ -6,20 +6,22 @@ solve (:meth:`IkSolver.solve_pose`) seeded by ``q_a``, and is taken when
 
 1. **the pose is met**: position error ≤ ``step_position`` and orientation error ≤
    ``step_orientation`` under the compiled FK;
-2. **the motion is continuous**: no coordinate moves more than ``max_joint_step``
-   (rad or m, angles of continuous joints by their shorter arc, so crossing ±π
-   is a small step);
+2. **the joints do not race the tool**: no coordinate moves more than
+   ``max_joint_rate`` times the tool's travel (rad or m per metre; a tool rotation
+   counts as ``max_step / max_rotation_step`` metres per radian), angles of continuous
+   joints by their shorter arc, so crossing ±π is a small step;
 3. **the tool stays on the line between the two**: at the joint-space midpoint
    (the geodesic one) the tool is within ``mid_position`` / ``mid_orientation``
    of the commanded pose at ``(s_a + s_b) / 2``.
 
 A step that fails any of these is halved (the midpoint is tracked first), at most
-``halvings`` times. A continuous motion passes once the steps are small enough: the
-joint motion and the deviation shrink with the step, so a line that skirts a
-singularity is followed with finer steps, whereas a jump (a branch change, a flip
-through a singularity) does not shrink and is reported as ``"jump"``. When the
-smallest step still fails on the pose, the same solve without joint limits tells
-``"joint_limit"`` (it meets the pose outside the limits) from ``"ik"``.
+``halvings`` times: the deviation shrinks with the square of the step, and a seed
+closer to the target keeps the solve on its branch. A jump (a branch change, a flip
+through a singularity, the joints spinning near one) does not shrink with the step
+and is reported as ``"jump"``. When the smallest step still fails on the pose, the
+same solve without joint limits tells ``"joint_limit"`` (it meets the pose outside
+the limits) from ``"ik"``; joints racing the tool just before a pose that nothing
+reaches are the edge of the workspace, ``"ik"`` too.
 """
 
 from __future__ import annotations
@@ -71,12 +73,15 @@ class Tracker:
         Tolerances (m, rad) of every configuration on the path.
     mid_position, mid_orientation : float
         Tolerances at the joint-space midpoint of every step.
-    max_joint_step : float
-        Largest coordinate change between consecutive configurations (rad or m).
+    max_joint_rate : float
+        Largest coordinate change (rad or m) per metre of tool travel.
+    rotation_scale : float
+        Metres of travel one radian of tool rotation counts for.
     """
 
     def __init__(self, solver, step_position, step_orientation, mid_position, mid_orientation,
-                 max_joint_step: float, halvings: int = HALVINGS) -> None:  # fmt: skip
+                 max_joint_rate: float, rotation_scale: float,
+                 halvings: int = HALVINGS) -> None:  # fmt: skip
         self.solver = solver
         group = solver.group
         self.group = group
@@ -90,7 +95,9 @@ class Tracker:
         ]
         self.tol = (float(step_position), float(step_orientation))
         self.mid_tol = (float(mid_position), float(mid_orientation))
-        self.max_joint_step = float(max_joint_step)
+        self.max_joint_rate = float(max_joint_rate)
+        self.rotation_scale = float(rotation_scale)
+        self.travel = 0.0  # metres of tool travel per unit of s on the current segment
         self.halvings = int(halvings)
         self.solves = 0
 
@@ -117,7 +124,8 @@ class Tracker:
         if ep > self.tol[0] or eo > self.tol[1]:
             return None, "ik"
         d = self._delta(qa_full[self.index], q[self.index])
-        if d.size and float(np.max(np.abs(d))) > self.max_joint_step:
+        allowed = self.max_joint_rate * self.travel * (s_b - s_a) + 1e-9
+        if d.size and float(np.max(np.abs(d))) > allowed:
             return None, "jump"
         qm = self._midpoint(qa_full, d)
         _, ep, eo = self.solver.solve_pose(qm, pose_mid, max_iter=0)
@@ -125,12 +133,23 @@ class Tracker:
             return None, "jump"
         return q, None
 
-    def _blocked_by_limit(self, qa_full, line: CartesianLine, s_b: float) -> bool:
-        """Does the same solve without joint limits meet the pose outside them?"""
-        q, ep, eo = self.solver.solve_pose(qa_full, line.pose(s_b), clamp=False)
-        if ep > self.tol[0] or eo > self.tol[1]:
-            return False
-        return not bool(self.spec.in_bounds(self.spec.wrap(q[self.index])))
+    def _classify(self, why: str, qa_full, line: CartesianLine, s_b: float, s_ahead: float):
+        """The stop reason of a step that failed at the smallest length.
+
+        * a pose not met (``"ik"``) that the solve without joint limits meets outside
+          them is ``"joint_limit"``;
+        * joints racing the tool (``"jump"``) just before a pose that no configuration
+          meets, one regular step ahead, is the edge of the workspace: ``"ik"``
+          (the arm stretches out, and its joint rates grow without bound there).
+        """
+        if why == "ik":
+            q, ep, eo = self.solver.solve_pose(qa_full, line.pose(s_b), clamp=False)
+            met = ep <= self.tol[0] and eo <= self.tol[1]
+            if met and not bool(self.spec.in_bounds(self.spec.wrap(q[self.index]))):
+                return "joint_limit"
+            return "ik"
+        _, ep, eo = self.solver.solve_pose(qa_full, line.pose(s_ahead), clamp=False)
+        return "jump" if ep <= self.tol[0] and eo <= self.tol[1] else "ik"
 
     # -- the whole line -----------------------------------------------------------------
     def run(self, q_start_full: np.ndarray, line: CartesianLine, steps: np.ndarray) -> Track:
@@ -142,6 +161,7 @@ class Tracker:
         reason = None
         for i, n in enumerate(np.asarray(steps, dtype=int)):
             min_len = 1.0 / n / 2**self.halvings
+            self.travel = max(line.translation[i], self.rotation_scale * line.rotation[i])
             # the commanded poses of the regular steps and of their midpoints, at once
             grid = i + np.arange(0, 2 * n + 1) / (2 * n)
             grid[-1] = i + 1.0
@@ -165,9 +185,7 @@ class Tracker:
                     if target - s > min_len:
                         pending.append(0.5 * (s + target))
                         continue
-                    reason = why
-                    if why == "ik" and self._blocked_by_limit(q, line, target):
-                        reason = "joint_limit"
+                    reason = self._classify(why, q, line, target, min(target + 1.0 / n, i + 1.0))
                     break
                 if reason is not None:
                     break
