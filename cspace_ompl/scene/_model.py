@@ -115,6 +115,14 @@ class Scene:
                 file=self.file,
                 hint=f"queries: {', '.join(q.name for q in self.queries)}",
             )
+        if not -len(self.queries) <= which < len(self.queries):
+            extra = " (its cartesian queries run with cartesian_path)" if self.cartesian else ""
+            raise SceneError(
+                f"query {which} does not exist: the scene has {len(self.queries)} planning "
+                f"quer{'y' if len(self.queries) == 1 else 'ies'}{extra}",
+                file=self.file,
+                hint="pick a query by its index or name",
+            )
         return self.queries[which]
 
     def plan(self, query: int | str = 0, **overrides):
@@ -147,6 +155,13 @@ class Scene:
                 f"no cartesian query named '{which}'",
                 file=self.file,
                 hint=f"cartesian queries: {', '.join(q.name for q in self.cartesian) or 'none'}",
+            )
+        if not -len(self.cartesian) <= which < len(self.cartesian):
+            raise SceneError(
+                f"cartesian query {which} does not exist: the scene has "
+                f"{len(self.cartesian)}",
+                file=self.file,
+                hint="pick a cartesian query by its index or name",
             )
         return self.cartesian[which]
 
