@@ -19,7 +19,9 @@ of the last state kept, over ``n``.
 from __future__ import annotations
 
 import math
+import threading
 import time as _time
+import weakref
 
 import numpy as np
 
@@ -45,6 +47,22 @@ MIN_STEPS_FOR_JUMP_THRESHOLD = 10
 #: joint-space midpoint of each step (``MIDPOINT``) must meet: the error along a
 #: step is nearly parabolic, largest near its middle.
 STATE, MIDPOINT = 0.1, 0.5
+
+
+#: One IkSolver per (checker, thread), re-aimed with ``set_target``: building one costs
+#: more than tracking a short line (chains, layout and limit margins).
+_SOLVERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _solver(checker, target: PoseTarget) -> IkSolver:
+    per = _SOLVERS.setdefault(checker, {})
+    key = threading.get_ident()
+    solver = per.get(key)
+    if solver is None:
+        solver = per[key] = IkSolver(checker, target)
+    else:
+        solver.set_target(target)
+    return solver
 
 
 def _as_checker(robot):
@@ -207,15 +225,15 @@ def cartesian_path(
         link,
         np.zeros(3),
         None if position_only else np.array([0.0, 0.0, 0.0, 1.0]),
-        position_tolerance=STATE * tol_p,
-        orientation_tolerance=STATE * tol_o,
+        position_tolerance=tol_p,  # LM stops at 1% of it; the tracker accepts STATE
+        orientation_tolerance=tol_o,
         free_axis=None if position_only else free_axis,
         offset=offset,
     )
-    solver = IkSolver(checker, target)
+    solver = _solver(checker, target)
     q0_full = checker.group.full_from_group(q0)
     tool = target.tool
-    start_pose = checker.kin.link_pose(q0_full, link) @ tool
+    start_pose = solver.tool_pose(q0_full)
     poses = resolve_waypoints(waypoints, start_pose, _frame_pose(checker, frame, q0_full))
     line = CartesianLine(poses, interpolation)
     steps = line.steps(max_step, max_rot, MIN_STEPS_FOR_JUMP_THRESHOLD if jump > 0 else 1)

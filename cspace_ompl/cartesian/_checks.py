@@ -43,11 +43,17 @@ def first_colliding_edge(checker, Q: np.ndarray, joint_step: float = 0.005) -> i
     if len(Q) < 2:
         return None
     spec = checker.spec
-    coord = np.max(np.abs(joint_steps(spec, Q)), axis=1)
+    steps = np.abs(joint_steps(spec, Q))
+    coord = np.max(steps, axis=1)
+    scalar = all(isinstance(c, (CircleComponent, IntervalComponent)) for c in spec.components)
+    if scalar:  # the motion bound Σ r_i |Δq_i| of every edge at once (arcs for angles)
+        work = steps @ checker.motion_radii / checker.resolution
+    else:
+        work = [checker.motion_bound(Q[i], Q[i + 1]) / checker.resolution
+                for i in range(len(Q) - 1)]  # fmt: skip
     counts = np.empty(len(Q) - 1, dtype=np.int64)
     for i in range(len(Q) - 1):
-        work = checker.motion_bound(Q[i], Q[i + 1]) / checker.resolution
-        counts[i] = max(1, math.ceil(max(coord[i] / joint_step, work)))
+        counts[i] = max(1, math.ceil(max(coord[i] / joint_step, work[i])))
     owner = np.repeat(np.arange(len(counts)), counts)
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     k = np.arange(int(counts.sum())) - np.repeat(starts, counts) + 1

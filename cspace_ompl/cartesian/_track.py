@@ -37,6 +37,10 @@ __all__ = ["Track", "Tracker"]
 
 #: Halvings of a failing step before the tracker stops (5 mm steps end at 20 µm).
 HALVINGS = 8
+#: Levenberg–Marquardt iterations of one step: a step seeded 5 mm away converges in
+#: 2-4; one that crawls on (at a singularity, against a limit) is halved instead of
+#: costing the solver's full 100 (they were 75% of the time on random lines).
+STEP_ITERATIONS = 20
 
 
 @dataclass
@@ -120,7 +124,7 @@ class Tracker:
         """``(q_full or None, reason)`` of one step from ``(qa_full, s_a)`` to ``s_b``,
         whose commanded pose is ``pose_b`` and the one at ``(s_a + s_b)/2`` ``pose_mid``."""
         self.solves += 1
-        q, ep, eo = self.solver.solve_pose(qa_full, pose_b)
+        q, ep, eo = self.solver.solve_pose(qa_full, pose_b, max_iter=STEP_ITERATIONS)
         if ep > self.tol[0] or eo > self.tol[1]:
             return None, "ik"
         d = self._delta(qa_full[self.index], q[self.index])

@@ -333,6 +333,14 @@ class IkSolver:
         )  # fmt: skip
         return q, ep, eo
 
+    def tool_pose(self, q_full: np.ndarray) -> np.ndarray:
+        """The root-frame pose (4, 4) of the target's tool (link frame times offset) at
+        the full configuration ``q_full``, from the compiled chain FK."""
+        from ._kernel import chain_fk_jac
+
+        q = np.ascontiguousarray(q_full, dtype=float)
+        return chain_fk_jac(q, *self._link, self._tool, self.layout.ntan)[0]
+
     def group_errors(self, qg: np.ndarray) -> tuple[float, float]:
         """:meth:`kernel_errors` of a *group* configuration ``qg`` (d,), float64, in one
         compiled call (:func:`~._kernel.group_errors`): a goal region's hot path."""
