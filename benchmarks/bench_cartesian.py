@@ -64,6 +64,65 @@ RATE = 20.0  # rad (or m) of joint motion per metre of tool travel
 REF_STEP = 0.001  # m
 
 
+def _rotation(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """Rotations (N, 3, 3) about the unit ``axis`` by ``angle`` (N,), Rodrigues."""
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    s, c = np.sin(angle)[:, None, None], np.cos(angle)[:, None, None]
+    return np.eye(3) + s * k + (1 - c) * (k @ k)
+
+
+class ReferenceFK:
+    """Forward kinematics from yourdfpy's parsed model (joint origins, axes, types), a
+    product of joint transforms written here and batched over states. It agrees with
+    yourdfpy's own ``update_cfg`` + ``get_transform`` (checked by :meth:`agreement`),
+    which costs 0.3-2 ms a state here: too slow for 10⁶ states."""
+
+    def __init__(self, ref: yourdfpy.URDF, link: str) -> None:
+        self.ref = ref
+        by_child = {j.child: j for j in ref.robot.joints}
+        chain, cur = [], link
+        while cur != ref.base_link:
+            chain.append(by_child[cur])
+            cur = by_child[cur].parent
+        self.chain = chain[::-1]
+        self.link = link
+
+    def frames(self, cfg: dict[str, np.ndarray]) -> list[np.ndarray]:
+        """Root-frame poses (N, 4, 4) of the child frame of every joint of the chain."""
+        n = len(next(iter(cfg.values())))
+        t = np.tile(np.eye(4), (n, 1, 1))
+        out = []
+        for j in self.chain:
+            t = t @ (np.eye(4) if j.origin is None else j.origin)
+            if j.type != "fixed":
+                src = j.mimic.joint if j.mimic is not None else j.name
+                v = cfg[src] * (j.mimic.multiplier if j.mimic else 1.0) + (
+                    j.mimic.offset if j.mimic else 0.0
+                )
+                m = np.tile(np.eye(4), (n, 1, 1))
+                axis = np.asarray(j.axis, float) / np.linalg.norm(j.axis)
+                if j.type == "prismatic":
+                    m[:, :3, 3] = v[:, None] * axis
+                else:
+                    m[:, :3, :3] = _rotation(axis, v)
+                t = t @ m
+            out.append(t)
+        return out
+
+    def tool(self, cfg) -> np.ndarray:
+        return self.frames(cfg)[-1]
+
+    def agreement(self, cfgs: list[dict]) -> float:
+        """Largest difference from yourdfpy's scene-graph FK over ``cfgs``."""
+        worst = 0.0
+        for c in cfgs:
+            self.ref.update_cfg(c)
+            want = self.ref.get_transform(self.link, self.ref.base_link)
+            got = self.tool({k: np.array([v]) for k, v in c.items()})[0]
+            worst = max(worst, float(np.abs(got - want).max()))
+        return worst
+
+
 class Robot:
     """The library's model and checker, and the independent yourdfpy reference."""
 
@@ -76,34 +135,47 @@ class Robot:
         self.fcl = RobotChecker(self.model, joints=joints, fixed=fixed, srdf=srdf, mode="fcl")
         self.group = self.checker.group
         self.kin = Kinematics(self.model)
-        self.ref = yourdfpy.URDF.load(str(ROBOTS / file), load_meshes=False,
-                                      build_scene_graph=True)  # fmt: skip
-        joints = self.group.joints
-        by = self.model.joint_by_name
-        self.joints = [(n, by[n].child, np.asarray(by[n].axis, float), by[n].type) for n in joints]
+        ref = yourdfpy.URDF.load(str(ROBOTS / file), load_meshes=False, build_scene_graph=True)
+        self.fk = ReferenceFK(ref, self.link)
+        self.moving = [k for k, j in enumerate(self.fk.chain) if j.name in self.group.joints]
+        self.axes = [np.asarray(self.fk.chain[k].axis, float) for k in self.moving]
+        self.types = [self.fk.chain[k].type for k in self.moving]
+        assert [self.fk.chain[k].name for k in self.moving] == self.group.joints
         comps = self.group.spec.components
         self.lo = np.array([getattr(c, "lower", -np.inf) for c in comps])
         self.hi = np.array([getattr(c, "upper", np.inf) for c in comps])
 
+    def cfg(self, Q) -> dict[str, np.ndarray]:
+        """yourdfpy's joint values (name -> (N,)) of group configurations (N, d)."""
+        full = self.group.full_from_group(np.atleast_2d(Q))
+        return {n: full[:, i] for i, n in enumerate(self.model.dof_joints)}
+
+    def ref_poses(self, Q) -> np.ndarray:
+        """Tool poses (N, 4, 4) under the reference FK."""
+        return self.fk.tool(self.cfg(Q))
+
     def ref_pose(self, qg) -> np.ndarray:
-        """Tool pose (4, 4) under yourdfpy of a group configuration."""
-        full = self.group.full_from_group(qg)
-        self.ref.update_cfg({n: float(full[i]) for i, n in enumerate(self.model.dof_joints)})
-        return self.ref.get_transform(self.link, self.model.root)
+        return self.ref_poses(qg)[0]
 
     def ref_pose_jacobian(self, qg):
-        """Tool pose and the geometric Jacobian (6, n) from yourdfpy's joint frames."""
-        tool = self.ref_pose(qg)
-        jac = np.zeros((6, len(self.joints)))
-        for k, (_, child, axis, jtype) in enumerate(self.joints):
-            f = self.ref.get_transform(child, self.model.root)
-            a = f[:3, :3] @ axis
+        """Tool pose and the geometric Jacobian (6, n) from the reference joint frames."""
+        frames = self.fk.frames(self.cfg(qg))
+        tool = frames[-1][0]
+        jac = np.zeros((6, len(self.moving)))
+        for k, (i, axis, jtype) in enumerate(zip(self.moving, self.axes, self.types)):
+            f = frames[i][0]
+            a = f[:3, :3] @ (axis / np.linalg.norm(axis))
             if jtype == "prismatic":
                 jac[:3, k] = a
             else:
                 jac[:3, k] = np.cross(a, tool[:3, 3] - f[:3, 3])
                 jac[3:, k] = a
         return tool, jac
+
+    def agreement(self, rng, n: int = 200) -> float:
+        Q = self.group.spec.sample(rng, n)
+        cfg = self.cfg(Q)
+        return self.fk.agreement([{k: float(v[i]) for k, v in cfg.items()} for i in range(n)])
 
 
 def reference_follows(rb: Robot, q0: np.ndarray, p1: np.ndarray) -> str | None:
@@ -156,8 +228,7 @@ def line_errors(rb: Robot, Q, p0, p1, r0) -> tuple[float, float]:
     the states ``Q`` under yourdfpy: "how far from the line", for either library."""
     u = p1 - p0
     worst_p = worst_a = 0.0
-    for q in Q:
-        t = rb.ref_pose(q)
+    for t in rb.ref_poses(Q):
         s = np.clip((t[:3, 3] - p0) @ u / (u @ u), 0.0, 1.0)
         worst_p = max(worst_p, float(np.linalg.norm(t[:3, 3] - (p0 + s * u))))
         worst_a = max(worst_a, float(np.linalg.norm(so3_log(r0.T @ t[:3, :3]))))
@@ -170,8 +241,12 @@ def joint_dense(spec, P: np.ndarray, step: float = 0.005) -> np.ndarray:
 
 def run_robot(name: str, n_lines: int, rng, keep_lines: int):
     rb = Robot(name)
-    cartesian_path(rb.checker, rb.group.spec.wrap(rb.group.group_from_full(rb.group.base)),
-                   [Delta([0, 0, 0.0])], link=rb.link)  # load the kernels  # fmt: skip
+    cartesian_path(
+        rb.checker,
+        rb.group.spec.wrap(rb.group.group_from_full(rb.group.base)),
+        [Delta([0, 0, 0.0])],
+        link=rb.link,
+    )  # load the kernels
     rejected: dict[str, int] = {}
     ok = 0
     times, errs, stops = [], np.zeros((0, 2)), {}
@@ -196,20 +271,23 @@ def run_robot(name: str, n_lines: int, rng, keep_lines: int):
             stops[res.stop_reason] = stops.get(res.stop_reason, 0) + 1
         times.append(dt / (length / 0.1))
         Qd, s = res.dense(0.005)
-        want = res.commanded(s)
-        e = np.array([(np.linalg.norm(rb.ref_pose(x)[:3, 3] - w[:3, 3]),
-                       np.linalg.norm(so3_log(w[:3, :3].T @ rb.ref_pose(x)[:3, :3])))
-                      for x, w in zip(Qd, want)])  # fmt: skip
-        errs = np.vstack([errs, e.max(axis=0, keepdims=True)])
+        want = np.asarray(res.commanded(s)).reshape(-1, 4, 4)
+        got = rb.ref_poses(Qd)
+        e_p = np.linalg.norm(got[:, :3, 3] - want[:, :3, 3], axis=1)
+        e_o = [np.linalg.norm(so3_log(w[:3, :3].T @ g[:3, :3])) for g, w in zip(got, want)]
+        errs = np.vstack([errs, [[e_p.max(), max(e_o)]]])
         if len(kept) < keep_lines:
             kept.append((q, p1, res))
         if followed % 100 == 0:
-            print(f"  {name}: {followed}/{n_lines} lines ({time.perf_counter() - tic:.0f} s)",
-                  file=sys.stderr)  # fmt: skip
+            print(
+                f"  {name}: {followed}/{n_lines} lines ({time.perf_counter() - tic:.0f} s)",
+                file=sys.stderr,
+            )
     times = np.array(times)
     return (
         {
             "robot": name,
+            "fk_agreement": rb.agreement(np.random.default_rng(99)),
             "candidates": followed + sum(rejected.values()),
             "followed": followed,
             "rejected": rejected,
@@ -238,8 +316,9 @@ def seam_case() -> list[str]:
     tangent = np.cross([0, 0, 1.0], p)
     line = [Delta(0.15 * tangent / np.linalg.norm(tangent), frame="root")]
     for label, q, wp, col in (("wrist_3 turn", q0, turn, 5), ("shoulder_pan line", q1, line, 0)):
-        res = cartesian_path(rb.checker, q, wp, link=rb.link, jump_threshold=3.0,
-                             revolute_jump_threshold=0.1)  # fmt: skip
+        res = cartesian_path(
+            rb.checker, q, wp, link=rb.link, jump_threshold=3.0, revolute_jump_threshold=0.1
+        )
         un = res.unwrapped(0.005)[:, col]
         crossed = bool(np.any(np.abs(np.diff(res.path[:, col])) > np.pi))
         out.append(
@@ -256,14 +335,21 @@ def obstacle_case() -> str:
     rb = Robot("arm7")
     box = np.eye(4)
     box[:3, 3] = [0.45, 0.0, 0.25]  # top at z = 0.30
-    checker = RobotChecker(rb.model, World([Obstacle("table", "box", (0.4, 0.8, 0.1), box)]),
-                           joints=ARM, fixed={"finger_joint1": 0.02}, srdf=ROBOTS / "arm7.srdf")  # fmt: skip
+    checker = RobotChecker(
+        rb.model,
+        World([Obstacle("table", "box", (0.4, 0.8, 0.1), box)]),
+        joints=ARM,
+        fixed={"finger_joint1": 0.02},
+        srdf=ROBOTS / "arm7.srdf",
+    )
     ready = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
     res = cartesian_path(checker, ready, [Delta([0, 0, -0.35], frame="root")], link="hand")
     z = res.tool_poses(res.path[-1:])[0, 2, 3]
     valid = validate_path(checker, res.path).valid
-    return (f"obstacle: hand 35 cm down into a table (top z 0.30): fraction {res.fraction:.3f}, "
-            f"stop {res.stop_reason}, hand stops at z {z:.3f}, path valid {valid}")  # fmt: skip
+    return (
+        f"obstacle: hand 35 cm down into a table (top z 0.30): fraction {res.fraction:.3f}, "
+        f"stop {res.stop_reason}, hand stops at z {z:.3f}, path valid {valid}"
+    )
 
 
 MPLIB_WORKER = r"""
@@ -300,8 +386,12 @@ def mplib_case(rb: Robot, kept) -> list[str]:
         lines.append(
             {"q": qd, "goal": [*map(float, p1), *map(float, quaternion_from_matrix(t[:3, :3]))]}
         )
-    req = {"urdf": str(ROBOTS / "arm7.urdf"), "srdf": str(ROBOTS / "arm7.srdf"),
-           "move_group": "hand", "lines": lines}  # fmt: skip
+    req = {
+        "urdf": str(ROBOTS / "arm7.urdf"),
+        "srdf": str(ROBOTS / "arm7.srdf"),
+        "move_group": "hand",
+        "lines": lines,
+    }
     try:
         out = run_worker(MPLIB_WORKER, req)
     except MplibUnavailable as exc:
@@ -314,8 +404,9 @@ def mplib_case(rb: Robot, kept) -> list[str]:
         p0, r0 = t[:3, 3], t[:3, :3]
         ours_end = rb.ref_pose(res.path[-1])
         ep, eo = line_errors(rb, joint_dense(rb.group.spec, res.path), p0, p1, r0)
-        rows["ours"].append((res.solved, res.total_time_s, ep, eo,
-                             np.linalg.norm(ours_end[:3, 3] - p1)))  # fmt: skip
+        rows["ours"].append(
+            (res.solved, res.total_time_s, ep, eo, np.linalg.norm(ours_end[:3, 3] - p1))
+        )
         P = np.asarray(run["path"])
         if run["status"] == "Success" and len(P):
             end = rb.ref_pose(P[-1])
@@ -362,21 +453,35 @@ def main() -> None:
         results.append(res)
         if name == "arm7":
             arm = (rb, kept)
-    print(f"Cartesian paths on random straight moves of 5-20 cm (orientation held), "
-          f"max_step 5 mm; {args.lines} lines per robot that the reference tracker follows")  # fmt: skip
-    print(f"{'robot':15s} {'lines':>6s} {'drawn':>6s} {'success':>8s} {'err max mm':>11s} "
-          f"{'err max rad':>12s} {'med ms/10cm':>12s} {'p95':>7s}  stops / reference refusals")  # fmt: skip
+    print(
+        f"Cartesian paths on random straight moves of 5-20 cm (orientation held), "
+        f"max_step 5 mm; {args.lines} lines per robot that the reference tracker follows"
+    )
+    print(
+        f"{'robot':15s} {'lines':>6s} {'drawn':>6s} {'success':>8s} {'err max mm':>11s} "
+        f"{'err max rad':>12s} {'med ms/10cm':>12s} {'p95':>7s}  stops / reference refusals"
+    )
     for r in results:
-        print(f"{r['robot']:15s} {r['followed']:6d} {r['candidates']:6d} {r['success']:8.1%} "
-              f"{r['err_p'] * 1e3:11.4f} {r['err_o']:12.5f} {r['median_ms']:12.2f} "
-              f"{r['p95_ms']:7.2f}  {r['stops'] or '-'} / {r['rejected']}")  # fmt: skip
+        print(
+            f"{r['robot']:15s} {r['followed']:6d} {r['candidates']:6d} {r['success']:8.1%} "
+            f"{r['err_p'] * 1e3:11.4f} {r['err_o']:12.5f} {r['median_ms']:12.2f} "
+            f"{r['p95_ms']:7.2f}  {r['stops'] or '-'} / {r['rejected']}"
+        )
+    print(
+        "the reference FK (yourdfpy's parsed joints, batched here) agrees with yourdfpy's "
+        "update_cfg/get_transform to "
+        + ", ".join(f"{r['robot']} {r['fk_agreement']:.1e}" for r in results)
+    )
     for r in results:
         a, b = r["ours_on_rejected"]
         print(f"  {r['robot']}: of {a} lines the reference refused, cartesian_path completed {b}")
-    verdict = all(r["success"] >= 0.98 and r["err_ok"] == 1.0 and r["median_ms"] <= 5.0
-                  for r in results)  # fmt: skip
-    print("targets (>= 98% success; tool error <= 1 mm / 0.01 rad at every dense state under "
-          f"yourdfpy; median <= 5 ms per 10 cm): {'met' if verdict else 'NOT met'}")  # fmt: skip
+    verdict = all(
+        r["success"] >= 0.98 and r["err_ok"] == 1.0 and r["median_ms"] <= 5.0 for r in results
+    )
+    print(
+        "targets (>= 98% success; tool error <= 1 mm / 0.01 rad at every dense state under "
+        f"yourdfpy; median <= 5 ms per 10 cm): {'met' if verdict else 'NOT met'}"
+    )
     for line in seam_case():
         print(line)
     print(obstacle_case())
