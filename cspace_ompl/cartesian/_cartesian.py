@@ -22,6 +22,7 @@ import math
 import threading
 import time as _time
 import weakref
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -209,61 +210,33 @@ def cartesian_path(
     checker = _as_checker(checker)
     spec = checker.spec
     q0 = spec.check_config(start, "start")
-    max_step = check_step(max_step, "max_step", floor=1e-5, unit=" m")
-    if max_rotation_step is None:
-        max_rotation_step = ROTATION_STEP_PER_METRE * max_step
-    max_rot = check_step(max_rotation_step, "max_rotation_step", floor=1e-5, unit=" rad")
-    tol_p = check_step(position_tolerance, "position_tolerance", floor=1e-7, unit=" m")
-    tol_o, free_axis, position_only = _orientation_mode(
-        orientation_tolerance, free_axis, position_only
-    )
-    max_joint_rate = check_step(max_joint_rate, "max_joint_rate", floor=1e-3)
-    jump = _threshold(jump_threshold, "jump_threshold")
-    rev = _threshold(revolute_jump_threshold, "revolute_jump_threshold")
-    pri = _threshold(prismatic_jump_threshold, "prismatic_jump_threshold")
+    opt = _settings(max_step, max_rotation_step, position_tolerance, orientation_tolerance,
+                    free_axis, position_only, jump_threshold, revolute_jump_threshold,
+                    prismatic_jump_threshold, max_joint_rate)  # fmt: skip
     target = PoseTarget(
         link,
         np.zeros(3),
-        None if position_only else np.array([0.0, 0.0, 0.0, 1.0]),
-        position_tolerance=tol_p,  # LM stops at 1% of it; the tracker accepts STATE
-        orientation_tolerance=tol_o,
-        free_axis=None if position_only else free_axis,
+        None if opt.position_only else np.array([0.0, 0.0, 0.0, 1.0]),
+        position_tolerance=opt.tol_p,  # LM stops at 1% of it; the tracker accepts STATE
+        orientation_tolerance=opt.tol_o,
+        free_axis=None if opt.position_only else opt.free_axis,
         offset=offset,
     )
     solver = _solver(checker, target)
     q0_full = checker.group.full_from_group(q0)
-    tool = target.tool
     start_pose = solver.tool_pose(q0_full)
     poses = resolve_waypoints(waypoints, start_pose, _frame_pose(checker, frame, q0_full))
     line = CartesianLine(poses, interpolation)
-    steps = line.steps(max_step, max_rot, MIN_STEPS_FOR_JUMP_THRESHOLD if jump > 0 else 1)
     checks0 = checker.state_checks
     if avoid_collisions and not checker.is_valid(q0):
         Q, s, reason, solves = q0[None], np.zeros(1), "collision", 0
     else:
-        tracker = Tracker(solver, STATE * tol_p, STATE * tol_o, MIDPOINT * tol_p,
-                          MIDPOINT * tol_o, max_joint_rate, max_step / max_rot)  # fmt: skip
-        track = tracker.run(q0_full, line, steps)
-        Q, s, reason, solves = spec.wrap(track.q), track.s, track.stop_reason, track.solves
-        Q = np.atleast_2d(Q)
-        if avoid_collisions:
-            i = first_colliding_edge(checker, Q, joint_step)
-            if i is not None:
-                Q, s, reason = Q[: i + 1], s[: i + 1], "collision"
-        cuts = [
-            j
-            for j in (relative_jump(spec, Q, jump), absolute_jump(spec, checker.model, Q, rev, pri))
-            if j is not None
-        ]
-        if cuts:
-            j = min(cuts)
-            Q, s, reason = Q[:j], s[:j], "jump"
-    n_seg = line.n_segments
-    fraction = float(s[-1]) / n_seg
+        Q, s, reason, solves = _track_and_cut(checker, solver, line, q0_full, opt,
+                                              avoid_collisions, joint_step)  # fmt: skip
+    fraction = float(s[-1]) / line.n_segments
     if fraction >= 1.0 - 1e-12:
         fraction, reason = 1.0, None
-    last_full = checker.group.full_from_group(Q[-1])
-    _, ep, eo = solver.solve_pose(last_full, poses[-1], max_iter=0)
+    _, ep, eo = solver.solve_pose(checker.group.full_from_group(Q[-1]), poses[-1], max_iter=0)
     pose_error = {"position": float(ep), "orientation": float(eo)}
     solved = reason is None
     total = _time.perf_counter() - t0
@@ -287,8 +260,73 @@ def cartesian_path(
         fraction=fraction,
         stop_reason=reason,
         link=link,
-        tool=tool,
+        tool=target.tool,
         line=line,
         s=np.asarray(s, dtype=float),
         pose_error=pose_error,
     )
+
+
+@dataclass(frozen=True)
+class _Settings:
+    """The checked numbers of one :func:`cartesian_path` call."""
+
+    max_step: float
+    max_rot: float
+    tol_p: float
+    tol_o: float
+    free_axis: str | None
+    position_only: bool
+    jump: float
+    revolute: float
+    prismatic: float
+    rate: float
+
+
+def _settings(max_step, max_rotation_step, position_tolerance, orientation_tolerance,
+              free_axis, position_only, jump_threshold, revolute_jump_threshold,
+              prismatic_jump_threshold, max_joint_rate) -> _Settings:  # fmt: skip
+    step = check_step(max_step, "max_step", floor=1e-5, unit=" m")
+    if max_rotation_step is None:
+        max_rotation_step = ROTATION_STEP_PER_METRE * step
+    tol_o, free_axis, position_only = _orientation_mode(
+        orientation_tolerance, free_axis, position_only
+    )
+    return _Settings(
+        max_step=step,
+        max_rot=check_step(max_rotation_step, "max_rotation_step", floor=1e-5, unit=" rad"),
+        tol_p=check_step(position_tolerance, "position_tolerance", floor=1e-7, unit=" m"),
+        tol_o=tol_o,
+        free_axis=free_axis,
+        position_only=position_only,
+        jump=_threshold(jump_threshold, "jump_threshold"),
+        revolute=_threshold(revolute_jump_threshold, "revolute_jump_threshold"),
+        prismatic=_threshold(prismatic_jump_threshold, "prismatic_jump_threshold"),
+        rate=check_step(max_joint_rate, "max_joint_rate", floor=1e-3),
+    )
+
+
+def _track_and_cut(checker, solver, line, q0_full, opt: _Settings, avoid_collisions: bool,
+                   joint_step: float):  # fmt: skip
+    """Stages 2-4: ``(Q (N, d) wrapped, s (N,), stop reason, IK solves)``; each cut keeps
+    the states before the first failure, so the last cut names the reason."""
+    spec = checker.spec
+    steps = line.steps(opt.max_step, opt.max_rot,
+                       MIN_STEPS_FOR_JUMP_THRESHOLD if opt.jump > 0 else 1)  # fmt: skip
+    tracker = Tracker(solver, STATE * opt.tol_p, STATE * opt.tol_o, MIDPOINT * opt.tol_p,
+                      MIDPOINT * opt.tol_o, opt.rate, opt.max_step / opt.max_rot)  # fmt: skip
+    track = tracker.run(q0_full, line, steps)
+    Q, s, reason = np.atleast_2d(spec.wrap(track.q)), track.s, track.stop_reason
+    if avoid_collisions:
+        i = first_colliding_edge(checker, Q, joint_step)
+        if i is not None:
+            Q, s, reason = Q[: i + 1], s[: i + 1], "collision"
+    jumps = (
+        relative_jump(spec, Q, opt.jump),
+        absolute_jump(spec, checker.model, Q, opt.revolute, opt.prismatic),
+    )
+    cuts = [j for j in jumps if j is not None]
+    if cuts:
+        j = min(cuts)
+        Q, s, reason = Q[:j], s[:j], "jump"
+    return Q, s, reason, track.solves
