@@ -221,13 +221,15 @@ def test_scene_cartesian_queries_are_read():
             },
             "cartesian[0].expect.stop_reason",
         ),
+        ({}, "cartesian"),
     ],
 )
 def test_scene_cartesian_errors_name_the_key(tmp_path, entry, element):
+    """Each bad entry is refused with the file and its key path (and an empty list too)."""
     doc = yaml.safe_load((SCENES / "arm7_cartesian.yaml").read_text())
     for key in ("urdf", "srdf"):
         doc["robot"][key] = str((SCENES / doc["robot"][key]).resolve())
-    doc["cartesian"] = [entry]
+    doc["cartesian"] = [entry] if entry else []
     p = tmp_path / "bad.yaml"
     p.write_text(yaml.safe_dump(doc))
     with pytest.raises(SceneError) as info:

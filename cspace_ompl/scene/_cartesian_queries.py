@@ -189,6 +189,8 @@ def parse_cartesian_queries(doc: Doc, items, model, config: Callable) -> list[Ca
         opts = _options(doc, qd, path, model)
         expect = _expect(doc, qd.get("expect", {}), join(path, "expect"))
         out.append(CartesianQuery(name, link, start, waypoints, opts, expect))
+    if not out:
+        raise doc.fail("cartesian", "the cartesian list is empty", "add at least one move")
     names = [q.name for q in out]
     if len(set(names)) != len(names):
         raise doc.fail("cartesian", "cartesian query names must be unique", "rename duplicates")
