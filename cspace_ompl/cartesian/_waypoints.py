@@ -93,7 +93,13 @@ class Delta:
 
 def _absolute(w, prev: np.ndarray, frame_pose: np.ndarray, i: int) -> np.ndarray:
     what = f"waypoint {i}"
-    a = np.asarray(w, dtype=float)
+    try:
+        a = np.asarray(w, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(
+            f"{what} is not numbers ({type(w).__name__})",
+            hint="give a 4x4 pose, [x, y, z, qx, qy, qz, qw], [x, y, z] or a Delta",
+        ) from None
     if not np.all(np.isfinite(a)):
         raise InputError(f"{what} has a NaN or an infinity", hint="give finite numbers")
     m = np.eye(4)
