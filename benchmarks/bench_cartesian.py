@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -249,7 +250,7 @@ def run_robot(name: str, n_lines: int, rng, keep_lines: int):
     )  # load the kernels
     rejected: dict[str, int] = {}
     ok = 0
-    times, errs, stops = [], np.zeros((0, 2)), {}
+    times, cpu, errs, stops = [], [], np.zeros((0, 2)), {}
     ours_on_rejected = [0, 0]
     kept = []
     followed = 0
@@ -257,9 +258,9 @@ def run_robot(name: str, n_lines: int, rng, keep_lines: int):
     while followed < n_lines:
         q, p1, length = random_line(rb, rng)
         why = reference_follows(rb, q, p1)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = cartesian_path(rb.checker, q, [p1], link=rb.link, max_step=0.005)
-        dt = time.perf_counter() - t0
+        dt, dc = time.perf_counter() - t0, time.process_time() - c0
         if why is not None:
             rejected[why] = rejected.get(why, 0) + 1
             ours_on_rejected[0] += 1
@@ -270,6 +271,7 @@ def run_robot(name: str, n_lines: int, rng, keep_lines: int):
         if not res.solved:
             stops[res.stop_reason] = stops.get(res.stop_reason, 0) + 1
         times.append(dt / (length / 0.1))
+        cpu.append(dc / (length / 0.1))
         Qd, s = res.dense(0.005)
         want = np.asarray(res.commanded(s)).reshape(-1, 4, 4)
         got = rb.ref_poses(Qd)
@@ -297,6 +299,7 @@ def run_robot(name: str, n_lines: int, rng, keep_lines: int):
             "err_o": float(errs[:, 1].max()),
             "err_ok": float(np.mean((errs[:, 0] <= POS_TOL) & (errs[:, 1] <= ORI_TOL))),
             "median_ms": float(np.median(times) * 1e3),
+            "median_cpu_ms": float(np.median(cpu) * 1e3),
             "p95_ms": float(np.percentile(times, 95) * 1e3),
             "ours_on_rejected": ours_on_rejected,
         },
@@ -459,13 +462,14 @@ def main() -> None:
     )
     print(
         f"{'robot':15s} {'lines':>6s} {'drawn':>6s} {'success':>8s} {'err max mm':>11s} "
-        f"{'err max rad':>12s} {'med ms/10cm':>12s} {'p95':>7s}  stops / reference refusals"
+        f"{'err max rad':>12s} {'med ms/10cm':>12s} {'p95':>7s} {'cpu med':>8s}  "
+        "stops / reference refusals"
     )
     for r in results:
         print(
             f"{r['robot']:15s} {r['followed']:6d} {r['candidates']:6d} {r['success']:8.1%} "
             f"{r['err_p'] * 1e3:11.4f} {r['err_o']:12.5f} {r['median_ms']:12.2f} "
-            f"{r['p95_ms']:7.2f}  {r['stops'] or '-'} / {r['rejected']}"
+            f"{r['p95_ms']:7.2f} {r['median_cpu_ms']:8.2f}  {r['stops'] or '-'} / {r['rejected']}"
         )
     print(
         "the reference FK (yourdfpy's parsed joints, batched here) agrees with yourdfpy's "
@@ -481,6 +485,11 @@ def main() -> None:
     print(
         "targets (>= 98% success; tool error <= 1 mm / 0.01 rad at every dense state under "
         f"yourdfpy; median <= 5 ms per 10 cm): {'met' if verdict else 'NOT met'}"
+    )
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(
+        f"(wall times; 'cpu med' is this process's CPU time; load average {load:.1f} on "
+        f"{os.cpu_count()} cores at the end)"
     )
     for line in seam_case():
         print(line)
