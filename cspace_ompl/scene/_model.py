@@ -158,8 +158,7 @@ class Scene:
             )
         if not -len(self.cartesian) <= which < len(self.cartesian):
             raise SceneError(
-                f"cartesian query {which} does not exist: the scene has "
-                f"{len(self.cartesian)}",
+                f"cartesian query {which} does not exist: the scene has {len(self.cartesian)}",
                 file=self.file,
                 hint="pick a cartesian query by its index or name",
             )
