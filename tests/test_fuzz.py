@@ -408,6 +408,9 @@ def test_zero_and_denormal_quaternions():
                 "--link",
                 "hand",
                 "--xyz",
+                "cartesian",
+                "--delta",
+                "tests/data/scenes/ur6_cartesian_limit.yaml",
             ]
         ),
         min_size=1,
@@ -439,6 +442,7 @@ def test_cli_never_crashes(argv):
         "view",
         "explore",
         "ik",
+        "cartesian",
     }, "a new command: add it to this fuzzer"
     from cspace_ompl.cli import main
 
