@@ -343,7 +343,7 @@ def load_scene(
         planner,
         expectations(doc, data.get("expect", {}), "expect"),
         srdf,
-        cartesian,
+        cartesian=cartesian,
     )
     for q in [*queries, *cartesian]:
         q.scene = scene
