@@ -102,7 +102,7 @@ __all__ = [
 
 from ._api_guard import guard_namespace
 
-guard_namespace(globals(), __all__)  # wrong argument types -> InputError
+guard_namespace(globals(), __all__)  # a call that does not fit a signature -> InputError
 
 _LAZY = {
     "plan": ("planning", "plan"),

@@ -1,60 +1,99 @@
-"""The public API's boundary: wrong arguments become :class:`InputError`, never a bare error.
+"""The public API's boundary: a call that does not fit a signature is an :class:`InputError`.
 
 Each subpackage's ``__init__`` ends with ``guard_namespace(globals(), __all__)``.
-That wraps every public function, and the constructor and public methods of
-every public class, so that an argument of the wrong type or shape --
-``plan(seed="abc")``, ``load_robot(None)``, ``World(5)``,
-``check_motion(q, q[:2])`` -- comes out as an :class:`InputError` naming the
-call, the exception numpy or Python raised inside it, and the fix ("check the
-types and shapes"), with the original exception chained as ``__cause__``
-(``--debug`` and ``raise ... from`` keep the full traceback).
+That puts a thin facade in front of every public *function* of the package's
+namespace. The facade converts exactly one thing: a ``TypeError`` that Python
+raised because the call does not fit the function's signature (a missing,
+unknown or repeated argument). It tells such an error apart from a
+``TypeError`` raised inside the function by binding the same arguments with
+:meth:`inspect.Signature.bind`: the error is converted only when they do not
+bind, and only when the caller is not cspace_ompl's own code (a library call
+that does not fit is a bug of the library, and stays a ``TypeError``).
 
-What is converted: ``TypeError``, ``ValueError``, ``AttributeError``,
-``IndexError``, ``KeyError``, ``OverflowError``, ``ZeroDivisionError`` and
-``RecursionError``. A :class:`CspaceError` passes through untouched, as do
-``KeyboardInterrupt``, ``SystemExit`` and ``MemoryError``. Functions that
-validate their arguments explicitly (``plan``, the loaders, ``World``...) raise
-their own, more precise errors first; the guard is the net under the rest.
+Everything else is left alone:
 
-Only the public names are wrapped: the library's own modules import the
-private originals, so the hot paths inside planning pay nothing. A public
-method called by OMPL through a checker (``is_valid``) pays one ``try``
-(about 0.1 µs).
+* arguments of the wrong type, shape or value are refused by the explicit
+  checks each public function and constructor makes at its top (the helpers of
+  :mod:`cspace_ompl._checks`: ``check_config``, ``check_int``, ``check_real``,
+  ``check_path`` ...), which raise :class:`InputError` or the documented
+  :class:`CspaceError` subclass -- ``plan(seed="abc")``, ``load_robot(None)``,
+  ``World(5)``, ``check_motion(q, q[:2])``;
+* any other exception raised inside a public call is an internal error, a bug
+  of cspace_ompl: it propagates as itself (the CLI prints one "internal error"
+  line and exits 3, with the traceback under ``--debug``).
+
+Public *classes* are not touched: their constructors and methods make the same
+explicit checks, and a constructor or method called with missing or unknown
+arguments raises Python's own ``TypeError``. So the library's own calls,
+and OMPL's calls of ``is_valid``, run the original code with no wrapper; the
+function facades are bound only in the public namespaces (the library's own
+modules import the private originals) and cost nothing but a ``try`` on a call
+that succeeds.
 """
 
 from __future__ import annotations
 
 import functools
 import inspect
+import sys
 
-from .errors import CspaceError, InputError
+from .errors import InputError
 
 __all__ = ["guard_namespace"]
 
-_CONVERTED = (
-    TypeError,
-    ValueError,
-    AttributeError,
-    IndexError,
-    KeyError,
-    OverflowError,
-    ZeroDivisionError,
-    RecursionError,
-)
 _MARK = "__cspace_guarded__"
+_PACKAGE = __name__.split(".")[0]
 
 
-def _convert(name: str, exc: BaseException) -> InputError:
-    text = str(exc)
-    if len(text) > 200:
-        text = text[:197] + "..."
-    return InputError(
-        f"{name}(): bad argument ({type(exc).__name__}: {text})",
-        hint=f"check the types and shapes of the arguments (see help({name.split('.')[-1]}))",
-    )
+def _binds(fn, args: tuple, kwargs: dict) -> str | None:
+    """``None`` when ``args`` and ``kwargs`` fit ``fn``'s signature, else Python's reason."""
+    try:
+        sig = inspect.signature(fn)
+    except (TypeError, ValueError):  # a builtin without a signature: nothing to tell
+        return None
+    try:
+        sig.bind(*args, **kwargs)
+    except TypeError as exc:
+        return str(exc)
+    return None
 
 
-def _guard_function(fn, name: str):
+def _from_library(frame) -> bool:
+    """Whether ``frame`` runs code of this package (its own calls are never relabelled)."""
+    name = frame.f_globals.get("__name__", "") if frame is not None else ""
+    return name == _PACKAGE or name.startswith(_PACKAGE + ".")
+
+
+def _signature_error(fn, name: str, exc: TypeError, args: tuple, kwargs: dict, frame):
+    """The :class:`InputError` for ``exc`` if the call did not fit ``fn``'s signature, else None.
+
+    Python raises such a ``TypeError`` before the function's body runs, so its
+    traceback ends in the facade's own frame; :meth:`inspect.Signature.bind`
+    confirms it and words it. A call from the library's own code is a bug of the
+    library and is never relabelled.
+    """
+    if exc.__traceback__ is None or exc.__traceback__.tb_next is not None:
+        return None  # raised inside the function: not the call's fault
+    reason = _binds(fn, args, kwargs)
+    if reason is None or _from_library(frame):
+        return None
+    return InputError(f"{name}(): {reason}", hint=f"call it as {name}{_shown_signature(fn)}")
+
+
+def _shown_signature(fn) -> str:
+    try:
+        sig = inspect.signature(fn)
+    except (TypeError, ValueError):
+        return "(...)"
+    params = [p for p in sig.parameters.values() if p.name != "self"]
+    return str(sig.replace(parameters=params, return_annotation=sig.empty))
+
+
+def _guard_function(fn, name: str, depth: int = 1):
+    """``fn`` behind a facade that converts only a call that does not fit its signature.
+
+    ``depth`` is how many frames up the user's call is (1: the facade's caller).
+    """
     if getattr(fn, _MARK, False):
         return fn
 
@@ -62,41 +101,39 @@ def _guard_function(fn, name: str):
     def guarded(*args, **kwargs):
         try:
             return fn(*args, **kwargs)
-        except CspaceError:
-            raise
-        except _CONVERTED as exc:
-            raise _convert(name, exc) from exc
+        except TypeError as exc:
+            err = _signature_error(fn, name, exc, args, kwargs, sys._getframe(depth))
+            if err is None:
+                raise
+            raise err from exc
 
     setattr(guarded, _MARK, True)
     return guarded
 
 
-def _guard_class(cls: type) -> type:
-    if cls.__dict__.get(_MARK, False) or issubclass(cls, BaseException):
-        return cls
-    for attr, value in list(cls.__dict__.items()):
-        if attr != "__init__" and attr.startswith("_"):
-            continue
-        label = f"{cls.__name__}.{attr}" if attr != "__init__" else cls.__name__
-        if isinstance(value, staticmethod):
-            setattr(cls, attr, staticmethod(_guard_function(value.__func__, label)))
-        elif isinstance(value, classmethod):
-            setattr(cls, attr, classmethod(_guard_function(value.__func__, label)))
-        elif inspect.isfunction(value):
-            setattr(cls, attr, _guard_function(value, label))
-    setattr(cls, _MARK, True)
-    return cls
+def _guard_constructor(cls: type) -> None:
+    """Give ``cls.__init__`` the same facade (the constructor only: methods stay as written)."""
+    init = cls.__dict__.get("__init__")
+    if issubclass(cls, BaseException) or not inspect.isfunction(init):
+        return
+    if getattr(init, _MARK, False):
+        return
+    cls.__init__ = _guard_function(init, cls.__name__)
 
 
 def guard_namespace(namespace: dict, names) -> None:
-    """Wrap the public callables ``names`` of a package ``namespace`` in place."""
+    """Put a signature facade in front of the public callables ``names`` of ``namespace``.
+
+    A function is replaced, in ``namespace`` only, by its facade, which takes
+    the function's module and name so that pickle finds it where the user found
+    it. A class keeps its identity: only its constructor gets the facade.
+    """
     for name in names:
         obj = namespace.get(name)
         if isinstance(obj, type):
-            _guard_class(obj)
+            _guard_constructor(obj)
         elif inspect.isfunction(obj) and not getattr(obj, _MARK, False):
             guarded = _guard_function(obj, name)
-            # Pickle finds functions by module and name: point both at the wrapper.
             guarded.__module__ = namespace.get("__name__", obj.__module__)
             guarded.__qualname__ = name
             namespace[name] = guarded

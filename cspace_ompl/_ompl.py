@@ -38,8 +38,13 @@ def set_ompl_log(level: str | None = "warn", path: str | os.PathLike[str] | None
     path : path, optional
         File to append messages to; default is standard error.
     """
+    from ._checks import check_path, check_str
     from .errors import InputError
 
+    if level is not None:
+        check_str(level, "level")
+    if path is not None:
+        check_path(path, "path")
     if level is None or level == "none":
         _drop_handler()
         ou.noOutputHandler()

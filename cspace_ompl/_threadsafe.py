@@ -69,7 +69,7 @@ def make_thread_safe(cls):
 def unlocked_method(obj, name: str, bound=None):
     """``(fn, lock)`` for a locked public method of ``obj``, for callers that take the
     lock themselves: ``with lock: fn(obj, *args)`` is the same check as ``obj.<name>(*args)``
-    without the wrapper layers (the lock and the API guard: about 1 µs per call).
+    without the lock wrapper's layer.
 
     Returns None unless ``bound`` (default: ``getattr(obj, name)``) is the class's own
     locked method bound to ``obj`` -- an instance attribute or a subclass override

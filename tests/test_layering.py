@@ -26,6 +26,7 @@ LAYERS: list[tuple[str, set[str]]] = [
             "_limits",
             "_quirks",
             "_api_guard",
+            "_checks",
             "_readers",
             "_yaml",
             "_yaml_stream",

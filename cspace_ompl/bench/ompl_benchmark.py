@@ -261,9 +261,8 @@ def _run_benchmark(scene, query, metric, planners, runs, time, seed, simplify) -
         # Ctrl-C in the callback's own code, outside the deferred check: every
         # later check answered "invalid", so no run can be trusted; keep none.
         raise BenchInterrupted(dict(log="", partial=True))
-    if errors:
-        err = errors[0]
-        raise CliError(f"{name}: the validity checker raised {type(err).__name__}: {err}")
+    if errors:  # the scene's own RobotChecker raised: a bug of the library, not bad input
+        raise errors[0]
     if interrupted:
         text = text.replace(f"Experiment {name}\n", f"Experiment {name}/partial\n", 1)
         raise BenchInterrupted(dict(log=text, partial=True))

@@ -8,8 +8,10 @@ bench, sweep), :mod:`.geometry2d` (minkowski, cspace, cobstacles), :mod:`.view`
 
 Every subcommand lives in a function ``run_<name>(args) -> int``. Errors the
 library raises on purpose (:class:`~cspace_ompl.errors.CspaceError`) become a
-one-line message on stderr and exit status 2; the traceback is shown only
-with ``--debug``. Ctrl-C exits with status 130. Heavy modules (OMPL, FCL,
+one-line message on stderr and exit status 2. Any other exception is a bug of
+cspace_ompl (an internal error): one line that says so and what to report, and
+exit status 3. ``--debug`` shows the traceback of either. Ctrl-C exits with
+status 130. Heavy modules (OMPL, FCL,
 yourdfpy, matplotlib) are imported inside the commands that need them, so
 ``cspace-ompl info`` starts fast.
 """
@@ -22,7 +24,7 @@ from collections.abc import Sequence
 
 from ..errors import CspaceError
 
-__all__ = ["build_parser", "main"]
+__all__ = ["build_parser", "internal_error_line", "main"]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -95,9 +97,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as exc:  # a bug: say so plainly, one line unless --debug
         if args.debug:
             raise
-        print(
-            f"cspace-ompl: internal error: {type(exc).__name__}: {exc} "
-            "(run with --debug for the traceback and report it)",
-            file=sys.stderr,
-        )
+        print(internal_error_line(exc), file=sys.stderr)
         return 3
+
+
+def internal_error_line(exc: BaseException) -> str:
+    """The one line shown for an exception that is not a :class:`CspaceError`: a bug.
+
+    It names the exception and says what to report. The text is one line however
+    the exception's message is written (long messages are cut at 300 characters).
+    """
+    text = " ".join(str(exc).split())
+    if len(text) > 300:
+        text = text[:297] + "..."
+    return (
+        f"cspace-ompl: internal error: {type(exc).__name__}: {text} -- this is a bug in "
+        "cspace_ompl, not a problem with your input: please report it with the command "
+        "line and the traceback that 'cspace-ompl --debug COMMAND ...' prints"
+    )

@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._checks import check_bool, check_instance, check_int, check_real, check_rng
+from ..errors import InputError
 from ..robot._model import RobotModel
 from ._checker import RobotChecker
 from ._shapes import fcl_transform
@@ -132,7 +134,12 @@ def sample_collision_pairs(
 
     from ..robot._adjacency import adjacent_link_pairs
 
-    rng = rng if rng is not None else np.random.default_rng(0)
+    check_instance(model, RobotModel, "model")
+    samples = check_int(samples, "samples", lo=1)
+    rng = check_rng(rng) if rng is not None else np.random.default_rng(0)
+    padding = check_real(padding, "padding", lo=0.0)
+    if progress is not None and not callable(progress):
+        raise InputError(f"progress {progress!r} is not callable", hint="pass a function or None")
     joints = [
         n for n in model.dof_joints if model.joint_by_name[n].type not in ("planar", "floating")
     ]
@@ -215,6 +222,11 @@ def auto_disabled_pairs(
     """
     from .. import _diskcache
 
+    check_instance(model, RobotModel, "model")
+    samples = check_int(samples, "samples", lo=1)
+    seed = check_int(seed, "seed", lo=0)
+    padding = check_real(padding, "padding", lo=0.0)
+    progress = check_bool(progress, "progress")
     key = _diskcache.content_key(
         "self_pairs",
         _model_files(model),

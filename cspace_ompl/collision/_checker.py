@@ -48,6 +48,14 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from .._checks import (
+    check_bool,
+    check_instance,
+    check_int,
+    check_real,
+    check_sequence,
+    check_str,
+)
 from .._threadsafe import make_thread_safe
 from ..errors import InputError, ModelError
 from ..robot._group import JointGroup
@@ -78,9 +86,11 @@ def bisection_order(n: int) -> np.ndarray:
     as far as possible from those already checked. Results are cached (edges
     of the same length share them); treat them as read-only.
     """
+    if type(n) is not int:  # the checker's own calls pass ints: no cost there
+        n = check_int(n, "n")
     if n < 1:
         return np.zeros(0, dtype=int)
-    return _bisection_order(int(n))
+    return _bisection_order(n)
 
 
 @functools.lru_cache(maxsize=8192)
@@ -117,6 +127,19 @@ def _robot_shape(geom, padding: float, file, element) -> Shape:
     return shape_from_geometry(geom, padding, file, element)
 
 
+def _numbers(q, name: str) -> np.ndarray:
+    """``q`` as a float array (as is when it is one); InputError when it is not numbers."""
+    if type(q) is np.ndarray and q.dtype == np.float64:  # OMPL's callbacks: no cost
+        return q
+    try:
+        return np.asarray(q, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        text = repr(q) if len(repr(q)) <= 60 else repr(q)[:57] + "..."
+        raise InputError(
+            f"configuration {name} {text} is not numbers", hint="give one value per coordinate"
+        ) from None
+
+
 def _acm_pairs(acm) -> set[frozenset]:
     """Allowed pairs from a MoveIt ACM ``{entry_names, entry_values}`` or a pair list."""
     if acm is None:
@@ -143,7 +166,14 @@ def _acm_pairs(acm) -> set[frozenset]:
                 if bool(allowed) and i != j:
                     out.add(frozenset((names[i], names[j])))
         return out
-    return {frozenset(p) for p in acm}
+    entries = check_sequence(acm, "acm", what="pairs of link names")
+    pairs = [check_sequence(p, "an acm entry", what="link names") for p in entries]
+    for p in pairs:
+        if not 1 <= len(p) <= 2:
+            raise InputError(f"acm entry {p!r} is not a pair of link names", hint="give [a, b]")
+        for name in p:
+            check_str(name, "a link name in acm")
+    return {frozenset(p) for p in pairs}
 
 
 @make_thread_safe
@@ -199,11 +229,15 @@ class RobotChecker:
     ) -> None:
         import fcl
 
-        if motion not in ("discrete", "exact"):
+        check_instance(model, RobotModel, "model")
+        if world is not None:
+            check_instance(world, World, "world")
+        self_collision = check_bool(self_collision, "self_collision")
+        if not isinstance(motion, str) or motion not in ("discrete", "exact"):
             raise InputError(f"unknown motion check {motion!r}", hint="use 'discrete' or 'exact'")
         self.motion = motion
 
-        if mode not in MODES:
+        if not isinstance(mode, str) or mode not in MODES:
             raise InputError(
                 f"unknown checker mode {mode!r}", hint=f"use one of {', '.join(MODES)}"
             )
@@ -438,7 +472,7 @@ class RobotChecker:
     def _edge_args(self, q1, q2) -> None:
         """Refuse edge endpoints that are not two (d,) configurations (no broadcasting)."""
         d = (self.spec.n_coords,)
-        if np.shape(q1) != d or np.shape(q2) != d:
+        if np.shape(_numbers(q1, "q1")) != d or np.shape(_numbers(q2, "q2")) != d:
             raise InputError(
                 f"edge endpoints have shapes {np.shape(q1)} and {np.shape(q2)}, expected {d} "
                 f"for joints {list(self.spec.columns)}",
@@ -446,7 +480,7 @@ class RobotChecker:
             )
 
     def _as_batch(self, q) -> np.ndarray:
-        Q = np.asarray(q, dtype=float)
+        Q = _numbers(q, "q")
         Q = np.atleast_2d(Q)
         if Q.ndim != 2 or Q.shape[1] != self.spec.n_coords:
             raise InputError(
@@ -460,7 +494,7 @@ class RobotChecker:
         """Is configuration ``q`` (shape (d,)) in bounds and collision-free?"""
         fast = self._fast
         if fast is not None and self.shapes:
-            q = np.asarray(q, dtype=float)
+            q = _numbers(q, "q")
             if q.shape == (self.spec.n_coords,):  # one compiled call
                 self.state_checks += 1
                 code = fast.check_state(np.ascontiguousarray(q))
@@ -598,6 +632,8 @@ class RobotChecker:
         obstacles it cuts past, where the 1 cm states of :meth:`check_motion` alone can
         step over a corner. Same skipping and the same FCL verdicts as check_motion.
         """
+        self._edge_args(q1, q2)
+        joint_step = check_real(joint_step, "joint_step", lo=1e-9)
         q1 = np.asarray(q1, dtype=float)
         q2 = np.asarray(q2, dtype=float)
         d = q2 - q1

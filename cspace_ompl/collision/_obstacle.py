@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._checks import check_array, check_path, check_str
 from ..errors import SceneError
 from ._shapes import Shape, load_mesh, shape_from_primitive
 
@@ -48,13 +49,16 @@ class Obstacle:
     faces: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
-        if self.kind not in (*_SIZES, "mesh"):
+        check_str(self.name, "obstacle name", error=SceneError)
+        if not isinstance(self.kind, str) or self.kind not in (*_SIZES, "mesh"):
             raise SceneError(
                 f"obstacle kind {self.kind!r} is not supported",
                 element=f"obstacle '{self.name}'",
                 hint="use box, sphere, cylinder, capsule or mesh",
             )
-        size = tuple(float(s) for s in np.atleast_1d(np.asarray(self.size, dtype=float)))
+        where = f"obstacle '{self.name}' size"
+        size = tuple(np.atleast_1d(check_array(self.size, where, finite=False, error=SceneError)))
+        size = tuple(float(s) for s in size)
         want = _SIZES.get(self.kind, 3)
         if len(size) != want:
             raise SceneError(
@@ -80,7 +84,9 @@ class Obstacle:
                 hint="give positive sizes",
             )
         self.size = size
-        self.pose = np.asarray(self.pose, dtype=float)
+        self.pose = check_array(self.pose, f"obstacle '{self.name}' pose", error=SceneError)
+        if self.filename is not None:
+            check_path(self.filename, "filename", error=SceneError)
         if self.pose.shape != (4, 4) or not np.all(np.isfinite(self.pose)):
             raise SceneError("pose must be a finite 4×4 matrix", element=f"obstacle '{self.name}'")
         if self.kind == "mesh":
@@ -96,8 +102,10 @@ class Obstacle:
                     hint="give file: path/to/mesh.stl",
                 )
             return
-        v = np.asarray(self.vertices, dtype=float)
+        v = check_array(self.vertices, f"{where} vertices", finite=False, error=SceneError)
         f = None if self.faces is None else np.asarray(self.faces)
+        if f is not None and f.dtype == object:
+            f = None
         ok = (
             v.ndim == 2
             and v.shape[1] == 3

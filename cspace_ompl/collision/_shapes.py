@@ -28,7 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ModelError
+from .._checks import check_array, check_instance, check_real, check_str
+from ..errors import InputError, ModelError
 
 __all__ = [
     "PRIMITIVES",
@@ -118,6 +119,7 @@ def shape_from_primitive(
     local : (4, 4)
     padding : float
     """
+    _check_primitive(kind, size, local, padding, mesh)
     p = float(padding)
     if kind in PRIMITIVES:
         dims, radius = primitive_dims(kind, size, p)
@@ -143,6 +145,24 @@ def shape_from_primitive(
     raise ModelError(
         f"shape kind {kind!r} is not supported", hint="use box, sphere, cylinder, capsule or mesh"
     )
+
+
+_N_SIZES = {"box": 3, "sphere": 1, "cylinder": 2, "capsule": 2, "cone": 2}
+
+
+def _check_primitive(kind, size, local, padding, mesh) -> None:
+    """The arguments of :func:`shape_from_primitive`, by type and shape."""
+    check_str(kind, "kind", choices=(*_N_SIZES, "mesh"))
+    check_array(local, "local", shape=(4, 4))
+    check_real(padding, "padding", lo=0.0)
+    if kind == "mesh":
+        if not isinstance(mesh, (tuple, list)) or len(mesh) != 2:
+            raise InputError("a mesh shape needs mesh=(vertices, faces)", hint="pass both arrays")
+        check_array(mesh[0], "mesh vertices", shape=(None, 3), finite=False)
+        return
+    dims = check_array(size, f"{kind} size", shape=(_N_SIZES[kind],))
+    if np.any(dims < 0):
+        raise InputError(f"{kind} size {dims.tolist()} is negative", hint="give sizes >= 0")
 
 
 def primitive_dims(kind: str, size, padding: float) -> tuple[tuple[float, ...], float]:
@@ -228,7 +248,10 @@ def load_mesh(path: str, scale=(1.0, 1.0, 1.0), file=None, element=None):
 
 def shape_from_geometry(geom, padding: float = 0.0, file=None, element=None) -> Shape:
     """A padded :class:`Shape` from a URDF :class:`~cspace_ompl.robot.Geometry`."""
-    padding = padding + getattr(geom, "padding", 0.0)
+    from ..robot._urdf import Geometry
+
+    check_instance(geom, Geometry, "geom")
+    padding = check_real(padding, "padding", lo=0.0) + getattr(geom, "padding", 0.0)
     if geom.kind == "mesh":
         mesh = getattr(geom, "mesh", None)
         if mesh is None:

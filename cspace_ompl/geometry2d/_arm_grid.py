@@ -33,6 +33,7 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from numpy.typing import ArrayLike
 
+from cspace_ompl._checks import check_array, check_real, check_sequence
 from cspace_ompl.errors import GeometryError
 
 from ._components import MAX_GRID_CELLS, check_grid_shape
@@ -137,8 +138,13 @@ def joint_positions_from_angles(theta: ArrayLike, lengths: ArrayLike) -> np.ndar
     joints : ndarray, shape (..., n + 1, 2)
         :math:`p_0 = 0, \\dots, p_n` (the tip).
     """
-    t = np.asarray(theta, dtype=np.float64)
-    lengths = np.asarray(lengths, dtype=np.float64)
+    t = check_array(theta, "theta", finite=False, error=GeometryError)
+    lengths = check_array(lengths, "lengths", ndim=1, finite=False, error=GeometryError)
+    if t.ndim == 0 or t.shape[-1] != len(lengths):
+        raise GeometryError(
+            f"theta has shape {t.shape}, expected (..., {len(lengths)}): one angle per link",
+            element="theta",
+        )
     phi = np.cumsum(t, axis=-1)
     steps = lengths[:, None] * np.stack([np.cos(phi), np.sin(phi)], axis=-1)
     joints = np.cumsum(steps, axis=-2)
@@ -188,7 +194,7 @@ def arm_in_collision(
         Exact up to floating-point rounding; pure and thread-safe.
     """
     lengths = _check_lengths(lengths)
-    q = np.asarray(theta, dtype=np.float64)
+    q = check_array(theta, "theta", finite=False, error=GeometryError)
     single = q.ndim == 1
     q2 = q.reshape(1, -1) if single else q
     if q2.ndim != 2 or q2.shape[1] != len(lengths) or not np.all(np.isfinite(q2)):
@@ -427,7 +433,7 @@ def _polygon_hits(
 def _check_lengths(lengths: ArrayLike) -> np.ndarray:
     try:
         arr = np.asarray(lengths, dtype=np.float64).reshape(-1)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         arr = np.array([np.nan])
     if arr.size == 0 or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
         raise GeometryError(
@@ -440,8 +446,8 @@ def _check_lengths(lengths: ArrayLike) -> np.ndarray:
 
 def _check_radius(link_radius: float) -> float:
     try:
-        rho = float(link_radius)
-    except (TypeError, ValueError):
+        rho = check_real(link_radius, "link_radius", finite=False, error=GeometryError)
+    except GeometryError:
         rho = float("nan")
     if not np.isfinite(rho) or rho < 0:
         raise GeometryError(
@@ -458,6 +464,7 @@ def _obstacles_from_spec(
     """Split obstacles into ``(index, cx, cy, r)`` circles and ``(index, polygon)``."""
     circles: list[tuple[int, float, float, float]] = []
     polygons: list[tuple[int, np.ndarray]] = []
+    obstacles = check_sequence(obstacles, "obstacles", error=GeometryError)
     for i, ob in enumerate(obstacles):
         if isinstance(ob, CircleObstacle):
             values = (ob.cx, ob.cy, ob.r)

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from cspace_ompl._checks import check_array, check_int, check_real, check_sequence
 from cspace_ompl.errors import GeometryError
 
 from ._components import check_grid_shape
@@ -51,7 +52,7 @@ from ._minkowski import (
     minkowski_sum,
     minkowski_sum_convex,
 )
-from ._polygon import polygon_from_vertices
+from ._polygon import _vertices, polygon_from_vertices
 
 __all__ = [
     "SE2SliceGrid",
@@ -82,7 +83,8 @@ def rotated_polygon(polygon: ArrayLike, theta: float) -> np.ndarray:
     rotated : ndarray, shape (n, 2)
         Same vertex order (so still CCW), not re-rolled.
     """
-    v = np.asarray(polygon, dtype=np.float64)
+    v = _vertices(polygon, "polygon")
+    theta = check_real(theta, "theta", error=GeometryError)
     c, s = np.cos(theta), np.sin(theta)
     return v @ np.array([[c, s], [-s, c]])
 
@@ -146,8 +148,8 @@ def points_in_convex_polygon(points: ArrayLike, polygon: ArrayLike) -> np.ndarra
         True where :math:`(v_{i+1} - v_i) \\times (p - v_i) \\ge 0` for every
         edge, i.e. inside or on the boundary.
     """
-    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    v = np.asarray(polygon, dtype=np.float64)
+    p = _points(points)
+    v = _vertices(polygon, "polygon")
     inside = np.ones(len(p), dtype=bool)
     for a, b in zip(v, np.roll(v, -1, axis=0), strict=True):
         inside &= (b[0] - a[0]) * (p[:, 1] - a[1]) - (b[1] - a[1]) * (p[:, 0] - a[0]) >= 0.0
@@ -156,7 +158,9 @@ def points_in_convex_polygon(points: ArrayLike, polygon: ArrayLike) -> np.ndarra
 
 def points_in_pieces(points: ArrayLike, pieces: Sequence[np.ndarray]) -> np.ndarray:
     """Whether points lie in the union of convex pieces, shape (N,)."""
-    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    p = _points(points)
+    pieces = check_sequence(pieces, "pieces", what="convex polygons", error=GeometryError)
+    pieces = [_vertices(piece, "a piece") for piece in pieces]
     inside = np.zeros(len(p), dtype=bool)
     for piece in pieces:
         todo = ~inside
@@ -174,7 +178,8 @@ def slice_index_from_theta(theta: ArrayLike, k: int) -> np.ndarray:
     Returns :math:`\\operatorname{round}(\\theta K/2\\pi) \\bmod K`, an int array of
     the shape of ``theta``.
     """
-    t = np.asarray(theta, dtype=np.float64)
+    t = check_array(theta, "theta", error=GeometryError)
+    k = check_int(k, "k", lo=1, error=GeometryError)
     return np.mod(np.rint(t * k / _TWO_PI).astype(np.int64), k)
 
 
@@ -408,8 +413,18 @@ def _edge_normals(v: np.ndarray) -> np.ndarray:
     return np.stack([e[..., 1], -e[..., 0]], axis=-1)
 
 
+def _points(points) -> np.ndarray:
+    """Points as a float (N, 2) array (any array of 2N numbers)."""
+    p = points
+    if not (type(p) is np.ndarray and p.dtype == np.float64):
+        p = check_array(points, "points", finite=False, error=GeometryError)
+    if p.size % 2:
+        raise GeometryError(f"points of shape {p.shape} are not (x, y) pairs", hint="give (N, 2)")
+    return p.reshape(-1, 2)
+
+
 def _as_poses(poses: ArrayLike) -> np.ndarray:
-    q = np.asarray(poses, dtype=np.float64)
+    q = check_array(poses, "poses", finite=False, error=GeometryError)
     if q.ndim == 1:
         q = q.reshape(1, -1)
     if q.ndim != 2 or q.shape[1] != 3 or not np.all(np.isfinite(q)):

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from cspace_ompl._checks import check_array, check_sequence
 from cspace_ompl.errors import GeometryError
 
 __all__ = [
@@ -74,6 +75,7 @@ def check_grid_shape(
         An axis below 2 cells, or more than ``max_cells`` cells; the message
         gives the memory the grid would need.
     """
+    shape = check_sequence(shape, "grid shape", what="cell counts", error=GeometryError)
     for k, r in enumerate(shape):
         if not isinstance(r, int | np.integer) or isinstance(r, bool) or r < 2:
             raise GeometryError(
@@ -114,8 +116,8 @@ def cell_from_config(q: ArrayLike, resolution: int | tuple[int, ...]) -> np.ndar
     cell : ndarray of int, shape (..., n)
         :math:`\\operatorname{round}(q_k R_k / 2\\pi) \\bmod R_k`.
     """
-    q = np.asarray(q, dtype=np.float64)
-    r = np.broadcast_to(np.asarray(resolution, dtype=np.int64), q.shape[-1:])
+    q = check_array(q, "q", error=GeometryError)
+    r = _resolution(resolution, q.shape[-1] if q.ndim else 0)
     return np.mod(np.rint(q * r / _TWO_PI).astype(np.int64), r)
 
 
@@ -131,9 +133,27 @@ def config_from_cell(cell: ArrayLike, resolution: int | tuple[int, ...]) -> np.n
     -------
     q : ndarray, shape (..., n), in :math:`[0, 2\\pi)`
     """
-    c = np.asarray(cell, dtype=np.int64)
-    r = np.broadcast_to(np.asarray(resolution, dtype=np.int64), c.shape[-1:])
+    c = check_array(cell, "cell", error=GeometryError)
+    if np.any(c != np.rint(c)) or np.any(np.abs(c) > 2**62):
+        raise GeometryError("cell indices must be integers", hint="give whole cell indices")
+    c = c.astype(np.int64)
+    r = _resolution(resolution, c.shape[-1] if c.ndim else 0)
     return _TWO_PI * np.mod(c, r) / r
+
+
+def _resolution(resolution, n: int) -> np.ndarray:
+    """Cells per axis, broadcast to ``n`` axes: positive integers."""
+    if isinstance(resolution, int | np.integer) and not isinstance(resolution, bool):
+        r = np.array([int(resolution)])
+    else:
+        r = np.asarray(check_sequence(resolution, "resolution", error=GeometryError))
+        if r.dtype.kind not in "iu":
+            raise GeometryError(f"resolution {resolution!r} is not whole numbers", hint="e.g. 200")
+    if n == 0 or np.any(r < 1) or r.size not in (1, n):
+        raise GeometryError(
+            f"resolution {resolution!r} does not give {n} positive cell counts", hint="e.g. 200"
+        )
+    return np.broadcast_to(r.astype(np.int64), (n,))
 
 
 @dataclass(frozen=True)
@@ -312,7 +332,7 @@ def torus_grid_path(free: ArrayLike, q_start: ArrayLike, q_goal: ArrayLike) -> n
 
 
 def _as_configs(q: ArrayLike, n: int) -> np.ndarray:
-    q = np.asarray(q, dtype=np.float64)
+    q = check_array(q, "configuration", finite=False, error=GeometryError)
     if q.shape[-1:] != (n,) or q.ndim > 2 or not np.all(np.isfinite(q)):
         raise GeometryError(
             f"has shape {q.shape} or non-finite values, expected finite angles of shape "

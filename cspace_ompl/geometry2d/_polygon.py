@@ -35,11 +35,11 @@ from __future__ import annotations
 import json
 import math
 import os
-from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from cspace_ompl._checks import check_array, check_path
 from cspace_ompl.errors import GeometryError
 
 __all__ = [
@@ -78,7 +78,7 @@ def signed_area(vertices: ArrayLike) -> float:
         A = \\tfrac12 \\sum_{i=0}^{n-1} (x_i y_{i+1} - x_{i+1} y_i),
         \\qquad (x_n, y_n) = (x_0, y_0).
     """
-    v = np.asarray(vertices, dtype=np.float64)
+    v = _vertices(vertices)
     # Shift to the first vertex so the products stay small (less cancellation).
     d = v - v[0]
     x, y = d[:, 0], d[:, 1]
@@ -99,7 +99,7 @@ def rolled_to_lowest_vertex(vertices: ArrayLike) -> np.ndarray:
         The same cyclic sequence, starting at the vertex that is smallest in
         ``(y, x)`` lexicographic order (lowest, then leftmost).
     """
-    v = np.asarray(vertices, dtype=np.float64)
+    v = _vertices(vertices)
     # O(n): the lowest y, then the leftmost among the (few) ties.
     ties = np.flatnonzero(v[:, 1] == v[:, 1].min())
     start = int(ties[np.argmin(v[ties, 0])])
@@ -122,7 +122,7 @@ def is_convex(polygon: ArrayLike) -> bool:
         :math:`(v_i - v_{i-1}) \\times (v_{i+1} - v_i)` is positive for all
         :math:`i`. For a simple CCW polygon that is equivalent to convexity.
     """
-    v = np.asarray(polygon, dtype=np.float64)
+    v = _vertices(polygon, "polygon")
     e_out = _edges(v)
     e_in = _previous(e_out)
     return bool((_cross(e_in, e_out) > 0.0).all())
@@ -257,7 +257,7 @@ def polygon_from_json(path: str | os.PathLike[str]) -> np.ndarray:
     from .._readers import decode_utf8, read_bounded
     from .._yaml import json_guard
 
-    path = Path(path)
+    path = check_path(path, "path", error=GeometryError)
     if not path.exists():
         raise GeometryError(
             "cannot be read (No such file or directory)",
@@ -332,6 +332,15 @@ def assert_polygon_equal(
             f"polygons differ in vertex count: {len(a)} != {len(d)}\nactual:\n{a}\ndesired:\n{d}"
         )
     np.testing.assert_allclose(a, d, atol=atol, rtol=rtol)
+
+
+def _vertices(v, name: str = "vertices") -> np.ndarray:
+    """``v`` as a float (n, 2) array with n >= 1 (as is when it is one: the hot path)."""
+    if not (type(v) is np.ndarray and v.dtype == np.float64 and v.ndim == 2 and v.shape[1] == 2):
+        v = check_array(v, name, shape=(None, 2), finite=False, error=GeometryError)
+    if not len(v):
+        raise GeometryError(f"{name} has no vertices", hint="give a list of [x, y] pairs")
+    return v
 
 
 def _edges(v: np.ndarray) -> np.ndarray:

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import check_array, check_real, check_str
 from ..errors import InputError
 from ..topology import matrix_from_quaternion
 
@@ -51,7 +52,7 @@ def _euler_xyz(r: np.ndarray) -> np.ndarray:
 
 
 def _vector(value, n: int, what: str) -> np.ndarray:
-    v = np.asarray(value, dtype=float).reshape(-1)
+    v = check_array(value, what, finite=False).reshape(-1)
     if v.shape != (n,) or not np.all(np.isfinite(v)):
         raise InputError(f"{what} must be {n} finite numbers, got {value!r}")
     return v
@@ -97,6 +98,12 @@ class PoseTarget:
 
     def __post_init__(self) -> None:
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731
+        check_str(self.link, "link")
+        if self.frame is not None:
+            check_str(self.frame, "frame")
+        if self.free_axis is not None:
+            check_str(self.free_axis, "free_axis", choices=tuple(AXES))
+        check_str(self.parameterization, "parameterization", choices=PARAMETERIZATIONS)
         if self.position is not None:
             set_("position", _vector(self.position, 3, "position"))
         elif self.orientation is None:
@@ -107,11 +114,11 @@ class PoseTarget:
             if n < 1e-9:
                 raise InputError("orientation quaternion has zero length", hint="give [x, y, z, w]")
             set_("orientation", q / n)
-        tol_p = float(self.position_tolerance)
+        tol_p = check_real(self.position_tolerance, "position_tolerance", finite=False)
         if not (np.isfinite(tol_p) and tol_p > 0):
             raise InputError(f"position tolerance {self.position_tolerance!r} must be > 0")
         set_("position_tolerance", tol_p)
-        tol_o = np.asarray(self.orientation_tolerance, dtype=float)
+        tol_o = check_array(self.orientation_tolerance, "orientation_tolerance", finite=False)
         if tol_o.shape not in ((), (3,)) or not np.all(tol_o > 0) or np.any(np.isnan(tol_o)):
             raise InputError(
                 f"orientation tolerance {self.orientation_tolerance!r} must be one angle > 0 "
@@ -137,7 +144,7 @@ class PoseTarget:
                 hint=f"use one of {', '.join(PARAMETERIZATIONS)}",
             )
         if self.offset is not None:
-            off = np.asarray(self.offset, dtype=float)
+            off = check_array(self.offset, "offset", finite=False)
             if off.shape == (3,):
                 m = np.eye(4)
                 m[:3, 3] = off

@@ -135,8 +135,8 @@ class _DirectStateChecker(StateChecker):
     The same verdicts as ``checker.is_valid(q)`` with less Python in between: the
     state's reals are serialised into a buffer of this object's own (one C++
     call, no allocation), and the undecorated method is called under the
-    checker's lock, which this object takes itself -- the public method's API
-    guard and lock wrapper are skipped, not the lock. The buffer is only written
+    checker's lock, which this object takes itself -- the public method's lock
+    wrapper is skipped, not the lock. The buffer is only written
     under that lock, so PRM's two threads stay correct.
     """
 
@@ -237,7 +237,7 @@ def _edge_function(check_motion, metric: str):
 
 
 #: function -> does it take ``metric=``? (``inspect.signature`` costs about 0.5 ms
-#: per plan on a guarded method; the answer never changes for a function). Weak
+#: per plan on a wrapped method; the answer never changes for a function). Weak
 #: keys: a cached function is not kept alive.
 _TAKES_METRIC: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 

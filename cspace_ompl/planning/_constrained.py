@@ -374,9 +374,9 @@ def plan_constrained(checker, start, goal, constraint: PathConstraint, *, planne
     t0 = _time.perf_counter()
     status = ss.solve(remaining)
     plan_time = _time.perf_counter() - t0
-    if con.error is not None:
+    if con.error is not None:  # the constraint is the library's own code: raised as itself
         err, con.error = con.error, None
-        raise PlanningError(f"the path constraint raised {type(err).__name__}: {err}") from err
+        raise err
     exact = bool(ss.haveExactSolutionPath())
     path = np.empty((0, n))
     simplify_time = 0.0

@@ -150,7 +150,7 @@ class _Joint:
     def __init__(self, spec, q, tol, what):
         try:
             self.q = spec.check_config(q, what)
-        except Exception as exc:  # InputError: name the alternative
+        except CspaceError as exc:  # InputError: name the alternative
             raise PlanningError(getattr(exc, "message", str(exc)), element=what) from None
         self.spec, self.tol = spec, tol
 

@@ -184,9 +184,11 @@ def read_joint_limits(path: str | os.PathLike[str]) -> tuple[Limits, tuple[float
     TrajectoryError, SceneError
         An unreadable file, an unknown key, a limit that is not a positive number.
     """
+    from .._checks import check_path
     from .._readers import read_yaml_file
     from ..errors import SceneError
 
+    check_path(path, "path")
     data = read_yaml_file(path, "joint limits", SceneError)
     if data is None:
         data = {}

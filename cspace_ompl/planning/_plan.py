@@ -14,6 +14,7 @@ import numpy as np
 from ..errors import CspaceError, InputError, PlanningError
 from ..spaces._spec import Spec, _check_metric
 from . import _forest
+from ._blame import user_raised
 from ._goals import is_goal_object, prepare_goal_for_plan
 from ._registry import get_planner
 from ._result import PlanResult
@@ -90,6 +91,8 @@ def _check_endpoint(spec: Spec, q, what: str, state_fn, checker) -> np.ndarray:
     except CspaceError:
         raise
     except Exception as exc:
+        if not user_raised(exc, (state_fn,)):
+            raise  # the library's own checker failed: a bug, not the user's checker
         raise PlanningError(
             f"the validity checker raised {type(exc).__name__}: {exc} on the {what}",
             element=what,
@@ -177,9 +180,10 @@ def _simplify(ps, path, deadline: float) -> None:
             return
 
 
-def _shortcut(path, edge_fn, spec, metric, seed, deadline):
+def _shortcut(path, edge_fn, spec, metric, seed, deadline, users=()):
     """:func:`._shortcut.shortcut_path` with the plan's edge check; returns the new
-    path and the number of edge checks it made."""
+    path and the number of edge checks it made. ``users``: the checks plan() was
+    given, whose own exceptions are the user's (:func:`._blame.user_raised`)."""
     from ._shortcut import shortcut_path
 
     calls = 0
@@ -192,6 +196,8 @@ def _shortcut(path, edge_fn, spec, metric, seed, deadline):
         except CspaceError:
             raise
         except Exception as exc:
+            if not user_raised(exc, users):
+                raise  # the library's own checker failed: a bug
             raise PlanningError(
                 f"the validity checker raised {type(exc).__name__}: {exc}",
                 hint="fix the checker; it must return True or False",
@@ -210,8 +216,12 @@ def _verify(si, path) -> bool:
     return all(si.checkMotion(a, b) for a, b in itertools.pairwise(states))
 
 
-def _raise_callback_error(*callbacks) -> None:
+def _raise_callback_error(*callbacks, users=()) -> None:
     """Re-raise the first exception a callback caught inside OMPL.
+
+    An exception of one of the user's checks ``users`` becomes a
+    :class:`PlanningError` naming it; any other is the library's own and is
+    raised as itself (:func:`._blame.user_raised`).
 
     The stored exception's traceback reaches this function's caller frame, which
     owns the OMPL objects, which own the callback: a cycle through C++ that the
@@ -223,6 +233,8 @@ def _raise_callback_error(*callbacks) -> None:
             continue
         cb.error = None
         if isinstance(err, (CspaceError, KeyboardInterrupt, SystemExit)):
+            raise err
+        if not user_raised(err, users):
             raise err
         raise PlanningError(
             f"the validity checker raised {type(err).__name__}: {err}",
@@ -262,10 +274,11 @@ class _Checks:
     """The two OMPL callbacks of one plan -- the state checker and the edge validator
     (None when OMPL's discrete validator checks edges) -- and their deadline."""
 
-    def __init__(self, state, edge) -> None:
+    def __init__(self, state, edge, users=()) -> None:
         self.state = state
         self.edge = edge
         self.both = (state,) if edge is None else (state, edge)
+        self.users = users  # the checks plan() was given (see _raise_callback_error)
 
     def set_deadline(self, t: float) -> None:
         for cb in self.both:
@@ -285,7 +298,7 @@ class _Checks:
             cb.cutoff = False
 
     def raise_errors(self, *others) -> None:
-        _raise_callback_error(*self.both, *others)
+        _raise_callback_error(*self.both, *others, users=self.users)
 
     def motion_checks(self, si) -> int:
         if self.edge is not None:
@@ -583,7 +596,8 @@ def _setup(q: _Query, resolution, params):
     si = ss.getSpaceInformation()
     cutoff = cutoff_time(q.deadline, q.time, info.cutoff_safe)
     checks = _Checks(
-        *make_callbacks(si, ospace, q.checker, q.state_fn, q.check_motion, metric, cutoff)
+        *make_callbacks(si, ospace, q.checker, q.state_fn, q.check_motion, metric, cutoff),
+        users=(q.state_fn, q.check_motion),
     )
     si.setStateValidityChecker(checks.state)
     if checks.edge is not None:
@@ -647,7 +661,7 @@ def _solve(q: _Query, ss, ospace, checks: _Checks, goal_obj) -> tuple[str, bool,
             status = ss.solve(ptc)
         except CspaceError:
             raise
-        except (RuntimeError, TypeError, ValueError, OverflowError, MemoryError) as exc:
+        except (RuntimeError, ValueError, OverflowError, MemoryError) as exc:  # OMPL's C++
             raise PlanningError(f"OMPL planner {q.info.name} failed: {exc}") from None
         checks.raise_errors(goal_obj)
         return status.asString()
@@ -701,7 +715,8 @@ def _simplify_path(q: _Query, si, ospace, checks: _Checks, path, plan_time: floa
                     approved.add((np.asarray(q1).tobytes(), np.asarray(q2).tobytes()))
                 return ok
 
-        path, extra = _shortcut(path, shortcut_fn, q.spec, q.metric, q.seed, deadline)
+        users = (q.state_fn, q.check_motion, dense)
+        path, extra = _shortcut(path, shortcut_fn, q.spec, q.metric, q.seed, deadline, users)
         checks.edge.count += extra
     else:
         opath = ospace.path_from_configs(si, path)

@@ -118,6 +118,8 @@ def planner_names() -> list[str]:
 
 def get_planner(name: str) -> PlannerInfo:
     """Look a planner up by name (case-insensitive); unknown names list the valid ones."""
+    if not isinstance(name, str):
+        raise PlanningError(f"planner name {name!r} is not a string", hint="give a planner name")
     if name in PLANNERS:
         return PLANNERS[name]
     by_lower = {k.lower(): v for k, v in PLANNERS.items()}

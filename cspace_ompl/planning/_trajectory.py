@@ -38,7 +38,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._checks import check_array, check_instance, check_str
 from ..errors import TrajectoryError
+from ..spaces._spec import Spec
 from ._limits import Limits, resolve_limits
 from ._timing import BlendedPath, PartPath, TimingMap
 
@@ -405,6 +407,9 @@ def retime(
         A missing limit; a path that collides on one of its own edges.
     """
     t_begin = _time.perf_counter()
+    check_instance(spec, Spec, "spec")
+    path = check_array(path, "path", finite=False, error=TrajectoryError)
+    check_str(metric, "metric", choices=("wrapped", "naive"))
     if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
         raise TrajectoryError(f"dt {dt!r} must be a positive number of seconds", hint="e.g. 0.01")
     if isinstance(limits, Limits):

@@ -19,11 +19,20 @@ from __future__ import annotations
 from collections.abc import Iterable
 from itertools import combinations
 
+from .._checks import check_instance, check_sequence, check_str
+
 __all__ = ["adjacent_link_pairs", "rigid_bodies"]
+
+
+def _check_model(model) -> None:
+    from ._model import RobotModel  # it imports this module
+
+    check_instance(model, RobotModel, "model")
 
 
 def rigid_bodies(model) -> dict[str, int]:
     """Link name → index of its rigid body (links joined by fixed joints share one)."""
+    _check_model(model)
     parent = {name: name for name in model.links}
 
     def find(x: str) -> str:
@@ -54,9 +63,12 @@ def adjacent_link_pairs(model, links_with_geometry: Iterable[str]) -> set[frozen
         ``frozenset((link_a, link_b))`` for every such pair of links with
         geometry.
     """
+    _check_model(model)
+    geom = set(check_sequence(links_with_geometry, "links_with_geometry", what="link names"))
+    for name in geom:
+        check_str(name, "a link name")
     attached = getattr(model, "attached", {})
     body = rigid_bodies(model)
-    geom = set(links_with_geometry)
     # an attached object is exempt against its link and touch links only
     exempt = {
         frozenset((name, other))

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._checks import check_instance, check_mapping, check_real, check_sequence, check_str
 from ..errors import ModelError
 from ._model import RobotModel
 from ._urdf import Geometry, JointData, LinkData
@@ -52,6 +53,14 @@ class AttachedObject:
     shapes: list[Geometry]
     touch_links: tuple[str, ...] = field(default_factory=tuple)
 
+    def __post_init__(self) -> None:
+        check_str(self.name, "name")
+        check_str(self.link, "link")
+        for g in check_sequence(self.shapes, "shapes", what="Geometry objects"):
+            check_instance(g, Geometry, "an attached shape")
+        for t in check_sequence(self.touch_links, "touch_links", what="link names"):
+            check_str(t, "a touch link")
+
 
 def _scaled(g: Geometry, s: float) -> Geometry:
     if g.kind == "mesh":
@@ -79,6 +88,14 @@ def derived_model(
         An unknown link, an object named like a link, a negative padding or a
         non-positive scale.
     """
+    check_instance(model, RobotModel, "model")
+    for obj in check_sequence(attached, "attached", what="AttachedObject objects"):
+        check_instance(obj, AttachedObject, "an attached object")
+    for kind, values in (("link_padding", link_padding), ("link_scale", link_scale)):
+        if values is not None:
+            for name, v in check_mapping(values, kind, what="a mapping of link names").items():
+                check_str(name, f"a link name in {kind}")
+                check_real(v, f"{kind}['{name}']", finite=False, error=ModelError)
     if not attached and not link_padding and not link_scale:
         return model
     out = copy.copy(model)

@@ -6,6 +6,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from .._checks import check_instance, check_mapping, check_sequence, check_str
 from .._quirks import warn_quirk
 from ..errors import ModelError
 from ..spaces._spec import Spec
@@ -71,6 +72,12 @@ class JointGroup:
         joints: Sequence[str] | None = None,
         fixed: Mapping[str, float | Sequence[float]] | None = None,
     ) -> None:
+        check_instance(model, RobotModel, "model")
+        if joints is not None:
+            for n in check_sequence(joints, "joints", what="joint names"):
+                check_str(n, "a joint name")
+        if fixed is not None:
+            check_mapping(fixed, "fixed", what="a mapping of joint names to values")
         self.model = model
         full = model.spec
         if full is None:
@@ -126,6 +133,7 @@ class JointGroup:
 
     def set_fixed(self, name: str, value) -> None:
         """Hold joint ``name`` (outside the group) at ``value``."""
+        check_str(name, "a fixed joint's name")
         full = self.model.spec
         comp_index = {c.name: i for i, c in enumerate(full.components)}
         if name in self.model.mimic_joints:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._checks import check_array, check_instance
 from ..errors import InputError
 from ..topology import matrix_from_quaternion
 from ._model import RobotModel
@@ -27,6 +28,12 @@ def rotation_about_axis(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
 
     .. math:: R = I + \\sin θ\\, K + (1 - \\cos θ) K^2
     """
+    axis = check_array(axis, "axis", shape=(3,))
+    return _rotation_about_axis(axis, check_array(angle, "angle", ndim=1))
+
+
+def _rotation_about_axis(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """:func:`rotation_about_axis` without the argument checks (forward kinematics)."""
     x, y, z = axis
     k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
     s = np.sin(angle)[:, None, None]
@@ -56,6 +63,7 @@ class Kinematics:
     """
 
     def __init__(self, model: RobotModel) -> None:
+        check_instance(model, RobotModel, "model")
         self.model = model
         self.link_names = [model.root] + [j.child for j in model.joints]
         self.link_index = {n: i for i, n in enumerate(self.link_names)}
@@ -99,10 +107,13 @@ class Kinematics:
         -------
         ndarray, shape (L, 4, 4) or (N, L, 4, 4)
         """
-        Q = np.asarray(q, dtype=float)
+        try:
+            Q = np.asarray(q, dtype=float)
+        except (TypeError, ValueError, OverflowError):
+            Q = np.full((1, 0, 0), np.nan)  # not numbers: refused by the shape check below
         single = Q.ndim == 1
         Q = np.atleast_2d(Q)
-        if Q.shape[1] != self.n_coords:
+        if Q.ndim != 2 or Q.shape[1] != self.n_coords:
             raise InputError(
                 f"configuration has {Q.shape[1]} values, the robot has {self.n_coords}",
                 hint=f"give the full configuration in the order {list(self.model.spec.columns)}",
@@ -124,14 +135,14 @@ class Kinematics:
             m = np.zeros((n, 4, 4))
             m[:, 3, 3] = 1.0
             if jtype in ("revolute", "continuous"):
-                m[:, :3, :3] = rotation_about_axis(axis, val)
+                m[:, :3, :3] = _rotation_about_axis(axis, val)
             elif jtype == "prismatic":
                 m[:, :3, :3] = np.eye(3)
                 m[:, :3, 3] = val[:, None] * axis
             elif jtype == "planar":
                 local = np.zeros((n, 3))
                 local[:, 0], local[:, 1] = vals[:, 0], vals[:, 1]
-                rot = rotation_about_axis(np.array([0.0, 0.0, 1.0]), vals[:, 2])
+                rot = _rotation_about_axis(np.array([0.0, 0.0, 1.0]), vals[:, 2])
                 m[:, :3, :3] = pframe @ rot @ pframe.T
                 m[:, :3, 3] = local @ pframe.T
             else:  # floating
@@ -142,5 +153,10 @@ class Kinematics:
 
     def link_pose(self, q, link: str) -> np.ndarray:
         """Pose of one link, (4, 4) or (N, 4, 4)."""
+        if not isinstance(link, str) or link not in self.link_index:
+            raise InputError(
+                f"robot '{self.model.name}' has no link {link!r}",
+                hint=f"use one of {', '.join(self.link_names[:20])}",
+            )
         poses = self.link_poses(q)
         return poses[..., self.link_index[link], :, :]

@@ -31,6 +31,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import (
+    check_array,
+    check_instance,
+    check_mapping,
+    check_path,
+    check_real,
+    check_sequence,
+    check_str,
+)
 from ..errors import InputError, ModelError
 from ..spaces._base import Component
 from ..spaces._components import CircleComponent, IntervalComponent
@@ -48,6 +57,27 @@ _SUBSPACE = {
     "floating": "SE(3)",
     "fixed": "-",
 }
+
+
+def _check_model_options(base, bounds, workspace, package_roots, rot_weight, virtual_joint):
+    """The keyword arguments of :class:`RobotModel` and :func:`load_robot`, by type."""
+    if base is not None:
+        check_str(base, "base")  # its value: _add_virtual_base names the choices
+    if bounds is not None:
+        for name, b in check_mapping(bounds, "bounds", what="a mapping of joint names").items():
+            check_str(name, "a joint name in bounds")
+            check_array(b, f"bounds['{name}']", finite=False)
+    if workspace is not None:
+        check_array(workspace, "workspace", shape=(2, 3), finite=False)
+    for root in check_sequence(package_roots, "package_roots", what="folders"):
+        check_path(root, "a package root")
+    if rot_weight is not None:
+        check_real(rot_weight, "rot_weight", lo=0.0)
+    if virtual_joint is not None:
+        vj = check_mapping(virtual_joint, "virtual_joint", what="a mapping (name, type, ...)")
+        for key, value in vj.items():
+            if value is not None:
+                check_str(value, f"virtual_joint['{key}']")
 
 
 def _bounds_for(joint: JointData, n: int, bounds, workspace, file) -> tuple[tuple, tuple]:
@@ -164,6 +194,8 @@ class RobotModel:
         rot_weight: float | None = None,
         virtual_joint: Mapping[str, str] | None = None,
     ) -> None:
+        check_instance(data, UrdfData, "data", what="UrdfData (from parse_urdf)")
+        _check_model_options(base, bounds, workspace, package_roots, rot_weight, virtual_joint)
         self.file = data.file
         self.name = data.name
         self.links: dict[str, LinkData] = dict(data.links)
@@ -420,6 +452,8 @@ def load_robot(
         For anything wrong with the file (see :func:`parse_urdf`), an unknown
         base, or a planar/floating joint without bounds.
     """
+    check_path(path, "path")
+    _check_model_options(base, bounds, workspace, package_roots, rot_weight, virtual_joint)
     data = parse_urdf(path, package_roots, allow_absolute)
     return RobotModel(
         data,

@@ -22,6 +22,7 @@ import os
 from collections.abc import Sequence
 from pathlib import Path
 
+from .._checks import check_bool, check_path, check_sequence, check_str
 from .._quirks import warn_quirk
 from ..errors import ModelError
 
@@ -58,8 +59,11 @@ def resolve_resource(
     element : str, optional
         Where the URI appears, for error messages.
     """
-    urdf_dir = Path(urdf_file).resolve().parent
-    roots = [Path(r).resolve() for r in package_roots]
+    check_str(uri, "uri")
+    urdf_dir = check_path(urdf_file, "urdf_file").resolve().parent
+    roots = check_sequence(package_roots, "package_roots", what="folders")
+    roots = [check_path(r, "a package root").resolve() for r in roots]
+    check_bool(allow_absolute, "allow_absolute")
     if uri.startswith("package://"):
         rest = uri[len("package://") :]
         if rest.startswith("/") and rest.strip("/"):

@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
+from .._checks import check_path
 from .._quirks import warn_quirk
 from ..errors import ModelError
 from ._model import RobotModel
@@ -203,6 +204,7 @@ def parse_srdf(path: str | os.PathLike[str]) -> Srdf:
     type, ...) are skipped here too, each with a :class:`QuirkWarning`. Names
     the URDF lacks are dropped by :meth:`Srdf.for_model`.
     """
+    check_path(path, "path")
     file = str(path)
     root, _ = read_xml(path, "SRDF")
     if root.tag != "robot":

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._checks import check_bool, check_path, check_sequence
 from .._quirks import grouped_quirks, warn_quirk
 from ..errors import ModelError
 from ._resources import resolve_resource
@@ -429,6 +430,10 @@ def parse_urdf(
         bad numbers, dangling or duplicate names, a link with two parents, a
         kinematic loop, several roots, mimic problems and missing meshes.
     """
+    check_path(path, "path")
+    for root in check_sequence(package_roots, "package_roots", what="folders"):
+        check_path(root, "a package root")
+    check_bool(allow_absolute, "allow_absolute")
     with grouped_quirks():
         return _parse_urdf(path, package_roots, allow_absolute)
 

@@ -23,8 +23,16 @@ from pathlib import Path
 
 import numpy as np
 
+from .._checks import (
+    check_array,
+    check_instance,
+    check_path,
+    check_real,
+    check_sequence,
+    check_str,
+)
 from .._quirks import warn_quirk
-from ..errors import CspaceError, SceneError
+from ..errors import CspaceError, InputError, SceneError
 from ..robot._attached import derived_model
 from ..robot._group import fix_start_bounds
 from ._fields import Doc, join
@@ -141,6 +149,20 @@ def _base_bounds(vj, workspace, states) -> dict | None:
     return {vj["name"]: box[:, :n].T.tolist()}
 
 
+def _check_problem_arguments(scene_file, request_file, urdf, srdf, package_roots, cache, planner):
+    check_path(scene_file, "scene_file")
+    check_path(request_file, "request_file")
+    check_path(urdf, "urdf")
+    if srdf is not None:
+        check_path(srdf, "srdf")
+    for root in check_sequence(package_roots, "package_roots", what="folders"):
+        check_path(root, "a package root")
+    if cache is not None:
+        check_instance(cache, ModelCache, "cache")
+    if planner is not None:
+        check_instance(planner, PlannerSettings, "planner")
+
+
 def load_moveit_problem(
     scene_file: str | os.PathLike[str],
     request_file: str | os.PathLike[str],
@@ -189,6 +211,18 @@ def load_moveit_problem(
     from ._fields import read_yaml
     from ._moveit import _Doc, load_motion_plan_request, load_planning_scene
 
+    _check_problem_arguments(scene_file, request_file, urdf, srdf, package_roots, cache, planner)
+    for name, value in (("start", start), ("goal", goal)):
+        if value is not None:
+            check_str(value, name)
+    if resolution is not None:
+        check_real(resolution, "resolution")
+    if not isinstance(self_collision, bool) and not (
+        isinstance(self_collision, str) and self_collision == "auto"
+    ):
+        raise InputError(f"self_collision {self_collision!r} is not True, False or 'auto'")
+    if workspace is not None:
+        check_array(workspace, "workspace", shape=(2, 3))
     cache = cache if cache is not None else ModelCache()
     roots = [Path(p) for p in package_roots]
     base_model = cache.model(Path(urdf), package_roots=roots)

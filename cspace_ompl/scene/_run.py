@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from .._checks import check_instance, check_mapping, check_str
 from ..errors import CspaceError
 
 __all__ = ["check_expect", "effective_expect", "error_row", "result_row"]
@@ -16,7 +17,12 @@ __all__ = ["check_expect", "effective_expect", "error_row", "result_row"]
 
 def result_row(problem: str, query: str, res) -> dict[str, Any]:
     """The JSON row of one planned query (keys of the ``plan --json`` contract)."""
-    d = res.to_dict()
+    from ..planning._result import PlanResult
+
+    check_str(problem, "problem")
+    if query is not None:
+        check_str(query, "query")
+    d = check_instance(res, PlanResult, "res").to_dict()
     return {
         "problem": problem,
         "query": query,
@@ -52,6 +58,12 @@ def error_row(problem: str, query: str | None, err: BaseException) -> dict[str, 
 
 def effective_expect(scene, query) -> dict:
     """Scene-level expectations overridden by the query's own."""
+    from ._model import Query, Scene
+
+    if scene is not None:
+        check_instance(scene, Scene, "scene")
+    if query is not None:
+        check_instance(query, Query, "query")
     out = dict(scene.expect) if scene is not None else {}
     if query is not None:
         out.update(query.expect)
@@ -66,6 +78,10 @@ def check_expect(expect: dict, outcome) -> list[str]:
     * ``solvable: true|false`` -- the query must (not) be solved exactly;
     * ``max_length: L`` -- a solved path must be at most L long under the true metric.
     """
+    from ..planning._result import PlanResult
+
+    check_mapping(expect, "expect", what="a mapping (error, solvable, max_length)")
+    check_instance(outcome, (PlanResult, BaseException), "outcome", what="PlanResult or exception")
     failures = []
     want_error = expect.get("error")
     if isinstance(outcome, BaseException):

@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import check_instance, check_path, check_real, check_str
 from ..errors import CspaceError, SceneError
 from ._fields import Doc, join, read_yaml
 from ._model import ModelCache, PlannerSettings, Query, Scene, make_checker
@@ -69,6 +70,9 @@ OBSTACLE_TYPES = ("box", "sphere", "cylinder", "capsule", "cone", "mesh")
 
 def pose_matrix(pose, path: str, file) -> np.ndarray:
     """A 4×4 pose from ``{xyz: [...], quat: [x, y, z, w]}`` or ``{xyz, rpy}``."""
+    check_str(path, "path")
+    if file is not None:
+        check_path(file, "file")
     return _pose(Doc(file), pose, path)
 
 
@@ -250,6 +254,13 @@ def load_scene(
     SceneError, ModelError
         Anything wrong with the file, its robot or its obstacles.
     """
+    check_path(path, "path")
+    if cache is not None:
+        check_instance(cache, ModelCache, "cache")
+    if resolution is not None:
+        check_real(resolution, "resolution")
+    if self_collision is not None:
+        check_str(self_collision, "self_collision", choices=("auto", "on", "off"))
     doc = Doc(path)
     cache = cache if cache is not None else ModelCache()
     base = Path(path).resolve().parent

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._checks import check_instance, check_path, check_sequence, check_str
 from ..errors import SceneError
 
 __all__ = ["PathReport", "load_path_document", "metric_of", "path_from_json", "validate_path"]
@@ -71,7 +72,10 @@ def validate_path(checker, path, metric: str = "wrapped", joint_step: float = 0.
     most :data:`DENSE_BATCH` states.
     """
     from .._ranges import check_state_budget, check_step
+    from ..collision._checker import RobotChecker
 
+    check_instance(checker, RobotChecker, "checker")
+    check_str(metric, "metric", choices=("wrapped", "naive"))
     joint_step = check_step(joint_step, "joint step", floor=MIN_JOINT_STEP, error=SceneError)
     spec = checker.spec
     try:
@@ -146,7 +150,12 @@ def path_from_json(path: str | os.PathLike[str], columns, query: str | None = No
     With ``joint_names`` the columns are reordered to ``columns``; a missing
     column is an error.
     """
-    p = Path(path)
+    p = check_path(path, "path")
+    columns = check_sequence(columns, "columns", what="joint names")
+    for c in columns:
+        check_str(c, "a column name")
+    if query is not None:
+        check_str(query, "query")
     data = load_path_document(p)
     if isinstance(data, list) and data and isinstance(data[0], dict):
         if not all(isinstance(r, dict) for r in data):

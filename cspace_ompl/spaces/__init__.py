@@ -44,16 +44,16 @@ __all__ = [
 
 from .._api_guard import guard_namespace
 
-guard_namespace(globals(), __all__)  # wrong argument types -> InputError
+guard_namespace(globals(), __all__)  # a call that does not fit a signature -> InputError
 
 
 def __getattr__(name: str):
     # OmplSpace imports OMPL; keep `import cspace_ompl.spaces` light without it.
     if name == "OmplSpace":
-        from .._api_guard import _guard_class
         from ._ompl_space import OmplSpace
 
-        return _guard_class(OmplSpace)
+        guard_namespace({"OmplSpace": OmplSpace}, ["OmplSpace"])  # its constructor's facade
+        return OmplSpace
     from ._deprecated import OLD_NAMES, deprecated_component
 
     if name in OLD_NAMES:

@@ -29,6 +29,7 @@ from typing import ClassVar, NamedTuple
 
 import numpy as np
 
+from .._checks import check_array, check_str
 from ..errors import InputError
 from ..topology._circle import signed_arc, wrap
 from ..topology._common import TWO_PI
@@ -79,8 +80,9 @@ def angle_motion(a, b, metric: str):
 
 def check_bounds(name: str, lower, upper, n: int) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """``(lower, upper)`` as float tuples of length ``n``; InputError when they do not fit."""
-    lo = np.asarray(lower, dtype=float).reshape(-1)
-    hi = np.asarray(upper, dtype=float).reshape(-1)
+    check_str(name, "component name")
+    lo = check_array(lower, "lower bound", finite=False).reshape(-1)
+    hi = check_array(upper, "upper bound", finite=False).reshape(-1)
     if lo.shape != (n,) or hi.shape != (n,):
         raise InputError(
             f"bounds have {lo.size} lower and {hi.size} upper values",
@@ -134,6 +136,9 @@ class Component:
     #: Local columns ``(i, j)`` whose changes count as one Euclidean step in
     #: :meth:`reach_bound` (``hypot(Δq_i, Δq_j)``: SE(2)'s x and y), if any.
     hypot_pair: ClassVar[tuple[int, int] | None] = None
+
+    def __post_init__(self) -> None:
+        check_str(self.name, "component name")
 
     @property
     def columns(self) -> tuple[str, ...]:

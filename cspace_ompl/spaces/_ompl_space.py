@@ -43,6 +43,7 @@ from itertools import repeat
 
 import numpy as np
 
+from .._checks import check_instance
 from .._ompl import ob, og
 from ..topology._common import TWO_PI
 from ._spec import Spec, _check_metric
@@ -69,6 +70,7 @@ class OmplSpace:
     """
 
     def __init__(self, spec: Spec, metric: str = "wrapped", *, uniform_only: bool = False) -> None:
+        check_instance(spec, Spec, "spec")
         _check_metric(metric)
         self.spec = spec
         self.metric = metric

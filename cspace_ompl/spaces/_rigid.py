@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import check_real
 from ..errors import InputError
 from ..topology import (
     DEFAULT_SE2_WEIGHT,
@@ -127,6 +128,7 @@ class _RigidBody:
         lo, hi = check_bounds(self.name, self.lower, self.upper, self._nt)
         object.__setattr__(self, "lower", lo)
         object.__setattr__(self, "upper", hi)
+        check_real(self.rot_weight, "rot_weight", finite=False)
         if not np.isfinite(self.rot_weight) or self.rot_weight < 0:
             raise InputError(
                 f"rotation weight {self.rot_weight} is invalid",

@@ -27,6 +27,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
+from .._checks import check_array, check_int, check_sequence
 from ..errors import InputError
 from ._base import METRICS, PROJECTION_KINDS, Component
 from ._components import BoxComponent, CircleComponent, IntervalComponent
@@ -44,7 +45,7 @@ def _power(symbol: str, n: int, ascii_: bool) -> str:
 
 
 def _check_metric(metric: str) -> None:
-    if metric not in METRICS:
+    if not isinstance(metric, str) or metric not in METRICS:
         raise InputError(f"unknown metric {metric!r}", hint="use 'wrapped' or 'naive'")
 
 
@@ -69,7 +70,7 @@ class Spec:
     """
 
     def __init__(self, components: Sequence[Component], weights: Sequence[float] | None = None):
-        comps = tuple(components)
+        comps = tuple(check_sequence(components, "components", what="Component objects"))
         if not comps:
             raise InputError(
                 "a configuration space needs at least one component",
@@ -83,7 +84,7 @@ class Spec:
                 )
         if weights is None:
             weights = (1.0,) * len(comps)
-        w = tuple(float(x) for x in weights)
+        w = tuple(check_array(weights, "weights", ndim=1, finite=False).tolist())
         if len(w) != len(comps) or not all(np.isfinite(x) and x >= 0 for x in w):
             raise InputError(
                 f"weights {list(weights)} do not fit {len(comps)} components",
@@ -162,7 +163,7 @@ class Spec:
     def _batch(self, q, name: str = "configuration") -> tuple[np.ndarray, bool]:
         try:
             arr = np.asarray(q, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
+        except (TypeError, ValueError, OverflowError) as exc:
             raise InputError(f"cannot read {name} as numbers ({exc})") from None
         single = arr.ndim == 1
         arr = np.atleast_2d(arr)
@@ -381,9 +382,9 @@ class Spec:
 
 def torus(n: int, names: Sequence[str] | None = None) -> Spec:
     """Tⁿ: ``n`` continuous joints named ``q0 ... q{n-1}`` unless ``names`` are given."""
-    if names is None:
-        names = [f"q{i}" for i in range(n)]
-    if len(names) != n or n < 1:
+    n = check_int(n, "n", lo=1)
+    names = [f"q{i}" for i in range(n)] if names is None else check_sequence(names, "names")
+    if len(names) != n:
         raise InputError(f"torus({n}) needs {n} >= 1 names, got {list(names)}")
     return Spec([CircleComponent(str(nm)) for nm in names])
 
@@ -400,11 +401,15 @@ def interval(name: str, lower: float, upper: float) -> Spec:
 
 def box(lower, upper, name: str = "p") -> Spec:
     """A bounded box of Rⁿ with the Euclidean metric."""
+    lower = check_array(lower, "lower", ndim=(0, 1), finite=False)
+    upper = check_array(upper, "upper", ndim=(0, 1), finite=False)
     return Spec([BoxComponent(name, tuple(np.ravel(lower)), tuple(np.ravel(upper)))])
 
 
 def se2(lower=(-1.0, -1.0), upper=(1.0, 1.0), rot_weight: float = 0.5, name: str = "base") -> Spec:
     """SE(2) with ``(x, y)`` bounds and rotation weight ``w`` (OMPL default 0.5)."""
+    lower = check_array(lower, "lower", shape=(2,), finite=False)
+    upper = check_array(upper, "upper", shape=(2,), finite=False)
     return Spec([SE2Component(name, tuple(lower), tuple(upper), rot_weight)])
 
 
@@ -412,6 +417,8 @@ def se3(
     lower=(-1.0, -1.0, -1.0), upper=(1.0, 1.0, 1.0), rot_weight: float = 0.5, name: str = "base"
 ) -> Spec:
     """SE(3) with ``(x, y, z)`` bounds and rotation weight ``w`` on the full angle."""
+    lower = check_array(lower, "lower", shape=(3,), finite=False)
+    upper = check_array(upper, "upper", shape=(3,), finite=False)
     return Spec([SE3Component(name, tuple(lower), tuple(upper), rot_weight)])
 
 

@@ -25,8 +25,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._checks import check_int, check_rng, check_size, check_str
 from ..errors import InputError
-from ._common import TWO_PI, as_float_array, scalar_or_array
+from ._common import TWO_PI, as_float_array, as_numbers, scalar_or_array
 
 __all__ = [
     "angle_difference",
@@ -61,6 +62,8 @@ def wrap(a: np.ndarray) -> np.ndarray:
     # idempotent and tiny angles keep their digits. np.mod may round a tiny
     # negative argument up to exactly 2π, which would give +π; fold that case
     # back to -π so the range stays [-π, π).
+    if not isinstance(a, (np.ndarray, float)):  # the hot path passes these: no cost there
+        a = as_numbers(a, "angles")
     w = np.mod(a + np.pi, TWO_PI) - np.pi
     w = np.where(w >= np.pi, w - TWO_PI, w)
     return np.where((a >= -np.pi) & (a < np.pi), a, w)
@@ -91,6 +94,10 @@ def signed_arc(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     Both inputs must already lie in ``[-π, π)`` (see :func:`wrap`); no checks.
     ``|δ|`` is the geodesic distance ``min(|Δ|, 2π−|Δ|)``. Shape: broadcast of a, b.
     """
+    if not isinstance(a, (np.ndarray, float)):
+        a = as_numbers(a, "a")
+    if not isinstance(b, (np.ndarray, float)):
+        b = as_numbers(b, "b")
     diff = b - a
     return np.where(np.abs(diff) <= np.pi, diff, diff - np.sign(diff) * TWO_PI)
 
@@ -129,7 +136,7 @@ def circle_interpolate(a, b, t):
     """
     a = wrap(as_float_array(a, "a"))
     b = wrap(as_float_array(b, "b"))
-    t = np.asarray(t, dtype=float)
+    t = as_float_array(t, "t")
     return scalar_or_array(wrap(a + t * signed_arc(a, b)))
 
 
@@ -162,13 +169,15 @@ def unwrap_angles(angles, axis: int = 0) -> np.ndarray:
 
 def random_angles(rng: np.random.Generator, size=None) -> np.ndarray:
     """Uniform angles on S¹ in ``[-π, π)``; ``size`` as for ``rng.uniform``."""
+    rng = check_rng(rng)
+    size = check_size(size)
     return rng.uniform(-np.pi, np.pi, size=size)
 
 
 def _weights(weights, n: int) -> np.ndarray:
     if weights is None:
         return np.ones(n)
-    w = np.asarray(weights, dtype=float).reshape(-1)
+    w = as_float_array(weights, "torus weights").reshape(-1)
     if w.shape != (n,) or not np.all(np.isfinite(w)) or np.any(w < 0):
         raise InputError(
             f"torus weights {weights!r} do not match {n} joints",
@@ -216,8 +225,8 @@ def torus_interpolate(a, b, t) -> np.ndarray:
 
     ``t`` may be a scalar or have one entry per configuration of a batch.
     """
-    t = np.asarray(t, dtype=float)
-    a = np.asarray(a, dtype=float)
+    t = as_float_array(t, "t")
+    a = as_float_array(a, "a")
     if t.ndim and a.ndim:
         t = t[..., None]
     return np.asarray(circle_interpolate(a, b, t))
@@ -225,5 +234,7 @@ def torus_interpolate(a, b, t) -> np.ndarray:
 
 def torus_max_extent(n: int, norm: str = "l1", weights=None) -> float:
     """Largest distance on Tⁿ: ``π Σ w_i`` (L1) or ``π ||w||₂`` (L2)."""
+    n = check_int(n, "n", lo=0)
+    check_str(norm, "norm", choices=("l1", "l2"))
     w = _weights(weights, n)
     return float(np.pi * (w.sum() if norm == "l1" else np.linalg.norm(w)))

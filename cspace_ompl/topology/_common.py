@@ -19,13 +19,23 @@ def as_float_array(x, name: str = "value") -> np.ndarray:
     """Return ``x`` as a float64 array, refusing NaN and infinity."""
     try:
         arr = np.asarray(x, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, OverflowError) as exc:
         raise InputError(
             f"cannot read {name} as numbers ({exc})", hint="pass a real number or array"
         ) from None
     if not np.all(np.isfinite(arr)):
         raise InputError(f"{name} contains NaN or infinity", hint="pass finite real numbers only")
     return arr
+
+
+def as_numbers(x, name: str = "value") -> np.ndarray:
+    """Return ``x`` as a float64 array (NaN and infinity pass: the unchecked hot forms)."""
+    try:
+        return np.asarray(x, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise InputError(
+            f"cannot read {name} as numbers ({exc})", hint="pass a real number or array"
+        ) from None
 
 
 def check_last_dim(arr: np.ndarray, d: int, name: str) -> None:

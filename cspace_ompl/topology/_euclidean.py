@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._checks import check_int, check_real, check_rng
 from ..errors import InputError
 from ._common import as_float_array, difference, scalar_or_array, stable_norm
 
@@ -68,12 +69,15 @@ def in_box(q, lower, upper, tol: float = 0.0):
     bool or ndarray of bool, shape (N,)
     """
     q = as_float_array(q, "configuration")
-    ok = np.all((q >= np.asarray(lower) - tol) & (q <= np.asarray(upper) + tol), axis=-1)
+    lower, upper = as_float_array(lower, "lower bound"), as_float_array(upper, "upper bound")
+    tol = check_real(tol, "tol", lo=0.0)
+    ok = np.all((q >= lower - tol) & (q <= upper + tol), axis=-1)
     return bool(ok) if np.ndim(ok) == 0 else ok
 
 
 def clip_to_box(q, lower, upper) -> np.ndarray:
     """Project ``q`` onto the box (component-wise clip)."""
+    lower, upper = as_float_array(lower, "lower bound"), as_float_array(upper, "upper bound")
     return np.clip(as_float_array(q, "configuration"), lower, upper)
 
 
@@ -81,6 +85,8 @@ def euclidean_distance(a, b):
     """Euclidean distance ``||b - a||`` over the last axis; broadcasts."""
     a = as_float_array(a, "a")
     b = as_float_array(b, "b")
+    if a.ndim == 0 or b.ndim == 0:
+        raise InputError("a point has no coordinates axis", hint="give points of shape (n,)")
     return scalar_or_array(stable_norm(difference(b, a)))
 
 
@@ -88,7 +94,7 @@ def euclidean_interpolate(a, b, t) -> np.ndarray:
     """Linear interpolation ``a + t (b - a)``; ``t`` broadcasts against the batch."""
     a = as_float_array(a, "a")
     b = as_float_array(b, "b")
-    t = np.asarray(t, dtype=float)
+    t = as_float_array(t, "t")
     if t.ndim and a.ndim:
         t = t[..., None]
     return a + t * (b - a)
@@ -99,6 +105,8 @@ def random_in_box(rng: np.random.Generator, lower, upper, n: int | None = None) 
 
     Returns shape ``(n_coords,)`` when ``n`` is None, else ``(n, n_coords)``.
     """
+    rng = check_rng(rng)
+    n = None if n is None else check_int(n, "n", lo=0)
     lo, hi = check_box_bounds(lower, upper)
     size = lo.shape if n is None else (n, *lo.shape)
     return rng.uniform(lo, hi, size=size)

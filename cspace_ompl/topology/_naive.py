@@ -39,7 +39,7 @@ def naive_circle_distance(a, b):
 def naive_circle_interpolate(a, b, t):
     """Linear interpolation of the naive coordinates; stays in ``[0, 2π)``."""
     na, nb = np.asarray(naive_angle(a)), np.asarray(naive_angle(b))
-    return scalar_or_array(na + np.asarray(t, dtype=float) * (nb - na))
+    return scalar_or_array(na + as_float_array(t, "t") * (nb - na))
 
 
 def naive_torus_distance(a, b, norm: str = "l1", weights=None):

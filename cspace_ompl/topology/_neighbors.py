@@ -25,6 +25,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .._checks import check_array, check_bool
 from ..errors import InputError
 from ._circle import _weights, torus_distance, wrap
 from ._common import TWO_PI, as_float_array
@@ -33,7 +34,7 @@ __all__ = ["ChordKDTree", "TorusKDTree", "chord_embedding", "knn_brute_force"]
 
 
 def _check_k(k: int, m: int) -> int:
-    if not isinstance(k, (int, np.integer)) or k < 1:
+    if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
         raise InputError(f"k = {k!r} is not a positive integer", hint="ask for k >= 1 neighbours")
     return int(min(k, m))
 
@@ -57,8 +58,15 @@ def knn_brute_force(
     distances, indices : ndarray, shape (k,) or (Q, k)
         Ties are broken by the lower index.
     """
-    data = as_float_array(data, "data")
-    q = as_float_array(query, "query")
+    data = check_array(data, "data", ndim=2)
+    q = check_array(query, "query", ndim=(1, 2))
+    if q.shape[-1] != data.shape[1]:
+        raise InputError(
+            f"query has shape {q.shape} but data has {data.shape[1]} coordinates per point",
+            hint=f"give queries of {data.shape[1]} coordinates",
+        )
+    if not callable(distance):
+        raise InputError(f"distance {distance!r} is not callable", hint="pass a function (a, b)")
     single = q.ndim == 1
     q = np.atleast_2d(q)
     k = _check_k(k, len(data))
@@ -87,7 +95,7 @@ class TorusKDTree:
     def __init__(self, angles, norm: str = "l1", weights=None) -> None:
         from scipy.spatial import cKDTree
 
-        a = np.atleast_2d(as_float_array(angles, "angles"))
+        a = np.atleast_2d(check_array(angles, "angles", ndim=(1, 2)))
         if norm not in ("l1", "l2"):
             raise InputError(f"unknown torus norm {norm!r}", hint="use 'l1' or 'l2'")
         self.norm = norm
@@ -104,7 +112,12 @@ class TorusKDTree:
 
     def query(self, q, k: int = 1) -> tuple[np.ndarray, np.ndarray]:
         """The k nearest stored angles to ``q`` (shape (n,) or (Q, n))."""
-        q = as_float_array(q, "query")
+        q = check_array(q, "query", ndim=(1, 2))
+        if q.shape[-1] != self._tree.m:
+            raise InputError(
+                f"query has shape {q.shape}, expected (..., {self._tree.m})",
+                hint=f"give {self._tree.m} angles per query",
+            )
         k = _check_k(k, self._tree.n)
         d, i = self._tree.query(
             self._embed(q), k=[*range(1, k + 1)], p=1 if self.norm == "l1" else 2
@@ -132,7 +145,7 @@ class ChordKDTree:
     def __init__(self, angles, norm: str = "l1") -> None:
         from scipy.spatial import cKDTree
 
-        self.angles = wrap(np.atleast_2d(as_float_array(angles, "angles")))
+        self.angles = wrap(np.atleast_2d(check_array(angles, "angles", ndim=(1, 2))))
         if norm not in ("l1", "l2"):
             raise InputError(f"unknown torus norm {norm!r}", hint="use 'l1' or 'l2'")
         self.norm = norm
@@ -147,8 +160,12 @@ class ChordKDTree:
         the answer equals :func:`knn_brute_force`'s (ties by lower index).
         """
         q = as_float_array(q, "query")
-        if q.ndim != 1:
-            raise InputError(f"query has shape {q.shape}", hint="query one configuration (n,)")
+        if q.shape != self.angles.shape[1:]:
+            raise InputError(
+                f"query has shape {q.shape}, expected {self.angles.shape[1:]}",
+                hint="query one configuration (n,)",
+            )
+        exact = check_bool(exact, "exact")
         k = _check_k(k, len(self.angles))
         e = chord_embedding(q)
         dc, ic = self._tree.query(e, k=[*range(1, k + 1)])

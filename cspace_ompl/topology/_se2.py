@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._checks import check_array, check_int, check_rng
 from ..errors import InputError
 from ._circle import signed_arc, wrap
 from ._common import (
@@ -134,7 +135,10 @@ def se2_from_matrix(m) -> np.ndarray:
 
 def random_se2(rng: np.random.Generator, x_bounds, y_bounds, n: int | None = None) -> np.ndarray:
     """Uniform SE(2) samples: ``(x, y)`` uniform in the box, ``θ`` uniform on S¹."""
-    size = () if n is None else (n,)
+    rng = check_rng(rng)
+    size = () if n is None else (check_int(n, "n", lo=0),)
+    x_bounds = check_array(x_bounds, "x_bounds", shape=(2,))
+    y_bounds = check_array(y_bounds, "y_bounds", shape=(2,))
     x = rng.uniform(x_bounds[0], x_bounds[1], size=size)
     y = rng.uniform(y_bounds[0], y_bounds[1], size=size)
     th = rng.uniform(-np.pi, np.pi, size=size)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._checks import check_array, check_int, check_rng
 from ..errors import InputError
 from ._common import (
     as_float_array,
@@ -122,7 +123,9 @@ def se3_from_matrix(m) -> np.ndarray:
 
 def random_se3(rng: np.random.Generator, bounds, n: int | None = None) -> np.ndarray:
     """Uniform SE(3) samples: translation uniform in ``bounds`` (3×2), rotation by Shoemake."""
-    b = np.asarray(bounds, dtype=float).reshape(3, 2)
+    rng = check_rng(rng)
+    b = check_array(bounds, "bounds", shape=(3, 2))
+    n = None if n is None else check_int(n, "n", lo=0)
     size = (3,) if n is None else (n, 3)
     t = rng.uniform(b[:, 0], b[:, 1], size=size)
     return np.concatenate([t, random_quaternions(rng, n)], axis=-1)

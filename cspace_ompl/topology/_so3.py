@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._checks import check_int, check_rng
 from ..errors import InputError
 from ._common import as_float_array, check_last_dim, scalar_or_array
 
@@ -169,7 +170,8 @@ def random_quaternions(rng: np.random.Generator, n: int | None = None) -> np.nda
 
     Returns shape (4,) when ``n`` is None, else (n, 4).
     """
-    size = () if n is None else (n,)
+    rng = check_rng(rng)
+    size = () if n is None else (check_int(n, "n", lo=0),)
     u1, u2, u3 = rng.random(size), rng.random(size), rng.random(size)
     a, b = np.sqrt(1.0 - u1), np.sqrt(u1)
     q = np.stack(

@@ -335,6 +335,13 @@ def view(checker, path=None, *, block: bool = True, **kwargs) -> PathViewer:
     returns the running :class:`PathViewer` (call ``.stop()`` when done).
     Other keyword arguments go to :class:`PathViewer`.
     """
+    from .._checks import check_bool, check_configs, check_instance
+    from ..collision._checker import RobotChecker
+
+    check_instance(checker, RobotChecker, "checker")
+    if path is not None:
+        check_configs(path, checker.spec.n_coords, "path")
+    check_bool(block, "block")
     v = PathViewer(checker, path, **kwargs)
     print(v.url, flush=True)
     if not block:
