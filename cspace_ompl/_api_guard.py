@@ -1,34 +1,35 @@
 """The public API's boundary: a call that does not fit a signature is an :class:`InputError`.
 
 Each subpackage's ``__init__`` ends with ``guard_namespace(globals(), __all__)``.
-That puts a thin facade in front of every public *function* of the package's
-namespace. The facade converts exactly one thing: a ``TypeError`` that Python
-raised because the call does not fit the function's signature (a missing,
-unknown or repeated argument). It tells such an error apart from a
-``TypeError`` raised inside the function by binding the same arguments with
-:meth:`inspect.Signature.bind`: the error is converted only when they do not
-bind, and only when the caller is not cspace_ompl's own code (a library call
-that does not fit is a bug of the library, and stays a ``TypeError``).
+That puts a thin facade in front of every public function of the package's
+namespace and of every public class's constructor. The facade converts exactly
+one thing: a ``TypeError`` that Python raised because the call does not fit the
+signature (a missing, unknown or repeated argument). Such an error is raised
+before the function's body runs, so its traceback ends in the facade's frame;
+:meth:`inspect.Signature.bind` on the same arguments confirms it and words the
+message. It is converted only when the caller is not cspace_ompl's own code: a
+library call that does not fit is a bug of the library and stays a ``TypeError``.
 
 Everything else is left alone:
 
 * arguments of the wrong type, shape or value are refused by the explicit
-  checks each public function and constructor makes at its top (the helpers of
-  :mod:`cspace_ompl._checks`: ``check_config``, ``check_int``, ``check_real``,
-  ``check_path`` ...), which raise :class:`InputError` or the documented
-  :class:`CspaceError` subclass -- ``plan(seed="abc")``, ``load_robot(None)``,
-  ``World(5)``, ``check_motion(q, q[:2])``;
+  checks each public function, constructor and method makes at its top (the
+  helpers of :mod:`cspace_ompl._checks`: ``check_config``, ``check_int``,
+  ``check_real``, ``check_path`` ...), which raise :class:`InputError` or the
+  documented :class:`CspaceError` subclass -- ``plan(seed="abc")``,
+  ``load_robot(None)``, ``World(5)``, ``check_motion(q, q[:2])``;
 * any other exception raised inside a public call is an internal error, a bug
-  of cspace_ompl: it propagates as itself (the CLI prints one "internal error"
-  line and exits 3, with the traceback under ``--debug``).
+  of cspace_ompl: it propagates as itself (the CLI prints one "internal error
+  ... this is a bug" line and exits 3, with the traceback under ``--debug``).
 
-Public *classes* are not touched: their constructors and methods make the same
-explicit checks, and a constructor or method called with missing or unknown
-arguments raises Python's own ``TypeError``. So the library's own calls,
-and OMPL's calls of ``is_valid``, run the original code with no wrapper; the
-function facades are bound only in the public namespaces (the library's own
-modules import the private originals) and cost nothing but a ``try`` on a call
-that succeeds.
+Public classes keep their identity and their methods: a method is the class's
+own function, called directly by the library and by OMPL (``is_valid``), and a
+method called with missing arguments raises Python's own ``TypeError``. Only
+``__init__`` gets the facade, which the library's own constructions pass
+through at the cost of one call frame and a ``try``. A function's facade is
+bound in the public namespace only (the library's modules import the private
+originals) and takes the function's module and name, so pickle finds it where
+the user found it.
 """
 
 from __future__ import annotations

@@ -475,3 +475,195 @@ def test_bounded_loader_as_a_plain_pyyaml_loader_applies_the_same_rules():
     ):
         with pytest.raises(YamlLimitError, match=word):
             yaml.load(text, Loader=BoundedLoader)
+
+
+# -- the guard converts only argument errors (Hardening III) ---------------------------------
+def test_a_fault_inside_plan_comes_out_as_itself(monkeypatch):
+    """A KeyError raised from OMPL's solve() is the library's bug: it is not relabelled."""
+    from cspace_ompl._ompl import og
+
+    def broken(self, *args):
+        raise KeyError("internal-bug")
+
+    monkeypatch.setattr(og.SimpleSetup, "solve", broken)
+    with pytest.raises(KeyError, match="internal-bug") as info:
+        co.plan(co.torus(2), [0, 0], [1, 1], seed=1, time=0.5)
+    assert not isinstance(info.value, CspaceError)
+
+
+def test_a_fault_inside_a_robot_checker_comes_out_as_itself(monkeypatch):
+    """The library's own checker failing inside plan() or a method is a bug, not the
+    user's checker: the exception comes out as itself (a user's checker still gets
+    the PlanningError that names it)."""
+    from cspace_ompl.collision import RobotChecker, _diagnostics
+    from cspace_ompl.collision._fast import FastPath
+    from cspace_ompl.robot import load_robot
+
+    chk = RobotChecker(load_robot(ROOT / "robots" / "planar_2r.urdf"))
+    q = np.zeros(2)
+    assert chk.clearance(q) == float("inf")  # an empty world: nothing to measure
+
+    def broken(*args, **kwargs):
+        raise IndexError("internal-bug")
+
+    monkeypatch.setattr(_diagnostics, "clearance", broken)
+    with pytest.raises(IndexError, match="internal-bug"):
+        chk.clearance(q)
+    monkeypatch.setattr(FastPath, "check_state", broken)
+    with pytest.raises(IndexError, match="internal-bug"):  # the start check
+        co.plan(chk, q, [1.0, 1.0], seed=1, time=0.5)
+
+    calls = []
+
+    def users_checker(q):  # fails during OMPL's search, not at the endpoints
+        calls.append(1)
+        if len(calls) > 2:
+            raise ZeroDivisionError("user-bug")
+        return True
+
+    with pytest.raises(PlanningError, match="validity checker raised ZeroDivisionError"):
+        co.plan(co.torus(2), [0, 0], [2, 2], is_valid=users_checker, seed=1, time=0.5)
+
+
+def test_internal_error_in_the_cli_is_exit_3_with_one_line(monkeypatch, capsys):
+    from cspace_ompl._ompl import og
+    from cspace_ompl.cli import main
+
+    scene = str(ROOT / "tests" / "data" / "scenes" / "2r_narrow.yaml")
+    assert main(["plan", scene, "--time", "0.5"]) == 0
+    capsys.readouterr()
+
+    def broken(self, *args):
+        raise KeyError("internal-bug")
+
+    monkeypatch.setattr(og.SimpleSetup, "solve", broken)
+    assert main(["plan", scene, "--time", "0.5"]) == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    line = err[0]
+    assert line.startswith("cspace-ompl: internal error: KeyError: 'internal-bug'")
+    assert "this is a bug in cspace_ompl" in line and "not a problem with your input" in line
+    assert "please report it" in line and "--debug" in line
+    with pytest.raises(KeyError, match="internal-bug"):  # --debug: the traceback
+        main(["--debug", "plan", scene, "--time", "0.5"])
+
+
+def test_a_call_that_does_not_fit_the_signature_is_an_input_error(monkeypatch):
+    from cspace_ompl.collision import World
+    from cspace_ompl.scene import ModelCache
+
+    with pytest.raises(InputError, match=r"plan\(\): got an unexpected keyword argument 'tiem'"):
+        co.plan(co.torus(2), [0, 0], [1, 1], tiem=1.0)
+    with pytest.raises(InputError, match=r"torus\(\): missing a required argument: 'n'"):
+        co.torus()
+    with pytest.raises(InputError, match="unexpected keyword argument 'colour'"):
+        co.torus(2, colour="red")
+    with pytest.raises(InputError, match=r"World\(\): too many positional arguments"):
+        World([], 0.0, 1)
+    with pytest.raises(InputError, match=r"ModelCache\(\): too many positional arguments"):
+        ModelCache(1)
+    with pytest.raises(InputError, match=r"ik\(\): missing"):
+        co.ik(1)
+    # a user's check that cannot take its arguments is refused before planning
+    with pytest.raises(PlanningError, match="check_motion cannot be called with 2"):
+        co.plan(co.torus(2), [0, 0], [1, 1], is_valid=lambda q: True, check_motion=lambda a: 1)
+    # a TypeError raised inside the function is not the call's fault: it is not converted
+    from cspace_ompl.spaces import _spec
+
+    def broken(*args, **kwargs):
+        raise TypeError("internal-bug")
+
+    monkeypatch.setattr(_spec, "CircleComponent", broken)
+    with pytest.raises(TypeError, match="internal-bug") as info:
+        co.torus(2)
+    assert not isinstance(info.value, CspaceError)
+
+
+def test_the_library_s_own_calls_are_never_relabelled():
+    """A facade called from cspace_ompl's own code with a wrong signature is a bug of
+    the library: the TypeError stays a TypeError."""
+    code = "def call():\n    return co.torus(2, colour='red')\n"
+    inside = {"__name__": "cspace_ompl.some_module", "co": co}
+    exec(compile(code, "<library>", "exec"), inside)
+    with pytest.raises(TypeError) as info:
+        inside["call"]()
+    assert not isinstance(info.value, CspaceError)
+    outside = {"__name__": "user_code", "co": co}
+    exec(compile(code, "<user>", "exec"), outside)
+    with pytest.raises(InputError):
+        outside["call"]()
+
+
+def test_public_classes_are_not_patched_in_place():
+    """Methods are the classes' own functions, called directly by the library and by
+    OMPL; only a constructor has the signature facade. Public objects still pickle."""
+    import pickle
+
+    from cspace_ompl._threadsafe import unlocked_method
+    from cspace_ompl.collision import RobotChecker, _checker
+    from cspace_ompl.robot import load_robot
+
+    assert co.RobotChecker is RobotChecker is _checker.RobotChecker
+    for name, fn in vars(RobotChecker).items():
+        if callable(fn) and name != "__init__":
+            assert not getattr(fn, "__cspace_guarded__", False), name
+    chk = RobotChecker(load_robot(ROOT / "robots" / "planar_2r.urdf"))
+    raw, _ = unlocked_method(chk, "is_valid")
+    assert raw is vars(RobotChecker)["is_valid"].__wrapped_unlocked__  # no layer between
+    assert raw.__qualname__ == "RobotChecker.is_valid"
+    for obj in (
+        co.torus(2),
+        co.World([co.Obstacle("b", "box", (0.1, 0.1, 0.1))]),
+        co.plan(co.torus(2), [0, 0], [1, 1], seed=1),
+        co.PoseGoal("hand", [0.4, 0.1, 0.5]),
+        chk.model,
+    ):
+        back = pickle.loads(pickle.dumps(obj))
+        assert type(back) is type(obj)
+    assert pickle.loads(pickle.dumps(co.plan)) is co.plan
+    assert pickle.loads(pickle.dumps(co.topology.wrap_angle)) is co.topology.wrap_angle
+
+
+def test_prismatic_joints_read_as_no_limit_get_their_travel_from_the_workspace(tmp_path):
+    """pybullet_data's cube_no_rotation.urdf (prismatic limits lower > upper, which URDF
+    reads as "no limit") made RobotChecker fail inside the reach analysis."""
+    from cspace_ompl.collision import RobotChecker
+    from cspace_ompl.robot import load_robot
+
+    joints = []
+    for name, parent, child, axis in (
+        ("x_to_world", "world", "x", "1 0 0"),
+        ("y_to_x", "x", "y", "0 1 0"),
+        ("z_to_y", "y", "z", "0 0 1"),
+    ):
+        joints.append(
+            f'<link name="{child}"/><joint name="{name}" type="prismatic"><parent link="{parent}"/>'
+            f'<child link="{child}"/><axis xyz="{axis}"/>'
+            '<limit effort="0" lower="1" upper="-1" velocity="1000"/></joint>'
+        )
+    urdf = tmp_path / "cube_no_rotation.urdf"
+    urdf.write_text(
+        '<robot name="cube"><link name="world"/>' + "".join(joints) + '<link name="cube">'
+        '<collision><geometry><box size="0.2 0.2 0.2"/></geometry></collision></link>'
+        '<joint name="spin" type="continuous"><parent link="z"/><child link="cube"/>'
+        '<axis xyz="0 1 0"/></joint></robot>'
+    )
+    with pytest.warns(co.QuirkWarning, match="read as no limit"):
+        model = load_robot(urdf, workspace=[[-2, -2, -2], [2, 2, 2]])
+    wall = np.eye(4)
+    wall[:3, 3] = [0.5, 0.0, 0.0]
+    world = co.World([co.Obstacle("wall", "box", (0.1, 3.0, 3.0), wall)])
+    chk = RobotChecker(model, world)
+    # the travel of each slide is the workspace's (its diagonal, 4·√3), so a point
+    # on the cube moves 1 m per metre of slide; the spin turns the cube's corner
+    lo, hi = (np.array(b) for b in zip(*((c.lower, c.upper) for c in chk.spec.components[:3])))
+    np.testing.assert_allclose(hi, 4 * np.sqrt(3)) and np.testing.assert_allclose(lo, -hi)
+    np.testing.assert_allclose(chk.motion_radii[:3], 1.0)
+    np.testing.assert_allclose(chk.motion_radii[3], np.sqrt(3) * 0.1)
+    start, goal = np.array([0.0, 0.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0, 0.0])
+    assert chk.is_valid(start) and chk.is_valid(goal) and not chk.is_valid([0.5, 0, 0, 0])
+    res = co.plan(chk, start, goal, seed=1, time=5.0)
+    assert res.solved
+    dense = chk.spec.densify(res.path, 0.005)
+    assert chk.is_valid_batch(dense).all()  # an independent dense re-check
+    assert res.length > 1.0 + 1e-6  # round the wall, not through it

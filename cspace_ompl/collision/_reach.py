@@ -29,12 +29,37 @@ import numpy as np
 __all__ = ["motion_radii", "point_chains", "shape_motion_radii"]
 
 
-def _stroke(j) -> float:
+def _stroke(j, travel: dict[str, tuple[float, float]]) -> float:
+    """How far a joint's child frame can slide from its origin (m): ``max |q|`` over its travel."""
     if j.type == "prismatic":
-        return max(abs(j.lower), abs(j.upper))
+        lo, hi = travel.get(j.name, (j.lower, j.upper))
+        if lo is None or hi is None:  # no limit and no bounds: no finite bound
+            return math.inf
+        return max(abs(lo), abs(hi))
     if j.type in ("planar", "floating"):
         return math.inf  # an unbounded joint below: no finite bound
     return 0.0
+
+
+def _travel(model) -> dict[str, tuple[float, float]]:
+    """``(lower, upper)`` of every one-coordinate joint, as the configuration space bounds it.
+
+    A prismatic joint without URDF limits (or with ``lower > upper``, which URDF
+    reads as none) gets its travel from ``bounds=`` or the workspace; the URDF's
+    ``lower`` and ``upper`` are then None, the space's bounds are the truth. A
+    mimic joint travels ``multiplier · leader + offset``.
+    """
+    out = {}
+    for comp in model.spec.components:
+        lo, hi = comp.coordinate_bounds()
+        if comp.n_coords == 1:
+            out[comp.name] = (float(lo[0]), float(hi[0]))
+    for name in model.mimic_joints:
+        leader, mult, off = model.mimic_resolution(name)
+        if leader in out:
+            a, b = (mult * v + off for v in out[leader])
+            out[name] = (min(a, b), max(a, b))
+    return out
 
 
 def point_chains(checker) -> tuple[list[dict[str, float]], dict[str, float]]:
@@ -46,7 +71,10 @@ def point_chains(checker) -> tuple[list[dict[str, float]], dict[str, float]]:
     """
     model, kin = checker.model, checker.kin
     parent_joint = {j.child: j for j in model.joints}
-    step = {j.name: float(np.linalg.norm(j.origin[:3, 3])) + _stroke(j) for j in model.joints}
+    travel = _travel(model)
+    step = {
+        j.name: float(np.linalg.norm(j.origin[:3, 3])) + _stroke(j, travel) for j in model.joints
+    }
 
     def chain(link: str, d: float) -> dict[str, float]:
         out: dict[str, float] = {}

@@ -15,9 +15,10 @@ when it passed through the code of one of the user's callables.
 
 from __future__ import annotations
 
+import inspect
 import types
 
-__all__ = ["is_own", "user_raised"]
+__all__ = ["check_takes", "is_own", "user_raised"]
 
 _PACKAGE = __name__.split(".")[0]
 
@@ -33,6 +34,30 @@ def is_own(fn) -> bool:
     """Whether ``fn`` (a function, a bound method, a callable object) is cspace_ompl's."""
     mod = _module_of(fn)
     return mod == _PACKAGE or mod.startswith(_PACKAGE + ".")
+
+
+def check_takes(fn, n: int, name: str, what: str) -> None:
+    """Refuse a user's check ``fn`` that cannot be called with ``n`` positional arguments.
+
+    Checked before planning: called inside OMPL, such a function fails at the call,
+    before its own code runs, and the failure could not be told from the library's.
+    """
+    if fn is None or is_own(fn):
+        return
+    try:
+        sig = inspect.signature(fn)
+    except (TypeError, ValueError):  # a builtin without a signature: nothing to tell
+        return
+    try:
+        sig.bind(*([None] * n))
+    except TypeError as exc:
+        from ..errors import PlanningError
+
+        raise PlanningError(
+            f"{name} cannot be called with {n} configuration{'s' if n > 1 else ''} ({exc})",
+            element=name,
+            hint=f"pass {what}",
+        ) from None
 
 
 def _code_of(fn):

@@ -14,7 +14,7 @@ import numpy as np
 from ..errors import CspaceError, InputError, PlanningError
 from ..spaces._spec import Spec, _check_metric
 from . import _forest
-from ._blame import user_raised
+from ._blame import check_takes, user_raised
 from ._goals import is_goal_object, prepare_goal_for_plan
 from ._registry import get_planner
 from ._result import PlanResult
@@ -69,6 +69,13 @@ def _resolve_checker(space, is_valid, check_motion):
             f"is_valid must be callable, got {type(checker).__name__}",
             hint="pass a function q -> bool or an object with is_valid(q)",
         )
+    if check_motion is not None and not callable(check_motion):
+        raise PlanningError(
+            f"check_motion must be callable, got {type(check_motion).__name__}",
+            hint="pass a function (q1, q2) -> bool",
+        )
+    check_takes(state_fn, 1, "is_valid", "a function q -> bool")
+    check_takes(check_motion, 2, "check_motion", "a function (q1, q2) -> bool")
     return spec, checker, state_fn, check_motion
 
 
