@@ -389,7 +389,7 @@ class RobotChecker:
 
     def shape_poses(self, Q: np.ndarray) -> np.ndarray:
         """World poses of every robot shape, (N, G, 4, 4), for group configurations (N, d)."""
-        links = self.kin.link_poses(self._full(Q))
+        links = self.kin.link_poses(self._full(self._as_batch(Q)))
         return links[:, self._link_idx] @ self._local
 
     def _candidates(self, poses: np.ndarray):

@@ -180,6 +180,10 @@ class PoseTarget:
 
     def accepts(self, pos_err: float, ori_err: float, per_axis: np.ndarray | None) -> bool:
         """Whether errors (from :func:`pose_errors`) meet the tolerances."""
+        if not (isinstance(pos_err, float) and isinstance(ori_err, float)):  # the solver's are
+            pos_err, ori_err = check_real(pos_err, "pos_err"), check_real(ori_err, "ori_err")
+        if per_axis is not None:
+            per_axis = check_array(per_axis, "per_axis", shape=(3,))
         if pos_err > self.position_tolerance:
             return False
         if self.orientation is None:

@@ -30,6 +30,7 @@ import os
 
 import numpy as np
 
+from .._checks import check_path
 from ..errors import CliError
 
 __all__ = ["moveit_trajectory", "write_csv", "write_figure", "write_moveit"]
@@ -136,6 +137,7 @@ def write_csv(traj, path: str | os.PathLike[str]) -> None:
 
 
 def _write(path, text: str) -> None:
+    check_path(path, "path")  # an int would be a file descriptor: stdout, closed after
     try:
         with open(path, "w", encoding="utf-8") as fh:
             fh.write(text)
@@ -149,6 +151,7 @@ def write_figure(traj, path: str | os.PathLike[str], title: str = "") -> None:
     One row per coordinate, with the velocity and acceleration limits drawn as
     dashed lines; dots mark where the motion stops at an interior waypoint.
     """
+    check_path(path, "path")
     import matplotlib
 
     matplotlib.use("Agg")

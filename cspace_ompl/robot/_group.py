@@ -6,9 +6,9 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from .._checks import check_instance, check_mapping, check_sequence, check_str
+from .._checks import check_array, check_instance, check_mapping, check_sequence, check_str
 from .._quirks import warn_quirk
-from ..errors import ModelError
+from ..errors import InputError, ModelError
 from ..spaces._spec import Spec
 from ._model import RobotModel
 
@@ -45,6 +45,19 @@ def fix_start_bounds(spec: Spec, q, file, element: str) -> np.ndarray:
     for comp, sl in zip(spec.components, spec.slices):
         q[sl] = _clamp_within_margin(comp, q[sl], file, element)
     return q
+
+
+def _configs(q, d: int, name: str) -> np.ndarray:
+    """``q`` as (d,) or (N, d) floats; an array of that kind is taken as is (the hot path)."""
+    if type(q) is np.ndarray and q.dtype == np.float64 and q.ndim in (1, 2) and q.shape[-1] == d:
+        return q
+    arr = check_array(q, name, ndim=(1, 2), finite=False)
+    if arr.shape[-1] != d:
+        raise InputError(
+            f"{name} has shape {arr.shape}, expected ({d},) or (N, {d})",
+            hint=f"give {d} values per configuration",
+        )
+    return arr
 
 
 class JointGroup:
@@ -178,7 +191,7 @@ class JointGroup:
 
     def full_from_group(self, q) -> np.ndarray:
         """Full configurations from group configurations: (d,) → (D,), (N, d) → (N, D)."""
-        Q = np.asarray(q, dtype=float)
+        Q = _configs(q, len(self.index), "group configuration")
         single = Q.ndim == 1
         Q = np.atleast_2d(Q)
         out = np.broadcast_to(self.base, (len(Q), len(self.base))).copy()
@@ -187,5 +200,5 @@ class JointGroup:
 
     def group_from_full(self, q_full) -> np.ndarray:
         """The group's coordinates of full configurations."""
-        Q = np.asarray(q_full, dtype=float)
+        Q = _configs(q_full, len(self.base), "full configuration")
         return Q[..., self.index]

@@ -390,6 +390,10 @@ class RobotModel:
     # -- configurations ----------------------------------------------------------------
     def mimic_resolution(self, name: str) -> tuple[str, float, float]:
         """``(root leader, multiplier, offset)`` of a mimic joint, chains folded."""
+        if not isinstance(name, str) or name not in self.joint_by_name:
+            raise InputError(
+                f"robot '{self.name}' has no joint {name!r}", file=self.file, hint="name a joint"
+            )
         j = self.joint_by_name[name]
         mult, off = 1.0, 0.0
         while j.mimic is not None:

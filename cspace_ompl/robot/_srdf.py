@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-from .._checks import check_path
+from .._checks import check_instance, check_path, check_str
 from .._quirks import warn_quirk
 from ..errors import ModelError
 from ._model import RobotModel
@@ -55,6 +55,7 @@ class Srdf:
         name links or joints the URDF does not have are dropped, with one
         :class:`QuirkWarning` listing them (once per SRDF and model).
         """
+        check_instance(model, RobotModel, "model")
         key = (model.file, id(model))
         if key in self._checked:
             return self._checked[key]
@@ -177,7 +178,7 @@ class Srdf:
 
     def state(self, group: str, name: str) -> dict[str, float]:
         """Joint values of ``<group_state name=... group=...>``."""
-        key = (group, name)
+        key = (check_str(group, "group"), check_str(name, "name"))
         if key not in self.group_states:
             known = sorted(s for g, s in self.group_states if g == group)
             raise ModelError(

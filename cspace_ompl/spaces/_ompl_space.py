@@ -43,7 +43,7 @@ from itertools import repeat
 
 import numpy as np
 
-from .._checks import check_instance
+from .._checks import check_array, check_instance
 from .._ompl import ob, og
 from ..topology._common import TWO_PI
 from ._spec import Spec, _check_metric
@@ -179,6 +179,7 @@ class OmplSpace:
 
     def configs_from_path(self, path: og.PathGeometric) -> np.ndarray:
         """All states of an OMPL geometric path, shape (N, d)."""
+        check_instance(path, og.PathGeometric, "path")
         states = path.getStates()
         if not states:
             return np.empty((0, self.spec.n_coords))
@@ -187,6 +188,8 @@ class OmplSpace:
 
     def path_from_configs(self, si: ob.SpaceInformation, configs) -> og.PathGeometric:
         """An OMPL ``PathGeometric`` through the configurations ``configs`` (N, d)."""
+        check_instance(si, ob.SpaceInformation, "si")
+        configs = check_array(configs, "configs", ndim=(1, 2))
         path = og.PathGeometric(si)
         state = self.space.allocState()
         for q in np.atleast_2d(configs):

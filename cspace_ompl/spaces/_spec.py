@@ -27,7 +27,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from .._checks import check_array, check_int, check_sequence
+from .._checks import check_array, check_int, check_real, check_rng, check_sequence
 from ..errors import InputError
 from ._base import METRICS, PROJECTION_KINDS, Component
 from ._components import BoxComponent, CircleComponent, IntervalComponent
@@ -47,6 +47,13 @@ def _power(symbol: str, n: int, ascii_: bool) -> str:
 def _check_metric(metric: str) -> None:
     if not isinstance(metric, str) or metric not in METRICS:
         raise InputError(f"unknown metric {metric!r}", hint="use 'wrapped' or 'naive'")
+
+
+def _column(x, d: int, name: str) -> np.ndarray:
+    """``x`` as a float (d,) array; as is when it is one (the checker's motion bound)."""
+    if type(x) is np.ndarray and x.shape == (d,) and x.dtype == np.float64:
+        return x
+    return check_array(x, name, shape=(d,), finite=False)
 
 
 class Spec:
@@ -236,7 +243,7 @@ class Spec:
         _check_metric(metric)
         A, sa = self._batch(a, "a")
         B, sb = self._batch(b, "b")
-        T = np.atleast_1d(np.asarray(t, dtype=float))
+        T = np.atleast_1d(check_array(t, "t", ndim=(0, 1), finite=False))
         n = max(len(A), len(B), len(T))
         A = np.broadcast_to(A, (n, self.n_coords))
         B = np.broadcast_to(B, (n, self.n_coords))
@@ -252,7 +259,8 @@ class Spec:
 
     def sample(self, rng: np.random.Generator, n: int | None = None) -> np.ndarray:
         """Uniform samples (Shoemake for SO(3) and SE(3) rotations); (d,) or (n, d)."""
-        m = 1 if n is None else int(n)
+        rng = check_rng(rng)
+        m = 1 if n is None else check_int(n, "n", lo=0)
         out = np.concatenate([c.sample(rng, m) for c in self.components], axis=1)
         return out[0] if n is None else out
 
@@ -279,8 +287,13 @@ class Spec:
 
     def config_from_naive(self, qn) -> np.ndarray:
         """Inverse of :meth:`naive_from_config` (angles back in ``[-π, π)``)."""
-        arr = np.atleast_2d(np.asarray(qn, dtype=float))
+        arr = np.atleast_2d(check_array(qn, "qn", ndim=(1, 2), finite=False))
         single = np.ndim(qn) == 1
+        if arr.shape[1] != self.n_naive:
+            raise InputError(
+                f"naive coordinates have shape {np.shape(qn)}, expected (..., {self.n_naive})",
+                hint=f"give {self.n_naive} naive coordinates per configuration",
+            )
         out = np.concatenate(
             [c.config_from_naive(arr[:, sl]) for c, sl in zip(self.components, self.naive_slices)],
             1,
@@ -304,6 +317,10 @@ class Spec:
         :meth:`Component.motion_weights <cspace_ompl.spaces.Component.motion_weights>`)
         have shape (d,); the motion is ``metric``'s interpolation.
         """
+        a, b, weights = (
+            _column(x, self.n_coords, name)
+            for x, name in ((a, "a"), (b, "b"), (weights, "weights"))
+        )
         return float(
             sum(
                 c.reach_bound(a[sl], b[sl], weights[sl], metric)
@@ -352,6 +369,7 @@ class Spec:
         path traces the same motion as the original.
         """
         _check_metric(metric)
+        resolution = check_real(resolution, "resolution", finite=False)
         if not (np.isfinite(resolution) and resolution > 0):
             raise InputError(f"resolution {resolution} must be > 0", hint="pass e.g. 0.01")
         P, _ = self._batch(path, "path")
