@@ -238,16 +238,14 @@ def check_size(size, name: str = "size", *, error: Error = InputError):
     return check_int(size, name, lo=0, error=error)
 
 
-def check_rng(
-    rng, name: str = "rng", *, seeds: bool = False, error: Error = InputError
-) -> np.random.Generator:
-    """A ``numpy.random.Generator``; with ``seeds``, ``None`` or an integer seed makes one."""
+def check_rng(rng, name: str = "rng", *, error: Error = InputError) -> np.random.Generator:
+    """``rng`` itself, refused unless it is a ``numpy.random.Generator``.
+
+    (A seed is checked by :func:`cspace_ompl._seeds.check_seed`, the one seed rule.)
+    """
     if isinstance(rng, np.random.Generator):
         return rng
-    if seeds and rng is None:
-        return np.random.default_rng()
-    is_int = isinstance(rng, numbers.Integral) and not isinstance(rng, (bool, np.bool_))
-    if seeds and is_int and rng >= 0:
-        return np.random.default_rng(int(rng))
-    hint = f"pass {name}=numpy.random.default_rng(SEED)" + (" or a seed >= 0" if seeds else "")
-    raise error(f"{name} {_show(rng)} is not a numpy.random.Generator", hint=hint)
+    raise error(
+        f"{name} {_show(rng)} is not a numpy.random.Generator",
+        hint=f"pass {name}=numpy.random.default_rng(SEED)",
+    )

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib
 import inspect
+import re
 import threading
 import time
 import warnings
@@ -11,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from wallclock import promise, wall_bound
 
 import cspace_ompl as co
 from cspace_ompl import _limits
@@ -132,7 +134,8 @@ def test_time_above_the_cap_is_clamped_with_one_warning():
             res = co.plan(spec, [0, 0], [1, 1], time=1e308, seed=1)
     finally:
         _limits.reset_limits()
-    assert res.solved and res.total_time_s < 3.5
+    # the clamped 3 s limit (with the scheduling margin of wallclock.py), not 1e308 s
+    assert res.solved and res.total_time_s < wall_bound(promise(3.0))
     msgs = [str(w.message) for w in caught]
     assert len(msgs) == 1 and "above the 3 s cap" in msgs[0]
 
@@ -140,7 +143,10 @@ def test_time_above_the_cap_is_clamped_with_one_warning():
 def test_a_slow_start_check_ends_the_query_within_its_time():
     spec = co.torus(2)
 
+    checks = []
+
     def slow(q):
+        checks.append(1)
         time.sleep(0.4)
         return True
 
@@ -149,7 +155,8 @@ def test_a_slow_start_check_ends_the_query_within_its_time():
     took = time.perf_counter() - t0
     assert not res.solved
     assert res.status == "time limit reached while checking the start"
-    assert took < 0.4 + 0.3  # one check, not the start and the goal and a plan
+    assert len(checks) == 1  # one check, not the start and the goal and a plan
+    assert took < wall_bound(0.4 + promise(0.2))  # that check, then the plan's promise
 
     calls = []
 
@@ -234,10 +241,10 @@ def test_an_alias_bomb_is_refused_in_milliseconds():
     for k in range(1, 10):
         lines.append(f"a{k}: &a{k} [" + ",".join([f"*a{k - 1}"] * 10) + "]")
     text = "\n".join(lines) + "\n"
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # CPU time: a loaded machine does not stretch it
     with pytest.raises(SceneError, match="alias"):
         _load(text)
-    assert time.perf_counter() - t0 < 0.5  # 1e10 leaves, refused after a few dozen nodes
+    assert time.process_time() - t0 < 0.5  # 1e10 leaves, refused after a few dozen nodes
 
 
 def test_recursive_alias_depth_and_digits():
@@ -250,7 +257,7 @@ def test_recursive_alias_depth_and_digits():
     with pytest.raises(SceneError, match="300 digits"):  # hex digits count too (soak find)
         _load("a: 0x" + "f" * 300 + "\n")
     assert _load("a: " + "[" * 60 + "]" * 60 + "\n")["a"] is not None
-    _limits.set_limit("max_depth", 2000)
+    _limits.set_limit("max_depth", 1000)  # libyaml's own limit
     try:
         assert _load("a: " + "[" * 500 + "]" * 500 + "\n")
     finally:
@@ -526,26 +533,40 @@ def test_a_fault_inside_a_robot_checker_comes_out_as_itself(monkeypatch):
 
 
 def test_internal_error_in_the_cli_is_exit_3_with_one_line(monkeypatch, capsys):
+    """The KeyError from OMPL's solve() in ``plan``: its row says internal error, one
+    line says so on stderr, exit 3. A fault outside any row (``info``): one line from
+    the top level, exit 3, and the traceback itself under ``--debug``."""
     from cspace_ompl._ompl import og
     from cspace_ompl.cli import main
+    from cspace_ompl.robot import _urdf
 
     scene = str(ROOT / "tests" / "data" / "scenes" / "2r_narrow.yaml")
+    urdf = str(ROOT / "robots" / "planar_2r.urdf")
     assert main(["plan", scene, "--time", "0.5"]) == 0
+    assert main(["info", urdf]) == 0
     capsys.readouterr()
 
-    def broken(self, *args):
+    def broken(*args, **kwargs):
         raise KeyError("internal-bug")
 
     monkeypatch.setattr(og.SimpleSetup, "solve", broken)
     assert main(["plan", scene, "--time", "0.5"]) == 3
+    err = [ln for ln in capsys.readouterr().err.splitlines() if "internal error" in ln]
+    assert len(err) == 1, err
+    assert "KeyError: 'internal-bug'" in err[0] and "a bug in cspace_ompl" in err[0]
+    assert "please report it" in err[0]
+
+    monkeypatch.setattr(_urdf, "_parse_urdf", broken)
+    assert main(["info", urdf]) == 3
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1, err
     line = err[0]
-    assert line.startswith("cspace-ompl: internal error: KeyError: 'internal-bug'")
+    assert line.startswith("cspace-ompl: internal error: KeyError: 'internal-bug' at ")
+    assert re.search(r"at cspace_ompl/robot/_urdf\.py:\d+ in parse_urdf", line), line
     assert "this is a bug in cspace_ompl" in line and "not a problem with your input" in line
     assert "please report it" in line and "--debug" in line
     with pytest.raises(KeyError, match="internal-bug"):  # --debug: the traceback
-        main(["--debug", "plan", scene, "--time", "0.5"])
+        main(["--debug", "info", urdf])
 
 
 def test_a_call_that_does_not_fit_the_signature_is_an_input_error(monkeypatch):
@@ -667,3 +688,62 @@ def test_prismatic_joints_read_as_no_limit_get_their_travel_from_the_workspace(t
     dense = chk.spec.densify(res.path, 0.005)
     assert chk.is_valid_batch(dense).all()  # an independent dense re-check
     assert res.length > 1.0 + 1e-6  # round the wall, not through it
+
+
+#: Methods that take an OMPL state and are called by OMPL's callbacks: the bindings
+#: check the state's type (a TypeError that names it), at no cost on the hot path.
+OMPL_STATE_METHODS = {"OmplSpace.config_from_state", "OmplSpace.reals_from_state"}
+
+
+def test_public_methods_with_wrong_types_raise_only_cspace_errors(tmp_path, monkeypatch):
+    """The methods of the public objects a user holds, wrong types at every position."""
+    from cspace_ompl.planning import Limits, retime
+    from cspace_ompl.robot import Kinematics, load_robot, parse_srdf
+    from cspace_ompl.topology import ChordKDTree, TorusKDTree
+
+    monkeypatch.chdir(tmp_path)  # writers called with "abc" write here
+    arm = load_robot(ROOT / "robots" / "arm7.urdf")
+    far = np.eye(4)
+    far[:3, 3] = [5, 5, 0]
+    chk = co.RobotChecker(
+        load_robot(ROOT / "robots" / "planar_2r.urdf"),
+        co.World([co.Obstacle("b", "box", (0.1, 0.1, 0.1), far)]),
+    )
+    res = co.plan(chk, [0, 0], [1, 1], seed=1, time=10)
+    lim = {"joint1": 1.0, "joint2": 1.0}
+    objects = [
+        co.torus(2), co.se2(), co.se3(), co.so3(), co.box([0, 0], [1, 1]), arm, Kinematics(arm),
+        chk, chk.world, chk.group, co.Obstacle("b", "box", (0.1, 0.1, 0.1)), res,
+        co.OmplSpace(co.torus(2)), co.load_scene(ROOT / "tests/data/scenes/2r_narrow.yaml"),
+        TorusKDTree(np.zeros((3, 2))), ChordKDTree(np.zeros((3, 2))),
+        retime(chk.spec, res.path, checker=chk, limits=Limits(lim, lim)),
+        co.PoseGoal("hand", [0.4, 0.1, 0.5]), parse_srdf(ROOT / "robots" / "arm7.srdf"),
+    ]  # fmt: skip
+    leaks, calls = [], 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for obj in objects:
+            for name in dir(obj):
+                label = f"{type(obj).__name__}.{name}"
+                meth = getattr(obj, name)
+                if name.startswith("_") or not callable(meth) or isinstance(meth, type):
+                    continue
+                positional = [
+                    p
+                    for p in inspect.signature(meth).parameters.values()
+                    if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)
+                ]
+                if label in OMPL_STATE_METHODS or not positional:
+                    continue  # a method that takes no argument has no type to get wrong
+                k = _arity(meth)
+                for bad in WRONG:
+                    for args in ([bad] * k, [bad] + [1.0] * (k - 1), [1.0] * (k - 1) + [bad]):
+                        calls += 1
+                        try:
+                            meth(*args)
+                        except CspaceError:
+                            pass
+                        except Exception as exc:
+                            leaks.append(f"{label}: {type(exc).__name__}: {str(exc)[:80]}")
+    assert calls > 2500
+    assert not leaks, "\n".join(sorted(set(leaks))[:40])

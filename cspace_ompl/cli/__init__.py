@@ -104,14 +104,18 @@ def main(argv: Sequence[str] | None = None) -> int:
 def internal_error_line(exc: BaseException) -> str:
     """The one line shown for an exception that is not a :class:`CspaceError`: a bug.
 
-    It names the exception and says what to report. The text is one line however
-    the exception's message is written (long messages are cut at 300 characters).
+    It names the exception, the innermost frame of cspace_ompl it came from, and
+    what to report. The text is one line however the exception's message is written
+    (long messages are cut at 300 characters).
     """
+    from ..bench.compare import error_location
+
     text = " ".join(str(exc).split())
     if len(text) > 300:
         text = text[:297] + "..."
     return (
-        f"cspace-ompl: internal error: {type(exc).__name__}: {text} -- this is a bug in "
+        f"cspace-ompl: internal error: {type(exc).__name__}: {text}{error_location(exc)} -- "
+        "this is a bug in "
         "cspace_ompl, not a problem with your input: please report it with the command "
         "line and the traceback that 'cspace-ompl --debug COMMAND ...' prints"
     )

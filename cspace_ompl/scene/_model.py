@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import check_int
 from ..errors import ModelError, SceneError
 
 __all__ = ["ModelCache", "PlannerSettings", "Query", "Scene", "make_checker"]
@@ -63,6 +64,17 @@ class Scene:
     expect : dict
         Scene-level expectations (``solvable``, ``max_length``, ``error``),
         overridden per query.
+    objects : dict
+        MoveIt collision object id → names of its obstacles (a MoveIt scene's; a
+        project scene's obstacles are each their own object), kept up to date by
+        :meth:`apply_diff`.
+    attached_objects : dict
+        Object id → names of the shapes attached at run time by diffs.
+    object_poses : dict
+        Object id → its own pose (4, 4) in the root frame (MoveIt objects; a MOVE
+        moves the object's shapes rigidly from it).
+    robot_state : RobotState or None
+        The MoveIt scene's robot state: the link frames diffs are posed in.
     """
 
     file: str
@@ -73,6 +85,22 @@ class Scene:
     planner: PlannerSettings
     expect: dict = field(default_factory=dict)
     srdf: Any = None
+    objects: dict = field(default_factory=dict, repr=False)
+    attached_objects: dict = field(default_factory=dict, repr=False)
+    object_poses: dict = field(default_factory=dict, repr=False)
+    robot_state: Any = field(default=None, repr=False)
+
+    @property
+    def world(self):
+        """The checker's world (edit it between plans; see ``World.move``)."""
+        return self.checker.world
+
+    def apply_diff(self, doc_or_file):
+        """Apply a MoveIt ``PlanningScene`` diff (``is_diff: true``); see
+        :func:`~cspace_ompl.scene.apply_planning_scene`."""
+        from ._moveit_diff import apply_planning_scene
+
+        return apply_planning_scene(self, doc_or_file)
 
     @property
     def spec(self):
@@ -89,6 +117,8 @@ class Scene:
                 file=self.file,
                 hint=f"queries: {', '.join(q.name for q in self.queries)}",
             )
+        n = len(self.queries)
+        which = check_int(which, "query index", lo=-n, hi=n - 1, error=SceneError)
         return self.queries[which]
 
     def plan(self, query: int | str = 0, **overrides):

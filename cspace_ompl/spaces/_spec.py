@@ -27,7 +27,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from .._checks import check_array, check_int, check_real, check_rng, check_sequence
+from .._checks import check_array, check_bool, check_int, check_real, check_rng, check_sequence
 from ..errors import InputError
 from ._base import METRICS, PROJECTION_KINDS, Component
 from ._components import BoxComponent, CircleComponent, IntervalComponent
@@ -335,6 +335,7 @@ class Spec:
         :class:`OmplSpace`; translations come first, then angles, bounded reals,
         and quaternion parts last (see :data:`~._base.PROJECTION_KINDS`).
         """
+        naive = check_bool(naive, "naive")
         by_kind: dict[str, list] = {k: [] for k in PROJECTION_KINDS}
         for k, comp in enumerate(self.components):
             for ax in comp.projection_axes(naive):
