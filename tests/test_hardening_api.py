@@ -84,6 +84,7 @@ def test_public_api_walk_with_wrong_types_raises_only_cspace_errors():
     PLANNERS.clear()
     PLANNERS.update(registry)
     _limits.reset_limits()
+    print(f"\nAPI walk: {calls} calls")
     assert calls > 3000
     assert not leaks, "\n".join(leaks[:30])
 
@@ -745,5 +746,6 @@ def test_public_methods_with_wrong_types_raise_only_cspace_errors(tmp_path, monk
                             pass
                         except Exception as exc:
                             leaks.append(f"{label}: {type(exc).__name__}: {str(exc)[:80]}")
+    print(f"\nmethod walk: {calls} calls on {len(objects)} objects")
     assert calls > 2500
     assert not leaks, "\n".join(sorted(set(leaks))[:40])
