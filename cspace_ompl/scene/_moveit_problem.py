@@ -212,9 +212,9 @@ def load_moveit_problem(
     from ._moveit import _Doc, load_motion_plan_request, load_planning_scene
 
     _check_problem_arguments(scene_file, request_file, urdf, srdf, package_roots, cache, planner)
-    for name, value in (("start", start), ("goal", goal)):
+    for label, value in (("start", start), ("goal", goal), ("name", name)):
         if value is not None:
-            check_str(value, name)
+            check_str(value, label)
     if resolution is not None:
         check_real(resolution, "resolution")
     if not isinstance(self_collision, bool) and not (
