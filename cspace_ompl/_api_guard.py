@@ -86,7 +86,7 @@ def _shown_signature(fn) -> str:
         sig = inspect.signature(fn)
     except (TypeError, ValueError):
         return "(...)"
-    params = [p for p in sig.parameters.values() if p.name != "self"]
+    params = [p.replace(annotation=p.empty) for p in sig.parameters.values() if p.name != "self"]
     return str(sig.replace(parameters=params, return_annotation=sig.empty))
 
 
