@@ -27,6 +27,7 @@ LAYERS: list[tuple[str, set[str]]] = [
             "_seeds",
             "_quirks",
             "_api_guard",
+            "_checks",
             "_readers",
             "_yaml",
             "_yaml_stream",

@@ -36,6 +36,7 @@ from collections.abc import Iterator, Sequence
 
 import numpy as np
 
+from .._checks import check_int
 from ..errors import InputError, SceneError
 from ._obstacle import Obstacle
 from ._obstacle_table import KIND_CODES, KIND_NAMES, ObstacleTable
@@ -320,6 +321,7 @@ class World:
     def changes_since(self, version: int):
         """The rows edited after ``version`` (a set; rows may now be past the end),
         or None if the log no longer reaches back that far (refresh every row)."""
+        version = check_int(version, "version")
         if version == self.version:
             return set()
         if version > self.version or version < self._log_floor:

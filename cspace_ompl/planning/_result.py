@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import check_bool
 from ..spaces._spec import Spec
 
 __all__ = ["PlanResult"]
@@ -119,6 +120,7 @@ class PlanResult:
 
     def to_dict(self, timing: bool = True) -> dict[str, Any]:
         """A JSON-ready dict. ``timing=False`` leaves out the wall-time fields."""
+        timing = check_bool(timing, "timing")
         out: dict[str, Any] = {
             "solved": self.solved,
             "exact": self.solved,

@@ -6,8 +6,9 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from .._checks import check_array, check_instance, check_mapping, check_sequence, check_str
 from .._quirks import warn_quirk
-from ..errors import ModelError
+from ..errors import InputError, ModelError
 from ..spaces._spec import Spec
 from ._model import RobotModel
 
@@ -46,6 +47,19 @@ def fix_start_bounds(spec: Spec, q, file, element: str) -> np.ndarray:
     return q
 
 
+def _configs(q, d: int, name: str) -> np.ndarray:
+    """``q`` as (d,) or (N, d) floats; an array of that kind is taken as is (the hot path)."""
+    if type(q) is np.ndarray and q.dtype == np.float64 and q.ndim in (1, 2) and q.shape[-1] == d:
+        return q
+    arr = check_array(q, name, ndim=(1, 2), finite=False)
+    if arr.shape[-1] != d:
+        raise InputError(
+            f"{name} has shape {arr.shape}, expected ({d},) or (N, {d})",
+            hint=f"give {d} values per configuration",
+        )
+    return arr
+
+
 class JointGroup:
     """The joints a planner moves, and where the others are held.
 
@@ -71,6 +85,12 @@ class JointGroup:
         joints: Sequence[str] | None = None,
         fixed: Mapping[str, float | Sequence[float]] | None = None,
     ) -> None:
+        check_instance(model, RobotModel, "model")
+        if joints is not None:
+            for n in check_sequence(joints, "joints", what="joint names"):
+                check_str(n, "a joint name")
+        if fixed is not None:
+            check_mapping(fixed, "fixed", what="a mapping of joint names to values")
         self.model = model
         full = model.spec
         if full is None:
@@ -126,6 +146,7 @@ class JointGroup:
 
     def set_fixed(self, name: str, value) -> None:
         """Hold joint ``name`` (outside the group) at ``value``."""
+        check_str(name, "a fixed joint's name")
         full = self.model.spec
         comp_index = {c.name: i for i, c in enumerate(full.components)}
         if name in self.model.mimic_joints:
@@ -170,7 +191,7 @@ class JointGroup:
 
     def full_from_group(self, q) -> np.ndarray:
         """Full configurations from group configurations: (d,) → (D,), (N, d) → (N, D)."""
-        Q = np.asarray(q, dtype=float)
+        Q = _configs(q, len(self.index), "group configuration")
         single = Q.ndim == 1
         Q = np.atleast_2d(Q)
         out = np.broadcast_to(self.base, (len(Q), len(self.base))).copy()
@@ -179,5 +200,5 @@ class JointGroup:
 
     def group_from_full(self, q_full) -> np.ndarray:
         """The group's coordinates of full configurations."""
-        Q = np.asarray(q_full, dtype=float)
+        Q = _configs(q_full, len(self.base), "full configuration")
         return Q[..., self.index]

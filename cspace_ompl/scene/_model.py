@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import check_int
 from ..errors import ModelError, SceneError
 
 __all__ = ["CartesianQuery", "ModelCache", "PlannerSettings", "Query", "Scene", "make_checker"]
@@ -142,6 +143,7 @@ class Scene:
                 file=self.file,
                 hint=f"queries: {', '.join(q.name for q in self.queries)}",
             )
+        which = check_int(which, "query index", error=SceneError)
         if not -len(self.queries) <= which < len(self.queries):
             extra = " (its cartesian queries run with cartesian_path)" if self.cartesian else ""
             raise SceneError(
