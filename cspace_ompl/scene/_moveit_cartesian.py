@@ -252,6 +252,8 @@ def load_moveit_cartesian(
     planner = PlannerSettings()
     planner.scaling = req.scaling
     query = CartesianQuery(label, link, q_start, waypoints, options, {})
-    scene = Scene(str(scene_file), label, full, checker, [], planner, {}, srdf_obj, cartesian=[query])
+    scene = Scene(
+        str(scene_file), label, full, checker, [], planner, {}, srdf_obj, cartesian=[query]
+    )
     query.scene = scene
     return scene
