@@ -25,6 +25,7 @@ __all__ = [
     "CspaceError",
     "GeometryError",
     "InputError",
+    "MissingDependencyError",
     "ModelError",
     "PlanningError",
     "SceneError",
@@ -143,3 +144,12 @@ class CliError(CspaceError):
 
 class TrajectoryError(PlanningError):
     """A path cannot be timed: a missing or bad joint limit, or a timed motion that collides."""
+
+
+class MissingDependencyError(CspaceError, ImportError):
+    """An optional dependency a feature needs is not installed (or cannot be imported).
+
+    Raised by :func:`cspace_ompl._optional.require`; the hint is the ``pip install``
+    line of the extra that adds it. It is an :class:`ImportError` too, so code that
+    falls back when a module is missing keeps working.
+    """

@@ -24,6 +24,7 @@ LAYERS: list[tuple[str, set[str]]] = [
         {
             "errors",
             "_limits",
+            "_optional",
             "_seeds",
             "_quirks",
             "_api_guard",

@@ -256,7 +256,9 @@ def _stop_pool(pool: cf.ProcessPoolExecutor, futures) -> None:
 
 async def _probe(address: str, timeout: float) -> None:
     """Open and close one comm to the scheduler (handshake included)."""
-    from distributed.comm import connect
+    from .._optional import require
+
+    connect = require("distributed.comm", feature="--dask").connect
 
     comm = await connect(address, timeout=timeout)
     await comm.close()
@@ -284,13 +286,9 @@ class DaskExecutor(SerialExecutor):
     name = "dask"
 
     def __init__(self, address: str, timeout: float = DASK_CONNECT_TIMEOUT) -> None:
-        try:
-            from distributed import Client
-        except ImportError:
-            raise CliError(
-                "--dask needs the 'distributed' package",
-                hint="pip install 'cspace_ompl[dask]'",
-            ) from None
+        from .._optional import require
+
+        Client = require("distributed", feature="--dask").Client
         self.address = address
         self.client = None
         try:

@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from .._optional import require, requires
 from .compare import summarize
 
 __all__ = [
@@ -90,8 +91,7 @@ def cspace_occupancy(checker, resolution: int = GRID_RESOLUTION) -> np.ndarray:
 def _new_figure(**kwargs):
     import sys
 
-    import matplotlib
-
+    matplotlib = require("matplotlib", feature="drawing figures")
     if "matplotlib.pyplot" not in sys.modules:
         matplotlib.use("Agg")
     from matplotlib.figure import Figure
@@ -100,6 +100,7 @@ def _new_figure(**kwargs):
     return Figure(**kwargs)
 
 
+@requires("matplotlib", feature="drawing figures")
 def figure_boxplots(
     rows: Sequence[Mapping],
     field: str,

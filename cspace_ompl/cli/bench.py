@@ -264,6 +264,10 @@ def run_compare(args: argparse.Namespace) -> int:
 
     planners = _planners(args.planners)
     _check_numbers(args)
+    if args.out:  # the report's figures, before the sweep rather than after it
+        from .._optional import require
+
+        require("matplotlib", feature="the figures of --out")
     out = _prepare_out_dir(args.out) if args.out else None
     scenes = _load_scenes(args.scenes)
     check_queries(scenes, "compare")

@@ -149,8 +149,10 @@ def _print_table(rows: list) -> None:
 def run_cartesian(args) -> int:
     from ..scene._model import ModelCache
     from ..scene._run import cartesian_row
-    from .retime import timed, trajectory_summary
+    from .retime import check_timing_flags, timed, trajectory_summary
 
+    if args.trajectory:
+        check_timing_flags(args)  # before any work: the flags, and toppra installed
     if args.resolution is not None and not args.resolution > 0:
         raise CliError(f"--resolution {args.resolution} must be > 0")
     overrides = _overrides(args)

@@ -301,9 +301,14 @@ def _int(text: str, flag: str) -> int:
 
 
 def _check_writable(path: str | None, flag: str) -> None:
-    """Fail before the computation if ``path`` cannot be written."""
+    """Fail before the computation if ``path`` cannot be written (or, for ``--png``,
+    if matplotlib, the ``viz`` extra, is missing)."""
     if path is None:
         return
+    if flag == "--png":
+        from .._optional import require
+
+        require("matplotlib", feature="--png")
     p = Path(path)
     parent = p.parent if str(p.parent) else Path(".")
     if p.is_dir():

@@ -77,10 +77,13 @@ def _scaling(args, scene):
 
 def check_timing_flags(args) -> None:
     """The timing flags' values, before any file is read or path timed: ``--dt`` in
-    its range, ``--scaling`` factors, and every ``NAME=VALUE`` limit's value."""
+    its range, ``--scaling`` factors, and every ``NAME=VALUE`` limit's value; and
+    that toppra (the ``traj`` extra) is installed."""
+    from .._optional import require
     from ..planning._limits import limits_from_pairs, scaling_factors
     from ..planning._trajectory import check_dt
 
+    require("toppra", feature="timing a path (TOPP-RA)")
     check_dt(args.dt, "--dt")
     if args.scaling is not None:
         scaling_factors(tuple(args.scaling), "--scaling")

@@ -139,8 +139,10 @@ def _print_table(rows: list) -> None:
 def run_plan(args) -> int:
     from ..scene._run import cartesian_skip_note, error_row, result_row
     from ..scene._scene import ModelCache
-    from .retime import trajectory_summary, trajectory_value
+    from .retime import check_timing_flags, trajectory_summary, trajectory_value
 
+    if args.trajectory:
+        check_timing_flags(args)  # before any work: the flags, and toppra installed
     if args.time is not None and not args.time > 0:
         raise CliError(f"--time {args.time} must be > 0")
     if args.resolution is not None and not args.resolution > 0:

@@ -292,6 +292,9 @@ def minkowski_sum(a: ArrayLike, b: ArrayLike) -> PolygonWithHoles:
     pb = polygon_from_vertices(b, element="B")
     if is_convex(pa) and is_convex(pb):
         return PolygonWithHoles(minkowski_sum_convex(pa, pb))
+    from .._optional import require
+
+    require("shapely", feature="the Minkowski sum of non-convex polygons")
     from shapely import union_all
     from shapely.geometry import Polygon
     from shapely.geometry.polygon import orient

@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from cspace_ompl._optional import require, requires
 from cspace_ompl.errors import GeometryError
 
 from ._arm_grid import (
@@ -314,6 +315,7 @@ def figure_arm_cspace(
     return fig
 
 
+@requires("matplotlib", feature="drawing figures")
 def figure_se2_slices(
     grid: SE2SliceGrid,
     robot: ArrayLike,
@@ -383,6 +385,7 @@ def figure_se2_slices(
     return fig
 
 
+@requires("matplotlib", feature="drawing figures")
 def figure_minkowski(
     a: ArrayLike, b: ArrayLike, result: PolygonWithHoles, *, reflect_a: bool = False
 ) -> Figure:
@@ -418,6 +421,7 @@ def figure_minkowski(
     return fig
 
 
+@requires("matplotlib", feature="drawing figures")
 def figure_planned_path(
     grid: ArrayLike | ArmGrid,
     wrapped_path: ArrayLike | None,
@@ -768,7 +772,7 @@ def _square_of(grid: ArmGrid, view: str) -> tuple[np.ndarray, str]:
 
 
 def _new_figure(**kwargs) -> Figure:
-    import matplotlib
+    matplotlib = require("matplotlib", feature="drawing figures")
 
     if "matplotlib.pyplot" not in sys.modules:
         matplotlib.use("Agg")

@@ -228,7 +228,9 @@ class _Checker:
 
 def _topp(part: PartPath, vmax: np.ndarray, amax: np.ndarray):
     """TOPP-RA on one part: grid ``s`` and path speeds ``ṡ`` (rest to rest)."""
-    import toppra
+    from .._optional import require
+
+    toppra = require("toppra", feature="timing a path (TOPP-RA)")
     import toppra.algorithm as algo
     import toppra.constraint as constraint
 
@@ -526,7 +528,9 @@ def spline_retime(
     ``compute_trajectory``); the spline leaves the checked edges. Returns the
     sample times (n,) and configurations (n, d), for comparison only.
     """
-    import toppra
+    from .._optional import require
+
+    toppra = require("toppra", feature="timing a path (TOPP-RA)")
     import toppra.algorithm as algo
     import toppra.constraint as constraint
 

@@ -38,7 +38,9 @@ __all__ = ["check_output", "moveit_trajectory", "write_csv", "write_figure", "wr
 
 def figure_formats() -> list[str]:
     """File extensions matplotlib can write (``png``, ``pdf``, ``svg``, ...)."""
-    import matplotlib
+    from .._optional import require
+
+    matplotlib = require("matplotlib", feature="writing a figure")
 
     matplotlib.use("Agg")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -189,7 +191,9 @@ def write_figure(traj, path: str | os.PathLike[str], title: str = "") -> None:
     dashed lines; dots mark where the motion stops at an interior waypoint.
     """
     check_path(path, "path")
-    import matplotlib
+    from .._optional import require
+
+    matplotlib = require("matplotlib", feature="writing a figure")
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

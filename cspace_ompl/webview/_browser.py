@@ -82,14 +82,11 @@ def browser_page(url: str, viewport: tuple[int, int] = VIEWPORT) -> Iterator[obj
         No Chromium, no Playwright, or Chromium does not start.
     """
     exe = find_chromium()
-    try:
-        from playwright.sync_api import Error as PlaywrightError
-        from playwright.sync_api import TimeoutError as PlaywrightTimeout
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        raise CliError(
-            "--screenshot needs the 'playwright' package", hint="pip install 'cspace_ompl[view]'"
-        ) from None
+    from .._optional import require
+
+    api = require("playwright.sync_api", feature="--screenshot")
+    PlaywrightError, PlaywrightTimeout = api.Error, api.TimeoutError
+    sync_playwright = api.sync_playwright
     with sync_playwright() as p:
         try:
             browser = p.chromium.launch(executable_path=exe, args=list(CHROMIUM_ARGS))

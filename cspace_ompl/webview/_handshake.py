@@ -58,8 +58,6 @@ import threading
 import urllib.parse
 from dataclasses import dataclass, field
 
-from ..errors import CliError
-
 __all__ = ["OriginPolicy", "guard", "unguard"]
 
 _LOG = logging.getLogger("cspace_ompl.webview")
@@ -212,14 +210,14 @@ def _install() -> None:
     global _installed
     if _installed:
         return
-    try:
-        from websockets.asyncio.server import ServerConnection
-        from websockets.exceptions import InvalidHandshake
-    except ImportError:
-        raise CliError(
-            "the viewer's Origin check needs the asyncio server of 'websockets' (>= 13)",
-            hint="pip install -U 'cspace_ompl[view]'",
-        ) from None
+    from .._optional import require
+
+    # websockets >= 13 has the asyncio server; an older one is reported as too old
+    ServerConnection = require(
+        "websockets.asyncio.server", feature="the viewer's Origin check"
+    ).ServerConnection
+    from websockets.exceptions import InvalidHandshake
+
     original = ServerConnection.handshake
     # The client's fault, not ours: it hung up, or sent no valid websocket request.
     hang_ups = (InvalidHandshake, EOFError, ConnectionError)

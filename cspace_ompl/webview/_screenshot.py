@@ -28,7 +28,10 @@ def check_png_target(out: str) -> Path:
         raise CliError(f"--screenshot {out}: folder {parent} does not exist", hint="create it")
     if not os.access(parent, os.W_OK | os.X_OK) or (p.exists() and not os.access(p, os.W_OK)):
         raise CliError(f"--screenshot {out}: not writable", hint="choose another path")
-    find_chromium()  # a missing browser is reported before the server starts
+    from .._optional import require
+
+    require("playwright.sync_api", feature="--screenshot")  # reported before the server starts,
+    find_chromium()  # and so is a missing browser
     return p
 
 

@@ -23,15 +23,11 @@ _WILDCARD_LOOPBACK = {"0.0.0.0": "127.0.0.1", "": "127.0.0.1", "::": "::1"}
 
 
 def import_viser():
-    """``import viser``, or a :class:`CliError` that names the extra to install."""
-    try:
-        import viser
-    except ImportError:
-        raise CliError(
-            "the viewer needs the 'viser' package",
-            hint="pip install 'cspace_ompl[view]'",
-        ) from None
-    return viser
+    """``import viser``, or a :class:`~cspace_ompl.errors.MissingDependencyError` that
+    names the ``pip install`` line of the ``view`` extra."""
+    from .._optional import require
+
+    return require("viser", feature="the viewer")
 
 
 def url_of(host: str, port: int) -> str:
