@@ -238,7 +238,7 @@ def test_attach_and_edit_errors(arm):
         world.move("b", np.eye(3))
     with pytest.raises(InputError, match="not a link"):
         chk.attach("b", "wrist", q=START)
-    with pytest.raises(InputError, match="not both and not neither"):
+    with pytest.raises(InputError, match="give exactly one of q"):
         chk.attach("b", "hand")
     with pytest.raises(InputError, match="no object 'b' is attached"):
         chk.detach("b", q=START)

@@ -11,7 +11,9 @@ library raises on purpose (:class:`~cspace_ompl.errors.CspaceError`) become a
 one-line message on stderr and exit status 2. Any other exception is a bug of
 cspace_ompl (an internal error): one line that says so and what to report, and
 exit status 3. ``--debug`` shows the traceback of either. Ctrl-C exits with
-status 130. Heavy modules (OMPL, FCL,
+status 130. The global options ``--debug`` and ``--limit NAME=VALUE`` go before
+or after the subcommand (``cspace-ompl --debug plan ...`` or ``cspace-ompl plan
+... --debug``); ``--limit`` values from both places add up. Heavy modules (OMPL, FCL,
 yourdfpy, matplotlib) are imported inside the commands that need them, so
 ``cspace-ompl info`` starts fast.
 """
@@ -24,23 +26,56 @@ from collections.abc import Sequence
 
 from ..errors import CspaceError
 
-__all__ = ["build_parser", "internal_error_line", "main"]
+__all__ = ["build_parser", "internal_error_line", "main", "one_line"]
+
+_DEBUG_HELP = "show tracebacks on errors"
+_LIMIT_HELP = "raise a resource limit, e.g. max_mesh_mb=200 (see README, Robustness); repeatable"
+#: Where a subcommand's own copy of a global option stores its value until it is merged.
+_AFTER = {"debug": "_debug_after", "limit": "_limit_after"}
+
+
+class _Parser(argparse.ArgumentParser):
+    """The top-level parser: merges the global options given after the subcommand.
+
+    A subparser parses into a namespace of its own, which argparse then copies over
+    the top-level one; so the subcommand's copies of ``--debug`` and ``--limit`` store
+    under other names (with no default at all), and are merged here: ``--debug``
+    anywhere turns it on, and ``--limit`` values before and after add up.
+    """
+
+    def parse_known_args(self, args=None, namespace=None):
+        ns, rest = super().parse_known_args(args, namespace)
+        after = vars(ns)
+        if after.pop(_AFTER["debug"], False):
+            ns.debug = True
+        ns.limit = [*getattr(ns, "limit", []), *after.pop(_AFTER["limit"], [])]
+        return ns, rest
+
+
+def _add_global_options(parser: argparse.ArgumentParser, *, top: bool) -> None:
+    """``--debug`` and ``--limit NAME=VALUE``: on the top-level parser (``top``), or a
+    subcommand's copy that never overwrites what was given before the subcommand."""
+    group = parser.add_argument_group("global options (before or after the subcommand)")
+    if top:
+        debug = {"dest": "debug"}
+        limit = {"dest": "limit", "default": []}
+    else:  # no default: a value appears only when the option is given
+        debug = {"dest": _AFTER["debug"], "default": argparse.SUPPRESS}
+        limit = {"dest": _AFTER["limit"], "default": argparse.SUPPRESS}
+    group.add_argument("--debug", action="store_true", help=_DEBUG_HELP, **debug)
+    group.add_argument("--limit", action="append", metavar="NAME=VALUE", help=_LIMIT_HELP, **limit)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="cspace-ompl",
         description="Configuration spaces with the right topology, planned with OMPL.",
     )
-    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
-    parser.add_argument(
-        "--limit",
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help="raise a resource limit, e.g. max_mesh_mb=200 (see README, Robustness); repeatable",
+    _add_global_options(parser, top=True)
+    # subparsers of the plain class: only the top-level parser merges
+    sub = parser.add_subparsers(
+        dest="command", metavar="COMMAND", parser_class=argparse.ArgumentParser
     )
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
 
     from .bench import add_bench_commands
@@ -60,6 +95,11 @@ def build_parser() -> argparse.ArgumentParser:
     add_view_commands(sub)
     add_ik_command(sub)
     add_cartesian_command(sub)
+    seen: set[int] = set()
+    for command in sub.choices.values():  # an alias maps to the same parser
+        if id(command) not in seen:
+            seen.add(id(command))
+            _add_global_options(command, top=False)
     return parser
 
 
@@ -92,7 +132,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except CspaceError as exc:
         if args.debug:
             raise
-        print(f"cspace-ompl: error: {exc}", file=sys.stderr)
+        print(f"cspace-ompl: error: {one_line(str(exc))}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # e.g. piped into head
         return 0
@@ -101,6 +141,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         print(internal_error_line(exc), file=sys.stderr)
         return 3
+
+
+def one_line(text: str) -> str:
+    """``text`` on one line: each line break (and the blanks around it) becomes one space.
+
+    A message may quote a file's content or a library's multi-line text; the CLI's
+    contract is one line per error, whatever the message holds.
+    """
+    return " ".join(part.strip() for part in text.splitlines() if part.strip())
 
 
 def internal_error_line(exc: BaseException) -> str:

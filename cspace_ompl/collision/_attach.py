@@ -128,8 +128,8 @@ def attach(chk, name_or_shape, link, q, pose_in_link, touch_links) -> np.ndarray
         )
     if (q is None) == (pose_in_link is None):
         raise InputError(
-            "attach: give q (the configuration at which the object's world pose is held) "
-            "or pose_in_link (its pose in the link frame), not both and not neither",
+            "attach: give exactly one of q (the configuration at which the object's world "
+            "pose is held) and pose_in_link (its pose in the link frame)",
             hint="checker.attach('part', 'hand', q=q_grasp)",
         )
     if pose_in_link is not None:

@@ -329,7 +329,7 @@ def _check_names(lim: Limits, known: set, choices: Sequence[str]) -> None:
                 continue
             close = difflib.get_close_matches(name, choices, n=1)
             raise TrajectoryError(
-                f"{kind} limit for {name!r}, which is no joint or coordinate of the robot",
+                f"{kind} limit for {name!r}, which is not a joint or coordinate of the robot",
                 element=lim.source or None,
                 hint=(f"did you mean {close[0]!r}? " if close else "")
                 + f"joints: {', '.join(choices)}",

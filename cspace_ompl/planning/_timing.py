@@ -108,8 +108,9 @@ class TimingMap:
             if qs is not None:
                 if metric == "naive":
                     raise TrajectoryError(
-                        f"a naive plan of the {comp.symbol} joint '{comp.name}' cannot be timed",
-                        hint="its Euler-angle interpolation is no rigid motion; plan wrapped",
+                        f"a naive plan of the {comp.symbol} joint '{comp.name}' cannot be timed: "
+                        "its Euler-angle interpolation is not a rigid motion",
+                        hint="plan with the wrapped metric",
                     )
                 names = [*comp.columns[: qs.start], *(f"{comp.name}.w{a}" for a in "xyz")]
                 self.has_se3 = True

@@ -118,7 +118,7 @@ def derived_model(
                     f"{kind} {v} of link '{name}' is out of range",
                     file=model.file,
                     element=kind,
-                    hint="padding is >= 0 metres, scale > 0",
+                    hint="give a padding >= 0 (metres) or a scale > 0",
                 )
             link = out.links[name]
             if kind == "link_padding":

@@ -97,7 +97,7 @@ class JointGroup:
             raise ModelError(
                 "the robot has no movable joints",
                 file=model.file,
-                hint="there is nothing to plan for",
+                hint="give a robot with at least one joint that is not fixed",
             )
         names = list(model.dof_joints) if joints is None else list(joints)
         for n in names:

@@ -721,7 +721,7 @@ def _fixed_frames(doc: _Doc, scene: Mapping, frames: _Frames) -> None:
                 raise doc.fail(
                     f"{w}.child_frame_id",
                     f"the fixed frame transform would move '{child}', a frame of the robot",
-                    "fixed frames name new frames; the robot's are set by its state",
+                    "give the fixed frame a new name: the robot's own frames follow its state",
                 )
             continue  # the frame is the robot's own (MoveIt writes the planning frame here)
         frames.add(child, frames.pose(parent, f"{w}.header.frame_id") @ t, f"{w}.child_frame_id")

@@ -290,7 +290,9 @@ def load_scene(
         for key in ("robot", "obstacles", "queries"):
             if key in data:
                 raise doc.fail(
-                    key, f"'{key}' cannot be combined with 'moveit'", "the MoveIt files define it"
+                    key,
+                    f"'{key}' cannot be combined with 'moveit'",
+                    "remove it: the MoveIt files define it",
                 )
         return load_moveit_block(data, doc.file, base, cache, resolution, self_collision)
     doc.keys(data, TOP_KEYS, "", required=("robot",))
