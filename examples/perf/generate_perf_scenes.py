@@ -11,11 +11,14 @@ Writes, under tests/data/perf/: ``<scene>.scene.yaml`` (PlanningScene),
 ``<scene>_<k>.request.yaml`` (MotionPlanRequest) and ``<scene>_<k>.yaml`` (a project
 scene with a ``moveit:`` block, for ``cspace-ompl plan`` and ``cspace-ompl perf``).
 
-Run:  python examples/perf/generate_perf_scenes.py
+Run:  python examples/perf/generate_perf_scenes.py [--out DIR] [--scene NAME ...]
+(default: every scene, into tests/data/perf/). The files are the same on every run,
+so ``--out`` elsewhere and a diff check them.
 """
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 import numpy as np
@@ -181,15 +184,17 @@ def sample(chk, rng, name, region):
     raise RuntimeError(f"{name}: no valid configuration with the hand in {region}")
 
 
-def main() -> None:
+def main(out: Path = OUT, only: list[str] | None = None) -> None:
     from cspace_ompl.collision import RobotChecker, World
     from cspace_ompl.robot import load_robot
     from cspace_ompl.scene._moveit import load_planning_scene
 
-    OUT.mkdir(parents=True, exist_ok=True)
+    out.mkdir(parents=True, exist_ok=True)
     model = load_robot(URDF, package_roots=[ROOT / "robots"])
     for name, (objects, regions) in SCENES.items():
-        path = OUT / f"{name}.scene.yaml"
+        if only and name not in only:
+            continue
+        path = out / f"{name}.scene.yaml"
         path.write_text(scene_yaml(name, objects))
         ps = load_planning_scene(path, model=model)
         chk = RobotChecker(
@@ -209,12 +214,18 @@ def main() -> None:
             if chk.check_motion(a, b):
                 continue
             found += 1
-            (OUT / f"{name}_{found}.request.yaml").write_text(request_yaml(name, found, a, b))
-            (OUT / f"{name}_{found}.yaml").write_text(wrapper_yaml(name, found))
+            (out / f"{name}_{found}.request.yaml").write_text(request_yaml(name, found, a, b))
+            (out / f"{name}_{found}.yaml").write_text(wrapper_yaml(name, found))
             print(
                 f"{name} #{found}: start {np.round(a, 3).tolist()} goal {np.round(b, 3).tolist()}"
             )
 
 
 if __name__ == "__main__":
-    main()
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=OUT, help="output folder (created)")
+    parser.add_argument(
+        "--scene", action="append", choices=sorted(SCENES), help="only this scene (repeatable)"
+    )
+    args = parser.parse_args()
+    main(args.out, args.scene)
