@@ -312,7 +312,9 @@ class DaskExecutor(SerialExecutor):
         on_result: ResultCallback | None = None,
         on_failure: FailureCallback | None = None,
     ) -> SweepOutcome:
-        from distributed import as_completed
+        from .._optional import require
+
+        as_completed = require("distributed", feature="--dask").as_completed
 
         done: dict[int, Any] = {}
         if not tasks:
