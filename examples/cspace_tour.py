@@ -20,6 +20,7 @@ Steps, each printing what it computes and writing one figure:
    linear interpolation of Euler angles does not.
 
 Run:  python examples/cspace_tour.py [--out DIR]   (default out/cspace_tour/)
+Needs the viz extra (matplotlib): pip install -e ".[viz]".
 """
 
 from __future__ import annotations

@@ -1,6 +1,7 @@
 """Pick and place on the 7-DoF mesh arm in a world that changes between plans.
 
-Run: ``python examples/pick_and_place.py [--view] [--time T] [--seed S]``.
+Run: ``python examples/pick_and_place.py [--view] [--time T] [--seed S]``. Needs the traj
+extra (TOPP-RA timing; ``--view`` the view extra): ``pip install -e ".[traj]"``.
 
 A part stands on a table; the arm moves to a pre-grasp pose above it (a pose goal),
 approaches, attaches the part to the hand (``checker.attach``, no rebuild), lifts it,

@@ -339,8 +339,8 @@ def test_synopsis_names_only_existing_options(where, text):
     while len(rest) >= 2 and rest[0] == "|":  # cspace-ompl compare | bench ...
         named.append(rest[1])
         rest = rest[2:]
-    if named == ["COMMAND"]:
-        named = []  # any command: only the global options count
+    if named and not re.fullmatch(r"[a-z][a-z0-9-]*", named[0]):
+        named = []  # COMMAND or ...: any command, only the global options count
     for name in named:
         assert name in commands, f"{where}: no subcommand {name!r} (have {sorted(commands)})"
     for option in _OPTION.findall(" ".join(rest)):
