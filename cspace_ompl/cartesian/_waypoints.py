@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import check_array
 from ..errors import InputError
 from ..topology import matrix_from_quaternion
 
@@ -69,10 +70,10 @@ class Delta:
     frame: str = "tool"
 
     def __post_init__(self) -> None:
-        t = np.asarray(self.translation, dtype=float).reshape(-1)
+        t = check_array(self.translation, "Delta translation", finite=False).reshape(-1)
         if t.shape != (3,) or not np.all(np.isfinite(t)):
             raise InputError(f"Delta translation {self.translation!r} must be 3 finite numbers")
-        if self.frame not in DELTA_FRAMES:
+        if not isinstance(self.frame, str) or self.frame not in DELTA_FRAMES:
             raise InputError(f"Delta frame {self.frame!r} is not one of {', '.join(DELTA_FRAMES)}")
         object.__setattr__(self, "translation", t)
         if self.rotation is not None:

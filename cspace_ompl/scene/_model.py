@@ -185,6 +185,7 @@ class Scene:
                 file=self.file,
                 hint=f"cartesian queries: {', '.join(q.name for q in self.cartesian) or 'none'}",
             )
+        which = check_int(which, "cartesian query index", error=SceneError)
         if not -len(self.cartesian) <= which < len(self.cartesian):
             raise SceneError(
                 f"cartesian query {which} does not exist: the scene has {len(self.cartesian)}",
