@@ -264,10 +264,47 @@ def test_the_extras_hold_what_the_table_says_and_the_core_holds_none():
         assert _names(extras[extra]) <= test, extra
 
 
+#: Third-party modules the library imports freely, and the core dependency that installs
+#: each (trimesh comes with yourdfpy, which requires it).
+CORE_MODULES = {
+    "ompl": "ompl",
+    "fcl": "python-fcl",
+    "numpy": "numpy",
+    "scipy": "scipy",
+    "yourdfpy": "yourdfpy",
+    "trimesh": "yourdfpy",
+    "lxml": "lxml",
+    "yaml": "pyyaml",
+    "numba": "numba",
+}
+
+
+def test_the_library_imports_only_core_and_optional_packages():
+    """A new third-party import in cspace_ompl is either a core dependency or an extra's
+    (listed in ``_optional.EXTRAS``, and then imported through ``require``)."""
+    core = _names(_pyproject()["dependencies"])
+    assert set(CORE_MODULES.values()) <= core
+    found = {}
+    for path in sorted((ROOT / "cspace_ompl").rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import):
+                mods = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                mods = [node.module]
+            else:
+                continue
+            for m in mods:
+                top = m.partition(".")[0]
+                if top not in sys.stdlib_module_names and top != "cspace_ompl":
+                    found.setdefault(top, f"{path.relative_to(ROOT)}:{node.lineno}")
+    unknown = {m: where for m, where in found.items() if m not in CORE_MODULES and m not in EXTRAS}
+    assert not unknown, f"declare these in pyproject.toml and _optional.EXTRAS: {unknown}"
+
+
 def test_every_lazy_import_of_an_optional_package_goes_through_require():
     """Statically: an import of an optional package sits in a function that first calls
     ``require`` (or ``_new_figure``, which does), is decorated with ``@requires``, or
-    draws into an ``ax`` its caller made; or under ``if TYPE_CHECKING``."""
+    draws into an ``ax`` or ``fig`` its caller made; or under ``if TYPE_CHECKING``."""
     bad = []
     for path in sorted((ROOT / "cspace_ompl").rglob("*.py")):
         tree = ast.parse(path.read_text(encoding="utf-8"))
@@ -283,7 +320,7 @@ def _unguarded(tree) -> list[tuple[int, str]]:
             return False
         if any(ast.unparse(d).startswith("requires(") for d in fn.decorator_list):
             return True
-        if "ax" in [a.arg for a in fn.args.args]:
+        if {"ax", "fig"} & {a.arg for a in fn.args.args}:  # drawing into the caller's figure
             return True
         return any(
             isinstance(n, ast.Call)
