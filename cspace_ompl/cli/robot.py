@@ -208,9 +208,9 @@ def run_info(args: argparse.Namespace) -> int:
         print("  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip())
     if model.unbounded:
         print(
-            f"note: {', '.join(model.unbounded)}: translation bounds are needed to plan: "
-            f"{_bounds_hint(_unbounded_kinds(model))} here; in a scene file, workspace: or "
-            "robot: {bounds: ...}"
+            f"note: {', '.join(model.unbounded)}: planning needs translation bounds (fix: "
+            f"{_bounds_hint(_unbounded_kinds(model))} here, or workspace: or "
+            "robot: {bounds: ...} in a scene file)"
         )
     return 0
 
