@@ -61,8 +61,9 @@ def _arity(fn) -> int:
     return max(1, len(params))
 
 
-def test_public_api_walk_with_wrong_types_raises_only_cspace_errors():
+def test_public_api_walk_with_wrong_types_raises_only_cspace_errors(tmp_path, monkeypatch):
     """Every public callable, called with wrong types at every position."""
+    monkeypatch.chdir(tmp_path)  # a call that takes "abc" as a path writes it here
     from cspace_ompl.planning import PLANNERS
 
     leaks = []

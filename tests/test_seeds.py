@@ -87,3 +87,25 @@ def test_cli_seeds_outside_the_range_are_one_line(scene, seed, capsys):
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and f"--seed {seed} does not fit in 64 bits" in err[0], err
         assert "-2**63 to 2**64 - 1" in err[0]
+
+
+def test_scene_file_seeds_take_the_same_range(tmp_path):
+    from cspace_ompl.errors import SceneError
+    from cspace_ompl.scene import load_scene
+
+    def scene_with(seed: str):
+        f = tmp_path / "s.yaml"
+        f.write_text(
+            f"robot: {{urdf: {R2}}}\nplanner: {{seed: {seed}, time: 1.0}}\n"
+            "queries: [{start: [0, 0], goal: [1, 0]}]\n"
+        )
+        return load_scene(f)
+
+    assert scene_with("-1").planner.seed == -1
+    assert scene_with(str(SEED_MIN)).planner.seed == SEED_MIN
+    a, b = scene_with("-1").plan(), scene_with("-1").plan()
+    assert a.solved and np.array_equal(a.path, b.path)  # a negative seed is a seed
+    with pytest.raises(SceneError, match=r"planner\.seed.*does not fit in 64 bits"):
+        scene_with(str(SEED_MAX + 1))
+    with pytest.raises(SceneError, match=r"planner\.seed.*is not an integer"):
+        scene_with("true")

@@ -6,6 +6,8 @@ file and the key path.
 
 from __future__ import annotations
 
+from .._seeds import check_seed
+from ..errors import CspaceError
 from ._fields import Doc, join
 from ._model import PlannerSettings
 
@@ -53,13 +55,12 @@ def planner_settings(doc: Doc, d) -> PlannerSettings:
         s.time = doc.number(d["time"], "planner.time", positive=True)
     if "seed" in d:
         v = d["seed"]
-        if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < 0):
+        try:
+            s.seed = check_seed(v, "seed")
+        except CspaceError as exc:
             raise doc.fail(
-                "planner.seed",
-                "seed must be a non-negative integer or null",
-                "write e.g. seed: 1, or seed: null",
-            )
-        s.seed = v
+                "planner.seed", f"{exc.message} (or null)", "write e.g. seed: 1, or seed: null"
+            ) from None
     if "simplify" in d:
         s.simplify = doc.boolean(d["simplify"], "planner.simplify")
     if "metric" in d:
