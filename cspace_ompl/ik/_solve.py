@@ -20,11 +20,13 @@ as distinct when that distance exceeds ``distinct``.
 
 from __future__ import annotations
 
+import numbers
 import time as _time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .._seeds import rng_from_seed
 from ..errors import InputError
 from ..robot._group import JointGroup
 from ..robot._kinematics import Kinematics
@@ -307,6 +309,40 @@ class IkSolver:
         )  # fmt: skip
         return ep, eo
 
+    def solve_pose(
+        self, q_full: np.ndarray, pose: np.ndarray, *, clamp: bool = True, max_iter: int = MAX_ITER
+    ) -> tuple[np.ndarray, float, float]:
+        """One Levenberg–Marquardt solve from the full configuration ``q_full`` toward
+        ``pose`` (4, 4, in the target's frame), with the target's link, tool point,
+        orientation mode and stopping tolerances: the seeded step of a Cartesian path
+        (``cspace_ompl.cartesian``). No restarts, no wrapping, no collision check;
+        ``clamp=False`` drops the joint limits (to tell a step that a limit blocks
+        from one that no configuration meets).
+
+        Returns
+        -------
+        q_full : ndarray, shape (D,)
+        position_error, orientation_error : float
+            Under the compiled FK (m, rad).
+        """
+        lay = self.layout
+        lo, hi = (lay.lo, lay.hi) if clamp else (self._no_lo, self._no_hi)
+        q, ep, eo, _ = lm_solve(
+            np.ascontiguousarray(q_full, dtype=float), self._link, self._frame, self._tool,
+            np.ascontiguousarray(pose, dtype=float), lay.ntan, lay.ckind, lay.cq, lay.ct, lo, hi,
+            self.target.position is not None, self._ori, self._axis, ORIENTATION_WEIGHT,
+            self._stop_p, self._stop_o, max_iter, MAX_STEP,
+        )  # fmt: skip
+        return q, ep, eo
+
+    def tool_pose(self, q_full: np.ndarray) -> np.ndarray:
+        """The root-frame pose (4, 4) of the target's tool (link frame times offset) at
+        the full configuration ``q_full``, from the compiled chain FK."""
+        from ._kernel import chain_fk_jac
+
+        q = np.ascontiguousarray(q_full, dtype=float)
+        return chain_fk_jac(q, *self._link, self._tool, self.layout.ntan)[0]
+
     def group_errors(self, qg: np.ndarray) -> tuple[float, float]:
         """:meth:`kernel_errors` of a *group* configuration ``qg`` (d,), float64, in one
         compiled call (:func:`~._kernel.group_errors`): a goal region's hot path."""
@@ -371,6 +407,8 @@ class IkSolver:
         the checker's own ``is_valid``.
         """
         t0 = _time.perf_counter()
+        _check_count(n_solutions, "n_solutions", 1)
+        _check_count(restarts, "restarts", 0)
         rng = np.random.default_rng() if rng is None else rng
         if seed is None:
             seed_g = self.group.group_from_full(self.group.base)
@@ -430,6 +468,15 @@ class IkSolver:
         )
 
 
+def _check_count(value, what: str, least: int) -> int:
+    """An integer count of at least ``least`` (``n_solutions=0`` used to mean 1)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < least:
+        raise InputError(
+            f"{what} {value!r} must be an integer >= {least}", hint=f"give e.g. {what}={least + 1}"
+        )
+    return int(value)
+
+
 def _target_from(link, pose, **kw) -> PoseTarget:
     if isinstance(pose, PoseTarget):
         return pose
@@ -487,11 +534,12 @@ def ik(
     position_tolerance, orientation_tolerance, free_axis, parameterization
         See :class:`PoseTarget`.
     n_solutions : int
-        How many distinct solutions to look for.
+        How many distinct solutions to look for (at least 1).
     restarts : int
-        Random restarts after the seed.
+        Random restarts after the seed (at least 0).
     rng : Generator or int, optional
-        Randomness of the restarts.
+        Randomness of the restarts: a Generator, or a seed from -2**63 to 2**64 - 1
+        (:mod:`cspace_ompl._seeds`).
 
     Returns
     -------
@@ -499,7 +547,7 @@ def ik(
         ``status == "unreachable"`` when no solution was found (never an exception).
     """
     if not isinstance(rng, np.random.Generator):
-        rng = np.random.default_rng(rng)
+        rng = rng_from_seed(rng, "rng")  # any 64-bit seed, negative ones too
     target = _target_from(
         link,
         pose,

@@ -14,19 +14,27 @@ A goal given to ``plan()`` may be
 Each becomes a Python ``ob.GoalSampleableRegion`` (:func:`goal_region_class`),
 except with RRTConnect, which plans a goal region backwards from its goal samples
 (:mod:`._forest`: the samples are start states, more are added between slices).
-Before ``solve()`` starts, :data:`GOAL_CANDIDATES` (one) collision-free goal
-configuration is computed per alternative: IK seeded from the start, as MoveIt
-seeds from the current state, with random restarts if that fails, within a
-share of the time limit, preferring solutions inside the joint limits' margins
+Before ``solve()`` starts (:mod:`._goal_samples`), :data:`GOAL_CANDIDATES` (one)
+collision-free goal configuration is computed per alternative: IK seeded from the
+start, as MoveIt seeds from the current state, with random restarts if that fails, preferring
+solutions inside the joint limits' margins for :data:`INTERIOR_RESTARTS` restarts
 (LM clamps into the limits, and a goal on a limit is a poor goal-tree root).
-``sampleGoal`` adds new ones (a few milliseconds of IK each, in the planner's
-own thread), at most one per quarter of the time limit and up to
-:data:`GOAL_SAMPLES_MAX`. RRTConnect asks for another goal only when its goal
+``sampleGoal`` adds new ones (:data:`GROW_RESTARTS` IK restarts each, in the
+planner's own thread), at most one per :data:`GROW_EVERY` of the time limit and up
+to :data:`GOAL_SAMPLES_MAX`. RRTConnect asks for another goal only when its goal
 tree has grown to twice the samples it has, so a goal tree trapped in a narrow
-passage gets no company; an easy problem is not split between several roots. PRM and PRM*, which
-hang on goals of two or more states in the ompl 2.0 wheel, get the single
+passage gets no company; an easy problem is not split between several roots. PRM and
+PRM*, which hang on goals of two or more states in the ompl 2.0 wheel, get the single
 sample nearest the start in a plain ``ob.GoalState``. Nothing runs in a second
 thread (OMPL's ``GoalLazySamples`` with a Python sampler starves under the GIL).
+
+**Determinism.** Every budget here is counted in work, never in wall time: IK in
+restarts, the planner's progress in goal evaluations (``distanceGoal`` calls, one
+per tree node) at the nominal rate :data:`ITERATIONS_PER_SECOND`. A seed then gives
+one path on a busy machine as on an idle one. Wall time only ends the query: at the
+time limit, and, with many pose alternatives, the samples before planning stop after
+a share of it once one exists (:mod:`._goal_samples`). A query cut short by either is
+not reproducible, as with any planner that runs out of time.
 
 ``distanceGoal(q)`` is 0 exactly when ``q`` meets the goal and positive
 otherwise (the threshold is 1e-10, as OMPL tests ``d < threshold``): position
@@ -44,7 +52,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import CspaceError, PlanningError
+from ..errors import CspaceError, InputError, PlanningError
 from ..ik._target import PoseTarget
 
 __all__ = [
@@ -53,33 +61,31 @@ __all__ = [
     "JointGoal",
     "PoseGoal",
     "goal_region_class",
-    "prepare_goal",
 ]
 
-#: Share of the time limit spent on IK goal samples before planning starts.
-GOAL_SAMPLE_SHARE = 0.25
-#: Share of the time limit IK may take before planning when no goal sample was found
-#: within GOAL_SAMPLE_SHARE (then the query raises a PlanningError).
-GOAL_SAMPLE_MAX_SHARE = 0.9
-#: Distinct IK solutions computed per pose goal before planning starts (at most,
-#: within GOAL_SAMPLE_SHARE of the time limit), the first from the start as seed.
-#: One: the others come from ``sampleGoal`` in the planner's thread (measured with
-#: benchmarks/bench_pose_goals.py: six up front cost 10-40 ms of every query).
+#: Distinct IK solutions computed per pose goal before planning starts, the first
+#: from the start as seed. One: the others come from ``sampleGoal`` in the planner's
+#: thread (measured with benchmarks/bench_pose_goals.py: six up front cost 10-40 ms
+#: of every query).
 GOAL_CANDIDATES = 1
-#: Goal samples handed to the planner at the start; the other candidates come later.
-GOAL_SAMPLES = 1
 #: Goal samples a pose goal may grow to while planning (one more per sampleGoal call
 #: once the others were handed out, at most one per GROW_EVERY of the time limit).
 GOAL_SAMPLES_MAX = 12
 #: Radius (planning metric) of the plain goal ball PRM gets around its one sample.
 PLAIN_THRESHOLD = 1e-6
-#: Fraction of the time limit between two extra goal samples.
+#: Nominal planner iterations per second of the time limit: turns the shares of the
+#: time limit below (and in :mod:`._forest`) into counts of planner progress, so the
+#: schedule does not depend on the machine's speed or load. RRTConnect made 2,700 to
+#: 6,200 iterations per second on the mesh arm's cage problems on this (loaded) machine.
+ITERATIONS_PER_SECOND = 4000
+#: Fraction of the time limit (in iterations) between two extra goal samples.
 GROW_EVERY = 0.25
-#: Seconds one such extra sample may take (the planner waits for it).
-GROW_TIME = 0.01
-#: Seconds the first goal sample may look for a solution inside the joint limits'
-#: margins (:meth:`~cspace_ompl.ik.IkSolver.interior`) before any will do.
-INTERIOR_TIME = 0.02
+#: IK restarts one such extra sample may take (the planner waits for it; a restart
+#: costs 1-3 ms on the mesh arm).
+GROW_RESTARTS = 5
+#: IK restarts the first goal sample may spend looking for a solution inside the
+#: joint limits' margins (:meth:`~cspace_ompl.ik.IkSolver.interior`) before any will do.
+INTERIOR_RESTARTS = 10
 #: Consecutive failed extra samples after which a goal stops growing.
 GROW_FAILURES = 4
 #: Threshold of the OMPL goal region; ``distanceGoal`` is 0 inside, >= 1e-9 outside.
@@ -146,22 +152,29 @@ def is_goal_object(goal) -> bool:
 
 
 # -- bound goals: one per alternative, knowing the robot ------------------------------
+def _left(deadline: float) -> float:
+    return max(deadline - time.perf_counter(), 0.0)
+
+
 class _Joint:
-    def __init__(self, spec, q, tol, what):
-        try:
-            self.q = spec.check_config(q, what)
-        except Exception as exc:  # InputError: name the alternative
-            raise PlanningError(getattr(exc, "message", str(exc)), element=what) from None
+    def __init__(self, spec, q, tol, what, checked: bool = False):
+        if checked:  # normalised by _bind_joints, in one batch
+            self.q = q
+        else:
+            try:
+                self.q = spec.check_config(q, what)
+            except InputError as exc:  # name the alternative
+                raise exc.relocate(element=what, kind=PlanningError) from None
         self.spec, self.tol = spec, tol
 
     def distance(self, q) -> float:
         d = float(self.spec.distance(q, self.q))
         return 0.0 if d <= self.tol else max(d - self.tol, 1e-9)
 
-    def samples(self, is_valid, rng, seed, budget) -> list:
+    def samples(self, is_valid, rng, seed, restarts, deadline) -> list:
         return [self.q] if is_valid(self.q) else []
 
-    def grow(self, is_valid, rng, time_limit=None) -> np.ndarray | None:
+    def grow(self, is_valid, rng, restarts, deadline) -> np.ndarray | None:
         return None  # one configuration: nothing more to sample
 
     def report(self, q) -> dict:
@@ -227,34 +240,36 @@ class _Pose:
         interior = self.solver.interior
         return lambda q: interior(q) and is_valid(q)
 
-    def samples(self, is_valid, rng, seed, budget) -> list:
+    def _solve(self, seed, rng, restarts, deadline, valid) -> list:
+        """Up to one IK solution that ``valid`` accepts and meets the extra conditions,
+        within ``restarts`` restarts after ``seed`` (None: until ``deadline``)."""
+        res = self.solver.solve(
+            seed,
+            rng=rng,
+            n_solutions=GOAL_CANDIDATES,
+            restarts=10**9 if restarts is None else restarts,
+            time_limit=_left(deadline),
+            is_valid=valid,
+        )
+        return [s.q for s in res.solutions if self._violation(s.q) == 0.0]
+
+    def samples(self, is_valid, rng, seed, restarts, deadline) -> list:
         """Goal samples before planning: IK solutions inside the joint limits'
-        margins (:meth:`IkSolver.interior`) for up to :data:`INTERIOR_TIME`, then any
-        collision-free ones."""
-        out: list = []
-        t_end = time.perf_counter() + budget
-        for valid, share in ((self._inside(is_valid), None), (is_valid, 1.0)):
-            left = t_end - time.perf_counter()
-            if out or left <= 0:
-                break
-            res = self.solver.solve(
-                seed,
-                rng=rng,
-                n_solutions=GOAL_CANDIDATES,
-                restarts=10_000,
-                time_limit=min(INTERIOR_TIME, 0.5 * left) if share is None else left,
-                is_valid=valid,
-            )
-            out = [s.q for s in res.solutions if self._violation(s.q) == 0.0]
+        margins (:meth:`IkSolver.interior`) for :data:`INTERIOR_RESTARTS` restarts,
+        then any collision-free ones for ``restarts`` more (None: until
+        ``deadline``). Counted in restarts, so the same ``rng`` gives the same
+        samples whatever the machine's speed; ``deadline`` only cuts it short."""
+        out = self._solve(seed, rng, INTERIOR_RESTARTS, deadline, self._inside(is_valid))
+        if not out and time.perf_counter() < deadline:
+            out = self._solve(seed, rng, restarts, deadline, is_valid)
         return out
 
-    def grow(self, is_valid, rng, time_limit=None) -> np.ndarray | None:
+    def grow(self, is_valid, rng, restarts, deadline) -> np.ndarray | None:
         """One more collision-free IK solution inside the limits' margins from a
-        random seed, within ``time_limit`` seconds (default :data:`GROW_TIME`), or None."""
+        random seed, within ``restarts`` restarts (and ``deadline``), or None."""
         res = self.solver.solve(
-            self.solver.spec.sample(rng), rng=rng, n_solutions=1, restarts=1_000,
-            time_limit=GROW_TIME if time_limit is None else time_limit,
-            is_valid=self._inside(is_valid),
+            self.solver.spec.sample(rng), rng=rng, n_solutions=1, restarts=restarts,
+            time_limit=_left(deadline), is_valid=self._inside(is_valid),
         )  # fmt: skip
         good = [s.q for s in res.solutions if self._violation(s.q) == 0.0]
         return good[0] if good else None
@@ -264,12 +279,20 @@ class _Pose:
         return {"pose_error": {"position": ep, "orientation": eo}}
 
 
-def _flatten(goal) -> list:
-    if isinstance(goal, AnyGoal):
-        return [g for x in goal.goals for g in _flatten(x)]
-    if isinstance(goal, (list, tuple)) and is_goal_object(goal):
-        return [g for x in goal for g in _flatten(x)]
-    return [goal]
+class _JointSet:
+    """The joint alternatives of a goal as one array, for a distance in one numpy call
+    (a goal of 20,000 alternatives costs a millisecond per ``distanceGoal``, not a second)."""
+
+    def __init__(self, spec, joints: list) -> None:
+        self.spec = spec
+        self.q = np.array([j.q for j in joints], dtype=float).reshape(len(joints), -1)
+        self.tol = np.array([j.tol for j in joints], dtype=float)
+
+    def distances(self, q) -> np.ndarray:
+        """Per alternative: 0 within its tolerance, else the true distance beyond it
+        (at least 1e-9), shape (m,)."""
+        d = np.atleast_1d(self.spec.distance(np.asarray(q, dtype=float)[None, :], self.q))
+        return np.where(d <= self.tol, 0.0, np.maximum(d - self.tol, 1e-9))
 
 
 class PreparedGoal:
@@ -286,32 +309,44 @@ class PreparedGoal:
         self._failures = 0
         self._turn = 0
         self.reserve: list = []  # candidates computed before planning, not yet handed out
-        self.t_start: float | None = None  # set when planning starts (ompl_goal)
+        self.evaluations: int | None = None  # distanceGoal calls since planning started
         self.time_limit = 1.0
+        self.deadline = math.inf  # of the query, once planning starts (ompl_goal)
+        joints = [k for k, a in enumerate(alternatives) if isinstance(a, _Joint)]
+        self._joint_index = np.array(joints, dtype=np.int64)
+        self._joints = _JointSet(spec, [alternatives[k] for k in joints]) if joints else None
+        self._others = [a for a in alternatives if not isinstance(a, _Joint)]
+
+    def can_add(self) -> bool:
+        """Can :meth:`grow` still add a sample (a candidate in reserve, or IK)?"""
+        return bool(self.reserve) or (self.growing and len(self.pool) < GOAL_SAMPLES_MAX)
 
     def can_grow(self) -> bool:
         """Room for one more sample: at most one per :data:`GROW_EVERY` of the time
         limit since planning started (several goal roots split RRTConnect's effort,
-        which was measured to hurt on easy problems), up to :data:`GOAL_SAMPLES_MAX`."""
+        which was measured to hurt on easy problems), up to :data:`GOAL_SAMPLES_MAX`.
+        The time is counted in goal evaluations at :data:`ITERATIONS_PER_SECOND`."""
         if not self.growing or len(self.pool) >= GOAL_SAMPLES_MAX:
             return False
-        if self.t_start is None:
+        if self.evaluations is None:
             return True
-        allowed = 1 + (time.perf_counter() - self.t_start) / (GROW_EVERY * self.time_limit)
-        return len(self.pool) < allowed
+        every = max(GROW_EVERY * self.time_limit * ITERATIONS_PER_SECOND, 1.0)
+        return len(self.pool) < 1 + self.evaluations / every
 
-    def grow(self, time_limit: float | None = None) -> None:
+    def grow(self, restarts: int = GROW_RESTARTS, deadline: float = math.inf) -> None:
         """Add one more distinct goal sample: the next candidate computed before
         planning, else a new IK solution (round robin over the alternatives, within
-        ``time_limit`` seconds)."""
+        ``restarts`` IK restarts and ``deadline``)."""
         if self.reserve:
             q, owner = self.reserve.pop(0)
             self.pool.append(q)
             self.owners.append(owner)
             return
+        if not self.growing:
+            return
         alt = self.alternatives[self._turn % len(self.alternatives)]
         self._turn += 1
-        q = alt.grow(self.is_valid, self.rng, time_limit)
+        q = alt.grow(self.is_valid, self.rng, restarts, deadline)
         if q is not None and all(float(self.spec.distance(q, p)) > 0.05 for p in self.pool):
             self.pool.append(np.asarray(q, dtype=float))
             self.owners.append(self.alternatives.index(alt))
@@ -321,8 +356,21 @@ class PreparedGoal:
         if self._failures >= GROW_FAILURES:
             self.growing = False
 
+    def _nearest(self, q) -> tuple[float, object]:
+        """``(distance, alternative)`` of the alternative nearest being met."""
+        best, who = math.inf, None
+        if self._joints is not None:
+            d = self._joints.distances(q)
+            i = int(np.argmin(d))
+            best, who = float(d[i]), self.alternatives[int(self._joint_index[i])]
+        for a in self._others:
+            d = a.distance(q)
+            if d < best:
+                best, who = d, a
+        return best, who
+
     def distance(self, q) -> float:
-        return min(a.distance(q) for a in self.alternatives)
+        return self._nearest(q)[0]
 
     def satisfied(self, q) -> bool:
         return self.distance(q) == 0.0
@@ -330,7 +378,7 @@ class PreparedGoal:
     def report(self, q) -> dict:
         """``goal_state`` and, for pose goals, ``pose_error`` of the alternative met
         (or the nearest one)."""
-        best = min(self.alternatives, key=lambda a: a.distance(q))
+        best = self._nearest(q)[1]
         return {"goal_state": [float(x) for x in q], **best.report(q)}
 
     def ompl_goal(self, si, ospace, time_limit: float | None = None):
@@ -340,7 +388,8 @@ class PreparedGoal:
         it take the GIL there, and it was seen to deadlock against the main thread's
         ``join`` at the end of ``solve``."""
         if time_limit is not None:
-            self.t_start, self.time_limit = time.perf_counter(), float(time_limit)
+            self.evaluations, self.time_limit = 0, float(time_limit)
+            self.deadline = time.perf_counter() + self.time_limit
         if self.plain:
             from .._ompl import ob
 
@@ -349,93 +398,6 @@ class PreparedGoal:
             goal.setThreshold(PLAIN_THRESHOLD)
             return goal
         return goal_region_class()(si, ospace, self)
-
-
-def prepare_goal(
-    goal, robot, spec, is_valid, *, tolerance, budget, rng, seed, max_samples=None,
-    budget_max=None,
-) -> PreparedGoal:  # fmt: skip
-    """Bind a goal object to the robot and compute its collision-free goal samples.
-
-    Parameters
-    ----------
-    robot : object
-        What IK solves for: a RobotChecker (or a JointGroup/RobotModel); None for a
-        bare spec, which refuses pose goals.
-    is_valid : callable
-        The planner's state validity function (filters the samples).
-    tolerance : float
-        Default radius of joint goals.
-    budget : float
-        Seconds for the samples of all alternatives together.
-    budget_max : float, optional
-        Seconds IK may go on when ``budget`` found no goal sample at all (the
-        planner has nothing to aim at until one exists).
-    seed : ndarray
-        The start: IK solutions nearest it come first.
-    max_samples : int, optional
-        Keep only this many goal samples (those nearest the start).
-
-    Raises
-    ------
-    PlanningError
-        A pose goal without a robot, a bad alternative, or no valid goal sample.
-    """
-    alts, labels = [], []
-    for i, g in enumerate(_flatten(goal)):
-        what = "goal" if i == 0 and not isinstance(goal, (list, tuple, AnyGoal)) else f"goal[{i}]"
-        if isinstance(g, JointGoal):
-            tol = tolerance if g.tolerance is None else float(g.tolerance)
-            alts.append(_Joint(spec, g.q, tol, what))
-        elif isinstance(g, (PoseTarget, ConstraintGoal)):
-            if robot is None:
-                raise PlanningError(
-                    "a pose goal needs a robot",
-                    element=what,
-                    hint="plan with a RobotChecker (or a scene with a robot)",
-                )
-            alts.append(_Pose(robot, g, what))
-        elif isinstance(g, (list, tuple, np.ndarray)):
-            alts.append(_Joint(spec, g, tolerance, what))
-        else:
-            raise PlanningError(
-                f"cannot use {type(g).__name__} as a goal",
-                element=what,
-                hint="give a configuration, PoseGoal, JointGoal, ConstraintGoal or a list",
-            )
-        labels.append(what)
-    if not alts:
-        raise PlanningError("the list of alternative goals is empty", hint="give at least one")
-    pool, owners = [], []
-    t0 = time.perf_counter()
-    share = budget / len(alts)
-    for k, alt in enumerate(alts):
-        for q in alt.samples(is_valid, rng, seed, share):
-            pool.append(np.asarray(q, dtype=float))
-            owners.append(k)
-    rest = (budget_max or budget) - (time.perf_counter() - t0)
-    poses = [k for k, a in enumerate(alts) if isinstance(a, _Pose)]
-    if not pool and poses and rest > 0:  # none yet: IK may use most of the time limit
-        for k in poses:
-            for q in alts[k].samples(is_valid, rng, seed, rest / len(poses)):
-                pool.append(np.asarray(q, dtype=float))
-                owners.append(k)
-    if not pool:
-        raise PlanningError(
-            "no valid goal configuration: "
-            + ("the pose has no collision-free IK solution within the limits"
-               if any(isinstance(a, _Pose) for a in alts) else "every goal is invalid"),
-            element=", ".join(labels),
-            hint="move the goal pose, widen its tolerances or give more time",
-        )  # fmt: skip
-    order = sorted(range(len(pool)), key=lambda i: float(spec.distance(pool[i], seed)))
-    first = order[: GOAL_SAMPLES if max_samples is None else min(max_samples, GOAL_SAMPLES)]
-    prepared = PreparedGoal(
-        alts, [pool[i] for i in first], [owners[i] for i in first], spec, is_valid, rng,
-        grow=max_samples is None,
-    )  # fmt: skip
-    prepared.reserve = [(pool[i], owners[i]) for i in order[len(first) :]]
-    return prepared
 
 
 _GOAL_REGION = None
@@ -468,6 +430,9 @@ def goal_region_class():
             def distanceGoal(self, state) -> float:
                 # RRTConnect calls this on every start-tree extension (approximate
                 # solutions): one compiled FK call for a single pose goal
+                prepared = self.prepared
+                if prepared.evaluations is not None:  # the progress can_grow counts
+                    prepared.evaluations += 1
                 try:
                     return self.distance(self.ospace.config_from_state(state))
                 except BaseException as exc:  # never let an exception unwind through C++
@@ -478,7 +443,7 @@ def goal_region_class():
                 prepared = self.prepared
                 try:
                     if self.next >= len(prepared.pool) and prepared.can_grow():
-                        prepared.grow()
+                        prepared.grow(GROW_RESTARTS, prepared.deadline)
                 except BaseException as exc:  # never let an exception unwind through C++
                     self.error = self.error or exc
                     prepared.growing = False
@@ -495,21 +460,3 @@ def goal_region_class():
 
         _GOAL_REGION = GoalRegion
     return _GOAL_REGION
-
-
-def prepare_goal_for_plan(goal, space, checker, spec, state_fn, q_start, tol, time, seed, info):
-    """``plan()``'s hook: find the robot, refuse unsupported pairings, prepare the goal."""
-    robot = None
-    for obj in (checker, space):
-        if obj is not None and hasattr(obj, "group") and hasattr(obj, "is_valid"):
-            robot = obj
-            break
-    rng = np.random.default_rng(seed)
-    # OMPL's PRM (and PRM*) hang in this wheel on goals of two or more states, even a
-    # plain ob.GoalStates, and were checked to solve with one: they get the one goal
-    # sample nearest the start (tests/test_pose_goals.py runs every pairing).
-    max_samples = 1 if info.multithreaded else None
-    return prepare_goal(
-        goal, robot, spec, state_fn, tolerance=tol, budget=GOAL_SAMPLE_SHARE * time,
-        rng=rng, seed=q_start, max_samples=max_samples, budget_max=GOAL_SAMPLE_MAX_SHARE * time,
-    )  # fmt: skip

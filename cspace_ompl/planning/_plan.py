@@ -12,10 +12,13 @@ from typing import Any
 
 import numpy as np
 
+from .._seeds import rng_from_seed
 from ..errors import CspaceError, InputError, PlanningError
 from ..spaces._spec import Spec, _check_metric
 from . import _forest
-from ._goals import is_goal_object, prepare_goal_for_plan
+from ._blame import check_takes, user_raised
+from ._goal_samples import prepare_goal_for_plan
+from ._goals import is_goal_object
 from ._registry import get_planner
 from ._result import PlanResult
 
@@ -69,6 +72,13 @@ def _resolve_checker(space, is_valid, check_motion):
             f"is_valid must be callable, got {type(checker).__name__}",
             hint="pass a function q -> bool or an object with is_valid(q)",
         )
+    if check_motion is not None and not callable(check_motion):
+        raise PlanningError(
+            f"check_motion must be callable, got {type(check_motion).__name__}",
+            hint="pass a function (q1, q2) -> bool",
+        )
+    check_takes(state_fn, 1, "is_valid", "a function q -> bool")
+    check_takes(check_motion, 2, "check_motion", "a function (q1, q2) -> bool")
     return spec, checker, state_fn, check_motion
 
 
@@ -91,6 +101,8 @@ def _check_endpoint(spec: Spec, q, what: str, state_fn, checker) -> np.ndarray:
     except CspaceError:
         raise
     except Exception as exc:
+        if not user_raised(exc, (state_fn,)):
+            raise  # the library's own checker failed: a bug, not the user's checker
         raise PlanningError(
             f"the validity checker raised {type(exc).__name__}: {exc} on the {what}",
             element=what,
@@ -178,9 +190,10 @@ def _simplify(ps, path, deadline: float) -> None:
             return
 
 
-def _shortcut(path, edge_fn, spec, metric, seed, deadline):
+def _shortcut(path, edge_fn, spec, metric, seed, deadline, users=()):
     """:func:`._shortcut.shortcut_path` with the plan's edge check; returns the new
-    path and the number of edge checks it made."""
+    path and the number of edge checks it made. ``users``: the checks plan() was
+    given, whose own exceptions are the user's (:func:`._blame.user_raised`)."""
     from ._shortcut import shortcut_path
 
     calls = 0
@@ -193,12 +206,14 @@ def _shortcut(path, edge_fn, spec, metric, seed, deadline):
         except CspaceError:
             raise
         except Exception as exc:
+            if not user_raised(exc, users):
+                raise  # the library's own checker failed: a bug
             raise PlanningError(
                 f"the validity checker raised {type(exc).__name__}: {exc}",
                 hint="fix the checker; it must return True or False",
             ) from exc
 
-    rng = np.random.default_rng(seed)
+    rng = rng_from_seed(seed)
     out = shortcut_path(path, edge_ok, spec, metric, rng, deadline, rounds=SIMPLIFY_ROUNDS)
     return spec.wrap(out), calls
 
@@ -211,8 +226,12 @@ def _verify(si, path) -> bool:
     return all(si.checkMotion(a, b) for a, b in itertools.pairwise(states))
 
 
-def _raise_callback_error(*callbacks) -> None:
+def _raise_callback_error(*callbacks, users=()) -> None:
     """Re-raise the first exception a callback caught inside OMPL.
+
+    An exception of one of the user's checks ``users`` becomes a
+    :class:`PlanningError` naming it; any other is the library's own and is
+    raised as itself (:func:`._blame.user_raised`).
 
     The stored exception's traceback reaches this function's caller frame, which
     owns the OMPL objects, which own the callback: a cycle through C++ that the
@@ -224,6 +243,8 @@ def _raise_callback_error(*callbacks) -> None:
             continue
         cb.error = None
         if isinstance(err, (CspaceError, KeyboardInterrupt, SystemExit)):
+            raise err
+        if not user_raised(err, users):
             raise err
         raise PlanningError(
             f"the validity checker raised {type(err).__name__}: {err}",
@@ -263,10 +284,11 @@ class _Checks:
     """The two OMPL callbacks of one plan -- the state checker and the edge validator
     (None when OMPL's discrete validator checks edges) -- and their deadline."""
 
-    def __init__(self, state, edge) -> None:
+    def __init__(self, state, edge, users=()) -> None:
         self.state = state
         self.edge = edge
         self.both = (state,) if edge is None else (state, edge)
+        self.users = users  # the checks plan() was given (see _raise_callback_error)
 
     def set_deadline(self, t: float) -> None:
         for cb in self.both:
@@ -286,7 +308,7 @@ class _Checks:
             cb.cutoff = False
 
     def raise_errors(self, *others) -> None:
-        _raise_callback_error(*self.both, *others)
+        _raise_callback_error(*self.both, *others, users=self.users)
 
     def motion_checks(self, si) -> int:
         if self.edge is not None:
@@ -574,6 +596,8 @@ def _resolve(space, start, goal, is_valid, planner, time, seed, simplify, goal_t
     if is_goal_object(goal):
         q.prepared = prepare_goal_for_plan(goal, space, q.checker, q.spec, q.state_fn, q.q_start,
                                            q.tol, q.time, q.seed, q.info)  # fmt: skip
+        if q.prepared is None:  # the time ran out while preparing the goal's samples
+            return _timed_out(q.spec, "goal", q.info.name, metric, q.seed, q.t_begin)
     else:
         q.q_goal = _check_endpoint(q.spec, goal, "goal", q.state_fn, q.checker)
     if _time.perf_counter() - q.t_begin >= q.time:
@@ -599,7 +623,8 @@ def _setup(q: _Query, resolution, params):
     si = ss.getSpaceInformation()
     cutoff = cutoff_time(q.deadline, q.time, info.cutoff_safe)
     checks = _Checks(
-        *make_callbacks(si, ospace, q.checker, q.state_fn, q.check_motion, metric, cutoff)
+        *make_callbacks(si, ospace, q.checker, q.state_fn, q.check_motion, metric, cutoff),
+        users=(q.state_fn, q.check_motion),
     )
     si.setStateValidityChecker(checks.state)
     if checks.edge is not None:
@@ -656,14 +681,16 @@ def _solve(q: _Query, ss, ospace, checks: _Checks, goal_obj) -> tuple[str, bool,
     q.counted = q.checker if isinstance(getattr(q.checker, "state_checks", None), int) else None
     q.states_before = q.counted.state_checks if q.counted is not None else 0
 
-    def run(until: float) -> str:
+    def run(until: float, iterations: int | None = None) -> str:
         ptc = ob.timedPlannerTerminationCondition(max(until - _time.perf_counter(), 1e-6))
+        if iterations is not None:  # a slice counted in iterations (planning/_forest.py)
+            ptc = ob.plannerOrTerminationCondition(ptc, _forest.iteration_condition(iterations))
         checks.on_error(ptc.terminate)
         try:
             status = ss.solve(ptc)
         except CspaceError:
             raise
-        except (RuntimeError, TypeError, ValueError, OverflowError, MemoryError) as exc:
+        except (RuntimeError, ValueError, OverflowError, MemoryError) as exc:  # OMPL's C++
             raise PlanningError(f"OMPL planner {q.info.name} failed: {exc}") from None
         checks.raise_errors(goal_obj)
         return status.asString()
@@ -717,7 +744,8 @@ def _simplify_path(q: _Query, si, ospace, checks: _Checks, path, plan_time: floa
                     approved.add((np.asarray(q1).tobytes(), np.asarray(q2).tobytes()))
                 return ok
 
-        path, extra = _shortcut(path, shortcut_fn, q.spec, q.metric, q.seed, deadline)
+        users = (q.state_fn, q.check_motion, dense)
+        path, extra = _shortcut(path, shortcut_fn, q.spec, q.metric, q.seed, deadline, users)
         checks.edge.count += extra
     else:
         opath = ospace.path_from_configs(si, path)

@@ -30,9 +30,49 @@ import os
 
 import numpy as np
 
+from .._checks import check_path
 from ..errors import CliError
 
-__all__ = ["moveit_trajectory", "write_csv", "write_figure", "write_moveit"]
+__all__ = ["check_output", "moveit_trajectory", "write_csv", "write_figure", "write_moveit"]
+
+
+def figure_formats() -> list[str]:
+    """File extensions matplotlib can write (``png``, ``pdf``, ``svg``, ...)."""
+    from .._optional import require
+
+    matplotlib = require("matplotlib", feature="writing a figure")
+
+    matplotlib.use("Agg")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    return sorted(FigureCanvasAgg(Figure()).get_supported_filetypes())
+
+
+def check_output(path, what: str, kind: str = "file") -> None:
+    """Refuse, before any work, an output ``path`` that cannot be written: a folder, a
+    missing or read-only parent folder, or (``kind="figure"``) an extension matplotlib
+    cannot write. ``what`` names the flag in the error (``--figure``)."""
+    p = os.fspath(path)
+    parent = os.path.dirname(os.path.abspath(p))
+    problem = None
+    if os.path.isdir(p):
+        problem = "is a folder"
+    elif not os.path.isdir(parent):
+        problem = f"is in a folder that does not exist ({parent})"
+    elif not os.access(parent, os.W_OK) or (os.path.exists(p) and not os.access(p, os.W_OK)):
+        problem = "cannot be written (permission denied)"
+    if problem:
+        raise CliError(f"{what} {p}: the output {problem}", hint="give a writable file path")
+    if kind == "figure":
+        ext = os.path.splitext(p)[1].lower().lstrip(".")
+        formats = figure_formats()
+        if ext not in formats:
+            as_what = f".{ext}" if ext else "a file without an extension"
+            raise CliError(
+                f"{what} {p}: cannot write a figure as {as_what}",
+                hint=f"use one of: {', '.join('.' + f for f in formats)}",
+            )
 
 
 def _stamp(t: float) -> dict:
@@ -136,6 +176,7 @@ def write_csv(traj, path: str | os.PathLike[str]) -> None:
 
 
 def _write(path, text: str) -> None:
+    check_path(path, "path")  # an int would be a file descriptor: stdout, closed after
     try:
         with open(path, "w", encoding="utf-8") as fh:
             fh.write(text)
@@ -149,7 +190,10 @@ def write_figure(traj, path: str | os.PathLike[str], title: str = "") -> None:
     One row per coordinate, with the velocity and acceleration limits drawn as
     dashed lines; dots mark where the motion stops at an interior waypoint.
     """
-    import matplotlib
+    check_path(path, "path")
+    from .._optional import require
+
+    matplotlib = require("matplotlib", feature="writing a figure")
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

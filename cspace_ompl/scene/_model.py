@@ -15,9 +15,10 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import check_int
 from ..errors import ModelError, SceneError
 
-__all__ = ["ModelCache", "PlannerSettings", "Query", "Scene", "make_checker"]
+__all__ = ["CartesianQuery", "ModelCache", "PlannerSettings", "Query", "Scene", "make_checker"]
 
 
 @dataclass
@@ -46,6 +47,31 @@ class Query:
     expect: dict = field(default_factory=dict)
     scene: Scene | None = field(default=None, repr=False)
     path_constraint: Any = None  # a PathConstraint (scene/_pose_goals.py)
+
+
+@dataclass
+class CartesianQuery:
+    """One Cartesian-path query of a scene (``cartesian:``, scene/_cartesian_queries.py).
+
+    Attributes
+    ----------
+    name, link : str
+    start : ndarray, shape (d,)
+    waypoints : list
+        Poses, positions and :class:`~cspace_ompl.cartesian.Delta` moves.
+    options : dict
+        Keyword arguments of :func:`~cspace_ompl.cartesian_path` (max_step, ...).
+    expect : dict
+        ``fraction`` (checked within :data:`FRACTION_SLACK`) and ``stop_reason``.
+    """
+
+    name: str
+    link: str
+    start: np.ndarray
+    waypoints: list
+    options: dict = field(default_factory=dict)
+    expect: dict = field(default_factory=dict)
+    scene: Scene | None = field(default=None, repr=False)
 
 
 @dataclass
@@ -88,6 +114,7 @@ class Scene:
     attached_objects: dict = field(default_factory=dict, repr=False)
     object_poses: dict = field(default_factory=dict, repr=False)
     robot_state: Any = field(default=None, repr=False)
+    cartesian: list[CartesianQuery] = field(default_factory=list)  # ``cartesian:`` queries
 
     @property
     def world(self):
@@ -116,6 +143,15 @@ class Scene:
                 file=self.file,
                 hint=f"queries: {', '.join(q.name for q in self.queries)}",
             )
+        which = check_int(which, "query index", error=SceneError)
+        if not -len(self.queries) <= which < len(self.queries):
+            extra = " (its cartesian queries run with cartesian_path)" if self.cartesian else ""
+            raise SceneError(
+                f"query {which} does not exist: the scene has {len(self.queries)} planning "
+                f"quer{'y' if len(self.queries) == 1 else 'ies'}{extra}",
+                file=self.file,
+                hint="pick a query by its index or name",
+            )
         return self.queries[which]
 
     def plan(self, query: int | str = 0, **overrides):
@@ -137,6 +173,35 @@ class Scene:
             kw["path_constraints"] = q.path_constraint
         kw.update(overrides)
         return plan(self.checker, q.start, q.goal, **kw)
+
+    def cartesian_query(self, which: int | str = 0) -> CartesianQuery:
+        """A Cartesian query by index or name."""
+        if isinstance(which, str):
+            for q in self.cartesian:
+                if q.name == which:
+                    return q
+            raise SceneError(
+                f"no cartesian query named '{which}'",
+                file=self.file,
+                hint=f"cartesian queries: {', '.join(q.name for q in self.cartesian) or 'none'}",
+            )
+        which = check_int(which, "cartesian query index", error=SceneError)
+        if not -len(self.cartesian) <= which < len(self.cartesian):
+            raise SceneError(
+                f"cartesian query {which} does not exist: the scene has {len(self.cartesian)}",
+                file=self.file,
+                hint="pick a cartesian query by its index or name",
+            )
+        return self.cartesian[which]
+
+    def cartesian_path(self, query: int | str = 0, **overrides):
+        """Run one Cartesian query; keyword arguments override its options
+        (see :func:`~cspace_ompl.cartesian_path`)."""
+        from ..cartesian import cartesian_path
+
+        q = self.cartesian_query(query)
+        kw = {**q.options, **overrides}
+        return cartesian_path(self.checker, q.start, q.waypoints, link=q.link, **kw)
 
     def plan_all(self, **overrides) -> list:
         """Plan every query in order with the scene's settings; one PlanResult each."""

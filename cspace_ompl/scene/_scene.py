@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from .._checks import check_instance, check_path, check_real, check_str
 from ..errors import CspaceError, SceneError
 from ._fields import Doc, join, read_yaml
 from ._model import ModelCache, PlannerSettings, Query, Scene, make_checker
@@ -46,6 +47,7 @@ TOP_KEYS = (
     "expect",
     "moveit",
     "attached",
+    "cartesian",  # straight-line moves: scene/_cartesian_queries.py
 )
 ROBOT_KEYS = (
     "urdf",
@@ -71,6 +73,9 @@ OBSTACLE_TYPES = ("box", "sphere", "cylinder", "capsule", "cone", "mesh", "point
 
 def pose_matrix(pose, path: str, file) -> np.ndarray:
     """A 4×4 pose from ``{xyz: [...], quat: [x, y, z, w]}`` or ``{xyz, rpy}``."""
+    check_str(path, "path")
+    if file is not None:
+        check_path(file, "file")
     return _pose(Doc(file), pose, path)
 
 
@@ -276,6 +281,13 @@ def load_scene(
     SceneError, ModelError
         Anything wrong with the file, its robot or its obstacles.
     """
+    check_path(path, "path")
+    if cache is not None:
+        check_instance(cache, ModelCache, "cache")
+    if resolution is not None:
+        check_real(resolution, "resolution")
+    if self_collision is not None:
+        check_str(self_collision, "self_collision", choices=("auto", "on", "off"))
     doc = Doc(path)
     cache = cache if cache is not None else ModelCache()
     base = Path(path).resolve().parent
@@ -294,13 +306,24 @@ def load_scene(
     if "moveit" in data:
         from ._moveit_problem import load_moveit_block
 
+        if "cartesian" in data:
+            raise doc.fail(
+                "cartesian",
+                "cartesian queries cannot be combined with 'moveit'",
+                "run a MoveIt GetCartesianPath request with `cspace-ompl cartesian "
+                "SCENE.yaml:REQUEST.yaml`",
+            )
         for key in ("robot", "obstacles", "queries"):
             if key in data:
                 raise doc.fail(
-                    key, f"'{key}' cannot be combined with 'moveit'", "the MoveIt files define it"
+                    key,
+                    f"'{key}' cannot be combined with 'moveit'",
+                    "remove it: the MoveIt files define it",
                 )
         return load_moveit_block(data, doc.file, base, cache, resolution, self_collision)
-    doc.keys(data, TOP_KEYS, "", required=("robot", "queries"))
+    doc.keys(data, TOP_KEYS, "", required=("robot",))
+    if "queries" not in data and "cartesian" not in data:
+        raise doc.fail("", "missing key 'queries'", "add 'queries:' (or 'cartesian:')")
     robot = doc.mapping(data["robot"], "robot")
     doc.keys(robot, ROBOT_KEYS, "robot", required=("urdf",))
     urdf = base / doc.text(robot["urdf"], "robot.urdf")
@@ -339,7 +362,17 @@ def load_scene(
         obstacle_padding=sc["obstacle_padding"],
         resolution=resolution or planner.resolution,
     )
-    queries = _queries(doc, data["queries"], checker.spec, model, srdf, group_name)
+    queries = []
+    if "queries" in data:
+        queries = _queries(doc, data["queries"], checker.spec, model, srdf, group_name)
+    cartesian = []
+    if "cartesian" in data:
+        from ._cartesian_queries import parse_cartesian_queries
+
+        def start_of(v, p):
+            return _config(doc, v, checker.spec, "start", p, srdf, group_name)
+
+        cartesian = parse_cartesian_queries(doc, data["cartesian"], model, start_of)
     scene = Scene(
         doc.file,
         str(data.get("name", Path(doc.file).stem)),
@@ -349,8 +382,9 @@ def load_scene(
         planner,
         expectations(doc, data.get("expect", {}), "expect"),
         srdf,
+        cartesian=cartesian,
     )
-    for q in queries:
+    for q in [*queries, *cartesian]:
         q.scene = scene
     return scene
 

@@ -20,6 +20,7 @@ from pathlib import Path
 from ..errors import CliError
 
 __all__ = [
+    "ACTION_TIMEOUT_S",
     "CHROMIUM_ARGS",
     "VIEWPORT",
     "browser_page",
@@ -30,6 +31,9 @@ __all__ = [
 ]
 
 VIEWPORT = (1280, 800)
+#: Playwright's default of 30 s per action is too short for a software-rendered
+#: screenshot on a loaded machine (seen: 2 cores at load 10-15).
+ACTION_TIMEOUT_S = 120.0
 SOFTWARE_NOTICE_ID = "webgl-software-rendering"
 CHROMIUM_ARGS = (
     "--no-sandbox",
@@ -78,13 +82,11 @@ def browser_page(url: str, viewport: tuple[int, int] = VIEWPORT) -> Iterator[obj
         No Chromium, no Playwright, or Chromium does not start.
     """
     exe = find_chromium()
-    try:
-        from playwright.sync_api import Error as PlaywrightError
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        raise CliError(
-            "--screenshot needs the 'playwright' package", hint="pip install 'cspace_ompl[view]'"
-        ) from None
+    from .._optional import require
+
+    api = require("playwright.sync_api", feature="--screenshot")
+    PlaywrightError, PlaywrightTimeout = api.Error, api.TimeoutError
+    sync_playwright = api.sync_playwright
     with sync_playwright() as p:
         try:
             browser = p.chromium.launch(executable_path=exe, args=list(CHROMIUM_ARGS))
@@ -93,8 +95,14 @@ def browser_page(url: str, viewport: tuple[int, int] = VIEWPORT) -> Iterator[obj
             raise CliError(f"Chromium ({exe}) did not start: {first}") from None
         try:
             page = browser.new_page(viewport={"width": viewport[0], "height": viewport[1]})
+            page.set_default_timeout(ACTION_TIMEOUT_S * 1000)
             page.goto(url)
             yield page
+        except PlaywrightTimeout:
+            raise CliError(
+                f"Chromium did not render {url} within {ACTION_TIMEOUT_S:.0f} s",
+                hint="the machine may be overloaded: retry",
+            ) from None
         finally:
             browser.close()
 
