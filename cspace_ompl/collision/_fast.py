@@ -67,6 +67,17 @@ _VIEWS = (
     ("_gd", C.S_GD),
 )  # fmt: skip
 _VIEWED = frozenset(slot for _, slot in _VIEWS)
+_VIEW_NAME = {slot: name for name, slot in _VIEWS}
+#: Slots that an attach or detach never changes: the kinematics, the world's rows,
+#: the clouds' grids, the self-pair tables (of the robot's own pairs) and scratch
+#: whose size depends on none of the robot's shapes, pairs or parts. The others
+#: ("robot-side") are laid out with room to spare and refilled in place.
+_ROBOT_STABLE = frozenset({
+    C.S_BASE, C.S_JF, C.S_OF, C.S_OPOSE, C.S_OPAR, C.S_LO, C.S_HI, C.S_CLF, C.S_CLE,
+    C.S_CLD, C.S_PT, C.S_CLPOSE, C.S_CLPAR, C.S_FULL, C.S_LINKS, C.S_TM, C.S_Q, C.S_GW,
+    C.S_GIDX, C.S_JI, C.S_OPK, C.S_PAIRWITH, C.S_NLINKS, C.S_CLI, C.S_CLS, C.S_COUNTS,
+    C.S_CLHIT, C.S_CLHITN, C.S_ANGLE,
+})  # fmt: skip
 
 
 class _Fill:
@@ -411,15 +422,20 @@ class FastPath:
         self._table_off = self.pti[:, C.PTI_OFF].copy()
         if not on:
             self.pti[:, C.PTI_OFF] = -1
-        self.pt = np.array(self.pt)  # keep the table values (the robot's pairs come first)
-        self._pack(checker)
+        self._pack(checker, refill=True)  # the pair tables stay in place (or are copied)
         self._reserve(16)  # grows on demand (classify)
 
-    def _pack(self, checker) -> None:
+    def _pack(self, checker, refill: bool = False) -> None:
         """The static arrays and every kernel scratch array into the flat buffers
         ``F`` (floats), ``I`` (integers; the slot table ``T`` at its head) and ``B``
         (booleans) (see :mod:`._codes`). The attributes become views of the
-        buffers."""
+        buffers.
+
+        Robot-side slots (those that depend on the robot's shapes, self pairs and
+        convex parts) get room to grow by half (at least 256 entries) beyond their
+        size. ``refill``: only those slots are rewritten, in place, when they fit
+        their room (:meth:`_refill`; an attach or detach), so the obstacle rows, the
+        clouds and the buffers themselves are not copied again."""
         G, M, P = self.G, self.Mcap, self.P
         ss, sm, smr, ssr, sp, spr = self._surface_slots(checker)
         floats = {
@@ -461,37 +477,85 @@ class FastPath:
             C.S_WACT: _Fill((G, M), 1), C.S_PACT: _Fill(P, 1), C.S_WC0: _Fill((G, M), 0),
             C.S_PC0: _Fill(P, 0), C.S_PLACED: _Fill(G, 0), C.S_SSM: _Fill(len(ss) + len(sm), 0),
         }  # fmt: skip
+        groups = (floats, ints, bools)
+        if refill and self._refill(groups):
+            return
         T = [(0, 0, 0, 0)] * C.N_SLOTS
+        caps = {}
         views = {}
         bufs = []
-        for group, dtype, head in (
-            (floats, float, 0),
-            (ints, np.int64, C.T_SIZE),
-            (bools, bool, 0),
-        ):
+        for group, dtype, head in zip(groups, (float, np.int64, bool), (0, C.T_SIZE, 0)):
             group = {
                 k: a if isinstance(a, _Fill) else np.asarray(a, dtype) for k, a in group.items()
             }
-            total = head + sum(int(a.size) for a in group.values())
+            # robot-side slots get room to grow (attached objects refill them in place)
+            room = {k: int(a.size) + (0 if k in _ROBOT_STABLE else max(256, int(a.size) // 2))
+                    for k, a in group.items()}  # fmt: skip
+            total = head + sum(room.values())
             buf = np.zeros(max(total, 1), dtype=dtype)
             off = head
             for slot, a in group.items():
                 n = int(a.size)
                 shape = (*a.shape, 1, 1, 1)[:3] if len(a.shape) else (1, 1, 1)
                 T[slot] = (off, *shape)
+                caps[slot] = room[slot]
                 if not isinstance(a, _Fill):
                     buf[off : off + n] = a.reshape(-1)
                 elif a.value:  # scratch starts as zeros (the buffer's own) or ones
                     buf[off : off + n] = a.value
                 if slot in _VIEWED:
                     views[slot] = buf[off : off + n].reshape(a.shape)
-                off += n
+                off += room[slot]
             bufs.append(buf)
         self.F, self.I, self.B = bufs
+        self._caps = caps
+        self._offs = {slot: int(t[0]) for slot, t in enumerate(T)}
         self.I[: C.T_SIZE] = np.array(T, dtype=np.int64).reshape(-1)
         self.T = self.I[: C.T_SIZE].reshape(C.N_SLOTS, 4)
         for name, slot in _VIEWS:
             setattr(self, name, views[slot])
+
+    def _refill(self, groups) -> bool:
+        """Rewrite the robot-side slots in place, in the room :meth:`_pack` left them:
+        their shapes in the slot table and their values; of their scratch, the
+        all-true masks are reset and the GJK warm starts of the attached objects'
+        parts zeroed, as a fresh pack leaves them (the robot's own parts keep theirs
+        against the obstacles). Other scratch is written by the kernels before it is
+        read. The world's rows, the clouds and the kinematics stay as they are.
+        False (nothing written) when a slot outgrew its room."""
+        caps = getattr(self, "_caps", None)
+        if caps is None:
+            return False
+        todo = []
+        for group, buf, dtype in zip(groups, (self.F, self.I, self.B), (float, np.int64, bool)):
+            for slot, a in group.items():
+                if slot in _ROBOT_STABLE:
+                    continue
+                if not isinstance(a, _Fill):
+                    a = np.asarray(a, dtype)
+                if a.size > caps[slot]:
+                    return False
+                shape = (*a.shape, 1, 1, 1)[:3] if len(a.shape) else (1, 1, 1)
+                if isinstance(a, _Fill) and not a.value and slot != C.S_GD:
+                    if slot not in _VIEWED:
+                        a = None  # scratch: its new shape in the table is all it needs
+                todo.append((slot, shape, a, buf))
+        T, offs = self.T, self._offs
+        T[[t[0] for t in todo], 1:] = [t[1] for t in todo]
+        for slot, _shape, a, buf in todo:
+            if a is None:
+                continue
+            off = offs[slot]
+            view = buf[off : off + a.size]
+            if not isinstance(a, _Fill):
+                view[:] = a.reshape(-1)
+            elif a.value:
+                view[:] = a.value
+            elif slot == C.S_GD:  # rows r·Mcap + k (part r, obstacle k), then part pairs
+                view[3 * len(self._parts0[1]) * self.Mcap :] = 0.0
+            if slot in _VIEWED:
+                setattr(self, _VIEW_NAME[slot], view.reshape(a.shape))
+        return True
 
     def _convex_parts(self, shapes, mesh_parts) -> None:
         """Convex parts for the separation proofs: a primitive is one part; a mesh
