@@ -502,7 +502,7 @@ class FastPath:
                 if not isinstance(a, _Fill):
                     buf[off : off + n] = a.reshape(-1)
                 elif a.value:  # scratch starts as zeros (the buffer's own) or ones
-                    buf[off : off + n] = a.value
+                    buf[off : off + room[slot]] = a.value  # its room too: refills keep it
                 if slot in _VIEWED:
                     views[slot] = buf[off : off + n].reshape(a.shape)
                 off += room[slot]
@@ -517,44 +517,39 @@ class FastPath:
 
     def _refill(self, groups) -> bool:
         """Rewrite the robot-side slots in place, in the room :meth:`_pack` left them:
-        their shapes in the slot table and their values; of their scratch, the
-        all-true masks are reset and the GJK warm starts of the attached objects'
-        parts zeroed, as a fresh pack leaves them (the robot's own parts keep theirs
-        against the obstacles). Other scratch is written by the kernels before it is
-        read. The world's rows, the clouds and the kinematics stay as they are.
+        their shapes in the slot table and their values; of their scratch, the GJK
+        warm starts of the attached objects' parts are zeroed, as a fresh pack
+        leaves them (the robot's own parts keep theirs against the obstacles). The
+        all-true masks were filled over their whole room by :meth:`_pack`; other
+        scratch is written by the kernels before it is read (``wact``/``pact`` at the
+        start of each edge). The world's rows, the clouds and the kinematics stay as they are.
         False (nothing written) when a slot outgrew its room."""
         caps = getattr(self, "_caps", None)
         if caps is None:
             return False
-        todo = []
+        todo, shapes = [], []
         for group, buf, dtype in zip(groups, (self.F, self.I, self.B), (float, np.int64, bool)):
             for slot, a in group.items():
                 if slot in _ROBOT_STABLE:
                     continue
-                if not isinstance(a, _Fill):
+                fill = isinstance(a, _Fill)
+                if not fill:
                     a = np.asarray(a, dtype)
                 if a.size > caps[slot]:
                     return False
-                shape = (*a.shape, 1, 1, 1)[:3] if len(a.shape) else (1, 1, 1)
-                if isinstance(a, _Fill) and not a.value and slot != C.S_GD:
-                    if slot not in _VIEWED:
-                        a = None  # scratch: its new shape in the table is all it needs
-                todo.append((slot, shape, a, buf))
-        T, offs = self.T, self._offs
-        T[[t[0] for t in todo], 1:] = [t[1] for t in todo]
-        for slot, _shape, a, buf in todo:
-            if a is None:
-                continue
-            off = offs[slot]
-            view = buf[off : off + a.size]
-            if not isinstance(a, _Fill):
-                view[:] = a.reshape(-1)
-            elif a.value:
-                view[:] = a.value
-            elif slot == C.S_GD:  # rows r·Mcap + k (part r, obstacle k), then part pairs
-                view[3 * len(self._parts0[1]) * self.Mcap :] = 0.0
-            if slot in _VIEWED:
-                setattr(self, _VIEW_NAME[slot], view.reshape(a.shape))
+                todo.append(slot)
+                shapes.append((*a.shape, 1, 1, 1)[:3] if len(a.shape) else (1, 1, 1))
+                if fill and slot not in _VIEWED and slot != C.S_GD:
+                    continue  # scratch: its new shape in the table is all it needs
+                off = self._offs[slot]
+                view = buf[off : off + a.size]
+                if not fill:
+                    view[:] = a.reshape(-1)
+                elif slot == C.S_GD:  # rows r·Mcap + k (part r, obstacle k), then part pairs
+                    view[3 * len(self._parts0[1]) * self.Mcap :] = 0.0
+                if slot in _VIEWED:
+                    setattr(self, _VIEW_NAME[slot], view.reshape(a.shape))
+        self.T[todo, 1:] = shapes
         return True
 
     def _convex_parts(self, shapes, mesh_parts) -> None:
