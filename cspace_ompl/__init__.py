@@ -20,9 +20,10 @@ Subpackages: :mod:`~cspace_ompl.topology` (numpy reference maths per manifold),
 :mod:`~cspace_ompl.collision`, :mod:`~cspace_ompl.scene`, :mod:`~cspace_ompl.planning`.
 Heavy modules (OMPL, FCL, yourdfpy, matplotlib) are imported on first use:
 ``load_robot``, ``load_scene``, ``RobotChecker``, ``World``, ``Obstacle``, ``PointCloud``,
-``OctoMap``, ``plan``, ``PoseGoal`` and ``cartesian_path`` are exported lazily. The
-component classes are ``CircleComponent``, ``SE2Component``...; the short names
-``Circle``, ``SE2``... are deprecated aliases (one warning each).
+``OctoMap``, ``plan``, ``PoseGoal``, ``cartesian_path`` and the live scene's
+``apply_planning_scene``, ``DiffReport``, ``WorldBusyError`` and ``self_filter`` are
+exported lazily. The component classes are ``CircleComponent``, ``SE2Component``...;
+the short names ``Circle``, ``SE2``... are deprecated aliases (one warning each).
 """
 
 from __future__ import annotations
@@ -65,6 +66,7 @@ __all__ = [
     "Component",
     "CspaceError",
     "Delta",
+    "DiffReport",
     "GeometryError",
     "InputError",
     "IntervalComponent",
@@ -86,7 +88,9 @@ __all__ = [
     "SceneError",
     "Spec",
     "World",
+    "WorldBusyError",
     "__version__",
+    "apply_planning_scene",
     "box",
     "cartesian_path",
     "circle",
@@ -98,6 +102,7 @@ __all__ = [
     "planner_names",
     "se2",
     "se3",
+    "self_filter",
     "set_ompl_log",
     "so3",
     "torus",
@@ -129,6 +134,11 @@ _LAZY = {
     "Obstacle": ("collision", "Obstacle"),
     "PointCloud": ("collision", "PointCloud"),
     "OctoMap": ("collision", "OctoMap"),
+    # the live scene: edits refused during a query, MoveIt diffs, the self-filter
+    "WorldBusyError": ("collision", "WorldBusyError"),
+    "apply_planning_scene": ("scene", "apply_planning_scene"),
+    "DiffReport": ("scene", "DiffReport"),
+    "self_filter": ("collision", "self_filter"),
 }
 
 

@@ -18,6 +18,7 @@ of the last state kept, over ``n``.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import threading
 import time as _time
@@ -208,63 +209,73 @@ def cartesian_path(
     """
     t0 = _time.perf_counter()
     checker = _as_checker(checker)
-    spec = checker.spec
-    q0 = spec.check_config(start, "start")
-    opt = _settings(max_step, max_rotation_step, position_tolerance, orientation_tolerance,
-                    free_axis, position_only, jump_threshold, revolute_jump_threshold,
-                    prismatic_jump_threshold, max_joint_rate)  # fmt: skip
-    target = PoseTarget(
-        link,
-        np.zeros(3),
-        None if opt.position_only else np.array([0.0, 0.0, 0.0, 1.0]),
-        position_tolerance=opt.tol_p,  # LM stops at 1% of it; the tracker accepts STATE
-        orientation_tolerance=opt.tol_o,
-        free_axis=None if opt.position_only else opt.free_axis,
-        offset=offset,
-    )
-    solver = _solver(checker, target)
-    q0_full = checker.group.full_from_group(q0)
-    start_pose = solver.tool_pose(q0_full)
-    poses = resolve_waypoints(waypoints, start_pose, _frame_pose(checker, frame, q0_full))
-    line = CartesianLine(poses, interpolation)
-    checks0 = checker.state_checks
-    if avoid_collisions and not checker.is_valid(q0):
-        Q, s, reason, solves = q0[None], np.zeros(1), "collision", 0
-    else:
-        Q, s, reason, solves = _track_and_cut(checker, solver, line, q0_full, opt,
-                                              avoid_collisions, joint_step)  # fmt: skip
-    fraction = float(s[-1]) / line.n_segments
-    if fraction >= 1.0 - 1e-12:
-        fraction, reason = 1.0, None
-    _, ep, eo = solver.solve_pose(checker.group.full_from_group(Q[-1]), poses[-1], max_iter=0)
-    pose_error = {"position": float(ep), "orientation": float(eo)}
-    solved = reason is None
-    total = _time.perf_counter() - t0
-    return CartesianResult(
-        solved=solved,
-        approximate=not solved and len(Q) > 1,
-        status="Cartesian path complete" if solved else f"Cartesian path stopped ({reason})",
-        path=Q,
-        columns=spec.columns,
-        length=spec.length(Q),
-        plan_time_s=total,
-        simplify_time_s=0.0,
-        total_time_s=total,
-        validity_checks=checker.state_checks - checks0,
-        motion_checks=max(0, len(Q) - 1) if avoid_collisions else 0,
-        planner="cartesian",
-        metric="wrapped",
-        seed=None,
-        spec=spec,
-        extra={"checker": checker, "pose_error": pose_error, "ik_solves": solves},
-        fraction=fraction,
-        stop_reason=reason,
-        link=link,
-        tool=target.tool,
-        line=line,
-        s=np.asarray(s, dtype=float),
-        pose_error=pose_error,
-    )
+    # the scene may not change while the line is tracked (see World.pinned); the
+    # result records it, and its trajectory() refuses to re-check against a later one
+    pin = getattr(checker, "pinned", None)
+    with pin("cartesian_path()") if callable(pin) else contextlib.nullcontext():
+        stamp = getattr(checker, "scene_version", None)
+        spec = checker.spec
+        q0 = spec.check_config(start, "start")
+        opt = _settings(max_step, max_rotation_step, position_tolerance, orientation_tolerance,
+                        free_axis, position_only, jump_threshold, revolute_jump_threshold,
+                        prismatic_jump_threshold, max_joint_rate)  # fmt: skip
+        target = PoseTarget(
+            link,
+            np.zeros(3),
+            None if opt.position_only else np.array([0.0, 0.0, 0.0, 1.0]),
+            position_tolerance=opt.tol_p,  # LM stops at 1% of it; the tracker accepts STATE
+            orientation_tolerance=opt.tol_o,
+            free_axis=None if opt.position_only else opt.free_axis,
+            offset=offset,
+        )
+        solver = _solver(checker, target)
+        q0_full = checker.group.full_from_group(q0)
+        start_pose = solver.tool_pose(q0_full)
+        poses = resolve_waypoints(waypoints, start_pose, _frame_pose(checker, frame, q0_full))
+        line = CartesianLine(poses, interpolation)
+        checks0 = checker.state_checks
+        if avoid_collisions and not checker.is_valid(q0):
+            Q, s, reason, solves = q0[None], np.zeros(1), "collision", 0
+        else:
+            Q, s, reason, solves = _track_and_cut(checker, solver, line, q0_full, opt,
+                                                  avoid_collisions, joint_step)  # fmt: skip
+        fraction = float(s[-1]) / line.n_segments
+        if fraction >= 1.0 - 1e-12:
+            fraction, reason = 1.0, None
+        _, ep, eo = solver.solve_pose(checker.group.full_from_group(Q[-1]), poses[-1], max_iter=0)
+        pose_error = {"position": float(ep), "orientation": float(eo)}
+        solved = reason is None
+        total = _time.perf_counter() - t0
+        return CartesianResult(
+            solved=solved,
+            approximate=not solved and len(Q) > 1,
+            status="Cartesian path complete" if solved else f"Cartesian path stopped ({reason})",
+            path=Q,
+            columns=spec.columns,
+            length=spec.length(Q),
+            plan_time_s=total,
+            simplify_time_s=0.0,
+            total_time_s=total,
+            validity_checks=checker.state_checks - checks0,
+            motion_checks=max(0, len(Q) - 1) if avoid_collisions else 0,
+            planner="cartesian",
+            metric="wrapped",
+            seed=None,
+            spec=spec,
+            extra={
+                "checker": checker,
+                "pose_error": pose_error,
+                "ik_solves": solves,
+                **({} if stamp is None else {"world_version": stamp[0], "scene_version": stamp}),
+            },
+            fraction=fraction,
+            stop_reason=reason,
+            link=link,
+            tool=target.tool,
+            line=line,
+            s=np.asarray(s, dtype=float),
+            pose_error=pose_error,
+        )
 
 
 @dataclass(frozen=True)

@@ -385,6 +385,15 @@ class RobotChecker:
         """The world version this checker's last check saw (``world.version`` is now)."""
         return self._world_version
 
+    @property
+    def scene_version(self) -> tuple[int, int]:
+        """``(world.version, attachments version)``: what the checker checks against.
+
+        It changes with every world edit and every :meth:`attach` or :meth:`detach`.
+        A result records it when it is planned (``res.extra["scene_version"]``), and
+        :meth:`PlanResult.trajectory` refuses to re-check a path of another scene."""
+        return (self.world.version, self._attach.version)
+
     def pinned(self, what: str = "a query"):
         """A context that refuses world edits while it runs (see ``World.pinned``);
         ``plan()`` and ``validate_path`` use it. Yields the world version, synced."""

@@ -434,8 +434,11 @@ def plan(
         res = _plan_query(space, start, goal, is_valid, planner, time, seed, simplify,
                           goal_tolerance, metric, resolution, check_motion, params,
                           path_constraints)  # fmt: skip
+        stamp = getattr(pin.__self__, "scene_version", None) if callable(pin) else None
     if version is not None and isinstance(res, PlanResult):
         res.extra["world_version"] = version  # the world it was planned against
+        if stamp is not None:  # and the attached objects: trajectory() refuses others
+            res.extra["scene_version"] = stamp
     return res
 
 

@@ -98,6 +98,14 @@ class PlanResult:
         timed motion is re-checked with the planning checker (or ``checker``);
         see :func:`~cspace_ompl.planning.retime`. An unsolved result raises
         :class:`~cspace_ompl.errors.TrajectoryError`.
+
+        The re-check is against the scene the path was planned in, never a later
+        one: when the planning checker's world was edited, or an object attached
+        or detached, since the plan (its :attr:`RobotChecker.scene_version` is not
+        ``extra["scene_version"]``), this raises
+        :class:`~cspace_ompl.errors.TrajectoryError` instead (time a path before
+        the next edit, or plan again). A ``checker`` given here is used as it is
+        now: the caller chose that world.
         """
         from ..errors import TrajectoryError
         from ._limits import as_limits
@@ -107,10 +115,13 @@ class PlanResult:
             raise TrajectoryError(
                 f"there is no solved path to time ({self.status})", hint="plan until solved"
             )
+        if checker is None:
+            checker = self.extra.get("checker")
+            _same_scene(self, checker, "trajectory()")
         return retime(
             self.spec,
             self.path,
-            checker=checker if checker is not None else self.extra.get("checker"),
+            checker=checker,
             limits=as_limits(limits),
             scaling=scaling,
             dt=dt,
@@ -145,3 +156,38 @@ class PlanResult:
                 total_time_s=self.total_time_s,
             )
         return out
+
+
+def stale_scene(result, checker) -> str | None:
+    """What changed in ``checker``'s scene since ``result`` was planned with it, or None.
+
+    Compares :attr:`RobotChecker.scene_version` with the ``scene_version`` the result
+    recorded at planning time (results without one, or checkers without a scene,
+    are never stale)."""
+    then = result.extra.get("scene_version")
+    now = getattr(checker, "scene_version", None)
+    if then is None or now is None or tuple(now) == tuple(then):
+        return None
+    parts = []
+    if now[0] != then[0]:
+        parts.append(f"the world was edited (version {then[0]} then, {now[0]} now)")
+    if now[1] != then[1]:
+        parts.append("objects were attached or detached")
+    return " and ".join(parts)
+
+
+def _same_scene(result, checker, what: str) -> None:
+    """Refuse (TrajectoryError) to re-check ``result``'s path against a later scene."""
+    changed = stale_scene(result, checker)
+    if changed is None:
+        return
+    from ..errors import TrajectoryError
+
+    raise TrajectoryError(
+        f"{what}: this path was planned in an earlier scene: since the plan, {changed}; "
+        "re-checking it against the scene as it is now would not tell whether it was "
+        "valid when planned",
+        hint="time the path right after planning, before editing the world (or "
+        "attaching), or plan again in the current scene; to check it against the "
+        "current scene on purpose, pass checker=",
+    )
