@@ -26,7 +26,7 @@ import numpy as np
 from .._checks import check_str
 from ..errors import InputError
 from ._obstacle import Obstacle
-from ._shapes import Shape
+from ._shapes import PRIMITIVES, Shape, primitive_dims, primitive_geometry
 
 __all__ = ["AttachState", "attach", "detach"]
 
@@ -136,11 +136,16 @@ def attach(chk, name_or_shape, link, q, pose_in_link, touch_links) -> np.ndarray
         T = _matrix(pose_in_link, "pose_in_link")
     else:
         T = np.linalg.solve(_link_pose(chk, link, q), ob.pose)
-    shape = ob.shape(chk.padding)
-    shape = Shape(
-        shape.kind, shape.geometry, T, shape.center, shape.radius, shape.vertices, shape.faces,
-        shape.size,
-    )  # fmt: skip
+    if ob.kind in PRIMITIVES:  # the Obstacle checked its size: only pad it, in the link
+        dims, radius = primitive_dims(ob.kind, ob.size, chk.padding)
+        shape = Shape(ob.kind, primitive_geometry(ob.kind, dims), T, np.zeros(3), radius,
+                      size=dims)  # fmt: skip
+    else:
+        shape = ob.shape(chk.padding)
+        shape = Shape(
+            shape.kind, shape.geometry, T, shape.center, shape.radius, shape.vertices,
+            shape.faces, shape.size,
+        )  # fmt: skip
     from ._fast import _shape_model
 
     model = _shape_model(shape) if chk._fast is not None else None
@@ -284,25 +289,32 @@ def _radii_rows(chk, st, shapes, pairs) -> tuple[np.ndarray, np.ndarray]:
             for comp, sl in zip(chk.spec.components, chk.spec.slices)
         ]  # fmt: skip
     d = chk.spec.n_coords
+    keys = [(sl, mult, linear, comp, j) for comp, sl, joints in st.driven
+            for j, mult, linear in joints]  # fmt: skip
 
-    def contrib(g) -> dict:
+    def contrib(g) -> tuple[np.ndarray, np.ndarray]:
+        """Shape g's contributions, one row per (component, joint) key (K, d), and
+        which keys move it (K,)."""
         if g < st.G0 and g in st.contrib:
             return st.contrib[g]
-        chain, out = chk._shape_chains[g], {}
-        for ci, (comp, sl, joints) in enumerate(st.driven):
-            for j, mult, linear in joints:
-                if j in chain:
-                    v = np.zeros(d)
-                    v[sl] = mult * np.asarray(comp.motion_weights(chain[j], linear))
-                    out[(ci, j)] = v
+        chain = chk._shape_chains[g]
+        rows, moves = np.zeros((len(keys), d)), np.zeros(len(keys), dtype=bool)
+        for k, (sl, mult, linear, comp, j) in enumerate(keys):
+            if j in chain:
+                rows[k, sl] = mult * np.asarray(comp.motion_weights(chain[j], linear))
+                moves[k] = True
         if g < st.G0:
-            st.contrib[g] = out
-        return out
+            st.contrib[g] = (rows, moves)
+        return rows, moves
 
     new = {g: contrib(g) for g in shapes}
-    rg = np.array([sum(new[g].values(), np.zeros(d)) for g in shapes]).reshape(-1, d)
-    rows = []
-    for a, b in pairs:
-        ca, cb = contrib(a) if a not in new else new[a], contrib(b) if b not in new else new[b]
-        rows.append(sum((ca.get(k, cb.get(k)) for k in ca.keys() ^ cb.keys()), np.zeros(d)))
-    return rg, np.array(rows).reshape(-1, d)
+    rg = np.array([new[g][0].sum(axis=0) for g in shapes]).reshape(-1, d)
+    if not pairs:
+        return rg, np.zeros((0, d))
+    ca = [new[a] if a in new else contrib(a) for a, _ in pairs]
+    cb = [new[b] if b in new else contrib(b) for _, b in pairs]
+    # the joints that move one shape of the pair and not the other (one of the two
+    # contributions is zero there)
+    one = np.array([ma ^ mb for (_, ma), (_, mb) in zip(ca, cb)])
+    both = np.array([ra + rb for (ra, _), (rb, _) in zip(ca, cb)])
+    return rg, (one[:, :, None] * both).sum(axis=1).reshape(-1, d)
