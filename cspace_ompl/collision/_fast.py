@@ -423,7 +423,7 @@ class FastPath:
         if not on:
             self.pti[:, C.PTI_OFF] = -1
         self._pack(checker, refill=True)  # the pair tables stay in place (or are copied)
-        self._reserve(16)  # grows on demand (classify)
+        self._reserve(0)  # grows on demand (classify), not on every attach
 
     def _pack(self, checker, refill: bool = False) -> None:
         """The static arrays and every kernel scratch array into the flat buffers
@@ -456,7 +456,7 @@ class FastPath:
             C.S_PCW: _Fill((len(self.pk), 3), 0), C.S_WGAP: _Fill((G, M), 0),
             C.S_WEND: _Fill((G, M), 0), C.S_PGAP: _Fill(P, 0), C.S_PEND: _Fill(P, 0),
             C.S_DG: _Fill(G, 0), C.S_DP: _Fill(P, 0), C.S_Q: _Fill(len(self.gidx), 0),
-            C.S_GW: _Fill((7, 3), 0), C.S_PVT: np.ascontiguousarray(self.pverts.T),
+            C.S_GW: _Fill((7, 3), 0), C.S_PVT: self._pverts_t(),
             C.S_GD: _Fill((len(self.pk) * (M + len(self.pk)), 3), 0),
         }  # fmt: skip
         ints = {
@@ -514,6 +514,14 @@ class FastPath:
         self.T = self.I[: C.T_SIZE].reshape(C.N_SLOTS, 4)
         for name, slot in _VIEWS:
             setattr(self, name, views[slot])
+
+    def _pverts_t(self) -> np.ndarray:
+        """``pverts`` transposed (3, n), contiguous; kept while ``pverts`` is the same
+        array (an attached primitive adds no vertices)."""
+        cached = self.__dict__.get("_pvt_of")
+        if cached is None or cached[0] is not self.pverts:
+            cached = self._pvt_of = (self.pverts, np.ascontiguousarray(self.pverts.T))
+        return cached[1]
 
     def _refill(self, groups) -> bool:
         """Rewrite the robot-side slots in place, in the room :meth:`_pack` left them:
