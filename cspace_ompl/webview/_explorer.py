@@ -6,30 +6,46 @@ One 3-D scene seen from above holds three panels:
   obstacles; drag an obstacle with the mouse and its C-obstacle is
   recomputed;
 * **C-space** (right): the torus cut open into the square
-  :math:`[0, 2\\pi)^2` (θ₁ along x, θ₂ along y), every C-obstacle in its
-  obstacle's colour; click or drag on it and the arm goes there. For the 3R
-  arm it shows the slice at the arm's θ₃ (a slider), and a voxel view of the
-  whole 3-D grid sits under the workspace;
+  :math:`[0, 2\\pi)^2` (θ₁ along x, θ₂ along y, axes in degrees), every
+  C-obstacle in its obstacle's colour; click or drag on it and the arm goes
+  there. For the 3R arm it shows the slice at the arm's θ₃ (a slider), and a
+  voxel view of the whole 3-D grid sits under the workspace;
 * **the true torus** (under the square): the same cells on a torus surface.
 
 A query's wrapped path (the geodesic, which may leave the square on one edge
 and come back on the other) and its naive path (a straight line inside the
-square) are planned with OMPL and drawn in every panel.
+square) are planned with OMPL and drawn in every panel. The panel says how
+each plan went: both lengths side by side when both are solved, and for a
+plan that failed, "no solution" with the metric and the reason (OMPL's
+status, or why the query was refused). An edit that makes the paths stale
+(dragging an obstacle) clears them and says so; they are replanned when the
+obstacle is let go.
+
+The joint sliders are in degrees, one arrow-key press = 1°, and wrap
+(:mod:`._config_slider`). A click on the C-space square is taken from
+viser's scene-wide click event, not from a click handler on the image: viser
+outlines a clickable node under the pointer in yellow, and for a flat image
+seen from above that outline covered the whole square and stayed there
+while the pointer rested on it. The square is only draggable, and viser
+draws no outline for a node that is only draggable.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
 from ._arm_cspace import PALETTE, ArmCspace, MovableObstacle
+from ._config_slider import DEG, ConfigSlider
 from ._grid3d import TorusView, VoxelView
 from ._meshes import mesh_from_primitive
-from ._planar import top_down_camera
+from ._planar import add_axes, top_down_camera
 from ._server import ViewServer
+from ._text import page_text
 
-__all__ = ["ArmExplorer"]
+__all__ = ["ArmExplorer", "PlanOutcome"]
 
 _TWO_PI = 2.0 * np.pi
 _ARM = (235, 140, 30)
@@ -37,6 +53,28 @@ _ARM_HIT = (220, 30, 30)
 _WRAPPED = (230, 100, 0)
 _NAIVE = (130, 40, 170)
 _MARK = (220, 20, 60)
+
+
+@dataclass(frozen=True)
+class PlanOutcome:
+    """How one plan of the explorer's query went.
+
+    Attributes
+    ----------
+    metric : str
+    solved : bool
+        An exact solution.
+    length : float or None
+        Its length in the true (wrapped) metric, radians; None when unsolved.
+    reason : str
+        Why there is no path (OMPL's status, or the error that refused the
+        query); empty when solved.
+    """
+
+    metric: str
+    solved: bool
+    length: float | None = None
+    reason: str = ""
 
 
 class ArmExplorer:
@@ -60,6 +98,11 @@ class ArmExplorer:
         The state the page shows (obstacles, grids, the arm's ``q``).
     paths : dict
         ``{"wrapped": (N, n), "naive": (M, n)}`` planned paths (may be empty).
+    plans : dict
+        ``{metric: PlanOutcome}``: how the last plan of each metric went
+        (empty before the first plan, and while the paths are cleared).
+    note : str
+        The last note about the paths (why they were cleared or replanned).
     layout : dict
         Panel geometry in world coordinates: ``"cspace"`` is
         ``(x0, y0, side)`` of the square.
@@ -87,6 +130,8 @@ class ArmExplorer:
         self.goal = None if goal is None else np.asarray(goal, dtype=float)
         self.plan_time = float(plan_time)
         self.paths: dict[str, np.ndarray] = {}
+        self.plans: dict[str, PlanOutcome] = {}
+        self.note = ""
         self.updates = 0  # C-space recomputations pushed to the page
         reach = float(np.sum(self.cspace.lengths)) + link_radius
         self.W = w = 1.15 * reach
@@ -189,13 +234,16 @@ class ArmExplorer:
             side,
             position=(x0 + side / 2, y0 + side / 2, 0.0),
         )
-        self._image.on_click(self._on_cspace_click)
+        # Drag-only (no click handler, so viser draws no yellow outline over
+        # the square); clicks come from the scene-wide event.
         self._image.on_drag(self._on_cspace_drag)
+        self.server.scene.on_click()(self._on_scene_click)
         self._marker = scene.add_icosphere("/cspace/marker", radius=0.025 * side, color=_MARK)
         self._torus_marker = scene.add_icosphere("/torus/marker", radius=0.025 * side, color=_MARK)
         self.torus.build(scene, self.cspace.resolution)
         self.voxels = VoxelView(*self.layout["voxels"]) if self.n == 3 else None
         self._add_labels()
+        self._add_cspace_axes()
         self._build_gui()
         bottom = self.layout["torus"][1] - w
         self.camera = top_down_camera(self.view, (-w, bottom), (x0 + side, w * 1.06))
@@ -250,7 +298,7 @@ class ArmExplorer:
         scene.add_label(
             "/labels/cspace",
             "C-space θ₁ → , θ₂ ↑ (click or drag)",
-            position=(x0, y0 + side * 1.06, 0),
+            position=(x0 + 0.12 * side, y0 + side * 1.06, 0),
         )
         scene.add_label(
             "/labels/torus", "the same grid on the torus", position=(tx - w, ty + w * 1.08, 0)
@@ -262,38 +310,63 @@ class ArmExplorer:
                 position=(-w, self.layout["voxels"][1] + w * 1.08, 0),
             )
 
+    def _add_cspace_axes(self) -> None:
+        """Degrees on both edges of the square (a tick at each quarter turn)."""
+        x0, y0, side = self.layout["cspace"]
+        h = np.pi / self.cspace.resolution
+        ticks = [0.0, np.pi / 2, np.pi, 1.5 * np.pi]
+        xs = [(x0 + (t + h) / _TWO_PI * side, f"{round(t * DEG)}°") for t in ticks]
+        ys = [(y0 + (t + h) / _TWO_PI * side, f"{round(t * DEG)}°") for t in ticks]
+        self.axis_labels = add_axes(
+            self.server.scene,
+            "/cspace/axes",
+            (x0, y0),
+            (x0 + side, y0 + side),
+            xticks=xs,
+            yticks=ys,
+            xlabel="θ₁ (°)",
+            ylabel="θ₂ (°)",
+        )
+
     def _build_gui(self) -> None:
         gui = self.server.gui
         self.status = gui.add_markdown("")
-        self.sliders = []
-        for k in range(self.n):
-            s = gui.add_slider(
-                f"θ{k + 1} (rad)",
-                min=0.0,
-                max=round(_TWO_PI, 3),
-                step=0.001,
-                initial_value=float(self.cspace.q[k]),
+        self.sliders = [
+            ConfigSlider(
+                gui,
+                f"θ{k + 1} (°)",
+                0.0,
+                360.0,
+                float(self.cspace.q[k]),
+                lambda v, k=k: self._on_slider(k, v),
+                wraps=True,
             )
-            s.on_update(lambda _e, k=k: self._on_slider(k))
-            self.sliders.append(s)
+            for k in range(self.n)
+        ]
         self.start_button = gui.add_button("set start here")
         self.goal_button = gui.add_button("set goal here")
         self.plan_button = gui.add_button("plan wrapped and naive")
         self.start_button.on_click(lambda _e: self._set_end("start"))
         self.goal_button.on_click(lambda _e: self._set_end("goal"))
         self.plan_button.on_click(lambda _e: self.plan_paths())
+        self.plan_panel = gui.add_markdown("")
         self.legend = gui.add_markdown(
             "<span style='color:#e66400'>■</span> wrapped path (geodesic, crosses the seam) · "
-            "<span style='color:#8228aa'>■</span> naive path (straight in the square)"
+            "<span style='color:#8228aa'>■</span> naive path (straight in the square)\n\n"
+            "Sliders in degrees: one arrow-key press turns a joint by 1°."
         )
+        self._show_plans()
 
     # -- events --------------------------------------------------------------------
-    def _on_cspace_click(self, event) -> None:
+    def _on_scene_click(self, event) -> None:
+        """A click anywhere in the scene: on the C-space square it moves the arm."""
         o, d = np.asarray(event.ray_origin), np.asarray(event.ray_direction)
         if abs(d[2]) < 1e-12:
             return
         p = o - d * (o[2] / d[2])
-        self._move_arm_2d(p[0], p[1])
+        x0, y0, side = self.layout["cspace"]
+        if x0 <= p[0] <= x0 + side and y0 <= p[1] <= y0 + side:
+            self._move_arm_2d(p[0], p[1])
 
     def _on_cspace_drag(self, event) -> None:
         self._move_arm_2d(event.end_position[0], event.end_position[1])
@@ -303,20 +376,15 @@ class ArmExplorer:
         q[:2] = self.config_from_point(x, y)
         self.set_config(q)
 
-    def _on_slider(self, k: int) -> None:
-        if getattr(self, "_syncing", False):
-            return
+    def _on_slider(self, k: int, value: float) -> None:
         q = self.cspace.q.copy()
-        value = float(self.sliders[k].value)
-        if abs(value - q[k]) <= 1e-3:  # the echo of our own update (rounded to the step)
-            return
         q[k] = value
         self.set_config(q)
 
     def _set_end(self, which: str) -> None:
         setattr(self, which, self.cspace.q.copy())
         if self.start is not None and self.goal is not None:
-            self.plan_paths()
+            self.plan_paths(note=f"new {which}: both paths were planned again.")
 
     # -- actions (also the API the tests drive) --------------------------------------
     def set_config(self, q) -> None:
@@ -329,18 +397,45 @@ class ArmExplorer:
                 self._refresh_cspace()
 
     def move_obstacle(self, k: int, cx: float, cy: float, replan: bool = True) -> None:
-        """Move obstacle ``k`` to ``(cx, cy)``; recompute and redraw its C-obstacle."""
+        """Move obstacle ``k`` to ``(cx, cy)``; recompute and redraw its C-obstacle.
+
+        The paths planned before are stale now: with ``replan`` they are
+        planned again at once, otherwise (the obstacle is still being
+        dragged) they are cleared, and the panel says which.
+        """
         with self.view.lock:
             self.cspace.move_obstacle(k, cx, cy)
             self._obstacle_nodes[k].position = (float(cx), float(cy), 0.0)
             self._refresh_cspace()
             self._refresh_arm()
-            if replan and self.start is not None and self.goal is not None:
-                self.plan_paths()
+            if self.start is None or self.goal is None:
+                return
+            if replan:
+                self.plan_paths(note=f"obstacle {k} moved: both paths were planned again.")
+            elif self.paths or self.plans:
+                self.clear_paths(
+                    f"obstacle {k} is moving: the paths were cleared; "
+                    "they are planned again when you let go."
+                )
 
-    def plan_paths(self) -> dict[str, np.ndarray]:
-        """Plan the query with the wrapped and the naive metric (OMPL), and draw both."""
+    def clear_paths(self, note: str) -> None:
+        """Remove both paths from every panel, and say why (``note``, our own text)."""
+        with self.view.lock:
+            self.paths = {}
+            self.plans = {}
+            self.note = note
+            self._draw_paths()
+            self._show_plans()
+
+    def plan_paths(self, note: str = "") -> dict[str, np.ndarray]:
+        """Plan the query with the wrapped and the naive metric (OMPL), and draw both.
+
+        Each outcome is kept in :attr:`plans` and shown in the panel: the
+        length of a solved path, or why there is none (OMPL's status, or the
+        error that refused the query, e.g. a start in collision).
+        """
         from .. import plan, torus
+        from ..errors import CspaceError
         from ..geometry2d import arm_is_valid
 
         if self.start is None or self.goal is None:
@@ -354,19 +449,62 @@ class ArmExplorer:
                 arm_is_valid(np.asarray(q, dtype=float), cs.lengths, shapes, cs.link_radius)
             )
 
-        out = {}
+        out, outcomes = {}, {}
         for metric in ("wrapped", "naive"):
+            out[metric] = np.zeros((0, self.n))
             try:
                 res = plan(
                     spec, self.start, self.goal, valid, metric=metric, time=self.plan_time, seed=1
                 )
-            except Exception:  # a start or goal in collision: nothing to draw
-                out[metric] = np.zeros((0, self.n))
+            except CspaceError as exc:  # e.g. a start or goal in collision: the query is refused
+                outcomes[metric] = PlanOutcome(metric, False, reason=str(exc))
                 continue
-            out[metric] = res.densify(0.02) if res.solved else np.zeros((0, self.n))
-        self.paths = out
-        self._draw_paths()
+            if res.solved:
+                out[metric] = res.densify(0.02)
+                outcomes[metric] = PlanOutcome(metric, True, length=float(res.length))
+            else:
+                outcomes[metric] = PlanOutcome(
+                    metric,
+                    False,
+                    reason=f"{res.planner} found no exact path in {self.plan_time:g} s "
+                    f"(OMPL: {res.status})",
+                )
+        with self.view.lock:
+            self.paths = out
+            self.plans = outcomes
+            self.note = note
+            self._draw_paths()
+            self._show_plans()
         return out
+
+    def plan_text(self) -> str:
+        """The panel's markdown about the plans (shown under the buttons)."""
+        if self.start is None or self.goal is None:
+            return "No query: set a start and a goal."
+        lines = []
+        ok = {m: p for m, p in self.plans.items() if p.solved}
+        if len(ok) == 2:
+            w, n = ok["wrapped"].length, ok["naive"].length
+            ratio = f" ({n / w:.2f}× the wrapped length)" if w > 0 else ""
+            lines.append(f"**lengths**: wrapped {w:.3f} rad · naive {n:.3f} rad{ratio}")
+        else:
+            for metric in ("wrapped", "naive"):
+                p = self.plans.get(metric)
+                if p is None:
+                    continue
+                if p.solved:
+                    lines.append(f"**{metric}**: length {p.length:.3f} rad")
+                else:
+                    lines.append(f"**{metric}: no solution**: {page_text(p.reason)}")
+        if self.note:
+            lines.append(f"*{page_text(self.note)}*")
+        if not self.plans and not self.note:
+            lines.append("Not planned yet: press *plan wrapped and naive*.")
+        return "\n\n".join(lines)
+
+    def _show_plans(self) -> None:
+        if hasattr(self, "plan_panel"):
+            self.plan_panel.content = self.plan_text()
 
     # -- drawing -------------------------------------------------------------------
     def _refresh_cspace(self) -> None:
@@ -394,21 +532,17 @@ class ArmExplorer:
             p = self.cspace_point(cs.q)
             self._marker.position = (float(p[0]), float(p[1]), 0.03)
             self._torus_marker.position = tuple(float(v) for v in self.torus_point(cs.q[:2], 1.12))
-        self._syncing = True
-        try:
-            for k, s in enumerate(self.sliders):
-                if abs(float(s.value) - float(cs.q[k])) > 1e-3:
-                    s.value = round(float(cs.q[k]), 3)
-        finally:
-            self._syncing = False
-        qs = ", ".join(f"{v:.3f}" for v in cs.q)
+        for k, s in enumerate(self.sliders):
+            s.set_value(float(cs.q[k]))
+        qs = ", ".join(f"{v * DEG:.1f}°" for v in cs.q)
         cell = ", ".join(str(c) for c in cs.cell())
         if hit:
             state = "**in collision** with " + ", ".join(f"obstacle {k}" for k in hit)
         else:
             state = "free"
         extra = f" · slice θ₃ cell {cs.slice_index()}" if self.n == 3 else ""
-        self.status.content = f"q = ({qs}) · cell ({cell}){extra}\n\n{state}"
+        rad = ", ".join(f"{v:.3f}" for v in cs.q)
+        self.status.content = f"q = ({qs}) = ({rad}) rad · cell ({cell}){extra}\n\n{state}"
 
     def _draw_paths(self) -> None:
         scene = self.server.scene

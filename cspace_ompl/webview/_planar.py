@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["add_polygon", "outline_segments", "polygon_mesh", "top_down_camera"]
+__all__ = [
+    "add_axes",
+    "add_polygon",
+    "outline_segments",
+    "polygon_mesh",
+    "round_ticks",
+    "top_down_camera",
+]
 
 
 def polygon_mesh(polygon, z: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -66,3 +73,87 @@ def top_down_camera(view, lo, hi, fov_deg: float = 50.0, aspect: float = 956 / 8
     cam = ((c[0], c[1], height), (c[0], c[1], 0.0), (0.0, 1.0, 0.0), fov_deg)
     view.set_camera(*cam)
     return cam
+
+
+def add_axes(
+    scene,
+    name: str,
+    lo,
+    hi,
+    *,
+    xticks,
+    yticks,
+    xlabel: str,
+    ylabel: str,
+    color=(70, 70, 80),
+    z: float = 0.0,
+) -> list[str]:
+    """Axes along the bottom and left edges of the rectangle ``lo``..``hi`` (x, y).
+
+    Parameters
+    ----------
+    xticks, yticks : sequence of (float, str)
+        Tick positions in world coordinates and their labels.
+    xlabel, ylabel : str
+        Axis titles, units included (e.g. ``"x (m)"``); they are our own
+        text, never a file's.
+
+    Returns
+    -------
+    list of str
+        Every label drawn (tick labels, then the two titles), for tests.
+
+    Notes
+    -----
+    The axis lines sit a little outside the rectangle (3 % of its larger
+    side), ticks point outwards, and the labels are viser labels (text drawn
+    in WebGL, anchored so they never overlap the rectangle).
+    """
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    pad = 0.03 * float(np.max(hi - lo))
+    tick = 0.6 * pad
+    yb, xl = lo[1] - pad, lo[0] - pad  # the bottom axis' y, the left axis' x
+    segs = [
+        [[lo[0], yb, z], [hi[0], yb, z]],
+        [[xl, lo[1], z], [xl, hi[1], z]],
+    ]
+    segs += [[[x, yb, z], [x, yb - tick, z]] for x, _ in xticks]
+    segs += [[[xl, y, z], [xl - tick, y, z]] for y, _ in yticks]
+    scene.add_line_segments(
+        f"{name}/lines",
+        np.asarray(segs, dtype=np.float32),
+        colors=color,
+        thickness=1.5,
+        thickness_units="screen",
+    )
+    drawn = []
+    for k, (x, text) in enumerate(xticks):
+        scene.add_label(f"{name}/x{k}", text, position=(x, yb - 1.5 * tick, z), anchor="top-center")
+        drawn.append(text)
+    for k, (y, text) in enumerate(yticks):
+        scene.add_label(
+            f"{name}/y{k}", text, position=(xl - 1.5 * tick, y, z), anchor="center-right"
+        )
+        drawn.append(text)
+    scene.add_label(
+        f"{name}/xlabel",
+        xlabel,
+        position=((lo[0] + hi[0]) / 2, yb - 4.5 * tick, z),
+        anchor="top-center",
+    )
+    scene.add_label(
+        f"{name}/ylabel",
+        ylabel,
+        position=(xl - 1.5 * tick, hi[1] + 2.5 * tick, z),
+        anchor="bottom-center",
+    )
+    return [*drawn, xlabel, ylabel]
+
+
+def round_ticks(lo: float, hi: float, target: int = 5) -> np.ndarray:
+    """Tick values in ``[lo, hi]`` at a round step (1, 2 or 5 × 10^k), about ``target`` of them."""
+    raw = (hi - lo) / max(target, 1)
+    mag = 10.0 ** np.floor(np.log10(raw))
+    step = next(m * mag for m in (1.0, 2.0, 5.0, 10.0) if m * mag >= raw)
+    first = np.ceil(lo / step - 1e-9) * step
+    return np.arange(first, hi + 1e-9 * step, step)

@@ -13,6 +13,12 @@ iff :math:`(x, y) \\in B \\oplus (-R_θ A)`. The page shows, from above:
   :func:`~cspace_ompl.geometry2d.cobstacle_slices` side by side, the 3-D
   C-obstacle of the rotating body cut at θ_k = 2πk/K, the slice nearest to
   the body's θ framed in red.
+
+The workspace and the slice have axes in metres (the slice's are the body's
+reference point, where the C-obstacle is drawn); θ is shown and set in
+degrees, one arrow-key press = 1° (:mod:`._config_slider`). A click on the
+slice comes from viser's scene-wide click event (a click handler on the
+image would make viser outline it in yellow while the pointer rests there).
 """
 
 from __future__ import annotations
@@ -22,7 +28,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from ._arm_cspace import FREE_RGB, PALETTE
-from ._planar import add_polygon, outline_segments, top_down_camera
+from ._config_slider import DEG, ConfigSlider
+from ._planar import add_axes, add_polygon, outline_segments, round_ticks, top_down_camera
 from ._server import ViewServer
 
 __all__ = ["LBODY", "SE2Explorer"]
@@ -161,21 +168,20 @@ class SE2Explorer:
             h,
             position=(self.offset + (x0 + x1) / 2, (y0 + y1) / 2, 0.0),
         )
-        self._image.on_click(self._on_click)
+        self.server.scene.on_click()(self._on_click)
         self._marker = scene.add_icosphere("/cspace/marker", radius=0.03 * w, color=(220, 20, 60))
         scene.add_label(
             "/labels/ws", "workspace: drag an obstacle", position=(x0, y1 + 0.08 * h, 0)
         )
-        scene.add_label(
-            "/labels/cs",
-            "C-space slice at θ: reference point (x, y); click",
-            position=(self.offset + x0, y1 + 0.08 * h, 0),
+        self._slice_label = scene.add_label(
+            "/labels/cs", self._slice_title(), position=(self.offset + x0, y1 + 0.08 * h, 0)
         )
+        self._add_axes()
         self.status = gui.add_markdown("")
-        self.theta = gui.add_slider(
-            "θ (rad)", min=0.0, max=round(_TWO_PI, 3), step=0.01, initial_value=float(self.pose[2])
+        self.theta = ConfigSlider(
+            gui, "θ (°)", 0.0, 360.0, float(self.pose[2]), self._on_theta, wraps=True
         )
-        self.theta.on_update(lambda _e: self._on_theta())
+        gui.add_markdown("θ in degrees: one arrow-key press turns the body by 1°.")
         self._stack = []
         lo = (x0, self._stack_cell(self.slices - 1)[1] - self._stack_cell(0)[3] / 2)
         hi = (self.offset + x1, y1 * 1.1)
@@ -184,10 +190,27 @@ class SE2Explorer:
         self._refresh_stack()
         self._refresh_body()
 
-    def _on_theta(self) -> None:
-        value = float(self.theta.value)
-        if abs(value - self.pose[2]) <= 5e-3:  # the echo of our own update (rounded)
-            return
+    def _slice_title(self) -> str:
+        return f"C-space slice at θ = {self.pose[2] * DEG:.0f}°: reference point (x, y); click"
+
+    def _add_axes(self) -> None:
+        """Axes in metres under and left of the workspace and of the slice."""
+        x0, x1, y0, y1 = self.bounds
+        xs, ys = round_ticks(x0, x1), round_ticks(y0, y1)
+        self.axis_labels = []
+        for name, dx, what in (("ws", 0.0, ""), ("cs", self.offset, " of the reference point")):
+            self.axis_labels += add_axes(
+                self.server.scene,
+                f"/axes/{name}",
+                (x0 + dx, y0),
+                (x1 + dx, y1),
+                xticks=[(x + dx, f"{x:g}") for x in xs],
+                yticks=[(y, f"{y:g}") for y in ys],
+                xlabel=f"x (m){what}",
+                ylabel="y (m)",
+            )
+
+    def _on_theta(self, value: float) -> None:
         self.set_pose((*self.pose[:2], value))
 
     def _on_drag(self, k: int, event) -> None:
@@ -203,7 +226,10 @@ class SE2Explorer:
         if abs(d[2]) < 1e-12:
             return
         p = o - d * (o[2] / d[2])
-        self.set_pose((p[0] - self.offset, p[1], self.pose[2]))
+        x0, x1, y0, y1 = self.bounds
+        x, y = p[0] - self.offset, p[1]
+        if x0 <= x <= x1 and y0 <= y <= y1:  # a click on the slice, not elsewhere
+            self.set_pose((x, y, self.pose[2]))
 
     def _obstacle_centre(self, k: int) -> np.ndarray:
         return self.obstacles[k].mean(axis=0)
@@ -218,8 +244,8 @@ class SE2Explorer:
             self.pose = new
             if turned:
                 self._refresh_slice()
-                if abs(float(self.theta.value) - new[2]) > 1e-3:
-                    self.theta.value = round(float(new[2]), 2)
+                self.theta.set_value(float(new[2]))
+                self._slice_label.text = self._slice_title()
             self._refresh_body()
 
     def move_obstacle(self, k: int, cx: float, cy: float, stack: bool = True) -> None:
@@ -277,7 +303,7 @@ class SE2Explorer:
                 )
                 scene.add_label(
                     f"/stack/label{k}",
-                    f"θ = {k}·2π/{self.slices}",
+                    f"θ = {360 * k / self.slices:g}°",
                     position=(cx - tw / 2, cy + th / 2 + 0.1 * th, 0.0),
                 )
             else:
@@ -312,7 +338,9 @@ class SE2Explorer:
         state = (
             ("**in collision** with " + ", ".join(f"obstacle {k}" for k in hit)) if hit else "free"
         )
-        self.status.content = f"pose x = {x:.3f}, y = {y:.3f}, θ = {t:.3f}\n\n{state}"
+        self.status.content = (
+            f"pose x = {x:.3f} m, y = {y:.3f} m, θ = {t * DEG:.1f}° ({t:.3f} rad)\n\n{state}"
+        )
 
     # -- lifetime ------------------------------------------------------------------
     def stop(self) -> None:
