@@ -40,7 +40,11 @@ class ConfigSlider:
         Our own text (a joint name from a file must be escaped by the caller
         before it gets here: viser shows labels as text, not markdown).
     lo, hi : float
-        The slider's range in display units (degrees or metres).
+        The coordinate's range in display units (degrees or metres): one
+        turn for a wrapped one, the limits of a limited one. The track of a
+        limited slider runs from ``lo`` and ``hi`` rounded out to whole
+        steps (so its thumb sits on whole degrees), and a value past a limit
+        is clamped to it.
     value : float
         The coordinate's value in configuration units (radians or metres).
     on_change : callable
@@ -78,10 +82,16 @@ class ConfigSlider:
         self.wraps = bool(wraps)
         self._on_change = on_change
         self._last = self.display(value)
+        track = (self.lo, self.hi)
+        if not self.wraps:
+            track = (
+                math.floor(self.lo / self.step + 1e-9) * self.step,
+                math.ceil(self.hi / self.step - 1e-9) * self.step,
+            )
         self.handle = gui.add_slider(
             label,
-            min=self.lo,
-            max=self.hi,
+            min=track[0],
+            max=track[1],
             step=self.step,
             initial_value=float(self._last),
             order=order,
@@ -90,20 +100,20 @@ class ConfigSlider:
 
     # -- conversions ---------------------------------------------------------------
     def display(self, value: float) -> float:
-        """The thumb position of configuration value ``value`` (rounded to the step).
+        """The thumb position of configuration value ``value``, rounded to a whole step.
 
         Wrapped: ``lo + ((value·scale − lo) mod (hi − lo))``, in ``[lo, hi)``;
-        limited: ``value·scale`` clamped to ``[lo, hi]``. Rounding to the step
-        keeps every arrow-key press exactly one step long.
+        limited: ``value·scale`` clamped to ``[lo, hi]``. Rounding to whole
+        steps keeps every arrow-key press exactly one step long.
         """
         v = float(value) * self.scale
         if self.wraps:
             v = self.lo + math.fmod(v - self.lo, self.hi - self.lo)
             if v < self.lo:
                 v += self.hi - self.lo
-        v = self.lo + round((v - self.lo) / self.step) * self.step
+        v = round(v / self.step) * self.step
         if self.wraps and v >= self.hi:
-            v = self.lo
+            v -= self.hi - self.lo
         return min(max(v, self.lo), self.hi)
 
     def accept(self, shown: float) -> tuple[float, float]:

@@ -9,7 +9,10 @@ What the page shows:
 * at a state in collision, the links in contact turn red and the panel says
   which link hits what (:meth:`RobotChecker.collisions`; the links are taken
   from its structured reasons, never parsed out of the sentence, and every
-  name is escaped before it reaches the page, see :mod:`._text`).
+  name is escaped before it reaches the page, see :mod:`._text`);
+* joint sliders, start and goal ghosts, the colliding stretches on a bar
+  under the timeline and a "step to next collision" button
+  (:mod:`._viewer_controls`).
 
 The state the page shows is also held here (:attr:`PathViewer.index`,
 :attr:`PathViewer.q`, :attr:`PathViewer.colliding`), so tests can compare
@@ -121,12 +124,17 @@ class PathViewer:
         self.url = self.view.url
         self.server = self.view.server
         self.index = 0
+        self._free: np.ndarray | None = None  # a configuration off the timeline
+        self._free_label: str | None = None
         self.playing = False
         self.colliding: dict[str, list[str]] = {}
         self._stop = threading.Event()
         try:
             self._build_scene()
             self._build_gui()
+            from ._viewer_controls import ViewerControls
+
+            self.controls = ViewerControls(self, self._visual_parts, self._waypoint_index)
             self.show(0)
         except BaseException:
             self.view.stop()
@@ -138,22 +146,27 @@ class PathViewer:
     def _animation_states(self, path, start, frames: int) -> np.ndarray:
         if path is not None and np.asarray(path, dtype=float).size == 0:
             path = None
+        self._waypoint_index = np.zeros(1, dtype=np.int64)
         if path is None:
             if start is None:
                 start = self.checker.group.group_from_full(self.checker.model.default_config())
             return self.spec.wrap(np.atleast_2d(np.asarray(start, dtype=float)))
         p = np.atleast_2d(np.asarray(path, dtype=float))
+        self._waypoint_index = np.arange(len(p), dtype=np.int64)
         if len(p) < 2:
             return self.spec.wrap(p)
         length = float(self.spec.length(p, self.metric))
         if not length > 0:
             return self.spec.wrap(p)
+        from ._path_collisions import waypoint_states
+
+        self._waypoint_index = waypoint_states(self.spec, p, length / max(frames, 2), self.metric)
         return self.spec.densify(p, length / max(frames, 2), self.metric)
 
     @property
     def q(self) -> np.ndarray:
-        """The configuration shown now, shape (d,)."""
-        return self.states[self.index].copy()
+        """The configuration shown now, shape (d,): a timeline state, or one set off it."""
+        return (self.states[self.index] if self._free is None else self._free).copy()
 
     def _link_poses(self, states: np.ndarray) -> np.ndarray:
         full = self.checker.group.full_from_group(np.atleast_2d(states))
@@ -167,7 +180,8 @@ class PathViewer:
             self._frames[link] = scene.add_frame(f"/robot/{node_name(link)}", show_axes=False)
         self._visuals: dict[str, list] = {}
         self._colors = {}
-        for part in visual_parts(self.checker.model):
+        self._visual_parts = visual_parts(self.checker.model)
+        for part in self._visual_parts:
             h = scene.add_mesh_simple(
                 f"/robot/{node_name(part.link)}/{node_name(part.name)}",
                 part.vertices,
@@ -250,7 +264,7 @@ class PathViewer:
 
         @self.slider.on_update
         def _(_event) -> None:
-            if int(self.slider.value) != self.index:
+            if int(self.slider.value) != self.index or self._free is not None:
                 self.show(int(self.slider.value))
 
         @self.play_button.on_click
@@ -274,7 +288,30 @@ class PathViewer:
         with self.view.lock:
             i = int(np.clip(index, 0, len(self.states) - 1))
             self.index = i
-            q = self.states[i]
+            self._free = self._free_label = None
+            self._display(self.states[i])
+            if int(self.slider.value) != i:
+                self.slider.value = i
+            if hasattr(self, "controls"):
+                self.controls.shown(self.states[i], None)
+            self.status.content = self._status_text()
+
+    def show_config(self, q, label: str, *, from_sliders: bool = False) -> None:
+        """Show configuration ``q`` off the timeline (``label``: our own text, why).
+
+        The joint sliders and "step to next collision" put the robot here;
+        :attr:`index` keeps the timeline state, and :attr:`q` is ``q``.
+        """
+        with self.view.lock:
+            self._free = np.asarray(self.spec.wrap(np.asarray(q, dtype=float)), dtype=float)
+            self._free_label = label
+            self._display(self._free)
+            self.controls.shown(self._free, label, from_sliders)
+            self.status.content = self._status_text()
+
+    def _display(self, q: np.ndarray) -> None:
+        """Move the links to ``q`` and paint the ones in contact red."""
+        with self.view.lock:
             poses = self._link_poses(q[None])[0]
             with self.server.atomic():
                 for k, link in enumerate(self.checker.kin.link_names):
@@ -286,14 +323,13 @@ class PathViewer:
                     hit = link in self.colliding
                     for h in hs:
                         h.color = _HIT if hit else self._colors[id(h)]
-            if int(self.slider.value) != i:
-                self.slider.value = i
-            self.status.content = self._status_text()
 
     def _status_text(self) -> str:
         """The panel's markdown; every name in it comes from a file, so it is escaped."""
         n = len(self.states)
         head = f"**state {self.index + 1} / {n}**"
+        if self._free_label is not None:
+            head = f"**{self._free_label}** (timeline at state {self.index + 1} / {n})"
         note = f"\n\n{page_text(self.note)}" if self.note else ""
         if not self.colliding:
             return head + " · valid" + note
