@@ -36,6 +36,7 @@ LAYERS: list[tuple[str, set[str]]] = [
             "_ranges",
             "_threadsafe",
             "_version",
+            "_figure_text",
         },
     ),
     ("topology", {"topology"}),

@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from .._figure_text import fit_titles
 from .compare import summarize
 
 __all__ = [
@@ -192,6 +193,7 @@ def figure_boxplots(
     ]
     axes[0].legend(handles=handles, loc="best", fontsize="small")
     fig.suptitle(title)
+    fit_titles(fig)
     return fig
 
 
@@ -227,6 +229,7 @@ def figure_torus_paths(
     ax = fig.axes[0]
     ax.set_xlabel(f"{columns[0]} (rad)")
     ax.set_ylabel(f"{columns[1]} (rad)")
+    fit_titles(fig)
     return fig
 
 

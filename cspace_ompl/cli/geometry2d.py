@@ -188,7 +188,14 @@ def run_cobs(args: argparse.Namespace) -> int:
         from ..geometry2d.figures import figure_arm_cspace, save_figure
 
         configs = None if start is None else np.stack([start, goal])
-        fig = figure_arm_cspace(grid, obstacles, configs=configs, path=path, view=args.view)
+        fig = figure_arm_cspace(
+            grid,
+            obstacles,
+            configs=configs,
+            path=path,
+            view=args.view,
+            names=None if configs is None else ("start", "goal"),
+        )
         save_figure(fig, args.png)
         shown = "" if n == 2 else f" ({args.view} of the {n}-D grid in theta1, theta2)"
         print(f"wrote {args.png}{shown}")

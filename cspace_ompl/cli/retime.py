@@ -189,7 +189,8 @@ def run_retime(args) -> int:
     if args.csv:
         write_csv(tr, args.csv)
     if args.figure:
-        write_figure(tr, args.figure, title=f"{Path(args.problem).name}")
+        prismatic = [j.name for j in scene.model.joints if j.type == "prismatic"]
+        write_figure(tr, args.figure, title=f"{Path(args.problem).name}", prismatic=prismatic)
     if args.json:
         out = {"problem": args.problem, "joint_names": list(tr.columns), "metric": metric}
         out["retime_s"] = tr.retime_s

@@ -28,6 +28,7 @@ from numpy.typing import ArrayLike
 
 from cspace_ompl.errors import GeometryError
 
+from .._figure_text import fit_titles
 from ._arm_grid import (
     ArmGrid,
     CircleObstacle,
@@ -244,6 +245,7 @@ def figure_arm_cspace(
     path: ArrayLike | None = None,
     view: str = "slice",
     title: str | None = None,
+    names: Sequence[str] | None = None,
 ) -> Figure:
     """The arm in its workspace beside its C-space square.
 
@@ -251,39 +253,54 @@ def figure_arm_cspace(
     ----------
     grid : ArmGrid
         From :func:`~cspace_ompl.geometry2d.arm_cspace_grid`. For n > 2
-        joints the square shows θ1, θ2 with ``view="slice"``: θ3 = ... = 0;
-        or ``view="projection"``: a cell is blocked when *every* choice of
-        θ3..θn collides (free = some completion is free).
+        joints the square shows θ1, θ2 with ``view="slice"``: a slice of the
+        grid at fixed θ3..θn (see below); or ``view="projection"``: a cell
+        is blocked when *every* choice of θ3..θn collides (free = some
+        completion is free).
     obstacles : sequence of CircleObstacle or polygons
     configs : array-like, shape (m, n), optional
         Arm configurations drawn in the workspace and marked on the square.
+        With ``view="slice"`` and n > 2, each is marked on the slice nearest
+        its θ3..θn (cell :func:`~cspace_ompl.geometry2d.cell_from_config`),
+        one square per distinct slice, up to four (a config whose slice is
+        not among them is marked on the first square, labelled "projected",
+        with its own θ3..θn). Without configs the slice is θ3..θn = 0.
+        With ``view="projection"`` the marks are projections, and their
+        labels say so.
     path : array-like, shape (N, 2), optional
-        A path on the torus drawn with :func:`plot_torus_path`.
+        A path on the torus drawn with :func:`plot_torus_path` (on the first
+        square).
     view : {"slice", "projection"}
     title : str, optional
+    names : sequence of str, optional
+        A name per config (e.g. ``("start", "goal")``); default ``q0, q1...``.
+        A config named "start" is a circle on the square, "goal" a star.
 
     Returns
     -------
     fig : matplotlib Figure
+        The workspace, then the squares; every legend sits under its axes,
+        outside the drawing, and titles are fitted to the figure.
     """
-    fig = _new_figure(figsize=(11.5, 5.4))
-    ax_w, ax_c = fig.subplots(1, 2)
-    n = grid.n_joints
-    occ, what = _square_of(grid, view)
-    reach = float(np.sum(grid.lengths))
     from matplotlib.patches import Circle as CirclePatch
 
+    n = grid.n_joints
+    configs = np.zeros((0, n)) if configs is None else np.atleast_2d(configs)
+    names = list(names) if names is not None else [f"q{k}" for k in range(len(configs))]
+    squares = _squares_of(grid, view, configs, names)
+    fig = _new_figure(figsize=(5.6 * (1 + len(squares)), 6.6))
+    ax_w, *axes_c = np.atleast_1d(fig.subplots(1, 1 + len(squares))).ravel()
+    reach = float(np.sum(grid.lengths))
     ax_w.add_patch(
         CirclePatch((0, 0), reach, fill=False, linestyle="--", edgecolor="0.5", label="reach")
     )
     plot_obstacles(ax_w, obstacles)
-    configs = np.zeros((0, n)) if configs is None else np.atleast_2d(configs)
     hits = (
         arm_in_collision(configs, grid.lengths, obstacles, grid.link_radius) if len(configs) else []
     )
     for k, (q, hit) in enumerate(zip(configs, hits, strict=True)):
         color = _ARM_COLORS[k % len(_ARM_COLORS)]
-        label = "q = (" + ", ".join(f"{v:.2f}" for v in q) + ")"
+        label = f"{names[k]} = (" + ", ".join(f"{v:.2f}" for v in q) + ")"
         label += ": collides" if hit else ": free"
         plot_arm(ax_w, q, grid.lengths, color=color, label=label)
     ax_w.plot([0], [0], "ks", label="base")
@@ -294,24 +311,69 @@ def figure_arm_cspace(
     ax_w.set_xlabel("x")
     ax_w.set_ylabel("y")
     ax_w.set_title(f"workspace: {n}R arm, lengths {', '.join(f'{v:g}' for v in grid.lengths)}")
-    ax_w.legend(loc="upper right", fontsize="small")
-    for k, q in enumerate(configs):
-        ax_c.plot(
-            np.mod(q[0], _TWO_PI),
-            np.mod(q[1], _TWO_PI),
-            "o",
-            color=_ARM_COLORS[k % len(_ARM_COLORS)],
-            markeredgecolor="k",
-            label=f"q{k}",
-        )
-    if path is not None:
-        plot_torus_path(ax_c, path, label="path (wraps at the seams)")
-    plot_cspace_grid(ax_c, occ)
-    ax_c.set_title(f"C-space torus, {grid.resolution}² cells{what}")
-    if grid.base_blocked:
-        ax_c.text(np.pi, np.pi, "base covered:\nall blocked", ha="center", va="center")
+    _legend_below(ax_w)
+    for ax_c, (occ, what, members) in zip(axes_c, squares):
+        if path is not None and ax_c is axes_c[0]:
+            plot_torus_path(ax_c, path, label="path (wraps at the seams)")
+        for k, note in members:
+            _mark_config(ax_c, configs[k], names[k], _ARM_COLORS[k % len(_ARM_COLORS)], note)
+        plot_cspace_grid(ax_c, occ, legend=False)
+        ax_c.set_title(f"C-space torus, {grid.resolution}² cells{what}")
+        if grid.base_blocked:
+            ax_c.text(np.pi, np.pi, "base covered:\nall blocked", ha="center", va="center")
+        _legend_below(ax_c, grid_patches=True)
     fig.suptitle(title or "Planar arm: workspace and C-space")
+    fit_titles(fig)
     return fig
+
+
+def _legend_below(ax: Axes, grid_patches: bool = False) -> None:
+    """The axes' legend under it, outside the drawing (C-obstacle/free patches first)."""
+    from matplotlib.patches import Patch
+
+    handles = []
+    if grid_patches:
+        handles = [
+            Patch(facecolor=_OBSTACLE_COLOR, label="C-obstacle (in collision)"),
+            Patch(facecolor=_FREE_COLOR, edgecolor="0.6", label="free"),
+        ]
+    handles += ax.get_legend_handles_labels()[0]
+    ax.legend(
+        handles=handles,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.13),
+        ncol=2,
+        fontsize="small",
+        frameon=False,
+    )
+
+
+def _mark_config(ax: Axes, q: np.ndarray, name: str, color: str, note: str) -> None:
+    """A configuration on a C-space square: a big marker (a star for "goal") and its name."""
+    t = np.mod(np.asarray(q, dtype=np.float64)[:2], _TWO_PI)
+    marker, size = {"start": ("o", 13), "goal": ("*", 20)}.get(name, ("D", 10))
+    ax.plot(
+        t[0],
+        t[1],
+        marker,
+        markersize=size,
+        color=color,
+        markeredgecolor="k",
+        markeredgewidth=1.5,
+        linestyle="none",
+        label=f"{name}{note}",
+        zorder=5,
+    )
+    ax.annotate(
+        name,
+        (t[0], t[1]),
+        xytext=(9, 9),
+        textcoords="offset points",
+        fontsize="small",
+        fontweight="bold",
+        bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "alpha": 0.85, "lw": 0},
+        zorder=6,
+    )
 
 
 def figure_se2_slices(
@@ -380,6 +442,7 @@ def figure_se2_slices(
         fontsize="x-small",
     )
     fig.suptitle(f"SE(2) C-obstacle slices, K = {grid.k}, θ_k = 2πk/K")
+    fit_titles(fig)
     return fig
 
 
@@ -415,6 +478,7 @@ def figure_minkowski(
     ax.set_ylabel("y")
     ax.legend(loc="best")  # "best" avoids the polygons' patches
     ax.set_title(f"Minkowski sum {name_a} ⊕ B ({len(result.exterior)} vertices)")
+    fit_titles(fig)
     return fig
 
 
@@ -506,6 +570,7 @@ def figure_planned_path(
     ]
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.03, 1.0), fontsize="small")
     ax.set_title(title or "Planned paths on the C-space torus")
+    fit_titles(fig)
     return fig
 
 
@@ -669,6 +734,7 @@ def figure_slerp_vs_euler(
     ax_b.set_title(f"{label} on the unit sphere")
     ax_b.legend(loc="upper left", bbox_to_anchor=(-0.02, 1.0), fontsize="small")
     fig.suptitle(title or "SLERP turns at constant speed; Euler-angle interpolation does not")
+    fit_titles(fig)
     return fig
 
 
@@ -744,27 +810,62 @@ def render_issue_figures(outdir: str | os.PathLike[str]) -> list[Path]:
     return written
 
 
-def _square_of(grid: ArmGrid, view: str) -> tuple[np.ndarray, str]:
-    """The (θ1, θ2) square of an n-D grid and a title suffix saying which."""
+def _slice_name(n: int) -> str:
+    return f"θ3{'…θ' + str(n) if n > 3 else ''}"
+
+
+def _squares_of(
+    grid: ArmGrid, view: str, configs: np.ndarray, names: Sequence[str]
+) -> list[tuple[np.ndarray, str, list[tuple[int, str]]]]:
+    """The (θ1, θ2) squares to draw: ``(occupancy, title suffix, [(config, label note)])``.
+
+    2R: the grid itself. n > 2, ``"slice"``: one square per distinct
+    nearest slice of the configs (at most four; θ3..θn = 0 without configs).
+    ``"projection"``: one square, every config marked "projected".
+    """
     n = grid.n_joints
+    everyone = [(k, "") for k in range(len(configs))]
     if n == 2:
-        return grid.occupancy, ""
+        return [(grid.occupancy, "", everyone)]
     if n == 1:
         raise GeometryError(
             "a 1R arm has a 1-D C-space (a circle), not a square",
             element="--arm",
             hint="use at least two links",
         )
-    if view == "slice":
-        return grid.occupancy[(slice(None), slice(None)) + (0,) * (n - 2)], (
-            f"\nslice θ3{'…θ' + str(n) if n > 3 else ''} = 0"
-        )
+    rest = _slice_name(n)
     if view == "projection":
-        axes = tuple(range(2, n))
-        return grid.occupancy.all(axis=axes), (
-            f"\nprojection: blocked iff every θ3{'…θ' + str(n) if n > 3 else ''} collides"
-        )
-    raise GeometryError(f"is {view!r}", element="view", hint="use 'slice' or 'projection'")
+        notes = [
+            (k, f" (projected; its {rest} = " + ", ".join(f"{v:.2f}" for v in q[2:]) + ")")
+            for k, q in enumerate(configs)
+        ]
+        return [
+            (
+                grid.occupancy.all(axis=tuple(range(2, n))),
+                f"\nprojection: blocked iff every {rest} collides",
+                notes,
+            )
+        ]
+    if view != "slice":
+        raise GeometryError(f"is {view!r}", element="view", hint="use 'slice' or 'projection'")
+    from ._components import cell_from_config
+
+    cells = [tuple(int(c) for c in cell_from_config(q[2:], grid.resolution)) for q in configs]
+    order = list(dict.fromkeys(cells))[:4] or [(0,) * (n - 2)]
+    out = []
+    for cell in order:
+        members = [(k, "") for k, c in enumerate(cells) if c == cell]
+        angles = ", ".join(f"{_TWO_PI * c / grid.resolution:.2f}" for c in cell)
+        at = f"\nslice {rest} = {angles} rad (cell {', '.join(map(str, cell))})"
+        if members:
+            near = " and ".join(names[k] for k, _ in members)
+            at += f", nearest to {near}"
+        out.append((grid.occupancy[(slice(None), slice(None), *cell)], at, members))
+    for k, c in enumerate(cells):  # slices beyond the fourth: projected onto the first
+        if c not in order:
+            note = f" (projected; its {rest} = " + ", ".join(f"{v:.2f}" for v in configs[k][2:])
+            out[0][2].append((k, note + ")"))
+    return out
 
 
 def _new_figure(**kwargs) -> Figure:

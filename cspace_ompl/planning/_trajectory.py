@@ -122,11 +122,15 @@ class Trajectory:
 
         write_csv(self, path)
 
-    def write_figure(self, path, title: str = "") -> None:
-        """Plot position, velocity and acceleration per coordinate, limits dashed (PNG)."""
+    def write_figure(self, path, title: str = "", prismatic=()) -> None:
+        """Plot position, velocity and acceleration per coordinate, limits dashed (PNG).
+
+        ``prismatic``: names of prismatic joints, whose axes are in metres
+        (the others of one coordinate are taken as angles, in radians).
+        """
         from ._trajectory_io import write_figure
 
-        write_figure(self, path, title)
+        write_figure(self, path, title, prismatic)
 
     def to_dict(self) -> dict:
         """The ``trajectory`` value of a ``plan --json`` row."""

@@ -27,12 +27,22 @@ leaves them) unless ``wrap=True``.
 from __future__ import annotations
 
 import os
+import sys
+from collections.abc import Iterable
 
 import numpy as np
 
 from ..errors import CliError
 
-__all__ = ["check_output", "moveit_trajectory", "write_csv", "write_figure", "write_moveit"]
+__all__ = [
+    "check_output",
+    "coordinate_units",
+    "figure_trajectory",
+    "moveit_trajectory",
+    "write_csv",
+    "write_figure",
+    "write_moveit",
+]
 
 
 def figure_formats() -> list[str]:
@@ -180,25 +190,64 @@ def _write(path, text: str) -> None:
         raise CliError(f"cannot write {path}: {exc.strerror}", hint="check the folder") from None
 
 
-def write_figure(traj, path: str | os.PathLike[str], title: str = "") -> None:
-    """A PNG of position, velocity and acceleration per timing coordinate against time.
+def coordinate_units(traj, prismatic: Iterable[str] = ()) -> list[str]:
+    """The unit of each timing coordinate of ``traj``: ``"rad"`` or ``"m"``.
 
-    One row per coordinate, with the velocity and acceleration limits drawn as
-    dashed lines; dots mark where the motion stops at an interior waypoint.
+    Read from the spec's components: wrapped columns and the rotation-vector
+    coordinates of an SE(3)/SO(3) factor (``NAME.wx`` ...) are angles; the
+    other columns of a factor of several columns (a base's x, y, z, a box)
+    are lengths; a one-column factor is an angle unless its joint is named
+    in ``prismatic`` (a spec does not know a revolute interval from a
+    prismatic one; the URDF does).
+    """
+    linear = set(prismatic)
+    units = {}
+    spec = traj.spec
+    for comp in getattr(spec, "components", ()):
+        for j, name in enumerate(comp.columns):
+            if comp.wrapped_mask[j]:
+                units[name] = "rad"
+            elif comp.n_coords > 1:
+                units[name] = "m"
+            else:
+                units[name] = "m" if comp.name in linear else "rad"
+        if comp.quaternion_slice is not None:
+            for a in "xyz":
+                units[f"{comp.name}.w{a}"] = "rad"
+    return [units.get(c, "m" if c in linear else "rad") for c in traj.coords]
+
+
+def figure_trajectory(traj, title: str = "", prismatic: Iterable[str] = ()):
+    """Position, velocity and acceleration per timing coordinate against time.
+
+    One row per coordinate, with the velocity and acceleration limits drawn
+    as dashed lines. Every y axis names its coordinate and unit (rad, rad/s,
+    rad/s² or m, m/s, m/s², see :func:`coordinate_units`); the x axes share
+    ``t (s)``, labelled on the bottom row.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Built without pyplot (no global state); titles fitted to the figure.
     """
     import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    if "matplotlib.pyplot" not in sys.modules:
+        matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from .._figure_text import fit_titles
 
     m = len(traj.coords)
-    fig, axes = plt.subplots(m, 3, figsize=(11, 1.55 * m + 0.8), sharex=True, squeeze=False)
-    for i, name in enumerate(traj.coords):
-        for j, (y, lim, label) in enumerate(
+    units = coordinate_units(traj, prismatic)
+    fig = Figure(figsize=(11, 1.55 * m + 0.9), layout="constrained")
+    axes = fig.subplots(m, 3, sharex=True, squeeze=False)
+    for i, (name, unit) in enumerate(zip(traj.coords, units)):
+        for j, (y, lim, label, per) in enumerate(
             (
-                (traj.x[:, i], None, "position"),
-                (traj.xd[:, i], traj.vmax[i], "velocity"),
-                (traj.xdd[:, i], traj.amax[i], "acceleration"),
+                (traj.x[:, i], None, "position", ""),
+                (traj.xd[:, i], traj.vmax[i], "velocity", "/s"),
+                (traj.xdd[:, i], traj.amax[i], "acceleration", "/s²"),
             )
         ):
             ax = axes[i, j]
@@ -209,20 +258,26 @@ def write_figure(traj, path: str | os.PathLike[str], title: str = "") -> None:
                 ax.set_ylim(-1.15 * lim, 1.15 * lim)
             if i == 0:
                 ax.set_title(label)
-            if j == 0:
-                ax.set_ylabel(name, fontsize=8)
+            ax.set_ylabel(f"{name} ({unit}{per})", fontsize=8)
             ax.tick_params(labelsize=7)
     for ax in axes[-1]:
         ax.set_xlabel("t (s)")
+    head = f"{title}  " if title else ""
     fig.suptitle(
-        f"{title}  duration {traj.duration:.2f} s, {traj.stops} stops, {traj.blends} blends"
+        f"{head}duration {traj.duration:.2f} s, {traj.stops} stops, {traj.blends} blends"
         " (dashed: limits)",
         fontsize=10,
     )
-    fig.tight_layout()
+    fit_titles(fig)
+    return fig
+
+
+def write_figure(
+    traj, path: str | os.PathLike[str], title: str = "", prismatic: Iterable[str] = ()
+) -> None:
+    """Write :func:`figure_trajectory` to ``path`` (PNG, or any format matplotlib knows)."""
+    fig = figure_trajectory(traj, title, prismatic)
     try:
         fig.savefig(path, dpi=110)
     except OSError as exc:
         raise CliError(f"cannot write {path}: {exc.strerror}", hint="check the folder") from None
-    finally:
-        plt.close(fig)
