@@ -14,7 +14,7 @@ FIGURES = {
     "minkowski.png": (720, 768),
     "translation_cobstacle.png": (720, 768),
     "se2_slices.png": (576, 2016),
-    "arm_cspace.png": (648, 1380),
+    "arm_cspace.png": (792, 1344),
     "planned_path.png": (720, 1080),
     "slerp_vs_euler.png": (648, 1440),
 }

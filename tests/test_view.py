@@ -697,3 +697,280 @@ def test_explore_refuses_scenes_that_do_not_fit_up_front(tmp_path, monkeypatch, 
     lbody = ROOT / "tests" / "data" / "scenes" / "lbody_gap.yaml"
     assert main(["explore", "se2", "--scene", str(lbody)]) == 0
     np.testing.assert_allclose(shown[-1].pose, [-1.5, -0.5, 0.0])
+
+
+# -- issue 27: sliders, ghosts, colliding stretches, plan outcomes, axes ------------------
+
+MOBILE = ROOT / "tests" / "data" / "scenes" / "mobile_manipulator_crates.yaml"
+
+
+def _bare_gui():
+    from cspace_ompl.webview._server import ViewServer
+
+    return ViewServer()
+
+
+def test_angle_sliders_wrap_both_ways_and_limited_ones_stop_at_their_limits():
+    from cspace_ompl.webview._config_slider import DEG, ConfigSlider
+
+    got = []
+    with _bare_gui() as view:
+        gui = view.server.gui
+        turn = ConfigSlider(gui, "θ (°)", 0.0, 360.0, 2.6, got.append, wraps=True)
+        assert turn.handle.value == 149.0  # 2.6 rad = 148.97°, on a whole degree
+        assert turn.user_set(150.0) == pytest.approx(150.0 / DEG)
+        assert turn.user_set(365.0) == pytest.approx(5.0 / DEG)  # typed: modulo 360°
+        assert turn.handle.value == 5.0
+        turn.user_set(359.0)
+        assert turn.user_set(360.0) == 0.0 and turn.handle.value == 0.0  # on round: thumb to 0
+        turn.user_set(1.0)
+        assert turn.user_set(0.0) == 0.0 and turn.handle.value == 360.0  # and back: thumb to 360
+        assert turn.user_set(359.0) == pytest.approx(359.0 / DEG)  # the next press goes on
+        lo, hi = -2.8 * DEG, 2.8 * DEG
+        joint = ConfigSlider(gui, "joint1 (°)", lo, hi, 0.0, got.append)
+        assert (joint.handle.min, joint.handle.max) == (-161.0, 161.0)  # whole degrees
+        assert joint.user_set(1000.0) == pytest.approx(2.8, abs=1e-12)  # stops at the limit
+        assert joint.handle.value == pytest.approx(hi)
+        assert joint.user_set(-1000.0) == pytest.approx(-2.8, abs=1e-12)
+        joint.set_value(0.5)  # the page moves it: rounded to 1°, no callback
+        assert joint.handle.value == round(0.5 * DEG) and len(got) == 9
+        metres = ConfigSlider(gui, "x (m)", -3.0, 3.0, 0.123, got.append, scale=1.0, step=0.01)
+        assert metres.handle.value == pytest.approx(0.12)
+        assert metres.user_set(7.0) == 3.0
+
+
+def test_joint_sliders_follow_the_topology_of_each_coordinate():
+    from cspace_ompl.scene._scene import load_scene
+    from cspace_ompl.topology import euler_from_quaternion
+    from cspace_ompl.webview._joint_sliders import JointSliders, slider_axes
+
+    scene = load_scene(MOBILE)
+    spec = scene.spec
+    types = {j.name: j.type for j in scene.model.joints}
+    axes = {a.label: a for a in slider_axes(spec, types, scene.queries[0].start)}
+    assert list(axes) == [
+        "base.x (m)",
+        "base.y (m)",
+        "base.yaw (°)",
+        "shoulder_yaw (°)",
+        "shoulder_pitch (°)",
+        "elbow (°)",
+        "wrist (°)",
+    ]
+    assert axes["base.x (m)"].lo == -3.0 and not axes["base.x (m)"].wraps  # the workspace
+    assert axes["base.yaw (°)"].wraps and axes["wrist (°)"].wraps
+    assert not axes["shoulder_yaw (°)"].wraps
+    assert axes["shoulder_yaw (°)"].hi == pytest.approx(np.degrees(2.9))
+    seen = []
+    with _bare_gui() as view:
+        js = JointSliders(view.server.gui, spec, types, scene.queries[0].start, seen.append)
+        wrist = next(s for s, a in zip(js.sliders, js.axes) if a.label == "wrist (°)")
+        wrist.user_set(200.0)  # typed past the end of the turn
+        assert seen[-1][6] == pytest.approx(np.radians(-160.0)) and wrist.handle.value == -160.0
+        np.testing.assert_array_equal(seen[-1][:6], scene.queries[0].start[:6])
+    flyer = load_scene(ROOT / "tests" / "data" / "scenes" / "free_flyer_window.yaml")
+    labels = [a.label for a in slider_axes(flyer.spec, {}, flyer.queries[0].start)]
+    assert labels == [
+        "base.x (m)",
+        "base.y (m)",
+        "base.z (m)",
+        "base roll (°)",
+        "base pitch (°)",
+        "base yaw (°)",
+    ]
+    with _bare_gui() as view:
+        out = []
+        js = JointSliders(view.server.gui, flyer.spec, {}, flyer.queries[0].start, out.append)
+        js.sliders[4].user_set(30.0)  # pitch
+        rpy = euler_from_quaternion(out[-1][3:7])
+        assert rpy[1] == pytest.approx(np.radians(30.0))
+        assert np.linalg.norm(out[-1][3:7]) == pytest.approx(1.0)
+
+
+def _thin_post_scene(tmp_path):
+    """The planar 2R arm and a small sphere that only the motion between frames touches."""
+    f = tmp_path / "post.yaml"
+    f.write_text(
+        textwrap.dedent(
+            f"""\
+            name: post
+            robot: {{urdf: {ROOT / "robots" / "planar_2r.urdf"}}}
+            obstacles:
+              - {{name: post, type: sphere, radius: 0.03,
+                 pose: {{xyz: [{1.5 * np.cos(0.375)}, {1.5 * np.sin(0.375)}, 0.0]}}}}
+            queries: [{{name: q, start: [0.0, 0.0], goal: [1.0, 0.0]}}]
+            """
+        )
+    )
+    from cspace_ompl.scene._scene import load_scene
+
+    return load_scene(f)
+
+
+def test_colliding_stretches_are_the_intervals_validate_path_reports(tmp_path):
+    from cspace_ompl.scene import validate_path
+    from cspace_ompl.webview import PathViewer
+
+    scene = _thin_post_scene(tmp_path)
+    checker = scene.checker
+    path = np.array([[0.0, 0.0], [1.0, 0.0]])
+    with PathViewer(checker, path, frames=4) as v:
+        assert v.controls.ready.wait(60)
+        frames_valid = checker.is_valid_batch(v.states)
+        assert frames_valid.all()  # no frame collides: the waypoints alone show nothing
+        (s,) = v.controls.stretches
+        # The interval the post lies in, and only it, is marked.
+        bad = [
+            i
+            for i in range(len(v.states) - 1)
+            if not validate_path(checker, v.states[i : i + 2]).valid
+        ]
+        assert bad == [1] and (s.first, s.last) == (1, 2)
+        assert s.segment == 0 and 0.25 < s.t0 < 0.5
+        assert not checker.is_valid(s.q)  # "step to next collision" shows a real contact
+        html = v.controls.bar.content
+        assert "data-stretches='1'" in html and "data-first='1' data-last='2'" in html
+        assert v.controls.step_to_next_collision() is s
+        np.testing.assert_allclose(v.q, checker.spec.wrap(s.q), atol=1e-12)
+        assert v.index == 1 and v.colliding and "colliding stretch 1 / 1" in v.status.content
+        # Nothing collides on a path around the post.
+    with PathViewer(checker, np.array([[0.0, 0.0], [-1.0, 0.0]]), frames=4) as v:
+        assert v.controls.ready.wait(60)
+        assert v.controls.stretches == []
+        assert v.controls.step_button.disabled
+        assert "no collision along the path" in v.controls.bar.content
+
+
+def test_viewer_ghosts_stand_at_the_path_ends_and_sliders_follow_the_timeline():
+    from cspace_ompl.scene._scene import load_scene
+    from cspace_ompl.webview import PathViewer
+    from cspace_ompl.webview._config_slider import DEG
+    from cspace_ompl.webview._viewer_controls import GHOST_GOAL, GHOST_START
+
+    scene = load_scene(ARM_TABLE)
+    checker = scene.checker
+    query = scene.queries[0]
+    path = np.stack([query.start, query.goal])
+    with PathViewer(checker, path, frames=60) as v:
+        c = v.controls
+        # The robot the page draws at state k, with the frames' poses, is the ghost.
+        for which, k in (("start", 0), ("goal", len(v.states) - 1)):
+            v.show(k)
+            frame = {
+                link: (np.array(h.position), np.array(h.wxyz)) for link, h in v._frames.items()
+            }
+            handles = c.ghosts[which]
+            assert len(handles) == len(v._visual_parts)
+            for part, h in zip(v._visual_parts, handles):
+                from cspace_ompl.topology import matrix_from_quaternion
+
+                pos, wxyz = frame[part.link]
+                rot = matrix_from_quaternion(np.r_[wxyz[1:], wxyz[0]])
+                np.testing.assert_allclose(h.vertices, part.vertices @ rot.T + pos, atol=1e-5)
+                assert tuple(h.color) == (GHOST_START if which == "start" else GHOST_GOAL)
+        # A ghost is hidden where the robot stands on it.
+        v.show(0)
+        assert not c.ghost_visible("start") and c.ghost_visible("goal")
+        v.show(len(v.states) // 2)
+        assert c.ghost_visible("start") and c.ghost_visible("goal")
+        assert all(h.visible for h in c.ghosts["start"])
+        # The timeline moves the joint sliders.
+        for ax, s in zip(c.joints.axes, c.joints.sliders):
+            assert s.handle.value == round(v.states[v.index][ax.column] * DEG)
+        # A joint slider moves the robot off the timeline; a limit stops it.
+        k = v.index
+        c.joints.sliders[0].user_set(1000.0)
+        assert v.index == k and v.q[0] == pytest.approx(2.8, abs=1e-12)
+        np.testing.assert_allclose(v.q[1:], v.states[k][1:], atol=1e-12)
+        assert "joint sliders" in v.status.content
+        v.show(k)  # and the timeline takes it back
+        np.testing.assert_allclose(v.q, v.states[k])
+
+
+def _band_explorer(**kw):
+    """A 2R arm whose naive plan cannot succeed: a post near the base blocks θ₁ ≈ π."""
+    from cspace_ompl.webview import ArmExplorer
+
+    obstacles = [MovableObstacle(-0.5, 0.0, 0.1), MovableObstacle(1.3, 1.3, 0.2)]
+    start, goal = np.array([np.pi / 2, 0.3]), np.array([3 * np.pi / 2, 0.3])
+    return ArmExplorer((1.0, 1.0), obstacles, start=start, goal=goal, resolution=64, **kw)
+
+
+def test_explorer_says_which_plan_failed_and_why_and_shows_both_lengths():
+    from scipy import ndimage
+
+    from cspace_ompl import torus
+
+    with _band_explorer(plan_time=1.5) as ex:  # time enough on a loaded machine
+        # The square has no free way from start to goal (no wrap-around), the torus has.
+        free = ~arm_cspace_grid(
+            [o.shape() for o in ex.cspace.obstacles], 256, lengths=(1, 1), link_radius=0.0
+        ).occupancy
+        lab, _ = ndimage.label(free)
+        s, g = cell_from_config(ex.start, 256), cell_from_config(ex.goal, 256)
+        assert lab[tuple(s)] != lab[tuple(g)]
+        assert ex.plans["wrapped"].solved and not ex.plans["naive"].solved
+        assert "RRTConnect found no exact path in 1.5 s" in ex.plans["naive"].reason
+        text = ex.plan_text()
+        assert "naive: no solution" in text and "wrapped**: length" in text
+        w = ex.plans["wrapped"].length
+        assert w >= torus(2).distance(ex.start, ex.goal) - 1e-9  # no shorter than the geodesic
+        assert f"{w:.3f} rad" in text
+        # Dragging the post away: the paths are cleared, said, then planned again.
+        ex.move_obstacle(0, -1.6, -1.6, replan=False)
+        assert ex.paths == {} and ex.plans == {}
+        assert "the paths were cleared" in ex.plan_panel.content
+        ex.move_obstacle(0, -1.6, -1.6)
+        assert ex.plans["wrapped"].solved and ex.plans["naive"].solved
+        w, n = ex.plans["wrapped"].length, ex.plans["naive"].length
+        assert min(w, n) >= torus(2).distance(ex.start, ex.goal) - 1e-9
+        assert f"**lengths**: wrapped {w:.3f} rad · naive {n:.3f} rad" in ex.plan_panel.content
+        assert "planned again" in ex.plan_panel.content
+        # A start in collision: both plans are refused, with the reason.
+        ex.move_obstacle(1, *joint_positions_from_angles(ex.start, (1.0, 1.0))[1])
+        for metric in ("wrapped", "naive"):
+            assert not ex.plans[metric].solved
+            assert "start configuration is invalid" in ex.plans[metric].reason
+        assert "wrapped: no solution" in ex.plan_panel.content
+
+
+def test_explorer_clicks_come_from_the_scene_and_sliders_step_one_degree():
+    from types import SimpleNamespace
+
+    from cspace_ompl.webview import ArmExplorer
+
+    with ArmExplorer((1.0, 1.0), [MovableObstacle(1.2, 0.6, 0.3)], resolution=64) as ex:
+        assert not ex._image._impl.click_cb  # not clickable: viser draws no outline on it
+        x, y = ex.cspace_point([1.0, 2.0])
+        down = SimpleNamespace(ray_origin=(x, y, 5.0), ray_direction=(0.0, 0.0, -1.0))
+        ex._on_scene_click(down)
+        assert ex.cspace.cell() == tuple(cell_from_config([1.0, 2.0], 64))
+        ex._on_scene_click(SimpleNamespace(ray_origin=(0.1, 0.1, 5.0), ray_direction=(0, 0, -1)))
+        assert ex.cspace.cell() == tuple(cell_from_config([1.0, 2.0], 64))  # workspace: no move
+        s = ex.sliders[0]
+        assert (s.handle.min, s.handle.max, s.handle.step) == (0.0, 360.0, 1.0)
+        value = s.handle.value
+        s.user_set(value + 1.0)
+        assert ex.cspace.q[0] == pytest.approx(np.radians(value + 1.0))
+
+
+def test_se2_explorer_has_axes_in_metres_and_theta_in_degrees():
+    from types import SimpleNamespace
+
+    from cspace_ompl.webview import SE2Explorer
+
+    wall = np.array([[-0.1, -0.5], [0.1, -0.5], [0.1, 0.5], [-0.1, 0.5]])
+    with SE2Explorer(obstacles=[wall], resolution=32, slices=4) as ex:
+        labels = ex.axis_labels
+        assert labels.count("y (m)") == 2 and "x (m)" in labels
+        assert "x (m) of the reference point" in labels
+        assert [t for t in labels if t.lstrip("-").isdigit()][:5] == ["-2", "-1", "0", "1", "2"]
+        ex.theta.user_set(90.0)
+        assert ex.pose[2] == pytest.approx(np.pi / 2)
+        assert "θ = 90°" in ex._slice_label.text
+        # A click on the slice moves the reference point; a click elsewhere does not.
+        x, y = 0.7 + ex.offset, -0.4
+        ex._on_click(SimpleNamespace(ray_origin=(x, y, 3.0), ray_direction=(0.0, 0.0, -1.0)))
+        np.testing.assert_allclose(ex.pose[:2], [0.7, -0.4])
+        ex._on_click(SimpleNamespace(ray_origin=(0.0, 0.0, 3.0), ray_direction=(0, 0, -1.0)))
+        np.testing.assert_allclose(ex.pose[:2], [0.7, -0.4])

@@ -286,7 +286,8 @@ def figure_arm_cspace(
 
     n = grid.n_joints
     configs = np.zeros((0, n)) if configs is None else np.atleast_2d(configs)
-    names = list(names) if names is not None else [f"q{k}" for k in range(len(configs))]
+    given = names is not None
+    names = list(names) if given else [f"q{k}" for k in range(len(configs))]
     squares = _squares_of(grid, view, configs, names)
     fig = _new_figure(figsize=(5.6 * (1 + len(squares)), 6.6))
     ax_w, *axes_c = np.atleast_1d(fig.subplots(1, 1 + len(squares))).ravel()
@@ -300,7 +301,7 @@ def figure_arm_cspace(
     )
     for k, (q, hit) in enumerate(zip(configs, hits, strict=True)):
         color = _ARM_COLORS[k % len(_ARM_COLORS)]
-        label = f"{names[k]} = (" + ", ".join(f"{v:.2f}" for v in q) + ")"
+        label = f"{names[k] if given else 'q'} = (" + ", ".join(f"{v:.2f}" for v in q) + ")"
         label += ": collides" if hit else ": free"
         plot_arm(ax_w, q, grid.lengths, color=color, label=label)
     ax_w.plot([0], [0], "ks", label="base")

@@ -90,7 +90,7 @@ def _bad_interval(checker, a, b, metric: str):
     return t, np.asarray(q, dtype=float), rep.reason or "invalid"
 
 
-def colliding_stretches(checker, states, metric: str, index) -> list[CollidingStretch]:
+def colliding_stretches(checker, states, metric: str, index, stop=None) -> list[CollidingStretch]:
     """The colliding stretches of the animation ``states``, between consecutive states.
 
     Parameters
@@ -104,6 +104,9 @@ def colliding_stretches(checker, states, metric: str, index) -> list[CollidingSt
     index : array-like of int, shape (N,)
         :func:`waypoint_states`: where each waypoint is among ``states``
         (for the segment numbers and fractions).
+    stop : threading.Event, optional
+        When set, the check ends early (the viewer was closed); what was
+        found so far is returned.
 
     Returns
     -------
@@ -121,6 +124,8 @@ def colliding_stretches(checker, states, metric: str, index) -> list[CollidingSt
     out: list[CollidingStretch] = []
     run = None  # (first interval, its (t, q, reason), last interval)
     for i in range(len(x) - 1):
+        if stop is not None and stop.is_set():
+            break
         hit = _bad_interval(checker, x[i], x[i + 1], metric)
         if hit is not None and run is not None and run[2] == i - 1:
             run = (run[0], run[1], i)

@@ -364,7 +364,8 @@ class PathViewer:
     # -- lifetime ------------------------------------------------------------------
     def stop(self) -> None:
         """Stop the animation thread and the server."""
-        self._stop.set()
+        with self.view.lock:  # a background check of the path sees this before it updates
+            self._stop.set()
         self._player.join(timeout=2.0)
         self.view.stop()
 

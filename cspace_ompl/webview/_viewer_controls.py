@@ -137,7 +137,9 @@ class ViewerControls:
     def _check(self) -> None:
         v = self.v
         try:
-            found = colliding_stretches(v.checker, v.states, v.metric, self.index_of_waypoints)
+            found = colliding_stretches(
+                v.checker, v.states, v.metric, self.index_of_waypoints, stop=v._stop
+            )
         except Exception as exc:  # our bug: said on the bar and on stderr; the viewer goes on
             import sys
 
@@ -149,8 +151,9 @@ class ViewerControls:
     def _finish(self, found: list[CollidingStretch]) -> None:
         with self.v.view.lock:
             self.stretches = found
-            self.step_button.disabled = not found
-            self.bar.content = self._bar_html()
+            if not self.v._stop.is_set():  # else the viewer was closed meanwhile
+                self.step_button.disabled = not found
+                self.bar.content = self._bar_html()
         self.ready.set()
 
     def _bar_html(self) -> str:
