@@ -8,6 +8,10 @@ the end of each test and its port must be closed.
 Chromium: ``/usr/bin/chromium`` (or ``$CSPACE_CHROMIUM``). ``.ci/run`` installs
 it and sets ``CSPACE_REQUIRE_BROWSER=1``, which turns a missing browser into
 a failure; elsewhere the tests are skipped with the reason.
+
+The screenshots the tests assert on are written to ``$CSPACE_SCREENSHOT_DIR``
+when it is set (``docs/view/`` holds the ones made so, see the README's
+"Seeing it"), else to the test's temporary folder.
 """
 
 from __future__ import annotations
@@ -92,6 +96,43 @@ def serve(browser):
     yield _serve
     for s in opened:
         s.close()
+
+
+@pytest.fixture
+def shots(tmp_path):
+    """``save(name, png)``: keep a screenshot (``$CSPACE_SCREENSHOT_DIR`` or a temp folder)."""
+    out = Path(os.environ.get("CSPACE_SCREENSHOT_DIR") or tmp_path)
+    out.mkdir(parents=True, exist_ok=True)
+
+    def save(name: str, png: bytes) -> Path:
+        (out / name).write_bytes(png)
+        return out / name
+
+    return save
+
+
+def body_text(tab) -> str:
+    return tab.evaluate("() => document.body.innerText")
+
+
+def thumb(tab, handle):
+    """The keyboard-focusable thumb of a viser slider (its Mantine root has the handle's id)."""
+    return tab.locator(f"[id='{handle._impl.uuid}'] [role=slider]")
+
+
+def number_box(tab, handle):
+    """The number box beside a viser slider."""
+    return (
+        tab.locator(f"[id='{handle._impl.uuid}']")
+        .locator("xpath=..")
+        .locator("input.mantine-NumberInput-input")
+    )
+
+
+def yellowish(img: np.ndarray) -> np.ndarray:
+    """Pixels tinted by viser's yellow hover outline (0xfbff00 at 80 % over the panels)."""
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    return (r > 190) & (g > 190) & (b < 175) & (r - b > 55)
 
 
 def rgb(png: bytes) -> np.ndarray:
@@ -255,6 +296,126 @@ def test_viewer_robot_colours_slider_to_the_end_and_red_links_in_collision(serve
     assert green(img) > 150
 
 
+MOBILE = ROOT / "tests" / "data" / "scenes" / "mobile_manipulator_crates.yaml"
+
+
+def test_viewer_ghosts_colliding_stretches_step_and_joint_sliders(serve, shots):
+    """Issue 27, item 4, on one page: a mobile manipulator driving straight through a crate."""
+    from cspace_ompl.scene import validate_path
+    from cspace_ompl.scene._scene import load_scene
+    from cspace_ompl.webview import PathViewer
+    from cspace_ompl.webview._config_slider import DEG
+
+    scene = load_scene(MOBILE)
+    checker = scene.checker
+    query = scene.queries[0]
+    path = np.stack([query.start, query.goal])
+    assert not validate_path(checker, path).valid  # the straight line collides
+    s = serve(PathViewer(checker, path))
+    v, tab = s.obj, s.tab
+    c = v.controls
+    assert c.ready.wait(120)
+    stretches = c.stretches
+    assert stretches  # found by validate_path between frames
+
+    # The timeline bar: one red block per stretch, where the stretch is.
+    def bar_state():
+        return tab.evaluate(
+            """() => {
+                const bar = document.querySelector('#cspace-timeline');
+                if (!bar) return null;
+                const hits = [...bar.querySelectorAll('.cspace-hit')].map(
+                    (h) => [+h.dataset.first, +h.dataset.last]);
+                return [bar.dataset.stretches, hits];
+            }"""
+        )
+
+    want = [str(len(stretches)), [[x.first, x.last] for x in stretches]]
+    assert wait_until(lambda: bar_state() == want, timeout=60), (bar_state(), want)
+    img = rgb(settle(tab, 0.7))
+    box = tab.locator(".cspace-hit").first.bounding_box()
+    red = img[int(box["y"] + box["height"] / 2), int(box["x"] + box["width"] / 2)]
+    assert red[0] > 200 and red[1] < 80 and red[2] < 80, red
+    bar = tab.locator("#cspace-timeline > div").first.bounding_box()
+    if stretches[0].first > 3:  # the grey before the first stretch
+        x = bar["x"] + 0.5 * (box["x"] - bar["x"])
+        grey = img[int(bar["y"] + bar["height"] / 2), int(x)]
+        assert abs(int(grey[0]) - int(grey[2])) < 20 and 190 < grey[0] < 240, grey
+
+    # Ghosts: green at the start, purple at the goal, both seen from a middle state.
+    def scene_part(img):
+        return img[:, :930]
+
+    def purple(img):
+        r, g, b = (scene_part(img)[..., k] for k in range(3))
+        return int(np.count_nonzero((b > g + 40) & (r > g + 20)))
+
+    def green(img):
+        r, g, b = (scene_part(img)[..., k] for k in range(3))
+        return int(np.count_nonzero((g > r + 40) & (g > b + 20)))
+
+    mid = len(v.states) // 2
+    field = tab.locator(".mantine-NumberInput-input").first
+    field.fill(str(mid))
+    field.press("Enter")
+    assert wait_until(lambda: v.index == mid)
+    png = settle(tab, 0.7)
+    shots("view_ghosts.png", png)
+    on = rgb(png)
+    assert purple(on) > 300 and green(on) > 300, (purple(on), green(on))
+    tab.get_by_text("start and goal ghosts").click()
+    assert wait_until(lambda: not c.show_ghosts.value)
+    off = rgb(settle(tab, 0.7))
+    assert purple(off) < 0.1 * purple(on) and green(off) < 0.1 * green(on)
+    tab.get_by_text("start and goal ghosts").click()
+    assert wait_until(lambda: c.show_ghosts.value)
+
+    # Step to next collision: the first colliding configuration validate_path found.
+    tab.get_by_role("button", name="step to next collision").click()
+    assert wait_until(lambda: c.current == 0)
+    first = stretches[0]
+    np.testing.assert_allclose(v.q, checker.spec.wrap(first.q), atol=1e-12)
+    assert not checker.is_valid(v.q) and v.colliding
+    assert wait_until(lambda: f"colliding stretch 1 / {len(stretches)}" in body_text(tab))
+    assert tab.get_by_role("slider").first.get_attribute("aria-valuenow") == str(first.first)
+    png = settle(tab, 0.7)
+    shots("view_step_to_collision.png", png)
+    img = scene_part(rgb(png))
+    hit = (img[..., 0] > 150) & (img[..., 1] < 70) & (img[..., 2] < 70)
+    assert np.count_nonzero(hit) > 50
+
+    # Joint sliders: the wrist and the base yaw wrap, the shoulder stops at its limit.
+    sliders = {a.label: sl for a, sl in zip(c.joints.axes, c.joints.sliders)}
+    wrist = thumb(tab, sliders["wrist (°)"].handle)
+    wrist.focus()
+    k = v.index
+    wrist.press("End")  # 180° is -180°: the thumb goes round to the other end
+    assert wait_until(lambda: sliders["wrist (°)"].handle.value == -180.0)
+    assert v.q[6] == pytest.approx(-np.pi) and v.index == k
+    assert wait_until(lambda: wrist.get_attribute("aria-valuenow") == "-180")
+    wrist.press("ArrowRight")  # one press: exactly 1°
+    assert wait_until(lambda: v.q[6] == pytest.approx(np.radians(-179.0)))
+    wrist.press("Home")
+    wrist.press("ArrowLeft")  # and round the other way
+    assert wait_until(lambda: v.q[6] == pytest.approx(np.radians(179.0)))
+    shoulder = thumb(tab, sliders["shoulder_yaw (°)"].handle)
+    shoulder.focus()
+    shoulder.press("End")
+    assert wait_until(lambda: v.q[3] == pytest.approx(2.9, abs=1e-12))  # the URDF limit
+    shoulder.press("ArrowRight")
+    time.sleep(1.0)
+    assert v.q[3] == pytest.approx(2.9, abs=1e-12)  # and no further
+    assert sliders["shoulder_yaw (°)"].handle.value == pytest.approx(2.9 * DEG)
+    box_x = number_box(tab, sliders["base.x (m)"].handle)
+    box_x.fill("5")
+    box_x.press("Enter")
+    assert wait_until(lambda: v.q[0] == pytest.approx(3.0))  # the workspace bound
+    assert "joint sliders (off the timeline)" in body_text(tab)
+    np.testing.assert_allclose(v.q[[1, 2, 4, 5]], checker.spec.wrap(first.q)[[1, 2, 4, 5]])
+    assert bool(v.colliding) == (not checker.is_valid(v.q))  # the page says what the checker says
+    shots("view_joint_sliders.png", settle(tab, 0.7))
+
+
 def test_dragging_an_obstacle_redraws_the_cspace_as_the_library_grid(serve):
     from cspace_ompl.webview import ArmExplorer
 
@@ -297,14 +458,51 @@ def test_dragging_an_obstacle_redraws_the_cspace_as_the_library_grid(serve):
     assert (shown == new.occupancy).mean() > 0.98
 
 
-def test_clicking_and_dragging_in_cspace_moves_the_arm(serve):
+def test_explorer_plans_drags_clicks_and_keys_as_the_panel_says(serve, shots):
+    """Issue 27, item 5, on one page: plan outcomes, the drag note, clicks, 1° key steps."""
     from cspace_ompl.webview import ArmExplorer
 
-    ex = ArmExplorer((1.0, 1.0), [MovableObstacle(1.2, 0.6, 0.3)], resolution=128)
-    zoom = zoom_on_cspace(ex)
+    post = MovableObstacle(-0.5, 0.0, 0.1)  # blocks θ₁ ≈ π for every θ₂: naive cannot pass
+    ex = ArmExplorer(
+        (1.0, 1.0),
+        [post, MovableObstacle(1.2, 0.6, 0.3)],
+        resolution=128,
+        start=np.array([np.pi / 2, 0.3]),
+        goal=np.array([3 * np.pi / 2, 0.3]),
+        plan_time=1.5,
+    )
     s = serve(ex)
     tab = s.tab
     r = ex.cspace.resolution
+
+    # A failed plan says so, with its metric and the reason; the solved one its length.
+    assert ex.plans["wrapped"].solved and not ex.plans["naive"].solved
+    w = ex.plans["wrapped"].length
+    assert wait_until(lambda: "naive: no solution" in body_text(tab))
+    text = body_text(tab)
+    assert "RRTConnect found no exact path in 1.5 s" in text
+    assert f"wrapped: length {w:.3f} rad" in text
+    shots("explore_plan_failed.png", settle(tab, 0.7))
+
+    # Dragging the post clears the paths, and the panel says so; letting go replans.
+    a = screen_point(tab, ex.camera, (post.cx, post.cy, 0.01))
+    b = screen_point(tab, ex.camera, (-1.6, -1.6, 0.01))
+    tab.mouse.move(*a)
+    tab.mouse.down()
+    tab.mouse.move((a[0] + b[0]) / 2, (a[1] + b[1]) / 2, steps=3)
+    assert wait_until(lambda: "the paths were cleared" in body_text(tab))
+    assert ex.paths == {}
+    shots("explore_paths_cleared.png", settle(tab, 0.7))
+    tab.mouse.move(*b, steps=3)
+    tab.mouse.up()
+    assert wait_until(lambda: "planned again" in body_text(tab), timeout=60)
+    assert ex.plans["wrapped"].solved and ex.plans["naive"].solved
+    w, n = ex.plans["wrapped"].length, ex.plans["naive"].length
+    assert f"lengths: wrapped {w:.3f} rad · naive {n:.3f} rad" in body_text(tab)
+    shots("explore_lengths.png", settle(tab, 0.7))
+
+    # Clicks on the square move the arm, and leave no yellow over the square.
+    zoom = zoom_on_cspace(ex)
 
     def cell_pixel(cell):
         x, y = ex.cspace_point(config_from_cell(cell, r))
@@ -321,6 +519,25 @@ def test_clicking_and_dragging_in_cspace_moves_the_arm(serve):
         joints = joint_positions_from_angles(q, ex.cspace.lengths)
         for k, pos in enumerate(positions):
             np.testing.assert_allclose(pos, joints[k], atol=1e-6)
+    png = settle(tab, 0.7)  # the pointer still rests on the square
+    shots("explore_after_click.png", png)
+    img = rgb(png)
+    x0, y0, side = ex.layout["cspace"]
+    (u0, v1), (u1, v0) = screen_points(tab, zoom, [(x0, y0, 0), (x0 + side, y0 + side, 0)])
+    square = img[int(v0) + 2 : int(v1) - 2, int(u0) + 2 : int(u1) - 2]
+    assert yellowish(square).mean() < 0.01, yellowish(square).mean()
+    free = np.linalg.norm(square - np.array(FREE_RGB), axis=-1) < 12
+    assert free.mean() > 0.5  # most of the square shows the free colour itself, untinted
+
+    # One arrow-key press turns θ₁ by exactly 1°.
+    knob = thumb(tab, ex.sliders[0].handle)
+    knob.focus()
+    start = float(ex.sliders[0].handle.value)
+    for press in (1, 2):
+        knob.press("ArrowRight")
+        assert wait_until(lambda p=press: ex.cspace.q[0] == pytest.approx(np.radians(start + p)))
+        assert knob.get_attribute("aria-valuenow") == f"{start + press:g}"
+
     # A drag across the square drags the arm along.
     a, b = cell_pixel((20, 20)), cell_pixel((64, 70))
     tab.mouse.move(*a)
@@ -330,7 +547,7 @@ def test_clicking_and_dragging_in_cspace_moves_the_arm(serve):
     assert wait_until(lambda: np.abs(np.subtract(ex.cspace.cell(), (64, 70))).max() <= 1)
 
 
-def test_se2_theta_slider_shows_the_library_slice(serve):
+def test_se2_theta_slider_shows_the_library_slice(serve, shots):
     from cspace_ompl.geometry2d import cobstacle_pieces, points_in_pieces
     from cspace_ompl.webview import SE2Explorer
     from cspace_ompl.webview._se2_page import LBODY
@@ -341,20 +558,22 @@ def test_se2_theta_slider_shows_the_library_slice(serve):
     ]
     s = serve(SE2Explorer(LBODY, walls, resolution=96))
     ex, tab = s.obj, s.tab
-    field = tab.locator(".mantine-NumberInput-input").first  # the θ slider's number box
-    field.fill("1.57")
-    field.press("Enter")
-    assert wait_until(lambda: abs(ex.pose[2] - 1.57) < 1e-9)
+    box = number_box(tab, ex.theta.handle)  # θ in degrees
+    box.fill("90")
+    box.press("Enter")
+    assert wait_until(lambda: abs(ex.pose[2] - np.pi / 2) < 1e-12)
     xs, ys = ex.cell_centres()
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
     pts = np.stack([gx.ravel(), gy.ravel()], 1)
     ref = np.zeros(len(pts), dtype=bool)
     for w in walls:
-        ref |= points_in_pieces(pts, cobstacle_pieces(LBODY, w, 1.57))
+        ref |= points_in_pieces(pts, cobstacle_pieces(LBODY, w, np.pi / 2))
     ref = ref.reshape(gx.shape)
     np.testing.assert_array_equal(ex.occupancy, ref)
     # And the browser shows it: sample cell centres of the slice panel.
-    img = rgb(settle(tab, 0.7))
+    png = settle(tab, 0.7)
+    shots("explore_se2_axes.png", png)
+    img = rgb(png)
     sel = np.argwhere(interior_plane(ref))
     marker = np.array([ex.pose[0], ex.pose[1]])
     far = np.hypot(xs[sel[:, 0]] - marker[0], ys[sel[:, 1]] - marker[1]) > 1.1  # body outline
@@ -365,6 +584,33 @@ def test_se2_theta_slider_shows_the_library_slice(serve):
     shown = np.linalg.norm(c - np.array(FREE_RGB), axis=1) > 60
     bad = shown != ref[sel[:, 0], sel[:, 1]]
     assert not bad.any(), (sel[bad].tolist(), px[bad].tolist(), c[bad].tolist())
+    # Axes: a dark line under the slice and under the workspace, tick labels below it.
+    x0, x1, y0, y1 = ex.bounds
+    pad = 0.03 * max(x1 - x0, y1 - y0)
+    for dx in (0.0, ex.offset):
+        for x in np.linspace(x0 + 0.1, x1 - 0.1, 7):
+            u, v = screen_point(tab, ex.camera, (x + dx, y0 - pad, 0.0))
+            strip = img[int(v) - 3 : int(v) + 4, int(u)]
+            assert strip.sum(axis=1).min() < 450, (x, dx, strip.tolist())  # (70, 70, 80)
+        for tick in (-2, 0, 2):  # "-2", "0", "2" written under their ticks
+            u, v = screen_point(tab, ex.camera, (tick + dx, y0 - pad, 0.0))
+            label = img[int(v) + 6 : int(v) + 24, int(u) - 8 : int(u) + 9]
+            assert label.sum(axis=-1).min() < 400, (tick, dx)
+    # One arrow-key press turns the body by exactly 1°.
+    knob = thumb(tab, ex.theta.handle)
+    knob.focus()
+    knob.press("ArrowRight")
+    assert wait_until(lambda: ex.pose[2] == pytest.approx(np.radians(91.0), abs=1e-12))
+    # A click on the slice moves the reference point there and leaves no yellow over it.
+    target = (0.9, -1.0)
+    tab.mouse.click(*screen_point(tab, ex.camera, (target[0] + ex.offset, target[1], 0.0)))
+    assert wait_until(lambda: np.hypot(*(ex.pose[:2] - target)) < 0.05)
+    img = rgb(settle(tab, 0.7))
+    (u0, v1), (u1, v0) = screen_points(
+        tab, ex.camera, [(x0 + ex.offset, y0, 0), (x1 + ex.offset, y1, 0)]
+    )
+    panel = img[int(v0) + 2 : int(v1) - 2, int(u0) + 2 : int(u1) - 2]
+    assert yellowish(panel).mean() < 0.01
 
 
 def interior_plane(grid: np.ndarray) -> np.ndarray:

@@ -77,8 +77,9 @@ def add_geometry_commands(subparsers: argparse._SubParsersAction) -> None:
         "--view",
         choices=("slice", "projection"),
         default="slice",
-        help="for n > 2 joints, the PNG square shows the slice theta3..=0 (default) or the "
-        "projection (blocked iff blocked for every theta3..)",
+        help="for n > 2 joints, the PNG shows slices (default: the slice nearest the "
+        "theta3.. of --start and of --goal, theta3..=0 without them) or the projection "
+        "(blocked iff blocked for every theta3..; start and goal marked as projected)",
     )
     p.set_defaults(func=run_cobs)
 

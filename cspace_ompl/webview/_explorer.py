@@ -41,7 +41,7 @@ from ._arm_cspace import PALETTE, ArmCspace, MovableObstacle
 from ._config_slider import DEG, ConfigSlider
 from ._grid3d import TorusView, VoxelView
 from ._meshes import mesh_from_primitive
-from ._planar import add_axes, top_down_camera
+from ._planar import add_axes, drag_point, top_down_camera
 from ._server import ViewServer
 from ._text import page_text
 
@@ -277,7 +277,7 @@ class ArmExplorer:
 
         @node.on_drag
         def _(event, k=k) -> None:
-            x, y = event.end_position[0], event.end_position[1]
+            x, y = drag_point(event)
             if event.phase == "start":
                 self._grab = (k, x - self.cspace.obstacles[k].cx, y - self.cspace.obstacles[k].cy)
                 return
@@ -369,7 +369,7 @@ class ArmExplorer:
             self._move_arm_2d(p[0], p[1])
 
     def _on_cspace_drag(self, event) -> None:
-        self._move_arm_2d(event.end_position[0], event.end_position[1])
+        self._move_arm_2d(*drag_point(event))
 
     def _move_arm_2d(self, x: float, y: float) -> None:
         q = self.cspace.q.copy()

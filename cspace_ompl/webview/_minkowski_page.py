@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._planar import add_polygon, outline_segments, top_down_camera
+from ._planar import add_polygon, drag_point, outline_segments, top_down_camera
 from ._server import ViewServer
 
 __all__ = ["MinkowskiPage"]
@@ -95,7 +95,7 @@ class MinkowskiPage:
         self._redraw()
 
     def _on_drag(self, which: str, i: int, event) -> None:
-        self.move_vertex(which, i, event.end_position[0], event.end_position[1])
+        self.move_vertex(which, i, *drag_point(event, 0.05))
 
     def move_vertex(self, which: str, i: int, x: float, y: float) -> bool:
         """Move vertex ``i`` of polygon ``which`` ("a" or "b"); False if refused."""

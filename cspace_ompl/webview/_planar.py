@@ -7,6 +7,7 @@ import numpy as np
 __all__ = [
     "add_axes",
     "add_polygon",
+    "drag_point",
     "outline_segments",
     "polygon_mesh",
     "round_ticks",
@@ -157,3 +158,24 @@ def round_ticks(lo: float, hi: float, target: int = 5) -> np.ndarray:
     step = next(m * mag for m in (1.0, 2.0, 5.0, 10.0) if m * mag >= raw)
     first = np.ceil(lo / step - 1e-9) * step
     return np.arange(first, hi + 1e-9 * step, step)
+
+
+def drag_point(event, z: float = 0.0) -> np.ndarray:
+    """Where a viser drag's pointer is on the plane ``z``: (x, y).
+
+    viser gives ``end_position`` on a plane through the grab point facing the
+    camera. The pages are seen from above, but a camera set while the page
+    is open is not exactly vertical (seen: the plane tilted so ``z`` reached
+    −0.8 across the C-space square, and the arm went 11 cells off), so the
+    pointer's ray, from the camera through ``end_position``, is intersected
+    with the drawing's plane instead.
+    """
+    p = np.asarray(event.end_position, dtype=float)
+    try:
+        cam = np.asarray(event.client.camera.position, dtype=float)
+    except AttributeError:  # no client camera known: the plane through the grab point
+        return p[:2]
+    d = p - cam
+    if not abs(d[2]) > 1e-12:
+        return p[:2]
+    return (cam + d * ((z - cam[2]) / d[2]))[:2]

@@ -29,7 +29,14 @@ import numpy as np
 
 from ._arm_cspace import FREE_RGB, PALETTE
 from ._config_slider import DEG, ConfigSlider
-from ._planar import add_axes, add_polygon, outline_segments, round_ticks, top_down_camera
+from ._planar import (
+    add_axes,
+    add_polygon,
+    drag_point,
+    outline_segments,
+    round_ticks,
+    top_down_camera,
+)
 from ._server import ViewServer
 
 __all__ = ["LBODY", "SE2Explorer"]
@@ -215,10 +222,10 @@ class SE2Explorer:
 
     def _on_drag(self, k: int, event) -> None:
         if event.phase == "start":
-            self._grab = np.array(event.end_position[:2]) - self._obstacle_centre(k)
+            self._grab = drag_point(event) - self._obstacle_centre(k)
             return
         grab = getattr(self, "_grab", np.zeros(2))
-        c = np.array(event.end_position[:2]) - grab
+        c = drag_point(event) - grab
         self.move_obstacle(k, c[0], c[1], stack=event.phase == "end")
 
     def _on_click(self, event) -> None:
