@@ -129,6 +129,12 @@ def number_box(tab, handle):
     )
 
 
+def camera_position(page) -> np.ndarray:
+    """The camera position the (one) browser tab reports to the page's server."""
+    (client,) = page.server.get_clients().values()
+    return np.array(client.camera.position, dtype=float)
+
+
 def yellowish(img: np.ndarray) -> np.ndarray:
     """Pixels tinted by viser's yellow hover outline (0xfbff00 at 80 % over the panels)."""
     r, g, b = img[..., 0], img[..., 1], img[..., 2]
@@ -529,14 +535,18 @@ def test_explorer_plans_drags_clicks_and_keys_as_the_panel_says(serve, shots):
     free = np.linalg.norm(square - np.array(FREE_RGB), axis=-1) < 12
     assert free.mean() > 0.5  # most of the square shows the free colour itself, untinted
 
-    # One arrow-key press turns θ₁ by exactly 1°.
+    # One arrow-key press turns θ₁ by exactly 1°, and leaves the camera where it is (viser
+    # turns the camera on arrow keys unless the page keeps them on the slider).
     knob = thumb(tab, ex.sliders[0].handle)
     knob.focus()
     start = float(ex.sliders[0].handle.value)
+    eye = camera_position(ex)
     for press in (1, 2):
         knob.press("ArrowRight")
         assert wait_until(lambda p=press: ex.cspace.q[0] == pytest.approx(np.radians(start + p)))
         assert knob.get_attribute("aria-valuenow") == f"{start + press:g}"
+    time.sleep(1.0)
+    np.testing.assert_allclose(camera_position(ex), eye, atol=1e-6)
 
     # A drag across the square drags the arm along.
     a, b = cell_pixel((20, 20)), cell_pixel((64, 70))
@@ -544,7 +554,9 @@ def test_explorer_plans_drags_clicks_and_keys_as_the_panel_says(serve, shots):
     tab.mouse.down()
     tab.mouse.move(*b, steps=4)
     tab.mouse.up()
-    assert wait_until(lambda: np.abs(np.subtract(ex.cspace.cell(), (64, 70))).max() <= 1)
+    assert wait_until(lambda: np.abs(np.subtract(ex.cspace.cell(), (64, 70))).max() <= 1), (
+        ex.cspace.cell()
+    )
 
 
 def test_se2_theta_slider_shows_the_library_slice(serve, shots):
@@ -599,8 +611,11 @@ def test_se2_theta_slider_shows_the_library_slice(serve, shots):
     # One arrow-key press turns the body by exactly 1°.
     knob = thumb(tab, ex.theta.handle)
     knob.focus()
+    eye = camera_position(ex)
     knob.press("ArrowRight")
     assert wait_until(lambda: ex.pose[2] == pytest.approx(np.radians(91.0), abs=1e-12))
+    time.sleep(1.0)
+    np.testing.assert_allclose(camera_position(ex), eye, atol=1e-6)
     # A click on the slice moves the reference point there and leaves no yellow over it.
     target = (0.9, -1.0)
     tab.mouse.click(*screen_point(tab, ex.camera, (target[0] + ex.offset, target[1], 0.0)))

@@ -107,6 +107,9 @@ class ViewServer:
             show_share_button=False,
             titlebar_content=None,
         )
+        from ._slider_keys import keep_keys_on_sliders
+
+        keep_keys_on_sliders(self.server.gui)
         self.lock = threading.RLock()  # GUI callbacks run on viser's thread pool
 
     def _start(self, host: str, port: int, attempts: int = 5) -> None:
