@@ -1,9 +1,12 @@
 """Seeing it: a 3-D viewer of robots, scenes and paths, and C-space explorers (viser).
 
 * :class:`PathViewer` / :func:`view` -- a URDF robot, its obstacles and a path,
-  animated with a timeline slider; links in collision turn red;
+  animated with a timeline slider; links in collision turn red; joint sliders,
+  start and goal ghosts, the colliding stretches on the timeline and "step to
+  next collision";
 * :class:`ArmExplorer` -- planar 2R / 3R arms: workspace, the C-space square,
-  the true torus, wrapped against naive paths;
+  the true torus, wrapped against naive paths (how each plan went, in the
+  panel);
 * :class:`SE2Explorer` -- a polygon body in the plane: θ slices of its C-obstacles;
 * :class:`MinkowskiPage` -- two editable convex polygons, their sum and the
   reflected C-obstacle;

@@ -326,6 +326,7 @@ class ArmExplorer:
             yticks=ys,
             xlabel="θ₁ (°)",
             ylabel="θ₂ (°)",
+            xlabel_at_end=True,  # the torus' label sits close below the square
         )
 
     def _build_gui(self) -> None:

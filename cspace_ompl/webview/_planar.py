@@ -88,6 +88,7 @@ def add_axes(
     ylabel: str,
     color=(70, 70, 80),
     z: float = 0.0,
+    xlabel_at_end: bool = False,
 ) -> list[str]:
     """Axes along the bottom and left edges of the rectangle ``lo``..``hi`` (x, y).
 
@@ -98,6 +99,10 @@ def add_axes(
     xlabel, ylabel : str
         Axis titles, units included (e.g. ``"x (m)"``); they are our own
         text, never a file's.
+    xlabel_at_end : bool
+        Put the x title at the right end of its axis, level with the tick
+        labels (for a panel with another one close below), instead of
+        centred under them.
 
     Returns
     -------
@@ -139,8 +144,10 @@ def add_axes(
     scene.add_label(
         f"{name}/xlabel",
         xlabel,
-        position=((lo[0] + hi[0]) / 2, yb - 4.5 * tick, z),
-        anchor="top-center",
+        position=(hi[0], yb - 1.5 * tick, z)
+        if xlabel_at_end
+        else ((lo[0] + hi[0]) / 2, yb - 4.5 * tick, z),
+        anchor="top-right" if xlabel_at_end else "top-center",
     )
     scene.add_label(
         f"{name}/ylabel",
