@@ -48,6 +48,14 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from .._checks import (
+    check_bool,
+    check_instance,
+    check_int,
+    check_real,
+    check_sequence,
+    check_str,
+)
 from .._threadsafe import make_thread_safe
 from ..errors import InputError, ModelError
 from ..robot._group import JointGroup
@@ -78,9 +86,11 @@ def bisection_order(n: int) -> np.ndarray:
     as far as possible from those already checked. Results are cached (edges
     of the same length share them); treat them as read-only.
     """
+    if type(n) is not int:  # the checker's own calls pass ints: no cost there
+        n = check_int(n, "n")
     if n < 1:
         return np.zeros(0, dtype=int)
-    return _bisection_order(int(n))
+    return _bisection_order(n)
 
 
 @functools.lru_cache(maxsize=8192)
@@ -108,13 +118,27 @@ def _bisection_order(n: int) -> np.ndarray:
 
 def _robot_shape(geom, padding: float, file, element) -> Shape:
     """:func:`shape_from_geometry`, with mesh files read through the model cache."""
-    if geom.kind == "mesh":
+    if geom.kind == "mesh" and getattr(geom, "mesh", None) is None:
         from ._modelcache import cached_mesh
         from ._shapes import shape_from_primitive
 
         mesh = cached_mesh(geom.filename, geom.size, file, element)
+        padding = padding + getattr(geom, "padding", 0.0)  # a link's own (MoveIt link_padding)
         return shape_from_primitive("mesh", None, geom.origin, padding, mesh)
     return shape_from_geometry(geom, padding, file, element)
+
+
+def _numbers(q, name: str) -> np.ndarray:
+    """``q`` as a float array (as is when it is one); InputError when it is not numbers."""
+    if type(q) is np.ndarray and q.dtype == np.float64:  # OMPL's callbacks: no cost
+        return q
+    try:
+        return np.asarray(q, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        text = repr(q) if len(repr(q)) <= 60 else repr(q)[:57] + "..."
+        raise InputError(
+            f"configuration {name} {text} is not numbers", hint="give one value per coordinate"
+        ) from None
 
 
 def _acm_pairs(acm) -> set[frozenset]:
@@ -143,7 +167,14 @@ def _acm_pairs(acm) -> set[frozenset]:
                 if bool(allowed) and i != j:
                     out.add(frozenset((names[i], names[j])))
         return out
-    return {frozenset(p) for p in acm}
+    entries = check_sequence(acm, "acm", what="pairs of link names")
+    pairs = [check_sequence(p, "an acm entry", what="link names") for p in entries]
+    for p in pairs:
+        if not 1 <= len(p) <= 2:
+            raise InputError(f"acm entry {p!r} is not a pair of link names", hint="give [a, b]")
+        for name in p:
+            check_str(name, "a link name in acm")
+    return {frozenset(p) for p in pairs}
 
 
 @make_thread_safe
@@ -199,11 +230,15 @@ class RobotChecker:
     ) -> None:
         import fcl
 
-        if motion not in ("discrete", "exact"):
+        check_instance(model, RobotModel, "model")
+        if world is not None:
+            check_instance(world, World, "world")
+        self_collision = check_bool(self_collision, "self_collision")
+        if not isinstance(motion, str) or motion not in ("discrete", "exact"):
             raise InputError(f"unknown motion check {motion!r}", hint="use 'discrete' or 'exact'")
         self.motion = motion
 
-        if mode not in MODES:
+        if not isinstance(mode, str) or mode not in MODES:
             raise InputError(
                 f"unknown checker mode {mode!r}", hint=f"use one of {', '.join(MODES)}"
             )
@@ -217,11 +252,21 @@ class RobotChecker:
         self.spec = self.group.spec
         self.kin = Kinematics(model)
         self.world = world if world is not None else World()
+        if not isinstance(self.world, World):
+            raise InputError(
+                f"world must be a World, got {type(self.world).__name__}",
+                hint="RobotChecker(model, World([...]))",
+            )
+        # every checker of a world shares the world's lock with its edits: an edit
+        # waits for the check in progress (see _world.py, "Edits and queries")
+        self.__dict__["_check_lock"] = self.world._lock
+        self._world_version = self.world.version
         self.resolution = float(resolution)
         self.padding = float(padding)
         # Robot geometry: one FCL object per URDF collision element.
         self.shapes: list[Shape] = []
         self.shape_link: list[int] = []
+        self.shape_names: list[str] = []  # a link's name, or an attached object's
         for lname in self.kin.link_names:
             link = model.links[lname]
             for i, geom in enumerate(link.collisions):
@@ -229,6 +274,7 @@ class RobotChecker:
                     _robot_shape(geom, padding, model.file, f"link '{lname}' collision {i}")
                 )
                 self.shape_link.append(self.kin.link_index[lname])
+                self.shape_names.append(lname)
         self.objects = [fcl.CollisionObject(s.geometry, fcl.Transform()) for s in self.shapes]
         self._link_idx = np.array(self.shape_link, dtype=int)
         self._local = np.array([s.local for s in self.shapes]).reshape(-1, 4, 4)
@@ -248,13 +294,21 @@ class RobotChecker:
                 srdf_obj = srdf_obj.for_model(model)
             allowed |= {frozenset((a, b)) for a, b, _ in srdf_obj.disabled}
         self.allowed = allowed
+        self._acm_names = {n for pair in allowed for n in pair}
         self._world_skip = self._world_skip_mask()
+        self._self_collision = bool(self_collision)
         self.self_pairs, self._pair_shapes = self._self_collision_pairs(self_collision)
         from ._reach import motion_radii, point_chains
 
         self._shape_chains, reach = point_chains(self)
+        self._reach = reach
         self._radii = motion_radii(self, reach)
         check_resolution_reach(self)
+        self._rg, self._rp = self._shape_motion_radii()
+        # attached objects (attach()) are shapes and pairs after the robot's own
+        from ._attach import AttachState
+
+        self._attach = AttachState(self)
         self._lo, self._hi = self._coordinate_bounds()
         # the compiled kernels take no quaternion factor (SE(3), SO(3))
         self._has_se3 = any(c.quaternion_slice is not None for c in self.spec.components)
@@ -292,16 +346,111 @@ class RobotChecker:
 
     # -- setup ------------------------------------------------------------------------
     def _world_skip_mask(self) -> np.ndarray:
-        """(G, M) True where the ACM allows robot shape g to touch obstacle m."""
-        mask = np.zeros((len(self.shapes), len(self.world)), dtype=bool)
-        for g, li in enumerate(self.shape_link):
-            lname = self.kin.link_names[li]
-            for m, oname in enumerate(self.world.names):
-                if frozenset((lname, oname)) in self.allowed:
-                    mask[g, m] = True
-        return mask
+        """(G, M) True where the ACM allows robot shape g to touch obstacle m (a view
+        of ``_wskip``, whose spare columns take obstacles added to the world)."""
+        M = len(self.world)
+        self._wskip = np.zeros((len(self.shapes), M + max(8, M // 4)), dtype=bool)
+        for m in range(M):
+            self._wskip[:, m] = self._skip_column(self.world.names[m])
+        return self._wskip[:, :M]
+
+    def _skip_column(self, name: str) -> np.ndarray:
+        """(G,) True where the ACM allows shape g to touch the obstacle ``name``."""
+        if name not in self._acm_names:
+            return np.zeros(len(self.shapes), dtype=bool)
+        return np.array([frozenset((n, name)) in self.allowed for n in self.shape_names], bool)
+
+    # -- the live world ---------------------------------------------------------------
+    def _sync_world(self) -> None:
+        """Take in the world's edits since the last check: the ACM columns and the
+        fast path's rows of the edited obstacles only (see ``World.changes_since``)."""
+        w = self.world
+        with w._lock:
+            rows = w.changes_since(self._world_version)
+            M = len(w)
+            if M > self._wskip.shape[1]:
+                grown = np.zeros((len(self.shapes), M + max(16, M // 2)), dtype=bool)
+                grown[:, : self._wskip.shape[1]] = self._wskip
+                self._wskip = grown
+            for r in range(M) if rows is None else rows:
+                if r < M:
+                    self._wskip[:, r] = self._skip_column(w.names[r])
+            self._world_skip = self._wskip[:, :M]
+            if self._fast is not None:
+                self._fast.refresh_obstacles(self, rows)
+            self._world_version = w.version
+
+    @property
+    def world_version(self) -> int:
+        """The world version this checker's last check saw (``world.version`` is now)."""
+        return self._world_version
+
+    def pinned(self, what: str = "a query"):
+        """A context that refuses world edits while it runs (see ``World.pinned``);
+        ``plan()`` and ``validate_path`` use it. Yields the world version, synced."""
+        if self._world_version != self.world.version:
+            with self.world._lock:
+                self._sync_world()
+        return self.world.pinned(what)
+
+    def attach(self, name_or_shape, link: str, q=None, pose_in_link=None, touch_links=()):
+        """Attach an object to ``link``: it moves with the link from the next check on.
+
+        Parameters
+        ----------
+        name_or_shape : str or Obstacle
+            The name of a world obstacle (taken out of the world), or an Obstacle.
+        link : str
+            A link of the robot.
+        q : (d,) array, optional
+            The configuration at which the object's world pose (the obstacle's
+            pose) is fixed to the link, as when a gripper closes on a part:
+            ``pose_in_link = T_link(q)⁻¹ · pose``.
+        pose_in_link : (4, 4) array, optional
+            The object's pose in the link's frame instead (its own pose is then
+            ignored). Give ``q`` or ``pose_in_link``.
+        touch_links : sequence of str
+            Links it may touch besides ``link``.
+
+        The object is robot geometry from then on (the checker's ``padding``):
+        checked against the world and against every link except ``link``,
+        ``touch_links`` and the links that never move against ``link``, as
+        MoveIt does. The configuration space does not change. Returns the
+        object's pose in the link frame (4, 4).
+
+        Raises
+        ------
+        InputError
+            An unknown link or obstacle, a name in use, neither or both of ``q``
+            and ``pose_in_link``.
+        WorldBusyError
+            A query is using the world.
+        """
+        from ._attach import attach
+
+        with self.world._lock:
+            return attach(self, name_or_shape, link, q, pose_in_link, touch_links)
+
+    def detach(self, name: str, q=None, back_to_world: bool = True):
+        """Detach the object ``name`` (attached with :meth:`attach`).
+
+        With ``back_to_world`` it becomes a world obstacle again, at its pose at
+        configuration ``q`` (required then); else it is dropped. Returns the
+        object as an Obstacle: posed in the world, or (dropped) in the link frame.
+        """
+        from ._attach import detach
+
+        with self.world._lock:
+            return detach(self, name, q, back_to_world)
+
+    @property
+    def attached(self) -> dict:
+        """The objects attached with :meth:`attach`: name → ``(link, pose_in_link (4,
+        4), touch_links)`` (a copy)."""
+        return self._attach.summary()
 
     def _self_collision_pairs(self, enabled: bool):
+        self._moves_with = {}
         if not enabled:
             return [], np.zeros((0, 2), dtype=int)
         from ..robot._adjacency import adjacent_link_pairs
@@ -316,6 +465,7 @@ class RobotChecker:
         # Two links move against each other iff a moving joint lies on the path
         # between them, i.e. iff their nearest moving ancestor joints differ.
         moves_with = nearest_moving_joint(model.joints, moving)
+        self._moves_with = moves_with
         links_with_geom = sorted({self.shape_link[g] for g in range(len(self.shapes))})
         check_pair_count(len(links_with_geom))
         shapes_of: dict[int, list[int]] = {}
@@ -355,7 +505,7 @@ class RobotChecker:
 
     def shape_poses(self, Q: np.ndarray) -> np.ndarray:
         """World poses of every robot shape, (N, G, 4, 4), for group configurations (N, d)."""
-        links = self.kin.link_poses(self._full(Q))
+        links = self.kin.link_poses(self._full(self._as_batch(Q)))
         return links[:, self._link_idx] @ self._local
 
     def _candidates(self, poses: np.ndarray):
@@ -438,7 +588,7 @@ class RobotChecker:
     def _edge_args(self, q1, q2) -> None:
         """Refuse edge endpoints that are not two (d,) configurations (no broadcasting)."""
         d = (self.spec.n_coords,)
-        if np.shape(q1) != d or np.shape(q2) != d:
+        if np.shape(_numbers(q1, "q1")) != d or np.shape(_numbers(q2, "q2")) != d:
             raise InputError(
                 f"edge endpoints have shapes {np.shape(q1)} and {np.shape(q2)}, expected {d} "
                 f"for joints {list(self.spec.columns)}",
@@ -446,7 +596,7 @@ class RobotChecker:
             )
 
     def _as_batch(self, q) -> np.ndarray:
-        Q = np.asarray(q, dtype=float)
+        Q = _numbers(q, "q")
         Q = np.atleast_2d(Q)
         if Q.ndim != 2 or Q.shape[1] != self.spec.n_coords:
             raise InputError(
@@ -456,18 +606,52 @@ class RobotChecker:
             )
         return Q
 
+    def _config(self, q, method: str, batch: str | None = None) -> np.ndarray:
+        """``q`` as one configuration (d,), C-contiguous. A 2-D batch is refused (it was
+        answered for its first row only), naming ``batch``, the method for batches."""
+        d = self.spec.n_coords
+        try:
+            Q = np.ascontiguousarray(q, dtype=float)
+        except (TypeError, ValueError, OverflowError):
+            Q = None
+        if Q is not None and Q.ndim == 2:
+            hint = (
+                f"use {batch}(Q) for (N, {d}) batches"
+                if batch
+                else f"call {method}(q) once per configuration (row) of the batch"
+            )
+            raise InputError(
+                f"{method}() takes one configuration of shape ({d},), got a batch of shape "
+                f"{Q.shape}",
+                hint=hint,
+            )
+        if Q is not None and Q.ndim == 0 and d == 1:  # a scalar for a one-joint group
+            Q = Q.reshape(1)
+        if Q is None or Q.shape != (d,):
+            raise InputError(
+                f"configuration has shape {np.shape(q) if Q is not None else '?'}, expected "
+                f"({d},) for joints {list(self.spec.columns)}",
+                hint="give one value per planning coordinate",
+            )
+        return Q
+
     def is_valid(self, q) -> bool:
-        """Is configuration ``q`` (shape (d,)) in bounds and collision-free?"""
+        """Is configuration ``q`` (shape (d,)) in bounds and collision-free?
+
+        One configuration only: a batch (N, d) raises :class:`InputError` (use
+        :meth:`is_valid_batch`).
+        """
+        q = self._config(q, "is_valid", "is_valid_batch")
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         fast = self._fast
-        if fast is not None and self.shapes:
-            q = np.asarray(q, dtype=float)
-            if q.shape == (self.spec.n_coords,):  # one compiled call
-                self.state_checks += 1
-                code = fast.check_state(np.ascontiguousarray(q))
-                if code == CHECK_UNSURE:
-                    return self._state_free(None, fast.wc0, fast.pc0, fast.qts0)
-                return code == CHECK_FREE
-        return bool(self.is_valid_batch(q)[0])
+        if fast is not None and self.shapes:  # one compiled call
+            self.state_checks += 1
+            code = fast.check_state(q)
+            if code == CHECK_UNSURE:
+                return self._state_free(None, fast.wc0, fast.pc0, fast.qts0)
+            return code == CHECK_FREE
+        return bool(self.is_valid_batch(q[None])[0])
 
     def is_valid_batch(self, Q) -> np.ndarray:
         """Validity of many configurations at once, (N, d) → (N,) bool.
@@ -475,6 +659,8 @@ class RobotChecker:
         Kinematics and the sphere tests run on the whole batch in one compiled
         call; FCL sees only the pairs they leave undecided.
         """
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         Q = self._as_batch(Q)
         self.state_checks += len(Q)
         finite = np.all(np.isfinite(Q), axis=1)
@@ -564,6 +750,8 @@ class RobotChecker:
         intermediate states are checked, in bisection order, stopping at the
         first invalid one.
         """
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         self._edge_args(q1, q2)
         if self.motion == "exact":
             return self.check_motion_exact(q1, q2, metric)
@@ -598,6 +786,10 @@ class RobotChecker:
         obstacles it cuts past, where the 1 cm states of :meth:`check_motion` alone can
         step over a corner. Same skipping and the same FCL verdicts as check_motion.
         """
+        self._edge_args(q1, q2)
+        joint_step = check_real(joint_step, "joint_step", lo=1e-9)
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         q1 = np.asarray(q1, dtype=float)
         q2 = np.asarray(q2, dtype=float)
         d = q2 - q1
@@ -668,8 +860,11 @@ class RobotChecker:
         Latombe 2005); see :mod:`._exact_motion`. An edge that needs segments
         below ``floor`` metres of motion is refused. ``q1`` is assumed valid.
         """
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         from ._exact_motion import check_motion_exact
 
+        self._edge_args(q1, q2)
         return check_motion_exact(self, q1, q2, metric, floor)
 
     def _clearance_lb(self, q: np.ndarray, margin: float = 1e-3) -> float:
@@ -683,19 +878,22 @@ class RobotChecker:
         return fcl_clearance(self, q)
 
     def explain(self, q) -> str | None:
-        """Why ``q`` is invalid, in words (None if it is valid)."""
-        hits = self.collisions(q)
+        """Why ``q`` (shape (d,)) is invalid, in words (None if it is valid)."""
+        hits = self.collisions(self._config(q, "explain"))
         return "; ".join(hits) if hits else None
 
     def collisions(self, q) -> list[str]:
-        """Every reason ``q`` is invalid: bounds, link–obstacle and link–link contacts.
+        """Every reason ``q`` (shape (d,)) is invalid: bounds, link–obstacle and
+        link–link contacts.
 
         Each reason is a ``str`` subclass with the parts as data (``kind``,
         ``links``, ``obstacle``; see :class:`~cspace_ompl.collision._diagnostics.Collision`).
         """
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         from ._diagnostics import collisions
 
-        return collisions(self, q)
+        return collisions(self, self._config(q, "collisions"))
 
     def clearance(self, q) -> float:
         """Smallest distance (m) from the robot to any obstacle at ``q``.
@@ -703,10 +901,13 @@ class RobotChecker:
         Negative when in collision: minus the largest penetration depth FCL's
         contact query reports (exact for primitive pairs; per-triangle for
         meshes). ``inf`` in an empty world. Self-collision is not included.
+        One configuration (d,) only: a batch raises :class:`InputError`.
         """
+        if self._world_version != self.world.version:  # the world was edited
+            self._sync_world()
         from ._diagnostics import clearance
 
-        return clearance(self, q)
+        return clearance(self, self._config(q, "clearance"))
 
     def reset_counters(self) -> None:
         self.state_checks = 0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import math
 import time as _time
@@ -15,6 +16,7 @@ from .._seeds import rng_from_seed
 from ..errors import CspaceError, InputError, PlanningError
 from ..spaces._spec import Spec, _check_metric
 from . import _forest
+from ._blame import check_takes, user_raised
 from ._goal_samples import prepare_goal_for_plan
 from ._goals import is_goal_object
 from ._registry import get_planner
@@ -70,6 +72,13 @@ def _resolve_checker(space, is_valid, check_motion):
             f"is_valid must be callable, got {type(checker).__name__}",
             hint="pass a function q -> bool or an object with is_valid(q)",
         )
+    if check_motion is not None and not callable(check_motion):
+        raise PlanningError(
+            f"check_motion must be callable, got {type(check_motion).__name__}",
+            hint="pass a function (q1, q2) -> bool",
+        )
+    check_takes(state_fn, 1, "is_valid", "a function q -> bool")
+    check_takes(check_motion, 2, "check_motion", "a function (q1, q2) -> bool")
     return spec, checker, state_fn, check_motion
 
 
@@ -92,6 +101,8 @@ def _check_endpoint(spec: Spec, q, what: str, state_fn, checker) -> np.ndarray:
     except CspaceError:
         raise
     except Exception as exc:
+        if not user_raised(exc, (state_fn,)):
+            raise  # the library's own checker failed: a bug, not the user's checker
         raise PlanningError(
             f"the validity checker raised {type(exc).__name__}: {exc} on the {what}",
             element=what,
@@ -179,9 +190,10 @@ def _simplify(ps, path, deadline: float) -> None:
             return
 
 
-def _shortcut(path, edge_fn, spec, metric, seed, deadline):
+def _shortcut(path, edge_fn, spec, metric, seed, deadline, users=()):
     """:func:`._shortcut.shortcut_path` with the plan's edge check; returns the new
-    path and the number of edge checks it made."""
+    path and the number of edge checks it made. ``users``: the checks plan() was
+    given, whose own exceptions are the user's (:func:`._blame.user_raised`)."""
     from ._shortcut import shortcut_path
 
     calls = 0
@@ -194,6 +206,8 @@ def _shortcut(path, edge_fn, spec, metric, seed, deadline):
         except CspaceError:
             raise
         except Exception as exc:
+            if not user_raised(exc, users):
+                raise  # the library's own checker failed: a bug
             raise PlanningError(
                 f"the validity checker raised {type(exc).__name__}: {exc}",
                 hint="fix the checker; it must return True or False",
@@ -212,8 +226,12 @@ def _verify(si, path) -> bool:
     return all(si.checkMotion(a, b) for a, b in itertools.pairwise(states))
 
 
-def _raise_callback_error(*callbacks) -> None:
+def _raise_callback_error(*callbacks, users=()) -> None:
     """Re-raise the first exception a callback caught inside OMPL.
+
+    An exception of one of the user's checks ``users`` becomes a
+    :class:`PlanningError` naming it; any other is the library's own and is
+    raised as itself (:func:`._blame.user_raised`).
 
     The stored exception's traceback reaches this function's caller frame, which
     owns the OMPL objects, which own the callback: a cycle through C++ that the
@@ -225,6 +243,8 @@ def _raise_callback_error(*callbacks) -> None:
             continue
         cb.error = None
         if isinstance(err, (CspaceError, KeyboardInterrupt, SystemExit)):
+            raise err
+        if not user_raised(err, users):
             raise err
         raise PlanningError(
             f"the validity checker raised {type(err).__name__}: {err}",
@@ -264,10 +284,11 @@ class _Checks:
     """The two OMPL callbacks of one plan -- the state checker and the edge validator
     (None when OMPL's discrete validator checks edges) -- and their deadline."""
 
-    def __init__(self, state, edge) -> None:
+    def __init__(self, state, edge, users=()) -> None:
         self.state = state
         self.edge = edge
         self.both = (state,) if edge is None else (state, edge)
+        self.users = users  # the checks plan() was given (see _raise_callback_error)
 
     def set_deadline(self, t: float) -> None:
         for cb in self.both:
@@ -287,7 +308,7 @@ class _Checks:
             cb.cutoff = False
 
     def raise_errors(self, *others) -> None:
-        _raise_callback_error(*self.both, *others)
+        _raise_callback_error(*self.both, *others, users=self.users)
 
     def motion_checks(self, si) -> int:
         if self.edge is not None:
@@ -406,6 +427,21 @@ def plan(
         given = dict(planner=planner, time=time, seed=seed, simplify=simplify,
                      goal_tolerance=goal_tolerance, metric=metric, params=params)  # fmt: skip
         return _plan_scene(space, {k: v for k, v in given.items() if v is not None})
+    # a robot checker's world is pinned for the whole query: an edit from another
+    # thread (or a callback) is refused until it returns (see collision/_world.py)
+    pin = getattr(is_valid if is_valid is not None else space, "pinned", None)
+    with pin("plan()") if callable(pin) else contextlib.nullcontext() as version:
+        res = _plan_query(space, start, goal, is_valid, planner, time, seed, simplify,
+                          goal_tolerance, metric, resolution, check_motion, params,
+                          path_constraints)  # fmt: skip
+    if version is not None and isinstance(res, PlanResult):
+        res.extra["world_version"] = version  # the world it was planned against
+    return res
+
+
+def _plan_query(space, start, goal, is_valid, planner, time, seed, simplify, goal_tolerance,
+                metric, resolution, check_motion, params, path_constraints):  # fmt: skip
+    """:func:`plan` of one query, its arguments as given."""
     planner = "RRTConnect" if planner is None else planner
     time = 1.0 if time is None else time
     if path_constraints is not None:  # constrained paths: planning/_constrained.py
@@ -587,7 +623,8 @@ def _setup(q: _Query, resolution, params):
     si = ss.getSpaceInformation()
     cutoff = cutoff_time(q.deadline, q.time, info.cutoff_safe)
     checks = _Checks(
-        *make_callbacks(si, ospace, q.checker, q.state_fn, q.check_motion, metric, cutoff)
+        *make_callbacks(si, ospace, q.checker, q.state_fn, q.check_motion, metric, cutoff),
+        users=(q.state_fn, q.check_motion),
     )
     si.setStateValidityChecker(checks.state)
     if checks.edge is not None:
@@ -653,7 +690,7 @@ def _solve(q: _Query, ss, ospace, checks: _Checks, goal_obj) -> tuple[str, bool,
             status = ss.solve(ptc)
         except CspaceError:
             raise
-        except (RuntimeError, TypeError, ValueError, OverflowError, MemoryError) as exc:
+        except (RuntimeError, ValueError, OverflowError, MemoryError) as exc:  # OMPL's C++
             raise PlanningError(f"OMPL planner {q.info.name} failed: {exc}") from None
         checks.raise_errors(goal_obj)
         return status.asString()
@@ -707,7 +744,8 @@ def _simplify_path(q: _Query, si, ospace, checks: _Checks, path, plan_time: floa
                     approved.add((np.asarray(q1).tobytes(), np.asarray(q2).tobytes()))
                 return ok
 
-        path, extra = _shortcut(path, shortcut_fn, q.spec, q.metric, q.seed, deadline)
+        users = (q.state_fn, q.check_motion, dense)
+        path, extra = _shortcut(path, shortcut_fn, q.spec, q.metric, q.seed, deadline, users)
         checks.edge.count += extra
     else:
         opath = ospace.path_from_configs(si, path)

@@ -38,7 +38,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._checks import check_array, check_instance, check_str
 from ..errors import TrajectoryError
+from ..spaces._spec import Spec
 from ._limits import Limits, resolve_limits
 from ._timing import BlendedPath, PartPath, TimingMap
 
@@ -464,6 +466,9 @@ def retime(
         own edges.
     """
     t_begin = _time.perf_counter()
+    check_instance(spec, Spec, "spec")
+    path = check_array(path, "path", finite=False, error=TrajectoryError)
+    check_str(metric, "metric", choices=("wrapped", "naive"))
     dt = check_dt(dt)
     if isinstance(limits, Limits):
         limits = [limits]

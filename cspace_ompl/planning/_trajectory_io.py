@@ -32,6 +32,7 @@ from collections.abc import Iterable
 
 import numpy as np
 
+from .._checks import check_path
 from ..errors import CliError
 
 __all__ = [
@@ -183,6 +184,7 @@ def write_csv(traj, path: str | os.PathLike[str]) -> None:
 
 
 def _write(path, text: str) -> None:
+    check_path(path, "path")  # an int would be a file descriptor: stdout, closed after
     try:
         with open(path, "w", encoding="utf-8") as fh:
             fh.write(text)
@@ -276,6 +278,7 @@ def write_figure(
     traj, path: str | os.PathLike[str], title: str = "", prismatic: Iterable[str] = ()
 ) -> None:
     """Write :func:`figure_trajectory` to ``path`` (PNG, or any format matplotlib knows)."""
+    check_path(path, "path")
     fig = figure_trajectory(traj, title, prismatic)
     try:
         fig.savefig(path, dpi=110)

@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
+from .._checks import check_bool, check_path, check_sequence
 from .._limits import get_limit, limit_hint
 from .._quirks import grouped_quirks, warn_quirk
 from ..errors import ModelError
@@ -523,6 +524,10 @@ def parse_urdf(
         geometry kind, numbers it cannot parse), naming what the link has left;
         for dropped visual elements; for limits read as "no limit".
     """
+    check_path(path, "path")
+    for root in check_sequence(package_roots, "package_roots", what="folders"):
+        check_path(root, "a package root")
+    check_bool(allow_absolute, "allow_absolute")
     with grouped_quirks():
         try:
             return _parse_urdf(path, package_roots, allow_absolute)
