@@ -509,6 +509,11 @@ def test_explorer_plans_drags_clicks_and_keys_as_the_panel_says(serve, shots):
 
     # Clicks on the square move the arm, and leave no yellow over the square.
     zoom = zoom_on_cspace(ex)
+    assert wait_until(lambda: np.allclose(camera_position(ex), zoom[0], atol=1e-3)), (
+        camera_position(ex),
+        zoom[0],
+    )
+    settle(tab, 0.7)  # the page has the new camera: now pixels map to cells
 
     def cell_pixel(cell):
         x, y = ex.cspace_point(config_from_cell(cell, r))
