@@ -13,6 +13,8 @@ parameter                           type      valid values
 ==================================  ========  =====================================
 range                               float     >= 0 (0: OMPL picks 20% of the extent)
 goal_bias                           float     [0, 1]
+balance                             float     >= 0 (CompiledRRTConnect; 0: alternate)
+domain_radius                       float     >= 0 (CompiledRRTConnect; 0: off)
 border_fraction                     float     (0, 1]
 failed_expansion_cell_score_factor  float     (0, 1]
 min_valid_path_fraction             float     (0, 1]
@@ -83,6 +85,8 @@ _SMALL_COUNT = Param("int", 1, 100_000)
 PARAMETERS: dict[str, Param] = {
     "range": Param("float", 0.0),
     "goal_bias": _UNIT,
+    "balance": Param("float", 0.0),
+    "domain_radius": Param("float", 0.0),
     "border_fraction": _FRACTION,
     "failed_expansion_cell_score_factor": _FRACTION,
     "min_valid_path_fraction": _FRACTION,

@@ -319,6 +319,8 @@ class _Query:
     backwards: bool  # a goal region planned from its roots to the start (_forest.py)
     roots: list  # the goal roots handed to the planner as start states (backwards)
     verify_s: float  # seconds of _dense_verify
+    own_planner: Any  # the settings of a planner of our own (registry ``solver``), or None
+    own_path: np.ndarray | None  # its path (exact or approximate), or None
 
 
 def plan(
@@ -436,6 +438,7 @@ def _plan_query(space, start, goal, is_valid, planner, time, seed, simplify, goa
         from ..ik._kernel import warm_up
 
         warm_up()
+    _warm_planner(planner)
     q = _resolve(space, start, goal, is_valid, planner, time, seed, simplify, goal_tolerance,
                  metric, resolution, check_motion, params)  # fmt: skip
     if isinstance(q, PlanResult):  # the time ran out on the start or goal check
@@ -448,7 +451,9 @@ def _plan_query(space, start, goal, is_valid, planner, time, seed, simplify, goa
         approximate = False
         status_str += "; no approximate path (it would not begin at the start)"
     path = np.empty((0, q.spec.n_coords))
-    if exact or approximate:
+    if q.own_path is not None:  # our own planner's path (numpy already)
+        path = q.own_path
+    elif exact or approximate:
         path = ospace.configs_from_path(ss.getSolutionPath())
         if q.backwards:
             path = _forest.forward_path(q, path)
@@ -522,6 +527,17 @@ def _repair_edge(q: _Query, a, b, edge_ok):
     if not res.solved:
         return None
     return np.asarray(res.path)
+
+
+def _warm_planner(name) -> None:
+    """A planner of our own compiles (or loads) its kernels outside the time limit
+    (an unknown name is left for _resolve to refuse, in its order of checks)."""
+    try:
+        info = get_planner(name)
+    except PlanningError:
+        return
+    if info.warm_up is not None:
+        info.warm_up()
 
 
 def _plan_scene(space, overrides: dict):
@@ -628,7 +644,11 @@ def _setup(q: _Query, resolution, params):
     params = default_params(ompl_planner, q.checker, spec, metric, params)
     if params:
         _apply_params(ompl_planner, info.name, params)
-    ss.setPlanner(ompl_planner)
+    q.own_planner, q.own_path = None, None
+    if info.solver is None:
+        ss.setPlanner(ompl_planner)
+    else:  # a planner of our own (planning/_rrtc.py): _solve runs it
+        q.own_planner = ompl_planner
     return ss, si, ospace, checks, goal_obj
 
 
@@ -674,6 +694,8 @@ def _solve(q: _Query, ss, ospace, checks: _Checks, goal_obj) -> tuple[str, bool,
         checks.raise_errors(goal_obj)
         return status.asString()
 
+    if q.info.solver is not None:  # our own planner, on numpy configurations
+        return q.info.solver(q, ss, ospace, checks)
     if q.backwards:  # slices, with more goal roots between them (planning/_forest.py)
         return _forest.solve(q, ss, ospace, run)
     t0 = _time.perf_counter()

@@ -25,6 +25,12 @@ provide and promise:
 * ``reversible`` -- its two trees are alike and it takes every start state as
   a root (RRTConnect), so a goal region (pose goal, constraints, alternatives) is
   planned backwards, from several goal roots to the start (:mod:`._forest`).
+* ``solver`` -- a planner of this project's own, not OMPL's: ``factory(si)``
+  returns an object holding its parameters (set through ``set<Name>`` setters,
+  as OMPL's), and ``solver(query, ss, ospace, checks)`` runs in place of OMPL's
+  ``solve`` on the query ``plan()`` prepared (``CompiledRRTConnect``,
+  :mod:`._rrtc`); ``warm_up()`` compiles or loads its kernels before the time
+  limit starts. OMPL's planners stay the default.
 """
 
 from __future__ import annotations
@@ -51,6 +57,26 @@ class PlannerInfo:
     cutoff_safe: bool = False
     uniform_only: bool = False  # draws only sampleUniform: the cheaper interval layout
     reversible: bool = False  # goal regions are planned backwards from their roots
+    solver: Callable | None = None  # our own planner: runs instead of OMPL's solve()
+    warm_up: Callable | None = None  # compiles (or loads) its kernels before the clock starts
+
+
+def _own_rrtc(si):
+    from ._rrtc import CompiledRRTConnect
+
+    return CompiledRRTConnect(si)
+
+
+def _own_rrtc_solve(q, ss, ospace, checks):
+    from ._rrtc import solve
+
+    return solve(q, ss, ospace, checks)
+
+
+def _own_rrtc_warm_up():
+    from ._rrtc import warm_up
+
+    warm_up()
 
 
 def _og(cls_name: str) -> Callable:
@@ -71,6 +97,15 @@ PLANNERS: dict[str, PlannerInfo] = {
         cutoff_safe=True,
         uniform_only=True,
         reversible=True,
+    ),
+    # this project's own RRTConnect (balanced trees, compiled nearest neighbours)
+    "CompiledRRTConnect": PlannerInfo(
+        "CompiledRRTConnect",
+        _own_rrtc,
+        deterministic=True,
+        cutoff_safe=True,
+        solver=_own_rrtc_solve,
+        warm_up=_own_rrtc_warm_up,
     ),
     "KPIECE1": PlannerInfo(
         "KPIECE1", _og("KPIECE1"), deterministic=True, projection=True, cutoff_safe=True
