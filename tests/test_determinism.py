@@ -60,7 +60,7 @@ print(json.dumps(res.to_dict(timing=False), sort_keys=True))
 """
 
 
-@pytest.mark.parametrize("planner", ["RRTConnect", "RRT", "KPIECE1"])
+@pytest.mark.parametrize("planner", ["RRTConnect", "RRT", "KPIECE1", "CompiledRRTConnect"])
 def test_separate_processes_give_byte_identical_json(planner):
     outs = [
         subprocess.run(

@@ -19,7 +19,7 @@ def block(q):
     return not (abs(q[0] - 2.0) < 0.6 and abs(q[1]) < 0.6)
 
 
-@pytest.mark.parametrize("planner", ["RRTConnect", "RRT", "PRM"])
+@pytest.mark.parametrize("planner", ["RRTConnect", "RRT", "PRM", "CompiledRRTConnect"])
 def test_seam_wrapped_at_least_3x_shorter_than_naive(planner):
     spec = co.torus(2)
     wrapped = co.plan(spec, START, GOAL, planner=planner, seed=5, time=1.0)
@@ -103,7 +103,7 @@ def test_enclosed_goal_is_never_solved():
         d = spec.distance(q, goal)
         return not (0.3 < d < 0.7)
 
-    for planner in ("RRT", "RRTConnect", "PRM"):
+    for planner in ("RRT", "RRTConnect", "PRM", "CompiledRRTConnect"):
         res = co.plan(spec, [1.0, -1.0], goal, ring, planner=planner, seed=3, time=0.3)
         assert res.solved is False, planner
         assert res.to_dict()["solved"] is False

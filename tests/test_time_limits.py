@@ -33,7 +33,9 @@ def warm():
     co.plan(co.torus(2), [1.0, 0.0], [3.0, 0.2], slow(0.0), time=0.2, seed=1)
 
 
-@pytest.mark.parametrize("planner", ["RRTConnect", "RRT", "PRM", "RRTstar", "KPIECE1"])
+@pytest.mark.parametrize(
+    "planner", ["RRTConnect", "RRT", "PRM", "RRTstar", "KPIECE1", "CompiledRRTConnect"]
+)
 def test_slow_state_checker(planner):
     limit = 0.4
     with SchedClock() as clock:

@@ -100,11 +100,12 @@ def _cached_range(checker, spec, metric: str) -> float | None:
 
 def default_params(planner, checker, spec, metric: str, params) -> dict:
     """``params`` with the robot's default ``range`` added where the planner has one
-    and the caller did not set it."""
+    and the caller did not set it (times the planner's own ``range_scale`` when it
+    has one: ``CompiledRRTConnect``'s balanced trees step best at 0.6 of it)."""
     out = dict(params or {})
     if "range" in out or not callable(getattr(planner, "setRange", None)):
         return out
     value = _cached_range(checker, spec, metric)
     if value is not None:
-        out["range"] = value
+        out["range"] = value * float(getattr(planner, "range_scale", 1.0))
     return out

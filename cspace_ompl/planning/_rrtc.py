@@ -93,6 +93,12 @@ class CompiledRRTConnect:
     ``domain_radius`` (default 0, off).
     """
 
+    #: The robot-derived default range (:mod:`._defaults`, 0.99 rad on the perf arm) is
+    #: scaled by this: 0.6 rad solved all 15 cage and thin-shelf runs within 1 s of CPU
+    #: where 0.99 rad missed one and 1.5 rad four (``benchmarks/bench_tail.py``, 5
+    #: seeds), for the same median over the perf problems.
+    range_scale = 0.6
+
     def __init__(self, si=None) -> None:
         self.range = 0.0
         self.balance = 1.0

@@ -1,0 +1,163 @@
+"""CompiledRRTConnect: our own RRTConnect beside OMPL's (planning/_rrtc.py).
+
+Its kernels against the spaces' numpy reference, its balanced trees, and its paths
+against an independent dense re-check on the perf arm; the determinism, seam and
+time-limit tests that OMPL's planners pass run it too (test_determinism.py,
+test_plan.py, test_time_limits.py).
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import cspace_ompl as co
+from cspace_ompl.planning import PLANNERS
+from cspace_ompl.planning import _rrtc_kernels as K
+from cspace_ompl.planning._rrtc import _Metric
+
+ROOT = Path(__file__).resolve().parents[1]
+NAME = "CompiledRRTConnect"
+
+
+def joint_spec():
+    """Two circles (one weighted) and two intervals: the kinds the kernels compile."""
+    return co.Spec(
+        [
+            co.CircleComponent("a"),
+            co.IntervalComponent("b", -2.0, 1.5),
+            co.CircleComponent("c"),
+            co.IntervalComponent("d", 0.0, 3.0),
+        ],
+        [1.0, 0.7, 2.5, 1.0],
+    )
+
+
+@pytest.mark.parametrize("metric", ["wrapped", "naive"])
+def test_kernels_match_the_spec_reference(metric, rng):
+    spec = joint_spec()
+    geo = _Metric(spec, metric)
+    assert geo.fast
+    A, B = spec.sample(rng, 300), spec.sample(rng, 300)
+    A[:5, 0] = -np.pi  # the seam's own value, and pairs straddling it
+    B[:5, 0] = np.pi - 1e-9
+    ref = spec.distance(A, B, metric)
+    got = [K.distance(a, b, geo.w, geo.kinds) for a, b in zip(A, B)]
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12)
+    for t in (0.0, 0.3, 1.0):
+        want = spec.interpolate(A, B, np.full(len(A), t), metric)
+        out = np.array([geo.steer(a, b, t) for a, b in zip(A, B)])
+        np.testing.assert_allclose(out, want, rtol=0, atol=1e-12)
+        assert np.all((out[:, 0] >= -np.pi) & (out[:, 0] < np.pi))
+    # nearest: the brute-force argmin of the reference distances
+    X = np.ascontiguousarray(A)
+    for q in B[:50]:
+        i, d = geo.nearest(X, len(X), q)
+        dists = spec.distance(X, q, metric)
+        assert d == pytest.approx(dists.min(), abs=1e-12)
+        assert dists[i] == pytest.approx(dists.min(), abs=1e-12)
+
+
+def test_other_spaces_use_the_spec_reference(rng):
+    """SE(2) owns three coordinates: the numpy reference, not the kernels."""
+    spec = co.se2((-2, -1), (2, 3), rot_weight=0.7)
+    geo = _Metric(spec, "wrapped")
+    assert not geo.fast
+    X = spec.sample(rng, 40)
+    i, _ = geo.nearest(X, len(X), X[7] + 1e-3)
+    assert i == 7
+    np.testing.assert_allclose(geo.steer(X[0], X[1], 0.5), spec.interpolate(X[0], X[1], 0.5))
+
+
+def test_registered_beside_ompl_and_not_the_default():
+    info = PLANNERS[NAME]
+    assert info.solver is not None and info.deterministic and info.cutoff_safe
+    res = co.plan(co.torus(2), [0.1, 0.0], [1.0, 1.0], seed=1, time=0.5)
+    assert res.planner == "RRTConnect"  # OMPL's stays the default
+
+
+def test_se2_base_plans_around_a_wall():
+    spec = co.se2((-2, -2), (2, 2))
+
+    def free(q):
+        return not (abs(q[0]) < 0.1 and q[1] < 1.0)  # a wall from below to y = 1
+
+    res = co.plan(spec, [-1, 0, 0], [1, 0, 3.0], free, planner=NAME, seed=3, time=2.0,
+                  resolution=0.01)  # fmt: skip
+    assert res.solved, res.status
+    assert all(free(q) for q in spec.densify(res.path, 0.002))
+    assert res.path[0] == pytest.approx([-1, 0, 0])
+    assert res.path[-1] == pytest.approx([1, 0, 3.0])
+
+
+def sizes(status: str) -> tuple[int, int]:
+    m = re.search(r"trees of (\d+) and (\d+) nodes", status)
+    assert m, status
+    return int(m.group(1)), int(m.group(2))
+
+
+@pytest.fixture(scope="module")
+def cage():
+    from cspace_ompl.scene import load_scene
+
+    sc = load_scene(ROOT / "tests/data/perf/cage_1.yaml")
+    q = sc.queries[0]
+    co.plan(sc.checker, q.start, q.goal, time=0.3, seed=99, goal_tolerance=q.tolerance)
+    return sc
+
+
+def test_cage_path_passes_an_independent_dense_recheck(cage):
+    """The hand between the cage's bars: solved, and every state of the returned path
+    at 0.002 rad steps is collision-free for the numpy + FCL reference checker."""
+    from cspace_ompl.collision import RobotChecker
+    from cspace_ompl.scene import validate_path
+
+    chk, q = cage.checker, cage.queries[0]
+    res = co.plan(chk, q.start, q.goal, planner=NAME, seed=2, time=30.0,
+                  goal_tolerance=q.tolerance)  # fmt: skip
+    assert res.solved, res.status
+    np.testing.assert_array_equal(res.path[0], q.start)
+    assert chk.spec.distance(res.path[-1], q.goal) <= 1e-9
+    ref = RobotChecker(chk.model, chk.world, joints=chk.group, srdf=cage.srdf,
+                       acm=list(chk.allowed), mode="numpy")  # fmt: skip
+    dense = chk.spec.densify(res.path, 0.002)
+    assert ref.is_valid_batch(dense).all()
+    assert validate_path(chk, res.path).valid
+
+
+def test_balanced_trees_stay_within_the_ratio(cage):
+    """balance=1: a tree grows on while it is under half the other (the goal tree,
+    trapped in the cage, gets the extensions), so the trees stay within a small
+    factor (the connect steps of one iteration may add several nodes to the other
+    tree at once); balance=0 alternates strictly, as OMPL's RRTConnect does, and the
+    free start tree runs away from the trapped one."""
+    chk, q = cage.checker, cage.queries[0]
+    kw = dict(seed=1, time=30.0, goal_tolerance=q.tolerance, simplify=False)
+    bal = co.plan(chk, q.start, q.goal, planner=NAME, **kw)
+    alt = co.plan(chk, q.start, q.goal, planner=NAME, params={"balance": 0.0}, **kw)
+    assert bal.solved and alt.solved
+    a, b = sizes(bal.status)
+    assert max(a, b) <= 4 * min(a, b), bal.status
+    a, b = sizes(alt.status)
+    assert a > 10 * b, alt.status  # strict alternation: the start tree runs away
+    assert bal.motion_checks < alt.motion_checks
+
+
+def test_bad_parameters_are_refused():
+    with pytest.raises(co.PlanningError, match="balance"):
+        co.plan(co.torus(2), [0, 0], [1, 1], planner=NAME, params={"balance": -1.0})
+    with pytest.raises(co.PlanningError, match="goal_bias"):
+        co.plan(co.torus(2), [0, 0], [1, 1], planner=NAME, params={"goal_bias": 0.1})
+
+
+def test_checker_errors_surface_as_planning_errors():
+    def broken(q):
+        if q[0] > 0.5:
+            raise ZeroDivisionError("boom")
+        return True
+
+    with pytest.raises(co.PlanningError, match="ZeroDivisionError"):
+        co.plan(co.torus(2), [0.1, 0.0], [2.0, 2.0], broken, planner=NAME, seed=1, time=1.0)
