@@ -25,7 +25,9 @@ plans (``time.process_time``), which the other processes' load moves less than
 the wall time. Every returned path is re-checked densely with
 :func:`~cspace_ompl.scene.validate_path`. Also: the start-up of ``cspace-ompl
 plan`` on one problem in a fresh process (cold and warm cache), the first-plan
-latency, a per-phase time split of the median problem (see
+latency, the MoveIt-format problems of ``tests/data/mbm/`` with the default
+settings (``moveit_set_median_ms``, against the naive baseline on one seed), a
+per-phase time split of the median problem (see
 :mod:`.perf_startup`), the wall time of ``cspace-ompl info`` and the peak RSS
 of one ``plan`` invocation over 100 problems.
 
@@ -51,6 +53,10 @@ __all__ = ["DEFAULT_SCENES", "run_perf"]
 
 ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_SCENES = sorted(str(p) for p in (ROOT / "tests" / "data" / "perf").glob("*_[0-9].yaml"))
+#: MoveIt-format problems in the style of the public benchmark data (MotionBenchMaker):
+#: a virtual joint outside the group, fixed finger joints held out of their limits, an
+#: attached box (tests/data/mbm/generate.py). ``moveit_set_median_ms`` plans them.
+MOVEIT_SET = ROOT / "tests" / "data" / "mbm"
 
 
 def _log(msg: str) -> None:
@@ -150,6 +156,7 @@ def run_perf(
     planning, per_problem = _planning(problems, plan_time, plan_seeds)
     out.update(planning)
     out.update(_range_comparison(problems, plan_time, plan_seeds))
+    out.update(_moveit_set(plan_time, plan_seeds))
     out["phases"] = _median_phases(problems, per_problem, plan_time)
     out["plans"] = per_problem
     if measure_startup:
@@ -357,6 +364,76 @@ def _range_comparison(problems, plan_time, plan_seeds) -> dict:
     return out
 
 
+def _moveit_set(plan_time, plan_seeds, folder: Path = MOVEIT_SET) -> dict:
+    """The MoveIt-format problems of ``folder`` (``*.scene.yaml`` + ``*.request.yaml``,
+    the robot in ``arm7_fixed_fingers.urdf/.srdf``), planned unmodified with the
+    default settings as perf plans its scenes (RRTConnect, plan + simplification,
+    ``plan_time``, seeds 1..N): ``moveit_set_median_ms`` (and its CPU time), the
+    success rate, invalid paths under ``validate``, and the naive baseline's median on
+    one seed per problem (``moveit_set_speedup``)."""
+    import logging
+    import warnings
+
+    from .. import plan
+    from .._quirks import QuirkWarning
+    from ..scene import ModelCache, load_moveit_problem
+    from ..scene._validate import validate_path
+    from .naive import NaiveChecker
+
+    names = sorted(p.name.removesuffix(".scene.yaml") for p in folder.glob("*.scene.yaml"))
+    if not names:
+        return {}
+    _log(f"perf: the MoveIt-format set ({len(names)} problems in {folder.name})")
+    cache = ModelCache()
+    times, cpu, oks, naive_times, invalid = [], [], [], [], 0
+    for name in names:
+        with warnings.catch_warnings():  # the set's quirks (fixed mimic joints...) warn
+            warnings.simplefilter("ignore", QuirkWarning)
+            sc = load_moveit_problem(
+                folder / f"{name}.scene.yaml", folder / f"{name}.request.yaml",
+                urdf=folder / "arm7_fixed_fingers.urdf", srdf=folder / "arm7_fixed_fingers.srdf",
+                package_roots=[ROOT / "robots"], cache=cache,
+            )  # fmt: skip
+        chk, q = sc.checker, sc.queries[0]
+        params = sc.planner.params or None
+        plan(chk, q.start, q.goal, planner="RRTConnect", time=0.2, seed=12345,
+             goal_tolerance=q.tolerance, params=params)  # fmt: skip
+        for s in range(plan_seeds):
+            c = time.process_time()
+            r = plan(chk, q.start, q.goal, planner="RRTConnect", time=plan_time, seed=s + 1,
+                     goal_tolerance=q.tolerance, params=params)  # fmt: skip
+            cpu.append(time.process_time() - c)
+            times.append(r.total_time_s)
+            oks.append(r.solved)
+            invalid += bool(r.solved and not validate_path(chk, r.path).valid)
+        # yourdfpy logs one warning per FK call for the set's fixed mimic joint
+        log = logging.getLogger("yourdfpy.urdf")
+        level = log.level
+        log.setLevel(logging.ERROR)
+        try:
+            naive = NaiveChecker(chk.model, chk.world, chk.self_pairs, chk.group)
+
+            def naive_edge(q1, q2, chk=chk, naive=naive) -> bool:
+                return all(naive.is_valid(x) for x in chk.motion_states(q1, q2))
+
+            rn = plan(chk.spec, q.start, q.goal, naive.is_valid, check_motion=naive_edge,
+                      planner="RRTConnect", time=plan_time, seed=1, goal_tolerance=q.tolerance,
+                      params=params)  # fmt: skip
+        finally:
+            log.setLevel(level)
+        naive_times.append(rn.total_time_s)
+    median = statistics.median(times)
+    return {
+        "moveit_set_problems": names,
+        "moveit_set_median_ms": median * 1e3,
+        "moveit_set_median_cpu_ms": statistics.median(cpu) * 1e3,
+        "moveit_set_success_rate": float(np.mean(oks)),
+        "moveit_set_invalid_paths": invalid,
+        "moveit_set_baseline_median_ms": statistics.median(naive_times) * 1e3,
+        "moveit_set_speedup": statistics.median(naive_times) / median,
+    }
+
+
 def _median_phases(problems, per_problem, plan_time) -> dict | None:
     """The per-phase split of the median solved plan (default settings), or None."""
     solved = sorted((x for x in per_problem if x["fast_solved"]), key=lambda x: x["fast_ms"])
@@ -431,6 +508,14 @@ def format_report(r: dict) -> str:
         lines.append(
             f"{'  CPU time of the same plans (ms)':34s} {'':12s} {r['plan_median_cpu_ms']:12.1f} "
             "(median; wall time on a shared machine includes the others' load)"
+        )
+    if "moveit_set_median_ms" in r:
+        lines.append(
+            f"{'MoveIt-format set, median (ms)':34s} {r['moveit_set_baseline_median_ms']:12.1f} "
+            f"{r['moveit_set_median_ms']:12.1f} {r['moveit_set_speedup']:9.1f} "
+            f"({len(r['moveit_set_problems'])} problems, success "
+            f"{r['moveit_set_success_rate']:.2f}, CPU {r['moveit_set_median_cpu_ms']:.1f} ms, "
+            f"{r['moveit_set_invalid_paths']} invalid)"
         )
     lines.append(
         f"success at {r['plan_time_limit_s']:g} s, default settings: {r['success_rate']:.2f}; "

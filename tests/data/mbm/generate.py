@@ -27,6 +27,9 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[2]
 PERF = ROOT / "tests" / "data" / "perf"
 PROBLEMS = [("table_objects", 1), ("bookshelf_small", 1), ("box", 1), ("under_table", 2)]
+#: More problems of the same kind, for ``cspace-ompl perf``'s MoveIt-format median
+#: (``moveit_set_median_ms``); tests/test_mbm.py plans the four above.
+MORE = [("bookshelf_tall", 2), ("under_table", 1), ("box", 2)]
 ARM = [f"joint{i}" for i in range(1, 8)]
 IDENTITY = {
     "translation": {"x": 0.0, "y": 0.0, "z": 0.0},
@@ -104,7 +107,7 @@ def state(positions, attached=()) -> dict:
 def main() -> None:
     (HERE / "arm7_fixed_fingers.urdf").write_text(urdf())
     (HERE / "arm7_fixed_fingers.srdf").write_text(srdf())
-    for name, k in PROBLEMS:
+    for name, k in PROBLEMS + MORE:
         scene = yaml.safe_load((PERF / f"{name}.scene.yaml").read_text())
         req = yaml.safe_load((PERF / f"{name}_{k}.request.yaml").read_text())
         start = req["start_state"]["joint_state"]["position"]
