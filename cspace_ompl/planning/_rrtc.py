@@ -82,6 +82,7 @@ def warm_up() -> None:
     K.nearest(X, 2, X[0], w, kinds)
     K.steer(X[0], X[1], 0.5, kinds, np.empty(2))
     K.distance(X[0], X[1], w, kinds)
+    K.extend(X, 2, X[1], w, kinds, 0.5, np.empty(2))
     _WARM = True
 
 
@@ -149,6 +150,25 @@ class _Metric:
         out = self.spec.interpolate(a, b, t, self.metric)
         return np.asarray(out, dtype=float).reshape(-1)
 
+    def extend_function(self):
+        """``extend(tree, target, step, out) -> (i, d)``: the nearest node ``i`` of the
+        tree and its distance ``d`` to the target, and ``out`` = the state at most
+        ``step`` from node ``i`` towards the target (one compiled call when fast)."""
+        if self.fast:
+            kernel, w, kinds = self.K.extend, self.w, self.kinds
+
+            def extend(tree, target, step, out):
+                return kernel(tree.X, tree.n, target, w, kinds, step, out)
+
+            return extend
+
+        def extend(tree, target, step, out):
+            i, dist = self.nearest(tree.X, tree.n, target)
+            out[:] = target if dist <= step else self.steer(tree.X[i], target, step / dist)
+            return i, dist
+
+        return extend
+
 
 class _Tree:
     """Configurations (contiguous rows), parents and dynamic-domain radii."""
@@ -181,32 +201,24 @@ class _Tree:
         return out
 
 
-def _wrapped_call(fn):
-    """``fn`` with a checker's foreign exceptions turned into a PlanningError."""
-
-    def call(*args) -> bool:
-        try:
-            return bool(fn(*args))
-        except (CspaceError, KeyboardInterrupt, SystemExit):
-            raise
-        except Exception as exc:
-            raise PlanningError(
-                f"the validity checker raised {type(exc).__name__}: {exc}",
-                hint="fix the checker; it must return True or False",
-            ) from exc
-
-    return call
+def _foreign(exc: Exception) -> PlanningError:
+    """A checker's own exception, as plan()'s callbacks report it."""
+    return PlanningError(
+        f"the validity checker raised {type(exc).__name__}: {exc}",
+        hint="fix the checker; it must return True or False",
+    )
 
 
 def _check_functions(q, checks, ospace, si):
     """``(state_ok(x), edge_ok(a, b))`` on configurations (``a`` valid), counted in
-    ``checks``.
+    ``checks``; a checker's foreign exception becomes a PlanningError.
 
     A robot checker passed as itself (wrapped metric): its undecorated ``is_valid``
-    and ``check_motion`` under its lock, as the direct OMPL callbacks call them. Any
-    other whole-edge check: ``q.state_fn`` and ``q.edge_fn``. Without one: OMPL's
-    discrete motion validator at the query's resolution, through ``si`` (its state
-    checks are the query's state callback, which counts them).
+    and ``check_motion`` under its lock, as the direct OMPL callbacks call them (one
+    Python frame per check). Any other whole-edge check: ``q.state_fn`` and
+    ``q.edge_fn``. Without one: OMPL's discrete motion validator at the query's
+    resolution, through ``si`` (its state checks are the query's state callback,
+    which counts them and records its errors for ``checks.raise_errors``).
     """
     from .._threadsafe import unlocked_method
 
@@ -223,6 +235,7 @@ def _check_functions(q, checks, ospace, si):
         state_ok.keep = edge_ok.keep = (s1, s2)  # the states live as long as the functions
         return state_ok, edge_ok
     checker, metric = q.checker, q.metric
+    state_cb, edge_cb = checks.state, checks.edge
     raw_state = raw_edge = None
     if metric == "wrapped" and checker is not None:
         raw_state = unlocked_method(checker, "is_valid", q.state_fn)
@@ -230,26 +243,46 @@ def _check_functions(q, checks, ospace, si):
     if raw_state is not None and raw_edge is not None:
         (valid, lock), (motion, _) = raw_state, raw_edge
 
-        def state_fn(x):
-            with lock:
-                return valid(checker, x)
+        def state_ok(x) -> bool:
+            state_cb.count += 1
+            try:
+                with lock:
+                    return bool(valid(checker, x))
+            except (CspaceError, KeyboardInterrupt, SystemExit):
+                raise
+            except Exception as exc:
+                raise _foreign(exc) from exc
 
-        def edge_fn(a, b):
-            with lock:
-                return motion(checker, a, b, metric)
+        def edge_ok(a, b) -> bool:
+            edge_cb.count += 1
+            try:
+                with lock:
+                    return bool(motion(checker, a, b, metric))
+            except (CspaceError, KeyboardInterrupt, SystemExit):
+                raise
+            except Exception as exc:
+                raise _foreign(exc) from exc
 
-    else:
-        state_fn, edge_fn = q.state_fn, q.edge_fn
-    state_call, edge_call = _wrapped_call(state_fn), _wrapped_call(edge_fn)
-    state_cb, edge_cb = checks.state, checks.edge
+        return state_ok, edge_ok
+    state_fn, edge_fn = q.state_fn, q.edge_fn
 
     def state_ok(x) -> bool:
         state_cb.count += 1
-        return state_call(x)
+        try:
+            return bool(state_fn(x))
+        except (CspaceError, KeyboardInterrupt, SystemExit):
+            raise
+        except Exception as exc:
+            raise _foreign(exc) from exc
 
     def edge_ok(a, b) -> bool:
         edge_cb.count += 1
-        return edge_call(a, b)
+        try:
+            return bool(edge_fn(a, b))
+        except (CspaceError, KeyboardInterrupt, SystemExit):
+            raise
+        except Exception as exc:
+            raise _foreign(exc) from exc
 
     return state_ok, edge_ok
 
@@ -269,6 +302,7 @@ def solve(q, ss, ospace, checks) -> tuple[str, bool, float]:
     planner = q.own_planner
     spec, si = q.spec, ss.getSpaceInformation()
     geo = _Metric(spec, q.metric)
+    extend = geo.extend_function()
     step = planner.range if planner.range > 0 else 0.2 * spec.max_extent(q.metric)
     balance, radius0 = planner.balance, planner.domain_radius
     state_ok, edge_ok = _check_functions(q, checks, ospace, si)
@@ -282,6 +316,7 @@ def solve(q, ss, ospace, checks) -> tuple[str, bool, float]:
     if q.prepared is not None:  # more goal roots after counted iterations (as _forest)
         schedule = [_forest.first_iterations(q.time), _forest.ROOTS_AFTER_FIRST]
     samples, used = spec.sample(rng, SAMPLE_BATCH), 0
+    new = np.empty(d)  # the state a step reaches (copied into a tree when it is added)
     t0 = _time.perf_counter()
     deadline = q.deadline
     clock = _time.perf_counter
@@ -301,13 +336,12 @@ def solve(q, ss, ospace, checks) -> tuple[str, bool, float]:
         target = samples[used]
         used += 1
         # -- extend the growing tree one step towards the sample
-        i, dist = geo.nearest(grown.X, grown.n, target)
+        i, dist = extend(grown, target, step, new)
         if radius0 > 0 and dist > grown.radius[i]:
             continue  # outside the nearest node's dynamic domain: no check
         if dist <= 0.0:
             continue
         near = grown.X[i]
-        new = target if dist <= step else geo.steer(near, target, step / dist)
         ok = edge_ok(near, new) if grow_start else state_ok(new) and edge_ok(new, near)
         if radius0 > 0:
             r = grown.radius[i]
@@ -321,15 +355,13 @@ def solve(q, ss, ospace, checks) -> tuple[str, bool, float]:
         # -- connect: the other tree steps towards the new node until it is reached
         x = grown.X[k]
         while True:
-            j, dist = geo.nearest(other.X, other.n, x)
+            j, dist = extend(other, x, step, new)
             near = other.X[j]
-            reached = dist <= step
-            new = x if reached else geo.steer(near, x, step / dist)
             ok = state_ok(new) and edge_ok(new, near) if grow_start else edge_ok(near, new)
             if not ok:
                 break
             m = other.add(new, j)
-            if reached:
+            if dist <= step:  # reached
                 found = (k, m) if grow_start else (m, k)
                 break
         if found is not None:

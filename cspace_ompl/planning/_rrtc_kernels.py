@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["CIRCLE", "CIRCLE_NAIVE", "LINEAR", "distance", "nearest", "steer"]
+__all__ = ["CIRCLE", "CIRCLE_NAIVE", "LINEAR", "distance", "extend", "nearest", "steer"]
 
 LINEAR = 0
 CIRCLE = 1
@@ -103,3 +103,17 @@ def steer(a, b, t, kinds, out):
                 v -= _TWO_PI
         out[j] = v
     return out
+
+
+@njit(cache=True)
+def extend(X, n, target, w, kinds, step, out):
+    """One RRT step: ``(i, d)`` of the row of ``X[:n]`` nearest ``target``, and ``out``
+    = the state at most ``step`` from it towards the target (the target itself when
+    ``d <= step``, which the caller reads from ``d``). One call where
+    :func:`nearest` and :func:`steer` are two."""
+    i, dist = nearest(X, n, target, w, kinds)
+    if dist <= step:
+        out[:] = target
+    else:
+        steer(X[i], target, step / dist, kinds, out)
+    return i, dist
