@@ -161,3 +161,38 @@ def test_checker_errors_surface_as_planning_errors():
 
     with pytest.raises(co.PlanningError, match="ZeroDivisionError"):
         co.plan(co.torus(2), [0.1, 0.0], [2.0, 2.0], broken, planner=NAME, seed=1, time=1.0)
+
+
+POSE_SCRIPT = """
+import json, sys
+sys.path.insert(0, sys.argv[1])
+from conftest import ARM7_GOAL, ARM7_START, arm7_box
+import cspace_ompl as co
+from cspace_ompl.topology import quaternion_from_matrix
+_, checker, kin, _ = arm7_box()
+t = kin.link_pose(ARM7_GOAL, "hand")
+goal = co.PoseGoal("hand", t[:3, 3], quaternion_from_matrix(t[:3, :3]))
+res = co.plan(checker, ARM7_START, goal, planner="CompiledRRTConnect", time=10.0, seed=4)
+print(json.dumps(res.to_dict(timing=False), sort_keys=True))
+"""
+
+
+def test_pose_goal_roots_the_goal_tree_and_repeats_across_processes():
+    """A pose goal: the goal tree is rooted at the region's goal samples (no backwards
+    planning), the path ends on the pose, and two processes give the same path."""
+    import json
+    import subprocess
+    import sys
+
+    tests = str(Path(__file__).resolve().parent)
+    outs = [
+        subprocess.run(
+            [sys.executable, "-c", POSE_SCRIPT, tests], capture_output=True, text=True, check=True
+        ).stdout
+        for _ in range(2)
+    ]
+    assert outs[0] == outs[1]
+    d = json.loads(outs[0])
+    assert d["solved"], d["status"]
+    assert "backwards" not in d["status"]
+    assert d["pose_error"]["position"] <= 1e-3
