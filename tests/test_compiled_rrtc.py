@@ -150,7 +150,9 @@ def test_bad_parameters_are_refused():
     with pytest.raises(co.PlanningError, match="balance"):
         co.plan(co.torus(2), [0, 0], [1, 1], planner=NAME, params={"balance": -1.0})
     with pytest.raises(co.PlanningError, match="goal_bias"):
-        co.plan(co.torus(2), [0, 0], [1, 1], planner=NAME, params={"goal_bias": 0.1})
+        co.plan(co.torus(2), [0, 0], [1, 1], planner=NAME, params={"goal_bias": 1.5})
+    with pytest.raises(co.PlanningError, match="no parameter 'nope'.*balance"):
+        co.plan(co.torus(2), [0, 0], [1, 1], planner=NAME, params={"nope": 1.0})
 
 
 def test_checker_errors_surface_as_planning_errors():

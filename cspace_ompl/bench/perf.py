@@ -25,8 +25,10 @@ plans (``time.process_time``), which the other processes' load moves less than
 the wall time. Every returned path is re-checked densely with
 :func:`~cspace_ompl.scene.validate_path`. Also: the start-up of ``cspace-ompl
 plan`` on one problem in a fresh process (cold and warm cache), the first-plan
-latency, the MoveIt-format problems of ``tests/data/mbm/`` with the default
-settings (``moveit_set_median_ms``, against the naive baseline on one seed), a
+latency, the same plans with this project's own ``CompiledRRTConnect``
+(``plan_median_ms_compiled``, ``success_rate_compiled``), the MoveIt-format problems
+of ``tests/data/mbm/`` with the default settings (``moveit_set_median_ms``, against
+the naive baseline on one seed), a
 per-phase time split of the median problem (see
 :mod:`.perf_startup`), the wall time of ``cspace-ompl info`` and the peak RSS
 of one ``plan`` invocation over 100 problems.
@@ -156,9 +158,12 @@ def run_perf(
     planning, per_problem = _planning(problems, plan_time, plan_seeds)
     out.update(planning)
     out.update(_range_comparison(problems, plan_time, plan_seeds))
+    compiled, compiled_rows = _compiled_comparison(problems, plan_time, plan_seeds)
+    out.update(compiled)
     out.update(_moveit_set(plan_time, plan_seeds))
     out["phases"] = _median_phases(problems, per_problem, plan_time)
     out["plans"] = per_problem
+    out["plans_compiled"] = compiled_rows
     if measure_startup:
         from .perf_startup import first_plan_latency, plan_startup
 
@@ -364,6 +369,41 @@ def _range_comparison(problems, plan_time, plan_seeds) -> dict:
     return out
 
 
+def _compiled_comparison(problems, plan_time, plan_seeds, planner="CompiledRRTConnect"):
+    """The same problems and seeds with this project's own RRTConnect (planning/_rrtc.py,
+    its default settings; a scene's ``planner.params`` still apply), every solved path
+    re-checked with ``validate``: ``({plan_median_ms_compiled, plan_median_cpu_ms_compiled,
+    success_rate_compiled, invalid_paths_compiled}, rows)``."""
+    from .. import plan
+    from ..scene._validate import validate_path
+
+    _log(f"perf: planning with {planner} for comparison")
+    times, cpu, oks, rows, invalid = [], [], [], [], 0
+    for p in problems:
+        q = p.scene.queries[0]
+        params = p.scene.planner.params or None
+        plan(p.fast, q.start, q.goal, planner=planner, time=0.2, seed=12345,
+             goal_tolerance=q.tolerance, params=params)  # fmt: skip
+        for s in range(plan_seeds):
+            c = time.process_time()
+            r = plan(p.fast, q.start, q.goal, planner=planner, time=plan_time, seed=s + 1,
+                     goal_tolerance=q.tolerance, params=params)  # fmt: skip
+            cpu.append(time.process_time() - c)
+            times.append(r.total_time_s)
+            oks.append(r.solved)
+            valid = bool(validate_path(p.fast, r.path).valid) if r.solved else None
+            invalid += valid is False
+            rows.append({"problem": Path(p.path).stem, "seed": s + 1, "ms": r.total_time_s * 1e3,
+                         "cpu_ms": cpu[-1] * 1e3, "solved": r.solved, "valid": valid})  # fmt: skip
+    figures = {
+        "plan_median_ms_compiled": statistics.median(times) * 1e3,
+        "plan_median_cpu_ms_compiled": statistics.median(cpu) * 1e3,
+        "success_rate_compiled": float(np.mean(oks)),
+        "invalid_paths_compiled": invalid,
+    }
+    return figures, rows
+
+
 def _moveit_set(plan_time, plan_seeds, folder: Path = MOVEIT_SET) -> dict:
     """The MoveIt-format problems of ``folder`` (``*.scene.yaml`` + ``*.request.yaml``,
     the robot in ``arm7_fixed_fingers.urdf/.srdf``), planned unmodified with the
@@ -508,6 +548,13 @@ def format_report(r: dict) -> str:
         lines.append(
             f"{'  CPU time of the same plans (ms)':34s} {'':12s} {r['plan_median_cpu_ms']:12.1f} "
             "(median; wall time on a shared machine includes the others' load)"
+        )
+    if "plan_median_ms_compiled" in r:
+        lines.append(
+            f"{'  CompiledRRTConnect (ours), median':34s} {'':12s} "
+            f"{r['plan_median_ms_compiled']:12.1f} (CPU {r['plan_median_cpu_ms_compiled']:.1f} "
+            f"ms, success {r['success_rate_compiled']:.2f}, {r['invalid_paths_compiled']} "
+            "invalid)"
         )
     if "moveit_set_median_ms" in r:
         lines.append(

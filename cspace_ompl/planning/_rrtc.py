@@ -15,9 +15,12 @@ things change here:
 * **Compiled nearest neighbours**: a brute-force scan of one contiguous array per
   tree (:mod:`._rrtc_kernels`), with an early exit per row.
 
-Optional: a **dynamic domain** (Yershova et al., ICRA 2005; parameter
+Optional, both measured not to pay on the perf scenes (``benchmarks/bench_tail.py``),
+so off by default: a **dynamic domain** (Yershova et al., ICRA 2005; parameter
 ``domain_radius``, 0 = off): a node whose extension failed gets a radius, and a
-sample farther than its nearest node's radius is rejected before any check.
+sample farther than its nearest node's radius is rejected before any check; and a
+**goal bias** (``goal_bias``, 0 = off): with that probability the growing tree
+steps towards a random node of the other tree instead of a uniform sample.
 
 Everything else is the algorithm of OMPL's RRTConnect (Kuffner and LaValle
 2000): a start tree and a goal tree, a uniform sample, one step of at most
@@ -90,8 +93,8 @@ class CompiledRRTConnect:
     """The settings of one :func:`solve` (what the registry's factory returns).
 
     ``plan()`` sets them through the setters, as it does OMPL's: ``range`` (0:
-    OMPL's rule, a fifth of the space's extent), ``balance`` (default 1.0) and
-    ``domain_radius`` (default 0, off).
+    OMPL's rule, a fifth of the space's extent), ``balance`` (default 1.0),
+    ``domain_radius`` and ``goal_bias`` (default 0, off).
     """
 
     #: The robot-derived default range (:mod:`._defaults`, 0.99 rad on the perf arm) is
@@ -104,6 +107,7 @@ class CompiledRRTConnect:
         self.range = 0.0
         self.balance = 1.0
         self.domain_radius = 0.0
+        self.goal_bias = 0.0
 
     def setRange(self, value: float) -> None:
         self.range = float(value)
@@ -116,6 +120,9 @@ class CompiledRRTConnect:
 
     def setDomainRadius(self, value: float) -> None:
         self.domain_radius = float(value)
+
+    def setGoalBias(self, value: float) -> None:
+        self.goal_bias = float(value)
 
 
 class _Metric:
@@ -304,7 +311,7 @@ def solve(q, ss, ospace, checks) -> tuple[str, bool, float]:
     geo = _Metric(spec, q.metric)
     extend = geo.extend_function()
     step = planner.range if planner.range > 0 else 0.2 * spec.max_extent(q.metric)
-    balance, radius0 = planner.balance, planner.domain_radius
+    balance, radius0, bias = planner.balance, planner.domain_radius, planner.goal_bias
     state_ok, edge_ok = _check_functions(q, checks, ospace, si)
     rng = rng_from_seed(q.seed)
     d = spec.n_coords
@@ -335,6 +342,8 @@ def solve(q, ss, ospace, checks) -> tuple[str, bool, float]:
             samples, used = spec.sample(rng, SAMPLE_BATCH), 0
         target = samples[used]
         used += 1
+        if bias > 0.0 and rng.random() < bias:  # towards a node of the other tree
+            target = other.X[int(rng.integers(other.n))]
         # -- extend the growing tree one step towards the sample
         i, dist = extend(grown, target, step, new)
         if radius0 > 0 and dist > grown.radius[i]:
