@@ -151,7 +151,7 @@ def test_bad_parameters_are_refused():
         co.plan(co.torus(2), [0, 0], [1, 1], planner=NAME, params={"balance": -1.0})
     with pytest.raises(co.PlanningError, match="goal_bias"):
         co.plan(co.torus(2), [0, 0], [1, 1], planner=NAME, params={"goal_bias": 1.5})
-    with pytest.raises(co.PlanningError, match="no parameter 'nope'.*balance"):
+    with pytest.raises(co.PlanningError, match=r"no parameter 'nope'.*balance"):
         co.plan(co.torus(2), [0, 0], [1, 1], planner=NAME, params={"nope": 1.0})
 
 
