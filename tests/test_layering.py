@@ -27,6 +27,7 @@ LAYERS: list[tuple[str, set[str]]] = [
             "_seeds",
             "_quirks",
             "_api_guard",
+            "_checks",
             "_readers",
             "_yaml",
             "_yaml_stream",
@@ -41,7 +42,7 @@ LAYERS: list[tuple[str, set[str]]] = [
     ("topology", {"topology"}),
     ("spaces", {"spaces"}),
     ("robot/planning", {"robot", "ik", "planning"}),
-    ("collision", {"collision"}),
+    ("collision", {"collision", "cartesian"}),  # cartesian: RobotChecker + IK
     ("scene/geometry2d", {"scene", "geometry2d"}),
     ("bench/webview", {"bench", "webview", "testing"}),
     ("cli", {"cli", "__main__"}),

@@ -28,7 +28,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._seeds import rng_from_seed
+from .._checks import check_bool, check_instance, check_real, check_rng
+from .._seeds import check_seed, rng_from_seed
+from ..errors import InputError
 from ..robot._model import RobotModel
 from ._checker import RobotChecker
 from ._shapes import fcl_transform
@@ -239,8 +241,12 @@ def sample_collision_pairs(
 
     from ..robot._adjacency import adjacent_link_pairs
 
+    check_instance(model, RobotModel, "model")
     samples = _check_samples(samples)
-    rng = rng if rng is not None else np.random.default_rng(0)
+    rng = check_rng(rng) if rng is not None else np.random.default_rng(0)
+    padding = check_real(padding, "padding", lo=0.0)
+    if progress is not None and not callable(progress):
+        raise InputError(f"progress {progress!r} is not callable", hint="pass a function or None")
     joints = [
         n for n in model.dof_joints if model.joint_by_name[n].type not in ("planar", "floating")
     ]
@@ -321,6 +327,13 @@ def auto_disabled_pairs(
     """
     from .. import _diskcache
 
+    check_instance(model, RobotModel, "model")
+    samples = _check_samples(samples)
+    if seed is None:  # the pairs are cached by seed: a fresh one would never hit
+        raise InputError("seed None is not allowed here", hint="give an integer seed, e.g. 0")
+    seed = check_seed(seed)
+    padding = check_real(padding, "padding", lo=0.0)
+    progress = check_bool(progress, "progress")
     key = _diskcache.content_key(
         "self_pairs",
         _model_files(model),
@@ -329,8 +342,8 @@ def auto_disabled_pairs(
         padding=float(padding),
         joints=tuple(model.dof_joints),
     )
-    hit = _diskcache.load_arrays("self_pairs", key)
-    if hit is not None and hit.get("pairs") is not None and hit["pairs"].ndim == 2:
+    hit = _diskcache.load_arrays("self_pairs", key, {"pairs": ("U", (None, 3))})
+    if hit is not None and set(hit["pairs"][:, :2].ravel().tolist()) <= set(model.links):
         return [tuple(str(x) for x in row) for row in hit["pairs"].tolist()]
     bar = _ProgressBar(f"self-collision pairs of {model.name}") if progress else None
     stats = sample_collision_pairs(
