@@ -161,8 +161,31 @@ def test_checker_errors_surface_as_planning_errors():
             raise ZeroDivisionError("boom")
         return True
 
+    import time
+
+    t = time.perf_counter()
     with pytest.raises(co.PlanningError, match="ZeroDivisionError"):
-        co.plan(co.torus(2), [0.1, 0.0], [2.0, 2.0], broken, planner=NAME, seed=1, time=1.0)
+        co.plan(co.torus(2), [0.1, 0.0], [2.0, 2.0], broken, planner=NAME, seed=1, time=30.0)
+    assert time.perf_counter() - t < 15.0  # at the first failing check, not the deadline
+
+
+def test_a_fault_of_the_library_checker_is_not_the_users(cage, monkeypatch):
+    """An exception inside the robot checker's own code is a bug: it propagates as
+    itself (the CLI's internal error), never as "the validity checker raised"."""
+    chk, q = cage.checker, cage.queries[0]
+    real, calls = chk._fast.check_state, []
+
+    def broken(*args, **kwargs):  # the start and the goal pass, planning fails
+        calls.append(1)
+        if len(calls) > 2:
+            raise KeyError("internal")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(chk._fast, "check_state", broken)
+    with pytest.raises(KeyError, match="internal"):
+        co.plan(chk, q.start, q.goal, planner=NAME, seed=1, time=5.0,
+                goal_tolerance=q.tolerance)  # fmt: skip
+    assert len(calls) > 2  # it failed inside the planner's loop
 
 
 POSE_SCRIPT = """

@@ -59,6 +59,7 @@ import numpy as np
 
 from .._seeds import rng_from_seed
 from ..errors import CspaceError, PlanningError
+from ._blame import user_raised
 
 __all__ = ["ALPHA", "SAMPLE_BATCH", "CompiledRRTConnect", "solve", "warm_up"]
 
@@ -208,8 +209,8 @@ class _Tree:
         return out
 
 
-def _foreign(exc: Exception) -> PlanningError:
-    """A checker's own exception, as plan()'s callbacks report it."""
+def _user_error(exc: Exception) -> PlanningError:
+    """The error for an exception of the user's checker (plan()'s wording)."""
     return PlanningError(
         f"the validity checker raised {type(exc).__name__}: {exc}",
         hint="fix the checker; it must return True or False",
@@ -218,7 +219,8 @@ def _foreign(exc: Exception) -> PlanningError:
 
 def _check_functions(q, checks, ospace, si):
     """``(state_ok(x), edge_ok(a, b))`` on configurations (``a`` valid), counted in
-    ``checks``; a checker's foreign exception becomes a PlanningError.
+    ``checks``. An exception of one of the user's checks becomes a PlanningError;
+    one of the library's own checker propagates as itself, a bug (:mod:`._blame`).
 
     A robot checker passed as itself (wrapped metric): its undecorated ``is_valid``
     and ``check_motion`` under its lock, as the direct OMPL callbacks call them (one
@@ -232,17 +234,25 @@ def _check_functions(q, checks, ospace, si):
     if q.edge_fn is None:  # OMPL's discrete validator: the same states as OMPL's planners
         s1, s2 = ospace.space.allocState(), ospace.space.allocState()
         to_state = ospace.state_from_config
+        callback = checks.state  # it records a checker's exception and answers False
 
         def state_ok(x) -> bool:
-            return bool(si.isValid(to_state(x, s1)))
+            ok = bool(si.isValid(to_state(x, s1)))
+            if callback.error is not None:
+                checks.raise_errors()  # at once, as OMPL's solve is terminated
+            return ok
 
         def edge_ok(a, b) -> bool:
-            return bool(si.checkMotion(to_state(a, s1), to_state(b, s2)))
+            ok = bool(si.checkMotion(to_state(a, s1), to_state(b, s2)))
+            if callback.error is not None:
+                checks.raise_errors()
+            return ok
 
         state_ok.keep = edge_ok.keep = (s1, s2)  # the states live as long as the functions
         return state_ok, edge_ok
     checker, metric = q.checker, q.metric
     state_cb, edge_cb = checks.state, checks.edge
+    users = (q.state_fn, q.check_motion)
     raw_state = raw_edge = None
     if metric == "wrapped" and checker is not None:
         raw_state = unlocked_method(checker, "is_valid", q.state_fn)
@@ -258,7 +268,9 @@ def _check_functions(q, checks, ospace, si):
             except (CspaceError, KeyboardInterrupt, SystemExit):
                 raise
             except Exception as exc:
-                raise _foreign(exc) from exc
+                if not user_raised(exc, users):
+                    raise  # the library's own checker failed: a bug, not the user's
+                raise _user_error(exc) from exc
 
         def edge_ok(a, b) -> bool:
             edge_cb.count += 1
@@ -268,7 +280,9 @@ def _check_functions(q, checks, ospace, si):
             except (CspaceError, KeyboardInterrupt, SystemExit):
                 raise
             except Exception as exc:
-                raise _foreign(exc) from exc
+                if not user_raised(exc, users):
+                    raise  # the library's own checker failed: a bug, not the user's
+                raise _user_error(exc) from exc
 
         return state_ok, edge_ok
     state_fn, edge_fn = q.state_fn, q.edge_fn
@@ -280,7 +294,9 @@ def _check_functions(q, checks, ospace, si):
         except (CspaceError, KeyboardInterrupt, SystemExit):
             raise
         except Exception as exc:
-            raise _foreign(exc) from exc
+            if not user_raised(exc, users):
+                raise  # the library's own checker failed: a bug, not the user's
+            raise _user_error(exc) from exc
 
     def edge_ok(a, b) -> bool:
         edge_cb.count += 1
@@ -289,7 +305,9 @@ def _check_functions(q, checks, ospace, si):
         except (CspaceError, KeyboardInterrupt, SystemExit):
             raise
         except Exception as exc:
-            raise _foreign(exc) from exc
+            if not user_raised(exc, users):
+                raise  # the library's own checker failed: a bug, not the user's
+            raise _user_error(exc) from exc
 
     return state_ok, edge_ok
 
