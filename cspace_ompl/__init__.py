@@ -91,6 +91,7 @@ __all__ = [
     "load_robot",
     "load_scene",
     "plan",
+    "plan_many",
     "planner_names",
     "se2",
     "se3",
@@ -104,8 +105,21 @@ from ._api_guard import guard_namespace
 
 guard_namespace(globals(), __all__)  # wrong argument types -> InputError
 
+
+def _portfolio(*args, **kwargs):
+    """``plan(..., portfolio=N)``: the attempts run in :mod:`cspace_ompl.parallel`."""
+    from .parallel._portfolio import plan_portfolio
+
+    return plan_portfolio(*args, **kwargs)
+
+
+from ._hooks import register_hook  # noqa: E402
+
+register_hook("portfolio", _portfolio)  # planning may not import parallel (see _hooks.py)
+
 _LAZY = {
     "plan": ("planning", "plan"),
+    "plan_many": ("parallel", "plan_many"),
     "PoseGoal": ("planning", "PoseGoal"),
     "JointGoal": ("planning", "JointGoal"),
     "AnyGoal": ("planning", "AnyGoal"),

@@ -32,6 +32,7 @@ LAYERS: list[tuple[str, set[str]]] = [
             "_yaml_stream",
             "_yaml_rules",
             "_diskcache",
+            "_hooks",
             "_ompl",
             "_ranges",
             "_threadsafe",
@@ -43,7 +44,7 @@ LAYERS: list[tuple[str, set[str]]] = [
     ("robot/planning", {"robot", "ik", "planning"}),
     ("collision", {"collision"}),
     ("scene/geometry2d", {"scene", "geometry2d"}),
-    ("bench/webview", {"bench", "webview", "testing"}),
+    ("bench/webview", {"bench", "webview", "testing", "parallel"}),
     ("cli", {"cli", "__main__"}),
     ("facade", {""}),  # cspace_ompl/__init__.py
 ]

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..errors import CliError
 
-__all__ = ["_add_problem_args", "load_problem"]
+__all__ = ["_add_problem_args", "load_problem", "load_problem_from_options"]
 
 
 def _add_problem_args(p: argparse.ArgumentParser) -> None:
@@ -84,3 +84,17 @@ def load_problem(problem: str, args, cache):
 
         apply_planning_scene(scene, diff)
     return scene
+
+
+def load_problem_from_options(problem: str, options: dict, cache):
+    """:func:`load_problem` with the flags as a plain dict, in a worker process of
+    ``plan --workers`` (sent by reference; ``options["limits"]`` are the ``--limit``
+    values of the command)."""
+    from types import SimpleNamespace
+
+    from .._limits import set_limit
+
+    for name, value in options.get("limits", {}).items():
+        set_limit(name, value)
+    args = SimpleNamespace(**{k: v for k, v in options.items() if k != "limits"})
+    return load_problem(problem, args, cache)

@@ -43,6 +43,25 @@ def add_scene_commands(sub) -> None:
         default="discrete",
         help="edge checks at the resolution (default), or certified by clearance",
     )
+    p.add_argument(
+        "--portfolio",
+        type=int,
+        metavar="N",
+        help="N attempts of every query at once (this process and N-1 warm workers); the "
+        "first exact solution wins",
+    )
+    p.add_argument(
+        "--deterministic",
+        action="store_true",
+        help="with --portfolio: run every attempt to its end, keep the lowest-numbered solved",
+    )
+    where = p.add_mutually_exclusive_group()
+    where.add_argument(
+        "--workers", type=int, metavar="N", help="spread the queries over N local processes"
+    )
+    where.add_argument(
+        "--dask", metavar="ADDRESS", help="send the queries to a Dask cluster (tcp://host:8786)"
+    )
     _add_problem_args(p)
     from .retime import add_retime_command, add_trajectory_args
 
@@ -160,12 +179,16 @@ def run_plan(args) -> int:
         overrides["metric"] = args.metric
     if args.no_simplify:
         overrides["simplify"] = False
+    _check_parallel_flags(args, overrides)
+    if args.workers not in (None, 1) or args.dask is not None:
+        return _run_plan_workers(args, overrides)
     cache = ModelCache()
     status = 0
     rows: list = []
     progress = _Progress(len(args.problems))
 
     internal: list[str] = []  # the messages of internal-error rows
+    startup = 0.0  # --portfolio: starting the worker pool and its replicas
 
     def failed(problem: str, query: str | None, exc: Exception) -> None:
         nonlocal status
@@ -195,6 +218,9 @@ def run_plan(args) -> int:
                 try:
                     res = scene.plan(q.name, **overrides)
                     row = result_row(problem, q.name, res)
+                    if "portfolio" in res.extra:
+                        row["portfolio"] = _portfolio_summary(res.extra["portfolio"])
+                        startup += res.extra["portfolio"]["startup_s"]
                     if args.trajectory:
                         row["trajectory"] = trajectory_value(args, scene, res)
                     _emit(row, args.json, rows)
@@ -213,6 +239,12 @@ def run_plan(args) -> int:
     if not args.json:
         _print_table(rows)
         trajectory_summary(rows)
+    if startup:
+        print(
+            f"cspace-ompl: portfolio: {startup:.2f} s starting worker processes and their "
+            "robot replicas (not in the plan times)",
+            file=sys.stderr,
+        )
     if cache.loads:
         print(
             f"cspace-ompl: {cache.loads} robot model(s) loaded for {len(args.problems)} problem(s)",
@@ -222,6 +254,96 @@ def run_plan(args) -> int:
         print(
             f"cspace-ompl: internal error in {len(internal)} row(s) (run with --debug for the "
             f"traceback); the first: {internal[0]}",
+            file=sys.stderr,
+        )
+    return status
+
+
+def _check_parallel_flags(args, overrides: dict) -> None:
+    """``--portfolio``, ``--deterministic``, ``--workers`` and ``--dask``: values and
+    combinations, before any work."""
+    if args.portfolio is not None:
+        from ..parallel import MAX_PORTFOLIO
+
+        if not 1 <= args.portfolio <= MAX_PORTFOLIO:
+            raise CliError(f"--portfolio {args.portfolio} must be from 1 to {MAX_PORTFOLIO}")
+        overrides["portfolio"] = args.portfolio
+    if args.deterministic:
+        if args.portfolio is None:
+            raise CliError("--deterministic needs --portfolio N")
+        overrides["deterministic"] = True
+    if args.workers is not None and args.workers < 1:
+        raise CliError(f"--workers {args.workers} must be at least 1")
+    if args.workers not in (None, 1) or args.dask is not None:
+        flag = "--workers" if args.dask is None else "--dask"
+        if args.portfolio is not None:
+            raise CliError(
+                f"--portfolio and {flag} do not go together",
+                hint="--workers N plans N queries at once; --portfolio N plans one query N "
+                "ways at once",
+            )
+        if args.trajectory:
+            raise CliError(
+                f"--trajectory is not available with {flag}",
+                hint="time the paths afterwards with `cspace-ompl retime`",
+            )
+
+
+def _portfolio_summary(info: dict) -> dict:
+    """The ``portfolio`` field of a ``plan --json`` row."""
+    keys = ("attempt", "planner", "seed", "where", "solved", "lost", "time_s", "error")
+    return {
+        "winner": info["winner"],
+        "mode": info["mode"],
+        "startup_s": info["startup_s"],
+        "attempts": [{k: a[k] for k in keys} for a in info["attempts"]],
+    }
+
+
+def _run_plan_workers(args, overrides: dict) -> int:
+    """``plan --workers N`` / ``--dask ADDRESS``: the problems' queries in worker
+    processes, rows streamed in problem and query order (:mod:`cspace_ompl.parallel`)."""
+    from .._limits import _OVERRIDES
+    from ..parallel import plan_problems
+    from ._problem import load_problem_from_options
+
+    options = {
+        "urdf": args.urdf,
+        "srdf": args.srdf,
+        "package_root": list(args.package_root),
+        "resolution": args.resolution,
+        "self_collision": args.self_collision,
+        "motion": args.motion,
+        "scene_diff": list(args.scene_diff),
+        "limits": dict(_OVERRIDES),
+    }
+    rows: list = []
+    status = 0
+    internal: list[str] = []
+
+    def on_row(row: dict) -> None:
+        nonlocal status
+        if "error" in row:
+            status = max(status, 3 if row.get("internal") else 2)
+            if row.get("internal"):
+                internal.append(row["error"])
+        _emit(row, args.json, rows)
+
+    try:
+        plan_problems(args.problems, [None] * len(args.problems), load_problem_from_options,
+                      options, overrides, workers=args.workers, dask=args.dask,
+                      on_row=on_row)  # fmt: skip
+    except KeyboardInterrupt:
+        if not args.json:
+            _print_table(rows)
+        print("cspace-ompl: interrupted; the finished rows were written", file=sys.stderr)
+        return 130
+    if not args.json:
+        _print_table(rows)
+    if internal:
+        print(
+            f"cspace-ompl: internal error in {len(internal)} row(s) (run with --workers 1 "
+            f"--debug for the traceback); the first: {internal[0]}",
             file=sys.stderr,
         )
     return status

@@ -299,6 +299,13 @@ class RobotChecker:
         self.state_evals = 0
         self.motion_checks = 0
 
+    def __reduce__(self):
+        """Pickle as a recipe (model, group, world, settings, attachments): the copy is
+        rebuilt from the disk model cache (:mod:`._replica`), its counters at zero."""
+        from ._replica import checker_from_recipe, checker_recipe
+
+        return checker_from_recipe, (checker_recipe(self),)
+
     @property
     def motion_radii(self) -> np.ndarray:
         """Per group coordinate, metres of robot-point motion per unit of it (d,).

@@ -15,7 +15,7 @@ import numpy as np
 from .._seeds import rng_from_seed
 from ..errors import CspaceError, InputError, PlanningError
 from ..spaces._spec import Spec, _check_metric
-from . import _forest
+from . import _forest, _stop
 from ._goal_samples import prepare_goal_for_plan
 from ._goals import is_goal_object
 from ._registry import get_planner
@@ -337,6 +337,8 @@ def plan(
     check_motion: Callable | None = None,
     params: Mapping[str, Any] | None = None,
     path_constraints=None,
+    portfolio: int | None = None,
+    deterministic: bool | None = None,
 ):
     """Plan one query with an OMPL planner.
 
@@ -392,6 +394,20 @@ def plan(
     path_constraints : PathConstraint, optional
         A link pose condition held along the whole path, planned with OMPL's
         ``ProjectedStateSpace`` (see :mod:`cspace_ompl.planning._constrained`).
+    portfolio : int, optional
+        Run N attempts of the query at once, in this process and N - 1 warm
+        worker processes, sharing the time limit: attempt 0 is this call's own
+        settings, the others differ by seed, range or planner (the documented
+        list :data:`cspace_ompl.parallel.PORTFOLIO`). The first exact solution
+        wins and the others are stopped; ``res.extra["portfolio"]`` says which
+        attempt won and lists every attempt (a lost one: its worker died).
+        Needs a :class:`~cspace_ompl.collision.RobotChecker` (it is rebuilt in
+        the workers from the disk model cache); see :mod:`cspace_ompl.parallel`.
+    deterministic : bool, optional
+        With ``portfolio``: run every attempt to its own end (or the limit) and
+        return the lowest-numbered one that solved, so the answer does not depend
+        on which attempt was fastest (only an attempt that solves right at the
+        limit can still go either way).
 
     Returns
     -------
@@ -405,8 +421,19 @@ def plan(
     """
     if hasattr(space, "queries") or hasattr(space, "scene"):  # a Scene or a Query
         given = dict(planner=planner, time=time, seed=seed, simplify=simplify,
-                     goal_tolerance=goal_tolerance, metric=metric, params=params)  # fmt: skip
+                     goal_tolerance=goal_tolerance, metric=metric, params=params,
+                     portfolio=portfolio, deterministic=deterministic)  # fmt: skip
         return _plan_scene(space, {k: v for k, v in given.items() if v is not None})
+    if portfolio is not None or deterministic is not None:
+        # parallel attempts live above collision (cspace_ompl/parallel); the facade
+        # registers the runner (see cspace_ompl/_hooks.py)
+        from .._hooks import hook
+
+        return hook("portfolio")(space, start, goal, is_valid, planner=planner, time=time,
+                                 seed=seed, simplify=simplify, goal_tolerance=goal_tolerance,
+                                 metric=metric, resolution=resolution, check_motion=check_motion,
+                                 params=params, path_constraints=path_constraints,
+                                 portfolio=portfolio, deterministic=deterministic)  # fmt: skip
     # a robot checker's world is pinned for the whole query: an edit from another
     # thread (or a callback) is refused until it returns (see collision/_world.py)
     pin = getattr(is_valid if is_valid is not None else space, "pinned", None)
@@ -443,6 +470,9 @@ def _plan_query(space, start, goal, is_valid, planner, time, seed, simplify, goa
     ss, si, ospace, checks, goal_obj = _setup(q, resolution, params)
     status_str, exact, plan_time = _solve(q, ss, ospace, checks, goal_obj)
     exact, status_str = _verify_cutoff(q, ss, si, checks, exact, status_str)
+    token = _stop.active()
+    if token is not None and token.stopped:  # a portfolio's other attempt won
+        exact, status_str = False, _stop.STOPPED_STATUS
     approximate = (not exact) and "Approximate" in status_str
     if q.backwards and approximate:  # its closest approach ends near the start
         approximate = False
@@ -665,8 +695,10 @@ def _solve(q: _Query, ss, ospace, checks: _Checks, goal_obj) -> tuple[str, bool,
         if iterations is not None:  # a slice counted in iterations (planning/_forest.py)
             ptc = ob.plannerOrTerminationCondition(ptc, _forest.iteration_condition(iterations))
         checks.on_error(ptc.terminate)
+        token = _stop.active()  # a portfolio attempt can be stopped (planning/_stop.py)
         try:
-            status = ss.solve(ptc)
+            with token.bound(ptc.terminate) if token else contextlib.nullcontext():
+                status = ss.solve(ptc)
         except CspaceError:
             raise
         except (RuntimeError, TypeError, ValueError, OverflowError, MemoryError) as exc:
