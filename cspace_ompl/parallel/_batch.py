@@ -272,13 +272,20 @@ def _chunks(n: int, workers: int, chunk: int | None) -> list[range]:
     return [range(i, min(n, i + size)) for i in range(0, n, size)]
 
 
-def _executor(workers, dask):
-    from ..bench.executors import make_executor
-
+def _check_workers(workers, dask) -> None:
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 1):  # fmt: skip
         raise InputError(f"plan_many: workers={workers!r} must be an integer >= 1",
                          hint="workers=2 plans in two local processes")  # fmt: skip
+    if workers is not None and dask is not None:
+        raise InputError("plan_many: give workers= or dask=, not both",
+                         hint="dask= sends the queries to a cluster's workers")  # fmt: skip
+
+
+def _executor(workers, dask):
+    from ..bench.executors import make_executor
+
+    _check_workers(workers, dask)
     return make_executor(workers, dask)
 
 
@@ -368,6 +375,7 @@ def plan_many(
     """
     from ..collision import RobotChecker
 
+    _check_workers(workers, dask)
     spec = getattr(checker, "spec", checker)
     items = _as_items(queries, spec)
     settings = {k: v for k, v in dict(planner=planner, time=time, seed=seed, simplify=simplify,
@@ -385,8 +393,6 @@ def plan_many(
             stacklevel=2,
         )
     if not remote or not sendable:
-        if dask is None:
-            _executor(workers, None)  # the same argument checks as the remote path
         target = checker if is_valid is None else spec
         extra = {} if is_valid is None else {"is_valid": is_valid}
         out = BatchResults()

@@ -28,8 +28,10 @@ One call at a time uses the pool (:attr:`PlanningPool.lock`); other threads wait
 from __future__ import annotations
 
 import atexit
+import contextlib
 import itertools
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -75,7 +77,7 @@ class WorkerHandle:
         if self.dead:
             return False
         try:
-            with self.send_lock:
+            with self.send_lock, deferred_sigint():  # never half a message (see recv)
                 self.conn.send(msg)
             return True
         except (OSError, EOFError, BrokenPipeError):
@@ -83,15 +85,44 @@ class WorkerHandle:
             return False
 
     def recv(self):
-        """One message, or None when the worker died (the socket closed)."""
+        """One message, or None when the worker died (the socket closed).
+
+        A Ctrl-C while a message is half read would leave the socket's stream
+        out of step (the next read would block on a length that is not one), so
+        SIGINT waits until the message is in (:func:`deferred_sigint`)."""
         try:
-            return self.conn.recv()
+            with deferred_sigint():
+                return self.conn.recv()
         except (EOFError, OSError):
             self.dead = True
             return None
 
     def __repr__(self) -> str:
         return f"WorkerHandle(pid={self.pid}, busy={self.busy}, dead={self.dead})"
+
+
+@contextlib.contextmanager
+def deferred_sigint():
+    """Hold a Ctrl-C (SIGINT) that arrives in the block until the block ends, then
+    raise it (main thread only; elsewhere a no-op, as signals go to the main thread)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    got: list[int] = []
+    try:
+        previous = signal.signal(signal.SIGINT, lambda signum, frame: got.append(signum))
+    except ValueError:  # pragma: no cover - not the main interpreter
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if got:
+            if callable(previous):
+                previous(signal.SIGINT, None)
+            elif previous == signal.SIG_DFL:
+                raise KeyboardInterrupt
 
 
 def _spawn_worker() -> tuple[subprocess.Popen, Connection]:
@@ -275,10 +306,16 @@ class PlanningPool:
                 pending[h.conn] = (h, key)
         errors = []
         while pending:
-            for conn in wait(list(pending), timeout=START_TIMEOUT) or list(pending):
+            ready = wait(list(pending), timeout=START_TIMEOUT)
+            if not ready:
+                for h, key in pending.values():
+                    self.forget(h, key)
+                    errors.append(f"worker {h.pid} did not load the robot in {START_TIMEOUT:g} s")
+                break
+            for conn in ready:
                 h, key = pending[conn]
                 msg = self.read_one(h)
-                if msg is None:  # died, or no answer in time
+                if msg is None:  # died
                     pending.pop(conn)
                     self.forget(h, key)
                     errors.append(f"worker {h.pid} died while loading the robot")
@@ -295,21 +332,18 @@ class PlanningPool:
         return time.perf_counter() - t0
 
     def read_one(self, h: WorkerHandle):
-        """The next message of ``h`` that is not a stale reply (None: it died).
-
-        Replies to tasks a finished call abandoned are dropped here; any reply
-        frees the worker."""
-        while True:
-            msg = h.recv()
-            if msg is None:
-                return None
-            if msg[0] in ("result", "failed"):
-                if h.busy == msg[1]:
-                    h.busy = None
-                if msg[1] in _ABANDONED:
-                    _ABANDONED.discard(msg[1])
-                    continue
-            return msg
+        """The next message of ``h`` (None: it died; ``("stale",)``: a reply to a task
+        that a finished call abandoned, dropped). Any reply frees the worker."""
+        msg = h.recv()
+        if msg is None:
+            return None
+        if msg[0] in ("result", "failed"):
+            if h.busy == msg[1]:
+                h.busy = None
+            if msg[1] in _ABANDONED:
+                _ABANDONED.discard(msg[1])
+                return ("stale",)
+        return msg
 
     def drain(self) -> None:
         """Read the replies of abandoned tasks that are already in (never blocks)."""

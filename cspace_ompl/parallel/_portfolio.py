@@ -34,7 +34,9 @@ attempts that fail on the same problems would add nothing.
 replicas before the query's clock started; 0 on a warm pool), and ``attempts``
 -- one entry per attempt: ``attempt, planner, seed, params, where`` ("here" or
 "worker PID"), ``solved, status, time_s, cpu_s, lost`` (its worker died: the
-query goes on with the others) and ``error`` (None for an attempt stopped
+query goes on with the others), ``sync`` (what the worker's replica needed before
+it planned: None, ``"update"`` -- the world's edits since its last attempt -- or
+``"recipe"``: rebuilt) and ``error`` (None for an attempt stopped
 before it answered: its ``solved`` is None). ``total_time_s`` is this call's own time
 from the start of the query (the time limit covers the query on a warm pool).
 
@@ -231,6 +233,7 @@ class _Outcome:
     valid: bool | None = None  # a worker's path under the parent's validate_path
     task: int | None = None
     cpu_s: float | None = None  # the attempt's CPU seconds (its thread, or its worker)
+    sync: str | None = None  # what its replica needed first: None, "update" or "recipe"
 
 
 def _solved(o: _Outcome) -> bool:
@@ -286,6 +289,7 @@ class _Run:
             kwargs.update(start=self.start, goal=self.goal)
             o = self.outcomes[k]
             o.task = task
+            o.sync = None if sync is None else ("recipe" if "recipe" in sync else "update")
             if h.send(("plan", task, key, sync, kwargs, deadline)):
                 h.busy = task
                 by_conn[h.conn] = (k, h)
@@ -447,6 +451,7 @@ def _info(settings, outcomes, winner, det, startup) -> dict[str, Any]:
             "time_s": None if res is None else res["total_time_s"],
             "cpu_s": o.cpu_s,
             "lost": o.lost,
+            "sync": o.sync,
             "error": None if err is None else str(err),
             "internal": bool(o.internal),
         })  # fmt: skip
