@@ -1,6 +1,8 @@
 """``cspace-ompl perf``: the fast path against the naive OMPL + FCL baseline.
 
-Run side by side in one invocation, on the same scenes, states and edges:
+Run side by side in one invocation, on the same scenes, states and edges
+(the parallel figures -- portfolio, warm pool, ``plan_many`` -- are
+:mod:`.perf_parallel`'s):
 
 * **the naive baseline** (:class:`~cspace_ompl.bench.naive.NaiveChecker`): a
   per-state Python callback, yourdfpy ``update_cfg``/``get_transform``,
@@ -134,6 +136,7 @@ def run_perf(
     measure_startup: bool = True,
     measure_memory: bool = True,
     repeats: int = 3,
+    measure_parallel: bool = True,
 ) -> dict:
     """Run the whole comparison and return the figures (see the module docstring).
 
@@ -150,6 +153,10 @@ def run_perf(
     planning, per_problem = _planning(problems, plan_time, plan_seeds)
     out.update(planning)
     out.update(_range_comparison(problems, plan_time, plan_seeds))
+    if measure_parallel:  # portfolio, warm pool, plan_many (bench/perf_parallel.py)
+        from .perf_parallel import parallel_figures
+
+        out.update(parallel_figures(problems, plan_time, plan_seeds, per_problem))
     out["phases"] = _median_phases(problems, per_problem, plan_time)
     out["plans"] = per_problem
     if measure_startup:
@@ -465,6 +472,9 @@ def format_report(r: dict) -> str:
             f"peak RSS, one plan invocation over 100 problems: "
             f"{r['peak_rss_mb_100_problems']:.0f} MB"
         )
+    from .perf_parallel import parallel_lines
+
+    lines.extend(parallel_lines(r))
     return "\n".join(lines)
 
 

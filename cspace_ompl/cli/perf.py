@@ -24,6 +24,11 @@ def add_perf_command(sub) -> None:
     p.add_argument("--plan-seeds", type=int, default=3, help="planning runs per problem")
     p.add_argument("--time", type=float, default=1.0, help="planning time limit (s)")
     p.add_argument("--quick", action="store_true", help="a small sample (about a minute)")
+    p.add_argument(
+        "--no-parallel",
+        action="store_true",
+        help="skip the portfolio, warm-pool and plan_many figures",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run_perf)
 
@@ -48,6 +53,7 @@ def run_perf(args: argparse.Namespace) -> int:
             naive_edges=args.naive_edges,
             plan_seeds=args.plan_seeds,
         )
+    kw["measure_parallel"] = not args.no_parallel
     result = run_perf(scenes=args.scenes or None, plan_time=args.time, **kw)
     print(dumps(result) if args.json else format_report(result))
     return 0

@@ -58,13 +58,14 @@ __all__ = [
     "plan_problems",
     "problem_chunk",
     "query_chunk",
+    "warm_replicas",
 ]
 
 #: Chunks per worker: enough that the last chunk does not leave the others idle long.
 CHUNKS_PER_WORKER = 4
 #: Keys of a query mapping that override the batch's settings for that query.
 QUERY_KEYS = ("start", "goal", "planner", "time", "seed", "simplify", "goal_tolerance",
-              "metric", "params")  # fmt: skip
+              "metric", "params", "checker")  # fmt: skip
 
 
 @dataclass
@@ -127,10 +128,12 @@ def _isatty(stream) -> bool:
 
 
 # -- queries -------------------------------------------------------------------------
-def _as_items(queries: Iterable, spec) -> list[dict]:
-    """Every query as a dict of plan() arguments (``start``, ``goal``, overrides)."""
-    items = []
+def _as_items(queries: Iterable, checker) -> tuple[list[dict], list]:
+    """Every query as a dict of plan() arguments (``start``, ``goal``, overrides), and
+    the checker of each: ``checker``, or a scene Query's own scene's when it is None."""
+    items, owners = [], []
     for i, q in enumerate(queries):
+        owner = checker
         if isinstance(q, Mapping):
             unknown = set(q) - set(QUERY_KEYS)
             if unknown or "start" not in q or "goal" not in q:
@@ -138,10 +141,14 @@ def _as_items(queries: Iterable, spec) -> list[dict]:
                     f"plan_many: query {i} has keys {sorted(q)}",
                     hint=f"give start and goal, and optionally {', '.join(QUERY_KEYS[2:])}",
                 )
-            items.append(dict(q))
+            item = dict(q)
+            owner = item.pop("checker", checker)
         elif hasattr(q, "start") and hasattr(q, "goal"):  # a scene Query
-            items.append({"start": q.start, "goal": q.goal,
-                          **({"goal_tolerance": q.tolerance} if q.tolerance else {})})  # fmt: skip
+            item = {"start": q.start, "goal": q.goal}
+            if getattr(q, "tolerance", None):
+                item["goal_tolerance"] = q.tolerance
+            if owner is None and getattr(q, "scene", None) is not None:
+                owner = q.scene.checker
         else:
             try:
                 start, goal = q
@@ -150,8 +157,15 @@ def _as_items(queries: Iterable, spec) -> list[dict]:
                     f"plan_many: query {i} is a {type(q).__name__}",
                     hint="give (start, goal) pairs, or mappings with start and goal",
                 ) from None
-            items.append({"start": start, "goal": goal})
-    return items
+            item = {"start": start, "goal": goal}
+        if owner is None:
+            raise InputError(
+                f"plan_many: query {i} has no checker",
+                hint="pass a checker, or scene Query objects (they bring their scene's)",
+            )
+        items.append(item)
+        owners.append(owner)
+    return items, owners
 
 
 def _plan_one(checker, item: dict, settings: dict, index: int):
@@ -186,9 +200,9 @@ def query_chunk(recipe: bytes, fingerprint: str, items: list, settings: dict, li
     from .._limits import set_limit
     from ..collision._replica import checker_from_recipe
     from ..collision._replica import fingerprint as fp_of
-    from ._worker import result_data
+    from ._worker import MAX_REPLICAS, result_data
 
-    chk = _REPLICAS.get(fingerprint)
+    chk = _REPLICAS.pop(fingerprint, None)
     if chk is None:
         for name, value in limits.items():
             set_limit(name, value)
@@ -196,8 +210,9 @@ def query_chunk(recipe: bytes, fingerprint: str, items: list, settings: dict, li
         if fp_of(chk) != fingerprint:
             raise RuntimeError("plan_many: the replica does not match its checker")
         _warm_up(chk, None)
-        _REPLICAS.clear()  # one robot per worker at a time keeps memory flat
-        _REPLICAS[fingerprint] = chk
+    _REPLICAS[fingerprint] = chk  # the most recent last
+    while len(_REPLICAS) > MAX_REPLICAS:
+        _REPLICAS.pop(next(iter(_REPLICAS)))
     out = []
     for index, item in items:
         r = _plan_one(chk, item, settings, index)
@@ -206,6 +221,14 @@ def query_chunk(recipe: bytes, fingerprint: str, items: list, settings: dict, li
         else:
             out.append((index, result_data(r)))
     return out
+
+
+def warm_replicas(recipes: list, limits: dict) -> int:
+    """Build (and keep) the replicas of ``recipes`` (``(pickled recipe, fingerprint)``
+    pairs) in this worker process: a Dask cluster's start-up (``client.run``)."""
+    for recipe, fp in recipes:
+        query_chunk(recipe, fp, [], {}, limits)
+    return len(_REPLICAS)
 
 
 def problem_chunk(load: Callable, problem: str, options: dict, queries: list[str] | None,
@@ -337,14 +360,18 @@ def plan_many(
 
     Parameters
     ----------
-    checker : RobotChecker, Spec or object with ``.spec``
+    checker : RobotChecker, Spec, object with ``.spec``, or None
         What every query is planned with (as :func:`~cspace_ompl.plan`'s first
         argument). Only a RobotChecker can be sent to processes; anything else
         (or ``is_valid=`` a Python function) is planned here, with one warning.
+        None: every query is a scene ``Query`` and is planned with its scene's
+        checker (queries of many scenes in one batch).
     queries : iterable
-        ``(start, goal)`` pairs, scene ``Query`` objects, or mappings with
+        ``(start, goal)`` pairs, scene ``Query`` objects (their start, goal and
+        tolerance; the planner settings are this call's), or mappings with
         ``start`` and ``goal`` and optionally ``planner, time, seed, simplify,
-        goal_tolerance, metric, params`` for that query.
+        goal_tolerance, metric, params`` for that query, and ``checker``: its own
+        checker (a batch over many worlds).
     workers : int, optional
         Local worker processes (None or 1: here, one query after another).
     dask : str, optional
@@ -376,15 +403,14 @@ def plan_many(
     from ..collision import RobotChecker
 
     _check_workers(workers, dask)
-    spec = getattr(checker, "spec", checker)
-    items = _as_items(queries, spec)
+    items, owners = _as_items(queries, checker)
     settings = {k: v for k, v in dict(planner=planner, time=time, seed=seed, simplify=simplify,
                                       goal_tolerance=goal_tolerance, metric=metric,
                                       params=params).items() if v is not None}  # fmt: skip
     bar = ProgressBar(len(items), enabled=progress)
     order = _Ordered(len(items), on_result, bar)
     remote = workers not in (None, 1) or dask is not None
-    sendable = isinstance(checker, RobotChecker) and is_valid is None
+    sendable = is_valid is None and all(isinstance(c, RobotChecker) for c in owners)
     if remote and not sendable:
         warnings.warn(
             "plan_many: the checker is not a RobotChecker and cannot be sent to worker "
@@ -393,12 +419,12 @@ def plan_many(
             stacklevel=2,
         )
     if not remote or not sendable:
-        target = checker if is_valid is None else spec
         extra = {} if is_valid is None else {"is_valid": is_valid}
         out = BatchResults()
         t1 = _time.perf_counter()
         try:
             for i, item in enumerate(items):
+                target = owners[i] if is_valid is None else getattr(owners[i], "spec", owners[i])
                 order.put(i, _plan_one(target, {**item, **extra}, settings, i))
         except KeyboardInterrupt as exc:
             exc.partial_result = order.finished()
@@ -407,8 +433,15 @@ def plan_many(
         out.extend(order.results)
         return out
     if dask is None:
-        return _plan_pool(checker, items, settings, workers, order, recheck)
-    return _plan_dask(checker, items, settings, dask, order, chunk, recheck)
+        return _plan_pool(owners, items, settings, workers, order, recheck)
+    return _plan_dask(owners, items, settings, dask, order, chunk, recheck)
+
+
+def _distinct(owners: list) -> list:
+    seen: dict[int, Any] = {}
+    for c in owners:
+        seen.setdefault(id(c), c)
+    return list(seen.values())
 
 
 class BatchResults(list):
@@ -431,20 +464,26 @@ class BatchResults(list):
 PIPELINE = 2
 
 
-def _plan_pool(checker, items, settings, workers, order: _Ordered, recheck) -> BatchResults:
+def _plan_pool(owners, items, settings, workers, order: _Ordered, recheck) -> BatchResults:
     """The queries over the warm pool's workers, one query per message, each worker
-    sent the next as soon as it answers (:mod:`._pool`)."""
+    sent the next as soon as it answers (:mod:`._pool`). Every checker's replicas
+    are built before the clock starts (start-up)."""
+    import contextlib
     from multiprocessing.connection import wait
 
     from ._pool import abandon, get_pool, next_task
 
     pool = get_pool()
     out = BatchResults()
-    with pool.lock, checker.pinned("plan_many()"):
+    checkers = _distinct(owners)
+    with pool.lock, contextlib.ExitStack() as pins:
+        for c in checkers:
+            pins.enter_context(c.pinned("plan_many()"))
         pool.drain()
         out.startup_s = pool.ensure(workers)
         handles = pool.alive()[:workers]
-        out.startup_s += pool.prepare(handles, checker)
+        for c in checkers:
+            out.startup_s += pool.prepare(handles, c)
         t1 = _time.perf_counter()
         queue = iter(range(len(items)))
         running: dict[int, tuple[int, Any]] = {}  # task -> (query index, handle)
@@ -457,7 +496,7 @@ def _plan_pool(checker, items, settings, workers, order: _Ordered, recheck) -> B
             i = next(queue, None)
             if i is None:
                 return
-            key, sync = pool.sync_for(h, checker)
+            key, sync = pool.sync_for(h, owners[i])
             task = next_task()
             if not h.send(("plan", task, key, sync, {**settings, **items[i]}, None)):
                 lost(i, f"worker {h.pid} died")
@@ -493,7 +532,7 @@ def _plan_pool(checker, items, settings, workers, order: _Ordered, recheck) -> B
                         kind = "InternalError" if isinstance(err, str) else type(err).__name__
                         order.put(i, BatchError(i, str(err), kind, internal))
                     else:
-                        order.put(i, _from_data(checker, i, msg[2], recheck))
+                        order.put(i, _from_data(owners[i], i, msg[2], recheck))
                     send_next(h)
         except BaseException as exc:
             for task, (_i, h) in running.items():  # stop what runs, drop what waits
@@ -507,8 +546,10 @@ def _plan_pool(checker, items, settings, workers, order: _Ordered, recheck) -> B
     return out
 
 
-def _plan_dask(checker, items, settings, dask, order: _Ordered, chunk, recheck):
-    """The queries in chunks on a Dask cluster (the executor of ``compare``)."""
+def _plan_dask(owners, items, settings, dask, order: _Ordered, chunk, recheck):
+    """The queries in chunks on a Dask cluster (the executor of ``compare``); a chunk
+    holds queries of one checker, and carries its recipe."""
+    import contextlib
     import pickle
 
     from .._limits import _OVERRIDES
@@ -516,15 +557,34 @@ def _plan_dask(checker, items, settings, dask, order: _Ordered, chunk, recheck):
 
     executor = _executor(None, dask)
     n_workers = _dask_workers(executor)
-    recipe = pickle.dumps(checker_recipe(checker))
-    fp = fingerprint(checker)
-    chunks = _chunks(len(items), n_workers, chunk)
-    tasks = [dict(recipe=recipe, fingerprint=fp, items=[(i, items[i]) for i in r],
-                  settings=settings, limits=dict(_OVERRIDES)) for r in chunks]  # fmt: skip
+    recipes = {id(c): (pickle.dumps(checker_recipe(c)), fingerprint(c)) for c in _distinct(owners)}
+    chunks = []
+    for r in _chunks(len(items), n_workers, chunk):  # cut again where the checker changes
+        start = r.start
+        for i in range(r.start + 1, r.stop):
+            if owners[i] is not owners[i - 1]:
+                chunks.append(range(start, i))
+                start = i
+        chunks.append(range(start, r.stop))
+    tasks = []
+    for r in chunks:
+        recipe, fp = recipes[id(owners[r.start])]
+        tasks.append(dict(recipe=recipe, fingerprint=fp, items=[(i, items[i]) for i in r],
+                          settings=settings, limits=dict(_OVERRIDES)))  # fmt: skip
 
     def on_chunk(_done, _total, _k, rows) -> None:
         for index, data in rows:
-            order.put(index, _from_data(checker, index, data, recheck))
+            order.put(index, _from_data(owners[index], index, data, recheck))
+
+    out = BatchResults()
+    t0 = _time.perf_counter()
+    client = getattr(executor, "client", None)
+    if client is not None:  # every worker builds every replica once, before the clock
+        try:
+            client.run(warm_replicas, list(recipes.values()), dict(_OVERRIDES))
+        except Exception:  # a worker without cspace_ompl: its tasks say so, as rows
+            pass
+    out.startup_s = _time.perf_counter() - t0
 
     def on_failure(task, exc):
         from ..bench.compare import internal_error_message
@@ -532,11 +592,11 @@ def _plan_dask(checker, items, settings, dask, order: _Ordered, chunk, recheck):
         msg = internal_error_message(exc) if not isinstance(exc, CspaceError) else str(exc)
         return [(i, ("error", msg, type(exc).__name__, True)) for i, _ in task["items"]]
 
-    out = BatchResults()
     t1 = _time.perf_counter()
-    with executor:
-        with checker.pinned("plan_many()"):
-            outcome = executor.run(query_chunk, tasks, on_result=on_chunk, on_failure=on_failure)
+    with executor, contextlib.ExitStack() as pins:
+        for c in _distinct(owners):
+            pins.enter_context(c.pinned("plan_many()"))
+        outcome = executor.run(query_chunk, tasks, on_result=on_chunk, on_failure=on_failure)
     out.wall_s = _time.perf_counter() - t1
     if outcome.partial and outcome.error is None:  # Ctrl-C: the workers are stopped
         exc = KeyboardInterrupt()

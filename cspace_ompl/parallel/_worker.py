@@ -51,7 +51,7 @@ from typing import Any
 __all__ = ["MAX_REPLICAS", "boot", "result_data", "worker_main"]
 
 #: Replicas a worker keeps (least recently used first out).
-MAX_REPLICAS = 8
+MAX_REPLICAS = 32
 
 
 def _die_with_parent() -> None:
