@@ -138,7 +138,15 @@ _LAZY = {
 }
 
 
+#: Subpackages reachable as attributes before anything imported them (``co.parallel``).
+_SUBPACKAGES = ("parallel",)
+
+
 def __getattr__(name: str):
+    if name in _SUBPACKAGES:
+        import importlib
+
+        return importlib.import_module(f".{name}", __name__)
     if name in _LAZY:
         import importlib
 

@@ -38,3 +38,8 @@ def start_pool(checker, workers: int = 1) -> float:
     with pool.lock:
         t = pool.ensure(workers)
         return t + pool.prepare(pool.alive()[:workers], checker)
+
+
+from .._api_guard import guard_namespace  # noqa: E402
+
+guard_namespace(globals(), __all__)  # wrong argument types -> InputError

@@ -416,7 +416,7 @@ def plan_many(
             "plan_many: the checker is not a RobotChecker and cannot be sent to worker "
             f"processes; planning the {len(items)} queries here, one after another",
             RuntimeWarning,
-            stacklevel=2,
+            stacklevel=3,  # plan_many, the API guard, the caller
         )
     if not remote or not sendable:
         extra = {} if is_valid is None else {"is_valid": is_valid}

@@ -176,6 +176,23 @@ def attempt_settings(k: int, kw: dict, checker, goal) -> dict:
     return out
 
 
+def _check_early(kw: dict) -> None:
+    """plan()'s own checks of the planner, metric, seed and parameters, up front."""
+    from ..planning._params import check_arguments, check_seed
+    from ..planning._registry import get_planner
+
+    planner = kw.get("planner") or "RRTConnect"
+    simplify = True if kw.get("simplify") is None else kw["simplify"]
+    check_arguments(planner, kw.get("metric") or "wrapped", simplify,
+                    kw.get("goal_tolerance"), kw.get("resolution"), kw.get("params"))  # fmt: skip
+    get_planner(planner)
+    check_seed(kw.get("seed"))
+    if kw.get("metric") is not None:
+        from ..spaces._spec import _check_metric
+
+        _check_metric(kw["metric"])
+
+
 def plan_portfolio(space, start, goal, is_valid, *, portfolio, deterministic, **kw):
     """:func:`~cspace_ompl.plan` with ``portfolio=N`` (see the module docstring)."""
     from ..planning import _plan
@@ -188,6 +205,7 @@ def plan_portfolio(space, start, goal, is_valid, *, portfolio, deterministic, **
             hint="give seed=..., e.g. seed=1",
         )
     kw["time"] = check_time(1.0 if kw.get("time") is None else kw["time"])
+    _check_early(kw)  # before any worker is started for a call that cannot run
     checker = _robot_checker(space, is_valid, kw.get("check_motion"))
     if n > 1 and (checker is None or kw.get("path_constraints") is not None):
         why = (
@@ -196,7 +214,7 @@ def plan_portfolio(space, start, goal, is_valid, *, portfolio, deterministic, **
             else "its checker is not a RobotChecker and cannot be sent to worker processes"
         )
         warnings.warn(f"plan(portfolio={n}): {why}; planning attempt 0 only, here",
-                      RuntimeWarning, stacklevel=4)  # fmt: skip
+                      RuntimeWarning, stacklevel=5)  # fmt: skip
         n = 1
     settings = [attempt_settings(k, kw, checker, goal) for k in range(n)]
     if n == 1:
