@@ -476,3 +476,44 @@ def test_plan_many_on_dask_equals_planning_here(cluster, narrow):
     for i in (0, 1, 3, 4, 5):
         assert res[i].solved == here[i].solved and np.array_equal(res[i].path, here[i].path)
         assert validate_path(chk, res[i].path).valid
+
+
+def test_plan_command_on_dask_streams_the_serial_rows(cluster):
+    problems = [str(SCENES / n) for n in ("2r_seam.yaml", "2r_narrow.yaml", "3r_seam.yaml")]
+
+    def rows(*extra):
+        r = subprocess.run(
+            [sys.executable, "-m", "cspace_ompl.cli", "plan", *problems, "--json", *extra],
+            capture_output=True, text=True, cwd=ROOT, timeout=300,
+        )  # fmt: skip
+        assert r.returncode == 0, r.stderr
+        out = [json.loads(x) for x in r.stdout.splitlines()]
+        for row in out:
+            for k in ("plan_time_s", "simplify_time_s", "total_time_s"):
+                row.pop(k)
+        return out
+
+    assert rows("--dask", cluster.scheduler_address) == rows()
+
+
+def test_ctrl_c_during_plan_with_workers_leaves_no_orphans():
+    scenes = [str(SCENES / "2r_unsolvable.yaml")] * 30
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cspace_ompl.cli", "plan", *scenes, "--json", "--time", "1.0",
+         "--workers", "2"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT,
+        preexec_fn=default_sigint,
+    )  # fmt: skip
+    first = proc.stdout.readline()  # a row is out: the workers are running
+    assert first and json.loads(first)["problem"].endswith("2r_unsolvable.yaml")
+    children = {c.pid for c in psutil.Process(proc.pid).children(recursive=True)}
+    assert len(children) >= 2
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert 1 + len(out.splitlines()) < 30  # stopped early
+    assert "interrupted" in err and "Traceback" not in err and "leaked" not in err
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and any(_running(p) for p in children):
+        time.sleep(0.1)
+    assert not any(_running(p) for p in children), "orphan worker processes"

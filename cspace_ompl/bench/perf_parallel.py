@@ -19,10 +19,15 @@ Run after the single-attempt plans, on the same problems and seeds:
   wall-clock outcomes.
 * ``pool_overhead_ms`` -- median over :data:`OVERHEAD_CALLS` calls of the wall
   time of ``plan(..., portfolio=2)`` minus the median of ``portfolio=1`` calls
-  with the same seeds (interleaved), on a warm pool; ``pool_overhead_direct_ms``
-  is the median of (call wall time − attempt 0's own time) of the portfolio
-  calls, and ``pool_overhead_cpu_ms`` the median CPU time this process spent
-  in a portfolio call beyond attempt 0's own thread.
+  with the same seeds (interleaved), on a warm pool, on the perf problem with
+  the quickest plans (where attempt 0 mostly answers before the workers are
+  woken: ``portfolio2_workers_started`` counts the calls that woke them).
+  ``pool_overhead_eager_ms`` is the same with every attempt started at once
+  (``HEDGE_CPU_S = 0``: the pool's full cost: dispatch, replica check, a second
+  planner competing for the cores); of those calls, ``pool_overhead_direct_ms``
+  is the median of (call wall time − attempt 0's own time) and
+  ``pool_overhead_cpu_ms`` the median CPU time this process spent beyond attempt
+  0's own thread.
 * ``pool_startup_s`` -- the first portfolio call's start-up: worker processes and
   their robot replicas (reported apart from every plan time).
 * ``plan_many_speedup`` -- the perf queries × :data:`PLAN_MANY_SEEDS` seeds with
@@ -132,32 +137,48 @@ def _portfolio(problems, plan_time, plan_seeds, per_problem) -> dict:
 
 
 def _overhead(problems, plan_time) -> dict:
-    """Paired portfolio=1 / portfolio=2 calls on the problem with the quickest plans."""
+    """Paired portfolio=1 / portfolio=2 calls on the problem with the quickest plans:
+    as shipped (the workers start after attempt 0's first 20 ms of CPU), and with
+    every attempt started at once (``HEDGE_CPU_S = 0``: the pool's full cost)."""
     from .. import plan
+    from ..parallel import _portfolio
 
     p = min(problems, key=lambda p: Path(p.path).stem != "table_objects_1")
     q, params = _query(p)
     _log(f"perf: pool overhead, {OVERHEAD_CALLS} paired calls on {Path(p.path).stem}")
-    one, two, direct, cpu_extra = [], [], [], []
+    one, two, eager, direct, cpu_extra, started = [], [], [], [], [], 0
+    hedge = _portfolio.HEDGE_CPU_S
     for s in range(1, OVERHEAD_CALLS + 1):
         kw = dict(planner="RRTConnect", time=plan_time, seed=s, goal_tolerance=q.tolerance,
                   params=params)  # fmt: skip
         t = time.perf_counter()
         plan(p.fast, q.start, q.goal, portfolio=1, **kw)
         one.append(time.perf_counter() - t)
-        t, c = time.perf_counter(), time.process_time()
+        t = time.perf_counter()
         r = plan(p.fast, q.start, q.goal, portfolio=2, **kw)
-        wall, cpu = time.perf_counter() - t, time.process_time() - c
-        two.append(wall)
+        two.append(time.perf_counter() - t)
+        started += r.extra["portfolio"]["attempts"][1]["started"]
+        _portfolio.HEDGE_CPU_S = 0.0
+        try:
+            t, c = time.perf_counter(), time.process_time()
+            r = plan(p.fast, q.start, q.goal, portfolio=2, **kw)
+            wall, cpu = time.perf_counter() - t, time.process_time() - c
+        finally:
+            _portfolio.HEDGE_CPU_S = hedge
+        eager.append(wall)
         a0 = r.extra["portfolio"]["attempts"][0]
         direct.append(wall - (a0["time_s"] or 0.0))
         cpu_extra.append(cpu - (a0["cpu_s"] or 0.0))
+    med = statistics.median
     return {
-        "pool_overhead_ms": (statistics.median(two) - statistics.median(one)) * 1e3,
-        "pool_overhead_direct_ms": statistics.median(direct) * 1e3,
-        "pool_overhead_cpu_ms": statistics.median(cpu_extra) * 1e3,
-        "portfolio1_median_ms": statistics.median(one) * 1e3,
-        "portfolio2_median_ms": statistics.median(two) * 1e3,
+        "pool_overhead_ms": (med(two) - med(one)) * 1e3,
+        "pool_overhead_eager_ms": (med(eager) - med(one)) * 1e3,
+        "pool_overhead_direct_ms": med(direct) * 1e3,
+        "pool_overhead_cpu_ms": med(cpu_extra) * 1e3,
+        "portfolio1_median_ms": med(one) * 1e3,
+        "portfolio2_median_ms": med(two) * 1e3,
+        "portfolio2_eager_median_ms": med(eager) * 1e3,
+        "portfolio2_workers_started": started,
     }
 
 
@@ -197,7 +218,8 @@ def _plan_many(problems, plan_time, dask: bool) -> dict:
     before = _worker_cpu()
     par = plan_many(None, queries, workers=2, **kw)
     after = _worker_cpu()
-    busiest = max((after[k] - before.get(k, 0.0) for k in after), default=float("nan"))
+    used = {k: after[k] - before.get(k, 0.0) for k in after}
+    busiest = max(used.values(), default=float("nan"))
     out = {
         "plan_many_speedup": t_serial / par.wall_s,
         "plan_many_speedup_cpu": cpu_serial / busiest if busiest > 0 else None,
@@ -206,6 +228,7 @@ def _plan_many(problems, plan_time, dask: bool) -> dict:
     }
     detail = {"queries": len(queries), "serial_s": t_serial, "serial_cpu_s": cpu_serial,
               "workers2_s": par.wall_s, "workers2_busiest_cpu_s": busiest,
+              "workers2_cpu_s": sorted(used.values()),
               "solved_serial": sum(r.solved for r in serial),
               "solved_workers2": sum(r.solved for r in par),
               "errors_workers2": sum(type(r).__name__ == "BatchError" for r in par)}  # fmt: skip
@@ -243,7 +266,8 @@ def parallel_lines(r: dict) -> list[str]:
         f"{r['success_rate_projected8']:.2f} (wall-clock single plans: "
         f"{r['success_rate_projected8_wall']:.2f}); invalid paths {r['portfolio_invalid_paths']}",
         f"warm pool: overhead of portfolio=2 over portfolio=1 {r['pool_overhead_ms']:.1f} ms "
-        f"(median of {OVERHEAD_CALLS}; direct {r['pool_overhead_direct_ms']:.1f} ms, CPU "
+        f"(median of {OVERHEAD_CALLS}; all attempts at once {r['pool_overhead_eager_ms']:.1f} "
+        f"ms, of which outside attempt 0 {r['pool_overhead_direct_ms']:.1f} ms, CPU "
         f"{r['pool_overhead_cpu_ms']:.1f} ms); start-up {r['pool_startup_s']:.2f} s (apart)",
         f"plan_many, {pm.get('queries')} queries: 2 workers {r['plan_many_speedup']:.2f}x one "
         f"({pm.get('serial_s', 0):.1f} s -> {pm.get('workers2_s', 0):.1f} s"

@@ -10,7 +10,7 @@
   spawn: a caller's script without an ``if __name__ == "__main__"`` guard is
   not run again in them.
 * **A Dask cluster** (``dask=ADDRESS``) gets the queries in *chunks* of
-  consecutive queries (about four per worker, so a slow chunk does not leave
+  consecutive queries (about eight per worker, so a slow chunk does not leave
   the others idle at the end), as tasks of the executor ``compare`` and
   ``bench`` use (:class:`~cspace_ompl.bench.executors.DaskExecutor`). A task
   carries the checker's recipe, and every worker process keeps the replica it
@@ -61,8 +61,10 @@ __all__ = [
     "warm_replicas",
 ]
 
-#: Chunks per worker: enough that the last chunk does not leave the others idle long.
-CHUNKS_PER_WORKER = 4
+#: Chunks per worker: enough that the last chunk does not leave the others idle long
+#: (a Dask task costs a few milliseconds; a chunk of queries that fail runs for
+#: seconds).
+CHUNKS_PER_WORKER = 8
 #: Keys of a query mapping that override the batch's settings for that query.
 QUERY_KEYS = ("start", "goal", "planner", "time", "seed", "simplify", "goal_tolerance",
               "metric", "params", "checker")  # fmt: skip
@@ -255,10 +257,7 @@ def problem_chunk(load: Callable, problem: str, options: dict, queries: list[str
     for name in [q.name for q in scene.queries] if queries is None else queries:
         try:
             res = scene.plan(name, **overrides)
-            row = result_row(problem, name, res)
-            if res.solved:
-                row["_valid"] = True  # plan() re-checked it densely in this worker
-            rows.append(row)
+            rows.append(result_row(problem, name, res))
         except Exception as exc:
             rows.append(_error_dict(problem, name, exc, internal_error_message))
     return rows
@@ -383,7 +382,7 @@ def plan_many(
     progress : bool, optional
         A progress bar on stderr (default: when stderr is a terminal).
     chunk : int, optional
-        Queries per task (default: about four tasks per worker).
+        Queries per task (default: about eight tasks per Dask worker).
     recheck : bool
         Re-check every solved path from a worker with ``validate_path`` here.
 
@@ -683,7 +682,6 @@ def plan_problems(
 
     def emit(k, rows) -> None:
         for row in rows:
-            row.pop("_valid", None)
             emitted.append(row)
             if on_row is not None:
                 on_row(row)

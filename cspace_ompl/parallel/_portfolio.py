@@ -21,9 +21,13 @@ attempts that fail on the same problems would add nothing.
   passes the parent's dense re-check (``validate_path`` on the caller's checker,
   for paths from workers) is the answer; the others are stopped at once
   (:mod:`cspace_ompl.planning._stop`), and the call returns without waiting for
-  the workers to wind down. Which attempt wins depends on timing.
-* ``deterministic=True``: every attempt runs to its own end or the limit, and the
-  answer is the lowest-numbered attempt that solved. With deterministic planners
+  the workers to wind down. Which attempt wins depends on timing. The workers'
+  attempts start once attempt 0 has used :data:`HEDGE_CPU_S` (20 ms) of CPU time
+  without an answer: a quick query never wakes them (on a machine shared with
+  other work they would take CPU from it), and a hard one loses 20 ms of its
+  limit. Their entries say ``started: False`` when they were not needed.
+* ``deterministic=True``: every attempt starts at once and runs to its own end or
+  the limit, and the answer is the lowest-numbered attempt that solved. With deterministic planners
   (RRTConnect, RRT, the KPIECE family...) and a seed, the answer is the same path
   on any machine and in any process, *unless an attempt solves right at the time
   limit*: whether it made it depends on the machine's speed, as for a single
@@ -33,7 +37,7 @@ attempts that fail on the same problems would add nothing.
 (its number, or None), ``mode``, ``startup_s`` (starting workers and building
 replicas before the query's clock started; 0 on a warm pool), and ``attempts``
 -- one entry per attempt: ``attempt, planner, seed, params, where`` ("here" or
-"worker PID"), ``solved, status, time_s, cpu_s, lost`` (its worker died: the
+"worker PID"), ``started, solved, status, time_s, cpu_s, lost`` (its worker died: the
 query goes on with the others), ``sync`` (what the worker's replica needed before
 it planned: None, ``"update"`` -- the world's edits since its last attempt -- or
 ``"recipe"``: rebuilt) and ``error`` (None for an attempt stopped
@@ -68,6 +72,12 @@ MAX_PORTFOLIO = 64
 #: Seconds past the deadline a worker's answer is waited for before its attempt
 #: counts as lost (a worker stuck in a check longer than that is broken).
 ANSWER_GRACE_S = 10.0
+#: First wins: attempts 1..N-1 start once attempt 0 has used this much CPU time
+#: without an answer (or a tenth of the limit of wall time has passed), so a quick
+#: query never wakes the workers: on a shared machine they would take CPU from it.
+#: CPU time, not wall time, so the rule is the same on a loaded machine. 0: start
+#: them with attempt 0. The deterministic mode always starts them together.
+HEDGE_CPU_S = 0.02
 
 
 @dataclass(frozen=True)
@@ -219,8 +229,8 @@ def plan_portfolio(space, start, goal, is_valid, *, portfolio, deterministic, **
     settings = [attempt_settings(k, kw, checker, goal) for k in range(n)]
     if n == 1:
         res = _plan.plan(space, start, goal, is_valid, **settings[0])
-        res.extra["portfolio"] = _info(settings, [_Outcome(where="here", res=res)], 0 if
-                                       res.solved else None, det, 0.0)  # fmt: skip
+        res.extra["portfolio"] = _info(settings, [_Outcome(where="here", res=res, started=True)],
+                                       0 if res.solved else None, det, 0.0)  # fmt: skip
         return res
     from ._pool import get_pool
 
@@ -252,6 +262,7 @@ class _Outcome:
     task: int | None = None
     cpu_s: float | None = None  # the attempt's CPU seconds (its thread, or its worker)
     sync: str | None = None  # what its replica needed first: None, "update" or "recipe"
+    started: bool = False  # a worker's attempt was sent (not when attempt 0 was quick)
 
 
 def _solved(o: _Outcome) -> bool:
@@ -266,7 +277,7 @@ class _Run:
     def __init__(self, pool, handles, checker, start, goal, settings, det) -> None:
         self.pool, self.handles, self.checker = pool, handles, checker
         self.start, self.goal, self.settings, self.det = start, goal, settings, det
-        self.outcomes = [_Outcome(where="here")] + [
+        self.outcomes = [_Outcome(where="here", started=True)] + [
             _Outcome(where=f"worker {h.pid}") for h in handles
         ]
         self.winner: int | None = None
@@ -292,35 +303,65 @@ class _Run:
                 wake.send(b"x")
 
     # -- the call ----------------------------------------------------------------------
-    def run(self):
-        from ..planning._stop import StopToken
+    def _dispatch(self, by_conn: dict, deadline: float) -> None:
+        """Send attempts 1..N-1 to their workers (each replica brought up to date first)."""
         from ._pool import next_task
 
-        self.t_begin = _time.perf_counter()
-        limit = self.settings[0]["time"]
-        deadline = _time.monotonic() + limit
-        by_conn = {}
         for k, h in enumerate(self.handles, start=1):
             key, sync = self.pool.sync_for(h, self.checker)
             task = next_task()
             kwargs = {name: v for name, v in self.settings[k].items() if name != "time"}
             kwargs.update(start=self.start, goal=self.goal)
             o = self.outcomes[k]
-            o.task = task
+            o.task, o.started = task, True
             o.sync = None if sync is None else ("recipe" if "recipe" in sync else "update")
             if h.send(("plan", task, key, sync, kwargs, deadline)):
                 h.busy = task
                 by_conn[h.conn] = (k, h)
             else:
                 o.lost, o.done = True, True
+                o.error = f"worker {h.pid} died"
+
+    def _hedge(self, wake_r, cpu0: float, limit: float) -> bool:
+        """Wait until attempt 0 has used :data:`HEDGE_CPU_S` of CPU (or a tenth of the
+        limit of wall time has passed); True if it finished first."""
+        from multiprocessing.connection import wait
+
+        wall_cap = self.t_begin + max(HEDGE_CPU_S, 0.1 * limit)
+        while True:
+            used = _time.process_time() - cpu0
+            left = min(HEDGE_CPU_S - used, wall_cap - _time.perf_counter())
+            if left <= 0:
+                return False
+            if wait([wake_r], timeout=max(left, 1e-3)):
+                return True
+
+    def run(self):
+        from ..planning._stop import StopToken
+
+        self.t_begin = _time.perf_counter()
+        limit = self.settings[0]["time"]
+        deadline = _time.monotonic() + limit
+        by_conn: dict = {}
+        hedge = not self.det and HEDGE_CPU_S > 0
+        if not hedge:
+            self._dispatch(by_conn, deadline)
         token = StopToken()
         wake_r, wake_w = socket.socketpair()
         left = max(limit - (_time.perf_counter() - self.t_begin), 1e-3)
         thread = threading.Thread(target=self._local, args=(token, wake_w, left),
                                   name="cspace-ompl-portfolio-attempt-0", daemon=True)  # fmt: skip
+        cpu0 = _time.process_time()
         thread.start()
+        local_done = False
         try:
-            self._wait(by_conn, wake_r, token, deadline)
+            if hedge:
+                local_done = self._hedge(wake_r, cpu0, limit)
+                if local_done and _solved(self.outcomes[0]):
+                    self.winner = 0  # quick: the workers were never woken
+                else:
+                    self._dispatch(by_conn, deadline)
+            self._wait(by_conn, wake_r, token, deadline, local_done)
         except BaseException:
             self._stop_all(token, by_conn)
             thread.join()
@@ -341,9 +382,8 @@ class _Run:
             self.winner = 0
         return self._result()
 
-    def _wait(self, by_conn, wake_r, token, deadline) -> None:
+    def _wait(self, by_conn, wake_r, token, deadline, local_done: bool) -> None:
         pending = dict(by_conn)
-        local_done = False
         give_up = deadline + ANSWER_GRACE_S
         while pending or not local_done:
             if self.winner is not None and local_done and not self.det:
@@ -468,6 +508,7 @@ def _info(settings, outcomes, winner, det, startup) -> dict[str, Any]:
             "status": None if res is None else res["status"],
             "time_s": None if res is None else res["total_time_s"],
             "cpu_s": o.cpu_s,
+            "started": o.started,
             "lost": o.lost,
             "sync": o.sync,
             "error": None if err is None else str(err),
