@@ -10,11 +10,13 @@
   spawn: a caller's script without an ``if __name__ == "__main__"`` guard is
   not run again in them.
 * **A Dask cluster** (``dask=ADDRESS``) gets the queries in *chunks* of
-  consecutive queries (about eight per worker, so a slow chunk does not leave
-  the others idle at the end), as tasks of the executor ``compare`` and
-  ``bench`` use (:class:`~cspace_ompl.bench.executors.DaskExecutor`). A task
-  carries the checker's recipe, and every worker process keeps the replica it
-  built (by fingerprint), so a worker loads each robot once.
+  consecutive queries of one checker, *guided* (each a quarter of the queries
+  left per worker, so the last tasks are single queries and no worker idles long
+  at the end), as tasks of the executor ``compare`` and ``bench`` use
+  (:class:`~cspace_ompl.bench.executors.DaskExecutor`). A task carries the
+  checker's recipe; every Dask worker builds each replica once, before the clock
+  (one start-up task per worker), keeps it, and hands its chunks to a planning
+  process of its own (:data:`DASK_ISOLATE`).
 * **Problem files** (the ``plan`` command with ``--workers N`` or ``--dask``)
   travel as paths, one task per problem, through the same executors as
   ``compare`` (:func:`plan_problems`), and are loaded once per worker.
@@ -61,10 +63,8 @@ __all__ = [
     "warm_replicas",
 ]
 
-#: Chunks per worker: enough that the last chunk does not leave the others idle long
-#: (a Dask task costs a few milliseconds; a chunk of queries that fail runs for
-#: seconds).
-CHUNKS_PER_WORKER = 8
+#: Guided chunks (see ``_chunks``): a chunk is 1/(this x workers) of the queries left.
+CHUNKS_PER_WORKER = 4
 #: Keys of a query mapping that override the batch's settings for that query.
 QUERY_KEYS = ("start", "goal", "planner", "time", "seed", "simplify", "goal_tolerance",
               "metric", "params", "checker")  # fmt: skip
@@ -191,18 +191,22 @@ _SCENES: dict[tuple, Any] = {}
 _MODELS: list = []
 
 
-def query_chunk(recipe: bytes, fingerprint: str, items: list, settings: dict, limits: dict):
-    """The task of one chunk in a worker: ``[(index, result data or error tuple)]``.
+#: A Dask task hands its chunk to a planning process of its own (this worker
+#: process's warm pool, one process) instead of planning in the task's thread:
+#: there, the Dask worker's event-loop threads take the GIL from OMPL's callbacks,
+#: and plans ran about twice as slow on the loaded 2-core machine (48 perf queries
+#: on 2 workers: 8.4 s against 4.1 s of plan time per worker).
+DASK_ISOLATE = True
 
-    ``recipe`` is the pickled checker recipe; the replica is built once per process
-    and proven equal to the caller's checker by its fingerprint.
-    """
+
+def _replica(recipe: bytes, fingerprint: str, limits: dict):
+    """This process's replica of a recipe (built once, kept by fingerprint)."""
     import pickle
 
     from .._limits import set_limit
     from ..collision._replica import checker_from_recipe
     from ..collision._replica import fingerprint as fp_of
-    from ._worker import MAX_REPLICAS, result_data
+    from ._worker import MAX_REPLICAS
 
     chk = _REPLICAS.pop(fingerprint, None)
     if chk is None:
@@ -215,21 +219,49 @@ def query_chunk(recipe: bytes, fingerprint: str, items: list, settings: dict, li
     _REPLICAS[fingerprint] = chk  # the most recent last
     while len(_REPLICAS) > MAX_REPLICAS:
         _REPLICAS.pop(next(iter(_REPLICAS)))
+    return chk
+
+
+def query_chunk(recipe: bytes, fingerprint: str, items: list, settings: dict, limits: dict):
+    """The task of one chunk in a worker: ``[(index, result data or error tuple)]``.
+
+    ``recipe`` is the pickled checker recipe; the replica is built once per process
+    and proven equal to the caller's checker by its fingerprint. With
+    :data:`DASK_ISOLATE` the queries are planned by this process's own pool worker.
+    """
+    from ._worker import result_data
+
+    chk = _replica(recipe, fingerprint, limits)
+    if DASK_ISOLATE and items:
+        n = len(items)
+        order = _Ordered(n, None, ProgressBar(n, enabled=False))
+        results = _plan_pool([chk] * n, [item for _, item in items], settings, 1, order, False)
+    else:
+        results = [_plan_one(chk, item, settings, index) for index, item in items]
     out = []
-    for index, item in items:
-        r = _plan_one(chk, item, settings, index)
+    for (index, _), r in zip(items, results):
         if isinstance(r, BatchError):
             out.append((index, ("error", r.error, r.error_type, r.internal)))
         else:
-            out.append((index, result_data(r)))
+            data = result_data(r)
+            data["extra"].pop("portfolio", None)
+            out.append((index, data))
     return out
 
 
 def warm_replicas(recipes: list, limits: dict) -> int:
     """Build (and keep) the replicas of ``recipes`` (``(pickled recipe, fingerprint)``
-    pairs) in this worker process: a Dask cluster's start-up (``client.run``)."""
-    for recipe, fp in recipes:
-        query_chunk(recipe, fp, [], {}, limits)
+    pairs) in this worker process, and its planning process's copies of them: a Dask
+    cluster's start-up, one task per worker."""
+    chks = [_replica(recipe, fp, limits) for recipe, fp in recipes]
+    if DASK_ISOLATE:
+        from ._pool import get_pool
+
+        pool = get_pool()
+        with pool.lock:
+            pool.ensure(1)
+            for chk in chks:
+                pool.prepare(pool.alive()[:1], chk)
     return len(_REPLICAS)
 
 
@@ -290,8 +322,16 @@ def _error_dict(problem, query, exc, internal_message) -> dict:
 
 # -- the caller's side ---------------------------------------------------------------
 def _chunks(n: int, workers: int, chunk: int | None) -> list[range]:
-    size = chunk or max(1, math.ceil(n / (CHUNKS_PER_WORKER * max(1, workers))))
-    return [range(i, min(n, i + size)) for i in range(0, n, size)]
+    """Consecutive ranges of the n queries: ``chunk`` each, or *guided*: each chunk a
+    ``1/(CHUNKS_PER_WORKER·workers)`` share of the queries still left (at least one),
+    so the first tasks are large and the last ones single queries, and no worker
+    waits long at the end for another's slow chunk."""
+    out, i = [], 0
+    while i < n:
+        size = chunk or max(1, math.ceil((n - i) / (CHUNKS_PER_WORKER * max(1, workers))))
+        out.append(range(i, min(n, i + size)))
+        i += size
+    return out
 
 
 def _check_workers(workers, dask) -> None:
@@ -382,7 +422,8 @@ def plan_many(
     progress : bool, optional
         A progress bar on stderr (default: when stderr is a terminal).
     chunk : int, optional
-        Queries per task (default: about eight tasks per Dask worker).
+        Queries per Dask task (default: guided, each a quarter of the queries left
+        per worker).
     recheck : bool
         Re-check every solved path from a worker with ``validate_path`` here.
 
@@ -580,7 +621,12 @@ def _plan_dask(owners, items, settings, dask, order: _Ordered, chunk, recheck):
     client = getattr(executor, "client", None)
     if client is not None:  # every worker builds every replica once, before the clock
         try:
-            client.run(warm_replicas, list(recipes.values()), dict(_OVERRIDES))
+            futures = [
+                client.submit(warm_replicas, list(recipes.values()), dict(_OVERRIDES),
+                              workers=[w], allow_other_workers=False, pure=False)
+                for w in client.scheduler_info()["workers"]
+            ]  # fmt: skip
+            client.gather(futures)
         except Exception:  # a worker without cspace_ompl: its tasks say so, as rows
             pass
     out.startup_s = _time.perf_counter() - t0
