@@ -38,6 +38,7 @@ EXTRAS: dict[str, tuple[str, str]] = {
     "viser": ("view", "viser"),
     "websockets": ("view", "websockets"),
     "playwright": ("view", "playwright"),
+    "psutil": ("bench", "psutil"),
 }
 
 _F = TypeVar("_F", bound=Callable)

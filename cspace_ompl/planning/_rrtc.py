@@ -322,9 +322,10 @@ def solve(q, ss, ospace, checks) -> tuple[str, bool, float]:
     """Plan query ``q`` (prepared by ``plan()``) until it is solved or the deadline:
     ``(status, exact, planning seconds)``; the path is left in ``q.own_path`` (the
     exact solution, or an approximate one, or None)."""
-    from . import _forest
+    from . import _forest, _stop
 
     planner = q.own_planner
+    token = _stop.active()  # a portfolio's losing attempt is stopped (planning/_stop.py)
     spec, si = q.spec, ss.getSpaceInformation()
     geo = _Metric(spec, q.metric)
     extend = geo.extend_function()
@@ -350,6 +351,8 @@ def solve(q, ss, ospace, checks) -> tuple[str, bool, float]:
     iterations = 0
     found = None
     while clock() < deadline:
+        if token is not None and token.stopped:
+            break
         if iterations and (not balance or abs(grown.n - other.n) / grown.n < balance):
             grow_start = not grow_start
         iterations += 1
