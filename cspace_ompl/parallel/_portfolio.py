@@ -103,24 +103,26 @@ class Attempt:
 
 
 #: The default attempts (attempt k uses entry k mod len; entry 0 is the caller's
-#: own settings). Chosen on the perf scenes with benchmarks/bench_portfolio_variants.py
-#: (14 problems x 3 seeds, success by 1 s of CPU): RRTConnect alone 0.81; BKPIECE1
-#: alone 0.90 and slow where RRTConnect is quick, but it solves shelves and cages
-#: that RRTConnect's seeds miss, so the pair reaches 0.90 (another RRTConnect seed:
-#: 0.88); RRTConnect with half the range adds most to that pair (0.93).
+#: own settings). Chosen on the perf scenes (14 problems x 8 seeds, success by 1 s of
+#: CPU, ``benchmarks/bench_tail.py``): OMPL's RRTConnect alone 0.87; beside it the
+#: chance that one of two solves is 0.977 with CompiledRRTConnect (our own, balanced
+#: trees: 0.97 alone, cage 0.81 where RRTConnect has 0.31), 0.931 with BKPIECE1 and
+#: 0.910 with another RRTConnect seed. CompiledRRTConnect at 1.5x the robot's range
+#: fails on other cage seeds than at its default (the pair 0.993); BKPIECE1 solves the
+#: thin shelf where the RRTConnect trees do not. Then range scales and seeds.
 PORTFOLIO: tuple[Attempt, ...] = (
     Attempt(),
+    Attempt(planner="CompiledRRTConnect"),
+    Attempt(planner="CompiledRRTConnect", range_scale=1.5),
     Attempt(planner="BKPIECE1"),
     Attempt(range_scale=0.5),
     Attempt(range_scale=2.0),
     Attempt(planner="BKPIECE1", range_scale=0.5),
-    Attempt(range_scale=0.3),
-    Attempt(),
     Attempt(planner="LBKPIECE1"),
 )
 
 #: Planners with a ``range`` setter (a range scale applies to them).
-_HAS_RANGE = {"RRT", "RRTConnect", "KPIECE1", "BKPIECE1", "LBKPIECE1", "RRTstar",
+_HAS_RANGE = {"RRT", "RRTConnect", "CompiledRRTConnect", "KPIECE1", "BKPIECE1", "LBKPIECE1", "RRTstar",
               "InformedRRTstar", "SORRTstar"}  # fmt: skip
 
 

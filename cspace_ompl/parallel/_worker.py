@@ -233,9 +233,10 @@ def worker_main(conn) -> None:
     try:
         # what every attempt needs: OMPL, the planning modules, the kernels
         from ..collision._provider import kernels
-        from ..planning import _callbacks, _plan  # noqa: F401
+        from ..planning import _callbacks, _plan, _rrtc  # noqa: F401
 
         kernels()
+        _rrtc.warm_up()  # PORTFOLIO's CompiledRRTConnect attempts: numba loads before any query
         conn.send(("ready", os.getpid(), time.perf_counter() - t0))
     except Exception as exc:  # pragma: no cover - reported by the parent as a start-up error
         conn.send(("broken", os.getpid(), f"{type(exc).__name__}: {exc}"))
