@@ -20,8 +20,8 @@ Subpackages: :mod:`~cspace_ompl.topology` (numpy reference maths per manifold),
 :mod:`~cspace_ompl.collision`, :mod:`~cspace_ompl.scene`, :mod:`~cspace_ompl.planning`.
 Heavy modules (OMPL, FCL, yourdfpy, matplotlib) are imported on first use:
 ``load_robot``, ``load_scene``, ``RobotChecker``, ``World``, ``Obstacle``, ``PointCloud``,
-``OctoMap``,
-``plan`` and ``PoseGoal`` are exported lazily. The component classes are
+``OctoMap``, ``plan``, ``PoseGoal`` and ``cartesian_path`` are exported lazily. The
+component classes are
 ``CircleComponent``, ``SE2Component``...; the short names ``Circle``, ``SE2``...
 are deprecated aliases (one warning each).
 """
@@ -65,6 +65,7 @@ __all__ = [
     "CliError",
     "Component",
     "CspaceError",
+    "Delta",
     "GeometryError",
     "InputError",
     "IntervalComponent",
@@ -88,6 +89,7 @@ __all__ = [
     "World",
     "__version__",
     "box",
+    "cartesian_path",
     "circle",
     "ik",
     "interval",
@@ -105,7 +107,7 @@ __all__ = [
 
 from ._api_guard import guard_namespace
 
-guard_namespace(globals(), __all__)  # wrong argument types -> InputError
+guard_namespace(globals(), __all__)  # a call that does not fit a signature -> InputError
 
 _LAZY = {
     "plan": ("planning", "plan"),
@@ -114,6 +116,8 @@ _LAZY = {
     "AnyGoal": ("planning", "AnyGoal"),
     "PathConstraint": ("planning", "PathConstraint"),
     "ik": ("ik", "ik"),
+    "cartesian_path": ("cartesian", "cartesian_path"),
+    "Delta": ("cartesian", "Delta"),
     "PlanResult": ("planning", "PlanResult"),
     "planner_names": ("planning", "planner_names"),
     "OmplSpace": ("spaces._ompl_space", "OmplSpace"),

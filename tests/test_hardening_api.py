@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib
 import inspect
+import re
 import threading
 import time
 import warnings
@@ -11,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from wallclock import promise, wall_bound
 
 import cspace_ompl as co
 from cspace_ompl import _limits
@@ -59,8 +61,9 @@ def _arity(fn) -> int:
     return max(1, len(params))
 
 
-def test_public_api_walk_with_wrong_types_raises_only_cspace_errors():
+def test_public_api_walk_with_wrong_types_raises_only_cspace_errors(tmp_path, monkeypatch):
     """Every public callable, called with wrong types at every position."""
+    monkeypatch.chdir(tmp_path)  # a call that takes "abc" as a path writes it here
     from cspace_ompl.planning import PLANNERS
 
     leaks = []
@@ -82,6 +85,7 @@ def test_public_api_walk_with_wrong_types_raises_only_cspace_errors():
     PLANNERS.clear()
     PLANNERS.update(registry)
     _limits.reset_limits()
+    print(f"\nAPI walk: {calls} calls")
     assert calls > 3000
     assert not leaks, "\n".join(leaks[:30])
 
@@ -132,7 +136,8 @@ def test_time_above_the_cap_is_clamped_with_one_warning():
             res = co.plan(spec, [0, 0], [1, 1], time=1e308, seed=1)
     finally:
         _limits.reset_limits()
-    assert res.solved and res.total_time_s < 3.5
+    # the clamped 3 s limit (with the scheduling margin of wallclock.py), not 1e308 s
+    assert res.solved and res.total_time_s < wall_bound(promise(3.0))
     msgs = [str(w.message) for w in caught]
     assert len(msgs) == 1 and "above the 3 s cap" in msgs[0]
 
@@ -140,7 +145,10 @@ def test_time_above_the_cap_is_clamped_with_one_warning():
 def test_a_slow_start_check_ends_the_query_within_its_time():
     spec = co.torus(2)
 
+    checks = []
+
     def slow(q):
+        checks.append(1)
         time.sleep(0.4)
         return True
 
@@ -149,7 +157,8 @@ def test_a_slow_start_check_ends_the_query_within_its_time():
     took = time.perf_counter() - t0
     assert not res.solved
     assert res.status == "time limit reached while checking the start"
-    assert took < 0.4 + 0.3  # one check, not the start and the goal and a plan
+    assert len(checks) == 1  # one check, not the start and the goal and a plan
+    assert took < wall_bound(0.4 + promise(0.2))  # that check, then the plan's promise
 
     calls = []
 
@@ -234,10 +243,10 @@ def test_an_alias_bomb_is_refused_in_milliseconds():
     for k in range(1, 10):
         lines.append(f"a{k}: &a{k} [" + ",".join([f"*a{k - 1}"] * 10) + "]")
     text = "\n".join(lines) + "\n"
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # CPU time: a loaded machine does not stretch it
     with pytest.raises(SceneError, match="alias"):
         _load(text)
-    assert time.perf_counter() - t0 < 0.5  # 1e10 leaves, refused after a few dozen nodes
+    assert time.process_time() - t0 < 0.5  # 1e10 leaves, refused after a few dozen nodes
 
 
 def test_recursive_alias_depth_and_digits():
@@ -250,7 +259,7 @@ def test_recursive_alias_depth_and_digits():
     with pytest.raises(SceneError, match="300 digits"):  # hex digits count too (soak find)
         _load("a: 0x" + "f" * 300 + "\n")
     assert _load("a: " + "[" * 60 + "]" * 60 + "\n")["a"] is not None
-    _limits.set_limit("max_depth", 2000)
+    _limits.set_limit("max_depth", 1000)  # libyaml's own limit
     try:
         assert _load("a: " + "[" * 500 + "]" * 500 + "\n")
     finally:
@@ -475,3 +484,269 @@ def test_bounded_loader_as_a_plain_pyyaml_loader_applies_the_same_rules():
     ):
         with pytest.raises(YamlLimitError, match=word):
             yaml.load(text, Loader=BoundedLoader)
+
+
+# -- the guard converts only argument errors (Hardening III) ---------------------------------
+def test_a_fault_inside_plan_comes_out_as_itself(monkeypatch):
+    """A KeyError raised from OMPL's solve() is the library's bug: it is not relabelled."""
+    from cspace_ompl._ompl import og
+
+    def broken(self, *args):
+        raise KeyError("internal-bug")
+
+    monkeypatch.setattr(og.SimpleSetup, "solve", broken)
+    with pytest.raises(KeyError, match="internal-bug") as info:
+        co.plan(co.torus(2), [0, 0], [1, 1], seed=1, time=0.5)
+    assert not isinstance(info.value, CspaceError)
+
+
+def test_a_fault_inside_a_robot_checker_comes_out_as_itself(monkeypatch):
+    """The library's own checker failing inside plan() or a method is a bug, not the
+    user's checker: the exception comes out as itself (a user's checker still gets
+    the PlanningError that names it)."""
+    from cspace_ompl.collision import RobotChecker, _diagnostics
+    from cspace_ompl.collision._fast import FastPath
+    from cspace_ompl.robot import load_robot
+
+    chk = RobotChecker(load_robot(ROOT / "robots" / "planar_2r.urdf"))
+    q = np.zeros(2)
+    assert chk.clearance(q) == float("inf")  # an empty world: nothing to measure
+
+    def broken(*args, **kwargs):
+        raise IndexError("internal-bug")
+
+    monkeypatch.setattr(_diagnostics, "clearance", broken)
+    with pytest.raises(IndexError, match="internal-bug"):
+        chk.clearance(q)
+    monkeypatch.setattr(FastPath, "check_state", broken)
+    with pytest.raises(IndexError, match="internal-bug"):  # the start check
+        co.plan(chk, q, [1.0, 1.0], seed=1, time=0.5)
+
+    calls = []
+
+    def users_checker(q):  # fails during OMPL's search, not at the endpoints
+        calls.append(1)
+        if len(calls) > 2:
+            raise ZeroDivisionError("user-bug")
+        return True
+
+    with pytest.raises(PlanningError, match="validity checker raised ZeroDivisionError"):
+        co.plan(co.torus(2), [0, 0], [2, 2], is_valid=users_checker, seed=1, time=0.5)
+
+
+def test_internal_error_in_the_cli_is_exit_3_with_one_line(monkeypatch, capsys):
+    """The KeyError from OMPL's solve() in ``plan``: its row says internal error, one
+    line says so on stderr, exit 3. A fault outside any row (``info``): one line from
+    the top level, exit 3, and the traceback itself under ``--debug``."""
+    from cspace_ompl._ompl import og
+    from cspace_ompl.cli import main
+    from cspace_ompl.robot import _urdf
+
+    scene = str(ROOT / "tests" / "data" / "scenes" / "2r_narrow.yaml")
+    urdf = str(ROOT / "robots" / "planar_2r.urdf")
+    assert main(["plan", scene, "--time", "0.5"]) == 0
+    assert main(["info", urdf]) == 0
+    capsys.readouterr()
+
+    def broken(*args, **kwargs):
+        raise KeyError("internal-bug")
+
+    monkeypatch.setattr(og.SimpleSetup, "solve", broken)
+    assert main(["plan", scene, "--time", "0.5"]) == 3
+    err = [ln for ln in capsys.readouterr().err.splitlines() if "internal error" in ln]
+    assert len(err) == 1, err
+    assert "KeyError: 'internal-bug'" in err[0] and "a bug in cspace_ompl" in err[0]
+    assert "please report it" in err[0]
+
+    monkeypatch.setattr(_urdf, "_parse_urdf", broken)
+    assert main(["info", urdf]) == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    line = err[0]
+    assert line.startswith("cspace-ompl: internal error: KeyError: 'internal-bug' at ")
+    assert re.search(r"at cspace_ompl/robot/_urdf\.py:\d+ in parse_urdf", line), line
+    assert "this is a bug in cspace_ompl" in line and "not a problem with your input" in line
+    assert "please report it" in line and "--debug" in line
+    with pytest.raises(KeyError, match="internal-bug"):  # --debug: the traceback
+        main(["--debug", "info", urdf])
+
+
+def test_a_call_that_does_not_fit_the_signature_is_an_input_error(monkeypatch):
+    from cspace_ompl.collision import World
+    from cspace_ompl.scene import ModelCache
+
+    with pytest.raises(InputError, match=r"plan\(\): got an unexpected keyword argument 'tiem'"):
+        co.plan(co.torus(2), [0, 0], [1, 1], tiem=1.0)
+    with pytest.raises(InputError, match=r"torus\(\): missing a required argument: 'n'"):
+        co.torus()
+    with pytest.raises(InputError, match="unexpected keyword argument 'colour'"):
+        co.torus(2, colour="red")
+    with pytest.raises(InputError, match=r"World\(\): too many positional arguments"):
+        World([], 0.0, 1)
+    with pytest.raises(InputError, match=r"ModelCache\(\): too many positional arguments"):
+        ModelCache(1)
+    with pytest.raises(InputError, match=r"ik\(\): missing"):
+        co.ik(1)
+    # a user's check that cannot take its arguments is refused before planning
+    with pytest.raises(PlanningError, match="check_motion cannot be called with 2"):
+        co.plan(co.torus(2), [0, 0], [1, 1], is_valid=lambda q: True, check_motion=lambda a: 1)
+    # a TypeError raised inside the function is not the call's fault: it is not converted
+    from cspace_ompl.spaces import _spec
+
+    def broken(*args, **kwargs):
+        raise TypeError("internal-bug")
+
+    monkeypatch.setattr(_spec, "CircleComponent", broken)
+    with pytest.raises(TypeError, match="internal-bug") as info:
+        co.torus(2)
+    assert not isinstance(info.value, CspaceError)
+
+
+def test_the_library_s_own_calls_are_never_relabelled():
+    """A facade called from cspace_ompl's own code with a wrong signature is a bug of
+    the library: the TypeError stays a TypeError."""
+    code = "def call():\n    return co.torus(2, colour='red')\n"
+    inside = {"__name__": "cspace_ompl.some_module", "co": co}
+    exec(compile(code, "<library>", "exec"), inside)
+    with pytest.raises(TypeError) as info:
+        inside["call"]()
+    assert not isinstance(info.value, CspaceError)
+    outside = {"__name__": "user_code", "co": co}
+    exec(compile(code, "<user>", "exec"), outside)
+    with pytest.raises(InputError):
+        outside["call"]()
+
+
+def test_public_classes_are_not_patched_in_place():
+    """Methods are the classes' own functions, called directly by the library and by
+    OMPL; only a constructor has the signature facade. Public objects still pickle."""
+    import pickle
+
+    from cspace_ompl._threadsafe import unlocked_method
+    from cspace_ompl.collision import RobotChecker, _checker
+    from cspace_ompl.robot import load_robot
+
+    assert co.RobotChecker is RobotChecker is _checker.RobotChecker
+    for name, fn in vars(RobotChecker).items():
+        if callable(fn) and name != "__init__":
+            assert not getattr(fn, "__cspace_guarded__", False), name
+    chk = RobotChecker(load_robot(ROOT / "robots" / "planar_2r.urdf"))
+    raw, _ = unlocked_method(chk, "is_valid")
+    assert raw is vars(RobotChecker)["is_valid"].__wrapped_unlocked__  # no layer between
+    assert raw.__qualname__ == "RobotChecker.is_valid"
+    for obj in (
+        co.torus(2),
+        co.World([co.Obstacle("b", "box", (0.1, 0.1, 0.1))]),
+        co.plan(co.torus(2), [0, 0], [1, 1], seed=1),
+        co.PoseGoal("hand", [0.4, 0.1, 0.5]),
+        chk.model,
+    ):
+        back = pickle.loads(pickle.dumps(obj))
+        assert type(back) is type(obj)
+    assert pickle.loads(pickle.dumps(co.plan)) is co.plan
+    assert pickle.loads(pickle.dumps(co.topology.wrap_angle)) is co.topology.wrap_angle
+
+
+def test_prismatic_joints_read_as_no_limit_get_their_travel_from_the_workspace(tmp_path):
+    """pybullet_data's cube_no_rotation.urdf (prismatic limits lower > upper, which URDF
+    reads as "no limit") made RobotChecker fail inside the reach analysis."""
+    from cspace_ompl.collision import RobotChecker
+    from cspace_ompl.robot import load_robot
+
+    joints = []
+    for name, parent, child, axis in (
+        ("x_to_world", "world", "x", "1 0 0"),
+        ("y_to_x", "x", "y", "0 1 0"),
+        ("z_to_y", "y", "z", "0 0 1"),
+    ):
+        joints.append(
+            f'<link name="{child}"/><joint name="{name}" type="prismatic"><parent link="{parent}"/>'
+            f'<child link="{child}"/><axis xyz="{axis}"/>'
+            '<limit effort="0" lower="1" upper="-1" velocity="1000"/></joint>'
+        )
+    urdf = tmp_path / "cube_no_rotation.urdf"
+    urdf.write_text(
+        '<robot name="cube"><link name="world"/>' + "".join(joints) + '<link name="cube">'
+        '<collision><geometry><box size="0.2 0.2 0.2"/></geometry></collision></link>'
+        '<joint name="spin" type="continuous"><parent link="z"/><child link="cube"/>'
+        '<axis xyz="0 1 0"/></joint></robot>'
+    )
+    with pytest.warns(co.QuirkWarning, match="read as no limit"):
+        model = load_robot(urdf, workspace=[[-2, -2, -2], [2, 2, 2]])
+    wall = np.eye(4)
+    wall[:3, 3] = [0.5, 0.0, 0.0]
+    world = co.World([co.Obstacle("wall", "box", (0.1, 3.0, 3.0), wall)])
+    chk = RobotChecker(model, world)
+    # the travel of each slide is the workspace's (its diagonal, 4·√3), so a point
+    # on the cube moves 1 m per metre of slide; the spin turns the cube's corner
+    lo, hi = (np.array(b) for b in zip(*((c.lower, c.upper) for c in chk.spec.components[:3])))
+    np.testing.assert_allclose(hi, 4 * np.sqrt(3)) and np.testing.assert_allclose(lo, -hi)
+    np.testing.assert_allclose(chk.motion_radii[:3], 1.0)
+    np.testing.assert_allclose(chk.motion_radii[3], np.sqrt(3) * 0.1)
+    start, goal = np.array([0.0, 0.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0, 0.0])
+    assert chk.is_valid(start) and chk.is_valid(goal) and not chk.is_valid([0.5, 0, 0, 0])
+    res = co.plan(chk, start, goal, seed=1, time=5.0)
+    assert res.solved
+    dense = chk.spec.densify(res.path, 0.005)
+    assert chk.is_valid_batch(dense).all()  # an independent dense re-check
+    assert res.length > 1.0 + 1e-6  # round the wall, not through it
+
+
+#: Methods that take an OMPL state and are called by OMPL's callbacks: the bindings
+#: check the state's type (a TypeError that names it), at no cost on the hot path.
+OMPL_STATE_METHODS = {"OmplSpace.config_from_state", "OmplSpace.reals_from_state"}
+
+
+def test_public_methods_with_wrong_types_raise_only_cspace_errors(tmp_path, monkeypatch):
+    """The methods of the public objects a user holds, wrong types at every position."""
+    from cspace_ompl.planning import Limits, retime
+    from cspace_ompl.robot import Kinematics, load_robot, parse_srdf
+    from cspace_ompl.topology import ChordKDTree, TorusKDTree
+
+    monkeypatch.chdir(tmp_path)  # writers called with "abc" write here
+    arm = load_robot(ROOT / "robots" / "arm7.urdf")
+    far = np.eye(4)
+    far[:3, 3] = [5, 5, 0]
+    chk = co.RobotChecker(
+        load_robot(ROOT / "robots" / "planar_2r.urdf"),
+        co.World([co.Obstacle("b", "box", (0.1, 0.1, 0.1), far)]),
+    )
+    res = co.plan(chk, [0, 0], [1, 1], seed=1, time=10)
+    lim = {"joint1": 1.0, "joint2": 1.0}
+    objects = [
+        co.torus(2), co.se2(), co.se3(), co.so3(), co.box([0, 0], [1, 1]), arm, Kinematics(arm),
+        chk, chk.world, chk.group, co.Obstacle("b", "box", (0.1, 0.1, 0.1)), res,
+        co.OmplSpace(co.torus(2)), co.load_scene(ROOT / "tests/data/scenes/2r_narrow.yaml"),
+        TorusKDTree(np.zeros((3, 2))), ChordKDTree(np.zeros((3, 2))),
+        retime(chk.spec, res.path, checker=chk, limits=Limits(lim, lim)),
+        co.PoseGoal("hand", [0.4, 0.1, 0.5]), parse_srdf(ROOT / "robots" / "arm7.srdf"),
+    ]  # fmt: skip
+    leaks, calls = [], 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for obj in objects:
+            for name in dir(obj):
+                label = f"{type(obj).__name__}.{name}"
+                meth = getattr(obj, name)
+                if name.startswith("_") or not callable(meth) or isinstance(meth, type):
+                    continue
+                positional = [
+                    p
+                    for p in inspect.signature(meth).parameters.values()
+                    if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)
+                ]
+                if label in OMPL_STATE_METHODS or not positional:
+                    continue  # a method that takes no argument has no type to get wrong
+                k = _arity(meth)
+                for bad in WRONG:
+                    for args in ([bad] * k, [bad] + [1.0] * (k - 1), [1.0] * (k - 1) + [bad]):
+                        calls += 1
+                        try:
+                            meth(*args)
+                        except CspaceError:
+                            pass
+                        except Exception as exc:
+                            leaks.append(f"{label}: {type(exc).__name__}: {str(exc)[:80]}")
+    print(f"\nmethod walk: {calls} calls on {len(objects)} objects")
+    assert calls > 2500
+    assert not leaks, "\n".join(sorted(set(leaks))[:40])

@@ -2,9 +2,12 @@
 
 ``plan`` loads every problem, sharing robot models between them, plans every
 query and prints one row per query: a table, or with ``--json`` one JSON
-object per line on stdout (progress and logs go to stderr). A problem that
-cannot be run gives an error row and the batch goes on; the exit status is 2
-if any row is an error. Unsolved is not an error.
+object per line on stdout (progress and logs go to stderr). No problem ends
+the batch: a problem or query that cannot be run (a
+:class:`~cspace_ompl.errors.CspaceError`: bad input) gives an error row, and
+one that fails with any other exception (our bug) an error row with
+``internal: true``. Exit status: 3 if any row is internal, else 2 if any row
+is an error, else 0 (unsolved is not an error); 130 on Ctrl-C.
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ from __future__ import annotations
 import json
 import sys
 
+from .._seeds import SEED_HELP, check_seed
 from ..errors import CliError, CspaceError
 
 __all__ = ["add_scene_commands", "run_plan", "run_validate"]
@@ -29,7 +33,7 @@ def add_scene_commands(sub) -> None:
     )
     p.add_argument("--planner", help="planner name (default: the scene's, or RRTConnect)")
     p.add_argument("--time", type=float, help="seconds for planning plus simplification")
-    p.add_argument("--seed", type=int, help="random seed")
+    p.add_argument("--seed", type=int, help=f"random seed ({SEED_HELP})")
     p.add_argument("--metric", choices=("wrapped", "naive"), help="wrapped (true) or naive")
     p.add_argument("--no-simplify", action="store_true", help="skip path simplification")
     p.add_argument("--json", action="store_true", help="one JSON object per query on stdout")
@@ -133,10 +137,12 @@ def _print_table(rows: list) -> None:
 
 
 def run_plan(args) -> int:
-    from ..scene._run import error_row, result_row
+    from ..scene._run import cartesian_skip_note, error_row, result_row
     from ..scene._scene import ModelCache
-    from .retime import trajectory_summary, trajectory_value
+    from .retime import check_timing_flags, trajectory_summary, trajectory_value
 
+    if args.trajectory:
+        check_timing_flags(args)  # before any work: the flags, and toppra installed
     if args.time is not None and not args.time > 0:
         raise CliError(f"--time {args.time} must be > 0")
     if args.resolution is not None and not args.resolution > 0:
@@ -151,7 +157,7 @@ def run_plan(args) -> int:
     if args.time is not None:
         overrides["time"] = args.time
     if args.seed is not None:
-        overrides["seed"] = args.seed
+        overrides["seed"] = check_seed(args.seed, "--seed", CliError)
     if args.metric:
         overrides["metric"] = args.metric
     if args.no_simplify:
@@ -160,15 +166,36 @@ def run_plan(args) -> int:
     status = 0
     rows: list = []
     progress = _Progress(len(args.problems))
+
+    internal: list[str] = []  # the messages of internal-error rows
+
+    def failed(problem: str, query: str | None, exc: Exception) -> None:
+        nonlocal status
+        row = error_row(problem, query, exc)
+        if isinstance(exc, CspaceError):
+            status = max(status, 2)
+        else:  # our bug: say so in the row; the other problems still run
+            from ..bench.compare import internal_error_message
+
+            if getattr(args, "debug", False):
+                raise exc
+            row["error"] = internal_error_message(exc)
+            row["internal"] = True
+            internal.append(row["error"])
+            status = 3
+        _emit(row, args.json, rows)
+
     try:
         for k, problem in enumerate(args.problems):
             try:
                 scene = load_problem(problem, args, cache)
-            except CspaceError as exc:
-                _emit(error_row(problem, None, exc), args.json, rows)
-                status = 2
+            except Exception as exc:
+                failed(problem, None, exc)
                 progress.step(k + 1, problem)
                 continue
+            note = cartesian_skip_note(problem, [c.name for c in scene.cartesian], "plan")
+            if note:
+                print(note, file=sys.stderr)
             for q in scene.queries:
                 try:
                     res = scene.plan(q.name, **overrides)
@@ -176,9 +203,8 @@ def run_plan(args) -> int:
                     if args.trajectory:
                         row["trajectory"] = trajectory_value(args, scene, res)
                     _emit(row, args.json, rows)
-                except CspaceError as exc:
-                    _emit(error_row(problem, q.name, exc), args.json, rows)
-                    status = 2
+                except Exception as exc:
+                    failed(problem, q.name, exc)
             progress.step(k + 1, problem)
     except KeyboardInterrupt:
         if not args.json:
@@ -195,6 +221,12 @@ def run_plan(args) -> int:
     if cache.loads:
         print(
             f"cspace-ompl: {cache.loads} robot model(s) loaded for {len(args.problems)} problem(s)",
+            file=sys.stderr,
+        )
+    if internal:
+        print(
+            f"cspace-ompl: internal error in {len(internal)} row(s) (run with --debug for the "
+            f"traceback); the first: {internal[0]}",
             file=sys.stderr,
         )
     return status

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import check_str
 from ..errors import InputError
 from ._obstacle import Obstacle
 from ._shapes import Shape
@@ -127,8 +128,8 @@ def attach(chk, name_or_shape, link, q, pose_in_link, touch_links) -> np.ndarray
         )
     if (q is None) == (pose_in_link is None):
         raise InputError(
-            "attach: give q (the configuration at which the object's world pose is held) "
-            "or pose_in_link (its pose in the link frame), not both and not neither",
+            "attach: give exactly one of q (the configuration at which the object's world "
+            "pose is held) and pose_in_link (its pose in the link frame)",
             hint="checker.attach('part', 'hand', q=q_grasp)",
         )
     if pose_in_link is not None:
@@ -153,6 +154,7 @@ def attach(chk, name_or_shape, link, q, pose_in_link, touch_links) -> np.ndarray
 
 def detach(chk, name, q, back_to_world: bool):
     """See :meth:`RobotChecker.detach`."""
+    check_str(name, "name")
     _busy(chk, "detach")
     chk._sync_world()
     st = chk._attach

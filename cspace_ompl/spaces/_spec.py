@@ -27,6 +27,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
+from .._checks import check_array, check_bool, check_int, check_real, check_rng, check_sequence
 from ..errors import InputError
 from ._base import METRICS, PROJECTION_KINDS, Component
 from ._components import BoxComponent, CircleComponent, IntervalComponent
@@ -44,8 +45,15 @@ def _power(symbol: str, n: int, ascii_: bool) -> str:
 
 
 def _check_metric(metric: str) -> None:
-    if metric not in METRICS:
+    if not isinstance(metric, str) or metric not in METRICS:
         raise InputError(f"unknown metric {metric!r}", hint="use 'wrapped' or 'naive'")
+
+
+def _column(x, d: int, name: str) -> np.ndarray:
+    """``x`` as a float (d,) array; as is when it is one (the checker's motion bound)."""
+    if type(x) is np.ndarray and x.shape == (d,) and x.dtype == np.float64:
+        return x
+    return check_array(x, name, shape=(d,), finite=False)
 
 
 class Spec:
@@ -69,7 +77,7 @@ class Spec:
     """
 
     def __init__(self, components: Sequence[Component], weights: Sequence[float] | None = None):
-        comps = tuple(components)
+        comps = tuple(check_sequence(components, "components", what="Component objects"))
         if not comps:
             raise InputError(
                 "a configuration space needs at least one component",
@@ -83,7 +91,7 @@ class Spec:
                 )
         if weights is None:
             weights = (1.0,) * len(comps)
-        w = tuple(float(x) for x in weights)
+        w = tuple(check_array(weights, "weights", ndim=1, finite=False).tolist())
         if len(w) != len(comps) or not all(np.isfinite(x) and x >= 0 for x in w):
             raise InputError(
                 f"weights {list(weights)} do not fit {len(comps)} components",
@@ -162,7 +170,7 @@ class Spec:
     def _batch(self, q, name: str = "configuration") -> tuple[np.ndarray, bool]:
         try:
             arr = np.asarray(q, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
+        except (TypeError, ValueError, OverflowError) as exc:
             raise InputError(f"cannot read {name} as numbers ({exc})") from None
         single = arr.ndim == 1
         arr = np.atleast_2d(arr)
@@ -235,7 +243,7 @@ class Spec:
         _check_metric(metric)
         A, sa = self._batch(a, "a")
         B, sb = self._batch(b, "b")
-        T = np.atleast_1d(np.asarray(t, dtype=float))
+        T = np.atleast_1d(check_array(t, "t", ndim=(0, 1), finite=False))
         n = max(len(A), len(B), len(T))
         A = np.broadcast_to(A, (n, self.n_coords))
         B = np.broadcast_to(B, (n, self.n_coords))
@@ -251,7 +259,8 @@ class Spec:
 
     def sample(self, rng: np.random.Generator, n: int | None = None) -> np.ndarray:
         """Uniform samples (Shoemake for SO(3) and SE(3) rotations); (d,) or (n, d)."""
-        m = 1 if n is None else int(n)
+        rng = check_rng(rng)
+        m = 1 if n is None else check_int(n, "n", lo=0)
         out = np.concatenate([c.sample(rng, m) for c in self.components], axis=1)
         return out[0] if n is None else out
 
@@ -278,8 +287,13 @@ class Spec:
 
     def config_from_naive(self, qn) -> np.ndarray:
         """Inverse of :meth:`naive_from_config` (angles back in ``[-π, π)``)."""
-        arr = np.atleast_2d(np.asarray(qn, dtype=float))
+        arr = np.atleast_2d(check_array(qn, "qn", ndim=(1, 2), finite=False))
         single = np.ndim(qn) == 1
+        if arr.shape[1] != self.n_naive:
+            raise InputError(
+                f"naive coordinates have shape {np.shape(qn)}, expected (..., {self.n_naive})",
+                hint=f"give {self.n_naive} naive coordinates per configuration",
+            )
         out = np.concatenate(
             [c.config_from_naive(arr[:, sl]) for c, sl in zip(self.components, self.naive_slices)],
             1,
@@ -303,6 +317,10 @@ class Spec:
         :meth:`Component.motion_weights <cspace_ompl.spaces.Component.motion_weights>`)
         have shape (d,); the motion is ``metric``'s interpolation.
         """
+        a, b, weights = (
+            _column(x, self.n_coords, name)
+            for x, name in ((a, "a"), (b, "b"), (weights, "weights"))
+        )
         return float(
             sum(
                 c.reach_bound(a[sl], b[sl], weights[sl], metric)
@@ -317,6 +335,7 @@ class Spec:
         :class:`OmplSpace`; translations come first, then angles, bounded reals,
         and quaternion parts last (see :data:`~._base.PROJECTION_KINDS`).
         """
+        naive = check_bool(naive, "naive")
         by_kind: dict[str, list] = {k: [] for k in PROJECTION_KINDS}
         for k, comp in enumerate(self.components):
             for ax in comp.projection_axes(naive):
@@ -351,6 +370,7 @@ class Spec:
         path traces the same motion as the original.
         """
         _check_metric(metric)
+        resolution = check_real(resolution, "resolution", finite=False)
         if not (np.isfinite(resolution) and resolution > 0):
             raise InputError(f"resolution {resolution} must be > 0", hint="pass e.g. 0.01")
         P, _ = self._batch(path, "path")
@@ -381,9 +401,9 @@ class Spec:
 
 def torus(n: int, names: Sequence[str] | None = None) -> Spec:
     """Tⁿ: ``n`` continuous joints named ``q0 ... q{n-1}`` unless ``names`` are given."""
-    if names is None:
-        names = [f"q{i}" for i in range(n)]
-    if len(names) != n or n < 1:
+    n = check_int(n, "n", lo=1)
+    names = [f"q{i}" for i in range(n)] if names is None else check_sequence(names, "names")
+    if len(names) != n:
         raise InputError(f"torus({n}) needs {n} >= 1 names, got {list(names)}")
     return Spec([CircleComponent(str(nm)) for nm in names])
 
@@ -400,11 +420,15 @@ def interval(name: str, lower: float, upper: float) -> Spec:
 
 def box(lower, upper, name: str = "p") -> Spec:
     """A bounded box of Rⁿ with the Euclidean metric."""
+    lower = check_array(lower, "lower", ndim=(0, 1), finite=False)
+    upper = check_array(upper, "upper", ndim=(0, 1), finite=False)
     return Spec([BoxComponent(name, tuple(np.ravel(lower)), tuple(np.ravel(upper)))])
 
 
 def se2(lower=(-1.0, -1.0), upper=(1.0, 1.0), rot_weight: float = 0.5, name: str = "base") -> Spec:
     """SE(2) with ``(x, y)`` bounds and rotation weight ``w`` (OMPL default 0.5)."""
+    lower = check_array(lower, "lower", shape=(2,), finite=False)
+    upper = check_array(upper, "upper", shape=(2,), finite=False)
     return Spec([SE2Component(name, tuple(lower), tuple(upper), rot_weight)])
 
 
@@ -412,6 +436,8 @@ def se3(
     lower=(-1.0, -1.0, -1.0), upper=(1.0, 1.0, 1.0), rot_weight: float = 0.5, name: str = "base"
 ) -> Spec:
     """SE(3) with ``(x, y, z)`` bounds and rotation weight ``w`` on the full angle."""
+    lower = check_array(lower, "lower", shape=(3,), finite=False)
+    upper = check_array(upper, "upper", shape=(3,), finite=False)
     return Spec([SE3Component(name, tuple(lower), tuple(upper), rot_weight)])
 
 
