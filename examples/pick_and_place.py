@@ -28,6 +28,13 @@ from pathlib import Path
 import numpy as np
 
 import cspace_ompl as co
+from cspace_ompl.cartesian import (
+    CartesianResult,
+    Delta,
+    approach_and_move,
+    cartesian_path,
+    join_trajectories,
+)
 from cspace_ompl.collision import (
     Obstacle,
     PointCloud,
@@ -48,6 +55,10 @@ GRASP_DEPTH = 0.12  # hand frame above the part's centre when the fingers hold i
 PART = (0.04, 0.04, 0.10)
 PICK = np.array([0.50, -0.30, 0.30 + PART[2] / 2 + 0.002])  # on the table, 2 mm above
 PLACE = np.array([0.05, 0.50, 0.46 + PART[2] / 2 + 0.003])  # on the shelf board
+APPROACH = 0.10  # the straight moves onto the part and the shelf, and back: along the hand's z
+LIFT = 0.10  # straight up with the part in the hand
+#: The straight moves: 5 mm steps, the hand within 1 mm / 0.01 rad of the line.
+LINE = {"max_step": 0.005, "position_tolerance": 1e-3, "orientation_tolerance": 0.01}
 # accelerations: URDFs give none (velocities come from the URDF)
 LIMITS = {j: {"max_acceleration": 3.0} for j in ARM}
 
@@ -88,53 +99,94 @@ def hand_goal(at: np.ndarray, up: float = 0.0) -> co.PoseGoal:
     return co.PoseGoal("hand", xyz.tolist(), DOWN, orientation_tolerance=[0.01, 0.01, np.pi])
 
 
-def segment(checker, name, q, goal, args, rows, motion):
-    """Plan, time and re-check one segment; returns its last configuration.
-
-    The timing re-checks its curve more densely than the planner's 1 cm edge states
-    (``PlanResult.trajectory``); a path it finds clipping an obstacle between those
-    states is planned again with the next seed (counted in the ``replans`` column).
-    """
-    from cspace_ompl.errors import TrajectoryError
-
-    t_plan = t_time = 0.0
-    for attempt in range(5):
-        t0 = time.perf_counter()
-        res = co.plan(checker, q, goal, time=args.time, seed=args.seed + attempt)
-        t_plan += time.perf_counter() - t0
-        if not res.solved:
-            raise SystemExit(f"{name}: not solved ({res.status})")
-        t0 = time.perf_counter()
-        try:
-            traj = res.trajectory(limits=LIMITS)
-        except TrajectoryError:
-            continue
-        finally:
-            t_time += time.perf_counter() - t0
-        break
-    else:
-        raise SystemExit(f"{name}: no path survived the timed re-check in 5 plans")
+def _record(checker, name, res, traj, t_plan, t_time, replans, rows, trajs):
+    """Re-check one timed segment against the world as it is now and add its row."""
     t0 = time.perf_counter()
     ok = validate_path(checker, res.path).valid and validate_path(checker, traj.q).valid
     t_check = time.perf_counter() - t0
-    rows.append(
-        {
-            "segment": name,
-            "valid": ok,
-            "world_version": res.extra["world_version"],
-            "attached": sorted(checker.attached),
-            "plan_ms": 1e3 * t_plan,
-            "time_ms": 1e3 * t_time,
-            "check_ms": 1e3 * t_check,
-            "duration_s": traj.duration,
-            "waypoints": len(res.path),
-            "replans": attempt,
-            "path": res.path,
-            "samples": traj.q,
-        }
-    )
-    motion.append(traj.q)
+    row = {
+        "segment": name,
+        "kind": "line" if isinstance(res, CartesianResult) else "plan",
+        "valid": ok,
+        "world_version": checker.world.version,
+        "attached": sorted(checker.attached),
+        "plan_ms": 1e3 * t_plan,
+        "time_ms": 1e3 * t_time,
+        "check_ms": 1e3 * t_check,
+        "duration_s": traj.duration,
+        "waypoints": len(res.path),
+        "replans": replans,
+        "path": res.path,
+        "samples": traj.q,
+        "result": res,
+    }
+    if isinstance(res, CartesianResult):
+        # the deviation of the hand from the commanded line (position, angle) at every
+        # state of densify at validate's step
+        err = res.tool_errors().max(axis=0)
+        row.update(fraction=res.fraction, tool_error_m=err[0], tool_error_rad=err[1])
+    rows.append(row)
+    trajs.append(traj)
     return res.path[-1]
+
+
+def _timed(*results):
+    """Time each result with the same limits; None if a timing re-check refuses one."""
+    from cspace_ompl.errors import TrajectoryError
+
+    out = []
+    for res in results:
+        t0 = time.perf_counter()
+        try:
+            out.append((res.trajectory(limits=LIMITS), time.perf_counter() - t0))
+        except TrajectoryError:
+            return None
+    return out
+
+
+def pose_then_line(checker, names, q, pre_pose, move, args, rows, trajs):
+    """A pose goal by OMPL, then a straight move of the hand (``approach_and_move``).
+
+    The timing re-checks its curve more densely than the planner's 1 cm edge states
+    (``PlanResult.trajectory``); a plan it finds clipping an obstacle between those
+    states is planned again with the next seed (counted in the ``replans`` column), and
+    so is one whose end leaves the line no way through (the hand's turn about its z is
+    free at the pre-pose, so the next plan may end on another IK branch).
+    """
+    for attempt in range(5):
+        t0 = time.perf_counter()
+        options = {"time": args.time, "seed": args.seed + attempt}
+        mixed = approach_and_move(checker, q, pre_pose, [move], link="hand", **LINE,
+                                  plan_options=options)  # fmt: skip
+        t_all = time.perf_counter() - t0
+        if not mixed.approach.solved:
+            raise SystemExit(f"{names[0]}: not solved ({mixed.approach.status})")
+        if not mixed.motion.solved:
+            continue
+        timed = _timed(mixed.approach, mixed.motion)
+        if timed is not None:
+            break
+    else:
+        raise SystemExit(f"{names[0]}: no plan and line survived the timed re-check in 5 plans")
+    (tp, sp), (tl, sl) = timed
+    t_line = mixed.motion.total_time_s
+    _record(checker, names[0], mixed.approach, tp, t_all - t_line, sp, attempt, rows, trajs)
+    return _record(checker, names[1], mixed.motion, tl, t_line, sl, 0, rows, trajs)
+
+
+def line(checker, name, q, move, rows, trajs):
+    """One straight move of the hand from ``q`` (``cartesian_path``), timed, re-checked."""
+    t0 = time.perf_counter()
+    res = cartesian_path(checker, q, [move], link="hand", **LINE)
+    t_line = time.perf_counter() - t0
+    if not res.solved:
+        raise SystemExit(f"{name}: the straight move stopped at fraction {res.fraction:.3f} "
+                         f"({res.stop_reason})")  # fmt: skip
+    timed = _timed(res)
+    if timed is None:
+        raise SystemExit(f"{name}: the timed straight move failed its re-check")
+    ((traj, t_time),) = timed
+    return _record(checker, name, res, traj, t_line, t_time, 0, rows, trajs)
 
 
 def run(args) -> list[dict]:
@@ -144,14 +196,15 @@ def run(args) -> list[dict]:
         model, world, joints=ARM, fixed={"finger_joint1": 0.04}, srdf=ROBOTS / "arm7_mesh.srdf"
     )
     rows: list[dict] = []
-    motion: list[np.ndarray] = []
+    trajs: list = []
     t_edit = {}
-    q = segment(checker, "pre-grasp", READY, hand_goal(PICK, up=0.10), args, rows, motion)
-    q = segment(checker, "approach", q, hand_goal(PICK), args, rows, motion)
+    down = Delta([0.0, 0.0, APPROACH])  # along the hand's z, which points down
+    q = pose_then_line(checker, ("pre-grasp", "approach"), READY,
+                       hand_goal(PICK, up=APPROACH), down, args, rows, trajs)  # fmt: skip
     t0 = time.perf_counter()
     checker.attach("part", "hand", q=q, touch_links=FINGERS)  # the gripper closes
     t_edit["attach"] = time.perf_counter() - t0
-    q = segment(checker, "lift", q, hand_goal(PICK, up=0.12), args, rows, motion)
+    q = line(checker, "lift", q, Delta([0.0, 0.0, LIFT], frame="root"), rows, trajs)
     # -- SENSED CLUTTER ------------------------------------------------------------------
     # Something appears between the table and the shelf: a depth sensor sees it as a
     # point cloud (in the sensor's frame). The robot's own points are filtered out at
@@ -163,26 +216,34 @@ def run(args) -> list[dict]:
     print(f"sensed clutter: {len(cloud):,} points of radius {cloud.radius} m "
           f"({dropped} on the robot dropped)")  # fmt: skip
     # ---------------------------------------------------------------------------------
-    q = segment(checker, "to shelf", q, hand_goal(PLACE, up=0.10), args, rows, motion)
-    q = segment(checker, "place", q, hand_goal(PLACE), args, rows, motion)
+    q = pose_then_line(checker, ("to shelf", "place"), q,
+                       hand_goal(PLACE, up=APPROACH), down, args, rows, trajs)  # fmt: skip
     t0 = time.perf_counter()
     checker.detach("part", q=q)  # the gripper opens: the part stays on the shelf
     t_edit["detach"] = time.perf_counter() - t0
-    q = segment(checker, "retreat", q, hand_goal(PLACE, up=0.12), args, rows, motion)
+    q = line(checker, "retreat", q, Delta([0.0, 0.0, -APPROACH]), rows, trajs)
     part = world.obstacle("part").pose[:3, 3]
-    print(f"{'segment':<10} {'valid':>5} {'world':>5} {'plan ms':>8} {'time ms':>8} "
-          f"{'check ms':>8} {'motion s':>8} {'replans':>7}  attached")  # fmt: skip
+    print(f"{'segment':<10} {'kind':<4} {'valid':>5} {'world':>5} {'plan ms':>8} "
+          f"{'time ms':>8} {'check ms':>8} {'motion s':>8} {'replans':>7} {'fraction':>8} "
+          f"{'tool mm':>7} {'tool mrad':>9}  attached")  # fmt: skip
     for r in rows:
-        print(
-            f"{r['segment']:<10} {r['valid']!s:>5} {r['world_version']:>5} "
-            f"{r['plan_ms']:8.1f} {r['time_ms']:8.1f} {r['check_ms']:8.1f} "
-            f"{r['duration_s']:8.2f} {r['replans']:>7}  {','.join(r['attached']) or '-'}"
+        cart = (
+            f"{r['fraction']:8.3f} {1e3 * r['tool_error_m']:7.3f} {1e3 * r['tool_error_rad']:9.3f}"
+            if r["kind"] == "line"
+            else f"{'-':>8} {'-':>7} {'-':>9}"
         )
+        print(
+            f"{r['segment']:<10} {r['kind']:<4} {r['valid']!s:>5} {r['world_version']:>5} "
+            f"{r['plan_ms']:8.1f} {r['time_ms']:8.1f} {r['check_ms']:8.1f} "
+            f"{r['duration_s']:8.2f} {r['replans']:>7} {cart}  {','.join(r['attached']) or '-'}"
+        )
+    motion = join_trajectories(trajs)  # one motion, at rest where the segments meet
     edits = ", ".join(f"{k} {1e3 * v:.2f} ms" for k, v in t_edit.items())
     print(f"edits: {edits}")
+    print(f"whole motion: {motion.duration:.2f} s, {len(motion.t)} samples")
     print(f"part placed at {np.round(part, 3).tolist()} (target {np.round(PLACE, 3).tolist()})")
     if args.view:
-        co.view(checker, path=np.concatenate(motion))
+        co.view(checker, path=motion.q)
     return rows
 
 
