@@ -3,19 +3,25 @@
 Run: ``python examples/pick_and_place.py [--view] [--time T] [--seed S]``. Needs the traj
 extra (TOPP-RA timing; ``--view`` the view extra): ``pip install -e ".[traj]"``.
 
-A part stands on a table; the arm moves to a pre-grasp pose above it (a pose goal),
-approaches, attaches the part to the hand (``checker.attach``, no rebuild), lifts it,
-carries it to a shelf past clutter that appears in the world just before that move,
-places it, lets go (``checker.detach``: the part is a world obstacle again, on the
-shelf) and retreats. Every segment is planned against the world as it is then, timed
-(``PlanResult.trajectory()``) and re-checked densely (``validate_path``) -- its path
-and its timed samples -- before the world changes again. The table of timings per
-segment is printed; ``--view`` opens the viewer on the whole motion.
+A part stands on a table; the arm moves to a pre-grasp pose above it (a pose goal,
+planned by OMPL), approaches it on a straight line 10 cm down the hand's z, attaches the
+part to the hand (``checker.attach``, no rebuild), lifts it 10 cm straight up, carries it
+to a pre-place pose above a shelf past clutter that appears in the world just before
+that move, lowers it 10 cm onto the shelf, lets go (``checker.detach``: the part is a
+world obstacle again, on the shelf) and retreats 10 cm straight back up the hand's z.
+The pose goals are OMPL plans; the approach, lift, place and retreat are Cartesian moves
+(``approach_and_move`` and ``cartesian_path``: seeded IK every 5 mm, the hand within
+1 mm / 0.01 rad of the line, each edge collision-checked), and each reports its
+``fraction`` (1 when the whole line was followed) and its tool error (the largest
+deviation of the hand from the commanded line at every state of the dense path). Every
+segment is timed (``trajectory()``, TOPP-RA) and re-checked densely (``validate_path``)
+-- its path and its timed samples -- against the world as it is then, before the world
+changes again. The table of timings per segment is printed, the segments are joined
+into one motion that rests where they meet (``join_trajectories``), and ``--view`` opens
+the viewer on it.
 
-The approach, lift and retreat are short joint-space plans to pose goals here
-(straight Cartesian moves are the next issue's). The clutter is a sensed point cloud
-(see ``SENSED CLUTTER`` below): its points in the sensor's frame, the robot's own
-points filtered out, one world row.
+The clutter is a sensed point cloud (see ``SENSED CLUTTER`` below): its points in the
+sensor's frame, the robot's own points filtered out, one world row.
 """
 
 from __future__ import annotations
