@@ -30,6 +30,9 @@ max_self_pairs       1000000     self-collision candidate link pairs (n (n - 1) 
 max_obstacles        200000      obstacles of one scene
 max_queries          100000      queries of one scene
 max_check_states     5000000     states ``validate`` may check for one path
+max_cloud_mb         512         point cloud / octomap file size (MiB)
+max_cloud_points     5000000     points of one cloud; finest occupied cells of one
+                                 octomap (pruned blocks expanded)
 max_pair_samples     1000000     random samples of the self-collision pair analysis
                                  (``srdf --samples``; MoveIt's assistant: 10,000)
 max_trajectory_      1000000     samples of one timed trajectory (duration / dt + 1)
@@ -71,6 +74,8 @@ DEFAULTS: dict[str, float] = {
     "max_obstacles": 200_000,
     "max_queries": 100_000,
     "max_check_states": 5_000_000,
+    "max_cloud_mb": 512,
+    "max_cloud_points": 5_000_000,
     "max_pair_samples": 1_000_000,
     "max_trajectory_samples": 1_000_000,
 }
@@ -105,6 +110,8 @@ RANGES: dict[str, tuple[float, float]] = {
     "max_obstacles": (1, 1e9),
     "max_queries": (1, 1e9),
     "max_check_states": _COUNT_RANGE,
+    "max_cloud_mb": _MIB_RANGE,
+    "max_cloud_points": _COUNT_RANGE,
     "max_pair_samples": _COUNT_RANGE,
     "max_trajectory_samples": (2, 1e10),
 }

@@ -320,6 +320,8 @@ def _run_plan_workers(args, overrides: dict) -> int:
         "self_collision": args.self_collision,
         "motion": args.motion,
         "scene_diff": list(args.scene_diff),
+        "pointcloud": list(getattr(args, "pointcloud", None) or ()),
+        "pointcloud_radius": getattr(args, "pointcloud_radius", 0.01),
         "limits": dict(_OVERRIDES),
     }
     rows: list = []
