@@ -254,3 +254,28 @@ def test_attached_box_agrees_with_fcl_after_attach_detach_cycles(arm):
     for k in free.tolist():  # short edges: the motion check against FCL's
         b = Q[k] + 0.1 * (Q[(k + 1) % len(Q)] - Q[k])
         assert chk.check_motion(Q[k], b) == ref.check_motion(Q[k], b), k
+
+
+def test_a_result_from_a_worker_process_carries_the_callers_scene():
+    """A portfolio's winner planned by a replica in another process records the
+    caller's scene (not the replica's), so its trajectory() is not refused until the
+    caller's world changes."""
+    from cspace_ompl.scene import load_scene
+
+    scene = load_scene(ROOT / "tests" / "data" / "scenes" / "2r_narrow.yaml")
+    chk, q = scene.checker, scene.queries[0]
+    # FMT with 40 samples fails fast at seed 20, and attempt 1 (a worker) solves
+    kw = {"planner": "FMT", "params": {"num_samples": 40, "extended_f_m_t": False}}
+    co.plan(chk, q.start, q.goal, portfolio=2, seed=20, time=5.0, **kw)  # the replica
+    for _ in range(3):  # three edits here; the replica replays them as one update
+        chk.world.move("post_a", chk.world.obstacle("post_a").pose)
+    res = co.plan(chk, q.start, q.goal, portfolio=2, seed=20, time=5.0, **kw)
+    assert res.solved and res.extra["portfolio"]["winner"] == 1
+    assert res.extra["scene_version"] == chk.scene_version
+    assert res.extra["world_version"] == chk.world.version
+    lim = _limits(chk.spec)
+    traj = res.trajectory(limits=lim)
+    assert validate_path(chk, np.asarray(traj.q), joint_step=0.005).valid
+    chk.world.set_padding("post_a", 0.01)
+    with pytest.raises(TrajectoryError, match="planned in an earlier scene"):
+        res.trajectory(limits=lim)

@@ -666,8 +666,9 @@ def _dask_workers(executor) -> int:
 
 
 def _from_data(checker, index: int, data, recheck: bool):
-    """A worker's answer as a PlanResult (re-checked here) or a BatchError."""
-    from ..planning._result import PlanResult
+    """A worker's answer as a PlanResult (re-checked here) or a BatchError. Called while
+    ``checker`` is pinned: the result records its scene, not the replica's."""
+    from ..planning._result import PlanResult, scene_stamp
 
     if isinstance(data, tuple):
         _, msg, kind, internal = data
@@ -678,7 +679,8 @@ def _from_data(checker, index: int, data, recheck: bool):
         plan_time_s=data["plan_time_s"], simplify_time_s=data["simplify_time_s"],
         total_time_s=data["total_time_s"], validity_checks=data["validity_checks"],
         motion_checks=data["motion_checks"], planner=data["planner"], metric=data["metric"],
-        seed=data["seed"], spec=checker.spec, extra={**data["extra"], "checker": checker},
+        seed=data["seed"], spec=checker.spec,
+        extra={**data["extra"], "checker": checker, **scene_stamp(checker)},
     )  # fmt: skip
     if recheck and res.solved:
         from ..scene._validate import validate_path

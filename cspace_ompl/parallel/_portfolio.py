@@ -234,6 +234,7 @@ def plan_portfolio(space, start, goal, is_valid, *, portfolio, deterministic, **
         res.extra["portfolio"] = _info(settings, [_Outcome(where="here", res=res, started=True)],
                                        0 if res.solved else None, det, 0.0)  # fmt: skip
         return res
+    from ..planning._result import scene_stamp
     from ._pool import get_pool
 
     pool = get_pool()
@@ -246,6 +247,7 @@ def plan_portfolio(space, start, goal, is_valid, *, portfolio, deterministic, **
         with checker.pinned("plan(portfolio=...)") as version:
             run = _Run(pool, handles, checker, start, goal, settings, det)
             res = run.run()
+            res.extra.update(scene_stamp(checker))  # the original's scene, not a replica's
         res.extra["world_version"] = version
         res.extra["portfolio"] = _info(settings, run.outcomes, run.winner, det, startup)
         res.extra["portfolio"]["wall_s_with_startup"] = _time.perf_counter() - t0

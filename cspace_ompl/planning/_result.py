@@ -158,6 +158,16 @@ class PlanResult:
         return out
 
 
+def scene_stamp(checker) -> dict[str, Any]:
+    """``{"world_version", "scene_version"}`` of ``checker`` as it is now, for a result
+    planned with it (a result planned by a replica in another process gets its
+    original's stamp, taken while the original is pinned); ``{}`` without a scene."""
+    now = getattr(checker, "scene_version", None)
+    if now is None:
+        return {}
+    return {"world_version": now[0], "scene_version": tuple(now)}
+
+
 def stale_scene(result, checker) -> str | None:
     """What changed in ``checker``'s scene since ``result`` was planned with it, or None.
 
