@@ -119,7 +119,9 @@ def _rebuild(cls, message, file, element, hint):
 
 
 class InputError(CspaceError, ValueError):
-    """A numeric input is malformed: wrong shape, NaN, out of bounds."""
+    """An argument is malformed: a wrong shape, NaN, out of bounds, a bad option value,
+    an output path that cannot be written. The library raises it; the command line
+    (``cli/``) raises :class:`CliError` for its own usage errors."""
 
 
 class ModelError(CspaceError):
@@ -139,7 +141,10 @@ class GeometryError(CspaceError, ValueError):
 
 
 class CliError(CspaceError):
-    """Command-line usage that cannot be honoured (bad flag values, unwritable output)."""
+    """Command-line usage that cannot be honoured (bad flag values, unwritable output).
+
+    Raised only in ``cli/`` (``tests/test_layering.py`` checks it): the library raises
+    :class:`InputError`, which the command line reports the same way (exit status 2)."""
 
 
 class TrajectoryError(PlanningError):

@@ -26,7 +26,7 @@ from cspace_ompl.bench.compare import (
     summarize,
 )
 from cspace_ompl.cli.bench import add_bench_commands
-from cspace_ompl.errors import CliError, SceneError
+from cspace_ompl.errors import CliError, InputError, SceneError
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "tests" / "data" / "scenes"
@@ -65,6 +65,10 @@ def build():
 cli.build_parser = build
 sys.exit(cli.main(sys.argv[1:]))
 """
+
+#: A usage error on the command line: the CLI's own (CliError) or the library's
+#: refusal of an argument it was given (InputError); both exit with status 2.
+USAGE_ERRORS = (CliError, InputError)
 
 
 def run_command(argv: list[str]) -> int:
@@ -342,7 +346,7 @@ def test_tasks_cover_the_grid_and_seeds_ignore_the_metric():
     ],
 )
 def test_bad_flags_are_clear_errors(argv, needle):
-    with pytest.raises(CliError) as err:
+    with pytest.raises(USAGE_ERRORS) as err:
         run_command(["compare", SEAM, *argv])
     assert needle in str(err.value)
     if "planner" in needle:
@@ -353,10 +357,10 @@ def test_unwritable_out_and_missing_scene_fail_before_running(tmp_path):
     blocker = tmp_path / "a_file"
     blocker.write_text("x")
     t0 = time.process_time()
-    with pytest.raises(CliError) as err:
+    with pytest.raises(USAGE_ERRORS) as err:
         run_command(["compare", SEAM, "--out", str(blocker / "report")])
     assert "cannot create the output folder" in str(err.value) and str(blocker) in str(err.value)
-    with pytest.raises(CliError, match="not a folder"):
+    with pytest.raises(USAGE_ERRORS, match="not a folder"):
         run_command(["compare", SEAM, "--out", str(blocker)])
     with pytest.raises(SceneError):
         run_command(["compare", str(tmp_path / "missing.yaml")])
@@ -366,7 +370,7 @@ def test_unwritable_out_and_missing_scene_fail_before_running(tmp_path):
 
 
 def test_duplicate_scene_names_are_refused():
-    with pytest.raises(CliError, match="unique name"):
+    with pytest.raises(USAGE_ERRORS, match="unique name"):
         run_command(["compare", SEAM, SEAM])
 
 

@@ -390,6 +390,7 @@ EXAMPLES_RUN_HERE: dict[str, list[str]] = {
     "examples/torus_seam.py": [],
     "examples/plan_arm.py": [],
     "examples/pose_goals.py": [],
+    "examples/geometry_figures.py": ["{tmp}/figures"],
     # two of the seven scenes (the quick ones), compared with the files under tests/data/perf
     "examples/perf/generate_perf_scenes.py": [
         "--out",
@@ -422,6 +423,12 @@ def test_example_runs(script, mirror):
     proc = _run([sys.executable, script, *args], mirror, script)
     assert proc.stdout.strip(), f"{script} printed nothing"
     assert "leaked" not in proc.stderr
+    if script.endswith("geometry_figures.py"):  # the three PNGs it names, non-trivial images
+        names = sorted(Path(line).name for line in proc.stdout.split())
+        assert names == ["arm_cspace.png", "se2_slices.png", "torus_path.png"], names
+        for name in names:
+            assert (mirror / "figures" / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+            assert (mirror / "figures" / name).stat().st_size > 20_000, name
     if script.endswith("generate_perf_scenes.py"):  # the shipped files are what it writes
         written = sorted((mirror / "perf").iterdir())
         assert len(written) == 10  # per scene: the scene, and two queries of two files each

@@ -218,9 +218,7 @@ def test_the_checks_fail_on_a_bad_graph(tmp_path):
 
 
 #: Library modules that still use argparse, with the way out.
-KNOWN_ARGPARSE = {
-    "cspace_ompl.geometry2d.figures": "its __main__ figure script; move it to cli/ or benchmarks/",
-}
+KNOWN_ARGPARSE: dict[str, str] = {}  # the figure script is examples/geometry_figures.py
 
 
 def test_library_packages_hold_no_argparse():
@@ -238,3 +236,18 @@ def test_library_packages_hold_no_argparse():
             if "argparse" in names:
                 found.add(mod)
     assert found == set(KNOWN_ARGPARSE), sorted(found)
+
+
+def test_cli_error_is_raised_only_in_the_cli():
+    """The library raises InputError (and the other CspaceErrors); CliError, for the
+    command line's own usage errors, is raised in cspace_ompl/cli/ only."""
+    found = []
+    for mod, (path, _) in _modules(ROOT).items():
+        if mod.startswith(f"{PKG}.cli"):
+            continue
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Raise) and node.exc is not None:
+                call = node.exc.func if isinstance(node.exc, ast.Call) else node.exc
+                if isinstance(call, ast.Name) and call.id == "CliError":
+                    found.append(f"{mod}:{node.lineno}")
+    assert not found, found

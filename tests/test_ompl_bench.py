@@ -18,7 +18,7 @@ from conftest import default_sigint
 
 from cspace_ompl.bench.ompl_benchmark import split_benchmark_log, statistics_command
 from cspace_ompl.cli.bench import add_bench_commands
-from cspace_ompl.errors import CliError
+from cspace_ompl.errors import CliError, InputError
 
 ROOT = Path(__file__).resolve().parents[1]
 SEAM = str(ROOT / "tests" / "data" / "scenes" / "2r_seam.yaml")
@@ -37,6 +37,10 @@ def build():
 cli.build_parser = build
 sys.exit(cli.main(sys.argv[1:]))
 """
+
+#: A usage error on the command line: the CLI's own (CliError) or the library's
+#: refusal of an argument it was given (InputError); both exit with status 2.
+USAGE_ERRORS = (CliError, InputError)
 
 
 def run_command(argv: list[str]) -> tuple[int, str]:
@@ -174,22 +178,22 @@ def test_bad_inputs_are_clear_errors(tmp_path):
     blocker = tmp_path / "a_file"
     blocker.write_text("x")
     base = ["bench", SEAM, "--planners", "RRT", "--runs", "1", "--time", "0.2"]
-    with pytest.raises(CliError, match="does not exist or is not a folder"):
+    with pytest.raises(USAGE_ERRORS, match="does not exist or is not a folder"):
         run_command([*base, "--log", str(blocker / "x.log")])
-    with pytest.raises(CliError, match="is a folder"):
+    with pytest.raises(USAGE_ERRORS, match="is a folder"):
         run_command([*base, "--log", str(tmp_path)])
-    with pytest.raises(CliError, match="same file"):
+    with pytest.raises(USAGE_ERRORS, match="same file"):
         run_command([*base, "--log", str(tmp_path / "a.log"), "--db", str(tmp_path / "a.log")])
-    with pytest.raises(CliError, match="unknown planner 'rrtx'") as err:
+    with pytest.raises(USAGE_ERRORS, match="unknown planner 'rrtx'") as err:
         run_command(["bench", SEAM, "--planners", "rrtx", "--log", str(tmp_path / "b.log")])
     assert "RRTConnect" in str(err.value)
     b_log = str(tmp_path / "b.log")
-    with pytest.raises(CliError, match="cannot share one OMPL Benchmark") as err:
+    with pytest.raises(USAGE_ERRORS, match="cannot share one OMPL Benchmark") as err:
         run_command(["bench", SEAM, "--planners", "AORRTC,PRM", "--log", b_log])
     assert "two bench commands" in str(err.value)
-    with pytest.raises(CliError, match="BITstar cannot run in bench"):
+    with pytest.raises(USAGE_ERRORS, match="BITstar cannot run in bench"):
         run_command(["bench", SEAM, "--planners", "RRT,BITstar", "--log", b_log])
-    with pytest.raises(CliError, match="--runs 0"):
+    with pytest.raises(USAGE_ERRORS, match="--runs 0"):
         run_command(["bench", SEAM, "--runs", "0", "--log", str(tmp_path / "b.log")])
     assert not (tmp_path / "a.log").exists() and not (tmp_path / "b.log").exists()
 

@@ -21,7 +21,7 @@ from cspace_ompl.bench.executors import (
     make_executor,
 )
 from cspace_ompl.cli.bench import add_bench_commands
-from cspace_ompl.errors import CliError
+from cspace_ompl.errors import CliError, InputError
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "tests" / "data" / "scenes"
@@ -39,6 +39,10 @@ SWEEP = [
     "5",
     "--json",
 ]
+
+#: A usage error on the command line: the CLI's own (CliError) or the library's
+#: refusal of an argument it was given (InputError); both exit with status 2.
+USAGE_ERRORS = (CliError, InputError)
 
 
 def run_json(argv: list[str]) -> dict:
@@ -182,21 +186,21 @@ def test_a_dead_worker_process_stops_the_sweep_without_losing_what_finished():
 
 def test_unreachable_scheduler_is_a_quick_clear_error():
     t0 = time.perf_counter()
-    with pytest.raises(CliError) as err:
+    with pytest.raises(USAGE_ERRORS) as err:
         run_json([*SWEEP, "--dask", "tcp://127.0.0.1:1"])
     # a refused port answers at once; the bound is twice the connect timeout (5 s)
     assert time.perf_counter() - t0 < 2 * DASK_CONNECT_TIMEOUT
     assert "cannot reach the Dask scheduler at 'tcp://127.0.0.1:1'" in str(err.value)
     assert "dask scheduler" in str(err.value)  # the fix
-    with pytest.raises(CliError, match="missing port"):
+    with pytest.raises(InputError, match="missing port"):
         make_executor(dask="nonsense")
 
 
 def test_executor_flags_are_checked():
-    with pytest.raises(CliError, match="either --workers or --dask"):
+    with pytest.raises(InputError, match="either --workers or --dask"):
         make_executor(workers=2, dask="tcp://127.0.0.1:8786")
-    with pytest.raises(CliError, match="at least 1"):
+    with pytest.raises(InputError, match="at least 1"):
         make_executor(workers=0)
-    with pytest.raises(CliError, match="not safe"):
+    with pytest.raises(InputError, match="not safe"):
         ProcessPoolExecutor(2, start_method="fork")
     assert isinstance(make_executor(workers=1), SerialExecutor)

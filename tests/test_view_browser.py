@@ -29,7 +29,7 @@ import pytest
 pytest.importorskip("viser")
 pytest.importorskip("playwright")
 
-from cspace_ompl.errors import CliError
+from cspace_ompl.errors import InputError
 from cspace_ompl.geometry2d import (
     CircleObstacle,
     arm_cspace_grid,
@@ -54,7 +54,7 @@ ARM_TABLE = ROOT / "examples" / "scenes" / "arm_table.yaml"
 def browser():
     try:
         exe = find_chromium()
-    except CliError as exc:
+    except InputError as exc:
         if os.environ.get("CSPACE_REQUIRE_BROWSER"):
             pytest.fail(f"CSPACE_REQUIRE_BROWSER is set but {exc}")
         pytest.skip(f"no Chromium on this machine ({exc}); CI installs Debian's chromium")

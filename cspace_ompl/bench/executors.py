@@ -41,7 +41,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..errors import CliError
+from ..errors import InputError
 
 __all__ = [
     "DaskExecutor",
@@ -180,9 +180,9 @@ class ProcessPoolExecutor(SerialExecutor):
 
     def __init__(self, workers: int, start_method: str = "spawn") -> None:
         if workers < 1:
-            raise CliError(f"--workers {workers} must be at least 1")
+            raise InputError(f"--workers {workers} must be at least 1")
         if start_method not in ("spawn", "forkserver"):
-            raise CliError(
+            raise InputError(
                 f"start method {start_method!r} is not safe with OMPL",
                 hint="use 'spawn' or 'forkserver'",
             )
@@ -279,7 +279,7 @@ class DaskExecutor(SerialExecutor):
 
     Raises
     ------
-    CliError
+    InputError
         ``distributed`` is not installed, or the scheduler cannot be reached.
     """
 
@@ -298,7 +298,7 @@ class DaskExecutor(SerialExecutor):
             self.client = Client(address, timeout=timeout)
         except Exception as exc:  # OSError, TimeoutError, ValueError for a bad address...
             reason = f"{type(exc).__name__}: {str(exc).strip()}".rstrip(": ")
-            raise CliError(
+            raise InputError(
                 f"cannot reach the Dask scheduler at {address!r} within {timeout:g} s ({reason})",
                 element="--dask",
                 hint="start one with `dask scheduler` and pass its address, e.g. tcp://host:8786",
@@ -369,7 +369,7 @@ def make_executor(workers: int | None = None, dask: str | None = None):
     ``--workers 1`` (or neither flag) runs serially.
     """
     if workers is not None and dask is not None:
-        raise CliError("give either --workers or --dask, not both")
+        raise InputError("give either --workers or --dask, not both")
     if dask is not None:
         return DaskExecutor(dask)
     if workers is None or workers == 1:

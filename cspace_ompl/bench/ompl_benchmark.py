@@ -57,7 +57,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from ..errors import CliError, CspaceError
+from ..errors import CspaceError, InputError
 
 __all__ = [
     "BenchInterrupted",
@@ -284,7 +284,7 @@ def _run_benchmark(scene, query, metric, planners, runs, time, seed, simplify) -
     with tempfile.TemporaryDirectory(prefix="cspace-bench-") as tmp:
         log_path = os.path.join(tmp, "bench.log")
         if not bench.saveResultsToFile(log_path):
-            raise CliError(f"OMPL could not write its benchmark log for {name}")
+            raise InputError(f"OMPL could not write its benchmark log for {name}")
         text = Path(log_path).read_text()
     if not text.endswith("\n"):
         text += "\n"
@@ -402,13 +402,13 @@ def build_database(logs: Sequence[str], db_path: str | os.PathLike[str]) -> Path
 
     Raises
     ------
-    CliError
+    InputError
         ``ompl_benchmark_statistics`` failed; its message is included.
     """
     db_path = Path(db_path)
     parts = [p for text in logs for p in split_benchmark_log(text)]
     if not parts:
-        raise CliError("no benchmark results to put in a database", file=db_path)
+        raise InputError("no benchmark results to put in a database", file=db_path)
     with tempfile.TemporaryDirectory(prefix="cspace-bench-db-") as tmp:
         files = []
         for i, part in enumerate(parts):
@@ -423,7 +423,7 @@ def build_database(logs: Sequence[str], db_path: str | os.PathLike[str]) -> Path
         )
         if proc.returncode != 0 or not out_tmp.exists():
             tail = (proc.stderr or proc.stdout).strip().splitlines()[-3:]
-            raise CliError(
+            raise InputError(
                 "ompl_benchmark_statistics failed: " + " | ".join(tail),
                 file=db_path,
                 hint="check that the ompl wheel's ompl_benchmark_statistics runs",
@@ -431,5 +431,5 @@ def build_database(logs: Sequence[str], db_path: str | os.PathLike[str]) -> Path
         try:
             db_path.write_bytes(out_tmp.read_bytes())
         except OSError as exc:
-            raise CliError(f"cannot write the database ({exc.strerror})", file=db_path) from None
+            raise InputError(f"cannot write the database ({exc.strerror})", file=db_path) from None
     return db_path

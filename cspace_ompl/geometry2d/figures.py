@@ -15,7 +15,6 @@ figures of the C-space geometry issue into ``OUTDIR``.
 
 from __future__ import annotations
 
-import argparse
 import itertools
 import os
 import sys
@@ -883,16 +882,3 @@ def _new_figure(**kwargs) -> Figure:
 
     kwargs.setdefault("layout", "constrained")
     return Figure(**kwargs)
-
-
-def _main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description="Render the C-space geometry figures.")
-    parser.add_argument("outdir", help="existing directory to write the PNGs into")
-    args = parser.parse_args(argv)
-    for p in render_issue_figures(args.outdir):
-        print(p)
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(_main())

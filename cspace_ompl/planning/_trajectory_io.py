@@ -33,7 +33,7 @@ from collections.abc import Iterable
 import numpy as np
 
 from .._checks import check_path
-from ..errors import CliError
+from ..errors import InputError
 
 __all__ = [
     "check_output",
@@ -73,13 +73,13 @@ def check_output(path, what: str, kind: str = "file") -> None:
     elif not os.access(parent, os.W_OK) or (os.path.exists(p) and not os.access(p, os.W_OK)):
         problem = "cannot be written (permission denied)"
     if problem:
-        raise CliError(f"{what} {p}: the output {problem}", hint="give a writable file path")
+        raise InputError(f"{what} {p}: the output {problem}", hint="give a writable file path")
     if kind == "figure":
         ext = os.path.splitext(p)[1].lower().lstrip(".")
         formats = figure_formats()
         if ext not in formats:
             as_what = f".{ext}" if ext else "a file without an extension"
-            raise CliError(
+            raise InputError(
                 f"{what} {p}: cannot write a figure as {as_what}",
                 hint=f"use one of: {', '.join('.' + f for f in formats)}",
             )
@@ -191,7 +191,7 @@ def _write(path, text: str) -> None:
         with open(path, "w", encoding="utf-8") as fh:
             fh.write(text)
     except OSError as exc:
-        raise CliError(f"cannot write {path}: {exc.strerror}", hint="check the folder") from None
+        raise InputError(f"cannot write {path}: {exc.strerror}", hint="check the folder") from None
 
 
 def coordinate_units(traj, prismatic: Iterable[str] = ()) -> list[str]:
@@ -287,4 +287,4 @@ def write_figure(
     try:
         fig.savefig(path, dpi=110)
     except OSError as exc:
-        raise CliError(f"cannot write {path}: {exc.strerror}", hint="check the folder") from None
+        raise InputError(f"cannot write {path}: {exc.strerror}", hint="check the folder") from None

@@ -17,7 +17,7 @@ import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
-from ..errors import CliError
+from ..errors import InputError
 
 __all__ = [
     "ACTION_TIMEOUT_S",
@@ -53,7 +53,7 @@ def find_chromium() -> str:
 
     Raises
     ------
-    CliError
+    InputError
         When none is found (the message says how to install it).
     """
     env = os.environ.get("CSPACE_CHROMIUM")
@@ -66,7 +66,7 @@ def find_chromium() -> str:
         if c and Path(c).is_file() and os.access(c, os.X_OK):
             return c
     where = f"CSPACE_CHROMIUM={env} is not an executable file" if env else "none on the PATH"
-    raise CliError(
+    raise InputError(
         f"no Chromium found for --screenshot ({where})",
         hint="apt-get install chromium, or set CSPACE_CHROMIUM=/path/to/chromium",
     )
@@ -78,7 +78,7 @@ def browser_page(url: str, viewport: tuple[int, int] = VIEWPORT) -> Iterator[obj
 
     Raises
     ------
-    CliError
+    InputError
         No Chromium, no Playwright, or Chromium does not start.
     """
     exe = find_chromium()
@@ -92,14 +92,14 @@ def browser_page(url: str, viewport: tuple[int, int] = VIEWPORT) -> Iterator[obj
             browser = p.chromium.launch(executable_path=exe, args=list(CHROMIUM_ARGS))
         except PlaywrightError as exc:
             first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-            raise CliError(f"Chromium ({exe}) did not start: {first}") from None
+            raise InputError(f"Chromium ({exe}) did not start: {first}") from None
         try:
             page = browser.new_page(viewport={"width": viewport[0], "height": viewport[1]})
             page.set_default_timeout(ACTION_TIMEOUT_S * 1000)
             page.goto(url)
             yield page
         except PlaywrightTimeout:
-            raise CliError(
+            raise InputError(
                 f"Chromium did not render {url} within {ACTION_TIMEOUT_S:.0f} s",
                 hint="the machine may be overloaded: retry",
             ) from None

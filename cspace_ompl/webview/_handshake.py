@@ -173,7 +173,7 @@ def guard(host: str, port: int) -> OriginPolicy:
 
     Raises
     ------
-    CliError
+    InputError
         When the installed ``websockets`` has no asyncio server to hook
         (the viewer then refuses to start rather than serve unchecked).
     """

@@ -15,7 +15,7 @@ import io
 import socket
 import threading
 
-from ..errors import CliError
+from ..errors import InputError
 
 __all__ = ["ViewServer", "import_viser", "serve_until_interrupt", "url_of"]
 
@@ -46,7 +46,7 @@ def _check_bind(host: str, port: int) -> int:
     try:
         infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
     except OSError as exc:
-        raise CliError(
+        raise InputError(
             f"--host {host}: {exc.strerror or exc}", hint="e.g. --host 127.0.0.1"
         ) from None
     family, kind, proto, _, addr = infos[0]
@@ -55,7 +55,7 @@ def _check_bind(host: str, port: int) -> int:
         try:
             sock.bind(addr)
         except OSError as exc:
-            raise CliError(
+            raise InputError(
                 f"cannot listen on {host}:{port}: {exc.strerror or exc}",
                 hint="choose another --host or --port (no --port: a free one)",
             ) from None
@@ -87,7 +87,7 @@ class ViewServer:
 
     def __init__(self, host: str = "127.0.0.1", port: int = 0, title: str = "cspace_ompl") -> None:
         if not 0 <= int(port) <= 65535:
-            raise CliError(f"--port {port} is not a TCP port", hint="use 0..65535 (0: any free)")
+            raise InputError(f"--port {port} is not a TCP port", hint="use 0..65535 (0: any free)")
         host = host.strip()
         if host.startswith("[") and host.endswith("]"):  # --host [::1], as in a URL
             host = host[1:-1]
@@ -129,8 +129,8 @@ class ViewServer:
             # there unchecked, with an empty scene, until this stop.
             self.stop()
             if port:
-                raise CliError(f"port {port} on {host} is in use", hint="choose another --port")
-        raise CliError(f"no free port on {host} after {attempts} tries", hint="give --port N")
+                raise InputError(f"port {port} on {host} is in use", hint="choose another --port")
+        raise InputError(f"no free port on {host} after {attempts} tries", hint="give --port N")
 
     def stop(self) -> None:
         """Stop the server (idempotent), silently."""
