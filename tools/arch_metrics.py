@@ -225,9 +225,10 @@ def _ignored_lines(tree: ast.Module) -> set[int]:
             isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets
         ):
             lines.update(range(node.lineno, node.end_lineno + 1))
-        if isinstance(
-            node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef
-        ) and node.body:
+        if (
+            isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef)
+            and node.body
+        ):
             first = node.body[0]
             if (
                 isinstance(first, ast.Expr)
@@ -295,9 +296,7 @@ def duplicates(root: Path = PKG, min_run: int = MIN_RUN) -> list[Duplicate]:
                 break
             n += 1
         out.append(
-            Duplicate(
-                (fa, la[ka][0], la[ka + n - 1][0]), (fb, lb[kb][0], lb[kb + n - 1][0]), n
-            )
+            Duplicate((fa, la[ka][0], la[ka + n - 1][0]), (fb, lb[kb][0], lb[kb + n - 1][0]), n)
         )
     return out
 
@@ -422,7 +421,8 @@ def report(run_mypy: bool = True, details: bool = False) -> str:
         o80 = [f for f in fns if f.length > 80 and f.kernel == keep]
         o120 = [f for f in fns if f.length > 120 and f.kernel == keep]
         say(f"  {label}: over 80: {len(o80)}    over 120: {len(o120)}")
-        detail(f"{f.path}:{f.line} {f.name} ({f.length})" for f in sorted(o80, key=lambda f: -f.length))
+        o80.sort(key=lambda f: -f.length)
+        detail(f"{f.path}:{f.line} {f.name} ({f.length})" for f in o80)
 
     kd = kind_dispatch_sites()
     say("")
