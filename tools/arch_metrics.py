@@ -70,7 +70,8 @@ def py_files(root: Path = PKG) -> list[Path]:
 
 
 def rel(path: Path) -> str:
-    return path.resolve().relative_to(REPO).as_posix()
+    path = path.resolve()
+    return path.relative_to(REPO).as_posix() if path.is_relative_to(REPO) else path.as_posix()
 
 
 def _parse(path: Path) -> ast.Module:

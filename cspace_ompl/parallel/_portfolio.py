@@ -122,8 +122,8 @@ PORTFOLIO: tuple[Attempt, ...] = (
 )
 
 #: Planners with a ``range`` setter (a range scale applies to them).
-_HAS_RANGE = {"RRT", "RRTConnect", "CompiledRRTConnect", "KPIECE1", "BKPIECE1", "LBKPIECE1", "RRTstar",
-              "InformedRRTstar", "SORRTstar"}  # fmt: skip
+_HAS_RANGE = {"RRT", "RRTConnect", "CompiledRRTConnect", "KPIECE1", "BKPIECE1", "LBKPIECE1",
+              "RRTstar", "InformedRRTstar", "SORRTstar"}  # fmt: skip
 
 
 def attempt_seed(seed: int | None, k: int) -> int | None:
