@@ -44,32 +44,43 @@ def _add_problem_args(p: argparse.ArgumentParser) -> None:
     )
 
 
+def moveit_pair(problem: str, args) -> tuple[str, str] | None:
+    """``(scene file, request file)`` of a ``SCENE.yaml:REQUEST.yaml`` MoveIt pair, or
+    None for a scene file; a pair needs ``--urdf``."""
+    if ":" not in problem or Path(problem).exists():
+        return None
+    scene_file, _, request_file = problem.partition(":")
+    if not args.urdf:
+        raise CliError(
+            "a MoveIt pair needs --urdf (and usually --srdf)",
+            element=problem,
+            hint="add --urdf robot.urdf --srdf robot.srdf --package-root DIR",
+        )
+    return scene_file, request_file
+
+
+def moveit_options(args, cache) -> dict:
+    """The keyword arguments of the MoveIt pair loaders, from the command's flags."""
+    self_collision: str = getattr(args, "self_collision", None) or "on"
+    return dict(
+        urdf=args.urdf,
+        srdf=args.srdf,
+        package_roots=args.package_root,
+        cache=cache,
+        resolution=args.resolution,
+        self_collision={"auto": "auto", "on": True, "off": False}.get(self_collision, True),
+    )
+
+
 def load_problem(problem: str, args, cache):
     """A Scene from a scene file or a ``SCENE.yaml:REQUEST.yaml`` MoveIt pair."""
     from ..scene._scene import load_scene
 
-    if ":" in problem and not Path(problem).exists():
-        scene_file, _, request_file = problem.partition(":")
-        if not args.urdf:
-            raise CliError(
-                "a MoveIt pair needs --urdf (and usually --srdf)",
-                element=problem,
-                hint="add --urdf robot.urdf --srdf robot.srdf --package-root DIR",
-            )
+    pair = moveit_pair(problem, args)
+    if pair is not None:
         from ..scene._moveit_problem import load_moveit_problem
 
-        scene = load_moveit_problem(
-            scene_file,
-            request_file,
-            urdf=args.urdf,
-            srdf=args.srdf,
-            package_roots=args.package_root,
-            cache=cache,
-            resolution=args.resolution,
-            self_collision={"auto": "auto", "on": True, "off": False}.get(
-                getattr(args, "self_collision", None), True
-            ),
-        )
+        scene = load_moveit_problem(*pair, **moveit_options(args, cache))
     else:
         scene = load_scene(
             problem,

@@ -21,7 +21,9 @@ from __future__ import annotations
 
 import json
 import sys
-from pathlib import Path
+from collections.abc import Callable
+from functools import partial
+from typing import Any
 
 from ..errors import CliError
 
@@ -66,31 +68,14 @@ def add_cartesian_command(sub) -> None:
 
 def _load(args, cache):
     """The Scene of a scene file or of a MoveIt pair with a GetCartesianPath request."""
+    from ._problem import load_problem, moveit_options, moveit_pair
+
     problem = args.problem
-    if ":" in problem and not Path(problem).exists():
-        scene_file, _, request_file = problem.partition(":")
-        if not args.urdf:
-            raise CliError(
-                "a MoveIt pair needs --urdf (and usually --srdf)",
-                element=problem,
-                hint="add --urdf robot.urdf --srdf robot.srdf --package-root DIR",
-            )
+    pair = moveit_pair(problem, args)
+    if pair is not None:
         from ..scene._moveit_cartesian import load_moveit_cartesian
 
-        return load_moveit_cartesian(
-            scene_file,
-            request_file,
-            urdf=args.urdf,
-            srdf=args.srdf,
-            package_roots=args.package_root,
-            cache=cache,
-            resolution=args.resolution,
-            self_collision={"auto": "auto", "on": True, "off": False}.get(
-                args.self_collision, True
-            ),
-        )
-    from ._problem import load_problem
-
+        return load_moveit_cartesian(*pair, **moveit_options(args, cache))
     return load_problem(problem, args, cache)
 
 
@@ -157,6 +142,7 @@ def run_cartesian(args) -> int:
         raise CliError(f"--resolution {args.resolution} must be > 0")
     overrides = _overrides(args)
     scene = _load(args, ModelCache())
+    runs: list[tuple[str, Callable[[], Any]]]
     if args.xyz is not None or args.delta is not None:
         from ..cartesian import cartesian_path
 
@@ -174,7 +160,7 @@ def run_cartesian(args) -> int:
                 hint="add cartesian: to the scene, or give --link L and --xyz or --delta",
             )
         chosen = scene.cartesian if args.query is None else [scene.cartesian_query(args.query)]
-        runs = [(q.name, lambda q=q: scene.cartesian_path(q.name, **overrides)) for q in chosen]
+        runs = [(q.name, partial(scene.cartesian_path, q.name, **overrides)) for q in chosen]
     rows = []
     for name, run in runs:
         res = run()

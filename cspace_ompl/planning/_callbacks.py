@@ -60,18 +60,11 @@ class StateChecker:
         self.ospace = ospace
         self.is_valid = is_valid
         self.deadline = deadline
-        self.count = 0
-        self.cutoff = False
-        self.error: BaseException | None = None
-        self.on_error: Callable[[], None] | None = None
+        _start(self)
 
     def __call__(self, state) -> bool:
-        if self.error is not None:
+        if not _admit(self):
             return False
-        if time.perf_counter() > self.deadline:
-            self.cutoff = True
-            return False
-        self.count += 1
         try:
             return bool(self.is_valid(self.ospace.config_from_state(state)))
         except BaseException as exc:
@@ -79,6 +72,26 @@ class StateChecker:
             # stop the planner, answer "invalid" from now on; plan() re-raises it.
             _record(self, exc)
             return False
+
+
+def _start(owner) -> None:
+    """The state both callback kinds share: no check counted, no error, no cutoff."""
+    owner.count = 0
+    owner.cutoff = False
+    owner.error = None  # BaseException | None: the first exception a check raised
+    owner.on_error = None  # Callable[[], None] | None: stops the planner
+
+
+def _admit(owner) -> bool:
+    """Whether a callback may run its check: no recorded error and before the deadline
+    (past it, ``cutoff`` is set). An admitted check is counted."""
+    if owner.error is not None:
+        return False
+    if time.perf_counter() > owner.deadline:
+        owner.cutoff = True
+        return False
+    owner.count += 1
+    return True
 
 
 def _record(owner, exc: BaseException) -> None:
@@ -108,18 +121,11 @@ class EdgeValidator(ob.MotionValidator):
         self.ospace = ospace
         self.check_motion = check_motion
         self.deadline = deadline
-        self.count = 0
-        self.cutoff = False
-        self.error: BaseException | None = None
-        self.on_error: Callable[[], None] | None = None
+        _start(self)
 
     def checkMotion(self, s1, s2) -> bool:
-        if self.error is not None:
+        if not _admit(self):
             return False
-        if time.perf_counter() > self.deadline:
-            self.cutoff = True
-            return False
-        self.count += 1
         try:
             q1 = self.ospace.config_from_state(s1)
             q2 = self.ospace.config_from_state(s2)
@@ -148,12 +154,8 @@ class _DirectStateChecker(StateChecker):
         self._read = ospace.state_reader()
 
     def __call__(self, state) -> bool:
-        if self.error is not None:
+        if not _admit(self):
             return False
-        if time.perf_counter() > self.deadline:
-            self.cutoff = True
-            return False
-        self.count += 1
         try:
             with self._lock:
                 return bool(self._raw(self._checker, self._read(state)))
@@ -177,12 +179,8 @@ class _DirectEdgeValidator(EdgeValidator):
         self._read2 = ospace.state_reader()
 
     def checkMotion(self, s1, s2) -> bool:
-        if self.error is not None:
+        if not _admit(self):
             return False
-        if time.perf_counter() > self.deadline:
-            self.cutoff = True
-            return False
-        self.count += 1
         try:
             with self._lock:
                 return bool(
@@ -214,18 +212,20 @@ def make_callbacks(si, ospace: OmplSpace, checker, state_fn, check_motion, metri
     from .._threadsafe import unlocked_method
 
     direct = DIRECT_CALLBACKS and metric == "wrapped" and ospace._serializes
-    state_cb = None
+    state_cb: StateChecker | None = None
     if direct and checker is not None:
         found = unlocked_method(checker, "is_valid", state_fn)
         if found is not None:
-            state_cb = _DirectStateChecker(ospace, checker, *found, deadline)
+            raw, lock = found
+            state_cb = _DirectStateChecker(ospace, checker, raw, lock, deadline)
     if state_cb is None:
         state_cb = StateChecker(ospace, state_fn, deadline)
     if check_motion is None:
         return state_cb, None
     found = unlocked_method(checker, "check_motion", check_motion) if direct else None
     if found is not None:
-        return state_cb, _DirectEdgeValidator(si, ospace, checker, *found, metric, deadline)
+        raw, lock = found
+        return state_cb, _DirectEdgeValidator(si, ospace, checker, raw, lock, metric, deadline)
     return state_cb, EdgeValidator(si, ospace, _edge_function(check_motion, metric), deadline)
 
 

@@ -54,6 +54,7 @@ from __future__ import annotations
 
 import math
 import time as _time
+from typing import NoReturn
 
 import numpy as np
 
@@ -217,6 +218,16 @@ def _user_error(exc: Exception) -> PlanningError:
     )
 
 
+def _reraise(exc: BaseException, users) -> NoReturn:
+    """Raise what a check raised: an exception of one of the user's checks ``users``
+    as a PlanningError; a CspaceError, an interrupt, or an exception of the library's
+    own checker (a bug, not the user's, :mod:`._blame`) as itself."""
+    if isinstance(exc, Exception) and not isinstance(exc, CspaceError):
+        if user_raised(exc, users):
+            raise _user_error(exc) from exc
+    raise exc
+
+
 def _check_functions(q, checks, ospace, si):
     """``(state_ok(x), edge_ok(a, b))`` on configurations (``a`` valid), counted in
     ``checks``. An exception of one of the user's checks becomes a PlanningError;
@@ -265,24 +276,16 @@ def _check_functions(q, checks, ospace, si):
             try:
                 with lock:
                     return bool(valid(checker, x))
-            except (CspaceError, KeyboardInterrupt, SystemExit):
-                raise
-            except Exception as exc:
-                if not user_raised(exc, users):
-                    raise  # the library's own checker failed: a bug, not the user's
-                raise _user_error(exc) from exc
+            except BaseException as exc:
+                _reraise(exc, users)
 
         def edge_ok(a, b) -> bool:
             edge_cb.count += 1
             try:
                 with lock:
                     return bool(motion(checker, a, b, metric))
-            except (CspaceError, KeyboardInterrupt, SystemExit):
-                raise
-            except Exception as exc:
-                if not user_raised(exc, users):
-                    raise  # the library's own checker failed: a bug, not the user's
-                raise _user_error(exc) from exc
+            except BaseException as exc:
+                _reraise(exc, users)
 
         return state_ok, edge_ok
     state_fn, edge_fn = q.state_fn, q.edge_fn
@@ -291,23 +294,15 @@ def _check_functions(q, checks, ospace, si):
         state_cb.count += 1
         try:
             return bool(state_fn(x))
-        except (CspaceError, KeyboardInterrupt, SystemExit):
-            raise
-        except Exception as exc:
-            if not user_raised(exc, users):
-                raise  # the library's own checker failed: a bug, not the user's
-            raise _user_error(exc) from exc
+        except BaseException as exc:
+            _reraise(exc, users)
 
     def edge_ok(a, b) -> bool:
         edge_cb.count += 1
         try:
             return bool(edge_fn(a, b))
-        except (CspaceError, KeyboardInterrupt, SystemExit):
-            raise
-        except Exception as exc:
-            if not user_raised(exc, users):
-                raise  # the library's own checker failed: a bug, not the user's
-            raise _user_error(exc) from exc
+        except BaseException as exc:
+            _reraise(exc, users)
 
     return state_ok, edge_ok
 

@@ -89,12 +89,7 @@ def resolve_resource(
                 candidate = (pkg_dir / rel).resolve()
                 lexical = Path(os.path.normpath(pkg_dir / rel))  # symlinked packages stay fine
                 if not (_inside(candidate, pkg_dir.resolve()) and _inside(lexical, root)):
-                    raise ModelError(
-                        f"mesh URI {uri!r} climbs out of its package",
-                        file=urdf_file,
-                        element=element,
-                        hint="keep mesh paths inside the package (no '..' past its root)",
-                    )
+                    raise _climbs_out(uri, "its package", urdf_file, element)
                 tried.append(str(candidate))
                 if candidate.is_file():
                     return candidate
@@ -140,6 +135,16 @@ def resolve_resource(
     return candidate
 
 
+def _climbs_out(uri: str, where: str, urdf_file, element) -> ModelError:
+    """The error of a ``package://`` mesh URI whose ``..`` leave ``where``."""
+    return ModelError(
+        f"mesh URI {uri!r} climbs out of {where}",
+        file=urdf_file,
+        element=element,
+        hint="keep mesh paths inside the package (no '..' past its root)",
+    )
+
+
 def _resolve_empty_package(uri: str, rel: str, urdf_file, roots: list[Path], element) -> Path:
     """``package:///REL``: an empty package name, looked up as ``ROOT/REL`` in every root.
 
@@ -151,12 +156,7 @@ def _resolve_empty_package(uri: str, rel: str, urdf_file, roots: list[Path], ele
     for root in [*roots, Path(urdf_file).resolve().parent]:
         candidate = (root / rel).resolve()
         if not _inside(candidate, root):
-            raise ModelError(
-                f"mesh URI {uri!r} climbs out of its package root",
-                file=urdf_file,
-                element=element,
-                hint="keep mesh paths inside the package (no '..' past its root)",
-            )
+            raise _climbs_out(uri, "its package root", urdf_file, element)
         tried.append(str(candidate))
         if candidate.is_file():
             warn_quirk(

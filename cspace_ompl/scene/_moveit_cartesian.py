@@ -31,12 +31,13 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from .._quirks import warn_quirk
 from ..errors import SceneError
-from ._model import CartesianQuery, ModelCache, PlannerSettings, Scene, make_checker
+from ._model import CartesianQuery, ModelCache, PlannerSettings, Scene
 
 __all__ = [
     "CARTESIAN_REQUEST_KEYS",
@@ -74,7 +75,7 @@ class CartesianRequest:
         self.jump = self.prismatic = self.revolute = 0.0
         self.avoid_collisions = False
         self.scaling = (1.0, 1.0)
-        self.start_state = None
+        self.start_state: Any = None  # a _moveit.RobotState once read
         self.workspace = None
 
 
@@ -155,7 +156,7 @@ def _waypoints(req: CartesianRequest, link: str, model, frames, named) -> list:
 
     frame = req.frame
     if frame == link:  # MoveIt's local reference frame: relative to the pose reached
-        return [Delta(t[:3, 3], t[:3, :3], "tool") for _, t in req.waypoints]
+        return [Delta(list(t[:3, 3]), t[:3, :3], "tool") for _, t in req.waypoints]
     if frame in ("", "world", "/world", model.root) or frame.lstrip("/") == model.root:
         base = np.eye(4)
     elif frame in named:
@@ -184,52 +185,15 @@ def load_moveit_cartesian(
 
     Parameters as :func:`~cspace_ompl.scene.load_moveit_problem`.
     """
-    from ._fields import read_yaml
-    from ._moveit import _Doc, load_planning_scene
-    from ._moveit_problem import (
-        _base_bounds,
-        _goal_frames,
-        _group_joints,
-        _held_values,
-        _start,
-        _start_state_model,
-        _virtual_joint,
-    )
+    from ._moveit_problem import _goal_frames, _load_parts, _start
 
-    cache = cache if cache is not None else ModelCache()
-    roots = [Path(p) for p in package_roots]
-    base_model = cache.model(Path(urdf), package_roots=roots)
-    srdf_obj = cache.srdf(Path(srdf)) if srdf is not None else None
-    req = read_cartesian_request(request_file)
-    rfile = req.file
-    scene_data = read_yaml(scene_file, "planning scene")
-    sdoc = _Doc(str(scene_file))
-    scene_state = None
-    if isinstance(scene_data, dict):
-        scene_state = sdoc.robot_state(scene_data.get("robot_state"), "robot_state")
-    vj = _virtual_joint(virtual_joint, srdf_obj, base_model, rfile)
-    kw: dict = {}
-    if vj is not None:
-        kw["virtual_joint"] = vj
-        bounds = _base_bounds(vj, None, [scene_state, req.start_state])
-        if bounds:
-            kw["bounds"] = bounds
-    model = cache.model(Path(urdf), package_roots=roots, **kw) if kw else base_model
-    ps = load_planning_scene(scene_file, model=model, data=scene_data)
-    rdoc = _Doc(rfile)
-    state, full, frames = _start_state_model(rdoc, req, ps, model)
-    joints = _group_joints(req, srdf_obj, full, rfile)
-    fixed = _held_values(full, state, set(joints), rfile)
-    pairs = None
-    if self_collision == "auto":
-        from ..collision import auto_disabled_pairs
-
-        pairs = [(a, b) for a, b, _ in auto_disabled_pairs(model, progress=True)]
-    checker = make_checker(
-        full, ps.obstacles, str(scene_file), joints=joints, fixed=fixed, srdf=srdf_obj,
-        acm=[*ps.allowed, *(pairs or [])], self_collision=bool(self_collision), padding=0.0,
-        obstacle_padding=0.0, resolution=resolution,
+    parts = _load_parts(
+        scene_file, request_file, read_cartesian_request, urdf=urdf, srdf=srdf,
+        package_roots=package_roots, cache=cache, virtual_joint=virtual_joint, workspace=None,
+        self_collision=self_collision, resolution=resolution,
     )  # fmt: skip
+    req, srdf_obj, sdoc, rdoc, model, ps, state, full, frames, joints, checker = parts
+    rfile = rdoc.file
     q_start = _start(rdoc, None, srdf_obj, req, state, joints, checker.spec)
     link = req.link or _tip_link(srdf_obj, req.group, full, joints)
     if link not in full.links:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -208,8 +209,7 @@ def load_moveit_problem(
         Bounds of a planar/floating virtual joint when the request has no
         ``workspace_parameters`` (default :data:`DEFAULT_WORKSPACE`).
     """
-    from ._fields import read_yaml
-    from ._moveit import _Doc, load_motion_plan_request, load_planning_scene
+    from ._moveit import load_motion_plan_request
 
     _check_problem_arguments(scene_file, request_file, urdf, srdf, package_roots, cache, planner)
     for label, value in (("start", start), ("goal", goal), ("name", name)):
@@ -223,50 +223,13 @@ def load_moveit_problem(
         raise InputError(f"self_collision {self_collision!r} is not True, False or 'auto'")
     if workspace is not None:
         check_array(workspace, "workspace", shape=(2, 3))
-    cache = cache if cache is not None else ModelCache()
-    roots = [Path(p) for p in package_roots]
-    base_model = cache.model(Path(urdf), package_roots=roots)
-    srdf_obj = cache.srdf(Path(srdf)) if srdf is not None else None
-    req = load_motion_plan_request(request_file)
-    rfile = str(request_file)
-    scene_data = read_yaml(scene_file, "planning scene")
-    sdoc = _Doc(str(scene_file))
-    scene_state = None
-    if isinstance(scene_data, dict):
-        scene_state = sdoc.robot_state(scene_data.get("robot_state"), "robot_state")
-    vj = _virtual_joint(virtual_joint, srdf_obj, base_model, rfile)
-    kw: dict = {}
-    if vj is not None:
-        kw["virtual_joint"] = vj
-        ws = req.workspace if req.workspace is not None else workspace
-        bounds = _base_bounds(vj, ws, [scene_state, req.start_state])
-        if bounds:
-            kw["bounds"] = bounds
-    model = cache.model(Path(urdf), package_roots=roots, **kw) if kw else base_model
-    ps = load_planning_scene(scene_file, model=model, data=scene_data)
-    rdoc = _Doc(rfile)
-    state, full, frames = _start_state_model(rdoc, req, ps, model)
-    joints = _group_joints(req, srdf_obj, full, rfile)
-    group_set = set(joints)
-    fixed = _held_values(full, state, group_set, rfile)
-    pairs = None
-    if self_collision == "auto":
-        from ..collision import auto_disabled_pairs
-
-        pairs = [(a, b) for a, b, _ in auto_disabled_pairs(model, progress=True)]
-    checker = make_checker(
-        full,
-        ps.obstacles,
-        str(scene_file),
-        joints=joints,
-        fixed=fixed,
-        srdf=srdf_obj,
-        acm=[*ps.allowed, *(pairs or [])],
-        self_collision=bool(self_collision),
-        padding=0.0,
-        obstacle_padding=0.0,
-        resolution=resolution,
-    )
+    parts = _load_parts(
+        scene_file, request_file, load_motion_plan_request, urdf=urdf, srdf=srdf,
+        package_roots=package_roots, cache=cache, virtual_joint=virtual_joint,
+        workspace=workspace, self_collision=self_collision, resolution=resolution,
+    )  # fmt: skip
+    req, srdf_obj, sdoc, rdoc, model, ps, state, full, frames, joints, checker = parts
+    rfile = rdoc.file
     spec = checker.spec
     q_start = _start(rdoc, start, srdf_obj, req, state, joints, spec)
     # constraint frames: fixed frames, objects and their subframes (attached ones move)
@@ -290,6 +253,78 @@ def load_moveit_problem(
     scene.robot_state = ps.state
     query.scene = scene
     return scene
+
+
+class _Parts(NamedTuple):
+    """What both MoveIt loaders build before their queries (:func:`_load_parts`)."""
+
+    req: Any  # the request (MotionPlanRequest or GetCartesianPath)
+    srdf: Any  # the SRDF, or None
+    sdoc: Any  # the planning scene file, for error messages
+    rdoc: Any  # the request file, for error messages
+    model: Any  # the robot with its virtual joint
+    ps: Any  # the planning scene
+    state: Any  # the start state
+    full: Any  # the robot with the scene's attached objects
+    frames: Any  # the start state's frames
+    joints: list  # the group's joints
+    checker: Any  # the RobotChecker
+
+
+def _load_parts(
+    scene_file, request_file, read_request, *, urdf, srdf, package_roots, cache, virtual_joint,
+    workspace, self_collision, resolution,
+) -> _Parts:  # fmt: skip
+    """The robot, the planning scene, the start state and the checker of a MoveIt pair:
+    ``read_request(request_file)`` reads the request (its ``workspace`` is used when
+    set, else ``workspace``)."""
+    from ._fields import read_yaml
+    from ._moveit import _Doc, load_planning_scene
+
+    cache = cache if cache is not None else ModelCache()
+    roots = [Path(p) for p in package_roots]
+    base_model = cache.model(Path(urdf), package_roots=roots)
+    srdf_obj = cache.srdf(Path(srdf)) if srdf is not None else None
+    req = read_request(request_file)
+    rfile = os.fspath(request_file)
+    scene_data = read_yaml(scene_file, "planning scene")
+    sdoc = _Doc(str(scene_file))
+    scene_state = None
+    if isinstance(scene_data, dict):
+        scene_state = sdoc.robot_state(scene_data.get("robot_state"), "robot_state")
+    vj = _virtual_joint(virtual_joint, srdf_obj, base_model, rfile)
+    kw: dict = {}
+    if vj is not None:
+        kw["virtual_joint"] = vj
+        ws = req.workspace if req.workspace is not None else workspace
+        bounds = _base_bounds(vj, ws, [scene_state, req.start_state])
+        if bounds:
+            kw["bounds"] = bounds
+    model = cache.model(Path(urdf), package_roots=roots, **kw) if kw else base_model
+    ps = load_planning_scene(scene_file, model=model, data=scene_data)
+    rdoc = _Doc(rfile)
+    state, full, frames = _start_state_model(rdoc, req, ps, model)
+    joints = _group_joints(req, srdf_obj, full, rfile)
+    fixed = _held_values(full, state, set(joints), rfile)
+    pairs = None
+    if self_collision == "auto":
+        from ..collision import auto_disabled_pairs
+
+        pairs = [(a, b) for a, b, _ in auto_disabled_pairs(model, progress=True)]
+    checker = make_checker(
+        full,
+        ps.obstacles,
+        str(scene_file),
+        joints=joints,
+        fixed=fixed,
+        srdf=srdf_obj,
+        acm=[*ps.allowed, *(pairs or [])],
+        self_collision=bool(self_collision),
+        padding=0.0,
+        obstacle_padding=0.0,
+        resolution=resolution,
+    )
+    return _Parts(req, srdf_obj, sdoc, rdoc, model, ps, state, full, frames, joints, checker)
 
 
 def _start(rdoc, start, srdf_obj, req, state, joints, spec) -> np.ndarray:
