@@ -139,9 +139,9 @@ def test_sphere_covers_are_sound(kind, size):
 
 def test_mesh_covers_hold_every_triangle(scenes):
     chk = scenes[0].checker
-    for shape in chk.shapes:
-        if shape.kind != "mesh":
-            continue
+    meshes = [shape for shape in chk.shapes if shape.kind == "mesh"]
+    assert len(meshes) >= 5  # 9 of the robot's 11 shapes (the others are primitives)
+    for shape in meshes:
         c, r = outer_spheres("mesh", (), shape.vertices, shape.faces)
         tri = shape.vertices[shape.faces]
         w = np.random.default_rng(1).dirichlet([1, 1, 1], size=(len(tri), 4))
@@ -176,12 +176,13 @@ def test_exact_motion_mode_is_certified(scenes):
     exact.self_pairs, exact._pair_shapes = chk.self_pairs, chk._pair_shapes
     exact._fast = chk._fast
     rng = np.random.default_rng(11)
-    checked = 0
+    checked = accepted = refused_colliding = 0
     while checked < 40:
         a = chk.spec.sample(rng)
         if not chk.is_valid(a):
             continue
-        b = np.clip(a + rng.normal(0, 0.3, chk.spec.n_coords), chk._lo, chk._hi)
+        step = 0.3 if checked % 2 else 3.0  # short edges are mostly free, long ones not
+        b = np.clip(a + rng.normal(0, step, chk.spec.n_coords), chk._lo, chk._hi)
         if not chk.is_valid(b):
             continue
         checked += 1
@@ -189,5 +190,10 @@ def test_exact_motion_mode_is_certified(scenes):
         dense_ok = chk.is_valid_batch(chk.spec.densify(np.stack([a, b]), 0.001)).all()
         if e_ok:
             assert dense_ok
+            accepted += 1
+        elif not dense_ok:
+            refused_colliding += 1
         if chk.check_motion(a, b) and not e_ok:
             assert not dense_ok or exact._clearance_lb(a) < 1e-3
+    # both verdicts were exercised (35 and 5 with this seed)
+    assert accepted >= 20 and refused_colliding >= 2, (accepted, refused_colliding)

@@ -58,18 +58,18 @@ def test_arm_paths_pass_an_independent_dense_recheck():
     )
     chk = RobotChecker(model, world, srdf=ROBOTS / "arm7.srdf")
     rng = np.random.default_rng(4)
-    solved = 0
     for seed in range(2):
         while True:
             a, b = chk.spec.sample(rng, 2)
             if chk.is_valid(a) and chk.is_valid(b):
                 break
+        before = chk.motion_checks
         res = co.plan(chk, a, b, seed=seed, time=5.0)
-        if res.solved:
-            solved += 1
-            assert dense_ok(chk, res.path)
-            assert res.motion_checks == chk.motion_checks or res.motion_checks > 0
-    assert solved == 2
+        assert res.solved, seed
+        assert dense_ok(chk, res.path)
+        # the result counts this plan's edge checks, which the checker counted too
+        assert res.motion_checks > 0
+        assert res.motion_checks == chk.motion_checks - before
 
 
 def test_mobile_manipulator_wraps_wrist_and_base_yaw():

@@ -44,6 +44,7 @@ def keep_out_of_so3_band(spec, A, B):
     return A[keep], B[keep]
 
 
+@pytest.mark.smoke(reason="OMPL's StateSpace::sanityChecks raises on a failed axiom (no value)")
 @pytest.mark.parametrize(("name", "metric"), CASES, ids=IDS)
 def test_ompl_sanity_checks(name, metric):
     ompl_space(name, metric).sanity_checks()
