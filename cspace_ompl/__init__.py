@@ -21,8 +21,7 @@ Subpackages: :mod:`~cspace_ompl.topology` (numpy reference maths per manifold),
 Heavy modules (OMPL, FCL, yourdfpy, matplotlib) are imported on first use:
 ``load_robot``, ``load_scene``, ``RobotChecker``, ``World``, ``Obstacle``,
 ``plan``, ``PoseGoal`` and ``cartesian_path`` are exported lazily. The component classes are
-``CircleComponent``, ``SE2Component``...; the short names ``Circle``, ``SE2``...
-are deprecated aliases (one warning each).
+``CircleComponent``, ``SE2Component``...
 """
 
 from __future__ import annotations
@@ -159,8 +158,4 @@ def __getattr__(name: str):
         guard_namespace(ns, [name])
         value = globals()[name] = ns[name]
         return value
-    from .spaces._deprecated import OLD_NAMES, deprecated_component
-
-    if name in OLD_NAMES:
-        return deprecated_component(name)
     raise AttributeError(f"module 'cspace_ompl' has no attribute {name!r}")

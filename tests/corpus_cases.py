@@ -61,16 +61,16 @@ def small_motion(spec, sign: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     -------
     start, goal : ndarray, shape (d,)
     """
-    from cspace_ompl.spaces._components import SE3, Interval
+    from cspace_ompl.spaces._components import IntervalComponent, SE3Component
 
     start, goal = [], []
     d = 0.3 * sign
     for comp in spec.components:
-        if isinstance(comp, Interval):
+        if isinstance(comp, IntervalComponent):
             mid = 0.5 * (comp.lower + comp.upper)
             start.append(mid)
             goal.append(min(max(mid + d, comp.lower), comp.upper))
-        elif isinstance(comp, SE3):
+        elif isinstance(comp, SE3Component):
             mid = 0.5 * (np.add(comp.lower, comp.upper))
             start.extend([*mid, 0, 0, 0, 1])
             goal.extend([*(mid + d), 0, 0, np.sin(d / 2), np.cos(d / 2)])  # d rad about z

@@ -109,14 +109,13 @@ def test_scene_plan_all_matches_planning_each_query():
         np.testing.assert_array_equal(r.path, one.path)
 
 
-def test_plan_of_a_scene_is_deprecated_for_plan_all():
+def test_plan_of_a_whole_scene_is_refused_for_plan_all():
     scene = co.load_scene(ROOT / "tests/data/scenes/2r_narrow.yaml")
-    with pytest.warns(DeprecationWarning, match="plan_all"):
-        listed = co.plan(scene, time=5.0)
-    again = scene.plan_all(time=5.0)
-    assert [r.solved for r in listed] == [r.solved for r in again]
-    for a, b in zip(listed, again):
-        np.testing.assert_array_equal(a.path, b.path)
+    with pytest.raises(co.PlanningError, match=r"plan_all\(\)") as info:
+        co.plan(scene, time=5.0)
+    assert all(repr(q.name) in str(info.value) for q in scene.queries)
+    one = co.plan(scene.queries[0], time=5.0, seed=1)  # a Query still plans
+    assert one.solved
 
 
 def test_cutoff_policy_constants():

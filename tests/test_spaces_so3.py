@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 import pytest
 
@@ -140,18 +138,14 @@ def test_projection_axes_read_the_ompl_state():
         assert values[-1] == pytest.approx(1.25)
 
 
-def test_old_component_names_warn_once_and_still_work():
-    from cspace_ompl.spaces import _deprecated
-
-    _deprecated._WARNED.discard("Circle")
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        first = co.Circle
-        second = co.spaces.Circle
-    assert first is second is co.CircleComponent
-    msgs = [str(w.message) for w in caught if issubclass(w.category, DeprecationWarning)]
-    assert len(msgs) == 1 and "CircleComponent" in msgs[0]
-    assert co.torus(1).components[0] == first("q0")
+def test_component_classes_have_only_their_long_names():
+    """The short names (``Circle``, ``SE2``...) were never released: no alias remains."""
+    for short in ("Circle", "Interval", "Box", "SE2", "SE3", "SO3"):
+        for namespace in (co, co.spaces):
+            with pytest.raises(AttributeError):
+                getattr(namespace, short)
+        assert getattr(co, f"{short}Component") is getattr(co.spaces, f"{short}Component")
+    assert co.torus(1).components[0] == co.CircleComponent("q0")
 
 
 @pytest.mark.parametrize(

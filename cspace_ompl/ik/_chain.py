@@ -23,7 +23,7 @@ import numpy as np
 from ..errors import InputError
 from ..robot._kinematics import _frame_with_z
 from ..robot._model import RobotModel
-from ..spaces._components import SE2, SE3, Circle, Interval
+from ..spaces._components import CircleComponent, IntervalComponent, SE2Component, SE3Component
 from ._kernel import FIXED, FLOATING, PLANAR, ROTATE, SLIDE
 
 __all__ = ["Layout", "chain_arrays", "layout_for"]
@@ -36,8 +36,8 @@ _CODE = {
     "planar": PLANAR,
     "floating": FLOATING,
 }
-_TAN = {Interval: 1, Circle: 1, SE2: 3, SE3: 6}
-_KIND = {Interval: 1, Circle: 1, SE2: 3, SE3: 4}
+_TAN = {IntervalComponent: 1, CircleComponent: 1, SE2Component: 3, SE3Component: 6}
+_KIND = {IntervalComponent: 1, CircleComponent: 1, SE2Component: 3, SE3Component: 4}
 
 
 @dataclass(frozen=True)

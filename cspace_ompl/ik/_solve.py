@@ -31,7 +31,7 @@ from ..errors import InputError
 from ..robot._group import JointGroup
 from ..robot._kinematics import Kinematics
 from ..robot._model import RobotModel
-from ..spaces._components import Interval
+from ..spaces._components import IntervalComponent
 from ._chain import chain_arrays, layout_for
 from ._kernel import ORI_AXIS, ORI_FULL, ORI_NONE, group_errors, lm_solve
 from ._target import AXES, PoseTarget, pose_errors
@@ -240,7 +240,7 @@ class IkSolver:
                     cols.add(to_col[int(qi)])
         out = []
         for comp, sl in zip(self.spec.components, self.spec.slices):
-            if isinstance(comp, Interval) and sl.start in cols and sl.stop - sl.start == 1:
+            if isinstance(comp, IntervalComponent) and sl.start in cols and sl.stop - sl.start == 1:
                 m = min(LIMIT_MARGIN, 0.05 * (comp.upper - comp.lower))
                 out.append((sl.start, comp.lower + m, comp.upper - m))
         a = np.array(out, dtype=float).reshape(-1, 3)
@@ -261,7 +261,7 @@ class IkSolver:
         for comp, sl in zip(self.spec.components, self.spec.slices):
             joint = self.model.joint_by_name.get(comp.name)
             if (
-                isinstance(comp, Interval)
+                isinstance(comp, IntervalComponent)
                 and joint is not None
                 and joint.type == "revolute"
                 and comp.upper - comp.lower > 2 * np.pi

@@ -6,7 +6,6 @@ import contextlib
 import itertools
 import math
 import time as _time
-import warnings
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -370,11 +369,10 @@ def plan(
         The configuration space. An object that also has ``is_valid(q)`` (and
         optionally ``check_motion(q1, q2, metric=...)`` and ``explain(q)``), such
         as a robot collision checker, is used as the checker when ``is_valid``
-        is not given. A loaded :class:`~cspace_ompl.scene.Scene` plans all its
-        queries with its own settings (returning a list of results); a
-        :class:`~cspace_ompl.scene.Query` plans that query. Keyword arguments
-        given explicitly override the scene's settings. (A Scene returning a
-        list is deprecated: use ``scene.plan_all()``.)
+        is not given. A :class:`~cspace_ompl.scene.Query` plans that query with
+        its scene's settings; keyword arguments given explicitly override them.
+        A whole :class:`~cspace_ompl.scene.Scene` is refused (PlanningError):
+        ``scene.plan_all()`` plans all its queries, ``scene.plan(name)`` one.
     start, goal : array_like, shape (d,)
         Configurations in the spec's column order. Angles may be any real
         value; they are wrapped. Bounded coordinates must be inside bounds.
@@ -433,13 +431,13 @@ def plan(
 
     Returns
     -------
-    PlanResult, or a list of them for a Scene
+    PlanResult
 
     Raises
     ------
     PlanningError
         Unknown planner or parameter; start or goal invalid, out of bounds or NaN;
-        a bad time limit.
+        a bad time limit; a whole Scene (``scene.plan_all()`` plans it).
     """
     if hasattr(space, "queries") or hasattr(space, "scene"):  # a Scene or a Query
         given = dict(planner=planner, time=time, seed=seed, simplify=simplify,
@@ -591,15 +589,14 @@ def _warm_planner(name) -> None:
 
 
 def _plan_scene(space, overrides: dict):
-    """A Query's plan with its scene's settings; a Scene's plans (deprecated list)."""
+    """A Query's plan with its scene's settings; a Scene is refused (it has queries)."""
     if hasattr(space, "queries"):
-        warnings.warn(
-            "plan(scene) returning a list is deprecated; use scene.plan_all() "
-            "(or scene.plan(query))",
-            DeprecationWarning,
-            stacklevel=3,
+        names = ", ".join(repr(q.name) for q in space.queries)
+        raise PlanningError(
+            f"plan() plans one query, and a Scene holds {len(space.queries)} ({names})",
+            element="space",
+            hint="use scene.plan_all() for all of them, or scene.plan(name) for one",
         )
-        return space.plan_all(**overrides)
     return space.scene.plan(space.name, **overrides)
 
 

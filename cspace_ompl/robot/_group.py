@@ -21,9 +21,9 @@ BOUNDS_MARGIN = 0.05
 
 def _clamp_within_margin(comp, v: np.ndarray, file, element: str) -> np.ndarray:
     """``v`` clamped into an interval's limits when it is at most BOUNDS_MARGIN outside."""
-    from ..spaces._components import Interval
+    from ..spaces._components import IntervalComponent
 
-    if not isinstance(comp, Interval):
+    if not isinstance(comp, IntervalComponent):
         return v
     x = float(v[0])
     if comp.lower - BOUNDS_MARGIN <= x < comp.lower or comp.upper < x <= comp.upper + BOUNDS_MARGIN:

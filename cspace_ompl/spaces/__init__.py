@@ -54,8 +54,4 @@ def __getattr__(name: str):
 
         guard_namespace({"OmplSpace": OmplSpace}, ["OmplSpace"])  # its constructor's facade
         return OmplSpace
-    from ._deprecated import OLD_NAMES, deprecated_component
-
-    if name in OLD_NAMES:
-        return deprecated_component(name)
     raise AttributeError(name)

@@ -33,9 +33,8 @@ SE3        ``||Δt||₂ + w·θ(q₁, q₂)``        ``||Δt||₂ + w·||Δrpy||
 ========== ================================ ==================================
 
 θ is the full rotation angle ``2 acos|q₁·q₂|``. The classes are named
-``<Kind>Component``; the short names (``Circle``, ``SE2``...) are deprecated
-aliases, because ``co.SE2`` (a component) and ``co.se2`` (a spec factory)
-differed only by case. The contract (:class:`Component`) is in :mod:`._base`,
+``<Kind>Component``, so that ``co.SE2Component`` (a component) and ``co.se2``
+(a spec factory) differ by more than case. The contract (:class:`Component`) is in :mod:`._base`,
 the rigid bodies in :mod:`._rigid`.
 """
 
@@ -67,15 +66,6 @@ __all__ = [
     "SE3Component",
     "SO3Component",
 ]
-
-#: The deprecated short names, for one release (see :mod:`._deprecated`).
-OLD_NAMES = {
-    "Circle": "CircleComponent",
-    "Interval": "IntervalComponent",
-    "Box": "BoxComponent",
-    "SE2": "SE2Component",
-    "SE3": "SE3Component",
-}
 
 
 @dataclass(frozen=True)
@@ -242,12 +232,3 @@ class BoxComponent(Component):
         from ._ompl_parts import real_vector
 
         return real_vector(self.lower, self.upper)
-
-
-# Private aliases: modules of other packages import the short names from here
-# until they move to the hooks; the public namespaces warn (see _deprecated.py).
-Circle = CircleComponent
-Interval = IntervalComponent
-Box = BoxComponent
-SE2 = SE2Component
-SE3 = SE3Component
