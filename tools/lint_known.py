@@ -211,7 +211,7 @@ def main(argv: list[str] | None = None) -> int:
             rc = 1
         print(
             f"lint: mypy {'FAILED' if new_m or clean else 'ok'} "
-            f"({len(failing)} modules on the known list with {sum(failing.values())} errors)"
+            f"({len(failing)} modules with errors, {sum(failing.values())} errors)"
         )
     return rc
 

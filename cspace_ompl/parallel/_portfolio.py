@@ -139,7 +139,11 @@ def _check_portfolio(portfolio, deterministic) -> tuple[int, bool]:
     import numbers
 
     n = 1 if portfolio is None else portfolio
-    if isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 1 <= n <= MAX_PORTFOLIO:
+    if (
+        isinstance(n, bool)
+        or not isinstance(n, numbers.Integral)
+        or not 1 <= int(n) <= MAX_PORTFOLIO
+    ):
         raise PlanningError(
             f"portfolio {portfolio!r} must be an integer from 1 to {MAX_PORTFOLIO}",
             hint="give the number of attempts, e.g. portfolio=2",

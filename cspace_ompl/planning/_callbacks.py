@@ -56,6 +56,11 @@ class StateChecker:
         ``time.perf_counter()`` value after which every check returns False.
     """
 
+    count: int  # checks run (set by _start, counted by _admit)
+    cutoff: bool  # a check came after the deadline
+    error: BaseException | None  # the first exception a check raised
+    on_error: Callable[[], None] | None  # stops the planner
+
     def __init__(self, ospace: OmplSpace, is_valid: Callable[[np.ndarray], bool], deadline: float):
         self.ospace = ospace
         self.is_valid = is_valid
@@ -78,8 +83,8 @@ def _start(owner) -> None:
     """The state both callback kinds share: no check counted, no error, no cutoff."""
     owner.count = 0
     owner.cutoff = False
-    owner.error = None  # BaseException | None: the first exception a check raised
-    owner.on_error = None  # Callable[[], None] | None: stops the planner
+    owner.error = None
+    owner.on_error = None
 
 
 def _admit(owner) -> bool:
@@ -109,6 +114,11 @@ class EdgeValidator(ob.MotionValidator):
     family) get the fraction 0 on failure from the binding, which makes them
     discard the partial motion: conservative, never unsafe.
     """
+
+    count: int  # checks run (set by _start, counted by _admit)
+    cutoff: bool  # a check came after the deadline
+    error: BaseException | None  # the first exception a check raised
+    on_error: Callable[[], None] | None  # stops the planner
 
     def __init__(
         self,

@@ -180,8 +180,8 @@ class BoxComponent(Component):
     symbol = "I"
 
     def __post_init__(self) -> None:
-        lo = np.asarray(self.lower, dtype=float).reshape(-1)
-        lo, hi = check_bounds(self.name, lo, self.upper, lo.size)
+        flat = np.asarray(self.lower, dtype=float).reshape(-1)
+        lo, hi = check_bounds(self.name, flat, self.upper, flat.size)
         object.__setattr__(self, "lower", lo)
         object.__setattr__(self, "upper", hi)
 
