@@ -30,6 +30,8 @@ LAYERS: list[tuple[str, set[str]]] = [
             "_api_guard",
             "_checks",
             "_readers",
+            "_cloud_files",
+            "_octomap_format",
             "_yaml",
             "_yaml_stream",
             "_yaml_rules",

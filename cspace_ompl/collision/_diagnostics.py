@@ -71,13 +71,15 @@ def collisions(chk, q) -> list[Collision]:
     poses = chk.shape_poses(Q)[0]
     for g, obj in enumerate(chk.objects):
         obj.setTransform(fcl_transform(poses[g]))
+    from ._cloud_check import collides_row
+
     seen = set()  # keyed with the kind: an obstacle may share a link's name
-    for g, obj in enumerate(chk.objects):
+    for g in range(len(chk.objects)):
         lname = chk.shape_names[g]
-        for m, wobj in enumerate(chk.world.objects):
+        for m in range(len(chk.world)):
             if chk._world_skip[g, m]:
                 continue
-            if fcl.collide(obj, wobj, chk._request, fcl.CollisionResult()):
+            if collides_row(chk, g, m):
                 oname = chk.world.names[m]
                 if ("obstacle", lname, oname) not in seen:
                     seen.add(("obstacle", lname, oname))
@@ -111,14 +113,20 @@ def clearance(chk, q) -> float:
     best = math.inf
     dreq = fcl.DistanceRequest()
     creq = fcl.CollisionRequest(enable_contact=True, num_max_contacts=16)
+    from ._cloud_check import cover, distance_row
+
     for g, obj in enumerate(chk.objects):
         obj.setTransform(fcl_transform(poses[g]))
         for m, wobj in enumerate(chk.world.objects):
             if chk._world_skip[g, m]:
                 continue
-            d = float(fcl.distance(obj, wobj, dreq, fcl.DistanceResult()))
+            d = distance_row(chk, g, m, dreq)
             if d > 0:
                 best = min(best, d)
+                continue
+            cloud = chk.world.cloud_shape(m)
+            if cloud is not None and cloud.exact_geometry() is None:
+                best = min(best, cloud.depth(obj, creq, *cover(chk, g)))  # the deepest element
                 continue
             res = fcl.CollisionResult()
             if fcl.collide(obj, wobj, creq, res):
