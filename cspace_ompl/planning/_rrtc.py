@@ -228,6 +228,28 @@ def _reraise(exc: BaseException, users) -> NoReturn:
     raise exc
 
 
+def _discrete_check_functions(checks, ospace, si):
+    """:func:`_check_functions` through OMPL's discrete motion validator (``si``)."""
+    s1, s2 = ospace.space.allocState(), ospace.space.allocState()
+    to_state = ospace.state_from_config
+    callback = checks.state  # it records a checker's exception and answers False
+
+    def state_ok(x) -> bool:
+        ok = bool(si.isValid(to_state(x, s1)))
+        if callback.error is not None:
+            checks.raise_errors()  # at once, as OMPL's solve is terminated
+        return ok
+
+    def edge_ok(a, b) -> bool:
+        ok = bool(si.checkMotion(to_state(a, s1), to_state(b, s2)))
+        if callback.error is not None:
+            checks.raise_errors()
+        return ok
+
+    state_ok.keep = edge_ok.keep = (s1, s2)  # the states live as long as the functions
+    return state_ok, edge_ok
+
+
 def _check_functions(q, checks, ospace, si):
     """``(state_ok(x), edge_ok(a, b))`` on configurations (``a`` valid), counted in
     ``checks``. An exception of one of the user's checks becomes a PlanningError;
@@ -243,24 +265,7 @@ def _check_functions(q, checks, ospace, si):
     from .._threadsafe import unlocked_method
 
     if q.edge_fn is None:  # OMPL's discrete validator: the same states as OMPL's planners
-        s1, s2 = ospace.space.allocState(), ospace.space.allocState()
-        to_state = ospace.state_from_config
-        callback = checks.state  # it records a checker's exception and answers False
-
-        def state_ok(x) -> bool:
-            ok = bool(si.isValid(to_state(x, s1)))
-            if callback.error is not None:
-                checks.raise_errors()  # at once, as OMPL's solve is terminated
-            return ok
-
-        def edge_ok(a, b) -> bool:
-            ok = bool(si.checkMotion(to_state(a, s1), to_state(b, s2)))
-            if callback.error is not None:
-                checks.raise_errors()
-            return ok
-
-        state_ok.keep = edge_ok.keep = (s1, s2)  # the states live as long as the functions
-        return state_ok, edge_ok
+        return _discrete_check_functions(checks, ospace, si)
     checker, metric = q.checker, q.metric
     state_cb, edge_cb = checks.state, checks.edge
     users = (q.state_fn, q.check_motion)
