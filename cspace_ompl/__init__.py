@@ -22,8 +22,7 @@ Heavy modules (OMPL, FCL, yourdfpy, matplotlib) are imported on first use:
 ``load_robot``, ``load_scene``, ``RobotChecker``, ``World``, ``Obstacle``, ``PointCloud``,
 ``OctoMap``, ``plan``, ``PoseGoal``, ``cartesian_path`` and the live scene's
 ``apply_planning_scene``, ``DiffReport``, ``WorldBusyError`` and ``self_filter`` are
-exported lazily. The component classes are ``CircleComponent``, ``SE2Component``...;
-the short names ``Circle``, ``SE2``... are deprecated aliases (one warning each).
+exported lazily. The component classes are ``CircleComponent``, ``SE2Component``...
 """
 
 from __future__ import annotations
@@ -173,8 +172,4 @@ def __getattr__(name: str):
         guard_namespace(ns, [name])
         value = globals()[name] = ns[name]
         return value
-    from .spaces._deprecated import OLD_NAMES, deprecated_component
-
-    if name in OLD_NAMES:
-        return deprecated_component(name)
     raise AttributeError(f"module 'cspace_ompl' has no attribute {name!r}")

@@ -54,6 +54,7 @@ from __future__ import annotations
 
 import math
 import time as _time
+from typing import NoReturn
 
 import numpy as np
 
@@ -217,6 +218,38 @@ def _user_error(exc: Exception) -> PlanningError:
     )
 
 
+def _reraise(exc: BaseException, users) -> NoReturn:
+    """Raise what a check raised: an exception of one of the user's checks ``users``
+    as a PlanningError; a CspaceError, an interrupt, or an exception of the library's
+    own checker (a bug, not the user's, :mod:`._blame`) as itself."""
+    if isinstance(exc, Exception) and not isinstance(exc, CspaceError):
+        if user_raised(exc, users):
+            raise _user_error(exc) from exc
+    raise exc
+
+
+def _discrete_check_functions(checks, ospace, si):
+    """:func:`_check_functions` through OMPL's discrete motion validator (``si``)."""
+    s1, s2 = ospace.space.allocState(), ospace.space.allocState()
+    to_state = ospace.state_from_config
+    callback = checks.state  # it records a checker's exception and answers False
+
+    def state_ok(x) -> bool:
+        ok = bool(si.isValid(to_state(x, s1)))
+        if callback.error is not None:
+            checks.raise_errors()  # at once, as OMPL's solve is terminated
+        return ok
+
+    def edge_ok(a, b) -> bool:
+        ok = bool(si.checkMotion(to_state(a, s1), to_state(b, s2)))
+        if callback.error is not None:
+            checks.raise_errors()
+        return ok
+
+    state_ok.keep = edge_ok.keep = (s1, s2)  # the states live as long as the functions
+    return state_ok, edge_ok
+
+
 def _check_functions(q, checks, ospace, si):
     """``(state_ok(x), edge_ok(a, b))`` on configurations (``a`` valid), counted in
     ``checks``. An exception of one of the user's checks becomes a PlanningError;
@@ -232,24 +265,7 @@ def _check_functions(q, checks, ospace, si):
     from .._threadsafe import unlocked_method
 
     if q.edge_fn is None:  # OMPL's discrete validator: the same states as OMPL's planners
-        s1, s2 = ospace.space.allocState(), ospace.space.allocState()
-        to_state = ospace.state_from_config
-        callback = checks.state  # it records a checker's exception and answers False
-
-        def state_ok(x) -> bool:
-            ok = bool(si.isValid(to_state(x, s1)))
-            if callback.error is not None:
-                checks.raise_errors()  # at once, as OMPL's solve is terminated
-            return ok
-
-        def edge_ok(a, b) -> bool:
-            ok = bool(si.checkMotion(to_state(a, s1), to_state(b, s2)))
-            if callback.error is not None:
-                checks.raise_errors()
-            return ok
-
-        state_ok.keep = edge_ok.keep = (s1, s2)  # the states live as long as the functions
-        return state_ok, edge_ok
+        return _discrete_check_functions(checks, ospace, si)
     checker, metric = q.checker, q.metric
     state_cb, edge_cb = checks.state, checks.edge
     users = (q.state_fn, q.check_motion)
@@ -265,24 +281,16 @@ def _check_functions(q, checks, ospace, si):
             try:
                 with lock:
                     return bool(valid(checker, x))
-            except (CspaceError, KeyboardInterrupt, SystemExit):
-                raise
-            except Exception as exc:
-                if not user_raised(exc, users):
-                    raise  # the library's own checker failed: a bug, not the user's
-                raise _user_error(exc) from exc
+            except BaseException as exc:
+                _reraise(exc, users)
 
         def edge_ok(a, b) -> bool:
             edge_cb.count += 1
             try:
                 with lock:
                     return bool(motion(checker, a, b, metric))
-            except (CspaceError, KeyboardInterrupt, SystemExit):
-                raise
-            except Exception as exc:
-                if not user_raised(exc, users):
-                    raise  # the library's own checker failed: a bug, not the user's
-                raise _user_error(exc) from exc
+            except BaseException as exc:
+                _reraise(exc, users)
 
         return state_ok, edge_ok
     state_fn, edge_fn = q.state_fn, q.edge_fn
@@ -291,23 +299,15 @@ def _check_functions(q, checks, ospace, si):
         state_cb.count += 1
         try:
             return bool(state_fn(x))
-        except (CspaceError, KeyboardInterrupt, SystemExit):
-            raise
-        except Exception as exc:
-            if not user_raised(exc, users):
-                raise  # the library's own checker failed: a bug, not the user's
-            raise _user_error(exc) from exc
+        except BaseException as exc:
+            _reraise(exc, users)
 
     def edge_ok(a, b) -> bool:
         edge_cb.count += 1
         try:
             return bool(edge_fn(a, b))
-        except (CspaceError, KeyboardInterrupt, SystemExit):
-            raise
-        except Exception as exc:
-            if not user_raised(exc, users):
-                raise  # the library's own checker failed: a bug, not the user's
-            raise _user_error(exc) from exc
+        except BaseException as exc:
+            _reraise(exc, users)
 
     return state_ok, edge_ok
 
