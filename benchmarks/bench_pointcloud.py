@@ -2,7 +2,12 @@
 
 For each perf scene (``tests/data/perf/``, the mesh 7-DoF arm), the obstacles are
 replaced by a cloud of ``--points`` points (100,000) sampled uniformly on their
-surfaces, each a sphere of ``--radius`` (1 cm), and the run prints:
+surfaces, each a sphere of ``--radius`` (1 cm). The surfaces are those of the
+obstacles shrunk by the radius (a box's edges by twice it, a cylinder's radius by
+it), so that the spheres fill out the obstacles as they were: on the original
+surfaces the cloud would grow every obstacle by 1 cm, which puts the start or goal
+of half of the perf problems in collision (``--no-inset`` measures that). The run
+prints:
 
 * **state check**: the median time per state of ``is_valid_batch`` on the same
   400 random states, cloud against the original obstacles (target: <= 3x);
@@ -60,6 +65,37 @@ def _problems(names):
     return [(p.stem, load_scene(p, cache=cache)) for p in paths]
 
 
+def _inset(obstacles, r: float) -> list:
+    """The obstacles shrunk by ``r`` (boxes: every edge by 2 r; spheres, cylinders,
+    capsules and cones: the radius by r, cylinders and cones their length by 2 r; at
+    least 0.1 mm), so that spheres of radius r on their surfaces fill out the originals."""
+    from cspace_ompl.collision import Obstacle
+
+    out = []
+    for o in obstacles:
+        s = np.asarray(o.size, dtype=float)
+        if o.kind == "box":
+            s = s - 2 * r
+        elif o.kind in ("cylinder", "cone"):
+            s = s - np.array([r, 2 * r])
+        elif o.kind in ("sphere", "capsule"):
+            s = s - np.array([r, 0.0][: len(s)])
+        else:
+            out.append(o)
+            continue
+        out.append(Obstacle(o.name, o.kind, tuple(np.maximum(s, 1e-4)), o.pose))
+    return out
+
+
+def _scan(scene, args, rng) -> np.ndarray:
+    from cspace_ompl.collision import surface_points
+
+    obs = list(scene.checker.world.obstacles)
+    if not args.no_inset:
+        obs = _inset(obs, args.radius)
+    return surface_points(obs, args.points, rng)
+
+
 def _cloud_checker(scene, world):
     from cspace_ompl.collision import RobotChecker
 
@@ -72,14 +108,14 @@ def _cloud_checker(scene, world):
 # -- speed ---------------------------------------------------------------------------------
 def speed(problems, args, rng) -> list[dict]:
     from cspace_ompl import plan
-    from cspace_ompl.collision import PointCloud, World, surface_points
+    from cspace_ompl.collision import PointCloud, World
     from cspace_ompl.scene._validate import validate_path
 
     rows = []
     for name, scene in problems:
         fast = scene.checker
         t = time.perf_counter()
-        pts = surface_points(list(fast.world.obstacles), args.points, rng)
+        pts = _scan(scene, args, rng)
         cloud = PointCloud("scan", pts, args.radius)
         chk = _cloud_checker(scene, World([cloud]))
         build = time.perf_counter() - t
@@ -97,7 +133,7 @@ def speed(problems, args, rng) -> list[dict]:
         }
         ok = chk.is_valid(q.start) and chk.is_valid(q.goal) if np.ndim(q.goal) == 1 else True
         if not ok:
-            row["skipped"] = "the start or goal is in collision with the cloud (1 cm inflation)"
+            row["skipped"] = "the start or goal is in collision with the cloud"
             rows.append(row)
             print(f"  {name}: states {t_cloud / t_orig:.2f}x; planning skipped ({row['skipped']})")
             continue
@@ -184,7 +220,7 @@ def exactness(problems, args, rng) -> dict:
     import fcl
 
     from cspace_ompl._octomap_format import binary_from_leaves, keys_from_points, leaves_from_binary
-    from cspace_ompl.collision import OctoMap, PointCloud, RobotChecker, World, surface_points
+    from cspace_ompl.collision import OctoMap, PointCloud, RobotChecker, World
     from cspace_ompl.collision._shapes import fcl_transform
 
     out = {}
@@ -194,8 +230,7 @@ def exactness(problems, args, rng) -> dict:
         n_s = n_e = dis_s = dis_e = 0
         t0 = time.perf_counter()
         for _, scene in problems:
-            obs = list(scene.checker.world.obstacles)
-            pts = surface_points(obs, args.points, rng)
+            pts = _scan(scene, args, rng)
             if kind == "pointcloud":
                 ob = PointCloud("scan", pts, args.radius)
                 geom = fcl.Sphere(args.radius)
@@ -242,11 +277,11 @@ def structures(problems, args, rng) -> None:
     import numba
     from scipy.spatial import cKDTree
 
-    from cspace_ompl.collision import PointCloud, surface_points
+    from cspace_ompl.collision import PointCloud
     from cspace_ompl.collision import _kernels as K
 
     name, scene = problems[0]
-    pts = surface_points(list(scene.checker.world.obstacles), args.points, rng)
+    pts = _scan(scene, args, rng)
     r = args.radius
     # queries where the kernels make them: balls of 1-2 cm within 5 cm of the surfaces
     base = pts[rng.integers(0, len(pts), 20000)]
@@ -381,12 +416,12 @@ def mplib(problems, args, rng) -> None:
               "on this branch yet)")  # fmt: skip
         return
     from cspace_ompl import plan
-    from cspace_ompl.collision import PointCloud, World, surface_points
+    from cspace_ompl.collision import PointCloud, World
     from cspace_ompl.scene._validate import validate_path
 
     name, scene = problems[0]
     fast = scene.checker
-    pts = surface_points(list(fast.world.obstacles), args.points, rng)
+    pts = _scan(scene, args, rng)
     chk = _cloud_checker(scene, World([PointCloud("scan", pts, args.radius)]))
     q = scene.queries[0]
     names = list(fast.model.dof_joints)
@@ -438,6 +473,7 @@ def main() -> None:
     ap.add_argument("--structures", action="store_true")
     ap.add_argument("--mplib", action="store_true")
     ap.add_argument("--no-exactness", action="store_true")
+    ap.add_argument("--no-inset", action="store_true", help="sample the original surfaces")
     args = ap.parse_args()
     names = [s for s in args.scenes.split(",") if s]
     if args.quick:
