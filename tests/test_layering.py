@@ -24,8 +24,11 @@ LAYERS: list[tuple[str, set[str]]] = [
         {
             "errors",
             "_limits",
+            "_optional",
+            "_seeds",
             "_quirks",
             "_api_guard",
+            "_checks",
             "_readers",
             "_cloud_files",
             "_octomap_format",
@@ -42,7 +45,7 @@ LAYERS: list[tuple[str, set[str]]] = [
     ("topology", {"topology"}),
     ("spaces", {"spaces"}),
     ("robot/planning", {"robot", "ik", "planning"}),
-    ("collision", {"collision"}),
+    ("collision", {"collision", "cartesian"}),  # cartesian: RobotChecker + IK
     ("scene/geometry2d", {"scene", "geometry2d"}),
     ("bench/webview", {"bench", "webview", "testing"}),
     ("cli", {"cli", "__main__"}),

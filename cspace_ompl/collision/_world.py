@@ -36,6 +36,7 @@ from collections.abc import Iterator, Sequence
 
 import numpy as np
 
+from .._checks import check_int
 from ..errors import InputError, SceneError
 from ._cloud import CloudShape
 from ._obstacle import Obstacle
@@ -322,6 +323,7 @@ class World:
     def changes_since(self, version: int):
         """The rows edited after ``version`` (a set; rows may now be past the end),
         or None if the log no longer reaches back that far (refresh every row)."""
+        version = check_int(version, "version")
         if version == self.version:
             return set()
         if version > self.version or version < self._log_floor:

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._seeds import rng_from_seed
 from ..errors import InputError, PlanningError
 from ..topology._circle import wrap
 
@@ -291,7 +292,8 @@ def _on_manifold(css, con, read, q):
 def _ends(checker, spec, rows, start, goal, time: float, seed):
     """``(q0, goal configurations, prepared pose goal or None, validity)``: the start and
     the goal checked against the checker and the constraint."""
-    from ._goals import is_goal_object, prepare_goal
+    from ._goal_samples import prepare_goal
+    from ._goals import is_goal_object
 
     q0 = spec.check_config(start, "start")
     if not checker.is_valid(q0) or not rows.within(q0):
@@ -303,7 +305,7 @@ def _ends(checker, spec, rows, start, goal, time: float, seed):
     valid = lambda q: checker.is_valid(q) and rows.within(q)  # noqa: E731
     if is_goal_object(goal):
         prepared = prepare_goal(goal, checker, spec, valid, tolerance=1e-6, budget=0.25 * time,
-                                rng=np.random.default_rng(seed), seed=q0)  # fmt: skip
+                                rng=rng_from_seed(seed), seed=q0)  # fmt: skip
         goals = prepared.pool
     else:
         prepared = None
@@ -374,9 +376,9 @@ def plan_constrained(checker, start, goal, constraint: PathConstraint, *, planne
     t0 = _time.perf_counter()
     status = ss.solve(remaining)
     plan_time = _time.perf_counter() - t0
-    if con.error is not None:
+    if con.error is not None:  # the constraint is the library's own code: raised as itself
         err, con.error = con.error, None
-        raise PlanningError(f"the path constraint raised {type(err).__name__}: {err}") from err
+        raise err
     exact = bool(ss.haveExactSolutionPath())
     path = np.empty((0, n))
     simplify_time = 0.0

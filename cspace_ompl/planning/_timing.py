@@ -108,8 +108,9 @@ class TimingMap:
             if qs is not None:
                 if metric == "naive":
                     raise TrajectoryError(
-                        f"a naive plan of the {comp.symbol} joint '{comp.name}' cannot be timed",
-                        hint="its Euler-angle interpolation is no rigid motion; plan wrapped",
+                        f"a naive plan of the {comp.symbol} joint '{comp.name}' cannot be timed: "
+                        "its Euler-angle interpolation is not a rigid motion",
+                        hint="plan with the wrapped metric",
                     )
                 names = [*comp.columns[: qs.start], *(f"{comp.name}.w{a}" for a in "xyz")]
                 self.has_se3 = True
@@ -355,4 +356,7 @@ class PartPath:
             pts.append(np.linspace(a, b, n + 1)[:-1])
         pts.append([self.s1])
         g = np.unique(np.concatenate(pts))
-        return g[np.concatenate([[True], np.diff(g) > 1e-12])]
+        g = g[np.concatenate([[True], np.diff(g) > 1e-12])]
+        # TOPP-RA wants the grid to span the part's interval exactly
+        g[0], g[-1] = self.s0, self.s1
+        return g

@@ -49,7 +49,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import CspaceError, SceneError
+from .._checks import check_path
+from ..errors import CspaceError, InputError, SceneError
 from ._fields import read_yaml
 from ._moveit import (
     _OPERATIONS,
@@ -100,10 +101,12 @@ def apply_planning_scene(scene, doc_or_file, *, data: Any = None) -> DiffReport:
         Not a diff, refused parts, unknown ids, frames or links, bad values;
         the error names the file and the key path.
     """
+    if not all(hasattr(scene, a) for a in ("checker", "model", "robot_state")):  # a Scene
+        raise InputError(f"scene {type(scene).__name__} is not a Scene", hint="pass a loaded Scene")
     if isinstance(doc_or_file, Mapping):
         file, data = "<planning scene diff>", doc_or_file
     else:
-        file = os.fspath(doc_or_file)
+        file = os.fspath(check_path(doc_or_file, "doc_or_file"))
         data = read_yaml(file, "planning scene diff") if data is None else data
     doc = _Doc(file)
     if data is None:
