@@ -319,10 +319,10 @@ BAD_SCENES = {
     ),
     "link padding": (_set("link_padding[1].padding", -0.01), "link_padding[1].padding", ">= 0"),
     "link scale": (_set("link_scale[0].scale", 0.0), "link_scale[0].scale", "> 0"),
-    "octomap": (
+    "octomap": (  # octomaps load now (tests/test_pointcloud_scenes.py); a cut stream does not
         _set("world.octomap.octomap.data", [0, 12, 7]),
         "world.octomap.octomap.data",
-        "octomaps are not supported",
+        "truncated",
     ),
     "attached objects": (
         _set("robot_state.attached_collision_objects", [{"link_name": "hand", "object": {}}]),

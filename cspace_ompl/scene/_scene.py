@@ -175,6 +175,13 @@ def _sensor_obstacle(doc: Doc, d, kind: str, name: str, pose, base: Path, path: 
         hint = "file: scans/table.pcd" if kind == "pointcloud" else "file: maps/room.bt"
         raise doc.fail(path, "missing key 'file'", f"{hint} (relative to the scene)")
     f = (base / doc.text(d["file"], join(path, "file"))).resolve()
+    if not f.is_file():
+        what = "point cloud" if kind == "pointcloud" else "octomap"
+        raise doc.fail(
+            join(path, "file"),
+            f"{what} file {d['file']!r} does not exist (looked for {f})",
+            "check the path (relative to the scene file)",
+        )
     if kind == "octomap":
         thr = doc.number(d.get("threshold", 0.5), join(path, "threshold"), positive=True)
         if not thr < 1:
