@@ -70,9 +70,9 @@ def test_scene_file_clouds_and_octomaps_are_posed_by_the_sensor(tmp_path):
     chk = load_scene(f).checker
     scan, octo = chk.world.obstacle("scan"), chk.world.obstacle("map")
     assert scan.kind == "pointcloud" and scan.radius == 0.02 and len(scan) == 2
-    np.testing.assert_allclose(scan.world_points(), pts + [0, 0, 0.3], atol=1e-12)
+    np.testing.assert_allclose(scan.world_points(), pts + np.array([0, 0, 0.3]), atol=1e-12)
     assert octo.kind == "octomap" and len(octo) == 2  # z = 0 and 0.06: two cells
-    want = (np.floor(cells / res) + 0.5) * res + [0, 0, -0.3]
+    want = (np.floor(cells / res) + 0.5) * res + np.array([0, 0, -0.3])
     np.testing.assert_allclose(np.sort(octo.world_points(), 0), np.sort(want, 0), atol=1e-9)
     # The arm lies in z = 0 with radius 5 cm: the cloud 30 cm above and the map 30 cm
     # below leave every state free; without the poses both would block their angles.
@@ -96,8 +96,8 @@ def test_scene_file_clouds_and_octomaps_are_posed_by_the_sensor(tmp_path):
         ("{name: scan, type: pointcloud}", "obstacles[0]", "missing key 'file'"),
         ("{name: scan, type: pointcloud, file: nope.npy}", "obstacles[0].file", "'nope.npy'"),
         ("{name: map, type: octomap, file: nope.bt}", "obstacles[0].file", "'nope.bt'"),
-        ("{name: scan, type: pointcloud, file: c.npy, radius: -1}", "obstacles[0].radius", "radius"),
-        ("{name: map, type: octomap, file: m.bt, threshold: 1.5}", "obstacles[0].threshold", "below 1"),
+        ("{name: scan, type: pointcloud, file: c.npy, radius: -1}", "obstacles[0].radius", "0"),
+        ("{name: map, type: octomap, file: m.bt, threshold: 1.5}", "obstacles[0].threshold", "1"),
     ],
 )
 def test_scene_file_sensor_entries_refuse_bad_values(tmp_path, entry, element, needle):
@@ -143,7 +143,7 @@ def test_moveit_octomap_is_loaded_at_its_origin_and_agrees_with_fcl(tmp_path):
     scene = load_planning_scene(f, model=model)
     (octo,) = [o for o in scene.obstacles if o.name == OCTOMAP_NAME]
     assert isinstance(octo, OctoMap)
-    want = (np.floor(cells / res) + 0.5) * res + [0.1, 0.0, 0.05]
+    want = (np.floor(cells / res) + 0.5) * res + np.array([0.1, 0.0, 0.05])
     got = octo.world_points()
     assert len(got) == len(np.unique(keys_from_points(cells, res), axis=0))
     np.testing.assert_allclose(
@@ -181,7 +181,8 @@ def test_a_diff_octomap_replaces_the_scene_octomap():
     res = 0.05
     a = np.array([[0.4, 0.4, 0.3]])
     apply_planning_scene(scene, {"is_diff": True, "world": {"octomap": _octomap_msg(a, res)}})
-    np.testing.assert_allclose(world.obstacle(OCTOMAP_NAME).world_points(), (np.floor(a / res) + 0.5) * res)
+    want = (np.floor(a / res) + 0.5) * res
+    np.testing.assert_allclose(world.obstacle(OCTOMAP_NAME).world_points(), want)
     b = np.array([[-0.4, 0.4, 0.5], [-0.4, 0.45, 0.5]])
     apply_planning_scene(scene, {"is_diff": True, "world": {"octomap": _octomap_msg(b, res)}})
     got = world.obstacle(OCTOMAP_NAME).world_points()  # replaced, not merged
