@@ -137,7 +137,18 @@ def speed(problems, args, rng) -> list[dict]:
             rows.append(row)
             print(f"  {name}: states {t_cloud / t_orig:.2f}x; planning skipped ({row['skipped']})")
             continue
-        po, pc, solved, invalid = [], [], 0, 0
+        # edges the planner would check: from free states, 30% of the way to another
+        free = Q[fast.is_valid_batch(Q) & chk.is_valid_batch(Q)]
+        E = [(free[i], free[i] + 0.3 * (free[i + 1] - free[i])) for i in range(len(free) - 1)]
+        for c, key in ((fast, "edge"), (chk, "cloud_edge")):
+            c.check_motion(*E[0])
+            t, evals = time.perf_counter(), 0
+            for a, b in E:
+                c.check_motion(a, b)
+                evals += int(c._fast.counts[0]) if c._fast is not None else 0
+            row[key + "_us"] = (time.perf_counter() - t) / len(E) * 1e6
+            row[key + "_evals"] = evals / len(E)
+        po, pc, solved, solved0, invalid = [], [], 0, 0, 0
         params = scene.planner.params or None
         for s in range(args.seeds):
             kw = dict(planner="RRTConnect", time=args.time, seed=s + 1, params=params,
@@ -146,6 +157,7 @@ def speed(problems, args, rng) -> list[dict]:
             r1 = plan(chk, q.start, q.goal, **kw)
             po.append(r0.total_time_s)
             pc.append(r1.total_time_s)
+            solved0 += bool(r0.solved)
             if r1.solved:
                 solved += 1
                 invalid += not validate_path(chk, r1.path).valid
@@ -153,6 +165,7 @@ def speed(problems, args, rng) -> list[dict]:
             plan_ms=statistics.median(po) * 1e3,
             cloud_plan_ms=statistics.median(pc) * 1e3,
             cloud_solved=solved,
+            solved=solved0,
             cloud_invalid=invalid,
             runs=args.seeds,
         )
@@ -161,7 +174,10 @@ def speed(problems, args, rng) -> list[dict]:
             f"  {name}: states {row['cloud_state_us']:.1f} vs {row['state_us']:.1f} us "
             f"({t_cloud / t_orig:.2f}x), plans {row['cloud_plan_ms']:.1f} vs "
             f"{row['plan_ms']:.1f} ms ({row['cloud_plan_ms'] / row['plan_ms']:.2f}x), "
-            f"solved {solved}/{args.seeds}, invalid paths {invalid}, cloud built in {build:.2f} s"
+            f"solved {solved}/{args.seeds} (original {solved0}/{args.seeds}), invalid paths "
+            f"{invalid}, cloud built in {build:.2f} s; edges {row['cloud_edge_us']:.0f} vs "
+            f"{row['edge_us']:.0f} us ({row['cloud_edge_us'] / row['edge_us']:.2f}x), states "
+            f"evaluated per edge {row['cloud_edge_evals']:.1f} vs {row['edge_evals']:.1f}"
         )
     return rows
 
@@ -419,7 +435,9 @@ def mplib(problems, args, rng) -> None:
     from cspace_ompl.collision import PointCloud, World
     from cspace_ompl.scene._validate import validate_path
 
-    name, scene = problems[0]
+    by_name = dict(problems)
+    name = args.mplib_scene if args.mplib_scene in by_name else problems[0][0]
+    scene = by_name[name]
     fast = scene.checker
     pts = _scan(scene, args, rng)
     chk = _cloud_checker(scene, World([PointCloud("scan", pts, args.radius)]))
@@ -445,13 +463,21 @@ def mplib(problems, args, rng) -> None:
         t = time.perf_counter()  # our update: a new cloud into the live world, then a plan
         world.remove("scan")
         world.add(PointCloud("scan", pts, args.radius))
-        plan(chk, q.start, q.goal, planner="RRTConnect", time=args.time, seed=s + 1)
+        plan(chk, q.start, q.goal, planner="RRTConnect", time=args.time, seed=s + 1,
+             params=scene.planner.params or None)  # fmt: skip
         ours.append(time.perf_counter() - t)
         P = np.asarray(run["path"])
         if run["status"] == "Success" and len(P):
             ok += 1
             hits += not validate_path(chk, P[:, cols] if P.shape[1] != len(cols) else P).valid
     up = [r["update_s"] + r["plan_s"] for r in res["runs"]]
+    status = {}
+    for r in res["runs"]:
+        status[r["status"]] = status.get(r["status"], 0) + 1
+    print(
+        f"  MPlib statuses: {status}; update_point_cloud median "
+        f"{statistics.median(r['update_s'] for r in res['runs']) * 1e3:.1f} ms"
+    )
     print(f"  MPlib 0.2.1 on {name} ({len(pts):,} points as an octree of {2 * args.radius} m "
           f"cells): update + plan median {statistics.median(up) * 1e3:.1f} ms, ours (the cloud "
           f"replaced in the live world, then a plan) {statistics.median(ours) * 1e3:.1f} ms; "
@@ -472,7 +498,9 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="2 scenes, 400 states, 40 edges")
     ap.add_argument("--structures", action="store_true")
     ap.add_argument("--mplib", action="store_true")
+    ap.add_argument("--mplib-scene", default="table_objects_1", help="the scene MPlib plans on")
     ap.add_argument("--no-exactness", action="store_true")
+    ap.add_argument("--no-speed", action="store_true", help="skip the state and plan ratios")
     ap.add_argument("--no-inset", action="store_true", help="sample the original surfaces")
     args = ap.parse_args()
     names = [s for s in args.scenes.split(",") if s]
@@ -483,15 +511,24 @@ def main() -> None:
     problems = _problems(names)
     print(f"Clouds of {args.points:,} points, radius {args.radius} m, on the obstacles' "
           f"surfaces, in place of the obstacles ({len(problems)} perf scenes):")  # fmt: skip
-    rows = speed(problems, args, rng)
+    rows = [] if args.no_speed else speed(problems, args, rng)
     ratios = [r["cloud_state_us"] / r["state_us"] for r in rows]
     plans = [r["cloud_plan_ms"] / r["plan_ms"] for r in rows if "plan_ms" in r]
-    print(f"state check: median ratio {statistics.median(ratios):.2f}x (max "
-          f"{max(ratios):.2f}x; target <= 3x)")  # fmt: skip
+    solved_all = [r["cloud_plan_ms"] / r["plan_ms"] for r in rows
+                  if "plan_ms" in r and r["solved"] == r["cloud_solved"] == r["runs"]]  # fmt: skip
+    edges = [r["cloud_edge_us"] / r["edge_us"] for r in rows if "edge_us" in r]
+    if rows:
+        print(f"state check: median ratio {statistics.median(ratios):.2f}x (max "
+              f"{max(ratios):.2f}x; target <= 3x)")  # fmt: skip
     if plans:
         print(f"planning: median ratio {statistics.median(plans):.2f}x (max {max(plans):.2f}x; "
               f"target <= 3x); invalid cloud paths "
               f"{sum(r.get('cloud_invalid', 0) for r in rows)}")  # fmt: skip
+    if solved_all:
+        print(f"planning, scenes solved in every run on both: median ratio "
+              f"{statistics.median(solved_all):.2f}x over {len(solved_all)} scenes")  # fmt: skip
+    if edges:
+        print(f"edge check: median ratio {statistics.median(edges):.2f}x (max {max(edges):.2f}x)")
     if not args.no_exactness:
         print(f"Exactness against FCL, {args.states:,} states and {args.edges:,} edges near "
               "contact, spread over the scenes:")  # fmt: skip
