@@ -13,7 +13,9 @@ prints:
   400 random states, cloud against the original obstacles (target: <= 3x);
 * **planning**: RRTConnect with the default settings (1 s, seeds 1-3), median
   total time, cloud against the original scene (target: <= 3x), and every
-  returned path re-checked by ``validate_path`` against the cloud world;
+  returned path re-checked by ``validate_path`` against the cloud world; and the
+  cost of one edge check (``check_motion``, 30% of the way between two free random
+  states) with the states it evaluates, which is where planning spends its time;
 * **exactness**: the fast path against FCL references built from the raw data
   (FCL's broad phase over one ``fcl.Sphere`` per point; ``fcl.OcTree`` of the
   same surfaces voxelised at ``--octomap-res``) on ``--states`` random states at
@@ -22,9 +24,12 @@ prints:
   (target: 0 disagreements);
 * **structures** (``--structures``): the cost of one ball query against the
   dense grid this project uses, a voxel hash and a k-d tree, on the same cloud;
-* **MPlib 0.2.1** (``--mplib``): ``update_point_cloud`` + ``plan_qpos`` on the
-  same arm and cloud in its own venv (``benchmarks/_mplib_venv.py``), and the
-  share of its paths that our dense re-check finds in collision.
+* **MPlib 0.2.1** (``--mplib``): ``update_point_cloud`` (an octree of
+  ``--mplib-resolution`` cells, 1 cm) + ``plan_qpos`` (``--mplib-time``, 2 s) on the
+  same arm, query and cloud (``--mplib-scene``, table_objects_1) in its own venv
+  (``benchmarks/_mplib_venv.py``), against ours (the cloud replaced in the live world,
+  grid included, then a plan), and the share of its paths that our dense re-check
+  finds in collision with the 1 cm spheres.
 
 ``python benchmarks/bench_pointcloud.py [--quick] [--scenes table_objects_1,...]``
 """
@@ -449,7 +454,7 @@ def mplib(problems, args, rng) -> None:
              for _ in range(args.seeds)]  # fmt: skip
     req = {"urdf": str(ROOT / "robots" / "arm7_mesh.urdf"),
            "srdf": str(ROOT / "robots" / "arm7_mesh.srdf"), "move_group": "hand",
-           "points": pts.tolist(), "resolution": 2 * args.radius, "time": args.time,
+           "points": pts.tolist(), "resolution": args.mplib_resolution, "time": args.mplib_time,
            "problems": probs}  # fmt: skip
     try:
         res = run_worker(MPLIB_WORKER, req)
@@ -457,13 +462,14 @@ def mplib(problems, args, rng) -> None:
         print(f"  MPlib 0.2.1: skipped ({exc})")
         return
     cols = [res["joint_names"].index(n) for n in fast.spec.columns]
-    ours, hits, ok = [], 0, 0
+    ours, ours_up, hits, ok = [], [], 0, 0
     world = chk.world
     for s, run in enumerate(res["runs"]):
         t = time.perf_counter()  # our update: a new cloud into the live world, then a plan
         world.remove("scan")
         world.add(PointCloud("scan", pts, args.radius))
-        plan(chk, q.start, q.goal, planner="RRTConnect", time=args.time, seed=s + 1,
+        ours_up.append(time.perf_counter() - t)
+        plan(chk, q.start, q.goal, planner="RRTConnect", time=args.mplib_time, seed=s + 1,
              params=scene.planner.params or None)  # fmt: skip
         ours.append(time.perf_counter() - t)
         P = np.asarray(run["path"])
@@ -478,9 +484,10 @@ def mplib(problems, args, rng) -> None:
         f"  MPlib statuses: {status}; update_point_cloud median "
         f"{statistics.median(r['update_s'] for r in res['runs']) * 1e3:.1f} ms"
     )
-    print(f"  MPlib 0.2.1 on {name} ({len(pts):,} points as an octree of {2 * args.radius} m "
+    print(f"  MPlib 0.2.1 on {name} ({len(pts):,} points as an octree of {args.mplib_resolution} m "
           f"cells): update + plan median {statistics.median(up) * 1e3:.1f} ms, ours (the cloud "
-          f"replaced in the live world, then a plan) {statistics.median(ours) * 1e3:.1f} ms; "
+          f"replaced in the live world, then a plan) {statistics.median(ours) * 1e3:.1f} ms "
+          f"(update {statistics.median(ours_up) * 1e3:.1f} ms); "
           f"MPlib paths that "
           f"hit the 1 cm spheres under our dense re-check: {hits}/{ok}")  # fmt: skip
 
@@ -499,6 +506,8 @@ def main() -> None:
     ap.add_argument("--structures", action="store_true")
     ap.add_argument("--mplib", action="store_true")
     ap.add_argument("--mplib-scene", default="table_objects_1", help="the scene MPlib plans on")
+    ap.add_argument("--mplib-resolution", type=float, default=0.01, help="its octree cells (m)")
+    ap.add_argument("--mplib-time", type=float, default=2.0, help="planning time of both (s)")
     ap.add_argument("--no-exactness", action="store_true")
     ap.add_argument("--no-speed", action="store_true", help="skip the state and plan ratios")
     ap.add_argument("--no-inset", action="store_true", help="sample the original surfaces")
