@@ -110,6 +110,8 @@ RANGES: dict[str, tuple[float, float]] = {
     "max_obstacles": (1, 1e9),
     "max_queries": (1, 1e9),
     "max_check_states": _COUNT_RANGE,
+    "max_cloud_mb": _MIB_RANGE,
+    "max_cloud_points": _COUNT_RANGE,
     "max_pair_samples": _COUNT_RANGE,
     "max_trajectory_samples": (2, 1e10),
 }
