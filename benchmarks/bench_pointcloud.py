@@ -250,7 +250,7 @@ def exactness(problems, args, rng) -> dict:
     for kind in ("pointcloud", "octomap"):
         n_s = n_e = dis_s = dis_e = 0
         t0 = time.perf_counter()
-        for _, scene in problems:
+        for sname, scene in problems:
             pts = _scan(scene, args, rng)
             if kind == "pointcloud":
                 ob = PointCloud("scan", pts, args.radius)
@@ -284,6 +284,8 @@ def exactness(problems, args, rng) -> dict:
                 ok = all(ref.valid(s) for s in chk.motion_states(a, b))
                 dis_e += int(chk.check_motion(a, b) != ok)
                 n_e += 1
+            print(f"    {kind} {sname}: {dis_s + dis_e} disagreements so far ({n_s} state "
+                  f"checks, {n_e} edges, {time.perf_counter() - t0:.0f} s)", flush=True)  # fmt: skip
         out[kind] = {"state_checks": n_s, "edges": n_e, "disagreements": dis_s + dis_e,
                      "seconds": time.perf_counter() - t0}  # fmt: skip
         print(f"  {kind}: {dis_s + dis_e} disagreements on {n_s} state checks (batch and "
