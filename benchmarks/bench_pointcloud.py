@@ -284,8 +284,9 @@ def exactness(problems, args, rng) -> dict:
                 ok = all(ref.valid(s) for s in chk.motion_states(a, b))
                 dis_e += int(chk.check_motion(a, b) != ok)
                 n_e += 1
+            took = time.perf_counter() - t0
             print(f"    {kind} {sname}: {dis_s + dis_e} disagreements so far ({n_s} state "
-                  f"checks, {n_e} edges, {time.perf_counter() - t0:.0f} s)", flush=True)  # fmt: skip
+                  f"checks, {n_e} edges, {took:.0f} s)", flush=True)  # fmt: skip
         out[kind] = {"state_checks": n_s, "edges": n_e, "disagreements": dis_s + dis_e,
                      "seconds": time.perf_counter() - t0}  # fmt: skip
         print(f"  {kind}: {dis_s + dis_e} disagreements on {n_s} state checks (batch and "
