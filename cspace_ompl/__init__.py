@@ -96,6 +96,7 @@ __all__ = [
     "load_robot",
     "load_scene",
     "plan",
+    "plan_many",
     "planner_names",
     "se2",
     "se3",
@@ -109,8 +110,21 @@ from ._api_guard import guard_namespace
 
 guard_namespace(globals(), __all__)  # a call that does not fit a signature -> InputError
 
+
+def _portfolio(*args, **kwargs):
+    """``plan(..., portfolio=N)``: the attempts run in :mod:`cspace_ompl.parallel`."""
+    from .parallel._portfolio import plan_portfolio
+
+    return plan_portfolio(*args, **kwargs)
+
+
+from ._hooks import register_hook  # noqa: E402
+
+register_hook("portfolio", _portfolio)  # planning may not import parallel (see _hooks.py)
+
 _LAZY = {
     "plan": ("planning", "plan"),
+    "plan_many": ("parallel", "plan_many"),
     "PoseGoal": ("planning", "PoseGoal"),
     "JointGoal": ("planning", "JointGoal"),
     "AnyGoal": ("planning", "AnyGoal"),
@@ -133,7 +147,15 @@ _LAZY = {
 }
 
 
+#: Subpackages reachable as attributes before anything imported them (``co.parallel``).
+_SUBPACKAGES = ("parallel",)
+
+
 def __getattr__(name: str):
+    if name in _SUBPACKAGES:
+        import importlib
+
+        return importlib.import_module(f".{name}", __name__)
     if name in _LAZY:
         import importlib
 

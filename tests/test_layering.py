@@ -36,10 +36,12 @@ LAYERS: list[tuple[str, set[str]]] = [
             "_yaml_stream",
             "_yaml_rules",
             "_diskcache",
+            "_hooks",
             "_ompl",
             "_ranges",
             "_threadsafe",
             "_version",
+            "_figure_text",
         },
     ),
     ("topology", {"topology"}),
@@ -47,7 +49,7 @@ LAYERS: list[tuple[str, set[str]]] = [
     ("robot/planning", {"robot", "ik", "planning"}),
     ("collision", {"collision", "cartesian"}),  # cartesian: RobotChecker + IK
     ("scene/geometry2d", {"scene", "geometry2d"}),
-    ("bench/webview", {"bench", "webview", "testing"}),
+    ("bench/webview", {"bench", "webview", "testing", "parallel"}),
     ("cli", {"cli", "__main__"}),
     ("facade", {""}),  # cspace_ompl/__init__.py
 ]

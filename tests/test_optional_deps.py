@@ -260,7 +260,7 @@ def test_the_extras_hold_what_the_table_says_and_the_core_holds_none():
         assert dist.lower() not in core, f"{dist} is an extra's, not a core dependency"
     # the test line installs what every feature needs, so no test skips for a missing extra
     test = _names(extras["test"]) | {"distributed"}
-    for extra in ("viz", "geometry", "dask", "traj", "view"):
+    for extra in ("viz", "geometry", "dask", "traj", "view", "bench"):
         assert _names(extras[extra]) <= test, extra
 
 

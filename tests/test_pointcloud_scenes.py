@@ -221,6 +221,13 @@ def test_pointcloud_flags_on_validate_and_plan(tmp_path, capsys):
     path.write_text(json.dumps(row["path"]))
     assert main([*base, "--pointcloud", str(inside)]) == 0
     capsys.readouterr()
+    # in worker processes too (the flags travel with the problem's options)
+    assert main(["plan", str(f), "--json", "--workers", "2", "--pointcloud", str(inside)]) == 0
+    row = json.loads(capsys.readouterr().out)
+    assert row["solved"]
+    path.write_text(json.dumps(row["path"]))
+    assert main([*base, "--pointcloud", str(inside)]) == 0
+    capsys.readouterr()
     # bad input: one line, exit 2
     (tmp_path / "c.xyz").write_text("1 2 3\n")
     for extra in (

@@ -1,6 +1,8 @@
 """``cspace-ompl perf``: the fast path against the naive OMPL + FCL baseline.
 
-Run side by side in one invocation, on the same scenes, states and edges:
+Run side by side in one invocation, on the same scenes, states and edges
+(the parallel figures -- portfolio, warm pool, ``plan_many`` -- are
+:mod:`.perf_parallel`'s):
 
 * **the naive baseline** (:class:`~cspace_ompl.bench.naive.NaiveChecker`): a
   per-state Python callback, yourdfpy ``update_cfg``/``get_transform``,
@@ -25,7 +27,11 @@ plans (``time.process_time``), which the other processes' load moves less than
 the wall time. Every returned path is re-checked densely with
 :func:`~cspace_ompl.scene.validate_path`. Also: the start-up of ``cspace-ompl
 plan`` on one problem in a fresh process (cold and warm cache), the first-plan
-latency, a per-phase time split of the median problem (see
+latency, the same plans with this project's own ``CompiledRRTConnect``
+(``plan_median_ms_compiled``, ``success_rate_compiled``), the MoveIt-format problems
+of ``tests/data/mbm/`` with the default settings (``moveit_set_median_ms``, against
+the naive baseline on one seed), a
+per-phase time split of the median problem (see
 :mod:`.perf_startup`), the wall time of ``cspace-ompl info`` and the peak RSS
 of one ``plan`` invocation over 100 problems.
 
@@ -51,6 +57,10 @@ __all__ = ["DEFAULT_SCENES", "run_perf"]
 
 ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_SCENES = sorted(str(p) for p in (ROOT / "tests" / "data" / "perf").glob("*_[0-9].yaml"))
+#: MoveIt-format problems in the style of the public benchmark data (MotionBenchMaker):
+#: a virtual joint outside the group, fixed finger joints held out of their limits, an
+#: attached box (tests/data/mbm/generate.py). ``moveit_set_median_ms`` plans them.
+MOVEIT_SET = ROOT / "tests" / "data" / "mbm"
 
 
 def _log(msg: str) -> None:
@@ -134,6 +144,7 @@ def run_perf(
     measure_startup: bool = True,
     measure_memory: bool = True,
     repeats: int = 3,
+    measure_parallel: bool = True,
 ) -> dict:
     """Run the whole comparison and return the figures (see the module docstring).
 
@@ -150,8 +161,16 @@ def run_perf(
     planning, per_problem = _planning(problems, plan_time, plan_seeds)
     out.update(planning)
     out.update(_range_comparison(problems, plan_time, plan_seeds))
+    compiled, compiled_rows = _compiled_comparison(problems, plan_time, plan_seeds)
+    out.update(compiled)
+    out.update(_moveit_set(plan_time, plan_seeds))
+    if measure_parallel:  # portfolio, warm pool, plan_many (bench/perf_parallel.py)
+        from .perf_parallel import parallel_figures
+
+        out.update(parallel_figures(problems, plan_time, plan_seeds, per_problem))
     out["phases"] = _median_phases(problems, per_problem, plan_time)
     out["plans"] = per_problem
+    out["plans_compiled"] = compiled_rows
     if measure_startup:
         from .perf_startup import first_plan_latency, plan_startup
 
@@ -357,6 +376,111 @@ def _range_comparison(problems, plan_time, plan_seeds) -> dict:
     return out
 
 
+def _compiled_comparison(problems, plan_time, plan_seeds, planner="CompiledRRTConnect"):
+    """The same problems and seeds with this project's own RRTConnect (planning/_rrtc.py,
+    its default settings; a scene's ``planner.params`` still apply), every solved path
+    re-checked with ``validate``: ``({plan_median_ms_compiled, plan_median_cpu_ms_compiled,
+    success_rate_compiled, invalid_paths_compiled}, rows)``."""
+    from .. import plan
+    from ..scene._validate import validate_path
+
+    _log(f"perf: planning with {planner} for comparison")
+    times, cpu, oks, rows, invalid = [], [], [], [], 0
+    for p in problems:
+        q = p.scene.queries[0]
+        params = p.scene.planner.params or None
+        plan(p.fast, q.start, q.goal, planner=planner, time=0.2, seed=12345,
+             goal_tolerance=q.tolerance, params=params)  # fmt: skip
+        for s in range(plan_seeds):
+            c = time.process_time()
+            r = plan(p.fast, q.start, q.goal, planner=planner, time=plan_time, seed=s + 1,
+                     goal_tolerance=q.tolerance, params=params)  # fmt: skip
+            cpu.append(time.process_time() - c)
+            times.append(r.total_time_s)
+            oks.append(r.solved)
+            valid = bool(validate_path(p.fast, r.path).valid) if r.solved else None
+            invalid += valid is False
+            rows.append({"problem": Path(p.path).stem, "seed": s + 1, "ms": r.total_time_s * 1e3,
+                         "cpu_ms": cpu[-1] * 1e3, "solved": r.solved, "valid": valid})  # fmt: skip
+    figures = {
+        "plan_median_ms_compiled": statistics.median(times) * 1e3,
+        "plan_median_cpu_ms_compiled": statistics.median(cpu) * 1e3,
+        "success_rate_compiled": float(np.mean(oks)),
+        "invalid_paths_compiled": invalid,
+    }
+    return figures, rows
+
+
+def _moveit_set(plan_time, plan_seeds, folder: Path = MOVEIT_SET) -> dict:
+    """The MoveIt-format problems of ``folder`` (``*.scene.yaml`` + ``*.request.yaml``,
+    the robot in ``arm7_fixed_fingers.urdf/.srdf``), planned unmodified with the
+    default settings as perf plans its scenes (RRTConnect, plan + simplification,
+    ``plan_time``, seeds 1..N): ``moveit_set_median_ms`` (and its CPU time), the
+    success rate, invalid paths under ``validate``, and the naive baseline's median on
+    one seed per problem (``moveit_set_speedup``)."""
+    import logging
+    import warnings
+
+    from .. import plan
+    from .._quirks import QuirkWarning
+    from ..scene import ModelCache, load_moveit_problem
+    from ..scene._validate import validate_path
+    from .naive import NaiveChecker
+
+    names = sorted(p.name.removesuffix(".scene.yaml") for p in folder.glob("*.scene.yaml"))
+    if not names:
+        return {}
+    _log(f"perf: the MoveIt-format set ({len(names)} problems in {folder.name})")
+    cache = ModelCache()
+    times, cpu, oks, naive_times, invalid = [], [], [], [], 0
+    for name in names:
+        with warnings.catch_warnings():  # the set's quirks (fixed mimic joints...) warn
+            warnings.simplefilter("ignore", QuirkWarning)
+            sc = load_moveit_problem(
+                folder / f"{name}.scene.yaml", folder / f"{name}.request.yaml",
+                urdf=folder / "arm7_fixed_fingers.urdf", srdf=folder / "arm7_fixed_fingers.srdf",
+                package_roots=[ROOT / "robots"], cache=cache,
+            )  # fmt: skip
+        chk, q = sc.checker, sc.queries[0]
+        params = sc.planner.params or None
+        plan(chk, q.start, q.goal, planner="RRTConnect", time=0.2, seed=12345,
+             goal_tolerance=q.tolerance, params=params)  # fmt: skip
+        for s in range(plan_seeds):
+            c = time.process_time()
+            r = plan(chk, q.start, q.goal, planner="RRTConnect", time=plan_time, seed=s + 1,
+                     goal_tolerance=q.tolerance, params=params)  # fmt: skip
+            cpu.append(time.process_time() - c)
+            times.append(r.total_time_s)
+            oks.append(r.solved)
+            invalid += bool(r.solved and not validate_path(chk, r.path).valid)
+        # yourdfpy logs one warning per FK call for the set's fixed mimic joint
+        log = logging.getLogger("yourdfpy.urdf")
+        level = log.level
+        log.setLevel(logging.ERROR)
+        try:
+            naive = NaiveChecker(chk.model, chk.world, chk.self_pairs, chk.group)
+
+            def naive_edge(q1, q2, chk=chk, naive=naive) -> bool:
+                return all(naive.is_valid(x) for x in chk.motion_states(q1, q2))
+
+            rn = plan(chk.spec, q.start, q.goal, naive.is_valid, check_motion=naive_edge,
+                      planner="RRTConnect", time=plan_time, seed=1, goal_tolerance=q.tolerance,
+                      params=params)  # fmt: skip
+        finally:
+            log.setLevel(level)
+        naive_times.append(rn.total_time_s)
+    median = statistics.median(times)
+    return {
+        "moveit_set_problems": names,
+        "moveit_set_median_ms": median * 1e3,
+        "moveit_set_median_cpu_ms": statistics.median(cpu) * 1e3,
+        "moveit_set_success_rate": float(np.mean(oks)),
+        "moveit_set_invalid_paths": invalid,
+        "moveit_set_baseline_median_ms": statistics.median(naive_times) * 1e3,
+        "moveit_set_speedup": statistics.median(naive_times) / median,
+    }
+
+
 def _median_phases(problems, per_problem, plan_time) -> dict | None:
     """The per-phase split of the median solved plan (default settings), or None."""
     solved = sorted((x for x in per_problem if x["fast_solved"]), key=lambda x: x["fast_ms"])
@@ -432,6 +556,21 @@ def format_report(r: dict) -> str:
             f"{'  CPU time of the same plans (ms)':34s} {'':12s} {r['plan_median_cpu_ms']:12.1f} "
             "(median; wall time on a shared machine includes the others' load)"
         )
+    if "plan_median_ms_compiled" in r:
+        lines.append(
+            f"{'  CompiledRRTConnect (ours), median':34s} {'':12s} "
+            f"{r['plan_median_ms_compiled']:12.1f} (CPU {r['plan_median_cpu_ms_compiled']:.1f} "
+            f"ms, success {r['success_rate_compiled']:.2f}, {r['invalid_paths_compiled']} "
+            "invalid)"
+        )
+    if "moveit_set_median_ms" in r:
+        lines.append(
+            f"{'MoveIt-format set, median (ms)':34s} {r['moveit_set_baseline_median_ms']:12.1f} "
+            f"{r['moveit_set_median_ms']:12.1f} {r['moveit_set_speedup']:9.1f} "
+            f"({len(r['moveit_set_problems'])} problems, success "
+            f"{r['moveit_set_success_rate']:.2f}, CPU {r['moveit_set_median_cpu_ms']:.1f} ms, "
+            f"{r['moveit_set_invalid_paths']} invalid)"
+        )
     lines.append(
         f"success at {r['plan_time_limit_s']:g} s, default settings: {r['success_rate']:.2f}; "
         f"returned paths invalid under validate: {r['invalid_paths']}"
@@ -465,6 +604,9 @@ def format_report(r: dict) -> str:
             f"peak RSS, one plan invocation over 100 problems: "
             f"{r['peak_rss_mb_100_problems']:.0f} MB"
         )
+    from .perf_parallel import parallel_lines
+
+    lines.extend(parallel_lines(r))
     return "\n".join(lines)
 
 

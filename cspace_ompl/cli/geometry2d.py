@@ -77,8 +77,9 @@ def add_geometry_commands(subparsers: argparse._SubParsersAction) -> None:
         "--view",
         choices=("slice", "projection"),
         default="slice",
-        help="for n > 2 joints, the PNG square shows the slice theta3..=0 (default) or the "
-        "projection (blocked iff blocked for every theta3..)",
+        help="for n > 2 joints, the PNG shows slices (default: the slice nearest the "
+        "theta3.. of --start and of --goal, theta3..=0 without them) or the projection "
+        "(blocked iff blocked for every theta3..; start and goal marked as projected)",
     )
     p.set_defaults(func=run_cobs)
 
@@ -188,7 +189,14 @@ def run_cobs(args: argparse.Namespace) -> int:
         from ..geometry2d.figures import figure_arm_cspace, save_figure
 
         configs = None if start is None else np.stack([start, goal])
-        fig = figure_arm_cspace(grid, obstacles, configs=configs, path=path, view=args.view)
+        fig = figure_arm_cspace(
+            grid,
+            obstacles,
+            configs=configs,
+            path=path,
+            view=args.view,
+            names=None if configs is None else ("start", "goal"),
+        )
         save_figure(fig, args.png)
         shown = "" if n == 2 else f" ({args.view} of the {n}-D grid in theta1, theta2)"
         print(f"wrote {args.png}{shown}")
