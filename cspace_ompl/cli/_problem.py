@@ -111,6 +111,20 @@ def load_problem(problem: str, args, cache):
     return scene
 
 
+def load_problem_from_options(problem: str, options: dict, cache):
+    """:func:`load_problem` with the flags as a plain dict, in a worker process of
+    ``plan --workers`` (sent by reference; ``options["limits"]`` are the ``--limit``
+    values of the command)."""
+    from types import SimpleNamespace
+
+    from .._limits import set_limit
+
+    for name, value in options.get("limits", {}).items():
+        set_limit(name, value)
+    args = SimpleNamespace(**{k: v for k, v in options.items() if k != "limits"})
+    return load_problem(problem, args, cache)
+
+
 def _clouds(args) -> list:
     """The ``--pointcloud`` clouds, read once per invocation (shared by its problems)."""
     files = getattr(args, "pointcloud", None) or ()
@@ -138,17 +152,3 @@ def _clouds(args) -> list:
             cached.append(PointCloud.from_file(name, f, r))
         args._pointclouds = cached
     return cached
-
-
-def load_problem_from_options(problem: str, options: dict, cache):
-    """:func:`load_problem` with the flags as a plain dict, in a worker process of
-    ``plan --workers`` (sent by reference; ``options["limits"]`` are the ``--limit``
-    values of the command)."""
-    from types import SimpleNamespace
-
-    from .._limits import set_limit
-
-    for name, value in options.get("limits", {}).items():
-        set_limit(name, value)
-    args = SimpleNamespace(**{k: v for k, v in options.items() if k != "limits"})
-    return load_problem(problem, args, cache)

@@ -322,8 +322,8 @@ def _run_plan_workers(args, overrides: dict) -> int:
         "motion": args.motion,
         "scene_diff": list(args.scene_diff),
         # absolute: a worker need not share this process's working folder
-        "pointcloud": [os.path.abspath(f) for f in args.pointcloud or ()],
-        "pointcloud_radius": args.pointcloud_radius,
+        "pointcloud": [os.path.abspath(f) for f in getattr(args, "pointcloud", None) or ()],
+        "pointcloud_radius": getattr(args, "pointcloud_radius", 0.01),
         "limits": dict(_OVERRIDES),
     }
     rows: list = []
