@@ -247,7 +247,7 @@ def exactness(problems, args, rng) -> dict:
     out = {}
     per = max(2, args.states // len(problems))
     per_edge = max(1, args.edges // len(problems))
-    for kind in ("pointcloud", "octomap"):
+    for kind in args.kinds.split(","):
         n_s = n_e = dis_s = dis_e = 0
         t0 = time.perf_counter()
         for sname, scene in problems:
@@ -513,6 +513,7 @@ def main() -> None:
     ap.add_argument("--mplib-time", type=float, default=2.0, help="planning time of both (s)")
     ap.add_argument("--no-exactness", action="store_true")
     ap.add_argument("--no-speed", action="store_true", help="skip the state and plan ratios")
+    ap.add_argument("--kinds", default="pointcloud,octomap", help="exactness: which obstacles")
     ap.add_argument("--no-inset", action="store_true", help="sample the original surfaces")
     args = ap.parse_args()
     names = [s for s in args.scenes.split(",") if s]
