@@ -2,13 +2,20 @@
 
 For each perf scene (``tests/data/perf/``, the mesh 7-DoF arm), the obstacles are
 replaced by a cloud of ``--points`` points (100,000) sampled uniformly on their
-surfaces, each a sphere of ``--radius`` (1 cm), and the run prints:
+surfaces, each a sphere of ``--radius`` (1 cm). The surfaces are those of the
+obstacles shrunk by the radius (a box's edges by twice it, a cylinder's radius by
+it), so that the spheres fill out the obstacles as they were: on the original
+surfaces the cloud would grow every obstacle by 1 cm, which puts the start or goal
+of half of the perf problems in collision (``--no-inset`` measures that). The run
+prints:
 
 * **state check**: the median time per state of ``is_valid_batch`` on the same
   400 random states, cloud against the original obstacles (target: <= 3x);
 * **planning**: RRTConnect with the default settings (1 s, seeds 1-3), median
   total time, cloud against the original scene (target: <= 3x), and every
-  returned path re-checked by ``validate_path`` against the cloud world;
+  returned path re-checked by ``validate_path`` against the cloud world; and the
+  cost of one edge check (``check_motion``, 30% of the way between two free random
+  states) with the states it evaluates, which is where planning spends its time;
 * **exactness**: the fast path against FCL references built from the raw data
   (FCL's broad phase over one ``fcl.Sphere`` per point; ``fcl.OcTree`` of the
   same surfaces voxelised at ``--octomap-res``) on ``--states`` random states at
@@ -17,9 +24,12 @@ surfaces, each a sphere of ``--radius`` (1 cm), and the run prints:
   (target: 0 disagreements);
 * **structures** (``--structures``): the cost of one ball query against the
   dense grid this project uses, a voxel hash and a k-d tree, on the same cloud;
-* **MPlib 0.2.1** (``--mplib``): ``update_point_cloud`` + ``plan_qpos`` on the
-  same arm and cloud in its own venv (``benchmarks/_mplib_venv.py``), and the
-  share of its paths that our dense re-check finds in collision.
+* **MPlib 0.2.1** (``--mplib``): ``update_point_cloud`` (an octree of
+  ``--mplib-resolution`` cells, 1 cm) + ``plan_qpos`` (``--mplib-time``, 2 s) on the
+  same arm, query and cloud (``--mplib-scene``, table_objects_1) in its own venv
+  (``benchmarks/_mplib_venv.py``), against ours (the cloud replaced in the live world,
+  grid included, then a plan), and the share of its paths that our dense re-check
+  finds in collision with the 1 cm spheres.
 
 ``python benchmarks/bench_pointcloud.py [--quick] [--scenes table_objects_1,...]``
 """
@@ -60,6 +70,37 @@ def _problems(names):
     return [(p.stem, load_scene(p, cache=cache)) for p in paths]
 
 
+def _inset(obstacles, r: float) -> list:
+    """The obstacles shrunk by ``r`` (boxes: every edge by 2 r; spheres, cylinders,
+    capsules and cones: the radius by r, cylinders and cones their length by 2 r; at
+    least 0.1 mm), so that spheres of radius r on their surfaces fill out the originals."""
+    from cspace_ompl.collision import Obstacle
+
+    out = []
+    for o in obstacles:
+        s = np.asarray(o.size, dtype=float)
+        if o.kind == "box":
+            s = s - 2 * r
+        elif o.kind in ("cylinder", "cone"):
+            s = s - np.array([r, 2 * r])
+        elif o.kind in ("sphere", "capsule"):
+            s = s - np.array([r, 0.0][: len(s)])
+        else:
+            out.append(o)
+            continue
+        out.append(Obstacle(o.name, o.kind, tuple(np.maximum(s, 1e-4)), o.pose))
+    return out
+
+
+def _scan(scene, args, rng) -> np.ndarray:
+    from cspace_ompl.collision import surface_points
+
+    obs = list(scene.checker.world.obstacles)
+    if not args.no_inset:
+        obs = _inset(obs, args.radius)
+    return surface_points(obs, args.points, rng)
+
+
 def _cloud_checker(scene, world):
     from cspace_ompl.collision import RobotChecker
 
@@ -72,14 +113,14 @@ def _cloud_checker(scene, world):
 # -- speed ---------------------------------------------------------------------------------
 def speed(problems, args, rng) -> list[dict]:
     from cspace_ompl import plan
-    from cspace_ompl.collision import PointCloud, World, surface_points
+    from cspace_ompl.collision import PointCloud, World
     from cspace_ompl.scene._validate import validate_path
 
     rows = []
     for name, scene in problems:
         fast = scene.checker
         t = time.perf_counter()
-        pts = surface_points(list(fast.world.obstacles), args.points, rng)
+        pts = _scan(scene, args, rng)
         cloud = PointCloud("scan", pts, args.radius)
         chk = _cloud_checker(scene, World([cloud]))
         build = time.perf_counter() - t
@@ -97,11 +138,22 @@ def speed(problems, args, rng) -> list[dict]:
         }
         ok = chk.is_valid(q.start) and chk.is_valid(q.goal) if np.ndim(q.goal) == 1 else True
         if not ok:
-            row["skipped"] = "the start or goal is in collision with the cloud (1 cm inflation)"
+            row["skipped"] = "the start or goal is in collision with the cloud"
             rows.append(row)
             print(f"  {name}: states {t_cloud / t_orig:.2f}x; planning skipped ({row['skipped']})")
             continue
-        po, pc, solved, invalid = [], [], 0, 0
+        # edges the planner would check: from free states, 30% of the way to another
+        free = Q[fast.is_valid_batch(Q) & chk.is_valid_batch(Q)]
+        E = [(free[i], free[i] + 0.3 * (free[i + 1] - free[i])) for i in range(len(free) - 1)]
+        for c, key in ((fast, "edge"), (chk, "cloud_edge")):
+            c.check_motion(*E[0])
+            t, evals = time.perf_counter(), 0
+            for a, b in E:
+                c.check_motion(a, b)
+                evals += int(c._fast.counts[0]) if c._fast is not None else 0
+            row[key + "_us"] = (time.perf_counter() - t) / len(E) * 1e6
+            row[key + "_evals"] = evals / len(E)
+        po, pc, solved, solved0, invalid = [], [], 0, 0, 0
         params = scene.planner.params or None
         for s in range(args.seeds):
             kw = dict(planner="RRTConnect", time=args.time, seed=s + 1, params=params,
@@ -110,6 +162,7 @@ def speed(problems, args, rng) -> list[dict]:
             r1 = plan(chk, q.start, q.goal, **kw)
             po.append(r0.total_time_s)
             pc.append(r1.total_time_s)
+            solved0 += bool(r0.solved)
             if r1.solved:
                 solved += 1
                 invalid += not validate_path(chk, r1.path).valid
@@ -117,6 +170,7 @@ def speed(problems, args, rng) -> list[dict]:
             plan_ms=statistics.median(po) * 1e3,
             cloud_plan_ms=statistics.median(pc) * 1e3,
             cloud_solved=solved,
+            solved=solved0,
             cloud_invalid=invalid,
             runs=args.seeds,
         )
@@ -125,7 +179,10 @@ def speed(problems, args, rng) -> list[dict]:
             f"  {name}: states {row['cloud_state_us']:.1f} vs {row['state_us']:.1f} us "
             f"({t_cloud / t_orig:.2f}x), plans {row['cloud_plan_ms']:.1f} vs "
             f"{row['plan_ms']:.1f} ms ({row['cloud_plan_ms'] / row['plan_ms']:.2f}x), "
-            f"solved {solved}/{args.seeds}, invalid paths {invalid}, cloud built in {build:.2f} s"
+            f"solved {solved}/{args.seeds} (original {solved0}/{args.seeds}), invalid paths "
+            f"{invalid}, cloud built in {build:.2f} s; edges {row['cloud_edge_us']:.0f} vs "
+            f"{row['edge_us']:.0f} us ({row['cloud_edge_us'] / row['edge_us']:.2f}x), states "
+            f"evaluated per edge {row['cloud_edge_evals']:.1f} vs {row['edge_evals']:.1f}"
         )
     return rows
 
@@ -184,18 +241,17 @@ def exactness(problems, args, rng) -> dict:
     import fcl
 
     from cspace_ompl._octomap_format import binary_from_leaves, keys_from_points, leaves_from_binary
-    from cspace_ompl.collision import OctoMap, PointCloud, RobotChecker, World, surface_points
+    from cspace_ompl.collision import OctoMap, PointCloud, RobotChecker, World
     from cspace_ompl.collision._shapes import fcl_transform
 
     out = {}
     per = max(2, args.states // len(problems))
     per_edge = max(1, args.edges // len(problems))
-    for kind in ("pointcloud", "octomap"):
+    for kind in args.kinds.split(","):
         n_s = n_e = dis_s = dis_e = 0
         t0 = time.perf_counter()
-        for _, scene in problems:
-            obs = list(scene.checker.world.obstacles)
-            pts = surface_points(obs, args.points, rng)
+        for sname, scene in problems:
+            pts = _scan(scene, args, rng)
             if kind == "pointcloud":
                 ob = PointCloud("scan", pts, args.radius)
                 geom = fcl.Sphere(args.radius)
@@ -228,6 +284,9 @@ def exactness(problems, args, rng) -> dict:
                 ok = all(ref.valid(s) for s in chk.motion_states(a, b))
                 dis_e += int(chk.check_motion(a, b) != ok)
                 n_e += 1
+            took = time.perf_counter() - t0
+            print(f"    {kind} {sname}: {dis_s + dis_e} disagreements so far ({n_s} state "
+                  f"checks, {n_e} edges, {took:.0f} s)", flush=True)  # fmt: skip
         out[kind] = {"state_checks": n_s, "edges": n_e, "disagreements": dis_s + dis_e,
                      "seconds": time.perf_counter() - t0}  # fmt: skip
         print(f"  {kind}: {dis_s + dis_e} disagreements on {n_s} state checks (batch and "
@@ -242,11 +301,11 @@ def structures(problems, args, rng) -> None:
     import numba
     from scipy.spatial import cKDTree
 
-    from cspace_ompl.collision import PointCloud, surface_points
+    from cspace_ompl.collision import PointCloud
     from cspace_ompl.collision import _kernels as K
 
     name, scene = problems[0]
-    pts = surface_points(list(scene.checker.world.obstacles), args.points, rng)
+    pts = _scan(scene, args, rng)
     r = args.radius
     # queries where the kernels make them: balls of 1-2 cm within 5 cm of the surfaces
     base = pts[rng.integers(0, len(pts), 20000)]
@@ -381,12 +440,14 @@ def mplib(problems, args, rng) -> None:
               "on this branch yet)")  # fmt: skip
         return
     from cspace_ompl import plan
-    from cspace_ompl.collision import PointCloud, World, surface_points
+    from cspace_ompl.collision import PointCloud, World
     from cspace_ompl.scene._validate import validate_path
 
-    name, scene = problems[0]
+    by_name = dict(problems)
+    name = args.mplib_scene if args.mplib_scene in by_name else problems[0][0]
+    scene = by_name[name]
     fast = scene.checker
-    pts = surface_points(list(fast.world.obstacles), args.points, rng)
+    pts = _scan(scene, args, rng)
     chk = _cloud_checker(scene, World([PointCloud("scan", pts, args.radius)]))
     q = scene.queries[0]
     names = list(fast.model.dof_joints)
@@ -396,7 +457,7 @@ def mplib(problems, args, rng) -> None:
              for _ in range(args.seeds)]  # fmt: skip
     req = {"urdf": str(ROOT / "robots" / "arm7_mesh.urdf"),
            "srdf": str(ROOT / "robots" / "arm7_mesh.srdf"), "move_group": "hand",
-           "points": pts.tolist(), "resolution": 2 * args.radius, "time": args.time,
+           "points": pts.tolist(), "resolution": args.mplib_resolution, "time": args.mplib_time,
            "problems": probs}  # fmt: skip
     try:
         res = run_worker(MPLIB_WORKER, req)
@@ -404,22 +465,32 @@ def mplib(problems, args, rng) -> None:
         print(f"  MPlib 0.2.1: skipped ({exc})")
         return
     cols = [res["joint_names"].index(n) for n in fast.spec.columns]
-    ours, hits, ok = [], 0, 0
+    ours, ours_up, hits, ok = [], [], 0, 0
     world = chk.world
     for s, run in enumerate(res["runs"]):
         t = time.perf_counter()  # our update: a new cloud into the live world, then a plan
         world.remove("scan")
         world.add(PointCloud("scan", pts, args.radius))
-        plan(chk, q.start, q.goal, planner="RRTConnect", time=args.time, seed=s + 1)
+        ours_up.append(time.perf_counter() - t)
+        plan(chk, q.start, q.goal, planner="RRTConnect", time=args.mplib_time, seed=s + 1,
+             params=scene.planner.params or None)  # fmt: skip
         ours.append(time.perf_counter() - t)
         P = np.asarray(run["path"])
         if run["status"] == "Success" and len(P):
             ok += 1
             hits += not validate_path(chk, P[:, cols] if P.shape[1] != len(cols) else P).valid
     up = [r["update_s"] + r["plan_s"] for r in res["runs"]]
-    print(f"  MPlib 0.2.1 on {name} ({len(pts):,} points as an octree of {2 * args.radius} m "
+    status = {}
+    for r in res["runs"]:
+        status[r["status"]] = status.get(r["status"], 0) + 1
+    print(
+        f"  MPlib statuses: {status}; update_point_cloud median "
+        f"{statistics.median(r['update_s'] for r in res['runs']) * 1e3:.1f} ms"
+    )
+    print(f"  MPlib 0.2.1 on {name} ({len(pts):,} points as an octree of {args.mplib_resolution} m "
           f"cells): update + plan median {statistics.median(up) * 1e3:.1f} ms, ours (the cloud "
-          f"replaced in the live world, then a plan) {statistics.median(ours) * 1e3:.1f} ms; "
+          f"replaced in the live world, then a plan) {statistics.median(ours) * 1e3:.1f} ms "
+          f"(update {statistics.median(ours_up) * 1e3:.1f} ms); "
           f"MPlib paths that "
           f"hit the 1 cm spheres under our dense re-check: {hits}/{ok}")  # fmt: skip
 
@@ -437,7 +508,13 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="2 scenes, 400 states, 40 edges")
     ap.add_argument("--structures", action="store_true")
     ap.add_argument("--mplib", action="store_true")
+    ap.add_argument("--mplib-scene", default="table_objects_1", help="the scene MPlib plans on")
+    ap.add_argument("--mplib-resolution", type=float, default=0.01, help="its octree cells (m)")
+    ap.add_argument("--mplib-time", type=float, default=2.0, help="planning time of both (s)")
     ap.add_argument("--no-exactness", action="store_true")
+    ap.add_argument("--no-speed", action="store_true", help="skip the state and plan ratios")
+    ap.add_argument("--kinds", default="pointcloud,octomap", help="exactness: which obstacles")
+    ap.add_argument("--no-inset", action="store_true", help="sample the original surfaces")
     args = ap.parse_args()
     names = [s for s in args.scenes.split(",") if s]
     if args.quick:
@@ -447,15 +524,24 @@ def main() -> None:
     problems = _problems(names)
     print(f"Clouds of {args.points:,} points, radius {args.radius} m, on the obstacles' "
           f"surfaces, in place of the obstacles ({len(problems)} perf scenes):")  # fmt: skip
-    rows = speed(problems, args, rng)
+    rows = [] if args.no_speed else speed(problems, args, rng)
     ratios = [r["cloud_state_us"] / r["state_us"] for r in rows]
     plans = [r["cloud_plan_ms"] / r["plan_ms"] for r in rows if "plan_ms" in r]
-    print(f"state check: median ratio {statistics.median(ratios):.2f}x (max "
-          f"{max(ratios):.2f}x; target <= 3x)")  # fmt: skip
+    solved_all = [r["cloud_plan_ms"] / r["plan_ms"] for r in rows
+                  if "plan_ms" in r and r["solved"] == r["cloud_solved"] == r["runs"]]  # fmt: skip
+    edges = [r["cloud_edge_us"] / r["edge_us"] for r in rows if "edge_us" in r]
+    if rows:
+        print(f"state check: median ratio {statistics.median(ratios):.2f}x (max "
+              f"{max(ratios):.2f}x; target <= 3x)")  # fmt: skip
     if plans:
         print(f"planning: median ratio {statistics.median(plans):.2f}x (max {max(plans):.2f}x; "
               f"target <= 3x); invalid cloud paths "
               f"{sum(r.get('cloud_invalid', 0) for r in rows)}")  # fmt: skip
+    if solved_all:
+        print(f"planning, scenes solved in every run on both: median ratio "
+              f"{statistics.median(solved_all):.2f}x over {len(solved_all)} scenes")  # fmt: skip
+    if edges:
+        print(f"edge check: median ratio {statistics.median(edges):.2f}x (max {max(edges):.2f}x)")
     if not args.no_exactness:
         print(f"Exactness against FCL, {args.states:,} states and {args.edges:,} edges near "
               "contact, spread over the scenes:")  # fmt: skip

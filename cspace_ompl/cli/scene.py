@@ -13,6 +13,7 @@ is an error, else 0 (unsolved is not an error); 130 on Ctrl-C.
 from __future__ import annotations
 
 import json
+import os
 import sys
 
 from .._seeds import SEED_HELP, check_seed
@@ -320,7 +321,8 @@ def _run_plan_workers(args, overrides: dict) -> int:
         "self_collision": args.self_collision,
         "motion": args.motion,
         "scene_diff": list(args.scene_diff),
-        "pointcloud": list(getattr(args, "pointcloud", None) or ()),
+        # absolute: a worker need not share this process's working folder
+        "pointcloud": [os.path.abspath(f) for f in getattr(args, "pointcloud", None) or ()],
         "pointcloud_radius": getattr(args, "pointcloud_radius", 0.01),
         "limits": dict(_OVERRIDES),
     }
