@@ -20,13 +20,16 @@ Subpackages: :mod:`~cspace_ompl.topology` (numpy reference maths per manifold),
 :mod:`~cspace_ompl.collision`, :mod:`~cspace_ompl.scene`, :mod:`~cspace_ompl.planning`.
 Heavy modules (OMPL, FCL, yourdfpy, matplotlib) are imported on first use:
 ``load_robot``, ``load_scene``, ``RobotChecker``, ``World``, ``Obstacle``,
-``plan``, ``PoseGoal`` and ``cartesian_path`` are exported lazily. The component classes are
+``plan``, ``PoseGoal`` and ``cartesian_path`` are exported lazily. The input limits
+(file sizes, YAML nodes, time) are read with ``get_limit`` and raised with
+``set_limit(name, value)``. The component classes are
 ``CircleComponent``, ``SE2Component``...; the short names ``Circle``, ``SE2``...
 are deprecated aliases (one warning each).
 """
 
 from __future__ import annotations
 
+from ._limits import get_limit, reset_limits, set_limit
 from ._quirks import QuirkWarning
 from .errors import (
     CliError,
@@ -88,6 +91,7 @@ __all__ = [
     "box",
     "cartesian_path",
     "circle",
+    "get_limit",
     "ik",
     "interval",
     "load_robot",
@@ -95,8 +99,10 @@ __all__ = [
     "plan",
     "plan_many",
     "planner_names",
+    "reset_limits",
     "se2",
     "se3",
+    "set_limit",
     "set_ompl_log",
     "so3",
     "torus",

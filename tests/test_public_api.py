@@ -126,3 +126,30 @@ def test_cutoff_policy_constants():
     assert _plan.cutoff_time(10.0, 2.0, True) == pytest.approx(10.0 + 0.05 * 2.0 + 0.02)
     assert _plan.cutoff_time(10.0, 2.0, False) == pytest.approx(10.0 + 0.09 * 2.0 + 0.035)
     assert _plan.VERIFY_UNTIL == (1.1, 0.045) and _plan.VERIFY_AT_LEAST == (0.1, 0.05)
+
+
+def test_set_limit_is_public_and_takes_effect(tmp_path):
+    """``co.set_limit`` (the README's Python path) overrides a limit that a reader then
+    enforces; ``None`` and ``co.reset_limits()`` drop the override."""
+    from cspace_ompl import _limits
+
+    for name in ("set_limit", "get_limit", "reset_limits"):  # guarded wrappers of _limits'
+        f = getattr(co, name)
+        assert getattr(f, "__wrapped__", f) is getattr(_limits, name)
+    default = co.get_limit("max_yaml_mb")
+    scene = tmp_path / "big.yaml"
+    scene.write_text("robot: {urdf: nothing.urdf}\n# " + "x" * 20_000 + "\n", encoding="utf-8")
+    try:
+        co.set_limit("max_yaml_mb", 0.01)  # 10.24 KiB < the file's 20 KB
+        assert co.get_limit("max_yaml_mb") == 0.01
+        with pytest.raises(co.CspaceError, match="max_yaml_mb"):
+            co.load_scene(scene)
+        co.set_limit("max_yaml_mb", None)
+        assert co.get_limit("max_yaml_mb") == default
+        co.set_limit("max_yaml_mb", 1)
+        with pytest.raises(co.InputError, match="max_yaml_mb"):
+            co.set_limit("max_yaml_mb", 1e308)  # outside RANGES: refused, old value kept
+        assert co.get_limit("max_yaml_mb") == 1
+    finally:
+        co.reset_limits()
+    assert co.get_limit("max_yaml_mb") == default

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..collision._shapes import fcl_transform, load_mesh, shape_from_primitive
 from ..collision._world import World
+from ..robot import JointType
 from ..robot._model import RobotModel
 from ..topology import matrix_from_quaternion
 
@@ -27,7 +28,7 @@ __all__ = ["NaiveChecker"]
 
 def _base_motion(model: RobotModel, joint, values: np.ndarray) -> np.ndarray:
     m = np.eye(4)
-    if joint.type == "planar":
+    if joint.type == JointType.PLANAR:
         c, s = np.cos(values[2]), np.sin(values[2])
         m[:2, :2] = [[c, -s], [s, c]]
         m[:2, 3] = values[:2]
@@ -113,11 +114,7 @@ class NaiveChecker:
         self._fcl = fcl
         # a planar/floating joint at the root is invisible to yourdfpy's FK
         self.base_joint = next(
-            (
-                j
-                for j in model.joints
-                if j.parent == model.root and j.type in ("planar", "floating")
-            ),
+            (j for j in model.joints if j.parent == model.root and j.type in JointType.BASE),
             None,
         )
         self.calls = 0

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from ..spaces._components import CircleComponent, IntervalComponent
+from ..robot import JointType
 from ..topology._circle import signed_arc
 
 __all__ = ["absolute_jump", "first_colliding_edge", "joint_steps", "relative_jump"]
@@ -45,7 +45,7 @@ def first_colliding_edge(checker, Q: np.ndarray, joint_step: float = 0.005) -> i
     spec = checker.spec
     steps = np.abs(joint_steps(spec, Q))
     coord = np.max(steps, axis=1)
-    scalar = all(isinstance(c, (CircleComponent, IntervalComponent)) for c in spec.components)
+    scalar = all(c.n_coords == 1 for c in spec.components)  # joints of one coordinate
     if scalar:  # the motion bound Σ r_i |Δq_i| of every edge at once (arcs for angles)
         work = steps @ checker.motion_radii / checker.resolution
     else:
@@ -77,15 +77,13 @@ def relative_jump(spec, Q: np.ndarray, factor: float) -> int | None:
 
 
 def _joint_kinds(spec, model) -> np.ndarray:
-    """Per column: 1 revolute or continuous, 2 prismatic, 0 not checked."""
+    """Per column: 1 revolute or continuous, 2 prismatic, 0 not checked (the
+    coordinates of planar and floating bases)."""
     out = np.zeros(spec.n_coords, dtype=np.int64)
     for comp, sl in zip(spec.components, spec.slices):
-        if isinstance(comp, CircleComponent):
-            out[sl] = 1
-        elif isinstance(comp, IntervalComponent):
+        if comp.n_coords == 1:
             joint = model.joint_by_name.get(comp.name)
-            jtype = joint.type if joint is not None else "revolute"
-            out[sl] = 2 if jtype == "prismatic" else 1
+            out[sl] = 2 if joint is not None and joint.type == JointType.PRISMATIC else 1
     return out
 
 

@@ -172,6 +172,7 @@ def _row_metric(path: str, query: str | None) -> str:
 
 def run_retime(args) -> int:
     from ..planning._trajectory_io import check_output
+    from ..robot import JointType
     from ..scene._scene import ModelCache
     from ..scene._validate import path_from_json
     from ._problem import load_problem
@@ -192,7 +193,7 @@ def run_retime(args) -> int:
     if args.csv:
         write_csv(tr, args.csv)
     if args.figure:
-        prismatic = [j.name for j in scene.model.joints if j.type == "prismatic"]
+        prismatic = [j.name for j in scene.model.joints if j.type == JointType.PRISMATIC]
         write_figure(tr, args.figure, title=f"{Path(args.problem).name}", prismatic=prismatic)
     if args.json:
         out = {"problem": args.problem, "joint_names": list(tr.columns), "metric": metric}

@@ -79,12 +79,18 @@ def _add_package_args(p: argparse.ArgumentParser) -> None:
     )
 
 
-#: What ``--bounds`` takes, per joint type (a prismatic joint only when it has no limits).
-_BOUND_FORMS = {
-    "prismatic": "MIN,MAX",
-    "planar": "XMIN,XMAX,YMIN,YMAX",
-    "floating": "XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
-}
+def _bound_form(kind: str) -> str:
+    """What ``--bounds`` takes for a joint of type ``kind`` (a prismatic joint only when it
+    has no limits). A function: the CLI imports the robot layer only when it runs."""
+    from ..robot import JointType
+
+    return {
+        JointType.PRISMATIC: "MIN,MAX",
+        JointType.PLANAR: "XMIN,XMAX,YMIN,YMAX",
+        JointType.FLOATING: "XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
+    }[kind]
+
+
 #: written with "=": argparse would read "-2,-2,..." after a space as a flag
 _WORKSPACE_FORM = "--workspace=XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX"
 
@@ -103,25 +109,29 @@ def _numbers(text: str, flag: str, hint: str) -> list[float]:
 
 def _bounded_joints(data, base: str | None) -> dict[str, str]:
     """``{joint: type}`` of the joints that take ``--bounds``, in tree order."""
+    from ..robot import JointType
+
     kinds = {
         j.name: j.type
         for j in data.joints
-        if j.type in ("planar", "floating") or (j.type == "prismatic" and j.quirk == "no limit")
+        if j.type in JointType.BASE or (j.type == JointType.PRISMATIC and j.quirk == "no limit")
     }
     if base is not None:  # the virtual base, named as RobotModel names it
         name = "virtual_base" if any(j.name == "base" for j in data.joints) else "base"
-        kinds = {name: {"se2": "planar", "se3": "floating"}[base], **kinds}
+        kinds = {name: {"se2": JointType.PLANAR, "se3": JointType.FLOATING}[base], **kinds}
     return kinds
 
 
 def _bounds_hint(kinds: dict[str, str]) -> str:
     """The fix naming the flags: ``give --bounds base=XMIN,... or --workspace ...``."""
-    flags = [f"--bounds {n}={_BOUND_FORMS[t]}" for n, t in list(kinds.items())[:3]]
+    flags = [f"--bounds {n}={_bound_form(t)}" for n, t in list(kinds.items())[:3]]
     return f"give {', '.join(flags)} or {_WORKSPACE_FORM}"
 
 
 def _bounds_from_args(args, kinds: dict[str, str]) -> tuple[dict, list | None]:
     """``(bounds, workspace)`` for :class:`~cspace_ompl.robot.RobotModel` from the flags."""
+    from ..robot import JointType
+
     workspace = None
     if args.workspace is not None:
         hint = "e.g. --workspace=-2,-2,0,2,2,2"
@@ -145,12 +155,12 @@ def _bounds_from_args(args, kinds: dict[str, str]) -> tuple[dict, list | None]:
                 else "only planar, floating and unlimited prismatic joints take bounds",
             )
         kind = kinds[name]
-        hint = f"a {kind} joint takes --bounds {name}={_BOUND_FORMS[kind]}"
+        hint = f"a {kind} joint takes --bounds {name}={_bound_form(kind)}"
         vals = _numbers(text, f"--bounds {name}=", hint)
         pairs = [list(p) for p in zip(vals[::2], vals[1::2])]
-        if len(vals) != len(_BOUND_FORMS[kind].split(",")) or any(lo > hi for lo, hi in pairs):
+        if len(vals) != len(_bound_form(kind).split(",")) or any(lo > hi for lo, hi in pairs):
             raise CliError(f"--bounds {item!r}: wrong count or order of numbers", hint=hint)
-        bounds[name] = pairs[0] if kind == "prismatic" else pairs
+        bounds[name] = pairs[0] if kind == JointType.PRISMATIC else pairs
     return bounds, workspace
 
 
@@ -161,16 +171,16 @@ def _model(args, base: str | None = None, hold_free: bool = False):
     (as the self-collision sampling holds them), so those without bounds get
     a unit box: their bounds cannot change the answer.
     """
-    from ..robot import RobotModel, parse_urdf
+    from ..robot import JointType, RobotModel, parse_urdf
 
     data = parse_urdf(args.urdf, args.package_root, args.allow_absolute)
     bounds, workspace = _bounds_from_args(args, _bounded_joints(data, base))
     kw = {"base": base, "workspace": workspace, "package_roots": args.package_root}
     model = RobotModel(data, bounds=bounds, **kw)
     free = {
-        n: [[-1.0, 1.0]] * (2 if model.joint_by_name[n].type == "planar" else 3)
+        n: [[-1.0, 1.0]] * (2 if model.joint_by_name[n].type == JointType.PLANAR else 3)
         for n in model.unbounded
-        if model.joint_by_name[n].type in ("planar", "floating")
+        if model.joint_by_name[n].type in JointType.BASE
     }
     if hold_free and free:
         model = RobotModel(data, bounds={**bounds, **free}, **kw)

@@ -31,6 +31,7 @@ import numpy as np
 from .._checks import check_bool, check_instance, check_real, check_rng
 from .._seeds import check_seed, rng_from_seed
 from ..errors import InputError
+from ..robot import JointType
 from ..robot._model import RobotModel
 from ._checker import RobotChecker
 from ._shapes import fcl_transform
@@ -247,9 +248,7 @@ def sample_collision_pairs(
     padding = check_real(padding, "padding", lo=0.0)
     if progress is not None and not callable(progress):
         raise InputError(f"progress {progress!r} is not callable", hint="pass a function or None")
-    joints = [
-        n for n in model.dof_joints if model.joint_by_name[n].type not in ("planar", "floating")
-    ]
+    joints = [n for n in model.dof_joints if model.joint_by_name[n].type not in JointType.BASE]
     chk = RobotChecker(model, joints=joints or None, padding=padding, mode="numpy")
     counts = {tuple(p): 0 for p in chk.self_pairs}
     link_of = [chk.kin.link_names[i] for i in chk.shape_link]

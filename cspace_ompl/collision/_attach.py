@@ -25,6 +25,7 @@ import numpy as np
 
 from .._checks import check_str
 from ..errors import InputError
+from ..robot import JointType
 from ._obstacle import Obstacle
 from ._shapes import Shape
 
@@ -279,7 +280,7 @@ def _radii_rows(chk, st, shapes, pairs) -> tuple[np.ndarray, np.ndarray]:
 
         model = chk.model
         st.driven = [
-            (comp, sl, [(j, m, model.joint_by_name[j].type == "prismatic")
+            (comp, sl, [(j, m, model.joint_by_name[j].type == JointType.PRISMATIC)
                         for j, m in _driven(model, comp.name)])
             for comp, sl in zip(chk.spec.components, chk.spec.slices)
         ]  # fmt: skip

@@ -16,13 +16,21 @@ import math
 
 import numpy as np
 
+from ..robot import JointType
 from . import _codes as C
 from ._shapes import Shape
 from ._spheres import inner_spheres, outer_spheres, surface_probes
 
 __all__ = ["FastPath", "fast_path_available"]
 
-_JTYPE = {"fixed": 0, "revolute": 1, "continuous": 1, "prismatic": 2, "planar": 3, "floating": 4}
+_JTYPE = {
+    JointType.FIXED: 0,
+    JointType.REVOLUTE: 1,
+    JointType.CONTINUOUS: 1,
+    JointType.PRISMATIC: 2,
+    JointType.PLANAR: 3,
+    JointType.FLOATING: 4,
+}
 _OKIND = {"sphere": 0, "box": 1, "cylinder": 2, "capsule": 3}
 _EXACT_ROBOT = ("sphere", "box", "cylinder", "capsule")
 _PART_KIND = {

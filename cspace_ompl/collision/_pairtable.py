@@ -51,6 +51,7 @@ import math
 
 import numpy as np
 
+from ..robot import JointType
 from . import _codes as C
 
 __all__ = [
@@ -86,7 +87,7 @@ def pair_costs(pairs: np.ndarray, pstart: np.ndarray, pv: np.ndarray) -> np.ndar
     return parts[b] * verts[a] + parts[a] * verts[b]
 
 
-_ONE_DOF = ("revolute", "continuous", "prismatic")
+_ONE_DOF = JointType.ONE_DOF
 
 
 def table_layout(

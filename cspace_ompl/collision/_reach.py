@@ -26,17 +26,19 @@ import math
 
 import numpy as np
 
+from ..robot import JointType
+
 __all__ = ["chain_of", "motion_radii", "point_chains", "shape_motion_radii", "shape_offset"]
 
 
 def _stroke(j, travel: dict[str, tuple[float, float]]) -> float:
     """How far a joint's child frame can slide from its origin (m): ``max |q|`` over its travel."""
-    if j.type == "prismatic":
+    if j.type == JointType.PRISMATIC:
         lo, hi = travel.get(j.name, (j.lower, j.upper))
         if lo is None or hi is None:  # no limit and no bounds: no finite bound
             return math.inf
         return max(abs(lo), abs(hi))
-    if j.type in ("planar", "floating"):
+    if j.type in JointType.BASE:
         return math.inf  # an unbounded joint below: no finite bound
     return 0.0
 
@@ -137,8 +139,8 @@ def motion_radii(checker, reach: dict[str, float]) -> np.ndarray:
         r = reach[j.name]
         for m, mult in _driven(model, j.name)[1:]:
             mj = model.joint_by_name[m]
-            r += mult * (reach[m] if mj.type != "prismatic" else 1.0)
-        radii[sl] = comp.motion_weights(r, j.type == "prismatic")
+            r += mult * (reach[m] if mj.type != JointType.PRISMATIC else 1.0)
+        radii[sl] = comp.motion_weights(r, j.type == JointType.PRISMATIC)
     return radii
 
 
@@ -157,7 +159,7 @@ def shape_motion_radii(checker, shape_chains, pairs=None) -> tuple[np.ndarray, n
     Rp = np.zeros((P, spec.n_coords))
     for comp, sl in zip(spec.components, spec.slices):
         for jname, mult in _driven(model, comp.name):
-            linear = model.joint_by_name[jname].type == "prismatic"
+            linear = model.joint_by_name[jname].type == JointType.PRISMATIC
             w = [
                 comp.motion_weights(c[jname], linear) if jname in c else None for c in shape_chains
             ]

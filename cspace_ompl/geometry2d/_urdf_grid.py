@@ -348,7 +348,7 @@ def _model_of(model_or_checker) -> RobotModel:
 
 def _check_planar_arm(model: RobotModel, joints: Sequence[str]) -> list[str]:
     """The arm's joints, after checking they are continuous and parallel to z."""
-    from cspace_ompl.robot import Kinematics
+    from cspace_ompl.robot import JointType, Kinematics
 
     if not joints:
         raise GeometryError(
@@ -358,7 +358,7 @@ def _check_planar_arm(model: RobotModel, joints: Sequence[str]) -> list[str]:
         )
     for name in joints:
         j = model.joint_by_name[name]
-        if j.type != "continuous":
+        if j.type != JointType.CONTINUOUS:
             raise GeometryError(
                 f"has type '{j.type}'; a C-space map on the torus needs continuous joints",
                 file=model.file,
@@ -394,11 +394,13 @@ def _moving_links(model: RobotModel) -> list[str]:
 
 def _fixed_descendants(model: RobotModel, link: str) -> list:
     """Joints of the rigid subtree below ``link`` (fixed joints only)."""
+    from cspace_ompl.robot import JointType
+
     out, frontier = [], [link]
     while frontier:
         parent = frontier.pop()
         for j in model.joints:
-            if j.parent == parent and j.type == "fixed":
+            if j.parent == parent and j.type == JointType.FIXED:
                 out.append(j)
                 frontier.append(j.child)
     return out

@@ -2,16 +2,20 @@
 
 The kernel works on *full* configurations (the model's ``spec`` layout) and moves
 only the group's coordinates. Tangent layout (the Jacobian's columns), one block
-per group component in the group's order:
+per group component in the group's order, of the component's
+:attr:`~cspace_ompl.spaces.Component.tangent_dim`. The retraction ``q ⊕ δ`` adds
+``δ`` to the component's :attr:`~cspace_ompl.spaces.Component.vector_columns`
+and turns a quaternion after them on the right:
 
-============ ============ ===================================================
-component    tangent      retraction ``q ⊕ δ``
-============ ============ ===================================================
-Interval     1            ``q + δ``, clamped to the limits
-Circle       1            ``q + δ`` (wrapped to ``[-π, π)`` at the end)
-SE2          3            ``(x, y, yaw) + δ``, ``x, y`` clamped to the bounds
-SE3          6            ``t + δ_t`` clamped, ``quat ⊗ exp(δ_ω)`` (child frame)
-============ ============ ===================================================
+==================== ======= =====================================================
+component            tangent retraction ``q ⊕ δ``
+==================== ======= =====================================================
+IntervalComponent    1       ``q + δ``, clamped to the limits
+CircleComponent      1       ``q + δ`` (wrapped to ``[-π, π)`` at the end)
+SE2Component         3       ``(x, y, yaw) + δ``, ``x, y`` clamped to the bounds
+SO3Component         3       ``quat ⊗ exp(δ_ω)``
+SE3Component         6       ``t + δ_t`` clamped, ``quat ⊗ exp(δ_ω)`` (child frame)
+==================== ======= =====================================================
 """
 
 from __future__ import annotations
@@ -20,24 +24,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InputError
+from ..robot import JointType
 from ..robot._kinematics import _frame_with_z
 from ..robot._model import RobotModel
-from ..spaces._components import SE2, SE3, Circle, Interval
 from ._kernel import FIXED, FLOATING, PLANAR, ROTATE, SLIDE
 
 __all__ = ["Layout", "chain_arrays", "layout_for"]
 
 _CODE = {
-    "fixed": FIXED,
-    "revolute": ROTATE,
-    "continuous": ROTATE,
-    "prismatic": SLIDE,
-    "planar": PLANAR,
-    "floating": FLOATING,
+    JointType.FIXED: FIXED,
+    JointType.REVOLUTE: ROTATE,
+    JointType.CONTINUOUS: ROTATE,
+    JointType.PRISMATIC: SLIDE,
+    JointType.PLANAR: PLANAR,
+    JointType.FLOATING: FLOATING,
 }
-_TAN = {Interval: 1, Circle: 1, SE2: 3, SE3: 6}
-_KIND = {Interval: 1, Circle: 1, SE2: 3, SE3: 4}
 
 
 @dataclass(frozen=True)
@@ -50,9 +51,10 @@ class Layout:
         Tangent dimension (Jacobian columns).
     tcol : dict of str to int
         First tangent column of each group joint.
-    ckind, cq, ct : ndarray of int
-        Per group component: kind (1 scalar, 3 SE(2), 4 SE(3)), first full
-        coordinate, first tangent column.
+    cvec, cquat, cq, ct : ndarray of int
+        Per group component: the vector coordinates a step adds to, 1 when a
+        unit quaternion follows them, the first full coordinate, the first
+        tangent column.
     lo, hi : ndarray, shape (D,)
         Clamp bounds per full coordinate (±inf for angles of circles and
         rotations, and for coordinates outside the group).
@@ -62,7 +64,8 @@ class Layout:
 
     ntan: int
     tcol: dict
-    ckind: np.ndarray
+    cvec: np.ndarray
+    cquat: np.ndarray
     cq: np.ndarray
     ct: np.ndarray
     lo: np.ndarray
@@ -77,23 +80,21 @@ def layout_for(model: RobotModel, joints) -> Layout:
     d = full.n_coords
     lo, hi = np.full(d, -np.inf), np.full(d, np.inf)
     wrapped = np.zeros(d, dtype=bool)
-    ckind, cq, ct, tcol = [], [], [], {}
+    cvec, cquat, cq, ct, tcol = [], [], [], [], {}
     ntan = 0
     for comp, sl in zip(full.components, full.slices):
         wrapped[sl] = comp.wrapped_mask  # the components say which columns wrap
         if comp.name not in chosen:
             continue
-        kind = type(comp)
-        if kind not in _TAN:  # pragma: no cover - a model only makes these four
-            raise InputError(f"IK cannot move component '{comp.name}' of type {kind.__name__}")
         lo[sl], hi[sl] = comp.coordinate_bounds()  # ±inf for angles and quaternion parts
-        ckind.append(_KIND[kind])
+        cvec.append(comp.vector_columns)
+        cquat.append(int(comp.quaternion_slice is not None))
         cq.append(sl.start)
         ct.append(ntan)
         tcol[comp.name] = ntan
-        ntan += _TAN[kind]
+        ntan += comp.tangent_dim
     as_int = lambda v: np.asarray(v, dtype=np.int64)  # noqa: E731
-    return Layout(ntan, tcol, as_int(ckind), as_int(cq), as_int(ct), lo, hi, wrapped)
+    return Layout(ntan, tcol, as_int(cvec), as_int(cquat), as_int(cq), as_int(ct), lo, hi, wrapped)
 
 
 def _path_to(model: RobotModel, link: str) -> list:
@@ -128,13 +129,13 @@ def chain_arrays(model: RobotModel, link: str | None, layout: Layout) -> tuple:
         jtype[i] = _CODE[j.type]
         origin[i] = j.origin
         axis[i] = j.axis
-        if j.type == "fixed":
+        if j.type == JointType.FIXED:
             continue
         leader = j.name
         if j.mimic is not None:
             leader, mult[i], off[i] = model.mimic_resolution(j.name)
         qidx[i] = col[leader]
         tcol[i] = layout.tcol.get(leader, -1)
-        if j.type == "planar":
+        if j.type == JointType.PLANAR:
             pframe[i] = _frame_with_z(np.asarray(j.axis, dtype=float))
     return (jtype, origin, axis, qidx, mult, off, tcol, pframe)

@@ -282,35 +282,30 @@ def _residual(tl, jl, tt, jt, pos_on, ori_mode, free_axis, w_ori):
 
 
 @njit(cache=True)
-def _retract(q, d, ckind, cq, ct, lo, hi):
-    """``q ⊕ d``: add tangent steps per component, SE(3) rotations on the right; clamp."""
+def _retract(q, d, cvec, cquat, cq, ct, lo, hi):
+    """``q ⊕ d``: per component, add the tangent steps to its ``cvec`` vector
+    coordinates, then (``cquat``) turn the quaternion after them on the right; clamp."""
     out = q.copy()
-    for c in range(len(ckind)):
-        i, j = cq[c], ct[c]
-        k = ckind[c]
-        if k == 1:
-            out[i] += d[j]
-        elif k == 3:
-            out[i] += d[j]
-            out[i + 1] += d[j + 1]
-            out[i + 2] += d[j + 2]
-        else:
-            for r in range(3):
-                out[i + r] += d[j + r]
-            wx, wy, wz = d[j + 3], d[j + 4], d[j + 5]
+    for c in range(len(cvec)):
+        n = cvec[c]
+        for r in range(n):
+            out[cq[c] + r] += d[ct[c] + r]
+        if cquat[c]:  # the unit quaternion (x, y, z, w) after the vector coordinates
+            i, j = cq[c] + n, ct[c] + n
+            wx, wy, wz = d[j], d[j + 1], d[j + 2]
             th = math.sqrt(wx * wx + wy * wy + wz * wz)
             if th > 1e-15:
                 s = math.sin(0.5 * th) / th
                 bx, by, bz, bw = wx * s, wy * s, wz * s, math.cos(0.5 * th)
             else:
                 bx, by, bz, bw = 0.5 * wx, 0.5 * wy, 0.5 * wz, 1.0
-            ax, ay, az, aw = out[i + 3], out[i + 4], out[i + 5], out[i + 6]
+            ax, ay, az, aw = out[i], out[i + 1], out[i + 2], out[i + 3]
             x = aw * bx + ax * bw + ay * bz - az * by
             y = aw * by - ax * bz + ay * bw + az * bx
             z = aw * bz + ax * by - ay * bx + az * bw
             w = aw * bw - ax * bx - ay * by - az * bz
             nq = math.sqrt(x * x + y * y + z * z + w * w)
-            out[i + 3], out[i + 4], out[i + 5], out[i + 6] = x / nq, y / nq, z / nq, w / nq
+            out[i], out[i + 1], out[i + 2], out[i + 3] = x / nq, y / nq, z / nq, w / nq
     for i in range(len(out)):
         if out[i] < lo[i]:
             out[i] = lo[i]
@@ -327,7 +322,8 @@ def lm_solve(
     tool,
     pose,
     ntan,
-    ckind,
+    cvec,
+    cquat,
     cq,
     ct,
     lo,
@@ -360,7 +356,7 @@ def lm_solve(
     """
     lj, lo_, la, lq, lm, lf, lc, lp = link_chain
     fj, fo, fa, fq, fm, ff, fc, fp = frame_chain
-    q = _retract(q0, np.zeros(ntan), ckind, cq, ct, lo, hi)
+    q = _retract(q0, np.zeros(ntan), cvec, cquat, cq, ct, lo, hi)
     tl, jl = chain_fk_jac(q, lj, lo_, la, lq, lm, lf, lc, lp, tool, ntan)
     tt, jt = chain_fk_jac(q, fj, fo, fa, fq, fm, ff, fc, fp, pose, ntan)
     e, jr, ep, eo = _residual(tl, jl, tt, jt, pos_on, ori_mode, free_axis, w_ori)
@@ -382,7 +378,7 @@ def lm_solve(
         nd = math.sqrt(d @ d)
         if nd > max_step:
             d *= max_step / nd
-        qn = _retract(q, d, ckind, cq, ct, lo, hi)
+        qn = _retract(q, d, cvec, cquat, cq, ct, lo, hi)
         tl, jl = chain_fk_jac(qn, lj, lo_, la, lq, lm, lf, lc, lp, tool, ntan)
         tt, jt = chain_fk_jac(qn, fj, fo, fa, fq, fm, ff, fc, fp, pose, ntan)
         en, jrn, epn, eon = _residual(tl, jl, tt, jt, pos_on, ori_mode, free_axis, w_ori)
@@ -500,10 +496,10 @@ def warm_up() -> None:
         np.zeros(0, dtype=np.int64),
         np.zeros((0, 3, 3)),
     )
-    one = np.ones(1, dtype=np.int64)
-    lm_solve(np.zeros(1), chain, empty, np.eye(4), np.eye(4), 1, one, np.zeros(1, dtype=np.int64),
-             np.zeros(1, dtype=np.int64), np.full(1, -np.inf), np.full(1, np.inf), True, 1, 0,
-             0.3, 1e-6, 1e-6, 2, 0.5)  # fmt: skip
+    one, zero = np.ones(1, dtype=np.int64), np.zeros(1, dtype=np.int64)
+    lm_solve(np.zeros(1), chain, empty, np.eye(4), np.eye(4), 1, one, zero, zero, zero,
+             np.full(1, -np.inf), np.full(1, np.inf), True, 1, 0, 0.3, 1e-6, 1e-6, 2,
+             0.5)  # fmt: skip
     group_errors(np.zeros(1), np.zeros(1, dtype=np.int64), np.zeros(1), chain, empty, np.eye(4),
                  np.eye(4), 1, True, 1, 0)  # fmt: skip
     f, jac = np.empty(3), np.empty((3, 1))

@@ -28,10 +28,10 @@ import numpy as np
 
 from .._seeds import rng_from_seed
 from ..errors import InputError
+from ..robot import JointType
 from ..robot._group import JointGroup
 from ..robot._kinematics import Kinematics
 from ..robot._model import RobotModel
-from ..spaces._components import Interval
 from ._chain import chain_arrays, layout_for
 from ._kernel import ORI_AXIS, ORI_FULL, ORI_NONE, group_errors, lm_solve
 from ._target import AXES, PoseTarget, pose_errors
@@ -240,9 +240,11 @@ class IkSolver:
                     cols.add(to_col[int(qi)])
         out = []
         for comp, sl in zip(self.spec.components, self.spec.slices):
-            if isinstance(comp, Interval) and sl.start in cols and sl.stop - sl.start == 1:
-                m = min(LIMIT_MARGIN, 0.05 * (comp.upper - comp.lower))
-                out.append((sl.start, comp.lower + m, comp.upper - m))
+            limits = comp.scalar_limits
+            if limits is not None and sl.start in cols:
+                lower, upper = limits
+                m = min(LIMIT_MARGIN, 0.05 * (upper - lower))
+                out.append((sl.start, lower + m, upper - m))
         a = np.array(out, dtype=float).reshape(-1, 3)
         return a[:, 0].astype(np.int64), a[:, 1], a[:, 2]
 
@@ -260,14 +262,15 @@ class IkSolver:
         out = []
         for comp, sl in zip(self.spec.components, self.spec.slices):
             joint = self.model.joint_by_name.get(comp.name)
+            limits = comp.scalar_limits
             if (
-                isinstance(comp, Interval)
+                limits is not None
                 and joint is not None
-                and joint.type == "revolute"
-                and comp.upper - comp.lower > 2 * np.pi
+                and joint.type == JointType.REVOLUTE
+                and limits[1] - limits[0] > 2 * np.pi
                 and comp.name not in leaders
             ):
-                out.append((sl.start, comp.lower, comp.upper))
+                out.append((sl.start, *limits))
         return out
 
     # -- one solve -------------------------------------------------------------------
@@ -280,7 +283,8 @@ class IkSolver:
             self._tool,
             self._pose,
             lay.ntan,
-            lay.ckind,
+            lay.cvec,
+            lay.cquat,
             lay.cq,
             lay.ct,
             lay.lo,
@@ -302,8 +306,8 @@ class IkSolver:
         q = np.asarray(q_full, dtype=float)
         lay = self.layout
         _, ep, eo, _ = lm_solve(
-            q, self._link, self._frame, self._tool, self._pose, lay.ntan, lay.ckind, lay.cq,
-            lay.ct, self._no_lo, self._no_hi,
+            q, self._link, self._frame, self._tool, self._pose, lay.ntan, lay.cvec, lay.cquat,
+            lay.cq, lay.ct, self._no_lo, self._no_hi,
             self.target.position is not None, self._ori, self._axis, ORIENTATION_WEIGHT,
             self._stop_p, self._stop_o, 0, MAX_STEP,
         )  # fmt: skip
@@ -329,7 +333,8 @@ class IkSolver:
         lo, hi = (lay.lo, lay.hi) if clamp else (self._no_lo, self._no_hi)
         q, ep, eo, _ = lm_solve(
             np.ascontiguousarray(q_full, dtype=float), self._link, self._frame, self._tool,
-            np.ascontiguousarray(pose, dtype=float), lay.ntan, lay.ckind, lay.cq, lay.ct, lo, hi,
+            np.ascontiguousarray(pose, dtype=float), lay.ntan, lay.cvec, lay.cquat, lay.cq, lay.ct,
+            lo, hi,
             self.target.position is not None, self._ori, self._axis, ORIENTATION_WEIGHT,
             self._stop_p, self._stop_o, max_iter, MAX_STEP,
         )  # fmt: skip

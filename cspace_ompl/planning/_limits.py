@@ -365,6 +365,8 @@ def resolve_limits(
         A coordinate without a velocity or an acceleration limit, naming all of them;
         a name of ``strict`` limits that is no joint or coordinate (with a did-you-mean).
     """
+    from ..robot import JointType
+
     joints = sorted({j for _, j in coords}, key=len, reverse=True)
     known = {n for coord, joint in coords for n in _candidates(coord, joint)}
     choices = list(dict.fromkeys([j for _, j in coords] + [c for c, _ in coords]))
@@ -373,7 +375,7 @@ def resolve_limits(
         known |= {j.name for j in model.joints}  # joints outside the group: not used
         lo, hi = LIMIT_RANGE
         for j in model.joints:
-            if j.velocity is not None and j.type in ("revolute", "continuous", "prismatic"):
+            if j.velocity is not None and j.type in JointType.ONE_DOF:
                 if lo <= j.velocity <= hi:  # else as if absent: a limit must be given
                     merged.velocity[j.name] = float(j.velocity)
         merged.source = f"{model.file} (<limit velocity>)"
@@ -450,6 +452,7 @@ def fallback_limits(
     at all (a naive SE(3) plan cannot) is for the timing itself to say, not for
     the defaults.
     """
+    from ..robot import JointType
     from ._timing import TimingMap
 
     coords = TimingMap(spec, "wrapped").coords
@@ -457,7 +460,7 @@ def fallback_limits(
 
     def urdf_velocity(j: str) -> bool:
         jd = joints.get(j)
-        return jd is not None and jd.velocity is not None and jd.type not in ("planar", "floating")
+        return jd is not None and jd.velocity is not None and jd.type not in JointType.BASE
 
     slow = {c: velocity for c, j in coords if not urdf_velocity(j)}
     return [Limits(slow, {c: acceleration for c, _ in coords}, "defaults")]

@@ -9,11 +9,12 @@
 from ._adjacency import adjacent_link_pairs, rigid_bodies
 from ._attached import AttachedObject, derived_model
 from ._group import JointGroup
+from ._joint_types import JOINT_TYPES, JointType
 from ._kinematics import Kinematics, rotation_about_axis
 from ._model import JointRow, RobotModel, load_robot
 from ._resources import resolve_resource
 from ._srdf import Srdf, parse_srdf
-from ._urdf import JOINT_TYPES, Geometry, JointData, LinkData, UrdfData, parse_urdf
+from ._urdf import Geometry, JointData, LinkData, UrdfData, parse_urdf
 
 __all__ = [
     "JOINT_TYPES",
@@ -22,6 +23,7 @@ __all__ = [
     "JointData",
     "JointGroup",
     "JointRow",
+    "JointType",
     "Kinematics",
     "LinkData",
     "RobotModel",

@@ -20,6 +20,7 @@ from collections.abc import Iterable
 from itertools import combinations
 
 from .._checks import check_instance, check_sequence, check_str
+from ._joint_types import JointType
 
 __all__ = ["adjacent_link_pairs", "rigid_bodies"]
 
@@ -42,7 +43,7 @@ def rigid_bodies(model) -> dict[str, int]:
         return x
 
     for j in model.joints:
-        if j.type == "fixed":
+        if j.type == JointType.FIXED:
             parent[find(j.child)] = find(j.parent)
     roots: dict[str, int] = {}
     return {name: roots.setdefault(find(name), len(roots)) for name in model.links}
@@ -80,7 +81,7 @@ def adjacent_link_pairs(model, links_with_geometry: Iterable[str]) -> set[frozen
     body_has_geom = {body[name] for name in geom}
     neighbours: dict[int, set[int]] = {b: set() for b in set(body.values())}
     for j in model.joints:
-        if j.type != "fixed":
+        if j.type != JointType.FIXED:
             a, b = body[j.parent], body[j.child]
             if a != b:
                 neighbours[a].add(b)

@@ -26,6 +26,7 @@ import numpy as np
 
 from .._checks import check_instance, check_mapping, check_real, check_sequence, check_str
 from ..errors import ModelError
+from ._joint_types import JointType
 from ._model import RobotModel
 from ._urdf import Geometry, JointData, LinkData
 
@@ -156,7 +157,7 @@ def derived_model(
         out.joints.append(
             JointData(
                 f"{obj.name}/attach",
-                "fixed",
+                JointType.FIXED,
                 obj.link,
                 obj.name,
                 np.eye(4),

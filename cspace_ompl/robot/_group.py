@@ -21,16 +21,15 @@ BOUNDS_MARGIN = 0.05
 
 def _clamp_within_margin(comp, v: np.ndarray, file, element: str) -> np.ndarray:
     """``v`` clamped into an interval's limits when it is at most BOUNDS_MARGIN outside."""
-    from ..spaces._components import Interval
-
-    if not isinstance(comp, Interval):
+    if comp.scalar_limits is None:
         return v
+    lower, upper = comp.scalar_limits
     x = float(v[0])
-    if comp.lower - BOUNDS_MARGIN <= x < comp.lower or comp.upper < x <= comp.upper + BOUNDS_MARGIN:
-        c = min(max(x, comp.lower), comp.upper)
+    if lower - BOUNDS_MARGIN <= x < lower or upper < x <= upper + BOUNDS_MARGIN:
+        c = min(max(x, lower), upper)
         warn_quirk(
-            f"joint '{comp.name}' at {x:g} is outside its limits [{comp.lower:g}, "
-            f"{comp.upper:g}] by at most {BOUNDS_MARGIN:g}; clamped to {c:g} (as MoveIt's "
+            f"joint '{comp.name}' at {x:g} is outside its limits [{lower:g}, "
+            f"{upper:g}] by at most {BOUNDS_MARGIN:g}; clamped to {c:g} (as MoveIt's "
             "FixStartStateBounds does)",
             file=file,
             element=element,

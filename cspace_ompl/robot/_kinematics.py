@@ -18,6 +18,7 @@ import numpy as np
 from .._checks import check_array, check_instance
 from ..errors import InputError
 from ..topology import matrix_from_quaternion
+from ._joint_types import JointType
 from ._model import RobotModel
 
 __all__ = ["Kinematics", "rotation_about_axis"]
@@ -78,11 +79,11 @@ class Kinematics:
             if j.mimic is not None:
                 leader, mult, off = model.mimic_resolution(j.name)
                 source = (col[leader].start, mult, off)
-            elif j.type == "fixed":
+            elif j.type == JointType.FIXED:
                 source = None
             else:
                 source = col[j.name]
-            planar_frame = _frame_with_z(j.axis) if j.type == "planar" else None
+            planar_frame = _frame_with_z(j.axis) if j.type == JointType.PLANAR else None
             self._steps.append(
                 (
                     self.link_index[j.parent],
@@ -123,7 +124,7 @@ class Kinematics:
         out[:, 0] = np.eye(4)
         for parent, child, origin, jtype, axis, source, pframe in self._steps:
             t = out[:, parent] @ origin
-            if jtype == "fixed":
+            if jtype == JointType.FIXED:
                 out[:, child] = t
                 continue
             if isinstance(source, tuple):  # mimic
@@ -134,12 +135,12 @@ class Kinematics:
                 val = vals[:, 0]
             m = np.zeros((n, 4, 4))
             m[:, 3, 3] = 1.0
-            if jtype in ("revolute", "continuous"):
+            if jtype in JointType.ROTATING:
                 m[:, :3, :3] = _rotation_about_axis(axis, val)
-            elif jtype == "prismatic":
+            elif jtype == JointType.PRISMATIC:
                 m[:, :3, :3] = np.eye(3)
                 m[:, :3, 3] = val[:, None] * axis
-            elif jtype == "planar":
+            elif jtype == JointType.PLANAR:
                 local = np.zeros((n, 3))
                 local[:, 0], local[:, 1] = vals[:, 0], vals[:, 1]
                 rot = _rotation_about_axis(np.array([0.0, 0.0, 1.0]), vals[:, 2])

@@ -45,17 +45,18 @@ from ..spaces._base import Component
 from ..spaces._components import CircleComponent, IntervalComponent
 from ..spaces._rigid import SE2Component, SE3Component
 from ..spaces._spec import Spec
-from ._urdf import JOINT_TYPES, JointData, LinkData, UrdfData, parse_urdf
+from ._joint_types import JOINT_TYPES, JointType
+from ._urdf import JointData, LinkData, UrdfData, parse_urdf
 
 __all__ = ["RobotModel", "load_robot"]
 
 _SUBSPACE = {
-    "continuous": "S¹",
-    "revolute": "I",
-    "prismatic": "I",
-    "planar": "SE(2)",
-    "floating": "SE(3)",
-    "fixed": "-",
+    JointType.CONTINUOUS: "S¹",
+    JointType.REVOLUTE: "I",
+    JointType.PRISMATIC: "I",
+    JointType.PLANAR: "SE(2)",
+    JointType.FLOATING: "SE(3)",
+    JointType.FIXED: "-",
 }
 
 
@@ -220,7 +221,9 @@ class RobotModel:
         if virtual_joint is not None:
             self._add_virtual_joint(virtual_joint)
         self.joint_by_name = {j.name: j for j in self.joints}
-        self.dof_joints = [j.name for j in self.joints if j.type != "fixed" and j.mimic is None]
+        self.dof_joints = [
+            j.name for j in self.joints if j.type != JointType.FIXED and j.mimic is None
+        ]
         self.mimic_joints = [j.name for j in self.joints if j.mimic is not None]
         components: list[Component] = []
         self.unbounded: list[str] = []  # planar/floating joints still lacking bounds
@@ -236,7 +239,7 @@ class RobotModel:
                 self.unbounded.append(name)
                 self._bounds_error = self._bounds_error or exc
                 j = self.joint_by_name[name]
-                n = {"planar": 2, "floating": 3}.get(j.type, 1)
+                n = {JointType.PLANAR: 2, JointType.FLOATING: 3}.get(j.type, 1)
                 comp = self._component(j, {name: [[-1.0, 1.0]] * n}, None, rot_weight)
             components.append(comp)
         self._spec = Spec(components) if components else None
@@ -244,7 +247,7 @@ class RobotModel:
 
     # -- construction ----------------------------------------------------------------
     def _add_virtual_base(self, base: str) -> None:
-        kinds = {"se2": "planar", "se3": "floating"}
+        kinds = {"se2": JointType.PLANAR, "se3": JointType.FLOATING}
         if base not in kinds:
             raise InputError(
                 f"unknown base {base!r}",
@@ -264,7 +267,7 @@ class RobotModel:
         """An SRDF ``<virtual_joint>`` as the root joint, as MoveIt makes it."""
         name, jtype = vj.get("name"), vj.get("type")
         parent, child = vj.get("parent_frame") or "world", vj.get("child_link") or self.root
-        if not name or jtype not in ("fixed", "planar", "floating"):
+        if not name or jtype not in JointType.VIRTUAL:
             raise ModelError(
                 f"virtual joint {dict(vj)!r} needs a name and a type fixed, planar or floating",
                 file=self.file,
@@ -299,18 +302,18 @@ class RobotModel:
         self.virtual_joint = name
 
     def _component(self, j: JointData, bounds, workspace, rot_weight) -> Component:
-        if j.type == "continuous":
+        if j.type == JointType.CONTINUOUS:
             return CircleComponent(j.name)
-        if j.type == "prismatic" and j.quirk == "no limit":
+        if j.type == JointType.PRISMATIC and j.quirk == "no limit":
             lo, hi = _prismatic_bounds(j, bounds, workspace, self.file)
             return IntervalComponent(j.name, lo, hi)
-        if j.type in ("revolute", "prismatic"):
+        if j.type in JointType.LIMITED:
             return IntervalComponent(j.name, float(j.lower), float(j.upper))
-        if j.type == "planar":
+        if j.type == JointType.PLANAR:
             lo, hi = _bounds_for(j, 2, bounds, workspace, self.file)
             kw = {} if rot_weight is None else {"rot_weight": rot_weight}
             return SE2Component(j.name, lo, hi, **kw)
-        if j.type == "floating":
+        if j.type == JointType.FLOATING:
             lo, hi = _bounds_for(j, 3, bounds, workspace, self.file)
             kw = {} if rot_weight is None else {"rot_weight": rot_weight}
             return SE3Component(j.name, lo, hi, **kw)
@@ -351,7 +354,7 @@ class RobotModel:
         """One row per non-fixed joint (mimic joints included, marked), in tree order."""
         rows = []
         for j in self.joints:
-            if j.type == "fixed":
+            if j.type == JointType.FIXED:
                 continue
             if j.mimic is not None:
                 rows.append(
@@ -361,9 +364,9 @@ class RobotModel:
                 )
                 continue
             lower, upper = j.lower, j.upper
-            if j.type == "continuous":
+            if j.type == JointType.CONTINUOUS:
                 lower, upper = -np.pi, np.pi
-            elif j.type in ("planar", "floating") and j.name not in self.unbounded:
+            elif j.type in JointType.BASE and j.name not in self.unbounded:
                 comp = next(c for c in self._spec.components if c.name == j.name)
                 lower, upper = list(comp.lower), list(comp.upper)
             elif j.quirk == "no limit" and j.name not in self.unbounded:
@@ -376,7 +379,7 @@ class RobotModel:
                     _SUBSPACE[j.type],
                     lower,
                     upper,
-                    j.type in ("continuous", "planar", "floating"),
+                    j.type in (JointType.CONTINUOUS, *JointType.BASE),
                 )
             )
         return rows

@@ -15,13 +15,14 @@ from dataclasses import dataclass, field
 from .._checks import check_instance, check_path, check_str
 from .._quirks import warn_quirk
 from ..errors import ModelError
+from ._joint_types import JointType
 from ._model import RobotModel
 from ._xml import read_xml
 
 __all__ = ["VIRTUAL_JOINT_TYPES", "Srdf", "parse_srdf"]
 
 #: The virtual joint types srdfdom accepts.
-VIRTUAL_JOINT_TYPES = ("fixed", "planar", "floating")
+VIRTUAL_JOINT_TYPES = JointType.VIRTUAL
 
 
 @dataclass

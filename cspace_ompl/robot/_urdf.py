@@ -28,20 +28,12 @@ from .._checks import check_bool, check_path, check_sequence
 from .._limits import get_limit, limit_hint
 from .._quirks import grouped_quirks, warn_quirk
 from ..errors import ModelError
+from ._joint_types import JOINT_TYPES, JointType
 from ._resources import resolve_resource
 from ._xml import read_xml
 
-__all__ = ["JOINT_TYPES", "Geometry", "JointData", "LinkData", "UrdfData", "parse_urdf"]
+__all__ = ["Geometry", "JointData", "LinkData", "UrdfData", "parse_urdf"]
 
-#: Joint types and the number of freedoms each contributes.
-JOINT_TYPES = {
-    "revolute": 1,
-    "continuous": 1,
-    "prismatic": 1,
-    "planar": 3,
-    "floating": 6,
-    "fixed": 0,
-}
 GEOMETRY_TYPES = ("box", "cylinder", "sphere", "mesh")
 
 
@@ -372,7 +364,7 @@ def _joint(el, file, names: set[str]) -> JointData:
         )
     )
     norm = np.linalg.norm(axis)
-    if jtype in ("revolute", "continuous", "prismatic", "planar") and norm < 1e-12:
+    if jtype in (*JointType.ONE_DOF, JointType.PLANAR) and norm < 1e-12:
         raise ModelError(
             "axis is the zero vector",
             file=file,
@@ -387,8 +379,8 @@ def _joint(el, file, names: set[str]) -> JointData:
     )
     if quirk == "no limit":
         j.quirk = quirk
-        if jtype == "revolute":
-            j.type, j.written_type = "continuous", "revolute"
+        if jtype == JointType.REVOLUTE:
+            j.type, j.written_type = JointType.CONTINUOUS, JointType.REVOLUTE
     return j
 
 
@@ -398,7 +390,7 @@ def _joint_limits(el, jtype: str, file, element: str):
     lower = upper = velocity = None
     quirk = None
     lim = el.find("limit")
-    if jtype in ("revolute", "prismatic"):
+    if jtype in JointType.LIMITED:
         if lim is None:
             raise ModelError(
                 f"a {jtype} joint needs a <limit>",
@@ -454,14 +446,14 @@ def _joint_mimic(el, jtype: str, file, element: str):
             )
         mult = _float_attr(mim, "multiplier", "mimic multiplier", file, element, default=1.0)
         off = _float_attr(mim, "offset", "mimic offset", file, element, default=0.0)
-        if jtype == "fixed":
+        if jtype == JointType.FIXED:
             warn_quirk(
                 "a fixed joint cannot mimic; the <mimic> tag is ignored (urdfdom ignores it too)",
                 file=file,
                 element=element,
                 group="fixed mimic",
             )
-        elif jtype not in ("revolute", "continuous", "prismatic"):
+        elif jtype not in JointType.ONE_DOF:
             raise ModelError(
                 f"a {jtype} joint cannot mimic",
                 file=file,
@@ -668,7 +660,7 @@ def _check_mimic(joints: dict[str, JointData], file) -> None:
                 )
             seen.append(leader)
             cur = joints[leader]
-        if cur.type in ("planar", "floating"):
+        if cur.type in JointType.BASE:
             raise ModelError(
                 f"mimics '{cur.name}', a {cur.type} joint",
                 file=file,
@@ -679,7 +671,7 @@ def _check_mimic(joints: dict[str, JointData], file) -> None:
         if (
             j.mimic is None
             and j.quirk is None
-            and j.type in ("revolute", "prismatic")
+            and j.type in JointType.LIMITED
             and j.lower == j.upper
         ):
             why = f"its limits have zero width ([{j.lower:g}, {j.upper:g}])"
@@ -688,7 +680,7 @@ def _check_mimic(joints: dict[str, JointData], file) -> None:
     while changed:  # a follower of a held joint is held too, and so are its followers
         changed = False
         for j in joints.values():
-            if j.mimic is not None and joints[j.mimic[0]].type == "fixed":
+            if j.mimic is not None and joints[j.mimic[0]].type == JointType.FIXED:
                 leader = joints[j.mimic[0]]
                 value = j.mimic[1] * (leader.held or 0.0) + j.mimic[2]
                 _hold(j, value, file, f"it mimics '{leader.name}', a fixed joint", "mimics fixed")
@@ -700,11 +692,11 @@ def _hold(j: JointData, value: float, file, why: str, group: str) -> None:
     from ..topology import matrix_from_quaternion
 
     motion = np.eye(4)
-    if j.type in ("revolute", "continuous"):
+    if j.type in JointType.ROTATING:
         half = 0.5 * value
         q = np.array([*(np.sin(half) * j.axis), np.cos(half)])
         motion[:3, :3] = matrix_from_quaternion(q)
-    elif j.type == "prismatic":
+    elif j.type == JointType.PRISMATIC:
         motion[:3, 3] = value * j.axis
     warn_quirk(
         f"{why}; held at {value:g} as a fixed joint",
@@ -714,4 +706,4 @@ def _hold(j: JointData, value: float, file, why: str, group: str) -> None:
     )
     j.origin = j.origin @ motion
     j.written_type = j.written_type or j.type
-    j.type, j.quirk, j.held, j.mimic = "fixed", "held", value, None
+    j.type, j.quirk, j.held, j.mimic = JointType.FIXED, "held", value, None

@@ -79,6 +79,7 @@ import numpy as np
 from .._quirks import warn_quirk
 from ..collision._world import Obstacle
 from ..errors import SceneError
+from ..robot import JointType
 from ._fields import Doc, as_list, as_mapping, check_keys, join, read_yaml
 from ._moveit_keys import ATTACHED_KEYS as _ATTACHED_KEYS
 from ._moveit_keys import OBJECT_KEYS as _OBJECT_KEYS
@@ -338,7 +339,7 @@ def config_from_transform(joint_type: str, t: np.ndarray) -> list[float]:
     """Coordinates of a planar (x, y, yaw) or floating (x, y, z, qx, qy, qz, qw) joint."""
     from ..topology import quaternion_from_matrix
 
-    if joint_type == "planar":
+    if joint_type == JointType.PLANAR:
         yaw = float(np.arctan2(t[1, 0], t[0, 0]))
         return [float(t[0, 3]), float(t[1, 3]), yaw]
     q = quaternion_from_matrix(t[:3, :3])
@@ -353,7 +354,7 @@ def full_config(model, joints: Mapping[str, float], multi_dof: Mapping[str, np.n
             q[sl] = joints[comp.name]
         elif comp.name in multi_dof:
             jt = model.joint_by_name[comp.name].type
-            if jt in ("planar", "floating"):
+            if jt in JointType.BASE:
                 q[sl] = config_from_transform(jt, multi_dof[comp.name])
     return q
 
@@ -753,7 +754,7 @@ def check_state_joints(doc: _Doc, state: RobotState, model) -> None:
             )
             del state.multi_dof[name]
             continue
-        if j.type == "fixed":
+        if j.type == JointType.FIXED:
             if not np.allclose(t, np.eye(4), rtol=0.0, atol=_IDENTITY_TOL):
                 warn_quirk(
                     f"joint '{name}' is fixed, so its non-identity transform is ignored "
@@ -762,7 +763,7 @@ def check_state_joints(doc: _Doc, state: RobotState, model) -> None:
                     element=where,
                 )
             del state.multi_dof[name]
-        elif j.type not in ("planar", "floating"):
+        elif j.type not in JointType.BASE:
             raise doc.fail(
                 where,
                 f"joint '{name}' is {j.type}, not planar or floating",

@@ -33,6 +33,7 @@ from .._checks import (
 )
 from .._quirks import warn_quirk
 from ..errors import CspaceError, InputError, SceneError
+from ..robot import JointType
 from ..robot._attached import derived_model
 from ..robot._group import fix_start_bounds
 from ._fields import Doc, join
@@ -72,7 +73,7 @@ def _held_values(model, state, group: set[str], file) -> dict:
             continue
         if n in model.dof_joints:
             fixed[n] = v
-        elif model.joint_by_name[n].type == "fixed" and model.joint_by_name[n].mimic is None:
+        elif (j := model.joint_by_name[n]).type == JointType.FIXED and j.mimic is None:
             ignored.append(n)
     for n, t in state.multi_dof.items():
         if n not in group and n in model.dof_joints:
@@ -106,7 +107,7 @@ def _group_config(
             v = values[comp.name]
             out.extend(np.atleast_1d(np.asarray(v, dtype=float)).tolist())
         else:
-            kind = "planar" if comp.n_coords == 3 else "floating"
+            kind = JointType.PLANAR if comp.n_coords == 3 else JointType.FLOATING
             out.extend(config_from_transform(kind, multi_dof[comp.name]))
     return np.array(out)
 
@@ -137,7 +138,7 @@ def _virtual_joint(spec_vj, srdf_obj, base_model, file):
 def _base_bounds(vj, workspace, states) -> dict | None:
     """Translation bounds of a planar/floating virtual joint: the workspace, widened to
     contain the transforms the states give it (held joints need not be planned)."""
-    if vj is None or vj["type"] == "fixed":
+    if vj is None or vj["type"] == JointType.FIXED:
         return None
     box = np.array(workspace if workspace is not None else DEFAULT_WORKSPACE, dtype=float)
     for st in states:
@@ -145,7 +146,7 @@ def _base_bounds(vj, workspace, states) -> dict | None:
         if t is not None:
             box[0] = np.minimum(box[0], t[:3, 3])
             box[1] = np.maximum(box[1], t[:3, 3])
-    n = 2 if vj["type"] == "planar" else 3
+    n = 2 if vj["type"] == JointType.PLANAR else 3
     return {vj["name"]: box[:, :n].T.tolist()}
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from .._seeds import check_seed
 from ..errors import CspaceError
+from ..robot import JointType
 from ._fields import Doc, join
 from ._model import PlannerSettings
 
@@ -97,7 +98,7 @@ def virtual_joint_setting(doc: Doc, v, srdf) -> dict | None:
     d = doc.mapping(v, "robot.virtual_joint")
     doc.keys(d, VIRTUAL_JOINT_KEYS, "robot.virtual_joint", required=("type",))
     out = {k: doc.text(d[k], f"robot.virtual_joint.{k}") for k in d}
-    doc.text(out["type"], "robot.virtual_joint.type", ("fixed", "planar", "floating"))
+    doc.text(out["type"], "robot.virtual_joint.type", JointType.VIRTUAL)
     out.setdefault("name", "virtual_joint")
     out.setdefault("parent_frame", "world")
     return out

@@ -196,6 +196,27 @@ class Component:
         return q
 
     # -- hooks for the other layers --------------------------------------------
+    @property
+    def tangent_dim(self) -> int:
+        """Size of a tangent step ``δ`` at a configuration (an IK Jacobian's columns for
+        this factor): the manifold dimension, 1 for S¹ and I, 3 for SE(2) and SO(3),
+        6 for SE(3)."""
+        return self.dim
+
+    @property
+    def vector_columns(self) -> int:
+        """Leading coordinates a tangent step adds to, ``q ← q + δ``; the unit quaternion
+        after them (SO(3): none before it, SE(3): the translation) turns on the right,
+        ``quat ← quat ⊗ exp(δ_ω)`` (see :attr:`quaternion_slice`)."""
+        qs = self.quaternion_slice
+        return self.n_coords if qs is None else qs.start
+
+    @property
+    def scalar_limits(self) -> tuple[float, float] | None:
+        """``(lower, upper)`` when the factor is one bounded coordinate (an interval: a
+        limited revolute or prismatic joint), else None."""
+        return None
+
     def coordinate_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Per column ``(lower, upper)``, shape (n_coords,) each; ±inf where unbounded."""
         return np.full(self.n_coords, -np.inf), np.full(self.n_coords, np.inf)

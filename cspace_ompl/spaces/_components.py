@@ -162,6 +162,10 @@ class IntervalComponent(Component):
     def max_extent(self, metric):
         return self.upper - self.lower
 
+    @property
+    def scalar_limits(self):
+        return self.lower, self.upper
+
     def coordinate_bounds(self):
         return np.array([self.lower]), np.array([self.upper])
 

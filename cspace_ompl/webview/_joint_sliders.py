@@ -82,6 +82,8 @@ def slider_axes(spec, joint_types: dict[str, str], q) -> list[SliderAxis]:
         A configuration, for the range of an unbounded translation (its
         value ± 2 m).
     """
+    from ..robot import JointType
+
     q = np.asarray(q, dtype=float)
     axes: list[SliderAxis] = []
     for comp, sl in zip(spec.components, spec.slices):
@@ -93,7 +95,7 @@ def slider_axes(spec, joint_types: dict[str, str], q) -> list[SliderAxis]:
                 continue
             if comp.wrapped_mask[j]:
                 axes.append(SliderAxis(f"{name} (°)", col, -180.0, 180.0, DEG, 1.0, True))
-            elif comp.n_coords == 1 and joint_types.get(comp.name) == "revolute":
+            elif comp.n_coords == 1 and joint_types.get(comp.name) == JointType.REVOLUTE:
                 axes.append(
                     SliderAxis(f"{name} (°)", col, lo[j] * DEG, hi[j] * DEG, DEG, 1.0, False)
                 )
