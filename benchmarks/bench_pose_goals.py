@@ -40,7 +40,7 @@ class CheckFailed(AssertionError):
     """A solved result whose path is invalid or whose last state misses the pose."""
 
 
-def _check(chk, model, ref, res, target, kind, name, seed) -> None:
+def _check(chk, model, ref, res, *, target, kind, name, seed) -> None:
     """Assert the result is what it claims: a valid path, and for a pose goal a last
     state within tolerance under yourdfpy's FK (independent of ours)."""
     rep = validate_path(chk, res.path)
@@ -89,7 +89,9 @@ def run(seeds: int, only=()):
                     row[kind].append((False, scene.planner.time, scene.planner.time))
                     continue
                 if res.solved:
-                    _check(chk, model, ref, res, target, kind, scene.name, seed)
+                    _check(
+                        chk, model, ref, res, target=target, kind=kind, name=scene.name, seed=seed
+                    )
                 setup = res.total_time_s - res.plan_time_s - res.simplify_time_s
                 row[kind].append((bool(res.solved), res.total_time_s, setup))
         rows.append(row)

@@ -77,6 +77,7 @@ def soak(
     n: int,
     rng,
     time_limit: float,
+    *,
     errors: collections.Counter,
     rss: list,
     label: str,
@@ -119,9 +120,11 @@ def main() -> None:
     errors: collections.Counter = collections.Counter()
     rss: list[float] = []
     start = rss_mb()
-    r2 = soak(two, args.n2r, rng, 0.2, errors, rss, "2R", not args.json)
+    r2 = soak(two, args.n2r, rng, 0.2, errors=errors, rss=rss, label="2R", progress=not args.json)
     mid = rss_mb()
-    r7 = soak(seven, args.n7, rng, 0.5, errors, rss, "7-DoF", not args.json)
+    r7 = soak(
+        seven, args.n7, rng, 0.5, errors=errors, rss=rss, label="7-DoF", progress=not args.json
+    )
     end = rss_mb()
     warm2, warm7 = [*rss, start, start][:2]
     growth2 = 100.0 * (mid - warm2) / warm2

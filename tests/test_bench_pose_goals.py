@@ -21,7 +21,7 @@ SCENE = str(ROOT / "tests" / "data" / "scenes" / "arm7_pose_goal.yaml")
 
 
 def test_compare_plans_a_pose_goal_and_reaches_the_pose():
-    row = run_task(SCENE, "hand_over_the_crate", "RRTConnect", "wrapped", 0, 7, 3.0,
+    row = run_task(SCENE, "hand_over_the_crate", "RRTConnect", "wrapped", run=0, seed=7, time=3.0,
                    keep_path=True)  # fmt: skip
     assert row["error"] is None and row["solved"], row
     assert row["length"] > 0 and row["time_s"] <= wall_bound(promise(3.0))  # wallclock.py
@@ -36,7 +36,7 @@ def test_compare_plans_a_pose_goal_and_reaches_the_pose():
 
 
 def test_bench_refuses_a_pose_goal_naming_scene_and_query():
-    res = bench_task(SCENE, "alternatives", "wrapped", ["RRTConnect"], 1, 0.2, 1)
+    res = bench_task(SCENE, "alternatives", "wrapped", ["RRTConnect"], runs=1, time=0.2, seed=1)
     assert res["log"] == ""
     msg = res["error"]
     assert "arm7_pose_goal.yaml" in msg and "alternatives" in msg

@@ -248,7 +248,7 @@ def test_long_way_unit():
     assert long_way(se2, np.array([[0, 0, 0.3], [0.5, 0, -0.3]]), "wrapped") is False
 
 
-def _row(scene, planner, metric, run, length, time_s, solved=True, lw=False):
+def _row(scene, planner, metric, run, *, length, time_s, solved=True, lw=False):
     return dict(
         scene=scene,
         query="q",
@@ -271,9 +271,20 @@ def _row(scene, planner, metric, run, length, time_s, solved=True, lw=False):
 def test_summary_and_ratio_statistics_on_known_rows():
     rows = []
     for run in range(8):
-        rows.append(_row("a", "P", "wrapped", run, 1.0 + run, 0.1))
+        rows.append(_row("a", "P", "wrapped", run, length=1.0 + run, time_s=0.1))
         # naive: exactly 3 × longer, twice slower; run 7 unsolved
-        rows.append(_row("a", "P", "naive", run, 3.0 * (1.0 + run), 0.2, run != 7, True))
+        rows.append(
+            _row(
+                "a",
+                "P",
+                "naive",
+                run,
+                length=3.0 * (1.0 + run),
+                time_s=0.2,
+                solved=run != 7,
+                lw=True,
+            )
+        )
     summary = {s["metric"]: s for s in summarize(rows)}
     assert summary["wrapped"]["success_rate"] == 1.0
     assert summary["naive"]["success_rate"] == pytest.approx(7 / 8)
@@ -299,8 +310,12 @@ def test_bootstrap_keeps_strata_and_covers_the_ratio():
     for scene, scale in (("small", 1.0), ("large", 10.0)):
         for run in range(15):
             w = scale * (1 + 0.1 * rng.random())
-            rows.append(_row(scene, "P", "wrapped", run, w, 0.1))
-            rows.append(_row(scene, "P", "naive", run, 2.5 * w * (1 + 0.2 * rng.random()), 0.1))
+            rows.append(_row(scene, "P", "wrapped", run, length=w, time_s=0.1))
+            rows.append(
+                _row(
+                    scene, "P", "naive", run, length=2.5 * w * (1 + 0.2 * rng.random()), time_s=0.1
+                )
+            )
     (r,) = paired_ratios(rows, resamples=2000, seed=0)
     lo, hi = r["length_ratio_ci"]
     assert lo < r["length_ratio"] < hi

@@ -72,7 +72,7 @@ def arm():
     return load_robot(ROBOTS / "arm7.urdf")
 
 
-def _compare(model, obstacles, padding, modes, n_states, n_edges, n_clear, seed=0):
+def _compare(model, obstacles, padding, modes, *, n_states, n_edges, n_clear, seed=0):
     compact, eager = World(obstacles, padding), EagerWorld(obstacles, padding)
     assert np.array_equal(compact.aabb_lo, eager.aabb_lo)
     assert np.array_equal(compact.aabb_hi, eager.aabb_hi)
@@ -106,14 +106,18 @@ def _compare(model, obstacles, padding, modes, n_states, n_edges, n_clear, seed=
 
 def test_compact_world_verdicts_equal_the_eager_world(arm):
     obstacles = _obstacles(120, seed=1, spread=0.9, size=(0.03, 0.25))
-    valid, total = _compare(arm, obstacles, 0.0, ("fast", "numpy"), 1000, 150, 8)
+    valid, total = _compare(
+        arm, obstacles, 0.0, ("fast", "numpy"), n_states=1000, n_edges=150, n_clear=8
+    )
     assert 0.2 * total < valid < 0.9 * total, "a mix of free and colliding states"
 
 
 def test_compact_world_verdicts_equal_with_padding_and_broad_phase(arm):
     # 400 obstacles: above the dense prefilter's 256, so NumPy mode uses the broad phase
     obstacles = _obstacles(400, seed=2, spread=1.5, size=(0.02, 0.1))
-    valid, total = _compare(arm, obstacles, 0.02, ("fast", "numpy"), 800, 80, 2)
+    valid, total = _compare(
+        arm, obstacles, 0.02, ("fast", "numpy"), n_states=800, n_edges=80, n_clear=2
+    )
     assert 0.2 * total < valid < 0.95 * total
 
 
@@ -126,7 +130,7 @@ def test_fcl_mode_and_a_mesh_obstacle(arm):
         *_obstacles(40, seed=3, spread=0.8, size=(0.05, 0.3)),
         Obstacle("tet", "mesh", (1.0, 1.0, 1.0), pose, vertices=verts, faces=faces),
     ]
-    _compare(arm, obstacles, 0.01, ("fcl",), 300, 40, 10, seed=4)
+    _compare(arm, obstacles, 0.01, ("fcl",), n_states=300, n_edges=40, n_clear=10, seed=4)
 
 
 def test_only_the_objects_a_check_needs_are_built(arm):

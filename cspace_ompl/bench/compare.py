@@ -390,6 +390,7 @@ def run_task(
     query: str,
     planner: str,
     metric: str,
+    *,
     run: int,
     seed: int,
     time: float,
@@ -429,7 +430,17 @@ def run_task(
         name = os.path.splitext(os.path.basename(scene_path))[0]
         row = _empty_row(name, query, planner, metric, run, seed)
         try:
-            _plan_into(row, scene_path, query, planner, metric, seed, time, simplify, keep_path)
+            _plan_into(
+                row,
+                scene_path,
+                query,
+                planner=planner,
+                metric=metric,
+                seed=seed,
+                time=time,
+                simplify=simplify,
+                keep_path=keep_path,
+            )
         except CspaceError as exc:  # the run's own failure: a reason, not a bug
             row["error"] = str(exc)
         except Exception as exc:  # a bug of ours: a row that says so, and the sweep goes on
@@ -438,7 +449,7 @@ def run_task(
         return row
 
 
-def _plan_into(row, scene_path, query, planner, metric, seed, time, simplify, keep_path) -> None:
+def _plan_into(row, scene_path, query, *, planner, metric, seed, time, simplify, keep_path) -> None:
     """Plan one run and fill its row in place (so what was measured before a
     failure stays in the row)."""
     scene = _scene(scene_path)

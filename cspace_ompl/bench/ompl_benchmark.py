@@ -135,6 +135,7 @@ def bench_task(
     query: str,
     metric: str,
     planners: Sequence[str],
+    *,
     runs: int,
     time: float,
     seed: int,
@@ -183,7 +184,7 @@ def bench_task(
             result["scene"] = scene.name
             result["experiment"] = experiment_name(scene.name, query, metric)
             result["log"], result["partial"] = _run_benchmark(
-                scene, query, metric, planners, runs, time, seed, simplify
+                scene, query, metric, planners, runs=runs, time=time, seed=seed, simplify=simplify
             )
         except BenchInterrupted as exc:
             result.update(exc.partial_result)
@@ -216,7 +217,9 @@ def failed_result(task: dict, exc: BaseException) -> dict[str, Any]:
     )
 
 
-def _run_benchmark(scene, query, metric, planners, runs, time, seed, simplify) -> tuple[str, bool]:
+def _run_benchmark(
+    scene, query, metric, planners, *, runs, time, seed, simplify
+) -> tuple[str, bool]:
     from ompl import tools as ot
 
     from .._ompl import ob, og, seed_ompl

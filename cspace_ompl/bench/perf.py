@@ -134,6 +134,7 @@ class _Problem:
 
 def run_perf(
     scenes: list[str] | None = None,
+    *,
     states: int = 100_000,
     edges: int = 10_000,
     naive_states: int = 2_000,

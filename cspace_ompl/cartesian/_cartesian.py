@@ -210,9 +210,18 @@ def cartesian_path(
     checker = _as_checker(checker)
     spec = checker.spec
     q0 = spec.check_config(start, "start")
-    opt = _settings(max_step, max_rotation_step, position_tolerance, orientation_tolerance,
-                    free_axis, position_only, jump_threshold, revolute_jump_threshold,
-                    prismatic_jump_threshold, max_joint_rate)  # fmt: skip
+    opt = _settings(
+        max_step=max_step,
+        max_rotation_step=max_rotation_step,
+        position_tolerance=position_tolerance,
+        orientation_tolerance=orientation_tolerance,
+        free_axis=free_axis,
+        position_only=position_only,
+        jump_threshold=jump_threshold,
+        revolute_jump_threshold=revolute_jump_threshold,
+        prismatic_jump_threshold=prismatic_jump_threshold,
+        max_joint_rate=max_joint_rate,
+    )
     target = PoseTarget(
         link,
         np.zeros(3),
@@ -283,7 +292,7 @@ class _Settings:
     rate: float
 
 
-def _settings(max_step, max_rotation_step, position_tolerance, orientation_tolerance,
+def _settings(*, max_step, max_rotation_step, position_tolerance, orientation_tolerance,
               free_axis, position_only, jump_threshold, revolute_jump_threshold,
               prismatic_jump_threshold, max_joint_rate) -> _Settings:  # fmt: skip
     step = check_step(max_step, "max_step", floor=1e-5, unit=" m")
@@ -313,8 +322,15 @@ def _track_and_cut(checker, solver, line, q0_full, opt: _Settings, avoid_collisi
     spec = checker.spec
     steps = line.steps(opt.max_step, opt.max_rot,
                        MIN_STEPS_FOR_JUMP_THRESHOLD if opt.jump > 0 else 1)  # fmt: skip
-    tracker = Tracker(solver, STATE * opt.tol_p, STATE * opt.tol_o, MIDPOINT * opt.tol_p,
-                      MIDPOINT * opt.tol_o, opt.rate, opt.max_step / opt.max_rot)  # fmt: skip
+    tracker = Tracker(
+        solver,
+        step_position=STATE * opt.tol_p,
+        step_orientation=STATE * opt.tol_o,
+        mid_position=MIDPOINT * opt.tol_p,
+        mid_orientation=MIDPOINT * opt.tol_o,
+        max_joint_rate=opt.rate,
+        rotation_scale=opt.max_step / opt.max_rot,
+    )
     track = tracker.run(q0_full, line, steps)
     Q, s, reason = np.atleast_2d(spec.wrap(track.q)), track.s, track.stop_reason
     if avoid_collisions:

@@ -83,7 +83,7 @@ class Tracker:
         Metres of travel one radian of tool rotation counts for.
     """
 
-    def __init__(self, solver, step_position, step_orientation, mid_position, mid_orientation,
+    def __init__(self, solver, *, step_position, step_orientation, mid_position, mid_orientation,
                  max_joint_rate: float, rotation_scale: float,
                  halvings: int = HALVINGS) -> None:  # fmt: skip
         self.solver = solver

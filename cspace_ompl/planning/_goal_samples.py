@@ -267,7 +267,7 @@ def prepare_goal(
     return prepared
 
 
-def prepare_goal_for_plan(goal, space, checker, spec, state_fn, q_start, tol, time, seed, info):
+def prepare_goal_for_plan(goal, space, checker, spec, *, state_fn, q_start, tol, time, seed, info):
     """``plan()``'s hook: find the robot, refuse unsupported pairings, prepare the goal
     (None when the time limit ran out while preparing it)."""
     robot = None

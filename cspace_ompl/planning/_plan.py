@@ -460,23 +460,44 @@ def plan(
     # thread (or a callback) is refused until it returns (see collision/_world.py)
     pin = getattr(is_valid if is_valid is not None else space, "pinned", None)
     with pin("plan()") if callable(pin) else contextlib.nullcontext() as version:
-        res = _plan_query(space, start, goal, is_valid, planner, time, seed, simplify,
-                          goal_tolerance, metric, resolution, check_motion, params,
-                          path_constraints)  # fmt: skip
+        res = _plan_query(
+            space,
+            start,
+            goal,
+            is_valid,
+            planner=planner,
+            time=time,
+            seed=seed,
+            simplify=simplify,
+            goal_tolerance=goal_tolerance,
+            metric=metric,
+            resolution=resolution,
+            check_motion=check_motion,
+            params=params,
+            path_constraints=path_constraints,
+        )
     if version is not None and isinstance(res, PlanResult):
         res.extra["world_version"] = version  # the world it was planned against
     return res
 
 
-def _plan_query(space, start, goal, is_valid, planner, time, seed, simplify, goal_tolerance,
+def _plan_query(space, start, goal, is_valid, *, planner, time, seed, simplify, goal_tolerance,
                 metric, resolution, check_motion, params, path_constraints):  # fmt: skip
     """:func:`plan` of one query, its arguments as given."""
     planner = "RRTConnect" if planner is None else planner
     time = 1.0 if time is None else time
     if path_constraints is not None:  # constrained paths: planning/_constrained.py
         checker_obj = is_valid if is_valid is not None else space
-        return _plan_constrained(checker_obj, start, goal, path_constraints, planner, time, seed,
-                                 simplify)  # fmt: skip
+        return _plan_constrained(
+            checker_obj,
+            start,
+            goal,
+            path_constraints,
+            planner=planner,
+            time=time,
+            seed=seed,
+            simplify=simplify,
+        )
     simplify = True if simplify is None else simplify
     metric = "wrapped" if metric is None else metric
     if start is None or goal is None:
@@ -486,8 +507,21 @@ def _plan_query(space, start, goal, is_valid, planner, time, seed, simplify, goa
 
         warm_up()
     _warm_planner(planner)
-    q = _resolve(space, start, goal, is_valid, planner, time, seed, simplify, goal_tolerance,
-                 metric, resolution, check_motion, params)  # fmt: skip
+    q = _resolve(
+        space,
+        start,
+        goal,
+        is_valid,
+        planner=planner,
+        time=time,
+        seed=seed,
+        simplify=simplify,
+        goal_tolerance=goal_tolerance,
+        metric=metric,
+        resolution=resolution,
+        check_motion=check_motion,
+        params=params,
+    )
     if isinstance(q, PlanResult):  # the time ran out on the start or goal check
         return q
     ss, si, ospace, checks, goal_obj = _setup(q, resolution, params)
@@ -518,7 +552,17 @@ def _plan_query(space, start, goal, is_valid, planner, time, seed, simplify, goa
         t_verify = _time.perf_counter()
         path, exact, approximate, status_str = _dense_verify(q, path, status_str)
         q.verify_s = _time.perf_counter() - t_verify
-    return _result(q, si, checks, path, exact, approximate, status_str, plan_time, simplify_time)
+    return _result(
+        q,
+        si,
+        checks,
+        path,
+        exact=exact,
+        approximate=approximate,
+        status_str=status_str,
+        plan_time=plan_time,
+        simplify_time=simplify_time,
+    )
 
 
 #: Seconds a repair sub-plan gets at least, even when the caller's time is spent
@@ -603,7 +647,7 @@ def _plan_scene(space, overrides: dict):
     return space.scene.plan(space.name, **overrides)
 
 
-def _plan_constrained(checker, start, goal, constraint, planner, time, seed, simplify):
+def _plan_constrained(checker, start, goal, constraint, *, planner, time, seed, simplify):
     from ..ik._kernel import warm_up
     from ._constrained import plan_constrained
 
@@ -612,7 +656,7 @@ def _plan_constrained(checker, start, goal, constraint, planner, time, seed, sim
                             seed=seed, simplify=simplify is not False)  # fmt: skip
 
 
-def _resolve(space, start, goal, is_valid, planner, time, seed, simplify, goal_tolerance,
+def _resolve(space, start, goal, is_valid, *, planner, time, seed, simplify, goal_tolerance,
              metric, resolution, check_motion, params):  # fmt: skip
     """Check the arguments, find the checker, check the start and the goal.
 
@@ -640,8 +684,18 @@ def _resolve(space, start, goal, is_valid, planner, time, seed, simplify, goal_t
         return _timed_out(q.spec, "start", q.info.name, metric, q.seed, q.t_begin)
     q.prepared, q.q_goal = None, None  # a pose goal or alternatives (planning/_goals.py)
     if is_goal_object(goal):
-        q.prepared = prepare_goal_for_plan(goal, space, q.checker, q.spec, q.state_fn, q.q_start,
-                                           q.tol, q.time, q.seed, q.info)  # fmt: skip
+        q.prepared = prepare_goal_for_plan(
+            goal,
+            space,
+            q.checker,
+            q.spec,
+            state_fn=q.state_fn,
+            q_start=q.q_start,
+            tol=q.tol,
+            time=q.time,
+            seed=q.seed,
+            info=q.info,
+        )
         if q.prepared is None:  # the time ran out while preparing the goal's samples
             return _timed_out(q.spec, "goal", q.info.name, metric, q.seed, q.t_begin)
     else:
@@ -809,7 +863,7 @@ def _simplify_path(q: _Query, si, ospace, checks: _Checks, path, plan_time: floa
     return path, _time.perf_counter() - t1
 
 
-def _result(q: _Query, si, checks: _Checks, path, exact, approximate, status_str, plan_time,
+def _result(q: _Query, si, checks: _Checks, path, *, exact, approximate, status_str, plan_time,
             simplify_time) -> PlanResult:  # fmt: skip
     counted = q.counted
     validity_checks = (

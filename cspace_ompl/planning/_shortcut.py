@@ -156,7 +156,7 @@ def _point_at(geo: _Geometry, P: np.ndarray, cum: np.ndarray, s: float):
     return geo.at(P[k], P[k + 1], t), k
 
 
-def _shortcuts(P, edge_ok, geo, rng, over, tries, range_ratio=0.33, min_cut=0.0):
+def _shortcuts(P, edge_ok, geo, rng, *, over, tries, range_ratio=0.33, min_cut=0.0):
     """Partial shortcuts between random points of the path (see the module docstring)."""
     cum = None
     for _ in range(tries):
@@ -203,6 +203,7 @@ def shortcut_path(
     metric: str,
     rng: np.random.Generator,
     deadline: float,
+    *,
     rounds: int = 5,
     tries: int | None = None,
     min_gain: float = 1e-3,
@@ -268,7 +269,7 @@ def shortcut_path(
         if len(P) < 3 or over():
             break
         n_tries = tries if tries is not None else max(6, len(P))
-        P = _shortcuts(P, edge_ok, geo, rng, over, n_tries, min_cut=min_cut)
+        P = _shortcuts(P, edge_ok, geo, rng, over=over, tries=n_tries, min_cut=min_cut)
         P = _reduce(P, edge_ok, over)
         before, length = length, float(np.sum(geo.lengths(P)))
         if before - length < min_gain * before:

@@ -272,7 +272,17 @@ def load_moveit_problem(
     q_start = _start(rdoc, start, srdf_obj, req, state, joints, spec)
     # constraint frames: fixed frames, objects and their subframes (attached ones move)
     named = _goal_frames(sdoc, rdoc, model, ps, state, frames)
-    q_goal, tol = _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints, named)
+    q_goal, tol = _goal(
+        rdoc,
+        req,
+        goal,
+        srdf_obj=srdf_obj,
+        full=full,
+        checker=checker,
+        state=state,
+        joints=joints,
+        named=named,
+    )
     if planner is None:
         planner = _request_planner(req)
     planner.scaling = req.scaling
@@ -352,7 +362,7 @@ def _group_joints(req, srdf_obj, full, rfile) -> list[str]:
         raise exc.relocate(file=rfile, element="group_name", kind=SceneError) from None
 
 
-def _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints, named):
+def _goal(rdoc, req, goal, *, srdf_obj, full, checker, state, joints, named):
     """``(goal, tolerance)``: a group state by name, a pose goal (``_moveit_goals``),
     or the request's joint constraints."""
     from ._moveit_goals import goal_from_moveit
