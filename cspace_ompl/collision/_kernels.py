@@ -46,6 +46,23 @@ from ._codes import (  # compile-time constants for numba
     CHECK_HIT,
     CHECK_OUT,
     CHECK_UNSURE,
+    CLF_H,
+    CLF_HALF,
+    CLF_HI,
+    CLF_INV,
+    CLF_LO,
+    CLF_O,
+    CLF_RB,
+    CLF_ROT,
+    CLF_T,
+    CLHIT_CAP,
+    CLI_COFF,
+    CLI_DOFF,
+    CLI_KIND,
+    CLI_NX,
+    CLI_NY,
+    CLI_NZ,
+    E_BOX,
     FREE,
     FREE_MARGIN,
     GF_BC,
@@ -65,6 +82,7 @@ from ._codes import (  # compile-time constants for numba
     N_SLOTS,
     O_AABB,
     O_BOX,
+    O_CLOUD,
     O_CYLINDER,
     O_SPHERE,
     OF_HI,
@@ -90,6 +108,15 @@ from ._codes import (  # compile-time constants for numba
     PTI_OFF,
     S_ANGLE,
     S_BASE,
+    S_CLD,
+    S_CLE,
+    S_CLF,
+    S_CLHIT,
+    S_CLHITN,
+    S_CLI,
+    S_CLPAR,
+    S_CLPOSE,
+    S_CLS,
     S_COUNTS,
     S_DG,
     S_DP,
@@ -139,7 +166,14 @@ from ._codes import (  # compile-time constants for numba
     S_RP,
     S_SI,
     S_SKIP,
+    S_SM,
+    S_SMR,
     S_SO,
+    S_SP,
+    S_SPR,
+    S_SS,
+    S_SSM,
+    S_SSR,
     S_STARTS,
     S_TM,
     S_WACT,
@@ -173,14 +207,15 @@ __all__ = [
 #: self pairs (``pairs``), convex parts (``pstart`` .. ``pcp``; obstacles: ``opk`` ..
 #: ``opar``), bounds (``lo``, ``hi``), motion radii (``radii``, ``rg``, ``rp``), the
 #: metric (``angle``, ``pair_with``), all-true pair masks (``wall``, ``pall``), and the
-#: self-pair gap tables (``pt``, ``ptf``, ``pti``; see :mod:`._pairtable`).
+#: self-pair gap tables (``pt``, ``ptf``, ``pti``; see :mod:`._pairtable`), and the point
+#: clouds' grids (``clf``, ``cle``, ``cld``, ``cli``, ``cls``; see :mod:`._cloud`).
 Model = namedtuple(
     "Model",
     (
         "base", "gidx", "ji", "jf", "gi", "gf", "starts", "so", "si", "of", "skip",
         "pairs", "pstart", "pk", "pv", "pvt", "ppar", "pcp", "opk", "opose", "opar",
         "lo", "hi", "radii", "rg", "rp", "angle", "pair_with", "wall", "pall", "pt", "ptf",
-        "pti",
+        "pti", "clf", "cle", "cld", "cli", "cls", "ss", "ssr", "sm", "smr", "sp", "spr",
     ),
 )  # fmt: skip
 
@@ -192,7 +227,7 @@ Work = namedtuple(
     (
         "full", "links", "tm", "pose", "gc", "oc", "ic", "pcw", "wgap", "wend", "pgap",
         "pend", "dg", "dp", "q", "gw", "gd", "wlev", "plev", "wst", "pst", "placed", "wact",
-        "pact", "wc0", "pc0", "qts0", "counts",
+        "pact", "wc0", "pc0", "qts0", "counts", "clpose", "clpar", "clhit", "clhitn", "ssm",
     ),
 )  # fmt: skip
 
@@ -303,7 +338,9 @@ def _model(F, I, B):
         _v2(F, T, S_OPAR), _v1(F, T, S_LO), _v1(F, T, S_HI), _v1(F, T, S_RADII),
         _v2(F, T, S_RG), _v2(F, T, S_RP), _v1(B, T, S_ANGLE), _v1(I, T, S_PAIRWITH),
         _v2(B, T, S_WALL), _v1(B, T, S_PALL), _v1(F, T, S_PT), _v2(F, T, S_PTF),
-        _v2(I, T, S_PTI),
+        _v2(I, T, S_PTI), _v2(F, T, S_CLF), _v2(F, T, S_CLE), _v1(F, T, S_CLD),
+        _v2(I, T, S_CLI), _v1(I, T, S_CLS), _v2(F, T, S_SS), _v1(I, T, S_SSR),
+        _v2(F, T, S_SM), _v1(I, T, S_SMR), _v2(F, T, S_SP), _v1(I, T, S_SPR),
     )  # fmt: skip
 
 
@@ -318,7 +355,8 @@ def _work(F, I, B):
         _v1(F, T, S_DG), _v1(F, T, S_DP), _v1(F, T, S_Q), _v2(F, T, S_GW), _v2(F, T, S_GD),
         _v2(I, T, S_WLEV), _v1(I, T, S_PLEV), _v2(I, T, S_WST), _v1(I, T, S_PST),
         _v1(B, T, S_PLACED), _v2(B, T, S_WACT), _v1(B, T, S_PACT), _v2(B, T, S_WC0),
-        _v1(B, T, S_PC0), _v2(F, T, S_QTS0), _v1(I, T, S_COUNTS),
+        _v1(B, T, S_PC0), _v2(F, T, S_QTS0), _v1(I, T, S_COUNTS), _v2(F, T, S_CLPOSE),
+        _v2(F, T, S_CLPAR), _v2(I, T, S_CLHIT), _v1(I, T, S_CLHITN), _v1(B, T, S_SSM),
     )  # fmt: skip
 
 
@@ -958,6 +996,418 @@ def _place_once(md, wk, pose, g):
         wk.placed[g] = True
 
 
+# -- point clouds and octomaps ------------------------------------------------------------
+#
+# A cloud is one obstacle row (kind O_CLOUD, its index in OF_PAR) whose elements --
+# spheres of the padded radius, or the octomap's boxes of the padded half edge, axis-
+# aligned in the cloud's frame -- sit in a dense grid (see collision/_cloud.py): per cell
+# a CSR range of element centres and the distance to the nearest occupied cell. A ball
+# is first bounded by one look-up (the cell's distance, or the distance to the centres'
+# box, less the elements' bounding radius), and only near the elements are the elements
+# of the cells it reaches visited. Cells along z are consecutive, so each (i, j) column
+# of cells is one range of elements.
+
+
+@njit(cache=True, inline="always")
+def _local(of, k, x0, x1, x2):
+    """A world point in obstacle k's frame (its inverse pose, OF_INV)."""
+    return (
+        of[k, 0] * x0 + of[k, 1] * x1 + of[k, 2] * x2 + of[k, 3],
+        of[k, 4] * x0 + of[k, 5] * x1 + of[k, 6] * x2 + of[k, 7],
+        of[k, 8] * x0 + of[k, 9] * x1 + of[k, 10] * x2 + of[k, 11],
+    )
+
+
+@njit(cache=True)
+def _cloud_bound(clf, cli, cld, c, x, y, z):
+    """A lower bound (m, >= 0) on the distance from the local point to every element
+    centre of cloud c: the distance to the centres' box; from the point's cell, the
+    distance to the nearest occupied cell, and the distance from the cell's centre to
+    the nearest element centre less the point's distance to that centre (``cld``
+    holds both per cell, (2 · cells,))."""
+    ox = max(clf[c, CLF_LO] - x, x - clf[c, CLF_HI], 0.0)
+    oy = max(clf[c, CLF_LO + 1] - y, y - clf[c, CLF_HI + 1], 0.0)
+    oz = max(clf[c, CLF_LO + 2] - z, z - clf[c, CLF_HI + 2], 0.0)
+    best = np.sqrt(ox * ox + oy * oy + oz * oz)
+    h, inv = clf[c, CLF_H], clf[c, CLF_INV]
+    fx = (x - clf[c, CLF_O]) * inv
+    fy = (y - clf[c, CLF_O + 1]) * inv
+    fz = (z - clf[c, CLF_O + 2]) * inv
+    nx, ny, nz = cli[c, CLI_NX], cli[c, CLI_NY], cli[c, CLI_NZ]
+    if fx >= 0.0 and fx < nx and fy >= 0.0 and fy < ny and fz >= 0.0 and fz < nz:
+        ix, iy, iz = int(fx), int(fy), int(fz)
+        cell = cli[c, CLI_DOFF] + 2 * ((ix * ny + iy) * nz + iz)
+        d = cld[cell]
+        if d > best:
+            best = d
+        ex = x - (clf[c, CLF_O] + (ix + 0.5) * h)
+        ey = y - (clf[c, CLF_O + 1] + (iy + 0.5) * h)
+        ez = z - (clf[c, CLF_O + 2] + (iz + 0.5) * h)
+        d = cld[cell + 1] - np.sqrt(ex * ex + ey * ey + ez * ez)
+        if d > best:
+            best = d
+    return best
+
+
+@njit(cache=True, inline="always")
+def _cell_range(o, inv, n, x, r):
+    """Cells [a, b] of an axis (n cells, origin o) that [x - r, x + r] meets; a > b: none."""
+    f0 = (x - r - o) * inv
+    f1 = (x + r - o) * inv
+    if not (f1 >= 0.0 and f0 < n):  # NaN: none
+        return 1, 0
+    return int(max(f0, 0.0)), int(min(f1, n - 1.0))
+
+
+@njit(cache=True, inline="always")
+def _element_gap(dx, dy, dz, d2, s, half, box):
+    """Gap between a ball of radius s and an element (sphere of radius half, or the
+    axis-aligned box of half edge half) whose centre is (dx, dy, dz) away."""
+    if box:
+        qx, qy, qz = abs(dx) - half, abs(dy) - half, abs(dz) - half
+        ox, oy, oz = max(qx, 0.0), max(qy, 0.0), max(qz, 0.0)
+        return np.sqrt(ox * ox + oy * oy + oz * oz) + min(max(qx, max(qy, qz)), 0.0) - s
+    return np.sqrt(d2) - s - half
+
+
+@njit(cache=True)
+def _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, reach, stop):
+    """The smallest gap between the local ball (x, y, z; s) and the elements of cloud c
+    whose centres lie within ``s + r_b + reach`` of it, or ``reach`` if smaller (the
+    other elements are farther: a lower bound on the ball's gap to the cloud). Returns
+    early once the gap is below ``stop``."""
+    rb, half = clf[c, CLF_RB], clf[c, CLF_HALF]
+    box = cli[c, CLI_KIND] == E_BOX
+    R = s + rb + reach
+    inv = clf[c, CLF_INV]
+    nx, ny, nz = cli[c, CLI_NX], cli[c, CLI_NY], cli[c, CLI_NZ]
+    i0, i1 = _cell_range(clf[c, CLF_O], inv, nx, x, R)
+    j0, j1 = _cell_range(clf[c, CLF_O + 1], inv, ny, y, R)
+    l0, l1 = _cell_range(clf[c, CLF_O + 2], inv, nz, z, R)
+    best = reach
+    if i0 > i1 or j0 > j1 or l0 > l1:
+        return best
+    coff = cli[c, CLI_COFF]
+    R2 = R * R
+    for i in range(i0, i1 + 1):
+        for j in range(j0, j1 + 1):
+            base = coff + (i * ny + j) * nz
+            for e in range(cls[base + l0], cls[base + l1 + 1]):
+                dx, dy, dz = x - cle[e, 0], y - cle[e, 1], z - cle[e, 2]
+                d2 = dx * dx + dy * dy + dz * dz
+                if d2 > R2:
+                    continue
+                d = _element_gap(dx, dy, dz, d2, s, half, box)
+                if d < best:
+                    best = d
+                    if best < stop:
+                        return best
+    return best
+
+
+@njit(cache=True)
+def _cloud_outer(starts, so, oc, of, clf, cli, cld, g, k, c):
+    """A lower bound on the gap between shape g's outer spheres and cloud row k (its
+    cloud c), one grid look-up per sphere (early out below FREE_MARGIN)."""
+    rb = clf[c, CLF_RB]
+    best = np.inf
+    for q in range(starts[0, g], starts[0, g + 1]):
+        x, y, z = _local(of, k, oc[q, 0], oc[q, 1], oc[q, 2])
+        b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - so[q, 3]
+        if b < best:
+            best = b
+            if best <= FREE_MARGIN:
+                return best
+    return best
+
+
+@njit(cache=True)
+def _cloud_inner_hit(starts, si, ic, of, clf, cli, cle, cls, cld, g, k, c):
+    """Whether an element of cloud c reaches more than HIT_MARGIN into an inner sphere
+    (or past a surface point) of shape g: a proven collision."""
+    rb = clf[c, CLF_RB]
+    for q in range(starts[1, g], starts[1, g + 1]):
+        x, y, z = _local(of, k, ic[q, 0], ic[q, 1], ic[q, 2])
+        s = si[q, 3]
+        if _cloud_bound(clf, cli, cld, c, x, y, z) - rb - s >= -HIT_MARGIN:
+            continue
+        if _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, 0.0, -HIT_MARGIN) < -HIT_MARGIN:
+            return True
+    return False
+
+
+@njit(cache=True)
+def _probe_hit(clf, cli, cle, cls, cld, c, x, y, z):
+    """Whether the local point (on a robot shape's surface) lies more than HIT_MARGIN
+    inside an element of cloud c."""
+    rb = clf[c, CLF_RB]
+    if _cloud_bound(clf, cli, cld, c, x, y, z) - rb >= -HIT_MARGIN:
+        return False
+    return _cloud_ball(clf, cli, cle, cls, c, x, y, z, 0.0, 0.0, -HIT_MARGIN) < -HIT_MARGIN
+
+
+@njit(cache=True, inline="always")
+def _xf(m, x, y, z):
+    """The flat 3x4 transform ``m`` applied to a point."""
+    return (
+        m[0] * x + m[1] * y + m[2] * z + m[3],
+        m[4] * x + m[5] * y + m[6] * z + m[7],
+        m[8] * x + m[9] * y + m[10] * z + m[11],
+    )
+
+
+@njit(cache=True)
+def _triangle_d2(px, py, pz, t, i):
+    """Squared distance from a point to the triangle ``t[i]`` (three vertices, flat),
+    by the closest point's Voronoi region (Ericson, Real-Time Collision Detection,
+    5.1.5)."""
+    ax, ay, az = t[i, 0], t[i, 1], t[i, 2]
+    abx, aby, abz = t[i, 3] - ax, t[i, 4] - ay, t[i, 5] - az
+    acx, acy, acz = t[i, 6] - ax, t[i, 7] - ay, t[i, 8] - az
+    apx, apy, apz = px - ax, py - ay, pz - az
+    d1 = abx * apx + aby * apy + abz * apz
+    d2 = acx * apx + acy * apy + acz * apz
+    if d1 <= 0.0 and d2 <= 0.0:
+        return apx * apx + apy * apy + apz * apz
+    bpx, bpy, bpz = px - t[i, 3], py - t[i, 4], pz - t[i, 5]
+    d3 = abx * bpx + aby * bpy + abz * bpz
+    d4 = acx * bpx + acy * bpy + acz * bpz
+    if d3 >= 0.0 and d4 <= d3:
+        return bpx * bpx + bpy * bpy + bpz * bpz
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+        v = d1 / (d1 - d3)
+        qx, qy, qz = apx - v * abx, apy - v * aby, apz - v * abz
+        return qx * qx + qy * qy + qz * qz
+    cpx, cpy, cpz = px - t[i, 6], py - t[i, 7], pz - t[i, 8]
+    d5 = abx * cpx + aby * cpy + abz * cpz
+    d6 = acx * cpx + acy * cpy + acz * cpz
+    if d6 >= 0.0 and d5 <= d6:
+        return cpx * cpx + cpy * cpy + cpz * cpz
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+        w = d2 / (d2 - d6)
+        qx, qy, qz = apx - w * acx, apy - w * acy, apz - w * acz
+        return qx * qx + qy * qy + qz * qz
+    va = d3 * d6 - d5 * d4
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
+        w = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        qx = bpx - w * (t[i, 6] - t[i, 3])
+        qy = bpy - w * (t[i, 7] - t[i, 4])
+        qz = bpz - w * (t[i, 8] - t[i, 5])
+        return qx * qx + qy * qy + qz * qz
+    den = 1.0 / (va + vb + vc)
+    v = vb * den
+    w = vc * den
+    qx = apx - abx * v - acx * w
+    qy = apy - aby * v - acy * w
+    qz = apz - abz * v - acz * w
+    return qx * qx + qy * qy + qz * qz
+
+
+@njit(cache=True)
+def _cloud_surface(
+    starts, so, oc, pose, ss, ssr, sm, smr, sp, spr, ssm, of, clf, cli, cle, cls, cld, pstart,
+    pk, pv, pvt, ppar, pcw, clpose, clpar, gw, gd, g, k, c, reach, hits, nhits,
+):  # fmt: skip
+    """Shape g against cloud row k through its surface cover: ``(status, gap)``.
+
+    Outer spheres, then middle spheres, the grid proves free skip the spheres
+    under them. The surface spheres left are bounded by the grid, then by the
+    exact gaps of the elements within ``reach`` of them, and their surface points
+    are tried for a hit (inside an element by more than HIT_MARGIN: HIT). Then,
+    for the surface spheres an element comes closer to than FREE_MARGIN (marked
+    in ``ssm``: surface rows, then middle rows), GJK between those elements and
+    the sphere's convex part: an element it cannot separate makes the pair
+    UNSURE and, with ``nhits[0] >= 0``, is listed in ``hits`` as (g, k, element)
+    for FCL. ``gap`` is a lower bound on the pair's gap (exact up to ``reach``)."""
+    rb, half = clf[c, CLF_RB], clf[c, CLF_HALF]
+    box = cli[c, CLI_KIND] == E_BOX
+    inv = clf[c, CLF_INV]
+    nx, ny, nz = cli[c, CLI_NX], cli[c, CLI_NY], cli[c, CLI_NZ]
+    coff = cli[c, CLI_COFF]
+    nss = ss.shape[0]
+    # shape frame -> cloud frame: of[k] (world -> cloud) after pose[g] (shape -> world)
+    m = clpose[1]  # scratch row
+    for a in range(3):
+        for b in range(4):
+            v = of[k, 4 * a] * pose[g, b] + of[k, 4 * a + 1] * pose[g, 4 + b]
+            v += of[k, 4 * a + 2] * pose[g, 8 + b]
+            if b == 3:
+                v += of[k, 4 * a + 3]
+            m[4 * a + b] = v
+    best = np.inf
+    marked = False
+    for q in range(starts[0, g], starts[0, g + 1]):
+        x, y, z = _local(of, k, oc[q, 0], oc[q, 1], oc[q, 2])
+        b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - so[q, 3]
+        if b > reach:  # (a gap wanted: below it, look closer)
+            best = min(best, b)
+            continue
+        for w in range(smr[q], smr[q + 1]):
+            ssm[nss + w] = False
+            x, y, z = _xf(m, sm[w, 0], sm[w, 1], sm[w, 2])
+            b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - sm[w, 3]
+            if b > reach:
+                best = min(best, b)
+                continue
+            for u in range(ssr[w], ssr[w + 1]):
+                ssm[u] = False
+                x, y, z = _xf(m, ss[u, 0], ss[u, 1], ss[u, 2])
+                s = ss[u, 3]
+                bu = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - s
+                if bu > reach:
+                    best = min(best, bu)
+                    continue
+                if ss[u, 8] > 0.5:  # its surface point, inside an element: a hit
+                    lx, ly, lz = _xf(m, ss[u, 5], ss[u, 6], ss[u, 7])
+                    if _probe_hit(clf, cli, cle, cls, cld, c, lx, ly, lz):
+                        return HIT, -HIT_MARGIN
+                gu = _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, reach, -np.inf)
+                if gu <= FREE_MARGIN:  # its gap comes from the second pass
+                    ssm[u] = True
+                    ssm[nss + w] = True
+                    marked = True
+                else:
+                    best = min(best, max(bu, gu))
+    if not marked:
+        return FREE, best
+    # GJK on the elements closer than FREE_MARGIN to a marked sphere
+    for a in range(3):  # an element's world pose: the cloud's rotation, its translation
+        for b in range(3):
+            clpose[0, 4 * a + b] = clf[c, CLF_ROT + 3 * a + b]
+    clpose[0, 12], clpose[0, 13], clpose[0, 14], clpose[0, 15] = 0.0, 0.0, 0.0, 1.0
+    clpar[0, 0] = half
+    clpar[0, 1] = half if box else 0.0
+    clpar[0, 2] = half if box else 0.0
+    ekind = P_BOX if box else P_SPHERE
+    mi = clpose[2]  # cloud frame -> shape frame: the inverse of m
+    for a in range(3):
+        for b in range(3):
+            mi[4 * a + b] = m[4 * b + a]
+        mi[4 * a + 3] = -(m[a] * m[3] + m[4 + a] * m[7] + m[8 + a] * m[11])
+    st = FREE
+    for q in range(starts[0, g], starts[0, g + 1]):
+        for w in range(smr[q], smr[q + 1]):
+            if not ssm[nss + w]:
+                continue
+            ssm[nss + w] = False
+            for u in range(ssr[w], ssr[w + 1]):
+                if not ssm[u]:
+                    continue
+                ssm[u] = False
+                x, y, z = _xf(m, ss[u, 0], ss[u, 1], ss[u, 2])
+                s = ss[u, 3]
+                R = s + rb + FREE_MARGIN
+                i0, i1 = _cell_range(clf[c, CLF_O], inv, nx, x, R)
+                j0, j1 = _cell_range(clf[c, CLF_O + 1], inv, ny, y, R)
+                l0, l1 = _cell_range(clf[c, CLF_O + 2], inv, nz, z, R)
+                part = pstart[g] + int(ss[u, 4])
+                R2 = R * R
+                gu = reach  # elements not visited are farther (see the first pass)
+                for i in range(i0, i1 + 1):
+                    for j in range(j0, j1 + 1):
+                        base = coff + (i * ny + j) * nz
+                        for e in range(cls[base + l0], cls[base + l1 + 1]):
+                            ex, ey, ez = cle[e, 0], cle[e, 1], cle[e, 2]
+                            dx, dy, dz = x - ex, y - ey, z - ez
+                            d2 = dx * dx + dy * dy + dz * dz
+                            if d2 > R2:
+                                continue
+                            ge = _element_gap(dx, dy, dz, d2, s, half, box)
+                            if ge > FREE_MARGIN:
+                                gu = min(gu, ge)
+                                continue
+                            if not box and spr[u + 1] > spr[u]:
+                                # a sphere against the mesh's triangles near it: exact
+                                px, py, pz = _xf(mi, ex, ey, ez)
+                                dmin = np.inf
+                                for t in range(spr[u], spr[u + 1]):
+                                    dmin = min(dmin, _triangle_d2(px, py, pz, sp, t))
+                                gt = np.sqrt(dmin) - half
+                                if gt < -HIT_MARGIN:
+                                    return HIT, -HIT_MARGIN
+                                gu = min(gu, max(ge, gt))
+                                if gt > FREE_MARGIN:
+                                    continue
+                                st = UNSURE
+                                n = nhits[0]
+                                if n < 0:
+                                    return st, min(best, gu)
+                                if n < CLHIT_CAP:
+                                    hits[n, 0], hits[n, 1], hits[n, 2] = g, k, e
+                                nhits[0] = n + 1
+                                continue
+                            wx = clf[c, CLF_ROT] * ex + clf[c, CLF_ROT + 1] * ey
+                            wx += clf[c, CLF_ROT + 2] * ez + clf[c, CLF_T]
+                            wy = clf[c, CLF_ROT + 3] * ex + clf[c, CLF_ROT + 4] * ey
+                            wy += clf[c, CLF_ROT + 5] * ez + clf[c, CLF_T + 1]
+                            wz = clf[c, CLF_ROT + 6] * ex + clf[c, CLF_ROT + 7] * ey
+                            wz += clf[c, CLF_ROT + 8] * ez + clf[c, CLF_T + 2]
+                            clpose[0, 3], clpose[0, 7], clpose[0, 11] = wx, wy, wz
+                            gp = separation_gap(
+                                pk[part], pvt, pv[part, 0], pv[part, 1], pose, g, ppar, part,
+                                ekind, 0, 0, clpose, 0, clpar, 0,
+                                (pcw[part, 0], pcw[part, 1], pcw[part, 2]), (wx, wy, wz),
+                                FREE_MARGIN, gw, gd, -1,
+                            )  # fmt: skip
+                            gu = min(gu, max(ge, gp))
+                            if gp > FREE_MARGIN:
+                                continue
+                            st = UNSURE
+                            n = nhits[0]
+                            if n < 0:
+                                return st, min(best, gu)
+                            if n < CLHIT_CAP:
+                                hits[n, 0], hits[n, 1], hits[n, 2] = g, k, e
+                            nhits[0] = n + 1
+                best = min(best, gu)
+    return st, best
+
+
+@njit(cache=True, inline="always")
+def _cloud_coarse(md, wk, g, k):
+    """Level 0 of (shape g, cloud row k): its bounding sphere against the grid."""
+    c = int(md.of[k, OF_PAR])
+    x, y, z = _local(md.of, k, wk.gc[g, 0], wk.gc[g, 1], wk.gc[g, 2])
+    b = _cloud_bound(md.clf, md.cli, md.cld, c, x, y, z)
+    return b - md.clf[c, CLF_RB] - md.gf[g, GF_BR]
+
+
+@njit(cache=True, inline="always")
+def _cloud_outer_gap(md, wk, g, k):
+    c = int(md.of[k, OF_PAR])
+    return _cloud_outer(md.starts, md.so, wk.oc, md.of, md.clf, md.cli, md.cld, g, k, c)
+
+
+@njit(cache=True, inline="always")
+def _cloud_surface_gap(md, wk, pose, g, k, reach, record):
+    """:func:`_cloud_surface` for (g, k): ``(status, gap)``; ``record``: list the
+    undecided elements (the list was reset by the caller's state)."""
+    c = int(md.of[k, OF_PAR])
+    reach = max(min(reach, 3.0 * md.clf[c, CLF_H]), 2.0 * FREE_MARGIN)
+    keep = wk.clhitn[0]
+    if not record:
+        wk.clhitn[0] = -1
+    st, gap = _cloud_surface(
+        md.starts, md.so, wk.oc, pose, md.ss, md.ssr, md.sm, md.smr, md.sp, md.spr, wk.ssm,
+        md.of, md.clf, md.cli, md.cle, md.cls, md.cld, md.pstart, md.pk, md.pv, md.pvt,
+        md.ppar, wk.pcw, wk.clpose, wk.clpar, wk.gw, wk.gd, g, k, c, reach, wk.clhit,
+        wk.clhitn,
+    )  # fmt: skip
+    if not record:
+        wk.clhitn[0] = keep
+    return st, gap
+
+
+@njit(cache=True, inline="always")
+def _cloud_hit(md, wk, g, k):
+    c = int(md.of[k, OF_PAR])
+    return _cloud_inner_hit(
+        md.starts, md.si, wk.ic, md.of, md.clf, md.cli, md.cle, md.cls, md.cld, g, k, c
+    )
+
+
 # -- self-pair gap tables ----------------------------------------------------------------
 #
 # A self pair whose gap moves with at most two group coordinates (the wrist against
@@ -1067,6 +1517,7 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
         full[gidx[k]] = q[k]
     forward_kinematics(full, md.ji, md.jf, wk.links, wk.tm)
     _pose_shapes(md, wk, pose)
+    wk.clhitn[0] = 0  # this state's undecided cloud elements (see _cloud_surface)
     st = FREE
     for g in range(G):
         for k in range(M):
@@ -1081,6 +1532,35 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
         gx, gy, gz = gc[g, 0], gc[g, 1], gc[g, 2]
         for k in range(M):
             if skip[g, k] or not wact[g, k]:
+                continue
+            if of[k, OF_KIND] == O_CLOUD:  # a point cloud or octomap: its grid
+                coarse = _cloud_coarse(md, wk, g, k)
+                if gaps:
+                    wgap[g, k] = coarse
+                    wlev[g, k] = 0
+                if coarse > FREE_MARGIN:
+                    continue
+                _place_once(md, wk, pose, g)
+                gap = max(coarse, _cloud_outer_gap(md, wk, g, k))
+                if gaps:
+                    wgap[g, k] = gap
+                    wlev[g, k] = 1
+                if gap > FREE_MARGIN:
+                    continue
+                if gi[g, 1] and _cloud_hit(md, wk, g, k):  # inner spheres, probes: cheap
+                    st = HIT
+                    break
+                cst, gp = _cloud_surface_gap(md, wk, pose, g, k, 2.0 * FREE_MARGIN, True)
+                if cst == HIT:
+                    st = HIT
+                    break
+                if gaps:  # a bound exact only to 2 FREE_MARGIN: the skip may refine it
+                    wgap[g, k] = max(gap, gp)
+                    wlev[g, k] = 1
+                if cst == FREE:
+                    continue
+                wc_row[g, k] = True
+                st = UNSURE
                 continue
             if gaps:
                 coarse = _sd(gx, gy, gz, of, k) - br
@@ -1219,7 +1699,16 @@ def _refine_skip(md, wk, pose, wact, pact, limit):
             if wlev[g, k] >= REFINE_LEVEL:
                 return best
             _place_once(md, wk, pose, g)
-            if wlev[g, k] == 0:
+            if md.of[k, OF_KIND] == O_CLOUD:  # the grid, as far as the next step needs
+                if wlev[g, k] == 0:
+                    wgap[g, k] = max(wgap[g, k], _cloud_outer_gap(md, wk, g, k))
+                    wlev[g, k] = 1
+                else:
+                    want = (second + 1) * dg[g] + 2.0 * FREE_MARGIN
+                    _, gp = _cloud_surface_gap(md, wk, pose, g, k, want, False)
+                    wgap[g, k] = max(wgap[g, k], gp)
+                    wlev[g, k] = 2
+            elif wlev[g, k] == 0:
                 wgap[g, k] = max(wgap[g, k], _outer_gap_obstacle(md, wk, g, k))
                 wlev[g, k] = 1
             else:
@@ -1535,11 +2024,19 @@ def clearance_bound(Q, F, I, B, out, wb, pb):
                 wb[s, g, k] = np.inf
                 if skip[g, k]:
                     continue
-                coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], of, k) - gf[g, GF_BR]
-                if coarse > 0.25:  # far: the coarse bound is good enough
-                    wb[s, g, k] = coarse
+                if of[k, OF_KIND] == O_CLOUD:
+                    coarse = _cloud_coarse(md, wk, g, k)
+                    if coarse > 0.25:
+                        wb[s, g, k] = coarse
+                    else:
+                        _, gp = _cloud_surface_gap(md, wk, pose, g, k, 0.05, False)
+                        wb[s, g, k] = max(coarse, gp)
                 else:
-                    wb[s, g, k] = _outer_gap_obstacle(md, wk, g, k)
+                    coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], of, k) - gf[g, GF_BR]
+                    if coarse > 0.25:  # far: the coarse bound is good enough
+                        wb[s, g, k] = coarse
+                    else:
+                        wb[s, g, k] = _outer_gap_obstacle(md, wk, g, k)
                 if wb[s, g, k] < best:
                     best = wb[s, g, k]
         for p in range(P):
