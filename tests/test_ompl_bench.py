@@ -205,10 +205,10 @@ def test_an_internal_error_in_one_benchmark_is_reported_and_the_rest_runs(monkey
 
     real = ompl_benchmark._run_benchmark
 
-    def buggy(scene, query, metric, *args):
+    def buggy(scene, query, metric, planners, **kw):
         if (query, metric) == ("across_seam", "naive"):
             raise KeyError("injected-bug")
-        return real(scene, query, metric, *args)
+        return real(scene, query, metric, planners, **kw)
 
     monkeypatch.setattr(ompl_benchmark, "_run_benchmark", buggy)
     log, db = tmp_path / "b.log", tmp_path / "b.db"
