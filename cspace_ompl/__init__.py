@@ -22,11 +22,14 @@ Heavy modules (OMPL, FCL, yourdfpy, matplotlib) are imported on first use:
 ``load_robot``, ``load_scene``, ``RobotChecker``, ``World``, ``Obstacle``, ``PointCloud``,
 ``OctoMap``, ``plan``, ``PoseGoal``, ``cartesian_path`` and the live scene's
 ``apply_planning_scene``, ``DiffReport``, ``WorldBusyError`` and ``self_filter`` are
-exported lazily. The component classes are ``CircleComponent``, ``SE2Component``...
+exported lazily. The input limits (file sizes, YAML nodes, time) are read with
+``get_limit`` and raised with ``set_limit(name, value)``. The component classes are
+``CircleComponent``, ``SE2Component``...
 """
 
 from __future__ import annotations
 
+from ._limits import get_limit, reset_limits, set_limit
 from ._quirks import QuirkWarning
 from .errors import (
     CliError,
@@ -93,6 +96,7 @@ __all__ = [
     "box",
     "cartesian_path",
     "circle",
+    "get_limit",
     "ik",
     "interval",
     "load_robot",
@@ -100,9 +104,11 @@ __all__ = [
     "plan",
     "plan_many",
     "planner_names",
+    "reset_limits",
     "se2",
     "se3",
     "self_filter",
+    "set_limit",
     "set_ompl_log",
     "so3",
     "torus",

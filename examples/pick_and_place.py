@@ -105,7 +105,7 @@ def hand_goal(at: np.ndarray, up: float = 0.0) -> co.PoseGoal:
     return co.PoseGoal("hand", xyz.tolist(), DOWN, orientation_tolerance=[0.01, 0.01, np.pi])
 
 
-def _record(checker, name, res, traj, t_plan, t_time, replans, rows, trajs):
+def _record(checker, name, res, traj, *, t_plan, t_time, replans, rows, trajs):
     """Re-check one timed segment against the world as it is now and add its row."""
     t0 = time.perf_counter()
     ok = validate_path(checker, res.path).valid and validate_path(checker, traj.q).valid
@@ -150,7 +150,7 @@ def _timed(*results):
     return out
 
 
-def pose_then_line(checker, names, q, pre_pose, move, args, rows, trajs):
+def pose_then_line(checker, names, q, pre_pose, move, *, args, rows, trajs):
     """A pose goal by OMPL, then a straight move of the hand (``approach_and_move``).
 
     The timing re-checks its curve more densely than the planner's 1 cm edge states
@@ -176,8 +176,28 @@ def pose_then_line(checker, names, q, pre_pose, move, args, rows, trajs):
         raise SystemExit(f"{names[0]}: no plan and line survived the timed re-check in 5 plans")
     (tp, sp), (tl, sl) = timed
     t_line = mixed.motion.total_time_s
-    _record(checker, names[0], mixed.approach, tp, t_all - t_line, sp, attempt, rows, trajs)
-    return _record(checker, names[1], mixed.motion, tl, t_line, sl, 0, rows, trajs)
+    _record(
+        checker,
+        names[0],
+        mixed.approach,
+        tp,
+        t_plan=t_all - t_line,
+        t_time=sp,
+        replans=attempt,
+        rows=rows,
+        trajs=trajs,
+    )
+    return _record(
+        checker,
+        names[1],
+        mixed.motion,
+        tl,
+        t_plan=t_line,
+        t_time=sl,
+        replans=0,
+        rows=rows,
+        trajs=trajs,
+    )
 
 
 def line(checker, name, q, move, rows, trajs):
@@ -192,7 +212,9 @@ def line(checker, name, q, move, rows, trajs):
     if timed is None:
         raise SystemExit(f"{name}: the timed straight move failed its re-check")
     ((traj, t_time),) = timed
-    return _record(checker, name, res, traj, t_line, t_time, 0, rows, trajs)
+    return _record(
+        checker, name, res, traj, t_plan=t_line, t_time=t_time, replans=0, rows=rows, trajs=trajs
+    )
 
 
 def run(args) -> list[dict]:
@@ -205,8 +227,16 @@ def run(args) -> list[dict]:
     trajs: list = []
     t_edit = {}
     down = Delta([0.0, 0.0, APPROACH])  # along the hand's z, which points down
-    q = pose_then_line(checker, ("pre-grasp", "approach"), READY,
-                       hand_goal(PICK, up=APPROACH), down, args, rows, trajs)  # fmt: skip
+    q = pose_then_line(
+        checker,
+        ("pre-grasp", "approach"),
+        READY,
+        hand_goal(PICK, up=APPROACH),
+        down,
+        args=args,
+        rows=rows,
+        trajs=trajs,
+    )
     t0 = time.perf_counter()
     checker.attach("part", "hand", q=q, touch_links=FINGERS)  # the gripper closes
     t_edit["attach"] = time.perf_counter() - t0
@@ -222,8 +252,16 @@ def run(args) -> list[dict]:
     print(f"sensed clutter: {len(cloud):,} points of radius {cloud.radius} m "
           f"({dropped} on the robot dropped)")  # fmt: skip
     # ---------------------------------------------------------------------------------
-    q = pose_then_line(checker, ("to shelf", "place"), q,
-                       hand_goal(PLACE, up=APPROACH), down, args, rows, trajs)  # fmt: skip
+    q = pose_then_line(
+        checker,
+        ("to shelf", "place"),
+        q,
+        hand_goal(PLACE, up=APPROACH),
+        down,
+        args=args,
+        rows=rows,
+        trajs=trajs,
+    )
     t0 = time.perf_counter()
     checker.detach("part", q=q)  # the gripper opens: the part stays on the shelf
     t_edit["detach"] = time.perf_counter() - t0

@@ -34,6 +34,7 @@ from .._checks import (
 )
 from .._quirks import warn_quirk
 from ..errors import CspaceError, InputError, SceneError
+from ..robot import JointType
 from ..robot._attached import derived_model
 from ..robot._group import fix_start_bounds
 from ._fields import Doc, join
@@ -73,7 +74,7 @@ def _held_values(model, state, group: set[str], file) -> dict:
             continue
         if n in model.dof_joints:
             fixed[n] = v
-        elif model.joint_by_name[n].type == "fixed" and model.joint_by_name[n].mimic is None:
+        elif (j := model.joint_by_name[n]).type == JointType.FIXED and j.mimic is None:
             ignored.append(n)
     for n, t in state.multi_dof.items():
         if n not in group and n in model.dof_joints:
@@ -107,7 +108,7 @@ def _group_config(
             v = values[comp.name]
             out.extend(np.atleast_1d(np.asarray(v, dtype=float)).tolist())
         else:
-            kind = "planar" if comp.n_coords == 3 else "floating"
+            kind = JointType.PLANAR if comp.n_coords == 3 else JointType.FLOATING
             out.extend(config_from_transform(kind, multi_dof[comp.name]))
     return np.array(out)
 
@@ -138,7 +139,7 @@ def _virtual_joint(spec_vj, srdf_obj, base_model, file):
 def _base_bounds(vj, workspace, states) -> dict | None:
     """Translation bounds of a planar/floating virtual joint: the workspace, widened to
     contain the transforms the states give it (held joints need not be planned)."""
-    if vj is None or vj["type"] == "fixed":
+    if vj is None or vj["type"] == JointType.FIXED:
         return None
     box = np.array(workspace if workspace is not None else DEFAULT_WORKSPACE, dtype=float)
     for st in states:
@@ -146,7 +147,7 @@ def _base_bounds(vj, workspace, states) -> dict | None:
         if t is not None:
             box[0] = np.minimum(box[0], t[:3, 3])
             box[1] = np.maximum(box[1], t[:3, 3])
-    n = 2 if vj["type"] == "planar" else 3
+    n = 2 if vj["type"] == JointType.PLANAR else 3
     return {vj["name"]: box[:, :n].T.tolist()}
 
 
@@ -234,7 +235,17 @@ def load_moveit_problem(
     q_start = _start(rdoc, start, srdf_obj, req, state, joints, spec)
     # constraint frames: fixed frames, objects and their subframes (attached ones move)
     named = _goal_frames(sdoc, rdoc, model, ps, state, frames)
-    q_goal, tol = _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints, named)
+    q_goal, tol = _goal(
+        rdoc,
+        req,
+        goal,
+        srdf_obj=srdf_obj,
+        full=full,
+        checker=checker,
+        state=state,
+        joints=joints,
+        named=named,
+    )
     if planner is None:
         planner = _request_planner(req)
     planner.scaling = req.scaling
@@ -386,7 +397,7 @@ def _group_joints(req, srdf_obj, full, rfile) -> list[str]:
         raise exc.relocate(file=rfile, element="group_name", kind=SceneError) from None
 
 
-def _goal(rdoc, req, goal, srdf_obj, full, checker, state, joints, named):
+def _goal(rdoc, req, goal, *, srdf_obj, full, checker, state, joints, named):
     """``(goal, tolerance)``: a group state by name, a pose goal (``_moveit_goals``),
     or the request's joint constraints."""
     from ._moveit_goals import goal_from_moveit
