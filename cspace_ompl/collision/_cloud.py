@@ -170,7 +170,8 @@ class CloudGrid:
 def voxel_downsample(points: np.ndarray, voxel: float) -> np.ndarray:
     """One point per occupied cube of edge ``voxel``: the centroid of its points
     (PCL's ``VoxelGrid``). Returns (K, 3), K <= N."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    voxel = _positive(voxel, "voxel", "voxel_downsample()")
+    pts = check_points(points, what="voxel_downsample(): points")
     if not len(pts):
         return pts.copy()
     key = np.floor(pts / voxel).astype(np.int64)
@@ -354,6 +355,13 @@ class OctoMap(_Elements):
     _element = E_BOX
 
     def __init__(self, name, data, pose=None, *, source=None) -> None:
+        from .._octomap_format import OctomapData
+
+        if not isinstance(data, OctomapData):
+            raise InputError(
+                f"OctoMap '{name}': data must be an OctomapData, not {type(data).__name__}",
+                hint="read the map with OctoMap.from_file(name, 'map.bt') (or read_octomap)",
+            )
         self.data = data
         cells = data.voxels()
         if not len(cells):

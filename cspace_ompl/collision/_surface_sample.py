@@ -127,8 +127,28 @@ def surface_points(obstacles, n: int, rng: np.random.Generator) -> np.ndarray:
     n : int
     rng : numpy.random.Generator
     """
-    obs = list(obstacles)
-    if not obs or n <= 0:
+    from .._checks import check_int
+    from ._obstacle import Obstacle
+
+    n = check_int(n, "surface_points(): n", lo=0)
+    if not isinstance(rng, np.random.Generator):
+        raise InputError(
+            f"surface_points(): rng must be a numpy Generator, not {type(rng).__name__}",
+            hint="pass numpy.random.default_rng(seed)",
+        )
+    if isinstance(obstacles, Obstacle):
+        obstacles = [obstacles]
+    try:
+        obs = list(obstacles)
+    except TypeError:
+        obs = [obstacles]
+    bad = [type(o).__name__ for o in obs if not isinstance(o, Obstacle)]
+    if bad:
+        raise InputError(
+            f"surface_points(): obstacles must be Obstacle objects, not {bad[0]}",
+            hint="pass world.obstacles or a list of Obstacle",
+        )
+    if not obs or n == 0:
         return np.zeros((0, 3))
     area = np.array([_areas(o) for o in obs], dtype=float)
     counts = rng.multinomial(int(n), area / area.sum())

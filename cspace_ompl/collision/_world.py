@@ -434,9 +434,13 @@ class World:
         return obj
 
     # -- checks of one row (point clouds have no single FCL object) -------------------
+    def _row_index(self, m, what: str) -> int:
+        """``m`` as a row of :attr:`objects` (an InputError names the valid range)."""
+        return check_int(m, f"{what}: obstacle row", lo=0, hi=len(self.objects) - 1)
+
     def cloud_shape(self, m: int):
         """Row ``m``'s :class:`~._cloud.CloudShape` (a point cloud or an octomap), or None."""
-        shape = self._mesh_shapes.get(m)
+        shape = self._mesh_shapes.get(self._row_index(m, "cloud_shape()"))
         return shape if isinstance(shape, CloudShape) else None
 
     def collides(self, m: int, obj, request, centres=None, radii=None) -> bool:
@@ -449,6 +453,8 @@ class World:
         """
         import fcl
 
+        m = self._row_index(m, "collides()")
+        _check_fcl_query(obj, request, fcl.CollisionRequest, "collides()")
         cloud = self.cloud_shape(m)
         if cloud is None:
             return bool(fcl.collide(obj, self.objects[m], request, fcl.CollisionResult()))
@@ -459,10 +465,28 @@ class World:
         ``radius``) to obstacle ``m`` (FCL's -1 or 0 when they touch)."""
         import fcl
 
+        m = self._row_index(m, "distance()")
+        _check_fcl_query(obj, request, fcl.DistanceRequest, "distance()")
         cloud = self.cloud_shape(m)
         if cloud is None or cloud.exact_geometry() is not None:
             return float(fcl.distance(obj, self.objects[m], request, fcl.DistanceResult()))
         return cloud.distance(obj, centre, radius, request)
+
+
+def _check_fcl_query(obj, request, request_type, what: str) -> None:
+    """``obj`` a placed FCL object and ``request`` an FCL request of ``request_type``."""
+    import fcl
+
+    if not isinstance(obj, fcl.CollisionObject):
+        raise InputError(
+            f"{what}: obj must be an fcl.CollisionObject, not {type(obj).__name__}",
+            hint="place the robot's shape as fcl.CollisionObject(geometry, transform)",
+        )
+    if not isinstance(request, request_type):
+        raise InputError(
+            f"{what}: request must be an fcl.{request_type.__name__}, not {type(request).__name__}",
+            hint=f"pass fcl.{request_type.__name__}()",
+        )
 
 
 class CloudRow:

@@ -134,6 +134,11 @@ def _as_items(queries: Iterable, checker) -> tuple[list[dict], list]:
     """Every query as a dict of plan() arguments (``start``, ``goal``, overrides), and
     the checker of each: ``checker``, or a scene Query's own scene's when it is None."""
     items, owners = [], []
+    if isinstance(queries, (str, bytes, Mapping)) or not isinstance(queries, Iterable):
+        raise InputError(
+            f"plan_many: queries must be a sequence of queries, not {type(queries).__name__}",
+            hint="give a list of (start, goal) pairs, scene Query objects or mappings",
+        )
     for i, q in enumerate(queries):
         owner = checker
         if isinstance(q, Mapping):

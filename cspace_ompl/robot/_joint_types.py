@@ -14,8 +14,13 @@ from __future__ import annotations
 __all__ = ["JOINT_TYPES", "JointType"]
 
 
-class JointType:
-    """Names of the joint types (plain strings) and the groups the code tests for."""
+class _JointTypeNames:
+    """Names of the joint types (plain strings) and the groups the code tests for.
+
+    One read-only instance, :data:`JointType`: a namespace, not a type to call.
+    """
+
+    __slots__ = ()
 
     FIXED = "fixed"
     REVOLUTE = "revolute"
@@ -35,6 +40,13 @@ class JointType:
     #: The types of an SRDF virtual joint.
     VIRTUAL = (FIXED, PLANAR, FLOATING)
 
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"JointType.{name} is read-only")
+
+
+#: The joint-type names: ``JointType.REVOLUTE`` ... and the groups ``ONE_DOF`` ...
+JointType = _JointTypeNames()
 
 #: Joint types and the number of freedoms each contributes.
 JOINT_TYPES = {
