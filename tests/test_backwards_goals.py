@@ -107,7 +107,7 @@ def test_cage_pose_goal_backwards_is_valid_and_meets_the_pose():
                        position_tolerance=1e-3, orientation_tolerance=0.01)  # fmt: skip
     ref = yourdfpy.URDF.load(model.file, build_scene_graph=True, load_meshes=False)
     res = None
-    for seed in (4, 5, 6):  # solved within seconds on most seeds
+    for seed in (4, 5, 6, 7, 8):  # solved within seconds on most seeds (more on a busy machine)
         res = co.plan(chk, q.start, goal, time=4.0, seed=seed)
         if res.solved:
             break

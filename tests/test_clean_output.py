@@ -14,6 +14,8 @@ import cspace_ompl as co
 spec = co.torus(2)
 for p in co.planner_names():
     r = co.plan(spec, [0.1, 0.0], [2 * np.pi - 0.1, 0.0], planner=p, seed=1, time=0.2)
+    if not r.solved:  # a busy machine (two CPU-bound jobs beside it): one longer try
+        r = co.plan(spec, [0.1, 0.0], [2 * np.pi - 0.1, 0.0], planner=p, seed=1, time=2.0)
     assert r.solved, p
 # an error raised inside a callback, and one raised by plan() after OMPL objects exist
 try:
