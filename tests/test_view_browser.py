@@ -402,6 +402,9 @@ def test_viewer_ghosts_colliding_stretches_step_and_joint_sliders(serve, shots):
     wrist.press("ArrowRight")  # one press: exactly 1°
     assert wait_until(lambda: v.q[6] == pytest.approx(np.radians(-179.0)))
     wrist.press("Home")
+    # the page and the server agree on -180° before the next key (a busy machine lags)
+    assert wait_until(lambda: v.q[6] == pytest.approx(-np.pi))
+    assert wait_until(lambda: wrist.get_attribute("aria-valuenow") == "-180")
     wrist.press("ArrowLeft")  # and round the other way
     assert wait_until(lambda: v.q[6] == pytest.approx(np.radians(179.0)))
     shoulder = thumb(tab, sliders["shoulder_yaw (°)"].handle)
