@@ -346,31 +346,134 @@ def module_name(path: str) -> str:
 # ---------------------------------------------------------------- extras (items 5, 6)
 
 
-def private_cross_imports(root: Path = PKG) -> list[tuple[str, int, str]]:
-    """``from ..other import _name`` where ``other`` is another top-level unit."""
+@dataclass(frozen=True)
+class CrossImport:
+    """One name imported by module ``importer`` from module ``source`` of another unit."""
+
+    path: str  # the importing file
+    line: int
+    importer: str  # dotted module names
+    source: str
+    name: str  # "" for ``import cspace_ompl.a._b``
+
+    def __str__(self) -> str:
+        what = f"{self.source}.{self.name}" if self.name else self.source
+        return f"{self.path}:{self.line} {what}"
+
+
+def _package_modules(root: Path) -> dict[str, tuple[Path, bool]]:
+    """Dotted module name -> (file, is a package) for the package at ``root``."""
+    out = {}
+    for f in py_files(root):
+        parts = list(f.relative_to(root.parent).with_suffix("").parts)
+        is_pkg = parts[-1] == "__init__"
+        if is_pkg:
+            parts = parts[:-1]
+        out[".".join(parts)] = (f, is_pkg)
+    return out
+
+
+def unit_of(module: str) -> str:
+    """A module's unit: its top-level subpackage, or the module itself at the root
+    (every base module is a unit of its own; the facade is ``""``)."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else ""
+
+
+def module_all(path: Path) -> set[str] | None:
+    """The names of a module's literal ``__all__`` (``None`` when it has none)."""
+    for node in _parse(path).body:
+        if isinstance(node, ast.Assign) and any(
+            isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets
+        ):
+            try:
+                return set(ast.literal_eval(node.value))
+            except ValueError:
+                return None
+    return None
+
+
+def cross_imports(root: Path = PKG) -> list[CrossImport]:
+    """Every name imported from a module of another unit (lazy imports included)."""
+    modules = _package_modules(root)
+    top = root.name
     out = []
-    for p in py_files(root):
-        parts = p.relative_to(root).with_suffix("").parts
-        unit = parts[0] if len(parts) > 1 else ""
-        pkg_depth = len(parts) - 1
-        for node in ast.walk(_parse(p)):
+    for mod, (path, is_pkg) in sorted(modules.items()):
+        pkg = mod if is_pkg else mod.rsplit(".", 1)[0]
+        for node in ast.walk(_parse(path)):
+            if isinstance(node, ast.Import):
+                for a in node.names:
+                    if a.name.split(".")[0] == top and unit_of(a.name) != unit_of(mod):
+                        out.append(CrossImport(rel(path), node.lineno, mod, a.name, ""))
+                continue
             if not isinstance(node, ast.ImportFrom):
                 continue
             if node.level:
-                up = node.level - 1
-                base = list(parts[:pkg_depth])[: max(pkg_depth - up, 0)]
-                target = base + (node.module.split(".") if node.module else [])
-            elif (node.module or "").startswith("cspace_ompl"):
-                target = node.module.split(".")[1:]
+                base = pkg.split(".")[: len(pkg.split(".")) - (node.level - 1)]
+                target = ".".join(base + ([node.module] if node.module else []))
             else:
-                continue
-            t_unit = target[0] if target else ""
-            if t_unit == unit or not target:
+                target = node.module or ""
+            if target.split(".")[0] != top:
                 continue
             for a in node.names:
-                if a.name.startswith("_") and not a.name.startswith("__"):
-                    out.append((rel(p), node.lineno, ".".join(target) + "." + a.name))
-    return sorted(out)
+                sub = f"{target}.{a.name}"
+                source, name = (sub, "") if sub in modules else (target, a.name)
+                if unit_of(source) != unit_of(mod):
+                    out.append(CrossImport(rel(path), node.lineno, mod, source, name))
+    return out
+
+
+def _is_private(part: str) -> bool:
+    return part.startswith("_") and not part.startswith("__")
+
+
+def private_cross_imports(root: Path = PKG) -> list[CrossImport]:
+    """Private names (``_x``, dunders aside) imported across units: a private function,
+    class or constant, or a private module of a subpackage taken as an object
+    (``from ..planning import _plan``). A base module (``cspace_ompl._limits``) is
+    a unit of its own and may be imported; its private names may not."""
+    out = []
+    for c in cross_imports(root):
+        inner = c.source.split(".")[2:]  # below the unit
+        if _is_private(c.name) or (not c.name and any(_is_private(p) for p in inner)):
+            out.append(c)
+    return out
+
+
+def past_init_imports(root: Path = PKG) -> list[tuple[CrossImport, str]]:
+    """Imports that reach past another subpackage's ``__init__`` against the rule.
+
+    A name from a private module of another subpackage (``from ..robot._model
+    import RobotModel``) is allowed only when the package does not export it (its
+    ``__init__``'s ``__all__``; then it is imported from the package) and the module
+    lists it in its own ``__all__`` (a module's ``__all__`` is its documented
+    interface to the rest of the library). Public modules (``bench.compare``) and
+    base modules are the package's API and are not counted. Private names are
+    :func:`private_cross_imports`' and are not counted twice.
+    """
+    modules = _package_modules(root)
+    exports = {m: module_all(p) or set() for m, (p, is_pkg) in modules.items() if is_pkg}
+    out = []
+    for c in cross_imports(root):
+        inner = c.source.split(".")[2:]
+        if not c.name or _is_private(c.name) or not any(_is_private(p) for p in inner):
+            continue
+        package = ".".join(c.source.split(".")[:2])
+        if c.name in exports.get(package, set()):
+            out.append((c, f"exported by {package}: import it from there"))
+        elif c.name not in (module_all(modules[c.source][0]) or set()):
+            out.append((c, f"not in {c.source}.__all__"))
+    return out
+
+
+def deep_imports(root: Path = PKG) -> list[CrossImport]:
+    """Every name imported from a private module of another subpackage (the count of
+    imports that reach past an ``__init__``, allowed ones included)."""
+    return [
+        c
+        for c in cross_imports(root)
+        if any(_is_private(p) for p in c.source.split(".")[2:])
+    ]
 
 
 def wide_signatures(root: Path = PKG, limit: int = 7) -> list[tuple[str, int, str, int]]:
@@ -462,12 +565,20 @@ def report(run_mypy: bool = True, details: bool = False) -> str:
     lines.extend(f"    {f}" for f in cx)
 
     pci = private_cross_imports()
+    deep = deep_imports()
+    bad = past_init_imports()
     ws = wide_signatures()
     say("")
-    say("extra (items 5, 6): private names imported across top-level units; "
-        "non-kernel functions with > 7 positional parameters")  # fmt: skip
-    say(f"  private cross imports: {len(pci)}    wide positional signatures: {len(ws)}")
-    detail(f"{f}:{n} {w}" for f, n, w in pci)
+    say("item 5: private names imported across units; names from another subpackage's "
+        "private module: all / against the rule (exported by the package, or not in "
+        "the module's __all__); target 0 and 0")  # fmt: skip
+    say(f"  private cross imports: {len(pci)}    past an __init__: {len(deep)} names in "
+        f"{len({(c.path, c.line) for c in deep})} statements, against the rule: {len(bad)}")  # fmt: skip
+    detail(str(c) for c in pci)
+    detail(f"{c}: {why}" for c, why in bad)
+    say("")
+    say("item 6: non-kernel functions with > 7 positional parameters")
+    say(f"  wide positional signatures: {len(ws)}")
     detail(f"{f}:{n} {w} ({k})" for f, n, w, k in ws)
     return "\n".join(lines)
 
