@@ -40,7 +40,7 @@ import sys
 
 from .errors import InputError
 
-__all__ = ["guard_namespace"]
+__all__ = ["guard_function", "guard_namespace"]
 
 _MARK = "__cspace_guarded__"
 _PACKAGE = __name__.split(".")[0]
@@ -90,7 +90,7 @@ def _shown_signature(fn) -> str:
     return str(sig.replace(parameters=params, return_annotation=sig.empty))
 
 
-def _guard_function(fn, name: str, depth: int = 1):
+def guard_function(fn, name: str, depth: int = 1):
     """``fn`` behind a facade that converts only a call that does not fit its signature.
 
     ``depth`` is how many frames up the user's call is (1: the facade's caller).
@@ -119,7 +119,7 @@ def _guard_constructor(cls: type) -> None:
         return
     if getattr(init, _MARK, False):
         return
-    cls.__init__ = _guard_function(init, cls.__name__)
+    cls.__init__ = guard_function(init, cls.__name__)
 
 
 def guard_namespace(namespace: dict, names) -> None:
@@ -134,7 +134,7 @@ def guard_namespace(namespace: dict, names) -> None:
         if isinstance(obj, type):
             _guard_constructor(obj)
         elif inspect.isfunction(obj) and not getattr(obj, _MARK, False):
-            guarded = _guard_function(obj, name)
+            guarded = guard_function(obj, name)
             guarded.__module__ = namespace.get("__name__", obj.__module__)
             guarded.__qualname__ = name
             namespace[name] = guarded

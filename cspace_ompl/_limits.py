@@ -53,7 +53,7 @@ import os
 
 from .errors import InputError
 
-__all__ = ["DEFAULTS", "RANGES", "get_limit", "reset_limits", "set_limit"]
+__all__ = ["DEFAULTS", "RANGES", "get_limit", "limit_overrides", "reset_limits", "set_limit"]
 
 #: Default value of every limit (see the module docstring for meanings).
 DEFAULTS: dict[str, float] = {
@@ -208,6 +208,11 @@ def set_limit_from_text(text: str) -> None:
     if not sep:
         raise InputError(f"--limit {text!r} is not NAME=VALUE", hint="e.g. --limit max_mesh_mb=200")
     set_limit(name.strip(), value.strip())
+
+
+def limit_overrides() -> dict[str, float]:
+    """A copy of the overrides made with :func:`set_limit` (what a worker process is given)."""
+    return dict(_OVERRIDES)
 
 
 def reset_limits() -> None:

@@ -15,7 +15,7 @@ import yaml
 
 from ._limits import get_int_limit, limit_hint
 
-__all__ = ["BoundedLoader", "YamlLimitError"]
+__all__ = ["MERGE_TAG", "BoundedLoader", "YamlLimitError"]
 
 
 class YamlLimitError(yaml.MarkedYAMLError):
@@ -41,7 +41,7 @@ _FLOAT_12 = re.compile(
 _INT_12 = re.compile(r"^(?:[-+]?[0-9][0-9_]*|0o[0-7_]+|0x[0-9a-fA-F_]+|0b[01_]+)$")
 _FLOAT_TAG = "tag:yaml.org,2002:float"
 _INT_TAG = "tag:yaml.org,2002:int"
-_MERGE_TAG = "tag:yaml.org,2002:merge"
+MERGE_TAG = "tag:yaml.org,2002:merge"
 
 
 class BoundedLoader(yaml.SafeLoader):
@@ -120,7 +120,7 @@ class BoundedLoader(yaml.SafeLoader):
         if isinstance(node, yaml.MappingNode):
             seen: dict[Any, int] = {}
             for key_node, _ in node.value:
-                if key_node.tag == _MERGE_TAG:
+                if key_node.tag == MERGE_TAG:
                     continue
                 try:
                     key = self.construct_object(key_node, deep=True)

@@ -33,7 +33,7 @@ from typing import Any
 import yaml
 from yaml.nodes import ScalarNode
 
-from ._yaml_rules import _MERGE_TAG, BoundedLoader, YamlLimitError
+from ._yaml_rules import MERGE_TAG, BoundedLoader, YamlLimitError
 
 __all__ = ["stream_load"]
 
@@ -301,7 +301,7 @@ def _scalar(rules: _Rules, event, stack: list[_Frame]):
             return memo[text]
     if tag is None or tag == "!":
         tag = rules.resolve(ScalarNode, text, event.implicit)
-    if tag == _MERGE_TAG and stack and stack[-1].kind == "map" and stack[-1].key is _NO_KEY:
+    if tag == MERGE_TAG and stack and stack[-1].kind == "map" and stack[-1].key is _NO_KEY:
         return _Merge()
     constructor = rules.yaml_constructors.get(tag)
     if constructor is None:
@@ -318,7 +318,7 @@ def _scalar(rules: _Rules, event, stack: list[_Frame]):
             value = strings[value]
         elif len(strings) < _MEMO_MAX:
             strings[value] = value
-    if plain and tag != _MERGE_TAG and len(rules._memo) < _MEMO_MAX:
+    if plain and tag != MERGE_TAG and len(rules._memo) < _MEMO_MAX:
         rules._memo[text] = value  # str, bool, None or a timestamp: immutable
     return value
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .spaces._spec import Spec
-from .topology._circle import wrap
+from .spaces import Spec
+from .topology import wrap
 
 __all__ = ["assert_angle_equal", "assert_config_equal", "assert_quaternion_equal", "config_error"]
 
@@ -73,8 +73,7 @@ def trajectory_rates(traj) -> np.ndarray:
     SE(3) or SO(3) quaternion pair gives the body angular velocity
     ``Log(q_k⁻¹ q_{k+1}) / Δt``. Shape (n − 1, m), in ``traj.coords`` order.
     """
-    from .planning._timing import _log_quat
-    from .topology._so3 import _relative
+    from .topology._so3 import quaternion_log, relative_rotation
 
     dt = np.diff(traj.t)[:, None]
     out = []
@@ -83,8 +82,8 @@ def trajectory_rates(traj) -> np.ndarray:
         qs = comp.quaternion_slice
         if qs is not None:  # translation (if any) then the body angular velocity
             out.append(np.diff(q[:, : qs.start], axis=0) / dt)
-            rel = _relative(q[:-1, qs], q[1:, qs])
-            out.append(_log_quat(rel) / dt)
+            rel = relative_rotation(q[:-1, qs], q[1:, qs])
+            out.append(quaternion_log(rel) / dt)
         else:
             out.append(np.diff(q, axis=0) / dt)
     return np.concatenate(out, axis=1)

@@ -469,11 +469,7 @@ def past_init_imports(root: Path = PKG) -> list[tuple[CrossImport, str]]:
 def deep_imports(root: Path = PKG) -> list[CrossImport]:
     """Every name imported from a private module of another subpackage (the count of
     imports that reach past an ``__init__``, allowed ones included)."""
-    return [
-        c
-        for c in cross_imports(root)
-        if any(_is_private(p) for p in c.source.split(".")[2:])
-    ]
+    return [c for c in cross_imports(root) if any(_is_private(p) for p in c.source.split(".")[2:])]
 
 
 def wide_signatures(root: Path = PKG, limit: int = 7) -> list[tuple[str, int, str, int]]:
@@ -572,8 +568,9 @@ def report(run_mypy: bool = True, details: bool = False) -> str:
     say("item 5: private names imported across units; names from another subpackage's "
         "private module: all / against the rule (exported by the package, or not in "
         "the module's __all__); target 0 and 0")  # fmt: skip
+    stmts = len({(c.path, c.line) for c in deep})
     say(f"  private cross imports: {len(pci)}    past an __init__: {len(deep)} names in "
-        f"{len({(c.path, c.line) for c in deep})} statements, against the rule: {len(bad)}")  # fmt: skip
+        f"{stmts} statements, against the rule: {len(bad)}")  # fmt: skip
     detail(str(c) for c in pci)
     detail(f"{c}: {why}" for c, why in bad)
     say("")

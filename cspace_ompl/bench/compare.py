@@ -195,7 +195,8 @@ def _warm_up(scene) -> None:
     """Pay one-off costs before any run is timed: OMPL's import and the checker's
     first calls (compiled kernels are loaded on first use, about 0.5 s)."""
     from .. import _ompl  # noqa: F401
-    from ..planning import _callbacks  # noqa: F401
+    from ..planning import plan  # noqa: F401  (the planning modules)
+    from ..planning._callbacks import make_callbacks  # noqa: F401  (OMPL, the callbacks)
 
     if not scene.queries:
         return

@@ -17,9 +17,9 @@ from collections.abc import Iterable
 
 import numpy as np
 
-from ..collision._shapes import fcl_transform, load_mesh, shape_from_primitive
-from ..collision._world import World
-from ..robot._model import RobotModel
+from ..collision import World, load_mesh, shape_from_primitive
+from ..collision._shapes import fcl_transform
+from ..robot import RobotModel
 from ..topology import matrix_from_quaternion
 
 __all__ = ["NaiveChecker"]
@@ -59,7 +59,7 @@ class NaiveChecker:
         import fcl
         import yourdfpy
 
-        from ..robot._resources import resolve_resource
+        from ..robot import resolve_resource
 
         self.model = model
         self.world = world

@@ -295,7 +295,7 @@ def _planning(problems, plan_time, plan_seeds):
     Returns the planning figures and one row per problem and seed.
     """
     from .. import plan
-    from ..scene._validate import validate_path
+    from ..scene import validate_path
 
     fast_times, naive_times, fast_ok, naive_ok, per_problem = [], [], [], [], []
     fast_cpu = []  # CPU seconds of each fast plan: the other sessions' load moves it less
@@ -382,7 +382,7 @@ def _compiled_comparison(problems, plan_time, plan_seeds, planner="CompiledRRTCo
     re-checked with ``validate``: ``({plan_median_ms_compiled, plan_median_cpu_ms_compiled,
     success_rate_compiled, invalid_paths_compiled}, rows)``."""
     from .. import plan
-    from ..scene._validate import validate_path
+    from ..scene import validate_path
 
     _log(f"perf: planning with {planner} for comparison")
     times, cpu, oks, rows, invalid = [], [], [], [], 0
@@ -423,8 +423,7 @@ def _moveit_set(plan_time, plan_seeds, folder: Path = MOVEIT_SET) -> dict:
 
     from .. import plan
     from .._quirks import QuirkWarning
-    from ..scene import ModelCache, load_moveit_problem
-    from ..scene._validate import validate_path
+    from ..scene import ModelCache, load_moveit_problem, validate_path
     from .naive import NaiveChecker
 
     names = sorted(p.name.removesuffix(".scene.yaml") for p in folder.glob("*.scene.yaml"))

@@ -85,7 +85,7 @@ def _query(p):
 
 def _portfolio(problems, plan_time, plan_seeds, per_problem) -> dict:
     from .. import plan
-    from ..scene._validate import validate_path
+    from ..scene import validate_path
 
     _log("perf: portfolio=2 (first wins), starting the worker pool")
     rows, startups, invalid = [], [], 0

@@ -35,6 +35,9 @@ __all__ = [
     "cspace_occupancy",
     "figure_boxplots",
     "figure_torus_paths",
+    "fmt_ci",
+    "fmt_num",
+    "fmt_pct",
     "markdown_report",
     "torus_problem",
     "write_report",
@@ -46,7 +49,9 @@ GRID_RESOLUTION = 180
 _METRIC_COLORS = {"wrapped": "#1f4e79", "naive": "#d35400"}
 
 
-def _fmt(x, digits: int = 3) -> str:
+def fmt_num(x, digits: int = 3) -> str:
+    """A table cell of a number: ``–`` for none or non-finite, yes/no, ints as they are,
+    ``digits`` decimals below 100 and none above."""
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "–"
     if isinstance(x, bool):
@@ -56,11 +61,13 @@ def _fmt(x, digits: int = 3) -> str:
     return f"{x:.0f}" if abs(x) >= 100 else f"{x:.{digits}f}"
 
 
-def _pct(x) -> str:
+def fmt_pct(x) -> str:
+    """A table cell of a share in [0, 1] as a whole percentage (``–`` for none)."""
     return "–" if x is None else f"{100 * x:.0f}%"
 
 
-def _ci(ci) -> str:
+def fmt_ci(ci) -> str:
+    """A table cell of a confidence interval ``(lo, hi)``: ``[0.91, 1.07]`` (``–`` for none)."""
     return "–" if not ci else f"[{ci[0]:.2f}, {ci[1]:.2f}]"
 
 
@@ -329,10 +336,11 @@ def markdown_report(payload: Mapping, figures: Sequence[tuple[str, str]] = ()) -
     ]
     for r in payload["ratios"]:
         lines.append(
-            f"| {r['planner']} | {_fmt(r['length_ratio'], 2)} | {_ci(r['length_ratio_ci'])} "
-            f"| {r['length_pairs']} | {_fmt(r['time_ratio'], 2)} | {_ci(r['time_ratio_ci'])} "
-            f"| {r['time_pairs']} | {_fmt(r.get('duration_ratio'), 2)} "
-            f"| {_ci(r.get('duration_ratio_ci'))} | {r.get('duration_pairs', 0)} |"
+            f"| {r['planner']} | {fmt_num(r['length_ratio'], 2)} "
+            f"| {fmt_ci(r['length_ratio_ci'])} | {r['length_pairs']} "
+            f"| {fmt_num(r['time_ratio'], 2)} | {fmt_ci(r['time_ratio_ci'])} "
+            f"| {r['time_pairs']} | {fmt_num(r.get('duration_ratio'), 2)} "
+            f"| {fmt_ci(r.get('duration_ratio_ci'))} | {r.get('duration_pairs', 0)} |"
         )
     lines += [
         "",
@@ -345,12 +353,12 @@ def markdown_report(payload: Mapping, figures: Sequence[tuple[str, str]] = ()) -
     ]
     for r in payload["summary"]:
         lines.append(
-            f"| {r['planner']} | {r['metric']} | {r['runs']} | {_pct(r['success_rate'])} "
-            f"| {_fmt(r['length_median'])} | {_fmt(r['length_iqr'])} "
-            f"| {_fmt(r['time_median_s'])} | {_fmt(r['time_p95_s'])} "
-            f"| {_fmt(r.get('duration_median_s'))} | {r.get('untimed', 0)} "
-            f"| {_pct(r['long_way_share'])} | {_fmt(r['validity_checks_median'], 0)} "
-            f"| {_fmt(r['motion_checks_median'], 0)} |"
+            f"| {r['planner']} | {r['metric']} | {r['runs']} | {fmt_pct(r['success_rate'])} "
+            f"| {fmt_num(r['length_median'])} | {fmt_num(r['length_iqr'])} "
+            f"| {fmt_num(r['time_median_s'])} | {fmt_num(r['time_p95_s'])} "
+            f"| {fmt_num(r.get('duration_median_s'))} | {r.get('untimed', 0)} "
+            f"| {fmt_pct(r['long_way_share'])} | {fmt_num(r['validity_checks_median'], 0)} "
+            f"| {fmt_num(r['motion_checks_median'], 0)} |"
         )
     lines += [
         "",
@@ -363,9 +371,9 @@ def markdown_report(payload: Mapping, figures: Sequence[tuple[str, str]] = ()) -
     for r in summarize(rows, by=("scene", "query", "planner", "metric")):
         lines.append(
             f"| {r['scene']} / {r['query']} | {r['planner']} | {r['metric']} "
-            f"| {_pct(r['success_rate'])} | {_fmt(r['length_median'])} "
-            f"| {_fmt(r['time_median_s'])} | {_fmt(r['duration_median_s'])} "
-            f"| {_pct(r['long_way_share'])} |"
+            f"| {fmt_pct(r['success_rate'])} | {fmt_num(r['length_median'])} "
+            f"| {fmt_num(r['time_median_s'])} | {fmt_num(r['duration_median_s'])} "
+            f"| {fmt_pct(r['long_way_share'])} |"
         )
     untimed = [r for r in rows if r.get("duration_error")]
     if untimed:

@@ -29,8 +29,8 @@ import numpy as np
 
 from .._ranges import check_step
 from ..errors import InputError
-from ..ik._solve import IkSolver
-from ..ik._target import AXES, PoseTarget
+from ..ik import IkSolver, PoseTarget
+from ..ik._target import AXES
 from ._checks import absolute_jump, first_colliding_edge, relative_jump
 from ._line import CartesianLine
 from ._result import CartesianResult
@@ -69,8 +69,7 @@ def _solver(checker, target: PoseTarget) -> IkSolver:
 
 def _as_checker(robot):
     from ..collision import RobotChecker
-    from ..robot._group import JointGroup
-    from ..robot._model import RobotModel
+    from ..robot import JointGroup, RobotModel
 
     if isinstance(robot, RobotModel):
         return RobotChecker(robot)

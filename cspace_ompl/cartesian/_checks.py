@@ -20,8 +20,8 @@ import math
 
 import numpy as np
 
-from ..spaces._components import CircleComponent, IntervalComponent
-from ..topology._circle import signed_arc
+from ..spaces import CircleComponent, IntervalComponent
+from ..topology import signed_arc
 
 __all__ = ["absolute_jump", "first_colliding_edge", "joint_steps", "relative_jump"]
 

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ..planning._result import PlanResult
+from ..planning import PlanResult
 from ._line import CartesianLine, so3_log
 
 __all__ = ["STOP_REASONS", "CartesianResult", "pose_gap"]

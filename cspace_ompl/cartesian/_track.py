@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..topology._circle import signed_arc
+from ..topology import signed_arc
 from ._line import CartesianLine
 
 __all__ = ["Track", "Tracker"]

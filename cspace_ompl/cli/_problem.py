@@ -91,11 +91,11 @@ def moveit_options(args, cache) -> dict:
 
 def load_problem(problem: str, args, cache):
     """A Scene from a scene file or a ``SCENE.yaml:REQUEST.yaml`` MoveIt pair."""
-    from ..scene._scene import load_scene
+    from ..scene import load_scene
 
     pair = moveit_pair(problem, args)
     if pair is not None:
-        from ..scene._moveit_problem import load_moveit_problem
+        from ..scene import load_moveit_problem
 
         scene = load_moveit_problem(*pair, **moveit_options(args, cache))
     else:
@@ -108,7 +108,7 @@ def load_problem(problem: str, args, cache):
     if getattr(args, "motion", "discrete") == "exact":
         scene.checker.motion = "exact"
     for diff in getattr(args, "scene_diff", None) or ():
-        from ..scene._moveit_diff import apply_planning_scene
+        from ..scene import apply_planning_scene
 
         apply_planning_scene(scene, diff)
     for cloud in _clouds(args):

@@ -445,20 +445,20 @@ def _table(head, body) -> list[str]:
 
 
 def _print_compare(payload: dict) -> None:
-    from ..bench.report import _ci, _fmt, _pct
+    from ..bench.report import fmt_ci, fmt_num, fmt_pct
 
     body = [
         (
             s["planner"],
             s["metric"],
             str(s["runs"]),
-            _pct(s["success_rate"]),
-            _fmt(s["length_median"]),
-            _fmt(s["length_iqr"]),
-            _fmt(s["time_median_s"]),
-            _fmt(s["time_p95_s"]),
-            _pct(s["long_way_share"]),
-            _fmt(s.get("duration_median_s")),
+            fmt_pct(s["success_rate"]),
+            fmt_num(s["length_median"]),
+            fmt_num(s["length_iqr"]),
+            fmt_num(s["time_median_s"]),
+            fmt_num(s["time_p95_s"]),
+            fmt_pct(s["long_way_share"]),
+            fmt_num(s.get("duration_median_s")),
         )
         for s in payload["summary"]
     ]
@@ -469,12 +469,12 @@ def _print_compare(payload: dict) -> None:
     body = [
         (
             r["planner"],
-            _fmt(r["length_ratio"], 2),
-            _ci(r["length_ratio_ci"]),
-            _fmt(r["time_ratio"], 2),
-            _ci(r["time_ratio_ci"]),
-            _fmt(r.get("duration_ratio"), 2),
-            _ci(r.get("duration_ratio_ci")),
+            fmt_num(r["length_ratio"], 2),
+            fmt_ci(r["length_ratio_ci"]),
+            fmt_num(r["time_ratio"], 2),
+            fmt_ci(r["time_ratio_ci"]),
+            fmt_num(r.get("duration_ratio"), 2),
+            fmt_ci(r.get("duration_ratio_ci")),
         )
         for r in payload["ratios"]
     ]

@@ -132,7 +132,7 @@ def _print_table(rows: list) -> None:
 
 
 def run_cartesian(args) -> int:
-    from ..scene._model import ModelCache
+    from ..scene import ModelCache
     from ..scene._run import cartesian_row
     from .retime import check_timing_flags, timed, trajectory_summary
 

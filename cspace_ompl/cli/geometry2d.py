@@ -119,9 +119,13 @@ def run_cobs(args: argparse.Namespace) -> int:
     """``cspace-ompl cobs``: compute, summarise and optionally save an arm C-space map."""
     import numpy as np
 
-    from ..geometry2d._arm_grid import CircleObstacle, arm_cspace_grid
-    from ..geometry2d._components import torus_components, torus_grid_path
-    from ..geometry2d._polygon import polygon_from_json
+    from ..geometry2d import (
+        CircleObstacle,
+        arm_cspace_grid,
+        polygon_from_json,
+        torus_components,
+        torus_grid_path,
+    )
 
     lengths_text = args.lengths or _DEFAULT_LENGTHS.get(args.arm)
     if lengths_text is None:
@@ -207,8 +211,7 @@ def run_minkowski(args: argparse.Namespace) -> int:
     """``cspace-ompl minkowski``: the sum of two polygon files."""
     import json
 
-    from ..geometry2d._minkowski import minkowski_sum, negated_polygon
-    from ..geometry2d._polygon import polygon_from_json, signed_area
+    from ..geometry2d import minkowski_sum, negated_polygon, polygon_from_json, signed_area
 
     _check_writable(args.png, "--png")
     a = polygon_from_json(args.a)
@@ -244,8 +247,7 @@ def run_minkowski(args: argparse.Namespace) -> int:
 
 def run_slices(args: argparse.Namespace) -> int:
     """``cspace-ompl slices``: SE(2) C-obstacle slices of a polygon robot."""
-    from ..geometry2d._cobstacles import cobstacle_slices
-    from ..geometry2d._polygon import polygon_from_json
+    from ..geometry2d import cobstacle_slices, polygon_from_json
 
     k = _int(args.k, "--k")
     resolution = _int(args.resolution, "--resolution")

@@ -54,7 +54,7 @@ def add_ik_command(sub) -> None:
 
 def run_ik(args: argparse.Namespace) -> int:
     from ..errors import CliError
-    from ..ik._solve import ik
+    from ..ik import ik
     from ..robot import load_robot
 
     tol = args.orientation_tolerance

@@ -57,7 +57,8 @@ def add_trajectory_args(p: argparse.ArgumentParser, flag: bool = True) -> None:
 
 
 def _limits(args, scene) -> list:
-    from ..planning._limits import limits_from_pairs, read_joint_limits
+    from ..planning import read_joint_limits
+    from ..planning._limits import limits_from_pairs
 
     out = []
     if getattr(scene.planner, "trajectory", None) is not None:
@@ -172,8 +173,7 @@ def _row_metric(path: str, query: str | None) -> str:
 
 def run_retime(args) -> int:
     from ..planning._trajectory_io import check_output
-    from ..scene._scene import ModelCache
-    from ..scene._validate import path_from_json
+    from ..scene import ModelCache, path_from_json
     from ._problem import load_problem
 
     check_timing_flags(args)

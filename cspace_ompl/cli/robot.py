@@ -218,11 +218,13 @@ def run_info(args: argparse.Namespace) -> int:
 def run_srdf(args: argparse.Namespace) -> int:
     """Write ``<disable_collisions>`` with MoveIt's reasons, found by sampling."""
 
-    from ..collision._acm_tool import _check_samples, _ProgressBar, sample_collision_pairs
+    from .._progress import ProgressBar
+    from ..collision import sample_collision_pairs
+    from ..collision._acm_tool import check_samples
     from ..errors import InputError
 
     try:
-        _check_samples(args.samples, "--samples")
+        check_samples(args.samples, "--samples")
     except InputError as exc:  # a usage error of this command: exit 2, before any work
         raise CliError(exc.message, hint=exc.hint) from None
     model = _model(args, hold_free=True)
@@ -233,7 +235,7 @@ def run_srdf(args: argparse.Namespace) -> int:
             file=model.file,
             hint=_bounds_hint(_unbounded_kinds(model)),
         )
-    bar = _ProgressBar(f"sampling {model.name}")
+    bar = ProgressBar(f"sampling {model.name}")
     stats = sample_collision_pairs(
         model, args.samples, rng_from_seed(check_seed(args.seed, "--seed", CliError)), progress=bar
     )

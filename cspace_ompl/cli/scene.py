@@ -157,8 +157,8 @@ def _print_table(rows: list) -> None:
 
 
 def run_plan(args) -> int:
-    from ..scene._run import cartesian_skip_note, error_row, result_row
-    from ..scene._scene import ModelCache
+    from ..scene import ModelCache, error_row, result_row
+    from ..scene._run import cartesian_skip_note
     from .retime import check_timing_flags, trajectory_summary, trajectory_value
 
     if args.trajectory:
@@ -309,7 +309,7 @@ def _portfolio_summary(info: dict) -> dict:
 def _run_plan_workers(args, overrides: dict) -> int:
     """``plan --workers N`` / ``--dask ADDRESS``: the problems' queries in worker
     processes, rows streamed in problem and query order (:mod:`cspace_ompl.parallel`)."""
-    from .._limits import _OVERRIDES
+    from .._limits import limit_overrides
     from ..parallel import plan_problems
     from ._problem import load_problem_from_options
 
@@ -324,7 +324,7 @@ def _run_plan_workers(args, overrides: dict) -> int:
         # absolute: a worker need not share this process's working folder
         "pointcloud": [os.path.abspath(f) for f in getattr(args, "pointcloud", None) or ()],
         "pointcloud_radius": getattr(args, "pointcloud_radius", 0.01),
-        "limits": dict(_OVERRIDES),
+        "limits": limit_overrides(),
     }
     rows: list = []
     status = 0
@@ -359,8 +359,8 @@ def _run_plan_workers(args, overrides: dict) -> int:
 
 
 def run_validate(args) -> int:
-    from ..scene._scene import ModelCache
-    from ..scene._validate import load_path_document, metric_of, path_from_json, validate_path
+    from ..scene import ModelCache, path_from_json, validate_path
+    from ..scene._validate import load_path_document, metric_of
 
     metric = args.metric or metric_of(load_path_document(args.path))  # bounded, before the robot
     scene = load_problem(args.problem, args, ModelCache())

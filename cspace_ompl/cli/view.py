@@ -106,7 +106,7 @@ def _floats(text: str, flag: str, count: int | None = None) -> tuple[float, ...]
 def _serve(page, args, what: str) -> int:
     """Print the URL, then screenshot and exit, or serve until Ctrl-C."""
     if args.screenshot:
-        from ..webview._screenshot import screenshot
+        from ..webview import screenshot
 
         try:
             out = screenshot(page.view.local_url, args.screenshot)
@@ -125,7 +125,7 @@ def _serve(page, args, what: str) -> int:
 def run_view(args) -> int:
     import numpy as np
 
-    from ..scene._scene import ModelCache
+    from ..scene import ModelCache
     from ..webview._server import import_viser
     from ._problem import load_problem
 
@@ -139,7 +139,7 @@ def run_view(args) -> int:
     metric = args.metric or "wrapped"
     path = note = None
     if args.path:
-        from ..scene._validate import path_from_json
+        from ..scene import path_from_json
 
         path = path_from_json(args.path, scene.spec.columns, args.query)
     elif args.plan:
@@ -156,7 +156,7 @@ def run_view(args) -> int:
             print(f"cspace-ompl: {note}", file=sys.stderr)
             if goal is not None:
                 path = np.stack([query.start, goal])
-    from ..webview._viewer import PathViewer
+    from ..webview import PathViewer
 
     start = query.start if query is not None and path is None else None
     page = PathViewer(
@@ -186,7 +186,7 @@ def run_explore(args) -> int:
     elif args.robot == "se2":
         page = se2_explorer_from_args(args, obstacles)
     else:
-        from ..webview._minkowski_page import MinkowskiPage
+        from ..webview import MinkowskiPage
 
         page = MinkowskiPage(host=args.host, port=args.port)
     return _serve(page, args, f"{args.robot} explorer")
@@ -201,7 +201,7 @@ def planar_obstacles(world) -> list:
     """
     import numpy as np
 
-    from ..webview._arm_cspace import MovableObstacle
+    from ..webview import MovableObstacle
 
     out = []
     for ob in world.obstacles:
@@ -223,8 +223,7 @@ def planar_obstacles(world) -> list:
 def _arm_explorer(args, obstacles):
     import numpy as np
 
-    from ..webview._arm_cspace import MovableObstacle
-    from ..webview._explorer import ArmExplorer
+    from ..webview import ArmExplorer, MovableObstacle
 
     n = 2 if args.robot == "2r" else 3
     lengths = _DEFAULT_LENGTHS[args.robot]
@@ -233,7 +232,7 @@ def _arm_explorer(args, obstacles):
     obs = [MovableObstacle(*o) for o in obstacles]
     model = None
     if args.scene:
-        from ..scene._scene import load_scene
+        from ..scene import load_scene
 
         scene = load_scene(args.scene)
         model = scene.model
@@ -288,12 +287,13 @@ def se2_explorer_from_args(args, discs):
     """The SE(2) explorer of ``cspace-ompl explore se2`` (a scene, discs, or the gap)."""
     import numpy as np
 
-    from ..webview._se2_page import LBODY, SE2Explorer, _disc_polygon
+    from ..webview import SE2Explorer
+    from ..webview._se2_page import LBODY, disc_polygon
 
-    obstacles = [_disc_polygon(*d) for d in discs]
+    obstacles = [disc_polygon(*d) for d in discs]
     robot, pose, bounds = LBODY, (-1.5, -0.5, 0.0), (-2.5, 2.5, -2.0, 2.0)
     if args.scene:
-        from ..scene._scene import load_scene
+        from ..scene import load_scene
 
         scene = load_scene(args.scene)
         symbols = [c.symbol for c in scene.spec.components]
@@ -305,9 +305,7 @@ def se2_explorer_from_args(args, discs):
                 "for a planar arm use explore 2r or 3r --scene",
             )
         for ob in planar_obstacles(scene.checker.world):
-            obstacles.append(
-                _disc_polygon(ob.cx, ob.cy, ob.r) if ob.polygon is None else ob.shape()
-            )
+            obstacles.append(disc_polygon(ob.cx, ob.cy, ob.r) if ob.polygon is None else ob.shape())
         if scene.queries:
             pose = tuple(float(v) for v in scene.queries[0].start)
     elif not obstacles:

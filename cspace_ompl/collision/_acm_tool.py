@@ -22,16 +22,16 @@ srdf`` writes them too, for users who want MoveIt's exact behaviour.
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .._checks import check_bool, check_instance, check_real, check_rng
+from .._progress import ProgressBar
 from .._seeds import check_seed, rng_from_seed
 from ..errors import InputError
-from ..robot._model import RobotModel
+from ..robot import RobotModel
 from ._checker import RobotChecker
 from ._shapes import fcl_transform
 
@@ -39,6 +39,7 @@ __all__ = [
     "AUTO_SAMPLES",
     "PairStatistics",
     "auto_disabled_pairs",
+    "check_samples",
     "sample_collision_pairs",
 ]
 
@@ -119,7 +120,7 @@ _BATCH = 256
 _POSE_BYTES = 64 * 2**20
 
 
-def _check_samples(samples, what: str = "samples") -> int:
+def check_samples(samples, what: str = "samples") -> int:
     """``samples`` as an int in [1, ``max_pair_samples``], or an :class:`InputError`.
 
     ``what`` names the argument in the message (the CLI's ``--samples``).
@@ -239,10 +240,10 @@ def sample_collision_pairs(
     """
     import fcl
 
-    from ..robot._adjacency import adjacent_link_pairs
+    from ..robot import adjacent_link_pairs
 
     check_instance(model, RobotModel, "model")
-    samples = _check_samples(samples)
+    samples = check_samples(samples)
     rng = check_rng(rng) if rng is not None else np.random.default_rng(0)
     padding = check_real(padding, "padding", lo=0.0)
     if progress is not None and not callable(progress):
@@ -328,7 +329,7 @@ def auto_disabled_pairs(
     from .. import _diskcache
 
     check_instance(model, RobotModel, "model")
-    samples = _check_samples(samples)
+    samples = check_samples(samples)
     if seed is None:  # the pairs are cached by seed: a fresh one would never hit
         raise InputError("seed None is not allowed here", hint="give an integer seed, e.g. 0")
     seed = check_seed(seed)
@@ -345,7 +346,7 @@ def auto_disabled_pairs(
     hit = _diskcache.load_arrays("self_pairs", key, {"pairs": ("U", (None, 3))})
     if hit is not None and set(hit["pairs"][:, :2].ravel().tolist()) <= set(model.links):
         return [tuple(str(x) for x in row) for row in hit["pairs"].tolist()]
-    bar = _ProgressBar(f"self-collision pairs of {model.name}") if progress else None
+    bar = ProgressBar(f"self-collision pairs of {model.name}") if progress else None
     stats = sample_collision_pairs(
         model, samples, rng_from_seed(seed), padding=padding, progress=bar
     )
@@ -355,61 +356,3 @@ def auto_disabled_pairs(
     arr = np.array(out, dtype=str).reshape(-1, 3)
     _diskcache.save_arrays("self_pairs", key, {"pairs": arr})
     return out
-
-
-class _ProgressBar:
-    """Progress of a long sampling run on stderr.
-
-    On a terminal: one bar redrawn in place. Elsewhere (a log, a pipe, CI): one
-    line every ``every_s`` seconds, with the count, the share, the time spent
-    and an estimate of the time left, so a long run is never silent; a run
-    shorter than ``every_s`` prints nothing.
-    """
-
-    def __init__(self, label: str, every_s: float | None = None, stream=None) -> None:
-        import time
-
-        self.label = label
-        self.stream = stream if stream is not None else sys.stderr
-        self.tty = self.stream.isatty()
-        self.every_s = _PROGRESS_EVERY_S if every_s is None else every_s
-        self._clock = time.monotonic
-        self.t0 = self._clock()
-        self.last = self.t0
-
-    def __call__(self, done: int, total: int) -> None:
-        if self.tty:
-            width = 30
-            k = int(width * done / max(total, 1))
-            self.stream.write(f"\r{self.label}: [{'#' * k}{'.' * (width - k)}] {done}/{total}")
-            self.stream.flush()
-            return
-        now = self._clock()
-        if now - self.last < self.every_s or done >= total:
-            return
-        self.last = now
-        spent = now - self.t0
-        left = spent * (total - done) / max(done, 1)
-        self.stream.write(
-            f"{self.label}: {done:,}/{total:,} samples ({100 * done / max(total, 1):.0f}%), "
-            f"{_duration(spent)} so far, about {_duration(left)} left\n"
-        )
-        self.stream.flush()
-
-    def close(self) -> None:
-        if self.tty:
-            self.stream.write("\n")
-            self.stream.flush()
-
-
-#: Seconds between progress lines when stderr is not a terminal.
-_PROGRESS_EVERY_S = 5.0
-
-
-def _duration(s: float) -> str:
-    """``42 s``, ``3 min``, ``2.5 h``."""
-    if s < 100:
-        return f"{s:.0f} s"
-    if s < 6000:
-        return f"{s / 60:.0f} min"
-    return f"{s / 3600:.1f} h"

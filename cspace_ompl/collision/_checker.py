@@ -58,9 +58,7 @@ from .._checks import (
 )
 from .._threadsafe import make_thread_safe
 from ..errors import InputError, ModelError
-from ..robot._group import JointGroup
-from ..robot._kinematics import Kinematics
-from ..robot._model import RobotModel
+from ..robot import JointGroup, Kinematics, RobotModel
 from ._codes import CHECK_FREE, CHECK_UNSURE
 from ._shapes import Shape, fcl_transform, shape_from_geometry
 from ._world import World
@@ -285,7 +283,7 @@ class RobotChecker:
         # Allowed collisions.
         srdf_obj = srdf
         if srdf is not None and not hasattr(srdf, "disabled"):
-            from ..robot._srdf import parse_srdf
+            from ..robot import parse_srdf
 
             srdf_obj = parse_srdf(srdf)
         allowed = _acm_pairs(acm)
@@ -469,7 +467,7 @@ class RobotChecker:
         self._moves_with = {}
         if not enabled:
             return [], np.zeros((0, 2), dtype=int)
-        from ..robot._adjacency import adjacent_link_pairs
+        from ..robot import adjacent_link_pairs
 
         model, kin = self.model, self.kin
         adjacent = adjacent_link_pairs(model, {kin.link_names[i] for i in self.shape_link})
@@ -828,7 +826,7 @@ class RobotChecker:
         mask = np.asarray(self.spec.wrapped_mask, dtype=bool)
         if mask.any():
             from ..spaces._base import naive
-            from ..topology._circle import signed_arc, wrap
+            from ..topology import signed_arc, wrap
 
             if metric == "naive":
                 d[mask] = naive(q2[mask]) - naive(q1[mask])

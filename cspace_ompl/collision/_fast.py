@@ -751,7 +751,7 @@ def _compact_kinematics(steps, base: np.ndarray, gidx: np.ndarray):
     rows (parent frame, frame, kind, column) and floats, and per link its frame
     index and offset (4x4).
     """
-    from ..robot._kinematics import _frame_with_z
+    from ..robot._kinematics import frame_with_z
     from ._provider import kernels
 
     K = kernels()
@@ -787,7 +787,7 @@ def _compact_kinematics(steps, base: np.ndarray, gidx: np.ndarray):
         after = np.eye(4)
         if kind in (C.J_ROT, C.J_PRISM):
             turn = np.eye(4)
-            turn[:3, :3] = _frame_with_z(np.asarray(axis, dtype=float))
+            turn[:3, :3] = frame_with_z(np.asarray(axis, dtype=float))
             before = before @ turn
             after = turn.T
         row[C.JF_ORIG : C.JF_ORIG + 16] = before.ravel()

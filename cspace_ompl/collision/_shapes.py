@@ -248,7 +248,7 @@ def load_mesh(path: str, scale=(1.0, 1.0, 1.0), file=None, element=None):
 
 def shape_from_geometry(geom, padding: float = 0.0, file=None, element=None) -> Shape:
     """A padded :class:`Shape` from a URDF :class:`~cspace_ompl.robot.Geometry`."""
-    from ..robot._urdf import Geometry
+    from ..robot import Geometry
 
     check_instance(geom, Geometry, "geom")
     padding = check_real(padding, "padding", lo=0.0) + getattr(geom, "padding", 0.0)

@@ -37,12 +37,12 @@ class _CallableModule(_types.ModuleType):
     """
 
     def __call__(self, *args, **kwargs):
-        from .._api_guard import _guard_function
+        from .._api_guard import guard_function
         from ._solve import ik
 
         # the same boundary as cspace_ompl.ik the function; the user's call is two
         # frames up (this method, then the caller)
-        return _guard_function(ik, "ik", depth=2)(*args, **kwargs)
+        return guard_function(ik, "ik", depth=2)(*args, **kwargs)
 
 
 _sys.modules[__name__].__class__ = _CallableModule

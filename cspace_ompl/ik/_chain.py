@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..robot._kinematics import _frame_with_z
-from ..robot._model import RobotModel
-from ..spaces._components import CircleComponent, IntervalComponent, SE2Component, SE3Component
+from ..robot import RobotModel
+from ..robot._kinematics import frame_with_z
+from ..spaces import CircleComponent, IntervalComponent, SE2Component, SE3Component
 from ._kernel import FIXED, FLOATING, PLANAR, ROTATE, SLIDE
 
 __all__ = ["Layout", "chain_arrays", "layout_for"]
@@ -136,5 +136,5 @@ def chain_arrays(model: RobotModel, link: str | None, layout: Layout) -> tuple:
         qidx[i] = col[leader]
         tcol[i] = layout.tcol.get(leader, -1)
         if j.type == "planar":
-            pframe[i] = _frame_with_z(np.asarray(j.axis, dtype=float))
+            pframe[i] = frame_with_z(np.asarray(j.axis, dtype=float))
     return (jtype, origin, axis, qidx, mult, off, tcol, pframe)

@@ -33,6 +33,9 @@ FIXED, ROTATE, SLIDE, PLANAR, FLOATING = 0, 1, 2, 3, 4
 ORI_NONE, ORI_FULL, ORI_AXIS = 0, 1, 2
 
 
+__all__ = ["chain_fk_jac", "group_errors", "lm_solve", "path_rows", "rotation_log", "warm_up"]
+
+
 @njit(cache=True, inline="always")
 def _rot(axis, angle):
     x, y, z = axis[0], axis[1], axis[2]

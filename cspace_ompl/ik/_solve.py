@@ -28,10 +28,8 @@ import numpy as np
 
 from .._seeds import rng_from_seed
 from ..errors import InputError
-from ..robot._group import JointGroup
-from ..robot._kinematics import Kinematics
-from ..robot._model import RobotModel
-from ..spaces._components import IntervalComponent
+from ..robot import JointGroup, Kinematics, RobotModel
+from ..spaces import IntervalComponent
 from ._chain import chain_arrays, layout_for
 from ._kernel import ORI_AXIS, ORI_FULL, ORI_NONE, group_errors, lm_solve
 from ._target import AXES, PoseTarget, pose_errors

@@ -31,7 +31,7 @@ from .._checks import check_array, check_real, check_str
 from ..errors import InputError
 from ..topology import matrix_from_quaternion, quaternion_normalize
 
-__all__ = ["PoseTarget", "axis_errors", "pose_errors"]
+__all__ = ["AXES", "PoseTarget", "axis_errors", "pose_errors"]
 
 AXES = {"x": 0, "y": 1, "z": 2}
 PARAMETERIZATIONS = ("rotation_vector", "xyz_euler")

@@ -173,11 +173,11 @@ def _as_items(queries: Iterable, checker) -> tuple[list[dict], list]:
 def _plan_one(checker, item: dict, settings: dict, index: int):
     """One query here: a PlanResult, or a BatchError for a query that cannot run."""
     from ..bench.compare import internal_error_message
-    from ..planning import _plan
+    from ..planning import plan
 
     kw = {**settings, **{k: v for k, v in item.items() if k not in ("start", "goal")}}
     try:
-        return _plan.plan(checker, item["start"], item["goal"], **kw)
+        return plan(checker, item["start"], item["goal"], **kw)
     except CspaceError as exc:
         return BatchError(index, str(exc), type(exc).__name__)
     except Exception as exc:  # our bug: a row that says so, the batch goes on
@@ -270,7 +270,7 @@ def problem_chunk(load: Callable, problem: str, options: dict, queries: list[str
     """The task of one chunk of a problem file's queries (None: all of them): ``[row,
     ...]`` (``plan --json`` rows; a problem that does not load is one error row)."""
     from ..bench.compare import internal_error_message
-    from ..scene._run import result_row
+    from ..scene import result_row
 
     key = (problem, repr(sorted(options.items())))
     try:
@@ -299,7 +299,8 @@ def _warm_up(checker, q) -> None:
     """Pay a worker's one-off costs before a query is timed: OMPL's import, the
     planning modules, the kernels' first calls (loaded on first use, up to a second)."""
     from .. import _ompl  # noqa: F401
-    from ..planning import _callbacks, _plan  # noqa: F401
+    from ..planning import plan  # noqa: F401  (the planning modules)
+    from ..planning._callbacks import make_callbacks  # noqa: F401  (OMPL, the callbacks)
 
     try:
         if q is None:
@@ -311,7 +312,7 @@ def _warm_up(checker, q) -> None:
 
 
 def _error_dict(problem, query, exc, internal_message) -> dict:
-    from ..scene._run import error_row
+    from ..scene import error_row
 
     row = error_row(problem, query, exc)
     if not isinstance(exc, CspaceError):
@@ -592,7 +593,7 @@ def _plan_dask(owners, items, settings, dask, order: _Ordered, chunk, recheck):
     import contextlib
     import pickle
 
-    from .._limits import _OVERRIDES
+    from .._limits import limit_overrides
     from ..collision._replica import checker_recipe, fingerprint
 
     executor = _executor(None, dask)
@@ -610,7 +611,7 @@ def _plan_dask(owners, items, settings, dask, order: _Ordered, chunk, recheck):
     for r in chunks:
         recipe, fp = recipes[id(owners[r.start])]
         tasks.append(dict(recipe=recipe, fingerprint=fp, items=[(i, items[i]) for i in r],
-                          settings=settings, limits=dict(_OVERRIDES)))  # fmt: skip
+                          settings=settings, limits=limit_overrides()))  # fmt: skip
 
     def on_chunk(_done, _total, _k, rows) -> None:
         for index, data in rows:
@@ -622,7 +623,7 @@ def _plan_dask(owners, items, settings, dask, order: _Ordered, chunk, recheck):
     if client is not None:  # every worker builds every replica once, before the clock
         try:
             futures = [
-                client.submit(warm_replicas, list(recipes.values()), dict(_OVERRIDES),
+                client.submit(warm_replicas, list(recipes.values()), limit_overrides(),
                               workers=[w], allow_other_workers=False, pure=False)
                 for w in client.scheduler_info()["workers"]
             ]  # fmt: skip
@@ -668,7 +669,8 @@ def _dask_workers(executor) -> int:
 def _from_data(checker, index: int, data, recheck: bool):
     """A worker's answer as a PlanResult (re-checked here) or a BatchError. Called while
     ``checker`` is pinned: the result records its scene, not the replica's."""
-    from ..planning._result import PlanResult, scene_stamp
+    from ..planning import PlanResult
+    from ..planning._result import scene_stamp
 
     if isinstance(data, tuple):
         _, msg, kind, internal = data
@@ -683,7 +685,7 @@ def _from_data(checker, index: int, data, recheck: bool):
         extra={**data["extra"], "checker": checker, **scene_stamp(checker)},
     )  # fmt: skip
     if recheck and res.solved:
-        from ..scene._validate import validate_path
+        from ..scene import validate_path
 
         report = validate_path(checker, res.path, metric=res.metric)
         if not report.valid:
@@ -740,7 +742,7 @@ def plan_problems(
         order.put(k, rows)
 
     def on_failure(task, exc):
-        from ..scene._run import error_row
+        from ..scene import error_row
 
         row = error_row(task["problem"], None, exc)
         row["internal"] = True

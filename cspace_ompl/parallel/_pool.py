@@ -260,7 +260,7 @@ class PlanningPool:
         """``(key, sync)``: what worker ``h`` needs before it can plan for ``checker``
         (None: its replica is up to date). The bookkeeping assumes it succeeds; a
         failure reported by the worker forgets the replica (:meth:`forget`)."""
-        from .._limits import _OVERRIDES
+        from .._limits import limit_overrides
         from ..collision._replica import attached_state, checker_recipe, world_update
 
         key = self.key_of(checker)
@@ -270,7 +270,7 @@ class PlanningPool:
             return key, None
         fp = self._fingerprint(key, checker, state)
         if have is None or have[0] != state[0]:
-            sync = {"recipe": checker_recipe(checker), "limits": dict(_OVERRIDES),
+            sync = {"recipe": checker_recipe(checker), "limits": limit_overrides(),
                     "fingerprint": fp}  # fmt: skip
         else:
             sync = {"update": world_update(checker.world, have[1]),

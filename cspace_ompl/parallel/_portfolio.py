@@ -194,8 +194,8 @@ def attempt_settings(k: int, kw: dict, checker, goal) -> dict:
 
 def _check_early(kw: dict) -> None:
     """plan()'s own checks of the planner, metric, seed and parameters, up front."""
+    from ..planning import get_planner
     from ..planning._params import check_arguments, check_seed
-    from ..planning._registry import get_planner
 
     planner = kw.get("planner") or "RRTConnect"
     simplify = True if kw.get("simplify") is None else kw["simplify"]
@@ -204,14 +204,14 @@ def _check_early(kw: dict) -> None:
     get_planner(planner)
     check_seed(kw.get("seed"))
     if kw.get("metric") is not None:
-        from ..spaces._spec import _check_metric
+        from ..spaces._spec import check_metric
 
-        _check_metric(kw["metric"])
+        check_metric(kw["metric"])
 
 
 def plan_portfolio(space, start, goal, is_valid, *, portfolio, deterministic, **kw):
     """:func:`~cspace_ompl.plan` with ``portfolio=N`` (see the module docstring)."""
-    from ..planning import _plan
+    from ..planning import plan
     from ..planning._params import check_time
 
     n, det = _check_portfolio(portfolio, deterministic)
@@ -234,7 +234,7 @@ def plan_portfolio(space, start, goal, is_valid, *, portfolio, deterministic, **
         n = 1
     settings = [attempt_settings(k, kw, checker, goal) for k in range(n)]
     if n == 1:
-        res = _plan.plan(space, start, goal, is_valid, **settings[0])
+        res = plan(space, start, goal, is_valid, **settings[0])
         res.extra["portfolio"] = _info(settings, [_Outcome(where="here", res=res, started=True)],
                                        0 if res.solved else None, det, 0.0)  # fmt: skip
         return res
@@ -293,15 +293,15 @@ class _Run:
 
     # -- the local attempt -----------------------------------------------------------
     def _local(self, token, wake, left: float) -> None:
-        from ..planning import _plan
+        from ..planning import plan
         from ..planning._stop import stopping
 
         o = self.outcomes[0]
         cpu = _time.thread_time()
         try:
             with stopping(token):
-                o.res = _plan.plan(self.checker, self.start, self.goal,
-                                   **{**self.settings[0], "time": left})  # fmt: skip
+                o.res = plan(self.checker, self.start, self.goal,
+                             **{**self.settings[0], "time": left})  # fmt: skip
         except BaseException as exc:  # re-raised by the caller's thread
             o.error = exc
         finally:
@@ -442,7 +442,7 @@ class _Run:
         o.res = msg[2]
         o.cpu_s = o.res.get("cpu_s")
         if o.res["solved"]:  # every path from a worker is re-checked here
-            from ..scene._validate import validate_path
+            from ..scene import validate_path
 
             report = validate_path(self.checker, o.res["path"], metric=o.res["metric"])
             o.valid = bool(report.valid)
@@ -471,7 +471,7 @@ class _Run:
 
     # -- the answer --------------------------------------------------------------------
     def _result(self):
-        from ..planning._result import PlanResult
+        from ..planning import PlanResult
 
         k = self.winner
         if k is None:  # none solved: the caller's own attempt says why

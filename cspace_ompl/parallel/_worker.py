@@ -160,7 +160,7 @@ class _Worker:
 
     def run_plan(self, task, key, sync, kwargs, deadline) -> None:
         from ..errors import CspaceError
-        from ..planning import _plan
+        from ..planning import plan
         from ..planning._stop import StopToken, stopping
 
         token = StopToken()
@@ -176,7 +176,7 @@ class _Worker:
                 kwargs = {**kwargs, "time": max(left, 1e-3)}  # a time out is reported
             cpu = time.process_time()
             with stopping(token):
-                res = _plan.plan(chk, **kwargs)
+                res = plan(chk, **kwargs)
             data = result_data(res)
             data["cpu_s"] = time.process_time() - cpu
             reply = ("result", task, data)
@@ -233,10 +233,12 @@ def worker_main(conn) -> None:
     try:
         # what every attempt needs: OMPL, the planning modules, the kernels
         from ..collision._provider import kernels
-        from ..planning import _callbacks, _plan, _rrtc  # noqa: F401
+        from ..planning import plan  # noqa: F401  (the planning modules)
+        from ..planning._callbacks import make_callbacks  # noqa: F401  (OMPL, the callbacks)
+        from ..planning._rrtc import warm_up
 
         kernels()
-        _rrtc.warm_up()  # PORTFOLIO's CompiledRRTConnect attempts: numba loads before any query
+        warm_up()  # PORTFOLIO's CompiledRRTConnect attempts: numba loads before any query
         conn.send(("ready", os.getpid(), time.perf_counter() - t0))
     except Exception as exc:  # pragma: no cover - reported by the parent as a start-up error
         conn.send(("broken", os.getpid(), f"{type(exc).__name__}: {exc}"))

@@ -32,7 +32,7 @@ from collections.abc import Callable
 import numpy as np
 
 from .._ompl import ob
-from ..spaces._ompl_space import OmplSpace
+from ..spaces import OmplSpace
 
 __all__ = [
     "CoordinateProjection",

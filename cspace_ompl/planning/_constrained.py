@@ -40,7 +40,7 @@ import numpy as np
 
 from .._seeds import rng_from_seed
 from ..errors import InputError, PlanningError
-from ..topology._circle import wrap
+from ..topology import wrap
 
 __all__ = ["PathConstraint", "plan_constrained"]
 

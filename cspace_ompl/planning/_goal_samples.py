@@ -26,7 +26,7 @@ import numpy as np
 
 from .._seeds import rng_from_seed
 from ..errors import PlanningError
-from ..ik._target import PoseTarget
+from ..ik import PoseTarget
 from ._goals import (
     GOAL_SAMPLES_MAX,
     AnyGoal,

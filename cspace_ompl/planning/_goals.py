@@ -53,7 +53,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import CspaceError, InputError, PlanningError
-from ..ik._target import PoseTarget
+from ..ik import PoseTarget
 
 __all__ = [
     "AnyGoal",
@@ -61,6 +61,7 @@ __all__ = [
     "JointGoal",
     "PoseGoal",
     "goal_region_class",
+    "is_goal_object",
 ]
 
 #: Distinct IK solutions computed per pose goal before planning starts, the first
@@ -189,7 +190,7 @@ class _Pose:
         ranges = goal.joint_ranges if isinstance(goal, ConstraintGoal) else {}
         if target is None:
             raise PlanningError("a constraint goal needs a pose target for IK", element=what)
-        from ..ik._solve import IkSolver
+        from ..ik import IkSolver
 
         try:
             self.solver = IkSolver(robot, target)

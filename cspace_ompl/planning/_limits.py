@@ -41,6 +41,7 @@ from ..errors import TrajectoryError
 __all__ = [
     "Limits",
     "as_limits",
+    "fallback_limits",
     "limits_from_block",
     "limits_from_pairs",
     "read_joint_limits",

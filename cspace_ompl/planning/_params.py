@@ -47,7 +47,7 @@ from typing import Any
 from .._limits import OMPL_TIME_CEILING_S, get_limit, limit_hint
 from ..errors import PlanningError
 
-__all__ = ["PARAMETERS", "check_params", "check_seed", "check_time"]
+__all__ = ["PARAMETERS", "check_arguments", "check_params", "check_seed", "check_time"]
 
 
 @dataclass(frozen=True)

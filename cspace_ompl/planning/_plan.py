@@ -13,7 +13,8 @@ import numpy as np
 
 from .._seeds import rng_from_seed
 from ..errors import CspaceError, InputError, PlanningError
-from ..spaces._spec import Spec, _check_metric
+from ..spaces import Spec
+from ..spaces._spec import check_metric
 from . import _forest, _stop
 from ._blame import check_takes, user_raised
 from ._goal_samples import prepare_goal_for_plan
@@ -628,7 +629,7 @@ def _resolve(space, start, goal, is_valid, planner, time, seed, simplify, goal_t
     q.seed = check_seed(seed)
     tol = check_arguments(planner, metric, simplify, goal_tolerance, resolution, params)
     q.tol = DEFAULT_GOAL_TOLERANCE if tol is None else tol
-    _check_metric(metric)
+    check_metric(metric)
     q.metric = metric
     q.info = get_planner(planner)
     q.spec, q.checker, q.state_fn, q.check_motion = _resolve_checker(space, is_valid, check_motion)
@@ -655,7 +656,7 @@ def _resolve(space, start, goal, is_valid, planner, time, seed, simplify, goal_t
 def _setup(q: _Query, resolution, params):
     """The OMPL space, callbacks, start, goal and planner: ``(ss, si, ospace, checks, goal)``."""
     from .._ompl import ob, og, seed_ompl
-    from ..spaces._ompl_space import OmplSpace
+    from ..spaces import OmplSpace
     from ._callbacks import CoordinateProjection, PathLengthObjective, make_callbacks
     from ._defaults import default_params
 

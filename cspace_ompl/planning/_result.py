@@ -8,9 +8,9 @@ from typing import Any
 import numpy as np
 
 from .._checks import check_bool
-from ..spaces._spec import Spec
+from ..spaces import Spec
 
-__all__ = ["PlanResult"]
+__all__ = ["PlanResult", "scene_stamp"]
 
 #: Keys of :meth:`PlanResult.to_dict` that depend on wall time.
 TIMING_KEYS = ("plan_time_s", "simplify_time_s", "total_time_s")

@@ -45,37 +45,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import TrajectoryError
-from ..topology._circle import signed_arc, wrap
+from ..topology import signed_arc, wrap
 from ..topology._common import TWO_PI
+from ..topology._so3 import quaternion_exp, quaternion_log, quaternion_product
 
 __all__ = ["BlendedPath", "TimingMap"]
 
 _STRAIGHT = 1e-9  # corners turning less than this (|u_out - u_in|) need no blend
 _MIN_BLEND = 1e-6  # smaller blends (curvature above 1e6) become stops
-
-
-def _exp_quat(rv: np.ndarray) -> np.ndarray:
-    """Unit quaternions ``(x, y, z, w)`` of rotation vectors (N, 3)."""
-    ang = np.linalg.norm(rv, axis=-1)
-    half = 0.5 * ang
-    small = ang < 1e-12
-    k = np.where(small, 0.5, np.sin(half) / np.where(small, 1.0, ang))
-    return np.concatenate([rv * k[..., None], np.cos(half)[..., None]], axis=-1)
-
-
-def _log_quat(q: np.ndarray) -> np.ndarray:
-    """Rotation vectors of unit quaternions with ``w ≥ 0`` (N, 4) → (N, 3)."""
-    v = q[..., :3]
-    s = np.linalg.norm(v, axis=-1)
-    ang = 2.0 * np.arctan2(s, q[..., 3])
-    k = np.where(s < 1e-12, 2.0, ang / np.where(s < 1e-12, 1.0, s))
-    return v * k[..., None]
-
-
-def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    from ..topology._so3 import _mul
-
-    return _mul(a, b)
 
 
 class TimingMap:
@@ -139,8 +116,8 @@ class TimingMap:
                 for k in range(1, len(q)):  # shorter arc: consecutive quaternions agree in sign
                     if np.dot(q[k - 1], q[k]) < 0:
                         q[k] = -q[k]
-                rel = _qmul(q[:-1] * np.array([-1.0, -1.0, -1.0, 1.0]), q[1:])
-                steps = _log_quat(rel)
+                rel = quaternion_product(q[:-1] * np.array([-1.0, -1.0, -1.0, 1.0]), q[1:])
+                steps = quaternion_log(rel)
                 rv = np.vstack([np.zeros(3), np.cumsum(steps, axis=0)])
                 X[:, tl] = np.concatenate([block[:, : qs.start], rv], axis=1)
                 self._anchors[i] = q
@@ -183,13 +160,13 @@ class TimingMap:
             r, w, wd = X[:, rot], dX[:, rot], ddX[:, rot]
             anchor = self._anchors[i][seg]
             rk = waypoints_X[seg, rot]
-            quat = _qmul(anchor, _exp_quat(r - rk))
+            quat = quaternion_product(anchor, quaternion_exp(r - rk))
             zero = np.zeros((n, 1))
             wq = np.concatenate([w, zero], axis=1)
             wdq = np.concatenate([wd, zero], axis=1)
             # q̇ = ½ q ⊗ ω ; q̈ = ½ q ⊗ ω̇ + ¼ q ⊗ ω ⊗ ω  (ω in the body frame)
-            dquat = 0.5 * _qmul(quat, wq)
-            ddquat = 0.5 * _qmul(quat, wdq) + 0.5 * _qmul(dquat, wq)
+            dquat = 0.5 * quaternion_product(quat, wq)
+            ddquat = 0.5 * quaternion_product(quat, wdq) + 0.5 * quaternion_product(dquat, wq)
             q[:, sl.start + nt : sl.stop] = quat
             qd[:, sl.start + nt : sl.stop] = dquat
             qdd[:, sl.start + nt : sl.stop] = ddquat

@@ -40,7 +40,7 @@ import numpy as np
 
 from .._checks import check_array, check_instance, check_str
 from ..errors import TrajectoryError
-from ..spaces._spec import Spec
+from ..spaces import Spec
 from ._limits import Limits, resolve_limits
 from ._timing import BlendedPath, PartPath, TimingMap
 

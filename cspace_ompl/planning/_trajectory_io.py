@@ -96,7 +96,7 @@ def _vec3(v) -> dict:
 
 def moveit_trajectory(traj, spec, wrap: bool = False) -> dict:
     """The trajectory as a ``moveit_msgs/RobotTrajectory`` dict (see the module docstring)."""
-    from ..topology._circle import wrap as wrap_angles
+    from ..topology import wrap as wrap_angles
 
     single, multi = [], []  # one-coordinate joints; planar (SE(2)) and rotating bodies
     for comp, sl in zip(spec.components, spec.slices):

@@ -9,7 +9,7 @@ import numpy as np
 from .._checks import check_array, check_instance, check_mapping, check_sequence, check_str
 from .._quirks import warn_quirk
 from ..errors import InputError, ModelError
-from ..spaces._spec import Spec
+from ..spaces import Spec
 from ._model import RobotModel
 
 __all__ = ["BOUNDS_MARGIN", "JointGroup", "fix_start_bounds"]
@@ -21,7 +21,7 @@ BOUNDS_MARGIN = 0.05
 
 def _clamp_within_margin(comp, v: np.ndarray, file, element: str) -> np.ndarray:
     """``v`` clamped into an interval's limits when it is at most BOUNDS_MARGIN outside."""
-    from ..spaces._components import IntervalComponent
+    from ..spaces import IntervalComponent
 
     if not isinstance(comp, IntervalComponent):
         return v

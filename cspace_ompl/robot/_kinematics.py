@@ -20,7 +20,7 @@ from ..errors import InputError
 from ..topology import matrix_from_quaternion
 from ._model import RobotModel
 
-__all__ = ["Kinematics", "rotation_about_axis"]
+__all__ = ["Kinematics", "frame_with_z", "rotation_about_axis"]
 
 
 def rotation_about_axis(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
@@ -41,7 +41,7 @@ def _rotation_about_axis(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     return np.eye(3) + s * k + (1.0 - c) * (k @ k)
 
 
-def _frame_with_z(axis: np.ndarray) -> np.ndarray:
+def frame_with_z(axis: np.ndarray) -> np.ndarray:
     """A rotation whose third column is ``axis`` (deterministic choice of the other two)."""
     a = axis / np.linalg.norm(axis)
     if abs(a[2]) > 1 - 1e-12:
@@ -82,7 +82,7 @@ class Kinematics:
                 source = None
             else:
                 source = col[j.name]
-            planar_frame = _frame_with_z(j.axis) if j.type == "planar" else None
+            planar_frame = frame_with_z(j.axis) if j.type == "planar" else None
             self._steps.append(
                 (
                     self.link_index[j.parent],

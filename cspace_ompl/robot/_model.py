@@ -41,10 +41,7 @@ from .._checks import (
     check_str,
 )
 from ..errors import InputError, ModelError
-from ..spaces._base import Component
-from ..spaces._components import CircleComponent, IntervalComponent
-from ..spaces._rigid import SE2Component, SE3Component
-from ..spaces._spec import Spec
+from ..spaces import CircleComponent, Component, IntervalComponent, SE2Component, SE3Component, Spec
 from ._urdf import JOINT_TYPES, JointData, LinkData, UrdfData, parse_urdf
 
 __all__ = ["RobotModel", "load_robot"]

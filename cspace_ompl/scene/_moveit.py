@@ -77,7 +77,7 @@ from typing import Any
 import numpy as np
 
 from .._quirks import warn_quirk
-from ..collision._world import Obstacle
+from ..collision import Obstacle
 from ..errors import SceneError
 from ._fields import Doc, as_list, as_mapping, check_keys, join, read_yaml
 from ._moveit_keys import ATTACHED_KEYS as _ATTACHED_KEYS

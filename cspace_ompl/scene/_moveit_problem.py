@@ -34,7 +34,7 @@ from .._checks import (
 )
 from .._quirks import warn_quirk
 from ..errors import CspaceError, InputError, SceneError
-from ..robot._attached import derived_model
+from ..robot import derived_model
 from ..robot._group import fix_start_bounds
 from ._fields import Doc, join
 from ._model import ModelCache, PlannerSettings, Query, Scene, make_checker

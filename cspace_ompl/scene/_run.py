@@ -29,7 +29,7 @@ FRACTION_SLACK = 0.01
 
 def result_row(problem: str, query: str, res) -> dict[str, Any]:
     """The JSON row of one planned query (keys of the ``plan --json`` contract)."""
-    from ..planning._result import PlanResult
+    from ..planning import PlanResult
 
     check_str(problem, "problem")
     if query is not None:
@@ -142,7 +142,7 @@ def check_expect(expect: dict, outcome) -> list[str]:
     * ``solvable: true|false`` -- the query must (not) be solved exactly;
     * ``max_length: L`` -- a solved path must be at most L long under the true metric.
     """
-    from ..planning._result import PlanResult
+    from ..planning import PlanResult
 
     check_mapping(expect, "expect", what="a mapping (error, solvable, max_length)")
     check_instance(outcome, (PlanResult, BaseException), "outcome", what="PlanResult or exception")

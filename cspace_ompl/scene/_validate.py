@@ -79,7 +79,7 @@ def validate_path(checker, path, metric: str = "wrapped", joint_step: float = 0.
 
 def _validate_path(checker, path, metric: str, joint_step: float) -> PathReport:
     from .._ranges import check_state_budget, check_step
-    from ..collision._checker import RobotChecker
+    from ..collision import RobotChecker
 
     check_instance(checker, RobotChecker, "checker")
     check_str(metric, "metric", choices=("wrapped", "naive"))
@@ -138,8 +138,7 @@ def _validate_path(checker, path, metric: str, joint_step: float) -> PathReport:
 
 def _steps(spec, a, b, metric):
     """Per-coordinate change from a to b under the metric (angles the way it interpolates)."""
-    from ..topology._circle import signed_arc, wrap
-    from ..topology._naive import naive_angle
+    from ..topology import naive_angle, signed_arc, wrap
 
     d = b - a
     mask = spec.wrapped_mask

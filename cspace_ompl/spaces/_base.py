@@ -31,10 +31,10 @@ import numpy as np
 
 from .._checks import check_array, check_str
 from ..errors import InputError
-from ..topology._circle import signed_arc, wrap
+from ..topology import signed_arc, wrap
 from ..topology._common import TWO_PI
 
-__all__ = ["METRICS", "PROJECTION_KINDS", "Component", "ProjectionAxis"]
+__all__ = ["METRICS", "PROJECTION_KINDS", "Component", "ProjectionAxis", "naive"]
 
 METRICS = ("wrapped", "naive")
 

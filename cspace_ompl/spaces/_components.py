@@ -44,7 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..topology._circle import signed_arc, wrap
+from ..topology import signed_arc, wrap
 from ..topology._common import TWO_PI
 from ._base import (
     METRICS,

@@ -46,7 +46,7 @@ import numpy as np
 from .._checks import check_array, check_instance
 from .._ompl import ob, og
 from ..topology._common import TWO_PI
-from ._spec import Spec, _check_metric
+from ._spec import Spec, check_metric
 
 __all__ = ["OmplSpace"]
 
@@ -71,7 +71,7 @@ class OmplSpace:
 
     def __init__(self, spec: Spec, metric: str = "wrapped", *, uniform_only: bool = False) -> None:
         check_instance(spec, Spec, "spec")
-        _check_metric(metric)
+        check_metric(metric)
         self.spec = spec
         self.metric = metric
         self.space = ob.CompoundStateSpace()

@@ -34,8 +34,9 @@ from ..topology import (
     quaternion_slerp,
     random_quaternions,
     rotation_angle,
+    signed_arc,
+    wrap,
 )
-from ..topology._circle import signed_arc, wrap
 from ..topology._common import TWO_PI
 from ._base import Component, ProjectionAxis, angle_motion, check_bounds, naive
 

@@ -33,7 +33,7 @@ from ._base import METRICS, PROJECTION_KINDS, Component
 from ._components import BoxComponent, CircleComponent, IntervalComponent
 from ._rigid import SE2Component, SE3Component, SO3Component
 
-__all__ = ["Spec", "box", "circle", "interval", "se2", "se3", "so3", "torus"]
+__all__ = ["Spec", "box", "check_metric", "circle", "interval", "se2", "se3", "so3", "torus"]
 
 _SUP = str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹")
 
@@ -44,7 +44,7 @@ def _power(symbol: str, n: int, ascii_: bool) -> str:
     return f"{symbol}^{n}" if ascii_ else symbol + str(n).translate(_SUP)
 
 
-def _check_metric(metric: str) -> None:
+def check_metric(metric: str) -> None:
     if not isinstance(metric, str) or metric not in METRICS:
         raise InputError(f"unknown metric {metric!r}", hint="use 'wrapped' or 'naive'")
 
@@ -224,7 +224,7 @@ class Spec:
 
         Returns a float for two single configurations, else shape (N,).
         """
-        _check_metric(metric)
+        check_metric(metric)
         A, sa = self._batch(a, "a")
         B, sb = self._batch(b, "b")
         A, B = np.broadcast_arrays(A, B)
@@ -240,7 +240,7 @@ class Spec:
         ``a`` and ``b`` are (d,) or (N, d); ``t`` is a scalar or (N,). Returns (d,)
         for a single pair and scalar ``t``, else (N, d).
         """
-        _check_metric(metric)
+        check_metric(metric)
         A, sa = self._batch(a, "a")
         B, sb = self._batch(b, "b")
         T = np.atleast_1d(check_array(t, "t", ndim=(0, 1), finite=False))
@@ -274,7 +274,7 @@ class Spec:
 
     def max_extent(self, metric: str = "wrapped") -> float:
         """The largest distance in the space, ``Σ w_c extent_c`` (OMPL's getMaximumExtent)."""
-        _check_metric(metric)
+        check_metric(metric)
         return float(sum(w * c.max_extent(metric) for c, w in zip(self.components, self.weights)))
 
     def naive_from_config(self, q) -> np.ndarray:
@@ -352,7 +352,7 @@ class Spec:
         is the true length of *that* motion: a naive step from 0.1 to 2π−0.1
         counts 2π−0.2, the arc it actually sweeps.
         """
-        _check_metric(metric)
+        check_metric(metric)
         P, _ = self._batch(path, "path")
         if len(P) < 2:
             return 0.0
@@ -369,7 +369,7 @@ class Spec:
         Distance and interpolation are ``metric``'s own, so a densified naive
         path traces the same motion as the original.
         """
-        _check_metric(metric)
+        check_metric(metric)
         resolution = check_real(resolution, "resolution", finite=False)
         if not (np.isfinite(resolution) and resolution > 0):
             raise InputError(f"resolution {resolution} must be > 0", hint="pass e.g. 0.01")

@@ -12,6 +12,21 @@ import numpy as np
 
 from ..errors import InputError
 
+__all__ = [
+    "MAX_TRANSLATION",
+    "TWO_PI",
+    "as_float_array",
+    "as_numbers",
+    "check_last_dim",
+    "check_rotation_weight",
+    "check_translation",
+    "difference",
+    "rigid_array",
+    "rigid_distance",
+    "scalar_or_array",
+    "stable_norm",
+]
+
 TWO_PI = 2.0 * np.pi
 
 

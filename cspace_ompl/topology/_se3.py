@@ -28,11 +28,11 @@ from ._common import (
     stable_norm,
 )
 from ._so3 import (
-    _mul,
     matrix_from_quaternion,
     quaternion_canonical,
     quaternion_conjugate,
     quaternion_from_matrix,
+    quaternion_product,
     quaternion_slerp,
     random_quaternions,
     rotation_angle,
@@ -91,7 +91,7 @@ def se3_compose(a, b) -> np.ndarray:
     b = _se3(b, "b")
     r = matrix_from_quaternion(a[..., 3:])
     t = a[..., :3] + np.einsum("...ij,...j->...i", r, b[..., :3])
-    q = _mul(a[..., 3:], b[..., 3:])
+    q = quaternion_product(a[..., 3:], b[..., 3:])
     return np.concatenate([t, quaternion_canonical(q)], axis=-1)
 
 

@@ -37,12 +37,16 @@ __all__ = [
     "ompl_so3_distance",
     "quaternion_canonical",
     "quaternion_conjugate",
+    "quaternion_exp",
     "quaternion_from_euler",
     "quaternion_from_matrix",
+    "quaternion_log",
     "quaternion_multiply",
     "quaternion_normalize",
+    "quaternion_product",
     "quaternion_slerp",
     "random_quaternions",
+    "relative_rotation",
     "rotation_angle",
 ]
 
@@ -85,7 +89,9 @@ def quaternion_conjugate(q) -> np.ndarray:
     return q * np.array([-1.0, -1.0, -1.0, 1.0])
 
 
-def _mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def quaternion_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product of float quaternion arrays (..., 4), unchecked (the library's
+    own inner loops; :func:`quaternion_multiply` checks its inputs)."""
     ax, ay, az, aw = np.moveaxis(a, -1, 0)
     bx, by, bz, bw = np.moveaxis(b, -1, 0)
     return np.stack(
@@ -101,13 +107,35 @@ def _mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def quaternion_multiply(a, b) -> np.ndarray:
     """Hamilton product ``a ⊗ b`` (apply ``b`` first, then ``a``); broadcasts."""
-    return _mul(_quat(a, "a"), _quat(b, "b"))
+    return quaternion_product(_quat(a, "a"), _quat(b, "b"))
 
 
-def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Unit relative rotation ``a⁻¹ b`` with ``w >= 0``."""
-    r = _mul(a * np.array([-1.0, -1.0, -1.0, 1.0]), b)
+def relative_rotation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Unit relative rotation ``a⁻¹ b`` with ``w >= 0`` of unit quaternions (..., 4), unchecked."""
+    r = quaternion_product(a * np.array([-1.0, -1.0, -1.0, 1.0]), b)
     return np.where((r[..., 3] < 0)[..., None], -r, r)
+
+
+def quaternion_exp(rv: np.ndarray) -> np.ndarray:
+    """Unit quaternions ``(x, y, z, w)`` of rotation vectors (N, 3) → (N, 4), unchecked.
+
+    .. math:: q = (\\sin(θ/2)\\, r/θ,\\ \\cos(θ/2)), \\quad θ = \\lVert r \\rVert
+    """
+    ang = np.linalg.norm(rv, axis=-1)
+    half = 0.5 * ang
+    small = ang < 1e-12
+    k = np.where(small, 0.5, np.sin(half) / np.where(small, 1.0, ang))
+    return np.concatenate([rv * k[..., None], np.cos(half)[..., None]], axis=-1)
+
+
+def quaternion_log(q: np.ndarray) -> np.ndarray:
+    """Rotation vectors of unit quaternions with ``w ≥ 0`` (N, 4) → (N, 3), unchecked
+    (the inverse of :func:`quaternion_exp`)."""
+    v = q[..., :3]
+    s = np.linalg.norm(v, axis=-1)
+    ang = 2.0 * np.arctan2(s, q[..., 3])
+    k = np.where(s < 1e-12, 2.0, ang / np.where(s < 1e-12, 1.0, s))
+    return v * k[..., None]
 
 
 def rotation_angle(a, b):
@@ -115,7 +143,7 @@ def rotation_angle(a, b):
 
     .. math:: θ = 2\\,\\mathrm{atan2}(\\lVert v \\rVert, |w|), \\quad (v, w) = a^{-1} b
     """
-    r = _relative(quaternion_normalize(a), quaternion_normalize(b))
+    r = relative_rotation(quaternion_normalize(a), quaternion_normalize(b))
     return scalar_or_array(2.0 * np.arctan2(np.linalg.norm(r[..., :3], axis=-1), r[..., 3]))
 
 
@@ -148,7 +176,7 @@ def quaternion_slerp(a, b, t) -> np.ndarray:
         Unit quaternions, with ``q(0) = a`` (normalised) exactly.
     """
     a = quaternion_normalize(a)
-    r = _relative(a, quaternion_normalize(b))
+    r = relative_rotation(a, quaternion_normalize(b))
     t = np.asarray(t, dtype=float)
     s = np.linalg.norm(r[..., :3], axis=-1)
     phi = np.arctan2(s, r[..., 3])
@@ -158,7 +186,7 @@ def quaternion_slerp(a, b, t) -> np.ndarray:
     rt = np.concatenate(
         [r[..., :3] * np.asarray(ratio)[..., None], np.cos(t * phi)[..., None]], axis=-1
     )
-    out = _mul(a, rt)
+    out = quaternion_product(a, rt)
     return out / np.linalg.norm(out, axis=-1, keepdims=True)
 
 

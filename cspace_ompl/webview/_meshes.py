@@ -165,7 +165,7 @@ def visual_parts(model) -> list[MeshPart]:
     that cannot be read (a missing mesh file, a malformed size) is left out
     with one warning line on stderr: the viewer still starts.
     """
-    from ..robot._resources import resolve_resource
+    from ..robot import resolve_resource
     from ..robot._xml import read_xml
     from ..topology import matrix_from_quaternion, quaternion_from_euler
 

@@ -39,7 +39,7 @@ from ._planar import (
 )
 from ._server import ViewServer
 
-__all__ = ["LBODY", "SE2Explorer"]
+__all__ = ["LBODY", "SE2Explorer", "disc_polygon"]
 
 #: The L-shaped body of ``robots/se2_lbody.urdf`` (metres, reference point at the corner).
 LBODY = np.array([[0, 0], [0.6, 0], [0.6, 0.2], [0.2, 0.2], [0.2, 1.0], [0, 1.0]], dtype=float)
@@ -360,6 +360,6 @@ class SE2Explorer:
         self.stop()
 
 
-def _disc_polygon(cx: float, cy: float, r: float, n: int = 24) -> np.ndarray:
+def disc_polygon(cx: float, cy: float, r: float, n: int = 24) -> np.ndarray:
     a = _TWO_PI * np.arange(n) / n
     return np.stack([cx + r * np.cos(a), cy + r * np.sin(a)], axis=1)

@@ -437,7 +437,7 @@ def view(checker, path=None, *, block: bool = True, **kwargs) -> PathViewer:
     Other keyword arguments go to :class:`PathViewer`.
     """
     from .._checks import check_bool, check_configs, check_instance
-    from ..collision._checker import RobotChecker
+    from ..collision import RobotChecker
 
     check_instance(checker, RobotChecker, "checker")
     if path is not None:
