@@ -4,11 +4,28 @@ Layers, lowest first (README, "Architecture"): a module may import from its own
 layer and the layers below, never from one above, and the module import graph
 (lazy imports inside functions included) has no cycle. Known exceptions are
 listed below with the reason and the way out; the lists may only shrink.
+
+Privacy (issue 28 item 5; the rules are ``tools/arch_metrics.py``'s, which counts
+them): a *unit* is a subpackage, or a base module at the root. Across units
+
+* no private name is imported: no ``_function``, ``_Class`` or ``_CONSTANT``, and
+  no private module of a subpackage taken as an object (``from ..planning import
+  _plan``); a base module (``cspace_ompl._limits``) is a unit and may be imported;
+* a name the other package exports (its ``__init__``'s ``__all__``) is imported
+  from the package: ``from ..robot import RobotModel``;
+* a name it does not export (an interface between the library's packages, not
+  the user's API) is imported from its module, and that module lists it in its
+  ``__all__``: a module's ``__all__`` is its documented interface to the rest of
+  the library (``from ..collision._replica import checker_recipe``).
+  ``from ..collision._checker import RobotChecker`` is refused (the package
+  exports it), and so is a module-level helper the module does not list.
 """
 
 from __future__ import annotations
 
 import ast
+import importlib.util
+import sys
 from collections import defaultdict
 from pathlib import Path
 
@@ -16,6 +33,13 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1] / "cspace_ompl"
 PKG = "cspace_ompl"
+
+_spec = importlib.util.spec_from_file_location(
+    "arch_metrics", ROOT.parent / "tools" / "arch_metrics.py"
+)
+metrics = importlib.util.module_from_spec(_spec)
+sys.modules.setdefault("arch_metrics", metrics)
+_spec.loader.exec_module(metrics)
 
 #: Layer of each top-level unit of the package (a subpackage or a module).
 LAYERS: list[tuple[str, set[str]]] = [
@@ -42,6 +66,7 @@ LAYERS: list[tuple[str, set[str]]] = [
             "_threadsafe",
             "_version",
             "_figure_text",
+            "_progress",
         },
     ),
     ("topology", {"topology"}),
@@ -59,6 +84,23 @@ KNOWN_UPWARD: dict[tuple[str, str], str] = {}
 
 #: Import cycles that remain (as sorted module tuples), each with its way out.
 KNOWN_CYCLES: dict[tuple[str, ...], str] = {}
+
+#: Private names still imported across units, as (importing file, imported name),
+#: each with its reason and way out.
+KNOWN_PRIVATE_IMPORTS: dict[tuple[str, str], str] = {
+    ("cspace_ompl/bench/perf_startup.py", "cspace_ompl.planning._callbacks"): (
+        "the phase profiler wraps the callback classes OMPL calls (the direct ones are "
+        "private) in timers, in place; way out: a timing hook in planning._callbacks"
+    ),
+    ("cspace_ompl/bench/perf_startup.py", "cspace_ompl.planning._plan"): (
+        "the phase profiler swaps plan()'s private _dense_verify stage out for one run; "
+        "way out: a stage hook in planning._plan"
+    ),
+    ("cspace_ompl/bench/perf_parallel.py", "cspace_ompl.parallel._portfolio"): (
+        "the portfolio benchmark sets the module's HEDGE_CPU_S to 0 for its no-hedge "
+        "row; way out: a hedge setting of plan(portfolio=...)"
+    ),
+}
 
 
 def _modules(root: Path) -> dict[str, tuple[Path, bool]]:
@@ -215,6 +257,66 @@ def test_the_checks_fail_on_a_bad_graph(tmp_path):
     assert (f"{PKG}.spaces._a", f"{PKG}.collision._b") in up
     assert (f"{PKG}.topology._c", f"{PKG}.planning") in up  # a facade name resolved
     assert cycles(edges) == [(f"{PKG}.collision._b", f"{PKG}.spaces._a")]
+
+
+def _private_imports(root: Path = ROOT) -> list[tuple[str, str]]:
+    return sorted(
+        {(c.path, f"{c.source}.{c.name}" if c.name else c.source)
+         for c in metrics.private_cross_imports(root)}
+    )  # fmt: skip
+
+
+def test_no_private_name_is_imported_across_units():
+    found = [k for k in _private_imports() if k not in KNOWN_PRIVATE_IMPORTS]
+    assert found == [], "private names imported across units: " + ", ".join(
+        f"{f}: {name}" for f, name in found
+    )
+    assert set(KNOWN_PRIVATE_IMPORTS) <= set(_private_imports()), "fixed: drop it from the list"
+
+
+def test_imports_reach_past_an_init_only_for_a_module_interface():
+    """A name another package exports comes from the package; one it does not export
+    comes from a module whose ``__all__`` lists it."""
+    found = metrics.past_init_imports(ROOT)
+    assert found == [], "\n".join(f"{c}: {why}" for c, why in found)
+
+
+def test_the_privacy_checks_fail_on_a_bad_graph(tmp_path):
+    """Both checks can fail: a private helper, a private module taken as an object, an
+    exported name taken from its module, and a helper its module does not list."""
+    pkg = tmp_path / PKG
+    for sub in ("robot", "collision"):
+        (pkg / sub).mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "_limits.py").write_text("_OVERRIDES = {}\ndef get_limit(n): ...\n")
+    (pkg / "robot" / "__init__.py").write_text(
+        "from ._model import RobotModel\n__all__ = ['RobotModel']\n"
+    )
+    (pkg / "robot" / "_model.py").write_text(
+        "__all__ = ['RobotModel', 'shared']\n"
+        "class RobotModel: ...\ndef shared(): ...\ndef helper(): ...\ndef _private(): ...\n"
+    )
+    (pkg / "collision" / "__init__.py").write_text("")
+    (pkg / "collision" / "_ok.py").write_text(
+        "from ..robot import RobotModel\nfrom ..robot._model import shared\n"
+        "from .._limits import get_limit\nfrom ._bad import x\n"
+    )
+    (pkg / "collision" / "_bad.py").write_text(
+        "from ..robot._model import RobotModel, _private, helper\n"
+        "from .._limits import _OVERRIDES\n"
+        "def f():\n    from ..robot import _model\n"
+    )
+    private = {(c.importer, c.source, c.name) for c in metrics.private_cross_imports(pkg)}
+    assert private == {
+        (f"{PKG}.collision._bad", f"{PKG}.robot._model", "_private"),
+        (f"{PKG}.collision._bad", f"{PKG}._limits", "_OVERRIDES"),
+        (f"{PKG}.collision._bad", f"{PKG}.robot._model", ""),
+    }
+    past = {(c.importer, c.name, why.split()[0]) for c, why in metrics.past_init_imports(pkg)}
+    assert past == {
+        (f"{PKG}.collision._bad", "RobotModel", "exported"),
+        (f"{PKG}.collision._bad", "helper", "not"),
+    }
 
 
 #: Library modules that still use argparse, with the way out.
