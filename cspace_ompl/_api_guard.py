@@ -27,9 +27,11 @@ own function, called directly by the library and by OMPL (``is_valid``), and a
 method called with missing arguments raises Python's own ``TypeError``. Only
 ``__init__`` gets the facade, which the library's own constructions pass
 through at the cost of one call frame and a ``try``. A function's facade is
-bound in the public namespace only (the library's modules import the private
-originals) and takes the function's module and name, so pickle finds it where
-the user found it.
+bound in the public namespace only and takes the function's module and name, so
+pickle finds it where the user found it. Inside a package the library calls the
+originals; another package imports the package's names (README, Architecture:
+privacy), facades included, which a call from the library passes through at the
+same cost and is never relabelled by.
 """
 
 from __future__ import annotations
