@@ -17,7 +17,7 @@ def rows_of(capsys) -> list[dict]:
 
 
 def test_an_internal_error_in_one_problem_is_a_row_and_the_batch_goes_on(monkeypatch, capsys):
-    from cspace_ompl.scene import _run as run_module
+    import cspace_ompl.scene as run_module  # the CLI takes result_row from the package
 
     real = run_module.result_row
     calls = []
@@ -43,7 +43,7 @@ def test_an_internal_error_in_one_problem_is_a_row_and_the_batch_goes_on(monkeyp
 
 
 def test_bad_input_rows_give_2_and_internal_rows_win(monkeypatch, capsys):
-    from cspace_ompl.scene import _run as run_module
+    import cspace_ompl.scene as run_module  # the CLI takes result_row from the package
 
     bad = str(SCENES / "2r_start_in_collision.yaml")
     empty = str(SCENES / "2r_empty.yaml")

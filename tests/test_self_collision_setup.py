@@ -270,9 +270,10 @@ def test_srdf_samples_are_capped_by_a_named_limit(tmp_path, fold, capsys):
 def test_srdf_shows_progress_lines_off_a_terminal(tmp_path, fold, capsys, monkeypatch):
     """Red team 18: no progress off a terminal. A line every few seconds (here: every
     batch), with the count, the share and the time left; stdout stays the SRDF."""
+    from cspace_ompl import _progress
     from cspace_ompl.cli import main
 
-    monkeypatch.setattr(_acm_tool, "_PROGRESS_EVERY_S", 0.0)
+    monkeypatch.setattr(_progress, "_PROGRESS_EVERY_S", 0.0)
     assert main(["srdf", str(fold), "--samples", "1000"]) == 0
     out, err = capsys.readouterr()
     lines = [x for x in err.splitlines() if x.startswith("sampling fold:")]

@@ -41,6 +41,17 @@ mypy-clean share
     module is clean when mypy reports no error in its file.
 C901 > 15
     ``ruff check --select C901`` with ``max-complexity = 15``, split by kernel module.
+privacy (item 5; ``tests/test_layering.py`` checks it)
+    a *unit* is a top-level subpackage, or a base module at the root (each its
+    own). Every ``import``/``from ... import`` (lazy ones included) of a module of
+    another unit is a cross import of one name. *Private*: the name starts with
+    ``_`` (dunders aside), or it is a private module of a subpackage taken as an
+    object. *Past an __init__*: the name comes from a private module of another
+    subpackage (``from ..robot._model import ...``); that is *against the rule*
+    when the package exports the name (its ``__init__``'s ``__all__``) or the
+    module's ``__all__`` does not list it. Public modules (``bench.compare``) and
+    base modules do not count. Before this rule (commit 8d7dafa): 31 private,
+    218 names in 170 statements past an ``__init__``, 138 against the rule.
 """
 
 from __future__ import annotations
