@@ -205,7 +205,16 @@ def _ply(raw: bytes, where: dict) -> np.ndarray:
     skip_bytes = 0
     for name, count, props in elements:
         if name == "vertex":
-            return _ply_vertices(raw, body, fmt, count, props, skip_rows, skip_bytes, where)
+            return _ply_vertices(
+                raw,
+                body,
+                fmt,
+                count,
+                props=props,
+                skip_rows=skip_rows,
+                skip_bytes=skip_bytes,
+                where=where,
+            )
         if any(t is None for _, t in props):
             raise _fail(
                 f"PLY element {name!r} with list properties comes before the vertices",
@@ -217,7 +226,7 @@ def _ply(raw: bytes, where: dict) -> np.ndarray:
     raise _fail("PLY file has no 'vertex' element", where)
 
 
-def _ply_vertices(raw, body, fmt, count, props, skip_rows, skip_bytes, where) -> np.ndarray:
+def _ply_vertices(raw, body, fmt, count, *, props, skip_rows, skip_bytes, where) -> np.ndarray:
     names = [p for p, _ in props]
     for axis in ("x", "y", "z"):
         if axis not in names:

@@ -31,7 +31,7 @@ from .._checks import check_bool, check_instance, check_real, check_rng
 from .._progress import ProgressBar
 from .._seeds import check_seed, rng_from_seed
 from ..errors import InputError
-from ..robot import RobotModel
+from ..robot import JointType, RobotModel
 from ._checker import RobotChecker
 from ._shapes import fcl_transform
 
@@ -248,9 +248,7 @@ def sample_collision_pairs(
     padding = check_real(padding, "padding", lo=0.0)
     if progress is not None and not callable(progress):
         raise InputError(f"progress {progress!r} is not callable", hint="pass a function or None")
-    joints = [
-        n for n in model.dof_joints if model.joint_by_name[n].type not in ("planar", "floating")
-    ]
+    joints = [n for n in model.dof_joints if model.joint_by_name[n].type not in JointType.BASE]
     chk = RobotChecker(model, joints=joints or None, padding=padding, mode="numpy")
     counts = {tuple(p): 0 for p in chk.self_pairs}
     link_of = [chk.kin.link_names[i] for i in chk.shape_link]
