@@ -27,9 +27,11 @@ own function, called directly by the library and by OMPL (``is_valid``), and a
 method called with missing arguments raises Python's own ``TypeError``. Only
 ``__init__`` gets the facade, which the library's own constructions pass
 through at the cost of one call frame and a ``try``. A function's facade is
-bound in the public namespace only (the library's modules import the private
-originals) and takes the function's module and name, so pickle finds it where
-the user found it.
+bound in the public namespace only and takes the function's module and name, so
+pickle finds it where the user found it. Inside a package the library calls the
+originals; another package imports the package's names (README, Architecture:
+privacy), facades included, which a call from the library passes through at the
+same cost and is never relabelled by.
 """
 
 from __future__ import annotations
@@ -40,7 +42,7 @@ import sys
 
 from .errors import InputError
 
-__all__ = ["guard_namespace"]
+__all__ = ["guard_function", "guard_namespace"]
 
 _MARK = "__cspace_guarded__"
 _PACKAGE = __name__.split(".")[0]
@@ -90,7 +92,7 @@ def _shown_signature(fn) -> str:
     return str(sig.replace(parameters=params, return_annotation=sig.empty))
 
 
-def _guard_function(fn, name: str, depth: int = 1):
+def guard_function(fn, name: str, depth: int = 1):
     """``fn`` behind a facade that converts only a call that does not fit its signature.
 
     ``depth`` is how many frames up the user's call is (1: the facade's caller).
@@ -119,7 +121,7 @@ def _guard_constructor(cls: type) -> None:
         return
     if getattr(init, _MARK, False):
         return
-    cls.__init__ = _guard_function(init, cls.__name__)
+    cls.__init__ = guard_function(init, cls.__name__)
 
 
 def guard_namespace(namespace: dict, names) -> None:
@@ -134,7 +136,7 @@ def guard_namespace(namespace: dict, names) -> None:
         if isinstance(obj, type):
             _guard_constructor(obj)
         elif inspect.isfunction(obj) and not getattr(obj, _MARK, False):
-            guarded = _guard_function(obj, name)
+            guarded = guard_function(obj, name)
             guarded.__module__ = namespace.get("__name__", obj.__module__)
             guarded.__qualname__ = name
             namespace[name] = guarded

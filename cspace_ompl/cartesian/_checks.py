@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from ..robot import JointType
-from ..topology._circle import signed_arc
+from ..topology import signed_arc
 
 __all__ = ["absolute_jump", "first_colliding_edge", "joint_steps", "relative_jump"]
 

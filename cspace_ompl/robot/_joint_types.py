@@ -40,7 +40,6 @@ class _JointTypeNames:
     #: The types of an SRDF virtual joint.
     VIRTUAL = (FIXED, PLANAR, FLOATING)
 
-
     def __setattr__(self, name, value):
         raise AttributeError(f"JointType.{name} is read-only")
 
