@@ -459,22 +459,10 @@ def plan(
     # thread (or a callback) is refused until it returns (see collision/_world.py)
     pin = getattr(is_valid if is_valid is not None else space, "pinned", None)
     with pin("plan()") if callable(pin) else contextlib.nullcontext() as version:
-        res = _plan_query(
-            space,
-            start,
-            goal,
-            is_valid,
-            planner=planner,
-            time=time,
-            seed=seed,
-            simplify=simplify,
-            goal_tolerance=goal_tolerance,
-            metric=metric,
-            resolution=resolution,
-            check_motion=check_motion,
-            params=params,
-            path_constraints=path_constraints,
-        )
+        res = _plan_query(space, start, goal, is_valid, planner=planner, time=time, seed=seed,
+                          simplify=simplify, goal_tolerance=goal_tolerance, metric=metric,
+                          resolution=resolution, check_motion=check_motion, params=params,
+                          path_constraints=path_constraints)  # fmt: skip
         stamp = getattr(pin.__self__, "scene_version", None) if callable(pin) else None
     if version is not None and isinstance(res, PlanResult):
         res.extra["world_version"] = version  # the world it was planned against
@@ -509,21 +497,9 @@ def _plan_query(space, start, goal, is_valid, *, planner, time, seed, simplify, 
 
         warm_up()
     _warm_planner(planner)
-    q = _resolve(
-        space,
-        start,
-        goal,
-        is_valid,
-        planner=planner,
-        time=time,
-        seed=seed,
-        simplify=simplify,
-        goal_tolerance=goal_tolerance,
-        metric=metric,
-        resolution=resolution,
-        check_motion=check_motion,
-        params=params,
-    )
+    q = _resolve(space, start, goal, is_valid, planner=planner, time=time, seed=seed,
+                 simplify=simplify, goal_tolerance=goal_tolerance, metric=metric,
+                 resolution=resolution, check_motion=check_motion, params=params)  # fmt: skip
     if isinstance(q, PlanResult):  # the time ran out on the start or goal check
         return q
     ss, si, ospace, checks, goal_obj = _setup(q, resolution, params)
