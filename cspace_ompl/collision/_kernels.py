@@ -1220,7 +1220,15 @@ def _cloud_surface(
     in ``ssm``: surface rows, then middle rows), GJK between those elements and
     the sphere's convex part: an element it cannot separate makes the pair
     UNSURE and, with ``nhits[0] >= 0``, is listed in ``hits`` as (g, k, element)
-    for FCL. ``gap`` is a lower bound on the pair's gap (exact up to ``reach``)."""
+    for FCL. ``gap`` is a lower bound on the pair's gap (exact up to ``reach``).
+
+    With ``nhits[0] < 0`` only the gap is wanted (the edge skip's refinement, the
+    clearance bound): no surface point is probed and no GJK runs -- a marked
+    sphere's bound is its ball gap, which is at most FREE_MARGIN, so GJK could raise
+    it by no more than that. Either way a sphere whose grid bound is at least the
+    smallest bound found so far (``best``, always above FREE_MARGIN in the first
+    pass) is not looked at, and a ball's elements are searched only within
+    ``min(reach, best)``: neither can lower the minimum, so the gap is the same."""
     rb, half = clf[c, CLF_RB], clf[c, CLF_HALF]
     box = cli[c, CLI_KIND] == E_BOX
     inv = clf[c, CLF_INV]
@@ -1236,19 +1244,23 @@ def _cloud_surface(
             if b == 3:
                 v += of[k, 4 * a + 3]
             m[4 * a + b] = v
+    gap_only = nhits[0] < 0
     best = np.inf
     marked = False
+    # best > FREE_MARGIN throughout this pass (it takes bounds > reach >= 2 FREE_MARGIN
+    # and the gaps of unmarked spheres, > FREE_MARGIN), so a sphere skipped for
+    # ``b >= best`` could neither hit nor be marked
     for q in range(starts[0, g], starts[0, g + 1]):
         x, y, z = _local(of, k, oc[q, 0], oc[q, 1], oc[q, 2])
         b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - so[q, 3]
-        if b > reach:  # (a gap wanted: below it, look closer)
+        if b > reach or b >= best:  # (a gap wanted: below it, look closer)
             best = min(best, b)
             continue
         for w in range(smr[q], smr[q + 1]):
             ssm[nss + w] = False
             x, y, z = _xf(m, sm[w, 0], sm[w, 1], sm[w, 2])
             b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - sm[w, 3]
-            if b > reach:
+            if b > reach or b >= best:
                 best = min(best, b)
                 continue
             for u in range(ssr[w], ssr[w + 1]):
@@ -1256,15 +1268,15 @@ def _cloud_surface(
                 x, y, z = _xf(m, ss[u, 0], ss[u, 1], ss[u, 2])
                 s = ss[u, 3]
                 bu = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - s
-                if bu > reach:
+                if bu > reach or bu >= best:
                     best = min(best, bu)
                     continue
-                if ss[u, 8] > 0.5:  # its surface point, inside an element: a hit
+                if ss[u, 8] > 0.5 and not gap_only:  # its surface point inside: a hit
                     lx, ly, lz = _xf(m, ss[u, 5], ss[u, 6], ss[u, 7])
                     if _probe_hit(clf, cli, cle, cls, cld, c, lx, ly, lz):
                         return HIT, -HIT_MARGIN
-                gu = _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, reach, -np.inf)
-                if gu <= FREE_MARGIN:  # its gap comes from the second pass
+                gu = _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, min(reach, best), -np.inf)
+                if gu <= FREE_MARGIN and not gap_only:  # its gap from the second pass
                     ssm[u] = True
                     ssm[nss + w] = True
                     marked = True
@@ -1304,7 +1316,10 @@ def _cloud_surface(
                 l0, l1 = _cell_range(clf[c, CLF_O + 2], inv, nz, z, R)
                 part = pstart[g] + int(ss[u, 4])
                 R2 = R * R
-                gu = reach  # elements not visited are farther (see the first pass)
+                # the elements not visited are more than FREE_MARGIN away (their
+                # centres beyond R): reach would overstate the gap of one between
+                # FREE_MARGIN and reach, which only the first pass looked at
+                gu = FREE_MARGIN
                 for i in range(i0, i1 + 1):
                     for j in range(j0, j1 + 1):
                         base = coff + (i * ny + j) * nz
