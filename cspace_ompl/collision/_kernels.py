@@ -1208,7 +1208,7 @@ def _triangle_d2(px, py, pz, t, i):
 @njit(cache=True)
 def _cloud_surface(
     starts, so, oc, pose, ss, ssr, sm, smr, sp, spr, ssm, of, clf, cli, cle, cls, cld, pstart,
-    pk, pv, pvt, ppar, pcw, clpose, clpar, gw, gd, g, k, c, reach, hits, nhits,
+    pk, pv, pvt, ppar, pcw, clpose, clpar, gw, gd, g, k, c, reach, floor, hits, nhits,
 ):  # fmt: skip
     """Shape g against cloud row k through its surface cover: ``(status, gap)``.
 
@@ -1228,7 +1228,12 @@ def _cloud_surface(
     it by no more than that. Either way a sphere whose grid bound is at least the
     smallest bound found so far (``best``, always above FREE_MARGIN in the first
     pass) is not looked at, and a ball's elements are searched only within
-    ``min(reach, best)``: neither can lower the minimum, so the gap is the same."""
+    ``min(reach, best)``: neither can lower the minimum, so the gap is the same.
+    A ball's search stops at its first element closer than its grid bound (the
+    sphere's bound is then that bound) or, for a gap, than ``floor``: a gap wanted
+    only if it beats ``floor`` (the refinement's bound so far; -inf: always) comes
+    back as soon as it cannot, as some value <= floor, which the caller's
+    ``max(floor, gap)`` ignores."""
     rb, half = clf[c, CLF_RB], clf[c, CLF_HALF]
     box = cli[c, CLI_KIND] == E_BOX
     inv = clf[c, CLF_INV]
@@ -1255,6 +1260,8 @@ def _cloud_surface(
         b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - so[q, 3]
         if b > reach or b >= best:  # (a gap wanted: below it, look closer)
             best = min(best, b)
+            if best <= floor:
+                return FREE, best
             continue
         for w in range(smr[q], smr[q + 1]):
             ssm[nss + w] = False
@@ -1262,6 +1269,8 @@ def _cloud_surface(
             b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - sm[w, 3]
             if b > reach or b >= best:
                 best = min(best, b)
+                if best <= floor:
+                    return FREE, best
                 continue
             for u in range(ssr[w], ssr[w + 1]):
                 ssm[u] = False
@@ -1270,18 +1279,25 @@ def _cloud_surface(
                 bu = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - s
                 if bu > reach or bu >= best:
                     best = min(best, bu)
+                    if best <= floor:
+                        return FREE, best
                     continue
                 if ss[u, 8] > 0.5 and not gap_only:  # its surface point inside: a hit
                     lx, ly, lz = _xf(m, ss[u, 5], ss[u, 6], ss[u, 7])
                     if _probe_hit(clf, cli, cle, cls, cld, c, lx, ly, lz):
                         return HIT, -HIT_MARGIN
-                gu = _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, min(reach, best), -np.inf)
+                # stop below max(bu, ...): the sphere's bound is then bu; a status
+                # wants to know only whether an element is within FREE_MARGIN
+                stop = max(bu, floor) if gap_only else max(bu, FREE_MARGIN)
+                gu = _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, min(reach, best), stop)
                 if gu <= FREE_MARGIN and not gap_only:  # its gap from the second pass
                     ssm[u] = True
                     ssm[nss + w] = True
                     marked = True
                 else:
                     best = min(best, max(bu, gu))
+                    if best <= floor:
+                        return FREE, best
     if not marked:
         return FREE, best
     # GJK on the elements closer than FREE_MARGIN to a marked sphere
@@ -1396,9 +1412,10 @@ def _cloud_outer_gap(md, wk, g, k):
 
 
 @njit(cache=True, inline="always")
-def _cloud_surface_gap(md, wk, pose, g, k, reach, record):
+def _cloud_surface_gap(md, wk, pose, g, k, reach, record, floor):
     """:func:`_cloud_surface` for (g, k): ``(status, gap)``; ``record``: list the
-    undecided elements (the list was reset by the caller's state)."""
+    undecided elements (the list was reset by the caller's state); ``floor``: the
+    gap is wanted only above it (see there; -inf with ``record``)."""
     c = int(md.of[k, OF_PAR])
     reach = max(min(reach, 3.0 * md.clf[c, CLF_H]), 2.0 * FREE_MARGIN)
     keep = wk.clhitn[0]
@@ -1407,7 +1424,7 @@ def _cloud_surface_gap(md, wk, pose, g, k, reach, record):
     st, gap = _cloud_surface(
         md.starts, md.so, wk.oc, pose, md.ss, md.ssr, md.sm, md.smr, md.sp, md.spr, wk.ssm,
         md.of, md.clf, md.cli, md.cle, md.cls, md.cld, md.pstart, md.pk, md.pv, md.pvt,
-        md.ppar, wk.pcw, wk.clpose, wk.clpar, wk.gw, wk.gd, g, k, c, reach, wk.clhit,
+        md.ppar, wk.pcw, wk.clpose, wk.clpar, wk.gw, wk.gd, g, k, c, reach, floor, wk.clhit,
         wk.clhitn,
     )  # fmt: skip
     if not record:
@@ -1565,7 +1582,7 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
                 if gi[g, 1] and _cloud_hit(md, wk, g, k):  # inner spheres, probes: cheap
                     st = HIT
                     break
-                cst, gp = _cloud_surface_gap(md, wk, pose, g, k, 2.0 * FREE_MARGIN, True)
+                cst, gp = _cloud_surface_gap(md, wk, pose, g, k, 2.0 * FREE_MARGIN, True, -np.inf)
                 if cst == HIT:
                     st = HIT
                     break
@@ -1720,7 +1737,7 @@ def _refine_skip(md, wk, pose, wact, pact, limit):
                     wlev[g, k] = 1
                 else:
                     want = (second + 1) * dg[g] + 2.0 * FREE_MARGIN
-                    _, gp = _cloud_surface_gap(md, wk, pose, g, k, want, False)
+                    _, gp = _cloud_surface_gap(md, wk, pose, g, k, want, False, wgap[g, k])
                     wgap[g, k] = max(wgap[g, k], gp)
                     wlev[g, k] = 2
             elif wlev[g, k] == 0:
@@ -2044,7 +2061,7 @@ def clearance_bound(Q, F, I, B, out, wb, pb):
                     if coarse > 0.25:
                         wb[s, g, k] = coarse
                     else:
-                        _, gp = _cloud_surface_gap(md, wk, pose, g, k, 0.05, False)
+                        _, gp = _cloud_surface_gap(md, wk, pose, g, k, 0.05, False, -np.inf)
                         wb[s, g, k] = max(coarse, gp)
                 else:
                     coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], of, k) - gf[g, GF_BR]
