@@ -189,7 +189,14 @@ def speed(problems, args, rng) -> list[dict]:
 
 # -- exactness -----------------------------------------------------------------------------
 class _Reference:
-    """FCL's verdict for the robot's shapes against FCL objects, from scratch."""
+    """FCL's verdict for the robot's shapes against FCL objects, from scratch.
+
+    Independent of the kernels: the obstacles (one ``fcl.CollisionObject`` each, e.g.
+    every cloud sphere) sit in one ``DynamicAABBTreeCollisionManager`` built once, the
+    robot's shapes (placed by the kinematics of a ``mode="fcl"`` checker: numpy, no
+    compiled fast path) in another, and one ``collide(manager, ...)`` call per state
+    lets FCL's C++ walk both trees (the loop over 100,000 spheres never runs in
+    Python)."""
 
     def __init__(self, checker, objects) -> None:
         import fcl
@@ -202,7 +209,11 @@ class _Reference:
         self.man = fcl.DynamicAABBTreeCollisionManager()
         self.man.registerObjects(objects)
         self.man.setup()
+        self.robot = fcl.DynamicAABBTreeCollisionManager()
+        self.robot.registerObjects(list(self.chk.objects))
+        self.robot.setup()
         self._keep = objects
+        self.calls = 0
 
     def _placed(self, q):
         from cspace_ompl.collision._shapes import fcl_transform
@@ -213,6 +224,17 @@ class _Reference:
         return self.chk.objects
 
     def valid(self, q) -> bool:
+        fcl = self.fcl
+        self._placed(q)
+        self.robot.update()
+        self.calls += 1
+        cd = fcl.CollisionData(fcl.CollisionRequest(), fcl.CollisionResult())
+        self.man.collide(self.robot, cd, fcl.defaultCollisionCallback)
+        return not cd.result.is_collision
+
+    def valid_slow(self, q) -> bool:
+        """The same verdict, one robot shape against the obstacles' manager at a time
+        (the reference before the two-manager form; kept to cross-check it)."""
         fcl = self.fcl
         for o in self._placed(q):
             cd = fcl.CollisionData(fcl.CollisionRequest(), fcl.CollisionResult())

@@ -1018,17 +1018,22 @@ def _local(of, k, x0, x1, x2):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _cloud_bound(clf, cli, cld, c, x, y, z):
     """A lower bound (m, >= 0) on the distance from the local point to every element
     centre of cloud c: the distance to the centres' box; from the point's cell, the
     distance to the nearest occupied cell, and the distance from the cell's centre to
     the nearest element centre less the point's distance to that centre (``cld``
-    holds both per cell, (2 · cells,))."""
+    holds both per cell, (2 · cells,)).
+
+    The hottest helper of a cloud check (a third of an edge check's time on the
+    planner's edges near the surfaces): inlined (no call, no reference counts), and a
+    square root is taken only where its term can raise the bound."""
     ox = max(clf[c, CLF_LO] - x, x - clf[c, CLF_HI], 0.0)
     oy = max(clf[c, CLF_LO + 1] - y, y - clf[c, CLF_HI + 1], 0.0)
     oz = max(clf[c, CLF_LO + 2] - z, z - clf[c, CLF_HI + 2], 0.0)
-    best = np.sqrt(ox * ox + oy * oy + oz * oz)
+    o2 = ox * ox + oy * oy + oz * oz
+    best = np.sqrt(o2) if o2 > 0.0 else 0.0  # inside the centres' box: 0
     h, inv = clf[c, CLF_H], clf[c, CLF_INV]
     fx = (x - clf[c, CLF_O]) * inv
     fy = (y - clf[c, CLF_O + 1]) * inv
@@ -1040,12 +1045,14 @@ def _cloud_bound(clf, cli, cld, c, x, y, z):
         d = cld[cell]
         if d > best:
             best = d
-        ex = x - (clf[c, CLF_O] + (ix + 0.5) * h)
-        ey = y - (clf[c, CLF_O + 1] + (iy + 0.5) * h)
-        ez = z - (clf[c, CLF_O + 2] + (iz + 0.5) * h)
-        d = cld[cell + 1] - np.sqrt(ex * ex + ey * ey + ez * ez)
-        if d > best:
-            best = d
+        cd = cld[cell + 1]
+        if cd > best:  # else cd - |x - centre| cannot exceed best
+            ex = x - (clf[c, CLF_O] + (ix + 0.5) * h)
+            ey = y - (clf[c, CLF_O + 1] + (iy + 0.5) * h)
+            ez = z - (clf[c, CLF_O + 2] + (iz + 0.5) * h)
+            d = cd - np.sqrt(ex * ex + ey * ey + ez * ez)
+            if d > best:
+                best = d
     return best
 
 
