@@ -250,8 +250,10 @@ def _near_contact(chk, ref, thin, thick, rng, n):
     free, hit = [], []
     while len(free) < n // 2 or len(hit) < n - n // 2:
         for q in chk.spec.sample(rng, 256):
+            if thick.valid(q):  # clear of the grown elements: neither kind (and cheap)
+                continue
             if ref.valid(q):
-                if len(free) < n // 2 and not thick.valid(q):
+                if len(free) < n // 2:
                     free.append(q)
             elif len(hit) < n - n // 2 and thin.valid(q):
                 hit.append(q)

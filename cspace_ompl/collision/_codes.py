@@ -177,8 +177,9 @@ S_SSM = 74
 # outer sphere its range of them (ints, SMR, (len(SO) + 1,)); S_SSR is then per middle
 # sphere
 S_SM, S_SMR = 75, 76
-# a mesh's surface spheres' triangle pieces: floats (SP, (t, 9): three vertices, shape
-# frame), per surface sphere its range of them (ints, SPR, (len(SS) + 1,))
+# a mesh's surface spheres' triangle pieces: floats (SP, (t, 13): three vertices, then
+# a ball holding them (centre, radius), shape frame), per surface sphere its range of
+# them (ints, SPR, (len(SS) + 1,))
 S_SP, S_SPR = 77, 78
 N_SLOTS = 79
 #: The slot table ``T`` itself is the first ``4 * N_SLOTS`` entries of ``I``.

@@ -19,7 +19,7 @@ import numpy as np
 from . import _codes as C
 from ._shapes import Shape
 from ._spheres import inner_spheres, outer_spheres, surface_probes
-from ._surface_cover import SS_WIDTH, surface_cover
+from ._surface_cover import PC_WIDTH, SS_WIDTH, surface_cover
 
 __all__ = ["FastPath", "fast_path_available"]
 
@@ -325,7 +325,7 @@ class FastPath:
             return (
                 np.zeros((0, SS_WIDTH)), np.zeros((0, 4)),
                 np.zeros(len(self.so) + 1, dtype=np.int64), np.zeros(1, dtype=np.int64),
-                np.zeros((0, 9)), np.zeros(1, dtype=np.int64),
+                np.zeros((0, PC_WIDTH)), np.zeros(1, dtype=np.int64),
             )  # fmt: skip
         cache = self.__dict__.setdefault("_ss_cache", {})
         rows, mids, tris = [], [], []

@@ -1358,10 +1358,22 @@ def _cloud_surface(
                                 continue
                             if not box and spr[u + 1] > spr[u]:
                                 # a sphere against the mesh's triangles near it: exact
+                                # below half + 2 FREE_MARGIN, which is all that is used
+                                # (gu <= FREE_MARGIN here: a larger gt changes nothing)
                                 px, py, pz = _xf(mi, ex, ey, ez)
-                                dmin = np.inf
+                                lim = half + 2.0 * FREE_MARGIN
+                                dmin = lim * lim
                                 for t in range(spr[u], spr[u + 1]):
-                                    dmin = min(dmin, _triangle_d2(px, py, pz, sp, t))
+                                    # a piece lies within sp[t, 12] of sp[t, 9:12]: skip
+                                    # it if that ball is no nearer than the best so far
+                                    cx, cy, cz = px - sp[t, 9], py - sp[t, 10], pz - sp[t, 11]
+                                    rr = sp[t, 12] + lim
+                                    if cx * cx + cy * cy + cz * cz >= rr * rr:
+                                        continue
+                                    d2t = _triangle_d2(px, py, pz, sp, t)
+                                    if d2t < dmin:
+                                        dmin = d2t
+                                        lim = np.sqrt(dmin)
                                 gt = np.sqrt(dmin) - half
                                 if gt < -HIT_MARGIN:
                                     return HIT, -HIT_MARGIN

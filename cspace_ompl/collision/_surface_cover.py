@@ -30,9 +30,12 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["SS_WIDTH", "build_surface_cover", "surface_cover"]
+__all__ = ["PC_WIDTH", "SS_WIDTH", "build_surface_cover", "surface_cover"]
 
 SS_C, SS_R, SS_PART, SS_P, SS_HASP, SS_WIDTH = 0, 3, 4, 5, 8, 9
+#: Columns of a triangle piece: its three vertices (9), the centre (3) and radius (1)
+#: of a ball holding it (the kernels skip a piece that ball proves too far).
+PC_V, PC_C, PC_R, PC_WIDTH = 0, 9, 12, 13
 
 #: Largest edge (m) of the triangle pieces, and the edge of the grouping cubes.
 RHO = 0.012
@@ -88,17 +91,18 @@ def surface_cover(shape, outer: np.ndarray, parts: list, rho: float = RHO):
 def build_surface_cover(shape, outer: np.ndarray, parts: list, rho: float = RHO):
     """The surface cover of a shape with outer spheres ``outer`` (k, 4) and convex
     parts ``parts`` (a mesh's vertex sets): ``(rows (n, SS_WIDTH), mids (w, 4), mid
-    ranges (k + 1,), row ranges (w + 1,), pieces (t, 9), piece ranges (n + 1,))`` --
-    the surface spheres, grouped under middle spheres, which are grouped under the
+    ranges (k + 1,), row ranges (w + 1,), pieces (t, PC_WIDTH), piece ranges (n + 1,))``
+    -- the surface spheres, grouped under middle spheres, which are grouped under the
     outer spheres, and each surface sphere's triangle pieces (three vertices in the
-    shape frame; none for primitives)."""
+    shape frame, then a ball around them: centroid ``c`` and ``max_i |v_i - c|``,
+    rounded up; none for primitives)."""
     k = len(outer)
     if shape.kind != "mesh":
         rows = np.zeros((k, SS_WIDTH))
         rows[:, SS_C : SS_C + 3] = outer[:, :3]
         rows[:, SS_R] = outer[:, 3]
         steps = np.arange(k + 1, dtype=np.int64)
-        none = np.zeros((0, 9)), np.zeros(k + 1, dtype=np.int64)
+        none = np.zeros((0, PC_WIDTH)), np.zeros(k + 1, dtype=np.int64)
         return rows, np.array(outer[:, :4], dtype=float), steps, steps.copy(), *none
     v = np.asarray(shape.vertices, dtype=float)
     f = np.asarray(shape.faces, dtype=np.int64)
@@ -139,7 +143,12 @@ def build_surface_cover(shape, outer: np.ndarray, parts: list, rho: float = RHO)
     rank = np.empty(n, dtype=np.int64)
     rank[order] = np.arange(n)
     by_row = np.argsort(rank[group], kind="stable")
-    tris = np.ascontiguousarray(pieces[by_row].reshape(-1, 9))
+    tris = np.zeros((len(pieces), PC_WIDTH))
+    tris[:, PC_V : PC_V + 9] = pieces[by_row].reshape(-1, 9)
+    c = pieces[by_row].mean(axis=1)
+    tris[:, PC_C : PC_C + 3] = c
+    rad = np.linalg.norm(pieces[by_row] - c[:, None, :], axis=2).max(axis=1)
+    tris[:, PC_R] = rad * (1 + 1e-9) + 1e-12  # rounding can only grow the ball
     piece_ranges = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(np.bincount(rank[group], minlength=n), out=piece_ranges[1:])
     return rows, mids, mid_ranges, row_ranges, tris, piece_ranges
