@@ -118,6 +118,70 @@ def test_cloud_against_fcl_spheres_near_contact(arm):
         assert chk.check_motion(a, b) == all(ref.valid(s) for s in states)
 
 
+def test_cloud_short_edges_along_the_surface_against_fcl(arm):
+    """The planner's and the shortener's kind of edge: short moves from free states
+    within a radius of the spheres, where the edge check skips states on the cloud's
+    gap bounds (refined through the surface cover) -- every verdict is the
+    reference's on every checked state, at the planner's and at the dense
+    resolution."""
+    rng = np.random.default_rng(11)
+    cloud = PointCloud("scan", surface_points(_table(), 6000, rng), R)
+    chk = RobotChecker(arm, World([cloud]), self_collision=False)
+    ref = _cloud_reference(arm, cloud)
+    thin = _cloud_reference(arm, cloud, radius=0.001)
+    thick = _cloud_reference(arm, cloud, radius=2 * R)
+    Q = _near_contact(chk, ref, thin, thick, rng, 80)
+    starts = [q for q in Q if ref.valid(q)]
+    lo, hi = (np.asarray(v, dtype=float) for v in chk.spec.coordinate_bounds())
+    n_free = n_hit = 0
+    for a in starts:
+        for _ in range(3):
+            b = np.clip(a + rng.normal(size=a.shape) * 0.06, lo, hi)
+            ok = all(ref.valid(s) for s in chk.motion_states(a, b))
+            assert chk.check_motion(a, b) == ok
+            n_free += ok
+            n_hit += not ok
+    for a in starts[:12]:
+        b = np.clip(a + rng.normal(size=a.shape) * 0.04, lo, hi)
+        n = max(
+            int(np.ceil(np.max(np.abs(b - a)) / 0.005)),
+            int(np.ceil(chk.motion_bound(a, b) / chk.resolution)),
+        )
+        states = a + (b - a) * (np.arange(1, n + 1) / n)[:, None]
+        assert chk.check_motion_dense(a, b) == all(ref.valid(s) for s in states)
+    assert n_free > 10 and n_hit > 10  # both verdicts are exercised
+
+
+def test_cloud_clearance_bound_is_a_lower_bound(arm):
+    """The cloud's gap bound (the surface cover's gap-only pass: pruned by the best
+    so far) never exceeds FCL's distance from a link to the nearest sphere."""
+    rng = np.random.default_rng(12)
+    cloud = PointCloud("scan", surface_points(_table(), 4000, rng), R)
+    chk = RobotChecker(arm, World([cloud]), self_collision=False)
+    pts = cloud.world_points()
+    Q = chk.spec.sample(rng, 40)
+    _, wb, _ = chk._fast.clearance_bound(Q)
+    fcl_chk = RobotChecker(arm, World([]), self_collision=False, mode="fcl")
+    checked = 0
+    for s, q in enumerate(Q):
+        poses = fcl_chk.shape_poses(q[None])[0]
+        for g, o in enumerate(fcl_chk.objects):
+            o.setTransform(fcl_transform(poses[g]))
+            bound = wb[s, g, 0]
+            if not np.isfinite(bound) or bound > 0.05:
+                continue
+            near = pts[np.linalg.norm(pts - poses[g][:3, 3], axis=1) < 0.6]
+            best = np.inf
+            for p in near:
+                res = fcl.DistanceResult()
+                d = fcl.distance(o, fcl.CollisionObject(fcl.Sphere(R), fcl.Transform(p)),
+                                 fcl.DistanceRequest(), res)  # fmt: skip
+                best = min(best, d)
+            assert bound <= max(best, 0.0) + 1e-6, (s, g, bound, best)
+            checked += 1
+    assert checked >= 20
+
+
 def test_octomap_against_fcl_octree_near_contact(arm):
     rng = np.random.default_rng(4)
     res = 0.02
