@@ -1018,17 +1018,22 @@ def _local(of, k, x0, x1, x2):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _cloud_bound(clf, cli, cld, c, x, y, z):
     """A lower bound (m, >= 0) on the distance from the local point to every element
     centre of cloud c: the distance to the centres' box; from the point's cell, the
     distance to the nearest occupied cell, and the distance from the cell's centre to
     the nearest element centre less the point's distance to that centre (``cld``
-    holds both per cell, (2 · cells,))."""
+    holds both per cell, (2 · cells,)).
+
+    The hottest helper of a cloud check (a third of an edge check's time on the
+    planner's edges near the surfaces): inlined (no call, no reference counts), and a
+    square root is taken only where its term can raise the bound."""
     ox = max(clf[c, CLF_LO] - x, x - clf[c, CLF_HI], 0.0)
     oy = max(clf[c, CLF_LO + 1] - y, y - clf[c, CLF_HI + 1], 0.0)
     oz = max(clf[c, CLF_LO + 2] - z, z - clf[c, CLF_HI + 2], 0.0)
-    best = np.sqrt(ox * ox + oy * oy + oz * oz)
+    o2 = ox * ox + oy * oy + oz * oz
+    best = np.sqrt(o2) if o2 > 0.0 else 0.0  # inside the centres' box: 0
     h, inv = clf[c, CLF_H], clf[c, CLF_INV]
     fx = (x - clf[c, CLF_O]) * inv
     fy = (y - clf[c, CLF_O + 1]) * inv
@@ -1040,12 +1045,14 @@ def _cloud_bound(clf, cli, cld, c, x, y, z):
         d = cld[cell]
         if d > best:
             best = d
-        ex = x - (clf[c, CLF_O] + (ix + 0.5) * h)
-        ey = y - (clf[c, CLF_O + 1] + (iy + 0.5) * h)
-        ez = z - (clf[c, CLF_O + 2] + (iz + 0.5) * h)
-        d = cld[cell + 1] - np.sqrt(ex * ex + ey * ey + ez * ez)
-        if d > best:
-            best = d
+        cd = cld[cell + 1]
+        if cd > best:  # else cd - |x - centre| cannot exceed best
+            ex = x - (clf[c, CLF_O] + (ix + 0.5) * h)
+            ey = y - (clf[c, CLF_O + 1] + (iy + 0.5) * h)
+            ez = z - (clf[c, CLF_O + 2] + (iz + 0.5) * h)
+            d = cd - np.sqrt(ex * ex + ey * ey + ez * ez)
+            if d > best:
+                best = d
     return best
 
 
@@ -1208,7 +1215,7 @@ def _triangle_d2(px, py, pz, t, i):
 @njit(cache=True)
 def _cloud_surface(
     starts, so, oc, pose, ss, ssr, sm, smr, sp, spr, ssm, of, clf, cli, cle, cls, cld, pstart,
-    pk, pv, pvt, ppar, pcw, clpose, clpar, gw, gd, g, k, c, reach, hits, nhits,
+    pk, pv, pvt, ppar, pcw, clpose, clpar, gw, gd, g, k, c, reach, floor, hits, nhits,
 ):  # fmt: skip
     """Shape g against cloud row k through its surface cover: ``(status, gap)``.
 
@@ -1220,7 +1227,20 @@ def _cloud_surface(
     in ``ssm``: surface rows, then middle rows), GJK between those elements and
     the sphere's convex part: an element it cannot separate makes the pair
     UNSURE and, with ``nhits[0] >= 0``, is listed in ``hits`` as (g, k, element)
-    for FCL. ``gap`` is a lower bound on the pair's gap (exact up to ``reach``)."""
+    for FCL. ``gap`` is a lower bound on the pair's gap (exact up to ``reach``).
+
+    With ``nhits[0] < 0`` only the gap is wanted (the edge skip's refinement, the
+    clearance bound): no surface point is probed and no GJK runs -- a marked
+    sphere's bound is its ball gap, which is at most FREE_MARGIN, so GJK could raise
+    it by no more than that. Either way a sphere whose grid bound is at least the
+    smallest bound found so far (``best``, always above FREE_MARGIN in the first
+    pass) is not looked at, and a ball's elements are searched only within
+    ``min(reach, best)``: neither can lower the minimum, so the gap is the same.
+    A ball's search stops at its first element closer than its grid bound (the
+    sphere's bound is then that bound) or, for a gap, than ``floor``: a gap wanted
+    only if it beats ``floor`` (the refinement's bound so far; -inf: always) comes
+    back as soon as it cannot, as some value <= floor, which the caller's
+    ``max(floor, gap)`` ignores."""
     rb, half = clf[c, CLF_RB], clf[c, CLF_HALF]
     box = cli[c, CLI_KIND] == E_BOX
     inv = clf[c, CLF_INV]
@@ -1236,40 +1256,55 @@ def _cloud_surface(
             if b == 3:
                 v += of[k, 4 * a + 3]
             m[4 * a + b] = v
+    gap_only = nhits[0] < 0
     best = np.inf
     marked = False
+    # best > FREE_MARGIN throughout this pass (it takes bounds > reach >= 2 FREE_MARGIN
+    # and the gaps of unmarked spheres, > FREE_MARGIN), so a sphere skipped for
+    # ``b >= best`` could neither hit nor be marked
     for q in range(starts[0, g], starts[0, g + 1]):
         x, y, z = _local(of, k, oc[q, 0], oc[q, 1], oc[q, 2])
         b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - so[q, 3]
-        if b > reach:  # (a gap wanted: below it, look closer)
+        if b > reach or b >= best:  # (a gap wanted: below it, look closer)
             best = min(best, b)
+            if best <= floor:
+                return FREE, best
             continue
         for w in range(smr[q], smr[q + 1]):
             ssm[nss + w] = False
             x, y, z = _xf(m, sm[w, 0], sm[w, 1], sm[w, 2])
             b = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - sm[w, 3]
-            if b > reach:
+            if b > reach or b >= best:
                 best = min(best, b)
+                if best <= floor:
+                    return FREE, best
                 continue
             for u in range(ssr[w], ssr[w + 1]):
                 ssm[u] = False
                 x, y, z = _xf(m, ss[u, 0], ss[u, 1], ss[u, 2])
                 s = ss[u, 3]
                 bu = _cloud_bound(clf, cli, cld, c, x, y, z) - rb - s
-                if bu > reach:
+                if bu > reach or bu >= best:
                     best = min(best, bu)
+                    if best <= floor:
+                        return FREE, best
                     continue
-                if ss[u, 8] > 0.5:  # its surface point, inside an element: a hit
+                if ss[u, 8] > 0.5 and not gap_only:  # its surface point inside: a hit
                     lx, ly, lz = _xf(m, ss[u, 5], ss[u, 6], ss[u, 7])
                     if _probe_hit(clf, cli, cle, cls, cld, c, lx, ly, lz):
                         return HIT, -HIT_MARGIN
-                gu = _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, reach, -np.inf)
-                if gu <= FREE_MARGIN:  # its gap comes from the second pass
+                # stop below max(bu, ...): the sphere's bound is then bu; a status
+                # wants to know only whether an element is within FREE_MARGIN
+                stop = max(bu, floor) if gap_only else max(bu, FREE_MARGIN)
+                gu = _cloud_ball(clf, cli, cle, cls, c, x, y, z, s, min(reach, best), stop)
+                if gu <= FREE_MARGIN and not gap_only:  # its gap from the second pass
                     ssm[u] = True
                     ssm[nss + w] = True
                     marked = True
                 else:
                     best = min(best, max(bu, gu))
+                    if best <= floor:
+                        return FREE, best
     if not marked:
         return FREE, best
     # GJK on the elements closer than FREE_MARGIN to a marked sphere
@@ -1304,7 +1339,10 @@ def _cloud_surface(
                 l0, l1 = _cell_range(clf[c, CLF_O + 2], inv, nz, z, R)
                 part = pstart[g] + int(ss[u, 4])
                 R2 = R * R
-                gu = reach  # elements not visited are farther (see the first pass)
+                # the elements not visited are more than FREE_MARGIN away (their
+                # centres beyond R): reach would overstate the gap of one between
+                # FREE_MARGIN and reach, which only the first pass looked at
+                gu = FREE_MARGIN
                 for i in range(i0, i1 + 1):
                     for j in range(j0, j1 + 1):
                         base = coff + (i * ny + j) * nz
@@ -1320,10 +1358,22 @@ def _cloud_surface(
                                 continue
                             if not box and spr[u + 1] > spr[u]:
                                 # a sphere against the mesh's triangles near it: exact
+                                # below half + 2 FREE_MARGIN, which is all that is used
+                                # (gu <= FREE_MARGIN here: a larger gt changes nothing)
                                 px, py, pz = _xf(mi, ex, ey, ez)
-                                dmin = np.inf
+                                lim = half + 2.0 * FREE_MARGIN
+                                dmin = lim * lim
                                 for t in range(spr[u], spr[u + 1]):
-                                    dmin = min(dmin, _triangle_d2(px, py, pz, sp, t))
+                                    # a piece lies within sp[t, 12] of sp[t, 9:12]: skip
+                                    # it if that ball is no nearer than the best so far
+                                    cx, cy, cz = px - sp[t, 9], py - sp[t, 10], pz - sp[t, 11]
+                                    rr = sp[t, 12] + lim
+                                    if cx * cx + cy * cy + cz * cz >= rr * rr:
+                                        continue
+                                    d2t = _triangle_d2(px, py, pz, sp, t)
+                                    if d2t < dmin:
+                                        dmin = d2t
+                                        lim = np.sqrt(dmin)
                                 gt = np.sqrt(dmin) - half
                                 if gt < -HIT_MARGIN:
                                     return HIT, -HIT_MARGIN
@@ -1381,9 +1431,10 @@ def _cloud_outer_gap(md, wk, g, k):
 
 
 @njit(cache=True, inline="always")
-def _cloud_surface_gap(md, wk, pose, g, k, reach, record):
+def _cloud_surface_gap(md, wk, pose, g, k, reach, record, floor):
     """:func:`_cloud_surface` for (g, k): ``(status, gap)``; ``record``: list the
-    undecided elements (the list was reset by the caller's state)."""
+    undecided elements (the list was reset by the caller's state); ``floor``: the
+    gap is wanted only above it (see there; -inf with ``record``)."""
     c = int(md.of[k, OF_PAR])
     reach = max(min(reach, 3.0 * md.clf[c, CLF_H]), 2.0 * FREE_MARGIN)
     keep = wk.clhitn[0]
@@ -1392,7 +1443,7 @@ def _cloud_surface_gap(md, wk, pose, g, k, reach, record):
     st, gap = _cloud_surface(
         md.starts, md.so, wk.oc, pose, md.ss, md.ssr, md.sm, md.smr, md.sp, md.spr, wk.ssm,
         md.of, md.clf, md.cli, md.cle, md.cls, md.cld, md.pstart, md.pk, md.pv, md.pvt,
-        md.ppar, wk.pcw, wk.clpose, wk.clpar, wk.gw, wk.gd, g, k, c, reach, wk.clhit,
+        md.ppar, wk.pcw, wk.clpose, wk.clpar, wk.gw, wk.gd, g, k, c, reach, floor, wk.clhit,
         wk.clhitn,
     )  # fmt: skip
     if not record:
@@ -1550,7 +1601,7 @@ def _eval_state(q, md, wk, pose, wc_row, pc_row, wact, pact, limit):
                 if gi[g, 1] and _cloud_hit(md, wk, g, k):  # inner spheres, probes: cheap
                     st = HIT
                     break
-                cst, gp = _cloud_surface_gap(md, wk, pose, g, k, 2.0 * FREE_MARGIN, True)
+                cst, gp = _cloud_surface_gap(md, wk, pose, g, k, 2.0 * FREE_MARGIN, True, -np.inf)
                 if cst == HIT:
                     st = HIT
                     break
@@ -1705,7 +1756,7 @@ def _refine_skip(md, wk, pose, wact, pact, limit):
                     wlev[g, k] = 1
                 else:
                     want = (second + 1) * dg[g] + 2.0 * FREE_MARGIN
-                    _, gp = _cloud_surface_gap(md, wk, pose, g, k, want, False)
+                    _, gp = _cloud_surface_gap(md, wk, pose, g, k, want, False, wgap[g, k])
                     wgap[g, k] = max(wgap[g, k], gp)
                     wlev[g, k] = 2
             elif wlev[g, k] == 0:
@@ -2029,7 +2080,7 @@ def clearance_bound(Q, F, I, B, out, wb, pb):
                     if coarse > 0.25:
                         wb[s, g, k] = coarse
                     else:
-                        _, gp = _cloud_surface_gap(md, wk, pose, g, k, 0.05, False)
+                        _, gp = _cloud_surface_gap(md, wk, pose, g, k, 0.05, False, -np.inf)
                         wb[s, g, k] = max(coarse, gp)
                 else:
                     coarse = _sd(gc[g, 0], gc[g, 1], gc[g, 2], of, k) - gf[g, GF_BR]
