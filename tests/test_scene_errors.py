@@ -162,7 +162,9 @@ def test_python_api_parity(tmp_path):
         "  - {name: b, start: [0, 0], goal: [-1, 1]}\n",
     )
     s = load_scene(p)
-    both = co.plan(s)
+    with pytest.raises(co.PlanningError, match="plan_all"):  # one query per plan()
+        co.plan(s)
+    both = s.plan_all()
     assert [r.solved for r in both] == [True, True]
     one = co.plan(s.query("b"), planner="RRT")
     assert one.planner == "RRT" and one.solved
