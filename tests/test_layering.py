@@ -1,6 +1,6 @@
 """The package's layering, read from its imports with ``ast``.
 
-Layers, lowest first (README, "Architecture"): a module may import from its own
+Layers, lowest first (docs/architecture.md): a module may import from its own
 layer and the layers below, never from one above, and the module import graph
 (lazy imports inside functions included) has no cycle. Known exceptions are
 listed below with the reason and the way out; the lists may only shrink.
