@@ -436,12 +436,17 @@ class World:
     # -- checks of one row (point clouds have no single FCL object) -------------------
     def _row_index(self, m, what: str) -> int:
         """``m`` as a row of :attr:`objects` (an InputError names the valid range)."""
+        if type(m) is int and 0 <= m < len(self.objects):  # the library's own calls
+            return m
         return check_int(m, f"{what}: obstacle row", lo=0, hi=len(self.objects) - 1)
+
+    def _cloud_at(self, m: int):
+        shape = self._mesh_shapes.get(m)
+        return shape if isinstance(shape, CloudShape) else None
 
     def cloud_shape(self, m: int):
         """Row ``m``'s :class:`~._cloud.CloudShape` (a point cloud or an octomap), or None."""
-        shape = self._mesh_shapes.get(self._row_index(m, "cloud_shape()"))
-        return shape if isinstance(shape, CloudShape) else None
+        return self._cloud_at(self._row_index(m, "cloud_shape()"))
 
     def collides(self, m: int, obj, request, centres=None, radii=None) -> bool:
         """FCL's verdict on the placed robot object ``obj`` against obstacle ``m``.
@@ -455,7 +460,7 @@ class World:
 
         m = self._row_index(m, "collides()")
         _check_fcl_query(obj, request, fcl.CollisionRequest, "collides()")
-        cloud = self.cloud_shape(m)
+        cloud = self._cloud_at(m)
         if cloud is None:
             return bool(fcl.collide(obj, self.objects[m], request, fcl.CollisionResult()))
         return cloud.collides(obj, centres, radii, request)
@@ -467,7 +472,7 @@ class World:
 
         m = self._row_index(m, "distance()")
         _check_fcl_query(obj, request, fcl.DistanceRequest, "distance()")
-        cloud = self.cloud_shape(m)
+        cloud = self._cloud_at(m)
         if cloud is None or cloud.exact_geometry() is not None:
             return float(fcl.distance(obj, self.objects[m], request, fcl.DistanceResult()))
         return cloud.distance(obj, centre, radius, request)
